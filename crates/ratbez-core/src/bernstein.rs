@@ -1,0 +1,214 @@
+//! Bernstein polynomials B_i^n(t) = C(n,i) t^i (1-t)^(n-i) (thesis (1.26), seed 001 §4.3.2) and binomials.
+
+/// Binomial coefficient C(n, k) as f64 (exact for every n this library meets: n ≤ 60).
+pub fn binomial(n: usize, k: usize) -> f64 {
+    if k > n {
+        return 0.0;
+    }
+    let k = k.min(n - k);
+    let mut c = 1.0;
+    for i in 0..k {
+        c = c * (n - i) as f64 / (i + 1) as f64;
+    }
+    c.round()
+}
+
+/// All Bernstein values B_0^n(t) … B_n^n(t), computed by the triangular recurrence
+/// B_i^n = (1-t) B_i^{n-1} + t B_{i-1}^{n-1}, which is stable for t in [0, 1].
+pub fn bernstein_all(n: usize, t: f64) -> Vec<f64> {
+    let mut b = vec![0.0; n + 1];
+    b[0] = 1.0;
+    let s = 1.0 - t;
+    for j in 1..=n {
+        let mut saved = 0.0;
+        for bk in b.iter_mut().take(j) {
+            let tmp = *bk;
+            *bk = saved + s * tmp;
+            saved = t * tmp;
+        }
+        b[j] = saved;
+    }
+    b
+}
+
+/// Coefficients of the product of two scalar Bernstein polynomials of degrees `a.len()-1` and `b.len()-1`, in
+/// the Bernstein basis of the summed degree: B_i^p B_j^q = C(p,i) C(q,j) / C(p+q,i+j) B_{i+j}^{p+q}.
+pub fn bernstein_product(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let p = a.len() - 1;
+    let q = b.len() - 1;
+    let mut c = vec![0.0; p + q + 1];
+    for (i, ai) in a.iter().enumerate() {
+        for (j, bj) in b.iter().enumerate() {
+            c[i + j] += ai * bj * binomial(p, i) * binomial(q, j) / binomial(p + q, i + j);
+        }
+    }
+    c
+}
+
+/// Value of a scalar Bernstein polynomial by de Casteljau.
+pub fn bernstein_eval(c: &[f64], t: f64) -> f64 {
+    let mut w = c.to_vec();
+    let n = w.len() - 1;
+    for r in 1..=n {
+        for i in 0..=n - r {
+            w[i] = (1.0 - t) * w[i] + t * w[i + 1];
+        }
+    }
+    w[0]
+}
+
+/// Split a scalar Bernstein polynomial at t into the coefficients over [0, t] and over [t, 1].
+pub fn bernstein_split(c: &[f64], t: f64) -> (Vec<f64>, Vec<f64>) {
+    let n = c.len() - 1;
+    let mut w = c.to_vec();
+    let mut left = Vec::with_capacity(n + 1);
+    let mut right = vec![0.0; n + 1];
+    left.push(w[0]);
+    right[n] = w[n];
+    for r in 1..=n {
+        for i in 0..=n - r {
+            w[i] = (1.0 - t) * w[i] + t * w[i + 1];
+        }
+        left.push(w[0]);
+        right[n - r] = w[n - r];
+    }
+    (left, right)
+}
+
+/// Roots in [0, 1] of a scalar polynomial given by Bernstein coefficients, in increasing order.
+///
+/// Subdivision with the variation-diminishing property: a Bernstein polynomial has at most as many roots in
+/// its interval as its coefficient sequence has sign changes. No sign change: no root. Exactly one: the
+/// polynomial changes sign once, so a bracketing solve (bisection safeguarded regula falsi) finds it.
+/// Otherwise split in halves. An identically-zero polynomial (all coefficients below `zero_tol`) has no
+/// isolated roots and returns none.
+pub fn bernstein_roots(c: &[f64], zero_tol: f64) -> Vec<f64> {
+    let scale = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let mut roots = Vec::new();
+    if scale <= zero_tol || !scale.is_finite() {
+        return roots;
+    }
+    let c: Vec<f64> = c.iter().map(|x| x / scale).collect();
+    roots_rec(&c, 0.0, 1.0, 0, &mut roots);
+    roots.sort_by(f64::total_cmp);
+    roots.dedup_by(|a, b| (*a - *b).abs() < 1e-10);
+    roots
+}
+
+fn sign_changes(c: &[f64]) -> usize {
+    let mut changes = 0;
+    let mut last = 0.0;
+    for &x in c {
+        if x.abs() < 1e-300 {
+            continue;
+        }
+        if last != 0.0 && (x > 0.0) != (last > 0.0) {
+            changes += 1;
+        }
+        last = x;
+    }
+    changes
+}
+
+fn roots_rec(c: &[f64], lo: f64, hi: f64, depth: usize, out: &mut Vec<f64>) {
+    let n = c.len() - 1;
+    // A root exactly at the left end.
+    if c[0].abs() < 1e-14 {
+        out.push(lo);
+    }
+    let changes = sign_changes(c);
+    if changes == 0 {
+        return;
+    }
+    if changes == 1 && c[0].abs() >= 1e-14 && c[n].abs() >= 1e-14 {
+        out.push(lo + (hi - lo) * bracket_root(c));
+        return;
+    }
+    if depth > 60 || hi - lo < 1e-13 {
+        out.push(0.5 * (lo + hi));
+        return;
+    }
+    let (l, r) = bernstein_split(c, 0.5);
+    let mid = 0.5 * (lo + hi);
+    roots_rec(&l, lo, mid, depth + 1, out);
+    // Skip a right-half root at its left end: the left half already reported it as its right end would.
+    let mut r_out = Vec::new();
+    roots_rec(&r, mid, hi, depth + 1, &mut r_out);
+    out.extend(r_out);
+}
+
+/// The single sign change of a Bernstein polynomial on [0, 1] whose end values have opposite signs.
+fn bracket_root(c: &[f64]) -> f64 {
+    let (mut a, mut b) = (0.0, 1.0);
+    let (mut fa, mut fb) = (c[0], c[c.len() - 1]);
+    for _ in 0..200 {
+        // Regula falsi, falling back to bisection when the secant step would barely move.
+        let mut m = a - fa * (b - a) / (fb - fa);
+        if !(m > a + 0.01 * (b - a) && m < b - 0.01 * (b - a)) {
+            m = 0.5 * (a + b);
+        }
+        let fm = bernstein_eval(c, m);
+        if fm == 0.0 || b - a < 1e-15 {
+            return m;
+        }
+        if (fm > 0.0) == (fa > 0.0) {
+            a = m;
+            fa = fm;
+        } else {
+            b = m;
+            fb = fm;
+        }
+    }
+    0.5 * (a + b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn binomials() {
+        assert_eq!(binomial(5, 2), 10.0);
+        assert_eq!(binomial(8, 0), 1.0);
+        assert_eq!(binomial(3, 4), 0.0);
+        assert_eq!(binomial(40, 20), 137846528820.0);
+    }
+
+    #[test]
+    fn partition_of_unity_and_formula() {
+        for n in 0..9 {
+            let t = 0.37;
+            let b = bernstein_all(n, t);
+            assert!((b.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+            for (i, bi) in b.iter().enumerate() {
+                let direct = binomial(n, i) * t.powi(i as i32) * (1.0 - t).powi((n - i) as i32);
+                assert!((bi - direct).abs() < 1e-14);
+            }
+        }
+    }
+
+    #[test]
+    fn roots_of_known_polynomial() {
+        // (t - 0.2)(t - 0.5)(t - 0.9) in Bernstein form: sample and convert via the product rule.
+        let f1 = [-0.2, 0.8];
+        let f2 = [-0.5, 0.5];
+        let f3 = [-0.9, 0.1];
+        let c = bernstein_product(&bernstein_product(&f1, &f2), &f3);
+        let r = bernstein_roots(&c, 1e-300);
+        assert_eq!(r.len(), 3, "{r:?}");
+        for (got, want) in r.iter().zip([0.2, 0.5, 0.9]) {
+            assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+        }
+        // Product matches pointwise.
+        for t in [0.0, 0.3, 0.77, 1.0] {
+            let direct = (t - 0.2) * (t - 0.5) * (t - 0.9);
+            assert!((bernstein_eval(&c, t) - direct).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn no_roots_for_positive_polynomial() {
+        assert!(bernstein_roots(&[1.0, -0.1, 1.0], 1e-300).is_empty());
+        assert!(bernstein_roots(&[0.0, 0.0], 1e-300).is_empty());
+    }
+}

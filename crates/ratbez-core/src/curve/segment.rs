@@ -1,0 +1,312 @@
+//! [`RationalBezier`]: one rational Bézier segment of any degree n ≥ 1 in 3-D (thesis (1.28)).
+//!
+//! X(t) = Σ ω_i b_i B_i^n(t) / Σ ω_i B_i^n(t), t = (u − u0)/(u1 − u0) in [0, 1].
+//!
+//! The segment is stored in homogeneous form P_i = (ω_i b_i, ω_i) so that evaluation is a polynomial de
+//! Casteljau in 4-D followed by one projection. Derivatives: with P(t) = Σ P_i B_i^n(t) = (p(t), w(t)),
+//! p = w X, Leibniz gives p^(k) = Σ_{i=0}^{k} C(k,i) w^(i) X^(k−i), hence the recurrence (thesis (3.2))
+//!
+//!   X^(k) = ( p^(k) − Σ_{i=1}^{k} C(k,i) w^(i) X^(k−i) ) / w,
+//!
+//! and the homogeneous derivatives come from the de Casteljau levels: after n − k steps the k + 1 points
+//! q_0 … q_k of that level give P^(k)(t) = n!/(n−k)! Δ^k q_0.
+
+use glam::{DVec3, DVec4};
+
+use super::ParamCurve;
+use crate::bernstein::binomial;
+use crate::error::{CoreError, Result};
+
+/// Largest degree evaluated without a heap allocation.
+const STACK: usize = 16;
+
+/// A rational Bézier segment on a parameter interval [u0, u1].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RationalBezier {
+    points: Vec<DVec3>,
+    weights: Vec<f64>,
+    homog: Vec<DVec4>,
+    interval: [f64; 2],
+}
+
+impl RationalBezier {
+    /// A segment on [0, 1]; validates that there are ≥ 2 points, as many weights, finite points and finite
+    /// positive weights.
+    pub fn new(points: Vec<DVec3>, weights: Vec<f64>) -> Result<Self> {
+        Self::with_interval(points, weights, [0.0, 1.0])
+    }
+
+    /// A polynomial Bézier segment (all weights 1) on [0, 1].
+    pub fn polynomial(points: Vec<DVec3>) -> Result<Self> {
+        let w = vec![1.0; points.len()];
+        Self::new(points, w)
+    }
+
+    /// A segment on `interval` = [u0, u1], u0 < u1.
+    pub fn with_interval(
+        points: Vec<DVec3>,
+        weights: Vec<f64>,
+        interval: [f64; 2],
+    ) -> Result<Self> {
+        validate(&points, &weights, interval, "segment")?;
+        let homog = homogeneous(&points, &weights);
+        Ok(RationalBezier {
+            points,
+            weights,
+            homog,
+            interval,
+        })
+    }
+
+    /// Like [`RationalBezier::with_interval`] but names the element in errors (e.g. `curves[0].segments[2]`).
+    pub fn named(
+        points: Vec<DVec3>,
+        weights: Vec<f64>,
+        interval: [f64; 2],
+        what: &str,
+    ) -> Result<Self> {
+        validate(&points, &weights, interval, what)?;
+        let homog = homogeneous(&points, &weights);
+        Ok(RationalBezier {
+            points,
+            weights,
+            homog,
+            interval,
+        })
+    }
+
+    /// Degree n (number of control points − 1).
+    pub fn degree(&self) -> usize {
+        self.points.len() - 1
+    }
+    /// Control points b_0 … b_n.
+    pub fn points(&self) -> &[DVec3] {
+        &self.points
+    }
+    /// Weights ω_0 … ω_n.
+    pub fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+    /// Homogeneous control points (ω_i b_i, ω_i).
+    pub fn homogeneous(&self) -> &[DVec4] {
+        &self.homog
+    }
+    /// Parameter interval [u0, u1].
+    pub fn interval(&self) -> [f64; 2] {
+        self.interval
+    }
+    /// u1 − u0: derivatives with respect to u are those with respect to t divided by its powers.
+    pub fn span(&self) -> f64 {
+        self.interval[1] - self.interval[0]
+    }
+    /// The global parameter u of the local parameter t.
+    pub fn to_global(&self, t: f64) -> f64 {
+        self.interval[0] + t * self.span()
+    }
+    /// The local parameter t of the global parameter u.
+    pub fn to_local(&self, u: f64) -> f64 {
+        (u - self.interval[0]) / self.span()
+    }
+
+    /// The same geometry with other weights (validated).
+    pub fn with_weights(&self, weights: Vec<f64>) -> Result<Self> {
+        Self::with_interval(self.points.clone(), weights, self.interval)
+    }
+    /// The same segment on another interval.
+    pub fn with_new_interval(&self, interval: [f64; 2]) -> Result<Self> {
+        Self::with_interval(self.points.clone(), self.weights.clone(), interval)
+    }
+
+    /// The homogeneous derivatives P(t), P'(t), …, P^(order)(t) (with respect to t), written into `out`.
+    fn homogeneous_derivatives(&self, t: f64, order: usize, out: &mut [DVec4]) {
+        let n = self.degree();
+        let k = order.min(n);
+        let mut stack = [DVec4::ZERO; STACK + 1];
+        let mut heap;
+        let buf: &mut [DVec4] = if n <= STACK {
+            stack[..=n].copy_from_slice(&self.homog);
+            &mut stack[..=n]
+        } else {
+            heap = self.homog.clone();
+            &mut heap
+        };
+        // Reduce to level n − k: k + 1 points remain.
+        for r in 1..=n - k {
+            for i in 0..=n - r {
+                buf[i] = buf[i].lerp(buf[i + 1], t);
+            }
+        }
+        // For j = k down to 0: P^(j) = n!/(n−j)! Δ^j of the level n − j points, then step one level.
+        for j in (0..=k).rev() {
+            let mut falling = 1.0;
+            for m in 0..j {
+                falling *= (n - m) as f64;
+            }
+            let mut delta = DVec4::ZERO;
+            for (i, q) in buf.iter().take(j + 1).enumerate() {
+                let c = binomial(j, i);
+                if (j - i) % 2 == 0 {
+                    delta += c * *q;
+                } else {
+                    delta -= c * *q;
+                }
+            }
+            out[j] = falling * delta;
+            if j > 0 {
+                for i in 0..j {
+                    buf[i] = buf[i].lerp(buf[i + 1], t);
+                }
+            }
+        }
+        for o in out.iter_mut().take(order + 1).skip(k + 1) {
+            *o = DVec4::ZERO;
+        }
+    }
+
+    /// [X, X', X'', X'''] with respect to t, without allocating: the hot path of evaluation.
+    #[inline]
+    pub fn eval_d3(&self, t: f64) -> [DVec3; 4] {
+        let n = self.degree();
+        if n < 3 || n > STACK {
+            let mut h = [DVec4::ZERO; 4];
+            self.homogeneous_derivatives(t, 3, &mut h);
+            return project3(&h);
+        }
+        let mut b = [DVec4::ZERO; STACK + 1];
+        b[..=n].copy_from_slice(&self.homog);
+        for r in 1..=n - 3 {
+            for i in 0..=n - r {
+                b[i] = b[i].lerp(b[i + 1], t);
+            }
+        }
+        let nf = n as f64;
+        let d3 = (nf * (nf - 1.0) * (nf - 2.0)) * (b[3] - 3.0 * b[2] + 3.0 * b[1] - b[0]);
+        let c0 = b[0].lerp(b[1], t);
+        let c1 = b[1].lerp(b[2], t);
+        let c2 = b[2].lerp(b[3], t);
+        let d2 = (nf * (nf - 1.0)) * (c2 - 2.0 * c1 + c0);
+        let e0 = c0.lerp(c1, t);
+        let e1 = c1.lerp(c2, t);
+        let d1 = nf * (e1 - e0);
+        let p = e0.lerp(e1, t);
+        project3(&[p, d1, d2, d3])
+    }
+
+    /// [X, X', X'', X'''] with respect to the segment's parameter u.
+    pub fn eval_d3_u(&self, t: f64) -> [DVec3; 4] {
+        let d = self.eval_d3(t);
+        let s = 1.0 / self.span();
+        [d[0], d[1] * s, d[2] * (s * s), d[3] * (s * s * s)]
+    }
+
+    /// Derivatives X … X^(order) with respect to u.
+    pub fn derivatives_u(&self, t: f64, order: usize) -> Vec<DVec3> {
+        let s = 1.0 / self.span();
+        let mut f = 1.0;
+        self.derivatives(t, order)
+            .into_iter()
+            .map(|d| {
+                let r = d * f;
+                f *= s;
+                r
+            })
+            .collect()
+    }
+
+    /// The weight function w(t) = Σ ω_i B_i^n(t).
+    pub fn weight_at(&self, t: f64) -> f64 {
+        let mut h = [DVec4::ZERO; 1];
+        self.homogeneous_derivatives(t, 0, &mut h);
+        h[0].w
+    }
+}
+
+impl ParamCurve for RationalBezier {
+    fn derivatives(&self, t: f64, order: usize) -> Vec<DVec3> {
+        let mut h = vec![DVec4::ZERO; order + 1];
+        self.homogeneous_derivatives(t, order, &mut h);
+        project(&h)
+    }
+
+    fn eval(&self, t: f64) -> DVec3 {
+        let mut h = [DVec4::ZERO; 1];
+        self.homogeneous_derivatives(t, 0, &mut h);
+        h[0].truncate() / h[0].w
+    }
+
+    fn d3(&self, t: f64) -> [DVec3; 4] {
+        self.eval_d3(t)
+    }
+}
+
+/// The recurrence X^(k) = (p^(k) − Σ_{i=1}^k C(k,i) w^(i) X^(k−i)) / w for all orders.
+fn project(h: &[DVec4]) -> Vec<DVec3> {
+    let w = h[0].w;
+    let mut x: Vec<DVec3> = Vec::with_capacity(h.len());
+    for k in 0..h.len() {
+        let mut acc = h[k].truncate();
+        for i in 1..=k {
+            acc -= binomial(k, i) * h[i].w * x[k - i];
+        }
+        x.push(acc / w);
+    }
+    x
+}
+
+#[inline]
+fn project3(h: &[DVec4; 4]) -> [DVec3; 4] {
+    let inv = 1.0 / h[0].w;
+    let (w1, w2, w3) = (h[1].w, h[2].w, h[3].w);
+    let x0 = h[0].truncate() * inv;
+    let x1 = (h[1].truncate() - w1 * x0) * inv;
+    let x2 = (h[2].truncate() - 2.0 * w1 * x1 - w2 * x0) * inv;
+    let x3 = (h[3].truncate() - 3.0 * w1 * x2 - 3.0 * w2 * x1 - w3 * x0) * inv;
+    [x0, x1, x2, x3]
+}
+
+pub(crate) fn homogeneous(points: &[DVec3], weights: &[f64]) -> Vec<DVec4> {
+    points
+        .iter()
+        .zip(weights)
+        .map(|(p, w)| (*p * *w).extend(*w))
+        .collect()
+}
+
+fn validate(points: &[DVec3], weights: &[f64], interval: [f64; 2], what: &str) -> Result<()> {
+    if points.len() < 2 {
+        return Err(CoreError::DegreeTooLow {
+            what: what.into(),
+            min: 1,
+            got: points.len().saturating_sub(1),
+        });
+    }
+    if points.len() != weights.len() {
+        return Err(CoreError::LengthMismatch {
+            what: what.into(),
+            points: points.len(),
+            weights: weights.len(),
+        });
+    }
+    if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+        return Err(CoreError::NonFinitePoint {
+            what: what.into(),
+            index,
+        });
+    }
+    if let Some(index) = weights.iter().position(|w| !(w.is_finite() && *w > 0.0)) {
+        return Err(CoreError::BadWeight {
+            what: what.into(),
+            index,
+            value: weights[index],
+        });
+    }
+    let [u0, u1] = interval;
+    if !(u0.is_finite() && u1.is_finite() && u0 < u1) {
+        return Err(CoreError::BadInterval {
+            what: what.into(),
+            u0,
+            u1,
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,227 @@
+//! The `fairing` object of a curve: which criterion the weights minimise, with its parameters.
+
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use serde::ser::Serializer;
+use serde::{Deserialize, Serialize};
+
+use super::CurveDoc;
+use crate::error::{CoreError, Result};
+
+/// The criteria of the curve-fairing chapters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CriterionName {
+    /// Σ κ²‖X'‖ at both ends of every cubic segment, closed form (thesis ch. 2).
+    Bending,
+    /// a0(α‖X''(a)‖² + β‖X'''(a)‖²) + a1(α‖X''(b)‖² + β‖X'''(b)‖²) (thesis ch. 3).
+    Stiffness,
+    /// ∫ α‖X''‖² + β‖X'''‖² dt on the standard form.
+    StiffnessIntegral,
+    /// ∫ κ² ds.
+    BendingIntegral,
+}
+
+impl CriterionName {
+    /// The name as written in documents.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            CriterionName::Bending => "bending",
+            CriterionName::Stiffness => "stiffness",
+            CriterionName::StiffnessIntegral => "stiffness-integral",
+            CriterionName::BendingIntegral => "bending-integral",
+        }
+    }
+}
+
+/// Where the stiffness criterion is evaluated: at the segment ends, or at two parameters 0 < a < b < 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum At {
+    Ends,
+    Params(f64, f64),
+}
+
+impl Serialize for At {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            At::Ends => s.serialize_str("ends"),
+            At::Params(a, b) => [*a, *b].serialize(s),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for At {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = At;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("\"ends\" or a pair [a, b] with 0 < a < b < 1")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<At, E> {
+                if v == "ends" {
+                    Ok(At::Ends)
+                } else {
+                    Err(E::invalid_value(de::Unexpected::Str(v), &self))
+                }
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<At, A::Error> {
+                let a: f64 = seq
+                    .next_element()?
+                    .ok_or_else(|| de::Error::invalid_length(0, &self))?;
+                let b: f64 = seq
+                    .next_element()?
+                    .ok_or_else(|| de::Error::invalid_length(1, &self))?;
+                if seq.next_element::<f64>()?.is_some() {
+                    return Err(de::Error::invalid_length(3, &self));
+                }
+                Ok(At::Params(a, b))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// The `fairing` object. Absent fields take the defaults of the criterion.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FairingSpec {
+    pub criterion: CriterionName,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a0: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a1: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at: Option<At>,
+    /// Weight indices held at their current values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed: Option<Vec<usize>>,
+}
+
+impl FairingSpec {
+    /// A spec with only the criterion set.
+    pub fn new(criterion: CriterionName) -> Self {
+        FairingSpec {
+            criterion,
+            alpha: None,
+            beta: None,
+            a0: None,
+            a1: None,
+            at: None,
+            fixed: None,
+        }
+    }
+    /// α (default 0.8).
+    pub fn alpha(&self) -> f64 {
+        self.alpha.unwrap_or(0.8)
+    }
+    /// β (default 0.2).
+    pub fn beta(&self) -> f64 {
+        self.beta.unwrap_or(0.2)
+    }
+    /// a0 (default 0.5).
+    pub fn a0(&self) -> f64 {
+        self.a0.unwrap_or(0.5)
+    }
+    /// a1 (default 0.5).
+    pub fn a1(&self) -> f64 {
+        self.a1.unwrap_or(0.5)
+    }
+    /// Where the stiffness is evaluated (default the ends).
+    pub fn at(&self) -> At {
+        self.at.unwrap_or(At::Ends)
+    }
+    /// The fixed weight indices (default none).
+    pub fn fixed(&self) -> &[usize] {
+        self.fixed.as_deref().unwrap_or(&[])
+    }
+
+    /// Check the values against the criterion and the curve they apply to.
+    pub fn validate(&self, path: &str, curve: &CurveDoc) -> Result<()> {
+        let bad = |field: &str, reason: String| CoreError::Invalid {
+            path: format!("{path}.{field}"),
+            reason,
+        };
+        let name = self.criterion.as_str();
+        for (field, v) in [
+            ("alpha", self.alpha),
+            ("beta", self.beta),
+            ("a0", self.a0),
+            ("a1", self.a1),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(bad(field, format!("must be finite and ≥ 0, got {v}")));
+                }
+            }
+        }
+        let uses_stiffness_weights = matches!(
+            self.criterion,
+            CriterionName::Stiffness | CriterionName::StiffnessIntegral
+        );
+        if !uses_stiffness_weights && (self.alpha.is_some() || self.beta.is_some()) {
+            return Err(bad("alpha", format!("criterion \"{name}\" has no α, β")));
+        }
+        if self.criterion != CriterionName::Stiffness {
+            if self.a0.is_some() || self.a1.is_some() {
+                return Err(bad("a0", format!("criterion \"{name}\" has no a0, a1")));
+            }
+            if self.at.is_some() {
+                return Err(bad(
+                    "at",
+                    format!("criterion \"{name}\" has no evaluation points"),
+                ));
+            }
+        }
+        if uses_stiffness_weights && self.alpha() + self.beta() <= 0.0 {
+            return Err(bad("alpha", "α + β must be > 0".into()));
+        }
+        if self.criterion == CriterionName::Stiffness && self.a0() + self.a1() <= 0.0 {
+            return Err(bad("a0", "a0 + a1 must be > 0".into()));
+        }
+        if let At::Params(a, b) = self.at() {
+            if !(a > 0.0 && a < b && b < 1.0) {
+                return Err(bad("at", format!("needs 0 < a < b < 1, got [{a}, {b}]")));
+            }
+        }
+        if self.criterion == CriterionName::Bending {
+            if self.fixed.is_some() {
+                return Err(bad(
+                    "fixed",
+                    "criterion \"bending\" has a closed form with no fixed weights".into(),
+                ));
+            }
+            if let Some((j, s)) = curve
+                .segments
+                .iter()
+                .enumerate()
+                .find(|(_, s)| s.points.len() != 4)
+            {
+                return Err(CoreError::Invalid {
+                    path: format!("{path}.criterion"),
+                    reason: format!(
+                        "\"bending\" needs cubic segments; segment {j} has degree {}",
+                        s.points.len().saturating_sub(1)
+                    ),
+                });
+            }
+        }
+        for &k in self.fixed() {
+            if let Some((j, _)) = curve
+                .segments
+                .iter()
+                .enumerate()
+                .find(|(_, s)| k >= s.points.len())
+            {
+                return Err(bad(
+                    "fixed",
+                    format!("weight index {k} does not exist in segment {j}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}

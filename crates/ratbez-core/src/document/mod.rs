@@ -1,0 +1,168 @@
+//! The ratbez document, version 1 (JSON, serde), and its validation into core types.
+//!
+//! ```json
+//! { "ratbez": 1,
+//!   "curves": [ { "name": "fig14", "closed": false,
+//!                 "segments": [ { "points": [[0,0,0],[0,1,1.2],[0,2,0.8],[0,3,1],[0,4,0]],
+//!                                 "weights": [1,1,1,1,1], "interval": [0.0, 1.0] } ],
+//!                 "fairing": { "criterion": "stiffness", "alpha": 0.8, "beta": 0.2 } } ],
+//!   "surfaces": [ ] }
+//! ```
+//! Unknown fields anywhere are errors naming the field. The model keeps exactly what the file said (2-D
+//! points stay 2-D, absent intervals stay absent) so that open → save writes the same document back.
+
+mod fairing;
+mod io;
+
+pub use fairing::{At, CriterionName, FairingSpec};
+pub use io::{read_document, save_atomic};
+
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::curve::{CompositeCurve, RationalBezier};
+use crate::error::{CoreError, Result};
+
+/// The document version this library reads and writes.
+pub const VERSION: u32 = 1;
+
+/// A whole document.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Document {
+    /// Format version; must be 1.
+    pub ratbez: u32,
+    #[serde(default)]
+    pub curves: Vec<CurveDoc>,
+    /// Surfaces (format defined with the surface support; this version accepts only an empty list).
+    #[serde(default)]
+    pub surfaces: Vec<serde_json::Value>,
+}
+
+/// One (composite) curve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CurveDoc {
+    pub name: String,
+    #[serde(default)]
+    pub closed: bool,
+    pub segments: Vec<SegmentDoc>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fairing: Option<FairingSpec>,
+}
+
+/// One rational Bézier segment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentDoc {
+    /// Control points, `[x, y]` or `[x, y, z]`.
+    pub points: Vec<Vec<f64>>,
+    pub weights: Vec<f64>,
+    /// Parameter interval; default [i, i+1] for segment i.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub interval: Option<[f64; 2]>,
+}
+
+impl Document {
+    /// Parse and validate a document: syntax and field names (serde), then every value (version, points,
+    /// weights, intervals, junctions, closedness, fairing settings). The error names the element.
+    pub fn from_json(text: &str) -> Result<Document> {
+        let doc: Document =
+            serde_json::from_str(text).map_err(|e| CoreError::Parse(e.to_string()))?;
+        doc.validate()?;
+        Ok(doc)
+    }
+
+    /// Pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a document always serialises")
+    }
+
+    /// Check every value; `from_json` calls this.
+    pub fn validate(&self) -> Result<()> {
+        if self.ratbez != VERSION {
+            return Err(CoreError::Invalid {
+                path: "ratbez".into(),
+                reason: format!(
+                    "unsupported document version {} (this ratbez reads version {VERSION})",
+                    self.ratbez
+                ),
+            });
+        }
+        if !self.surfaces.is_empty() {
+            return Err(CoreError::Invalid {
+                path: "surfaces".into(),
+                reason: "surfaces are not supported by this version of ratbez".into(),
+            });
+        }
+        for (i, c) in self.curves.iter().enumerate() {
+            c.to_composite(&curve_path(i, c))?;
+            if let Some(f) = &c.fairing {
+                f.validate(&format!("{}.fairing", curve_path(i, c)), c)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Curve `i` as a validated [`CompositeCurve`].
+    pub fn composite(&self, i: usize) -> Result<CompositeCurve> {
+        let c = self.curves.get(i).ok_or_else(|| CoreError::Invalid {
+            path: format!("curves[{i}]"),
+            reason: "no such curve".into(),
+        })?;
+        c.to_composite(&curve_path(i, c))
+    }
+}
+
+/// `curves[i] "name"`: how errors name a curve.
+pub fn curve_path(i: usize, c: &CurveDoc) -> String {
+    format!("curves[{i}] \"{}\"", c.name)
+}
+
+impl CurveDoc {
+    /// Validate into a composite curve; `path` names the curve in errors.
+    pub fn to_composite(&self, path: &str) -> Result<CompositeCurve> {
+        let segs = self
+            .segments
+            .iter()
+            .enumerate()
+            .map(|(j, s)| s.to_segment(j, &format!("{path}.segments[{j}]")))
+            .collect::<Result<Vec<_>>>()?;
+        CompositeCurve::named(segs, self.closed, path)
+    }
+}
+
+impl SegmentDoc {
+    /// Validate segment `index` into a [`RationalBezier`].
+    pub fn to_segment(&self, index: usize, path: &str) -> Result<RationalBezier> {
+        let points = self
+            .points
+            .iter()
+            .enumerate()
+            .map(|(k, p)| point3(p, &format!("{path}.points[{k}]")))
+            .collect::<Result<Vec<_>>>()?;
+        let interval = self.interval.unwrap_or([index as f64, index as f64 + 1.0]);
+        RationalBezier::named(points, self.weights.clone(), interval, path)
+    }
+}
+
+/// `[x, y]` (z = 0) or `[x, y, z]`, finite.
+pub fn point3(p: &[f64], path: &str) -> Result<DVec3> {
+    let v = match p {
+        [x, y] => DVec3::new(*x, *y, 0.0),
+        [x, y, z] => DVec3::new(*x, *y, *z),
+        _ => {
+            return Err(CoreError::Invalid {
+                path: path.into(),
+                reason: format!("a point has 2 or 3 coordinates, got {}", p.len()),
+            })
+        }
+    };
+    if !v.is_finite() {
+        return Err(CoreError::Invalid {
+            path: path.into(),
+            reason: "coordinates must be finite".into(),
+        });
+    }
+    Ok(v)
+}

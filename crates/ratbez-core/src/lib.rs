@@ -1,0 +1,27 @@
+//! # ratbez-core
+//!
+//! The geometry of ratbez: rational Bézier segments of any degree in 3-D with exact derivatives and their
+//! differential geometry, composite curves with a continuity report, the polynomial toolkit (monomial,
+//! Hermite, B-spline, natural spline, Lagrange) and the JSON document model.
+//!
+//! ```
+//! use glam::DVec3;
+//! use ratbez_core::curve::{ParamCurve, RationalBezier};
+//!
+//! // A quarter circle of radius 1: weights 1, √2/2, 1.
+//! let arc = RationalBezier::new(
+//!     vec![DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y],
+//!     vec![1.0, std::f64::consts::FRAC_1_SQRT_2, 1.0],
+//! ).unwrap();
+//! assert!((arc.curvature(0.3) - 1.0).abs() < 1e-12);
+//! ```
+
+pub mod bernstein;
+pub mod curve;
+pub mod document;
+pub mod error;
+pub mod gauss;
+pub mod poly;
+
+pub use error::{CoreError, Result};
+pub use glam::{DVec3, DVec4};
