@@ -1,1 +1,23 @@
-fn main() {}
+//! The `ratbez` command-line tool: thin argument parsing over the library, JSON on stdout, errors on
+//! stderr with exit code 1.
+
+mod cli;
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    match cli::run(std::env::args_os()) {
+        Ok(out) => {
+            print!("{out}");
+            ExitCode::SUCCESS
+        }
+        Err(cli::Failure::Help(text)) => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(cli::Failure::Error(msg)) => {
+            eprintln!("ratbez: error: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -10,39 +10,22 @@ use thiserror::Error;
 pub enum CoreError {
     /// A curve needs at least two control points (degree ≥ 1).
     #[error("{what}: degree must be at least {min}, got {got}")]
-    DegreeTooLow {
-        what: String,
-        min: usize,
-        got: usize,
-    },
+    DegreeTooLow { what: String, min: usize, got: usize },
     /// Control points and weights must come in equal numbers.
     #[error("{what}: {points} control points but {weights} weights")]
-    LengthMismatch {
-        what: String,
-        points: usize,
-        weights: usize,
-    },
+    LengthMismatch { what: String, points: usize, weights: usize },
     /// A coordinate is NaN or infinite.
     #[error("{what}: point {index} has a non-finite coordinate")]
     NonFinitePoint { what: String, index: usize },
     /// A weight is NaN, infinite, zero or negative.
     #[error("{what}: weight {index} is {value}; weights must be finite and > 0")]
-    BadWeight {
-        what: String,
-        index: usize,
-        value: f64,
-    },
+    BadWeight { what: String, index: usize, value: f64 },
     /// A parameter interval must be finite with u0 < u1.
     #[error("{what}: interval [{u0}, {u1}] must be finite with u0 < u1")]
     BadInterval { what: String, u0: f64, u1: f64 },
     /// A parameter value outside the domain, or not finite.
     #[error("{what}: parameter {value} is outside [{lo}, {hi}]")]
-    ParameterOutOfRange {
-        what: String,
-        value: f64,
-        lo: f64,
-        hi: f64,
-    },
+    ParameterOutOfRange { what: String, value: f64, lo: f64, hi: f64 },
     /// Segments of a composite curve must meet and their intervals must follow each other.
     #[error("{what}: {reason}")]
     BadComposite { what: String, reason: String },

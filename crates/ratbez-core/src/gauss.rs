@@ -61,11 +61,7 @@ pub fn integrate(f: &mut impl FnMut(f64) -> f64, a: f64, b: f64, m: usize) -> f6
     let (x, w) = rule(m);
     let h = 0.5 * (b - a);
     let c = 0.5 * (a + b);
-    x.iter()
-        .zip(w)
-        .map(|(xi, wi)| wi * f(c + h * xi))
-        .sum::<f64>()
-        * h
+    x.iter().zip(w).map(|(xi, wi)| wi * f(c + h * xi)).sum::<f64>() * h
 }
 
 /// Adaptive ∫_a^b f to a relative tolerance `rel` (and absolute floor `abs`).
@@ -75,13 +71,7 @@ pub fn integrate(f: &mut impl FnMut(f64) -> f64, a: f64, b: f64, m: usize) -> f6
 /// smaller than the difference by a factor that grows quickly with the rule size (about 2^20 for
 /// polynomial-like behaviour), so the difference is a conservative estimate of the accepted value's error.
 /// Returns the integral and the estimated absolute error.
-pub fn integrate_adaptive(
-    mut f: impl FnMut(f64) -> f64,
-    a: f64,
-    b: f64,
-    rel: f64,
-    abs: f64,
-) -> (f64, f64) {
+pub fn integrate_adaptive(mut f: impl FnMut(f64) -> f64, a: f64, b: f64, rel: f64, abs: f64) -> (f64, f64) {
     const M: usize = 10;
     let whole = integrate(&mut f, a, b, M);
     let mut total = 0.0;

@@ -1,8 +1,6 @@
 //! Analytic cases with known answers.
 
-use ratbez_core::curve::{
-    plane_normal, CompositeCurve, Frame, JointTolerances, ParamCurve, RationalBezier,
-};
+use ratbez_core::curve::{plane_normal, CompositeCurve, Frame, JointTolerances, ParamCurve, RationalBezier};
 use ratbez_core::poly::{natural_cubic_spline, LagrangeCurve, UniformCubicBSpline};
 use ratbez_core::DVec3;
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
@@ -32,11 +30,7 @@ fn rational_quadratic_circle() {
         // Planar: torsion 0 is the reported value where curvature is non-zero.
         assert!(c.torsion(0.5).abs() < 1e-12);
         let (len, err) = c.arclength(1e-12);
-        assert!(
-            (len - r * angle).abs() < 1e-11 * r,
-            "{len} vs {}",
-            r * angle
-        );
+        assert!((len - r * angle).abs() < 1e-11 * r, "{len} vs {}", r * angle);
         assert!(err < 1e-10);
         // Tight box of the quarter circle is [0,1]x[0,1], control box is the same here.
         let bb = c.bounding_box();
@@ -83,34 +77,21 @@ fn thesis_degree_four_second_derivative_polynomial() {
         let want = DVec3::new(0.0, -32.0, -38.4) * (w1 * w1)
             + DVec3::new(0.0, 8.0, 9.6) * w1
             + DVec3::new(0.0, 24.0, 9.6) * w2;
-        assert!(
-            (c.eval_d3(0.0)[2] - want).length() < 1e-12,
-            "{} vs {want}",
-            c.eval_d3(0.0)[2]
-        );
+        assert!((c.eval_d3(0.0)[2] - want).length() < 1e-12, "{} vs {want}", c.eval_d3(0.0)[2]);
     }
 }
 
 #[test]
 fn tight_box_of_parabola() {
     // b = (0,0),(1,2),(2,0): y(t) = 4t(1−t), max 1 at t = ½; the control box reaches 2.
-    let c = RationalBezier::polynomial(vec![
-        DVec3::ZERO,
-        DVec3::new(1.0, 2.0, 0.0),
-        DVec3::new(2.0, 0.0, 0.0),
-    ])
-    .unwrap();
+    let c =
+        RationalBezier::polynomial(vec![DVec3::ZERO, DVec3::new(1.0, 2.0, 0.0), DVec3::new(2.0, 0.0, 0.0)]).unwrap();
     let bb = c.bounding_box();
     assert!((bb.max.y - 1.0).abs() < 1e-13 && bb.min.y.abs() < 1e-15);
     assert_eq!(c.control_box().max.y, 2.0);
     // Rational: the box contains dense samples and touches them.
     let r = RationalBezier::new(
-        vec![
-            DVec3::ZERO,
-            DVec3::new(1.0, 3.0, -1.0),
-            DVec3::new(2.0, -2.0, 2.0),
-            DVec3::new(3.0, 1.0, 0.0),
-        ],
+        vec![DVec3::ZERO, DVec3::new(1.0, 3.0, -1.0), DVec3::new(2.0, -2.0, 2.0), DVec3::new(3.0, 1.0, 0.0)],
         vec![1.0, 3.0, 0.5, 1.0],
     )
     .unwrap();
@@ -128,22 +109,10 @@ fn tight_box_of_parabola() {
 
 #[test]
 fn plane_normals() {
-    assert_eq!(
-        plane_normal(&[DVec3::ZERO, DVec3::X, DVec3::Y], 1e-12),
-        Some(DVec3::Z)
-    );
-    assert_eq!(
-        plane_normal(&[DVec3::ZERO, DVec3::Y, DVec3::new(0.0, 2.0, 1.0)], 1e-12),
-        Some(DVec3::X)
-    );
-    assert_eq!(
-        plane_normal(&[DVec3::ZERO, DVec3::X, DVec3::X * 2.0], 1e-12),
-        None
-    );
-    assert_eq!(
-        plane_normal(&[DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z], 1e-12),
-        None
-    );
+    assert_eq!(plane_normal(&[DVec3::ZERO, DVec3::X, DVec3::Y], 1e-12), Some(DVec3::Z));
+    assert_eq!(plane_normal(&[DVec3::ZERO, DVec3::Y, DVec3::new(0.0, 2.0, 1.0)], 1e-12), Some(DVec3::X));
+    assert_eq!(plane_normal(&[DVec3::ZERO, DVec3::X, DVec3::X * 2.0], 1e-12), None);
+    assert_eq!(plane_normal(&[DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z], 1e-12), None);
 }
 
 #[test]
@@ -152,15 +121,11 @@ fn composite_joint_report() {
     let a = arc(1.0, PI / 2.0);
     let d = a.eval_d3(1.0)[1];
     let p = a.eval(1.0);
-    let line = RationalBezier::with_interval(vec![p, p + d / 2.0, p + d], vec![1.0; 3], [1.0, 2.0])
-        .unwrap();
+    let line = RationalBezier::with_interval(vec![p, p + d / 2.0, p + d], vec![1.0; 3], [1.0, 2.0]).unwrap();
     let c = CompositeCurve::new(vec![a.clone(), line], false).unwrap();
     let j = &c.joints(&JointTolerances::default())[0];
     assert!(j.g0 && j.g1 && j.c1 && !j.g2 && !j.c2, "{j:?}");
-    assert!(
-        (j.curvature[0] - 1.0).abs() < 1e-12 && j.curvature[1] < 1e-12,
-        "{j:?}"
-    );
+    assert!((j.curvature[0] - 1.0).abs() < 1e-12 && j.curvature[1] < 1e-12, "{j:?}");
     // Two halves of one segment are C2 (hence G2).
     let (l, r) = a.subdivide(0.4).unwrap();
     let c = CompositeCurve::new(vec![l, r], false).unwrap();
@@ -170,15 +135,9 @@ fn composite_joint_report() {
     assert!((c.eval(0.4).unwrap() - a.eval(0.4)).length() < 1e-13);
     assert!(c.eval(1.5).is_err());
     // A gap is an error naming the segment.
-    let far = RationalBezier::with_interval(
-        vec![DVec3::splat(5.0), DVec3::splat(6.0)],
-        vec![1.0; 2],
-        [1.0, 2.0],
-    )
-    .unwrap();
-    let e = CompositeCurve::new(vec![a, far], false)
-        .unwrap_err()
-        .to_string();
+    let far =
+        RationalBezier::with_interval(vec![DVec3::splat(5.0), DVec3::splat(6.0)], vec![1.0; 2], [1.0, 2.0]).unwrap();
+    let e = CompositeCurve::new(vec![a, far], false).unwrap_err().to_string();
     assert!(e.contains("segments[1]"), "{e}");
 }
 
@@ -208,9 +167,7 @@ fn closed_curve_wraps() {
 
 #[test]
 fn bspline_bezier_round_trip() {
-    let v: Vec<DVec3> = (0..7)
-        .map(|i| DVec3::new(i as f64, ((i * 7) % 5) as f64, (i % 2) as f64))
-        .collect();
+    let v: Vec<DVec3> = (0..7).map(|i| DVec3::new(i as f64, ((i * 7) % 5) as f64, (i % 2) as f64)).collect();
     let s = UniformCubicBSpline::new(v.clone()).unwrap();
     let c = s.to_composite().unwrap();
     // C2 everywhere.
@@ -234,33 +191,20 @@ fn bspline_bezier_round_trip() {
         assert!((*a - *b).length() < 1e-12);
     }
     // Imaginary vertices: the curve starts at V_0 with derivative V_1 − V_0.
-    let e = UniformCubicBSpline::with_imaginary_end_vertices(&v)
-        .unwrap()
-        .to_composite()
-        .unwrap();
+    let e = UniformCubicBSpline::with_imaginary_end_vertices(&v).unwrap().to_composite().unwrap();
     assert!((e.eval(0.0).unwrap() - v[0]).length() < 1e-14);
     assert!((e.d3(0.0).unwrap()[1] - (v[1] - v[0])).length() < 1e-13);
 }
 
 #[test]
 fn natural_spline_interpolates_with_zero_end_curvature() {
-    let data: Vec<DVec3> = [
-        (0.0, 0.0),
-        (1.0, 2.0),
-        (2.0, -1.0),
-        (3.5, 0.5),
-        (4.0, 3.0),
-        (6.0, 0.0),
-    ]
-    .iter()
-    .map(|(x, y)| DVec3::new(*x, *y, 0.0))
-    .collect();
+    let data: Vec<DVec3> = [(0.0, 0.0), (1.0, 2.0), (2.0, -1.0), (3.5, 0.5), (4.0, 3.0), (6.0, 0.0)]
+        .iter()
+        .map(|(x, y)| DVec3::new(*x, *y, 0.0))
+        .collect();
     let s = natural_cubic_spline(&data).unwrap();
     for (i, p) in data.iter().enumerate() {
-        assert!(
-            (s.eval(i as f64).unwrap() - *p).length() < 1e-12,
-            "node {i}"
-        );
+        assert!((s.eval(i as f64).unwrap() - *p).length() < 1e-12, "node {i}");
     }
     let [lo, hi] = s.domain();
     assert!(s.d3(lo).unwrap()[2].length() < 1e-12);
@@ -278,9 +222,7 @@ fn lagrange_oscillates_where_the_spline_does_not() {
     // Runge's function sampled at 11 uniform points on [−1, 1].
     let f = |x: f64| 1.0 / (1.0 + 25.0 * x * x);
     let n = 11;
-    let xs: Vec<f64> = (0..n)
-        .map(|i| -1.0 + 2.0 * i as f64 / (n - 1) as f64)
-        .collect();
+    let xs: Vec<f64> = (0..n).map(|i| -1.0 + 2.0 * i as f64 / (n - 1) as f64).collect();
     let pts: Vec<DVec3> = xs.iter().map(|&x| DVec3::new(x, f(x), 0.0)).collect();
     let lag = LagrangeCurve::new(xs.clone(), pts.clone()).unwrap();
     let spl = natural_cubic_spline(&pts).unwrap();
@@ -288,10 +230,7 @@ fn lagrange_oscillates_where_the_spline_does_not() {
         assert!((lag.eval(*x) - *p).length() < 1e-12);
     }
     // Between the outer nodes the polynomial overshoots badly (≈1.9 for this data); the spline stays near f.
-    let lag_err = (0..=200)
-        .map(|i| -1.0 + i as f64 / 100.0)
-        .map(|x| (lag.eval(x).y - f(x)).abs())
-        .fold(0.0, f64::max);
+    let lag_err = (0..=200).map(|i| -1.0 + i as f64 / 100.0).map(|x| (lag.eval(x).y - f(x)).abs()).fold(0.0, f64::max);
     let spl_err = (0..=1000)
         .map(|i| i as f64 * (n - 1) as f64 / 1000.0)
         .map(|u| {
@@ -307,29 +246,17 @@ fn lagrange_oscillates_where_the_spline_does_not() {
 #[test]
 fn constructors_name_what_is_wrong() {
     let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y];
-    let e = RationalBezier::new(p.clone(), vec![1.0, 0.0, 1.0])
-        .unwrap_err()
-        .to_string();
+    let e = RationalBezier::new(p.clone(), vec![1.0, 0.0, 1.0]).unwrap_err().to_string();
     assert!(e.contains("weight 1"), "{e}");
-    let e = RationalBezier::new(p.clone(), vec![1.0, f64::NAN, 1.0])
-        .unwrap_err()
-        .to_string();
+    let e = RationalBezier::new(p.clone(), vec![1.0, f64::NAN, 1.0]).unwrap_err().to_string();
     assert!(e.contains("weight 1"), "{e}");
-    let e = RationalBezier::new(p.clone(), vec![1.0, 1.0])
-        .unwrap_err()
-        .to_string();
+    let e = RationalBezier::new(p.clone(), vec![1.0, 1.0]).unwrap_err().to_string();
     assert!(e.contains("3 control points but 2 weights"), "{e}");
-    let e = RationalBezier::new(vec![DVec3::ZERO], vec![1.0])
-        .unwrap_err()
-        .to_string();
+    let e = RationalBezier::new(vec![DVec3::ZERO], vec![1.0]).unwrap_err().to_string();
     assert!(e.contains("degree must be at least 1"), "{e}");
-    let e = RationalBezier::new(vec![DVec3::ZERO, DVec3::splat(f64::INFINITY)], vec![1.0; 2])
-        .unwrap_err()
-        .to_string();
+    let e = RationalBezier::new(vec![DVec3::ZERO, DVec3::splat(f64::INFINITY)], vec![1.0; 2]).unwrap_err().to_string();
     assert!(e.contains("point 1"), "{e}");
-    let e = RationalBezier::with_interval(p, vec![1.0; 3], [1.0, 1.0])
-        .unwrap_err()
-        .to_string();
+    let e = RationalBezier::with_interval(p, vec![1.0; 3], [1.0, 1.0]).unwrap_err().to_string();
     assert!(e.contains("interval"), "{e}");
     let _ = FRAC_1_SQRT_2;
 }

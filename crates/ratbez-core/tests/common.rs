@@ -21,11 +21,7 @@ impl Rng {
         lo + (hi - lo) * self.next_f64()
     }
     pub fn point(&mut self) -> DVec3 {
-        DVec3::new(
-            self.range(-2.0, 2.0),
-            self.range(-2.0, 2.0),
-            self.range(-2.0, 2.0),
-        )
+        DVec3::new(self.range(-2.0, 2.0), self.range(-2.0, 2.0), self.range(-2.0, 2.0))
     }
     /// A random segment of degree n with weights in [0.3, 3] on a random interval.
     pub fn segment(&mut self, n: usize) -> RationalBezier {

@@ -15,26 +15,21 @@ fn central(c: &RationalBezier, t: f64, k: usize, h: f64) -> DVec3 {
 #[test]
 fn derivatives_match_central_differences() {
     let mut rng = Rng::new(1);
-    for n in 1..=8 {
+    for n in 1..=12 {
         for _ in 0..6 {
             let c = rng.segment(n);
             for &t in &[0.13, 0.5, 0.87] {
                 let d = c.derivatives(t, 3);
                 let fast = c.eval_d3(t);
+                let casteljau = c.eval_d3_casteljau(t);
                 for k in 1..=3 {
                     let fd = central(&c, t, k, 1e-5);
                     let scale = 1.0 + d[k].length();
-                    assert!(
-                        (fd - d[k]).length() < 1e-5 * scale * 10.0,
-                        "n={n} k={k} t={t}: {fd} vs {}",
-                        d[k]
-                    );
-                    assert!(
-                        (fast[k] - d[k]).length() < 1e-10 * scale,
-                        "fast path n={n} k={k}"
-                    );
+                    assert!((fd - d[k]).length() < 1e-5 * scale * 10.0, "n={n} k={k} t={t}: {fd} vs {}", d[k]);
+                    assert!((fast[k] - d[k]).length() < 1e-10 * scale, "fast path n={n} k={k}");
                 }
                 assert!((fast[0] - c.eval(t)).length() < 1e-13);
+                assert!((casteljau[0] - c.derivatives(t, 0)[0]).length() < 1e-13);
             }
         }
     }
@@ -49,10 +44,7 @@ fn derivatives_beyond_third_order() {
         let t = 0.4;
         let d = c.derivatives(t, k);
         let fd = central(&c, t, k, 1e-4);
-        assert!(
-            (fd - d[k]).length() < 1e-4 * (1.0 + d[k].length()) * 10.0,
-            "k={k}"
-        );
+        assert!((fd - d[k]).length() < 1e-4 * (1.0 + d[k].length()) * 10.0, "k={k}");
     }
 }
 
@@ -79,10 +71,7 @@ fn subdivision_keeps_points() {
         assert!((l.interval()[1] - c.to_global(t)).abs() < 1e-14);
         for &s in &[0.0, 0.25, 0.6, 1.0] {
             assert!((l.eval(s) - c.eval(s * t)).length() < 1e-12, "left n={n}");
-            assert!(
-                (r.eval(s) - c.eval(t + s * (1.0 - t))).length() < 1e-12,
-                "right n={n}"
-            );
+            assert!((r.eval(s) - c.eval(t + s * (1.0 - t))).length() < 1e-12, "right n={n}");
         }
     }
     assert!(rng.segment(3).subdivide(1.0).is_err());
@@ -98,10 +87,7 @@ fn elevation_keeps_points_and_derivatives() {
         for &t in &[0.0, 0.3, 0.71, 1.0] {
             let (a, b) = (c.eval_d3(t), e.eval_d3(t));
             for k in 0..4 {
-                assert!(
-                    (a[k] - b[k]).length() < 1e-9 * (1.0 + a[k].length()),
-                    "n={n} k={k}"
-                );
+                assert!((a[k] - b[k]).length() < 1e-9 * (1.0 + a[k].length()), "n={n} k={k}");
             }
         }
     }
@@ -117,8 +103,7 @@ fn reversal() {
             assert!((r.eval(t) - c.eval(1.0 - t)).length() < 1e-13);
             // X_rev' = −X'.
             assert!(
-                (r.eval_d3(t)[1] + c.eval_d3(1.0 - t)[1]).length()
-                    < 1e-10 * (1.0 + c.eval_d3(1.0 - t)[1].length())
+                (r.eval_d3(t)[1] + c.eval_d3(1.0 - t)[1]).length() < 1e-10 * (1.0 + c.eval_d3(1.0 - t)[1].length())
             );
         }
     }
@@ -134,17 +119,12 @@ fn standard_form_keeps_points() {
         assert_eq!(s.weights()[n], 1.0);
         assert!(s.weights().iter().all(|w| *w > 0.0));
         for &x in &[0.0, 0.17, 0.5, 0.9, 1.0] {
-            assert!(
-                (s.eval(x) - c.eval(r.old_of_new(x))).length() < 1e-12,
-                "n={n}"
-            );
+            assert!((s.eval(x) - c.eval(r.old_of_new(x))).length() < 1e-12, "n={n}");
             assert!((r.new_of_old(r.old_of_new(x)) - x).abs() < 1e-14);
         }
         // Curvature is a property of the point set.
         let t = 0.4;
-        assert!(
-            (s.curvature(r.new_of_old(t)) - c.curvature(t)).abs() < 1e-8 * (1.0 + c.curvature(t))
-        );
+        assert!((s.curvature(r.new_of_old(t)) - c.curvature(t)).abs() < 1e-8 * (1.0 + c.curvature(t)));
     }
 }
 
@@ -155,27 +135,15 @@ fn two_point_form_keeps_points() {
         let c = rng.segment(n);
         for &(a, b) in &[(0.25, 0.75), (0.1, 0.2), (0.05, 0.95), (0.6, 0.61)] {
             let (s, r) = c.two_point_form(a, b).unwrap();
-            assert!(
-                (s.weight_at(a) - 1.0).abs() < 1e-12,
-                "n={n} a={a}: {}",
-                s.weight_at(a)
-            );
-            assert!(
-                (s.weight_at(b) - 1.0).abs() < 1e-12,
-                "n={n} b={b}: {}",
-                s.weight_at(b)
-            );
+            assert!((s.weight_at(a) - 1.0).abs() < 1e-12, "n={n} a={a}: {}", s.weight_at(a));
+            assert!((s.weight_at(b) - 1.0).abs() < 1e-12, "n={n} b={b}: {}", s.weight_at(b));
             for &x in &[0.0, 0.3, 0.8, 1.0] {
                 assert!((s.eval(x) - c.eval(r.old_of_new(x))).length() < 1e-11);
             }
         }
     }
     // Extreme weights still reparametrise.
-    let c = RationalBezier::new(
-        vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
-        vec![1e-6, 1.0, 1.0, 1e6],
-    )
-    .unwrap();
+    let c = RationalBezier::new(vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z], vec![1e-6, 1.0, 1.0, 1e6]).unwrap();
     let (s, _) = c.two_point_form(0.3, 0.6).unwrap();
     assert!((s.weight_at(0.3) - 1.0).abs() < 1e-10 && (s.weight_at(0.6) - 1.0).abs() < 1e-10);
     assert!(c.two_point_form(0.6, 0.3).is_err());

@@ -26,34 +26,24 @@ impl CompositeCurve {
     /// Like [`CompositeCurve::new`], naming the curve in errors.
     pub fn named(segments: Vec<RationalBezier>, closed: bool, what: &str) -> Result<Self> {
         if segments.is_empty() {
-            return Err(CoreError::BadComposite {
-                what: what.into(),
-                reason: "no segments".into(),
-            });
+            return Err(CoreError::BadComposite { what: what.into(), reason: "no segments".into() });
         }
-        let scale = segments
-            .iter()
-            .flat_map(|s| s.points().iter())
-            .fold(0.0f64, |m, p| m.max(p.abs().max_element()))
-            .max(1.0);
+        let scale =
+            segments.iter().flat_map(|s| s.points().iter()).fold(0.0f64, |m, p| m.max(p.abs().max_element())).max(1.0);
         for i in 0..segments.len() - 1 {
             let (a, b) = (&segments[i], &segments[i + 1]);
             let (ua, ub) = (a.interval()[1], b.interval()[0]);
             if (ua - ub).abs() > MEET_TOL * ua.abs().max(ub.abs()).max(1.0) {
                 return Err(CoreError::BadComposite {
                     what: format!("{what}.segments[{}]", i + 1),
-                    reason: format!(
-                        "interval starts at {ub} but the previous segment ends at {ua}"
-                    ),
+                    reason: format!("interval starts at {ub} but the previous segment ends at {ua}"),
                 });
             }
             let gap = a.points()[a.degree()].distance(b.points()[0]);
             if gap > MEET_TOL * scale {
                 return Err(CoreError::BadComposite {
                     what: format!("{what}.segments[{}]", i + 1),
-                    reason: format!(
-                        "first point is {gap:e} away from the last point of segment {i}"
-                    ),
+                    reason: format!("first point is {gap:e} away from the last point of segment {i}"),
                 });
             }
         }
@@ -63,9 +53,7 @@ impl CompositeCurve {
             if gap > MEET_TOL * scale {
                 return Err(CoreError::BadComposite {
                     what: what.into(),
-                    reason: format!(
-                        "closed, but the last point is {gap:e} away from the first point"
-                    ),
+                    reason: format!("closed, but the last point is {gap:e} away from the first point"),
                 });
             }
         }
@@ -88,10 +76,7 @@ impl CompositeCurve {
     }
     /// The global parameter domain [u_0, u_p].
     pub fn domain(&self) -> [f64; 2] {
-        [
-            self.segments[0].interval()[0],
-            self.segments.last().expect("non-empty").interval()[1],
-        ]
+        [self.segments[0].interval()[0], self.segments.last().expect("non-empty").interval()[1]]
     }
 
     /// The segment index and local parameter t of global parameter u. For a closed curve u is taken
@@ -100,27 +85,14 @@ impl CompositeCurve {
         let [lo, hi] = self.domain();
         let mut u = u;
         if !u.is_finite() {
-            return Err(CoreError::ParameterOutOfRange {
-                what: "curve".into(),
-                value: u,
-                lo,
-                hi,
-            });
+            return Err(CoreError::ParameterOutOfRange { what: "curve".into(), value: u, lo, hi });
         }
         if self.closed {
             u = lo + (u - lo).rem_euclid(hi - lo);
         } else if u < lo || u > hi {
-            return Err(CoreError::ParameterOutOfRange {
-                what: "curve".into(),
-                value: u,
-                lo,
-                hi,
-            });
+            return Err(CoreError::ParameterOutOfRange { what: "curve".into(), value: u, lo, hi });
         }
-        let i = self
-            .segments
-            .partition_point(|s| s.interval()[1] <= u)
-            .min(self.segments.len() - 1);
+        let i = self.segments.partition_point(|s| s.interval()[1] <= u).min(self.segments.len() - 1);
         let s = &self.segments[i];
         Ok((i, s.to_local(u).clamp(0.0, 1.0)))
     }
@@ -140,17 +112,15 @@ impl CompositeCurve {
     pub fn joints(&self, tol: &JointTolerances) -> Vec<Joint> {
         let n = self.segments.len();
         let count = if self.closed { n } else { n - 1 };
-        (0..count)
-            .map(|i| joints::joint(i, &self.segments[i], &self.segments[(i + 1) % n], tol))
-            .collect()
+        (0..count).map(|i| joints::joint(i, &self.segments[i], &self.segments[(i + 1) % n], tol)).collect()
     }
 
     /// Replace segment `i`'s weights (the points and intervals stay).
     pub fn set_weights(&mut self, i: usize, weights: Vec<f64>) -> Result<()> {
-        let s = self.segments.get(i).ok_or_else(|| CoreError::Invalid {
-            path: format!("segments[{i}]"),
-            reason: "no such segment".into(),
-        })?;
+        let s = self
+            .segments
+            .get(i)
+            .ok_or_else(|| CoreError::Invalid { path: format!("segments[{i}]"), reason: "no such segment".into() })?;
         self.segments[i] = s.with_weights(weights)?;
         Ok(())
     }

@@ -41,25 +41,9 @@ impl Frame {
         } else {
             (nan, nan)
         };
-        let curvature = if speed > 0.0 {
-            cl / (speed * speed * speed)
-        } else {
-            f64::NAN
-        };
-        let torsion = if cl > 0.0 {
-            c.dot(d3) / (cl * cl)
-        } else {
-            f64::NAN
-        };
-        Frame {
-            point: x,
-            tangent,
-            normal,
-            binormal,
-            curvature,
-            torsion,
-            speed,
-        }
+        let curvature = if speed > 0.0 { cl / (speed * speed * speed) } else { f64::NAN };
+        let torsion = if cl > 0.0 { c.dot(d3) / (cl * cl) } else { f64::NAN };
+        Frame { point: x, tangent, normal, binormal, curvature, torsion, speed }
     }
 
     /// Signed curvature of a curve lying in the plane with unit normal `plane`: κ_s = (X'×X'')·n / ‖X'‖³.
@@ -81,21 +65,16 @@ impl Frame {
 /// or coincident (every plane through them would do) or not coplanar.
 pub fn plane_normal(points: &[DVec3], tol: f64) -> Option<DVec3> {
     let p0 = *points.first()?;
-    let far = points
-        .iter()
-        .copied()
-        .max_by(|a, b| a.distance_squared(p0).total_cmp(&b.distance_squared(p0)))?;
+    let far = points.iter().copied().max_by(|a, b| a.distance_squared(p0).total_cmp(&b.distance_squared(p0)))?;
     let extent = far.distance(p0);
     if extent == 0.0 {
         return None;
     }
     let axis = (far - p0) / extent;
-    let off = points.iter().copied().max_by(|a, b| {
-        (*a - p0)
-            .cross(axis)
-            .length_squared()
-            .total_cmp(&(*b - p0).cross(axis).length_squared())
-    })?;
+    let off = points
+        .iter()
+        .copied()
+        .max_by(|a, b| (*a - p0).cross(axis).length_squared().total_cmp(&(*b - p0).cross(axis).length_squared()))?;
     let c = (off - p0).cross(axis);
     if c.length() <= tol * extent {
         return None;
@@ -111,10 +90,7 @@ pub fn plane_normal(points: &[DVec3], tol: f64) -> Option<DVec3> {
     if lead < 0.0 {
         n = -n;
     }
-    if points
-        .iter()
-        .all(|p| (*p - p0).dot(n).abs() <= tol * extent)
-    {
+    if points.iter().all(|p| (*p - p0).dot(n).abs() <= tol * extent) {
         Some(n)
     } else {
         None

@@ -26,11 +26,7 @@ pub struct JointTolerances {
 
 impl Default for JointTolerances {
     fn default() -> Self {
-        JointTolerances {
-            position: 1e-9,
-            angle: 1e-7,
-            relative: 1e-7,
-        }
+        JointTolerances { position: 1e-9, angle: 1e-7, relative: 1e-7 }
     }
 }
 
@@ -75,27 +71,15 @@ fn curvature_vector(d1: DVec3, d2: DVec3) -> DVec3 {
     d1.cross(d2).cross(d1) / (s2 * s2)
 }
 
-pub(crate) fn joint(
-    index: usize,
-    a: &RationalBezier,
-    b: &RationalBezier,
-    tol: &JointTolerances,
-) -> Joint {
+pub(crate) fn joint(index: usize, a: &RationalBezier, b: &RationalBezier, tol: &JointTolerances) -> Joint {
     let da = a.eval_d3_u(1.0);
     let db = b.eval_d3_u(0.0);
     let position_gap = da[0].distance(db[0]);
     let tangent_angle = da[1].angle_between(db[1]);
-    let tangent_angle = if tangent_angle.is_finite() {
-        tangent_angle
-    } else {
-        std::f64::consts::PI
-    };
+    let tangent_angle = if tangent_angle.is_finite() { tangent_angle } else { std::f64::consts::PI };
     let first_derivative_gap = rel_gap(da[1], db[1]);
     let second_derivative_gap = rel_gap(da[2], db[2]);
-    let (ka, kb) = (
-        curvature_vector(da[1], da[2]),
-        curvature_vector(db[1], db[2]),
-    );
+    let (ka, kb) = (curvature_vector(da[1], da[2]), curvature_vector(db[1], db[2]));
     let curvature_gap = rel_gap(ka, kb);
     let g0 = position_gap <= tol.position;
     let g1 = g0 && tangent_angle <= tol.angle;

@@ -18,10 +18,7 @@ pub struct Aabb {
 impl Aabb {
     /// The smallest box holding `points` (which must not be empty).
     pub fn of(points: impl IntoIterator<Item = DVec3>) -> Aabb {
-        let mut b = Aabb {
-            min: DVec3::splat(f64::INFINITY),
-            max: DVec3::splat(f64::NEG_INFINITY),
-        };
+        let mut b = Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
         for p in points {
             b.min = b.min.min(p);
             b.max = b.max.max(p);
@@ -30,10 +27,7 @@ impl Aabb {
     }
     /// The box holding both.
     pub fn union(&self, o: &Aabb) -> Aabb {
-        Aabb {
-            min: self.min.min(o.min),
-            max: self.max.max(o.max),
-        }
+        Aabb { min: self.min.min(o.min), max: self.max.max(o.max) }
     }
     /// Whether `p` lies in the box grown by `tol`.
     pub fn contains(&self, p: DVec3, tol: f64) -> bool {
@@ -45,8 +39,7 @@ fn from_homog(h: &[DVec4], interval: [f64; 2]) -> RationalBezier {
     let points = h.iter().map(|q| q.truncate() / q.w).collect();
     let weights = h.iter().map(|q| q.w).collect();
     // Lerps of positive weights are positive, so this cannot fail for a valid input.
-    RationalBezier::with_interval(points, weights, interval)
-        .expect("operation keeps a valid segment")
+    RationalBezier::with_interval(points, weights, interval).expect("operation keeps a valid segment")
 }
 
 impl RationalBezier {
@@ -54,12 +47,7 @@ impl RationalBezier {
     /// [u0, u(t)], the right one [u(t), u1]; together they trace the same points.
     pub fn subdivide(&self, t: f64) -> Result<(RationalBezier, RationalBezier)> {
         if !(t > 0.0 && t < 1.0) {
-            return Err(CoreError::ParameterOutOfRange {
-                what: "subdivide".into(),
-                value: t,
-                lo: 0.0,
-                hi: 1.0,
-            });
+            return Err(CoreError::ParameterOutOfRange { what: "subdivide".into(), value: t, lo: 0.0, hi: 1.0 });
         }
         let n = self.degree();
         let mut b = self.homogeneous().to_vec();

@@ -52,13 +52,8 @@ impl RationalBezier {
     pub fn standard_form(&self) -> (RationalBezier, Reparametrisation) {
         let w = self.weights();
         let n = self.degree() as f64;
-        let r = Reparametrisation {
-            rho: (w[0] / w[w.len() - 1]).powf(1.0 / n),
-            scale: 1.0 / w[0],
-        };
-        let mut s = self
-            .reparametrised(r)
-            .expect("positive factors keep weights valid");
+        let r = Reparametrisation { rho: (w[0] / w[w.len() - 1]).powf(1.0 / n), scale: 1.0 / w[0] };
+        let mut s = self.reparametrised(r).expect("positive factors keep weights valid");
         // Exactly 1 at the ends, not 1 ± ulp.
         let mut wt = s.weights().to_vec();
         let last = wt.len() - 1;
@@ -88,12 +83,8 @@ impl RationalBezier {
         }
         let n = self.degree();
         let w = self.weights();
-        let log_c: Vec<f64> = (0..=n)
-            .map(|i| w[i].ln() + log_bernstein(n, i, a))
-            .collect();
-        let log_d: Vec<f64> = (0..=n)
-            .map(|i| w[i].ln() + log_bernstein(n, i, b))
-            .collect();
+        let log_c: Vec<f64> = (0..=n).map(|i| w[i].ln() + log_bernstein(n, i, a)).collect();
+        let log_d: Vec<f64> = (0..=n).map(|i| w[i].ln() + log_bernstein(n, i, b)).collect();
         // f(σ) = ln Σ c_i e^{iσ} − ln Σ d_i e^{iσ}, f'(σ) = E_c[i] − E_d[i].
         let f = |s: f64| -> (f64, f64) {
             let (lc, mc) = log_sum_exp_mean(&log_c, s);
@@ -122,7 +113,7 @@ impl RationalBezier {
                 hi = s;
             }
             let mut next = s - v / dv;
-            if !(next > lo && next < hi) || !next.is_finite() {
+            if !(next > lo && next < hi && next.is_finite()) {
                 next = 0.5 * (lo + hi);
             }
             if (next - s).abs() < 1e-15 * (1.0 + s.abs()) || hi - lo < 1e-15 {
@@ -133,10 +124,7 @@ impl RationalBezier {
         }
         let rho = s.exp();
         let (lc, _) = log_sum_exp_mean(&log_c, s);
-        let r = Reparametrisation {
-            rho,
-            scale: (-lc).exp(),
-        };
+        let r = Reparametrisation { rho, scale: (-lc).exp() };
         Ok((self.reparametrised(r)?, r))
     }
 }
@@ -147,11 +135,7 @@ fn log_bernstein(n: usize, i: usize, t: f64) -> f64 {
 
 /// ln Σ e^{l_i + iσ} and the mean of i under the weights e^{l_i + iσ}.
 fn log_sum_exp_mean(l: &[f64], s: f64) -> (f64, f64) {
-    let m = l
-        .iter()
-        .enumerate()
-        .map(|(i, li)| li + i as f64 * s)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let m = l.iter().enumerate().map(|(i, li)| li + i as f64 * s).fold(f64::NEG_INFINITY, f64::max);
     let mut sum = 0.0;
     let mut mean = 0.0;
     for (i, li) in l.iter().enumerate() {

@@ -10,6 +10,15 @@
 //!
 //! and the homogeneous derivatives come from the de Casteljau levels: after n − k steps the k + 1 points
 //! q_0 … q_k of that level give P^(k)(t) = n!/(n−k)! Δ^k q_0.
+//!
+//! Fast path. [`RationalBezier::eval_d3`] is what every sampler calls, so for degrees up to
+//! [`CACHE_MAX_DEGREE`] the constructor also caches the homogeneous curve as a polynomial in the centred
+//! variable x = 2t − 1 ∈ [−1, 1], with coefficients c_k = P^(k)(½) / (k! 2^k) taken from the exact de
+//! Casteljau derivatives at t = ½ (the Taylor expansion about the middle, the same idea as the local power
+//! cache of CAD kernels). One simultaneous Horner pass then gives P, P', P'', P''' with 4(n+1) fused steps
+//! per coordinate instead of the (n+1)(n+2)/2 lerps of de Casteljau. The monomial basis on [−1, 1] is
+//! well conditioned for these degrees (its condition number grows like (1+√2)^n, under 10⁴ at n = 10);
+//! the law tests check the cache against de Casteljau to 1e-10 relative on random curves.
 
 use glam::{DVec3, DVec4};
 
@@ -20,12 +29,17 @@ use crate::error::{CoreError, Result};
 /// Largest degree evaluated without a heap allocation.
 const STACK: usize = 16;
 
+/// Largest degree that gets the centred power-basis cache of the fast path.
+pub const CACHE_MAX_DEGREE: usize = 10;
+
 /// A rational Bézier segment on a parameter interval [u0, u1].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RationalBezier {
     points: Vec<DVec3>,
     weights: Vec<f64>,
     homog: Vec<DVec4>,
+    /// Centred power coefficients c_0 … c_n of P in x = 2t − 1 (empty above CACHE_MAX_DEGREE).
+    power: Vec<DVec4>,
     interval: [f64; 2],
 }
 
@@ -43,36 +57,17 @@ impl RationalBezier {
     }
 
     /// A segment on `interval` = [u0, u1], u0 < u1.
-    pub fn with_interval(
-        points: Vec<DVec3>,
-        weights: Vec<f64>,
-        interval: [f64; 2],
-    ) -> Result<Self> {
-        validate(&points, &weights, interval, "segment")?;
-        let homog = homogeneous(&points, &weights);
-        Ok(RationalBezier {
-            points,
-            weights,
-            homog,
-            interval,
-        })
+    pub fn with_interval(points: Vec<DVec3>, weights: Vec<f64>, interval: [f64; 2]) -> Result<Self> {
+        Self::named(points, weights, interval, "segment")
     }
 
     /// Like [`RationalBezier::with_interval`] but names the element in errors (e.g. `curves[0].segments[2]`).
-    pub fn named(
-        points: Vec<DVec3>,
-        weights: Vec<f64>,
-        interval: [f64; 2],
-        what: &str,
-    ) -> Result<Self> {
+    pub fn named(points: Vec<DVec3>, weights: Vec<f64>, interval: [f64; 2], what: &str) -> Result<Self> {
         validate(&points, &weights, interval, what)?;
         let homog = homogeneous(&points, &weights);
-        Ok(RationalBezier {
-            points,
-            weights,
-            homog,
-            interval,
-        })
+        let mut s = RationalBezier { points, weights, homog, power: Vec::new(), interval };
+        s.power = s.power_cache();
+        Ok(s)
     }
 
     /// Degree n (number of control points − 1).
@@ -163,11 +158,48 @@ impl RationalBezier {
         }
     }
 
+    /// c_k = P^(k)(½) / (k! 2^k): the Taylor coefficients of P in x = 2t − 1.
+    fn power_cache(&self) -> Vec<DVec4> {
+        let n = self.degree();
+        if n > CACHE_MAX_DEGREE {
+            return Vec::new();
+        }
+        let mut d = vec![DVec4::ZERO; n + 1];
+        self.homogeneous_derivatives(0.5, n, &mut d);
+        let mut f = 1.0;
+        d.iter()
+            .enumerate()
+            .map(|(k, dk)| {
+                if k > 0 {
+                    f *= 2.0 * k as f64;
+                }
+                *dk / f
+            })
+            .collect()
+    }
+
     /// [X, X', X'', X'''] with respect to t, without allocating: the hot path of evaluation.
     #[inline]
     pub fn eval_d3(&self, t: f64) -> [DVec3; 4] {
+        if !self.power.is_empty() {
+            let x = 2.0 * t - 1.0;
+            let (mut p0, mut p1, mut p2, mut p3) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
+            for c in self.power.iter().rev() {
+                p3 = p3 * x + p2;
+                p2 = p2 * x + p1;
+                p1 = p1 * x + p0;
+                p0 = p0 * x + *c;
+            }
+            // d/dt = 2 d/dx; p2 = P_xx/2, p3 = P_xxx/6.
+            return project3(&[p0, 2.0 * p1, 8.0 * p2, 48.0 * p3]);
+        }
+        self.eval_d3_casteljau(t)
+    }
+
+    /// [X, X', X'', X'''] by de Casteljau (the reference the cache is tested against).
+    pub fn eval_d3_casteljau(&self, t: f64) -> [DVec3; 4] {
         let n = self.degree();
-        if n < 3 || n > STACK {
+        if !(3..=STACK).contains(&n) {
             let mut h = [DVec4::ZERO; 4];
             self.homogeneous_derivatives(t, 3, &mut h);
             return project3(&h);
@@ -229,6 +261,11 @@ impl ParamCurve for RationalBezier {
     }
 
     fn eval(&self, t: f64) -> DVec3 {
+        if !self.power.is_empty() {
+            let x = 2.0 * t - 1.0;
+            let p = self.power.iter().rev().fold(DVec4::ZERO, |acc, c| acc * x + *c);
+            return p.truncate() / p.w;
+        }
         let mut h = [DVec4::ZERO; 1];
         self.homogeneous_derivatives(t, 0, &mut h);
         h[0].truncate() / h[0].w
@@ -265,48 +302,25 @@ fn project3(h: &[DVec4; 4]) -> [DVec3; 4] {
 }
 
 pub(crate) fn homogeneous(points: &[DVec3], weights: &[f64]) -> Vec<DVec4> {
-    points
-        .iter()
-        .zip(weights)
-        .map(|(p, w)| (*p * *w).extend(*w))
-        .collect()
+    points.iter().zip(weights).map(|(p, w)| (*p * *w).extend(*w)).collect()
 }
 
 fn validate(points: &[DVec3], weights: &[f64], interval: [f64; 2], what: &str) -> Result<()> {
     if points.len() < 2 {
-        return Err(CoreError::DegreeTooLow {
-            what: what.into(),
-            min: 1,
-            got: points.len().saturating_sub(1),
-        });
+        return Err(CoreError::DegreeTooLow { what: what.into(), min: 1, got: points.len().saturating_sub(1) });
     }
     if points.len() != weights.len() {
-        return Err(CoreError::LengthMismatch {
-            what: what.into(),
-            points: points.len(),
-            weights: weights.len(),
-        });
+        return Err(CoreError::LengthMismatch { what: what.into(), points: points.len(), weights: weights.len() });
     }
     if let Some(index) = points.iter().position(|p| !p.is_finite()) {
-        return Err(CoreError::NonFinitePoint {
-            what: what.into(),
-            index,
-        });
+        return Err(CoreError::NonFinitePoint { what: what.into(), index });
     }
     if let Some(index) = weights.iter().position(|w| !(w.is_finite() && *w > 0.0)) {
-        return Err(CoreError::BadWeight {
-            what: what.into(),
-            index,
-            value: weights[index],
-        });
+        return Err(CoreError::BadWeight { what: what.into(), index, value: weights[index] });
     }
     let [u0, u1] = interval;
     if !(u0.is_finite() && u1.is_finite() && u0 < u1) {
-        return Err(CoreError::BadInterval {
-            what: what.into(),
-            u0,
-            u1,
-        });
+        return Err(CoreError::BadInterval { what: what.into(), u0, u1 });
     }
     Ok(())
 }

@@ -65,12 +65,8 @@ impl<'de> Deserialize<'de> for At {
                 }
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<At, A::Error> {
-                let a: f64 = seq
-                    .next_element()?
-                    .ok_or_else(|| de::Error::invalid_length(0, &self))?;
-                let b: f64 = seq
-                    .next_element()?
-                    .ok_or_else(|| de::Error::invalid_length(1, &self))?;
+                let a: f64 = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(0, &self))?;
+                let b: f64 = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(1, &self))?;
                 if seq.next_element::<f64>()?.is_some() {
                     return Err(de::Error::invalid_length(3, &self));
                 }
@@ -104,15 +100,7 @@ pub struct FairingSpec {
 impl FairingSpec {
     /// A spec with only the criterion set.
     pub fn new(criterion: CriterionName) -> Self {
-        FairingSpec {
-            criterion,
-            alpha: None,
-            beta: None,
-            a0: None,
-            a1: None,
-            at: None,
-            fixed: None,
-        }
+        FairingSpec { criterion, alpha: None, beta: None, a0: None, a1: None, at: None, fixed: None }
     }
     /// α (default 0.8).
     pub fn alpha(&self) -> f64 {
@@ -141,27 +129,17 @@ impl FairingSpec {
 
     /// Check the values against the criterion and the curve they apply to.
     pub fn validate(&self, path: &str, curve: &CurveDoc) -> Result<()> {
-        let bad = |field: &str, reason: String| CoreError::Invalid {
-            path: format!("{path}.{field}"),
-            reason,
-        };
+        let bad = |field: &str, reason: String| CoreError::Invalid { path: format!("{path}.{field}"), reason };
         let name = self.criterion.as_str();
-        for (field, v) in [
-            ("alpha", self.alpha),
-            ("beta", self.beta),
-            ("a0", self.a0),
-            ("a1", self.a1),
-        ] {
+        for (field, v) in [("alpha", self.alpha), ("beta", self.beta), ("a0", self.a0), ("a1", self.a1)] {
             if let Some(v) = v {
                 if !(v.is_finite() && v >= 0.0) {
                     return Err(bad(field, format!("must be finite and ≥ 0, got {v}")));
                 }
             }
         }
-        let uses_stiffness_weights = matches!(
-            self.criterion,
-            CriterionName::Stiffness | CriterionName::StiffnessIntegral
-        );
+        let uses_stiffness_weights =
+            matches!(self.criterion, CriterionName::Stiffness | CriterionName::StiffnessIntegral);
         if !uses_stiffness_weights && (self.alpha.is_some() || self.beta.is_some()) {
             return Err(bad("alpha", format!("criterion \"{name}\" has no α, β")));
         }
@@ -170,10 +148,7 @@ impl FairingSpec {
                 return Err(bad("a0", format!("criterion \"{name}\" has no a0, a1")));
             }
             if self.at.is_some() {
-                return Err(bad(
-                    "at",
-                    format!("criterion \"{name}\" has no evaluation points"),
-                ));
+                return Err(bad("at", format!("criterion \"{name}\" has no evaluation points")));
             }
         }
         if uses_stiffness_weights && self.alpha() + self.beta() <= 0.0 {
@@ -189,17 +164,9 @@ impl FairingSpec {
         }
         if self.criterion == CriterionName::Bending {
             if self.fixed.is_some() {
-                return Err(bad(
-                    "fixed",
-                    "criterion \"bending\" has a closed form with no fixed weights".into(),
-                ));
+                return Err(bad("fixed", "criterion \"bending\" has a closed form with no fixed weights".into()));
             }
-            if let Some((j, s)) = curve
-                .segments
-                .iter()
-                .enumerate()
-                .find(|(_, s)| s.points.len() != 4)
-            {
+            if let Some((j, s)) = curve.segments.iter().enumerate().find(|(_, s)| s.points.len() != 4) {
                 return Err(CoreError::Invalid {
                     path: format!("{path}.criterion"),
                     reason: format!(
@@ -210,16 +177,8 @@ impl FairingSpec {
             }
         }
         for &k in self.fixed() {
-            if let Some((j, _)) = curve
-                .segments
-                .iter()
-                .enumerate()
-                .find(|(_, s)| k >= s.points.len())
-            {
-                return Err(bad(
-                    "fixed",
-                    format!("weight index {k} does not exist in segment {j}"),
-                ));
+            if let Some((j, _)) = curve.segments.iter().enumerate().find(|(_, s)| k >= s.points.len()) {
+                return Err(bad("fixed", format!("weight index {k} does not exist in segment {j}")));
             }
         }
         Ok(())

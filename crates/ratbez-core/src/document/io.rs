@@ -8,10 +8,8 @@ use crate::error::{CoreError, Result};
 
 /// Read and validate a document file.
 pub fn read_document(path: &Path) -> Result<Document> {
-    let text = std::fs::read_to_string(path).map_err(|e| CoreError::Io {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CoreError::Io { path: path.display().to_string(), reason: e.to_string() })?;
     Document::from_json(&text).map_err(|e| match e {
         CoreError::Parse(m) => CoreError::Parse(format!("{}: {m}", path.display())),
         other => other,
@@ -21,23 +19,15 @@ pub fn read_document(path: &Path) -> Result<Document> {
 /// Write `contents` to `path` atomically: a temporary file in the same directory, flushed to disk, then
 /// renamed over the target, so a crash leaves either the old file or the new one, never a torn one.
 pub fn save_atomic(path: &Path, contents: &str) -> Result<()> {
-    let io_err = |e: std::io::Error| CoreError::Io {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    };
+    let io_err = |e: std::io::Error| CoreError::Io { path: path.display().to_string(), reason: e.to_string() };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
-    let name = path.file_name().ok_or_else(|| CoreError::Io {
-        path: path.display().to_string(),
-        reason: "not a file name".into(),
-    })?;
-    let tmp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    let name = path
+        .file_name()
+        .ok_or_else(|| CoreError::Io { path: path.display().to_string(), reason: "not a file name".into() })?;
+    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(contents.as_bytes())?;

@@ -67,8 +67,12 @@ impl Document {
     /// Parse and validate a document: syntax and field names (serde), then every value (version, points,
     /// weights, intervals, junctions, closedness, fairing settings). The error names the element.
     pub fn from_json(text: &str) -> Result<Document> {
-        let doc: Document =
-            serde_json::from_str(text).map_err(|e| CoreError::Parse(e.to_string()))?;
+        if let Some(c) = text.trim_start().chars().next().filter(|c| *c != '{') {
+            return Err(CoreError::Parse(format!(
+                "a document is a JSON object {{ \"ratbez\": 1, \"curves\": [...] }}, but it starts with '{c}'"
+            )));
+        }
+        let doc: Document = serde_json::from_str(text).map_err(|e| CoreError::Parse(e.to_string()))?;
         doc.validate()?;
         Ok(doc)
     }
@@ -83,10 +87,7 @@ impl Document {
         if self.ratbez != VERSION {
             return Err(CoreError::Invalid {
                 path: "ratbez".into(),
-                reason: format!(
-                    "unsupported document version {} (this ratbez reads version {VERSION})",
-                    self.ratbez
-                ),
+                reason: format!("unsupported document version {} (this ratbez reads version {VERSION})", self.ratbez),
             });
         }
         if !self.surfaces.is_empty() {
@@ -106,10 +107,10 @@ impl Document {
 
     /// Curve `i` as a validated [`CompositeCurve`].
     pub fn composite(&self, i: usize) -> Result<CompositeCurve> {
-        let c = self.curves.get(i).ok_or_else(|| CoreError::Invalid {
-            path: format!("curves[{i}]"),
-            reason: "no such curve".into(),
-        })?;
+        let c = self
+            .curves
+            .get(i)
+            .ok_or_else(|| CoreError::Invalid { path: format!("curves[{i}]"), reason: "no such curve".into() })?;
         c.to_composite(&curve_path(i, c))
     }
 }
@@ -159,10 +160,7 @@ pub fn point3(p: &[f64], path: &str) -> Result<DVec3> {
         }
     };
     if !v.is_finite() {
-        return Err(CoreError::Invalid {
-            path: path.into(),
-            reason: "coordinates must be finite".into(),
-        });
+        return Err(CoreError::Invalid { path: path.into(), reason: "coordinates must be finite".into() });
     }
     Ok(v)
 }

@@ -20,20 +20,11 @@ pub struct MonomialCurve {
 impl MonomialCurve {
     /// R(u) by Horner's rule.
     pub fn eval(&self, u: f64) -> DVec3 {
-        self.coefficients
-            .iter()
-            .rev()
-            .fold(DVec3::ZERO, |acc, a| acc * u + *a)
+        self.coefficients.iter().rev().fold(DVec3::ZERO, |acc, a| acc * u + *a)
     }
     /// The derivative curve.
     pub fn derivative(&self) -> MonomialCurve {
-        let c = self
-            .coefficients
-            .iter()
-            .enumerate()
-            .skip(1)
-            .map(|(j, a)| *a * j as f64)
-            .collect();
+        let c = self.coefficients.iter().enumerate().skip(1).map(|(j, a)| *a * j as f64).collect();
         MonomialCurve { coefficients: c }
     }
     /// The Bézier control points of the same polynomial on [0, 1].
@@ -60,13 +51,7 @@ pub fn bezier_to_monomial(b: &[DVec3]) -> Vec<DVec3> {
 /// Bézier control points of the polynomial Σ a_j u^j on [0, 1].
 pub fn monomial_to_bezier(a: &[DVec3]) -> Vec<DVec3> {
     let n = a.len() - 1;
-    (0..=n)
-        .map(|i| {
-            (0..=i).fold(DVec3::ZERO, |acc, j| {
-                acc + binomial(i, j) / binomial(n, j) * a[j]
-            })
-        })
-        .collect()
+    (0..=n).map(|i| (0..=i).fold(DVec3::ZERO, |acc, j| acc + binomial(i, j) / binomial(n, j) * a[j])).collect()
 }
 
 /// The matrix M_B of seed 001 for degree n: rows are powers u^n … u^0 (the seed's order), columns b_0 … b_n,
@@ -91,12 +76,8 @@ pub fn bezier_matrix(n: usize) -> Vec<Vec<f64>> {
 }
 
 /// M_H of seed 001 §4.3.3: R(u) = [u³ u² u 1] M_H [R(0) R(1) Ṙ(0) Ṙ(1)]^T.
-pub const HERMITE_MATRIX: [[f64; 4]; 4] = [
-    [2.0, -2.0, 1.0, 1.0],
-    [-3.0, 3.0, -2.0, -1.0],
-    [0.0, 0.0, 1.0, 0.0],
-    [1.0, 0.0, 0.0, 0.0],
-];
+pub const HERMITE_MATRIX: [[f64; 4]; 4] =
+    [[2.0, -2.0, 1.0, 1.0], [-3.0, 3.0, -2.0, -1.0], [0.0, 0.0, 1.0, 0.0], [1.0, 0.0, 0.0, 0.0]];
 
 /// A Hermite–Coons cubic (seed 001 (4.4)): end points and end tangents.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -111,12 +92,7 @@ impl HermiteCubic {
     /// The blending functions η_0 … η_3 at u.
     pub fn basis(u: f64) -> [f64; 4] {
         let (u2, u3) = (u * u, u * u * u);
-        [
-            1.0 - 3.0 * u2 + 2.0 * u3,
-            3.0 * u2 - 2.0 * u3,
-            u - 2.0 * u2 + u3,
-            u3 - u2,
-        ]
+        [1.0 - 3.0 * u2 + 2.0 * u3, 3.0 * u2 - 2.0 * u3, u - 2.0 * u2 + u3, u3 - u2]
     }
     /// R(u) = R(0)η_0 + R(1)η_1 + Ṙ(0)η_2 + Ṙ(1)η_3.
     pub fn eval(&self, u: f64) -> DVec3 {
@@ -128,36 +104,21 @@ impl HermiteCubic {
         let f = [self.p0, self.p1, self.t0, self.t1];
         let row = |r: usize| (0..4).fold(DVec3::ZERO, |acc, c| acc + HERMITE_MATRIX[r][c] * f[c]);
         // Rows of M_H are u³, u², u, 1.
-        MonomialCurve {
-            coefficients: vec![row(3), row(2), row(1), row(0)],
-        }
+        MonomialCurve { coefficients: vec![row(3), row(2), row(1), row(0)] }
     }
     /// Bézier points: b_0 = R(0), b_1 = R(0) + Ṙ(0)/3, b_2 = R(1) − Ṙ(1)/3, b_3 = R(1) (from Ṙ(0) = 3(b_1 − b_0)).
     pub fn to_bezier(&self) -> [DVec3; 4] {
-        [
-            self.p0,
-            self.p0 + self.t0 / 3.0,
-            self.p1 - self.t1 / 3.0,
-            self.p1,
-        ]
+        [self.p0, self.p0 + self.t0 / 3.0, self.p1 - self.t1 / 3.0, self.p1]
     }
     /// The Hermite data of a cubic Bézier curve.
     pub fn from_bezier(b: &[DVec3; 4]) -> HermiteCubic {
-        HermiteCubic {
-            p0: b[0],
-            p1: b[3],
-            t0: 3.0 * (b[1] - b[0]),
-            t1: 3.0 * (b[3] - b[2]),
-        }
+        HermiteCubic { p0: b[0], p1: b[3], t0: 3.0 * (b[1] - b[0]), t1: 3.0 * (b[3] - b[2]) }
     }
     /// As a (polynomial) [`RationalBezier`] segment.
     pub fn to_segment(&self) -> Result<RationalBezier> {
         let b = self.to_bezier();
         if b.iter().any(|p| !p.is_finite()) {
-            return Err(CoreError::NonFinitePoint {
-                what: "Hermite cubic".into(),
-                index: 0,
-            });
+            return Err(CoreError::NonFinitePoint { what: "Hermite cubic".into(), index: 0 });
         }
         RationalBezier::polynomial(b.to_vec())
     }
@@ -175,9 +136,7 @@ mod tests {
             DVec3::new(3.0, -1.0, 2.0),
             DVec3::new(4.0, 1.0, 0.0),
         ];
-        let m = MonomialCurve {
-            coefficients: bezier_to_monomial(&b),
-        };
+        let m = MonomialCurve { coefficients: bezier_to_monomial(&b) };
         let seg = RationalBezier::polynomial(b.clone()).unwrap();
         for u in [0.0, 0.2, 0.5, 0.9, 1.0] {
             use crate::curve::ParamCurve;
@@ -213,9 +172,7 @@ mod tests {
         assert_eq!(e1, [0.0, 1.0, 0.0, 0.0]);
         // Derivatives by central differences: η2'(0) = 1, η3'(1) = 1.
         let h = 1e-6;
-        let d = |u: f64, k: usize| {
-            (HermiteCubic::basis(u + h)[k] - HermiteCubic::basis(u - h)[k]) / (2.0 * h)
-        };
+        let d = |u: f64, k: usize| (HermiteCubic::basis(u + h)[k] - HermiteCubic::basis(u - h)[k]) / (2.0 * h);
         assert!((d(0.0, 2) - 1.0).abs() < 1e-8 && (d(1.0, 3) - 1.0).abs() < 1e-8);
         assert!(d(0.0, 0).abs() < 1e-8 && d(1.0, 1).abs() < 1e-8 && d(1.0, 2).abs() < 1e-8);
     }

@@ -24,10 +24,7 @@ impl LagrangeCurve {
             });
         }
         if let Some(index) = points.iter().position(|p| !p.is_finite()) {
-            return Err(CoreError::NonFinitePoint {
-                what: "Lagrange data".into(),
-                index,
-            });
+            return Err(CoreError::NonFinitePoint { what: "Lagrange data".into(), index });
         }
         let mut bary = vec![1.0; params.len()];
         for i in 0..params.len() {
@@ -44,11 +41,7 @@ impl LagrangeCurve {
                 }
             }
         }
-        Ok(LagrangeCurve {
-            params,
-            points,
-            bary,
-        })
+        Ok(LagrangeCurve { params, points, bary })
     }
 
     /// Through `points` at uniform parameters 0, 1, …, N − 1.

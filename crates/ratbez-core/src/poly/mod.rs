@@ -7,10 +7,7 @@ mod bspline;
 mod lagrange;
 mod natural;
 
-pub use bases::{
-    bezier_matrix, bezier_to_monomial, monomial_to_bezier, HermiteCubic, MonomialCurve,
-    HERMITE_MATRIX,
-};
+pub use bases::{bezier_matrix, bezier_to_monomial, monomial_to_bezier, HermiteCubic, MonomialCurve, HERMITE_MATRIX};
 pub use bspline::UniformCubicBSpline;
 pub use lagrange::LagrangeCurve;
 pub use natural::natural_cubic_spline;

@@ -18,17 +18,10 @@ use crate::error::{CoreError, Result};
 pub fn natural_cubic_spline(data: &[DVec3]) -> Result<CompositeCurve> {
     let n = data.len();
     if n < 2 {
-        return Err(CoreError::DegreeTooLow {
-            what: "natural spline data".into(),
-            min: 2,
-            got: n,
-        });
+        return Err(CoreError::DegreeTooLow { what: "natural spline data".into(), min: 2, got: n });
     }
     if let Some(index) = data.iter().position(|p| !p.is_finite()) {
-        return Err(CoreError::NonFinitePoint {
-            what: "natural spline data".into(),
-            index,
-        });
+        return Err(CoreError::NonFinitePoint { what: "natural spline data".into(), index });
     }
     let mut v = vec![DVec3::ZERO; n + 2];
     v[1] = data[0];
@@ -46,10 +39,7 @@ pub fn natural_cubic_spline(data: &[DVec3]) -> Result<CompositeCurve> {
             if r == m - 1 {
                 rhs -= v[n];
             }
-            let (sub, sup) = (
-                if r > 0 { 1.0 } else { 0.0 },
-                if r + 1 < m { 1.0 } else { 0.0 },
-            );
+            let (sub, sup) = (if r > 0 { 1.0 } else { 0.0 }, if r + 1 < m { 1.0 } else { 0.0 });
             let denom = 4.0 - sub * if r > 0 { c[r - 1] } else { 0.0 };
             c[r] = sup / denom;
             d[r] = (rhs - sub * if r > 0 { d[r - 1] } else { DVec3::ZERO }) / denom;

@@ -1,0 +1,84 @@
+//! Argument parsing and dispatch.
+
+mod eval;
+
+use std::ffi::OsString;
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+/// Why the tool stopped without a result: help text to print, or an error.
+pub enum Failure {
+    Help(String),
+    Error(String),
+}
+
+impl<E: std::fmt::Display> From<E> for Failure {
+    fn from(e: E) -> Self {
+        Failure::Error(e.to_string())
+    }
+}
+
+#[derive(Parser)]
+#[command(
+    name = "ratbez",
+    version,
+    about = "Variational design of rational Bézier curves: evaluate documents, compute fairing energies, fair weights.",
+    long_about = "Variational design of rational Bézier curves.\n\n\
+        Every command reads a ratbez document (JSON, version 1; see README.md) and prints one JSON object on \
+        stdout. Errors go to stderr, naming the element that is wrong, with exit code 1."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Evaluate every segment of every curve at local parameters t in [0, 1]: point, derivatives d1..d3
+    /// (with respect to the segment's parameter u on its interval), curvature and torsion.
+    Eval {
+        /// The document.
+        file: PathBuf,
+        /// Comma-separated local parameters, e.g. 0,0.25,0.5,1.
+        #[arg(long = "at", value_name = "T1,T2,...", allow_hyphen_values = true)]
+        at: String,
+    },
+}
+
+/// Run the tool on `args` (including the program name); returns what to print on stdout.
+pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<String, Failure> {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            return match e.kind() {
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => Err(Failure::Help(e.to_string())),
+                _ => Err(Failure::Error(e.to_string().trim_start_matches("error: ").trim_end().to_string())),
+            };
+        }
+    };
+    match cli.command {
+        Command::Eval { file, at } => eval::run(&file, &at),
+    }
+}
+
+/// Serialise a report as pretty JSON with a final newline.
+pub(crate) fn to_json<T: serde::Serialize>(v: &T) -> String {
+    let mut s = serde_json::to_string_pretty(v).expect("reports always serialise");
+    s.push('\n');
+    s
+}
+
+/// Parse a comma-separated list of finite numbers; `flag` names the option in errors.
+pub(crate) fn parse_list(text: &str, flag: &str) -> Result<Vec<f64>, Failure> {
+    text.split(',')
+        .map(|s| {
+            let s = s.trim();
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| Failure::Error(format!("{flag}: '{s}' is not a finite number")))
+        })
+        .collect()
+}

@@ -1,0 +1,200 @@
+//! The `ratbez` binary: every asset evaluates; malformed input gives exit 1 and a message naming the problem.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const COMMANDS: &[&str] = &["eval"];
+
+fn ratbez(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ratbez")).args(args).output().expect("runs")
+}
+
+fn assets() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    v.sort();
+    assert!(v.len() >= 6);
+    v
+}
+
+fn scratch(name: &str, contents: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ratbez-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, contents).unwrap();
+    p
+}
+
+#[test]
+fn eval_every_asset() {
+    for a in assets() {
+        let out = ratbez(&["eval", a.to_str().unwrap(), "--at", "0,0.25,0.5,1"]);
+        assert!(out.status.success(), "{}: {}", a.display(), String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&a).unwrap()).unwrap();
+        let curves = v["curves"].as_array().unwrap();
+        assert_eq!(curves.len(), doc["curves"].as_array().unwrap().len());
+        for (c, dc) in curves.iter().zip(doc["curves"].as_array().unwrap()) {
+            assert_eq!(c["name"], dc["name"]);
+            let segs = c["segments"].as_array().unwrap();
+            assert_eq!(segs.len(), dc["segments"].as_array().unwrap().len());
+            for (s, ds) in segs.iter().zip(dc["segments"].as_array().unwrap()) {
+                let samples = s["samples"].as_array().unwrap();
+                assert_eq!(samples.len(), 4);
+                // X(0) and X(1) are the end control points.
+                let pts = ds["points"].as_array().unwrap();
+                let first = &pts[0];
+                let last = &pts[pts.len() - 1];
+                for (k, want) in [(0, first), (3, last)] {
+                    for i in 0..2 {
+                        let got = samples[k]["point"][i].as_f64().unwrap();
+                        assert!((got - want[i].as_f64().unwrap()).abs() < 1e-12);
+                    }
+                }
+                for smp in samples {
+                    assert!(smp["curvature"].as_f64().unwrap() >= 0.0);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn eval_values_of_the_degree_four_example() {
+    // X'(0) = n(b1 − b0) = (0,4,4.8); X''(0) at unit weights from the thesis polynomial: (0,0,−19.2).
+    let a = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/fig14-degree4.json");
+    let out = ratbez(&["eval", a.to_str().unwrap(), "--at", "0"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = &v["curves"][0]["segments"][0]["samples"][0];
+    let d1: Vec<f64> = s["d1"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let d2: Vec<f64> = s["d2"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert!((d1[1] - 4.0).abs() < 1e-12 && (d1[2] - 4.8).abs() < 1e-12);
+    assert!(d2[1].abs() < 1e-12 && (d2[2] + 19.2).abs() < 1e-12);
+    // κ = ‖X'×X''‖/‖X'‖³ = 4·19.2/‖(4,4.8)‖³.
+    let k = 4.0 * 19.2 / (16.0f64 + 4.8 * 4.8).powf(1.5);
+    assert!((s["curvature"].as_f64().unwrap() - k).abs() < 1e-12);
+    // Planar curve: torsion 0.
+    assert!(s["torsion"].as_f64().unwrap().abs() < 1e-12);
+}
+
+#[test]
+fn derivatives_are_with_respect_to_the_interval_parameter() {
+    let doc = r#"{ "ratbez": 1, "curves": [ { "name": "c", "segments": [
+        { "points": [[0,0],[1,0]], "weights": [1,1], "interval": [0, 2] } ] } ] }"#;
+    let p = scratch("interval.json", doc);
+    let out = ratbez(&["eval", p.to_str().unwrap(), "--at", "0.5"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = &v["curves"][0]["segments"][0]["samples"][0];
+    assert_eq!(s["d1"][0].as_f64().unwrap(), 0.5);
+    assert!(s["torsion"].is_null(), "straight line: torsion undefined");
+    assert_eq!(s["curvature"].as_f64().unwrap(), 0.0);
+}
+
+fn expect_error(args: &[&str], needle: &str) {
+    let out = ratbez(args);
+    assert_eq!(out.status.code(), Some(1), "{args:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(needle), "{args:?}: stderr {err:?} should mention {needle:?}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn malformed_files_fail_cleanly() {
+    let cases = [
+        ("syntax.json", "{ \"ratbez\": 1, \"curves\": [", "EOF"),
+        ("unknown.json", r#"{ "ratbez": 1, "curves": [], "colour": 3 }"#, "unknown field `colour`"),
+        (
+            "unknown-seg.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,0],[1,1]], "weights": [1,1], "knots": [0] } ] } ] }"#,
+            "unknown field `knots`",
+        ),
+        ("version.json", r#"{ "ratbez": 2, "curves": [] }"#, "version 2"),
+        (
+            "zero-weight.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,0],[1,1],[2,0]], "weights": [1,0,1] } ] } ] }"#,
+            "curves[0] \"a\".segments[0]: weight 1 is 0",
+        ),
+        (
+            "negative-weight.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,0],[1,1],[2,0]], "weights": [1,-2,1] } ] } ] }"#,
+            "weight 1 is -2",
+        ),
+        (
+            "lengths.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,0],[1,1],[2,0]], "weights": [1,1] } ] } ] }"#,
+            "3 control points but 2 weights",
+        ),
+        (
+            "coords.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,0],[1]], "weights": [1,1] } ] } ] }"#,
+            "points[1]: a point has 2 or 3 coordinates",
+        ),
+        (
+            "degree0.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,0]], "weights": [1] } ] } ] }"#,
+            "degree must be at least 1",
+        ),
+        (
+            "huge.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,1e999],[1,1]], "weights": [1,1] } ] } ] }"#,
+            "number out of range",
+        ),
+        (
+            "gap.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,0],[1,1]], "weights": [1,1] }, { "points": [[2,0],[3,1]], "weights": [1,1] } ] } ] }"#,
+            "segments[1]: first point",
+        ),
+        (
+            "open-closed.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "a", "closed": true, "segments": [ { "points": [[0,0],[1,1],[2,0]], "weights": [1,1,1] } ] } ] }"#,
+            "closed, but the last point",
+        ),
+        (
+            "interval.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,0],[1,1]], "weights": [1,1], "interval": [1, 1] } ] } ] }"#,
+            "interval [1, 1]",
+        ),
+        (
+            "criterion.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,0],[1,1]], "weights": [1,1] } ], "fairing": { "criterion": "smooth" } } ] }"#,
+            "unknown variant `smooth`",
+        ),
+        ("not-object.json", "[1, 2, 3]", "a document is a JSON object"),
+        ("empty.json", "", "EOF"),
+    ];
+    for (name, text, needle) in cases {
+        let p = scratch(name, text);
+        expect_error(&["eval", p.to_str().unwrap(), "--at", "0.5"], needle);
+    }
+}
+
+#[test]
+fn bad_arguments_fail_cleanly() {
+    let a = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/fig14-degree4.json");
+    let a = a.to_str().unwrap();
+    expect_error(&["eval", a, "--at", "1.5"], "outside [0, 1]");
+    expect_error(&["eval", a, "--at", "0.2,x"], "'x' is not a finite number");
+    expect_error(&["eval", a, "--at", "nan"], "'nan' is not a finite number");
+    expect_error(&["eval", a], "--at");
+    expect_error(&["eval", "/no/such/file.json", "--at", "0"], "/no/such/file.json");
+    expect_error(&["frobnicate"], "frobnicate");
+    expect_error(&[], "Usage");
+}
+
+#[test]
+fn help_documents_every_command() {
+    let out = ratbez(&["--help"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    for cmd in COMMANDS {
+        assert!(text.contains(cmd), "{text}");
+        let sub = ratbez(&[cmd, "--help"]);
+        assert!(sub.status.success());
+        assert!(String::from_utf8_lossy(&sub.stdout).contains("Usage: ratbez"));
+    }
+}
