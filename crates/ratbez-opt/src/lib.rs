@@ -1,1 +1,24 @@
-pub fn placeholder() {}
+//! # ratbez-opt
+//!
+//! Fairing by weights: the control points stay where the designer put them, the weights move. Criteria are
+//! exact functions of the free weights ([`criterion::Criterion`]) with gradients and Hessians from
+//! second-order forward differentiation ([`jet`]); closed forms where the thesis has them
+//! ([`curve::fair_bending`]); the solver is a trust-region Newton method in log-weights run by argmin
+//! ([`solve`]). [`fair`] ties them to the document's `fairing` settings.
+//!
+//! Segments are faired independently: G1 continuity at a junction depends only on the control points, so
+//! it survives any weights; C1 (equal derivative vectors) generally does not, since the end derivative
+//! X'(u0) = (n/h)(ω1/ω0)(b1 − b0) changes with the weights — except for `bending`, whose chain form keeps
+//! a C1 polygon C1.
+
+pub mod basis;
+pub mod criterion;
+pub mod curve;
+pub mod error;
+pub mod fair;
+pub mod jet;
+pub mod solve;
+
+pub use error::{OptError, Result};
+pub use fair::{energy_curve, fair_curve, fair_segment, refair_segment, SegmentReport};
+pub use solve::{minimise, minimise_from, Solution, SolveOptions};

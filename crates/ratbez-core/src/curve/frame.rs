@@ -96,3 +96,18 @@ pub fn plane_normal(points: &[DVec3], tol: f64) -> Option<DVec3> {
         None
     }
 }
+
+/// Whether all `points` lie on one line (or coincide), within `tol` relative to their extent.
+pub fn collinear(points: &[DVec3], tol: f64) -> bool {
+    let Some(&p0) = points.first() else { return true };
+    let Some(far) = points.iter().copied().max_by(|a, b| a.distance_squared(p0).total_cmp(&b.distance_squared(p0)))
+    else {
+        return true;
+    };
+    let extent = far.distance(p0);
+    if extent == 0.0 {
+        return true;
+    }
+    let axis = (far - p0) / extent;
+    points.iter().all(|p| (*p - p0).cross(axis).length() <= tol * extent)
+}

@@ -9,7 +9,7 @@ mod reparam;
 mod segment;
 
 pub use composite::CompositeCurve;
-pub use frame::{plane_normal, Frame};
+pub use frame::{collinear, plane_normal, Frame};
 pub use joints::{Joint, JointTolerances};
 pub use ops::Aabb;
 pub use reparam::Reparametrisation;

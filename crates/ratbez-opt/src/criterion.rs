@@ -1,0 +1,96 @@
+//! The [`Criterion`] trait: a fairing criterion as a function of the free weights with exact derivatives.
+
+use nalgebra::{DMatrix, DVector};
+
+/// A criterion F(x) of the free weights x (the weights themselves, not their logarithms; the solver works in
+/// log-weights on top of this).
+pub trait Criterion {
+    /// Number of free weights.
+    fn dim(&self) -> usize;
+    /// The free weights at the start (the document's weights in the criterion's normal form).
+    fn start(&self) -> Vec<f64>;
+    /// F(x); +∞ where x gives a non-positive weight (an eliminated weight can become one).
+    fn value(&self, x: &[f64]) -> f64;
+    /// F(x), ∇F(x), ∇²F(x), exact.
+    fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>);
+    /// All weights of the segment (in normal form) for free weights x.
+    fn weights(&self, x: &[f64]) -> Vec<f64>;
+}
+
+/// Most free weights the exact-derivative evaluator handles (jets are monomorphised per count).
+pub const MAX_FREE: usize = 16;
+
+/// Run `$body` with a const `N` equal to the runtime `$n` (1 ≤ n ≤ MAX_FREE).
+#[macro_export]
+#[doc(hidden)]
+macro_rules! with_dim {
+    ($n:expr, $N:ident => $body:expr) => {
+        match $n {
+            1 => {
+                const $N: usize = 1;
+                $body
+            }
+            2 => {
+                const $N: usize = 2;
+                $body
+            }
+            3 => {
+                const $N: usize = 3;
+                $body
+            }
+            4 => {
+                const $N: usize = 4;
+                $body
+            }
+            5 => {
+                const $N: usize = 5;
+                $body
+            }
+            6 => {
+                const $N: usize = 6;
+                $body
+            }
+            7 => {
+                const $N: usize = 7;
+                $body
+            }
+            8 => {
+                const $N: usize = 8;
+                $body
+            }
+            9 => {
+                const $N: usize = 9;
+                $body
+            }
+            10 => {
+                const $N: usize = 10;
+                $body
+            }
+            11 => {
+                const $N: usize = 11;
+                $body
+            }
+            12 => {
+                const $N: usize = 12;
+                $body
+            }
+            13 => {
+                const $N: usize = 13;
+                $body
+            }
+            14 => {
+                const $N: usize = 14;
+                $body
+            }
+            15 => {
+                const $N: usize = 15;
+                $body
+            }
+            16 => {
+                const $N: usize = 16;
+                $body
+            }
+            n => panic!("with_dim: {n} free variables (constructors reject more than MAX_FREE)"),
+        }
+    };
+}

@@ -1,0 +1,111 @@
+//! The local bending energy κ²‖X'‖ at segment ends (thesis ch. 2) and its closed-form minimum for composite
+//! cubic curves (Prop. 2.5).
+//!
+//! Derivation (Prop. 2.3, redone). On [u0, u1], h = u1 − u0, from (3.2) at t = 0:
+//!   X'(u0) = (n/h)(ω1/ω0)(b1 − b0),
+//!   X''(u0) = (n/(h²ω0²))[2(ω0ω1 − nω1²)(b1 − b0) + (n−1)ω0ω2(b2 − b0)],
+//! so X'×X'' = (n²(n−1)/h³)(ω1ω2/ω0²)(b1 − b0)×(b2 − b0) and
+//!   κ²‖X'‖(u0) = ‖X'×X''‖²/‖X'‖⁵ = ((n−1)²/(n h)) · D⁺ · ω2²ω0/ω1³,  D⁺ = ‖(b1−b0)×(b2−b0)‖²/‖b1−b0‖⁵,
+//! and by reversal κ²‖X'‖(u1) = ((n−1)²/(n h)) · D⁻ · ω_{n−2}²ω_n/ω_{n−1}³ with
+//! D⁻ = ‖(b_{n−1}−b_n)×(b_{n−2}−b_n)‖²/‖b_{n−1}−b_n‖⁵. (The thesis' proof of Prop. 2.4 prints ω_{n(i+1)}²
+//! and D⁺_{i+1} in the second term; the derivation gives ω_{n(i+1)} to the first power and D⁻_{i+1}, as in
+//! (2.3) itself.)
+//!
+//! Cubic case (2.4)-(2.8). Unconstrained, ∂/∂ω_{3i} of (2.4) is a sum of positive terms, so there is no
+//! interior minimum (the infimum is the control polygon, zero energy). Under (2.6), ω_{3i+1} = ω_{3i} and
+//! ω_{3i+2} = ω_{3i+3}, the two end energies of segment i become (4/(3h_i))(D⁺_i α_i + D⁻_{i+1}/α_i) with
+//! α_i = ω_{3i+3}²/ω_{3i}². Each term is strictly convex in α_i > 0 with minimum at α_i = √(D⁻_{i+1}/D⁺_i),
+//! where both ends carry the same energy (Remark 2.6b) and the segment's energy is (8/(3h_i))√(D⁺_i D⁻_{i+1}).
+//! Hence ω_{3i+3}/ω_{3i} = (D⁻_{i+1}/D⁺_i)^{1/4}, which is Prop. 2.5's formula.
+//!
+//! Weights are reported in chain form: ω_0 = 1, segment i gets (c_i, c_i, c_{i+1}, c_{i+1}) with
+//! c_{i+1} = c_i (D⁻/D⁺)^{1/4}. Junction weights are shared, so a C1 polynomial polygon stays C1
+//! (X'(u_i^±) keep their polynomial values because ω_{3i±1} = ω_{3i}). On a closed curve the chain does not
+//! in general close up (c_p ≠ c_0): each segment's shape is unaffected (weights of one segment are defined up
+//! to a common factor), but C1 at the seam is then lost while G1 stays.
+
+use ratbez_core::curve::{CompositeCurve, RationalBezier};
+use ratbez_core::DVec3;
+
+use crate::error::{OptError, Result};
+
+/// The result for one cubic segment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BendingSegment {
+    /// Sum of the two end energies with the document's weights.
+    pub before: f64,
+    /// The same with the optimal weights.
+    pub after: f64,
+    /// Optimal weights in chain form (c, c, d, d).
+    pub weights: [f64; 4],
+    /// End energies [at u_i, at u_{i+1}] after fairing (equal, Remark 2.6b).
+    pub ends_after: [f64; 2],
+}
+
+/// D = ‖(p1 − p0)×(p2 − p0)‖² / ‖p1 − p0‖⁵, with a typed error for coincident or collinear points.
+fn end_coefficient(p0: DVec3, p1: DVec3, p2: DVec3, end: &str, what: &str) -> Result<f64> {
+    let e = p1 - p0;
+    let f = p2 - p0;
+    let scale = e.length().max(f.length()).max(p0.length()).max(1e-300);
+    if e.length() <= 1e-12 * scale {
+        return Err(OptError::DegeneratePolygon {
+            what: what.into(),
+            reason: format!("the first two control points at the {end} coincide: the tangent there is undefined"),
+        });
+    }
+    let c = e.cross(f);
+    if c.length() <= 1e-12 * e.length() * f.length().max(1e-300) {
+        return Err(OptError::DegeneratePolygon {
+            what: what.into(),
+            reason: format!(
+                "the first three control points at the {end} are collinear: the bending energy there is zero for \
+                 every weight, so Prop. 2.5 has no positive optimum"
+            ),
+        });
+    }
+    Ok(c.length_squared() / e.length().powi(5))
+}
+
+/// [κ²‖X'‖(u0), κ²‖X'‖(u1)] by Prop. 2.3 for a segment of degree n ≥ 2 and any positive weights.
+pub fn bending_energy_at_ends(seg: &RationalBezier, what: &str) -> Result<[f64; 2]> {
+    let n = seg.degree();
+    if n < 2 {
+        return Err(OptError::DegreeTooLow {
+            what: what.into(), reason: "the bending energy needs degree ≥ 2".into()
+        });
+    }
+    let b = seg.points();
+    let w = seg.weights();
+    let d_plus = end_coefficient(b[0], b[1], b[2], "start", what)?;
+    let d_minus = end_coefficient(b[n], b[n - 1], b[n - 2], "end", what)?;
+    let k = ((n - 1) * (n - 1)) as f64 / (n as f64 * seg.span());
+    Ok([k * d_plus * w[2] * w[2] * w[0] / w[1].powi(3), k * d_minus * w[n - 2] * w[n - 2] * w[n] / w[n - 1].powi(3)])
+}
+
+/// Prop. 2.5 for every segment of a composite cubic curve.
+pub fn fair_bending(curve: &CompositeCurve, what: &str) -> Result<Vec<BendingSegment>> {
+    let mut c = 1.0;
+    let mut out = Vec::with_capacity(curve.segments().len());
+    for (i, seg) in curve.segments().iter().enumerate() {
+        let what = format!("{what}.segments[{i}]");
+        if seg.degree() != 3 {
+            return Err(OptError::DegreeTooLow {
+                what,
+                reason: format!(
+                    "\"bending\" has its closed form for cubic segments; this one has degree {}",
+                    seg.degree()
+                ),
+            });
+        }
+        let b = seg.points();
+        let d_plus = end_coefficient(b[0], b[1], b[2], "start", &what)?;
+        let d_minus = end_coefficient(b[3], b[2], b[1], "end", &what)?;
+        let before = bending_energy_at_ends(seg, &what)?.iter().sum();
+        let r = (d_minus / d_plus).powf(0.25);
+        let d = c * r;
+        let e = 4.0 / (3.0 * seg.span()) * (d_plus * d_minus).sqrt();
+        out.push(BendingSegment { before, after: 2.0 * e, weights: [c, c, d, d], ends_after: [e, e] });
+        c = d;
+    }
+    Ok(out)
+}

@@ -1,0 +1,8 @@
+//! Curve criteria: the closed-form bending optimum of chapter 2 and the stiffness / integral criteria of
+//! chapter 3 (and beyond) as functions of a segment's free weights.
+
+mod bending;
+mod segment_criterion;
+
+pub use bending::{bending_energy_at_ends, fair_bending, BendingSegment};
+pub use segment_criterion::{Density, SegmentCriterion};

@@ -1,0 +1,413 @@
+//! [`SegmentCriterion`]: the stiffness criterion of chapter 3 at the ends (3.5) or at two parameters (3.7),
+//! and the integral criteria, as exact functions of one segment's free weights.
+//!
+//! Every criterion here is Σ_nodes c_node · density(X at the node), with density
+//! - stiffness: α‖X''‖² + β‖X'''‖² (derivatives with respect to the segment's parameter u, as in (3.5));
+//! - bending: κ²‖X'‖ = ‖X'×X''‖²/‖X'‖⁵ (so Σ c·density with quadrature weights c is ∫ κ² ds).
+//!
+//! The derivatives come from the recurrence (3.2), X^(d) = (p^(d) − Σ_{k<d} C(d,k) X^(k) w^(d−k)) / w, with
+//! p^(k) = Σ_i ω_i b_i B_i^(n)(k)(t), w^(k) = Σ_i ω_i B_i^(n)(k)(t) linear in the weights. Evaluated on
+//! [`Jet`]s seeded with the free weights it gives F, ∇F and ∇²F exactly. With ω_0 = 1 (standard form) the
+//! end values are polynomials in the weights, which is the thesis' Prop. 3.4; for instance for the degree-4
+//! example X''(0) = (0,−32,−38.4)ω1² + (0,8,9.6)ω1 + (0,24,9.6)ω2 (tested).
+//!
+//! Normal forms (which weights are free):
+//! - ends: the segment is put in standard form (Prop. 3.2: ω_0 = ω_n = 1); the free weights are ω_1 … ω_{n−1}
+//!   minus `fixed`. The reparametrisation family ω_i → cρ^iω_i has two degrees of freedom and the two fixed
+//!   end weights remove exactly them.
+//! - two parameters a < b: the segment is put in two-point form (Prop. 3.6: w(a) = w(b) = 1). The conditions
+//!   Σ ω_i B_i(a) = 1, Σ ω_i B_i(b) = 1 are linear, so two weights ω_ia, ω_ib (by default those whose
+//!   abscissae i/n are closest to a and b, remark after Prop. 3.7) are affine functions of the others, found
+//!   by Cramer's rule; the 2×2 determinant B_ia(a)B_ib(b) − B_ib(a)B_ia(b) is > 0 for ia < ib and a < b by
+//!   the total positivity of the Bernstein basis. With w(a) = w(b) = 1 the values at a and b are again
+//!   polynomials in the weights (Prop. 3.7). Eliminated weights are not sign-constrained by the
+//!   parametrisation, so the value is +∞ where one becomes ≤ 0 and the solver treats that as infeasible.
+//! - integrals: standard form, composite Gauss–Legendre on fixed nodes chosen so that the quadrature of the
+//!   starting curve agrees with one of twice as many panels to 1e-11 relative (then re-checked at the
+//!   result by [`SegmentCriterion::quadrature_error`]).
+//!
+//! `fixed` weights keep their value *in the normal form*.
+
+use nalgebra::{DMatrix, DVector};
+use ratbez_core::bernstein::bernstein_all;
+use ratbez_core::curve::{collinear, RationalBezier};
+use ratbez_core::gauss;
+
+use crate::basis::basis_derivatives;
+use crate::criterion::{Criterion, MAX_FREE};
+use crate::error::{OptError, Result};
+use crate::jet::{Jet, Real, V3};
+use crate::with_dim;
+
+/// What is evaluated at each node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Density {
+    /// α‖X''‖² + β‖X'''‖².
+    Stiffness { alpha: f64, beta: f64 },
+    /// κ²‖X'‖.
+    Bending,
+}
+
+#[derive(Debug, Clone)]
+struct Node {
+    coef: f64,
+    table: [Vec<f64>; 4],
+}
+
+#[derive(Debug, Clone)]
+struct Elimination {
+    ia: usize,
+    ib: usize,
+    ba: Vec<f64>,
+    bb: Vec<f64>,
+    det: f64,
+}
+
+/// A criterion on one segment; see the module documentation.
+#[derive(Debug, Clone)]
+pub struct SegmentCriterion {
+    what: String,
+    points: Vec<[f64; 3]>,
+    span: f64,
+    density: Density,
+    nodes: Vec<Node>,
+    base: Vec<f64>,
+    free: Vec<usize>,
+    elim: Option<Elimination>,
+    panels: usize,
+}
+
+/// Points per Gauss–Legendre panel of the integral criteria.
+const GL_POINTS: usize = 8;
+
+impl SegmentCriterion {
+    /// (3.5): a0(α‖X''(u0)‖² + β‖X'''(u0)‖²) + a1(α‖X''(u1)‖² + β‖X'''(u1)‖²) on the standard form.
+    pub fn stiffness_at_ends(
+        seg: &RationalBezier,
+        [alpha, beta]: [f64; 2],
+        [a0, a1]: [f64; 2],
+        fixed: &[usize],
+        what: &str,
+    ) -> Result<Self> {
+        check_stiffness(alpha, beta, what)?;
+        check_coefficients(a0, a1, what)?;
+        let (normal, _) = seg.standard_form();
+        let n = normal.degree();
+        let span = normal.span();
+        let nodes = vec![node(n, 0.0, span, a0), node(n, 1.0, span, a1)];
+        Self::build(what, &normal, Density::Stiffness { alpha, beta }, nodes, fixed, None, 0)
+    }
+
+    /// (3.7): the same functional at local parameters a < b, on the two-point form w(a) = w(b) = 1.
+    /// `eliminate` overrides the two weights solved from the normalisation conditions.
+    #[allow(clippy::too_many_arguments)]
+    pub fn stiffness_at_params(
+        seg: &RationalBezier,
+        [alpha, beta]: [f64; 2],
+        [a0, a1]: [f64; 2],
+        [a, b]: [f64; 2],
+        fixed: &[usize],
+        eliminate: Option<[usize; 2]>,
+        what: &str,
+    ) -> Result<Self> {
+        check_stiffness(alpha, beta, what)?;
+        check_coefficients(a0, a1, what)?;
+        if !(a > 0.0 && a < b && b < 1.0) {
+            return Err(OptError::BadSettings {
+                what: what.into(),
+                reason: format!("needs 0 < a < b < 1, got [{a}, {b}]"),
+            });
+        }
+        let (normal, _) = seg.two_point_form(a, b)?;
+        let n = normal.degree();
+        let [ia, ib] = match eliminate {
+            Some(e) => e,
+            None => closest_abscissae(n, a, b, fixed).ok_or_else(|| OptError::NoFreeWeights { what: what.into() })?,
+        };
+        let (ia, ib) = (ia.min(ib), ia.max(ib));
+        if ia == ib || ib > n || fixed.contains(&ia) || fixed.contains(&ib) {
+            return Err(OptError::BadSettings {
+                what: what.into(),
+                reason: format!("cannot eliminate weights {ia} and {ib} (distinct, not fixed, ≤ {n})"),
+            });
+        }
+        let ba = bernstein_all(n, a);
+        let bb = bernstein_all(n, b);
+        let det = ba[ia] * bb[ib] - ba[ib] * bb[ia];
+        let elim = Elimination { ia, ib, ba, bb, det };
+        let span = normal.span();
+        let nodes = vec![node(n, a, span, a0), node(n, b, span, a1)];
+        Self::build(what, &normal, Density::Stiffness { alpha, beta }, nodes, fixed, Some(elim), 0)
+    }
+
+    /// ∫_{u0}^{u1} α‖X''‖² + β‖X'''‖² du on the standard form.
+    pub fn stiffness_integral(
+        seg: &RationalBezier,
+        [alpha, beta]: [f64; 2],
+        fixed: &[usize],
+        what: &str,
+    ) -> Result<Self> {
+        check_stiffness(alpha, beta, what)?;
+        Self::integral(seg, Density::Stiffness { alpha, beta }, fixed, what)
+    }
+
+    /// ∫ κ² ds on the standard form.
+    pub fn bending_integral(seg: &RationalBezier, fixed: &[usize], what: &str) -> Result<Self> {
+        if collinear(seg.points(), 1e-12) {
+            return Err(OptError::DegeneratePolygon {
+                what: what.into(),
+                reason: "the control points are collinear: κ = 0 for every choice of weights".into(),
+            });
+        }
+        Self::integral(seg, Density::Bending, fixed, what)
+    }
+
+    fn integral(seg: &RationalBezier, density: Density, fixed: &[usize], what: &str) -> Result<Self> {
+        let (normal, _) = seg.standard_form();
+        let n = normal.degree();
+        let span = normal.span();
+        let mut panels = 1;
+        let mut c = Self::build(what, &normal, density, panel_nodes(n, span, panels), fixed, None, panels)?;
+        let x0 = c.start();
+        let mut v = c.value(&x0);
+        loop {
+            let finer = c.with_panels(2 * panels);
+            let vf = finer.value(&x0);
+            let done = (vf - v).abs() <= 1e-11 * vf.abs().max(1e-300) || panels >= 512;
+            c = finer;
+            panels *= 2;
+            if done {
+                break;
+            }
+            v = vf;
+        }
+        Ok(c)
+    }
+
+    /// The same criterion on `panels` quadrature panels.
+    fn with_panels(&self, panels: usize) -> Self {
+        let n = self.points.len() - 1;
+        SegmentCriterion { nodes: panel_nodes(n, self.span, panels), panels, ..self.clone() }
+    }
+
+    /// For integral criteria: the relative difference between the current rule and one with twice the
+    /// panels at free weights x (an estimate of the quadrature error); 0 for point criteria.
+    pub fn quadrature_error(&self, x: &[f64]) -> f64 {
+        if self.panels == 0 {
+            return 0.0;
+        }
+        let v = self.value(x);
+        let vf = self.with_panels(2 * self.panels).value(x);
+        (vf - v).abs() / vf.abs().max(1e-300)
+    }
+
+    /// Refine the quadrature until it is accurate to 1e-11 relative at free weights x.
+    pub fn refine_quadrature(&mut self, x: &[f64]) {
+        while self.panels > 0 && self.panels < 512 && self.quadrature_error(x) > 1e-11 {
+            *self = self.with_panels(2 * self.panels);
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn build(
+        what: &str,
+        normal: &RationalBezier,
+        density: Density,
+        nodes: Vec<Node>,
+        fixed: &[usize],
+        elim: Option<Elimination>,
+        panels: usize,
+    ) -> Result<Self> {
+        let n = normal.degree();
+        if n < 2 {
+            return Err(OptError::DegreeTooLow {
+                what: what.into(),
+                reason: format!("degree {n}: the criterion needs degree ≥ 2 (a weight it can move)"),
+            });
+        }
+        if let Some(&k) = fixed.iter().find(|&&k| k > n) {
+            return Err(OptError::BadSettings {
+                what: what.into(),
+                reason: format!("fixed weight {k} does not exist (degree {n})"),
+            });
+        }
+        let free: Vec<usize> = match &elim {
+            None => (1..n).filter(|i| !fixed.contains(i)).collect(),
+            Some(e) => (0..=n).filter(|i| !fixed.contains(i) && *i != e.ia && *i != e.ib).collect(),
+        };
+        if free.is_empty() {
+            return Err(OptError::NoFreeWeights { what: what.into() });
+        }
+        if free.len() > MAX_FREE {
+            return Err(OptError::TooManyFreeWeights { what: what.into(), count: free.len(), max: MAX_FREE });
+        }
+        Ok(SegmentCriterion {
+            what: what.into(),
+            points: normal.points().iter().map(|p| p.to_array()).collect(),
+            span: normal.span(),
+            density,
+            nodes,
+            base: normal.weights().to_vec(),
+            free,
+            elim,
+            panels,
+        })
+    }
+
+    /// The element this criterion belongs to (for messages).
+    pub fn what(&self) -> &str {
+        &self.what
+    }
+    /// Indices of the free weights.
+    pub fn free_indices(&self) -> &[usize] {
+        &self.free
+    }
+    /// Indices of the weights eliminated by the two-point normalisation.
+    pub fn eliminated(&self) -> Option<[usize; 2]> {
+        self.elim.as_ref().map(|e| [e.ia, e.ib])
+    }
+    /// The density evaluated at each node.
+    pub fn density(&self) -> Density {
+        self.density
+    }
+
+    /// All weights from the free ones, generic over the scalar.
+    fn full<T: Real>(&self, x: &[T]) -> Vec<T> {
+        let mut w: Vec<T> = self.base.iter().map(|v| T::cst(*v)).collect();
+        for (k, &i) in self.free.iter().enumerate() {
+            w[i] = x[k];
+        }
+        if let Some(e) = &self.elim {
+            let (mut ra, mut rb) = (T::cst(1.0), T::cst(1.0));
+            for (j, wj) in w.iter().enumerate() {
+                if j != e.ia && j != e.ib {
+                    ra = ra - *wj * e.ba[j];
+                    rb = rb - *wj * e.bb[j];
+                }
+            }
+            let inv = 1.0 / e.det;
+            w[e.ia] = (ra * e.bb[e.ib] - rb * e.ba[e.ib]) * inv;
+            w[e.ib] = (rb * e.ba[e.ia] - ra * e.bb[e.ia]) * inv;
+        }
+        w
+    }
+
+    /// The density at one node, from the recurrence (3.2).
+    fn density_at<T: Real>(&self, node: &Node, w: &[T]) -> T {
+        let mut p = [V3::<T>::zero(); 4];
+        let mut wk = [T::cst(0.0); 4];
+        let top = match self.density {
+            Density::Stiffness { beta, .. } if beta == 0.0 => 2,
+            Density::Stiffness { .. } => 3,
+            Density::Bending => 2,
+        };
+        for k in 0..=top {
+            for (i, (&c, wi)) in node.table[k].iter().zip(w).enumerate() {
+                if c != 0.0 {
+                    let cw = *wi * c;
+                    wk[k] = wk[k] + cw;
+                    p[k] = p[k].add(V3::from_point(self.points[i], cw));
+                }
+            }
+        }
+        let inv = T::cst(1.0) / wk[0];
+        let x0 = p[0].scale(inv);
+        let x1 = p[1].sub(x0.scale(wk[1])).scale(inv);
+        let x2 = p[2].sub(x1.scale(wk[1] * 2.0)).sub(x0.scale(wk[2])).scale(inv);
+        match self.density {
+            Density::Stiffness { alpha, beta } => {
+                let mut v = x2.norm2() * alpha;
+                if top == 3 {
+                    let x3 = p[3].sub(x2.scale(wk[1] * 3.0)).sub(x1.scale(wk[2] * 3.0)).sub(x0.scale(wk[3])).scale(inv);
+                    v = v + x3.norm2() * beta;
+                }
+                v
+            }
+            Density::Bending => {
+                let c = x1.cross(x2).norm2();
+                let s2 = x1.norm2();
+                c / (s2 * s2 * s2.sqrt())
+            }
+        }
+    }
+
+    fn eval<T: Real>(&self, x: &[T]) -> T {
+        let w = self.full(x);
+        self.nodes.iter().fold(T::cst(0.0), |acc, node| acc + self.density_at(node, &w) * node.coef)
+    }
+
+    fn jet_derivatives<const N: usize>(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
+        let xs: Vec<Jet<N>> = (0..N).map(|k| Jet::var(x[k], k)).collect();
+        let r = self.eval(&xs);
+        (r.v, DVector::from_column_slice(&r.g), DMatrix::from_fn(N, N, |i, j| r.h[i][j]))
+    }
+}
+
+impl Criterion for SegmentCriterion {
+    fn dim(&self) -> usize {
+        self.free.len()
+    }
+    fn start(&self) -> Vec<f64> {
+        self.free.iter().map(|&i| self.base[i]).collect()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        let w = self.full(x);
+        if w.iter().any(|v| !(*v > 0.0 && v.is_finite())) {
+            return f64::INFINITY;
+        }
+        self.nodes.iter().map(|node| self.density_at(node, &w) * node.coef).sum()
+    }
+    fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
+        with_dim!(self.dim(), N => self.jet_derivatives::<N>(x))
+    }
+    fn weights(&self, x: &[f64]) -> Vec<f64> {
+        self.full(x)
+    }
+}
+
+fn node(n: usize, t: f64, span: f64, coef: f64) -> Node {
+    Node { coef, table: basis_derivatives(n, t, span) }
+}
+
+fn panel_nodes(n: usize, span: f64, panels: usize) -> Vec<Node> {
+    let (x, w) = gauss::rule(GL_POINTS);
+    let h = 1.0 / panels as f64;
+    let mut nodes = Vec::with_capacity(panels * GL_POINTS);
+    for p in 0..panels {
+        let c = (p as f64 + 0.5) * h;
+        for (xi, wi) in x.iter().zip(w) {
+            // ∫ f du = span ∫_0^1 f dt; each panel has half-width h/2.
+            nodes.push(node(n, c + 0.5 * h * xi, span, wi * 0.5 * h * span));
+        }
+    }
+    nodes
+}
+
+/// The two non-fixed indices whose abscissae i/n are closest to a and to b (distinct).
+fn closest_abscissae(n: usize, a: f64, b: f64, fixed: &[usize]) -> Option<[usize; 2]> {
+    let cand: Vec<usize> = (0..=n).filter(|i| !fixed.contains(i)).collect();
+    let dist = |i: usize, p: f64| (i as f64 / n as f64 - p).abs();
+    let ia = *cand.iter().min_by(|&&i, &&j| dist(i, a).total_cmp(&dist(j, a)).then(i.cmp(&j)))?;
+    let ib = *cand.iter().filter(|&&i| i != ia).min_by(|&&i, &&j| dist(i, b).total_cmp(&dist(j, b)).then(j.cmp(&i)))?;
+    Some([ia, ib])
+}
+
+fn check_stiffness(alpha: f64, beta: f64, what: &str) -> Result<()> {
+    if !(alpha.is_finite() && beta.is_finite() && alpha >= 0.0 && beta >= 0.0 && alpha + beta > 0.0) {
+        return Err(OptError::BadSettings {
+            what: what.into(),
+            reason: format!("needs α, β ≥ 0 with α + β > 0, got {alpha}, {beta}"),
+        });
+    }
+    Ok(())
+}
+
+fn check_coefficients(a0: f64, a1: f64, what: &str) -> Result<()> {
+    if !(a0.is_finite() && a1.is_finite() && a0 >= 0.0 && a1 >= 0.0 && a0 + a1 > 0.0) {
+        return Err(OptError::BadSettings {
+            what: what.into(),
+            reason: format!("needs a0, a1 ≥ 0 with a0 + a1 > 0, got {a0}, {a1}"),
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,366 @@
+//! The solver: a trust-region Newton method in log-weights, written as an argmin [`Solver`] so that argmin's
+//! `Executor` drives the iterations, counts evaluations and applies the iteration budget.
+//!
+//! Why log-weights. The weights must stay strictly positive, and the stiffness functional has its global
+//! minimum at zero weights (Remark 3.5c), so an unconstrained Newton step may jump towards the degenerate
+//! curve. With y = ln ω every y is a positive weight; the trust region, measured in y, bounds the factor
+//! by which one step can change a weight (e^Δ), so the iteration moves to the *local* minimum next to the
+//! start instead of leaping across. With D = diag(ω): ∇_y F = D∇F and ∇²_y F = D∇²F D + diag(D∇F); at a
+//! stationary point the last term vanishes, so ∇²_y F is positive definite exactly when ∇²F is.
+//!
+//! Each iteration: the exact trust-region subproblem min g·p + ½pᵀHp, ‖p‖ ≤ Δ (Newton step when H is
+//! positive definite and the step fits; otherwise the Moré–Sorensen characterisation p = −(H + λI)⁻¹g with
+//! λ ≥ max(0, −λ_min) and ‖p‖ = Δ, solved on the eigen-decomposition, including the hard case); the step
+//! is taken when the actual decrease is at least 10⁻⁴ of the predicted one, and Δ is shrunk (ratio < ¼) or
+//! grown (ratio > ¾ at the boundary) as usual. A step that makes an (eliminated) weight non-positive has
+//! value +∞ and is rejected like any other bad step.
+//!
+//! Convergence: ‖∇_y F‖_∞ = max_i |ω_i ∂F/∂ω_i| ≤ `gtol` · max(|F|, `ftiny`). The report's `local_minimum`
+//! is whether ∇²F (in the weights) admits a Cholesky factorisation at the result (Remark 3.5b); a saddle or a
+//! maximum is reported, never hidden, and a solve that stops on the budget is `converged: false`.
+
+use argmin::core::{Error, Executor, IterState, Problem, Solver, State, TerminationReason, TerminationStatus, KV};
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+
+use crate::criterion::Criterion;
+use crate::error::{OptError, Result};
+
+/// Solver settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolveOptions {
+    /// Iteration budget (a warm-started editor re-fair uses a small one).
+    pub max_iters: u64,
+    /// Relative gradient tolerance.
+    pub gtol: f64,
+    /// Initial trust radius in log-weights.
+    pub radius: f64,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        SolveOptions { max_iters: 100, gtol: 1e-10, radius: 1.0 }
+    }
+}
+
+/// What a solve reached.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// Free weights at the result.
+    pub x: Vec<f64>,
+    /// Value at the start and at the result.
+    pub before: f64,
+    pub after: f64,
+    /// Newton iterations taken (accepted or rejected steps).
+    pub iterations: u64,
+    /// The gradient test passed.
+    pub converged: bool,
+    /// ∇²F is positive definite at the result.
+    pub local_minimum: bool,
+    /// max_i |ω_i ∂F/∂ω_i| at the result.
+    pub gradient_norm: f64,
+    /// Why the iteration stopped.
+    pub termination: String,
+}
+
+/// Values below this count as zero in the relative gradient test.
+const FTINY: f64 = 1e-12;
+/// Relative rounding level of a criterion value.
+const NOISE: f64 = 1e-13;
+/// Weights are declared degenerate below this ratio of smallest to largest (Remark 3.5c).
+const DEGENERATE_RATIO: f64 = 1e-9;
+
+/// argmin problem: the criterion seen in log-weights.
+struct LogProblem<'a, C: Criterion> {
+    criterion: &'a C,
+}
+
+/// Evaluation at one point in log-weights.
+#[derive(Clone)]
+struct Point {
+    y: Vec<f64>,
+    f: f64,
+    /// Gradient and Hessian in log-weights.
+    gy: DVector<f64>,
+    hy: DMatrix<f64>,
+    /// Hessian in weights.
+    hw: DMatrix<f64>,
+}
+
+impl<C: Criterion> LogProblem<'_, C> {
+    fn value(&self, y: &[f64]) -> f64 {
+        let x: Vec<f64> = y.iter().map(|v| v.exp()).collect();
+        self.criterion.value(&x)
+    }
+
+    fn point(&self, y: Vec<f64>) -> Point {
+        let w: Vec<f64> = y.iter().map(|v| v.exp()).collect();
+        let (f, g, h) = self.criterion.derivatives(&w);
+        let n = w.len();
+        let gy = DVector::from_fn(n, |i, _| w[i] * g[i]);
+        let hy = DMatrix::from_fn(n, n, |i, j| w[i] * h[(i, j)] * w[j] + if i == j { gy[i] } else { 0.0 });
+        Point { y, f, gy, hy, hw: h }
+    }
+}
+
+/// The trust-region Newton solver (see the module documentation).
+struct TrustNewton {
+    radius: f64,
+    gtol: f64,
+    current: Option<Point>,
+    converged: bool,
+    degenerate: bool,
+}
+
+type St = IterState<Vec<f64>, (), (), (), (), f64>;
+
+impl<C: Criterion> Solver<LogProblem<'_, C>, St> for TrustNewton {
+    fn name(&self) -> &str {
+        "trust-region Newton in log-weights"
+    }
+
+    fn init(
+        &mut self,
+        problem: &mut Problem<LogProblem<'_, C>>,
+        mut state: St,
+    ) -> std::result::Result<(St, Option<KV>), Error> {
+        let y = state.take_param().ok_or_else(|| Error::msg("no initial weights"))?;
+        let p = problem.problem("hessian_count", |o| Ok(o.point(y)))?;
+        if !p.f.is_finite() {
+            return Err(Error::msg("the criterion is not finite at the starting weights"));
+        }
+        self.converged = self.test(&p);
+        let f = p.f;
+        let y = p.y.clone();
+        self.current = Some(p);
+        Ok((state.param(y).cost(f), None))
+    }
+
+    fn next_iter(
+        &mut self,
+        problem: &mut Problem<LogProblem<'_, C>>,
+        state: St,
+    ) -> std::result::Result<(St, Option<KV>), Error> {
+        let cur = self.current.clone().ok_or_else(|| Error::msg("solver not initialised"))?;
+        let step = trust_step(&cur.gy, &cur.hy, self.radius);
+        let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step)));
+        let y_new: Vec<f64> = cur.y.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
+        let f_new = problem.problem("cost_count", |o| Ok(o.value(&y_new)))?;
+        // Near the minimum the predicted decrease falls below the rounding level of F, and the measured
+        // ratio is noise. A step that does not measurably increase F is then taken as a full one, so
+        // Newton's method keeps driving the (exact) gradient down.
+        let noise = NOISE * cur.f.abs().max(FTINY);
+        let ratio = if !f_new.is_finite() || pred <= 0.0 {
+            -1.0
+        } else if pred <= noise && f_new - cur.f <= noise {
+            1.0
+        } else {
+            (cur.f - f_new) / pred
+        };
+        let snorm = step.norm();
+        if ratio < 0.25 {
+            self.radius = 0.25 * snorm.min(self.radius);
+        } else if ratio > 0.75 && snorm >= 0.99 * self.radius {
+            self.radius = (2.0 * self.radius).min(20.0);
+        }
+        if ratio > 1e-4 {
+            let p = problem.problem("hessian_count", |o| Ok(o.point(y_new)))?;
+            self.converged = self.test(&p);
+            let ys = &p.y;
+            let (lo, hi) = ys.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
+            self.degenerate = (lo - hi.max(0.0)).exp() < DEGENERATE_RATIO;
+            let f = p.f;
+            let y = p.y.clone();
+            self.current = Some(p);
+            return Ok((state.param(y).cost(f), None));
+        }
+        Ok((state, None))
+    }
+
+    fn terminate(&mut self, _state: &St) -> TerminationStatus {
+        if self.converged {
+            TerminationStatus::Terminated(TerminationReason::SolverConverged)
+        } else if self.degenerate {
+            TerminationStatus::Terminated(TerminationReason::SolverExit(
+                "weights drift towards zero (the degenerate minimum of Remark 3.5c)".into(),
+            ))
+        } else if self.radius < 1e-13 {
+            TerminationStatus::Terminated(TerminationReason::SolverExit("trust region collapsed".into()))
+        } else {
+            TerminationStatus::NotTerminated
+        }
+    }
+}
+
+impl TrustNewton {
+    fn test(&self, p: &Point) -> bool {
+        p.gy.amax() <= self.gtol * p.f.abs().max(FTINY)
+    }
+}
+
+/// Exact solution of min g·p + ½pᵀHp subject to ‖p‖ ≤ Δ (small dense H).
+fn trust_step(g: &DVector<f64>, h: &DMatrix<f64>, delta: f64) -> DVector<f64> {
+    if let Some(ch) = h.clone().cholesky() {
+        let p = -ch.solve(g);
+        if p.norm() <= delta {
+            return p;
+        }
+    }
+    let eig = SymmetricEigen::new(h.clone());
+    let q = &eig.eigenvectors;
+    let lam = &eig.eigenvalues;
+    let gq = q.transpose() * g;
+    let lmin = lam.min();
+    let step_norm =
+        |l: f64| -> f64 { gq.iter().zip(lam.iter()).map(|(gi, li)| (gi / (li + l)).powi(2)).sum::<f64>().sqrt() };
+    let lo0 = (-lmin).max(0.0);
+    let scale = h.amax().max(g.norm() / delta).max(1e-300);
+    let mut lo = lo0 + 1e-14 * scale;
+    // Hard case: no λ > −λ_min reaches the boundary; move along the lowest eigenvector.
+    if step_norm(lo) < delta {
+        let mut p = DVector::zeros(g.len());
+        for i in 0..g.len() {
+            let d = lam[i] + lo;
+            if (lam[i] - lmin).abs() > 1e-12 * scale {
+                p -= q.column(i) * (gq[i] / d);
+            }
+        }
+        let imin = lam.imin();
+        let tau = (delta * delta - p.norm_squared()).max(0.0).sqrt();
+        p += q.column(imin) * tau;
+        return p;
+    }
+    let mut hi = lo0 + g.norm() / delta + scale;
+    while step_norm(hi) > delta {
+        hi *= 2.0;
+    }
+    // Bisection on the monotone ‖p(λ)‖ (fine: dimensions are tiny); 100 halvings reach machine precision.
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if step_norm(mid) > delta {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo <= 1e-15 * hi {
+            break;
+        }
+    }
+    let l = hi;
+    let mut p = DVector::zeros(g.len());
+    for i in 0..g.len() {
+        p -= q.column(i) * (gq[i] / (lam[i] + l));
+    }
+    p
+}
+
+/// Minimise `criterion` from its own start.
+pub fn minimise<C: Criterion>(criterion: &C, opts: &SolveOptions) -> Result<Solution> {
+    minimise_from(criterion, &criterion.start(), opts)
+}
+
+/// Minimise `criterion` from the free weights `start` (a warm start).
+pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOptions) -> Result<Solution> {
+    let solver_err = |e: Error| OptError::Solver { what: "fairing".into(), reason: e.to_string() };
+    if start.len() != criterion.dim() || start.iter().any(|v| !(*v > 0.0 && v.is_finite())) {
+        return Err(OptError::Solver { what: "fairing".into(), reason: "start weights must be finite and > 0".into() });
+    }
+    let before = criterion.value(start);
+    let y0: Vec<f64> = start.iter().map(|v| v.ln()).collect();
+    let solver =
+        TrustNewton { radius: opts.radius, gtol: opts.gtol, current: None, converged: false, degenerate: false };
+    let res = Executor::new(LogProblem { criterion }, solver)
+        .configure(|s| s.param(y0).max_iters(opts.max_iters))
+        .timer(false)
+        .run()
+        .map_err(solver_err)?;
+    let iterations = res.state.get_iter();
+    let reason = res.state.get_termination_reason().map(|r| r.text().to_string()).unwrap_or_default();
+    let cur =
+        res.solver.current.ok_or_else(|| OptError::Solver { what: "fairing".into(), reason: "no result".into() })?;
+    let x: Vec<f64> = cur.y.iter().map(|v| v.exp()).collect();
+    let converged = res.solver.converged;
+    let local_minimum = cur.hw.clone().cholesky().is_some();
+    Ok(Solution {
+        before,
+        after: cur.f,
+        gradient_norm: cur.gy.amax(),
+        iterations,
+        converged,
+        local_minimum,
+        termination: reason,
+        x,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A convex quadratic in weights with a known minimum, and a function with a saddle.
+    struct Quad {
+        target: Vec<f64>,
+        saddle: bool,
+    }
+
+    impl Criterion for Quad {
+        fn dim(&self) -> usize {
+            self.target.len()
+        }
+        fn start(&self) -> Vec<f64> {
+            vec![1.0; self.target.len()]
+        }
+        fn value(&self, x: &[f64]) -> f64 {
+            self.derivatives(x).0
+        }
+        fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
+            let n = x.len();
+            let s = if self.saddle { -1.0 } else { 1.0 };
+            let sign = |i: usize| if i == 0 { s } else { 1.0 };
+            let f = (0..n).map(|i| sign(i) * (x[i] - self.target[i]).powi(2)).sum();
+            let g = DVector::from_fn(n, |i, _| 2.0 * sign(i) * (x[i] - self.target[i]));
+            let h = DMatrix::from_fn(n, n, |i, j| if i == j { 2.0 * sign(i) } else { 0.0 });
+            (f, g, h)
+        }
+        fn weights(&self, x: &[f64]) -> Vec<f64> {
+            x.to_vec()
+        }
+    }
+
+    #[test]
+    fn finds_the_minimum_of_a_quadratic() {
+        let q = Quad { target: vec![0.3, 2.0, 5.0], saddle: false };
+        let s = minimise(&q, &SolveOptions::default()).unwrap();
+        assert!(s.converged && s.local_minimum, "{s:?}");
+        for (a, b) in s.x.iter().zip(&q.target) {
+            assert!((a - b).abs() < 1e-8);
+        }
+    }
+
+    #[test]
+    fn a_saddle_is_not_reported_as_a_minimum() {
+        // Starting on the saddle's stable manifold direction the gradient test can pass at the saddle; the
+        // Hessian test must say so. Start at x0 = target0 exactly.
+        let q = Quad { target: vec![1.0, 2.0], saddle: true };
+        let s = minimise_from(&q, &[1.0, 1.5], &SolveOptions::default()).unwrap();
+        assert!(!s.local_minimum, "{s:?}");
+    }
+
+    #[test]
+    fn the_budget_is_reported_as_not_converged() {
+        let q = Quad { target: vec![50.0, 0.02], saddle: false };
+        let s = minimise(&q, &SolveOptions { max_iters: 1, ..Default::default() }).unwrap();
+        assert!(!s.converged && s.iterations == 1, "{s:?}");
+    }
+
+    #[test]
+    fn trust_step_on_the_boundary_for_indefinite_hessians() {
+        let g = DVector::from_vec(vec![1.0, 0.0]);
+        let h = DMatrix::from_diagonal(&DVector::from_vec(vec![1.0, -2.0]));
+        let p = trust_step(&g, &h, 0.5);
+        assert!((p.norm() - 0.5).abs() < 1e-9, "{p}");
+        let m = |p: &DVector<f64>| g.dot(p) + 0.5 * p.dot(&(&h * p));
+        // Better than the Cauchy point.
+        let c = -&g * (0.5 / g.norm());
+        assert!(m(&p) <= m(&c) + 1e-12);
+    }
+}

@@ -1,0 +1,83 @@
+//! The numbers of the thesis' worked examples, recomputed from their set-ups.
+
+use ratbez_core::curve::RationalBezier;
+use ratbez_core::document::{At, CriterionName, FairingSpec};
+use ratbez_core::DVec3;
+use ratbez_opt::criterion::Criterion;
+use ratbez_opt::curve::SegmentCriterion;
+use ratbez_opt::{fair_segment, SolveOptions};
+
+fn degree4() -> RationalBezier {
+    let p = [(0.0, 0.0, 0.0), (0.0, 1.0, 1.2), (0.0, 2.0, 0.8), (0.0, 3.0, 1.0), (0.0, 4.0, 0.0)];
+    RationalBezier::polynomial(p.iter().map(|&(x, y, z)| DVec3::new(x, y, z)).collect()).unwrap()
+}
+
+fn cubic333() -> RationalBezier {
+    let p = [(0.0, 0.0, 0.0), (0.0, 1.0, 1.0), (0.0, 2.0, 5.0), (0.0, 3.0, 0.0)];
+    RationalBezier::polynomial(p.iter().map(|&(x, y, z)| DVec3::new(x, y, z)).collect()).unwrap()
+}
+
+fn stiffness() -> FairingSpec {
+    FairingSpec::new(CriterionName::Stiffness)
+}
+
+#[test]
+fn degree_four_example() {
+    let r = fair_segment(&degree4(), &stiffness(), &SolveOptions::default(), "fig14").unwrap();
+    assert!((r.before - 695.808).abs() < 1e-9, "{}", r.before);
+    assert!((r.after - 53.2738).abs() < 5e-5, "{}", r.after);
+    let want = [1.0, 0.72756, 0.65027, 0.71681, 1.0];
+    for (w, e) in r.weights.iter().zip(want) {
+        assert!((w - e).abs() < 5e-5, "{:?}", r.weights);
+    }
+    assert!(r.converged && r.local_minimum, "{r:?}");
+}
+
+#[test]
+fn degree_four_example_with_fixed_weights() {
+    let spec = FairingSpec { fixed: Some(vec![1, 3]), ..stiffness() };
+    let r = fair_segment(&degree4(), &spec, &SolveOptions::default(), "fig14").unwrap();
+    assert!((r.weights[2] - 1.08365).abs() < 5e-6, "{:?}", r.weights);
+    assert_eq!((r.weights[1], r.weights[3]), (1.0, 1.0));
+    assert!((r.after - 510.397).abs() < 5e-4, "{}", r.after);
+    assert!(r.converged && r.local_minimum);
+}
+
+#[test]
+fn cubic_example_3_3_3() {
+    let r = fair_segment(&cubic333(), &stiffness(), &SolveOptions::default(), "fig17").unwrap();
+    assert!((r.before - 2332.8).abs() < 1e-9, "{}", r.before);
+    assert!((r.after - 415.898).abs() < 5e-4, "{}", r.after);
+    assert!(r.converged && r.local_minimum, "{r:?}");
+    eprintln!("cubic 3.3.3 weights: {:?}", r.weights);
+}
+
+#[test]
+fn cubic_example_printed_polynomials() {
+    // Seed 000 lines ~1590: d²X/dt²(0) = (0,−18,−18)ω1² + (0,6,6)ω1 + (0,12,30)ω2 with ω0 = ω3 = 1.
+    let c = SegmentCriterion::stiffness_at_ends(&cubic333(), [0.8, 0.2], [0.5, 0.5], &[], "c").unwrap();
+    for (w1, w2) in [(1.0, 1.0), (0.6, 1.7), (2.0, 0.3)] {
+        let seg = RationalBezier::new(cubic333().points().to_vec(), c.weights(&[w1, w2])).unwrap();
+        let d = seg.eval_d3(0.0);
+        let want2 = DVec3::new(0.0, -18.0, -18.0) * (w1 * w1)
+            + DVec3::new(0.0, 6.0, 6.0) * w1
+            + DVec3::new(0.0, 12.0, 30.0) * w2;
+        assert!((d[2] - want2).length() < 1e-12);
+        let want3 = DVec3::new(0.0, 162.0, 162.0) * w1.powi(3)
+            + DVec3::new(0.0, -108.0, -108.0) * w1 * w1
+            + DVec3::new(0.0, 18.0, 18.0) * w1
+            + DVec3::new(0.0, -162.0, -324.0) * w1 * w2
+            + DVec3::new(0.0, 18.0, 0.0)
+            + DVec3::new(0.0, 72.0, 180.0) * w2;
+        assert!((d[3] - want3).length() < 1e-10, "{} vs {want3}", d[3]);
+    }
+}
+
+#[test]
+fn two_parameter_example_runs() {
+    let spec = FairingSpec { at: Some(At::Params(0.2, 0.8)), ..stiffness() };
+    let r = fair_segment(&cubic333(), &spec, &SolveOptions::default(), "fig17").unwrap();
+    eprintln!("two-point: {r:?}");
+    assert!(r.converged && r.local_minimum, "{r:?}");
+    assert!(r.after < r.before);
+}
