@@ -15,7 +15,7 @@
 //! grown (ratio > ¾ at the boundary) as usual. A step that makes an (eliminated) weight non-positive has
 //! value +∞ and is rejected like any other bad step.
 //!
-//! Convergence: ‖∇_y F‖_∞ = max_i |ω_i ∂F/∂ω_i| ≤ `gtol` · max(|F|, `ftiny`). The report's `local_minimum`
+//! Convergence: ‖∇_y F‖_∞ = max_i |ω_i ∂F/∂ω_i| ≤ `gtol` · max(|F|, 10⁻³|F(start)|). The report's `local_minimum`
 //! is whether ∇²F (in the weights) admits a Cholesky factorisation at the result (Remark 3.5b); a saddle or a
 //! maximum is reported, never hidden, and a solve that stops on the budget is `converged: false`.
 
@@ -64,6 +64,8 @@ pub struct Solution {
 
 /// Values below this count as zero in the relative gradient test.
 const FTINY: f64 = 1e-12;
+/// The gradient test is relative to max(|F|, START_SHARE·|F(start)|), so a minimum value of 0 is reachable.
+const START_SHARE: f64 = 1e-3;
 /// Relative rounding level of a criterion value.
 const NOISE: f64 = 1e-13;
 /// Weights are declared degenerate below this ratio of smallest to largest (Remark 3.5c).
@@ -109,6 +111,7 @@ struct TrustNewton {
     current: Option<Point>,
     converged: bool,
     degenerate: bool,
+    f_start: f64,
 }
 
 type St = IterState<Vec<f64>, (), (), (), (), f64>;
@@ -128,6 +131,7 @@ impl<C: Criterion> Solver<LogProblem<'_, C>, St> for TrustNewton {
         if !p.f.is_finite() {
             return Err(Error::msg("the criterion is not finite at the starting weights"));
         }
+        self.f_start = p.f;
         self.converged = self.test(&p);
         let f = p.f;
         let y = p.y.clone();
@@ -193,7 +197,7 @@ impl<C: Criterion> Solver<LogProblem<'_, C>, St> for TrustNewton {
 
 impl TrustNewton {
     fn test(&self, p: &Point) -> bool {
-        p.gy.amax() <= self.gtol * p.f.abs().max(FTINY)
+        p.gy.amax() <= self.gtol * p.f.abs().max(START_SHARE * self.f_start.abs()).max(FTINY)
     }
 }
 
@@ -266,8 +270,14 @@ pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOpt
     }
     let before = criterion.value(start);
     let y0: Vec<f64> = start.iter().map(|v| v.ln()).collect();
-    let solver =
-        TrustNewton { radius: opts.radius, gtol: opts.gtol, current: None, converged: false, degenerate: false };
+    let solver = TrustNewton {
+        radius: opts.radius,
+        gtol: opts.gtol,
+        current: None,
+        converged: false,
+        degenerate: false,
+        f_start: 0.0,
+    };
     let res = Executor::new(LogProblem { criterion }, solver)
         .configure(|s| s.param(y0).max_iters(opts.max_iters))
         .timer(false)

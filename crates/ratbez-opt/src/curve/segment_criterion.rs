@@ -22,11 +22,20 @@
 //!   the total positivity of the Bernstein basis. With w(a) = w(b) = 1 the values at a and b are again
 //!   polynomials in the weights (Prop. 3.7). Eliminated weights are not sign-constrained by the
 //!   parametrisation, so the value is +∞ where one becomes ≤ 0 and the solver treats that as infeasible.
-//! - integrals: standard form, composite Gauss–Legendre on fixed nodes chosen so that the quadrature of the
-//!   starting curve agrees with one of twice as many panels to 1e-11 relative (then re-checked at the
-//!   result by [`SegmentCriterion::quadrature_error`]).
+//! - integrals: standard form, composite Gauss–Legendre (8 points a panel) on fixed nodes: the panels are
+//!   doubled until the rule agrees with one of twice as many panels to 1e-11 relative, at the start and at
+//!   a perturbed start; a fixed rule is a smooth function of the weights, so its derivatives are exact.
+//!   [`crate::fair::fair_segment`] re-checks the rule at the result and re-solves on a finer one if needed.
 //!
 //! `fixed` weights keep their value *in the normal form*.
+//!
+//! The degenerate valley of the ends criterion (Remark 3.5c, made explicit). With ω_0 = 1,
+//! X''(0) = n(n−1)[ω2(b2−b0) − 2ω1(b1−b0)] − 2n²ω1(ω1−1)(b1−b0), which at ω2 = 0 is 2nω1(1 − nω1)(b1−b0):
+//! it vanishes for ω1 = 1/n. There, with ω2 = ω3 = 0, X''' = p''' − 3w''X' − w'''b0 =
+//! 3n(n−1)(n−2)ω1(b1−b0) − 3(n−1)(n−2)(b1−b0) = 0 as well. So ω1 = ω_{n−1} = 1/n with all middle weights
+//! → 0 drives the criterion to 0 at both ends for every n ≥ 4, with no positive minimiser; the solver
+//! detects that drift and reports it instead of a result. For n ≥ 6 the ends share no weight but ω3 … and
+//! starts from unit weights often lie in that basin.
 
 use nalgebra::{DMatrix, DVector};
 use ratbez_core::bernstein::bernstein_all;
@@ -166,21 +175,13 @@ impl SegmentCriterion {
         let (normal, _) = seg.standard_form();
         let n = normal.degree();
         let span = normal.span();
-        let mut panels = 1;
-        let mut c = Self::build(what, &normal, density, panel_nodes(n, span, panels), fixed, None, panels)?;
+        let mut c = Self::build(what, &normal, density, panel_nodes(n, span, 1), fixed, None, 1)?;
+        // Size the rule at the start and at a perturbed start: with unit weights the stiffness integrand is
+        // a polynomial that any rule integrates exactly, which says nothing about rational neighbours.
         let x0 = c.start();
-        let mut v = c.value(&x0);
-        loop {
-            let finer = c.with_panels(2 * panels);
-            let vf = finer.value(&x0);
-            let done = (vf - v).abs() <= 1e-11 * vf.abs().max(1e-300) || panels >= 512;
-            c = finer;
-            panels *= 2;
-            if done {
-                break;
-            }
-            v = vf;
-        }
+        let x1: Vec<f64> = x0.iter().enumerate().map(|(i, v)| v * if i % 2 == 0 { 1.5 } else { 0.6 }).collect();
+        c.refine_quadrature(&x0);
+        c.refine_quadrature(&x1);
         Ok(c)
     }
 

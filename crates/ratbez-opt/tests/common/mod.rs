@@ -1,0 +1,92 @@
+//! Test helpers: random curves, central differences and a derivative-free minimiser, all independent of
+//! the code under test.
+#![allow(dead_code)]
+
+use ratbez_core::curve::RationalBezier;
+use ratbez_core::DVec3;
+
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+    }
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next_f64()
+    }
+    /// A designer-like polygon: an arch with noise, unit weights.
+    pub fn arch(&mut self, n: usize) -> RationalBezier {
+        let pts = (0..=n)
+            .map(|i| {
+                let s = (std::f64::consts::PI * i as f64 / n as f64).sin();
+                DVec3::new(i as f64 + self.range(-0.2, 0.2), 2.0 * s + self.range(-0.3, 0.3), self.range(-0.3, 0.3))
+            })
+            .collect();
+        RationalBezier::polynomial(pts).unwrap()
+    }
+
+    /// A wiggly polygon (x increasing) in 3-D with random positive weights.
+    pub fn segment(&mut self, n: usize) -> RationalBezier {
+        let pts = (0..=n)
+            .map(|i| DVec3::new(i as f64 + self.range(-0.2, 0.2), self.range(-1.5, 1.5), self.range(-1.0, 1.0)))
+            .collect();
+        let w = (0..=n).map(|_| self.range(0.5, 2.0)).collect();
+        RationalBezier::new(pts, w).unwrap()
+    }
+}
+
+/// Nelder–Mead on f, from x0 with initial simplex size `step`; returns (x, f(x)).
+pub fn nelder_mead(f: &dyn Fn(&[f64]) -> f64, x0: &[f64], step: f64, iters: usize) -> (Vec<f64>, f64) {
+    let n = x0.len();
+    let mut s: Vec<Vec<f64>> = vec![x0.to_vec()];
+    for i in 0..n {
+        let mut x = x0.to_vec();
+        x[i] += step;
+        s.push(x);
+    }
+    let mut v: Vec<f64> = s.iter().map(|x| f(x)).collect();
+    for _ in 0..iters {
+        let mut idx: Vec<usize> = (0..=n).collect();
+        idx.sort_by(|a, b| v[*a].total_cmp(&v[*b]));
+        s = idx.iter().map(|&i| s[i].clone()).collect();
+        v = idx.iter().map(|&i| v[i]).collect();
+        let c: Vec<f64> = (0..n).map(|j| s[..n].iter().map(|x| x[j]).sum::<f64>() / n as f64).collect();
+        let at = |t: f64| -> Vec<f64> { (0..n).map(|j| c[j] + t * (s[n][j] - c[j])).collect() };
+        let xr = at(-1.0);
+        let fr = f(&xr);
+        if fr < v[0] {
+            let xe = at(-2.0);
+            let fe = f(&xe);
+            if fe < fr {
+                s[n] = xe;
+                v[n] = fe;
+            } else {
+                s[n] = xr;
+                v[n] = fr;
+            }
+        } else if fr < v[n - 1] {
+            s[n] = xr;
+            v[n] = fr;
+        } else {
+            let xc = at(0.5);
+            let fc = f(&xc);
+            if fc < v[n] {
+                s[n] = xc;
+                v[n] = fc;
+            } else {
+                for i in 1..=n {
+                    s[i] = (0..n).map(|j| s[0][j] + 0.5 * (s[i][j] - s[0][j])).collect();
+                    v[i] = f(&s[i]);
+                }
+            }
+        }
+    }
+    let best = (0..=n).min_by(|a, b| v[*a].total_cmp(&v[*b])).unwrap();
+    (s[best].clone(), v[best])
+}
