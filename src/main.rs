@@ -19,5 +19,12 @@ fn main() -> ExitCode {
             eprintln!("ratbez: error: {msg}");
             ExitCode::from(1)
         }
+        Err(cli::Failure::NotConverged { report, segments }) => {
+            print!("{report}");
+            for s in segments {
+                eprintln!("ratbez: warning: no verified local minimum for {s}");
+            }
+            ExitCode::from(cli::NOT_CONVERGED)
+        }
     }
 }

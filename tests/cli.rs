@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const COMMANDS: &[&str] = &["eval"];
+const COMMANDS: &[&str] = &["eval", "energy", "fair"];
 
 fn ratbez(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ratbez")).args(args).output().expect("runs")
@@ -197,4 +197,112 @@ fn help_documents_every_command() {
         assert!(sub.status.success());
         assert!(String::from_utf8_lossy(&sub.stdout).contains("Usage: ratbez"));
     }
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stdout)))
+}
+
+#[test]
+fn energy_and_fair_on_every_asset() {
+    for a in assets() {
+        let a = a.to_str().unwrap();
+        let e = ratbez(&["energy", a]);
+        assert!(e.status.success(), "{a}: {}", String::from_utf8_lossy(&e.stderr));
+        let ev = json(&e);
+        let dir = std::env::temp_dir().join(format!("ratbez-cli-fair-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("faired.json");
+        let f = ratbez(&["fair", a, "-o", out.to_str().unwrap()]);
+        assert!(f.status.success(), "{a}: {}", String::from_utf8_lossy(&f.stderr));
+        let fv = json(&f);
+        for (ec, fc) in ev["curves"].as_array().unwrap().iter().zip(fv["curves"].as_array().unwrap()) {
+            let mut total = 0.0;
+            for (es, fs) in ec["segments"].as_array().unwrap().iter().zip(fc["segments"].as_array().unwrap()) {
+                // `energy` on the document is `fair`'s "before"; fairing never increases it.
+                let (v, before, after) = (es["value"].as_f64().unwrap(), fs["before"].as_f64().unwrap(), fs["after"].as_f64().unwrap());
+                assert!((v - before).abs() <= 1e-12 * v.abs(), "{a}");
+                assert!(after <= before * (1.0 + 1e-12), "{a}");
+                assert_eq!(fs["converged"], true, "{a}");
+                assert_eq!(fs["local_minimum"], true, "{a}");
+                assert!(fs["weights"].as_array().unwrap().iter().all(|w| w.as_f64().unwrap() > 0.0));
+                total += v;
+            }
+            assert!((ec["total"].as_f64().unwrap() - total).abs() <= 1e-9 * total.abs().max(1.0));
+        }
+        // The written document has the new weights, and its energy is the reported "after".
+        let e2 = json(&ratbez(&["energy", out.to_str().unwrap()]));
+        for (ec, fc) in e2["curves"].as_array().unwrap().iter().zip(fv["curves"].as_array().unwrap()) {
+            for (es, fs) in ec["segments"].as_array().unwrap().iter().zip(fc["segments"].as_array().unwrap()) {
+                let (v, after) = (es["value"].as_f64().unwrap(), fs["after"].as_f64().unwrap());
+                assert!((v - after).abs() <= 1e-9 * after.abs().max(1e-12), "{a}: {v} vs {after}");
+            }
+        }
+    }
+}
+
+#[test]
+fn fair_reports_the_thesis_numbers() {
+    let a = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/fig14-degree4.json");
+    let v = json(&ratbez(&["fair", a.to_str().unwrap()]));
+    let s = &v["curves"][0]["segments"][0];
+    assert!((s["before"].as_f64().unwrap() - 695.808).abs() < 1e-9);
+    assert!((s["after"].as_f64().unwrap() - 53.2738).abs() < 5e-5);
+    let w: Vec<f64> = s["weights"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    for (got, want) in w.iter().zip([1.0, 0.72756, 0.65027, 0.71681, 1.0]) {
+        assert!((got - want).abs() < 5e-5, "{w:?}");
+    }
+    assert!(s["iterations"].as_u64().unwrap() > 0);
+}
+
+#[test]
+fn fair_without_a_minimum_exits_2_and_keeps_the_weights() {
+    let doc = r#"{ "ratbez": 1, "curves": [ { "name": "bulge", "segments": [
+        { "points": [[-4,-1],[-4,-0.6],[-5.2,-0.8],[-5.2,0.8],[-4,0.6],[-4,1]], "weights": [1,1,1,1,1,1] } ],
+        "fairing": { "criterion": "stiffness" } } ] }"#;
+    let p = scratch("bulge.json", doc);
+    let out = p.with_file_name("bulge-out.json");
+    let f = ratbez(&["fair", p.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(f.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&f.stderr);
+    assert!(err.contains("curves[0] \"bulge\".segments[0]") && err.contains("Remark 3.5c"), "{err}");
+    let v = json(&f);
+    assert_eq!(v["curves"][0]["segments"][0]["converged"], false);
+    let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(written["curves"][0]["segments"][0]["weights"], serde_json::json!([1.0, 1.0, 1.0, 1.0, 1.0, 1.0]));
+}
+
+#[test]
+fn energy_and_fair_fail_cleanly_on_bad_input() {
+    let cases = [
+        (
+            "bending-quartic.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "q", "segments": [ { "points": [[0,0],[1,1],[2,1],[3,0],[4,1]], "weights": [1,1,1,1,1] } ], "fairing": { "criterion": "bending" } } ] }"#,
+            "needs cubic segments",
+        ),
+        (
+            "bending-collinear.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "l", "segments": [ { "points": [[0,0],[1,0],[2,0],[3,1]], "weights": [1,1,1,1] } ], "fairing": { "criterion": "bending" } } ] }"#,
+            "curves[0] \"l\".segments[0]: the first three control points at the start are collinear",
+        ),
+        (
+            "line.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "l", "segments": [ { "points": [[0,0],[1,0]], "weights": [1,1] } ] } ] }"#,
+            "curves[0] \"l\".segments[0]: degree 1",
+        ),
+        (
+            "all-fixed.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "f", "segments": [ { "points": [[0,0],[1,1],[2,0]], "weights": [1,1,1] } ], "fairing": { "criterion": "stiffness", "fixed": [1] } } ] }"#,
+            "no free weights",
+        ),
+    ];
+    for cmd in ["energy", "fair"] {
+        for (name, text, needle) in cases {
+            let p = scratch(name, text);
+            expect_error(&[cmd, p.to_str().unwrap()], needle);
+        }
+        expect_error(&[cmd, "/no/such.json"], "/no/such.json");
+    }
+    let a = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/fig14-degree4.json");
+    expect_error(&["fair", a.to_str().unwrap(), "-o", "/no/such/dir/out.json"], "/no/such/dir/out.json");
 }

@@ -1,16 +1,21 @@
 //! Argument parsing and dispatch.
 
 mod eval;
+mod fairing;
+
+pub use fairing::NOT_CONVERGED;
 
 use std::ffi::OsString;
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 
-/// Why the tool stopped without a result: help text to print, or an error.
+/// Why the tool stopped without a plain result: help text to print, an error, or a fairing that ran but
+/// left segments short of a verified local minimum (report on stdout, the segments on stderr).
 pub enum Failure {
     Help(String),
     Error(String),
+    NotConverged { report: String, segments: Vec<String> },
 }
 
 impl<E: std::fmt::Display> From<E> for Failure {
@@ -44,6 +49,26 @@ enum Command {
         #[arg(long = "at", value_name = "T1,T2,...", allow_hyphen_values = true)]
         at: String,
     },
+    /// Evaluate each curve's fairing criterion on the document's weights (after the normalisation the
+    /// criterion uses). Curves without a `fairing` object use `stiffness` with its defaults.
+    Energy {
+        /// The document.
+        file: PathBuf,
+    },
+    /// Fair the weights of every segment (control points stay) and report, per segment, the criterion
+    /// before and after, iterations, convergence and whether the result is a local minimum. Exit code 2
+    /// if some segment did not reach a verified local minimum.
+    Fair {
+        /// The document.
+        file: PathBuf,
+        /// Write the whole document with the new weights here (atomically). Segments that did not reach a
+        /// verified local minimum keep their weights.
+        #[arg(short = 'o', long = "output", value_name = "OUT")]
+        output: Option<PathBuf>,
+        /// Newton iteration budget per segment.
+        #[arg(long, default_value_t = 100, value_name = "N")]
+        max_iters: u64,
+    },
 }
 
 /// Run the tool on `args` (including the program name); returns what to print on stdout.
@@ -60,6 +85,15 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<String, Failure> 
     };
     match cli.command {
         Command::Eval { file, at } => eval::run(&file, &at),
+        Command::Energy { file } => fairing::energy(&file),
+        Command::Fair { file, output, max_iters } => {
+            let (report, failed) = fairing::fair(&file, output.as_deref(), max_iters)?;
+            if failed.is_empty() {
+                Ok(report)
+            } else {
+                Err(Failure::NotConverged { report, segments: failed })
+            }
+        }
     }
 }
 

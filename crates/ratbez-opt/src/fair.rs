@@ -5,7 +5,7 @@ use ratbez_core::document::{At, CriterionName, FairingSpec};
 
 use crate::criterion::Criterion;
 use crate::curve::{bending_energy_at_ends, fair_bending, SegmentCriterion};
-use crate::error::Result;
+use crate::error::{OptError, Result};
 use crate::solve::{minimise, SolveOptions};
 
 /// The outcome for one segment. Weights are in the criterion's normal form: end weights 1 for `"ends"`
@@ -35,9 +35,11 @@ pub fn segment_criterion(seg: &RationalBezier, spec: &FairingSpec, what: &str) -
             }
         },
         CriterionName::StiffnessIntegral => SegmentCriterion::stiffness_integral(seg, ab, spec.fixed(), what),
-        CriterionName::BendingIntegral | CriterionName::Bending => {
-            SegmentCriterion::bending_integral(seg, spec.fixed(), what)
-        }
+        CriterionName::BendingIntegral => SegmentCriterion::bending_integral(seg, spec.fixed(), what),
+        CriterionName::Bending => Err(OptError::BadSettings {
+            what: what.into(),
+            reason: "\"bending\" is the closed form of Prop. 2.5 over a whole curve, not a per-segment criterion".into(),
+        }),
     }
 }
 

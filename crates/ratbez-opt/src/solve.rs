@@ -15,7 +15,7 @@
 //! grown (ratio > ¾ at the boundary) as usual. A step that makes an (eliminated) weight non-positive has
 //! value +∞ and is rejected like any other bad step.
 //!
-//! Convergence: ‖∇_y F‖_∞ = max_i |ω_i ∂F/∂ω_i| ≤ `gtol` · max(|F|, 10⁻³|F(start)|). The report's `local_minimum`
+//! Convergence: ‖∇_y F‖_∞ = max_i |ω_i ∂F/∂ω_i| ≤ `gtol` · |F| (with a floor of 10⁻¹⁴|F(start)|). The report's `local_minimum`
 //! is whether ∇²F (in the weights) admits a Cholesky factorisation at the result (Remark 3.5b); a saddle or a
 //! maximum is reported, never hidden, and a solve that stops on the budget is `converged: false`.
 
@@ -64,8 +64,10 @@ pub struct Solution {
 
 /// Values below this count as zero in the relative gradient test.
 const FTINY: f64 = 1e-12;
-/// The gradient test is relative to max(|F|, START_SHARE·|F(start)|), so a minimum value of 0 is reachable.
-const START_SHARE: f64 = 1e-3;
+/// Floor of the gradient test's scale, relative to |F(start)|. It must stay tiny: in the degenerate valley
+/// of Remark 3.5c F → 0 like a power of the weights, so |ω ∂F/∂ω| ~ F, and only a test relative to F itself
+/// keeps the solver from declaring convergence on its way to zero weights.
+const START_SHARE: f64 = 1e-14;
 /// Relative rounding level of a criterion value.
 const NOISE: f64 = 1e-13;
 /// Weights are declared degenerate below this ratio of smallest to largest (Remark 3.5c).
@@ -181,12 +183,12 @@ impl<C: Criterion> Solver<LogProblem<'_, C>, St> for TrustNewton {
     }
 
     fn terminate(&mut self, _state: &St) -> TerminationStatus {
-        if self.converged {
-            TerminationStatus::Terminated(TerminationReason::SolverConverged)
-        } else if self.degenerate {
+        if self.degenerate {
             TerminationStatus::Terminated(TerminationReason::SolverExit(
                 "weights drift towards zero (the degenerate minimum of Remark 3.5c)".into(),
             ))
+        } else if self.converged {
+            TerminationStatus::Terminated(TerminationReason::SolverConverged)
         } else if self.radius < 1e-13 {
             TerminationStatus::Terminated(TerminationReason::SolverExit("trust region collapsed".into()))
         } else {
@@ -288,8 +290,8 @@ pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOpt
     let cur =
         res.solver.current.ok_or_else(|| OptError::Solver { what: "fairing".into(), reason: "no result".into() })?;
     let x: Vec<f64> = cur.y.iter().map(|v| v.exp()).collect();
-    let converged = res.solver.converged;
-    let local_minimum = cur.hw.clone().cholesky().is_some();
+    let converged = res.solver.converged && !res.solver.degenerate;
+    let local_minimum = !res.solver.degenerate && cur.hw.clone().cholesky().is_some();
     Ok(Solution {
         before,
         after: cur.f,
@@ -326,7 +328,7 @@ mod tests {
             let n = x.len();
             let s = if self.saddle { -1.0 } else { 1.0 };
             let sign = |i: usize| if i == 0 { s } else { 1.0 };
-            let f = (0..n).map(|i| sign(i) * (x[i] - self.target[i]).powi(2)).sum();
+            let f = 1.0 + (0..n).map(|i| sign(i) * (x[i] - self.target[i]).powi(2)).sum::<f64>();
             let g = DVector::from_fn(n, |i, _| 2.0 * sign(i) * (x[i] - self.target[i]));
             let h = DMatrix::from_fn(n, n, |i, j| if i == j { 2.0 * sign(i) } else { 0.0 });
             (f, g, h)

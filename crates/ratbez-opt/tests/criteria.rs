@@ -247,7 +247,7 @@ fn no_success_is_claimed_that_was_not_reached() {
             ok += 1;
             let (f, g, _) = c.derivatives(&s.x);
             let gy = g.iter().zip(&s.x).map(|(g, x)| (g * x).abs()).fold(0.0, f64::max);
-            assert!(gy <= 1e-10 * f.abs().max(1e-3 * s.before), "{s:?}");
+            assert!(gy <= 1e-10 * f.abs().max(1e-14 * s.before), "{s:?}");
             if s.local_minimum {
                 for i in 0..c.dim() {
                     let mut x = s.x.clone();

@@ -81,3 +81,16 @@ fn two_parameter_example_runs() {
     assert!(r.converged && r.local_minimum, "{r:?}");
     assert!(r.after < r.before);
 }
+
+#[test]
+fn remark_3_5c_the_degenerate_valley_is_reported_not_claimed() {
+    // A quintic bulge whose unit-weight start lies in the basin of ω1 = ω4 = 1/5, ω2, ω3 → 0, where the
+    // second and third derivatives vanish at both ends (derivation in the criterion's docs).
+    let p = [(-4.0, -1.0), (-4.0, -0.6), (-5.2, -0.8), (-5.2, 0.8), (-4.0, 0.6), (-4.0, 1.0)];
+    let seg = RationalBezier::polynomial(p.iter().map(|&(x, y)| DVec3::new(x, y, 0.0)).collect()).unwrap();
+    let r = fair_segment(&seg, &stiffness(), &SolveOptions::default(), "bulge").unwrap();
+    assert!(!r.converged && !r.local_minimum, "{r:?}");
+    assert!(r.termination.contains("Remark 3.5c"), "{r:?}");
+    assert!(r.weights.iter().all(|w| *w > 0.0));
+    assert!((r.weights[1] - 0.2).abs() < 1e-6 && r.weights[2] < 1e-6, "{:?}", r.weights);
+}
