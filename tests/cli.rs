@@ -220,7 +220,8 @@ fn energy_and_fair_on_every_asset() {
             let mut total = 0.0;
             for (es, fs) in ec["segments"].as_array().unwrap().iter().zip(fc["segments"].as_array().unwrap()) {
                 // `energy` on the document is `fair`'s "before"; fairing never increases it.
-                let (v, before, after) = (es["value"].as_f64().unwrap(), fs["before"].as_f64().unwrap(), fs["after"].as_f64().unwrap());
+                let (v, before, after) =
+                    (es["value"].as_f64().unwrap(), fs["before"].as_f64().unwrap(), fs["after"].as_f64().unwrap());
                 assert!((v - before).abs() <= 1e-12 * v.abs(), "{a}");
                 assert!(after <= before * (1.0 + 1e-12), "{a}");
                 assert_eq!(fs["converged"], true, "{a}");

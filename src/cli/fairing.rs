@@ -88,7 +88,11 @@ pub(crate) fn fair(file: &Path, out: Option<&Path>, max_iters: u64) -> Result<(S
             if r.converged && r.local_minimum {
                 doc.curves[i].segments[j].weights = r.weights.clone();
             } else {
-                failed.push(format!("{path}.segments[{j}] ({}{})", r.termination, if r.local_minimum { "" } else { ", Hessian not positive definite" }));
+                failed.push(format!(
+                    "{path}.segments[{j}] ({}{})",
+                    r.termination,
+                    if r.local_minimum { "" } else { ", Hessian not positive definite" }
+                ));
             }
             segments.push(FairSegment {
                 before: r.before,

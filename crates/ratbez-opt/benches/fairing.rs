@@ -38,7 +38,9 @@ fn benches(c: &mut Criterion) {
         .map(|k| RationalBezier::with_interval(arch(k), vec![1.0; 6], [k as f64, k as f64 + 1.0]).unwrap())
         .collect();
     let curve = CompositeCurve::new(segs, false).unwrap();
-    c.bench_function("stiffness_ends_1000_quintics", |b| b.iter(|| fair_curve(black_box(&curve), &spec, &opts, "c").unwrap()));
+    c.bench_function("stiffness_ends_1000_quintics", |b| {
+        b.iter(|| fair_curve(black_box(&curve), &spec, &opts, "c").unwrap())
+    });
 
     let cubics: Vec<RationalBezier> = (0..1000)
         .map(|k| RationalBezier::with_interval(cubic(k), vec![1.0; 4], [k as f64, k as f64 + 1.0]).unwrap())

@@ -38,7 +38,8 @@ pub fn segment_criterion(seg: &RationalBezier, spec: &FairingSpec, what: &str) -
         CriterionName::BendingIntegral => SegmentCriterion::bending_integral(seg, spec.fixed(), what),
         CriterionName::Bending => Err(OptError::BadSettings {
             what: what.into(),
-            reason: "\"bending\" is the closed form of Prop. 2.5 over a whole curve, not a per-segment criterion".into(),
+            reason: "\"bending\" is the closed form of Prop. 2.5 over a whole curve, not a per-segment criterion"
+                .into(),
         }),
     }
 }

@@ -39,7 +39,8 @@ impl Real for f64 {
     }
 }
 
-/// A value with its gradient and (symmetric, fully stored) Hessian in N variables.
+/// A value with its gradient and symmetric Hessian in N variables. Only the upper triangle `h[i][j]`, j ≥ i,
+/// is computed (halving the work); read entries with [`Jet::hess`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Jet<const N: usize> {
     pub v: f64,
@@ -55,13 +56,27 @@ impl<const N: usize> Jet<N> {
         j
     }
 
+    /// An affine function with value `v` and gradient `g`.
+    pub fn affine(v: f64, g: [f64; N]) -> Self {
+        Jet { v, g, h: [[0.0; N]; N] }
+    }
+
+    /// ∂²/∂x_i∂x_j (either order).
+    pub fn hess(&self, i: usize, j: usize) -> f64 {
+        if i <= j {
+            self.h[i][j]
+        } else {
+            self.h[j][i]
+        }
+    }
+
     /// φ(self) given φ, φ', φ'' at self.v.
     #[inline]
     fn chain(self, f0: f64, f1: f64, f2: f64) -> Self {
         let mut r = Jet { v: f0, g: [0.0; N], h: [[0.0; N]; N] };
         for i in 0..N {
             r.g[i] = f1 * self.g[i];
-            for j in 0..N {
+            for j in i..N {
                 r.h[i][j] = f1 * self.h[i][j] + f2 * self.g[i] * self.g[j];
             }
         }
@@ -95,7 +110,7 @@ impl<const N: usize> Add for Jet<N> {
         self.v += o.v;
         for i in 0..N {
             self.g[i] += o.g[i];
-            for j in 0..N {
+            for j in i..N {
                 self.h[i][j] += o.h[i][j];
             }
         }
@@ -110,7 +125,7 @@ impl<const N: usize> Sub for Jet<N> {
         self.v -= o.v;
         for i in 0..N {
             self.g[i] -= o.g[i];
-            for j in 0..N {
+            for j in i..N {
                 self.h[i][j] -= o.h[i][j];
             }
         }
@@ -133,7 +148,7 @@ impl<const N: usize> Mul for Jet<N> {
         let mut r = Jet { v: self.v * o.v, g: [0.0; N], h: [[0.0; N]; N] };
         for i in 0..N {
             r.g[i] = self.g[i] * o.v + self.v * o.g[i];
-            for j in 0..N {
+            for j in i..N {
                 r.h[i][j] = self.h[i][j] * o.v + self.v * o.h[i][j] + self.g[i] * o.g[j] + self.g[j] * o.g[i];
             }
         }
@@ -174,7 +189,7 @@ impl<const N: usize> Mul<f64> for Jet<N> {
         self.v *= o;
         for i in 0..N {
             self.g[i] *= o;
-            for j in 0..N {
+            for j in i..N {
                 self.h[i][j] *= o;
             }
         }
@@ -238,7 +253,7 @@ mod tests {
         let fyy = -2.0 * x0 * x0 / (1.0 + y0).powi(3) + q;
         assert!((r.v - (x0 * x0 * y0 / (1.0 + y0) + s)).abs() < 1e-15);
         assert!((r.g[0] - fx).abs() < 1e-14 && (r.g[1] - fy).abs() < 1e-14);
-        assert!((r.h[0][0] - fxx).abs() < 1e-14 && (r.h[1][1] - fyy).abs() < 1e-14);
-        assert!((r.h[0][1] - fxy).abs() < 1e-14 && (r.h[1][0] - fxy).abs() < 1e-14);
+        assert!((r.hess(0, 0) - fxx).abs() < 1e-14 && (r.hess(1, 1) - fyy).abs() < 1e-14);
+        assert!((r.hess(0, 1) - fxy).abs() < 1e-14 && (r.hess(1, 0) - fxy).abs() < 1e-14);
     }
 }

@@ -42,7 +42,9 @@ fn chain(rng: &mut Rng, p: usize) -> CompositeCurve {
         let t_end = DVec3::new(1.0, rng.range(-1.0, 1.0), rng.range(-0.3, 0.3));
         let b1 = start + tangent * rng.range(0.5, 1.2);
         let b2 = end - t_end * rng.range(0.5, 1.2);
-        segs.push(RationalBezier::with_interval(vec![start, b1, b2, end], vec![1.0; 4], [i as f64, i as f64 + 1.0]).unwrap());
+        segs.push(
+            RationalBezier::with_interval(vec![start, b1, b2, end], vec![1.0; 4], [i as f64, i as f64 + 1.0]).unwrap(),
+        );
         start = end;
         tangent = t_end;
     }
@@ -122,7 +124,12 @@ impl UniformLike {
 fn degenerate_polygons_are_typed_errors() {
     let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
     let ok = RationalBezier::polynomial(vec![p(0.0, 0.0), p(1.0, 1.0), p(2.0, 1.0), p(3.0, 0.0)]).unwrap();
-    let collinear = RationalBezier::with_interval(vec![p(3.0, 0.0), p(4.0, 0.0), p(5.0, 0.0), p(6.0, 1.0)], vec![1.0; 4], [1.0, 2.0]).unwrap();
+    let collinear = RationalBezier::with_interval(
+        vec![p(3.0, 0.0), p(4.0, 0.0), p(5.0, 0.0), p(6.0, 1.0)],
+        vec![1.0; 4],
+        [1.0, 2.0],
+    )
+    .unwrap();
     let c = CompositeCurve::new(vec![ok.clone(), collinear], false).unwrap();
     let e = fair_bending(&c, "curves[0]").unwrap_err().to_string();
     assert!(e.contains("curves[0].segments[1]") && e.contains("collinear"), "{e}");
@@ -130,7 +137,8 @@ fn degenerate_polygons_are_typed_errors() {
     let c = CompositeCurve::new(vec![coincident], false).unwrap();
     let e = fair_bending(&c, "curves[0]").unwrap_err().to_string();
     assert!(e.contains("coincide"), "{e}");
-    let quartic = RationalBezier::polynomial(vec![p(0.0, 0.0), p(1.0, 1.0), p(2.0, 1.0), p(3.0, 0.0), p(4.0, 1.0)]).unwrap();
+    let quartic =
+        RationalBezier::polynomial(vec![p(0.0, 0.0), p(1.0, 1.0), p(2.0, 1.0), p(3.0, 0.0), p(4.0, 1.0)]).unwrap();
     let e = fair_bending(&CompositeCurve::new(vec![quartic], false).unwrap(), "q").unwrap_err().to_string();
     assert!(e.contains("cubic"), "{e}");
     let _ = ok.eval(0.5);

@@ -262,3 +262,21 @@ fn no_success_is_claimed_that_was_not_reached() {
     }
     assert!(ok > 0, "{ok} converged, {refused} refused");
 }
+
+#[test]
+fn fast_derivatives_equal_the_generic_jet_evaluation() {
+    let mut rng = Rng::new(19);
+    for kind in 0..4 {
+        for n in 2..=9 {
+            let seg = rng.segment(n);
+            let c = build(kind, &seg, if n > 4 { &[2] } else { &[] });
+            let x: Vec<f64> = c.start().iter().map(|v| v * rng.range(0.8, 1.25)).collect();
+            let (f, g, h) = c.derivatives(&x);
+            let (f2, g2, h2) = c.derivatives_generic(&x);
+            let s = f.abs().max(1.0);
+            assert!((f - f2).abs() <= 1e-12 * s);
+            assert!((g - g2).amax() <= 1e-10 * s, "kind {kind} n {n}");
+            assert!((h - h2).amax() <= 1e-9 * s, "kind {kind} n {n}");
+        }
+    }
+}

@@ -61,6 +61,12 @@ pub enum Density {
 struct Node {
     coef: f64,
     table: [Vec<f64>; 4],
+    /// ∂P_k/∂x_j (3 components) and ∂w_k/∂x_j for the free variables x: constants, because every weight is
+    /// an affine function of the free ones. Filled by `SegmentCriterion::link`.
+    dp: [Vec<[f64; 3]>; 4],
+    dw: [Vec<f64>; 4],
+    /// w at the node does not depend on the free weights (ends after standard form, the two-point nodes).
+    w0_const: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -188,7 +194,9 @@ impl SegmentCriterion {
     /// The same criterion on `panels` quadrature panels.
     fn with_panels(&self, panels: usize) -> Self {
         let n = self.points.len() - 1;
-        SegmentCriterion { nodes: panel_nodes(n, self.span, panels), panels, ..self.clone() }
+        let mut c = SegmentCriterion { nodes: panel_nodes(n, self.span, panels), panels, ..self.clone() };
+        c.link();
+        c
     }
 
     /// For integral criteria: the relative difference between the current rule and one with twice the
@@ -242,7 +250,7 @@ impl SegmentCriterion {
         if free.len() > MAX_FREE {
             return Err(OptError::TooManyFreeWeights { what: what.into(), count: free.len(), max: MAX_FREE });
         }
-        Ok(SegmentCriterion {
+        let mut c = SegmentCriterion {
             what: what.into(),
             points: normal.points().iter().map(|p| p.to_array()).collect(),
             span: normal.span(),
@@ -252,7 +260,57 @@ impl SegmentCriterion {
             free,
             elim,
             panels,
-        })
+        };
+        c.link();
+        Ok(c)
+    }
+
+    /// ∂ω_i/∂x_j for every weight i and free variable j (the weights are affine in the free variables).
+    fn weight_jacobian(&self) -> Vec<Vec<f64>> {
+        let n = self.base.len();
+        let m = self.free.len();
+        let mut a = vec![vec![0.0; m]; n];
+        for (j, &i) in self.free.iter().enumerate() {
+            a[i][j] = 1.0;
+        }
+        if let Some(e) = &self.elim {
+            // ω_ia = (r_a B_ib(b) − r_b B_ib(a))/det with r = 1 − Σ_{others} ω B: ∂r_a/∂x_j = −B_free(j)(a).
+            for (j, &i) in self.free.iter().enumerate() {
+                let (da, db) = (-e.ba[i], -e.bb[i]);
+                a[e.ia][j] = (da * e.bb[e.ib] - db * e.ba[e.ib]) / e.det;
+                a[e.ib][j] = (db * e.ba[e.ia] - da * e.bb[e.ia]) / e.det;
+            }
+        }
+        a
+    }
+
+    /// Precompute the constant derivatives of P_k and w_k at every node.
+    fn link(&mut self) {
+        let a = self.weight_jacobian();
+        let m = self.free.len();
+        let points = self.points.clone();
+        for node in &mut self.nodes {
+            for k in 0..4 {
+                node.dp[k] = vec![[0.0; 3]; m];
+                node.dw[k] = vec![0.0; m];
+                for (i, &c) in node.table[k].iter().enumerate() {
+                    if c == 0.0 {
+                        continue;
+                    }
+                    for j in 0..m {
+                        let d = c * a[i][j];
+                        node.dw[k][j] += d;
+                        for q in 0..3 {
+                            node.dp[k][j][q] += d * points[i][q];
+                        }
+                    }
+                }
+            }
+            // Constant up to rounding: exactly for a table that touches only fixed weights, and for the
+            // two-point nodes, where w ≡ 1 by the elimination.
+            let scale = node.table[0].iter().map(|c| c.abs()).sum::<f64>();
+            node.w0_const = node.dw[0].iter().all(|d| d.abs() <= 1e-12 * scale);
+        }
     }
 
     /// The element this criterion belongs to (for messages).
@@ -337,10 +395,82 @@ impl SegmentCriterion {
         self.nodes.iter().fold(T::cst(0.0), |acc, node| acc + self.density_at(node, &w) * node.coef)
     }
 
+    /// The density at one node on jets: P_k and w_k are built directly from their values and constant
+    /// gradients (zero Hessian), and a constant w at the node is divided out as a number.
+    fn node_jet<const N: usize>(&self, node: &Node, w: &[f64]) -> Jet<N> {
+        let top = match self.density {
+            Density::Stiffness { beta, .. } if beta == 0.0 => 2,
+            Density::Stiffness { .. } => 3,
+            Density::Bending => 2,
+        };
+        let mut p = [V3::<Jet<N>>::zero(); 4];
+        let mut wk = [Jet::<N>::cst(0.0); 4];
+        for k in 0..=top {
+            let (mut pv, mut wv) = ([0.0; 3], 0.0);
+            for (i, &c) in node.table[k].iter().enumerate() {
+                if c != 0.0 {
+                    let cw = c * w[i];
+                    wv += cw;
+                    for q in 0..3 {
+                        pv[q] += cw * self.points[i][q];
+                    }
+                }
+            }
+            let mut g = [0.0; N];
+            g.copy_from_slice(&node.dw[k]);
+            wk[k] = Jet::affine(wv, g);
+            for q in 0..3 {
+                let mut g = [0.0; N];
+                for (j, gj) in g.iter_mut().enumerate() {
+                    *gj = node.dp[k][j][q];
+                }
+                p[k].0[q] = Jet::affine(pv[q], g);
+            }
+        }
+        let div = |v: V3<Jet<N>>| -> V3<Jet<N>> {
+            if node.w0_const {
+                v.scale_f(1.0 / wk[0].v)
+            } else {
+                v.scale(wk[0].recip())
+            }
+        };
+        let x0 = div(p[0]);
+        let x1 = div(p[1].sub(x0.scale(wk[1])));
+        let x2 = div(p[2].sub(x1.scale(wk[1] * 2.0)).sub(x0.scale(wk[2])));
+        match self.density {
+            Density::Stiffness { alpha, beta } => {
+                let mut v = x2.norm2() * alpha;
+                if top == 3 {
+                    let x3 = div(p[3].sub(x2.scale(wk[1] * 3.0)).sub(x1.scale(wk[2] * 3.0)).sub(x0.scale(wk[3])));
+                    v = v + x3.norm2() * beta;
+                }
+                v
+            }
+            Density::Bending => {
+                let c = x1.cross(x2).norm2();
+                let s2 = x1.norm2();
+                c / (s2 * s2 * s2.sqrt())
+            }
+        }
+    }
+
     fn jet_derivatives<const N: usize>(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
-        let xs: Vec<Jet<N>> = (0..N).map(|k| Jet::var(x[k], k)).collect();
-        let r = self.eval(&xs);
-        (r.v, DVector::from_column_slice(&r.g), DMatrix::from_fn(N, N, |i, j| r.h[i][j]))
+        let w = self.full(x);
+        let mut r = Jet::<N>::cst(0.0);
+        for node in &self.nodes {
+            r = r + self.node_jet::<N>(node, &w) * node.coef;
+        }
+        (r.v, DVector::from_column_slice(&r.g), DMatrix::from_fn(N, N, |i, j| r.hess(i, j)))
+    }
+
+    /// F, ∇F, ∇²F by running the generic evaluator on jets seeded with the free weights (the slow,
+    /// straightforward path; tests compare it with [`Criterion::derivatives`]).
+    pub fn derivatives_generic(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
+        with_dim!(self.dim(), N => {
+            let xs: Vec<Jet<N>> = (0..N).map(|k| Jet::var(x[k], k)).collect();
+            let r = self.eval(&xs);
+            (r.v, DVector::from_column_slice(&r.g), DMatrix::from_fn(N, N, |i, j| r.hess(i, j)))
+        })
     }
 }
 
@@ -367,7 +497,7 @@ impl Criterion for SegmentCriterion {
 }
 
 fn node(n: usize, t: f64, span: f64, coef: f64) -> Node {
-    Node { coef, table: basis_derivatives(n, t, span) }
+    Node { coef, table: basis_derivatives(n, t, span), dp: Default::default(), dw: Default::default(), w0_const: false }
 }
 
 fn panel_nodes(n: usize, span: f64, panels: usize) -> Vec<Node> {
