@@ -12,13 +12,20 @@ use ratbez_opt::{fair_curve, fair_segment, refair_segment, SolveOptions};
 /// A quintic arch (the top segment of the Fig. 15 set-up), mirrored for odd k, shifted by 8k.
 fn arch(k: usize) -> Vec<DVec3> {
     let p = [(-4.0, 1.0), (-4.0, 3.0), (-1.5, 4.0), (1.5, 4.0), (4.0, 3.0), (4.0, 1.0)];
-    let s = if k % 2 == 0 { 1.0 } else { -1.0 };
+    let s = if k.is_multiple_of(2) { 1.0 } else { -1.0 };
     p.iter().map(|&(x, y)| DVec3::new(x + 8.0 * k as f64, 1.0 + s * (y - 1.0), 0.0)).collect()
 }
 
+/// Segment k of a C1 cubic wave with horizontal tangents at the junctions (y alternates 0, 1).
 fn cubic(k: usize) -> Vec<DVec3> {
-    let p = [(0.0, 0.0), (1.0, 1.5), (2.0, 1.0), (3.0, 0.2)];
-    p.iter().map(|&(x, y)| DVec3::new(x + 3.0 * k as f64, y * if k % 2 == 0 { 1.0 } else { 0.7 }, 0.0)).collect()
+    let (y0, y1) = if k.is_multiple_of(2) { (0.0, 1.0) } else { (1.0, 0.0) };
+    let x = 3.0 * k as f64;
+    vec![
+        DVec3::new(x, y0, 0.0),
+        DVec3::new(x + 1.0, y0, 0.0),
+        DVec3::new(x + 2.0, y1, 0.0),
+        DVec3::new(x + 3.0, y1, 0.0),
+    ]
 }
 
 fn benches(c: &mut Criterion) {

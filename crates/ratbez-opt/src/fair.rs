@@ -56,8 +56,8 @@ pub fn fair_segment(
         return Ok(fair_curve(&c, spec, opts, what)?.remove(0));
     }
     let mut c = segment_criterion(seg, spec, what)?;
-    let before = c.value(&c.start());
     let mut s = minimise(&c, opts)?;
+    let before = s.before;
     let mut iterations = s.iterations;
     // Integral criteria: the quadrature was sized at the start; re-check it at the result.
     for _ in 0..3 {

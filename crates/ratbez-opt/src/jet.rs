@@ -159,6 +159,7 @@ impl<const N: usize> Mul for Jet<N> {
 impl<const N: usize> Div for Jet<N> {
     type Output = Self;
     #[inline]
+    #[allow(clippy::suspicious_arithmetic_impl)] // a/b = a·(1/b): the chain rule through recip.
     fn div(self, o: Self) -> Self {
         self * o.recip()
     }
@@ -205,10 +206,10 @@ impl<T: Real> V3<T> {
     pub fn zero() -> Self {
         V3([T::cst(0.0); 3])
     }
-    pub fn add(self, o: Self) -> Self {
+    pub fn plus(self, o: Self) -> Self {
         V3([self.0[0] + o.0[0], self.0[1] + o.0[1], self.0[2] + o.0[2]])
     }
-    pub fn sub(self, o: Self) -> Self {
+    pub fn minus(self, o: Self) -> Self {
         V3([self.0[0] - o.0[0], self.0[1] - o.0[1], self.0[2] - o.0[2]])
     }
     pub fn scale(self, s: T) -> Self {

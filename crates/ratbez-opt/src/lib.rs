@@ -11,6 +11,10 @@
 //! X'(u0) = (n/h)(ω1/ω0)(b1 − b0) changes with the weights — except for `bending`, whose chain form keeps
 //! a C1 polygon C1.
 
+// The numeric kernels index several arrays with one loop variable (points[i][q], dp[k][j][q]); iterator
+// chains would hide the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 pub mod basis;
 pub mod criterion;
 pub mod curve;

@@ -146,7 +146,7 @@ impl<C: Criterion> Solver<LogProblem<'_, C>, St> for TrustNewton {
         problem: &mut Problem<LogProblem<'_, C>>,
         state: St,
     ) -> std::result::Result<(St, Option<KV>), Error> {
-        let cur = self.current.clone().ok_or_else(|| Error::msg("solver not initialised"))?;
+        let cur = self.current.as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
         let step = trust_step(&cur.gy, &cur.hy, self.radius);
         let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step)));
         let y_new: Vec<f64> = cur.y.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
@@ -163,6 +163,7 @@ impl<C: Criterion> Solver<LogProblem<'_, C>, St> for TrustNewton {
             (cur.f - f_new) / pred
         };
         let snorm = step.norm();
+        let _ = cur;
         if ratio < 0.25 {
             self.radius = 0.25 * snorm.min(self.radius);
         } else if ratio > 0.75 && snorm >= 0.99 * self.radius {
@@ -205,7 +206,7 @@ impl TrustNewton {
 
 /// Exact solution of min g·p + ½pᵀHp subject to ‖p‖ ≤ Δ (small dense H).
 fn trust_step(g: &DVector<f64>, h: &DMatrix<f64>, delta: f64) -> DVector<f64> {
-    if let Some(ch) = h.clone().cholesky() {
+    if let Some(ch) = nalgebra::Cholesky::new(h.clone()) {
         let p = -ch.solve(g);
         if p.norm() <= delta {
             return p;

@@ -50,17 +50,20 @@ impl RationalBezier {
     /// ω̃_n/ω̃_0 = ρ^n ω_n/ω_0 = 1 gives ρ = (ω_0/ω_n)^(1/n), and c = 1/ω_0 gives ω̃_0 = 1. Both are positive
     /// for positive weights, so the standard form always exists and is unique.
     pub fn standard_form(&self) -> (RationalBezier, Reparametrisation) {
+        let (w, r) = self.standard_weights();
+        (self.with_weights(w).expect("positive factors keep weights valid"), r)
+    }
+
+    /// The weights of [`RationalBezier::standard_form`] (ends exactly 1) without building the segment.
+    pub fn standard_weights(&self) -> (Vec<f64>, Reparametrisation) {
         let w = self.weights();
         let n = self.degree() as f64;
         let r = Reparametrisation { rho: (w[0] / w[w.len() - 1]).powf(1.0 / n), scale: 1.0 / w[0] };
-        let mut s = self.reparametrised(r).expect("positive factors keep weights valid");
-        // Exactly 1 at the ends, not 1 ± ulp.
-        let mut wt = s.weights().to_vec();
+        let mut wt = r.apply(w);
         let last = wt.len() - 1;
         wt[0] = 1.0;
         wt[last] = 1.0;
-        s = s.with_weights(wt).expect("valid");
-        (s, r)
+        (wt, r)
     }
 
     /// The two-point form (thesis Prop. 3.6): the same points with weight function w̃(a) = w̃(b) = 1, for

@@ -42,28 +42,31 @@ pub struct BendingSegment {
     pub ends_after: [f64; 2],
 }
 
-/// D = ‖(p1 − p0)×(p2 − p0)‖² / ‖p1 − p0‖⁵, with a typed error for coincident or collinear points.
-fn end_coefficient(p0: DVec3, p1: DVec3, p2: DVec3, end: &str, what: &str) -> Result<f64> {
+/// D = ‖(p1 − p0)×(p2 − p0)‖² / ‖p1 − p0‖⁵, with a typed error for coincident or collinear points. `what`
+/// is only formatted when there is an error (this runs per segment in a hot loop).
+fn end_coefficient(p0: DVec3, p1: DVec3, p2: DVec3, end: &str, what: impl Fn() -> String) -> Result<f64> {
     let e = p1 - p0;
     let f = p2 - p0;
-    let scale = e.length().max(f.length()).max(p0.length()).max(1e-300);
-    if e.length() <= 1e-12 * scale {
+    let (el, fl) = (e.length(), f.length());
+    let scale = el.max(fl).max(p0.length()).max(1e-300);
+    if el <= 1e-12 * scale {
         return Err(OptError::DegeneratePolygon {
-            what: what.into(),
+            what: what(),
             reason: format!("the first two control points at the {end} coincide: the tangent there is undefined"),
         });
     }
     let c = e.cross(f);
-    if c.length() <= 1e-12 * e.length() * f.length().max(1e-300) {
+    if c.length() <= 1e-12 * el * fl.max(1e-300) {
         return Err(OptError::DegeneratePolygon {
-            what: what.into(),
+            what: what(),
             reason: format!(
                 "the first three control points at the {end} are collinear: the bending energy there is zero for \
                  every weight, so Prop. 2.5 has no positive optimum"
             ),
         });
     }
-    Ok(c.length_squared() / e.length().powi(5))
+    let e2 = el * el;
+    Ok(c.length_squared() / (e2 * e2 * el))
 }
 
 /// [κ²‖X'‖(u0), κ²‖X'‖(u1)] by Prop. 2.3 for a segment of degree n ≥ 2 and any positive weights.
@@ -75,11 +78,18 @@ pub fn bending_energy_at_ends(seg: &RationalBezier, what: &str) -> Result<[f64; 
         });
     }
     let b = seg.points();
-    let w = seg.weights();
-    let d_plus = end_coefficient(b[0], b[1], b[2], "start", what)?;
-    let d_minus = end_coefficient(b[n], b[n - 1], b[n - 2], "end", what)?;
-    let k = ((n - 1) * (n - 1)) as f64 / (n as f64 * seg.span());
-    Ok([k * d_plus * w[2] * w[2] * w[0] / w[1].powi(3), k * d_minus * w[n - 2] * w[n - 2] * w[n] / w[n - 1].powi(3)])
+    let d_plus = end_coefficient(b[0], b[1], b[2], "start", || what.to_string())?;
+    let d_minus = end_coefficient(b[n], b[n - 1], b[n - 2], "end", || what.to_string())?;
+    Ok(end_energies(n, seg.span(), seg.weights(), d_plus, d_minus))
+}
+
+/// (2.3) for one segment from its D⁺, D⁻.
+fn end_energies(n: usize, span: f64, w: &[f64], d_plus: f64, d_minus: f64) -> [f64; 2] {
+    let k = ((n - 1) * (n - 1)) as f64 / (n as f64 * span);
+    [
+        k * d_plus * w[2] * w[2] * w[0] / (w[1] * w[1] * w[1]),
+        k * d_minus * w[n - 2] * w[n - 2] * w[n] / (w[n - 1] * w[n - 1] * w[n - 1]),
+    ]
 }
 
 /// Prop. 2.5 for every segment of a composite cubic curve.
@@ -87,10 +97,10 @@ pub fn fair_bending(curve: &CompositeCurve, what: &str) -> Result<Vec<BendingSeg
     let mut c = 1.0;
     let mut out = Vec::with_capacity(curve.segments().len());
     for (i, seg) in curve.segments().iter().enumerate() {
-        let what = format!("{what}.segments[{i}]");
+        let name = || format!("{what}.segments[{i}]");
         if seg.degree() != 3 {
             return Err(OptError::DegreeTooLow {
-                what,
+                what: name(),
                 reason: format!(
                     "\"bending\" has its closed form for cubic segments; this one has degree {}",
                     seg.degree()
@@ -98,10 +108,10 @@ pub fn fair_bending(curve: &CompositeCurve, what: &str) -> Result<Vec<BendingSeg
             });
         }
         let b = seg.points();
-        let d_plus = end_coefficient(b[0], b[1], b[2], "start", &what)?;
-        let d_minus = end_coefficient(b[3], b[2], b[1], "end", &what)?;
-        let before = bending_energy_at_ends(seg, &what)?.iter().sum();
-        let r = (d_minus / d_plus).powf(0.25);
+        let d_plus = end_coefficient(b[0], b[1], b[2], "start", name)?;
+        let d_minus = end_coefficient(b[3], b[2], b[1], "end", name)?;
+        let before = end_energies(3, seg.span(), seg.weights(), d_plus, d_minus).iter().sum();
+        let r = (d_minus / d_plus).sqrt().sqrt();
         let d = c * r;
         let e = 4.0 / (3.0 * seg.span()) * (d_plus * d_minus).sqrt();
         out.push(BendingSegment { before, after: 2.0 * e, weights: [c, c, d, d], ends_after: [e, e] });

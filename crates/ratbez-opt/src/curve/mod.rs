@@ -3,6 +3,7 @@
 
 mod bending;
 mod segment_criterion;
+mod vector_jet;
 
 pub use bending::{bending_energy_at_ends, fair_bending, BendingSegment};
 pub use segment_criterion::{Density, SegmentCriterion};

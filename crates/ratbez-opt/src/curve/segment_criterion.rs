@@ -41,7 +41,9 @@ use nalgebra::{DMatrix, DVector};
 use ratbez_core::bernstein::bernstein_all;
 use ratbez_core::curve::{collinear, RationalBezier};
 use ratbez_core::gauss;
+use ratbez_core::DVec3;
 
+use super::vector_jet::{stiffness_at_node, NodeData};
 use crate::basis::basis_derivatives;
 use crate::criterion::{Criterion, MAX_FREE};
 use crate::error::{OptError, Result};
@@ -67,6 +69,10 @@ struct Node {
     dw: [Vec<f64>; 4],
     /// w at the node does not depend on the free weights (ends after standard form, the two-point nodes).
     w0_const: bool,
+    /// The free variables that touch this node, and ∂P_k, ∂w_k restricted to them (the fast path).
+    local: Vec<usize>,
+    ldp: [Vec<[f64; 3]>; 4],
+    ldw: [Vec<f64>; 4],
 }
 
 #[derive(Debug, Clone)]
@@ -106,11 +112,10 @@ impl SegmentCriterion {
     ) -> Result<Self> {
         check_stiffness(alpha, beta, what)?;
         check_coefficients(a0, a1, what)?;
-        let (normal, _) = seg.standard_form();
-        let n = normal.degree();
-        let span = normal.span();
+        let (weights, _) = seg.standard_weights();
+        let (n, span) = (seg.degree(), seg.span());
         let nodes = vec![node(n, 0.0, span, a0), node(n, 1.0, span, a1)];
-        Self::build(what, &normal, Density::Stiffness { alpha, beta }, nodes, fixed, None, 0)
+        Self::build(what, seg.points(), weights, span, Density::Stiffness { alpha, beta }, nodes, fixed, None, 0)
     }
 
     /// (3.7): the same functional at local parameters a < b, on the two-point form w(a) = w(b) = 1.
@@ -152,7 +157,8 @@ impl SegmentCriterion {
         let elim = Elimination { ia, ib, ba, bb, det };
         let span = normal.span();
         let nodes = vec![node(n, a, span, a0), node(n, b, span, a1)];
-        Self::build(what, &normal, Density::Stiffness { alpha, beta }, nodes, fixed, Some(elim), 0)
+        let w = normal.weights().to_vec();
+        Self::build(what, normal.points(), w, span, Density::Stiffness { alpha, beta }, nodes, fixed, Some(elim), 0)
     }
 
     /// ∫_{u0}^{u1} α‖X''‖² + β‖X'''‖² du on the standard form.
@@ -178,10 +184,9 @@ impl SegmentCriterion {
     }
 
     fn integral(seg: &RationalBezier, density: Density, fixed: &[usize], what: &str) -> Result<Self> {
-        let (normal, _) = seg.standard_form();
-        let n = normal.degree();
-        let span = normal.span();
-        let mut c = Self::build(what, &normal, density, panel_nodes(n, span, 1), fixed, None, 1)?;
+        let (weights, _) = seg.standard_weights();
+        let (n, span) = (seg.degree(), seg.span());
+        let mut c = Self::build(what, seg.points(), weights, span, density, panel_nodes(n, span, 1), fixed, None, 1)?;
         // Size the rule at the start and at a perturbed start: with unit weights the stiffness integrand is
         // a polynomial that any rule integrates exactly, which says nothing about rational neighbours.
         let x0 = c.start();
@@ -220,14 +225,16 @@ impl SegmentCriterion {
     #[allow(clippy::too_many_arguments)]
     fn build(
         what: &str,
-        normal: &RationalBezier,
+        points: &[DVec3],
+        weights: Vec<f64>,
+        span: f64,
         density: Density,
         nodes: Vec<Node>,
         fixed: &[usize],
         elim: Option<Elimination>,
         panels: usize,
     ) -> Result<Self> {
-        let n = normal.degree();
+        let n = points.len() - 1;
         if n < 2 {
             return Err(OptError::DegreeTooLow {
                 what: what.into(),
@@ -252,11 +259,11 @@ impl SegmentCriterion {
         }
         let mut c = SegmentCriterion {
             what: what.into(),
-            points: normal.points().iter().map(|p| p.to_array()).collect(),
-            span: normal.span(),
+            points: points.iter().map(|p| p.to_array()).collect(),
+            span,
             density,
             nodes,
-            base: normal.weights().to_vec(),
+            base: weights,
             free,
             elim,
             panels,
@@ -310,7 +317,54 @@ impl SegmentCriterion {
             // two-point nodes, where w ≡ 1 by the elimination.
             let scale = node.table[0].iter().map(|c| c.abs()).sum::<f64>();
             node.w0_const = node.dw[0].iter().all(|d| d.abs() <= 1e-12 * scale);
+            node.local =
+                (0..m).filter(|&j| (0..4).any(|k| node.dw[k][j] != 0.0 || node.dp[k][j] != [0.0; 3])).collect();
+            for k in 0..4 {
+                node.ldp[k] = node.local.iter().map(|&j| node.dp[k][j]).collect();
+                node.ldw[k] = node.local.iter().map(|&j| node.dw[k][j]).collect();
+            }
         }
+    }
+
+    /// The fast path for stiffness nodes with constant w (see [`super::vector_jet`]), scattered into (f, g, h).
+    fn add_stiffness_node(
+        &self,
+        node: &Node,
+        w: &[f64],
+        alpha: f64,
+        beta: f64,
+        acc: &mut (f64, DVector<f64>, DMatrix<f64>),
+    ) {
+        let mut d = NodeData { p: [[0.0; 3]; 4], w: [0.0; 4], dp: &node.ldp, dw: &node.ldw };
+        for k in 0..4 {
+            for (i, &c) in node.table[k].iter().enumerate() {
+                if c != 0.0 {
+                    let cw = c * w[i];
+                    d.w[k] += cw;
+                    for q in 0..3 {
+                        d.p[k][q] += cw * self.points[i][q];
+                    }
+                }
+            }
+        }
+        let k = node.local.len();
+        if k == 0 {
+            acc.0 += node.coef * self.density_at(node, w);
+            return;
+        }
+        with_dim!(k, K => {
+            let (f, g, h) = stiffness_at_node::<K>(&d, alpha, beta);
+            acc.0 += node.coef * f;
+            for (a, &ja) in node.local.iter().enumerate() {
+                acc.1[ja] += node.coef * g[a];
+                for (b, &jb) in node.local.iter().enumerate().skip(a) {
+                    acc.2[(ja, jb)] += node.coef * h[a][b];
+                    if a != b {
+                        acc.2[(jb, ja)] += node.coef * h[a][b];
+                    }
+                }
+            }
+        });
     }
 
     /// The element this criterion belongs to (for messages).
@@ -328,6 +382,20 @@ impl SegmentCriterion {
     /// The density evaluated at each node.
     pub fn density(&self) -> Density {
         self.density
+    }
+
+    /// The highest derivative the density needs.
+    fn highest_order(&self) -> usize {
+        match self.density {
+            Density::Stiffness { beta, .. } => {
+                if beta == 0.0 {
+                    2
+                } else {
+                    3
+                }
+            }
+            Density::Bending => 2,
+        }
     }
 
     /// All weights from the free ones, generic over the scalar.
@@ -355,29 +423,29 @@ impl SegmentCriterion {
     fn density_at<T: Real>(&self, node: &Node, w: &[T]) -> T {
         let mut p = [V3::<T>::zero(); 4];
         let mut wk = [T::cst(0.0); 4];
-        let top = match self.density {
-            Density::Stiffness { beta, .. } if beta == 0.0 => 2,
-            Density::Stiffness { .. } => 3,
-            Density::Bending => 2,
-        };
+        let top = self.highest_order();
         for k in 0..=top {
             for (i, (&c, wi)) in node.table[k].iter().zip(w).enumerate() {
                 if c != 0.0 {
                     let cw = *wi * c;
                     wk[k] = wk[k] + cw;
-                    p[k] = p[k].add(V3::from_point(self.points[i], cw));
+                    p[k] = p[k].plus(V3::from_point(self.points[i], cw));
                 }
             }
         }
         let inv = T::cst(1.0) / wk[0];
         let x0 = p[0].scale(inv);
-        let x1 = p[1].sub(x0.scale(wk[1])).scale(inv);
-        let x2 = p[2].sub(x1.scale(wk[1] * 2.0)).sub(x0.scale(wk[2])).scale(inv);
+        let x1 = p[1].minus(x0.scale(wk[1])).scale(inv);
+        let x2 = p[2].minus(x1.scale(wk[1] * 2.0)).minus(x0.scale(wk[2])).scale(inv);
         match self.density {
             Density::Stiffness { alpha, beta } => {
                 let mut v = x2.norm2() * alpha;
                 if top == 3 {
-                    let x3 = p[3].sub(x2.scale(wk[1] * 3.0)).sub(x1.scale(wk[2] * 3.0)).sub(x0.scale(wk[3])).scale(inv);
+                    let x3 = p[3]
+                        .minus(x2.scale(wk[1] * 3.0))
+                        .minus(x1.scale(wk[2] * 3.0))
+                        .minus(x0.scale(wk[3]))
+                        .scale(inv);
                     v = v + x3.norm2() * beta;
                 }
                 v
@@ -398,11 +466,7 @@ impl SegmentCriterion {
     /// The density at one node on jets: P_k and w_k are built directly from their values and constant
     /// gradients (zero Hessian), and a constant w at the node is divided out as a number.
     fn node_jet<const N: usize>(&self, node: &Node, w: &[f64]) -> Jet<N> {
-        let top = match self.density {
-            Density::Stiffness { beta, .. } if beta == 0.0 => 2,
-            Density::Stiffness { .. } => 3,
-            Density::Bending => 2,
-        };
+        let top = self.highest_order();
         let mut p = [V3::<Jet<N>>::zero(); 4];
         let mut wk = [Jet::<N>::cst(0.0); 4];
         for k in 0..=top {
@@ -435,13 +499,13 @@ impl SegmentCriterion {
             }
         };
         let x0 = div(p[0]);
-        let x1 = div(p[1].sub(x0.scale(wk[1])));
-        let x2 = div(p[2].sub(x1.scale(wk[1] * 2.0)).sub(x0.scale(wk[2])));
+        let x1 = div(p[1].minus(x0.scale(wk[1])));
+        let x2 = div(p[2].minus(x1.scale(wk[1] * 2.0)).minus(x0.scale(wk[2])));
         match self.density {
             Density::Stiffness { alpha, beta } => {
                 let mut v = x2.norm2() * alpha;
                 if top == 3 {
-                    let x3 = div(p[3].sub(x2.scale(wk[1] * 3.0)).sub(x1.scale(wk[2] * 3.0)).sub(x0.scale(wk[3])));
+                    let x3 = div(p[3].minus(x2.scale(wk[1] * 3.0)).minus(x1.scale(wk[2] * 3.0)).minus(x0.scale(wk[3])));
                     v = v + x3.norm2() * beta;
                 }
                 v
@@ -456,11 +520,29 @@ impl SegmentCriterion {
 
     fn jet_derivatives<const N: usize>(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
         let w = self.full(x);
-        let mut r = Jet::<N>::cst(0.0);
+        let mut acc = (0.0, DVector::zeros(N), DMatrix::zeros(N, N));
+        let mut jet: Option<Jet<N>> = None;
         for node in &self.nodes {
-            r = r + self.node_jet::<N>(node, &w) * node.coef;
+            match self.density {
+                Density::Stiffness { alpha, beta } if node.w0_const => {
+                    self.add_stiffness_node(node, &w, alpha, beta, &mut acc)
+                }
+                _ => {
+                    let v = self.node_jet::<N>(node, &w) * node.coef;
+                    jet = Some(jet.map_or(v, |r| r + v));
+                }
+            }
         }
-        (r.v, DVector::from_column_slice(&r.g), DMatrix::from_fn(N, N, |i, j| r.hess(i, j)))
+        if let Some(r) = jet {
+            acc.0 += r.v;
+            for i in 0..N {
+                acc.1[i] += r.g[i];
+                for j in 0..N {
+                    acc.2[(i, j)] += r.hess(i, j);
+                }
+            }
+        }
+        acc
     }
 
     /// F, ∇F, ∇²F by running the generic evaluator on jets seeded with the free weights (the slow,
@@ -497,7 +579,16 @@ impl Criterion for SegmentCriterion {
 }
 
 fn node(n: usize, t: f64, span: f64, coef: f64) -> Node {
-    Node { coef, table: basis_derivatives(n, t, span), dp: Default::default(), dw: Default::default(), w0_const: false }
+    Node {
+        coef,
+        table: basis_derivatives(n, t, span),
+        dp: Default::default(),
+        dw: Default::default(),
+        w0_const: false,
+        local: Vec::new(),
+        ldp: Default::default(),
+        ldw: Default::default(),
+    }
 }
 
 fn panel_nodes(n: usize, span: f64, panels: usize) -> Vec<Node> {
