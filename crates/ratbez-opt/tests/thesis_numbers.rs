@@ -94,3 +94,25 @@ fn remark_3_5c_the_degenerate_valley_is_reported_not_claimed() {
     assert!(r.weights.iter().all(|w| *w > 0.0));
     assert!((r.weights[1] - 0.2).abs() < 1e-6 && r.weights[2] < 1e-6, "{:?}", r.weights);
 }
+
+#[test]
+fn warm_started_refair_after_a_small_move() {
+    // Fair, move b2 a little, re-fair from the previous weights with a small budget: the result is the cold
+    // solve's result for the new polygon, reached in fewer iterations.
+    let spec = stiffness();
+    let first = fair_segment(&degree4(), &spec, &SolveOptions::default(), "s").unwrap();
+    let mut moved = degree4().points().to_vec();
+    moved[2] += DVec3::new(0.0, 0.05, 0.03);
+    let warm = ratbez_opt::refair_segment(moved.clone(), first.weights.clone(), [0.0, 1.0], &spec, 6, "s").unwrap();
+    let cold = fair_segment(&RationalBezier::polynomial(moved).unwrap(), &spec, &SolveOptions::default(), "s").unwrap();
+    assert!(warm.converged && warm.local_minimum, "{warm:?}");
+    assert!(warm.iterations < cold.iterations, "{} vs {}", warm.iterations, cold.iterations);
+    for (a, b) in warm.weights.iter().zip(&cold.weights) {
+        assert!((a - b).abs() < 1e-8);
+    }
+    // A budget of one iteration is honest about not being done.
+    let mut far = degree4().points().to_vec();
+    far[2] += DVec3::new(0.0, 0.5, 0.6);
+    let short = ratbez_opt::refair_segment(far, first.weights, [0.0, 1.0], &spec, 1, "s").unwrap();
+    assert!(!short.converged && short.iterations == 1, "{short:?}");
+}
