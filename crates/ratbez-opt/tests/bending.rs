@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::Rng;
+use common::{Polygons, Rng};
 use ratbez_core::curve::{CompositeCurve, JointTolerances, ParamCurve, RationalBezier};
 use ratbez_core::DVec3;
 use ratbez_opt::curve::{bending_energy_at_ends, fair_bending};
@@ -22,7 +22,7 @@ fn prop_2_3_matches_the_curve_code() {
     let mut rng = Rng::new(21);
     for n in 2..=8 {
         for _ in 0..4 {
-            let s = rng.segment(n);
+            let s = rng.wiggly(n);
             let s = s.with_new_interval([0.5, 0.5 + rng.range(0.3, 3.0)]).unwrap();
             let (a, b) = (bending_energy_at_ends(&s, "s").unwrap(), direct(&s));
             for k in 0..2 {

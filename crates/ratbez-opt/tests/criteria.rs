@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{nelder_mead, Rng};
+use common::{nelder_mead, Polygons, Rng};
 use ratbez_core::curve::{ParamCurve, RationalBezier};
 use ratbez_core::gauss::integrate_adaptive;
 use ratbez_opt::criterion::Criterion;
@@ -59,7 +59,7 @@ fn values_match_the_curve_code() {
     let mut rng = Rng::new(11);
     for kind in 0..4 {
         for n in 3..=8 {
-            let seg = rng.segment(n);
+            let seg = rng.wiggly(n);
             let c = build(kind, &seg, &[]);
             let mut x = c.start();
             for v in x.iter_mut() {
@@ -78,7 +78,7 @@ fn values_match_the_curve_code() {
 fn normal_forms_keep_the_curve() {
     let mut rng = Rng::new(12);
     for kind in 0..4 {
-        let seg = rng.segment(5);
+        let seg = rng.wiggly(5);
         let c = build(kind, &seg, &[]);
         let s = with_weights(&c, &seg, &c.start());
         let w = s.weights();
@@ -99,7 +99,7 @@ fn gradients_and_hessians_match_central_differences() {
     let mut rng = Rng::new(13);
     for kind in 0..4 {
         for n in 3..=8 {
-            let seg = rng.segment(n);
+            let seg = rng.wiggly(n);
             let c = build(kind, &seg, &[]);
             let x: Vec<f64> = c.start().iter().map(|v| v * rng.range(0.8, 1.25)).collect();
             let (f, g, h) = c.derivatives(&x);
@@ -187,7 +187,7 @@ fn minima_agree_with_nelder_mead() {
 #[test]
 fn fixed_weights_stay() {
     let mut rng = Rng::new(15);
-    let seg = rng.segment(6);
+    let seg = rng.wiggly(6);
     let c = build(0, &seg, &[2, 4]);
     assert_eq!(c.free_indices(), &[1, 3, 5]);
     let s = minimise(&c, &SolveOptions::default()).unwrap();
@@ -200,7 +200,7 @@ fn fixed_weights_stay() {
 #[test]
 fn two_point_elimination_choice() {
     let mut rng = Rng::new(16);
-    let seg = rng.segment(4);
+    let seg = rng.wiggly(4);
     // Abscissae 0, .25, .5, .75, 1: a = 0.2 → 1 (0.25), b = 0.8 → 3 (0.75).
     let c = SegmentCriterion::stiffness_at_params(&seg, AB, [0.5, 0.5], [0.2, 0.8], &[], None, "s").unwrap();
     assert_eq!(c.eliminated(), Some([1, 3]));
@@ -212,7 +212,7 @@ fn two_point_elimination_choice() {
 #[test]
 fn bad_settings_are_errors() {
     let mut rng = Rng::new(17);
-    let seg = rng.segment(3);
+    let seg = rng.wiggly(3);
     let line = RationalBezier::polynomial(vec![ratbez_core::DVec3::ZERO, ratbez_core::DVec3::X]).unwrap();
     let e = SegmentCriterion::stiffness_at_ends(&line, AB, [0.5, 0.5], &[], "c.segments[0]").unwrap_err().to_string();
     assert!(e.contains("c.segments[0]") && e.contains("degree"), "{e}");
@@ -239,7 +239,7 @@ fn no_success_is_claimed_that_was_not_reached() {
     let (mut ok, mut refused) = (0, 0);
     for _ in 0..40 {
         let n = 3 + (rng.next_f64() * 5.0) as usize;
-        let seg = rng.segment(n);
+        let seg = rng.wiggly(n);
         let c = build(0, &seg, &[]);
         let s = minimise(&c, &SolveOptions::default()).unwrap();
         assert!(c.weights(&s.x).iter().all(|w| *w > 0.0));
@@ -268,7 +268,7 @@ fn fast_derivatives_equal_the_generic_jet_evaluation() {
     let mut rng = Rng::new(19);
     for kind in 0..4 {
         for n in 2..=9 {
-            let seg = rng.segment(n);
+            let seg = rng.wiggly(n);
             let c = build(kind, &seg, if n > 4 { &[2] } else { &[] });
             let x: Vec<f64> = c.start().iter().map(|v| v * rng.range(0.8, 1.25)).collect();
             let (f, g, h) = c.derivatives(&x);

@@ -614,22 +614,21 @@ fn closest_abscissae(n: usize, a: f64, b: f64, fixed: &[usize]) -> Option<[usize
     Some([ia, ib])
 }
 
-fn check_stiffness(alpha: f64, beta: f64, what: &str) -> Result<()> {
-    if !(alpha.is_finite() && beta.is_finite() && alpha >= 0.0 && beta >= 0.0 && alpha + beta > 0.0) {
+/// A pair of factors (α, β or a0, a1) must be finite, ≥ 0 and not both 0.
+fn check_pair([x, y]: [f64; 2], [nx, ny]: [&str; 2], what: &str) -> Result<()> {
+    if !(x.is_finite() && y.is_finite() && x >= 0.0 && y >= 0.0 && x + y > 0.0) {
         return Err(OptError::BadSettings {
             what: what.into(),
-            reason: format!("needs α, β ≥ 0 with α + β > 0, got {alpha}, {beta}"),
+            reason: format!("needs {nx}, {ny} ≥ 0 with {nx} + {ny} > 0, got {x}, {y}"),
         });
     }
     Ok(())
 }
 
+fn check_stiffness(alpha: f64, beta: f64, what: &str) -> Result<()> {
+    check_pair([alpha, beta], ["α", "β"], what)
+}
+
 fn check_coefficients(a0: f64, a1: f64, what: &str) -> Result<()> {
-    if !(a0.is_finite() && a1.is_finite() && a0 >= 0.0 && a1 >= 0.0 && a0 + a1 > 0.0) {
-        return Err(OptError::BadSettings {
-            what: what.into(),
-            reason: format!("needs a0, a1 ≥ 0 with a0 + a1 > 0, got {a0}, {a1}"),
-        });
-    }
-    Ok(())
+    check_pair([a0, a1], ["a0", "a1"], what)
 }

@@ -5,23 +5,19 @@
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::DVec3;
 
-pub struct Rng(u64);
+#[path = "../../../ratbez-core/tests/common.rs"]
+mod rng;
+pub use rng::Rng;
 
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
+/// Polygons for the fairing tests, on top of the core tests' generator.
+pub trait Polygons {
+    fn arch(&mut self, n: usize) -> RationalBezier;
+    fn wiggly(&mut self, n: usize) -> RationalBezier;
+}
+
+impl Polygons for Rng {
     /// A designer-like polygon: an arch with noise, unit weights.
-    pub fn arch(&mut self, n: usize) -> RationalBezier {
+    fn arch(&mut self, n: usize) -> RationalBezier {
         let pts = (0..=n)
             .map(|i| {
                 let s = (std::f64::consts::PI * i as f64 / n as f64).sin();
@@ -32,7 +28,7 @@ impl Rng {
     }
 
     /// A wiggly polygon (x increasing) in 3-D with random positive weights.
-    pub fn segment(&mut self, n: usize) -> RationalBezier {
+    fn wiggly(&mut self, n: usize) -> RationalBezier {
         let pts = (0..=n)
             .map(|i| DVec3::new(i as f64 + self.range(-0.2, 0.2), self.range(-1.5, 1.5), self.range(-1.0, 1.0)))
             .collect();
