@@ -259,7 +259,9 @@ impl SegmentCriterion {
         }
         let mut c = SegmentCriterion {
             what: what.into(),
-            points: points.iter().map(|p| p.to_array()).collect(),
+            // Derivatives do not see translations; working relative to b0 keeps P_k free of the cancellation
+            // that far-from-origin coordinates would cause.
+            points: points.iter().map(|p| (*p - points[0]).to_array()).collect(),
             span,
             density,
             nodes,
