@@ -13,6 +13,18 @@ pub trait Criterion {
     fn value(&self, x: &[f64]) -> f64;
     /// F(x), ∇F(x), ∇²F(x), exact.
     fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>);
+    /// F(x), writing ∇F into `g` and ∇²F (row-major, dim × dim) into `h` (the solver's allocation-free path).
+    fn derivatives_into(&self, x: &[f64], g: &mut [f64], h: &mut [f64]) -> f64 {
+        let (f, dg, dh) = self.derivatives(x);
+        let n = dg.len();
+        g.copy_from_slice(dg.as_slice());
+        for i in 0..n {
+            for j in 0..n {
+                h[i * n + j] = dh[(i, j)];
+            }
+        }
+        f
+    }
     /// All weights of the segment (in normal form) for free weights x.
     fn weights(&self, x: &[f64]) -> Vec<f64>;
 }

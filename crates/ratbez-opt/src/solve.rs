@@ -20,10 +20,11 @@
 //! maximum is reported, never hidden, and a solve that stops on the budget is `converged: false`.
 
 use argmin::core::{Error, Executor, IterState, Problem, Solver, State, TerminationReason, TerminationStatus, KV};
-use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use nalgebra::{Cholesky, DMatrix, DVector, SMatrix, SVector, SymmetricEigen};
 
-use crate::criterion::Criterion;
+use crate::criterion::{Criterion, MAX_FREE};
 use crate::error::{OptError, Result};
+use crate::with_dim;
 
 /// Solver settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,61 +74,67 @@ const NOISE: f64 = 1e-13;
 /// Weights are declared degenerate below this ratio of smallest to largest (Remark 3.5c).
 const DEGENERATE_RATIO: f64 = 1e-9;
 
-/// argmin problem: the criterion seen in log-weights.
-struct LogProblem<'a, C: Criterion> {
+type Vector<const N: usize> = SVector<f64, N>;
+type Matrix<const N: usize> = SMatrix<f64, N, N>;
+
+/// argmin problem: the criterion seen in log-weights. Dimensions are static (the solver is monomorphised
+/// per number of free weights), so an iteration allocates nothing.
+struct LogProblem<'a, C: Criterion, const N: usize> {
     criterion: &'a C,
 }
 
 /// Evaluation at one point in log-weights.
-#[derive(Clone)]
-struct Point {
-    y: Vec<f64>,
+#[derive(Clone, Copy)]
+struct Point<const N: usize> {
+    y: Vector<N>,
     f: f64,
     /// Gradient and Hessian in log-weights.
-    gy: DVector<f64>,
-    hy: DMatrix<f64>,
+    gy: Vector<N>,
+    hy: Matrix<N>,
     /// Hessian in weights.
-    hw: DMatrix<f64>,
+    hw: Matrix<N>,
 }
 
-impl<C: Criterion> LogProblem<'_, C> {
-    fn value(&self, y: &[f64]) -> f64 {
-        let x: Vec<f64> = y.iter().map(|v| v.exp()).collect();
-        self.criterion.value(&x)
+impl<C: Criterion, const N: usize> LogProblem<'_, C, N> {
+    fn value(&self, y: &Vector<N>) -> f64 {
+        let x = y.map(f64::exp);
+        self.criterion.value(x.as_slice())
     }
 
-    fn point(&self, y: Vec<f64>) -> Point {
-        let w: Vec<f64> = y.iter().map(|v| v.exp()).collect();
-        let (f, g, h) = self.criterion.derivatives(&w);
-        let n = w.len();
-        let gy = DVector::from_fn(n, |i, _| w[i] * g[i]);
-        let hy = DMatrix::from_fn(n, n, |i, j| w[i] * h[(i, j)] * w[j] + if i == j { gy[i] } else { 0.0 });
-        Point { y, f, gy, hy, hw: h }
+    fn point(&self, y: Vector<N>) -> Point<N> {
+        let w = y.map(f64::exp);
+        let mut g = Vector::<N>::zeros();
+        let mut h = [0.0; MAX_FREE * MAX_FREE];
+        let f = self.criterion.derivatives_into(w.as_slice(), g.as_mut_slice(), &mut h[..N * N]);
+        let hw = Matrix::<N>::from_fn(|i, j| h[i * N + j]);
+        let gy = w.component_mul(&g);
+        let hy = Matrix::<N>::from_fn(|i, j| w[i] * hw[(i, j)] * w[j] + if i == j { gy[i] } else { 0.0 });
+        Point { y, f, gy, hy, hw }
     }
 }
 
 /// The trust-region Newton solver (see the module documentation).
-struct TrustNewton {
+struct TrustNewton<const N: usize> {
     radius: f64,
     gtol: f64,
-    current: Option<Point>,
+    current: Option<Point<N>>,
     converged: bool,
     degenerate: bool,
     f_start: f64,
 }
 
-type St = IterState<Vec<f64>, (), (), (), (), f64>;
+type St<const N: usize> = IterState<Vector<N>, (), (), (), (), f64>;
 
-impl<C: Criterion> Solver<LogProblem<'_, C>, St> for TrustNewton {
+impl<C: Criterion, const N: usize> Solver<LogProblem<'_, C, N>, St<N>> for TrustNewton<N> {
     fn name(&self) -> &str {
         "trust-region Newton in log-weights"
     }
 
     fn init(
         &mut self,
-        problem: &mut Problem<LogProblem<'_, C>>,
-        mut state: St,
-    ) -> std::result::Result<(St, Option<KV>), Error> {
+        problem: &mut Problem<LogProblem<'_, C, N>>,
+        mut state: St<N>,
+    ) -> std::result::Result<(St<N>, Option<KV>), Error> {
         let y = state.take_param().ok_or_else(|| Error::msg("no initial weights"))?;
         let p = problem.problem("hessian_count", |o| Ok(o.point(y)))?;
         if !p.f.is_finite() {
@@ -135,21 +142,19 @@ impl<C: Criterion> Solver<LogProblem<'_, C>, St> for TrustNewton {
         }
         self.f_start = p.f;
         self.converged = self.test(&p);
-        let f = p.f;
-        let y = p.y.clone();
         self.current = Some(p);
-        Ok((state.param(y).cost(f), None))
+        Ok((state.param(p.y).cost(p.f), None))
     }
 
     fn next_iter(
         &mut self,
-        problem: &mut Problem<LogProblem<'_, C>>,
-        state: St,
-    ) -> std::result::Result<(St, Option<KV>), Error> {
-        let cur = self.current.as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
+        problem: &mut Problem<LogProblem<'_, C, N>>,
+        state: St<N>,
+    ) -> std::result::Result<(St<N>, Option<KV>), Error> {
+        let cur = self.current.ok_or_else(|| Error::msg("solver not initialised"))?;
         let step = trust_step(&cur.gy, &cur.hy, self.radius);
-        let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step)));
-        let y_new: Vec<f64> = cur.y.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
+        let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(cur.hy * step)));
+        let y_new = cur.y + step;
         let f_new = problem.problem("cost_count", |o| Ok(o.value(&y_new)))?;
         // Near the minimum the predicted decrease falls below the rounding level of F, and the measured
         // ratio is noise. A step that does not measurably increase F is then taken as a full one, so
@@ -163,7 +168,6 @@ impl<C: Criterion> Solver<LogProblem<'_, C>, St> for TrustNewton {
             (cur.f - f_new) / pred
         };
         let snorm = step.norm();
-        let _ = cur;
         if ratio < 0.25 {
             self.radius = 0.25 * snorm.min(self.radius);
         } else if ratio > 0.75 && snorm >= 0.99 * self.radius {
@@ -172,18 +176,15 @@ impl<C: Criterion> Solver<LogProblem<'_, C>, St> for TrustNewton {
         if ratio > 1e-4 {
             let p = problem.problem("hessian_count", |o| Ok(o.point(y_new)))?;
             self.converged = self.test(&p);
-            let ys = &p.y;
-            let (lo, hi) = ys.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| (l.min(*v), h.max(*v)));
+            let (lo, hi) = (p.y.min(), p.y.max());
             self.degenerate = (lo - hi.max(0.0)).exp() < DEGENERATE_RATIO;
-            let f = p.f;
-            let y = p.y.clone();
             self.current = Some(p);
-            return Ok((state.param(y).cost(f), None));
+            return Ok((state.param(p.y).cost(p.f), None));
         }
         Ok((state, None))
     }
 
-    fn terminate(&mut self, _state: &St) -> TerminationStatus {
+    fn terminate(&mut self, _state: &St<N>) -> TerminationStatus {
         if self.degenerate {
             TerminationStatus::Terminated(TerminationReason::SolverExit(
                 "weights drift towards zero (the degenerate minimum of Remark 3.5c)".into(),
@@ -198,24 +199,26 @@ impl<C: Criterion> Solver<LogProblem<'_, C>, St> for TrustNewton {
     }
 }
 
-impl TrustNewton {
-    fn test(&self, p: &Point) -> bool {
+impl<const N: usize> TrustNewton<N> {
+    fn test(&self, p: &Point<N>) -> bool {
         p.gy.amax() <= self.gtol * p.f.abs().max(START_SHARE * self.f_start.abs()).max(FTINY)
     }
 }
 
 /// Exact solution of min g·p + ½pᵀHp subject to ‖p‖ ≤ Δ (small dense H).
-fn trust_step(g: &DVector<f64>, h: &DMatrix<f64>, delta: f64) -> DVector<f64> {
-    if let Some(ch) = nalgebra::Cholesky::new(h.clone()) {
+fn trust_step<const N: usize>(g: &Vector<N>, h: &Matrix<N>, delta: f64) -> Vector<N> {
+    if let Some(ch) = Cholesky::new(*h) {
         let p = -ch.solve(g);
         if p.norm() <= delta {
             return p;
         }
     }
-    let eig = SymmetricEigen::new(h.clone());
+    // The boundary case (indefinite H, or a Newton step longer than Δ) is rare; it works on a dynamic copy
+    // because nalgebra's eigen-decomposition is not generic over const dimensions.
+    let eig = SymmetricEigen::new(DMatrix::from_fn(N, N, |i, j| h[(i, j)]));
     let q = &eig.eigenvectors;
     let lam = &eig.eigenvalues;
-    let gq = q.transpose() * g;
+    let gq = q.transpose() * DVector::from_fn(N, |i, _| g[i]);
     let lmin = lam.min();
     let step_norm =
         |l: f64| -> f64 { gq.iter().zip(lam.iter()).map(|(gi, li)| (gi / (li + l)).powi(2)).sum::<f64>().sqrt() };
@@ -224,16 +227,15 @@ fn trust_step(g: &DVector<f64>, h: &DMatrix<f64>, delta: f64) -> DVector<f64> {
     let mut lo = lo0 + 1e-14 * scale;
     // Hard case: no λ > −λ_min reaches the boundary; move along the lowest eigenvector.
     if step_norm(lo) < delta {
-        let mut p = DVector::zeros(g.len());
-        for i in 0..g.len() {
-            let d = lam[i] + lo;
+        let mut p = Vector::<N>::zeros();
+        for i in 0..N {
             if (lam[i] - lmin).abs() > 1e-12 * scale {
-                p -= q.column(i) * (gq[i] / d);
+                p -= Vector::<N>::from_fn(|r, _| q[(r, i)]) * (gq[i] / (lam[i] + lo));
             }
         }
-        let imin = lam.imin();
         let tau = (delta * delta - p.norm_squared()).max(0.0).sqrt();
-        p += q.column(imin) * tau;
+        let imin = lam.imin();
+        p += Vector::<N>::from_fn(|r, _| q[(r, imin)]) * tau;
         return p;
     }
     let mut hi = lo0 + g.norm() / delta + scale;
@@ -252,10 +254,9 @@ fn trust_step(g: &DVector<f64>, h: &DMatrix<f64>, delta: f64) -> DVector<f64> {
             break;
         }
     }
-    let l = hi;
-    let mut p = DVector::zeros(g.len());
-    for i in 0..g.len() {
-        p -= q.column(i) * (gq[i] / (lam[i] + l));
+    let mut p = Vector::<N>::zeros();
+    for i in 0..N {
+        p -= Vector::<N>::from_fn(|r, _| q[(r, i)]) * (gq[i] / (lam[i] + hi));
     }
     p
 }
@@ -267,13 +268,21 @@ pub fn minimise<C: Criterion>(criterion: &C, opts: &SolveOptions) -> Result<Solu
 
 /// Minimise `criterion` from the free weights `start` (a warm start).
 pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOptions) -> Result<Solution> {
-    let solver_err = |e: Error| OptError::Solver { what: "fairing".into(), reason: e.to_string() };
-    if start.len() != criterion.dim() || start.iter().any(|v| !(*v > 0.0 && v.is_finite())) {
+    let n = criterion.dim();
+    if n == 0 || n > MAX_FREE {
+        return Err(OptError::TooManyFreeWeights { what: "fairing".into(), count: n, max: MAX_FREE });
+    }
+    if start.len() != n || start.iter().any(|v| !(*v > 0.0 && v.is_finite())) {
         return Err(OptError::Solver { what: "fairing".into(), reason: "start weights must be finite and > 0".into() });
     }
+    with_dim!(n, N => minimise_n::<C, N>(criterion, start, opts))
+}
+
+fn minimise_n<C: Criterion, const N: usize>(criterion: &C, start: &[f64], opts: &SolveOptions) -> Result<Solution> {
+    let solver_err = |e: Error| OptError::Solver { what: "fairing".into(), reason: e.to_string() };
     let before = criterion.value(start);
-    let y0: Vec<f64> = start.iter().map(|v| v.ln()).collect();
-    let solver = TrustNewton {
+    let y0 = Vector::<N>::from_fn(|i, _| start[i].ln());
+    let solver = TrustNewton::<N> {
         radius: opts.radius,
         gtol: opts.gtol,
         current: None,
@@ -281,7 +290,7 @@ pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOpt
         degenerate: false,
         f_start: 0.0,
     };
-    let res = Executor::new(LogProblem { criterion }, solver)
+    let res = Executor::new(LogProblem::<C, N> { criterion }, solver)
         .configure(|s| s.param(y0).max_iters(opts.max_iters))
         .timer(false)
         .run()
@@ -290,9 +299,8 @@ pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOpt
     let reason = res.state.get_termination_reason().map(|r| r.text().to_string()).unwrap_or_default();
     let cur =
         res.solver.current.ok_or_else(|| OptError::Solver { what: "fairing".into(), reason: "no result".into() })?;
-    let x: Vec<f64> = cur.y.iter().map(|v| v.exp()).collect();
     let converged = res.solver.converged && !res.solver.degenerate;
-    let local_minimum = !res.solver.degenerate && cur.hw.clone().cholesky().is_some();
+    let local_minimum = !res.solver.degenerate && Cholesky::new(cur.hw).is_some();
     Ok(Solution {
         before,
         after: cur.f,
@@ -301,7 +309,7 @@ pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOpt
         converged,
         local_minimum,
         termination: reason,
-        x,
+        x: cur.y.iter().map(|v| v.exp()).collect(),
     })
 }
 
@@ -367,11 +375,11 @@ mod tests {
 
     #[test]
     fn trust_step_on_the_boundary_for_indefinite_hessians() {
-        let g = DVector::from_vec(vec![1.0, 0.0]);
-        let h = DMatrix::from_diagonal(&DVector::from_vec(vec![1.0, -2.0]));
+        let g = Vector::<2>::new(1.0, 0.0);
+        let h = Matrix::<2>::from_diagonal(&Vector::<2>::new(1.0, -2.0));
         let p = trust_step(&g, &h, 0.5);
         assert!((p.norm() - 0.5).abs() < 1e-9, "{p}");
-        let m = |p: &DVector<f64>| g.dot(p) + 0.5 * p.dot(&(&h * p));
+        let m = |p: &Vector<2>| g.dot(p) + 0.5 * p.dot(&(h * p));
         // Better than the Cauchy point.
         let c = -&g * (0.5 / g.norm());
         assert!(m(&p) <= m(&c) + 1e-12);

@@ -98,6 +98,13 @@ pub struct SegmentCriterion {
     panels: usize,
 }
 
+/// Where the derivative kernels accumulate: value, gradient, row-major Hessian.
+struct Acc<'a> {
+    f: &'a mut f64,
+    g: &'a mut [f64],
+    h: &'a mut [f64],
+}
+
 /// Points per Gauss–Legendre panel of the integral criteria.
 const GL_POINTS: usize = 8;
 
@@ -329,14 +336,7 @@ impl SegmentCriterion {
     }
 
     /// The fast path for stiffness nodes with constant w (see [`super::vector_jet`]), scattered into (f, g, h).
-    fn add_stiffness_node(
-        &self,
-        node: &Node,
-        w: &[f64],
-        alpha: f64,
-        beta: f64,
-        acc: &mut (f64, DVector<f64>, DMatrix<f64>),
-    ) {
+    fn add_stiffness_node(&self, node: &Node, w: &[f64], alpha: f64, beta: f64, acc: &mut Acc) {
         let mut d = NodeData { p: [[0.0; 3]; 4], w: [0.0; 4], dp: &node.ldp, dw: &node.ldw };
         for k in 0..4 {
             for (i, &c) in node.table[k].iter().enumerate() {
@@ -351,18 +351,19 @@ impl SegmentCriterion {
         }
         let k = node.local.len();
         if k == 0 {
-            acc.0 += node.coef * self.density_at(node, w);
+            *acc.f += node.coef * self.density_at(node, w);
             return;
         }
         with_dim!(k, K => {
             let (f, g, h) = stiffness_at_node::<K>(&d, alpha, beta);
-            acc.0 += node.coef * f;
+            *acc.f += node.coef * f;
+            let n = acc.g.len();
             for (a, &ja) in node.local.iter().enumerate() {
-                acc.1[ja] += node.coef * g[a];
+                acc.g[ja] += node.coef * g[a];
                 for (b, &jb) in node.local.iter().enumerate().skip(a) {
-                    acc.2[(ja, jb)] += node.coef * h[a][b];
+                    acc.h[ja * n + jb] += node.coef * h[a][b];
                     if a != b {
-                        acc.2[(jb, ja)] += node.coef * h[a][b];
+                        acc.h[jb * n + ja] += node.coef * h[a][b];
                     }
                 }
             }
@@ -520,31 +521,28 @@ impl SegmentCriterion {
         }
     }
 
-    fn jet_derivatives<const N: usize>(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
-        let w = self.full(x);
-        let mut acc = (0.0, DVector::zeros(N), DMatrix::zeros(N, N));
+    fn jet_derivatives<const N: usize>(&self, w: &[f64], acc: &mut Acc) {
         let mut jet: Option<Jet<N>> = None;
         for node in &self.nodes {
             match self.density {
                 Density::Stiffness { alpha, beta } if node.w0_const => {
-                    self.add_stiffness_node(node, &w, alpha, beta, &mut acc)
+                    self.add_stiffness_node(node, w, alpha, beta, acc)
                 }
                 _ => {
-                    let v = self.node_jet::<N>(node, &w) * node.coef;
+                    let v = self.node_jet::<N>(node, w) * node.coef;
                     jet = Some(jet.map_or(v, |r| r + v));
                 }
             }
         }
         if let Some(r) = jet {
-            acc.0 += r.v;
+            *acc.f += r.v;
             for i in 0..N {
-                acc.1[i] += r.g[i];
+                acc.g[i] += r.g[i];
                 for j in 0..N {
-                    acc.2[(i, j)] += r.hess(i, j);
+                    acc.h[i * N + j] += r.hess(i, j);
                 }
             }
         }
-        acc
     }
 
     /// F, ∇F, ∇²F by running the generic evaluator on jets seeded with the free weights (the slow,
@@ -573,7 +571,19 @@ impl Criterion for SegmentCriterion {
         self.nodes.iter().map(|node| self.density_at(node, &w) * node.coef).sum()
     }
     fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
-        with_dim!(self.dim(), N => self.jet_derivatives::<N>(x))
+        let n = self.dim();
+        let (mut g, mut h) = (vec![0.0; n], vec![0.0; n * n]);
+        let f = self.derivatives_into(x, &mut g, &mut h);
+        (f, DVector::from_vec(g), DMatrix::from_row_slice(n, n, &h))
+    }
+    fn derivatives_into(&self, x: &[f64], g: &mut [f64], h: &mut [f64]) -> f64 {
+        g.fill(0.0);
+        h.fill(0.0);
+        let mut f = 0.0;
+        let w = self.full(x);
+        let mut acc = Acc { f: &mut f, g, h };
+        with_dim!(self.dim(), N => self.jet_derivatives::<N>(&w, &mut acc));
+        f
     }
     fn weights(&self, x: &[f64]) -> Vec<f64> {
         self.full(x)
