@@ -16,11 +16,16 @@
 //! assert!((arc.curvature(0.3) - 1.0).abs() < 1e-12);
 //! ```
 
+// Numeric kernels index several arrays with one loop variable (bu[a][i], homog[i * (n + 1) + j]);
+// iterator chains would hide the formulas.
+#![allow(clippy::needless_range_loop)]
+
 pub mod bernstein;
 pub mod curve;
 pub mod document;
 pub mod error;
 pub mod gauss;
+pub mod patch;
 pub mod poly;
 
 pub use error::{CoreError, Result};

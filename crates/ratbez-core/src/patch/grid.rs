@@ -1,0 +1,130 @@
+//! [`PatchGrid`]: tensor-product patches in a rows × cols grid with shared boundaries (thesis §5.4,
+//! Fig. 20), and the G1 report along each shared boundary.
+//!
+//! Layout: patches are listed row-major; within a row, column c + 1 follows column c in u (the u = 1
+//! boundary of patch (r, c) is the u = 0 boundary of (r, c + 1)); row r + 1 follows row r in v (v = 1 of
+//! (r, c) is v = 0 of (r + 1, c)).
+
+use super::TensorPatch;
+use crate::error::{CoreError, Result};
+
+/// A grid of patches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PatchGrid {
+    rows: usize,
+    cols: usize,
+    patches: Vec<TensorPatch>,
+}
+
+/// Continuity along one shared boundary, sampled.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoundaryReport {
+    /// Indices of the two patches (row-major).
+    pub between: [usize; 2],
+    /// Largest distance between the two patches' boundary curves at the samples.
+    pub position_gap: f64,
+    /// Largest angle between the two normals, radians.
+    pub normal_angle: f64,
+    pub g0: bool,
+    pub g1: bool,
+}
+
+impl PatchGrid {
+    /// Validates the layout: rows·cols patches, equal degrees across shared boundaries, and shared boundary
+    /// control points that coincide (relative tolerance 1e-9).
+    pub fn new(rows: usize, cols: usize, patches: Vec<TensorPatch>, what: &str) -> Result<Self> {
+        if rows == 0 || cols == 0 || rows * cols != patches.len() {
+            return Err(CoreError::Invalid {
+                path: format!("{what}.grid"),
+                reason: format!("a {rows} × {cols} grid needs {} patches, got {}", rows * cols, patches.len()),
+            });
+        }
+        let g = PatchGrid { rows, cols, patches };
+        let scale = g.patches.iter().flat_map(|p| p.points()).fold(1.0f64, |m, p| m.max(p.abs().max_element()));
+        for (a, b, along_u) in g.neighbours() {
+            let (pa, pb) = (&g.patches[a], &g.patches[b]);
+            let ((ma, na), (mb, nb)) = (pa.degree(), pb.degree());
+            let bad = |reason: String| CoreError::Invalid { path: format!("{what}.patches[{b}]"), reason };
+            if along_u {
+                if na != nb {
+                    return Err(bad(format!(
+                        "degree {nb} in v differs from patch {a}'s {na} across their shared boundary"
+                    )));
+                }
+                for j in 0..=na {
+                    if pa.point(ma, j).distance(pb.point(0, j)) > 1e-9 * scale {
+                        return Err(bad(format!("b_0{j} does not match b_{ma}{j} of patch {a} (shared boundary)")));
+                    }
+                }
+            } else {
+                if ma != mb {
+                    return Err(bad(format!(
+                        "degree {mb} in u differs from patch {a}'s {ma} across their shared boundary"
+                    )));
+                }
+                for i in 0..=ma {
+                    if pa.point(i, na).distance(pb.point(i, 0)) > 1e-9 * scale {
+                        return Err(bad(format!("b_{i}0 does not match b_{i}{na} of patch {a} (shared boundary)")));
+                    }
+                }
+            }
+        }
+        Ok(g)
+    }
+
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+    pub fn patches(&self) -> &[TensorPatch] {
+        &self.patches
+    }
+
+    /// Pairs (a, b, along_u) of neighbouring patches: b follows a in u (same row) or in v (next row).
+    pub fn neighbours(&self) -> Vec<(usize, usize, bool)> {
+        let mut v = Vec::new();
+        for r in 0..self.rows {
+            for c in 0..self.cols {
+                let a = r * self.cols + c;
+                if c + 1 < self.cols {
+                    v.push((a, a + 1, true));
+                }
+                if r + 1 < self.rows {
+                    v.push((a, a + self.cols, false));
+                }
+            }
+        }
+        v
+    }
+
+    /// The G0/G1 report of every shared boundary, sampled at `samples` points (angle tolerance `angle`).
+    pub fn boundary_report(&self, samples: usize, angle: f64) -> Vec<BoundaryReport> {
+        self.neighbours()
+            .into_iter()
+            .map(|(a, b, along_u)| {
+                let (pa, pb) = (&self.patches[a], &self.patches[b]);
+                let (mut gap, mut ang) = (0.0f64, 0.0f64);
+                for k in 0..=samples {
+                    let t = k as f64 / samples.max(1) as f64;
+                    let (ga, gb) = if along_u {
+                        (pa.geometry(1.0, t), pb.geometry(0.0, t))
+                    } else {
+                        (pa.geometry(t, 1.0), pb.geometry(t, 0.0))
+                    };
+                    gap = gap.max(ga.point.distance(gb.point));
+                    let an = ga.normal.angle_between(gb.normal);
+                    ang = ang.max(if an.is_finite() { an } else { std::f64::consts::PI });
+                }
+                BoundaryReport {
+                    between: [a, b],
+                    position_gap: gap,
+                    normal_angle: ang,
+                    g0: gap <= 1e-9,
+                    g1: gap <= 1e-9 && ang <= angle,
+                }
+            })
+            .collect()
+    }
+}

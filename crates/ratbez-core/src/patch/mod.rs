@@ -1,0 +1,15 @@
+//! Rational patches: tensor-product ([`TensorPatch`], thesis (1.32)) and triangular ([`TrianglePatch`], (1.37)),
+//! their partial derivatives, the local differential geometry both share ([`SurfaceGeometry`]) and grids
+//! of tensor-product patches with a G1 report ([`PatchGrid`]).
+
+mod grid;
+mod local;
+mod quotient;
+mod tensor;
+mod triangle;
+
+pub use grid::{BoundaryReport, PatchGrid};
+pub use local::SurfaceGeometry;
+pub use quotient::{rational_partials, Partials};
+pub use tensor::{StandardForm, TensorPatch};
+pub use triangle::TrianglePatch;

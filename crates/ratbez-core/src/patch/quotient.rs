@@ -1,0 +1,61 @@
+//! Partial derivatives of a rational surface from those of its homogeneous form.
+//!
+//! With P = (p, w) and X = p/w, Leibniz in two variables gives p^(a,b) = Σ_{k≤a, l≤b} C(a,k) C(b,l)
+//! w^(k,l) X^(a−k, b−l), hence (the two-variable form of the thesis' (3.2), used in (5.7))
+//!
+//!   X^(a,b) = ( p^(a,b) − Σ_{(k,l) ≠ (0,0)} C(a,k) C(b,l) w^(k,l) X^(a−k, b−l) ) / w,
+//!
+//! evaluated in order of increasing a + b.
+
+use glam::{DVec3, DVec4};
+
+use crate::bernstein::binomial;
+
+/// X^(a,b) = ∂^(a+b) X / ∂u^a ∂v^b for a + b ≤ 3; `d[a][b]` (entries with a + b > 3 are zero).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Partials {
+    pub d: [[DVec3; 4]; 4],
+}
+
+impl Partials {
+    pub fn point(&self) -> DVec3 {
+        self.d[0][0]
+    }
+    pub fn du(&self) -> DVec3 {
+        self.d[1][0]
+    }
+    pub fn dv(&self) -> DVec3 {
+        self.d[0][1]
+    }
+    pub fn duu(&self) -> DVec3 {
+        self.d[2][0]
+    }
+    pub fn duv(&self) -> DVec3 {
+        self.d[1][1]
+    }
+    pub fn dvv(&self) -> DVec3 {
+        self.d[0][2]
+    }
+}
+
+/// The rational partials from the homogeneous ones `h[a][b]` (a + b ≤ 3).
+pub fn rational_partials(h: &[[DVec4; 4]; 4]) -> Partials {
+    let w = h[0][0].w;
+    let mut d = [[DVec3::ZERO; 4]; 4];
+    for total in 0..=3 {
+        for a in 0..=total {
+            let b = total - a;
+            let mut acc = h[a][b].truncate();
+            for k in 0..=a {
+                for l in 0..=b {
+                    if k == 0 && l == 0 {
+                        continue;
+                    }
+                    acc -= binomial(a, k) * binomial(b, l) * h[k][l].w * d[a - k][b - l];
+                }
+            }
+            d[a][b] = acc / w;
+        }
+    }
+    Partials { d }
+}

@@ -1,0 +1,343 @@
+//! [`TensorPatch`]: a rational tensor-product Bézier patch of degree (m, n) (thesis (1.32)),
+//! X(u, v) = Σ ω_ij b_ij B_i^m(s) B_j^n(t) / Σ ω_ij B_i^m(s) B_j^n(t), s, t the local parameters of the
+//! domain [u0, u1] × [v0, v1]. Homogeneous partials are Σ P_ij B_i^(m)(a)(s) B_j^(n)(b)(t) (basis derivative
+//! tables); the rational ones follow by [`rational_partials`].
+
+use glam::{DVec3, DVec4};
+
+use super::{rational_partials, Partials, SurfaceGeometry};
+use crate::bernstein::{basis_derivatives, bernstein_all};
+use crate::curve::RationalBezier;
+use crate::error::{CoreError, Result};
+use crate::gauss;
+
+/// A rational tensor-product patch. Points are stored row-major: b_ij at `i * (n + 1) + j`, i along u.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TensorPatch {
+    m: usize,
+    n: usize,
+    points: Vec<DVec3>,
+    weights: Vec<f64>,
+    homog: Vec<DVec4>,
+    domain: [[f64; 2]; 2],
+}
+
+/// The outcome of the standard reparametrisation (Prop. 5.1).
+#[derive(Debug, Clone, PartialEq)]
+pub enum StandardForm {
+    /// (5.4) holds: the same surface with corner weights 1; ω̄_ij = c ρu^i ρv^j ω_ij.
+    Reparametrised { patch: TensorPatch, rho_u: f64, rho_v: f64, scale: f64 },
+    /// (5.4) fails: ω_m0/ω_00 ≠ ω_mn/ω_0n, no rational-linear reparametrisation gives corner weights 1.
+    Impossible { left: f64, right: f64 },
+}
+
+impl TensorPatch {
+    /// From rows `points[i][j]` = b_ij (i = 0..=m along u) and matching weights, on [0, 1]².
+    pub fn new(points: Vec<Vec<DVec3>>, weights: Vec<Vec<f64>>) -> Result<Self> {
+        Self::named(points, weights, "patch")
+    }
+
+    /// Like [`TensorPatch::new`], naming the patch in errors.
+    pub fn named(points: Vec<Vec<DVec3>>, weights: Vec<Vec<f64>>, what: &str) -> Result<Self> {
+        let m1 = points.len();
+        if m1 < 2 {
+            return Err(CoreError::DegreeTooLow { what: format!("{what} (u)"), min: 1, got: m1.saturating_sub(1) });
+        }
+        let n1 = points[0].len();
+        if n1 < 2 {
+            return Err(CoreError::DegreeTooLow { what: format!("{what} (v)"), min: 1, got: n1.saturating_sub(1) });
+        }
+        if weights.len() != m1 {
+            return Err(CoreError::LengthMismatch { what: format!("{what} rows"), points: m1, weights: weights.len() });
+        }
+        for i in 0..m1 {
+            if points[i].len() != n1 {
+                return Err(CoreError::Invalid {
+                    path: format!("{what}.points[{i}]"),
+                    reason: format!("row has {} points, row 0 has {n1}", points[i].len()),
+                });
+            }
+            if weights[i].len() != n1 {
+                return Err(CoreError::LengthMismatch {
+                    what: format!("{what} row {i}"),
+                    points: n1,
+                    weights: weights[i].len(),
+                });
+            }
+        }
+        let flat_p: Vec<DVec3> = points.into_iter().flatten().collect();
+        let flat_w: Vec<f64> = weights.into_iter().flatten().collect();
+        Self::from_flat(m1 - 1, n1 - 1, flat_p, flat_w, [[0.0, 1.0], [0.0, 1.0]], what)
+    }
+
+    /// From row-major arrays; validates values.
+    pub fn from_flat(
+        m: usize,
+        n: usize,
+        points: Vec<DVec3>,
+        weights: Vec<f64>,
+        domain: [[f64; 2]; 2],
+        what: &str,
+    ) -> Result<Self> {
+        if let Some(k) = points.iter().position(|p| !p.is_finite()) {
+            return Err(CoreError::Invalid {
+                path: format!("{what}.points[{}][{}]", k / (n + 1), k % (n + 1)),
+                reason: "coordinates must be finite".into(),
+            });
+        }
+        if let Some(k) = weights.iter().position(|w| !(w.is_finite() && *w > 0.0)) {
+            return Err(CoreError::Invalid {
+                path: format!("{what}.weights[{}][{}]", k / (n + 1), k % (n + 1)),
+                reason: format!("weight is {}; weights must be finite and > 0", weights[k]),
+            });
+        }
+        for (axis, [a, b]) in domain.iter().enumerate() {
+            if !(a.is_finite() && b.is_finite() && a < b) {
+                return Err(CoreError::BadInterval { what: format!("{what} domain axis {axis}"), u0: *a, u1: *b });
+            }
+        }
+        let homog = points.iter().zip(&weights).map(|(p, w)| (*p * *w).extend(*w)).collect();
+        Ok(TensorPatch { m, n, points, weights, homog, domain })
+    }
+
+    /// Degrees (m, n).
+    pub fn degree(&self) -> (usize, usize) {
+        (self.m, self.n)
+    }
+    /// b_ij.
+    pub fn point(&self, i: usize, j: usize) -> DVec3 {
+        self.points[i * (self.n + 1) + j]
+    }
+    /// ω_ij.
+    pub fn weight(&self, i: usize, j: usize) -> f64 {
+        self.weights[i * (self.n + 1) + j]
+    }
+    /// All points, row-major.
+    pub fn points(&self) -> &[DVec3] {
+        &self.points
+    }
+    /// All weights, row-major.
+    pub fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+    /// Weights as rows.
+    pub fn weight_rows(&self) -> Vec<Vec<f64>> {
+        self.weights.chunks(self.n + 1).map(|r| r.to_vec()).collect()
+    }
+    /// The parameter domain [[u0, u1], [v0, v1]].
+    pub fn domain(&self) -> [[f64; 2]; 2] {
+        self.domain
+    }
+    /// The same control points with other weights (row-major).
+    pub fn with_weights(&self, weights: Vec<f64>) -> Result<Self> {
+        if weights.len() != self.weights.len() {
+            return Err(CoreError::LengthMismatch {
+                what: "patch".into(),
+                points: self.points.len(),
+                weights: weights.len(),
+            });
+        }
+        Self::from_flat(self.m, self.n, self.points.clone(), weights, self.domain, "patch")
+    }
+
+    /// Partials X^(a,b), a + b ≤ 3, with respect to the domain parameters (u, v), at local (s, t) ∈ [0, 1]².
+    pub fn partials(&self, s: f64, t: f64) -> Partials {
+        let su = self.domain[0][1] - self.domain[0][0];
+        let sv = self.domain[1][1] - self.domain[1][0];
+        let bu = basis_derivatives(self.m, s, su);
+        let bv = basis_derivatives(self.n, t, sv);
+        let mut h = [[DVec4::ZERO; 4]; 4];
+        for i in 0..=self.m {
+            // Contract over j first: one row's v-derivatives.
+            let mut row = [DVec4::ZERO; 4];
+            for j in 0..=self.n {
+                let p = self.homog[i * (self.n + 1) + j];
+                for (b, r) in row.iter_mut().enumerate() {
+                    *r += bv[b][j] * p;
+                }
+            }
+            for a in 0..4 {
+                for b in 0..4 - a {
+                    h[a][b] += bu[a][i] * row[b];
+                }
+            }
+        }
+        rational_partials(&h)
+    }
+
+    /// X(s, t).
+    pub fn eval(&self, s: f64, t: f64) -> DVec3 {
+        let bu = bernstein_all(self.m, s);
+        let bv = bernstein_all(self.n, t);
+        let mut acc = DVec4::ZERO;
+        for i in 0..=self.m {
+            for j in 0..=self.n {
+                acc += bu[i] * bv[j] * self.homog[i * (self.n + 1) + j];
+            }
+        }
+        acc.truncate() / acc.w
+    }
+
+    /// Differential geometry at (s, t).
+    pub fn geometry(&self, s: f64, t: f64) -> SurfaceGeometry {
+        let d = self.partials(s, t);
+        SurfaceGeometry::from_partials(d.point(), d.du(), d.dv(), d.duu(), d.duv(), d.dvv())
+    }
+
+    /// The strain energy W = ∫∫ (κ1² + κ2²)√g du dv (1.41) by a tensor Gauss–Legendre rule of `k`×`k` points
+    /// on each of `panels`×`panels` sub-squares. The integrand is analytic on a regular patch, so doubling
+    /// either gives an error estimate; [`TensorPatch::strain_energy_adaptive`] does that.
+    pub fn strain_energy(&self, k: usize, panels: usize) -> f64 {
+        let (x, w) = gauss::rule(k);
+        let h = 1.0 / panels as f64;
+        let mut total = 0.0;
+        for pi in 0..panels {
+            for pj in 0..panels {
+                for (xi, wi) in x.iter().zip(w) {
+                    for (xj, wj) in x.iter().zip(w) {
+                        let s = (pi as f64 + 0.5 + 0.5 * xi) * h;
+                        let t = (pj as f64 + 0.5 + 0.5 * xj) * h;
+                        total += wi * wj * self.geometry(s, t).strain_density();
+                    }
+                }
+            }
+        }
+        // The density is per unit of (u, v); local (s, t) cover [0,1]² with du dv = su sv ds dt, and the
+        // quarter from the two half-widths of each panel.
+        let (su, sv) = (self.domain[0][1] - self.domain[0][0], self.domain[1][1] - self.domain[1][0]);
+        total * 0.25 * h * h * su * sv
+    }
+
+    /// Strain energy to relative accuracy `rel` (panels doubled until two estimates agree); returns
+    /// (value, estimated relative error).
+    pub fn strain_energy_adaptive(&self, rel: f64) -> (f64, f64) {
+        let mut panels = 1;
+        let mut v = self.strain_energy(8, panels);
+        loop {
+            let f = self.strain_energy(8, 2 * panels);
+            let err = (f - v).abs() / f.abs().max(1e-300);
+            panels *= 2;
+            if err <= rel || panels >= 64 {
+                return (f, err);
+            }
+            v = f;
+        }
+    }
+
+    /// The iso-curve s = const (a curve in v) as a rational Bézier segment of degree n.
+    pub fn iso_u(&self, s: f64) -> RationalBezier {
+        let bu = bernstein_all(self.m, s);
+        let h: Vec<DVec4> = (0..=self.n)
+            .map(|j| (0..=self.m).fold(DVec4::ZERO, |acc, i| acc + bu[i] * self.homog[i * (self.n + 1) + j]))
+            .collect();
+        curve_from_homog(&h, self.domain[1])
+    }
+
+    /// The iso-curve t = const (a curve in u) as a rational Bézier segment of degree m.
+    pub fn iso_v(&self, t: f64) -> RationalBezier {
+        let bv = bernstein_all(self.n, t);
+        let h: Vec<DVec4> = (0..=self.m)
+            .map(|i| (0..=self.n).fold(DVec4::ZERO, |acc, j| acc + bv[j] * self.homog[i * (self.n + 1) + j]))
+            .collect();
+        curve_from_homog(&h, self.domain[0])
+    }
+
+    /// The transposed patch (u and v exchanged): b'_ji = b_ij.
+    pub fn transposed(&self) -> TensorPatch {
+        let (m, n) = (self.m, self.n);
+        let mut p = Vec::with_capacity(self.points.len());
+        let mut w = Vec::with_capacity(self.points.len());
+        for j in 0..=n {
+            for i in 0..=m {
+                p.push(self.point(i, j));
+                w.push(self.weight(i, j));
+            }
+        }
+        let domain = [self.domain[1], self.domain[0]];
+        TensorPatch::from_flat(n, m, p, w, domain, "patch").expect("a valid patch transposes to a valid patch")
+    }
+
+    /// Split at local s ∈ (0, 1) (de Casteljau on every column of the homogeneous net).
+    pub fn subdivide_u(&self, s: f64) -> Result<(TensorPatch, TensorPatch)> {
+        let mut left = Vec::new();
+        let mut right = Vec::new();
+        for j in 0..=self.n {
+            let col: Vec<DVec4> = (0..=self.m).map(|i| self.homog[i * (self.n + 1) + j]).collect();
+            let (l, r) = curve_from_homog(&col, [0.0, 1.0]).subdivide(s)?;
+            left.push(l);
+            right.push(r);
+        }
+        let um = self.domain[0][0] + s * (self.domain[0][1] - self.domain[0][0]);
+        let build = |cols: &[RationalBezier], dom: [f64; 2]| -> TensorPatch {
+            let mut p = Vec::new();
+            let mut w = Vec::new();
+            for i in 0..=self.m {
+                for c in cols {
+                    p.push(c.points()[i]);
+                    w.push(c.weights()[i]);
+                }
+            }
+            TensorPatch::from_flat(self.m, self.n, p, w, [dom, self.domain[1]], "patch")
+                .expect("subdivision keeps a valid patch")
+        };
+        Ok((build(&left, [self.domain[0][0], um]), build(&right, [um, self.domain[0][1]])))
+    }
+
+    /// Split at local t ∈ (0, 1).
+    pub fn subdivide_v(&self, t: f64) -> Result<(TensorPatch, TensorPatch)> {
+        let (a, b) = self.transposed().subdivide_u(t)?;
+        Ok((a.transposed(), b.transposed()))
+    }
+
+    /// The same surface with degree (m + 1, n).
+    pub fn elevate_u(&self) -> TensorPatch {
+        let mut p = vec![DVec3::ZERO; (self.m + 2) * (self.n + 1)];
+        let mut w = vec![0.0; (self.m + 2) * (self.n + 1)];
+        for j in 0..=self.n {
+            let col: Vec<DVec4> = (0..=self.m).map(|i| self.homog[i * (self.n + 1) + j]).collect();
+            let e = curve_from_homog(&col, [0.0, 1.0]).elevate();
+            for i in 0..=self.m + 1 {
+                p[i * (self.n + 1) + j] = e.points()[i];
+                w[i * (self.n + 1) + j] = e.weights()[i];
+            }
+        }
+        TensorPatch::from_flat(self.m + 1, self.n, p, w, self.domain, "patch").expect("elevation keeps a valid patch")
+    }
+
+    /// The same surface with degree (m, n + 1).
+    pub fn elevate_v(&self) -> TensorPatch {
+        self.transposed().elevate_u().transposed()
+    }
+
+    /// Prop. 5.1: corner weights 1 by ω̄_ij = c ρu^i ρv^j ω_ij, possible iff ω_m0/ω_00 = ω_mn/ω_0n (5.4)
+    /// (relative tolerance `tol`). The surface is X̄(s, t) = X(φ(s, t)) with φ the rational-linear map of each
+    /// parameter (as for curves, one factor per direction).
+    pub fn standard_form(&self, tol: f64) -> StandardForm {
+        let (m, n) = (self.m, self.n);
+        let (w00, wm0, w0n, wmn) = (self.weight(0, 0), self.weight(m, 0), self.weight(0, n), self.weight(m, n));
+        let (left, right) = (wm0 / w00, wmn / w0n);
+        if (left - right).abs() > tol * left.max(right) {
+            return StandardForm::Impossible { left, right };
+        }
+        let rho_u = (w00 / wm0).powf(1.0 / m as f64);
+        let rho_v = (w00 / w0n).powf(1.0 / n as f64);
+        let scale = 1.0 / w00;
+        let mut w = Vec::with_capacity(self.weights.len());
+        for i in 0..=m {
+            for j in 0..=n {
+                w.push(scale * rho_u.powi(i as i32) * rho_v.powi(j as i32) * self.weight(i, j));
+            }
+        }
+        for (i, j) in [(0, 0), (m, 0), (0, n), (m, n)] {
+            w[i * (n + 1) + j] = 1.0;
+        }
+        let patch = self.with_weights(w).expect("positive factors keep weights valid");
+        StandardForm::Reparametrised { patch, rho_u, rho_v, scale }
+    }
+}
+
+fn curve_from_homog(h: &[DVec4], interval: [f64; 2]) -> RationalBezier {
+    let p = h.iter().map(|q| q.truncate() / q.w).collect();
+    let w = h.iter().map(|q| q.w).collect();
+    RationalBezier::with_interval(p, w, interval).expect("combinations of positive weights are positive")
+}
