@@ -307,3 +307,83 @@ fn energy_and_fair_fail_cleanly_on_bad_input() {
     let a = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/fig14-degree4.json");
     expect_error(&["fair", a.to_str().unwrap(), "-o", "/no/such/dir/out.json"], "/no/such/dir/out.json");
 }
+
+#[test]
+fn eval_surfaces() {
+    let a = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/fig18-high-corner-curvature.json");
+    let v = json(&ratbez(&["eval", a.to_str().unwrap(), "--at-uv", "0:0,0.5:0.5"]));
+    let s = &v["surfaces"][0]["patches"][0]["samples"];
+    // Bicubic, unit weights: X(0,0) = b00, Xu = 3(b10 − b00), Xv = 3(b01 − b00), Xuv = 9(b11 − b10 − b01 + b00).
+    let f = |x: &serde_json::Value| -> Vec<f64> { x.as_array().unwrap().iter().map(|c| c.as_f64().unwrap()).collect() };
+    assert_eq!(f(&s[0]["point"]), vec![0.0, 0.0, 0.0]);
+    assert_eq!(f(&s[0]["du"]), vec![3.0, 0.0, 4.5]);
+    assert_eq!(f(&s[0]["dv"]), vec![0.0, 3.0, 4.5]);
+    let duv = f(&s[0]["duv"]);
+    assert!((duv[2] - 9.0 * (1.0 - 1.5 - 1.5)).abs() < 1e-12 && duv[0].abs() < 1e-12, "{duv:?}");
+    // The normal is Xu×Xv normalised.
+    let nrm = f(&s[0]["normal"]);
+    let c: [f64; 3] = [0.0 * 4.5 - 4.5 * 3.0, 4.5 * 0.0 - 3.0 * 4.5, 9.0];
+    let l = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+    for k in 0..3 {
+        assert!((nrm[k] - c[k] / l).abs() < 1e-12);
+    }
+    for key in ["gaussian", "mean", "k1", "k2", "duu", "dvv", "uv"] {
+        assert!(!s[1][key].is_null(), "{key}");
+    }
+    // A plane: K = H = 0.
+    let a = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/fig19-planar-bicubic-8-1-8.json");
+    let v = json(&ratbez(&["eval", a.to_str().unwrap(), "--at-uv", "0.3:0.7"]));
+    let s = &v["surfaces"][0]["patches"][0]["samples"][0];
+    assert!(s["gaussian"].as_f64().unwrap().abs() < 1e-12 && s["mean"].as_f64().unwrap().abs() < 1e-12);
+    // Triangles: the corner is b300.
+    let a = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/fig22-cubic-triangle.json");
+    let v = json(&ratbez(&["eval", a.to_str().unwrap(), "--at-bary", "1:0:0,0.2:0.3:0.5"]));
+    let s = &v["surfaces"][0]["patches"][0]["samples"];
+    assert_eq!(f(&s[0]["point"]), vec![0.0, 0.0, 0.0]);
+    assert!(!s[1]["gaussian"].is_null() && !s[1]["normal"].is_null());
+}
+
+#[test]
+fn malformed_surfaces_fail_cleanly() {
+    let cases = [
+        (r#"{ "type": "quad", "points": [], "weights": [] }"#, "unknown variant `quad`"),
+        (
+            r#"{ "type": "tensor", "points": [[[0,0],[1,0]],[[0,1],[1,1]]], "weights": [[1,1],[1,1]], "colour": 1 }"#,
+            "unknown field `colour`",
+        ),
+        (
+            r#"{ "type": "tensor", "points": [[[0,0],[1,0]],[[0,1]]], "weights": [[1,1],[1,1]] }"#,
+            "patches[0].points[1]: row has 1 points",
+        ),
+        (
+            r#"{ "type": "tensor", "points": [[[0,0],[1,0]],[[0,1],[1,1]]], "weights": [[1,1],[1,-1]] }"#,
+            "patches[0].weights[1][1]",
+        ),
+        (
+            r#"{ "type": "triangle", "degree": 2, "points": [[0,0],[1,0],[0,1]], "weights": [1,1,1] }"#,
+            "degree 2 needs 6 points",
+        ),
+        (
+            r#"{ "type": "triangle", "degree": 1, "points": [[0,0],[1,0],[0,1,"x"]], "weights": [1,1,1] }"#,
+            "invalid type",
+        ),
+    ];
+    for (k, (patch, needle)) in cases.iter().enumerate() {
+        let doc = format!(r#"{{ "ratbez": 1, "surfaces": [ {{ "name": "s", "patches": [ {patch} ] }} ] }}"#);
+        let p = scratch(&format!("surface{k}.json"), &doc);
+        expect_error(&["eval", p.to_str().unwrap(), "--at-uv", "0:0"], needle);
+    }
+    let tensor = r#"{ "type": "tensor", "points": [[[0,0],[1,0]],[[0,1],[1,1]]], "weights": [[1,1],[1,1]] }"#;
+    let doc =
+        format!(r#"{{ "ratbez": 1, "surfaces": [ {{ "name": "g", "patches": [ {tensor} ], "grid": [2, 2] }} ] }}"#);
+    expect_error(&["eval", scratch("grid.json", &doc).to_str().unwrap(), "--at-uv", "0:0"], "needs 4 patches");
+    let doc = format!(
+        r#"{{ "ratbez": 1, "surfaces": [ {{ "name": "g", "patches": [ {tensor} ], "fairing": {{ "criterion": "stiffness" }} }} ] }}"#
+    );
+    expect_error(&["eval", scratch("crit.json", &doc).to_str().unwrap(), "--at-uv", "0:0"], "the triangle criterion");
+    let a = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/fig18-high-corner-curvature.json");
+    let a = a.to_str().unwrap();
+    expect_error(&["eval", a, "--at-uv", "0.5"], "needs 2 numbers");
+    expect_error(&["eval", a, "--at-uv", "2:0"], "outside [0, 1]²");
+    expect_error(&["eval", a, "--at-bary", "0.5:0.5:0.5"], "not barycentric");
+}

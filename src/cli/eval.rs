@@ -6,11 +6,49 @@ use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::read_document;
 use serde::Serialize;
 
-use super::{parse_list, to_json, Failure};
+use super::{parse_list, parse_tuples, to_json, Failure};
+use ratbez_core::document::Patch;
+use ratbez_core::patch::{TensorPatch, TrianglePatch};
 
 #[derive(Serialize)]
 struct Report {
     curves: Vec<CurveReport>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    surfaces: Vec<SurfaceReport>,
+}
+
+#[derive(Serialize)]
+struct SurfaceReport {
+    name: String,
+    patches: Vec<PatchReport>,
+}
+
+#[derive(Serialize)]
+struct PatchReport {
+    samples: Vec<serde_json::Value>,
+}
+
+fn opt(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+fn tensor_sample(p: &TensorPatch, u: f64, v: f64) -> serde_json::Value {
+    let d = p.partials(u, v);
+    let g = p.geometry(u, v);
+    serde_json::json!({
+        "uv": [u, v], "point": d.point().to_array(), "du": d.du().to_array(), "dv": d.dv().to_array(),
+        "duu": d.duu().to_array(), "duv": d.duv().to_array(), "dvv": d.dvv().to_array(),
+        "normal": g.normal.is_finite().then(|| g.normal.to_array()),
+        "gaussian": opt(g.gaussian), "mean": opt(g.mean), "k1": opt(g.k1), "k2": opt(g.k2),
+    })
+}
+
+fn triangle_sample(p: &TrianglePatch, x: [f64; 3]) -> serde_json::Value {
+    let g = p.geometry(x);
+    serde_json::json!({
+        "bary": x, "point": g.point.to_array(), "normal": g.normal.is_finite().then(|| g.normal.to_array()),
+        "gaussian": opt(g.gaussian), "mean": opt(g.mean),
+    })
 }
 
 #[derive(Serialize)]
@@ -57,10 +95,28 @@ fn sample(seg: &RationalBezier, t: f64) -> Sample {
     }
 }
 
-pub(crate) fn run(file: &Path, at: &str) -> Result<String, Failure> {
-    let ts = parse_list(at, "--at")?;
+pub(crate) fn run(
+    file: &Path,
+    at: Option<&str>,
+    at_uv: Option<&str>,
+    at_bary: Option<&str>,
+) -> Result<String, Failure> {
+    if at.is_none() && at_uv.is_none() && at_bary.is_none() {
+        return Err(Failure::Error(
+            "eval needs --at (curves), --at-uv (tensor patches) or --at-bary (triangles)".into(),
+        ));
+    }
+    let ts = at.map(|a| parse_list(a, "--at")).transpose()?.unwrap_or_default();
     if let Some(t) = ts.iter().find(|t| !(0.0..=1.0).contains(*t)) {
         return Err(Failure::Error(format!("--at: {t} is outside [0, 1] (t is the local Bézier parameter)")));
+    }
+    let uvs = at_uv.map(|a| parse_tuples(a, 2, "--at-uv")).transpose()?.unwrap_or_default();
+    if let Some(p) = uvs.iter().find(|p| !p.iter().all(|x| (0.0..=1.0).contains(x))) {
+        return Err(Failure::Error(format!("--at-uv: {}:{} is outside [0, 1]²", p[0], p[1])));
+    }
+    let barys = at_bary.map(|a| parse_tuples(a, 3, "--at-bary")).transpose()?.unwrap_or_default();
+    if let Some(p) = barys.iter().find(|p| p.iter().any(|x| *x < 0.0) || (p.iter().sum::<f64>() - 1.0).abs() > 1e-9) {
+        return Err(Failure::Error(format!("--at-bary: {}:{}:{} is not barycentric (≥ 0, sum 1)", p[0], p[1], p[2])));
     }
     let doc = read_document(file)?;
     let mut curves = Vec::new();
@@ -73,5 +129,20 @@ pub(crate) fn run(file: &Path, at: &str) -> Result<String, Failure> {
             .collect();
         curves.push(CurveReport { name: doc.curves[i].name.clone(), segments });
     }
-    Ok(to_json(&Report { curves }))
+    let mut surfaces = Vec::new();
+    for i in 0..doc.surfaces.len() {
+        let s = doc.surface(i)?;
+        let patches = s
+            .patches
+            .iter()
+            .map(|p| PatchReport {
+                samples: match p {
+                    Patch::Tensor(t) => uvs.iter().map(|uv| tensor_sample(t, uv[0], uv[1])).collect(),
+                    Patch::Triangle(t) => barys.iter().map(|b| triangle_sample(t, [b[0], b[1], b[2]])).collect(),
+                },
+            })
+            .collect();
+        surfaces.push(SurfaceReport { name: doc.surfaces[i].name.clone(), patches });
+    }
+    Ok(to_json(&Report { curves, surfaces }))
 }

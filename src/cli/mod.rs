@@ -41,13 +41,20 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Evaluate every segment of every curve at local parameters t in [0, 1]: point, derivatives d1..d3
-    /// (with respect to the segment's parameter u on its interval), curvature and torsion.
+    /// (with respect to the segment's parameter u on its interval), curvature and torsion; and every
+    /// tensor-product patch at (u, v), every triangular patch at barycentric (u, v, w).
     Eval {
         /// The document.
         file: PathBuf,
-        /// Comma-separated local parameters, e.g. 0,0.25,0.5,1.
+        /// Comma-separated local curve parameters, e.g. 0,0.25,0.5,1.
         #[arg(long = "at", value_name = "T1,T2,...", allow_hyphen_values = true)]
-        at: String,
+        at: Option<String>,
+        /// Tensor-patch parameters U:V in [0, 1]², comma-separated, e.g. 0:0,0.5:0.25.
+        #[arg(long = "at-uv", value_name = "U:V,...", allow_hyphen_values = true)]
+        at_uv: Option<String>,
+        /// Triangle barycentric coordinates U:V:W (summing to 1), comma-separated.
+        #[arg(long = "at-bary", value_name = "U:V:W,...", allow_hyphen_values = true)]
+        at_bary: Option<String>,
     },
     /// Evaluate each curve's fairing criterion on the document's weights (after the normalisation the
     /// criterion uses). Curves without a `fairing` object use `stiffness` with its defaults.
@@ -84,7 +91,9 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<String, Failure> 
         }
     };
     match cli.command {
-        Command::Eval { file, at } => eval::run(&file, &at),
+        Command::Eval { file, at, at_uv, at_bary } => {
+            eval::run(&file, at.as_deref(), at_uv.as_deref(), at_bary.as_deref())
+        }
         Command::Energy { file } => fairing::energy(&file),
         Command::Fair { file, output, max_iters } => {
             let (report, failed) = fairing::fair(&file, output.as_deref(), max_iters)?;
@@ -102,6 +111,19 @@ pub(crate) fn to_json<T: serde::Serialize>(v: &T) -> String {
     let mut s = serde_json::to_string_pretty(v).expect("reports always serialise");
     s.push('\n');
     s
+}
+
+/// Parse a comma-separated list of `:`-separated tuples of `k` finite numbers.
+pub(crate) fn parse_tuples(text: &str, k: usize, flag: &str) -> Result<Vec<Vec<f64>>, Failure> {
+    text.split(',')
+        .map(|item| {
+            let v = parse_list(&item.replace(':', ","), flag)?;
+            if v.len() != k {
+                return Err(Failure::Error(format!("{flag}: '{}' needs {k} numbers separated by ':'", item.trim())));
+            }
+            Ok(v)
+        })
+        .collect()
 }
 
 /// Parse a comma-separated list of finite numbers; `flag` names the option in errors.

@@ -13,9 +13,11 @@
 
 mod fairing;
 mod io;
+mod surface;
 
 pub use fairing::{At, CriterionName, FairingSpec};
 pub use io::{read_document, save_atomic};
+pub use surface::{Patch, PatchDoc, Surface, SurfaceCriterionName, SurfaceDoc, SurfaceFairingSpec};
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -34,9 +36,8 @@ pub struct Document {
     pub ratbez: u32,
     #[serde(default)]
     pub curves: Vec<CurveDoc>,
-    /// Surfaces (format defined with the surface support; this version accepts only an empty list).
     #[serde(default)]
-    pub surfaces: Vec<serde_json::Value>,
+    pub surfaces: Vec<SurfaceDoc>,
 }
 
 /// One (composite) curve.
@@ -90,11 +91,8 @@ impl Document {
                 reason: format!("unsupported document version {} (this ratbez reads version {VERSION})", self.ratbez),
             });
         }
-        if !self.surfaces.is_empty() {
-            return Err(CoreError::Invalid {
-                path: "surfaces".into(),
-                reason: "surfaces are not supported by this version of ratbez".into(),
-            });
+        for (i, s) in self.surfaces.iter().enumerate() {
+            s.to_surface(&surface_path(i, s))?;
         }
         for (i, c) in self.curves.iter().enumerate() {
             c.to_composite(&curve_path(i, c))?;
@@ -113,6 +111,20 @@ impl Document {
             .ok_or_else(|| CoreError::Invalid { path: format!("curves[{i}]"), reason: "no such curve".into() })?;
         c.to_composite(&curve_path(i, c))
     }
+
+    /// Surface `i`, validated.
+    pub fn surface(&self, i: usize) -> Result<Surface> {
+        let s = self
+            .surfaces
+            .get(i)
+            .ok_or_else(|| CoreError::Invalid { path: format!("surfaces[{i}]"), reason: "no such surface".into() })?;
+        s.to_surface(&surface_path(i, s))
+    }
+}
+
+/// `surfaces[i] "name"`: how errors name a surface.
+pub fn surface_path(i: usize, s: &SurfaceDoc) -> String {
+    format!("surfaces[{i}] \"{}\"", s.name)
 }
 
 /// `curves[i] "name"`: how errors name a curve.

@@ -1,0 +1,253 @@
+//! The `surfaces` part of the document.
+//!
+//! ```json
+//! "surfaces": [ { "name": "fig18", "patches": [
+//!     { "type": "tensor", "points": [[[x,y,z], ...n+1 ], ...m+1 ], "weights": [[...n+1], ...m+1] },
+//!     { "type": "triangle", "degree": 3, "points": [[x,y,z], ...], "weights": [...] } ],
+//!   "grid": [2, 2],
+//!   "fairing": { "criterion": "plate" } } ]
+//! ```
+//! `points[i][j]` is b_ij (i along u). Triangle points and weights list b_ijk for i = n down to 0, then
+//! j = n − i down to 0. `grid` says the patches form a rows × cols grid in row-major order (see
+//! [`crate::patch::PatchGrid`] for the orientation).
+
+use serde::{Deserialize, Serialize};
+
+use super::point3;
+use crate::error::{CoreError, Result};
+use crate::patch::{PatchGrid, TensorPatch, TrianglePatch};
+
+/// One surface: patches, an optional grid layout and fairing settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceDoc {
+    pub name: String,
+    pub patches: Vec<PatchDoc>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grid: Option<[usize; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fairing: Option<SurfaceFairingSpec>,
+}
+
+/// A patch as written in the document.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
+pub enum PatchDoc {
+    Tensor { points: Vec<Vec<Vec<f64>>>, weights: Vec<Vec<f64>> },
+    Triangle { degree: usize, points: Vec<Vec<f64>>, weights: Vec<f64> },
+}
+
+/// A validated patch.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Patch {
+    Tensor(TensorPatch),
+    Triangle(TrianglePatch),
+}
+
+/// A validated surface.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Surface {
+    pub patches: Vec<Patch>,
+    /// Present when the document gives `grid` (all patches are then tensor-product patches).
+    pub grid: Option<PatchGrid>,
+}
+
+/// Surface criteria (the surfaces chapters 4-6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SurfaceCriterionName {
+    /// Minimum-energy twist weights, closed form (ch. 4).
+    Twist,
+    /// Σ over the corners of ‖Xuu‖² + 2‖Xuv‖² + ‖Xvv‖² (ch. 5.2).
+    Plate,
+    /// The same sum at boundary parameter points (ch. 5.3, (5.8)).
+    PlateBoundary,
+    /// Triangles: Σ over corners and the three edge directions of α‖D²X‖² + β‖D³X‖² (ch. 6, (6.1)).
+    Stiffness,
+}
+
+impl SurfaceCriterionName {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            SurfaceCriterionName::Twist => "twist",
+            SurfaceCriterionName::Plate => "plate",
+            SurfaceCriterionName::PlateBoundary => "plate-boundary",
+            SurfaceCriterionName::Stiffness => "stiffness",
+        }
+    }
+}
+
+/// The `fairing` object of a surface.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceFairingSpec {
+    pub criterion: SurfaceCriterionName,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub beta: Option<f64>,
+    /// `plate-boundary`: boundary parameter points [u, v] (default the midpoints of the four boundary curves).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at: Option<Vec<[f64; 2]>>,
+    /// Weights held: [i, j] for tensor patches, [i, j, k] for triangles.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fixed: Option<Vec<Vec<usize>>>,
+}
+
+impl SurfaceFairingSpec {
+    pub fn new(criterion: SurfaceCriterionName) -> Self {
+        SurfaceFairingSpec { criterion, alpha: None, beta: None, at: None, fixed: None }
+    }
+    pub fn alpha(&self) -> f64 {
+        self.alpha.unwrap_or(0.8)
+    }
+    pub fn beta(&self) -> f64 {
+        self.beta.unwrap_or(0.2)
+    }
+    /// The boundary points of `plate-boundary`.
+    pub fn at(&self) -> Vec<[f64; 2]> {
+        self.at.clone().unwrap_or_else(|| vec![[0.5, 0.0], [1.0, 0.5], [0.5, 1.0], [0.0, 0.5]])
+    }
+    pub fn fixed(&self) -> &[Vec<usize>] {
+        self.fixed.as_deref().unwrap_or(&[])
+    }
+}
+
+impl SurfaceDoc {
+    /// Validate into patches (and the grid); `path` names the surface in errors.
+    pub fn to_surface(&self, path: &str) -> Result<Surface> {
+        if self.patches.is_empty() {
+            return Err(CoreError::Invalid { path: format!("{path}.patches"), reason: "no patches".into() });
+        }
+        let patches = self
+            .patches
+            .iter()
+            .enumerate()
+            .map(|(k, p)| p.to_patch(&format!("{path}.patches[{k}]")))
+            .collect::<Result<Vec<_>>>()?;
+        let grid = match self.grid {
+            None => None,
+            Some([rows, cols]) => {
+                let tensors = patches
+                    .iter()
+                    .enumerate()
+                    .map(|(k, p)| match p {
+                        Patch::Tensor(t) => Ok(t.clone()),
+                        Patch::Triangle(_) => Err(CoreError::Invalid {
+                            path: format!("{path}.patches[{k}]"),
+                            reason: "a grid holds tensor-product patches only".into(),
+                        }),
+                    })
+                    .collect::<Result<Vec<_>>>()?;
+                Some(PatchGrid::new(rows, cols, tensors, path)?)
+            }
+        };
+        if let Some(f) = &self.fairing {
+            f.validate(&format!("{path}.fairing"), &patches)?;
+        }
+        Ok(Surface { patches, grid })
+    }
+}
+
+impl PatchDoc {
+    /// Validate one patch.
+    pub fn to_patch(&self, path: &str) -> Result<Patch> {
+        match self {
+            PatchDoc::Tensor { points, weights } => {
+                let rows = points
+                    .iter()
+                    .enumerate()
+                    .map(|(i, row)| {
+                        row.iter()
+                            .enumerate()
+                            .map(|(j, p)| point3(p, &format!("{path}.points[{i}][{j}]")))
+                            .collect::<Result<Vec<_>>>()
+                    })
+                    .collect::<Result<Vec<_>>>()?;
+                Ok(Patch::Tensor(TensorPatch::named(rows, weights.clone(), path)?))
+            }
+            PatchDoc::Triangle { degree, points, weights } => {
+                let pts = points
+                    .iter()
+                    .enumerate()
+                    .map(|(k, p)| point3(p, &format!("{path}.points[{k}]")))
+                    .collect::<Result<Vec<_>>>()?;
+                Ok(Patch::Triangle(TrianglePatch::named(*degree, pts, weights.clone(), path)?))
+            }
+        }
+    }
+
+    /// Replace the weights (tensor: row-major; triangle: document order). Lengths must match.
+    pub fn set_weights(&mut self, flat: &[f64]) {
+        match self {
+            PatchDoc::Tensor { weights, .. } => {
+                let n1 = weights.first().map_or(0, |r| r.len());
+                for (i, row) in weights.iter_mut().enumerate() {
+                    row.copy_from_slice(&flat[i * n1..(i + 1) * n1]);
+                }
+            }
+            PatchDoc::Triangle { weights, .. } => weights.copy_from_slice(flat),
+        }
+    }
+}
+
+impl SurfaceFairingSpec {
+    /// Check the settings against the criterion and the patches.
+    pub fn validate(&self, path: &str, patches: &[Patch]) -> Result<()> {
+        let bad = |field: &str, reason: String| CoreError::Invalid { path: format!("{path}.{field}"), reason };
+        let name = self.criterion.as_str();
+        for (field, v) in [("alpha", self.alpha), ("beta", self.beta)] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(bad(field, format!("must be finite and ≥ 0, got {v}")));
+                }
+            }
+        }
+        let triangles = self.criterion == SurfaceCriterionName::Stiffness;
+        if !triangles && (self.alpha.is_some() || self.beta.is_some()) {
+            return Err(bad("alpha", format!("criterion \"{name}\" has no α, β")));
+        }
+        if triangles && self.alpha() + self.beta() <= 0.0 {
+            return Err(bad("alpha", "α + β must be > 0".into()));
+        }
+        if self.at.is_some() && self.criterion != SurfaceCriterionName::PlateBoundary {
+            return Err(bad("at", format!("criterion \"{name}\" has no evaluation points")));
+        }
+        for (k, [u, v]) in self.at().iter().enumerate() {
+            let on_boundary = *u == 0.0 || *u == 1.0 || *v == 0.0 || *v == 1.0;
+            if !((0.0..=1.0).contains(u) && (0.0..=1.0).contains(v) && on_boundary) {
+                return Err(bad(&format!("at[{k}]"), format!("[{u}, {v}] is not a boundary point of [0, 1]²")));
+            }
+        }
+        if self.criterion == SurfaceCriterionName::Twist && self.fixed.is_some() {
+            return Err(bad("fixed", "\"twist\" is a closed form with no fixed weights".into()));
+        }
+        for (k, p) in patches.iter().enumerate() {
+            match (p, triangles) {
+                (Patch::Tensor(_), true) => {
+                    return Err(bad(
+                        "criterion",
+                        format!("\"stiffness\" is the triangle criterion; patch {k} is tensor-product"),
+                    ))
+                }
+                (Patch::Triangle(_), false) => {
+                    return Err(bad(
+                        "criterion",
+                        format!("\"{name}\" is a tensor-product criterion; patch {k} is a triangle"),
+                    ))
+                }
+                _ => {}
+            }
+            for f in self.fixed() {
+                let ok = match p {
+                    Patch::Tensor(t) => f.len() == 2 && f[0] <= t.degree().0 && f[1] <= t.degree().1,
+                    Patch::Triangle(t) => f.len() == 3 && f.iter().sum::<usize>() == t.degree(),
+                };
+                if !ok {
+                    return Err(bad("fixed", format!("{f:?} is not a weight index of patch {k}")));
+                }
+            }
+        }
+        Ok(())
+    }
+}
