@@ -20,7 +20,8 @@
 //! maximum is reported, never hidden, and a solve that stops on the budget is `converged: false`.
 
 use argmin::core::{Error, Executor, IterState, Problem, Solver, State, TerminationReason, TerminationStatus, KV};
-use nalgebra::{Cholesky, DMatrix, DVector, SMatrix, SVector, SymmetricEigen};
+use nalgebra::allocator::Allocator;
+use nalgebra::{Cholesky, Const, DMatrix, DVector, DefaultAllocator, Dim, Dyn, OMatrix, OVector, SymmetricEigen};
 
 use crate::criterion::{Criterion, MAX_FREE};
 use crate::error::{OptError, Result};
@@ -74,67 +75,98 @@ const NOISE: f64 = 1e-13;
 /// Weights are declared degenerate below this ratio of smallest to largest (Remark 3.5c).
 const DEGENERATE_RATIO: f64 = 1e-9;
 
-type Vector<const N: usize> = SVector<f64, N>;
-type Matrix<const N: usize> = SMatrix<f64, N, N>;
+type Vector<D> = OVector<f64, D>;
+type Matrix<D> = OMatrix<f64, D, D>;
 
-/// argmin problem: the criterion seen in log-weights. Dimensions are static (the solver is monomorphised
-/// per number of free weights), so an iteration allocates nothing.
-struct LogProblem<'a, C: Criterion, const N: usize> {
+/// The linear algebra the solver needs, for static dimensions (up to MAX_FREE free weights: the solver
+/// is monomorphised per count and an iteration allocates nothing) and for `Dyn` (more free weights).
+trait SolverDim: Dim + Copy
+where
+    DefaultAllocator: Allocator<Self> + Allocator<Self, Self>,
+{
+}
+impl<D: Dim + Copy> SolverDim for D where DefaultAllocator: Allocator<D> + Allocator<D, D> {}
+
+/// argmin problem: the criterion seen in log-weights.
+struct LogProblem<'a, C: Criterion, D> {
     criterion: &'a C,
+    dim: D,
 }
 
 /// Evaluation at one point in log-weights.
-#[derive(Clone, Copy)]
-struct Point<const N: usize> {
-    y: Vector<N>,
+#[derive(Clone)]
+struct Point<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    y: Vector<D>,
     f: f64,
     /// Gradient and Hessian in log-weights.
-    gy: Vector<N>,
-    hy: Matrix<N>,
+    gy: Vector<D>,
+    hy: Matrix<D>,
     /// Hessian in weights.
-    hw: Matrix<N>,
+    hw: Matrix<D>,
 }
 
-impl<C: Criterion, const N: usize> LogProblem<'_, C, N> {
-    fn value(&self, y: &Vector<N>) -> f64 {
+impl<C: Criterion, D: SolverDim> LogProblem<'_, C, D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    fn value(&self, y: &Vector<D>) -> f64 {
         let x = y.map(f64::exp);
         self.criterion.value(x.as_slice())
     }
 
-    fn point(&self, y: Vector<N>) -> Point<N> {
+    fn point(&self, y: Vector<D>) -> Point<D> {
+        let n = self.dim.value();
         let w = y.map(f64::exp);
-        let mut g = Vector::<N>::zeros();
-        let mut h = [0.0; MAX_FREE * MAX_FREE];
-        let f = self.criterion.derivatives_into(w.as_slice(), g.as_mut_slice(), &mut h[..N * N]);
-        let hw = Matrix::<N>::from_fn(|i, j| h[i * N + j]);
+        let mut g = Vector::<D>::zeros_generic(self.dim, Const::<1>);
+        let mut stack = [0.0; MAX_FREE * MAX_FREE];
+        let mut heap;
+        let h: &mut [f64] = if n * n <= stack.len() {
+            &mut stack[..n * n]
+        } else {
+            heap = vec![0.0; n * n];
+            &mut heap
+        };
+        let f = self.criterion.derivatives_into(w.as_slice(), g.as_mut_slice(), h);
+        let hw = Matrix::<D>::from_fn_generic(self.dim, self.dim, |i, j| h[i * n + j]);
         let gy = w.component_mul(&g);
-        let hy = Matrix::<N>::from_fn(|i, j| w[i] * hw[(i, j)] * w[j] + if i == j { gy[i] } else { 0.0 });
+        let hy = Matrix::<D>::from_fn_generic(self.dim, self.dim, |i, j| {
+            w[i] * hw[(i, j)] * w[j] + if i == j { gy[i] } else { 0.0 }
+        });
         Point { y, f, gy, hy, hw }
     }
 }
 
 /// The trust-region Newton solver (see the module documentation).
-struct TrustNewton<const N: usize> {
+struct TrustNewton<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     radius: f64,
     gtol: f64,
-    current: Option<Point<N>>,
+    current: Option<Point<D>>,
     converged: bool,
     degenerate: bool,
     f_start: f64,
 }
 
-type St<const N: usize> = IterState<Vector<N>, (), (), (), (), f64>;
+type St<D> = IterState<Vector<D>, (), (), (), (), f64>;
 
-impl<C: Criterion, const N: usize> Solver<LogProblem<'_, C, N>, St<N>> for TrustNewton<N> {
+impl<C: Criterion, D: SolverDim> Solver<LogProblem<'_, C, D>, St<D>> for TrustNewton<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     fn name(&self) -> &str {
         "trust-region Newton in log-weights"
     }
 
     fn init(
         &mut self,
-        problem: &mut Problem<LogProblem<'_, C, N>>,
-        mut state: St<N>,
-    ) -> std::result::Result<(St<N>, Option<KV>), Error> {
+        problem: &mut Problem<LogProblem<'_, C, D>>,
+        mut state: St<D>,
+    ) -> std::result::Result<(St<D>, Option<KV>), Error> {
         let y = state.take_param().ok_or_else(|| Error::msg("no initial weights"))?;
         let p = problem.problem("hessian_count", |o| Ok(o.point(y)))?;
         if !p.f.is_finite() {
@@ -142,19 +174,20 @@ impl<C: Criterion, const N: usize> Solver<LogProblem<'_, C, N>, St<N>> for Trust
         }
         self.f_start = p.f;
         self.converged = self.test(&p);
+        let (y, f) = (p.y.clone(), p.f);
         self.current = Some(p);
-        Ok((state.param(p.y).cost(p.f), None))
+        Ok((state.param(y).cost(f), None))
     }
 
     fn next_iter(
         &mut self,
-        problem: &mut Problem<LogProblem<'_, C, N>>,
-        state: St<N>,
-    ) -> std::result::Result<(St<N>, Option<KV>), Error> {
-        let cur = self.current.ok_or_else(|| Error::msg("solver not initialised"))?;
+        problem: &mut Problem<LogProblem<'_, C, D>>,
+        state: St<D>,
+    ) -> std::result::Result<(St<D>, Option<KV>), Error> {
+        let cur = self.current.as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
         let step = trust_step(&cur.gy, &cur.hy, self.radius);
-        let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(cur.hy * step)));
-        let y_new = cur.y + step;
+        let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step)));
+        let y_new = &cur.y + &step;
         let f_new = problem.problem("cost_count", |o| Ok(o.value(&y_new)))?;
         // Near the minimum the predicted decrease falls below the rounding level of F, and the measured
         // ratio is noise. A step that does not measurably increase F is then taken as a full one, so
@@ -178,13 +211,14 @@ impl<C: Criterion, const N: usize> Solver<LogProblem<'_, C, N>, St<N>> for Trust
             self.converged = self.test(&p);
             let (lo, hi) = (p.y.min(), p.y.max());
             self.degenerate = (lo - hi.max(0.0)).exp() < DEGENERATE_RATIO;
+            let (y, f) = (p.y.clone(), p.f);
             self.current = Some(p);
-            return Ok((state.param(p.y).cost(p.f), None));
+            return Ok((state.param(y).cost(f), None));
         }
         Ok((state, None))
     }
 
-    fn terminate(&mut self, _state: &St<N>) -> TerminationStatus {
+    fn terminate(&mut self, _state: &St<D>) -> TerminationStatus {
         if self.degenerate {
             TerminationStatus::Terminated(TerminationReason::SolverExit(
                 "weights drift towards zero (the degenerate minimum of Remark 3.5c)".into(),
@@ -199,15 +233,22 @@ impl<C: Criterion, const N: usize> Solver<LogProblem<'_, C, N>, St<N>> for Trust
     }
 }
 
-impl<const N: usize> TrustNewton<N> {
-    fn test(&self, p: &Point<N>) -> bool {
+impl<D: Dim> TrustNewton<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    fn test(&self, p: &Point<D>) -> bool {
         p.gy.amax() <= self.gtol * p.f.abs().max(START_SHARE * self.f_start.abs()).max(FTINY)
     }
 }
 
 /// Exact solution of min g·p + ½pᵀHp subject to ‖p‖ ≤ Δ (small dense H).
-fn trust_step<const N: usize>(g: &Vector<N>, h: &Matrix<N>, delta: f64) -> Vector<N> {
-    if let Some(ch) = Cholesky::new(*h) {
+fn trust_step<D: SolverDim>(g: &Vector<D>, h: &Matrix<D>, delta: f64) -> Vector<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let (dim, n) = (g.shape_generic().0, g.len());
+    if let Some(ch) = Cholesky::new(h.clone()) {
         let p = -ch.solve(g);
         if p.norm() <= delta {
             return p;
@@ -215,10 +256,10 @@ fn trust_step<const N: usize>(g: &Vector<N>, h: &Matrix<N>, delta: f64) -> Vecto
     }
     // The boundary case (indefinite H, or a Newton step longer than Δ) is rare; it works on a dynamic copy
     // because nalgebra's eigen-decomposition is not generic over const dimensions.
-    let eig = SymmetricEigen::new(DMatrix::from_fn(N, N, |i, j| h[(i, j)]));
-    let q = &eig.eigenvectors;
-    let lam = &eig.eigenvalues;
-    let gq = q.transpose() * DVector::from_fn(N, |i, _| g[i]);
+    let (lam, q) = eigen(DMatrix::from_fn(n, n, |i, j| h[(i, j)]));
+    let (lam, q) = (&lam, &q);
+    let gq = q.transpose() * DVector::from_fn(n, |i, _| g[i]);
+    let column = |i: usize| Vector::<D>::from_fn_generic(dim, Const::<1>, |r, _| q[(r, i)]);
     let lmin = lam.min();
     let step_norm =
         |l: f64| -> f64 { gq.iter().zip(lam.iter()).map(|(gi, li)| (gi / (li + l)).powi(2)).sum::<f64>().sqrt() };
@@ -227,15 +268,14 @@ fn trust_step<const N: usize>(g: &Vector<N>, h: &Matrix<N>, delta: f64) -> Vecto
     let mut lo = lo0 + 1e-14 * scale;
     // Hard case: no λ > −λ_min reaches the boundary; move along the lowest eigenvector.
     if step_norm(lo) < delta {
-        let mut p = Vector::<N>::zeros();
-        for i in 0..N {
+        let mut p = Vector::<D>::zeros_generic(dim, Const::<1>);
+        for i in 0..n {
             if (lam[i] - lmin).abs() > 1e-12 * scale {
-                p -= Vector::<N>::from_fn(|r, _| q[(r, i)]) * (gq[i] / (lam[i] + lo));
+                p -= column(i) * (gq[i] / (lam[i] + lo));
             }
         }
         let tau = (delta * delta - p.norm_squared()).max(0.0).sqrt();
-        let imin = lam.imin();
-        p += Vector::<N>::from_fn(|r, _| q[(r, imin)]) * tau;
+        p += column(lam.imin()) * tau;
         return p;
     }
     let mut hi = lo0 + g.norm() / delta + scale;
@@ -254,11 +294,18 @@ fn trust_step<const N: usize>(g: &Vector<N>, h: &Matrix<N>, delta: f64) -> Vecto
             break;
         }
     }
-    let mut p = Vector::<N>::zeros();
-    for i in 0..N {
-        p -= Vector::<N>::from_fn(|r, _| q[(r, i)]) * (gq[i] / (lam[i] + hi));
+    let mut p = Vector::<D>::zeros_generic(dim, Const::<1>);
+    for i in 0..n {
+        p -= column(i) * (gq[i] / (lam[i] + hi));
     }
     p
+}
+
+/// Eigenvalues and eigenvectors of a symmetric matrix (outside the generic code, whose where-clauses would
+/// otherwise steer nalgebra's type inference).
+fn eigen(m: DMatrix<f64>) -> (DVector<f64>, DMatrix<f64>) {
+    let e = SymmetricEigen::new(m);
+    (e.eigenvalues, e.eigenvectors)
 }
 
 /// Minimise `criterion` from its own start.
@@ -269,20 +316,32 @@ pub fn minimise<C: Criterion>(criterion: &C, opts: &SolveOptions) -> Result<Solu
 /// Minimise `criterion` from the free weights `start` (a warm start).
 pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOptions) -> Result<Solution> {
     let n = criterion.dim();
-    if n == 0 || n > MAX_FREE {
-        return Err(OptError::TooManyFreeWeights { what: "fairing".into(), count: n, max: MAX_FREE });
+    if n == 0 {
+        return Err(OptError::NoFreeWeights { what: "fairing".into() });
     }
     if start.len() != n || start.iter().any(|v| !(*v > 0.0 && v.is_finite())) {
         return Err(OptError::Solver { what: "fairing".into(), reason: "start weights must be finite and > 0".into() });
     }
-    with_dim!(n, N => minimise_n::<C, N>(criterion, start, opts))
+    if n <= MAX_FREE {
+        with_dim!(n, N => minimise_in(criterion, start, opts, Const::<N>))
+    } else {
+        minimise_in(criterion, start, opts, Dyn(n))
+    }
 }
 
-fn minimise_n<C: Criterion, const N: usize>(criterion: &C, start: &[f64], opts: &SolveOptions) -> Result<Solution> {
+fn minimise_in<C: Criterion, D: SolverDim>(
+    criterion: &C,
+    start: &[f64],
+    opts: &SolveOptions,
+    dim: D,
+) -> Result<Solution>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     let solver_err = |e: Error| OptError::Solver { what: "fairing".into(), reason: e.to_string() };
     let before = criterion.value(start);
-    let y0 = Vector::<N>::from_fn(|i, _| start[i].ln());
-    let solver = TrustNewton::<N> {
+    let y0 = Vector::<D>::from_fn_generic(dim, Const::<1>, |i, _| start[i].ln());
+    let solver = TrustNewton::<D> {
         radius: opts.radius,
         gtol: opts.gtol,
         current: None,
@@ -290,7 +349,7 @@ fn minimise_n<C: Criterion, const N: usize>(criterion: &C, start: &[f64], opts: 
         degenerate: false,
         f_start: 0.0,
     };
-    let res = Executor::new(LogProblem::<C, N> { criterion }, solver)
+    let res = Executor::new(LogProblem { criterion, dim }, solver)
         .configure(|s| s.param(y0).max_iters(opts.max_iters))
         .timer(false)
         .run()
@@ -300,7 +359,7 @@ fn minimise_n<C: Criterion, const N: usize>(criterion: &C, start: &[f64], opts: 
     let cur =
         res.solver.current.ok_or_else(|| OptError::Solver { what: "fairing".into(), reason: "no result".into() })?;
     let converged = res.solver.converged && !res.solver.degenerate;
-    let local_minimum = !res.solver.degenerate && Cholesky::new(cur.hw).is_some();
+    let local_minimum = !res.solver.degenerate && Cholesky::new(cur.hw.clone()).is_some();
     Ok(Solution {
         before,
         after: cur.f,
@@ -358,6 +417,16 @@ mod tests {
     }
 
     #[test]
+    fn more_free_weights_than_the_static_solver_takes() {
+        let q = Quad { target: (0..(MAX_FREE + 4)).map(|i| 0.5 + 0.1 * i as f64).collect(), saddle: false };
+        let s = minimise(&q, &SolveOptions::default()).unwrap();
+        assert!(s.converged && s.local_minimum, "{s:?}");
+        for (a, b) in s.x.iter().zip(&q.target) {
+            assert!((a - b).abs() < 1e-8);
+        }
+    }
+
+    #[test]
     fn a_saddle_is_not_reported_as_a_minimum() {
         // Starting on the saddle's stable manifold direction the gradient test can pass at the saddle; the
         // Hessian test must say so. Start at x0 = target0 exactly.
@@ -375,11 +444,11 @@ mod tests {
 
     #[test]
     fn trust_step_on_the_boundary_for_indefinite_hessians() {
-        let g = Vector::<2>::new(1.0, 0.0);
-        let h = Matrix::<2>::from_diagonal(&Vector::<2>::new(1.0, -2.0));
+        let g = nalgebra::Vector2::new(1.0, 0.0);
+        let h = nalgebra::Matrix2::from_diagonal(&nalgebra::Vector2::new(1.0, -2.0));
         let p = trust_step(&g, &h, 0.5);
         assert!((p.norm() - 0.5).abs() < 1e-9, "{p}");
-        let m = |p: &Vector<2>| g.dot(p) + 0.5 * p.dot(&(h * p));
+        let m = |p: &nalgebra::Vector2<f64>| g.dot(p) + 0.5 * p.dot(&(h * p));
         // Better than the Cauchy point.
         let c = -&g * (0.5 / g.norm());
         assert!(m(&p) <= m(&c) + 1e-12);
