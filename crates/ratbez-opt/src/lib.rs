@@ -22,6 +22,7 @@ pub mod error;
 pub mod fair;
 pub mod jet;
 pub mod solve;
+pub mod surface;
 
 pub use error::{OptError, Result};
 pub use fair::{energy_curve, fair_curve, fair_segment, refair_segment, SegmentReport};

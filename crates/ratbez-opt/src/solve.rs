@@ -72,8 +72,10 @@ const FTINY: f64 = 1e-12;
 const START_SHARE: f64 = 1e-14;
 /// Relative rounding level of a criterion value.
 const NOISE: f64 = 1e-13;
-/// Weights are declared degenerate below this ratio of smallest to largest (Remark 3.5c).
-const DEGENERATE_RATIO: f64 = 1e-9;
+/// Weights are declared degenerate below this ratio of smallest to largest (Remark 3.5c): there a control
+/// point has lost its influence, and a "minimum" is the criterion's infimum on the boundary ω → 0, where
+/// |ω ∂F/∂ω| is small only because ω is.
+const DEGENERATE_RATIO: f64 = 1e-5;
 
 type Vector<D> = OVector<f64, D>;
 type Matrix<D> = OMatrix<f64, D, D>;
@@ -115,6 +117,13 @@ where
     fn value(&self, y: &Vector<D>) -> f64 {
         let x = y.map(f64::exp);
         self.criterion.value(x.as_slice())
+    }
+
+    /// Smallest over largest of all the weights (free, fixed and eliminated) at y.
+    fn weight_ratio(&self, y: &Vector<D>) -> f64 {
+        let w = self.criterion.weights(y.map(f64::exp).as_slice());
+        let (lo, hi) = w.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
+        lo / hi
     }
 
     fn point(&self, y: Vector<D>) -> Point<D> {
@@ -207,10 +216,12 @@ where
             self.radius = (2.0 * self.radius).min(20.0);
         }
         if ratio > 1e-4 {
-            let p = problem.problem("hessian_count", |o| Ok(o.point(y_new)))?;
+            let (p, ratio) = problem.problem("hessian_count", |o| {
+                let r = o.weight_ratio(&y_new);
+                Ok((o.point(y_new), r))
+            })?;
             self.converged = self.test(&p);
-            let (lo, hi) = (p.y.min(), p.y.max());
-            self.degenerate = (lo - hi.max(0.0)).exp() < DEGENERATE_RATIO;
+            self.degenerate = ratio < DEGENERATE_RATIO || ratio.is_nan();
             let (y, f) = (p.y.clone(), p.f);
             self.current = Some(p);
             return Ok((state.param(y).cost(f), None));

@@ -252,7 +252,7 @@ fn no_success_is_claimed_that_was_not_reached() {
                 for i in 0..c.dim() {
                     let mut x = s.x.clone();
                     x[i] *= 1.0 + 1e-4;
-                    assert!(c.value(&x) >= s.after);
+                    assert!(c.value(&x) >= s.after, "{} vs {} {s:?}", c.value(&x), s.after);
                 }
             }
         } else {

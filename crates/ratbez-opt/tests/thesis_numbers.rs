@@ -92,7 +92,7 @@ fn remark_3_5c_the_degenerate_valley_is_reported_not_claimed() {
     assert!(!r.converged && !r.local_minimum, "{r:?}");
     assert!(r.termination.contains("Remark 3.5c"), "{r:?}");
     assert!(r.weights.iter().all(|w| *w > 0.0));
-    assert!((r.weights[1] - 0.2).abs() < 1e-6 && r.weights[2] < 1e-6, "{:?}", r.weights);
+    assert!((r.weights[1] - 0.2).abs() < 1e-3 && r.weights[2] < 1e-4, "{:?}", r.weights);
 }
 
 #[test]

@@ -75,7 +75,8 @@ pub(crate) fn joint(index: usize, a: &RationalBezier, b: &RationalBezier, tol: &
     let da = a.eval_d3_u(1.0);
     let db = b.eval_d3_u(0.0);
     let position_gap = da[0].distance(db[0]);
-    let tangent_angle = da[1].angle_between(db[1]);
+    // atan2(|a×b|, a·b) keeps full precision for nearly parallel tangents (acos does not).
+    let tangent_angle = da[1].cross(db[1]).length().atan2(da[1].dot(db[1]));
     let tangent_angle = if tangent_angle.is_finite() { tangent_angle } else { std::f64::consts::PI };
     let first_derivative_gap = rel_gap(da[1], db[1]);
     let second_derivative_gap = rel_gap(da[2], db[2]);

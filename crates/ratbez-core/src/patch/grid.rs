@@ -114,7 +114,8 @@ impl PatchGrid {
                         (pa.geometry(t, 1.0), pb.geometry(t, 0.0))
                     };
                     gap = gap.max(ga.point.distance(gb.point));
-                    let an = ga.normal.angle_between(gb.normal);
+                    // atan2(|a×b|, a·b) keeps full precision for nearly parallel normals (acos does not).
+                    let an = ga.normal.cross(gb.normal).length().atan2(ga.normal.dot(gb.normal));
                     ang = ang.max(if an.is_finite() { an } else { std::f64::consts::PI });
                 }
                 BoundaryReport {

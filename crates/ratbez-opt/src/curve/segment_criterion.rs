@@ -258,11 +258,54 @@ impl SegmentCriterion {
             None => (1..n).filter(|i| !fixed.contains(i)).collect(),
             Some(e) => (0..=n).filter(|i| !fixed.contains(i) && *i != e.ia && *i != e.ib).collect(),
         };
+        Self::assemble(what, points, weights, span, density, nodes, free, elim, panels)
+    }
+
+    /// A stiffness criterion from arbitrary nodes on lines through a patch or curve: `tables[k][i]` is the
+    /// coefficient of P_i = (ω_i b_i, ω_i) in the k-th derivative of the homogeneous form along the line,
+    /// and the weight function must be constant at every node (the corner weights are fixed). The
+    /// derivatives then follow the curve recurrence (3.2) exactly as for a segment's ends.
+    pub fn from_line_nodes(
+        what: &str,
+        points: &[DVec3],
+        weights: Vec<f64>,
+        nodes: Vec<(f64, [Vec<f64>; 4])>,
+        free: Vec<usize>,
+        [alpha, beta]: [f64; 2],
+    ) -> Result<Self> {
+        check_stiffness(alpha, beta, what)?;
+        let nodes = nodes
+            .into_iter()
+            .map(|(coef, table)| {
+                let mut nd = node(0, 0.0, 1.0, coef);
+                nd.table = table;
+                nd
+            })
+            .collect();
+        let c = Self::assemble(what, points, weights, 1.0, Density::Stiffness { alpha, beta }, nodes, free, None, 0)?;
+        if let Some(k) = c.nodes.iter().position(|n| !n.w0_const) {
+            return Err(OptError::BadSettings {
+                what: what.into(),
+                reason: format!("node {k}: the weight function is not fixed there"),
+            });
+        }
+        Ok(c)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn assemble(
+        what: &str,
+        points: &[DVec3],
+        weights: Vec<f64>,
+        span: f64,
+        density: Density,
+        nodes: Vec<Node>,
+        free: Vec<usize>,
+        elim: Option<Elimination>,
+        panels: usize,
+    ) -> Result<Self> {
         if free.is_empty() {
             return Err(OptError::NoFreeWeights { what: what.into() });
-        }
-        if free.len() > MAX_FREE {
-            return Err(OptError::TooManyFreeWeights { what: what.into(), count: free.len(), max: MAX_FREE });
         }
         let mut c = SegmentCriterion {
             what: what.into(),
@@ -278,7 +321,16 @@ impl SegmentCriterion {
             panels,
         };
         c.link();
+        // Scalar jets over all free weights are only needed off the fast path (integrals, bending).
+        if !c.all_fast() && c.free.len() > MAX_FREE {
+            return Err(OptError::TooManyFreeWeights { what: what.into(), count: c.free.len(), max: MAX_FREE });
+        }
         Ok(c)
+    }
+
+    /// Every node takes the vector-jet path (stiffness with a constant weight function).
+    fn all_fast(&self) -> bool {
+        matches!(self.density, Density::Stiffness { .. }) && self.nodes.iter().all(|n| n.w0_const)
     }
 
     /// ∂ω_i/∂x_j for every weight i and free variable j (the weights are affine in the free variables).
@@ -582,7 +634,13 @@ impl Criterion for SegmentCriterion {
         let mut f = 0.0;
         let w = self.full(x);
         let mut acc = Acc { f: &mut f, g, h };
-        with_dim!(self.dim(), N => self.jet_derivatives::<N>(&w, &mut acc));
+        if let (true, Density::Stiffness { alpha, beta }) = (self.all_fast(), self.density) {
+            for node in &self.nodes {
+                self.add_stiffness_node(node, &w, alpha, beta, &mut acc);
+            }
+        } else {
+            with_dim!(self.dim(), N => self.jet_derivatives::<N>(&w, &mut acc));
+        }
         f
     }
     fn weights(&self, x: &[f64]) -> Vec<f64> {

@@ -1,0 +1,11 @@
+//! Surface criteria: minimum-energy twist weights (ch. 4, closed form), the plate criterion at the corners
+//! or at boundary points (ch. 5.2-5.3), jointly over a grid of patches (§5.4), and the stiffness criterion
+//! of triangular patches (ch. 6).
+
+mod plate;
+mod triangle;
+mod twist;
+
+pub use plate::{PlateCriterion, PlateNormalisation};
+pub use triangle::{triangle_stiffness, TRIANGLE_DIRECTIONS};
+pub use twist::{twist_weights, TwistCorner};

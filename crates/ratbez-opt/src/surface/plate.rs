@@ -1,0 +1,337 @@
+//! The plate criterion (thesis ch. 5): Σ over parameter points of ‖Xuu‖² + 2‖Xuv‖² + ‖Xvv‖², at the four
+//! corners ((5.1), (5.2)) or at boundary points ((5.8)), for one patch or jointly for a grid of patches.
+//!
+//! The second partials come from the two-variable quotient rule (see `ratbez_core::patch::rational_partials`):
+//! X = P/w, Xu = (Pu − wu X)/w, Xuu = (Puu − 2 wu Xu − wuu X)/w, Xuv = (Puv − wu Xv − wv Xu − wuv X)/w, with
+//! the homogeneous partials Σ P_ij B_i^(a)(s) B_j^(b)(t) linear in the weights. Evaluated on jets over the
+//! free weights that touch each point, they give exact gradients and Hessians. At a corner only the weights
+//! with i + j ≤ 2 (counted from that corner) enter, since B_i^(a)(0) = 0 for i > a and a + b ≤ 2.
+//!
+//! Fig. 20 of the thesis says the corner criterion was minimised over ω22, ω23, ω32, ω33 of biquintic
+//! patches; by the stencil just derived those weights do not enter any corner's second derivatives, so the
+//! corner criterion cannot move them (this crate reports "no free weights"). At boundary points, (5.8),
+//! they do enter (through Xvv at v = 0, for instance), so the Fig. 20 asset uses `plate-boundary`.
+//!
+//! Normal forms.
+//! - `plate` (corners): if (5.4) holds the patch is reparametrised by Prop. 5.1 (same surface, corner weights
+//!   1); otherwise the corner weights are set to 1, which changes the surface, and the report says so. The
+//!   free weights are the non-corner weights the corner stencils contain (with m, n ≥ 5 the weights in the
+//!   middle do not influence the criterion and are left alone), minus `fixed`.
+//! - `plate-boundary`: all boundary weights set to 1 (imposed when they are not); free: the inner weights
+//!   the points' stencils contain, minus `fixed`.
+//! - grids: no reparametrisation (it would break the parametric match of shared boundaries). On every
+//!   patch the boundary rows and columns and the ones next to them are frozen, so neither the boundary curves
+//!   nor the cross-boundary tangent planes change: G1 along shared boundaries depends only on those weights.
+//!   The remaining weights of all patches are free together (for biquintics: ω22, ω23, ω32, ω33, Fig. 20).
+
+use ratbez_core::bernstein::basis_derivatives;
+use ratbez_core::patch::{PatchGrid, StandardForm, TensorPatch};
+
+use crate::criterion::{Criterion, MAX_FREE};
+use crate::error::{OptError, Result};
+use crate::jet::{Jet, Real, V3};
+use crate::with_dim;
+
+/// How the weights were normalised before the solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlateNormalisation {
+    /// Prop. 5.1 applied: the same surface with corner weights 1.
+    Reparametrised,
+    /// (5.4) fails: corner weights set to 1 (the surface changes).
+    CornersImposed,
+    /// `plate-boundary`: boundary weights set to 1; `changed` says whether any was not 1 already.
+    BoundaryImposed { changed: bool },
+    /// A grid: nothing reparametrised, boundary rows/columns and their neighbours frozen.
+    GridFrozen,
+}
+
+#[derive(Debug, Clone)]
+struct PatchData {
+    m: usize,
+    n: usize,
+    points: Vec<[f64; 3]>,
+    base: Vec<f64>,
+}
+
+#[derive(Debug, Clone)]
+struct PlateNode {
+    patch: usize,
+    coef: f64,
+    bu: [Vec<f64>; 4],
+    bv: [Vec<f64>; 4],
+    /// Flat indices (in the patch) whose basis products are non-zero here.
+    stencil: Vec<usize>,
+    /// For each stencil entry, its local variable (index into `vars`), if free.
+    local: Vec<Option<usize>>,
+    /// Global free-variable index of each local variable.
+    vars: Vec<usize>,
+}
+
+/// The plate criterion over one or more patches.
+#[derive(Debug, Clone)]
+pub struct PlateCriterion {
+    what: String,
+    patches: Vec<PatchData>,
+    /// (patch, flat index) of each free variable.
+    free: Vec<(usize, usize)>,
+    nodes: Vec<PlateNode>,
+    normalisation: PlateNormalisation,
+}
+
+const CORNERS: [[f64; 2]; 4] = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
+
+impl PlateCriterion {
+    /// `plate` on one patch: (5.2) at the four corners.
+    pub fn corners(patch: &TensorPatch, fixed: &[[usize; 2]], what: &str) -> Result<Self> {
+        let (m, n) = patch.degree();
+        check_degree(m, n, what)?;
+        let (normal, normalisation) = match patch.standard_form(1e-9) {
+            StandardForm::Reparametrised { patch, .. } => (patch, PlateNormalisation::Reparametrised),
+            StandardForm::Impossible { .. } => {
+                let mut w = patch.weights().to_vec();
+                for (i, j) in [(0, 0), (m, 0), (0, n), (m, n)] {
+                    w[i * (n + 1) + j] = 1.0;
+                }
+                (patch.with_weights(w)?, PlateNormalisation::CornersImposed)
+            }
+        };
+        let is_corner = |i: usize, j: usize| (i == 0 || i == m) && (j == 0 || j == n);
+        Self::build(what, &[normal], &[CORNERS.to_vec()], |_, i, j| !is_corner(i, j), fixed, normalisation)
+    }
+
+    /// `plate-boundary` on one patch: (5.8) at boundary points `at`, all boundary weights 1.
+    pub fn boundary(patch: &TensorPatch, at: &[[f64; 2]], fixed: &[[usize; 2]], what: &str) -> Result<Self> {
+        let (m, n) = patch.degree();
+        check_degree(m, n, what)?;
+        let on_boundary = |i: usize, j: usize| i == 0 || i == m || j == 0 || j == n;
+        let mut w = patch.weights().to_vec();
+        let mut changed = false;
+        for i in 0..=m {
+            for j in 0..=n {
+                if on_boundary(i, j) {
+                    changed |= w[i * (n + 1) + j] != 1.0;
+                    w[i * (n + 1) + j] = 1.0;
+                }
+            }
+        }
+        let normal = patch.with_weights(w)?;
+        Self::build(
+            what,
+            &[normal],
+            &[at.to_vec()],
+            |_, i, j| !on_boundary(i, j),
+            fixed,
+            PlateNormalisation::BoundaryImposed { changed },
+        )
+    }
+
+    /// A grid of patches jointly, at the corners (`at` = None) or at boundary points of every patch.
+    pub fn grid(grid: &PatchGrid, at: Option<&[[f64; 2]]>, fixed: &[[usize; 2]], what: &str) -> Result<Self> {
+        let pts = at.map_or(CORNERS.to_vec(), |a| a.to_vec());
+        let patches = grid.patches();
+        for p in patches {
+            let (m, n) = p.degree();
+            check_degree(m, n, what)?;
+        }
+        let free = |k: usize, i: usize, j: usize| {
+            let (m, n) = patches[k].degree();
+            i >= 2 && i + 2 <= m && j >= 2 && j + 2 <= n
+        };
+        Self::build(what, patches, &vec![pts; patches.len()], free, fixed, PlateNormalisation::GridFrozen)
+    }
+
+    fn build(
+        what: &str,
+        patches: &[TensorPatch],
+        points: &[Vec<[f64; 2]>],
+        may_move: impl Fn(usize, usize, usize) -> bool,
+        fixed: &[[usize; 2]],
+        normalisation: PlateNormalisation,
+    ) -> Result<Self> {
+        let data: Vec<PatchData> = patches
+            .iter()
+            .map(|p| {
+                let (m, n) = p.degree();
+                let origin = p.points()[0];
+                PatchData {
+                    m,
+                    n,
+                    points: p.points().iter().map(|q| (*q - origin).to_array()).collect(),
+                    base: p.weights().to_vec(),
+                }
+            })
+            .collect();
+        let mut nodes = Vec::new();
+        for (k, (p, pts)) in patches.iter().zip(points).enumerate() {
+            let (m, n) = p.degree();
+            let [[u0, u1], [v0, v1]] = p.domain();
+            for &[s, t] in pts {
+                let bu = basis_derivatives(m, s, u1 - u0);
+                let bv = basis_derivatives(n, t, v1 - v0);
+                let mut stencil = Vec::new();
+                for i in 0..=m {
+                    for j in 0..=n {
+                        let touches = (0..3).any(|a| (0..3 - a).any(|b| bu[a][i] * bv[b][j] != 0.0));
+                        if touches {
+                            stencil.push(i * (n + 1) + j);
+                        }
+                    }
+                }
+                nodes.push(PlateNode { patch: k, coef: 1.0, bu, bv, stencil, local: Vec::new(), vars: Vec::new() });
+            }
+        }
+        // Free: weights that may move, touch some node, and are not fixed.
+        let mut free = Vec::new();
+        for (k, d) in data.iter().enumerate() {
+            for i in 0..=d.m {
+                for j in 0..=d.n {
+                    let idx = i * (d.n + 1) + j;
+                    let touched = nodes.iter().any(|nd| nd.patch == k && nd.stencil.contains(&idx));
+                    if may_move(k, i, j) && touched && !fixed.contains(&[i, j]) {
+                        free.push((k, idx));
+                    }
+                }
+            }
+        }
+        if free.is_empty() {
+            return Err(OptError::NoFreeWeights { what: what.into() });
+        }
+        for nd in &mut nodes {
+            for &idx in &nd.stencil {
+                match free.iter().position(|&(k, i)| k == nd.patch && i == idx) {
+                    Some(g) => {
+                        nd.local.push(Some(nd.vars.len()));
+                        nd.vars.push(g);
+                    }
+                    None => nd.local.push(None),
+                }
+            }
+            if nd.vars.len() > MAX_FREE {
+                return Err(OptError::TooManyFreeWeights { what: what.into(), count: nd.vars.len(), max: MAX_FREE });
+            }
+        }
+        Ok(PlateCriterion { what: what.into(), patches: data, free, nodes, normalisation })
+    }
+
+    /// How the weights were normalised.
+    pub fn normalisation(&self) -> PlateNormalisation {
+        self.normalisation
+    }
+    /// (patch, row-major index) of each free weight.
+    pub fn free_weights(&self) -> &[(usize, usize)] {
+        &self.free
+    }
+    /// The element this criterion belongs to.
+    pub fn what(&self) -> &str {
+        &self.what
+    }
+    /// All weights of every patch (normal form) for free weights x.
+    pub fn patch_weights(&self, x: &[f64]) -> Vec<Vec<f64>> {
+        let mut w: Vec<Vec<f64>> = self.patches.iter().map(|p| p.base.clone()).collect();
+        for (&(k, i), v) in self.free.iter().zip(x) {
+            w[k][i] = *v;
+        }
+        w
+    }
+
+    /// ‖Xuu‖² + 2‖Xuv‖² + ‖Xvv‖² at a node, the weights given by `weight(stencil position)`.
+    fn density<T: Real>(&self, nd: &PlateNode, weight: impl Fn(usize) -> T) -> T {
+        let d = &self.patches[nd.patch];
+        // (a, b) for P, Pu, Pv, Puu, Puv, Pvv.
+        const AB: [(usize, usize); 6] = [(0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2)];
+        let mut p = [V3::<T>::zero(); 6];
+        let mut w = [T::cst(0.0); 6];
+        for (s, &idx) in nd.stencil.iter().enumerate() {
+            let (i, j) = (idx / (d.n + 1), idx % (d.n + 1));
+            let wi = weight(s);
+            for (q, &(a, b)) in AB.iter().enumerate() {
+                let c = nd.bu[a][i] * nd.bv[b][j];
+                if c != 0.0 {
+                    let cw = wi * c;
+                    w[q] = w[q] + cw;
+                    p[q] = p[q].plus(V3::from_point(d.points[idx], cw));
+                }
+            }
+        }
+        let inv = T::cst(1.0) / w[0];
+        let x = p[0].scale(inv);
+        let xu = p[1].minus(x.scale(w[1])).scale(inv);
+        let xv = p[2].minus(x.scale(w[2])).scale(inv);
+        let xuu = p[3].minus(xu.scale(w[1] * 2.0)).minus(x.scale(w[3])).scale(inv);
+        let xuv = p[4].minus(xv.scale(w[1])).minus(xu.scale(w[2])).minus(x.scale(w[4])).scale(inv);
+        let xvv = p[5].minus(xv.scale(w[2] * 2.0)).minus(x.scale(w[5])).scale(inv);
+        xuu.norm2() + xuv.norm2() * 2.0 + xvv.norm2()
+    }
+
+    fn node_jet<const K: usize>(
+        &self,
+        nd: &PlateNode,
+        x: &[f64],
+        all: &[Vec<f64>],
+        acc: (&mut f64, &mut [f64], &mut [f64]),
+    ) {
+        let n = self.free.len();
+        let r: Jet<K> = self.density(nd, |s| match nd.local[s] {
+            Some(l) => Jet::var(x[nd.vars[l]], l),
+            None => Jet::cst(all[nd.patch][nd.stencil[s]]),
+        });
+        *acc.0 += nd.coef * r.v;
+        for a in 0..K {
+            let ga = nd.vars[a];
+            acc.1[ga] += nd.coef * r.g[a];
+            for b in 0..K {
+                acc.2[ga * n + nd.vars[b]] += nd.coef * r.hess(a, b);
+            }
+        }
+    }
+}
+
+fn check_degree(m: usize, n: usize, what: &str) -> Result<()> {
+    if m < 2 || n < 2 {
+        return Err(OptError::DegreeTooLow {
+            what: what.into(),
+            reason: format!("degree ({m}, {n}): the plate criterion needs m, n ≥ 2"),
+        });
+    }
+    Ok(())
+}
+
+impl Criterion for PlateCriterion {
+    fn dim(&self) -> usize {
+        self.free.len()
+    }
+    fn start(&self) -> Vec<f64> {
+        self.free.iter().map(|&(k, i)| self.patches[k].base[i]).collect()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        if x.iter().any(|v| !(*v > 0.0 && v.is_finite())) {
+            return f64::INFINITY;
+        }
+        let all = self.patch_weights(x);
+        self.nodes.iter().map(|nd| nd.coef * self.density(nd, |s| all[nd.patch][nd.stencil[s]])).sum()
+    }
+    fn derivatives(&self, x: &[f64]) -> (f64, nalgebra::DVector<f64>, nalgebra::DMatrix<f64>) {
+        let n = self.dim();
+        let (mut g, mut h) = (vec![0.0; n], vec![0.0; n * n]);
+        let f = self.derivatives_into(x, &mut g, &mut h);
+        (f, nalgebra::DVector::from_vec(g), nalgebra::DMatrix::from_row_slice(n, n, &h))
+    }
+    fn derivatives_into(&self, x: &[f64], g: &mut [f64], h: &mut [f64]) -> f64 {
+        g.fill(0.0);
+        h.fill(0.0);
+        let all = self.patch_weights(x);
+        let mut f = 0.0;
+        for nd in &self.nodes {
+            let k = nd.vars.len();
+            if k == 0 {
+                f += nd.coef * self.density(nd, |s| all[nd.patch][nd.stencil[s]]);
+                continue;
+            }
+            with_dim!(k, K => self.node_jet::<K>(nd, x, &all, (&mut f, &mut *g, &mut *h)));
+        }
+        f
+    }
+    fn weights(&self, x: &[f64]) -> Vec<f64> {
+        self.patch_weights(x).concat()
+    }
+}

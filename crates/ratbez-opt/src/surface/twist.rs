@@ -1,0 +1,102 @@
+//! Minimum-energy twist weights (thesis ch. 4), closed form.
+//!
+//! Theorem 4.1, redone. With 2H = (g11 h22 − 2 g12 h12 + g22 h11)/g and K = (h11 h22 − h12²)/g,
+//! (κ1² + κ2²)√g = (4H² − 2K)√g = [ (A − 2 g12 x)²/g² − 2(h11 h22 − x²)/g ] √g with x = h12 and
+//! A = g11 h22 + g22 h11. Its x-derivative is (4√g/g²)[(g + 2 g12²) x − g12 A], so the density is a convex
+//! quadratic in h12 with minimum at
+//!   h12* = g12 (g11 h22 + g22 h11) / (g + 2 g12²)  =  g12 A / (g11 g22 + g12²).
+//! The thesis prints the denominator of (4.1) as g11 g22 − g12² = g; its own derivative in the proof gives
+//! g + 2 g12², which is what is used here (a finite-difference minimisation confirms it, see the tests).
+//!
+//! Prop. 4.2, redone. At the corner (u0, v0), with X = b00, the terms w_u X_v, w_v X_u of the quotient rule
+//! are tangent and drop out of h12 = X_uv·N, and so do b10 − b00, b01 − b00:
+//!   h12 = (m n / (h_u h_v)) (ω11/ω00) (b11 − b00)·N,
+//! while g_ij, h11, h22 involve only ω00, ω10, ω01, ω20, ω02. So h12 is proportional to the twist weight
+//! and the optimum is ω11* = ω11 · h12*/h12 (the same at the other corners with indices mirrored, Remark
+//! 4.3; the sign of N cancels). For m, n ≥ 3 the four twist weights do not enter each other's corners, so
+//! all four are set at once. A coplanar b00, b10, b01, b11 makes h12 ≡ 0 (no dependence on ω11), and an
+//! optimum ≤ 0 (Remark 4.5) is no weight at all: both are reported and that corner is left unchanged.
+
+use ratbez_core::patch::TensorPatch;
+
+use crate::error::{OptError, Result};
+
+/// The result at one corner.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TwistCorner {
+    /// The twist weight's indices [i, j].
+    pub index: [usize; 2],
+    /// The corner in local parameters.
+    pub corner: [f64; 2],
+    /// The weight before and the optimal one (equal to `weight_before` when not `ok`).
+    pub weight_before: f64,
+    pub weight: f64,
+    /// (κ1² + κ2²)√g at the corner before and after.
+    pub before: f64,
+    pub after: f64,
+    /// The closed form applied; otherwise `reason` says why not.
+    pub ok: bool,
+    pub reason: Option<String>,
+}
+
+/// Prop. 4.4 at the four corners. Returns the corner reports and the new weights (row-major); corners that
+/// are not `ok` keep their weight.
+pub fn twist_weights(patch: &TensorPatch, what: &str) -> Result<(Vec<TwistCorner>, Vec<f64>)> {
+    let (m, n) = patch.degree();
+    if m < 3 || n < 3 {
+        return Err(OptError::DegreeTooLow {
+            what: what.into(),
+            reason: format!("degree ({m}, {n}): twist weights need m, n ≥ 3 (four distinct twist weights)"),
+        });
+    }
+    let mut weights = patch.weights().to_vec();
+    let mut corners = Vec::with_capacity(4);
+    for (cu, cv) in [(0usize, 0usize), (1, 0), (0, 1), (1, 1)] {
+        let index = [if cu == 0 { 1 } else { m - 1 }, if cv == 0 { 1 } else { n - 1 }];
+        let corner = [cu as f64, cv as f64];
+        let g = patch.geometry(corner[0], corner[1]);
+        let wt = patch.weight(index[0], index[1]);
+        let before = g.strain_density();
+        let det = g.g11 * g.g22 - g.g12 * g.g12;
+        let h12_opt = g.g12 * (g.g11 * g.h22 + g.g22 * g.h11) / (det + 2.0 * g.g12 * g.g12);
+        // Scale of h12 for the coplanarity test: |X_uv| at the corner.
+        let scale = patch.partials(corner[0], corner[1]).duv().length().max(g.g11.sqrt() * g.g22.sqrt()).max(1e-300);
+        let mut report = TwistCorner {
+            index,
+            corner,
+            weight_before: wt,
+            weight: wt,
+            before,
+            after: before,
+            ok: false,
+            reason: None,
+        };
+        if g.h12.abs() <= 1e-12 * scale {
+            report.reason = Some(format!(
+                "the control points around corner {corner:?} are coplanar with the twist point: the corner energy does not depend on ω{}{}",
+                index[0], index[1]
+            ));
+        } else {
+            let w = wt * h12_opt / g.h12;
+            // Remark 4.5: a non-positive optimum is no weight; a tiny one (below 10⁻³ of the patch's largest
+            // weight) all but collapses the patch onto its corner polygon and is refused as well.
+            let largest = patch.weights().iter().fold(0.0f64, |m, v| m.max(*v));
+            if !(w > 1e-3 * largest && w.is_finite()) {
+                report.reason = Some(format!(
+                    "the minimum-energy twist weight is {w:.6e} (Remark 4.5: not a usable positive weight); ω{}{} left at {wt}",
+                    index[0], index[1]
+                ));
+            } else {
+                report.weight = w;
+                report.ok = true;
+                weights[index[0] * (n + 1) + index[1]] = w;
+            }
+        }
+        corners.push(report);
+    }
+    let faired = patch.with_weights(weights.clone())?;
+    for c in &mut corners {
+        c.after = faired.geometry(c.corner[0], c.corner[1]).strain_density();
+    }
+    Ok((corners, weights))
+}
