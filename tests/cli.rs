@@ -231,8 +231,29 @@ fn energy_and_fair_on_every_asset() {
             }
             assert!((ec["total"].as_f64().unwrap() - total).abs() <= 1e-9 * total.abs().max(1.0));
         }
+        let empty = vec![];
+        for (es, fs) in
+            ev["surfaces"].as_array().unwrap_or(&empty).iter().zip(fv["surfaces"].as_array().unwrap_or(&empty))
+        {
+            for (ep, fp) in es["patches"].as_array().unwrap().iter().zip(fs["patches"].as_array().unwrap()) {
+                let (v, before, after) =
+                    (ep["value"].as_f64().unwrap(), fp["before"].as_f64().unwrap(), fp["after"].as_f64().unwrap());
+                assert!((v - before).abs() <= 1e-9 * v.abs().max(1e-12), "{a}: {v} vs {before}");
+                assert!(after <= before * (1.0 + 1e-12), "{a}");
+                assert_eq!(fp["converged"], true, "{a}");
+                assert_eq!(fp["local_minimum"], true, "{a}");
+            }
+        }
         // The written document has the new weights, and its energy is the reported "after".
         let e2 = json(&ratbez(&["energy", out.to_str().unwrap()]));
+        for (es, fs) in
+            e2["surfaces"].as_array().unwrap_or(&empty).iter().zip(fv["surfaces"].as_array().unwrap_or(&empty))
+        {
+            for (ep, fp) in es["patches"].as_array().unwrap().iter().zip(fs["patches"].as_array().unwrap()) {
+                let (v, after) = (ep["value"].as_f64().unwrap(), fp["after"].as_f64().unwrap());
+                assert!((v - after).abs() <= 1e-9 * after.abs().max(1e-9), "{a}: {v} vs {after}");
+            }
+        }
         for (ec, fc) in e2["curves"].as_array().unwrap().iter().zip(fv["curves"].as_array().unwrap()) {
             for (es, fs) in ec["segments"].as_array().unwrap().iter().zip(fc["segments"].as_array().unwrap()) {
                 let (v, after) = (es["value"].as_f64().unwrap(), fs["after"].as_f64().unwrap());

@@ -2,7 +2,10 @@
 
 use std::path::Path;
 
-use ratbez_core::document::{curve_path, read_document, save_atomic, CriterionName, Document, FairingSpec};
+use ratbez_core::document::{
+    curve_path, read_document, save_atomic, surface_path, CriterionName, Document, FairingSpec, Patch,
+};
+use ratbez_opt::surface::{default_spec, energy_surface, fair_surface, PatchReport};
 use ratbez_opt::{energy_curve, fair_curve, SolveOptions};
 use serde::Serialize;
 
@@ -16,6 +19,37 @@ fn spec_of(doc: &Document, i: usize) -> FairingSpec {
 #[derive(Serialize)]
 struct EnergyReport {
     curves: Vec<EnergyCurve>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    surfaces: Vec<EnergySurface>,
+}
+
+#[derive(Serialize)]
+struct EnergySurface {
+    name: String,
+    criterion: Vec<&'static str>,
+    patches: Vec<EnergySegment>,
+    total: f64,
+}
+
+/// The criterion names per patch (the surface's, or each patch's default).
+fn surface_criteria(doc: &Document, i: usize, patches: &[Patch]) -> Vec<&'static str> {
+    patches
+        .iter()
+        .map(|p| {
+            doc.surfaces[i]
+                .fairing
+                .as_ref()
+                .map_or_else(|| default_spec(p).criterion.as_str(), |f| f.criterion.as_str())
+        })
+        .collect()
+}
+
+/// Weights as the document writes them: rows for tensor patches, a list for triangles.
+fn weights_json(p: &Patch, flat: &[f64]) -> serde_json::Value {
+    match p {
+        Patch::Tensor(t) => serde_json::json!(flat.chunks(t.degree().1 + 1).collect::<Vec<_>>()),
+        Patch::Triangle(_) => serde_json::json!(flat),
+    }
 }
 
 #[derive(Serialize)]
@@ -44,12 +78,52 @@ pub(crate) fn energy(file: &Path) -> Result<String, Failure> {
             segments: values.into_iter().map(|value| EnergySegment { value }).collect(),
         });
     }
-    Ok(to_json(&EnergyReport { curves }))
+    let mut surfaces = Vec::new();
+    for i in 0..doc.surfaces.len() {
+        let s = doc.surface(i)?;
+        let values = energy_surface(&s, doc.surfaces[i].fairing.as_ref(), &surface_path(i, &doc.surfaces[i]))?;
+        surfaces.push(EnergySurface {
+            name: doc.surfaces[i].name.clone(),
+            criterion: surface_criteria(&doc, i, &s.patches),
+            total: values.iter().sum(),
+            patches: values.into_iter().map(|value| EnergySegment { value }).collect(),
+        });
+    }
+    Ok(to_json(&EnergyReport { curves, surfaces }))
 }
 
 #[derive(Serialize)]
 struct FairReport {
     curves: Vec<FairCurve>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    surfaces: Vec<FairSurface>,
+}
+
+#[derive(Serialize)]
+struct FairSurface {
+    name: String,
+    criterion: Vec<&'static str>,
+    patches: Vec<serde_json::Value>,
+}
+
+fn patch_json(p: &Patch, r: &PatchReport) -> serde_json::Value {
+    let mut v = serde_json::json!({
+        "before": r.before, "after": r.after, "iterations": r.iterations, "converged": r.converged,
+        "local_minimum": r.local_minimum, "weights": weights_json(p, &r.weights), "termination": r.termination,
+    });
+    if let Some(n) = &r.normalisation {
+        v["normalisation"] = serde_json::json!(n);
+    }
+    if !r.corners.is_empty() {
+        v["corners"] = r
+            .corners
+            .iter()
+            .map(|c| {
+                serde_json::json!({ "index": c.index, "weight": c.weight, "before": c.before, "after": c.after, "ok": c.ok, "reason": c.reason })
+            })
+            .collect();
+    }
+    v
 }
 
 #[derive(Serialize)]
@@ -106,10 +180,30 @@ pub(crate) fn fair(file: &Path, out: Option<&Path>, max_iters: u64) -> Result<(S
         }
         curves.push(FairCurve { name: doc.curves[i].name.clone(), criterion: spec.criterion.as_str(), segments });
     }
+    let mut surfaces = Vec::new();
+    for i in 0..doc.surfaces.len() {
+        let s = doc.surface(i)?;
+        let path = surface_path(i, &doc.surfaces[i]);
+        let reports = fair_surface(&s, doc.surfaces[i].fairing.as_ref(), &opts, &path)?;
+        let mut patches = Vec::new();
+        for (k, (p, r)) in s.patches.iter().zip(&reports).enumerate() {
+            if r.converged && r.local_minimum {
+                doc.surfaces[i].patches[k].set_weights(&r.weights);
+            } else {
+                failed.push(format!("{path}.patches[{k}] ({})", r.termination));
+            }
+            patches.push(patch_json(p, r));
+        }
+        surfaces.push(FairSurface {
+            name: doc.surfaces[i].name.clone(),
+            criterion: surface_criteria(&doc, i, &s.patches),
+            patches,
+        });
+    }
     if let Some(out) = out {
         // Only verified minima were written into `doc`; the others keep the weights they had.
         doc.validate()?;
         save_atomic(out, &doc.to_json())?;
     }
-    Ok((to_json(&FairReport { curves }), failed))
+    Ok((to_json(&FairReport { curves, surfaces }), failed))
 }

@@ -6,7 +6,7 @@ use ratbez_core::document::{At, CriterionName, FairingSpec};
 use crate::criterion::Criterion;
 use crate::curve::{bending_energy_at_ends, fair_bending, SegmentCriterion};
 use crate::error::{OptError, Result};
-use crate::solve::{minimise, SolveOptions};
+use crate::solve::SolveOptions;
 
 /// The outcome for one segment. Weights are in the criterion's normal form: end weights 1 for `"ends"`
 /// and the integrals, w(a) = w(b) = 1 for two parameters, chain form for `"bending"`.
@@ -56,7 +56,7 @@ pub fn fair_segment(
         return Ok(fair_curve(&c, spec, opts, what)?.remove(0));
     }
     let mut c = segment_criterion(seg, spec, what)?;
-    let mut s = minimise(&c, opts)?;
+    let mut s = crate::solve::minimise_with_restart(&c, opts)?;
     let before = s.before;
     let mut iterations = s.iterations;
     // Integral criteria: the quadrature was sized at the start; re-check it at the result.

@@ -15,7 +15,8 @@
 //! grown (ratio > ¾ at the boundary) as usual. A step that makes an (eliminated) weight non-positive has
 //! value +∞ and is rejected like any other bad step.
 //!
-//! Convergence: ‖∇_y F‖_∞ = max_i |ω_i ∂F/∂ω_i| ≤ `gtol` · |F| (with a floor of 10⁻¹⁴|F(start)|). The report's `local_minimum`
+//! Convergence: ‖∇_y F‖_∞ = max_i |ω_i ∂F/∂ω_i| ≤ `gtol` · max(|F|, 10⁻³|F(start)|), or, for a minimum value
+//! of 0 up to rounding, a positive definite ∇²_y F whose Newton step is below 10⁻¹² in every log-weight. The report's `local_minimum`
 //! is whether ∇²F (in the weights) admits a Cholesky factorisation at the result (Remark 3.5b); a saddle or a
 //! maximum is reported, never hidden, and a solve that stops on the budget is `converged: false`.
 
@@ -62,14 +63,17 @@ pub struct Solution {
     pub gradient_norm: f64,
     /// Why the iteration stopped.
     pub termination: String,
+    /// The iteration was stopped because weights collapsed towards zero (Remark 3.5c).
+    pub degenerate: bool,
 }
 
 /// Values below this count as zero in the relative gradient test.
 const FTINY: f64 = 1e-12;
-/// Floor of the gradient test's scale, relative to |F(start)|. It must stay tiny: in the degenerate valley
-/// of Remark 3.5c F → 0 like a power of the weights, so |ω ∂F/∂ω| ~ F, and only a test relative to F itself
-/// keeps the solver from declaring convergence on its way to zero weights.
-const START_SHARE: f64 = 1e-14;
+/// Floor of the gradient test's scale, relative to |F(start)|, so that a minimum value of 0 (a plane with
+/// its linear parametrisation) is reachable in floating point. In the degenerate valley of Remark 3.5c
+/// F → 0 like a power of the weights, |ω ∂F/∂ω| ~ F, so the gradient test could pass there only once F is
+/// ~1e-10·F(start), long after the weight-ratio test has stopped the iteration and said why.
+const START_SHARE: f64 = 1e-3;
 /// Relative rounding level of a criterion value.
 const NOISE: f64 = 1e-13;
 /// Weights are declared degenerate below this ratio of smallest to largest (Remark 3.5c): there a control
@@ -248,8 +252,20 @@ impl<D: Dim> TrustNewton<D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
+    /// Converged: the relative gradient test, or — for minima whose value is 0 up to rounding, where no
+    /// relative test can pass — a positive definite Hessian whose Newton step changes no weight by more than
+    /// 10⁻¹² relative (the iterate is where Newton's method would put it, to machine precision).
     fn test(&self, p: &Point<D>) -> bool {
-        p.gy.amax() <= self.gtol * p.f.abs().max(START_SHARE * self.f_start.abs()).max(FTINY)
+        let g = p.gy.amax();
+        if g <= self.gtol * p.f.abs().max(START_SHARE * self.f_start.abs()).max(FTINY) {
+            return true;
+        }
+        if g <= 1e-6 * (p.f.abs() + self.f_start.abs()).max(p.hy.diagonal().amax()) {
+            if let Some(ch) = Cholesky::new(p.hy.clone()) {
+                return ch.solve(&p.gy).amax() <= 1e-12;
+            }
+        }
+        false
     }
 }
 
@@ -379,8 +395,34 @@ where
         converged,
         local_minimum,
         termination: reason,
+        degenerate: res.solver.degenerate,
         x: cur.y.iter().map(|v| v.exp()).collect(),
     })
+}
+
+/// [`minimise`], and when the iteration from the criterion's start collapses towards zero weights
+/// (Remark 3.5c), once more from unit free weights (the polynomial-like start); the second result is taken
+/// only if it is a verified local minimum, and its `termination` says that it came from the restart.
+pub fn minimise_with_restart<C: Criterion>(criterion: &C, opts: &SolveOptions) -> Result<Solution> {
+    let first = minimise(criterion, opts)?;
+    let ones = vec![1.0; criterion.dim()];
+    if !first.degenerate || criterion.start() == ones || criterion.value(&ones).is_infinite() {
+        return Ok(first);
+    }
+    let second = minimise_from(criterion, &ones, opts)?;
+    if second.converged && second.local_minimum {
+        Ok(Solution {
+            before: first.before,
+            iterations: first.iterations + second.iterations,
+            termination: format!(
+                "{} (restarted from unit weights: the document's weights drifted towards zero)",
+                second.termination
+            ),
+            ..second
+        })
+    } else {
+        Ok(first)
+    }
 }
 
 #[cfg(test)]

@@ -2,10 +2,12 @@
 //! or at boundary points (ch. 5.2-5.3), jointly over a grid of patches (§5.4), and the stiffness criterion
 //! of triangular patches (ch. 6).
 
+mod fair;
 mod plate;
 mod triangle;
 mod twist;
 
+pub use fair::{default_spec, energy_surface, fair_surface, PatchReport};
 pub use plate::{PlateCriterion, PlateNormalisation};
 pub use triangle::{triangle_stiffness, TRIANGLE_DIRECTIONS};
 pub use twist::{twist_weights, TwistCorner};

@@ -234,6 +234,16 @@ impl PlateCriterion {
         w
     }
 
+    /// The criterion's share of each patch at free weights x.
+    pub fn patch_values(&self, x: &[f64]) -> Vec<f64> {
+        let all = self.patch_weights(x);
+        let mut v = vec![0.0; self.patches.len()];
+        for nd in &self.nodes {
+            v[nd.patch] += nd.coef * self.density(nd, |s| all[nd.patch][nd.stencil[s]]);
+        }
+        v
+    }
+
     /// ‖Xuu‖² + 2‖Xuv‖² + ‖Xvv‖² at a node, the weights given by `weight(stencil position)`.
     fn density<T: Real>(&self, nd: &PlateNode, weight: impl Fn(usize) -> T) -> T {
         let d = &self.patches[nd.patch];

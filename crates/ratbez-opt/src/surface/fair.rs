@@ -1,0 +1,239 @@
+//! Fairing surfaces as the document describes them.
+
+use ratbez_core::document::{Patch, Surface, SurfaceCriterionName, SurfaceFairingSpec};
+use ratbez_core::patch::TensorPatch;
+
+use super::{triangle_stiffness, twist_weights, PlateCriterion, PlateNormalisation, TwistCorner};
+use crate::criterion::Criterion;
+use crate::error::{OptError, Result};
+use crate::solve::{minimise, SolveOptions};
+
+/// The outcome for one patch. `weights` are row-major for tensor patches and in document order for
+/// triangles, in the criterion's normal form.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PatchReport {
+    pub before: f64,
+    pub after: f64,
+    pub iterations: u64,
+    pub converged: bool,
+    pub local_minimum: bool,
+    pub weights: Vec<f64>,
+    pub termination: String,
+    /// How the weights were normalised (plate criteria), in words.
+    pub normalisation: Option<String>,
+    /// `twist`: the report of each corner.
+    pub corners: Vec<TwistCorner>,
+}
+
+/// The criterion a patch gets when the surface has no `fairing`: plate for tensor patches, stiffness
+/// for triangles.
+pub fn default_spec(patch: &Patch) -> SurfaceFairingSpec {
+    match patch {
+        Patch::Tensor(_) => SurfaceFairingSpec::new(SurfaceCriterionName::Plate),
+        Patch::Triangle(_) => SurfaceFairingSpec::new(SurfaceCriterionName::Stiffness),
+    }
+}
+
+fn describe(n: PlateNormalisation) -> String {
+    match n {
+        PlateNormalisation::Reparametrised => {
+            "corner weights 1 by the reparametrisation of Prop. 5.1 ((5.4) holds)".into()
+        }
+        PlateNormalisation::CornersImposed => "corner weights set to 1: (5.4) fails, so the surface changes".into(),
+        PlateNormalisation::BoundaryImposed { changed: false } => "boundary weights are 1".into(),
+        PlateNormalisation::BoundaryImposed { changed: true } => {
+            "boundary weights set to 1 (the surface changes)".into()
+        }
+        PlateNormalisation::GridFrozen => {
+            "grid: boundary rows and columns and their neighbours frozen (G1 kept)".into()
+        }
+    }
+}
+
+fn fixed2(spec: &SurfaceFairingSpec) -> Vec<[usize; 2]> {
+    spec.fixed().iter().filter(|f| f.len() == 2).map(|f| [f[0], f[1]]).collect()
+}
+
+fn fixed3(spec: &SurfaceFairingSpec) -> Vec<[usize; 3]> {
+    spec.fixed().iter().filter(|f| f.len() == 3).map(|f| [f[0], f[1], f[2]]).collect()
+}
+
+fn twist_report(t: &TensorPatch, what: &str) -> Result<PatchReport> {
+    let (corners, weights) = twist_weights(t, what)?;
+    let ok = corners.iter().all(|c| c.ok);
+    let termination = if ok {
+        "closed form (Prop. 4.4)".to_string()
+    } else {
+        corners.iter().filter_map(|c| c.reason.clone()).collect::<Vec<_>>().join("; ")
+    };
+    Ok(PatchReport {
+        before: corners.iter().map(|c| c.before).sum(),
+        after: corners.iter().map(|c| c.after).sum(),
+        iterations: 0,
+        converged: ok,
+        // The corner density is a convex quadratic in the twist weight's h12.
+        local_minimum: ok,
+        weights,
+        termination,
+        normalisation: None,
+        corners,
+    })
+}
+
+fn solved(c: &dyn Criterion, opts: &SolveOptions, normalisation: Option<String>) -> Result<(PatchReport, Vec<f64>)> {
+    let s = crate::solve::minimise_with_restart(&DynCriterion(c), opts)?;
+    let report = PatchReport {
+        before: s.before,
+        after: s.after,
+        iterations: s.iterations,
+        converged: s.converged,
+        local_minimum: s.local_minimum,
+        weights: c.weights(&s.x),
+        termination: s.termination,
+        normalisation,
+        corners: Vec::new(),
+    };
+    Ok((report, s.x))
+}
+
+/// Lets the generic solver take a `&dyn Criterion`.
+struct DynCriterion<'a>(&'a dyn Criterion);
+
+impl Criterion for DynCriterion<'_> {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn start(&self) -> Vec<f64> {
+        self.0.start()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        self.0.value(x)
+    }
+    fn derivatives(&self, x: &[f64]) -> (f64, nalgebra::DVector<f64>, nalgebra::DMatrix<f64>) {
+        self.0.derivatives(x)
+    }
+    fn derivatives_into(&self, x: &[f64], g: &mut [f64], h: &mut [f64]) -> f64 {
+        self.0.derivatives_into(x, g, h)
+    }
+    fn weights(&self, x: &[f64]) -> Vec<f64> {
+        self.0.weights(x)
+    }
+}
+
+/// Fair every patch of a surface (jointly for a grid).
+pub fn fair_surface(
+    surface: &Surface,
+    spec: Option<&SurfaceFairingSpec>,
+    opts: &SolveOptions,
+    what: &str,
+) -> Result<Vec<PatchReport>> {
+    let name = |k: usize| format!("{what}.patches[{k}]");
+    if let (Some(grid), Some(spec)) = (&surface.grid, spec) {
+        if matches!(spec.criterion, SurfaceCriterionName::Plate | SurfaceCriterionName::PlateBoundary) {
+            let at = (spec.criterion == SurfaceCriterionName::PlateBoundary).then(|| spec.at());
+            let c = PlateCriterion::grid(grid, at.as_deref(), &fixed2(spec), what)?;
+            let before = c.patch_values(&c.start());
+            let s = minimise(&c, opts)?;
+            let after = c.patch_values(&s.x);
+            let weights = c.patch_weights(&s.x);
+            return Ok((0..grid.patches().len())
+                .map(|k| PatchReport {
+                    before: before[k],
+                    after: after[k],
+                    iterations: s.iterations,
+                    converged: s.converged,
+                    local_minimum: s.local_minimum,
+                    weights: weights[k].clone(),
+                    termination: s.termination.clone(),
+                    normalisation: Some(describe(c.normalisation())),
+                    corners: Vec::new(),
+                })
+                .collect());
+        }
+    }
+    surface
+        .patches
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            let own = spec.cloned().unwrap_or_else(|| default_spec(p));
+            let what = name(k);
+            match (p, own.criterion) {
+                (Patch::Tensor(t), SurfaceCriterionName::Twist) => twist_report(t, &what),
+                (Patch::Tensor(t), SurfaceCriterionName::Plate) => {
+                    let c = PlateCriterion::corners(t, &fixed2(&own), &what)?;
+                    Ok(solved(&c, opts, Some(describe(c.normalisation())))?.0)
+                }
+                (Patch::Tensor(t), SurfaceCriterionName::PlateBoundary) => {
+                    let c = PlateCriterion::boundary(t, &own.at(), &fixed2(&own), &what)?;
+                    Ok(solved(&c, opts, Some(describe(c.normalisation())))?.0)
+                }
+                (Patch::Triangle(t), SurfaceCriterionName::Stiffness) => {
+                    let c = triangle_stiffness(t, [own.alpha(), own.beta()], &fixed3(&own), &what)?;
+                    Ok(solved(&c, opts, Some("corner weights 1 by Prop. 6.1".into()))?.0)
+                }
+                (_, crit) => Err(OptError::BadSettings {
+                    what,
+                    reason: format!("criterion \"{}\" does not apply to this kind of patch", crit.as_str()),
+                }),
+            }
+        })
+        .collect()
+}
+
+/// Σ ‖Xuu‖² + 2‖Xuv‖² + ‖Xvv‖² at local points, from the geometry crate.
+fn plate_sum(t: &TensorPatch, at: &[[f64; 2]]) -> f64 {
+    at.iter()
+        .map(|[s, u]| {
+            let d = t.partials(*s, *u);
+            d.duu().length_squared() + 2.0 * d.duv().length_squared() + d.dvv().length_squared()
+        })
+        .sum()
+}
+
+/// The criterion on each patch with the document's weights (after the criterion's normalisation; a grid
+/// is not normalised).
+pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what: &str) -> Result<Vec<f64>> {
+    if let (Some(grid), Some(spec)) = (&surface.grid, spec) {
+        let at = match spec.criterion {
+            SurfaceCriterionName::Plate => Some(vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]),
+            SurfaceCriterionName::PlateBoundary => Some(spec.at()),
+            _ => None,
+        };
+        if let Some(at) = at {
+            return Ok(grid.patches().iter().map(|t| plate_sum(t, &at)).collect());
+        }
+    }
+    let reports: Result<Vec<f64>> = surface
+        .patches
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            let own = spec.cloned().unwrap_or_else(|| default_spec(p));
+            let what = format!("{what}.patches[{k}]");
+            match (p, own.criterion) {
+                (Patch::Tensor(t), SurfaceCriterionName::Twist) => Ok([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
+                    .iter()
+                    .map(|[s, u]| t.geometry(*s, *u).strain_density())
+                    .sum()),
+                (Patch::Tensor(t), SurfaceCriterionName::Plate) => {
+                    let c = PlateCriterion::corners(t, &[], &what)?;
+                    Ok(c.value(&c.start()))
+                }
+                (Patch::Tensor(t), SurfaceCriterionName::PlateBoundary) => {
+                    let c = PlateCriterion::boundary(t, &own.at(), &[], &what)?;
+                    Ok(c.value(&c.start()))
+                }
+                (Patch::Triangle(t), SurfaceCriterionName::Stiffness) => {
+                    let c = triangle_stiffness(t, [own.alpha(), own.beta()], &[], &what)?;
+                    Ok(c.value(&c.start()))
+                }
+                (_, crit) => Err(OptError::BadSettings {
+                    what,
+                    reason: format!("criterion \"{}\" does not apply to this kind of patch", crit.as_str()),
+                }),
+            }
+        })
+        .collect();
+    reports
+}
