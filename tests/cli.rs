@@ -32,7 +32,16 @@ fn scratch(name: &str, contents: &str) -> PathBuf {
 #[test]
 fn eval_every_asset() {
     for a in assets() {
-        let out = ratbez(&["eval", a.to_str().unwrap(), "--at", "0,0.25,0.5,1", "--at-uv", "0:0,0.5:0.5", "--at-bary", "1:0:0,0.2:0.3:0.5"]);
+        let out = ratbez(&[
+            "eval",
+            a.to_str().unwrap(),
+            "--at",
+            "0,0.25,0.5,1",
+            "--at-uv",
+            "0:0,0.5:0.5",
+            "--at-bary",
+            "1:0:0,0.2:0.3:0.5",
+        ]);
         assert!(out.status.success(), "{}: {}", a.display(), String::from_utf8_lossy(&out.stderr));
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&a).unwrap()).unwrap();

@@ -58,6 +58,52 @@ pub fn basis_derivatives(n: usize, t: f64, span: f64) -> [Vec<f64>; 4] {
     table
 }
 
+/// Largest degree [`basis_derivatives_fixed`] handles.
+pub const FIXED_MAX_DEGREE: usize = 15;
+
+/// [`basis_derivatives`] for n ≤ [`FIXED_MAX_DEGREE`] and orders ≤ `order`, into a stack table (no
+/// allocation: this sits in the inner loop of patch evaluation). Uses the same formula: the Bernstein values
+/// of degree n − k by the triangular recurrence, then the k-th forward difference.
+pub fn basis_derivatives_fixed(n: usize, t: f64, span: f64, order: usize) -> [[f64; FIXED_MAX_DEGREE + 1]; 4] {
+    debug_assert!(n <= FIXED_MAX_DEGREE);
+    let mut out = [[0.0; FIXED_MAX_DEGREE + 1]; 4];
+    let top = order.min(3).min(n);
+    // Bernstein values of degree d, updated in place; the degrees n − top … n are kept.
+    let mut b = [0.0; FIXED_MAX_DEGREE + 1];
+    let mut keep = [[0.0; FIXED_MAX_DEGREE + 1]; 4];
+    b[0] = 1.0;
+    let s = 1.0 - t;
+    if n <= top {
+        keep[n] = b;
+    }
+    for d in 1..=n {
+        for i in (1..=d).rev() {
+            b[i] = s * b[i] + t * b[i - 1];
+        }
+        b[0] *= s;
+        if d + top >= n {
+            keep[n - d] = b;
+        }
+    }
+    const BIN: [[f64; 4]; 4] = [[1.0, 0.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0], [1.0, 2.0, 1.0, 0.0], [1.0, 3.0, 3.0, 1.0]];
+    for k in 0..=top {
+        let bk = &keep[k];
+        let falling: f64 = (0..k).map(|m| (n - m) as f64).product();
+        let scale = falling / span.powi(k as i32);
+        for i in 0..=n {
+            let mut acc = 0.0;
+            for j in 0..=k.min(i) {
+                if i - j <= n - k {
+                    let sign = if (k - j) % 2 == 0 { 1.0 } else { -1.0 };
+                    acc += sign * BIN[k][j] * bk[i - j];
+                }
+            }
+            out[k][i] = scale * acc;
+        }
+    }
+    out
+}
+
 /// Coefficients of the product of two scalar Bernstein polynomials of degrees `a.len()-1` and `b.len()-1`, in
 /// the Bernstein basis of the summed degree: B_i^p B_j^q = C(p,i) C(q,j) / C(p+q,i+j) B_{i+j}^{p+q}.
 pub fn bernstein_product(a: &[f64], b: &[f64]) -> Vec<f64> {
@@ -230,6 +276,21 @@ mod tests {
         }
         let t2 = basis_derivatives(n, t, 2.0);
         assert!((t2[3][2] * 8.0 - tab[3][2]).abs() < 1e-12);
+    }
+
+    #[test]
+    fn fixed_tables_equal_the_allocating_ones() {
+        for n in 0..=FIXED_MAX_DEGREE {
+            for &t in &[0.0, 0.3, 1.0] {
+                let a = basis_derivatives(n, t, 1.7);
+                let b = basis_derivatives_fixed(n, t, 1.7, 3);
+                for k in 0..4 {
+                    for i in 0..=n {
+                        assert!((a[k][i] - b[k][i]).abs() <= 1e-12 * (1.0 + a[k][i].abs()), "n {n} t {t} k {k} i {i}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

@@ -12,7 +12,13 @@ fn bicubic(shift: f64) -> TensorPatch {
     let pts = (0..4)
         .map(|i| {
             (0..4)
-                .map(|j| DVec3::new(i as f64 + 0.3 * j as f64 + shift, j as f64 + 0.1 * (i * i) as f64, 0.25 * ((i * (3 - i) * j) as f64)))
+                .map(|j| {
+                    DVec3::new(
+                        i as f64 + 0.3 * j as f64 + shift,
+                        j as f64 + 0.1 * (i * i) as f64,
+                        0.25 * ((i * (3 - i) * j) as f64),
+                    )
+                })
                 .collect()
         })
         .collect();
@@ -45,7 +51,12 @@ fn benches(c: &mut Criterion) {
     let mut p = bicubic(0.0);
     let w: Vec<f64> = (0..16).map(|k| 0.7 + 0.05 * k as f64).collect();
     p = p.with_weights(w).unwrap();
-    c.bench_function("bicubic_rational_partials_to_second_order", |b| b.iter(|| black_box(p.partials(black_box(0.37), black_box(0.61)))));
+    c.bench_function("bicubic_rational_partials_to_second_order", |b| {
+        b.iter(|| black_box(p.partials_to(black_box(0.37), black_box(0.61), 2)))
+    });
+    c.bench_function("bicubic_rational_partials_to_third_order", |b| {
+        b.iter(|| black_box(p.partials(black_box(0.37), black_box(0.61))))
+    });
 
     let q = bicubic(0.0);
     let opts = SolveOptions::default();

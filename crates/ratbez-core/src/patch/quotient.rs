@@ -9,7 +9,8 @@
 
 use glam::{DVec3, DVec4};
 
-use crate::bernstein::binomial;
+/// C(a, k) for a ≤ 3.
+const BIN: [[f64; 4]; 4] = [[1.0, 0.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0], [1.0, 2.0, 1.0, 0.0], [1.0, 3.0, 3.0, 1.0]];
 
 /// X^(a,b) = ∂^(a+b) X / ∂u^a ∂v^b for a + b ≤ 3; `d[a][b]` (entries with a + b > 3 are zero).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,7 +52,7 @@ pub fn rational_partials(h: &[[DVec4; 4]; 4]) -> Partials {
                     if k == 0 && l == 0 {
                         continue;
                     }
-                    acc -= binomial(a, k) * binomial(b, l) * h[k][l].w * d[a - k][b - l];
+                    acc -= BIN[a][k] * BIN[b][l] * h[k][l].w * d[a - k][b - l];
                 }
             }
             d[a][b] = acc / w;

@@ -6,7 +6,7 @@
 use glam::{DVec3, DVec4};
 
 use super::{rational_partials, Partials, SurfaceGeometry};
-use crate::bernstein::{basis_derivatives, bernstein_all};
+use crate::bernstein::{basis_derivatives, basis_derivatives_fixed, bernstein_all, FIXED_MAX_DEGREE};
 use crate::curve::RationalBezier;
 use crate::error::{CoreError, Result};
 use crate::gauss;
@@ -142,27 +142,55 @@ impl TensorPatch {
 
     /// Partials X^(a,b), a + b ≤ 3, with respect to the domain parameters (u, v), at local (s, t) ∈ [0, 1]².
     pub fn partials(&self, s: f64, t: f64) -> Partials {
+        self.partials_to(s, t, 3)
+    }
+
+    /// Partials up to total order `order` (≤ 3; higher entries are zero). Degrees up to 15 use stack tables.
+    pub fn partials_to(&self, s: f64, t: f64, order: usize) -> Partials {
+        let order = order.min(3);
         let su = self.domain[0][1] - self.domain[0][0];
         let sv = self.domain[1][1] - self.domain[1][0];
-        let bu = basis_derivatives(self.m, s, su);
-        let bv = basis_derivatives(self.n, t, sv);
         let mut h = [[DVec4::ZERO; 4]; 4];
+        if self.m <= FIXED_MAX_DEGREE && self.n <= FIXED_MAX_DEGREE {
+            let bu = basis_derivatives_fixed(self.m, s, su, order);
+            let bv = basis_derivatives_fixed(self.n, t, sv, order);
+            self.contract(|a, i| bu[a][i], |b, j| bv[b][j], order, &mut h);
+        } else {
+            let bu = basis_derivatives(self.m, s, su);
+            let bv = basis_derivatives(self.n, t, sv);
+            self.contract(|a, i| bu[a][i], |b, j| bv[b][j], order, &mut h);
+        }
+        rational_partials(&h)
+    }
+
+    /// h[a][b] = Σ_ij P_ij bu(a, i) bv(b, j) for a + b ≤ order.
+    #[inline]
+    fn contract(
+        &self,
+        bu: impl Fn(usize, usize) -> f64,
+        bv: impl Fn(usize, usize) -> f64,
+        order: usize,
+        h: &mut [[DVec4; 4]; 4],
+    ) {
         for i in 0..=self.m {
             // Contract over j first: one row's v-derivatives.
             let mut row = [DVec4::ZERO; 4];
             for j in 0..=self.n {
                 let p = self.homog[i * (self.n + 1) + j];
-                for (b, r) in row.iter_mut().enumerate() {
-                    *r += bv[b][j] * p;
+                for (b, r) in row.iter_mut().enumerate().take(order + 1) {
+                    *r += bv(b, j) * p;
                 }
             }
-            for a in 0..4 {
-                for b in 0..4 - a {
-                    h[a][b] += bu[a][i] * row[b];
+            for a in 0..=order {
+                let c = bu(a, i);
+                if c == 0.0 {
+                    continue;
+                }
+                for b in 0..=order - a {
+                    h[a][b] += c * row[b];
                 }
             }
         }
-        rational_partials(&h)
     }
 
     /// X(s, t).
@@ -180,7 +208,7 @@ impl TensorPatch {
 
     /// Differential geometry at (s, t).
     pub fn geometry(&self, s: f64, t: f64) -> SurfaceGeometry {
-        let d = self.partials(s, t);
+        let d = self.partials_to(s, t, 2);
         SurfaceGeometry::from_partials(d.point(), d.du(), d.dv(), d.duu(), d.duv(), d.dvv())
     }
 
