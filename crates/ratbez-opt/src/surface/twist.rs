@@ -17,7 +17,7 @@
 //! all four are set at once. A coplanar b00, b10, b01, b11 makes h12 ≡ 0 (no dependence on ω11), and an
 //! optimum ≤ 0 (Remark 4.5) is no weight at all: both are reported and that corner is left unchanged.
 
-use ratbez_core::patch::TensorPatch;
+use ratbez_core::patch::{SurfaceGeometry, TensorPatch};
 
 use crate::error::{OptError, Result};
 
@@ -54,13 +54,18 @@ pub fn twist_weights(patch: &TensorPatch, what: &str) -> Result<(Vec<TwistCorner
     for (cu, cv) in [(0usize, 0usize), (1, 0), (0, 1), (1, 1)] {
         let index = [if cu == 0 { 1 } else { m - 1 }, if cv == 0 { 1 } else { n - 1 }];
         let corner = [cu as f64, cv as f64];
-        let g = patch.geometry(corner[0], corner[1]);
+        let d = patch.partials_to(corner[0], corner[1], 2);
+        let g = SurfaceGeometry::from_partials(d.point(), d.du(), d.dv(), d.duu(), d.duv(), d.dvv());
         let wt = patch.weight(index[0], index[1]);
         let before = g.strain_density();
         let det = g.g11 * g.g22 - g.g12 * g.g12;
-        let h12_opt = g.g12 * (g.g11 * g.h22 + g.g22 * g.h11) / (det + 2.0 * g.g12 * g.g12);
+        let a = g.g11 * g.h22 + g.g22 * g.h11;
+        let h12_opt = g.g12 * a / (det + 2.0 * g.g12 * g.g12);
+        // The density as a function of h12 alone (g, h11, h22 do not depend on the twist weight).
+        let density =
+            |x: f64| ((a - 2.0 * g.g12 * x).powi(2) / (det * det) - 2.0 * (g.h11 * g.h22 - x * x) / det) * det.sqrt();
         // Scale of h12 for the coplanarity test: |X_uv| at the corner.
-        let scale = patch.partials(corner[0], corner[1]).duv().length().max(g.g11.sqrt() * g.g22.sqrt()).max(1e-300);
+        let scale = d.duv().length().max(g.g11.sqrt() * g.g22.sqrt()).max(1e-300);
         let mut report = TwistCorner {
             index,
             corner,
@@ -88,15 +93,12 @@ pub fn twist_weights(patch: &TensorPatch, what: &str) -> Result<(Vec<TwistCorner
                 ));
             } else {
                 report.weight = w;
+                report.after = density(h12_opt);
                 report.ok = true;
                 weights[index[0] * (n + 1) + index[1]] = w;
             }
         }
         corners.push(report);
-    }
-    let faired = patch.with_weights(weights.clone())?;
-    for c in &mut corners {
-        c.after = faired.geometry(c.corner[0], c.corner[1]).strain_density();
     }
     Ok((corners, weights))
 }
