@@ -273,6 +273,53 @@ impl PlateCriterion {
         xuu.norm2() + xuv.norm2() * 2.0 + xvv.norm2()
     }
 
+    /// The density on jets, built the cheap way: P_ab and w_ab are affine in the weights, so their jets are
+    /// a value plus a constant gradient (no products of jets), and a weight function that no free weight
+    /// touches at the node (a corner with its weight fixed) is divided out as a number.
+    fn density_jet<const K: usize>(&self, nd: &PlateNode, x: &[f64], all: &[Vec<f64>]) -> Jet<K> {
+        let d = &self.patches[nd.patch];
+        const AB: [(usize, usize); 6] = [(0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2)];
+        let mut pv = [[0.0; 3]; 6];
+        let mut pg = [[[0.0; K]; 3]; 6];
+        let mut wv = [0.0; 6];
+        let mut wg = [[0.0; K]; 6];
+        for (s, &idx) in nd.stencil.iter().enumerate() {
+            let (i, j) = (idx / (d.n + 1), idx % (d.n + 1));
+            let wi = match nd.local[s] {
+                Some(l) => x[nd.vars[l]],
+                None => all[nd.patch][idx],
+            };
+            let b = d.points[idx];
+            for (q, &(a, bb)) in AB.iter().enumerate() {
+                let c = nd.bu[a][i] * nd.bv[bb][j];
+                if c == 0.0 {
+                    continue;
+                }
+                wv[q] += c * wi;
+                for r in 0..3 {
+                    pv[q][r] += c * wi * b[r];
+                }
+                if let Some(l) = nd.local[s] {
+                    wg[q][l] += c;
+                    for r in 0..3 {
+                        pg[q][r][l] += c * b[r];
+                    }
+                }
+            }
+        }
+        let p: [V3<Jet<K>>; 6] = std::array::from_fn(|q| V3(std::array::from_fn(|r| Jet::affine(pv[q][r], pg[q][r]))));
+        let w: [Jet<K>; 6] = std::array::from_fn(|q| Jet::affine(wv[q], wg[q]));
+        let w0_const = wg[0].iter().all(|v| *v == 0.0);
+        let div = |v: V3<Jet<K>>| if w0_const { v.scale_f(1.0 / wv[0]) } else { v.scale(w[0].recip()) };
+        let xx = div(p[0]);
+        let xu = div(p[1].minus(xx.scale(w[1])));
+        let xv = div(p[2].minus(xx.scale(w[2])));
+        let xuu = div(p[3].minus(xu.scale(w[1] * 2.0)).minus(xx.scale(w[3])));
+        let xuv = div(p[4].minus(xv.scale(w[1])).minus(xu.scale(w[2])).minus(xx.scale(w[4])));
+        let xvv = div(p[5].minus(xv.scale(w[2] * 2.0)).minus(xx.scale(w[5])));
+        xuu.norm2() + xuv.norm2() * 2.0 + xvv.norm2()
+    }
+
     fn node_jet<const K: usize>(
         &self,
         nd: &PlateNode,
@@ -281,10 +328,7 @@ impl PlateCriterion {
         acc: (&mut f64, &mut [f64], &mut [f64]),
     ) {
         let n = self.free.len();
-        let r: Jet<K> = self.density(nd, |s| match nd.local[s] {
-            Some(l) => Jet::var(x[nd.vars[l]], l),
-            None => Jet::cst(all[nd.patch][nd.stencil[s]]),
-        });
+        let r: Jet<K> = self.density_jet(nd, x, all);
         *acc.0 += nd.coef * r.v;
         for a in 0..K {
             let ga = nd.vars[a];
