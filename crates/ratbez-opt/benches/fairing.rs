@@ -62,6 +62,17 @@ fn benches(c: &mut Criterion) {
     c.bench_function("stiffness_ends_quintic_warm_refair_after_small_move", |b| {
         b.iter(|| refair_segment(black_box(moved.clone()), faired.weights.clone(), [0.0, 1.0], &spec, 8, "s").unwrap())
     });
+    // The editor's path: one criterion kept per segment, its points moved, re-solved from the last result.
+    let seg = RationalBezier::new(arch(0), faired.weights.clone()).unwrap();
+    let mut crit = SegmentCriterion::stiffness_at_ends(&seg, [0.8, 0.2], [0.5, 0.5], &[], "s").unwrap();
+    let x_prev = crit.start();
+    let budget = SolveOptions { max_iters: 8, ..Default::default() };
+    c.bench_function("stiffness_ends_quintic_warm_refair_cached_criterion", |b| {
+        b.iter(|| {
+            crit.set_points(black_box(&moved)).unwrap();
+            ratbez_opt::minimise_from(&crit, &x_prev, &budget).unwrap()
+        })
+    });
 }
 
 criterion_group!(fairing, benches);

@@ -116,3 +116,30 @@ fn warm_started_refair_after_a_small_move() {
     let short = ratbez_opt::refair_segment(far, first.weights, [0.0, 1.0], &spec, 1, "s").unwrap();
     assert!(!short.converged && short.iterations == 1, "{short:?}");
 }
+
+#[test]
+fn a_kept_criterion_follows_moved_points() {
+    // set_points + a warm solve equals building the criterion anew for the moved polygon.
+    let spec = stiffness();
+    let first = fair_segment(&degree4(), &spec, &SolveOptions::default(), "s").unwrap();
+    let seg = RationalBezier::new(degree4().points().to_vec(), first.weights.clone()).unwrap();
+    let mut c = SegmentCriterion::stiffness_at_ends(&seg, [0.8, 0.2], [0.5, 0.5], &[], "s").unwrap();
+    let mut moved = degree4().points().to_vec();
+    moved[1] += DVec3::new(0.0, 0.1, -0.05);
+    c.set_points(&moved).unwrap();
+    let fresh = SegmentCriterion::stiffness_at_ends(
+        &RationalBezier::new(moved.clone(), first.weights.clone()).unwrap(),
+        [0.8, 0.2],
+        [0.5, 0.5],
+        &[],
+        "s",
+    )
+    .unwrap();
+    let x = c.start();
+    assert!((c.value(&x) - fresh.value(&x)).abs() <= 1e-12 * fresh.value(&x));
+    let (a, b) = (c.derivatives(&x), fresh.derivatives(&x));
+    assert!((a.1 - b.1).amax() <= 1e-9 && (a.2 - b.2).amax() <= 1e-8);
+    let s = ratbez_opt::minimise_from(&c, &x, &SolveOptions::default()).unwrap();
+    assert!(s.converged && s.local_minimum);
+    assert!(c.set_points(&moved[..3]).is_err());
+}

@@ -96,6 +96,8 @@ pub struct SegmentCriterion {
     free: Vec<usize>,
     elim: Option<Elimination>,
     panels: usize,
+    /// ∂ω_i/∂x_j (constant: weights are affine in the free ones).
+    jac: Vec<Vec<f64>>,
 }
 
 /// Where the derivative kernels accumulate: value, gradient, row-major Hessian.
@@ -319,7 +321,9 @@ impl SegmentCriterion {
             free,
             elim,
             panels,
+            jac: Vec::new(),
         };
+        c.jac = c.weight_jacobian();
         c.link();
         // Scalar jets over all free weights are only needed off the fast path (integrals, bending).
         if !c.all_fast() && c.free.len() > MAX_FREE {
@@ -354,13 +358,16 @@ impl SegmentCriterion {
 
     /// Precompute the constant derivatives of P_k and w_k at every node.
     fn link(&mut self) {
-        let a = self.weight_jacobian();
+        let a = &self.jac;
         let m = self.free.len();
-        let points = self.points.clone();
+        let points = &self.points;
         for node in &mut self.nodes {
             for k in 0..4 {
-                node.dp[k] = vec![[0.0; 3]; m];
-                node.dw[k] = vec![0.0; m];
+                // Buffers are reused: after the first call this allocates nothing (the editor's path).
+                node.dp[k].clear();
+                node.dp[k].resize(m, [0.0; 3]);
+                node.dw[k].clear();
+                node.dw[k].resize(m, 0.0);
                 for (i, &c) in node.table[k].iter().enumerate() {
                     if c == 0.0 {
                         continue;
@@ -378,13 +385,42 @@ impl SegmentCriterion {
             // two-point nodes, where w ≡ 1 by the elimination.
             let scale = node.table[0].iter().map(|c| c.abs()).sum::<f64>();
             node.w0_const = node.dw[0].iter().all(|d| d.abs() <= 1e-12 * scale);
-            node.local =
-                (0..m).filter(|&j| (0..4).any(|k| node.dw[k][j] != 0.0 || node.dp[k][j] != [0.0; 3])).collect();
+            // Local variables by structure (a table entry times a Jacobian entry), not by value, so that the
+            // set does not change when points move.
+            node.local.clear();
+            for j in 0..m {
+                let touches =
+                    (0..4).any(|k| node.table[k].iter().enumerate().any(|(i, &c)| c != 0.0 && a[i][j] != 0.0));
+                if touches {
+                    node.local.push(j);
+                }
+            }
             for k in 0..4 {
-                node.ldp[k] = node.local.iter().map(|&j| node.dp[k][j]).collect();
-                node.ldw[k] = node.local.iter().map(|&j| node.dw[k][j]).collect();
+                node.ldp[k].clear();
+                node.ldp[k].extend(node.local.iter().map(|&j| node.dp[k][j]));
+                node.ldw[k].clear();
+                node.ldw[k].extend(node.local.iter().map(|&j| node.dw[k][j]));
             }
         }
+    }
+
+    /// Move the control points (same count; the weights and their normal form stay): the per-frame path of
+    /// an editor that keeps one criterion per segment and re-solves it warm-started. Allocates nothing.
+    pub fn set_points(&mut self, points: &[DVec3]) -> Result<()> {
+        if points.len() != self.points.len() {
+            return Err(OptError::BadSettings {
+                what: self.what.clone(),
+                reason: format!("{} points given for a criterion of {}", points.len(), self.points.len()),
+            });
+        }
+        if let Some(k) = points.iter().position(|p| !p.is_finite()) {
+            return Err(OptError::Core(ratbez_core::CoreError::NonFinitePoint { what: self.what.clone(), index: k }));
+        }
+        for (dst, p) in self.points.iter_mut().zip(points) {
+            *dst = (*p - points[0]).to_array();
+        }
+        self.link();
+        Ok(())
     }
 
     /// The fast path for stiffness nodes with constant w (see [`super::vector_jet`]), scattered into (f, g, h).
