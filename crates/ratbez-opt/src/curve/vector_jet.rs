@@ -8,18 +8,24 @@
 //! are carried (3 at a segment end: ω1, ω2, ω3 or their mirrors), which is what makes this path several
 //! times cheaper than scalar jets over all free weights. Tests compare it with the generic jet evaluation.
 
-/// A 3-vector with its gradient and the upper triangle of its Hessian in K local variables.
+/// A 3-vector with its gradient and the upper triangle of its Hessian in K local variables. `order` says
+/// what is known to vanish (0: constant, 1: affine, 2: general), so products skip the zero parts — at a
+/// segment end X = b0 is constant and X' is affine, which removes a third of the work.
 #[derive(Clone, Copy)]
 struct VJet<const K: usize> {
     v: [f64; 3],
     g: [[f64; 3]; K],
     h: [[[f64; 3]; K]; K],
+    order: u8,
 }
 
 impl<const K: usize> VJet<K> {
     fn affine(v: [f64; 3], g: &[[f64; 3]]) -> Self {
-        let mut r = VJet { v, g: [[0.0; 3]; K], h: [[[0.0; 3]; K]; K] };
+        let mut r = VJet { v, g: [[0.0; 3]; K], h: [[[0.0; 3]; K]; K], order: 1 };
         r.g.copy_from_slice(g);
+        if r.g.iter().all(|gj| *gj == [0.0; 3]) {
+            r.order = 0;
+        }
         r
     }
 
@@ -35,13 +41,36 @@ impl<const K: usize> VJet<K> {
             for q in 0..3 {
                 self.g[j][q] -= cwj * x.v[q] + cw * x.g[j][q];
             }
-            for l in j..K {
-                let cwl = c * wg[l];
-                for q in 0..3 {
-                    self.h[j][l][q] -= cwj * x.g[l][q] + cwl * x.g[j][q] + cw * x.h[j][l][q];
+        }
+        // (w x)_jl = w_j x_l + w_l x_j + w x_jl: nothing when x is constant, no x_jl when it is affine.
+        if x.order >= 1 {
+            for j in 0..K {
+                let cwj = c * wg[j];
+                for l in j..K {
+                    let cwl = c * wg[l];
+                    for q in 0..3 {
+                        self.h[j][l][q] -= cwj * x.g[l][q] + cwl * x.g[j][q];
+                    }
                 }
             }
         }
+        if x.order == 2 {
+            for j in 0..K {
+                for l in j..K {
+                    for q in 0..3 {
+                        self.h[j][l][q] -= cw * x.h[j][l][q];
+                    }
+                }
+            }
+        }
+        let gained = if x.order >= 1 {
+            2
+        } else if wg.iter().any(|v| *v != 0.0) {
+            1
+        } else {
+            0
+        };
+        self.order = self.order.max(gained).max(x.order);
     }
 
     fn scale(&mut self, s: f64) {
