@@ -27,6 +27,12 @@ pub trait Criterion {
     }
     /// All weights of the segment (in normal form) for free weights x.
     fn weights(&self, x: &[f64]) -> Vec<f64>;
+    /// Smallest over largest of all the weights at x (the solver's degeneracy test).
+    fn weight_ratio(&self, x: &[f64]) -> f64 {
+        let w = self.weights(x);
+        let (lo, hi) = w.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
+        lo / hi
+    }
 }
 
 /// Most free weights the exact-derivative evaluator handles (jets are monomorphised per count).

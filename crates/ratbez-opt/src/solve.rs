@@ -112,6 +112,8 @@ where
     hy: Matrix<D>,
     /// Hessian in weights.
     hw: Matrix<D>,
+    /// Cholesky factor of `hy` when it is positive definite (shared by the step and the convergence test).
+    chol: Option<Cholesky<f64, D>>,
 }
 
 impl<C: Criterion, D: SolverDim> LogProblem<'_, C, D>
@@ -125,9 +127,7 @@ where
 
     /// Smallest over largest of all the weights (free, fixed and eliminated) at y.
     fn weight_ratio(&self, y: &Vector<D>) -> f64 {
-        let w = self.criterion.weights(y.map(f64::exp).as_slice());
-        let (lo, hi) = w.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
-        lo / hi
+        self.criterion.weight_ratio(y.map(f64::exp).as_slice())
     }
 
     fn point(&self, y: Vector<D>) -> Point<D> {
@@ -148,7 +148,8 @@ where
         let hy = Matrix::<D>::from_fn_generic(self.dim, self.dim, |i, j| {
             w[i] * hw[(i, j)] * w[j] + if i == j { gy[i] } else { 0.0 }
         });
-        Point { y, f, gy, hy, hw }
+        let chol = Cholesky::new(hy.clone());
+        Point { y, f, gy, hy, hw, chol }
     }
 }
 
@@ -198,7 +199,7 @@ where
         state: St<D>,
     ) -> std::result::Result<(St<D>, Option<KV>), Error> {
         let cur = self.current.as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
-        let step = trust_step(&cur.gy, &cur.hy, self.radius);
+        let step = trust_step(&cur.gy, &cur.hy, cur.chol.as_ref(), self.radius);
         let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step)));
         let y_new = &cur.y + &step;
         let f_new = problem.problem("cost_count", |o| Ok(o.value(&y_new)))?;
@@ -261,7 +262,7 @@ where
             return true;
         }
         if g <= 1e-6 * (p.f.abs() + self.f_start.abs()).max(p.hy.diagonal().amax()) {
-            if let Some(ch) = Cholesky::new(p.hy.clone()) {
+            if let Some(ch) = &p.chol {
                 return ch.solve(&p.gy).amax() <= 1e-12;
             }
         }
@@ -270,12 +271,12 @@ where
 }
 
 /// Exact solution of min g·p + ½pᵀHp subject to ‖p‖ ≤ Δ (small dense H).
-fn trust_step<D: SolverDim>(g: &Vector<D>, h: &Matrix<D>, delta: f64) -> Vector<D>
+fn trust_step<D: SolverDim>(g: &Vector<D>, h: &Matrix<D>, chol: Option<&Cholesky<f64, D>>, delta: f64) -> Vector<D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     let (dim, n) = (g.shape_generic().0, g.len());
-    if let Some(ch) = Cholesky::new(h.clone()) {
+    if let Some(ch) = chol {
         let p = -ch.solve(g);
         if p.norm() <= delta {
             return p;
@@ -499,7 +500,7 @@ mod tests {
     fn trust_step_on_the_boundary_for_indefinite_hessians() {
         let g = nalgebra::Vector2::new(1.0, 0.0);
         let h = nalgebra::Matrix2::from_diagonal(&nalgebra::Vector2::new(1.0, -2.0));
-        let p = trust_step(&g, &h, 0.5);
+        let p = trust_step(&g, &h, Cholesky::new(h).as_ref(), 0.5);
         assert!((p.norm() - 0.5).abs() < 1e-9, "{p}");
         let m = |p: &nalgebra::Vector2<f64>| g.dot(p) + 0.5 * p.dot(&(h * p));
         // Better than the Cauchy point.

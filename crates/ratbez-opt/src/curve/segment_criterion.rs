@@ -489,6 +489,37 @@ impl SegmentCriterion {
         }
     }
 
+    /// All weights (f64) into `out` (length = number of weights), without allocating.
+    fn full_into(&self, x: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(&self.base);
+        for (k, &i) in self.free.iter().enumerate() {
+            out[i] = x[k];
+        }
+        if let Some(e) = &self.elim {
+            let (mut ra, mut rb) = (1.0, 1.0);
+            for (j, wj) in out.iter().enumerate() {
+                if j != e.ia && j != e.ib {
+                    ra -= wj * e.ba[j];
+                    rb -= wj * e.bb[j];
+                }
+            }
+            out[e.ia] = (ra * e.bb[e.ib] - rb * e.ba[e.ib]) / e.det;
+            out[e.ib] = (rb * e.ba[e.ia] - ra * e.bb[e.ia]) / e.det;
+        }
+    }
+
+    /// Run `f` on all the weights, on a stack buffer when there are at most 32.
+    fn with_full<R>(&self, x: &[f64], f: impl FnOnce(&[f64]) -> R) -> R {
+        let mut stack = [0.0; 32];
+        if self.base.len() <= stack.len() {
+            let w = &mut stack[..self.base.len()];
+            self.full_into(x, w);
+            f(w)
+        } else {
+            f(&self.full(x))
+        }
+    }
+
     /// All weights from the free ones, generic over the scalar.
     fn full<T: Real>(&self, x: &[T]) -> Vec<T> {
         let mut w: Vec<T> = self.base.iter().map(|v| T::cst(*v)).collect();
@@ -652,11 +683,18 @@ impl Criterion for SegmentCriterion {
         self.free.iter().map(|&i| self.base[i]).collect()
     }
     fn value(&self, x: &[f64]) -> f64 {
-        let w = self.full(x);
-        if w.iter().any(|v| !(*v > 0.0 && v.is_finite())) {
-            return f64::INFINITY;
-        }
-        self.nodes.iter().map(|node| self.density_at(node, &w) * node.coef).sum()
+        self.with_full(x, |w| {
+            if w.iter().any(|v| !(*v > 0.0 && v.is_finite())) {
+                return f64::INFINITY;
+            }
+            self.nodes.iter().map(|node| self.density_at(node, w) * node.coef).sum()
+        })
+    }
+    fn weight_ratio(&self, x: &[f64]) -> f64 {
+        self.with_full(x, |w| {
+            let (lo, hi) = w.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
+            lo / hi
+        })
     }
     fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
         let n = self.dim();
@@ -668,14 +706,22 @@ impl Criterion for SegmentCriterion {
         g.fill(0.0);
         h.fill(0.0);
         let mut f = 0.0;
-        let w = self.full(x);
         let mut acc = Acc { f: &mut f, g, h };
+        let mut stack = [0.0; 32];
+        let heap;
+        let w: &[f64] = if self.base.len() <= stack.len() {
+            self.full_into(x, &mut stack[..self.base.len()]);
+            &stack[..self.base.len()]
+        } else {
+            heap = self.full(x);
+            &heap
+        };
         if let (true, Density::Stiffness { alpha, beta }) = (self.all_fast(), self.density) {
             for node in &self.nodes {
-                self.add_stiffness_node(node, &w, alpha, beta, &mut acc);
+                self.add_stiffness_node(node, w, alpha, beta, &mut acc);
             }
         } else {
-            with_dim!(self.dim(), N => self.jet_derivatives::<N>(&w, &mut acc));
+            with_dim!(self.dim(), N => self.jet_derivatives::<N>(w, &mut acc));
         }
         f
     }

@@ -118,6 +118,9 @@ impl Criterion for DynCriterion<'_> {
     fn weights(&self, x: &[f64]) -> Vec<f64> {
         self.0.weights(x)
     }
+    fn weight_ratio(&self, x: &[f64]) -> f64 {
+        self.0.weight_ratio(x)
+    }
 }
 
 /// Fair every patch of a surface (jointly for a grid).
