@@ -2,6 +2,7 @@
 //! chapter 3 (and beyond) as functions of a segment's free weights.
 
 mod bending;
+mod criterion_eval;
 mod segment_criterion;
 mod vector_jet;
 
