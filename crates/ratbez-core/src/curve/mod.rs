@@ -13,6 +13,7 @@ pub use frame::{collinear, plane_normal, Frame};
 pub use joints::{Joint, JointTolerances};
 pub use ops::Aabb;
 pub use reparam::Reparametrisation;
+pub(crate) use segment::project;
 pub use segment::RationalBezier;
 
 use glam::DVec3;

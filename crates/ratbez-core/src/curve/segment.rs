@@ -276,8 +276,9 @@ impl ParamCurve for RationalBezier {
     }
 }
 
-/// The recurrence X^(k) = (p^(k) − Σ_{i=1}^k C(k,i) w^(i) X^(k−i)) / w for all orders.
-fn project(h: &[DVec4]) -> Vec<DVec3> {
+/// The recurrence X^(k) = (p^(k) − Σ_{i=1}^k C(k,i) w^(i) X^(k−i)) / w for all orders (also used along
+/// lines through patches).
+pub(crate) fn project(h: &[DVec4]) -> Vec<DVec3> {
     let w = h[0].w;
     let mut x: Vec<DVec3> = Vec::with_capacity(h.len());
     for k in 0..h.len() {

@@ -12,4 +12,4 @@ pub use grid::{BoundaryReport, PatchGrid};
 pub use local::SurfaceGeometry;
 pub use quotient::{rational_partials, Partials};
 pub use tensor::{StandardForm, TensorPatch};
-pub use triangle::{tri_index, TrianglePatch, DIR_U, DIR_V};
+pub use triangle::{corner_terms, tri_index, TrianglePatch, DIR_U, DIR_V};

@@ -14,6 +14,7 @@ use glam::{DVec3, DVec4};
 
 use super::{rational_partials, Partials, SurfaceGeometry};
 use crate::bernstein::binomial;
+use crate::curve::project;
 use crate::error::{CoreError, Result};
 
 /// A rational triangular patch.
@@ -130,7 +131,7 @@ impl TrianglePatch {
     /// X, D_d X, …, D_d^order X along one barycentric direction d.
     pub fn derivatives_along(&self, x: [f64; 3], d: [f64; 3], order: usize) -> Vec<DVec3> {
         let h: Vec<DVec4> = (0..=order).map(|k| self.homogeneous_derivative(x, &vec![d; k])).collect();
-        project_along(&h)
+        project(&h)
     }
 
     /// Partials with respect to the domain parameters (u, v), w = 1 − u − v, at barycentric x.
@@ -158,30 +159,13 @@ impl TrianglePatch {
     /// D_d^k P = n!/(n−k)! Σ_J k!/J! d^J P_{(n−k)e_c + J}; then the curve recurrence. (This is a separate
     /// code path from the de Casteljau blossom; tests check the two against each other.)
     pub fn corner_derivatives(&self, corner: usize, d: [f64; 3]) -> [DVec3; 4] {
-        let n = self.n;
         let mut h = [DVec4::ZERO; 4];
         for (k, hk) in h.iter_mut().enumerate() {
-            if k > n {
-                continue;
-            }
-            let falling: f64 = (0..k).map(|m| (n - m) as f64).product();
-            let mut acc = DVec4::ZERO;
-            for j1 in 0..=k {
-                for j2 in 0..=k - j1 {
-                    let j3 = k - j1 - j2;
-                    let mut idx = [j1, j2, j3];
-                    idx[corner] += n - k;
-                    let coef = binomial(k, j1)
-                        * binomial(k - j1, j2)
-                        * d[0].powi(j1 as i32)
-                        * d[1].powi(j2 as i32)
-                        * d[2].powi(j3 as i32);
-                    acc += coef * self.homog[tri_index(n, idx[0], idx[1])];
-                }
-            }
-            *hk = falling * acc;
+            *hk = corner_terms(self.n, corner, d, k)
+                .iter()
+                .fold(DVec4::ZERO, |acc, (idx, c)| acc + *c * self.homog[*idx]);
         }
-        let x = project_along(&h);
+        let x = project(&h);
         [x[0], x[1], x[2], x[3]]
     }
 
@@ -207,16 +191,26 @@ impl TrianglePatch {
     }
 }
 
-/// The curve recurrence (3.2) along a line: X^(k) = (P^(k) − Σ_{i=1}^{k} C(k,i) w^(i) X^(k−i)) / w.
-fn project_along(h: &[DVec4]) -> Vec<DVec3> {
-    let w = h[0].w;
-    let mut x: Vec<DVec3> = Vec::with_capacity(h.len());
-    for k in 0..h.len() {
-        let mut acc = h[k].truncate();
-        for i in 1..=k {
-            acc -= binomial(k, i) * h[i].w * x[k - i];
-        }
-        x.push(acc / w);
+/// The terms of D_d^k P at corner `corner` (0: b_n00, 1: b_0n0, 2: b_00n) as (point index, coefficient):
+/// D_d^k P(e_c) = n!/(n−k)! Σ_{|J| = k} k!/(j1! j2! j3!) d^J P_{(n−k)e_c + J} (empty for k > n).
+pub fn corner_terms(n: usize, corner: usize, d: [f64; 3], k: usize) -> Vec<(usize, f64)> {
+    let mut terms = Vec::new();
+    if k > n {
+        return terms;
     }
-    x
+    let falling: f64 = (0..k).map(|m| (n - m) as f64).product();
+    for j1 in 0..=k {
+        for j2 in 0..=k - j1 {
+            let j3 = k - j1 - j2;
+            let mut idx = [j1, j2, j3];
+            idx[corner] += n - k;
+            let c = binomial(k, j1)
+                * binomial(k - j1, j2)
+                * d[0].powi(j1 as i32)
+                * d[1].powi(j2 as i32)
+                * d[2].powi(j3 as i32);
+            terms.push((tri_index(n, idx[0], idx[1]), falling * c));
+        }
+    }
+    terms
 }

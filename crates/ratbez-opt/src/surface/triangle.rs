@@ -10,8 +10,7 @@
 //! weights (degree 4 for β = 0, 6 otherwise, as §6.2.2 says). The evaluation is the segment criterion's
 //! fast path on these nine nodes.
 
-use ratbez_core::bernstein::binomial;
-use ratbez_core::patch::{tri_index, TrianglePatch};
+use ratbez_core::patch::{corner_terms, tri_index, TrianglePatch};
 
 use crate::curve::SegmentCriterion;
 use crate::error::{OptError, Result};
@@ -52,22 +51,8 @@ pub fn triangle_stiffness(
             let mut table: [Vec<f64>; 4] = Default::default();
             for (k, row) in table.iter_mut().enumerate() {
                 *row = vec![0.0; count];
-                if k > n {
-                    continue;
-                }
-                let falling: f64 = (0..k).map(|m| (n - m) as f64).product();
-                for j1 in 0..=k {
-                    for j2 in 0..=k - j1 {
-                        let j3 = k - j1 - j2;
-                        let mut idx = [j1, j2, j3];
-                        idx[corner] += n - k;
-                        let c = binomial(k, j1)
-                            * binomial(k - j1, j2)
-                            * d[0].powi(j1 as i32)
-                            * d[1].powi(j2 as i32)
-                            * d[2].powi(j3 as i32);
-                        row[tri_index(n, idx[0], idx[1])] += falling * c;
-                    }
+                for (idx, c) in corner_terms(n, corner, d, k) {
+                    row[idx] += c;
                 }
             }
             nodes.push((1.0, table));
