@@ -15,7 +15,7 @@
 //! )
 //! .unwrap();
 //! // Prop. 3.2: the same points with end weights 1 (thesis Fig. 13: weights 1, 0.37, 0.14, 1).
-//! let (s, _) = c.standard_form();
+//! let (s, _) = c.standard_form().unwrap();
 //! assert!((s.weights()[1] - 0.368).abs() < 1e-3 && (s.weights()[2] - 0.136).abs() < 1e-3);
 //! ```
 

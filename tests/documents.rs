@@ -79,7 +79,7 @@ fn fig13_standard_form_matches_the_thesis() {
     // Thesis Fig. 13: weights (1, 1, 1, 20) become (1, 0.37, 0.14, 1).
     let doc = asset("fig13-weights-1-1-1-20.json");
     let c = doc.composite(0).unwrap();
-    let (s, r) = c.segments()[0].standard_form();
+    let (s, r) = c.segments()[0].standard_form().unwrap();
     let w = s.weights();
     assert_eq!((w[0], w[3]), (1.0, 1.0));
     assert!((w[1] - 0.37).abs() < 0.005 && (w[2] - 0.14).abs() < 0.005, "{w:?}");

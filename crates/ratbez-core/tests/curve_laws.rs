@@ -114,7 +114,7 @@ fn standard_form_keeps_points() {
     let mut rng = Rng::new(7);
     for n in 1..=8 {
         let c = rng.segment(n);
-        let (s, r) = c.standard_form();
+        let (s, r) = c.standard_form().unwrap();
         assert_eq!(s.weights()[0], 1.0);
         assert_eq!(s.weights()[n], 1.0);
         assert!(s.weights().iter().all(|w| *w > 0.0));
@@ -154,7 +154,7 @@ fn frame_is_parametrisation_invariant() {
     let mut rng = Rng::new(9);
     for n in 3..=6 {
         let c = rng.segment(n);
-        let (s, r) = c.standard_form();
+        let (s, r) = c.standard_form().unwrap();
         let t = 0.37;
         let (f, g) = (c.frame(t), s.frame(r.new_of_old(t)));
         assert!((f.tangent - g.tangent).length() < 1e-9);
@@ -163,4 +163,18 @@ fn frame_is_parametrisation_invariant() {
         // Orthonormal.
         assert!(f.tangent.dot(f.normal).abs() < 1e-12 && (f.binormal.length() - 1.0).abs() < 1e-12);
     }
+}
+
+#[test]
+fn extreme_weights_normalise_or_say_why() {
+    // Valid but extreme weights: the standard form is computed in logarithms.
+    let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y];
+    let c = RationalBezier::new(p.clone(), vec![1e-300, 1.0, 1e300]).unwrap();
+    // ω̃_1 = ω_1 ρ / ω_0 with ρ = (ω_0/ω_2)^(1/2) = 1e-300: exactly 1.
+    let (s, r) = c.standard_form().unwrap();
+    assert!((s.weights()[1] - 1.0).abs() < 1e-12, "{:?}", s.weights());
+    assert!((r.rho.ln() - (-600.0 * 10f64.ln() / 2.0)).abs() < 1e-9);
+    // Not representable after normalisation: an error, not a panic.
+    let c = RationalBezier::new(p, vec![1e-300, 1e300, 1e-300]).unwrap();
+    assert!(c.standard_form().is_err());
 }

@@ -136,7 +136,7 @@ fn standard_forms_keep_the_surface_and_its_curvatures() {
                 assert!((g1.mean - g2.mean).abs() < 1e-8 * (1.0 + g2.mean.abs()));
             }
         }
-        StandardForm::Impossible { .. } => panic!("(5.4) holds by construction"),
+        other => panic!("(5.4) holds by construction: {other:?}"),
     }
     // Fig. 19: corner weights 8 and 1/8 on the diagonal satisfy (5.4); 8 alone does not.
     let plane: Vec<Vec<DVec3>> =
@@ -153,7 +153,7 @@ fn standard_forms_keep_the_surface_and_its_curvatures() {
 
     // Triangle (Prop. 6.1): always possible; the surface and K, H are unchanged under φ.
     let t = random_triangle(&mut rng, 3);
-    let (s, rho) = t.standard_form();
+    let (s, rho) = t.standard_form().unwrap();
     assert_eq!((s.weight(3, 0), s.weight(0, 3), s.weight(0, 0)), (1.0, 1.0, 1.0));
     for x in [[0.2, 0.3, 0.5], [0.6, 0.1, 0.3]] {
         let den = rho[0] * x[0] + rho[1] * x[1] + rho[2] * x[2];

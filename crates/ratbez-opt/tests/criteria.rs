@@ -280,3 +280,21 @@ fn fast_derivatives_equal_the_generic_jet_evaluation() {
         }
     }
 }
+
+#[test]
+fn high_degrees_work_or_say_why() {
+    // Degree 20: the ends criterion carries 3 weights per end (fine); two interior parameters touch all 19
+    // free weights at once, more than the jets carry: a typed error, not a panic.
+    let mut rng = Rng::new(20);
+    let seg = rng.arch(20);
+    let c = SegmentCriterion::stiffness_at_ends(&seg, AB, [0.5, 0.5], &[], "s").unwrap();
+    assert_eq!(c.dim(), 19);
+    let s = minimise(&c, &SolveOptions::default()).unwrap();
+    assert!(s.iterations > 0);
+    let e = SegmentCriterion::stiffness_at_params(&seg, AB, [0.5, 0.5], [0.3, 0.6], &[], None, "s")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("free weights; at most 16"), "{e}");
+    let e = SegmentCriterion::stiffness_integral(&seg, AB, &[], "s").unwrap_err().to_string();
+    assert!(e.contains("at most 16"), "{e}");
+}

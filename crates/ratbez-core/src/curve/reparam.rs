@@ -49,21 +49,30 @@ impl RationalBezier {
     ///
     /// ω̃_n/ω̃_0 = ρ^n ω_n/ω_0 = 1 gives ρ = (ω_0/ω_n)^(1/n), and c = 1/ω_0 gives ω̃_0 = 1. Both are positive
     /// for positive weights, so the standard form always exists and is unique.
-    pub fn standard_form(&self) -> (RationalBezier, Reparametrisation) {
-        let (w, r) = self.standard_weights();
-        (self.with_weights(w).expect("positive factors keep weights valid"), r)
+    pub fn standard_form(&self) -> Result<(RationalBezier, Reparametrisation)> {
+        let (w, r) = self.standard_weights()?;
+        Ok((self.with_weights(w)?, r))
     }
 
-    /// The weights of [`RationalBezier::standard_form`] (ends exactly 1) without building the segment.
-    pub fn standard_weights(&self) -> (Vec<f64>, Reparametrisation) {
+    /// The weights of [`RationalBezier::standard_form`] (ends exactly 1) without building the segment,
+    /// computed in logarithms (ω̃_i = exp(ln ω_i + i ln ρ − ln ω_0)) so that extreme but valid weights do not
+    /// overflow on the way; an error if the result itself is not representable.
+    pub fn standard_weights(&self) -> Result<(Vec<f64>, Reparametrisation)> {
         let w = self.weights();
-        let n = self.degree() as f64;
-        let r = Reparametrisation { rho: (w[0] / w[w.len() - 1]).powf(1.0 / n), scale: 1.0 / w[0] };
-        let mut wt = r.apply(w);
-        let last = wt.len() - 1;
+        let n = self.degree();
+        let ln_rho = (w[0].ln() - w[n].ln()) / n as f64;
+        let ln_w0 = w[0].ln();
+        let mut wt: Vec<f64> =
+            w.iter().enumerate().map(|(i, wi)| (wi.ln() + i as f64 * ln_rho - ln_w0).exp()).collect();
         wt[0] = 1.0;
-        wt[last] = 1.0;
-        (wt, r)
+        wt[n] = 1.0;
+        if let Some(index) = wt.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+            return Err(CoreError::Degenerate {
+                what: format!("standard form, weight {index}"),
+                reason: "the weights are too extreme to normalise to end weights 1 in floating point".into(),
+            });
+        }
+        Ok((wt, Reparametrisation { rho: ln_rho.exp(), scale: 1.0 / w[0] }))
     }
 
     /// The two-point form (thesis Prop. 3.6): the same points with weight function w̃(a) = w̃(b) = 1, for

@@ -29,6 +29,8 @@ pub enum StandardForm {
     Reparametrised { patch: TensorPatch, rho_u: f64, rho_v: f64, scale: f64 },
     /// (5.4) fails: ω_m0/ω_00 ≠ ω_mn/ω_0n, no rational-linear reparametrisation gives corner weights 1.
     Impossible { left: f64, right: f64 },
+    /// (5.4) holds but the reparametrised weights are not representable in floating point (extreme weights).
+    Unrepresentable,
 }
 
 impl TensorPatch {
@@ -347,19 +349,20 @@ impl TensorPatch {
         if (left - right).abs() > tol * left.max(right) {
             return StandardForm::Impossible { left, right };
         }
-        let rho_u = (w00 / wm0).powf(1.0 / m as f64);
-        let rho_v = (w00 / w0n).powf(1.0 / n as f64);
-        let scale = 1.0 / w00;
+        // In logarithms, so that extreme but valid weights do not overflow on the way.
+        let ln_rho_u = (w00.ln() - wm0.ln()) / m as f64;
+        let ln_rho_v = (w00.ln() - w0n.ln()) / n as f64;
         let mut w = Vec::with_capacity(self.weights.len());
         for i in 0..=m {
             for j in 0..=n {
-                w.push(scale * rho_u.powi(i as i32) * rho_v.powi(j as i32) * self.weight(i, j));
+                w.push((self.weight(i, j).ln() + i as f64 * ln_rho_u + j as f64 * ln_rho_v - w00.ln()).exp());
             }
         }
         for (i, j) in [(0, 0), (m, 0), (0, n), (m, n)] {
             w[i * (n + 1) + j] = 1.0;
         }
-        let patch = self.with_weights(w).expect("positive factors keep weights valid");
+        let Ok(patch) = self.with_weights(w) else { return StandardForm::Unrepresentable };
+        let (rho_u, rho_v, scale) = (ln_rho_u.exp(), ln_rho_v.exp(), 1.0 / w00);
         StandardForm::Reparametrised { patch, rho_u, rho_v, scale }
     }
 }

@@ -172,22 +172,24 @@ impl TrianglePatch {
     /// Prop. 6.1: the same surface with corner weights 1, always possible:
     /// ω̄_ijk = ρ1^i ρ2^j ρ3^k ω_ijk with ρ_c = ω_corner^(−1/n), and X̄(x) = X(φ(x)),
     /// φ(u, v, w) = (ρ1 u, ρ2 v, ρ3 w) / (ρ1 u + ρ2 v + ρ3 w). Returns the patch and (ρ1, ρ2, ρ3).
-    pub fn standard_form(&self) -> (TrianglePatch, [f64; 3]) {
+    pub fn standard_form(&self) -> Result<(TrianglePatch, [f64; 3])> {
         let n = self.n;
         let inv = 1.0 / n as f64;
-        let rho = [self.weight(n, 0).powf(-inv), self.weight(0, n).powf(-inv), self.weight(0, 0).powf(-inv)];
+        // In logarithms, so that extreme but valid weights do not overflow on the way.
+        let ln_rho = [-self.weight(n, 0).ln() * inv, -self.weight(0, n).ln() * inv, -self.weight(0, 0).ln() * inv];
         let mut w = self.weights.clone();
         for i in 0..=n {
             for j in 0..=n - i {
                 let k = n - i - j;
                 let idx = tri_index(n, i, j);
-                w[idx] *= rho[0].powi(i as i32) * rho[1].powi(j as i32) * rho[2].powi(k as i32);
+                w[idx] = (w[idx].ln() + i as f64 * ln_rho[0] + j as f64 * ln_rho[1] + k as f64 * ln_rho[2]).exp();
             }
         }
         for (i, j) in [(n, 0), (0, n), (0, 0)] {
             w[tri_index(n, i, j)] = 1.0;
         }
-        (self.with_weights(w).expect("positive factors keep weights valid"), rho)
+        let rho = [ln_rho[0].exp(), ln_rho[1].exp(), ln_rho[2].exp()];
+        Ok((self.with_weights(w)?, rho))
     }
 }
 

@@ -349,7 +349,11 @@ impl SegmentCriterion {
 
     /// F, ∇F, ∇²F by running the generic evaluator on jets seeded with the free weights (the slow,
     /// straightforward path; tests compare it with [`Criterion::derivatives`]).
+    /// Beyond `MAX_FREE` free weights it falls back to [`Criterion::derivatives`].
     pub fn derivatives_generic(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
+        if self.dim() > crate::criterion::MAX_FREE {
+            return self.derivatives(x);
+        }
         with_dim!(self.dim(), N => {
             let xs: Vec<Jet<N>> = (0..N).map(|k| Jet::var(x[k], k)).collect();
             let r = self.eval(&xs);

@@ -110,7 +110,7 @@ impl SegmentCriterion {
     ) -> Result<Self> {
         check_stiffness(alpha, beta, what)?;
         check_coefficients(a0, a1, what)?;
-        let (weights, _) = seg.standard_weights();
+        let (weights, _) = seg.standard_weights()?;
         let (n, span) = (seg.degree(), seg.span());
         let nodes = vec![node(n, 0.0, span, a0), node(n, 1.0, span, a1)];
         Self::build(what, seg.points(), weights, span, Density::Stiffness { alpha, beta }, nodes, fixed, None, 0)
@@ -182,7 +182,7 @@ impl SegmentCriterion {
     }
 
     pub(super) fn integral(seg: &RationalBezier, density: Density, fixed: &[usize], what: &str) -> Result<Self> {
-        let (weights, _) = seg.standard_weights();
+        let (weights, _) = seg.standard_weights()?;
         let (n, span) = (seg.degree(), seg.span());
         let mut c = Self::build(what, seg.points(), weights, span, density, panel_nodes(n, span, 1), fixed, None, 1)?;
         // Size the rule at the start and at a perturbed start: with unit weights the stiffness integrand is
@@ -314,9 +314,12 @@ impl SegmentCriterion {
         };
         c.jac = c.weight_jacobian();
         c.link();
-        // Scalar jets over all free weights are only needed off the fast path (integrals, bending).
-        if !c.all_fast() && c.free.len() > MAX_FREE {
-            return Err(OptError::TooManyFreeWeights { what: what.into(), count: c.free.len(), max: MAX_FREE });
+        // Scalar jets over all free weights are only needed off the fast path (integrals, bending); the fast
+        // path carries the weights that touch each node.
+        let widest = c.nodes.iter().map(|n| n.local.len()).max().unwrap_or(0);
+        let count = if c.all_fast() { widest } else { c.free.len() };
+        if count > MAX_FREE {
+            return Err(OptError::TooManyFreeWeights { what: what.into(), count, max: MAX_FREE });
         }
         Ok(c)
     }

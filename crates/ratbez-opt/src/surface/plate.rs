@@ -87,7 +87,7 @@ impl PlateCriterion {
         check_degree(m, n, what)?;
         let (normal, normalisation) = match patch.standard_form(1e-9) {
             StandardForm::Reparametrised { patch, .. } => (patch, PlateNormalisation::Reparametrised),
-            StandardForm::Impossible { .. } => {
+            StandardForm::Impossible { .. } | StandardForm::Unrepresentable => {
                 let mut w = patch.weights().to_vec();
                 for (i, j) in [(0, 0), (m, 0), (0, n), (m, n)] {
                     w[i * (n + 1) + j] = 1.0;

@@ -32,7 +32,7 @@ pub fn triangle_stiffness(
             reason: format!("degree {n}: (6.1) needs second derivatives"),
         });
     }
-    let (normal, _) = patch.standard_form();
+    let (normal, _) = patch.standard_form()?;
     let count = normal.points().len();
     let corners = [tri_index(n, n, 0), tri_index(n, 0, n), tri_index(n, 0, 0)];
     for f in fixed {
