@@ -26,6 +26,10 @@ pub struct TrianglePatch {
     homog: Vec<DVec4>,
 }
 
+/// Largest triangle degree accepted (the point count grows quadratically; this keeps every index computation
+/// far from overflow).
+pub const MAX_TRIANGLE_DEGREE: usize = 1000;
+
 /// Position of b_ijk (k = n − i − j) in the document order.
 pub fn tri_index(n: usize, i: usize, j: usize) -> usize {
     (n - i) * (n - i + 1) / 2 + (n - i - j)
@@ -45,6 +49,12 @@ impl TrianglePatch {
     pub fn named(n: usize, points: Vec<DVec3>, weights: Vec<f64>, what: &str) -> Result<Self> {
         if n < 1 {
             return Err(CoreError::DegreeTooLow { what: what.into(), min: 1, got: n });
+        }
+        if n > MAX_TRIANGLE_DEGREE {
+            return Err(CoreError::Invalid {
+                path: format!("{what}.degree"),
+                reason: format!("degree {n} is above the supported {MAX_TRIANGLE_DEGREE}"),
+            });
         }
         let count = (n + 1) * (n + 2) / 2;
         if points.len() != count {
