@@ -1,0 +1,114 @@
+//! The editor's logic without a window: edits, validation, undo, live re-fairing, the view transform.
+
+use editor::fairing::{refair, touched_segments, FRAME_BUDGET};
+use editor::model::{Command, EditorDocument, PointId};
+use editor::view::View;
+use ratbez_core::document::Document;
+use ratbez_opt::{fair_segment, SolveOptions};
+
+fn asset(name: &str) -> Document {
+    ratbez_core::document::read_document(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets").join(name),
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_drag_refairs_the_touched_segments_only_and_undoes_as_one_step() {
+    let mut ed = EditorDocument::new(asset("fig15-closed-5-4-4-5.json"));
+    let original = ed.document().clone();
+    // Fair everything once, as the editor does on open.
+    for s in 0..4 {
+        refair(&mut ed, 0, &[s], 100).unwrap();
+    }
+    let faired = ed.document().clone();
+    // Drag the interior point b2 of segment 1 in three moves.
+    let id = PointId { curve: 0, segment: 1, index: 2 };
+    ed.begin_group();
+    let mut last = Vec::new();
+    for k in 1..=3 {
+        let p = ed.point(id).unwrap();
+        ed.apply(&Command::MovePoint { id, to: [p[0] + 0.02 * k as f64, p[1] - 0.01, p[2]] }).unwrap();
+        let touched = touched_segments(&ed, id);
+        assert_eq!(touched, vec![1]);
+        last = refair(&mut ed, 0, &touched, FRAME_BUDGET).unwrap();
+    }
+    ed.end_group();
+    assert!(last.iter().all(|r| r.report.converged && r.report.local_minimum), "{last:?}");
+    let doc = ed.document();
+    // Untouched segments keep their weights; the touched one has what the library computes for the polygon.
+    for s in [0, 2, 3] {
+        assert_eq!(doc.curves[0].segments[s].weights, faired.curves[0].segments[s].weights);
+    }
+    // The library's fairing of the moved polygon, from the weights the segment had before the drag.
+    let moved_points = doc.composite(0).unwrap().segments()[1].points().to_vec();
+    let before_drag = faired.composite(0).unwrap().segments()[1].weights().to_vec();
+    let seg = ratbez_core::curve::RationalBezier::with_interval(moved_points, before_drag, [1.0, 2.0]).unwrap();
+    let lib = fair_segment(&seg, doc.curves[0].fairing.as_ref().unwrap(), &SolveOptions::default(), "s").unwrap();
+    assert!(lib.converged && lib.local_minimum);
+    for (a, b) in lib.weights.iter().zip(&doc.curves[0].segments[1].weights) {
+        assert!((a - b).abs() < 1e-8, "{:?} vs {:?}", lib.weights, doc.curves[0].segments[1].weights);
+    }
+    // One undo restores the document as it was before the drag.
+    assert!(ed.undo());
+    assert_eq!(ed.document(), &faired);
+    assert!(ed.redo());
+    assert!(ed.undo());
+    let _ = original;
+}
+
+#[test]
+fn junction_points_move_in_both_segments_and_bad_edits_change_nothing() {
+    let mut ed = EditorDocument::new(asset("fig12-cubic-four-segments.json"));
+    let end = PointId { curve: 0, segment: 0, index: 3 };
+    assert_eq!(ed.coincident(end).len(), 2);
+    ed.apply(&Command::MovePoint { id: end, to: [3.0, 1.5, 0.0] }).unwrap();
+    assert_eq!(ed.document().curves[0].segments[1].points[0], vec![3.0, 1.5]);
+    assert_eq!(ed.document().curves[0].segments[0].points[3], vec![3.0, 1.5]);
+    let before = ed.document().clone();
+    assert!(ed.apply(&Command::MovePoint { id: end, to: [f64::NAN, 0.0, 0.0] }).is_err());
+    assert!(ed
+        .apply(&Command::SetWeight { id: PointId { curve: 0, segment: 0, index: 1 }, value: -1.0 })
+        .unwrap_err()
+        .contains("weight 1"));
+    assert_eq!(ed.document(), &before);
+    // The seam of a closed curve.
+    let ed = EditorDocument::new(asset("fig15-closed-5-4-4-5.json"));
+    assert_eq!(ed.coincident(PointId { curve: 0, segment: 0, index: 0 }).len(), 2);
+}
+
+#[test]
+fn fairing_off_means_weights_are_edited_directly() {
+    let mut ed = EditorDocument::new(asset("fig14-degree4.json"));
+    ed.apply(&Command::SetFairing { curve: 0, spec: None }).unwrap();
+    assert!(refair(&mut ed, 0, &[0], 8).unwrap().is_empty());
+    let id = PointId { curve: 0, segment: 0, index: 2 };
+    let x0 = ed.document().composite(0).unwrap().eval(0.5).unwrap();
+    ed.apply(&Command::SetWeight { id, value: 3.0 }).unwrap();
+    let x1 = ed.document().composite(0).unwrap().eval(0.5).unwrap();
+    assert!((x1 - x0).length() > 1e-3);
+    assert!(ed.dirty);
+}
+
+#[test]
+fn view_transform_round_trips_and_zooms_about_the_cursor() {
+    let mut v = View::fit((1, 2), [0.0, 0.0], [4.0, 1.2], [10.0, 20.0], 800.0, 600.0, 20.0);
+    let p = [0.0, 1.0, 1.2];
+    let s = v.to_screen(p);
+    let q = v.to_model(s, [0.0, 0.0, 0.0]);
+    assert!((q[1] - 1.0).abs() < 1e-12 && (q[2] - 1.2).abs() < 1e-12);
+    // The box fits: its corners are inside the rectangle.
+    for c in [[0.0, 0.0, 0.0], [0.0, 4.0, 1.2]] {
+        let s = v.to_screen(c);
+        assert!(s[0] >= 10.0 && s[0] <= 810.0 && s[1] >= 20.0 && s[1] <= 620.0, "{s:?}");
+    }
+    let at = [300.0, 200.0];
+    let under = v.to_model(at, [0.0; 3]);
+    v.zoom_about(at, 1.7);
+    let after = v.to_model(at, [0.0; 3]);
+    assert!((under[1] - after[1]).abs() < 1e-12 && (under[2] - after[2]).abs() < 1e-12);
+    let before = v.to_screen(p);
+    v.pan([5.0, -3.0]);
+    let moved = v.to_screen(p);
+    assert!((moved[0] - before[0] - 5.0).abs() < 1e-9 && (moved[1] - before[1] + 3.0).abs() < 1e-9);
+}
