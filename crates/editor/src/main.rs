@@ -1,15 +1,18 @@
 //! The ratbez editor window (a first version of the curve editor): open a document (the file given on the
-//! command line, or the thesis' degree-4 example), drag control points with the mouse — the segments a point
-//! touches are re-faired live with the curve's criterion — toggle a curvature comb, undo/redo (Ctrl+Z /
-//! Ctrl+Y; a drag is one step), zoom with the wheel, F to fit. The logic lives in the `editor` library
-//! (model, fairing, view), which is tested headless.
+//! command line, dropped on the window, or the thesis' degree-4 example), drag control points with the mouse —
+//! the segments a point touches are re-faired live with the curves' criterion, chosen in the toolbar with α —
+//! draw the thesis' offset curves (curvature, bending energy, stiffness density) and the unit-weight "before"
+//! ghost, undo/redo (Ctrl+Z / Ctrl+Y; a drag is one step), save atomically (Ctrl+S), zoom with the wheel, pan
+//! by dragging the background, F to fit. The logic lives in the `editor` library (model, fairing, overlay,
+//! view), which is tested headless.
 
 use editor::fairing::{refair, touched_segments, FRAME_BUDGET};
 use editor::model::{Command, EditorDocument, PointId};
+use editor::overlay::{teeth, OffsetMode};
 use editor::view::View;
 use eframe::egui;
-use ratbez_core::curve::{Frame, ParamCurve};
-use ratbez_core::document::{read_document, Document};
+use ratbez_core::curve::{ParamCurve, RationalBezier};
+use ratbez_core::document::{read_document, save_atomic, CriterionName, Document, FairingSpec};
 use ratbez_core::DVec3;
 
 const DEFAULT_DOCUMENT: &str = include_str!("../../../assets/fig14-degree4.json");
@@ -17,20 +20,31 @@ const DEFAULT_DOCUMENT: &str = include_str!("../../../assets/fig14-degree4.json"
 /// View axes and the model box [lo, hi] in them.
 type ViewBox = ((usize, usize), [f64; 2], [f64; 2]);
 
+/// The offset drawings offered in the toolbar.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Offset {
+    Curvature,
+    Bending,
+    Stiffness,
+}
+
 struct App {
     title: String,
+    path: Option<std::path::PathBuf>,
     doc: Option<EditorDocument>,
     view: Option<View>,
     drag: Option<PointId>,
     show_comb: bool,
+    offset: Offset,
+    ghost: bool,
     comb_scale: f64,
     status: String,
 }
 
 impl App {
     fn new(path: Option<std::path::PathBuf>) -> Self {
-        let (title, loaded) = match path {
-            Some(p) => (p.display().to_string(), read_document(&p).map_err(|e| e.to_string())),
+        let (title, loaded) = match &path {
+            Some(p) => (p.display().to_string(), read_document(p).map_err(|e| e.to_string())),
             None => (
                 "fig14 (default document)".to_string(),
                 Document::from_json(DEFAULT_DOCUMENT).map_err(|e| e.to_string()),
@@ -42,7 +56,71 @@ impl App {
             }
             Err(e) => (None, e),
         };
-        App { title, doc, view: None, drag: None, show_comb: true, comb_scale: 0.5, status }
+        App {
+            title,
+            path,
+            doc,
+            view: None,
+            drag: None,
+            show_comb: true,
+            offset: Offset::Curvature,
+            ghost: true,
+            comb_scale: 0.5,
+            status,
+        }
+    }
+
+    /// Open a file; on failure the current document stays and the error is shown.
+    fn open(&mut self, path: std::path::PathBuf) {
+        match read_document(&path) {
+            Ok(d) => {
+                self.doc = Some(EditorDocument::new(d));
+                self.title = path.display().to_string();
+                self.path = Some(path);
+                self.view = None;
+                self.status = "opened".into();
+            }
+            Err(e) => self.status = format!("not opened (document unchanged): {e}"),
+        }
+    }
+
+    /// Save atomically to the document's path.
+    fn save(&mut self) {
+        let (Some(doc), Some(path)) = (self.doc.as_mut(), self.path.as_ref()) else {
+            self.status = "no file to save to (the default document was opened)".into();
+            return;
+        };
+        match save_atomic(path, &doc.document().to_json()) {
+            Ok(()) => {
+                doc.dirty = false;
+                self.status = format!("saved {}", path.display());
+            }
+            Err(e) => self.status = format!("not saved: {e}"),
+        }
+    }
+
+    /// Set the criterion of every curve and re-fair all their segments.
+    fn set_criterion(&mut self, spec: Option<FairingSpec>) {
+        let Some(doc) = self.doc.as_mut() else { return };
+        for c in 0..doc.document().curves.len() {
+            if let Err(e) = doc.apply(&Command::SetFairing { curve: c, spec: spec.clone() }) {
+                self.status = format!("criterion refused: {e}");
+                return;
+            }
+            let all: Vec<usize> = (0..doc.document().curves[c].segments.len()).collect();
+            match refair(doc, c, &all, 100) {
+                Ok(r) => {
+                    let bad = r.iter().filter(|x| !(x.report.converged && x.report.local_minimum)).count();
+                    let note = if bad > 0 {
+                        format!(", {bad} without a verified minimum (weights kept)")
+                    } else {
+                        String::new()
+                    };
+                    self.status = format!("re-faired {} segment(s){note}", r.len());
+                }
+                Err(e) => self.status = format!("fairing failed: {e}"),
+            }
+        }
     }
 
     /// The two model axes with the largest extent of all control points, and the box in them.
@@ -121,10 +199,43 @@ impl App {
 
 impl eframe::App for App {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        ui.horizontal(|ui| {
+        let current = self.doc.as_ref().and_then(|d| d.document().curves.first()).and_then(|c| c.fairing.clone());
+        let mut chosen: Option<Option<FairingSpec>> = None;
+        ui.horizontal_wrapped(|ui| {
             ui.heading(format!("ratbez — {}", self.title));
-            ui.checkbox(&mut self.show_comb, "curvature comb");
-            ui.add(egui::Slider::new(&mut self.comb_scale, 0.05..=5.0).logarithmic(true).text("scale"));
+            let name = current.as_ref().map_or("off", |f| f.criterion.as_str());
+            egui::ComboBox::from_id_salt("criterion").selected_text(format!("fairing: {name}")).show_ui(ui, |ui| {
+                if ui.selectable_label(current.is_none(), "off").clicked() {
+                    chosen = Some(None);
+                }
+                for c in [
+                    CriterionName::Stiffness,
+                    CriterionName::Bending,
+                    CriterionName::StiffnessIntegral,
+                    CriterionName::BendingIntegral,
+                ] {
+                    if ui.selectable_label(current.as_ref().is_some_and(|f| f.criterion == c), c.as_str()).clicked() {
+                        chosen = Some(Some(FairingSpec::new(c)));
+                    }
+                }
+            });
+            if let Some(spec) = current
+                .as_ref()
+                .filter(|f| matches!(f.criterion, CriterionName::Stiffness | CriterionName::StiffnessIntegral))
+            {
+                let mut alpha = spec.alpha();
+                if ui.add(egui::Slider::new(&mut alpha, 0.0..=1.0).text("α (β = 1 − α)")).changed() {
+                    chosen = Some(Some(FairingSpec { alpha: Some(alpha), beta: Some(1.0 - alpha), ..spec.clone() }));
+                }
+            }
+            ui.checkbox(&mut self.show_comb, "offset");
+            egui::ComboBox::from_id_salt("offset").selected_text(format!("{:?}", self.offset)).show_ui(ui, |ui| {
+                ui.selectable_value(&mut self.offset, Offset::Curvature, "curvature");
+                ui.selectable_value(&mut self.offset, Offset::Bending, "bending energy κ²‖X'‖");
+                ui.selectable_value(&mut self.offset, Offset::Stiffness, "stiffness α‖X''‖²+β‖X'''‖²");
+            });
+            ui.add(egui::Slider::new(&mut self.comb_scale, 0.0005..=5.0).logarithmic(true).text("scale"));
+            ui.checkbox(&mut self.ghost, "before (unit weights)");
             if ui.button("Undo").clicked() {
                 if let Some(d) = self.doc.as_mut() {
                     d.undo();
@@ -138,8 +249,24 @@ impl eframe::App for App {
             if ui.button("Fit (F)").clicked() {
                 self.view = None;
             }
+            if ui.button("Save (Ctrl+S)").clicked() {
+                self.save();
+            }
         });
-        ui.label(&self.status);
+        if let Some(spec) = chosen {
+            self.set_criterion(spec);
+        }
+        let dirty = self.doc.as_ref().is_some_and(|d| d.dirty);
+        ui.label(format!("{}{}", if dirty { "● unsaved — " } else { "" }, self.status));
+        let dropped: Vec<std::path::PathBuf> = ui.input(|i| {
+            i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).filter(|p| !p.as_os_str().is_empty()).collect()
+        });
+        if let Some(p) = dropped.into_iter().next() {
+            self.open(p);
+        }
+        if ui.input(|i| i.modifiers.command && i.key_pressed(egui::Key::S)) {
+            self.save();
+        }
         let Some(doc) = self.doc.as_ref() else { return };
         let (undo, redo, fit) = ui.input(|i| {
             (
@@ -213,30 +340,47 @@ impl eframe::App for App {
         let (a, b) = view.axes;
         let plane = DVec3::from_array(std::array::from_fn(|k| if k != a && k != b { 1.0 } else { 0.0 }));
         let hover = response.hover_pos().and_then(|p| Self::nearest_point(doc, &view, p, 10.0));
+        let mode = match self.offset {
+            Offset::Curvature => OffsetMode::Curvature,
+            Offset::Bending => OffsetMode::BendingEnergy,
+            Offset::Stiffness => {
+                let f = doc
+                    .document()
+                    .curves
+                    .first()
+                    .and_then(|c| c.fairing.clone())
+                    .unwrap_or_else(|| FairingSpec::new(CriterionName::Stiffness));
+                OffsetMode::Stiffness { alpha: f.alpha(), beta: f.beta() }
+            }
+        };
         for ci in 0..doc.document().curves.len() {
             let Ok(c) = doc.document().composite(ci) else { continue };
             for (si, s) in c.segments().iter().enumerate() {
                 let poly: Vec<egui::Pos2> = s.points().iter().map(|p| to(*p)).collect();
                 painter.add(egui::Shape::line(poly.clone(), egui::Stroke::new(1.0, egui::Color32::GRAY)));
+                if self.ghost {
+                    if let Ok(g) =
+                        RationalBezier::with_interval(s.points().to_vec(), vec![1.0; s.points().len()], s.interval())
+                    {
+                        let line: Vec<egui::Pos2> = (0..=128).map(|k| to(g.eval(k as f64 / 128.0))).collect();
+                        painter.add(egui::Shape::line(line, egui::Stroke::new(1.0, egui::Color32::from_gray(110))));
+                    }
+                }
                 let line: Vec<egui::Pos2> = (0..=128).map(|k| to(s.eval(k as f64 / 128.0))).collect();
                 painter.add(egui::Shape::line(line, egui::Stroke::new(2.0, egui::Color32::WHITE)));
                 if self.show_comb {
-                    // X + scale·κ_s·(n × T): teeth towards the centre of curvature, flipping at inflections.
-                    let mut tips = Vec::new();
-                    for k in 0..=64 {
-                        let t = k as f64 / 64.0;
-                        let d = s.eval_d3_u(t);
-                        let tip = d[0]
-                            + Frame::in_plane_normal(&d, plane)
-                                * (self.comb_scale * Frame::signed_curvature(&d, plane));
+                    let t = teeth(s, plane, mode, self.comb_scale, 64);
+                    for (base, tip) in &t {
                         painter.line_segment(
-                            [to(d[0]), to(tip)],
+                            [to(*base), to(*tip)],
                             egui::Stroke::new(1.0, egui::Color32::from_rgb(90, 160, 255)),
                         );
-                        tips.push(to(tip));
                     }
-                    painter
-                        .add(egui::Shape::line(tips, egui::Stroke::new(1.0, egui::Color32::from_rgb(120, 190, 255))));
+                    let envelope: Vec<egui::Pos2> = t.iter().map(|(_, tip)| to(*tip)).collect();
+                    painter.add(egui::Shape::line(
+                        envelope,
+                        egui::Stroke::new(1.0, egui::Color32::from_rgb(120, 190, 255)),
+                    ));
                 }
                 for (k, p) in poly.iter().enumerate() {
                     let id = PointId { curve: ci, segment: si, index: k };

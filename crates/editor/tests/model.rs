@@ -112,3 +112,39 @@ fn view_transform_round_trips_and_zooms_about_the_cursor() {
     let moved = v.to_screen(p);
     assert!((moved[0] - before[0] - 5.0).abs() < 1e-9 && (moved[1] - before[1] + 3.0).abs() < 1e-9);
 }
+
+#[test]
+fn comb_teeth_have_the_density_as_length() {
+    use editor::overlay::{teeth, OffsetMode};
+    let doc = asset("fig14-degree4.json");
+    let seg = doc.composite(0).unwrap().segments()[0].clone();
+    let plane = ratbez_core::DVec3::X; // the curve lies in x = 0
+                                       // At u = 0 (unit weights): X' = 4(b1 − b0) = (0,4,4.8), X'' = (0,0,−19.2) (the thesis polynomial), and
+                                       // X''' from the recurrence: 4·3·2 Δ³b0 = 24·((0,3,1) − 3(0,2,0.8) + 3(0,1,1.2) − 0) = (0, 0, 52.8).
+    let (d1, d2, d3) = (
+        ratbez_core::DVec3::new(0.0, 4.0, 4.8),
+        ratbez_core::DVec3::new(0.0, 0.0, -19.2),
+        ratbez_core::DVec3::new(0.0, 0.0, 52.8),
+    );
+    let kappa = d1.cross(d2).length() / d1.length().powi(3);
+    let bending = d1.cross(d2).length_squared() / d1.length().powi(5);
+    let stiff = 0.8 * d2.length_squared() + 0.2 * d3.length_squared();
+    for (mode, f) in [
+        (OffsetMode::Curvature, kappa),
+        (OffsetMode::BendingEnergy, bending),
+        (OffsetMode::Stiffness { alpha: 0.8, beta: 0.2 }, stiff),
+    ] {
+        for scale in [0.5, 2.0] {
+            let t = teeth(&seg, plane, mode, scale, 64);
+            let (base, tip) = t[0];
+            assert!(
+                (tip.distance(base) - scale * f).abs() <= 1e-9 * scale * f,
+                "{mode:?}: {} vs {}",
+                tip.distance(base),
+                scale * f
+            );
+            // Towards the centre of curvature: the curve bends to −z at the start.
+            assert!((tip - base).dot(d2) > 0.0);
+        }
+    }
+}
