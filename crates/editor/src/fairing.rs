@@ -2,13 +2,18 @@
 //! current weights with a fixed iteration budget per frame (the library does the work; nothing is
 //! re-implemented here).
 
+use std::time::{Duration, Instant};
+
 use ratbez_core::document::{curve_path, CriterionName, FairingSpec};
 use ratbez_opt::{fair_curve, fair_segment, SegmentReport, SolveOptions};
 
-use crate::model::{Command, EditorDocument};
+use crate::model::{Command, EditorDocument, PointId};
 
 /// Newton iterations per segment per frame while dragging.
 pub const FRAME_BUDGET: u64 = 8;
+
+/// Newton iterations for a full re-fair (after a drag ends, on a criterion change).
+pub const FULL_BUDGET: u64 = 100;
 
 /// What a re-fair did to one segment.
 #[derive(Debug, Clone, PartialEq)]
@@ -16,6 +21,15 @@ pub struct Refaired {
     pub curve: usize,
     pub segment: usize,
     pub report: SegmentReport,
+    /// Wall time of this segment's solve.
+    pub time: Duration,
+}
+
+impl Refaired {
+    /// A verified local minimum (the weights were taken).
+    pub fn ok(&self) -> bool {
+        self.report.converged && self.report.local_minimum
+    }
 }
 
 /// Re-fair `segments` of `curve` with the curve's criterion (nothing without one). Segments that reach a
@@ -27,37 +41,47 @@ pub fn refair(
     segments: &[usize],
     budget: u64,
 ) -> Result<Vec<Refaired>, String> {
-    let Some(c) = doc.document().curves.get(curve) else { return Err("no such curve".into()) };
+    let Some(c) = doc.document().curves.get(curve) else { return Err(format!("no curve {curve}")) };
     let Some(spec) = c.fairing.clone() else { return Ok(Vec::new()) };
     let what = curve_path(curve, c);
-    let composite = doc.document().composite(curve).map_err(|e| e.to_string())?;
     let opts = SolveOptions { max_iters: budget, ..Default::default() };
-    let reports: Vec<(usize, SegmentReport)> = if spec.criterion == CriterionName::Bending {
-        fair_curve(&composite, &spec, &opts, &what).map_err(|e| e.to_string())?.into_iter().enumerate().collect()
+    let mut reports: Vec<(usize, SegmentReport, Duration)> = Vec::new();
+    if spec.criterion == CriterionName::Bending {
+        let t0 = Instant::now();
+        let composite = c.to_composite(&what).map_err(|e| e.to_string())?;
+        let r = fair_curve(&composite, &spec, &opts, &what).map_err(|e| e.to_string())?;
+        let each = t0.elapsed() / r.len().max(1) as u32;
+        reports.extend(r.into_iter().enumerate().map(|(s, r)| (s, r, each)));
     } else {
-        segments
-            .iter()
-            .map(|&s| {
-                let seg = composite.segments().get(s).ok_or("no such segment")?;
-                fair_segment(seg, &spec, &opts, &format!("{what}.segments[{s}]"))
-                    .map(|r| (s, r))
-                    .map_err(|e| e.to_string())
-            })
-            .collect::<Result<_, String>>()?
-    };
-    let mut out = Vec::new();
-    for (s, r) in reports {
-        if r.converged && r.local_minimum {
-            doc.apply(&Command::SetWeights { curve, segment: s, weights: r.weights.clone() })?;
+        for &s in segments {
+            let t0 = Instant::now();
+            let sp = format!("{what}.segments[{s}]");
+            let seg = c.segments.get(s).ok_or_else(|| format!("no segment {s}"))?;
+            let seg = seg.to_segment(s, &sp).map_err(|e| e.to_string())?;
+            let r = fair_segment(&seg, &spec, &opts, &sp).map_err(|e| e.to_string())?;
+            reports.push((s, r, t0.elapsed()));
         }
-        out.push(Refaired { curve, segment: s, report: r });
+    }
+    let mut out = Vec::new();
+    for (s, report, time) in reports {
+        let r = Refaired { curve, segment: s, report, time };
+        if r.ok() {
+            doc.apply(&Command::SetWeights { curve, segment: s, weights: r.report.weights.clone() })?;
+        }
+        out.push(r);
     }
     Ok(out)
 }
 
-/// The segments a moved point touches.
-pub fn touched_segments(doc: &EditorDocument, id: crate::model::PointId) -> Vec<usize> {
-    let mut s: Vec<usize> = doc.coincident(id).iter().map(|p| p.segment).collect();
+/// Re-fair every segment of a curve with the full budget.
+pub fn refair_all(doc: &mut EditorDocument, curve: usize) -> Result<Vec<Refaired>, String> {
+    let n = doc.document().curves.get(curve).map_or(0, |c| c.segments.len());
+    refair(doc, curve, &(0..n).collect::<Vec<_>>(), FULL_BUDGET)
+}
+
+/// The segments the moved points touch.
+pub fn touched_segments(doc: &EditorDocument, ids: &[PointId]) -> Vec<usize> {
+    let mut s: Vec<usize> = ids.iter().flat_map(|&id| doc.coincident(id)).map(|p| p.segment).collect();
     s.sort_unstable();
     s.dedup();
     s

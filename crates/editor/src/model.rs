@@ -1,10 +1,13 @@
-//! The editable document: commands applied to a copy and committed only when the result validates (a bad
-//! edit leaves the document untouched), and an undo history in which a whole drag is one step.
+//! The editable document: commands applied to a copy of the curve they change and committed only when the
+//! result validates (a bad edit leaves the document untouched), and an undo history in which a whole drag is
+//! one step. Structural edits (points, segments, degree, closing) live in [`crate::structure`].
 
-use ratbez_core::document::{Document, FairingSpec};
+use ratbez_core::document::{curve_path, CurveDoc, Document, FairingSpec};
+
+use crate::structure;
 
 /// Identifies a control point: curve, segment, index within the segment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct PointId {
     pub curve: usize,
     pub segment: usize,
@@ -17,12 +20,57 @@ pub enum Command {
     /// Move a control point to model coordinates `to` (a junction point moves in both segments, and the
     /// seam of a closed curve at both ends).
     MovePoint { id: PointId, to: [f64; 3] },
+    /// Move several points of one curve at once (a dragged selection).
+    MovePoints { moves: Vec<(PointId, [f64; 3])> },
     /// Set one weight (fairing off).
     SetWeight { id: PointId, value: f64 },
     /// Replace a segment's weights (the result of a re-fair).
     SetWeights { curve: usize, segment: usize, weights: Vec<f64> },
     /// Set or clear a curve's fairing criterion.
     SetFairing { curve: usize, spec: Option<FairingSpec> },
+    /// Add a control point between points `index − 1` and `index` of a segment (its degree grows by one).
+    InsertPoint { curve: usize, segment: usize, index: usize },
+    /// Remove an inner control point (the degree drops by one).
+    DeletePoint { id: PointId },
+    /// Degree elevation: one degree more, the same curve.
+    ElevateDegree { curve: usize, segment: usize },
+    /// Add a segment after the last one, continuing its tangent (G1).
+    AppendSegment { curve: usize },
+    /// Remove a segment (a closed curve opens there).
+    DeleteSegment { curve: usize, segment: usize },
+    /// Open or close a curve (closing adds a straight segment when the ends are apart).
+    SetClosed { curve: usize, closed: bool },
+}
+
+impl Command {
+    /// The curve the command changes.
+    pub fn curve(&self) -> Option<usize> {
+        Some(match self {
+            Command::MovePoint { id, .. } | Command::SetWeight { id, .. } | Command::DeletePoint { id } => id.curve,
+            Command::MovePoints { moves } => moves.first()?.0.curve,
+            Command::SetWeights { curve, .. }
+            | Command::SetFairing { curve, .. }
+            | Command::InsertPoint { curve, .. }
+            | Command::ElevateDegree { curve, .. }
+            | Command::AppendSegment { curve }
+            | Command::DeleteSegment { curve, .. }
+            | Command::SetClosed { curve, .. } => *curve,
+        })
+    }
+
+    /// Whether the command changes the curve's structure (segments or degrees), so that all its segments
+    /// need re-fairing.
+    pub fn is_structural(&self) -> bool {
+        matches!(
+            self,
+            Command::InsertPoint { .. }
+                | Command::DeletePoint { .. }
+                | Command::ElevateDegree { .. }
+                | Command::AppendSegment { .. }
+                | Command::DeleteSegment { .. }
+                | Command::SetClosed { .. }
+        )
+    }
 }
 
 /// The document being edited, with its history.
@@ -31,31 +79,61 @@ pub struct EditorDocument {
     doc: Document,
     undo: Vec<Document>,
     redo: Vec<Document>,
-    /// Inside a drag: the first change of the group saved the state to return to.
-    grouping: bool,
+    /// Open groups (a drag, an edit with its re-fair); nested groups join the outer one.
+    group_depth: usize,
+    /// Inside a group: the first change saved the state to return to.
     group_started: bool,
     /// Unsaved changes.
     pub dirty: bool,
+    /// Counts every change (edits, undo, redo), for caches keyed on the document.
+    revision: u64,
 }
+
+/// How many steps the history keeps.
+const HISTORY: usize = 500;
 
 impl EditorDocument {
     pub fn new(doc: Document) -> Self {
-        EditorDocument { doc, undo: Vec::new(), redo: Vec::new(), grouping: false, group_started: false, dirty: false }
+        EditorDocument {
+            doc,
+            undo: Vec::new(),
+            redo: Vec::new(),
+            group_depth: 0,
+            group_started: false,
+            dirty: false,
+            revision: 0,
+        }
     }
 
     pub fn document(&self) -> &Document {
         &self.doc
     }
 
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
     /// Start a group (a drag): the changes until [`EditorDocument::end_group`] undo as one step.
     pub fn begin_group(&mut self) {
-        self.grouping = true;
-        self.group_started = false;
+        if self.group_depth == 0 {
+            self.group_started = false;
+        }
+        self.group_depth += 1;
     }
 
     pub fn end_group(&mut self) {
-        self.grouping = false;
-        self.group_started = false;
+        self.group_depth = self.group_depth.saturating_sub(1);
+        if self.group_depth == 0 {
+            self.group_started = false;
+        }
     }
 
     /// The control point's model coordinates.
@@ -68,87 +146,64 @@ impl EditorDocument {
         })
     }
 
+    /// Every point id of the document.
+    pub fn point_ids(&self) -> impl Iterator<Item = PointId> + '_ {
+        self.doc.curves.iter().enumerate().flat_map(|(ci, c)| {
+            c.segments
+                .iter()
+                .enumerate()
+                .flat_map(move |(si, s)| (0..s.points.len()).map(move |k| PointId { curve: ci, segment: si, index: k }))
+        })
+    }
+
     /// Every point that is the same point as `id` (junction neighbours, the seam of a closed curve).
     pub fn coincident(&self, id: PointId) -> Vec<PointId> {
-        let mut out = vec![id];
-        let Some(curve) = self.doc.curves.get(id.curve) else { return out };
-        let segs = curve.segments.len();
-        let last = |s: usize| curve.segments[s].points.len() - 1;
-        if id.index == 0 {
-            if id.segment > 0 {
-                out.push(PointId { curve: id.curve, segment: id.segment - 1, index: last(id.segment - 1) });
-            } else if curve.closed {
-                out.push(PointId { curve: id.curve, segment: segs - 1, index: last(segs - 1) });
-            }
+        match self.doc.curves.get(id.curve) {
+            Some(c) => structure::coincident(c, id),
+            None => vec![id],
         }
-        if id.index == last(id.segment) {
-            if id.segment + 1 < segs {
-                out.push(PointId { curve: id.curve, segment: id.segment + 1, index: 0 });
-            } else if curve.closed {
-                out.push(PointId { curve: id.curve, segment: 0, index: 0 });
-            }
-        }
-        out
     }
 
     /// Apply a command: on success the document changes (and the history records it); on error nothing
     /// changes and the message says why.
     pub fn apply(&mut self, cmd: &Command) -> Result<(), String> {
-        let mut next = self.doc.clone();
-        match cmd {
-            Command::MovePoint { id, to } => {
-                if !to.iter().all(|c| c.is_finite()) {
-                    return Err("the new position is not finite".into());
-                }
-                for p in self.coincident(*id) {
-                    let pts = &mut next
-                        .curves
-                        .get_mut(p.curve)
-                        .ok_or("no such curve")?
-                        .segments
-                        .get_mut(p.segment)
-                        .ok_or("no such segment")?
-                        .points;
-                    let q = pts.get_mut(p.index).ok_or("no such point")?;
-                    // Keep the point's dimension: a 2-D point stays 2-D.
-                    if q.len() == 2 {
-                        *q = vec![to[0], to[1]];
-                    } else {
-                        *q = to.to_vec();
-                    }
-                }
-            }
-            Command::SetWeight { id, value } => {
-                let w = next
-                    .curves
-                    .get_mut(id.curve)
-                    .and_then(|c| c.segments.get_mut(id.segment))
-                    .and_then(|s| s.weights.get_mut(id.index))
-                    .ok_or("no such weight")?;
-                *w = *value;
-            }
-            Command::SetWeights { curve, segment, weights } => {
-                let s =
-                    next.curves.get_mut(*curve).and_then(|c| c.segments.get_mut(*segment)).ok_or("no such segment")?;
-                if s.weights.len() != weights.len() {
-                    return Err(format!("{} weights for a segment of {}", weights.len(), s.weights.len()));
-                }
-                s.weights = weights.clone();
-            }
-            Command::SetFairing { curve, spec } => {
-                next.curves.get_mut(*curve).ok_or("no such curve")?.fairing = spec.clone();
-            }
+        let ci = cmd.curve().ok_or("the command changes nothing")?;
+        let old = self.doc.curves.get(ci).ok_or_else(|| format!("no curve {ci}"))?;
+        let mut next = old.clone();
+        edit_curve(&mut next, ci, cmd)?;
+        let path = curve_path(ci, &next);
+        next.to_composite(&path).map_err(|e| e.to_string())?;
+        if let Some(f) = &next.fairing {
+            f.validate(&format!("{path}.fairing"), &next).map_err(|e| e.to_string())?;
         }
-        next.validate().map_err(|e| e.to_string())?;
-        if !(self.grouping && self.group_started) {
-            self.undo.push(std::mem::replace(&mut self.doc, next));
-            self.group_started = self.grouping;
-        } else {
-            self.doc = next;
+        if next == *old {
+            return Ok(());
         }
+        if !(self.group_depth > 0 && self.group_started) {
+            self.undo.push(self.doc.clone());
+            if self.undo.len() > HISTORY {
+                self.undo.remove(0);
+            }
+            self.group_started = self.group_depth > 0;
+        }
+        self.doc.curves[ci] = next;
         self.redo.clear();
-        self.dirty = true;
+        self.changed();
         Ok(())
+    }
+
+    /// Replace the whole document (e.g. a re-read file) as one undoable step.
+    pub fn replace(&mut self, doc: Document) -> Result<(), String> {
+        doc.validate().map_err(|e| e.to_string())?;
+        self.undo.push(std::mem::replace(&mut self.doc, doc));
+        self.redo.clear();
+        self.changed();
+        Ok(())
+    }
+
+    fn changed(&mut self) {
+        self.dirty = true;
+        self.revision += 1;
     }
 
     /// Undo one step; false if there is none.
@@ -156,7 +211,7 @@ impl EditorDocument {
         match self.undo.pop() {
             Some(d) => {
                 self.redo.push(std::mem::replace(&mut self.doc, d));
-                self.dirty = true;
+                self.changed();
                 true
             }
             None => false,
@@ -168,10 +223,50 @@ impl EditorDocument {
         match self.redo.pop() {
             Some(d) => {
                 self.undo.push(std::mem::replace(&mut self.doc, d));
-                self.dirty = true;
+                self.changed();
                 true
             }
             None => false,
         }
+    }
+}
+
+/// Apply `cmd` to a copy of curve `ci`.
+fn edit_curve(c: &mut CurveDoc, ci: usize, cmd: &Command) -> Result<(), String> {
+    match cmd {
+        Command::MovePoint { id, to } => structure::move_point(c, *id, *to),
+        Command::MovePoints { moves } => {
+            if let Some((id, _)) = moves.iter().find(|(id, _)| id.curve != ci) {
+                return Err(format!("point {id:?} is not on curve {ci}"));
+            }
+            moves.iter().try_for_each(|(id, to)| structure::move_point(c, *id, *to))
+        }
+        Command::SetWeight { id, value } => {
+            let w = c
+                .segments
+                .get_mut(id.segment)
+                .and_then(|s| s.weights.get_mut(id.index))
+                .ok_or_else(|| format!("no weight {} in segment {}", id.index, id.segment))?;
+            *w = *value;
+            Ok(())
+        }
+        Command::SetWeights { segment, weights, .. } => {
+            let s = c.segments.get_mut(*segment).ok_or_else(|| format!("no segment {segment}"))?;
+            if s.weights.len() != weights.len() {
+                return Err(format!("{} weights for a segment of {}", weights.len(), s.weights.len()));
+            }
+            s.weights = weights.clone();
+            Ok(())
+        }
+        Command::SetFairing { spec, .. } => {
+            c.fairing = spec.clone();
+            Ok(())
+        }
+        Command::InsertPoint { segment, index, .. } => structure::insert_point(c, *segment, *index),
+        Command::DeletePoint { id } => structure::delete_point(c, id.segment, id.index),
+        Command::ElevateDegree { segment, .. } => structure::elevate(c, *segment, ci),
+        Command::AppendSegment { .. } => structure::append_segment(c),
+        Command::DeleteSegment { segment, .. } => structure::delete_segment(c, *segment),
+        Command::SetClosed { closed, .. } => structure::set_closed(c, *closed),
     }
 }

@@ -29,7 +29,7 @@ fn a_drag_refairs_the_touched_segments_only_and_undoes_as_one_step() {
     for k in 1..=3 {
         let p = ed.point(id).unwrap();
         ed.apply(&Command::MovePoint { id, to: [p[0] + 0.02 * k as f64, p[1] - 0.01, p[2]] }).unwrap();
-        let touched = touched_segments(&ed, id);
+        let touched = touched_segments(&ed, &[id]);
         assert_eq!(touched, vec![1]);
         last = refair(&mut ed, 0, &touched, FRAME_BUDGET).unwrap();
     }
@@ -147,4 +147,77 @@ fn comb_teeth_have_the_density_as_length() {
             assert!((tip - base).dot(d2) > 0.0);
         }
     }
+}
+
+fn eval(doc: &Document, c: usize, u: f64) -> ratbez_core::DVec3 {
+    doc.composite(c).unwrap().eval(u).unwrap()
+}
+
+#[test]
+fn degree_elevation_keeps_the_curve_and_point_insertion_and_deletion_change_the_degree() {
+    let mut ed = EditorDocument::new(asset("fig12-cubic-four-segments.json"));
+    ed.apply(&Command::SetFairing { curve: 0, spec: None }).unwrap();
+    ed.apply(&Command::SetWeight { id: PointId { curve: 0, segment: 1, index: 1 }, value: 2.5 }).unwrap();
+    let before = ed.document().clone();
+    ed.apply(&Command::ElevateDegree { curve: 0, segment: 1 }).unwrap();
+    assert_eq!(ed.document().curves[0].segments[1].points.len(), 5);
+    for k in 0..=40 {
+        let u = 1.0 + k as f64 / 40.0;
+        assert!(eval(ed.document(), 0, u).distance(eval(&before, 0, u)) < 1e-12);
+    }
+    // Inserting a point raises the degree and puts the point halfway; deleting it gives the cubic back.
+    ed.apply(&Command::InsertPoint { curve: 0, segment: 0, index: 2 }).unwrap();
+    let s = &ed.document().curves[0].segments[0];
+    assert_eq!(s.points.len(), 5);
+    assert_eq!(s.points[2], vec![1.5, 1.25]);
+    ed.apply(&Command::DeletePoint { id: PointId { curve: 0, segment: 0, index: 2 } }).unwrap();
+    assert_eq!(ed.document().curves[0].segments[0], before.curves[0].segments[0]);
+    // End points join segments and degree 1 is the floor: clear errors, nothing changes.
+    let now = ed.document().clone();
+    let e = ed.apply(&Command::DeletePoint { id: PointId { curve: 0, segment: 0, index: 3 } }).unwrap_err();
+    assert!(e.contains("end point"), "{e}");
+    assert_eq!(ed.document(), &now);
+}
+
+#[test]
+fn appended_segments_continue_with_g1_and_closing_adds_a_closing_segment() {
+    let mut ed = EditorDocument::new(asset("fig12-cubic-four-segments.json"));
+    ed.apply(&Command::AppendSegment { curve: 0 }).unwrap();
+    let c = ed.document().composite(0).unwrap();
+    assert_eq!(c.segments().len(), 5);
+    let joints = c.joints(&ratbez_core::curve::JointTolerances::default());
+    assert!(joints[3].g1, "{:?}", joints[3]);
+    // Close: the ends are apart, so a straight segment joins them; the seam is exact.
+    ed.apply(&Command::SetClosed { curve: 0, closed: true }).unwrap();
+    let d = ed.document();
+    assert!(d.curves[0].closed);
+    assert_eq!(d.curves[0].segments.len(), 6);
+    assert_eq!(d.curves[0].segments[5].points.last(), d.curves[0].segments[0].points.first());
+    // Appending to a closed curve is refused with a reason.
+    assert!(ed.apply(&Command::AppendSegment { curve: 0 }).unwrap_err().contains("closed"));
+    // Deleting a segment of a closed curve opens it there: the others keep their shape, in order.
+    let before = ed.document().clone();
+    ed.apply(&Command::DeleteSegment { curve: 0, segment: 5 }).unwrap();
+    let d = ed.document();
+    assert!(!d.curves[0].closed);
+    assert_eq!(d.curves[0].segments[..], before.curves[0].segments[..5]);
+    // Deleting an inner segment of an open curve joins its neighbours.
+    ed.apply(&Command::DeleteSegment { curve: 0, segment: 1 }).unwrap();
+    let d = ed.document();
+    assert_eq!(d.curves[0].segments.len(), 4);
+    assert_eq!(d.curves[0].segments[1].points[0], d.curves[0].segments[0].points[3]);
+    // The last segment cannot go.
+    let mut one = EditorDocument::new(asset("fig14-degree4.json"));
+    assert!(one.apply(&Command::DeleteSegment { curve: 0, segment: 0 }).unwrap_err().contains("at least one"));
+}
+
+#[test]
+fn edits_that_break_the_criterion_are_refused() {
+    // "bending" needs cubics: elevating a segment of a bending curve is refused, the document unchanged.
+    let mut ed = EditorDocument::new(asset("fig12-cubic-four-segments.json"));
+    let before = ed.document().clone();
+    let e = ed.apply(&Command::ElevateDegree { curve: 0, segment: 0 }).unwrap_err();
+    assert!(e.contains("cubic"), "{e}");
+    assert_eq!(ed.document(), &before);
+    assert!(!ed.can_undo());
 }

@@ -19,6 +19,11 @@ pub fn read_document(path: &Path) -> Result<Document> {
 /// Write `contents` to `path` atomically: a temporary file in the same directory, flushed to disk, then
 /// renamed over the target, so a crash leaves either the old file or the new one, never a torn one.
 pub fn save_atomic(path: &Path, contents: &str) -> Result<()> {
+    save_atomic_bytes(path, contents.as_bytes())
+}
+
+/// [`save_atomic`] for bytes (images, exports).
+pub fn save_atomic_bytes(path: &Path, contents: &[u8]) -> Result<()> {
     let io_err = |e: std::io::Error| CoreError::Io { path: path.display().to_string(), reason: e.to_string() };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
@@ -30,7 +35,7 @@ pub fn save_atomic(path: &Path, contents: &str) -> Result<()> {
     let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(contents.as_bytes())?;
+        f.write_all(contents)?;
         f.sync_all()?;
         std::fs::rename(&tmp, path)
     })();

@@ -16,7 +16,7 @@ mod io;
 mod surface;
 
 pub use fairing::{At, CriterionName, FairingSpec};
-pub use io::{read_document, save_atomic};
+pub use io::{read_document, save_atomic, save_atomic_bytes};
 pub use surface::{Patch, PatchDoc, Surface, SurfaceCriterionName, SurfaceDoc, SurfaceFairingSpec};
 
 use glam::DVec3;

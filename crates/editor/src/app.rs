@@ -1,0 +1,482 @@
+//! The editor's state and the actions the UI emits. Panels ([`crate::panels`]) and the canvas
+//! ([`crate::canvas`]) only read the state and push [`Action`]s; [`EditorApp::ui`] applies them after the
+//! frame, so every change goes through one place (validation, re-fairing, undo grouping, status).
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use ratbez_core::document::{read_document, save_atomic, Document, FairingSpec};
+
+use crate::canvas::DragState;
+use crate::fairing::{refair, refair_all, touched_segments, Refaired, FRAME_BUDGET, FULL_BUDGET};
+use crate::files::Recent;
+use crate::model::{Command, EditorDocument, PointId};
+use crate::readout::ReadoutCache;
+use crate::scene::{Display, Marks, SampleCache, Scene};
+use crate::view::View;
+
+/// The document opened when no file is given: the thesis' degree-4 example and a composite curve.
+pub const DEFAULT_DOCUMENT: &str = include_str!("../../../assets/editor-default.json");
+
+/// How serious a status message is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Level {
+    Info,
+    Warning,
+    Error,
+}
+
+/// The status bar.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Status {
+    pub text: String,
+    pub level: Level,
+}
+
+impl Status {
+    pub fn info(t: impl Into<String>) -> Self {
+        Status { text: t.into(), level: Level::Info }
+    }
+    pub fn warn(t: impl Into<String>) -> Self {
+        Status { text: t.into(), level: Level::Warning }
+    }
+    pub fn error(t: impl Into<String>) -> Self {
+        Status { text: t.into(), level: Level::Error }
+    }
+}
+
+/// The last re-fair, for the read-outs.
+#[derive(Debug, Clone, Default)]
+pub struct LastRefair {
+    pub segments: Vec<Refaired>,
+    pub time: Duration,
+}
+
+/// What waits behind the unsaved-changes prompt.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Pending {
+    Open(PathBuf),
+    New,
+    Quit,
+}
+
+/// A dialog window.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Dialog {
+    Open { path: String },
+    SaveAs { path: String },
+    Export { path: String },
+    Unsaved { then: Pending },
+}
+
+/// Everything the UI can ask for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Action {
+    /// A one-step edit; the curve is re-faired after structural edits.
+    Edit(Command),
+    /// Start a drag (the changes until `EndDrag` undo as one step).
+    BeginDrag,
+    /// Move points during a drag; the touched segments are re-faired within the frame budget.
+    DragPoints(Vec<(PointId, [f64; 3])>),
+    /// Set a weight during a drag of its handle (fairing off).
+    DragWeight(PointId, f64),
+    /// End a drag; the touched segments get a full re-fair.
+    EndDrag,
+    /// Set a curve's criterion and re-fair all of it (one undo step).
+    SetCriterion {
+        curve: usize,
+        spec: Option<FairingSpec>,
+    },
+    Undo,
+    Redo,
+    Fit,
+    /// Open a file (asks first when there are unsaved changes).
+    Open(PathBuf),
+    /// A new document (asks first when there are unsaved changes).
+    New,
+    Save,
+    SaveAs(PathBuf),
+    Export(PathBuf),
+    Quit,
+    /// The prompt's answer: save (true) or discard (false) and go on, or cancel (`None`).
+    Resolve(Option<bool>),
+    DeleteSelection,
+    ShowDialog(Option<Dialog>),
+}
+
+/// The editor.
+pub struct EditorApp {
+    pub doc: EditorDocument,
+    pub path: Option<PathBuf>,
+    /// None: fit on the next frame.
+    pub view: Option<View>,
+    /// The projection (model axes shown); None: the two of largest extent.
+    pub axes: Option<(usize, usize)>,
+    pub display: Display,
+    pub marks: Marks,
+    pub cache: SampleCache,
+    pub readout: ReadoutCache,
+    /// The curve the side panel edits.
+    pub active_curve: usize,
+    pub status: Status,
+    pub last_refair: LastRefair,
+    pub dialog: Option<Dialog>,
+    pub help: bool,
+    pub snap: bool,
+    pub recent: Recent,
+    pub drag: Option<DragState>,
+    /// The scene drawn in the last frame (exports write it).
+    pub scene: Option<Scene>,
+    /// The canvas' top-left corner in the last frame.
+    pub canvas_min: Option<egui::Pos2>,
+    /// Set once the user agreed to close.
+    pub quit_confirmed: bool,
+    pub(crate) actions: Vec<Action>,
+}
+
+impl EditorApp {
+    /// The editor on a file (or the default document); `recent` is where the recent-files list lives.
+    pub fn new(path: Option<PathBuf>, recent: Recent) -> Self {
+        let default = || Document::from_json(DEFAULT_DOCUMENT).expect("the default document is valid");
+        let (doc, status, path) = match path {
+            Some(p) => match read_document(&p).map(|d| (d, std::fs::canonicalize(&p).unwrap_or(p.clone()))) {
+                Ok((d, p)) => (d, Status::info(format!("opened {}", p.display())), Some(p)),
+                Err(e) => (default(), Status::error(format!("{e} — showing the default document")), None),
+            },
+            None => (default(), Status::info("drag a control point: the segments it touches are re-faired"), None),
+        };
+        let mut app = EditorApp {
+            doc: EditorDocument::new(doc),
+            path: None,
+            view: None,
+            axes: None,
+            display: Display::default(),
+            marks: Marks::default(),
+            cache: SampleCache::default(),
+            readout: ReadoutCache::default(),
+            active_curve: 0,
+            status,
+            last_refair: LastRefair::default(),
+            dialog: None,
+            help: false,
+            snap: false,
+            recent,
+            drag: None,
+            scene: None,
+            canvas_min: None,
+            quit_confirmed: false,
+            actions: Vec::new(),
+        };
+        if let Some(p) = path {
+            app.recent.add(&p);
+            app.path = Some(p);
+        }
+        app
+    }
+
+    pub fn push(&mut self, a: Action) {
+        self.actions.push(a);
+    }
+
+    /// The window title.
+    pub fn title(&self) -> String {
+        let name = self.path.as_ref().map_or("default document".to_string(), |p| p.display().to_string());
+        format!("ratbez — {name}{}", if self.doc.dirty { " (modified)" } else { "" })
+    }
+
+    /// One frame: panels, canvas, dialogs; then the actions they emitted.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        crate::panels::shortcuts(self, ui);
+        crate::panels::top_bar(self, ui);
+        crate::panels::status_bar(self, ui);
+        crate::panels::side_panel(self, ui);
+        egui::CentralPanel::default().show(ui, |ui| crate::canvas::canvas(self, ui));
+        crate::panels::dialogs(self, ui);
+        if ui.ctx().input(|i| i.viewport().close_requested()) && !self.quit_confirmed {
+            if self.doc.dirty {
+                ui.ctx().send_viewport_cmd(egui::ViewportCommand::CancelClose);
+                self.dialog = Some(Dialog::Unsaved { then: Pending::Quit });
+            } else {
+                self.quit_confirmed = true;
+            }
+        }
+        for a in std::mem::take(&mut self.actions) {
+            self.act(a, ui.ctx());
+        }
+        ui.ctx().send_viewport_cmd(egui::ViewportCommand::Title(self.title()));
+    }
+
+    /// Apply one action.
+    pub fn act(&mut self, a: Action, ctx: &egui::Context) {
+        match a {
+            Action::Edit(cmd) => self.edit(cmd),
+            Action::BeginDrag => self.doc.begin_group(),
+            Action::DragPoints(moves) => self.drag_points(moves),
+            Action::DragWeight(id, w) => {
+                if let Err(e) = self.doc.apply(&Command::SetWeight { id, value: w }) {
+                    self.status = Status::error(format!("weight refused: {e}"));
+                }
+            }
+            Action::EndDrag => {
+                if let Some(DragState::Points { ids, .. }) = self.drag.take() {
+                    if let Some(c) = ids.first().map(|i| i.curve) {
+                        let touched = touched_segments(&self.doc, &ids);
+                        self.run_refair(c, &touched, FULL_BUDGET);
+                    }
+                }
+                self.drag = None;
+                self.doc.end_group();
+            }
+            Action::SetCriterion { curve, spec } => {
+                self.doc.begin_group();
+                match self.doc.apply(&Command::SetFairing { curve, spec }) {
+                    Ok(()) => {
+                        let t0 = Instant::now();
+                        match refair_all(&mut self.doc, curve) {
+                            Ok(r) => self.report(r, t0.elapsed()),
+                            Err(e) => self.status = Status::error(format!("fairing failed: {e}")),
+                        }
+                    }
+                    Err(e) => self.status = Status::error(format!("criterion refused: {e}")),
+                }
+                self.doc.end_group();
+            }
+            Action::Undo => {
+                if !self.doc.undo() {
+                    self.status = Status::info("nothing to undo");
+                }
+                self.clamp_selection();
+            }
+            Action::Redo => {
+                if !self.doc.redo() {
+                    self.status = Status::info("nothing to redo");
+                }
+                self.clamp_selection();
+            }
+            Action::Fit => self.view = None,
+            Action::Open(p) => self.guard(Pending::Open(p), ctx),
+            Action::New => self.guard(Pending::New, ctx),
+            Action::Quit => self.guard(Pending::Quit, ctx),
+            Action::Save => match self.path.clone() {
+                Some(p) => {
+                    self.save_to(&p);
+                }
+                None => self.dialog = Some(Dialog::SaveAs { path: "untitled.json".into() }),
+            },
+            Action::SaveAs(p) => {
+                if self.save_to(&p) {
+                    self.dialog = None;
+                }
+            }
+            Action::Export(p) => match self.scene.as_ref().map(|s| crate::export::export(s, &p)) {
+                Some(Ok(())) => {
+                    self.status = Status::info(format!("exported {}", p.display()));
+                    self.dialog = None;
+                }
+                Some(Err(e)) => self.status = Status::error(format!("not exported: {e}")),
+                None => self.status = Status::error("nothing drawn yet to export"),
+            },
+            Action::Resolve(answer) => {
+                let Some(Dialog::Unsaved { then }) = self.dialog.take() else { return };
+                match answer {
+                    None => self.status = Status::info("cancelled"),
+                    Some(save) => {
+                        if save {
+                            let Some(p) = self.path.clone() else {
+                                self.dialog = Some(Dialog::SaveAs { path: "untitled.json".into() });
+                                self.status = Status::warn("choose where to save first");
+                                return;
+                            };
+                            if !self.save_to(&p) {
+                                return;
+                            }
+                        }
+                        self.proceed(then, ctx);
+                    }
+                }
+            }
+            Action::DeleteSelection => self.delete_selection(),
+            Action::ShowDialog(d) => self.dialog = d,
+        }
+    }
+
+    /// Run `then` now, or ask first when there are unsaved changes.
+    fn guard(&mut self, then: Pending, ctx: &egui::Context) {
+        if self.doc.dirty {
+            self.dialog = Some(Dialog::Unsaved { then });
+        } else {
+            self.proceed(then, ctx);
+        }
+    }
+
+    fn proceed(&mut self, then: Pending, ctx: &egui::Context) {
+        match then {
+            Pending::Open(p) => self.open_now(&p),
+            Pending::New => {
+                let empty = Document::from_json(DEFAULT_DOCUMENT).expect("the default document is valid");
+                self.reset(empty, None);
+                self.status = Status::info("new document (the default curves)");
+            }
+            Pending::Quit => {
+                self.quit_confirmed = true;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+        }
+    }
+
+    /// Open a file now; on failure the current document stays and the error is shown.
+    pub fn open_now(&mut self, p: &Path) {
+        match read_document(p) {
+            Ok(d) => {
+                self.reset(d, Some(std::fs::canonicalize(p).unwrap_or(p.to_path_buf())));
+                self.recent.add(p);
+                self.dialog = None;
+                self.status = Status::info(format!("opened {}", p.display()));
+            }
+            Err(e) => self.status = Status::error(format!("not opened (document unchanged): {e}")),
+        }
+    }
+
+    fn reset(&mut self, d: Document, path: Option<PathBuf>) {
+        self.doc = EditorDocument::new(d);
+        self.path = path;
+        self.view = None;
+        self.axes = None;
+        self.marks = Marks::default();
+        self.cache = SampleCache::default();
+        self.active_curve = 0;
+        self.last_refair = LastRefair::default();
+        self.drag = None;
+    }
+
+    /// Save atomically; true on success.
+    fn save_to(&mut self, p: &Path) -> bool {
+        match save_atomic(p, &self.doc.document().to_json()) {
+            Ok(()) => {
+                self.doc.dirty = false;
+                self.path = Some(p.to_path_buf());
+                self.recent.add(p);
+                self.status = Status::info(format!("saved {}", p.display()));
+                true
+            }
+            Err(e) => {
+                self.status = Status::error(format!("not saved: {e}"));
+                false
+            }
+        }
+    }
+
+    fn edit(&mut self, cmd: Command) {
+        let structural = cmd.is_structural();
+        let curve = cmd.curve();
+        self.doc.begin_group();
+        match self.doc.apply(&cmd) {
+            Ok(()) => {
+                if let (true, Some(c)) = (structural, curve) {
+                    self.clamp_selection();
+                    let t0 = Instant::now();
+                    match refair_all(&mut self.doc, c) {
+                        Ok(r) => self.report(r, t0.elapsed()),
+                        Err(e) => self.status = Status::error(format!("fairing failed: {e}")),
+                    }
+                } else {
+                    self.status = Status::info("done");
+                }
+            }
+            Err(e) => self.status = Status::error(format!("refused (document unchanged): {e}")),
+        }
+        self.doc.end_group();
+    }
+
+    fn drag_points(&mut self, moves: Vec<(PointId, [f64; 3])>) {
+        let Some(curve) = moves.first().map(|m| m.0.curve) else { return };
+        let ids: Vec<PointId> = moves.iter().map(|m| m.0).collect();
+        if let Err(e) = self.doc.apply(&Command::MovePoints { moves }) {
+            self.status = Status::error(format!("move refused: {e}"));
+            return;
+        }
+        let touched = touched_segments(&self.doc, &ids);
+        self.run_refair(curve, &touched, FRAME_BUDGET);
+    }
+
+    fn run_refair(&mut self, curve: usize, segments: &[usize], budget: u64) {
+        let t0 = Instant::now();
+        match refair(&mut self.doc, curve, segments, budget) {
+            Ok(r) if r.is_empty() => {}
+            Ok(r) => self.report(r, t0.elapsed()),
+            Err(e) => self.status = Status::error(format!("fairing failed: {e}")),
+        }
+    }
+
+    /// Keep the read-outs and say in the status bar what the solver reached.
+    fn report(&mut self, r: Vec<Refaired>, time: Duration) {
+        let bad: Vec<String> = r
+            .iter()
+            .filter(|x| !x.ok())
+            .map(|x| {
+                let why = if !x.report.converged { "not converged" } else { "not a local minimum (saddle)" };
+                format!(
+                    "segment {}: {why} after {} iterations ({})",
+                    x.segment, x.report.iterations, x.report.termination
+                )
+            })
+            .collect();
+        let its: u64 = r.iter().map(|x| x.report.iterations).sum();
+        self.status = if bad.is_empty() {
+            Status::info(format!(
+                "re-faired {} segment(s): {its} iterations, {:.1} µs",
+                r.len(),
+                time.as_secs_f64() * 1e6
+            ))
+        } else {
+            Status::warn(format!("weights kept where the solver failed — {}", bad.join("; ")))
+        };
+        self.last_refair = LastRefair { segments: r, time };
+    }
+
+    fn delete_selection(&mut self) {
+        let mut ids: Vec<PointId> = self.marks.selection.iter().copied().collect();
+        if ids.is_empty() {
+            self.status = Status::info("select points to delete (click, shift-click or drag a box)");
+            return;
+        }
+        // From the back, so indices stay valid; all in one undo step.
+        ids.sort_by(|a, b| b.cmp(a));
+        self.doc.begin_group();
+        let mut errors = Vec::new();
+        let mut curves = Vec::new();
+        for id in ids {
+            match self.doc.apply(&Command::DeletePoint { id }) {
+                Ok(()) => curves.push(id.curve),
+                Err(e) => errors.push(e),
+            }
+        }
+        curves.dedup();
+        for c in curves {
+            let t0 = Instant::now();
+            if let Ok(r) = refair_all(&mut self.doc, c) {
+                self.report(r, t0.elapsed());
+            }
+        }
+        self.doc.end_group();
+        self.marks.selection.clear();
+        if !errors.is_empty() {
+            self.status = Status::error(format!("not deleted: {}", errors.join("; ")));
+        }
+    }
+
+    /// Drop selected or hovered points that no longer exist.
+    fn clamp_selection(&mut self) {
+        let doc = self.doc.document();
+        let exists = |id: &PointId| {
+            doc.curves.get(id.curve).and_then(|c| c.segments.get(id.segment)).is_some_and(|s| id.index < s.points.len())
+        };
+        self.marks.selection.retain(exists);
+        if self.marks.hover.as_ref().is_some_and(|h| !exists(h)) {
+            self.marks.hover = None;
+        }
+        if self.active_curve >= doc.curves.len() {
+            self.active_curve = 0;
+        }
+    }
+}

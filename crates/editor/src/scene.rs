@@ -1,0 +1,475 @@
+//! What the canvas shows, as a list of screen-space primitives built from the document, the view and the
+//! display settings. The same scene is painted by egui, written as SVG and rasterised to PNG
+//! ([`crate::export`]), so an export is exactly what is on screen. Curve samples are cached per segment and
+//! recomputed only for segments whose document entry changed (a drag resamples the touched segments only).
+
+use std::collections::{BTreeSet, HashMap};
+
+use ratbez_core::curve::{CompositeCurve, Joint, JointTolerances, ParamCurve, RationalBezier};
+use ratbez_core::document::{At, CriterionName, Document, SegmentDoc};
+use ratbez_core::DVec3;
+
+use crate::model::PointId;
+use crate::overlay::{OffsetMode, SegmentSamples};
+use crate::view::View;
+
+/// RGBA, 8 bits each.
+pub type Rgba = [u8; 4];
+
+pub const BACKGROUND: Rgba = [24, 26, 30, 255];
+const POLYGON: Rgba = [128, 128, 128, 255];
+const CURVE: Rgba = [240, 240, 240, 255];
+const GHOST: Rgba = [120, 120, 120, 255];
+const TEETH: Rgba = [90, 160, 255, 255];
+const ENVELOPE: Rgba = [140, 200, 255, 255];
+const POINT: Rgba = [150, 200, 240, 255];
+const HOT: Rgba = [255, 220, 0, 255];
+const SELECTED: Rgba = [255, 120, 60, 255];
+const GRID: Rgba = [44, 48, 54, 255];
+const AXIS: Rgba = [70, 76, 86, 255];
+const MARKER: Rgba = [255, 150, 40, 255];
+const HANDLE: Rgba = [120, 230, 140, 255];
+/// Alternating segment colours (per-segment colouring of curve and teeth).
+const PALETTE: [Rgba; 4] = [[240, 240, 240, 255], [255, 190, 120, 255], [150, 230, 170, 255], [220, 160, 255, 255]];
+
+/// One primitive, in screen pixels.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Prim {
+    Polyline {
+        points: Vec<[f32; 2]>,
+        width: f32,
+        colour: Rgba,
+    },
+    /// Disjoint line segments (teeth, ticks, grid) sharing one stroke.
+    Lines {
+        lines: Vec<[[f32; 2]; 2]>,
+        width: f32,
+        colour: Rgba,
+    },
+    Disc {
+        centre: [f32; 2],
+        radius: f32,
+        colour: Rgba,
+    },
+    Square {
+        centre: [f32; 2],
+        half: f32,
+        colour: Rgba,
+    },
+}
+
+/// A built scene: a rectangle of the screen and what is drawn in it, back to front.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    pub min: [f32; 2],
+    pub size: [f32; 2],
+    pub background: Rgba,
+    pub prims: Vec<Prim>,
+}
+
+/// Which density the offset curve shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum OffsetKind {
+    Curvature,
+    Bending,
+    Stiffness,
+}
+
+impl OffsetKind {
+    pub const ALL: [OffsetKind; 3] = [OffsetKind::Curvature, OffsetKind::Bending, OffsetKind::Stiffness];
+
+    pub fn label(&self) -> &'static str {
+        match self {
+            OffsetKind::Curvature => "curvature κ",
+            OffsetKind::Bending => "bending energy κ²|X'|",
+            OffsetKind::Stiffness => "stiffness α|X''|²+β|X'''|²",
+        }
+    }
+}
+
+/// Display settings (view state, not saved in the document).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Display {
+    /// The offset curve, or none.
+    pub offset: Option<OffsetKind>,
+    /// Model units of offset per unit of density.
+    pub scale: f64,
+    /// Teeth per segment.
+    pub samples: usize,
+    pub polygon: bool,
+    /// The "before" ghost: the same control points with unit weights.
+    pub ghost: bool,
+    /// Uniform parameter ticks (ten per segment).
+    pub ticks: bool,
+    /// Joint markers coloured by the continuity report.
+    pub joints: bool,
+    pub grid: bool,
+    /// Alternate colours per segment.
+    pub segment_colours: bool,
+}
+
+impl Default for Display {
+    fn default() -> Self {
+        Display {
+            offset: Some(OffsetKind::Curvature),
+            scale: 0.5,
+            samples: 64,
+            polygon: true,
+            ghost: true,
+            ticks: false,
+            joints: true,
+            grid: true,
+            segment_colours: false,
+        }
+    }
+}
+
+/// Interaction state the scene highlights.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Marks {
+    pub hover: Option<PointId>,
+    pub selection: BTreeSet<PointId>,
+    /// A selection box being dragged, screen corners.
+    pub rubber_band: Option<[[f32; 2]; 2]>,
+}
+
+/// The colour of a joint marker: green C2, teal G2, blue C1, yellow G1, orange G0, red broken.
+pub fn joint_colour(j: &Joint) -> Rgba {
+    if j.c2 {
+        [80, 220, 120, 255]
+    } else if j.g2 {
+        [80, 210, 210, 255]
+    } else if j.c1 {
+        [90, 140, 255, 255]
+    } else if j.g1 {
+        [240, 220, 80, 255]
+    } else if j.g0 {
+        [255, 150, 60, 255]
+    } else {
+        [255, 60, 60, 255]
+    }
+}
+
+/// A short text of the joint report.
+pub fn joint_summary(j: &Joint) -> String {
+    let flags: Vec<&str> = [(j.g0, "G0"), (j.g1, "G1"), (j.g2, "G2"), (j.c1, "C1"), (j.c2, "C2")]
+        .iter()
+        .filter(|f| f.0)
+        .map(|f| f.1)
+        .collect();
+    format!(
+        "joint after segment {} (u = {}): {}; gap {:.2e}, angle {:.2e} rad, κ {:.4} | {:.4}",
+        j.index,
+        j.knot,
+        if flags.is_empty() { "broken".to_string() } else { flags.join(" ") },
+        j.position_gap,
+        j.tangent_angle,
+        j.curvature[0],
+        j.curvature[1]
+    )
+}
+
+/// The grid spacing for a view: a power of ten times 1, 2 or 5, at least 24 pixels.
+pub fn grid_step(view: &View) -> f64 {
+    let min = 24.0 / view.scale;
+    let p = 10f64.powf(min.log10().floor());
+    [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * p).find(|s| *s >= min).unwrap_or(10.0 * p)
+}
+
+/// The offset mode of `kind` for a curve (the stiffness density uses the curve's α, β).
+pub fn offset_mode(kind: OffsetKind, doc: &Document, curve: usize) -> OffsetMode {
+    match kind {
+        OffsetKind::Curvature => OffsetMode::Curvature,
+        OffsetKind::Bending => OffsetMode::BendingEnergy,
+        OffsetKind::Stiffness => {
+            let f = doc.curves.get(curve).and_then(|c| c.fairing.as_ref());
+            let uses = f.filter(|f| matches!(f.criterion, CriterionName::Stiffness | CriterionName::StiffnessIntegral));
+            OffsetMode::Stiffness { alpha: uses.map_or(0.8, |f| f.alpha()), beta: uses.map_or(0.2, |f| f.beta()) }
+        }
+    }
+}
+
+/// The normal of the view plane.
+pub fn view_plane(view: &View) -> DVec3 {
+    let (a, b) = view.axes;
+    DVec3::from_array(std::array::from_fn(|k| if k != a && k != b { 1.0 } else { 0.0 }))
+}
+
+#[derive(Debug, Clone)]
+struct Entry {
+    seg: SegmentDoc,
+    key: (Option<OffsetKind>, usize, [u64; 3], [u64; 2]),
+    samples: SegmentSamples,
+    ghost: Vec<DVec3>,
+    ticks: Vec<(DVec3, DVec3)>,
+}
+
+/// Per-segment samples, recomputed only when a segment's document entry or the sampling settings change.
+#[derive(Debug, Default, Clone)]
+pub struct SampleCache {
+    entries: HashMap<(usize, usize), Entry>,
+    joints: Option<(u64, Vec<Vec<Joint>>)>,
+    /// Segments sampled by the last [`SampleCache::segment`] calls (for benchmarks and tests).
+    pub resampled: usize,
+}
+
+impl SampleCache {
+    fn segment(
+        &mut self,
+        doc: &Document,
+        ci: usize,
+        si: usize,
+        kind: Option<OffsetKind>,
+        samples: usize,
+        plane: DVec3,
+    ) -> Option<&Entry> {
+        let seg = doc.curves.get(ci)?.segments.get(si)?;
+        let mode = kind.map(|k| offset_mode(k, doc, ci));
+        let ab = match mode {
+            Some(OffsetMode::Stiffness { alpha, beta }) => [alpha.to_bits(), beta.to_bits()],
+            _ => [0, 0],
+        };
+        let key = (kind, samples, plane.to_array().map(f64::to_bits), ab);
+        let fresh = self.entries.get(&(ci, si)).is_some_and(|e| e.key == key && e.seg == *seg);
+        if !fresh {
+            let rb = seg.to_segment(si, "segment").ok()?;
+            let s = SegmentSamples::new(&rb, plane, mode.unwrap_or(OffsetMode::Curvature), samples);
+            let ghost =
+                RationalBezier::with_interval(rb.points().to_vec(), vec![1.0; rb.points().len()], rb.interval())
+                    .map(|g| (0..=samples).map(|k| g.eval(k as f64 / samples as f64)).collect())
+                    .unwrap_or_default();
+            let ticks = (0..=10)
+                .map(|k| {
+                    let d = rb.eval_d3_u(k as f64 / 10.0);
+                    (d[0], d[1])
+                })
+                .collect();
+            self.resampled += 1;
+            self.entries.insert((ci, si), Entry { seg: seg.clone(), key, samples: s, ghost, ticks });
+        }
+        self.entries.get(&(ci, si))
+    }
+
+    /// Forget segments that no longer exist.
+    fn retain(&mut self, doc: &Document) {
+        self.entries.retain(|(c, s), _| doc.curves.get(*c).is_some_and(|c| *s < c.segments.len()));
+    }
+
+    /// The joint report of every curve, recomputed when the document revision changes.
+    pub fn joints(&mut self, doc: &Document, revision: u64) -> &[Vec<Joint>] {
+        if self.joints.as_ref().is_none_or(|(r, _)| *r != revision) {
+            let all = (0..doc.curves.len())
+                .map(|i| doc.composite(i).map(|c| c.joints(&JointTolerances::default())).unwrap_or_default())
+                .collect();
+            self.joints = Some((revision, all));
+        }
+        &self.joints.as_ref().expect("just set").1
+    }
+}
+
+/// The screen position of the weight handle of a control point (fairing off): above the point.
+pub fn weight_handle(screen: [f32; 2]) -> [f32; 2] {
+    [screen[0], screen[1] - 16.0]
+}
+
+/// The model points of the two-parameter markers of a segment (criterion stiffness at [a, b]).
+pub fn param_markers(seg: &RationalBezier, at: At) -> Option<[DVec3; 2]> {
+    match at {
+        At::Params(a, b) => Some([seg.eval(seg.to_global(a)), seg.eval(seg.to_global(b))]),
+        At::Ends => None,
+    }
+}
+
+/// Build the scene of `doc` in the screen rectangle [min, min + size].
+#[allow(clippy::too_many_arguments)]
+pub fn build(
+    doc: &Document,
+    revision: u64,
+    view: &View,
+    display: &Display,
+    marks: &Marks,
+    cache: &mut SampleCache,
+    min: [f32; 2],
+    size: [f32; 2],
+) -> Scene {
+    let to = |p: DVec3| {
+        let s = view.to_screen(p.to_array());
+        [s[0] as f32, s[1] as f32]
+    };
+    let plane = view_plane(view);
+    let mut prims = Vec::new();
+    if display.grid {
+        prims.extend(grid(view, min, size));
+    }
+    cache.retain(doc);
+    cache.resampled = 0;
+    let scale = display.scale;
+    for (ci, c) in doc.curves.iter().enumerate() {
+        let at = c.fairing.as_ref().filter(|f| f.criterion == CriterionName::Stiffness).map(|f| f.at());
+        for si in 0..c.segments.len() {
+            let colour = if display.segment_colours { PALETTE[si % PALETTE.len()] } else { CURVE };
+            let Some(e) = cache.segment(doc, ci, si, display.offset, display.samples, plane) else { continue };
+            if display.polygon {
+                let pts = e.seg.points.iter().filter_map(|p| ratbez_core::document::point3(p, "").ok()).map(to);
+                prims.push(Prim::Polyline { points: pts.collect(), width: 1.0, colour: POLYGON });
+            }
+            if display.ghost {
+                prims.push(Prim::Polyline {
+                    points: e.ghost.iter().map(|p| to(*p)).collect(),
+                    width: 1.0,
+                    colour: GHOST,
+                });
+            }
+            if display.offset.is_some() {
+                let teeth: Vec<(DVec3, DVec3)> = e.samples.teeth(scale).collect();
+                let tc = if display.segment_colours { colour } else { TEETH };
+                prims.push(Prim::Lines {
+                    lines: teeth.iter().map(|(b, t)| [to(*b), to(*t)]).collect(),
+                    width: 1.0,
+                    colour: tc,
+                });
+                let ec = if display.segment_colours { colour } else { ENVELOPE };
+                prims.push(Prim::Polyline {
+                    points: teeth.iter().map(|(_, t)| to(*t)).collect(),
+                    width: 1.0,
+                    colour: ec,
+                });
+            }
+            prims.push(Prim::Polyline {
+                points: e.samples.points.iter().map(|p| to(*p)).collect(),
+                width: 2.0,
+                colour,
+            });
+            if display.ticks {
+                let lines = e
+                    .ticks
+                    .iter()
+                    .map(|(p, d)| {
+                        let (s, q) = (to(*p), to(*p + *d));
+                        let (dx, dy) = (q[0] - s[0], q[1] - s[1]);
+                        let l = (dx * dx + dy * dy).sqrt().max(1e-6);
+                        let n = [-dy / l * 5.0, dx / l * 5.0];
+                        [[s[0] - n[0], s[1] - n[1]], [s[0] + n[0], s[1] + n[1]]]
+                    })
+                    .collect();
+                prims.push(Prim::Lines { lines, width: 1.5, colour: CURVE });
+            }
+            if let Some(at) = at {
+                if let Ok(rb) = c.segments[si].to_segment(si, "") {
+                    for p in param_markers(&rb, at).into_iter().flatten() {
+                        prims.push(Prim::Disc { centre: to(p), radius: 5.0, colour: MARKER });
+                    }
+                }
+            }
+        }
+    }
+    if display.joints {
+        let joints = cache.joints(doc, revision).to_vec();
+        for (ci, js) in joints.iter().enumerate() {
+            let Ok(c) = doc.composite(ci) else { continue };
+            for j in js {
+                prims.push(Prim::Square { centre: to(joint_point(&c, j)), half: 4.0, colour: joint_colour(j) });
+            }
+        }
+    }
+    for (ci, c) in doc.curves.iter().enumerate() {
+        let handles = c.fairing.is_none();
+        for (si, s) in c.segments.iter().enumerate() {
+            for (k, p) in s.points.iter().enumerate() {
+                let Ok(p) = ratbez_core::document::point3(p, "") else { continue };
+                let id = PointId { curve: ci, segment: si, index: k };
+                let q = to(p);
+                let (radius, colour) = if marks.hover == Some(id) {
+                    (6.0, HOT)
+                } else if marks.selection.contains(&id) {
+                    (5.5, SELECTED)
+                } else {
+                    (4.0, POINT)
+                };
+                prims.push(Prim::Disc { centre: q, radius, colour });
+                if handles {
+                    prims.push(Prim::Square { centre: weight_handle(q), half: 3.0, colour: HANDLE });
+                }
+            }
+        }
+    }
+    if let Some([a, b]) = marks.rubber_band {
+        let pts = vec![a, [b[0], a[1]], b, [a[0], b[1]], a];
+        prims.push(Prim::Polyline { points: pts, width: 1.0, colour: SELECTED });
+    }
+    Scene { min, size, background: BACKGROUND, prims }
+}
+
+fn joint_point(c: &CompositeCurve, j: &Joint) -> DVec3 {
+    c.segments()[j.index].points().last().copied().unwrap_or_default()
+}
+
+fn grid(view: &View, min: [f32; 2], size: [f32; 2]) -> Vec<Prim> {
+    let step = grid_step(view);
+    let lo = view.to_model([min[0] as f64, (min[1] + size[1]) as f64], [0.0; 3]);
+    let hi = view.to_model([(min[0] + size[0]) as f64, min[1] as f64], [0.0; 3]);
+    let (a, b) = view.axes;
+    let mut lines = Vec::new();
+    let mut axes = Vec::new();
+    let mut k = (lo[a] / step).floor() as i64;
+    while (k as f64) * step <= hi[a] && lines.len() < 400 {
+        let x = view.to_screen(with(a, k as f64 * step))[0] as f32;
+        let l = [[x, min[1]], [x, min[1] + size[1]]];
+        if k == 0 {
+            axes.push(l)
+        } else {
+            lines.push(l)
+        }
+        k += 1;
+    }
+    let mut k = (lo[b] / step).floor() as i64;
+    while (k as f64) * step <= hi[b] && lines.len() < 800 {
+        let y = view.to_screen(with(b, k as f64 * step))[1] as f32;
+        let l = [[min[0], y], [min[0] + size[0], y]];
+        if k == 0 {
+            axes.push(l)
+        } else {
+            lines.push(l)
+        }
+        k += 1;
+    }
+    vec![Prim::Lines { lines, width: 1.0, colour: GRID }, Prim::Lines { lines: axes, width: 1.0, colour: AXIS }]
+}
+
+fn with(axis: usize, v: f64) -> [f64; 3] {
+    let mut p = [0.0; 3];
+    p[axis] = v;
+    p
+}
+
+/// The model box of every control point and curve, in the view axes.
+pub fn model_box(doc: &Document, axes: (usize, usize)) -> Option<([f64; 2], [f64; 2])> {
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for i in 0..doc.curves.len() {
+        let c = doc.composite(i).ok()?;
+        for s in c.segments() {
+            let b = s.bounding_box().union(&s.control_box());
+            lo = lo.min(b.min);
+            hi = hi.max(b.max);
+        }
+    }
+    if !lo.is_finite() {
+        return None;
+    }
+    let (a, b) = axes;
+    Some(([lo[a], lo[b]], [hi[a], hi[b]]))
+}
+
+/// The two model axes in which the control points spread most (the default projection).
+pub fn best_axes(doc: &Document) -> (usize, usize) {
+    let Some((lo, hi)) = model_box(doc, (0, 1))
+        .zip(model_box(doc, (1, 2)))
+        .map(|((l0, h0), (l1, h1))| (DVec3::new(l0[0], l0[1], l1[1]), DVec3::new(h0[0], h0[1], h1[1])))
+    else {
+        return (0, 1);
+    };
+    let ext = hi - lo;
+    let mut axes = [0usize, 1, 2];
+    axes.sort_by(|a, b| ext[*b].total_cmp(&ext[*a]));
+    (axes[0].min(axes[1]), axes[0].max(axes[1]))
+}

@@ -1,0 +1,330 @@
+//! The editor driven like a user drives it, headless with egui_kittest: pointer drags on the canvas, the
+//! side panel's widgets, files and prompts. Expected weights come from `ratbez-opt` called directly.
+
+use std::path::{Path, PathBuf};
+
+use editor::app::{Action, Dialog, Level};
+use editor::files::Recent;
+use editor::model::PointId;
+use editor::EditorApp;
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use ratbez_core::curve::RationalBezier;
+use ratbez_core::document::{read_document, CriterionName, Document, FairingSpec};
+use ratbez_opt::{fair_segment, SolveOptions};
+
+fn asset(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets").join(name)
+}
+
+fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    Harness::builder().with_size([1200.0, 800.0]).build_ui_state(|ui, app: &mut EditorApp| app.ui(ui), app)
+}
+
+fn screen_of(h: &Harness<'_, EditorApp>, id: PointId) -> egui::Pos2 {
+    let app = h.state();
+    let s = app.view.expect("a view after the first frame").to_screen(app.doc.point(id).unwrap());
+    egui::pos2(s[0] as f32, s[1] as f32)
+}
+
+/// Hover, press, move in `steps` moves, release: a real pointer drag.
+fn drag(h: &mut Harness<'_, EditorApp>, from: egui::Pos2, by: egui::Vec2, steps: usize) {
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    for k in 1..=steps {
+        h.hover_at(from + by * (k as f32 / steps as f32));
+        h.step();
+    }
+    h.drop_at(from + by);
+    h.step();
+    h.step();
+}
+
+fn segment(doc: &Document, c: usize, s: usize) -> RationalBezier {
+    doc.composite(c).unwrap().segments()[s].clone()
+}
+
+fn fair(seg: &RationalBezier, spec: &FairingSpec) -> Vec<f64> {
+    let r = fair_segment(seg, spec, &SolveOptions::default(), "test").unwrap();
+    assert!(r.converged && r.local_minimum, "{r:?}");
+    r.weights
+}
+
+fn assert_close(a: &[f64], b: &[f64], tol: f64) {
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        assert!((x - y).abs() <= tol, "{a:?} vs {b:?}");
+    }
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ratbez-editor-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn a_pointer_drag_moves_the_point_refairs_only_its_segment_and_undoes_in_one_step() {
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    let original = h.state().doc.document().clone();
+    // Curve 1 is the composite cubic; point 2 of segment 1 is inside segment 1 only.
+    let id = PointId { curve: 1, segment: 1, index: 2 };
+    let from = screen_of(&h, id);
+    let p0 = h.state().doc.point(id).unwrap();
+    let by = egui::vec2(30.0, -24.0);
+    drag(&mut h, from, by, 6);
+    let app = h.state();
+    let scale = app.view.unwrap().scale;
+    let (a, b) = app.view.unwrap().axes;
+    let p1 = app.doc.point(id).unwrap();
+    assert!((p1[a] - p0[a] - by.x as f64 / scale).abs() < 1e-9, "{p0:?} → {p1:?}");
+    assert!((p1[b] - p0[b] + by.y as f64 / scale).abs() < 1e-9, "{p0:?} → {p1:?}");
+    let doc = app.doc.document();
+    // The touched segment has what the library computes for the new polygon (from the weights it had).
+    let moved = segment(doc, 1, 1);
+    let from_before = RationalBezier::with_interval(moved.points().to_vec(), vec![1.0; 4], moved.interval()).unwrap();
+    assert_close(
+        &doc.curves[1].segments[1].weights,
+        &fair(&from_before, doc.curves[1].fairing.as_ref().unwrap()),
+        1e-7,
+    );
+    // Untouched segments and the other curve keep their weights.
+    for s in [0, 2, 3] {
+        assert_eq!(doc.curves[1].segments[s].weights, original.curves[1].segments[s].weights);
+    }
+    assert_eq!(doc.curves[0], original.curves[0]);
+    assert!(app.last_refair.segments.iter().all(|r| r.ok()));
+    // One undo restores everything.
+    h.state_mut().push(Action::Undo);
+    h.step();
+    assert_eq!(h.state().doc.document(), &original);
+}
+
+#[test]
+fn criterion_switch_alpha_slider_and_fixed_toggle_refair_as_the_library_says() {
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    let original = h.state().doc.document().clone();
+    let seg0 = segment(&original, 0, 0);
+    // The criterion combo box: pick stiffness-integral.
+    h.get_by_label("criterion").click();
+    h.run_steps(2);
+    h.get_by_label("stiffness-integral").click();
+    h.run_steps(2);
+    let doc = h.state().doc.document().clone();
+    let spec = doc.curves[0].fairing.clone().unwrap();
+    assert_eq!(spec.criterion, CriterionName::StiffnessIntegral);
+    assert_close(&doc.curves[0].segments[0].weights, &fair(&seg0, &spec), 1e-7);
+
+    // The α slider: click on its rail; the weights are the library's for the α it set.
+    let before_alpha = segment(&doc, 0, 0);
+    let slider = h.get_by_role_and_label(egui::accesskit::Role::Slider, "α (β = 1 − α)");
+    let r = slider.rect();
+    slider.hover();
+    h.step();
+    h.drag_at(egui::pos2(r.left() + 0.3 * r.width(), r.center().y));
+    h.step();
+    h.drop_at(egui::pos2(r.left() + 0.3 * r.width(), r.center().y));
+    h.run_steps(2);
+    let doc = h.state().doc.document().clone();
+    let spec = doc.curves[0].fairing.clone().unwrap();
+    assert!((spec.alpha() - 0.8).abs() > 0.05 && (spec.alpha() + spec.beta() - 1.0).abs() < 1e-12, "{spec:?}");
+    assert_close(&doc.curves[0].segments[0].weights, &fair(&before_alpha, &spec), 1e-7);
+
+    // Fix ω2: the others move, ω2 keeps its value.
+    let before_fix = segment(&doc, 0, 0);
+    h.get_by_label("ω2").click();
+    h.run_steps(2);
+    let doc = h.state().doc.document().clone();
+    let spec = doc.curves[0].fairing.clone().unwrap();
+    assert_eq!(spec.fixed(), &[2]);
+    let expect = fair(&before_fix, &spec);
+    assert_close(&doc.curves[0].segments[0].weights, &expect, 1e-7);
+}
+
+#[test]
+fn with_fairing_off_the_weight_handle_changes_the_weight_and_the_curve() {
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    h.state_mut().push(Action::SetCriterion { curve: 0, spec: None });
+    h.run_steps(2);
+    let id = PointId { curve: 0, segment: 0, index: 2 };
+    let before = h.state().doc.document().clone();
+    let x0 = before.composite(0).unwrap().eval(0.5).unwrap();
+    let handle = screen_of(&h, id) + egui::vec2(0.0, -16.0);
+    // Up by 60 px multiplies the weight by e.
+    drag(&mut h, handle, egui::vec2(0.0, -60.0), 4);
+    let doc = h.state().doc.document().clone();
+    let w = doc.curves[0].segments[0].weights[2];
+    assert!((w - std::f64::consts::E).abs() < 1e-9, "{w}");
+    let x1 = doc.composite(0).unwrap().eval(0.5).unwrap();
+    assert!((x1 - x0).length() > 1e-3);
+    // The point itself did not move, and one undo restores the weight.
+    assert_eq!(doc.curves[0].segments[0].points, before.curves[0].segments[0].points);
+    h.state_mut().push(Action::Undo);
+    h.step();
+    assert_eq!(h.state().doc.document().curves[0].segments[0].weights[2], 1.0);
+}
+
+#[test]
+fn open_edit_save_reopen_round_trips_and_a_bad_file_changes_nothing() {
+    let dir = scratch("files");
+    let file = dir.join("fig12.json");
+    std::fs::copy(asset("fig12-cubic-four-segments.json"), &file).unwrap();
+    let recent = Recent::load(Some(dir.join("recent.json")));
+    let mut h = harness(EditorApp::new(Some(file.clone()), recent));
+    h.run_steps(2);
+    let id = PointId { curve: 0, segment: 2, index: 1 };
+    let from = screen_of(&h, id);
+    drag(&mut h, from, egui::vec2(12.0, 20.0), 3);
+    assert!(h.state().doc.dirty);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
+    h.run_steps(2);
+    assert!(!h.state().doc.dirty, "{:?}", h.state().status);
+    let edited = h.state().doc.document().clone();
+    assert_eq!(read_document(&file).unwrap(), edited);
+    // The recent list has the file.
+    assert_eq!(Recent::load(Some(dir.join("recent.json"))).files, vec![std::fs::canonicalize(&file).unwrap()]);
+    // A malformed file: an error that names the field, and the document is untouched.
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, r#"{ "ratbez": 1, "curves": [], "colour": "red" }"#).unwrap();
+    h.state_mut().push(Action::Open(bad));
+    h.run_steps(2);
+    let app = h.state();
+    assert_eq!(app.status.level, Level::Error);
+    assert!(app.status.text.contains("colour"), "{}", app.status.text);
+    assert_eq!(app.doc.document(), &edited);
+    assert_eq!(app.path.as_deref(), Some(file.as_path()));
+    // Reopen: exactly what was saved.
+    h.state_mut().push(Action::Open(file.clone()));
+    h.run_steps(2);
+    assert_eq!(h.state().doc.document(), &edited);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn unsaved_changes_prompt_before_opening_another_file() {
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    let id = PointId { curve: 0, segment: 0, index: 1 };
+    let from = screen_of(&h, id);
+    drag(&mut h, from, egui::vec2(0.0, 25.0), 3);
+    let edited = h.state().doc.document().clone();
+    h.state_mut().push(Action::Open(asset("fig11-cubic-segment.json")));
+    h.run_steps(3);
+    assert!(matches!(h.state().dialog, Some(Dialog::Unsaved { .. })));
+    h.get_by_label("Unsaved changes");
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert!(h.state().dialog.is_none());
+    assert_eq!(h.state().doc.document(), &edited);
+    h.state_mut().push(Action::Open(asset("fig11-cubic-segment.json")));
+    h.run_steps(3);
+    h.get_by_label("Discard").click();
+    h.run_steps(2);
+    assert_eq!(h.state().doc.document(), &read_document(&asset("fig11-cubic-segment.json")).unwrap());
+    assert!(!h.state().doc.dirty);
+}
+
+#[test]
+fn delete_key_removes_selected_inner_points_and_undo_restores_them() {
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    let original = h.state().doc.document().clone();
+    let id = PointId { curve: 0, segment: 0, index: 2 };
+    let at = screen_of(&h, id);
+    h.hover_at(at);
+    h.step();
+    h.drag_at(at);
+    h.step();
+    h.drop_at(at);
+    h.run_steps(2);
+    assert!(h.state().marks.selection.contains(&id));
+    h.key_press(egui::Key::Delete);
+    h.run_steps(2);
+    let doc = h.state().doc.document().clone();
+    assert_eq!(doc.curves[0].segments[0].points.len(), 4, "{:?}", h.state().status);
+    // The cubic that is left was re-faired with the curve's criterion.
+    let seg = RationalBezier::with_interval(
+        segment(&doc, 0, 0).points().to_vec(),
+        vec![1.0; 4],
+        segment(&doc, 0, 0).interval(),
+    )
+    .unwrap();
+    assert_close(&doc.curves[0].segments[0].weights, &fair(&seg, doc.curves[0].fairing.as_ref().unwrap()), 1e-7);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().doc.document(), &original);
+}
+
+#[test]
+fn the_comb_tooth_at_u0_is_scale_times_the_curvature_on_screen() {
+    let mut app = EditorApp::new(Some(asset("fig14-degree4.json")), Recent::default());
+    app.display.scale = 0.4;
+    let mut h = harness(app);
+    h.run_steps(2);
+    let app = h.state();
+    // κ(0) of a rational Bézier curve of degree n: (n−1)/n · w0 w2 / w1² · ‖Δb0 × Δb1‖ / ‖Δb0‖³.
+    let (b0, b1, b2) = (
+        ratbez_core::DVec3::new(0.0, 0.0, 0.0),
+        ratbez_core::DVec3::new(0.0, 1.0, 1.2),
+        ratbez_core::DVec3::new(0.0, 2.0, 0.8),
+    );
+    let (d0, d1) = (b1 - b0, b2 - b1);
+    let kappa = 3.0 / 4.0 * d0.cross(d1).length() / d0.length().powi(3);
+    let view = app.view.unwrap();
+    let base = view.to_screen([0.0, 0.0, 0.0]);
+    let scene = app.scene.as_ref().unwrap();
+    let tooth = scene
+        .prims
+        .iter()
+        .find_map(|p| match p {
+            editor::scene::Prim::Lines { lines, .. }
+                if (lines[0][0][0] as f64 - base[0]).abs() < 1e-3 && (lines[0][0][1] as f64 - base[1]).abs() < 1e-3 =>
+            {
+                Some(lines[0])
+            }
+            _ => None,
+        })
+        .expect("the teeth of the segment");
+    let len = ((tooth[1][0] - tooth[0][0]).powi(2) + (tooth[1][1] - tooth[0][1]).powi(2)).sqrt() as f64;
+    let expect = view.scale * 0.4 * kappa;
+    assert!((len - expect).abs() < 1e-3 * expect + 1e-3, "{len} vs {expect}");
+}
+
+#[test]
+fn export_writes_the_drawn_scene_as_svg_and_png() {
+    let dir = scratch("export");
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    for name in ["view.svg", "view.png"] {
+        h.state_mut().push(Action::Export(dir.join(name)));
+        h.run_steps(1);
+        assert_eq!(h.state().status.level, Level::Info, "{:?}", h.state().status);
+    }
+    let scene = h.state().scene.clone().unwrap();
+    let svg = std::fs::read_to_string(dir.join("view.svg")).unwrap();
+    assert!(svg.starts_with("<svg"));
+    assert_eq!(
+        svg.matches("<polyline").count(),
+        scene
+            .prims
+            .iter()
+            .filter(|p| matches!(p, editor::scene::Prim::Polyline { points, .. } if points.len() >= 2))
+            .count()
+    );
+    let png = tiny_skia::Pixmap::load_png(dir.join("view.png")).unwrap();
+    assert_eq!((png.width() as f32, png.height() as f32), (scene.size[0].round(), scene.size[1].round()));
+    let bg = editor::scene::BACKGROUND;
+    let drawn = png.pixels().iter().filter(|p| [p.red(), p.green(), p.blue()] != [bg[0], bg[1], bg[2]]).count();
+    assert!(drawn > 1000, "{drawn}");
+    // A file name without .svg / .png is refused with a message.
+    h.state_mut().push(Action::Export(dir.join("view.txt")));
+    h.run_steps(1);
+    assert_eq!(h.state().status.level, Level::Error);
+    let _ = std::fs::remove_dir_all(&dir);
+}
