@@ -1,1 +1,153 @@
-fn main() {}
+//! The editor's speeds (issue: curve editor): one drag event on a 200-segment composite quintic (move,
+//! re-fair of the touched segments warm-started within the frame budget, resampling of their comb), and the
+//! CPU time of a whole frame with those 200 segments and the comb at 64 samples per segment (egui layout,
+//! scene building, tessellation; no GPU).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use editor::app::Action;
+use editor::fairing::{refair, refair_all, touched_segments, FRAME_BUDGET};
+use editor::files::Recent;
+use editor::model::{Command, EditorDocument, PointId};
+use editor::scene::{Display, SampleCache};
+use editor::view::View;
+use editor::EditorApp;
+use ratbez_core::document::{CriterionName, CurveDoc, Document, FairingSpec, SegmentDoc};
+
+/// A wavy G1 chain of `n` quintic segments in the plane, with the stiffness criterion.
+fn quintic_chain(n: usize) -> Document {
+    let mut segments = Vec::new();
+    let mut start = [0.0, 0.0];
+    let mut tangent = [1.0, 0.6];
+    for i in 0..n {
+        let up = if i % 2 == 0 { 1.0 } else { -1.0 };
+        let p1 = [start[0] + 0.25 * tangent[0], start[1] + 0.25 * tangent[1]];
+        let end = [start[0] + 1.5, 0.0];
+        let out = [1.0, -0.6 * up];
+        let p4 = [end[0] - 0.25 * out[0], end[1] - 0.25 * out[1]];
+        let points = vec![
+            start.to_vec(),
+            p1.to_vec(),
+            vec![start[0] + 0.55, 0.55 * up],
+            vec![start[0] + 0.95, 0.45 * up],
+            p4.to_vec(),
+            end.to_vec(),
+        ];
+        segments.push(SegmentDoc { points, weights: vec![1.0; 6], interval: None });
+        start = end;
+        tangent = out;
+    }
+    let curve = CurveDoc {
+        name: format!("{n} quintics"),
+        closed: false,
+        segments,
+        fairing: Some(FairingSpec::new(CriterionName::Stiffness)),
+    };
+    let doc = Document { ratbez: 1, curves: vec![curve], surfaces: vec![] };
+    doc.validate().expect("the benchmark chain is a valid document");
+    doc
+}
+
+fn faired(n: usize) -> EditorDocument {
+    let mut ed = EditorDocument::new(quintic_chain(n));
+    refair_all(&mut ed, 0).expect("fairs");
+    ed
+}
+
+fn drag_event(c: &mut Criterion) {
+    let mut ed = faired(200);
+    let view = View::fit((0, 1), [0.0, -1.0], [300.0, 1.0], [0.0, 0.0], 1600.0, 900.0, 20.0);
+    let display = Display { samples: 64, ..Display::default() };
+    let mut cache = SampleCache::default();
+    cache.refresh(ed.document(), &view, &display);
+    for (name, id) in [
+        ("inner point (1 segment)", PointId { curve: 0, segment: 100, index: 2 }),
+        ("junction (2 segments)", PointId { curve: 0, segment: 100, index: 5 }),
+    ] {
+        let base = ed.point(id).unwrap();
+        let mut k = 0u64;
+        ed.begin_group();
+        c.bench_function(&format!("drag event, 200 quintics, {name}: move + re-fair + resample comb"), |b| {
+            b.iter(|| {
+                k += 1;
+                let dy = 0.02 * ((k % 8) as f64 - 3.5);
+                ed.apply(&Command::MovePoints { moves: vec![(id, [base[0], base[1] + dy, 0.0])] }).unwrap();
+                let touched = touched_segments(&ed, &[id]);
+                let r = refair(&mut ed, 0, &touched, FRAME_BUDGET).unwrap();
+                let n = cache.refresh(ed.document(), &view, &display);
+                (r.len(), n)
+            })
+        });
+        ed.end_group();
+    }
+}
+
+fn frame(c: &mut Criterion) {
+    let mut app = EditorApp::new(None, Recent::default());
+    app.doc = faired(200);
+    app.display.samples = 64;
+    let ctx = egui::Context::default();
+    let input = || egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1600.0, 900.0))),
+        ..Default::default()
+    };
+    // Warm up: fit the view, fill the caches.
+    for _ in 0..3 {
+        let _ = ctx.run_ui(input(), |ui| app.ui(ui));
+    }
+    c.bench_function("frame, 200 quintics, comb 64 samples: egui pass + scene + tessellation", |b| {
+        b.iter(|| {
+            let out = ctx.run_ui(input(), |ui| app.ui(ui));
+            ctx.tessellate(out.shapes, out.pixels_per_point).len()
+        })
+    });
+    // Its parts: the scene alone, and egui's tessellation of the painted scene alone.
+    let view = app.view.unwrap();
+    let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1200.0, 860.0));
+    c.bench_function("scene build, 200 quintics, comb 64 samples (cached samples)", |b| {
+        b.iter(|| {
+            editor::scene::build(
+                app.doc.document(),
+                &view,
+                &app.display,
+                &app.marks,
+                &mut app.cache,
+                [0.0, 0.0],
+                [rect.width(), rect.height()],
+            )
+            .prims
+            .len()
+        })
+    });
+    let scene = app.scene.clone().unwrap();
+    let mut buffer = std::sync::Arc::new(egui::Mesh::default());
+    c.bench_function("paint + tessellate the scene, 200 quintics, comb 64 samples", |b| {
+        b.iter(|| {
+            let out = ctx.run_ui(input(), |ui| {
+                let painter = ui.painter().clone();
+                editor::canvas::paint(&painter, &scene, &mut buffer);
+            });
+            ctx.tessellate(out.shapes, out.pixels_per_point).len()
+        })
+    });
+    // A frame during a drag: one point moved, its segment re-faired and resampled, everything drawn.
+    let id = PointId { curve: 0, segment: 100, index: 2 };
+    let base = app.doc.point(id).unwrap();
+    let mut k = 0u64;
+    app.push(Action::BeginDrag);
+    c.bench_function("frame during a drag, 200 quintics, comb 64 samples", |b| {
+        b.iter(|| {
+            k += 1;
+            let dy = 0.02 * ((k % 8) as f64 - 3.5);
+            app.push(Action::DragPoints(vec![(id, [base[0], base[1] + dy, 0.0])]));
+            let out = ctx.run_ui(input(), |ui| app.ui(ui));
+            ctx.tessellate(out.shapes, out.pixels_per_point).len()
+        })
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(4));
+    targets = drag_event, frame
+}
+criterion_main!(benches);

@@ -127,6 +127,8 @@ pub struct EditorApp {
     pub drag: Option<DragState>,
     /// The scene drawn in the last frame (exports write it).
     pub scene: Option<Scene>,
+    /// The canvas mesh, kept so its memory is reused from frame to frame.
+    pub mesh: std::sync::Arc<egui::Mesh>,
     /// The canvas' top-left corner in the last frame.
     pub canvas_min: Option<egui::Pos2>,
     /// Set once the user agreed to close.
@@ -164,6 +166,7 @@ impl EditorApp {
             drag: None,
             scene: None,
             canvas_min: None,
+            mesh: Default::default(),
             quit_confirmed: false,
             actions: Vec::new(),
         };

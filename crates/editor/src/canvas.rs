@@ -118,7 +118,8 @@ fn snap(app: &EditorApp, view: &View, mut p: [f64; 3]) -> [f64; 3] {
 pub fn canvas(app: &mut EditorApp, ui: &mut egui::Ui) {
     let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
     let rect = response.rect;
-    let axes = app.axes.unwrap_or_else(|| scene::best_axes(app.doc.document()));
+    // The automatic projection is chosen when the view is fitted, not every frame.
+    let axes = app.axes.or(app.view.map(|v| v.axes)).unwrap_or_else(|| scene::best_axes(app.doc.document()));
     let mut view = match app.view {
         Some(v) if v.axes == axes => v,
         _ => fit_view(app, axes, rect),
@@ -231,7 +232,6 @@ pub fn canvas(app: &mut EditorApp, ui: &mut egui::Ui) {
     let doc = app.doc.document();
     let s = scene::build(
         doc,
-        app.doc.revision(),
         &view,
         &app.display,
         &app.marks,
@@ -239,7 +239,7 @@ pub fn canvas(app: &mut EditorApp, ui: &mut egui::Ui) {
         [rect.min.x, rect.min.y],
         [rect.width(), rect.height()],
     );
-    paint(&painter.with_clip_rect(rect), &s);
+    paint(&painter.with_clip_rect(rect), &s, &mut app.mesh);
     app.scene = Some(s);
     if let Some(p) = hover_pos {
         joint_tooltip(app, ui, &view, p);
@@ -329,7 +329,7 @@ fn joint_tooltip(app: &mut EditorApp, ui: &egui::Ui, view: &View, p: Pos2) {
         return;
     }
     let doc = app.doc.document();
-    let joints = app.cache.joints(doc, app.doc.revision());
+    let joints = app.cache.joints(doc);
     for (ci, js) in joints.iter().enumerate() {
         for j in js {
             let Some(q) = doc.curves[ci].segments[j.index].points.last() else { continue };
@@ -348,35 +348,95 @@ fn colour(c: Rgba) -> egui::Color32 {
     egui::Color32::from_rgba_unmultiplied(c[0], c[1], c[2], c[3])
 }
 
-/// Paint a scene with egui.
-pub fn paint(painter: &egui::Painter, s: &Scene) {
+/// Paint a scene with egui. The strokes and discs go into one mesh built here (feathered edges one pixel
+/// wide, like egui's own anti-aliasing), reusing `buffer`'s memory from frame to frame: tessellating
+/// ~13 000 comb teeth as separate egui shapes costs ~12 ms a frame.
+pub fn paint(painter: &egui::Painter, s: &Scene, buffer: &mut std::sync::Arc<egui::Mesh>) {
     painter.rect_filled(
         egui::Rect::from_min_size(pos(s.min), egui::vec2(s.size[0], s.size[1])),
         0.0,
         colour(s.background),
     );
-    let mut shapes = Vec::with_capacity(s.prims.len());
+    let feather = 1.0 / painter.ctx().pixels_per_point();
+    let mesh = std::sync::Arc::make_mut(buffer);
+    mesh.clear();
     for prim in &s.prims {
         match prim {
-            Prim::Polyline { points, width, colour: c } => shapes.push(egui::Shape::line(
-                points.iter().map(|p| pos(*p)).collect(),
-                egui::Stroke::new(*width, colour(*c)),
-            )),
+            Prim::Polyline { points, width, colour: c } => stroke(mesh, points, *width, colour(*c), feather),
             Prim::Lines { lines, width, colour: c } => {
-                let stroke = egui::Stroke::new(*width, colour(*c));
-                shapes.extend(lines.iter().map(|[a, b]| egui::Shape::line_segment([pos(*a), pos(*b)], stroke)));
+                for l in lines {
+                    stroke(mesh, l, *width, colour(*c), feather);
+                }
             }
-            Prim::Disc { centre, radius, colour: c } => {
-                shapes.push(egui::Shape::circle_filled(pos(*centre), *radius, colour(*c)))
+            Prim::Disc { centre, radius, colour: c } => disc(mesh, pos(*centre), *radius, colour(*c), feather),
+            Prim::Square { centre, half, colour: c } => {
+                let r = egui::Rect::from_center_size(pos(*centre), egui::vec2(2.0 * half, 2.0 * half));
+                mesh.add_colored_rect(r, colour(*c));
             }
-            Prim::Square { centre, half, colour: c } => shapes.push(egui::Shape::rect_filled(
-                egui::Rect::from_center_size(pos(*centre), egui::vec2(2.0 * half, 2.0 * half)),
-                0.0,
-                colour(*c),
-            )),
         }
     }
-    painter.extend(shapes);
+    painter.add(egui::Shape::Mesh(buffer.clone()));
+}
+
+/// A polyline as a strip across it: transparent, opaque, transparent for hairlines (width ≤ 1.5 pixels),
+/// transparent, opaque, opaque, transparent for wider strokes.
+fn stroke(mesh: &mut egui::Mesh, points: &[[f32; 2]], width: f32, c: egui::Color32, feather: f32) {
+    if points.len() < 2 {
+        return;
+    }
+    let clear = egui::Color32::TRANSPARENT;
+    let h = 0.5 * width;
+    let profile: &[(f32, egui::Color32)] = if width <= 1.5 {
+        &[(h + feather, clear), (0.0, c), (-h - feather, clear)]
+    } else {
+        &[(h + 0.5 * feather, clear), (h - 0.5 * feather, c), (0.5 * feather - h, c), (-h - 0.5 * feather, clear)]
+    };
+    let k = profile.len() as u32;
+    let base = mesh.vertices.len() as u32;
+    let mut normal = egui::vec2(0.0, 1.0);
+    for i in 0..points.len() {
+        let (a, b) = (pos(points[i.saturating_sub(1)]), pos(points[(i + 1).min(points.len() - 1)]));
+        let t = b - a;
+        if t.length_sq() > 0.0 {
+            let t = t.normalized();
+            normal = egui::vec2(-t.y, t.x);
+        }
+        let p = pos(points[i]);
+        for (off, col) in profile {
+            mesh.vertices.push(egui::epaint::Vertex {
+                pos: p + normal * *off,
+                uv: egui::epaint::WHITE_UV,
+                color: *col,
+            });
+        }
+    }
+    for i in 0..points.len() as u32 - 1 {
+        let (a, b) = (base + k * i, base + k * (i + 1));
+        for j in 0..k - 1 {
+            mesh.add_triangle(a + j, a + j + 1, b + j);
+            mesh.add_triangle(a + j + 1, b + j + 1, b + j);
+        }
+    }
+}
+
+/// A filled disc: a fan of twelve triangles and a feathered rim.
+fn disc(mesh: &mut egui::Mesh, centre: Pos2, r: f32, c: egui::Color32, feather: f32) {
+    const N: u32 = 12;
+    let base = mesh.vertices.len() as u32;
+    let v = |p: Pos2, color| egui::epaint::Vertex { pos: p, uv: egui::epaint::WHITE_UV, color };
+    mesh.vertices.push(v(centre, c));
+    for k in 0..N {
+        let a = std::f32::consts::TAU * k as f32 / N as f32;
+        let d = egui::vec2(a.cos(), a.sin());
+        mesh.vertices.push(v(centre + d * r, c));
+        mesh.vertices.push(v(centre + d * (r + feather), egui::Color32::TRANSPARENT));
+    }
+    for k in 0..N {
+        let (i, j) = (base + 1 + 2 * k, base + 1 + 2 * ((k + 1) % N));
+        mesh.add_triangle(base, i, j);
+        mesh.add_triangle(i, i + 1, j);
+        mesh.add_triangle(i + 1, j + 1, j);
+    }
 }
 
 use crate::scene::Scene;

@@ -168,6 +168,9 @@ impl EditorDocument {
     /// changes and the message says why.
     pub fn apply(&mut self, cmd: &Command) -> Result<(), String> {
         let ci = cmd.curve().ok_or("the command changes nothing")?;
+        if let Some(segments) = self.local_segments(cmd) {
+            return self.apply_local(cmd, ci, segments);
+        }
         let old = self.doc.curves.get(ci).ok_or_else(|| format!("no curve {ci}"))?;
         let mut next = old.clone();
         edit_curve(&mut next, ci, cmd)?;
@@ -187,6 +190,61 @@ impl EditorDocument {
             self.group_started = self.group_depth > 0;
         }
         self.doc.curves[ci] = next;
+        self.redo.clear();
+        self.changed();
+        Ok(())
+    }
+
+    /// The segments a point or weight edit changes (`None` for edits that change more).
+    fn local_segments(&self, cmd: &Command) -> Option<Vec<usize>> {
+        let mut s: Vec<usize> = match cmd {
+            Command::MovePoint { id, .. } => self.coincident(*id).iter().map(|p| p.segment).collect(),
+            Command::MovePoints { moves } => {
+                moves.iter().flat_map(|(id, _)| self.coincident(*id)).map(|p| p.segment).collect()
+            }
+            Command::SetWeight { id, .. } => vec![id.segment],
+            Command::SetWeights { segment, .. } => vec![*segment],
+            _ => return None,
+        };
+        s.sort_unstable();
+        s.dedup();
+        Some(s)
+    }
+
+    /// A point or weight edit, validated on the segments it changes only: the curve's structure, its
+    /// junctions (coincident points move together) and its criterion's settings stay valid by construction,
+    /// so a drag costs what its segments cost, not what the whole curve costs.
+    fn apply_local(&mut self, cmd: &Command, ci: usize, segments: Vec<usize>) -> Result<(), String> {
+        let c = self.doc.curves.get(ci).ok_or_else(|| format!("no curve {ci}"))?;
+        let saved: Vec<(usize, ratbez_core::document::SegmentDoc)> = segments
+            .iter()
+            .map(|&s| c.segments.get(s).cloned().map(|d| (s, d)).ok_or_else(|| format!("no segment {s}")))
+            .collect::<Result<_, String>>()?;
+        let path = curve_path(ci, c);
+        let push = !(self.group_depth > 0 && self.group_started);
+        let before = push.then(|| self.doc.clone());
+        let curve = &mut self.doc.curves[ci];
+        let result = edit_curve(curve, ci, cmd).and_then(|()| {
+            segments.iter().try_for_each(|&s| {
+                curve.segments[s].to_segment(s, &format!("{path}.segments[{s}]")).map(|_| ()).map_err(|e| e.to_string())
+            })
+        });
+        if let Err(e) = result {
+            for (s, d) in saved {
+                curve.segments[s] = d;
+            }
+            return Err(e);
+        }
+        if saved.iter().all(|(s, d)| curve.segments[*s] == *d) {
+            return Ok(());
+        }
+        if let Some(b) = before {
+            self.undo.push(b);
+            if self.undo.len() > HISTORY {
+                self.undo.remove(0);
+            }
+            self.group_started = self.group_depth > 0;
+        }
         self.redo.clear();
         self.changed();
         Ok(())

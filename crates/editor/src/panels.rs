@@ -296,51 +296,71 @@ fn weights_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     if editable {
         ui.label("fairing is off: edit the weights here or drag the green handles");
     }
-    egui::Grid::new("weights").striped(true).show(ui, |ui| {
-        for (si, s) in c.segments.iter().enumerate() {
-            ui.label(format!("segment {si}"));
-            if editable {
-                ui.horizontal(|ui| {
-                    for (k, w) in s.weights.iter().enumerate() {
-                        let mut v = *w;
-                        let r = ui.add(egui::DragValue::new(&mut v).speed(0.01).range(1e-6..=1e6).max_decimals(6));
-                        if r.changed() && v != *w {
-                            let id = PointId { curve, segment: si, index: k };
-                            app.push(Action::Edit(Command::SetWeight { id, value: v }));
-                        }
+    // Only the visible rows are laid out: a 200-segment curve costs what a screenful costs.
+    let row = ui.spacing().interact_size.y + ui.spacing().item_spacing.y;
+    egui::ScrollArea::vertical().id_salt("weights-rows").max_height(220.0).show_rows(
+        ui,
+        row,
+        c.segments.len(),
+        |ui, rows| {
+            egui::Grid::new("weights").striped(true).show(ui, |ui| {
+                for si in rows {
+                    let s = &c.segments[si];
+                    ui.label(format!("segment {si}"));
+                    if editable {
+                        ui.horizontal(|ui| {
+                            for (k, w) in s.weights.iter().enumerate() {
+                                let mut v = *w;
+                                let r =
+                                    ui.add(egui::DragValue::new(&mut v).speed(0.01).range(1e-6..=1e6).max_decimals(6));
+                                if r.changed() && v != *w {
+                                    let id = PointId { curve, segment: si, index: k };
+                                    app.push(Action::Edit(Command::SetWeight { id, value: v }));
+                                }
+                            }
+                        });
+                    } else {
+                        let text: Vec<String> = s.weights.iter().map(|w| format!("{w:.5}")).collect();
+                        ui.add(egui::Label::new(text.join("  ")).wrap_mode(egui::TextWrapMode::Extend));
                     }
-                });
-            } else {
-                let text: Vec<String> = s.weights.iter().map(|w| format!("{w:.5}")).collect();
-                ui.add(egui::Label::new(text.join("  ")).wrap_mode(egui::TextWrapMode::Extend));
-            }
-            ui.end_row();
-        }
-    });
+                    ui.end_row();
+                }
+            });
+        },
+    );
 }
 
 fn readout_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Read-outs");
     let curve = app.active_curve;
-    let rev = app.doc.revision();
-    match app.readout.get(app.doc.document(), rev, curve).clone() {
+    match app.readout.get(app.doc.document(), curve) {
         Ok(Some(r)) => {
-            egui::Grid::new("values").striped(true).show(ui, |ui| {
+            egui::Grid::new("values-head").num_columns(3).min_col_width(90.0).show(ui, |ui| {
                 ui.label("segment");
                 ui.label("unit weights");
                 ui.label("now");
                 ui.end_row();
-                for (si, (b, a)) in r.unit.iter().zip(&r.current).enumerate() {
-                    ui.label(si.to_string());
-                    ui.label(format!("{b:.6}"));
-                    ui.label(format!("{a:.6}"));
-                    ui.end_row();
-                }
                 ui.label("total");
                 ui.label(format!("{:.6}", r.unit.iter().sum::<f64>()));
                 ui.label(format!("{:.6}", r.current.iter().sum::<f64>()));
                 ui.end_row();
             });
+            let row = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
+            egui::ScrollArea::vertical().id_salt("value-rows").max_height(220.0).show_rows(
+                ui,
+                row,
+                r.unit.len(),
+                |ui, rows| {
+                    egui::Grid::new("values").num_columns(3).min_col_width(90.0).striped(true).show(ui, |ui| {
+                        for si in rows {
+                            ui.label(si.to_string());
+                            ui.label(format!("{:.6}", r.unit[si]));
+                            ui.label(format!("{:.6}", r.current[si]));
+                            ui.end_row();
+                        }
+                    });
+                },
+            );
         }
         Ok(None) => {
             ui.label("no criterion on this curve");

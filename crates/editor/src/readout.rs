@@ -1,8 +1,10 @@
 //! The criterion read-outs of the side panel: each segment's value with unit weights (the "before" of the
-//! thesis figures) and with its current weights, both by the library's `energy_curve`.
+//! thesis figures) and with its current weights, both by the library's `energy_curve`. Values are kept per
+//! segment and recomputed only for segments (or criteria) that changed, so a drag on a long curve
+//! recomputes one or two segments, not all of them.
 
 use ratbez_core::curve::{CompositeCurve, RationalBezier};
-use ratbez_core::document::{curve_path, Document};
+use ratbez_core::document::{curve_path, Document, FairingSpec, SegmentDoc};
 use ratbez_opt::energy_curve;
 
 /// Per-segment criterion values of one curve.
@@ -12,42 +14,51 @@ pub struct CurveReadout {
     pub current: Vec<f64>,
 }
 
-/// The read-out of curve `i` (`None` when it has no criterion).
-pub fn curve_readout(doc: &Document, i: usize) -> Result<Option<CurveReadout>, String> {
-    let Some(c) = doc.curves.get(i) else { return Ok(None) };
-    let Some(spec) = c.fairing.as_ref() else { return Ok(None) };
-    let what = curve_path(i, c);
-    let composite = c.to_composite(&what).map_err(|e| e.to_string())?;
-    let unit = CompositeCurve::named(
-        composite
-            .segments()
-            .iter()
-            .map(|s| RationalBezier::with_interval(s.points().to_vec(), vec![1.0; s.points().len()], s.interval()))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| e.to_string())?,
-        composite.is_closed(),
-        &what,
-    )
-    .map_err(|e| e.to_string())?;
-    Ok(Some(CurveReadout {
-        unit: energy_curve(&unit, spec, &what).map_err(|e| e.to_string())?,
-        current: energy_curve(&composite, spec, &what).map_err(|e| e.to_string())?,
-    }))
-}
+type Memo = (SegmentDoc, FairingSpec, Result<[f64; 2], String>);
 
-/// [`curve_readout`] computed once per document revision and curve.
+/// The read-outs, memoised per segment.
 #[derive(Debug, Clone, Default)]
 pub struct ReadoutCache {
-    key: Option<(u64, usize)>,
-    value: Option<Result<Option<CurveReadout>, String>>,
+    memo: Vec<Vec<Option<Memo>>>,
+}
+
+/// One segment's values: with unit weights, and as it is.
+fn segment_values(seg: &SegmentDoc, si: usize, spec: &FairingSpec, path: &str) -> Result<[f64; 2], String> {
+    let what = format!("{path}.segments[{si}]");
+    let rb = seg.to_segment(si, &what).map_err(|e| e.to_string())?;
+    let unit = RationalBezier::with_interval(rb.points().to_vec(), vec![1.0; rb.points().len()], rb.interval())
+        .map_err(|e| e.to_string())?;
+    let value = |s: RationalBezier| -> Result<f64, String> {
+        let c = CompositeCurve::named(vec![s], false, &what).map_err(|e| e.to_string())?;
+        Ok(energy_curve(&c, spec, &what).map_err(|e| e.to_string())?[0])
+    };
+    Ok([value(unit)?, value(rb)?])
 }
 
 impl ReadoutCache {
-    pub fn get(&mut self, doc: &Document, revision: u64, curve: usize) -> &Result<Option<CurveReadout>, String> {
-        if self.key != Some((revision, curve)) || self.value.is_none() {
-            self.key = Some((revision, curve));
-            self.value = Some(curve_readout(doc, curve));
+    /// The read-out of curve `i` (`None` when it has no criterion).
+    pub fn get(&mut self, doc: &Document, i: usize) -> Result<Option<CurveReadout>, String> {
+        let Some(c) = doc.curves.get(i) else { return Ok(None) };
+        let Some(spec) = c.fairing.as_ref() else { return Ok(None) };
+        let path = curve_path(i, c);
+        self.memo.resize_with(doc.curves.len(), Vec::new);
+        let memo = &mut self.memo[i];
+        memo.resize_with(c.segments.len(), || None);
+        let mut out = CurveReadout { unit: Vec::new(), current: Vec::new() };
+        for (si, seg) in c.segments.iter().enumerate() {
+            let fresh = memo[si].as_ref().is_some_and(|(s, f, _)| s == seg && f == spec);
+            if !fresh {
+                memo[si] = Some((seg.clone(), spec.clone(), segment_values(seg, si, spec, &path)));
+            }
+            let [u, v] = memo[si].as_ref().expect("just set").2.clone()?;
+            out.unit.push(u);
+            out.current.push(v);
         }
-        self.value.as_ref().expect("just set")
+        Ok(Some(out))
     }
+}
+
+/// The read-out of curve `i`, computed afresh.
+pub fn curve_readout(doc: &Document, i: usize) -> Result<Option<CurveReadout>, String> {
+    ReadoutCache::default().get(doc, i)
 }

@@ -5,7 +5,7 @@
 
 use std::collections::{BTreeSet, HashMap};
 
-use ratbez_core::curve::{CompositeCurve, Joint, JointTolerances, ParamCurve, RationalBezier};
+use ratbez_core::curve::{Joint, JointTolerances, ParamCurve, RationalBezier};
 use ratbez_core::document::{At, CriterionName, Document, SegmentDoc};
 use ratbez_core::DVec3;
 
@@ -208,7 +208,7 @@ struct Entry {
 #[derive(Debug, Default, Clone)]
 pub struct SampleCache {
     entries: HashMap<(usize, usize), Entry>,
-    joints: Option<(u64, Vec<Vec<Joint>>)>,
+    joints: Vec<Vec<(SegmentDoc, SegmentDoc, Joint)>>,
     /// Segments sampled by the last [`SampleCache::segment`] calls (for benchmarks and tests).
     pub resampled: usize,
 }
@@ -250,20 +250,54 @@ impl SampleCache {
         self.entries.get(&(ci, si))
     }
 
+    /// Resample every segment whose document entry changed (what [`build`] does before drawing); returns
+    /// how many were resampled.
+    pub fn refresh(&mut self, doc: &Document, view: &View, display: &Display) -> usize {
+        self.retain(doc);
+        let plane = view_plane(view);
+        let before = self.resampled;
+        for (ci, c) in doc.curves.iter().enumerate() {
+            for si in 0..c.segments.len() {
+                self.segment(doc, ci, si, display.offset, display.samples, plane);
+            }
+        }
+        self.resampled - before
+    }
+
     /// Forget segments that no longer exist.
     fn retain(&mut self, doc: &Document) {
         self.entries.retain(|(c, s), _| doc.curves.get(*c).is_some_and(|c| *s < c.segments.len()));
     }
 
-    /// The joint report of every curve, recomputed when the document revision changes.
-    pub fn joints(&mut self, doc: &Document, revision: u64) -> &[Vec<Joint>] {
-        if self.joints.as_ref().is_none_or(|(r, _)| *r != revision) {
-            let all = (0..doc.curves.len())
-                .map(|i| doc.composite(i).map(|c| c.joints(&JointTolerances::default())).unwrap_or_default())
-                .collect();
-            self.joints = Some((revision, all));
+    /// The joint report of every curve; a junction is recomputed only when one of its two segments changed.
+    pub fn joints(&mut self, doc: &Document) -> Vec<Vec<Joint>> {
+        let tol = JointTolerances::default();
+        self.joints.resize_with(doc.curves.len(), Vec::new);
+        let mut out = Vec::with_capacity(doc.curves.len());
+        for (ci, c) in doc.curves.iter().enumerate() {
+            let n = c.segments.len();
+            let count = if c.closed { n } else { n.saturating_sub(1) };
+            let memo = &mut self.joints[ci];
+            memo.truncate(count);
+            let mut js = Vec::with_capacity(count);
+            for i in 0..count {
+                let (a, b) = (&c.segments[i], &c.segments[(i + 1) % n]);
+                if memo.get(i).is_none_or(|m| m.0 != *a || m.1 != *b) {
+                    let (Ok(sa), Ok(sb)) = (a.to_segment(i, ""), b.to_segment((i + 1) % n, "")) else { continue };
+                    let j = Joint::between(i, &sa, &sb, &tol);
+                    if i < memo.len() {
+                        memo[i] = (a.clone(), b.clone(), j);
+                    } else {
+                        memo.push((a.clone(), b.clone(), j));
+                    }
+                }
+                if let Some(m) = memo.get(i) {
+                    js.push(m.2);
+                }
+            }
+            out.push(js);
         }
-        &self.joints.as_ref().expect("just set").1
+        out
     }
 }
 
@@ -284,7 +318,6 @@ pub fn param_markers(seg: &RationalBezier, at: At) -> Option<[DVec3; 2]> {
 #[allow(clippy::too_many_arguments)]
 pub fn build(
     doc: &Document,
-    revision: u64,
     view: &View,
     display: &Display,
     marks: &Marks,
@@ -314,11 +347,7 @@ pub fn build(
                 prims.push(Prim::Polyline { points: pts.collect(), width: 1.0, colour: POLYGON });
             }
             if display.ghost {
-                prims.push(Prim::Polyline {
-                    points: e.ghost.iter().map(|p| to(*p)).collect(),
-                    width: 1.0,
-                    colour: GHOST,
-                });
+                prims.push(Prim::Polyline { points: decimated(&e.ghost, to), width: 1.0, colour: GHOST });
             }
             if display.offset.is_some() {
                 let teeth: Vec<(DVec3, DVec3)> = e.samples.teeth(scale).collect();
@@ -335,11 +364,7 @@ pub fn build(
                     colour: ec,
                 });
             }
-            prims.push(Prim::Polyline {
-                points: e.samples.points.iter().map(|p| to(*p)).collect(),
-                width: 2.0,
-                colour,
-            });
+            prims.push(Prim::Polyline { points: decimated(&e.samples.points, to), width: 2.0, colour });
             if display.ticks {
                 let lines = e
                     .ticks
@@ -364,11 +389,11 @@ pub fn build(
         }
     }
     if display.joints {
-        let joints = cache.joints(doc, revision).to_vec();
-        for (ci, js) in joints.iter().enumerate() {
-            let Ok(c) = doc.composite(ci) else { continue };
+        for (ci, js) in cache.joints(doc).iter().enumerate() {
             for j in js {
-                prims.push(Prim::Square { centre: to(joint_point(&c, j)), half: 4.0, colour: joint_colour(j) });
+                let Some(p) = doc.curves[ci].segments[j.index].points.last() else { continue };
+                let Ok(p) = ratbez_core::document::point3(p, "") else { continue };
+                prims.push(Prim::Square { centre: to(p), half: 4.0, colour: joint_colour(j) });
             }
         }
     }
@@ -400,8 +425,21 @@ pub fn build(
     Scene { min, size, background: BACKGROUND, prims }
 }
 
-fn joint_point(c: &CompositeCurve, j: &Joint) -> DVec3 {
-    c.segments()[j.index].points().last().copied().unwrap_or_default()
+/// Screen points of a polyline, dropping points within half a pixel of the last kept one (the last point is
+/// always kept): a zoomed-out curve costs what its screen size costs.
+fn decimated(points: &[DVec3], to: impl Fn(DVec3) -> [f32; 2]) -> Vec<[f32; 2]> {
+    let mut out: Vec<[f32; 2]> = Vec::with_capacity(points.len());
+    for (k, p) in points.iter().enumerate() {
+        let q = to(*p);
+        let keep = match out.last() {
+            None => true,
+            Some(l) => k + 1 == points.len() || (q[0] - l[0]).powi(2) + (q[1] - l[1]).powi(2) >= 0.25,
+        };
+        if keep {
+            out.push(q);
+        }
+    }
+    out
 }
 
 fn grid(view: &View, min: [f32; 2], size: [f32; 2]) -> Vec<Prim> {

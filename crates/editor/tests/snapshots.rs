@@ -55,3 +55,13 @@ fn one_image_per_offset_mode() {
     }
     results.unwrap();
 }
+
+/// Writes the README's picture of the editor (`cargo test -p editor --test snapshots -- --ignored`).
+#[test]
+#[ignore = "writes assets/editor-fig14.png for the README"]
+fn readme_screenshot() {
+    let mut h = editor_on_fig14(Some(OffsetKind::Curvature));
+    let image = h.render().expect("the software renderer draws");
+    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/editor-fig14.png");
+    image.save(out).expect("writes the picture");
+}

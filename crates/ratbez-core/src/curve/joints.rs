@@ -71,6 +71,13 @@ fn curvature_vector(d1: DVec3, d2: DVec3) -> DVec3 {
     d1.cross(d2).cross(d1) / (s2 * s2)
 }
 
+impl Joint {
+    /// The report at the junction of `a`'s end and `b`'s start, numbered `index`.
+    pub fn between(index: usize, a: &RationalBezier, b: &RationalBezier, tol: &JointTolerances) -> Joint {
+        joint(index, a, b, tol)
+    }
+}
+
 pub(crate) fn joint(index: usize, a: &RationalBezier, b: &RationalBezier, tol: &JointTolerances) -> Joint {
     let da = a.eval_d3_u(1.0);
     let db = b.eval_d3_u(0.0);
