@@ -174,7 +174,17 @@ impl EditorApp {
             app.recent.add(&p);
             app.path = Some(p);
         }
+        app.auto_scale();
         app
+    }
+
+    /// Size the offset curve to the document (about a sixth of its extent for the longest teeth).
+    pub fn auto_scale(&mut self) {
+        if let Some(k) = self.display.offset {
+            if let Some(s) = crate::scene::auto_scale(self.doc.document(), k, 0.15) {
+                self.display.scale = s;
+            }
+        }
     }
 
     pub fn push(&mut self, a: Action) {
@@ -350,6 +360,7 @@ impl EditorApp {
         self.active_curve = 0;
         self.last_refair = LastRefair::default();
         self.drag = None;
+        self.auto_scale();
     }
 
     /// Save atomically; true on success.

@@ -217,9 +217,16 @@ fn fairing_section(app: &mut EditorApp, ui: &mut egui::Ui) {
         return;
     }
     let mut active = app.active_curve.min(doc.curves.len() - 1);
-    egui::ComboBox::from_label("curve").selected_text(doc.curves[active].name.clone()).show_ui(ui, |ui| {
+    let short = |n: &str| {
+        if n.chars().count() > 30 {
+            format!("{}…", n.chars().take(29).collect::<String>())
+        } else {
+            n.to_string()
+        }
+    };
+    egui::ComboBox::from_label("curve").width(220.0).selected_text(short(&doc.curves[active].name)).show_ui(ui, |ui| {
         for (i, c) in doc.curves.iter().enumerate() {
-            ui.selectable_value(&mut active, i, &c.name);
+            ui.selectable_value(&mut active, i, short(&c.name));
         }
     });
     app.active_curve = active;
@@ -384,6 +391,7 @@ fn readout_section(app: &mut EditorApp, ui: &mut egui::Ui) {
 
 fn display_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Display");
+    let mut rescale = false;
     let d = &mut app.display;
     let mut on = d.offset.is_some();
     ui.checkbox(&mut on, "offset curve X + f·N");
@@ -394,10 +402,20 @@ fn display_section(app: &mut EditorApp, ui: &mut egui::Ui) {
                 ui.selectable_value(&mut kind, k, k.label());
             }
         });
-        ui.add(egui::Slider::new(&mut d.scale, 1e-4..=10.0).logarithmic(true).text("scale"));
+        ui.horizontal(|ui| {
+            ui.add(egui::Slider::new(&mut d.scale, 1e-6..=100.0).logarithmic(true).text("scale"));
+            if ui.button("auto").clicked() {
+                rescale = true;
+            }
+        });
         ui.add(egui::Slider::new(&mut d.samples, 4..=256).logarithmic(true).text("teeth per segment"));
     }
+    let changed = d.offset != on.then_some(kind);
     d.offset = on.then_some(kind);
+    if rescale || (changed && on) {
+        app.auto_scale();
+    }
+    let d = &mut app.display;
     ui.checkbox(&mut d.ghost, "before (unit weights)");
     ui.checkbox(&mut d.polygon, "control polygon");
     ui.checkbox(&mut d.ticks, "parameter ticks");

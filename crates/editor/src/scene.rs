@@ -189,6 +189,27 @@ pub fn offset_mode(kind: OffsetKind, doc: &Document, curve: usize) -> OffsetMode
     }
 }
 
+/// An offset scale that makes the longest teeth of `kind` about `share` of the document's size (the 95th
+/// percentile of the density over every segment, so one spike does not flatten the rest).
+pub fn auto_scale(doc: &Document, kind: OffsetKind, share: f64) -> Option<f64> {
+    let mut f = Vec::new();
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for (ci, c) in doc.curves.iter().enumerate() {
+        let mode = offset_mode(kind, doc, ci);
+        for (si, s) in c.segments.iter().enumerate() {
+            let Ok(rb) = s.to_segment(si, "") else { continue };
+            let b = rb.control_box();
+            lo = lo.min(b.min);
+            hi = hi.max(b.max);
+            f.extend((0..=32).map(|k| crate::overlay::density(&rb, k as f64 / 32.0, mode)).filter(|v| v.is_finite()));
+        }
+    }
+    f.sort_by(|a, b| a.total_cmp(b));
+    let top = *f.get((f.len() as f64 * 0.95) as usize).or(f.last())?;
+    let size = (hi - lo).max_element();
+    (top > 0.0 && size.is_finite() && size > 0.0).then(|| share * size / top)
+}
+
 /// The normal of the view plane.
 pub fn view_plane(view: &View) -> DVec3 {
     let (a, b) = view.axes;
@@ -393,7 +414,7 @@ pub fn build(
             for j in js {
                 let Some(p) = doc.curves[ci].segments[j.index].points.last() else { continue };
                 let Ok(p) = ratbez_core::document::point3(p, "") else { continue };
-                prims.push(Prim::Square { centre: to(p), half: 4.0, colour: joint_colour(j) });
+                prims.push(Prim::Square { centre: to(p), half: 6.0, colour: joint_colour(j) });
             }
         }
     }

@@ -328,3 +328,38 @@ fn export_writes_the_drawn_scene_as_svg_and_png() {
     assert_eq!(h.state().status.level, Level::Error);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn two_parameter_markers_drag_along_the_curve_and_refair_with_the_new_parameters() {
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    h.get_by_label("at two parameters a, b (else at the ends)").click();
+    h.run_steps(2);
+    let spec = h.state().doc.document().curves[0].fairing.clone().unwrap();
+    assert_eq!(spec.at(), ratbez_core::document::At::Params(0.25, 0.75));
+    // Drag the a marker of curve 0 towards the middle of the curve.
+    let doc = h.state().doc.document().clone();
+    let seg = segment(&doc, 0, 0);
+    let view = h.state().view.unwrap();
+    let on = |t: f64| {
+        let s = view.to_screen(ratbez_core::curve::ParamCurve::eval(&seg, t).to_array());
+        egui::pos2(s[0] as f32, s[1] as f32)
+    };
+    let (from, to) = (on(0.25), on(0.4));
+    drag(&mut h, from, to - from, 5);
+    let doc = h.state().doc.document().clone();
+    let spec = doc.curves[0].fairing.clone().unwrap();
+    let ratbez_core::document::At::Params(a, b) = spec.at() else { panic!("{spec:?}") };
+    assert!((a - 0.4).abs() < 0.02 && b == 0.75, "a = {a}, b = {b}");
+    // The weights are the library's for the new a, b (fairing the polygon with the weights it had).
+    let before = segment(&h.state().doc.document().clone(), 0, 0);
+    let expect = fair(
+        &RationalBezier::with_interval(before.points().to_vec(), before.weights().to_vec(), before.interval()).unwrap(),
+        &spec,
+    );
+    let w = &doc.curves[0].segments[0].weights;
+    // Normal form ω(a) = ω(b) = 1: the library's weights from its own result are a fixed point.
+    assert_close(w, &expect, 1e-6);
+    let rb = segment(&doc, 0, 0);
+    assert!((rb.weight_at(a) - 1.0).abs() < 1e-9 && (rb.weight_at(b) - 1.0).abs() < 1e-9);
+}
