@@ -9,6 +9,9 @@ use ratbez_core::document::{read_document, save_atomic, Document, FairingSpec};
 
 use crate::canvas::DragState;
 use crate::fairing::{refair, refair_all, touched_segments, Refaired, FRAME_BUDGET, FULL_BUDGET};
+
+/// Newton iterations per frame for a surface while a point is dragged.
+pub const SURFACE_FRAME_BUDGET: u64 = 12;
 use crate::files::Recent;
 use crate::model::{Command, EditorDocument, PointId};
 use crate::readout::ReadoutCache;
@@ -60,6 +63,15 @@ pub enum Pending {
     Quit,
 }
 
+/// Which view the central area shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// The 2-D curve canvas.
+    Curves,
+    /// The 3-D surface view.
+    Surfaces,
+}
+
 /// A dialog window.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Dialog {
@@ -102,6 +114,10 @@ pub enum Action {
     Resolve(Option<bool>),
     DeleteSelection,
     ShowDialog(Option<Dialog>),
+    /// Move a surface control point during a drag (the surface is re-faired when live fairing is on).
+    DragSurfacePoint(crate::surface_edit::SurfacePointId, [f64; 3]),
+    /// Set a surface's criterion and re-fair it (one undo step).
+    SetSurfaceCriterion { surface: usize, spec: Option<ratbez_core::document::SurfaceFairingSpec> },
 }
 
 /// The editor.
@@ -127,6 +143,12 @@ pub struct EditorApp {
     pub drag: Option<DragState>,
     /// The scene drawn in the last frame (exports write it).
     pub scene: Option<Scene>,
+    pub mode: Mode,
+    /// The 3-D view.
+    pub surface: crate::surface_view::SurfaceView,
+    pub surface_drag: Option<crate::viewport::SurfaceDrag>,
+    /// Per-patch criterion values (unit weights, now) and the grid's boundary report, by revision.
+    pub surface_readout: Option<(u64, usize, Result<crate::surface_panel::SurfaceReadout, String>)>,
     /// The canvas mesh, kept so its memory is reused from frame to frame.
     pub mesh: std::sync::Arc<egui::Mesh>,
     /// The canvas' top-left corner in the last frame.
@@ -167,6 +189,10 @@ impl EditorApp {
             scene: None,
             canvas_min: None,
             mesh: Default::default(),
+            mode: Mode::Curves,
+            surface: Default::default(),
+            surface_drag: None,
+            surface_readout: None,
             quit_confirmed: false,
             actions: Vec::new(),
         };
@@ -175,7 +201,17 @@ impl EditorApp {
             app.path = Some(p);
         }
         app.auto_scale();
+        app.mode = Self::mode_for(app.doc.document());
         app
+    }
+
+    /// The 3-D view for documents with surfaces and no curves.
+    fn mode_for(d: &Document) -> Mode {
+        if d.curves.is_empty() && !d.surfaces.is_empty() {
+            Mode::Surfaces
+        } else {
+            Mode::Curves
+        }
     }
 
     /// Size the offset curve to the document (about a sixth of its extent for the longest teeth).
@@ -203,7 +239,10 @@ impl EditorApp {
         crate::panels::top_bar(self, ui);
         crate::panels::status_bar(self, ui);
         crate::panels::side_panel(self, ui);
-        egui::CentralPanel::default().show(ui, |ui| crate::canvas::canvas(self, ui));
+        egui::CentralPanel::default().show(ui, |ui| match self.mode {
+            Mode::Curves => crate::canvas::canvas(self, ui),
+            Mode::Surfaces => crate::viewport::viewport(self, ui),
+        });
         crate::panels::dialogs(self, ui);
         if ui.ctx().input(|i| i.viewport().close_requested()) && !self.quit_confirmed {
             if self.doc.dirty {
@@ -231,6 +270,11 @@ impl EditorApp {
                 }
             }
             Action::EndDrag => {
+                if let Some(d) = self.surface_drag.take() {
+                    if self.surface.live {
+                        self.run_surface_refair(d.id.surface, FULL_BUDGET);
+                    }
+                }
                 if let Some(DragState::Points { ids, .. }) = self.drag.take() {
                     if let Some(c) = ids.first().map(|i| i.curve) {
                         let touched = touched_segments(&self.doc, &ids);
@@ -266,7 +310,10 @@ impl EditorApp {
                 }
                 self.clamp_selection();
             }
-            Action::Fit => self.view = None,
+            Action::Fit => {
+                self.view = None;
+                self.surface.camera = None;
+            }
             Action::Open(p) => self.guard(Pending::Open(p), ctx),
             Action::New => self.guard(Pending::New, ctx),
             Action::Quit => self.guard(Pending::Quit, ctx),
@@ -281,6 +328,13 @@ impl EditorApp {
                     self.dialog = None;
                 }
             }
+            Action::Export(p) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) => match self.export_obj(&p) {
+                Ok(()) => {
+                    self.status = Status::info(format!("exported {}", p.display()));
+                    self.dialog = None;
+                }
+                Err(e) => self.status = Status::error(format!("not exported: {e}")),
+            },
             Action::Export(p) => match self.scene.as_ref().map(|s| crate::export::export(s, &p)) {
                 Some(Ok(())) => {
                     self.status = Status::info(format!("exported {}", p.display()));
@@ -309,6 +363,21 @@ impl EditorApp {
                 }
             }
             Action::DeleteSelection => self.delete_selection(),
+            Action::DragSurfacePoint(id, to) => {
+                match self.doc.apply_surface(&crate::surface_edit::SurfaceCommand::MovePoint { id, to }) {
+                    Ok(()) if self.surface.live => self.run_surface_refair(id.surface, SURFACE_FRAME_BUDGET),
+                    Ok(()) => {}
+                    Err(e) => self.status = Status::error(format!("move refused: {e}")),
+                }
+            }
+            Action::SetSurfaceCriterion { surface, spec } => {
+                self.doc.begin_group();
+                match self.doc.apply_surface(&crate::surface_edit::SurfaceCommand::SetFairing { surface, spec }) {
+                    Ok(()) => self.run_surface_refair(surface, FULL_BUDGET),
+                    Err(e) => self.status = Status::error(format!("criterion refused: {e}")),
+                }
+                self.doc.end_group();
+            }
             Action::ShowDialog(d) => self.dialog = d,
         }
     }
@@ -360,6 +429,13 @@ impl EditorApp {
         self.active_curve = 0;
         self.last_refair = LastRefair::default();
         self.drag = None;
+        self.surface = crate::surface_view::SurfaceView { camera: None, cache: Default::default(), ..self.surface.clone() };
+        self.surface.hover = None;
+        self.surface.selected = None;
+        self.surface.active = 0;
+        self.surface_drag = None;
+        self.surface_readout = None;
+        self.mode = Self::mode_for(self.doc.document());
         self.auto_scale();
     }
 
@@ -446,6 +522,42 @@ impl EditorApp {
             Status::warn(format!("weights kept where the solver failed — {}", bad.join("; ")))
         };
         self.last_refair = LastRefair { segments: r, time };
+    }
+
+    /// Re-fair a surface and say what the solver reached.
+    fn run_surface_refair(&mut self, surface: usize, budget: u64) {
+        match crate::surface_edit::refair_surface(&mut self.doc, surface, budget) {
+            Ok(r) => {
+                let its: u64 = r.reports.iter().map(|x| x.iterations).max().unwrap_or(0);
+                self.status = if r.kept.is_empty() {
+                    Status::info(format!(
+                        "re-faired {} patch(es): {its} iterations, {:.1} µs",
+                        r.reports.len(),
+                        r.time.as_secs_f64() * 1e6
+                    ))
+                } else {
+                    let k: Vec<String> = r.kept.iter().map(|(p, why)| format!("patch {p}: {why}")).collect();
+                    Status::warn(k.join("; "))
+                };
+                self.surface.last = r;
+            }
+            Err(e) => self.status = Status::error(format!("surface fairing failed: {e}")),
+        }
+    }
+
+    /// The tessellated surfaces as OBJ, coloured by the current map and range.
+    pub fn export_obj(&mut self, p: &Path) -> Result<(), String> {
+        let doc = self.doc.document();
+        let meshes: Vec<crate::tessellate::PatchMesh> = (0..doc.surfaces.len())
+            .filter_map(|i| self.surface.cache.meshes(doc, i, self.surface.samples))
+            .flatten()
+            .collect();
+        if meshes.is_empty() {
+            return Err("the document has no surface to export".into());
+        }
+        let range = crate::viewport::range_of(&self.surface, &meshes);
+        let text = crate::surface_view::obj(&meshes, self.surface.map, range);
+        ratbez_core::document::save_atomic(p, &text).map_err(|e| e.to_string())
     }
 
     fn delete_selection(&mut self) {

@@ -373,6 +373,15 @@ pub fn paint(painter: &egui::Painter, s: &Scene, buffer: &mut std::sync::Arc<egu
                 let r = egui::Rect::from_center_size(pos(*centre), egui::vec2(2.0 * half, 2.0 * half));
                 mesh.add_colored_rect(r, colour(*c));
             }
+            Prim::Triangles { points, colours, indices } => {
+                let base = mesh.vertices.len() as u32;
+                mesh.vertices.extend(points.iter().zip(colours).map(|(p, c)| egui::epaint::Vertex {
+                    pos: pos(*p),
+                    uv: egui::epaint::WHITE_UV,
+                    color: colour(*c),
+                }));
+                mesh.indices.extend(indices.iter().map(|i| base + i));
+            }
         }
     }
     painter.add(egui::Shape::Mesh(buffer.clone()));

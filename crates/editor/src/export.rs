@@ -41,6 +41,17 @@ pub fn svg(scene: &Scene) -> String {
                 centre[1] - oy,
                 css(*colour)
             ),
+            Prim::Triangles { points, colours, indices } => indices.chunks_exact(3).try_for_each(|t| {
+                let c = colours[t[0] as usize];
+                writeln!(
+                    s,
+                    r#"<polygon fill="{}" points="{} {} {}"/>"#,
+                    css(c),
+                    p(points[t[0] as usize]),
+                    p(points[t[1] as usize]),
+                    p(points[t[2] as usize])
+                )
+            }),
             Prim::Square { centre, half, colour } => writeln!(
                 s,
                 r#"<rect x="{:.2}" y="{:.2}" width="{}" height="{}" fill="{}"/>"#,
@@ -64,7 +75,7 @@ pub fn raster(scene: &Scene) -> Result<tiny_skia::Pixmap, String> {
     let c = |c: Rgba| Color::from_rgba8(c[0], c[1], c[2], c[3]);
     pm.fill(c(scene.background));
     let [ox, oy] = scene.min;
-    let t = Transform::from_translate(-ox, -oy);
+    let shift = Transform::from_translate(-ox, -oy);
     let paint = |col: Rgba| {
         let mut p = Paint::default();
         p.set_color(c(col));
@@ -83,7 +94,7 @@ pub fn raster(scene: &Scene) -> Result<tiny_skia::Pixmap, String> {
                     }
                 }
                 if let Some(path) = pb.finish() {
-                    pm.stroke_path(&path, &paint(*colour), &Stroke { width: *width, ..Stroke::default() }, t, None);
+                    pm.stroke_path(&path, &paint(*colour), &Stroke { width: *width, ..Stroke::default() }, shift, None);
                 }
             }
             Prim::Lines { lines, width, colour } => {
@@ -93,17 +104,30 @@ pub fn raster(scene: &Scene) -> Result<tiny_skia::Pixmap, String> {
                     pb.line_to(b[0], b[1]);
                 }
                 if let Some(path) = pb.finish() {
-                    pm.stroke_path(&path, &paint(*colour), &Stroke { width: *width, ..Stroke::default() }, t, None);
+                    pm.stroke_path(&path, &paint(*colour), &Stroke { width: *width, ..Stroke::default() }, shift, None);
                 }
             }
             Prim::Disc { centre, radius, colour } => {
                 if let Some(path) = PathBuilder::from_circle(centre[0], centre[1], *radius) {
-                    pm.fill_path(&path, &paint(*colour), FillRule::Winding, t, None);
+                    pm.fill_path(&path, &paint(*colour), FillRule::Winding, shift, None);
+                }
+            }
+            Prim::Triangles { points, colours, indices } => {
+                for t in indices.chunks_exact(3) {
+                    let mut pb = PathBuilder::new();
+                    let q = |i: u32| points[i as usize];
+                    pb.move_to(q(t[0])[0], q(t[0])[1]);
+                    pb.line_to(q(t[1])[0], q(t[1])[1]);
+                    pb.line_to(q(t[2])[0], q(t[2])[1]);
+                    pb.close();
+                    if let Some(path) = pb.finish() {
+                        pm.fill_path(&path, &paint(colours[t[0] as usize]), FillRule::Winding, shift, None);
+                    }
                 }
             }
             Prim::Square { centre, half, colour } => {
                 if let Some(r) = Rect::from_xywh(centre[0] - half, centre[1] - half, 2.0 * half, 2.0 * half) {
-                    pm.fill_rect(r, &paint(*colour), t, None);
+                    pm.fill_rect(r, &paint(*colour), shift, None);
                 }
             }
         }

@@ -5,6 +5,7 @@
 //! ([`app`] with its [`panels`] and [`canvas`]).
 
 pub mod app;
+pub mod camera;
 pub mod canvas;
 pub mod export;
 pub mod fairing;
@@ -15,7 +16,12 @@ pub mod panels;
 pub mod readout;
 pub mod scene;
 pub mod structure;
+pub mod surface_edit;
+pub mod surface_panel;
+pub mod surface_view;
+pub mod tessellate;
 pub mod view;
+pub mod viewport;
 
 pub use app::EditorApp;
 

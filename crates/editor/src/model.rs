@@ -250,6 +250,29 @@ impl EditorDocument {
         Ok(())
     }
 
+    /// Apply a surface command: validated on the surface it changes, one undo step (or part of a group).
+    pub fn apply_surface(&mut self, cmd: &crate::surface_edit::SurfaceCommand) -> Result<(), String> {
+        let mut next = self.doc.clone();
+        let i = crate::surface_edit::edit(&mut next, cmd)?;
+        let s = &next.surfaces[i];
+        s.to_surface(&ratbez_core::document::surface_path(i, s)).map_err(|e| e.to_string())?;
+        if next == self.doc {
+            return Ok(());
+        }
+        if !(self.group_depth > 0 && self.group_started) {
+            self.undo.push(std::mem::replace(&mut self.doc, next));
+            if self.undo.len() > HISTORY {
+                self.undo.remove(0);
+            }
+            self.group_started = self.group_depth > 0;
+        } else {
+            self.doc = next;
+        }
+        self.redo.clear();
+        self.changed();
+        Ok(())
+    }
+
     /// Replace the whole document (e.g. a re-read file) as one undoable step.
     pub fn replace(&mut self, doc: Document) -> Result<(), String> {
         doc.validate().map_err(|e| e.to_string())?;

@@ -147,6 +147,14 @@ pub fn top_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 }
             });
             ui.menu_button("View", |ui| {
+                use crate::app::Mode;
+                if ui.radio(app.mode == Mode::Curves, "Curves (2-D)").clicked() {
+                    app.mode = Mode::Curves;
+                }
+                if ui.radio(app.mode == Mode::Surfaces, "Surfaces (3-D)").clicked() {
+                    app.mode = Mode::Surfaces;
+                }
+                ui.separator();
                 if ui.button("Zoom to fit (F)").clicked() {
                     app.push(Action::Fit);
                 }
@@ -191,6 +199,10 @@ pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
 pub fn side_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
     egui::Panel::right("side").default_size(330.0).resizable(true).show(ui, |ui| {
         egui::ScrollArea::vertical().show(ui, |ui| {
+            if app.mode == crate::app::Mode::Surfaces {
+                crate::surface_panel::surface_panel(app, ui);
+                return;
+            }
             fairing_section(app, ui);
             ui.separator();
             weights_section(app, ui);
@@ -481,7 +493,7 @@ pub fn dialogs(app: &mut EditorApp, ui: &mut egui::Ui) {
             let mut act = None;
             egui::Window::new(if export { "Export view" } else { "Save as" }).collapsible(false).show(&ctx, |ui| {
                 if export {
-                    ui.label("the file's extension chooses the format: .svg or .png");
+                    ui.label("the extension chooses the format: .svg or .png (the view), .obj (the surfaces)");
                 }
                 ui.add(egui::TextEdit::singleline(&mut path).desired_width(420.0).id_salt("save-path"));
                 ui.horizontal(|ui| {

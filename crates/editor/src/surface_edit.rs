@@ -1,0 +1,141 @@
+//! Surface edits and their live fairing. A control point is named by surface, patch and its flat index
+//! (row-major for tensor patches, document order for triangles); moving a point that several patches of a
+//! grid share moves it in all of them. After a move the surface is re-faired with its criterion (a grid's
+//! plate criterion jointly, every other criterion per patch) and the weights of the patches that reached a
+//! verified minimum (or the closed form) are taken; the others keep theirs and say why.
+
+use std::time::{Duration, Instant};
+
+use ratbez_core::document::{surface_path, Document, PatchDoc, Surface, SurfaceFairingSpec};
+use ratbez_core::DVec3;
+use ratbez_opt::surface::{fair_surface, PatchReport};
+use ratbez_opt::SolveOptions;
+
+use crate::model::EditorDocument;
+
+/// A surface control point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct SurfacePointId {
+    pub surface: usize,
+    pub patch: usize,
+    pub index: usize,
+}
+
+/// A surface edit.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SurfaceCommand {
+    /// Move a control point (and the points of other patches at the same place) to `to`.
+    MovePoint { id: SurfacePointId, to: [f64; 3] },
+    /// Replace a patch's weights (flat, as [`SurfacePointId::index`]).
+    SetWeights { surface: usize, patch: usize, weights: Vec<f64> },
+    /// Set or clear the surface's criterion (cleared: each patch's default, plate or stiffness).
+    SetFairing { surface: usize, spec: Option<SurfaceFairingSpec> },
+}
+
+/// The control points of a patch, flat.
+pub fn patch_points(p: &PatchDoc) -> Vec<DVec3> {
+    let v = |q: &Vec<f64>| DVec3::new(q[0], q[1], q.get(2).copied().unwrap_or(0.0));
+    match p {
+        PatchDoc::Tensor { points, .. } => points.iter().flatten().map(v).collect(),
+        PatchDoc::Triangle { points, .. } => points.iter().map(v).collect(),
+    }
+}
+
+/// The weights of a patch, flat.
+pub fn patch_weights(p: &PatchDoc) -> Vec<f64> {
+    match p {
+        PatchDoc::Tensor { weights, .. } => weights.iter().flatten().copied().collect(),
+        PatchDoc::Triangle { weights, .. } => weights.clone(),
+    }
+}
+
+fn point_mut(p: &mut PatchDoc, k: usize) -> Option<&mut Vec<f64>> {
+    match p {
+        PatchDoc::Tensor { points, .. } => {
+            let cols = points.first()?.len();
+            points.get_mut(k / cols)?.get_mut(k % cols)
+        }
+        PatchDoc::Triangle { points, .. } => points.get_mut(k),
+    }
+}
+
+/// Every point of the surface at the position of `id` (itself first).
+pub fn coincident(doc: &Document, id: SurfacePointId) -> Vec<SurfacePointId> {
+    let Some(s) = doc.surfaces.get(id.surface) else { return vec![id] };
+    let Some(at) = s.patches.get(id.patch).and_then(|p| patch_points(p).get(id.index).copied()) else {
+        return vec![id];
+    };
+    let mut out = vec![id];
+    for (pi, p) in s.patches.iter().enumerate() {
+        for (k, q) in patch_points(p).iter().enumerate() {
+            if (pi, k) != (id.patch, id.index) && *q == at {
+                out.push(SurfacePointId { surface: id.surface, patch: pi, index: k });
+            }
+        }
+    }
+    out
+}
+
+/// Apply a surface command to a document (the caller validates).
+pub fn edit(doc: &mut Document, cmd: &SurfaceCommand) -> Result<usize, String> {
+    match cmd {
+        SurfaceCommand::MovePoint { id, to } => {
+            if !to.iter().all(|c| c.is_finite()) {
+                return Err("the new position is not finite".into());
+            }
+            for q in coincident(doc, *id) {
+                let s = doc.surfaces.get_mut(q.surface).ok_or("no such surface")?;
+                let p = s.patches.get_mut(q.patch).ok_or("no such patch")?;
+                let pt = point_mut(p, q.index).ok_or_else(|| format!("no point {} in patch {}", q.index, q.patch))?;
+                *pt = if pt.len() == 2 && to[2] == 0.0 { vec![to[0], to[1]] } else { to.to_vec() };
+            }
+            Ok(id.surface)
+        }
+        SurfaceCommand::SetWeights { surface, patch, weights } => {
+            let p = doc.surfaces.get_mut(*surface).and_then(|s| s.patches.get_mut(*patch)).ok_or("no such patch")?;
+            if patch_weights(p).len() != weights.len() {
+                return Err(format!("{} weights for a patch of {}", weights.len(), patch_weights(p).len()));
+            }
+            p.set_weights(weights);
+            Ok(*surface)
+        }
+        SurfaceCommand::SetFairing { surface, spec } => {
+            doc.surfaces.get_mut(*surface).ok_or("no such surface")?.fairing = spec.clone();
+            Ok(*surface)
+        }
+    }
+}
+
+/// What a surface re-fair did.
+#[derive(Debug, Clone, Default)]
+pub struct SurfaceRefair {
+    pub reports: Vec<PatchReport>,
+    pub time: Duration,
+    /// Patches whose weights were kept, with the reason.
+    pub kept: Vec<(usize, String)>,
+}
+
+/// Re-fair surface `i` and take the weights of every patch that reached its optimum.
+pub fn refair_surface(ed: &mut EditorDocument, i: usize, budget: u64) -> Result<SurfaceRefair, String> {
+    let t0 = Instant::now();
+    let sd = ed.document().surfaces.get(i).ok_or_else(|| format!("no surface {i}"))?;
+    let path = surface_path(i, sd);
+    let surface: Surface = sd.to_surface(&path).map_err(|e| e.to_string())?;
+    let opts = SolveOptions { max_iters: budget, ..Default::default() };
+    let reports = fair_surface(&surface, sd.fairing.as_ref(), &opts, &path).map_err(|e| e.to_string())?;
+    let mut kept = Vec::new();
+    for (k, r) in reports.iter().enumerate() {
+        let bad_corner = r.corners.iter().find(|c| !c.ok);
+        if let Some(c) = bad_corner {
+            let why = c.reason.clone().unwrap_or_default();
+            kept.push((k, format!("twist weight {:?} kept (Remark 4.5): {why}", c.index)));
+        }
+        // Twist: the closed form's weights are optimal where it applies and unchanged elsewhere.
+        if (r.converged && r.local_minimum) || !r.corners.is_empty() {
+            ed.apply_surface(&SurfaceCommand::SetWeights { surface: i, patch: k, weights: r.weights.clone() })?;
+        } else {
+            kept.push((k, format!("weights kept: not a verified minimum ({})", r.termination)));
+        }
+    }
+    Ok(SurfaceRefair { reports, time: t0.elapsed(), kept })
+}

@@ -1,0 +1,190 @@
+//! The 3-D view's state and the data it draws: per-patch meshes recomputed only for patches whose document
+//! entry changed, colour maps with their range, and the OBJ export of the tessellated surface with the
+//! mapped value as a vertex colour.
+
+use std::collections::HashMap;
+use std::fmt::Write as _;
+
+use ratbez_core::document::{surface_path, Document, Patch, PatchDoc, SurfaceFairingSpec};
+use ratbez_core::DVec3;
+
+use crate::camera::Camera;
+use crate::scene::Rgba;
+use crate::surface_edit::{SurfacePointId, SurfaceRefair};
+use crate::tessellate::{tensor_mesh, tensor_samples, triangle_mesh, ColourMap, PatchMesh};
+
+/// The 3-D view's settings and state.
+#[derive(Debug, Clone)]
+pub struct SurfaceView {
+    pub camera: Option<Camera>,
+    pub map: ColourMap,
+    /// A fixed colour range; `None`: from the values (2nd to 98th percentile).
+    pub range: Option<[f64; 2]>,
+    pub offset: bool,
+    pub offset_scale: f64,
+    pub hairs: bool,
+    pub hair_scale: f64,
+    pub net: bool,
+    pub ghost: bool,
+    pub ground: bool,
+    /// Samples per patch side; `None`: adaptive.
+    pub samples: Option<usize>,
+    pub active: usize,
+    /// Re-fair while dragging.
+    pub live: bool,
+    pub last: SurfaceRefair,
+    pub cache: MeshCache,
+    pub hover: Option<SurfacePointId>,
+    pub selected: Option<SurfacePointId>,
+}
+
+impl Default for SurfaceView {
+    fn default() -> Self {
+        SurfaceView {
+            camera: None,
+            map: ColourMap::StrainDensity,
+            range: None,
+            offset: false,
+            offset_scale: 0.05,
+            hairs: false,
+            hair_scale: 0.1,
+            net: true,
+            ghost: false,
+            ground: true,
+            samples: None,
+            active: 0,
+            live: true,
+            last: SurfaceRefair::default(),
+            cache: MeshCache::default(),
+            hover: None,
+            selected: None,
+        }
+    }
+}
+
+type Key = (PatchDoc, Option<SurfaceFairingSpec>, usize);
+
+/// Meshes per (surface, patch), with what they were made from.
+#[derive(Debug, Clone, Default)]
+pub struct MeshCache {
+    entries: HashMap<(usize, usize), (Key, PatchMesh)>,
+    /// Patches tessellated by the last call (benchmarks and tests).
+    pub retessellated: usize,
+}
+
+impl MeshCache {
+    /// The meshes of surface `i`, recomputing only the patches that changed; shared grid boundaries are
+    /// stitched (identical vertices). `None` if the surface does not validate.
+    pub fn meshes(&mut self, doc: &Document, i: usize, samples: Option<usize>) -> Option<Vec<PatchMesh>> {
+        let sd = doc.surfaces.get(i)?;
+        let surface = sd.to_surface(&surface_path(i, sd)).ok()?;
+        let grid_n = surface
+            .grid
+            .as_ref()
+            .map(|g| samples.unwrap_or_else(|| g.patches().iter().map(tensor_samples).max().unwrap_or(8)));
+        self.retessellated = 0;
+        let mut out = Vec::with_capacity(surface.patches.len());
+        for (k, (p, pd)) in surface.patches.iter().zip(&sd.patches).enumerate() {
+            let n = match p {
+                Patch::Tensor(t) => grid_n.or(samples).unwrap_or_else(|| tensor_samples(t)),
+                Patch::Triangle(_) => samples.unwrap_or(24),
+            };
+            let key: Key = (pd.clone(), sd.fairing.clone(), n);
+            let fresh = self.entries.get(&(i, k)).is_some_and(|(old, _)| *old == key);
+            if !fresh {
+                let spec = sd.fairing.clone().unwrap_or_else(|| ratbez_opt::surface::default_spec(p));
+                let m = match p {
+                    Patch::Tensor(t) => tensor_mesh(t, n, &spec),
+                    Patch::Triangle(t) => triangle_mesh(t, n, &spec),
+                };
+                self.retessellated += 1;
+                self.entries.insert((i, k), (key, m));
+            }
+            out.push(self.entries[&(i, k)].1.clone());
+        }
+        self.entries.retain(|(s, k), _| *s != i || *k < surface.patches.len());
+        if let Some(g) = &surface.grid {
+            crate::tessellate::stitch(&mut out, g.cols(), &g.neighbours());
+        }
+        Some(out)
+    }
+}
+
+/// Whether a map is signed (drawn with a diverging palette symmetric about 0).
+pub fn signed(map: ColourMap) -> bool {
+    matches!(map, ColourMap::Gaussian | ColourMap::Mean)
+}
+
+/// The range of a map over some meshes: the 2nd to 98th percentile (symmetric about 0 for signed maps).
+pub fn auto_range(meshes: &[PatchMesh], map: ColourMap) -> [f64; 2] {
+    let mut v: Vec<f64> = meshes
+        .iter()
+        .flat_map(|m| (0..m.positions.len()).map(move |k| m.value(k, map)))
+        .filter(|x| x.is_finite())
+        .collect();
+    if v.is_empty() {
+        return [0.0, 1.0];
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
+    let (lo, hi) = (at(0.02), at(0.98));
+    if signed(map) {
+        let m = lo.abs().max(hi.abs()).max(1e-300);
+        [-m, m]
+    } else if hi > lo {
+        [lo, hi]
+    } else {
+        [lo, lo + 1.0]
+    }
+}
+
+fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
+    [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t]
+}
+
+/// The colour of `value` in `range`: blue-white-red for signed maps, a dark-blue-to-yellow ramp otherwise.
+/// NaN (a singular point) is grey.
+pub fn colour(value: f64, range: [f64; 2], signed: bool) -> [f64; 3] {
+    if !value.is_finite() {
+        return [0.5, 0.5, 0.5];
+    }
+    let t = ((value - range[0]) / (range[1] - range[0])).clamp(0.0, 1.0);
+    let stops: &[[f64; 3]] = if signed {
+        &[[0.15, 0.3, 0.85], [0.95, 0.95, 0.95], [0.85, 0.2, 0.15]]
+    } else {
+        &[[0.1, 0.1, 0.45], [0.1, 0.55, 0.75], [0.3, 0.8, 0.45], [0.98, 0.9, 0.2]]
+    };
+    let x = t * (stops.len() - 1) as f64;
+    let k = (x.floor() as usize).min(stops.len() - 2);
+    lerp(stops[k], stops[k + 1], x - k as f64)
+}
+
+pub fn to_rgba(c: [f64; 3], shade: f64) -> Rgba {
+    let f = |x: f64| ((x * shade).clamp(0.0, 1.0) * 255.0).round() as u8;
+    [f(c[0]), f(c[1]), f(c[2]), 255]
+}
+
+/// The meshes as an OBJ file: per vertex the position and the mapped colour (`v x y z r g b`), the normal,
+/// one group per patch.
+pub fn obj(meshes: &[PatchMesh], map: ColourMap, range: [f64; 2]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# ratbez surface: colour = {} in [{}, {}]", map.label(), range[0], range[1]);
+    let mut base = 1usize;
+    for (k, m) in meshes.iter().enumerate() {
+        let _ = writeln!(s, "g patch{k}");
+        for (i, p) in m.positions.iter().enumerate() {
+            let c = colour(m.value(i, map), range, signed(map));
+            let _ = writeln!(s, "v {} {} {} {:.4} {:.4} {:.4}", p.x, p.y, p.z, c[0], c[1], c[2]);
+        }
+        for n in &m.normals {
+            let n = if n.is_finite() { *n } else { DVec3::Z };
+            let _ = writeln!(s, "vn {} {} {}", n.x, n.y, n.z);
+        }
+        for t in &m.triangles {
+            let [a, b, c] = t.map(|i| i as usize + base);
+            let _ = writeln!(s, "f {a}//{a} {b}//{b} {c}//{c}");
+        }
+        base += m.positions.len();
+    }
+    s
+}

@@ -1,0 +1,381 @@
+//! The 3-D view of the document's surfaces: shaded patches coloured by the chosen map (triangles sorted
+//! back to front and drawn by egui's wgpu renderer, headlight shading), the control net and points, the
+//! offset surface X + s·f·N as iso-lines, curvature hairs along iso-curves, the unit-weight ghost, a
+//! ground grid with axes, and the legend. Primary drag on a control point moves it in the view plane (Alt:
+//! along the world axis nearest to the motion); on empty space it orbits; secondary or middle drag pans; the
+//! wheel zooms; F fits.
+
+use egui::{Pos2, Sense};
+use ratbez_core::curve::Frame;
+use ratbez_core::document::{surface_path, Document, Patch};
+use ratbez_core::DVec3;
+
+use crate::app::{Action, EditorApp};
+use crate::camera::Camera;
+use crate::scene::{Prim, Rgba, Scene, BACKGROUND};
+use crate::surface_edit::{patch_points, SurfacePointId};
+use crate::surface_view::{auto_range, colour, signed, to_rgba, SurfaceView};
+use crate::tessellate::PatchMesh;
+
+const NET: Rgba = [150, 150, 150, 255];
+const POINT: Rgba = [150, 200, 240, 255];
+const HOT: Rgba = [255, 220, 0, 255];
+const OFFSET: Rgba = [140, 200, 255, 255];
+const HAIR: Rgba = [255, 150, 60, 255];
+const GHOST: Rgba = [110, 110, 110, 255];
+const GRID: Rgba = [52, 56, 62, 255];
+
+/// The model box of every surface's control points.
+pub fn surfaces_box(doc: &Document) -> Option<(DVec3, DVec3)> {
+    let pts: Vec<DVec3> = doc.surfaces.iter().flat_map(|s| s.patches.iter().flat_map(patch_points)).collect();
+    if pts.is_empty() {
+        return None;
+    }
+    Some(pts.iter().fold((pts[0], pts[0]), |(l, h), p| (l.min(*p), h.max(*p))))
+}
+
+fn screen(c: &Camera, p: DVec3) -> [f32; 2] {
+    let s = c.project(p).screen;
+    [s[0] as f32, s[1] as f32]
+}
+
+/// The control point nearest to `at` within `radius` pixels.
+pub fn pick(doc: &Document, c: &Camera, at: Pos2, radius: f32) -> Option<SurfacePointId> {
+    let mut best: Option<(f32, SurfacePointId)> = None;
+    for (si, s) in doc.surfaces.iter().enumerate() {
+        for (pi, p) in s.patches.iter().enumerate() {
+            for (k, q) in patch_points(p).iter().enumerate() {
+                let d = Pos2::from(screen(c, *q)).distance(at);
+                if d <= radius && best.is_none_or(|(b, _)| d < b) {
+                    best = Some((d, SurfacePointId { surface: si, patch: pi, index: k }));
+                }
+            }
+        }
+    }
+    best.map(|(_, id)| id)
+}
+
+/// The drag of a surface point: the point's position and the model point under the pointer at the press.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceDrag {
+    pub id: SurfacePointId,
+    pub start: DVec3,
+    pub press: DVec3,
+}
+
+/// The view of one frame.
+pub fn viewport(app: &mut EditorApp, ui: &mut egui::Ui) {
+    let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
+    let rect = response.rect;
+    let min = [rect.min.x as f64, rect.min.y as f64];
+    let size = [rect.width() as f64, rect.height() as f64];
+    let mut cam = match app.surface.camera {
+        Some(c) => Camera { min, size, ..c },
+        None => {
+            let (lo, hi) = surfaces_box(app.doc.document()).unwrap_or((DVec3::splat(-1.0), DVec3::splat(1.0)));
+            Camera::fit(lo, hi, min, size)
+        }
+    };
+    let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+    if scroll != 0.0 && response.hovered() {
+        cam.zoom((scroll as f64 * 0.002).exp());
+    }
+    let hover_pos = response.hover_pos();
+    app.surface.hover = hover_pos.and_then(|p| pick(app.doc.document(), &cam, p, 9.0));
+    if response.drag_started_by(egui::PointerButton::Primary) {
+        let at = ui.input(|i| i.pointer.press_origin()).or(response.interact_pointer_pos());
+        if let Some(id) = at.and_then(|p| pick(app.doc.document(), &cam, p, 9.0)) {
+            let start = patch_points(&app.doc.document().surfaces[id.surface].patches[id.patch])[id.index];
+            let p = at.unwrap_or_default();
+            let press = cam.unproject_in_plane([p.x as f64, p.y as f64], start);
+            app.surface_drag = Some(SurfaceDrag { id, start, press });
+            app.surface.selected = Some(id);
+            app.surface.active = id.surface;
+            app.push(Action::BeginDrag);
+        }
+    }
+    if response.dragged() {
+        let d = response.drag_delta();
+        match (app.surface_drag, response.interact_pointer_pos()) {
+            (Some(drag), Some(p)) => {
+                let now = cam.unproject_in_plane([p.x as f64, p.y as f64], drag.start);
+                let mut delta = now - drag.press;
+                if ui.input(|i| i.modifiers.alt) {
+                    let axis = [DVec3::X, DVec3::Y, DVec3::Z]
+                        .into_iter()
+                        .max_by(|a, b| delta.dot(*a).abs().total_cmp(&delta.dot(*b).abs()))
+                        .unwrap_or(DVec3::X);
+                    delta = axis * delta.dot(axis);
+                }
+                app.push(Action::DragSurfacePoint(drag.id, (drag.start + delta).to_array()));
+            }
+            _ if response.dragged_by(egui::PointerButton::Primary) => cam.orbit([d.x as f64, d.y as f64]),
+            _ => cam.pan([d.x as f64, d.y as f64]),
+        }
+    }
+    if response.drag_stopped() && app.surface_drag.is_some() {
+        app.push(Action::EndDrag);
+    }
+    app.surface.camera = Some(cam);
+    let s = build(app.doc.document(), &mut app.surface, &cam, [rect.min.x, rect.min.y], [rect.width(), rect.height()]);
+    crate::canvas::paint(&painter.with_clip_rect(rect), &s, &mut app.mesh);
+    app.scene = Some(s);
+    legend(app, ui, rect);
+}
+
+/// The range in use for the active map.
+pub fn range_of(view: &SurfaceView, meshes: &[PatchMesh]) -> [f64; 2] {
+    view.range.unwrap_or_else(|| auto_range(meshes, view.map))
+}
+
+/// The scene of the 3-D view.
+pub fn build(doc: &Document, view: &mut SurfaceView, cam: &Camera, min: [f32; 2], size: [f32; 2]) -> Scene {
+    let mut prims = Vec::new();
+    let all: Vec<(usize, Vec<PatchMesh>)> = (0..doc.surfaces.len())
+        .filter_map(|i| view.cache.meshes(doc, i, view.samples).map(|m| (i, m)))
+        .collect();
+    let flat: Vec<PatchMesh> = all.iter().flat_map(|(_, m)| m.iter().cloned()).collect();
+    let range = range_of(view, &flat);
+    if view.ground {
+        prims.extend(ground(doc, cam));
+    }
+    // Shaded triangles, back to front.
+    let (_, _, forward) = cam.frame();
+    let mut points = Vec::new();
+    let mut colours = Vec::new();
+    let mut tris: Vec<(f64, [u32; 3])> = Vec::new();
+    for m in &flat {
+        let base = points.len() as u32;
+        let mut depth = Vec::with_capacity(m.positions.len());
+        for (k, p) in m.positions.iter().enumerate() {
+            let pr = cam.project(*p);
+            points.push([pr.screen[0] as f32, pr.screen[1] as f32]);
+            depth.push(pr.depth);
+            let shade = 0.3 + 0.7 * m.normals[k].dot(forward).abs().min(1.0);
+            let shade = if shade.is_finite() { shade } else { 0.6 };
+            colours.push(to_rgba(colour(m.value(k, view.map), range, signed(view.map)), shade));
+        }
+        for t in &m.triangles {
+            let d = (depth[t[0] as usize] + depth[t[1] as usize] + depth[t[2] as usize]) / 3.0;
+            tris.push((d, t.map(|i| i + base)));
+        }
+    }
+    tris.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+    let indices = tris.iter().flat_map(|(_, t)| *t).collect();
+    prims.push(Prim::Triangles { points, colours, indices });
+    if view.offset {
+        for m in &flat {
+            prims.push(Prim::Lines { lines: offset_lines(m, view, cam), width: 1.0, colour: OFFSET });
+        }
+    }
+    for (i, meshes) in &all {
+        let sd = &doc.surfaces[*i];
+        let Ok(surface) = sd.to_surface(&surface_path(*i, sd)) else { continue };
+        for (pi, p) in surface.patches.iter().enumerate() {
+            if view.ghost {
+                prims.push(Prim::Lines { lines: ghost_lines(p, cam), width: 1.0, colour: GHOST });
+            }
+            if view.hairs {
+                prims.push(Prim::Lines { lines: hairs(p, view.hair_scale, cam), width: 1.0, colour: HAIR });
+            }
+            if view.net {
+                prims.push(Prim::Lines { lines: net_lines(&sd.patches[pi], p, cam), width: 1.0, colour: NET });
+            }
+        }
+        let _ = meshes;
+        if view.net {
+            for (pi, p) in sd.patches.iter().enumerate() {
+                for (k, q) in patch_points(p).iter().enumerate() {
+                    let id = SurfacePointId { surface: *i, patch: pi, index: k };
+                    let hot = view.hover == Some(id) || view.selected == Some(id);
+                    prims.push(Prim::Disc {
+                        centre: screen(cam, *q),
+                        radius: if hot { 6.0 } else { 3.5 },
+                        colour: if hot { HOT } else { POINT },
+                    });
+                }
+            }
+        }
+    }
+    Scene { min, size, background: BACKGROUND, prims }
+}
+
+fn offset_lines(m: &PatchMesh, view: &SurfaceView, cam: &Camera) -> Vec<[[f32; 2]; 2]> {
+    let tip = |k: usize| {
+        let f = m.value(k, view.map);
+        let f = if f.is_finite() { f } else { 0.0 };
+        screen(cam, m.positions[k] + m.normals[k] * (view.offset_scale * f))
+    };
+    // Along the mesh's edges of every fourth row and column.
+    let mut out = Vec::new();
+    let step = (m.n / 8).max(1);
+    for t in &m.triangles {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            let (pa, pb) = (m.params[a as usize], m.params[b as usize]);
+            let on_row = |x: f64| ((x * m.n as f64).round() as usize).is_multiple_of(step);
+            let along = (pa[0] == pb[0] && on_row(pa[0])) || (pa[1] == pb[1] && on_row(pa[1]));
+            if along && a < b {
+                out.push([tip(a as usize), tip(b as usize)]);
+            }
+        }
+    }
+    out
+}
+
+/// The control net: rows and columns of a tensor patch, the triangles of a triangular one.
+fn net_lines(pd: &ratbez_core::document::PatchDoc, p: &Patch, cam: &Camera) -> Vec<[[f32; 2]; 2]> {
+    let pts = patch_points(pd);
+    let mut out = Vec::new();
+    match p {
+        Patch::Tensor(t) => {
+            let (m, n) = t.degree();
+            let at = |i: usize, j: usize| screen(cam, pts[i * (n + 1) + j]);
+            for i in 0..=m {
+                for j in 0..=n {
+                    if i < m {
+                        out.push([at(i, j), at(i + 1, j)]);
+                    }
+                    if j < n {
+                        out.push([at(i, j), at(i, j + 1)]);
+                    }
+                }
+            }
+        }
+        Patch::Triangle(t) => {
+            let n = t.degree();
+            let at = |i: usize, j: usize| screen(cam, t.point(i, j));
+            for i in 0..=n {
+                for j in 0..=n - i {
+                    if i + j < n {
+                        out.push([at(i, j), at(i + 1, j)]);
+                        out.push([at(i, j), at(i, j + 1)]);
+                        out.push([at(i + 1, j), at(i, j + 1)]);
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+fn polyline_segments(pts: &[DVec3], cam: &Camera, out: &mut Vec<[[f32; 2]; 2]>) {
+    for w in pts.windows(2) {
+        out.push([screen(cam, w[0]), screen(cam, w[1])]);
+    }
+}
+
+/// Iso-lines of the same net with unit weights (the "before").
+fn ghost_lines(p: &Patch, cam: &Camera) -> Vec<[[f32; 2]; 2]> {
+    let mut out = Vec::new();
+    match p {
+        Patch::Tensor(t) => {
+            let Ok(g) = t.with_weights(vec![1.0; t.weights().len()]) else { return out };
+            for k in 0..=4 {
+                let c = k as f64 / 4.0;
+                let a: Vec<DVec3> = (0..=24).map(|j| g.eval(c, j as f64 / 24.0)).collect();
+                let b: Vec<DVec3> = (0..=24).map(|j| g.eval(j as f64 / 24.0, c)).collect();
+                polyline_segments(&a, cam, &mut out);
+                polyline_segments(&b, cam, &mut out);
+            }
+        }
+        Patch::Triangle(t) => {
+            let Ok(g) = t.with_weights(vec![1.0; t.weights().len()]) else { return out };
+            for k in 0..4 {
+                let c = k as f64 / 4.0;
+                let a: Vec<DVec3> = (0..=24).map(|j| g.eval(bary(c, (1.0 - c) * j as f64 / 24.0))).collect();
+                let b: Vec<DVec3> = (0..=24).map(|j| g.eval(bary((1.0 - c) * j as f64 / 24.0, c))).collect();
+                polyline_segments(&a, cam, &mut out);
+                polyline_segments(&b, cam, &mut out);
+            }
+        }
+    }
+    out
+}
+
+fn bary(u: f64, v: f64) -> [f64; 3] {
+    [u, v, (1.0 - u - v).max(0.0)]
+}
+
+/// Curvature hairs along five iso-curves in each direction of a tensor patch: X → X − s·κN of the iso-curve
+/// (outwards from its centre of curvature), with the hair tips joined.
+fn hairs(p: &Patch, scale: f64, cam: &Camera) -> Vec<[[f32; 2]; 2]> {
+    let mut out = Vec::new();
+    let Patch::Tensor(t) = p else { return out };
+    for k in 0..=4 {
+        let c = k as f64 / 4.0;
+        for curve in [t.iso_u(c), t.iso_v(c)] {
+            let mut tips = Vec::new();
+            for j in 0..=24 {
+                let d = curve.eval_d3_u(j as f64 / 24.0);
+                let f = Frame::from_derivatives(&d);
+                let v = if f.normal.is_finite() { -f.normal * (f.curvature * scale) } else { DVec3::ZERO };
+                out.push([screen(cam, d[0]), screen(cam, d[0] + v)]);
+                tips.push(d[0] + v);
+            }
+            polyline_segments(&tips, cam, &mut out);
+        }
+    }
+    out
+}
+
+/// A grid on the plane z = (lowest control point) under the surfaces, and the x, y, z axes at the origin.
+fn ground(doc: &Document, cam: &Camera) -> Vec<Prim> {
+    let Some((lo, hi)) = surfaces_box(doc) else { return Vec::new() };
+    let ext = (hi - lo).max_element().max(1e-9);
+    let step = 10f64.powf((ext / 8.0).log10().floor());
+    let (x0, x1) = ((lo.x / step).floor() - 2.0, (hi.x / step).ceil() + 2.0);
+    let (y0, y1) = ((lo.y / step).floor() - 2.0, (hi.y / step).ceil() + 2.0);
+    let z = lo.z;
+    let mut lines = Vec::new();
+    let mut k = x0;
+    while k <= x1 && lines.len() < 400 {
+        lines.push([screen(cam, DVec3::new(k * step, y0 * step, z)), screen(cam, DVec3::new(k * step, y1 * step, z))]);
+        k += 1.0;
+    }
+    let mut k = y0;
+    while k <= y1 && lines.len() < 800 {
+        lines.push([screen(cam, DVec3::new(x0 * step, k * step, z)), screen(cam, DVec3::new(x1 * step, k * step, z))]);
+        k += 1.0;
+    }
+    let o = DVec3::new(0.0, 0.0, z);
+    let axis = |d: DVec3, colour: Rgba| Prim::Lines { lines: vec![[screen(cam, o), screen(cam, o + d * ext * 0.3)]], width: 2.0, colour };
+    vec![
+        Prim::Lines { lines, width: 1.0, colour: GRID },
+        axis(DVec3::X, [220, 80, 80, 255]),
+        axis(DVec3::Y, [80, 200, 90, 255]),
+        axis(DVec3::Z, [90, 130, 240, 255]),
+    ]
+}
+
+/// The colour legend in the view's corner.
+fn legend(app: &mut EditorApp, ui: &egui::Ui, rect: egui::Rect) {
+    let meshes: Vec<PatchMesh> = (0..app.doc.document().surfaces.len())
+        .filter_map(|i| app.surface.cache.meshes(app.doc.document(), i, app.surface.samples))
+        .flatten()
+        .collect();
+    if meshes.is_empty() {
+        return;
+    }
+    let r = range_of(&app.surface, &meshes);
+    let painter = ui.painter_at(rect);
+    let bar = egui::Rect::from_min_size(rect.right_top() + egui::vec2(-46.0, 40.0), egui::vec2(16.0, 200.0));
+    let mut mesh = egui::Mesh::default();
+    for k in 0..32 {
+        let t0 = k as f32 / 32.0;
+        let t1 = (k + 1) as f32 / 32.0;
+        let v = r[1] - (r[1] - r[0]) * (t0 as f64 + 0.5 / 32.0);
+        let c = to_rgba(colour(v, r, signed(app.surface.map)), 1.0);
+        let band = egui::Rect::from_min_max(
+            egui::pos2(bar.left(), bar.top() + t0 * bar.height()),
+            egui::pos2(bar.right(), bar.top() + t1 * bar.height()),
+        );
+        mesh.add_colored_rect(band, egui::Color32::from_rgb(c[0], c[1], c[2]));
+    }
+    painter.add(egui::Shape::mesh(mesh));
+    let text = |p: Pos2, s: String, a: egui::Align2| {
+        painter.text(p, a, s, egui::FontId::proportional(12.0), egui::Color32::LIGHT_GRAY);
+    };
+    text(bar.left_top() + egui::vec2(-4.0, 0.0), format!("{:.3e}", r[1]), egui::Align2::RIGHT_TOP);
+    text(bar.left_bottom() + egui::vec2(-4.0, 0.0), format!("{:.3e}", r[0]), egui::Align2::RIGHT_BOTTOM);
+    text(bar.center_top() + egui::vec2(0.0, -6.0), app.surface.map.label().to_string(), egui::Align2::RIGHT_BOTTOM);
+}
