@@ -117,7 +117,10 @@ pub enum Action {
     /// Move a surface control point during a drag (the surface is re-faired when live fairing is on).
     DragSurfacePoint(crate::surface_edit::SurfacePointId, [f64; 3]),
     /// Set a surface's criterion and re-fair it (one undo step).
-    SetSurfaceCriterion { surface: usize, spec: Option<ratbez_core::document::SurfaceFairingSpec> },
+    SetSurfaceCriterion {
+        surface: usize,
+        spec: Option<ratbez_core::document::SurfaceFairingSpec>,
+    },
 }
 
 /// The editor.
@@ -328,13 +331,15 @@ impl EditorApp {
                     self.dialog = None;
                 }
             }
-            Action::Export(p) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) => match self.export_obj(&p) {
-                Ok(()) => {
-                    self.status = Status::info(format!("exported {}", p.display()));
-                    self.dialog = None;
+            Action::Export(p) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) => {
+                match self.export_obj(&p) {
+                    Ok(()) => {
+                        self.status = Status::info(format!("exported {}", p.display()));
+                        self.dialog = None;
+                    }
+                    Err(e) => self.status = Status::error(format!("not exported: {e}")),
                 }
-                Err(e) => self.status = Status::error(format!("not exported: {e}")),
-            },
+            }
             Action::Export(p) => match self.scene.as_ref().map(|s| crate::export::export(s, &p)) {
                 Some(Ok(())) => {
                     self.status = Status::info(format!("exported {}", p.display()));
@@ -429,7 +434,8 @@ impl EditorApp {
         self.active_curve = 0;
         self.last_refair = LastRefair::default();
         self.drag = None;
-        self.surface = crate::surface_view::SurfaceView { camera: None, cache: Default::default(), ..self.surface.clone() };
+        self.surface =
+            crate::surface_view::SurfaceView { camera: None, cache: Default::default(), ..self.surface.clone() };
         self.surface.hover = None;
         self.surface.selected = None;
         self.surface.active = 0;
@@ -548,14 +554,14 @@ impl EditorApp {
     /// The tessellated surfaces as OBJ, coloured by the current map and range.
     pub fn export_obj(&mut self, p: &Path) -> Result<(), String> {
         let doc = self.doc.document();
-        let meshes: Vec<crate::tessellate::PatchMesh> = (0..doc.surfaces.len())
-            .filter_map(|i| self.surface.cache.meshes(doc, i, self.surface.samples))
-            .flatten()
-            .collect();
+        for i in 0..doc.surfaces.len() {
+            self.surface.cache.update(doc, i, self.surface.samples);
+        }
+        let meshes: Vec<&crate::tessellate::PatchMesh> = self.surface.cache.all().collect();
         if meshes.is_empty() {
             return Err("the document has no surface to export".into());
         }
-        let range = crate::viewport::range_of(&self.surface, &meshes);
+        let range = crate::viewport::range_of(&self.surface, meshes.iter().copied());
         let text = crate::surface_view::obj(&meshes, self.surface.map, range);
         ratbez_core::document::save_atomic(p, &text).map_err(|e| e.to_string())
     }

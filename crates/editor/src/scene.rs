@@ -57,7 +57,11 @@ pub enum Prim {
         colour: Rgba,
     },
     /// Filled triangles with a colour per vertex (the 3-D view's shaded surface, back to front).
-    Triangles { points: Vec<[f32; 2]>, colours: Vec<Rgba>, indices: Vec<u32> },
+    Triangles {
+        points: Vec<[f32; 2]>,
+        colours: Vec<Rgba>,
+        indices: Vec<u32>,
+    },
 }
 
 /// A built scene: a rectangle of the screen and what is drawn in it, back to front.

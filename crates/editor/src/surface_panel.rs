@@ -197,7 +197,10 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui, doc: &Document, i: usize) {
                     .collect();
                 let worst = r.boundaries.iter().map(|b| b.1).fold(0.0, f64::max);
                 if bad.is_empty() {
-                    ui.label(format!("G1 across all {} shared boundaries (max normal angle {worst:.1e} rad)", r.boundaries.len()));
+                    ui.label(format!(
+                        "G1 across all {} shared boundaries (max normal angle {worst:.1e} rad)",
+                        r.boundaries.len()
+                    ));
                 } else {
                     ui.colored_label(egui::Color32::from_rgb(255, 200, 60), format!("not G1: {}", bad.join(", ")));
                 }

@@ -2,7 +2,6 @@
 //! entry changed, colour maps with their range, and the OBJ export of the tessellated surface with the
 //! mapped value as a vertex colour.
 
-use std::collections::HashMap;
 use std::fmt::Write as _;
 
 use ratbez_core::document::{surface_path, Document, Patch, PatchDoc, SurfaceFairingSpec};
@@ -64,49 +63,75 @@ impl Default for SurfaceView {
 
 type Key = (PatchDoc, Option<SurfaceFairingSpec>, usize);
 
-/// Meshes per (surface, patch), with what they were made from.
+/// Meshes per surface and patch, with what they were made from.
 #[derive(Debug, Clone, Default)]
 pub struct MeshCache {
-    entries: HashMap<(usize, usize), (Key, PatchMesh)>,
-    /// Patches tessellated by the last call (benchmarks and tests).
+    keys: Vec<Vec<Option<Key>>>,
+    meshes: Vec<Vec<PatchMesh>>,
+    /// Patches tessellated by the last [`MeshCache::update`] (benchmarks and tests).
     pub retessellated: usize,
 }
 
 impl MeshCache {
-    /// The meshes of surface `i`, recomputing only the patches that changed; shared grid boundaries are
-    /// stitched (identical vertices). `None` if the surface does not validate.
-    pub fn meshes(&mut self, doc: &Document, i: usize, samples: Option<usize>) -> Option<Vec<PatchMesh>> {
+    /// Bring surface `i`'s meshes up to date, tessellating only the patches that changed; shared grid
+    /// boundaries are stitched (identical vertices). `None` (and no meshes) if the surface does not validate.
+    pub fn update(&mut self, doc: &Document, i: usize, samples: Option<usize>) -> Option<&[PatchMesh]> {
+        self.keys.resize_with(doc.surfaces.len(), Vec::new);
+        self.meshes.resize_with(doc.surfaces.len(), Vec::new);
+        self.keys.truncate(doc.surfaces.len());
+        self.meshes.truncate(doc.surfaces.len());
+        self.retessellated = 0;
         let sd = doc.surfaces.get(i)?;
-        let surface = sd.to_surface(&surface_path(i, sd)).ok()?;
+        let Ok(surface) = sd.to_surface(&surface_path(i, sd)) else {
+            self.keys[i].clear();
+            self.meshes[i].clear();
+            return None;
+        };
         let grid_n = surface
             .grid
             .as_ref()
             .map(|g| samples.unwrap_or_else(|| g.patches().iter().map(tensor_samples).max().unwrap_or(8)));
-        self.retessellated = 0;
-        let mut out = Vec::with_capacity(surface.patches.len());
+        let count = surface.patches.len();
+        self.keys[i].resize_with(count, || None);
+        self.keys[i].truncate(count);
+        let (keys, meshes) = (&mut self.keys[i], &mut self.meshes[i]);
+        meshes.truncate(count);
         for (k, (p, pd)) in surface.patches.iter().zip(&sd.patches).enumerate() {
             let n = match p {
                 Patch::Tensor(t) => grid_n.or(samples).unwrap_or_else(|| tensor_samples(t)),
                 Patch::Triangle(_) => samples.unwrap_or(24),
             };
-            let key: Key = (pd.clone(), sd.fairing.clone(), n);
-            let fresh = self.entries.get(&(i, k)).is_some_and(|(old, _)| *old == key);
-            if !fresh {
-                let spec = sd.fairing.clone().unwrap_or_else(|| ratbez_opt::surface::default_spec(p));
-                let m = match p {
-                    Patch::Tensor(t) => tensor_mesh(t, n, &spec),
-                    Patch::Triangle(t) => triangle_mesh(t, n, &spec),
-                };
-                self.retessellated += 1;
-                self.entries.insert((i, k), (key, m));
+            let fresh = keys[k].as_ref().is_some_and(|(d, f, m)| d == pd && *f == sd.fairing && *m == n);
+            if fresh && k < meshes.len() {
+                continue;
             }
-            out.push(self.entries[&(i, k)].1.clone());
+            let spec = sd.fairing.clone().unwrap_or_else(|| ratbez_opt::surface::default_spec(p));
+            let m = match p {
+                Patch::Tensor(t) => tensor_mesh(t, n, &spec),
+                Patch::Triangle(t) => triangle_mesh(t, n, &spec),
+            };
+            self.retessellated += 1;
+            keys[k] = Some((pd.clone(), sd.fairing.clone(), n));
+            if k < meshes.len() {
+                meshes[k] = m;
+            } else {
+                meshes.push(m);
+            }
         }
-        self.entries.retain(|(s, k), _| *s != i || *k < surface.patches.len());
         if let Some(g) = &surface.grid {
-            crate::tessellate::stitch(&mut out, g.cols(), &g.neighbours());
+            crate::tessellate::stitch(meshes, g.cols(), &g.neighbours());
         }
-        Some(out)
+        Some(&self.meshes[i])
+    }
+
+    /// Every surface's meshes as last updated.
+    pub fn all(&self) -> impl Iterator<Item = &PatchMesh> {
+        self.meshes.iter().flatten()
+    }
+
+    /// Surface `i`'s meshes as last updated.
+    pub fn of(&self, i: usize) -> &[PatchMesh] {
+        self.meshes.get(i).map_or(&[], |m| m.as_slice())
     }
 }
 
@@ -116,9 +141,9 @@ pub fn signed(map: ColourMap) -> bool {
 }
 
 /// The range of a map over some meshes: the 2nd to 98th percentile (symmetric about 0 for signed maps).
-pub fn auto_range(meshes: &[PatchMesh], map: ColourMap) -> [f64; 2] {
+pub fn auto_range<'a>(meshes: impl IntoIterator<Item = &'a PatchMesh>, map: ColourMap) -> [f64; 2] {
     let mut v: Vec<f64> = meshes
-        .iter()
+        .into_iter()
         .flat_map(|m| (0..m.positions.len()).map(move |k| m.value(k, map)))
         .filter(|x| x.is_finite())
         .collect();
@@ -166,7 +191,7 @@ pub fn to_rgba(c: [f64; 3], shade: f64) -> Rgba {
 
 /// The meshes as an OBJ file: per vertex the position and the mapped colour (`v x y z r g b`), the normal,
 /// one group per patch.
-pub fn obj(meshes: &[PatchMesh], map: ColourMap, range: [f64; 2]) -> String {
+pub fn obj(meshes: &[&PatchMesh], map: ColourMap, range: [f64; 2]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# ratbez surface: colour = {} in [{}, {}]", map.label(), range[0], range[1]);
     let mut base = 1usize;

@@ -2,7 +2,7 @@
 //! (n+1)² on the (u, v) square; triangle: (n+1)(n+2)/2 on the barycentric triangle) with the position, the
 //! library's unit normal and every colour-map value at each vertex. The density n adapts to the control net
 //! (the polynomial flatness bound n ≥ √(d(d−1)·max‖Δ²b‖ / (8·tol)) per direction, with tol a fraction of
-//! the net's size) unless the caller fixes it. Patches of a grid use one n, and the vertices of shared
+//! the net's size) unless the caller fixes it (at least 12, so colour maps stay smooth on flat patches). Patches of a grid use one n, and the vertices of shared
 //! boundaries are copied from the first patch to the second, so the mesh has no cracks.
 
 use ratbez_core::document::{Patch, Surface, SurfaceCriterionName, SurfaceFairingSpec};
@@ -80,12 +80,15 @@ fn vertex(d: &Partials, spec: &SurfaceFairingSpec) -> (DVec3, DVec3, Values) {
     (g.point, g.normal, values)
 }
 
-/// The adaptive sample count of a tensor patch (see the module comment), within [4, 64].
+/// The adaptive sample count of a tensor patch (see the module comment), within [12, 64].
 pub fn tensor_samples(t: &TensorPatch) -> usize {
     let (m, n) = t.degree();
     let b = |i: usize, j: usize| t.point(i, j);
     let size = {
-        let (lo, hi) = t.points().iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(l, h), p| (l.min(*p), h.max(*p)));
+        let (lo, hi) = t
+            .points()
+            .iter()
+            .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(l, h), p| (l.min(*p), h.max(*p)));
         (hi - lo).max_element().max(1e-12)
     };
     let tol = 2e-3 * size;
@@ -102,7 +105,7 @@ pub fn tensor_samples(t: &TensorPatch) -> usize {
             }
         }
     }
-    (need.ceil() as usize).clamp(4, 64)
+    (need.ceil() as usize).clamp(12, 64)
 }
 
 /// A tensor patch on an n × n grid.
@@ -161,7 +164,10 @@ pub fn triangle_mesh(t: &TrianglePatch, n: usize, spec: &SurfaceFairingSpec) -> 
 pub fn surface_meshes(surface: &Surface, spec: Option<&SurfaceFairingSpec>, fixed_n: Option<usize>) -> Vec<PatchMesh> {
     let specs: Vec<SurfaceFairingSpec> =
         surface.patches.iter().map(|p| spec.cloned().unwrap_or_else(|| ratbez_opt::surface::default_spec(p))).collect();
-    let grid_n = surface.grid.as_ref().map(|g| fixed_n.unwrap_or_else(|| g.patches().iter().map(tensor_samples).max().unwrap_or(8)));
+    let grid_n = surface
+        .grid
+        .as_ref()
+        .map(|g| fixed_n.unwrap_or_else(|| g.patches().iter().map(tensor_samples).max().unwrap_or(8)));
     let mut meshes: Vec<PatchMesh> = surface
         .patches
         .iter()

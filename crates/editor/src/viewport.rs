@@ -124,18 +124,22 @@ pub fn viewport(app: &mut EditorApp, ui: &mut egui::Ui) {
 }
 
 /// The range in use for the active map.
-pub fn range_of(view: &SurfaceView, meshes: &[PatchMesh]) -> [f64; 2] {
+pub fn range_of<'a>(view: &SurfaceView, meshes: impl IntoIterator<Item = &'a PatchMesh>) -> [f64; 2] {
     view.range.unwrap_or_else(|| auto_range(meshes, view.map))
 }
 
 /// The scene of the 3-D view.
 pub fn build(doc: &Document, view: &mut SurfaceView, cam: &Camera, min: [f32; 2], size: [f32; 2]) -> Scene {
     let mut prims = Vec::new();
-    let all: Vec<(usize, Vec<PatchMesh>)> = (0..doc.surfaces.len())
-        .filter_map(|i| view.cache.meshes(doc, i, view.samples).map(|m| (i, m)))
-        .collect();
-    let flat: Vec<PatchMesh> = all.iter().flat_map(|(_, m)| m.iter().cloned()).collect();
-    let range = range_of(view, &flat);
+    let mut retessellated = 0;
+    for i in 0..doc.surfaces.len() {
+        view.cache.update(doc, i, view.samples);
+        retessellated += view.cache.retessellated;
+    }
+    view.cache.retessellated = retessellated;
+    let view = &*view;
+    let flat: Vec<&PatchMesh> = view.cache.all().collect();
+    let range = range_of(view, flat.iter().copied());
     if view.ground {
         prims.extend(ground(doc, cam));
     }
@@ -144,7 +148,7 @@ pub fn build(doc: &Document, view: &mut SurfaceView, cam: &Camera, min: [f32; 2]
     let mut points = Vec::new();
     let mut colours = Vec::new();
     let mut tris: Vec<(f64, [u32; 3])> = Vec::new();
-    for m in &flat {
+    for m in flat.iter().copied() {
         let base = points.len() as u32;
         let mut depth = Vec::with_capacity(m.positions.len());
         for (k, p) in m.positions.iter().enumerate() {
@@ -164,13 +168,13 @@ pub fn build(doc: &Document, view: &mut SurfaceView, cam: &Camera, min: [f32; 2]
     let indices = tris.iter().flat_map(|(_, t)| *t).collect();
     prims.push(Prim::Triangles { points, colours, indices });
     if view.offset {
-        for m in &flat {
+        for m in flat.iter().copied() {
             prims.push(Prim::Lines { lines: offset_lines(m, view, cam), width: 1.0, colour: OFFSET });
         }
     }
-    for (i, meshes) in &all {
-        let sd = &doc.surfaces[*i];
-        let Ok(surface) = sd.to_surface(&surface_path(*i, sd)) else { continue };
+    for i in 0..doc.surfaces.len() {
+        let sd = &doc.surfaces[i];
+        let Ok(surface) = sd.to_surface(&surface_path(i, sd)) else { continue };
         for (pi, p) in surface.patches.iter().enumerate() {
             if view.ghost {
                 prims.push(Prim::Lines { lines: ghost_lines(p, cam), width: 1.0, colour: GHOST });
@@ -182,11 +186,10 @@ pub fn build(doc: &Document, view: &mut SurfaceView, cam: &Camera, min: [f32; 2]
                 prims.push(Prim::Lines { lines: net_lines(&sd.patches[pi], p, cam), width: 1.0, colour: NET });
             }
         }
-        let _ = meshes;
         if view.net {
             for (pi, p) in sd.patches.iter().enumerate() {
                 for (k, q) in patch_points(p).iter().enumerate() {
-                    let id = SurfacePointId { surface: *i, patch: pi, index: k };
+                    let id = SurfacePointId { surface: i, patch: pi, index: k };
                     let hot = view.hover == Some(id) || view.selected == Some(id);
                     prims.push(Prim::Disc {
                         centre: screen(cam, *q),
@@ -338,7 +341,11 @@ fn ground(doc: &Document, cam: &Camera) -> Vec<Prim> {
         k += 1.0;
     }
     let o = DVec3::new(0.0, 0.0, z);
-    let axis = |d: DVec3, colour: Rgba| Prim::Lines { lines: vec![[screen(cam, o), screen(cam, o + d * ext * 0.3)]], width: 2.0, colour };
+    let axis = |d: DVec3, colour: Rgba| Prim::Lines {
+        lines: vec![[screen(cam, o), screen(cam, o + d * ext * 0.3)]],
+        width: 2.0,
+        colour,
+    };
     vec![
         Prim::Lines { lines, width: 1.0, colour: GRID },
         axis(DVec3::X, [220, 80, 80, 255]),
@@ -349,14 +356,10 @@ fn ground(doc: &Document, cam: &Camera) -> Vec<Prim> {
 
 /// The colour legend in the view's corner.
 fn legend(app: &mut EditorApp, ui: &egui::Ui, rect: egui::Rect) {
-    let meshes: Vec<PatchMesh> = (0..app.doc.document().surfaces.len())
-        .filter_map(|i| app.surface.cache.meshes(app.doc.document(), i, app.surface.samples))
-        .flatten()
-        .collect();
-    if meshes.is_empty() {
+    if app.surface.cache.all().next().is_none() {
         return;
     }
-    let r = range_of(&app.surface, &meshes);
+    let r = range_of(&app.surface, app.surface.cache.all());
     let painter = ui.painter_at(rect);
     let bar = egui::Rect::from_min_size(rect.right_top() + egui::vec2(-46.0, 40.0), egui::vec2(16.0, 200.0));
     let mut mesh = egui::Mesh::default();

@@ -1,0 +1,215 @@
+//! The surface editor: the tessellator against the library's evaluation, crack-free grids, the OBJ export
+//! read back, and the 3-D view driven with the pointer (egui_kittest), with one rendered image per colour map.
+
+use std::path::{Path, PathBuf};
+
+use editor::app::{Action, Level, Mode};
+use editor::files::Recent;
+use editor::scene::Prim;
+use editor::surface_edit::{patch_points, SurfacePointId};
+use editor::surface_view::MeshCache;
+use editor::tessellate::{tensor_mesh, triangle_mesh, ColourMap};
+use editor::EditorApp;
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use ratbez_core::document::{read_document, surface_path, Document, Patch, SurfaceFairingSpec};
+use ratbez_opt::surface::fair_surface;
+use ratbez_opt::SolveOptions;
+
+fn asset(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets").join(name)
+}
+
+fn surface(doc: &Document, i: usize) -> ratbez_core::document::Surface {
+    doc.surfaces[i].to_surface(&surface_path(i, &doc.surfaces[i])).unwrap()
+}
+
+#[test]
+fn tessellated_vertices_lie_on_the_surface_with_the_library_normals() {
+    for name in ["fig18-high-corner-curvature.json", "fig22-cubic-triangle.json"] {
+        let doc = read_document(&asset(name)).unwrap();
+        let s = surface(&doc, 0);
+        let spec = doc.surfaces[0].fairing.clone().unwrap();
+        match &s.patches[0] {
+            Patch::Tensor(t) => {
+                let m = tensor_mesh(t, 9, &spec);
+                assert_eq!(m.positions.len(), 100);
+                assert_eq!(m.triangles.len(), 2 * 81);
+                for (k, [u, v]) in m.params.iter().enumerate() {
+                    // De Casteljau evaluation, a different code path from the mesh's partials.
+                    assert!(m.positions[k].distance(t.eval(*u, *v)) < 1e-12);
+                    let g = t.geometry(*u, *v);
+                    assert!(m.normals[k].distance(g.normal) < 1e-12);
+                    assert!((m.value(k, ColourMap::Gaussian) - g.gaussian).abs() <= 1e-9 * (1.0 + g.gaussian.abs()));
+                }
+            }
+            Patch::Triangle(t) => {
+                let m = triangle_mesh(t, 7, &spec);
+                assert_eq!(m.positions.len(), 8 * 9 / 2);
+                assert_eq!(m.triangles.len(), 49);
+                for (k, [u, v]) in m.params.iter().enumerate() {
+                    let x = [*u, *v, (1.0 - u - v).max(0.0)];
+                    assert!(m.positions[k].distance(t.eval(x)) < 1e-12);
+                    assert!(m.normals[k].distance(t.geometry(x).normal) < 1e-12);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_grid_has_no_cracks_and_only_changed_patches_are_retessellated() {
+    let mut doc = read_document(&asset("fig20-biquintic-2x2.json")).unwrap();
+    let mut cache = MeshCache::default();
+    let meshes = cache.update(&doc, 0, Some(12)).unwrap().to_vec();
+    assert_eq!(cache.retessellated, 4);
+    let grid = surface(&doc, 0).grid.unwrap();
+    for (a, b, along_u) in grid.neighbours() {
+        let n = 12;
+        for k in 0..=n {
+            let (ia, ib) = if along_u { (n * (n + 1) + k, k) } else { (k * (n + 1) + n, k * (n + 1)) };
+            // Identical vertices, and on both patches' boundary curves.
+            assert_eq!(meshes[a].positions[ia], meshes[b].positions[ib]);
+            let t = k as f64 / n as f64;
+            let on_b = if along_u { grid.patches()[b].eval(0.0, t) } else { grid.patches()[b].eval(t, 0.0) };
+            assert!(meshes[b].positions[ib].distance(on_b) < 1e-12);
+        }
+    }
+    // Move an inner point of patch 3: only patch 3 is tessellated again.
+    if let ratbez_core::document::PatchDoc::Tensor { points, .. } = &mut doc.surfaces[0].patches[3] {
+        points[2][2][2] += 0.1;
+    }
+    cache.update(&doc, 0, Some(12)).unwrap();
+    assert_eq!(cache.retessellated, 1);
+}
+
+#[test]
+fn the_obj_export_reads_back_with_the_same_vertices() {
+    let dir = std::env::temp_dir().join(format!("ratbez-obj-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("fig20.obj");
+    let mut app = EditorApp::new(Some(asset("fig20-biquintic-2x2.json")), Recent::default());
+    app.surface.samples = Some(10);
+    app.act(Action::Export(file.clone()), &egui::Context::default());
+    assert_eq!(app.status.level, Level::Info, "{:?}", app.status);
+    let text = std::fs::read_to_string(&file).unwrap();
+    let read: Vec<[f64; 6]> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("v "))
+        .map(|l| {
+            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[3], v[4], v[5]]
+        })
+        .collect();
+    let meshes: Vec<_> = app.surface.cache.all().cloned().collect();
+    let expect: Vec<ratbez_core::DVec3> = meshes.iter().flat_map(|m| m.positions.iter().copied()).collect();
+    assert_eq!(read.len(), expect.len());
+    assert_eq!(read.len(), 4 * 11 * 11);
+    for (r, e) in read.iter().zip(&expect) {
+        assert_eq!([r[0], r[1], r[2]], e.to_array());
+        assert!(r[3..].iter().all(|c| (0.0..=1.0).contains(c)));
+    }
+    let faces = text.lines().filter(|l| l.starts_with("f ")).count();
+    assert_eq!(faces, 4 * 2 * 10 * 10);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    Harness::builder().with_size([1200.0, 800.0]).build_ui_state(|ui, app: &mut EditorApp| app.ui(ui), app)
+}
+
+#[test]
+fn every_surface_asset_opens_in_the_3d_view() {
+    for name in [
+        "fig18-high-corner-curvature.json",
+        "fig19-planar-bicubic-8-1-8.json",
+        "fig20-biquintic-2x2.json",
+        "fig21-planar-cubic-triangle-10-5.json",
+        "fig22-cubic-triangle.json",
+    ] {
+        let mut h = harness(EditorApp::new(Some(asset(name)), Recent::default()));
+        h.run_steps(2);
+        let app = h.state();
+        assert_eq!(app.mode, Mode::Surfaces, "{name}");
+        assert_ne!(app.status.level, Level::Error, "{name}: {:?}", app.status);
+        let tris = app.scene.as_ref().unwrap().prims.iter().find_map(|p| match p {
+            Prim::Triangles { indices, .. } => Some(indices.len() / 3),
+            _ => None,
+        });
+        assert!(tris.unwrap_or(0) > 50, "{name}: {tris:?}");
+    }
+}
+
+#[test]
+fn dragging_a_net_point_refairs_the_patch_as_the_library_says_and_undo_restores() {
+    let mut h = harness(EditorApp::new(Some(asset("fig18-high-corner-curvature.json")), Recent::default()));
+    h.run_steps(2);
+    let original = h.state().doc.document().clone();
+    // b11, an inner point whose twist weight the criterion sets.
+    let id = SurfacePointId { surface: 0, patch: 0, index: 5 };
+    let cam = h.state().surface.camera.unwrap();
+    let p0 = patch_points(&original.surfaces[0].patches[0])[5];
+    let s = cam.project(p0).screen;
+    let from = egui::pos2(s[0] as f32, s[1] as f32);
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    for k in 1..=5 {
+        h.hover_at(from + egui::vec2(6.0 * k as f32, -4.0 * k as f32));
+        h.step();
+    }
+    h.drop_at(from + egui::vec2(30.0, -20.0));
+    h.run_steps(2);
+    let doc = h.state().doc.document().clone();
+    let p1 = patch_points(&doc.surfaces[0].patches[0])[5];
+    assert!(p1.distance(p0) > 1e-3, "the point moved");
+    // In the view plane: the displacement is perpendicular to the viewing direction at the point.
+    let (_, _, forward) = cam.frame();
+    assert!((p1 - p0).dot(forward).abs() < 1e-9 * (p1 - p0).length().max(1.0));
+    // The weights are what the library computes for the new net (twist: a closed form).
+    let mut moved = doc.clone();
+    moved.surfaces[0].patches[0] = original.surfaces[0].patches[0].clone();
+    if let (
+        ratbez_core::document::PatchDoc::Tensor { points, .. },
+        ratbez_core::document::PatchDoc::Tensor { points: now, .. },
+    ) = (&mut moved.surfaces[0].patches[0], &doc.surfaces[0].patches[0])
+    {
+        *points = now.clone();
+    }
+    let spec: Option<SurfaceFairingSpec> = doc.surfaces[0].fairing.clone();
+    let lib = fair_surface(&surface(&moved, 0), spec.as_ref(), &SolveOptions::default(), "test").unwrap();
+    let w = editor::surface_edit::patch_weights(&doc.surfaces[0].patches[0]);
+    for (a, b) in lib[0].weights.iter().zip(&w) {
+        assert!((a - b).abs() < 1e-9, "{:?} vs {w:?}", lib[0].weights);
+    }
+    assert_ne!(w, editor::surface_edit::patch_weights(&original.surfaces[0].patches[0]));
+    let _ = id;
+    // One undo restores the net and the weights.
+    h.state_mut().push(Action::Undo);
+    h.step();
+    assert_eq!(h.state().doc.document(), &original);
+}
+
+#[test]
+fn one_image_per_colour_map() {
+    let mut results = egui_kittest::SnapshotResults::new();
+    for map in ColourMap::ALL {
+        let mut app = EditorApp::new(Some(asset("fig18-high-corner-curvature.json")), Recent::default());
+        app.surface.map = map;
+        app.surface.samples = Some(24);
+        let mut h = Harness::builder()
+            .with_size([1200.0, 720.0])
+            .wgpu()
+            .build_ui_state(|ui, app: &mut EditorApp| app.ui(ui), app);
+        h.run_steps(3);
+        let masks: Vec<egui::Rect> = h.get_all_by_label_contains(".json").map(|n| n.rect()).collect();
+        for r in masks {
+            h.mask(r);
+        }
+        let name = format!("fig18-{}", format!("{map:?}").to_lowercase());
+        let options = egui_kittest::SnapshotOptions::new().max_failed_pixels(200);
+        results.add(h.try_snapshot_options(&name, &options));
+    }
+    results.unwrap();
+}
