@@ -18,6 +18,27 @@ pub struct Camera {
     pub size: [f64; 2],
 }
 
+/// [`Camera::project`] with its frame precomputed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Projector {
+    right: DVec3,
+    up: DVec3,
+    forward: DVec3,
+    eye: DVec3,
+    focal: f64,
+    centre: [f64; 2],
+    near: f64,
+}
+
+impl Projector {
+    pub fn project(&self, p: DVec3) -> Projected {
+        let d = p - self.eye;
+        let depth = d.dot(self.forward).max(self.near);
+        let k = self.focal / depth;
+        Projected { screen: [self.centre[0] + k * d.dot(self.right), self.centre[1] - k * d.dot(self.up)], depth }
+    }
+}
+
 /// A projected point: screen position and the depth along the view direction.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Projected {
@@ -57,12 +78,21 @@ impl Camera {
     }
 
     pub fn project(&self, p: DVec3) -> Projected {
-        let (r, u, f) = self.frame();
-        let d = p - self.eye();
-        let depth = d.dot(f).max(1e-9 * self.distance);
-        let k = self.focal() / depth;
-        let c = [self.min[0] + 0.5 * self.size[0], self.min[1] + 0.5 * self.size[1]];
-        Projected { screen: [c[0] + k * d.dot(r), c[1] - k * d.dot(u)], depth }
+        self.projector().project(p)
+    }
+
+    /// The projection with the camera frame worked out once (for projecting many points).
+    pub fn projector(&self) -> Projector {
+        let (right, up, forward) = self.frame();
+        Projector {
+            right,
+            up,
+            forward,
+            eye: self.eye(),
+            focal: self.focal(),
+            centre: [self.min[0] + 0.5 * self.size[0], self.min[1] + 0.5 * self.size[1]],
+            near: 1e-9 * self.distance,
+        }
     }
 
     /// The unit direction of the ray from the eye through a screen point.

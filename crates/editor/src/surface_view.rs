@@ -35,6 +35,8 @@ pub struct SurfaceView {
     pub cache: MeshCache,
     pub hover: Option<SurfacePointId>,
     pub selected: Option<SurfacePointId>,
+    /// The colour range the last frame used (the legend shows it).
+    pub shown_range: Option<[f64; 2]>,
 }
 
 impl Default for SurfaceView {
@@ -57,6 +59,7 @@ impl Default for SurfaceView {
             cache: MeshCache::default(),
             hover: None,
             selected: None,
+            shown_range: None,
         }
     }
 }
@@ -142,16 +145,24 @@ pub fn signed(map: ColourMap) -> bool {
 
 /// The range of a map over some meshes: the 2nd to 98th percentile (symmetric about 0 for signed maps).
 pub fn auto_range<'a>(meshes: impl IntoIterator<Item = &'a PatchMesh>, map: ColourMap) -> [f64; 2] {
-    let mut v: Vec<f64> = meshes
-        .into_iter()
+    // At most ~2¹⁴ values, every k-th vertex: the percentiles of a large mesh need no more.
+    let all: Vec<&PatchMesh> = meshes.into_iter().collect();
+    let count: usize = all.iter().map(|m| m.positions.len()).sum();
+    let stride = count.div_ceil(1 << 14).max(1);
+    let mut v: Vec<f64> = all
+        .iter()
         .flat_map(|m| (0..m.positions.len()).map(move |k| m.value(k, map)))
+        .step_by(stride)
         .filter(|x| x.is_finite())
         .collect();
     if v.is_empty() {
         return [0.0, 1.0];
     }
-    v.sort_by(|a, b| a.total_cmp(b));
-    let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
+    // Two selections, O(n): sorting 10⁵ values every frame would cost milliseconds.
+    let mut at = |q: f64| {
+        let k = ((v.len() - 1) as f64 * q).round() as usize;
+        *v.select_nth_unstable_by(k, |a, b| a.total_cmp(b)).1
+    };
     let (lo, hi) = (at(0.02), at(0.98));
     if signed(map) {
         let m = lo.abs().max(hi.abs()).max(1e-300);
@@ -167,21 +178,37 @@ fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
     [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t]
 }
 
-/// The colour of `value` in `range`: blue-white-red for signed maps, a dark-blue-to-yellow ramp otherwise.
-/// NaN (a singular point) is grey.
+/// The palettes' stops: blue-white-red for signed maps, a dark-blue-to-yellow ramp otherwise.
+const DIVERGING: [[f64; 3]; 3] = [[0.15, 0.3, 0.85], [0.95, 0.95, 0.95], [0.85, 0.2, 0.15]];
+const SEQUENTIAL: [[f64; 3]; 4] = [[0.1, 0.1, 0.45], [0.1, 0.55, 0.75], [0.3, 0.8, 0.45], [0.98, 0.9, 0.2]];
+
+/// A palette interpolated at 1024 levels (colouring 10⁵ vertices a frame by interpolating the stops each
+/// time costs a millisecond or two).
+fn table(signed: bool) -> &'static [[f64; 3]] {
+    static TABLES: std::sync::OnceLock<[Vec<[f64; 3]>; 2]> = std::sync::OnceLock::new();
+    let t = TABLES.get_or_init(|| {
+        let make = |stops: &[[f64; 3]]| -> Vec<[f64; 3]> {
+            (0..1024)
+                .map(|i| {
+                    let x = i as f64 / 1023.0 * (stops.len() - 1) as f64;
+                    let k = (x.floor() as usize).min(stops.len() - 2);
+                    lerp(stops[k], stops[k + 1], x - k as f64)
+                })
+                .collect()
+        };
+        [make(&SEQUENTIAL), make(&DIVERGING)]
+    });
+    &t[signed as usize]
+}
+
+/// The colour of `value` in `range` (NaN, a singular point, is grey).
 pub fn colour(value: f64, range: [f64; 2], signed: bool) -> [f64; 3] {
     if !value.is_finite() {
         return [0.5, 0.5, 0.5];
     }
     let t = ((value - range[0]) / (range[1] - range[0])).clamp(0.0, 1.0);
-    let stops: &[[f64; 3]] = if signed {
-        &[[0.15, 0.3, 0.85], [0.95, 0.95, 0.95], [0.85, 0.2, 0.15]]
-    } else {
-        &[[0.1, 0.1, 0.45], [0.1, 0.55, 0.75], [0.3, 0.8, 0.45], [0.98, 0.9, 0.2]]
-    };
-    let x = t * (stops.len() - 1) as f64;
-    let k = (x.floor() as usize).min(stops.len() - 2);
-    lerp(stops[k], stops[k + 1], x - k as f64)
+    let lut = table(signed);
+    lut[((t * (lut.len() - 1) as f64) + 0.5) as usize]
 }
 
 pub fn to_rgba(c: [f64; 3], shade: f64) -> Rgba {

@@ -111,11 +111,13 @@ pub fn tensor_samples(t: &TensorPatch) -> usize {
 /// A tensor patch on an n × n grid.
 pub fn tensor_mesh(t: &TensorPatch, n: usize, spec: &SurfaceFairingSpec) -> PatchMesh {
     let n = n.max(1);
+    // Third derivatives only where the criterion density needs them.
+    let order = if spec.criterion == SurfaceCriterionName::Stiffness { 3 } else { 2 };
     let mut m = PatchMesh { n, positions: vec![], normals: vec![], values: vec![], params: vec![], triangles: vec![] };
     for i in 0..=n {
         for j in 0..=n {
             let (s, u) = (i as f64 / n as f64, j as f64 / n as f64);
-            let (p, nn, v) = vertex(&t.partials_to(s, u, 3), spec);
+            let (p, nn, v) = vertex(&t.partials_to(s, u, order), spec);
             m.positions.push(p);
             m.normals.push(nn);
             m.values.push(v);

@@ -137,35 +137,34 @@ pub fn build(doc: &Document, view: &mut SurfaceView, cam: &Camera, min: [f32; 2]
         retessellated += view.cache.retessellated;
     }
     view.cache.retessellated = retessellated;
+    let range = range_of(view, view.cache.all());
+    view.shown_range = Some(range);
     let view = &*view;
     let flat: Vec<&PatchMesh> = view.cache.all().collect();
-    let range = range_of(view, flat.iter().copied());
     if view.ground {
         prims.extend(ground(doc, cam));
     }
     // Shaded triangles, back to front.
     let (_, _, forward) = cam.frame();
-    let mut points = Vec::new();
-    let mut colours = Vec::new();
-    let mut tris: Vec<(f64, [u32; 3])> = Vec::new();
+    let proj = cam.projector();
+    let total: usize = flat.iter().map(|m| m.positions.len()).sum();
+    let mut points = Vec::with_capacity(total);
+    let mut colours = Vec::with_capacity(total);
+    let mut depth = Vec::with_capacity(total);
+    let mut tris: Vec<[u32; 3]> = Vec::with_capacity(flat.iter().map(|m| m.triangles.len()).sum());
     for m in flat.iter().copied() {
         let base = points.len() as u32;
-        let mut depth = Vec::with_capacity(m.positions.len());
         for (k, p) in m.positions.iter().enumerate() {
-            let pr = cam.project(*p);
+            let pr = proj.project(*p);
             points.push([pr.screen[0] as f32, pr.screen[1] as f32]);
             depth.push(pr.depth);
             let shade = 0.3 + 0.7 * m.normals[k].dot(forward).abs().min(1.0);
             let shade = if shade.is_finite() { shade } else { 0.6 };
             colours.push(to_rgba(colour(m.value(k, view.map), range, signed(view.map)), shade));
         }
-        for t in &m.triangles {
-            let d = (depth[t[0] as usize] + depth[t[1] as usize] + depth[t[2] as usize]) / 3.0;
-            tris.push((d, t.map(|i| i + base)));
-        }
+        tris.extend(m.triangles.iter().map(|t| t.map(|i| i + base)));
     }
-    tris.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
-    let indices = tris.iter().flat_map(|(_, t)| *t).collect();
+    let indices = back_to_front(&tris, &depth);
     prims.push(Prim::Triangles { points, colours, indices });
     if view.offset {
         for m in flat.iter().copied() {
@@ -201,6 +200,30 @@ pub fn build(doc: &Document, view: &mut SurfaceView, cam: &Camera, min: [f32; 2]
         }
     }
     Scene { min, size, background: BACKGROUND, prims }
+}
+
+/// The triangles' indices ordered far to near by their mean depth: a counting sort on the depth quantised
+/// to 2¹⁶ levels (linear time; a comparison sort of 2·10⁵ triangles costs ~15 ms a frame).
+fn back_to_front(tris: &[[u32; 3]], depth: &[f64]) -> Vec<u32> {
+    const LEVELS: usize = 1 << 16;
+    let key: Vec<f64> = tris.iter().map(|t| t.iter().map(|&i| depth[i as usize]).sum::<f64>()).collect();
+    let (lo, hi) = key.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &d| (l.min(d), h.max(d)));
+    let span = (hi - lo).max(1e-300);
+    let bucket = |d: f64| LEVELS - 1 - (((d - lo) / span * (LEVELS - 1) as f64) as usize).min(LEVELS - 1);
+    let mut start = vec![0usize; LEVELS + 1];
+    for &d in &key {
+        start[bucket(d) + 1] += 1;
+    }
+    for b in 0..LEVELS {
+        start[b + 1] += start[b];
+    }
+    let mut out = vec![0u32; 3 * tris.len()];
+    for (t, &d) in tris.iter().zip(&key) {
+        let b = bucket(d);
+        out[3 * start[b]..3 * start[b] + 3].copy_from_slice(t);
+        start[b] += 1;
+    }
+    out
 }
 
 fn offset_lines(m: &PatchMesh, view: &SurfaceView, cam: &Camera) -> Vec<[[f32; 2]; 2]> {
@@ -356,10 +379,7 @@ fn ground(doc: &Document, cam: &Camera) -> Vec<Prim> {
 
 /// The colour legend in the view's corner.
 fn legend(app: &mut EditorApp, ui: &egui::Ui, rect: egui::Rect) {
-    if app.surface.cache.all().next().is_none() {
-        return;
-    }
-    let r = range_of(&app.surface, app.surface.cache.all());
+    let Some(r) = app.surface.shown_range.filter(|_| app.surface.cache.all().next().is_some()) else { return };
     let painter = ui.painter_at(rect);
     let bar = egui::Rect::from_min_size(rect.right_top() + egui::vec2(-46.0, 40.0), egui::vec2(16.0, 200.0));
     let mut mesh = egui::Mesh::default();

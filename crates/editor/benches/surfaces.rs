@@ -1,0 +1,119 @@
+//! The 3-D view's speeds (issue: surface editor): after a point drag on a 10×10 bicubic grid at 32×32
+//! samples per patch, the re-tessellation of the changed patches and the colouring of every vertex; the
+//! CPU side of a frame of that view (projection, shading, back-to-front sort, egui tessellation); and the
+//! frame on the software renderer (egui_kittest's wgpu renderer on Mesa's llvmpipe, rasterisation included).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use editor::files::Recent;
+use editor::model::EditorDocument;
+use editor::surface_edit::{SurfaceCommand, SurfacePointId};
+use editor::surface_view::{auto_range, colour, signed, MeshCache};
+use editor::tessellate::ColourMap;
+use editor::EditorApp;
+use ratbez_core::document::{Document, PatchDoc, SurfaceDoc};
+
+/// A 10×10 grid of bicubic patches on the height field z = 0.3 sin(x) cos(y), control points shared (the
+/// grid runs in u along a row of patches).
+fn grid_doc() -> Document {
+    let z = |i: usize, j: usize| 0.3 * (i as f64 * 0.35).sin() * (j as f64 * 0.35).cos();
+    let mut patches = Vec::new();
+    for r in 0..10 {
+        for c in 0..10 {
+            let points = (0..4)
+                .map(|i| {
+                    (0..4)
+                        .map(|j| {
+                            let (gi, gj) = (3 * c + i, 3 * r + j);
+                            vec![gi as f64 / 3.0, gj as f64 / 3.0, z(gi, gj)]
+                        })
+                        .collect()
+                })
+                .collect();
+            patches.push(PatchDoc::Tensor { points, weights: vec![vec![1.0; 4]; 4] });
+        }
+    }
+    let s = SurfaceDoc { name: "10×10 bicubic grid".into(), patches, grid: Some([10, 10]), fairing: None };
+    let doc = Document { ratbez: 1, curves: vec![], surfaces: vec![s] };
+    doc.validate().expect("the benchmark grid is valid");
+    doc
+}
+
+fn retessellate(c: &mut Criterion) {
+    let mut ed = EditorDocument::new(grid_doc());
+    let mut cache = MeshCache::default();
+    cache.update(ed.document(), 0, Some(32));
+    for (name, id) in [
+        ("inner point (1 patch)", SurfacePointId { surface: 0, patch: 55, index: 5 }),
+        ("shared corner (4 patches)", SurfacePointId { surface: 0, patch: 55, index: 0 }),
+    ] {
+        let base = editor::surface_edit::patch_points(&ed.document().surfaces[0].patches[id.patch])[id.index];
+        let mut k = 0u64;
+        ed.begin_group();
+        c.bench_function(
+            &format!("10x10 bicubic grid, 32x32 per patch, drag of an {name}: re-tessellate + colour"),
+            |b| {
+                b.iter(|| {
+                    k += 1;
+                    let to = base + ratbez_core::DVec3::Z * (0.01 * ((k % 8) as f64 - 3.5));
+                    ed.apply_surface(&SurfaceCommand::MovePoint { id, to: to.to_array() }).unwrap();
+                    let meshes = cache.update(ed.document(), 0, Some(32)).unwrap();
+                    let map = ColourMap::StrainDensity;
+                    let range = auto_range(meshes, map);
+                    let colours: usize = meshes
+                        .iter()
+                        .map(|m| {
+                            (0..m.positions.len())
+                                .map(|v| colour(m.value(v, map), range, signed(map))[0] as usize)
+                                .sum::<usize>()
+                        })
+                        .sum();
+                    (cache.retessellated, colours)
+                })
+            },
+        );
+        ed.end_group();
+    }
+}
+
+fn frame(c: &mut Criterion) {
+    let mut app = EditorApp::new(None, Recent::default());
+    app.doc = EditorDocument::new(grid_doc());
+    app.mode = editor::app::Mode::Surfaces;
+    app.surface.samples = Some(32);
+    let ctx = egui::Context::default();
+    let input = || egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1600.0, 900.0))),
+        ..Default::default()
+    };
+    for _ in 0..3 {
+        let _ = ctx.run_ui(input(), |ui| app.ui(ui));
+    }
+    c.bench_function("10x10 bicubic grid, 32x32 per patch: frame CPU (egui pass, shading, sort, tessellation)", |b| {
+        b.iter(|| {
+            let out = ctx.run_ui(input(), |ui| app.ui(ui));
+            ctx.tessellate(out.shapes, out.pixels_per_point).len()
+        })
+    });
+    let mut app = EditorApp::new(None, Recent::default());
+    app.doc = EditorDocument::new(grid_doc());
+    app.mode = editor::app::Mode::Surfaces;
+    app.surface.samples = Some(32);
+    let mut h = egui_kittest::Harness::builder()
+        .with_size([1600.0, 900.0])
+        .wgpu()
+        .build_ui_state(|ui, app: &mut EditorApp| app.ui(ui), app);
+    h.run_steps(2);
+    c.bench_function("10x10 bicubic grid, 32x32 per patch: frame on the software renderer (llvmpipe)", |b| {
+        b.iter(|| {
+            h.step();
+            h.render().map(|i| i.width()).unwrap_or(0)
+        })
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20).measurement_time(std::time::Duration::from_secs(5));
+    targets = retessellate, frame
+}
+criterion_main!(benches);
