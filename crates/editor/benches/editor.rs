@@ -7,6 +7,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use editor::app::Action;
 use editor::fairing::{refair, refair_all, touched_segments, FRAME_BUDGET};
 use editor::files::Recent;
+use editor::headless::Headless;
 use editor::model::{Command, EditorDocument, PointId};
 use editor::scene::{Display, SampleCache};
 use editor::view::View;
@@ -85,20 +86,13 @@ fn frame(c: &mut Criterion) {
     let mut app = EditorApp::new(None, Recent::default());
     app.doc = faired(200);
     app.display.samples = 64;
-    let ctx = egui::Context::default();
-    let input = || egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1600.0, 900.0))),
-        ..Default::default()
-    };
+    let frames = Headless::new(1600.0, 900.0);
     // Warm up: fit the view, fill the caches.
     for _ in 0..3 {
-        let _ = ctx.run_ui(input(), |ui| app.ui(ui));
+        frames.frame(&mut app);
     }
     c.bench_function("frame, 200 quintics, comb 64 samples: egui pass + scene + tessellation", |b| {
-        b.iter(|| {
-            let out = ctx.run_ui(input(), |ui| app.ui(ui));
-            ctx.tessellate(out.shapes, out.pixels_per_point).len()
-        })
+        b.iter(|| frames.frame(&mut app))
     });
     // Its parts: the scene alone, and egui's tessellation of the painted scene alone.
     let view = app.view.unwrap();
@@ -122,7 +116,12 @@ fn frame(c: &mut Criterion) {
     let mut buffer = std::sync::Arc::new(egui::Mesh::default());
     c.bench_function("paint + tessellate the scene, 200 quintics, comb 64 samples", |b| {
         b.iter(|| {
-            let out = ctx.run_ui(input(), |ui| {
+            let ctx = frames.context();
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1600.0, 900.0))),
+                ..Default::default()
+            };
+            let out = ctx.run_ui(input, |ui| {
                 let painter = ui.painter().clone();
                 editor::canvas::paint(&painter, &scene, &mut buffer);
             });
@@ -139,8 +138,7 @@ fn frame(c: &mut Criterion) {
             k += 1;
             let dy = 0.02 * ((k % 8) as f64 - 3.5);
             app.push(Action::DragPoints(vec![(id, [base[0], base[1] + dy, 0.0])]));
-            let out = ctx.run_ui(input(), |ui| app.ui(ui));
-            ctx.tessellate(out.shapes, out.pixels_per_point).len()
+            frames.frame(&mut app)
         })
     });
 }

@@ -5,6 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use editor::files::Recent;
+use editor::headless::Headless;
 use editor::model::EditorDocument;
 use editor::surface_edit::{SurfaceCommand, SurfacePointId};
 use editor::surface_view::{auto_range, colour, signed, MeshCache};
@@ -80,19 +81,12 @@ fn frame(c: &mut Criterion) {
     app.doc = EditorDocument::new(grid_doc());
     app.mode = editor::app::Mode::Surfaces;
     app.surface.samples = Some(32);
-    let ctx = egui::Context::default();
-    let input = || egui::RawInput {
-        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1600.0, 900.0))),
-        ..Default::default()
-    };
+    let frames = Headless::new(1600.0, 900.0);
     for _ in 0..3 {
-        let _ = ctx.run_ui(input(), |ui| app.ui(ui));
+        frames.frame(&mut app);
     }
     c.bench_function("10x10 bicubic grid, 32x32 per patch: frame CPU (egui pass, shading, sort, tessellation)", |b| {
-        b.iter(|| {
-            let out = ctx.run_ui(input(), |ui| app.ui(ui));
-            ctx.tessellate(out.shapes, out.pixels_per_point).len()
-        })
+        b.iter(|| frames.frame(&mut app))
     });
     let mut app = EditorApp::new(None, Recent::default());
     app.doc = EditorDocument::new(grid_doc());

@@ -10,6 +10,7 @@ pub mod canvas;
 pub mod export;
 pub mod fairing;
 pub mod files;
+pub mod headless;
 pub mod model;
 pub mod overlay;
 pub mod panels;

@@ -182,12 +182,8 @@ impl EditorDocument {
         if next == *old {
             return Ok(());
         }
-        if !(self.group_depth > 0 && self.group_started) {
-            self.undo.push(self.doc.clone());
-            if self.undo.len() > HISTORY {
-                self.undo.remove(0);
-            }
-            self.group_started = self.group_depth > 0;
+        if self.records() {
+            self.record(self.doc.clone());
         }
         self.doc.curves[ci] = next;
         self.redo.clear();
@@ -221,8 +217,7 @@ impl EditorDocument {
             .map(|&s| c.segments.get(s).cloned().map(|d| (s, d)).ok_or_else(|| format!("no segment {s}")))
             .collect::<Result<_, String>>()?;
         let path = curve_path(ci, c);
-        let push = !(self.group_depth > 0 && self.group_started);
-        let before = push.then(|| self.doc.clone());
+        let before = self.records().then(|| self.doc.clone());
         let curve = &mut self.doc.curves[ci];
         let result = edit_curve(curve, ci, cmd).and_then(|()| {
             segments.iter().try_for_each(|&s| {
@@ -239,11 +234,7 @@ impl EditorDocument {
             return Ok(());
         }
         if let Some(b) = before {
-            self.undo.push(b);
-            if self.undo.len() > HISTORY {
-                self.undo.remove(0);
-            }
-            self.group_started = self.group_depth > 0;
+            self.record(b);
         }
         self.redo.clear();
         self.changed();
@@ -259,14 +250,9 @@ impl EditorDocument {
         if next == self.doc {
             return Ok(());
         }
-        if !(self.group_depth > 0 && self.group_started) {
-            self.undo.push(std::mem::replace(&mut self.doc, next));
-            if self.undo.len() > HISTORY {
-                self.undo.remove(0);
-            }
-            self.group_started = self.group_depth > 0;
-        } else {
-            self.doc = next;
+        let before = std::mem::replace(&mut self.doc, next);
+        if self.records() {
+            self.record(before);
         }
         self.redo.clear();
         self.changed();
@@ -280,6 +266,20 @@ impl EditorDocument {
         self.redo.clear();
         self.changed();
         Ok(())
+    }
+
+    /// Whether the next change opens an undo step (outside a group, or the first change of one).
+    fn records(&self) -> bool {
+        !(self.group_depth > 0 && self.group_started)
+    }
+
+    /// Keep `before` as the state one undo returns to.
+    fn record(&mut self, before: Document) {
+        self.undo.push(before);
+        if self.undo.len() > HISTORY {
+            self.undo.remove(0);
+        }
+        self.group_started = self.group_depth > 0;
     }
 
     fn changed(&mut self) {

@@ -229,13 +229,6 @@ fn fairing_section(app: &mut EditorApp, ui: &mut egui::Ui) {
         return;
     }
     let mut active = app.active_curve.min(doc.curves.len() - 1);
-    let short = |n: &str| {
-        if n.chars().count() > 30 {
-            format!("{}…", n.chars().take(29).collect::<String>())
-        } else {
-            n.to_string()
-        }
-    };
     egui::ComboBox::from_label("curve").width(220.0).selected_text(short(&doc.curves[active].name)).show_ui(ui, |ui| {
         for (i, c) in doc.curves.iter().enumerate() {
             ui.selectable_value(&mut active, i, short(&c.name));
@@ -353,34 +346,7 @@ fn readout_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.heading("Read-outs");
     let curve = app.active_curve;
     match app.readout.get(app.doc.document(), curve) {
-        Ok(Some(r)) => {
-            egui::Grid::new("values-head").num_columns(3).min_col_width(90.0).show(ui, |ui| {
-                ui.label("segment");
-                ui.label("unit weights");
-                ui.label("now");
-                ui.end_row();
-                ui.label("total");
-                ui.label(format!("{:.6}", r.unit.iter().sum::<f64>()));
-                ui.label(format!("{:.6}", r.current.iter().sum::<f64>()));
-                ui.end_row();
-            });
-            let row = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
-            egui::ScrollArea::vertical().id_salt("value-rows").max_height(220.0).show_rows(
-                ui,
-                row,
-                r.unit.len(),
-                |ui, rows| {
-                    egui::Grid::new("values").num_columns(3).min_col_width(90.0).striped(true).show(ui, |ui| {
-                        for si in rows {
-                            ui.label(si.to_string());
-                            ui.label(format!("{:.6}", r.unit[si]));
-                            ui.label(format!("{:.6}", r.current[si]));
-                            ui.end_row();
-                        }
-                    });
-                },
-            );
-        }
+        Ok(Some(r)) => value_table(ui, "segment", &r.unit, &r.current),
         Ok(None) => {
             ui.label("no criterion on this curve");
         }
@@ -398,6 +364,46 @@ fn readout_section(app: &mut EditorApp, ui: &mut egui::Ui) {
             last.time.as_secs_f64() * 1e6,
             if bad > 0 { format!(", {bad} without a verified minimum") } else { String::new() }
         ));
+    }
+}
+
+/// Criterion values per element (segment or patch) with unit weights and now, their totals first; only the
+/// visible rows are laid out.
+pub(crate) fn value_table(ui: &mut egui::Ui, what: &str, unit: &[f64], current: &[f64]) {
+    egui::Grid::new((what, "head")).num_columns(3).min_col_width(90.0).show(ui, |ui| {
+        ui.label(what);
+        ui.label("unit weights");
+        ui.label("now");
+        ui.end_row();
+        ui.label("total");
+        ui.label(format!("{:.6}", unit.iter().sum::<f64>()));
+        ui.label(format!("{:.6}", current.iter().sum::<f64>()));
+        ui.end_row();
+    });
+    let row = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
+    egui::ScrollArea::vertical().id_salt((what, "rows")).max_height(220.0).show_rows(
+        ui,
+        row,
+        unit.len(),
+        |ui, rows| {
+            egui::Grid::new((what, "values")).num_columns(3).min_col_width(90.0).striped(true).show(ui, |ui| {
+                for k in rows {
+                    ui.label(k.to_string());
+                    ui.label(format!("{:.6}", unit[k]));
+                    ui.label(format!("{:.6}", current[k]));
+                    ui.end_row();
+                }
+            });
+        },
+    );
+}
+
+/// A name cut to 30 characters for a combo box.
+pub(crate) fn short(n: &str) -> String {
+    if n.chars().count() > 30 {
+        format!("{}…", n.chars().take(29).collect::<String>())
+    } else {
+        n.to_string()
     }
 }
 

@@ -43,9 +43,23 @@ pub fn move_point(c: &mut CurveDoc, id: PointId, to: [f64; 3]) -> Result<(), Str
             .get_mut(p.segment)
             .and_then(|s| s.points.get_mut(p.index))
             .ok_or_else(|| format!("no point {} in segment {}", p.index, p.segment))?;
-        *q = if q.len() == 2 && to[2] == 0.0 { vec![to[0], to[1]] } else { to.to_vec() };
+        set_coords(q, to);
     }
     Ok(())
+}
+
+/// Write `to` into a document point, keeping a 2-D point 2-D while it stays in z = 0.
+pub fn set_coords(q: &mut Vec<f64>, to: [f64; 3]) {
+    *q = if q.len() == 2 && to[2] == 0.0 { vec![to[0], to[1]] } else { to.to_vec() };
+}
+
+/// A document point: `[x, y]` for planar curves, else `[x, y, z]`.
+fn coords(q: ratbez_core::DVec3, planar: bool) -> Vec<f64> {
+    if planar {
+        vec![q.x, q.y]
+    } else {
+        q.to_array().to_vec()
+    }
 }
 
 fn segment_mut(c: &mut CurveDoc, s: usize) -> Result<&mut SegmentDoc, String> {
@@ -94,7 +108,7 @@ pub fn elevate(c: &mut CurveDoc, segment: usize, ci: usize) -> Result<(), String
     let s = segment_mut(c, segment)?;
     let e = s.to_segment(segment, &path).map_err(|e| e.to_string())?.elevate();
     let planar = s.points.iter().all(|p| p.len() == 2);
-    s.points = e.points().iter().map(|p| if planar { vec![p.x, p.y] } else { p.to_array().to_vec() }).collect();
+    s.points = e.points().iter().map(|p| coords(*p, planar)).collect();
     s.weights = e.weights().to_vec();
     Ok(())
 }
@@ -117,16 +131,7 @@ pub fn append_segment(c: &mut CurveDoc) -> Result<(), String> {
         return Err("the last segment has no direction to continue".into());
     }
     let planar = last.points.iter().all(|q| q.len() == 2);
-    let points = (0..n)
-        .map(|k| {
-            let q = end + step * k as f64;
-            if planar {
-                vec![q.x, q.y]
-            } else {
-                q.to_array().to_vec()
-            }
-        })
-        .collect();
+    let points = (0..n).map(|k| coords(end + step * k as f64, planar)).collect();
     let interval = last.interval.map(|[a, b]| [b, 2.0 * b - a]);
     c.segments.push(SegmentDoc { points, weights: vec![1.0; n], interval });
     Ok(())
@@ -171,16 +176,7 @@ pub fn set_closed(c: &mut CurveDoc, closed: bool) -> Result<(), String> {
     if a.distance(b) > 1e-12 * (1.0 + a.length()) {
         let n = last.points.len();
         let planar = end.len() == 2 && first.len() == 2;
-        let points = (0..n)
-            .map(|k| {
-                let q = a.lerp(b, k as f64 / (n - 1) as f64);
-                if planar {
-                    vec![q.x, q.y]
-                } else {
-                    q.to_array().to_vec()
-                }
-            })
-            .collect();
+        let points = (0..n).map(|k| coords(a.lerp(b, k as f64 / (n - 1) as f64), planar)).collect();
         let interval = last.interval.map(|[u0, u1]| [u1, 2.0 * u1 - u0]);
         c.segments.push(SegmentDoc { points, weights: vec![1.0; n], interval });
     }

@@ -87,7 +87,7 @@ pub fn edit(doc: &mut Document, cmd: &SurfaceCommand) -> Result<usize, String> {
                 let s = doc.surfaces.get_mut(q.surface).ok_or("no such surface")?;
                 let p = s.patches.get_mut(q.patch).ok_or("no such patch")?;
                 let pt = point_mut(p, q.index).ok_or_else(|| format!("no point {} in patch {}", q.index, q.patch))?;
-                *pt = if pt.len() == 2 && to[2] == 0.0 { vec![to[0], to[1]] } else { to.to_vec() };
+                crate::structure::set_coords(pt, *to);
             }
             Ok(id.surface)
         }

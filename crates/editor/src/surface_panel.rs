@@ -8,6 +8,7 @@ use ratbez_core::patch::tri_index;
 use ratbez_opt::surface::energy_surface;
 
 use crate::app::{Action, EditorApp};
+use crate::panels::{short, value_table};
 use crate::surface_edit::patch_weights;
 use crate::tessellate::ColourMap;
 
@@ -150,14 +151,6 @@ fn default_for(doc: &Document, i: usize) -> SurfaceFairingSpec {
     }
 }
 
-fn short(n: &str) -> String {
-    if n.chars().count() > 30 {
-        format!("{}…", n.chars().take(29).collect::<String>())
-    } else {
-        n.to_string()
-    }
-}
-
 fn readouts(app: &mut EditorApp, ui: &mut egui::Ui, doc: &Document, i: usize) {
     ui.heading("Read-outs");
     let rev = app.doc.revision();
@@ -167,27 +160,7 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui, doc: &Document, i: usize) {
     let Some((_, _, r)) = app.surface_readout.as_ref() else { return };
     match r {
         Ok(r) => {
-            let row = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
-            ui.label(format!(
-                "total: unit weights {:.6}, now {:.6}",
-                r.unit.iter().sum::<f64>(),
-                r.current.iter().sum::<f64>()
-            ));
-            egui::ScrollArea::vertical().id_salt("patch-rows").max_height(180.0).show_rows(
-                ui,
-                row,
-                r.unit.len(),
-                |ui, rows| {
-                    egui::Grid::new("patch-values").num_columns(3).min_col_width(90.0).striped(true).show(ui, |ui| {
-                        for k in rows {
-                            ui.label(format!("patch {k}"));
-                            ui.label(format!("{:.6}", r.unit[k]));
-                            ui.label(format!("{:.6}", r.current[k]));
-                            ui.end_row();
-                        }
-                    });
-                },
-            );
+            value_table(ui, "patch", &r.unit, &r.current);
             if !r.boundaries.is_empty() {
                 let bad: Vec<String> = r
                     .boundaries
