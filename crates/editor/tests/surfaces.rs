@@ -219,10 +219,8 @@ fn one_image_per_colour_map() {
 #[ignore = "writes assets/editor-fig20.png for the README"]
 fn readme_screenshot() {
     let app = EditorApp::new(Some(asset("fig20-biquintic-2x2.json")), Recent::default());
-    let mut h = Harness::builder()
-        .with_size([1200.0, 720.0])
-        .wgpu()
-        .build_ui_state(|ui, app: &mut EditorApp| app.ui(ui), app);
+    let mut h =
+        Harness::builder().with_size([1200.0, 720.0]).wgpu().build_ui_state(|ui, app: &mut EditorApp| app.ui(ui), app);
     h.run_steps(3);
     let image = h.render().expect("the software renderer draws");
     image.save(asset("editor-fig20.png")).expect("writes the picture");
