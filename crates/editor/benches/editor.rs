@@ -113,7 +113,7 @@ fn frame(c: &mut Criterion) {
         })
     });
     let scene = app.scene.clone().unwrap();
-    let mut buffer = std::sync::Arc::new(egui::Mesh::default());
+    let mut buffer: [std::sync::Arc<egui::Mesh>; 2] = Default::default();
     c.bench_function("paint + tessellate the scene, 200 quintics, comb 64 samples", |b| {
         b.iter(|| {
             let ctx = frames.context();

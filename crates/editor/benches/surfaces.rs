@@ -1,7 +1,8 @@
 //! The 3-D view's speeds (issue: surface editor): after a point drag on a 10×10 bicubic grid at 32×32
 //! samples per patch, the re-tessellation of the changed patches and the colouring of every vertex; the
-//! CPU side of a frame of that view (projection, shading, back-to-front sort, egui tessellation); and the
-//! frame on the software renderer (egui_kittest's wgpu renderer on Mesa's llvmpipe, rasterisation included).
+//! CPU side of a frame of that view drawn without a GPU (projection, shading, back-to-front sort, egui
+//! tessellation); and a frame as the window draws it, on the software renderer (the surfaces through the
+//! wgpu pipeline with its depth buffer, egui_kittest's wgpu renderer, Mesa's llvmpipe, read-back included).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use editor::files::Recent;
@@ -92,17 +93,18 @@ fn frame(c: &mut Criterion) {
     app.doc = EditorDocument::new(grid_doc());
     app.mode = editor::app::Mode::Surfaces;
     app.surface.samples = Some(32);
-    let mut h = egui_kittest::Harness::builder()
-        .with_size([1600.0, 900.0])
-        .wgpu()
-        .build_ui_state(|ui, app: &mut EditorApp| app.ui(ui), app);
+    // As the window runs it: an eframe app with the wgpu device, surfaces drawn into the depth-buffered target.
+    let mut h = egui_kittest::Harness::builder().with_size([1600.0, 900.0]).wgpu().build_eframe(move |_cc| app);
     h.run_steps(2);
-    c.bench_function("10x10 bicubic grid, 32x32 per patch: frame on the software renderer (llvmpipe)", |b| {
-        b.iter(|| {
-            h.step();
-            h.render().map(|i| i.width()).unwrap_or(0)
-        })
-    });
+    c.bench_function(
+        "10x10 bicubic grid, 32x32 per patch: frame on the software renderer (llvmpipe, wgpu depth-buffered surfaces)",
+        |b| {
+            b.iter(|| {
+                h.step();
+                h.render().map(|i| i.width()).unwrap_or(0)
+            })
+        },
+    );
 }
 
 criterion_group! {

@@ -152,8 +152,13 @@ pub struct EditorApp {
     pub surface_drag: Option<crate::viewport::SurfaceDrag>,
     /// Per-patch criterion values (unit weights, now) and the grid's boundary report, by revision.
     pub surface_readout: Option<(u64, usize, Result<crate::surface_panel::SurfaceReadout, String>)>,
+    /// The wgpu device of the window (none headless: the 3-D view then draws on the CPU).
+    pub render_state: Option<eframe::egui_wgpu::RenderState>,
+    pub gpu: Option<crate::gpu::GpuView>,
+    /// What the mesh on the GPU was made from (document revision, map, range, density).
+    pub gpu_key: Option<(u64, crate::tessellate::ColourMap, [u64; 2], Option<usize>)>,
     /// The canvas mesh, kept so its memory is reused from frame to frame.
-    pub mesh: std::sync::Arc<egui::Mesh>,
+    pub mesh: [std::sync::Arc<egui::Mesh>; 2],
     /// The canvas' top-left corner in the last frame.
     pub canvas_min: Option<egui::Pos2>,
     /// Set once the user agreed to close.
@@ -196,6 +201,9 @@ impl EditorApp {
             surface: Default::default(),
             surface_drag: None,
             surface_readout: None,
+            render_state: None,
+            gpu: None,
+            gpu_key: None,
             quit_confirmed: false,
             actions: Vec::new(),
         };
@@ -340,7 +348,7 @@ impl EditorApp {
                     Err(e) => self.status = Status::error(format!("not exported: {e}")),
                 }
             }
-            Action::Export(p) => match self.scene.as_ref().map(|s| crate::export::export(s, &p)) {
+            Action::Export(p) => match self.export_scene().map(|s| crate::export::export(&s, &p)) {
                 Some(Ok(())) => {
                     self.status = Status::info(format!("exported {}", p.display()));
                     self.dialog = None;
@@ -441,6 +449,7 @@ impl EditorApp {
         self.surface.active = 0;
         self.surface_drag = None;
         self.surface_readout = None;
+        self.gpu_key = None;
         self.mode = Self::mode_for(self.doc.document());
         self.auto_scale();
     }
@@ -548,6 +557,18 @@ impl EditorApp {
                 self.surface.last = r;
             }
             Err(e) => self.status = Status::error(format!("surface fairing failed: {e}")),
+        }
+    }
+
+    /// The scene an export writes: what the view drew, with the surfaces drawn on the CPU when the view
+    /// showed them as a GPU image.
+    fn export_scene(&mut self) -> Option<crate::scene::Scene> {
+        let s = self.scene.clone()?;
+        match (s.image_at, self.surface.camera) {
+            (Some(_), Some(cam)) => {
+                Some(crate::viewport::build(self.doc.document(), &mut self.surface, &cam, s.min, s.size, true))
+            }
+            _ => Some(s),
         }
     }
 

@@ -351,16 +351,35 @@ fn colour(c: Rgba) -> egui::Color32 {
 /// Paint a scene with egui. The strokes and discs go into one mesh built here (feathered edges one pixel
 /// wide, like egui's own anti-aliasing), reusing `buffer`'s memory from frame to frame: tessellating
 /// ~13 000 comb teeth as separate egui shapes costs ~12 ms a frame.
-pub fn paint(painter: &egui::Painter, s: &Scene, buffer: &mut std::sync::Arc<egui::Mesh>) {
-    painter.rect_filled(
-        egui::Rect::from_min_size(pos(s.min), egui::vec2(s.size[0], s.size[1])),
-        0.0,
-        colour(s.background),
-    );
+pub fn paint(painter: &egui::Painter, s: &Scene, buffers: &mut [std::sync::Arc<egui::Mesh>; 2]) {
+    paint_with_image(painter, s, None, buffers)
+}
+
+/// [`paint`], with the GPU image of the 3-D view's surfaces between the primitives before
+/// [`Scene::image_at`] and those after it.
+pub fn paint_with_image(
+    painter: &egui::Painter,
+    s: &Scene,
+    image: Option<egui::TextureId>,
+    buffers: &mut [std::sync::Arc<egui::Mesh>; 2],
+) {
+    let rect = egui::Rect::from_min_size(pos(s.min), egui::vec2(s.size[0], s.size[1]));
+    painter.rect_filled(rect, 0.0, colour(s.background));
     let feather = 1.0 / painter.ctx().pixels_per_point();
+    let split = s.image_at.unwrap_or(s.prims.len()).min(s.prims.len());
+    let [under, over] = buffers;
+    layer(painter, &s.prims[..split], under, feather);
+    if let Some(id) = image {
+        let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+        painter.image(id, rect, uv, egui::Color32::WHITE);
+    }
+    layer(painter, &s.prims[split..], over, feather);
+}
+
+fn layer(painter: &egui::Painter, prims: &[Prim], buffer: &mut std::sync::Arc<egui::Mesh>, feather: f32) {
     let mesh = std::sync::Arc::make_mut(buffer);
     mesh.clear();
-    for prim in &s.prims {
+    for prim in prims {
         match prim {
             Prim::Polyline { points, width, colour: c } => stroke(mesh, points, *width, colour(*c), feather),
             Prim::Lines { lines, width, colour: c } => {

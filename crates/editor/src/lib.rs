@@ -10,6 +10,7 @@ pub mod canvas;
 pub mod export;
 pub mod fairing;
 pub mod files;
+pub mod gpu;
 pub mod headless;
 pub mod model;
 pub mod overlay;
@@ -27,7 +28,9 @@ pub mod viewport;
 pub use app::EditorApp;
 
 impl eframe::App for EditorApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        // The 3-D view renders its surfaces with the window's wgpu device.
+        self.render_state = frame.wgpu_render_state().cloned();
         // Files dropped on the window open (through the unsaved-changes prompt).
         let dropped: Vec<std::path::PathBuf> = ui.input(|i| {
             i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).filter(|p| !p.as_os_str().is_empty()).collect()

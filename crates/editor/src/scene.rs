@@ -67,6 +67,8 @@ pub enum Prim {
 /// A built scene: a rectangle of the screen and what is drawn in it, back to front.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
+    /// Where the GPU-rendered surface image goes among the primitives (3-D view), if it is drawn so.
+    pub image_at: Option<usize>,
     pub min: [f32; 2],
     pub size: [f32; 2],
     pub background: Rgba,
@@ -449,7 +451,7 @@ pub fn build(
         let pts = vec![a, [b[0], a[1]], b, [a[0], b[1]], a];
         prims.push(Prim::Polyline { points: pts, width: 1.0, colour: SELECTED });
     }
-    Scene { min, size, background: BACKGROUND, prims }
+    Scene { image_at: None, min, size, background: BACKGROUND, prims }
 }
 
 /// Screen points of a polyline, dropping points within half a pixel of the last kept one (the last point is

@@ -225,6 +225,7 @@ fn display(app: &mut EditorApp, ui: &mut egui::Ui) {
     ui.checkbox(&mut v.net, "control net");
     ui.checkbox(&mut v.ghost, "before (unit weights)");
     ui.checkbox(&mut v.ground, "ground grid and axes");
+    ui.checkbox(&mut v.cpu_surface, "draw surfaces on the CPU (no depth buffer)");
     let mut adaptive = v.samples.is_none();
     ui.checkbox(&mut adaptive, "adaptive tessellation");
     if adaptive {

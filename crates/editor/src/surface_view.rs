@@ -35,6 +35,8 @@ pub struct SurfaceView {
     pub cache: MeshCache,
     pub hover: Option<SurfacePointId>,
     pub selected: Option<SurfacePointId>,
+    /// Draw the surfaces on the CPU even when a wgpu device is there (sorted triangles, no depth buffer).
+    pub cpu_surface: bool,
     /// The colour range the last frame used (the legend shows it).
     pub shown_range: Option<[f64; 2]>,
 }
@@ -60,6 +62,7 @@ impl Default for SurfaceView {
             hover: None,
             selected: None,
             shown_range: None,
+            cpu_surface: false,
         }
     }
 }

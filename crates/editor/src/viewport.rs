@@ -1,5 +1,6 @@
-//! The 3-D view of the document's surfaces: shaded patches coloured by the chosen map (triangles sorted
-//! back to front and drawn by egui's wgpu renderer, headlight shading), the control net and points, the
+//! The 3-D view of the document's surfaces: shaded patches coloured by the chosen map (rendered with wgpu
+//! and a depth buffer by [`crate::gpu`] when the window's device is there, else triangles sorted back to
+//! front on the CPU; headlight shading either way), the control net and points, the
 //! offset surface X + s·f·N as iso-lines, curvature hairs along iso-curves, the unit-weight ghost, a
 //! ground grid with axes, and the legend. Primary drag on a control point moves it in the view plane (Alt:
 //! along the world axis nearest to the motion); on empty space it orbits; secondary or middle drag pans; the
@@ -117,8 +118,28 @@ pub fn viewport(app: &mut EditorApp, ui: &mut egui::Ui) {
         app.push(Action::EndDrag);
     }
     app.surface.camera = Some(cam);
-    let s = build(app.doc.document(), &mut app.surface, &cam, [rect.min.x, rect.min.y], [rect.width(), rect.height()]);
-    crate::canvas::paint(&painter.with_clip_rect(rect), &s, &mut app.mesh);
+    let gpu = app.render_state.clone().filter(|_| !app.surface.cpu_surface);
+    let s = build(
+        app.doc.document(),
+        &mut app.surface,
+        &cam,
+        [rect.min.x, rect.min.y],
+        [rect.width(), rect.height()],
+        gpu.is_none(),
+    );
+    let image = gpu.map(|rs| {
+        let range = app.surface.shown_range.unwrap_or([0.0, 1.0]);
+        let key = (app.doc.revision(), app.surface.map, range.map(f64::to_bits), app.surface.samples);
+        let view = app.gpu.get_or_insert_with(|| crate::gpu::GpuView::new(&rs));
+        if app.gpu_key != Some(key) {
+            let (v, i) = gpu_mesh(&app.surface, range);
+            view.upload(&rs, &v, &i);
+            app.gpu_key = Some(key);
+        }
+        let ppp = ui.ctx().pixels_per_point();
+        view.render(&rs, &cam, [(rect.width() * ppp).round() as u32, (rect.height() * ppp).round() as u32])
+    });
+    crate::canvas::paint_with_image(&painter.with_clip_rect(rect), &s, image, &mut app.mesh);
     app.scene = Some(s);
     legend(app, ui, rect);
 }
@@ -128,8 +149,16 @@ pub fn range_of<'a>(view: &SurfaceView, meshes: impl IntoIterator<Item = &'a Pat
     view.range.unwrap_or_else(|| auto_range(meshes, view.map))
 }
 
-/// The scene of the 3-D view.
-pub fn build(doc: &Document, view: &mut SurfaceView, cam: &Camera, min: [f32; 2], size: [f32; 2]) -> Scene {
+/// The scene of the 3-D view; with `cpu_surface` false the shaded triangles are left out and
+/// [`Scene::image_at`] marks where the GPU image of the surfaces goes.
+pub fn build(
+    doc: &Document,
+    view: &mut SurfaceView,
+    cam: &Camera,
+    min: [f32; 2],
+    size: [f32; 2],
+    cpu_surface: bool,
+) -> Scene {
     let mut prims = Vec::new();
     let mut retessellated = 0;
     for i in 0..doc.surfaces.len() {
@@ -144,28 +173,12 @@ pub fn build(doc: &Document, view: &mut SurfaceView, cam: &Camera, min: [f32; 2]
     if view.ground {
         prims.extend(ground(doc, cam));
     }
-    // Shaded triangles, back to front.
-    let (_, _, forward) = cam.frame();
-    let proj = cam.projector();
-    let total: usize = flat.iter().map(|m| m.positions.len()).sum();
-    let mut points = Vec::with_capacity(total);
-    let mut colours = Vec::with_capacity(total);
-    let mut depth = Vec::with_capacity(total);
-    let mut tris: Vec<[u32; 3]> = Vec::with_capacity(flat.iter().map(|m| m.triangles.len()).sum());
-    for m in flat.iter().copied() {
-        let base = points.len() as u32;
-        for (k, p) in m.positions.iter().enumerate() {
-            let pr = proj.project(*p);
-            points.push([pr.screen[0] as f32, pr.screen[1] as f32]);
-            depth.push(pr.depth);
-            let shade = 0.3 + 0.7 * m.normals[k].dot(forward).abs().min(1.0);
-            let shade = if shade.is_finite() { shade } else { 0.6 };
-            colours.push(to_rgba(colour(m.value(k, view.map), range, signed(view.map)), shade));
-        }
-        tris.extend(m.triangles.iter().map(|t| t.map(|i| i + base)));
-    }
-    let indices = back_to_front(&tris, &depth);
-    prims.push(Prim::Triangles { points, colours, indices });
+    let image_at = if cpu_surface {
+        prims.push(cpu_triangles(&flat, view, cam, range));
+        None
+    } else {
+        Some(prims.len())
+    };
     if view.offset {
         for m in flat.iter().copied() {
             prims.push(Prim::Lines { lines: offset_lines(m, view, cam), width: 1.0, colour: OFFSET });
@@ -199,7 +212,53 @@ pub fn build(doc: &Document, view: &mut SurfaceView, cam: &Camera, min: [f32; 2]
             }
         }
     }
-    Scene { min, size, background: BACKGROUND, prims }
+    Scene { image_at, min, size, background: BACKGROUND, prims }
+}
+
+/// The shaded triangles drawn on the CPU, back to front (headless, and for the exports).
+fn cpu_triangles(flat: &[&PatchMesh], view: &SurfaceView, cam: &Camera, range: [f64; 2]) -> Prim {
+    // Shaded triangles, back to front.
+    let (_, _, forward) = cam.frame();
+    let proj = cam.projector();
+    let total: usize = flat.iter().map(|m| m.positions.len()).sum();
+    let mut points = Vec::with_capacity(total);
+    let mut colours = Vec::with_capacity(total);
+    let mut depth = Vec::with_capacity(total);
+    let mut tris: Vec<[u32; 3]> = Vec::with_capacity(flat.iter().map(|m| m.triangles.len()).sum());
+    for m in flat.iter().copied() {
+        let base = points.len() as u32;
+        for (k, p) in m.positions.iter().enumerate() {
+            let pr = proj.project(*p);
+            points.push([pr.screen[0] as f32, pr.screen[1] as f32]);
+            depth.push(pr.depth);
+            let shade = 0.3 + 0.7 * m.normals[k].dot(forward).abs().min(1.0);
+            let shade = if shade.is_finite() { shade } else { 0.6 };
+            colours.push(to_rgba(colour(m.value(k, view.map), range, signed(view.map)), shade));
+        }
+        tris.extend(m.triangles.iter().map(|t| t.map(|i| i + base)));
+    }
+    let indices = back_to_front(&tris, &depth);
+    Prim::Triangles { points, colours, indices }
+}
+
+/// The surfaces as GPU vertices (position, normal, mapped colour) and triangle indices.
+pub fn gpu_mesh(view: &SurfaceView, range: [f64; 2]) -> (Vec<crate::gpu::GpuVertex>, Vec<u32>) {
+    let mut v = Vec::new();
+    let mut idx = Vec::new();
+    for m in view.cache.all() {
+        let base = v.len() as u32;
+        for (k, p) in m.positions.iter().enumerate() {
+            let n = if m.normals[k].is_finite() { m.normals[k] } else { DVec3::Z };
+            let c = to_rgba(colour(m.value(k, view.map), range, signed(view.map)), 1.0);
+            v.push(crate::gpu::GpuVertex {
+                position: [p.x as f32, p.y as f32, p.z as f32],
+                normal: [n.x as f32, n.y as f32, n.z as f32],
+                colour: c,
+            });
+        }
+        idx.extend(m.triangles.iter().flat_map(|t| t.map(|i| i + base)));
+    }
+    (v, idx)
 }
 
 /// The triangles' indices ordered far to near by their mean depth: a counting sort on the depth quantised

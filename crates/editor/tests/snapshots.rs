@@ -47,8 +47,9 @@ fn one_image_per_offset_mode() {
         // Solve times differ from run to run, and the file's path from checkout to checkout: mask them.
         let masks: Vec<egui::Rect> =
             h.get_all_by_label_contains("µs").chain(h.get_all_by_label_contains(".json")).map(|n| n.rect()).collect();
+        // Whole rows: the labels' widths follow the checkout's path.
         for r in masks {
-            h.mask(r);
+            h.mask(egui::Rect::from_x_y_ranges(0.0..=1200.0, r.y_range()));
         }
         let options = egui_kittest::SnapshotOptions::new().max_failed_pixels(200);
         results.add(h.try_snapshot_options(name, &options));

@@ -191,6 +191,12 @@ fn dragging_a_net_point_refairs_the_patch_as_the_library_says_and_undo_restores(
     assert_eq!(h.state().doc.document(), &original);
 }
 
+/// The editor as the window runs it: an eframe app with the wgpu device, so the 3-D view renders its
+/// surfaces on the GPU path (Mesa's llvmpipe here).
+fn gpu_harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    Harness::builder().with_size([1200.0, 720.0]).wgpu().build_eframe(move |_cc| app)
+}
+
 #[test]
 fn one_image_per_colour_map() {
     let mut results = egui_kittest::SnapshotResults::new();
@@ -198,20 +204,51 @@ fn one_image_per_colour_map() {
         let mut app = EditorApp::new(Some(asset("fig18-high-corner-curvature.json")), Recent::default());
         app.surface.map = map;
         app.surface.samples = Some(24);
-        let mut h = Harness::builder()
-            .with_size([1200.0, 720.0])
-            .wgpu()
-            .build_ui_state(|ui, app: &mut EditorApp| app.ui(ui), app);
+        let mut h = gpu_harness(app);
         h.run_steps(3);
+        assert!(h.state().gpu.is_some(), "the GPU path drew");
         let masks: Vec<egui::Rect> = h.get_all_by_label_contains(".json").map(|n| n.rect()).collect();
+        // Whole rows: the labels' widths follow the checkout's path.
         for r in masks {
-            h.mask(r);
+            h.mask(egui::Rect::from_x_y_ranges(0.0..=1200.0, r.y_range()));
         }
         let name = format!("fig18-{}", format!("{map:?}").to_lowercase());
         let options = egui_kittest::SnapshotOptions::new().max_failed_pixels(200);
         results.add(h.try_snapshot_options(&name, &options));
     }
     results.unwrap();
+}
+
+#[test]
+fn the_gpu_image_matches_the_cpu_drawing() {
+    let make = || {
+        let mut app = EditorApp::new(Some(asset("fig18-high-corner-curvature.json")), Recent::default());
+        app.surface.samples = Some(24);
+        app.surface.net = false;
+        app.surface.ground = false;
+        app
+    };
+    let mut h = gpu_harness(make());
+    h.run_steps(3);
+    assert!(h.state().gpu.is_some());
+    let a = h.render().unwrap();
+    h.state_mut().surface.cpu_surface = true;
+    h.run_steps(2);
+    let b = h.render().unwrap();
+    assert_eq!(a.dimensions(), b.dimensions());
+    // Same camera, same colours, same shading: apart from edge pixels, the two images agree.
+    let view = h.state().surface.camera.unwrap();
+    let (mut differ, mut inside) = (0usize, 0usize);
+    for y in view.min[1] as u32 + 2..(view.min[1] + view.size[1]) as u32 - 2 {
+        for x in view.min[0] as u32 + 2..(view.min[0] + view.size[0]) as u32 - 2 {
+            let (p, q) = (a.get_pixel(x, y).0, b.get_pixel(x, y).0);
+            inside += 1;
+            if (0..3).any(|k| (p[k] as i32 - q[k] as i32).abs() > 40) {
+                differ += 1;
+            }
+        }
+    }
+    assert!((differ as f64) < 0.02 * inside as f64, "{differ} of {inside} pixels differ");
 }
 
 /// Writes the README's picture of the 3-D view (`cargo test -p editor --test surfaces -- --ignored`).
