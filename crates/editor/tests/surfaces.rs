@@ -200,6 +200,7 @@ fn gpu_harness(app: EditorApp) -> Harness<'static, EditorApp> {
 #[test]
 fn one_image_per_colour_map() {
     let mut results = egui_kittest::SnapshotResults::new();
+    let mut images = Vec::new();
     for map in ColourMap::ALL {
         let mut app = EditorApp::new(Some(asset("fig18-high-corner-curvature.json")), Recent::default());
         app.surface.map = map;
@@ -215,8 +216,16 @@ fn one_image_per_colour_map() {
         let name = format!("fig18-{}", format!("{map:?}").to_lowercase());
         let options = egui_kittest::SnapshotOptions::new().max_failed_pixels(200);
         results.add(h.try_snapshot_options(&name, &options));
+        images.push(h.render().unwrap());
     }
     results.unwrap();
+    // Switching the map changes the picture: every map's image differs from every other's.
+    for i in 0..images.len() {
+        for j in i + 1..images.len() {
+            let differ = images[i].pixels().zip(images[j].pixels()).filter(|(p, q)| p != q).count();
+            assert!(differ > 5000, "maps {i} and {j}: {differ} pixels differ");
+        }
+    }
 }
 
 #[test]
