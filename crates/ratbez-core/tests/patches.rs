@@ -288,3 +288,30 @@ fn constructors_validate() {
         .contains("needs 6 points"));
     assert!(TrianglePatch::new(1, vec![DVec3::ZERO; 3], vec![1.0, -1.0, 1.0]).is_err());
 }
+
+#[test]
+fn corner_partials_from_the_corner_net_equal_the_general_ones() {
+    let mut rng = Rng::new(41);
+    for (m, n) in [(1, 1), (1, 3), (2, 2), (3, 3), (5, 4)] {
+        let t = random_tensor(&mut rng, m, n);
+        // On a domain that is not the unit square too: derivatives scale with the spans.
+        let on =
+            TensorPatch::from_flat(m, n, t.points().to_vec(), t.weights().to_vec(), [[0.5, 2.0], [-1.0, 0.25]], "p")
+                .unwrap();
+        for p in [&t, &on] {
+            for (cu, cv) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                let fast = p.corner_partials(cu, cv);
+                let general = p.partials_to(cu as f64, cv as f64, 2);
+                for a in 0..=2 {
+                    for b in 0..=2 - a {
+                        let (x, y) = (fast.d[a][b], general.d[a][b]);
+                        assert!(
+                            x.distance(y) <= 1e-11 * (1.0 + y.length()),
+                            "({m},{n}) corner ({cu},{cv}) d{a}{b}: {x} vs {y}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

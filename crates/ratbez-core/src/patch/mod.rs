@@ -10,6 +10,6 @@ mod triangle;
 
 pub use grid::{BoundaryReport, PatchGrid};
 pub use local::SurfaceGeometry;
-pub use quotient::{rational_partials, Partials};
+pub use quotient::{rational_partials, rational_partials_to, Partials};
 pub use tensor::{StandardForm, TensorPatch};
 pub use triangle::{corner_terms, tri_index, TrianglePatch, DIR_U, DIR_V};

@@ -41,9 +41,14 @@ impl Partials {
 
 /// The rational partials from the homogeneous ones `h[a][b]` (a + b ≤ 3).
 pub fn rational_partials(h: &[[DVec4; 4]; 4]) -> Partials {
+    rational_partials_to(h, 3)
+}
+
+/// [`rational_partials`] up to total order `order` (≤ 3); the entries above it are zero.
+pub fn rational_partials_to(h: &[[DVec4; 4]; 4], order: usize) -> Partials {
     let w = h[0][0].w;
     let mut d = [[DVec3::ZERO; 4]; 4];
-    for total in 0..=3 {
+    for total in 0..=order.min(3) {
         for a in 0..=total {
             let b = total - a;
             let mut acc = h[a][b].truncate();

@@ -1,11 +1,11 @@
 //! [`TensorPatch`]: a rational tensor-product Bézier patch of degree (m, n) (thesis (1.32)),
 //! X(u, v) = Σ ω_ij b_ij B_i^m(s) B_j^n(t) / Σ ω_ij B_i^m(s) B_j^n(t), s, t the local parameters of the
 //! domain [u0, u1] × [v0, v1]. Homogeneous partials are Σ P_ij B_i^(m)(a)(s) B_j^(n)(b)(t) (basis derivative
-//! tables); the rational ones follow by [`rational_partials`].
+//! tables); the rational ones follow by [`super::rational_partials`].
 
 use glam::{DVec3, DVec4};
 
-use super::{rational_partials, Partials, SurfaceGeometry};
+use super::{rational_partials_to, Partials, SurfaceGeometry};
 use crate::bernstein::{basis_derivatives, basis_derivatives_fixed, bernstein_all, FIXED_MAX_DEGREE};
 use crate::curve::RationalBezier;
 use crate::error::{CoreError, Result};
@@ -162,7 +162,40 @@ impl TensorPatch {
             let bv = basis_derivatives(self.n, t, sv);
             self.contract(|a, i| bu[a][i], |b, j| bv[b][j], order, &mut h);
         }
-        rational_partials(&h)
+        rational_partials_to(&h, order)
+    }
+
+    /// Partials up to total order 2 at the corner (cu, cv) ∈ {0, 1}² straight from the 3 × 3 corner net
+    /// (entries of order 3 are zero). At u = 0 the Bernstein derivatives ∂ᵃB_i^m(0) vanish for i > a, so
+    /// with forward differences from the corner the homogeneous partials are H_u = mΔ_uP, H_uu = m(m−1)Δ_u²P,
+    /// H_uv = mnΔ_uΔ_vP (and likewise in v); at u = 1 the indices are reflected (i → m − i) and the u-order
+    /// a brings the sign (−1)ᵃ; each derivative is divided by the domain span to its order. Then the
+    /// quotient rule as in [`TensorPatch::partials_to`], which these values equal (tested), at a fraction
+    /// of the cost (the twist criterion needs only corners).
+    pub fn corner_partials(&self, cu: usize, cv: usize) -> Partials {
+        let (m, n) = (self.m, self.n);
+        let su = self.domain[0][1] - self.domain[0][0];
+        let sv = self.domain[1][1] - self.domain[1][0];
+        let p = |i: usize, j: usize| {
+            let ii = if cu == 0 { i } else { m - i };
+            let jj = if cv == 0 { j } else { n - j };
+            self.homog[ii * (n + 1) + jj]
+        };
+        let fu = if cu == 0 { 1.0 } else { -1.0 };
+        let fv = if cv == 0 { 1.0 } else { -1.0 };
+        let (mf, nf) = (m as f64, n as f64);
+        let mut h = [[DVec4::ZERO; 4]; 4];
+        h[0][0] = p(0, 0);
+        h[1][0] = fu * mf * (p(1, 0) - p(0, 0)) / su;
+        h[0][1] = fv * nf * (p(0, 1) - p(0, 0)) / sv;
+        h[1][1] = fu * fv * mf * nf * (p(1, 1) - p(1, 0) - p(0, 1) + p(0, 0)) / (su * sv);
+        if m >= 2 {
+            h[2][0] = mf * (mf - 1.0) * (p(2, 0) - 2.0 * p(1, 0) + p(0, 0)) / (su * su);
+        }
+        if n >= 2 {
+            h[0][2] = nf * (nf - 1.0) * (p(0, 2) - 2.0 * p(0, 1) + p(0, 0)) / (sv * sv);
+        }
+        rational_partials_to(&h, 2)
     }
 
     /// h[a][b] = Σ_ij P_ij bu(a, i) bv(b, j) for a + b ≤ order.

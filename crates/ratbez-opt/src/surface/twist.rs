@@ -54,7 +54,7 @@ pub fn twist_weights(patch: &TensorPatch, what: &str) -> Result<(Vec<TwistCorner
     for (cu, cv) in [(0usize, 0usize), (1, 0), (0, 1), (1, 1)] {
         let index = [if cu == 0 { 1 } else { m - 1 }, if cv == 0 { 1 } else { n - 1 }];
         let corner = [cu as f64, cv as f64];
-        let d = patch.partials_to(corner[0], corner[1], 2);
+        let d = patch.corner_partials(cu, cv);
         let g = SurfaceGeometry::from_partials(d.point(), d.du(), d.dv(), d.duu(), d.duv(), d.dvv());
         let wt = patch.weight(index[0], index[1]);
         let before = g.strain_density();
