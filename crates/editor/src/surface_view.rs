@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use ratbez_core::document::{surface_path, Document, Patch, PatchDoc, SurfaceFairingSpec};
+use ratbez_core::document::{surface_path, Document, Patch, PatchDoc, Surface, SurfaceDoc, SurfaceFairingSpec};
 use ratbez_core::DVec3;
 
 use crate::camera::Camera;
@@ -72,6 +72,9 @@ type Key = (PatchDoc, Option<SurfaceFairingSpec>, usize);
 /// Meshes per surface and patch, with what they were made from.
 #[derive(Debug, Clone, Default)]
 pub struct MeshCache {
+    /// The validated surfaces with the document entries they came from (validating a 100-patch grid every
+    /// frame would be wasted work while nothing changes).
+    surfaces: Vec<Option<(SurfaceDoc, Surface)>>,
     keys: Vec<Vec<Option<Key>>>,
     meshes: Vec<Vec<PatchMesh>>,
     /// Patches tessellated by the last [`MeshCache::update`] (benchmarks and tests).
@@ -82,13 +85,19 @@ impl MeshCache {
     /// Bring surface `i`'s meshes up to date, tessellating only the patches that changed; shared grid
     /// boundaries are stitched (identical vertices). `None` (and no meshes) if the surface does not validate.
     pub fn update(&mut self, doc: &Document, i: usize, samples: Option<usize>) -> Option<&[PatchMesh]> {
-        self.keys.resize_with(doc.surfaces.len(), Vec::new);
-        self.meshes.resize_with(doc.surfaces.len(), Vec::new);
-        self.keys.truncate(doc.surfaces.len());
-        self.meshes.truncate(doc.surfaces.len());
+        let count = doc.surfaces.len();
+        self.surfaces.resize_with(count, || None);
+        self.keys.resize_with(count, Vec::new);
+        self.meshes.resize_with(count, Vec::new);
+        self.surfaces.truncate(count);
+        self.keys.truncate(count);
+        self.meshes.truncate(count);
         self.retessellated = 0;
         let sd = doc.surfaces.get(i)?;
-        let Ok(surface) = sd.to_surface(&surface_path(i, sd)) else {
+        if self.surfaces[i].as_ref().is_none_or(|(d, _)| d != sd) {
+            self.surfaces[i] = sd.to_surface(&surface_path(i, sd)).ok().map(|s| (sd.clone(), s));
+        }
+        let Some((_, surface)) = &self.surfaces[i] else {
             self.keys[i].clear();
             self.meshes[i].clear();
             return None;
@@ -133,6 +142,11 @@ impl MeshCache {
     /// Every surface's meshes as last updated.
     pub fn all(&self) -> impl Iterator<Item = &PatchMesh> {
         self.meshes.iter().flatten()
+    }
+
+    /// Surface `i` as validated by the last [`MeshCache::update`] (`None` if it did not validate).
+    pub fn surface(&self, i: usize) -> Option<&Surface> {
+        self.surfaces.get(i)?.as_ref().map(|(_, s)| s)
     }
 
     /// Surface `i`'s meshes as last updated.

@@ -8,7 +8,7 @@
 
 use egui::{Pos2, Sense};
 use ratbez_core::curve::Frame;
-use ratbez_core::document::{surface_path, Document, Patch};
+use ratbez_core::document::{Document, Patch};
 use ratbez_core::DVec3;
 
 use crate::app::{Action, EditorApp};
@@ -186,7 +186,7 @@ pub fn build(
     }
     for i in 0..doc.surfaces.len() {
         let sd = &doc.surfaces[i];
-        let Ok(surface) = sd.to_surface(&surface_path(i, sd)) else { continue };
+        let Some(surface) = view.cache.surface(i) else { continue };
         for (pi, p) in surface.patches.iter().enumerate() {
             if view.ghost {
                 prims.push(Prim::Lines { lines: ghost_lines(p, cam), width: 1.0, colour: GHOST });
