@@ -6,7 +6,7 @@
 
 use std::time::{Duration, Instant};
 
-use ratbez_core::document::{surface_path, Document, PatchDoc, Surface, SurfaceFairingSpec};
+use ratbez_core::document::{point3, surface_path, Document, PatchDoc, Surface, SurfaceFairingSpec};
 use ratbez_core::DVec3;
 use ratbez_opt::surface::{fair_surface, PatchReport};
 use ratbez_opt::SolveOptions;
@@ -34,7 +34,8 @@ pub enum SurfaceCommand {
 
 /// The control points of a patch, flat.
 pub fn patch_points(p: &PatchDoc) -> Vec<DVec3> {
-    let v = |q: &Vec<f64>| DVec3::new(q[0], q[1], q.get(2).copied().unwrap_or(0.0));
+    // The document's own reading of a point (a validated document has no bad ones; NaN marks one anyway).
+    let v = |q: &Vec<f64>| point3(q, "point").unwrap_or(DVec3::NAN);
     match p {
         PatchDoc::Tensor { points, .. } => points.iter().flatten().map(v).collect(),
         PatchDoc::Triangle { points, .. } => points.iter().map(v).collect(),
