@@ -161,6 +161,11 @@ pub struct EditorApp {
     pub mesh: [std::sync::Arc<egui::Mesh>; 2],
     /// The canvas' top-left corner in the last frame.
     pub canvas_min: Option<egui::Pos2>,
+    /// The window title last sent (sent again only when it changes).
+    pub shown_title: Option<String>,
+    /// What the unsaved-changes prompt was asked for when "Save" needed a file name first: done after
+    /// the save-as succeeds.
+    pub after_save: Option<Pending>,
     /// Set once the user agreed to close.
     pub quit_confirmed: bool,
     pub(crate) actions: Vec<Action>,
@@ -204,6 +209,8 @@ impl EditorApp {
             render_state: None,
             gpu: None,
             gpu_key: None,
+            shown_title: None,
+            after_save: None,
             quit_confirmed: false,
             actions: Vec::new(),
         };
@@ -266,7 +273,11 @@ impl EditorApp {
         for a in std::mem::take(&mut self.actions) {
             self.act(a, ui.ctx());
         }
-        ui.ctx().send_viewport_cmd(egui::ViewportCommand::Title(self.title()));
+        let title = self.title();
+        if self.shown_title.as_ref() != Some(&title) {
+            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.shown_title = Some(title);
+        }
     }
 
     /// Apply one action.
@@ -337,6 +348,9 @@ impl EditorApp {
             Action::SaveAs(p) => {
                 if self.save_to(&p) {
                     self.dialog = None;
+                    if let Some(then) = self.after_save.take() {
+                        self.proceed(then, ctx);
+                    }
                 }
             }
             Action::Export(p) if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) => {
@@ -364,6 +378,7 @@ impl EditorApp {
                         if save {
                             let Some(p) = self.path.clone() else {
                                 self.dialog = Some(Dialog::SaveAs { path: "untitled.json".into() });
+                                self.after_save = Some(then);
                                 self.status = Status::warn("choose where to save first");
                                 return;
                             };
@@ -391,7 +406,13 @@ impl EditorApp {
                 }
                 self.doc.end_group();
             }
-            Action::ShowDialog(d) => self.dialog = d,
+            Action::ShowDialog(d) => {
+                // Closing the save-as dialog gives up what was waiting for it.
+                if !matches!(d, Some(Dialog::SaveAs { .. })) {
+                    self.after_save = None;
+                }
+                self.dialog = d;
+            }
         }
     }
 

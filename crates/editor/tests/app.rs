@@ -363,3 +363,27 @@ fn two_parameter_markers_drag_along_the_curve_and_refair_with_the_new_parameters
     let rb = segment(&doc, 0, 0);
     assert!((rb.weight_at(a) - 1.0).abs() < 1e-9 && (rb.weight_at(b) - 1.0).abs() < 1e-9);
 }
+
+#[test]
+fn save_in_the_prompt_without_a_file_asks_where_then_opens_what_was_asked() {
+    let dir = scratch("prompt-save");
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    let id = PointId { curve: 0, segment: 0, index: 1 };
+    let from = screen_of(&h, id);
+    drag(&mut h, from, egui::vec2(0.0, 25.0), 3);
+    let edited = h.state().doc.document().clone();
+    let other = asset("fig11-cubic-segment.json");
+    h.state_mut().push(Action::Open(other.clone()));
+    h.run_steps(3);
+    h.get_by_label("Save").click();
+    h.run_steps(3);
+    assert!(matches!(h.state().dialog, Some(Dialog::SaveAs { .. })), "{:?}", h.state().dialog);
+    let target = dir.join("kept.json");
+    h.state_mut().push(Action::SaveAs(target.clone()));
+    h.run_steps(2);
+    // The edit is on disk and the file asked for is open.
+    assert_eq!(read_document(&target).unwrap(), edited);
+    assert_eq!(h.state().doc.document(), &read_document(&other).unwrap());
+    let _ = std::fs::remove_dir_all(&dir);
+}
