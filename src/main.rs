@@ -1,14 +1,17 @@
 //! The `ratbez` command-line tool: thin argument parsing over the library, JSON on stdout, errors on
 //! stderr with exit code 1.
 
-mod cli;
-
 use std::process::ExitCode;
+
+use ratbez::cli;
 
 fn main() -> ExitCode {
     match cli::run(std::env::args_os()) {
         Ok(out) => {
-            print!("{out}");
+            print!("{}", out.stdout);
+            for w in out.warnings {
+                eprintln!("ratbez: warning: {w}");
+            }
             ExitCode::SUCCESS
         }
         Err(cli::Failure::Help(text)) => {

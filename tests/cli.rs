@@ -126,12 +126,12 @@ fn malformed_files_fail_cleanly() {
         (
             "zero-weight.json",
             r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,0],[1,1],[2,0]], "weights": [1,0,1] } ] } ] }"#,
-            "curves[0] \"a\".segments[0]: weight 1 is 0",
+            "curves[0] \"a\".segments[0].weights[1]: weight is 0",
         ),
         (
             "negative-weight.json",
             r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,0],[1,1],[2,0]], "weights": [1,-2,1] } ] } ] }"#,
-            "weight 1 is -2",
+            "segments[0].weights[1]: weight is -2",
         ),
         (
             "lengths.json",
@@ -166,7 +166,7 @@ fn malformed_files_fail_cleanly() {
         (
             "interval.json",
             r#"{ "ratbez": 1, "curves": [ { "name": "a", "segments": [ { "points": [[0,0],[1,1]], "weights": [1,1], "interval": [1, 1] } ] } ] }"#,
-            "interval [1, 1]",
+            "segments[0].interval: [1, 1] must be finite with u0 < u1",
         ),
         (
             "criterion.json",
@@ -192,7 +192,7 @@ fn bad_arguments_fail_cleanly() {
     expect_error(&["eval", a], "--at");
     expect_error(&["eval", "/no/such/file.json", "--at", "0"], "/no/such/file.json");
     expect_error(&["frobnicate"], "frobnicate");
-    expect_error(&[], "Usage");
+    expect_error(&[], "no command given");
 }
 
 #[test]
@@ -315,16 +315,6 @@ fn energy_and_fair_fail_cleanly_on_bad_input() {
             "bending-collinear.json",
             r#"{ "ratbez": 1, "curves": [ { "name": "l", "segments": [ { "points": [[0,0],[1,0],[2,0],[3,1]], "weights": [1,1,1,1] } ], "fairing": { "criterion": "bending" } } ] }"#,
             "curves[0] \"l\".segments[0]: the first three control points at the start are collinear",
-        ),
-        (
-            "line.json",
-            r#"{ "ratbez": 1, "curves": [ { "name": "l", "segments": [ { "points": [[0,0],[1,0]], "weights": [1,1] } ] } ] }"#,
-            "curves[0] \"l\".segments[0]: degree 1",
-        ),
-        (
-            "all-fixed.json",
-            r#"{ "ratbez": 1, "curves": [ { "name": "f", "segments": [ { "points": [[0,0],[1,1],[2,0]], "weights": [1,1,1] } ], "fairing": { "criterion": "stiffness", "fixed": [1] } } ] }"#,
-            "no free weights",
         ),
     ];
     for cmd in ["energy", "fair"] {

@@ -3,10 +3,11 @@
 use std::path::Path;
 
 use ratbez_core::curve::RationalBezier;
-use ratbez_core::document::read_document;
+use ratbez_core::document::{curve_path, read_document, surface_path, PatchDoc};
+use ratbez_core::limits::show;
 use serde::Serialize;
 
-use super::{parse_list, parse_tuples, to_json, Failure};
+use super::{parse_list, parse_tuples, to_json, Failure, Output};
 use ratbez_core::document::Patch;
 use ratbez_core::patch::{TensorPatch, TrianglePatch};
 
@@ -32,23 +33,37 @@ fn opt(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
-fn tensor_sample(p: &TensorPatch, u: f64, v: f64) -> serde_json::Value {
+fn tensor_sample(p: &TensorPatch, u: f64, v: f64, what: &str) -> Result<serde_json::Value, Failure> {
     let d = p.partials(u, v);
     let g = p.geometry(u, v);
-    serde_json::json!({
+    finite_vectors(
+        &[
+            ("the point", d.point().to_array()),
+            ("du", d.du().to_array()),
+            ("dv", d.dv().to_array()),
+            ("duu", d.duu().to_array()),
+            ("duv", d.duv().to_array()),
+            ("dvv", d.dvv().to_array()),
+        ],
+        &format!("(u, v) = ({}, {})", show(u), show(v)),
+        what,
+    )?;
+    Ok(serde_json::json!({
         "uv": [u, v], "point": d.point().to_array(), "du": d.du().to_array(), "dv": d.dv().to_array(),
         "duu": d.duu().to_array(), "duv": d.duv().to_array(), "dvv": d.dvv().to_array(),
         "normal": g.normal.is_finite().then(|| g.normal.to_array()),
         "gaussian": opt(g.gaussian), "mean": opt(g.mean), "k1": opt(g.k1), "k2": opt(g.k2),
-    })
+    }))
 }
 
-fn triangle_sample(p: &TrianglePatch, x: [f64; 3]) -> serde_json::Value {
+fn triangle_sample(p: &TrianglePatch, x: [f64; 3], what: &str) -> Result<serde_json::Value, Failure> {
     let g = p.geometry(x);
-    serde_json::json!({
+    let at = format!("(u, v, w) = ({}, {}, {})", show(x[0]), show(x[1]), show(x[2]));
+    finite_vectors(&[("the point", g.point.to_array())], &at, what)?;
+    Ok(serde_json::json!({
         "bary": x, "point": g.point.to_array(), "normal": g.normal.is_finite().then(|| g.normal.to_array()),
         "gaussian": opt(g.gaussian), "mean": opt(g.mean),
-    })
+    }))
 }
 
 #[derive(Serialize)]
@@ -78,13 +93,35 @@ fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
-fn sample(seg: &RationalBezier, t: f64) -> Sample {
+/// Most samples one `eval` writes (elements × parameters), about 300 MB of JSON.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// Points and derivatives must be numbers: an overflow is an error naming the element, never a `null`.
+fn finite_vectors(values: &[(&str, [f64; 3])], at: &str, what: &str) -> Result<(), Failure> {
+    for (name, v) in values {
+        if !v.iter().all(|x| x.is_finite()) {
+            return Err(Failure::Error(format!(
+                "{what}: {name} at {at} is not representable in f64 (it overflows for these points, weights \
+                 and interval)"
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn sample(seg: &RationalBezier, t: f64, what: &str) -> Result<Sample, Failure> {
     let d = seg.eval_d3_u(t);
+    let at = format!("t = {}", show(t));
+    finite_vectors(
+        &[("the point", d[0].to_array()), ("d1", d[1].to_array()), ("d2", d[2].to_array()), ("d3", d[3].to_array())],
+        &at,
+        what,
+    )?;
     let c = d[1].cross(d[2]);
     let speed = d[1].length();
     let curvature = finite(c.length() / (speed * speed * speed));
     let torsion = if c.length_squared() > 0.0 { finite(c.dot(d[3]) / c.length_squared()) } else { None };
-    Sample {
+    Ok(Sample {
         t,
         point: d[0].to_array(),
         d1: d[1].to_array(),
@@ -92,7 +129,7 @@ fn sample(seg: &RationalBezier, t: f64) -> Sample {
         d3: d[3].to_array(),
         curvature,
         torsion,
-    }
+    })
 }
 
 pub(crate) fn run(
@@ -100,7 +137,7 @@ pub(crate) fn run(
     at: Option<&str>,
     at_uv: Option<&str>,
     at_bary: Option<&str>,
-) -> Result<String, Failure> {
+) -> Result<Output, Failure> {
     if at.is_none() && at_uv.is_none() && at_bary.is_none() {
         return Err(Failure::Error(
             "eval needs --at (curves), --at-uv (tensor patches) or --at-bary (triangles)".into(),
@@ -108,41 +145,91 @@ pub(crate) fn run(
     }
     let ts = at.map(|a| parse_list(a, "--at")).transpose()?.unwrap_or_default();
     if let Some(t) = ts.iter().find(|t| !(0.0..=1.0).contains(*t)) {
-        return Err(Failure::Error(format!("--at: {t} is outside [0, 1] (t is the local Bézier parameter)")));
+        return Err(Failure::Error(format!("--at: {} is outside [0, 1] (t is the local Bézier parameter)", show(*t))));
     }
     let uvs = at_uv.map(|a| parse_tuples(a, 2, "--at-uv")).transpose()?.unwrap_or_default();
     if let Some(p) = uvs.iter().find(|p| !p.iter().all(|x| (0.0..=1.0).contains(x))) {
-        return Err(Failure::Error(format!("--at-uv: {}:{} is outside [0, 1]²", p[0], p[1])));
+        return Err(Failure::Error(format!("--at-uv: {}:{} is outside [0, 1]²", show(p[0]), show(p[1]))));
     }
     let barys = at_bary.map(|a| parse_tuples(a, 3, "--at-bary")).transpose()?.unwrap_or_default();
     if let Some(p) = barys.iter().find(|p| p.iter().any(|x| *x < 0.0) || (p.iter().sum::<f64>() - 1.0).abs() > 1e-9) {
-        return Err(Failure::Error(format!("--at-bary: {}:{}:{} is not barycentric (≥ 0, sum 1)", p[0], p[1], p[2])));
+        return Err(Failure::Error(format!(
+            "--at-bary: {}:{}:{} is not barycentric (≥ 0, sum 1)",
+            show(p[0]),
+            show(p[1]),
+            show(p[2])
+        )));
     }
     let doc = read_document(file)?;
+    let segments: usize = doc.curves.iter().map(|c| c.segments.len()).sum();
+    let patches = |tensor: bool| {
+        doc.surfaces.iter().flat_map(|s| &s.patches).filter(|p| matches!(p, PatchDoc::Tensor { .. }) == tensor).count()
+    };
+    let (tensors, triangles) = (patches(true), patches(false));
+    let file_name = file.display();
+    // A flag with nothing to evaluate is said on stderr; if no flag has anything, that is an error.
+    let mut warnings = Vec::new();
+    let mut useful = false;
+    for (given, count, flag, kind) in [
+        (at.is_some(), segments, "--at", "curve segments"),
+        (at_uv.is_some(), tensors, "--at-uv", "tensor-product patches"),
+        (at_bary.is_some(), triangles, "--at-bary", "triangular patches"),
+    ] {
+        if given && count == 0 {
+            warnings.push(format!("{flag}: {file_name} has no {kind} to evaluate"));
+        }
+        useful |= given && count > 0;
+    }
+    if !useful {
+        return Err(Failure::Error(warnings.join("; ")));
+    }
+    let total =
+        segments.saturating_mul(ts.len()) + tensors.saturating_mul(uvs.len()) + triangles.saturating_mul(barys.len());
+    if total > MAX_SAMPLES {
+        return Err(Failure::Error(format!(
+            "{file_name}: {total} samples requested (elements × parameters); at most {MAX_SAMPLES} are written"
+        )));
+    }
     let mut curves = Vec::new();
     for i in 0..doc.curves.len() {
         let c = doc.composite(i)?;
+        let path = curve_path(i, &doc.curves[i]);
         let segments = c
             .segments()
             .iter()
-            .map(|s| SegmentReport { samples: ts.iter().map(|&t| sample(s, t)).collect() })
-            .collect();
+            .enumerate()
+            .map(|(j, s)| {
+                let what = format!("{path}.segments[{j}]");
+                Ok(SegmentReport { samples: ts.iter().map(|&t| sample(s, t, &what)).collect::<Result<_, Failure>>()? })
+            })
+            .collect::<Result<_, Failure>>()?;
         curves.push(CurveReport { name: doc.curves[i].name.clone(), segments });
     }
     let mut surfaces = Vec::new();
     for i in 0..doc.surfaces.len() {
         let s = doc.surface(i)?;
+        let path = surface_path(i, &doc.surfaces[i]);
         let patches = s
             .patches
             .iter()
-            .map(|p| PatchReport {
-                samples: match p {
-                    Patch::Tensor(t) => uvs.iter().map(|uv| tensor_sample(t, uv[0], uv[1])).collect(),
-                    Patch::Triangle(t) => barys.iter().map(|b| triangle_sample(t, [b[0], b[1], b[2]])).collect(),
-                },
+            .enumerate()
+            .map(|(k, p)| {
+                let what = format!("{path}.patches[{k}]");
+                Ok(PatchReport {
+                    samples: match p {
+                        Patch::Tensor(t) => uvs
+                            .iter()
+                            .map(|uv| tensor_sample(t, uv[0], uv[1], &what))
+                            .collect::<Result<_, Failure>>()?,
+                        Patch::Triangle(t) => barys
+                            .iter()
+                            .map(|b| triangle_sample(t, [b[0], b[1], b[2]], &what))
+                            .collect::<Result<_, Failure>>()?,
+                    },
+                })
             })
-            .collect();
+            .collect::<Result<_, Failure>>()?;
         surfaces.push(SurfaceReport { name: doc.surfaces[i].name.clone(), patches });
     }
-    Ok(to_json(&Report { curves, surfaces }))
+    Ok(Output { stdout: to_json(&Report { curves, surfaces }), warnings })
 }

@@ -81,7 +81,11 @@ pub(crate) fn energy(file: &Path) -> Result<String, Failure> {
     let mut surfaces = Vec::new();
     for i in 0..doc.surfaces.len() {
         let s = doc.surface(i)?;
-        let values = energy_surface(&s, doc.surfaces[i].fairing.as_ref(), &surface_path(i, &doc.surfaces[i]))?;
+        let path = surface_path(i, &doc.surfaces[i]);
+        let values = energy_surface(&s, doc.surfaces[i].fairing.as_ref(), &path)?;
+        for (k, v) in values.iter().enumerate() {
+            finite(&[*v], "the criterion", &format!("{path}.patches[{k}]"))?;
+        }
         surfaces.push(EnergySurface {
             name: doc.surfaces[i].name.clone(),
             criterion: surface_criteria(&doc, i, &s.patches),
@@ -142,6 +146,19 @@ struct FairSegment {
     local_minimum: bool,
     weights: Vec<f64>,
     termination: String,
+    /// Only on segments with no weight to move (a line, every weight fixed).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    nothing_to_fair: bool,
+}
+
+/// Every number a report prints must be one: a non-finite value is an error naming the element.
+fn finite(values: &[f64], quantity: &str, what: &str) -> Result<(), Failure> {
+    if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+        return Err(Failure::Error(format!(
+            "{what}: {quantity} is {v}, not representable in f64 for these points and weights"
+        )));
+    }
+    Ok(())
 }
 
 /// Exit code of `fair` when it ran but some segment did not reach a verified local minimum.
@@ -176,6 +193,7 @@ pub(crate) fn fair(file: &Path, out: Option<&Path>, max_iters: u64) -> Result<(S
                 local_minimum: r.local_minimum,
                 weights: r.weights,
                 termination: r.termination,
+                nothing_to_fair: r.nothing_to_fair,
             });
         }
         curves.push(FairCurve { name: doc.curves[i].name.clone(), criterion: spec.criterion.as_str(), segments });
@@ -187,6 +205,12 @@ pub(crate) fn fair(file: &Path, out: Option<&Path>, max_iters: u64) -> Result<(S
         let reports = fair_surface(&s, doc.surfaces[i].fairing.as_ref(), &opts, &path)?;
         let mut patches = Vec::new();
         for (k, (p, r)) in s.patches.iter().zip(&reports).enumerate() {
+            let at = format!("{path}.patches[{k}]");
+            finite(&[r.before, r.after], "the criterion", &at)?;
+            finite(&r.weights, "a faired weight", &at)?;
+            for c in &r.corners {
+                finite(&[c.before, c.after, c.weight], &format!("corner {:?} of the twist report", c.index), &at)?;
+            }
             if r.converged && r.local_minimum {
                 doc.surfaces[i].patches[k].set_weights(&r.weights);
             } else {

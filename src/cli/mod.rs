@@ -78,14 +78,30 @@ enum Command {
     },
 }
 
-/// Run the tool on `args` (including the program name); returns what to print on stdout.
-pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<String, Failure> {
+/// What a successful run prints: the report on stdout, warnings on stderr.
+#[derive(Debug, Default)]
+pub struct Output {
+    pub stdout: String,
+    pub warnings: Vec<String>,
+}
+
+impl From<String> for Output {
+    fn from(stdout: String) -> Self {
+        Output { stdout, warnings: Vec::new() }
+    }
+}
+
+/// Run the tool on `args` (including the program name); returns what to print.
+pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Output, Failure> {
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) => {
             use clap::error::ErrorKind;
             return match e.kind() {
                 ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => Err(Failure::Help(e.to_string())),
+                ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand => {
+                    Err(Failure::Error("no command given: use eval, energy or fair (ratbez --help lists them)".into()))
+                }
                 _ => Err(Failure::Error(e.to_string().trim_start_matches("error: ").trim_end().to_string())),
             };
         }
@@ -94,11 +110,11 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<String, Failure> 
         Command::Eval { file, at, at_uv, at_bary } => {
             eval::run(&file, at.as_deref(), at_uv.as_deref(), at_bary.as_deref())
         }
-        Command::Energy { file } => fairing::energy(&file),
+        Command::Energy { file } => fairing::energy(&file).map(Output::from),
         Command::Fair { file, output, max_iters } => {
             let (report, failed) = fairing::fair(&file, output.as_deref(), max_iters)?;
             if failed.is_empty() {
-                Ok(report)
+                Ok(report.into())
             } else {
                 Err(Failure::NotConverged { report, segments: failed })
             }
@@ -113,13 +129,35 @@ pub(crate) fn to_json<T: serde::Serialize>(v: &T) -> String {
     s
 }
 
+/// Most values one of `--at`, `--at-uv`, `--at-bary` takes.
+pub const MAX_PARAMETERS: usize = 10_000;
+
+/// A piece of the user's input as it may be echoed: escaped, at most 40 characters.
+pub(crate) fn echo(s: &str) -> String {
+    let e: String = s.trim().escape_debug().collect();
+    if e.chars().count() > 40 {
+        format!("{}…", e.chars().take(40).collect::<String>())
+    } else {
+        e
+    }
+}
+
+fn check_count(text: &str, flag: &str) -> Result<(), Failure> {
+    let count = text.split(',').count();
+    if count > MAX_PARAMETERS {
+        return Err(Failure::Error(format!("{flag}: {count} values; at most {MAX_PARAMETERS} are accepted")));
+    }
+    Ok(())
+}
+
 /// Parse a comma-separated list of `:`-separated tuples of `k` finite numbers.
 pub(crate) fn parse_tuples(text: &str, k: usize, flag: &str) -> Result<Vec<Vec<f64>>, Failure> {
+    check_count(text, flag)?;
     text.split(',')
         .map(|item| {
             let v = parse_list(&item.replace(':', ","), flag)?;
             if v.len() != k {
-                return Err(Failure::Error(format!("{flag}: '{}' needs {k} numbers separated by ':'", item.trim())));
+                return Err(Failure::Error(format!("{flag}: '{}' needs {k} numbers separated by ':'", echo(item))));
             }
             Ok(v)
         })
@@ -128,13 +166,14 @@ pub(crate) fn parse_tuples(text: &str, k: usize, flag: &str) -> Result<Vec<Vec<f
 
 /// Parse a comma-separated list of finite numbers; `flag` names the option in errors.
 pub(crate) fn parse_list(text: &str, flag: &str) -> Result<Vec<f64>, Failure> {
+    check_count(text, flag)?;
     text.split(',')
         .map(|s| {
             let s = s.trim();
             s.parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| Failure::Error(format!("{flag}: '{s}' is not a finite number")))
+                .ok_or_else(|| Failure::Error(format!("{flag}: '{}' is not a finite number", echo(s))))
         })
         .collect()
 }

@@ -3,9 +3,9 @@
 //! segment and recomputed only for segments (or criteria) that changed, so a drag on a long curve
 //! recomputes one or two segments, not all of them.
 
-use ratbez_core::curve::{CompositeCurve, RationalBezier};
+use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{curve_path, Document, FairingSpec, SegmentDoc};
-use ratbez_opt::energy_curve;
+use ratbez_opt::energy_segment;
 
 /// Per-segment criterion values of one curve.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,10 +28,7 @@ fn segment_values(seg: &SegmentDoc, si: usize, spec: &FairingSpec, path: &str) -
     let rb = seg.to_segment(si, &what).map_err(|e| e.to_string())?;
     let unit = RationalBezier::with_interval(rb.points().to_vec(), vec![1.0; rb.points().len()], rb.interval())
         .map_err(|e| e.to_string())?;
-    let value = |s: RationalBezier| -> Result<f64, String> {
-        let c = CompositeCurve::named(vec![s], false, &what).map_err(|e| e.to_string())?;
-        Ok(energy_curve(&c, spec, &what).map_err(|e| e.to_string())?[0])
-    };
+    let value = |s: RationalBezier| energy_segment(&s, spec, &what).map_err(|e| e.to_string());
     Ok([value(unit)?, value(rb)?])
 }
 

@@ -106,7 +106,7 @@ pub fn delete_point(c: &mut CurveDoc, segment: usize, index: usize) -> Result<()
 pub fn elevate(c: &mut CurveDoc, segment: usize, ci: usize) -> Result<(), String> {
     let path = format!("curves[{ci}].segments[{segment}]");
     let s = segment_mut(c, segment)?;
-    let e = s.to_segment(segment, &path).map_err(|e| e.to_string())?.elevate();
+    let e = s.to_segment(segment, &path).and_then(|s| s.elevate()).map_err(|e| e.located(&path).to_string())?;
     let planar = s.points.iter().all(|p| p.len() == 2);
     s.points = e.points().iter().map(|p| coords(*p, planar)).collect();
     s.weights = e.weights().to_vec();

@@ -17,12 +17,6 @@ pub enum CoreError {
     /// A coordinate is NaN or infinite.
     #[error("{what}: point {index} has a non-finite coordinate")]
     NonFinitePoint { what: String, index: usize },
-    /// A weight is NaN, infinite, zero or negative.
-    #[error("{what}: weight {index} is {value}; weights must be finite and > 0")]
-    BadWeight { what: String, index: usize, value: f64 },
-    /// A parameter interval must be finite with u0 < u1.
-    #[error("{what}: interval [{u0}, {u1}] must be finite with u0 < u1")]
-    BadInterval { what: String, u0: f64, u1: f64 },
     /// A parameter value outside the domain, or not finite.
     #[error("{what}: parameter {value} is outside [{lo}, {hi}]")]
     ParameterOutOfRange { what: String, value: f64, lo: f64, hi: f64 },
@@ -41,9 +35,61 @@ pub enum CoreError {
     /// The document parsed but a value in it is not acceptable.
     #[error("{path}: {reason}")]
     Invalid { path: String, reason: String },
-    /// Reading or writing a file failed.
+    /// Reading or writing a file failed; `path` is the file that actually failed.
     #[error("{path}: {reason}")]
     Io { path: String, reason: String },
+    /// Any of the above, in a document read from `file`.
+    #[error("{file}: {source}")]
+    InFile {
+        file: String,
+        #[source]
+        source: Box<CoreError>,
+    },
+}
+
+impl CoreError {
+    /// The same error, naming the file it came from (I/O errors already name it).
+    pub fn in_file(self, file: &std::path::Path) -> CoreError {
+        match self {
+            e @ (CoreError::Io { .. } | CoreError::InFile { .. }) => e,
+            e => CoreError::InFile { file: file.display().to_string(), source: Box::new(e) },
+        }
+    }
+
+    /// The same error with `path` in front of the element it names, for errors raised by operations that
+    /// do not know where their input came from (`standard form: …` becomes `curves[0] "c".segments[2]:
+    /// standard form: …`).
+    pub fn located(self, path: &str) -> CoreError {
+        let pre = |what: String| {
+            if what.starts_with(path) {
+                return what;
+            }
+            // The default names of unnamed constructors stand for the element itself.
+            for generic in ["segment", "patch", "triangle"] {
+                if let Some(rest) = what.strip_prefix(generic) {
+                    if rest.is_empty() || rest.starts_with(['.', ' ']) {
+                        return format!("{path}{rest}");
+                    }
+                }
+            }
+            format!("{path}: {what}")
+        };
+        match self {
+            CoreError::DegreeTooLow { what, min, got } => CoreError::DegreeTooLow { what: pre(what), min, got },
+            CoreError::LengthMismatch { what, points, weights } => {
+                CoreError::LengthMismatch { what: pre(what), points, weights }
+            }
+            CoreError::NonFinitePoint { what, index } => CoreError::NonFinitePoint { what: pre(what), index },
+            CoreError::ParameterOutOfRange { what, value, lo, hi } => {
+                CoreError::ParameterOutOfRange { what: pre(what), value, lo, hi }
+            }
+            CoreError::BadComposite { what, reason } => CoreError::BadComposite { what: pre(what), reason },
+            CoreError::Degenerate { what, reason } => CoreError::Degenerate { what: pre(what), reason },
+            CoreError::NoConvergence { what, reason } => CoreError::NoConvergence { what: pre(what), reason },
+            CoreError::Invalid { path: p, reason } => CoreError::Invalid { path: pre(p), reason },
+            e => e,
+        }
+    }
 }
 
 /// Shorthand for results of this crate.

@@ -25,6 +25,7 @@ pub mod curve;
 pub mod document;
 pub mod error;
 pub mod gauss;
+pub mod limits;
 pub mod patch;
 pub mod poly;
 

@@ -247,15 +247,15 @@ fn lagrange_oscillates_where_the_spline_does_not() {
 fn constructors_name_what_is_wrong() {
     let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y];
     let e = RationalBezier::new(p.clone(), vec![1.0, 0.0, 1.0]).unwrap_err().to_string();
-    assert!(e.contains("weight 1"), "{e}");
+    assert!(e.contains("weights[1]: weight is 0"), "{e}");
     let e = RationalBezier::new(p.clone(), vec![1.0, f64::NAN, 1.0]).unwrap_err().to_string();
-    assert!(e.contains("weight 1"), "{e}");
+    assert!(e.contains("weights[1]: weight is NaN"), "{e}");
     let e = RationalBezier::new(p.clone(), vec![1.0, 1.0]).unwrap_err().to_string();
     assert!(e.contains("3 control points but 2 weights"), "{e}");
     let e = RationalBezier::new(vec![DVec3::ZERO], vec![1.0]).unwrap_err().to_string();
     assert!(e.contains("degree must be at least 1"), "{e}");
     let e = RationalBezier::new(vec![DVec3::ZERO, DVec3::splat(f64::INFINITY)], vec![1.0; 2]).unwrap_err().to_string();
-    assert!(e.contains("point 1"), "{e}");
+    assert!(e.contains("points[1]"), "{e}");
     let e = RationalBezier::with_interval(p, vec![1.0; 3], [1.0, 1.0]).unwrap_err().to_string();
     assert!(e.contains("interval"), "{e}");
     let _ = FRAC_1_SQRT_2;

@@ -82,7 +82,7 @@ fn elevation_keeps_points_and_derivatives() {
     let mut rng = Rng::new(5);
     for n in 1..=8 {
         let c = rng.segment(n);
-        let e = c.elevate().elevate();
+        let e = c.elevate().unwrap().elevate().unwrap();
         assert_eq!(e.degree(), n + 2);
         for &t in &[0.0, 0.3, 0.71, 1.0] {
             let (a, b) = (c.eval_d3(t), e.eval_d3(t));
@@ -169,12 +169,14 @@ fn frame_is_parametrisation_invariant() {
 fn extreme_weights_normalise_or_say_why() {
     // Valid but extreme weights: the standard form is computed in logarithms.
     let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y];
-    let c = RationalBezier::new(p.clone(), vec![1e-300, 1.0, 1e300]).unwrap();
-    // ω̃_1 = ω_1 ρ / ω_0 with ρ = (ω_0/ω_2)^(1/2) = 1e-300: exactly 1.
+    let c = RationalBezier::new(p.clone(), vec![1e-150, 1.0, 1e150]).unwrap();
+    // ω̃_1 = ω_1 ρ / ω_0 with ρ = (ω_0/ω_2)^(1/2) = 1e-150: exactly 1.
     let (s, r) = c.standard_form().unwrap();
     assert!((s.weights()[1] - 1.0).abs() < 1e-12, "{:?}", s.weights());
-    assert!((r.rho.ln() - (-600.0 * 10f64.ln() / 2.0)).abs() < 1e-9);
-    // Not representable after normalisation: an error, not a panic.
-    let c = RationalBezier::new(p, vec![1e-300, 1e300, 1e-300]).unwrap();
-    assert!(c.standard_form().is_err());
+    assert!((r.rho.ln() - (-300.0 * 10f64.ln() / 2.0)).abs() < 1e-9);
+    // Weights further apart than the documented ratio (ratbez_core::limits::MAX_WEIGHT_RATIO) are refused
+    // at construction, naming the weight; within it every standard weight ω_i/(ω_0^(1−i/n) ω_n^(i/n)) lies
+    // within the same ratio and so is representable.
+    let e = RationalBezier::new(p, vec![1e-300, 1e300, 1e-300]).unwrap_err().to_string();
+    assert!(e.contains("weights[0]") && e.contains("within a ratio of 1e300"), "{e}");
 }

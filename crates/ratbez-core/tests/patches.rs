@@ -175,7 +175,7 @@ fn iso_curves_subdivision_and_elevation_keep_the_surface() {
         assert!((p.iso_v(t).eval(s) - x).length() < 1e-12);
         // Iso-curve derivatives are the partials.
         assert!((p.iso_v(t).eval_d3(s)[1] - p.partials(s, t).du()).length() < 1e-9);
-        let e = p.elevate_u().elevate_v();
+        let e = p.elevate_u().unwrap().elevate_v().unwrap();
         assert_eq!(e.degree(), (4, 5));
         assert!((e.eval(s, t) - x).length() < 1e-12);
     }

@@ -5,7 +5,7 @@ use ratbez_core::document::{At, CriterionName, FairingSpec};
 
 use crate::criterion::Criterion;
 use crate::curve::{bending_energy_at_ends, fair_bending, SegmentCriterion};
-use crate::error::{OptError, Result};
+use crate::error::{check_finite, OptError, Result};
 use crate::solve::SolveOptions;
 
 /// The outcome for one segment. Weights are in the criterion's normal form: end weights 1 for `"ends"`
@@ -20,8 +20,51 @@ pub struct SegmentReport {
     pub weights: Vec<f64>,
     /// max_i |ω_i ∂F/∂ω_i| at the result (0 for closed forms).
     pub gradient_norm: f64,
-    /// Why the solver stopped ("closed form" for `bending`).
+    /// Why the solver stopped ("closed form" for `bending`, "nothing to fair: …" below).
     pub termination: String,
+    /// The segment has no weight the criterion could move — a line (degree 1), every weight fixed, or
+    /// `bending-integral` on collinear points (κ = 0 for every weight) — and was left as it is. Its
+    /// `before` = `after` is the criterion at its weights; `converged` and `local_minimum` hold trivially
+    /// (the only admissible point is the minimum), so such a segment is not a failure.
+    pub nothing_to_fair: bool,
+}
+
+/// Why a segment has no weight to fair under `spec`, if it has none.
+fn nothing_to_fair(seg: &RationalBezier, spec: &FairingSpec) -> Option<&'static str> {
+    let n = seg.degree();
+    if n < 2 {
+        return Some("nothing to fair: a line (degree 1) has no weight to move");
+    }
+    let fixed = spec.fixed();
+    let movable = match (spec.criterion, spec.at()) {
+        // Two-point form: two of the n + 1 weights are solved from w(a) = w(b) = 1.
+        (CriterionName::Stiffness, At::Params(..)) => (0..=n).filter(|i| !fixed.contains(i)).count().saturating_sub(2),
+        _ => (1..n).filter(|i| !fixed.contains(i)).count(),
+    };
+    if movable == 0 {
+        return Some("nothing to fair: every weight is fixed");
+    }
+    if spec.criterion == CriterionName::BendingIntegral && ratbez_core::curve::collinear(seg.points(), 1e-12) {
+        return Some("nothing to fair: the control points are collinear, so κ = 0 for every weight");
+    }
+    None
+}
+
+/// The criterion of `spec` on one segment at its weights (after the criterion's normalisation). It does
+/// not depend on which weights are free, so it is evaluated with none fixed; a line has value 0 under
+/// every criterion (its standard form, ω0 = ω1 = 1, is the linear parametrisation: X'' = X''' = 0, κ = 0),
+/// and so does `bending-integral` on collinear points.
+fn segment_value(seg: &RationalBezier, spec: &FairingSpec, what: &str) -> Result<f64> {
+    if seg.degree() < 2
+        || (spec.criterion == CriterionName::BendingIntegral && ratbez_core::curve::collinear(seg.points(), 1e-12))
+    {
+        return Ok(0.0);
+    }
+    let unfixed = FairingSpec { fixed: None, ..spec.clone() };
+    let c = segment_criterion(seg, &unfixed, what)?;
+    let v = c.value(&c.start());
+    check_finite(&[v], "the criterion at the document's weights", what)?;
+    Ok(v)
 }
 
 /// The iterative criterion of `spec` for one segment (everything but `bending`, which is a closed form).
@@ -51,11 +94,36 @@ pub fn fair_segment(
     opts: &SolveOptions,
     what: &str,
 ) -> Result<SegmentReport> {
+    fair_segment_at(seg, spec, opts, what).map_err(|e| e.located(what))
+}
+
+fn fair_segment_at(seg: &RationalBezier, spec: &FairingSpec, opts: &SolveOptions, what: &str) -> Result<SegmentReport> {
     if spec.criterion == CriterionName::Bending {
         let c = CompositeCurve::named(vec![seg.clone()], false, what)?;
         return Ok(fair_curve(&c, spec, opts, what)?.remove(0));
     }
+    if let Some(why) = nothing_to_fair(seg, spec) {
+        let value = segment_value(seg, spec, what)?;
+        let weights = match spec.at() {
+            At::Params(a, b) if spec.criterion == CriterionName::Stiffness && seg.degree() >= 2 => {
+                seg.two_point_form(a, b)?.0.weights().to_vec()
+            }
+            _ => seg.standard_weights()?.0,
+        };
+        return Ok(SegmentReport {
+            before: value,
+            after: value,
+            iterations: 0,
+            converged: true,
+            local_minimum: true,
+            weights,
+            gradient_norm: 0.0,
+            termination: why.into(),
+            nothing_to_fair: true,
+        });
+    }
     let mut c = segment_criterion(seg, spec, what)?;
+    check_finite(&[c.value(&c.start())], "the criterion at the document's weights", what)?;
     let mut s = crate::solve::minimise_with_restart(&c, opts)?;
     let before = s.before;
     let mut iterations = s.iterations;
@@ -68,15 +136,19 @@ pub fn fair_segment(
         s = crate::solve::minimise_from(&c, &s.x, opts)?;
         iterations += s.iterations;
     }
+    let weights = c.weights(&s.x);
+    check_finite(&[before, s.after], "the criterion", what)?;
+    check_finite(&weights, "a faired weight", what)?;
     Ok(SegmentReport {
         before,
         after: s.after,
         iterations,
         converged: s.converged,
         local_minimum: s.local_minimum,
-        weights: c.weights(&s.x),
+        weights,
         gradient_norm: s.gradient_norm,
         termination: s.termination,
+        nothing_to_fair: false,
     })
 }
 
@@ -102,20 +174,28 @@ pub fn fair_curve(
     what: &str,
 ) -> Result<Vec<SegmentReport>> {
     if spec.criterion == CriterionName::Bending {
-        return Ok(fair_bending(curve, what)?
+        return fair_bending(curve, what)?
             .into_iter()
-            .map(|b| SegmentReport {
-                before: b.before,
-                after: b.after,
-                iterations: 0,
-                converged: true,
-                // D⁺α + D⁻/α is strictly convex in α > 0: the closed form is the (global) minimum.
-                local_minimum: true,
-                weights: b.weights.to_vec(),
-                gradient_norm: 0.0,
-                termination: "closed form (Prop. 2.5)".into(),
+            .enumerate()
+            .map(|(i, b)| {
+                let at = format!("{what}.segments[{i}]");
+                check_finite(&[b.before], "the bending energy at the document's weights", &at)?;
+                check_finite(&[b.after], "the faired bending energy", &at)?;
+                check_finite(&b.weights, "a chain weight", &at)?;
+                Ok(SegmentReport {
+                    before: b.before,
+                    after: b.after,
+                    iterations: 0,
+                    converged: true,
+                    // D⁺α + D⁻/α is strictly convex in α > 0: the closed form is the (global) minimum.
+                    local_minimum: true,
+                    weights: b.weights.to_vec(),
+                    gradient_norm: 0.0,
+                    termination: "closed form (Prop. 2.5)".into(),
+                    nothing_to_fair: false,
+                })
             })
-            .collect());
+            .collect();
     }
     curve
         .segments()
@@ -125,20 +205,23 @@ pub fn fair_curve(
         .collect()
 }
 
+/// The criterion of `spec` on one segment with its weights; `bending` as its end energies (2.3).
+pub fn energy_segment(seg: &RationalBezier, spec: &FairingSpec, what: &str) -> Result<f64> {
+    if spec.criterion == CriterionName::Bending {
+        let e: f64 = bending_energy_at_ends(seg, what)?.iter().sum();
+        check_finite(&[e], "the bending energy", what)?;
+        Ok(e)
+    } else {
+        segment_value(seg, spec, what).map_err(|e| e.located(what))
+    }
+}
+
 /// The criterion of `spec` on each segment with its current weights (after the criterion's normalisation).
 pub fn energy_curve(curve: &CompositeCurve, spec: &FairingSpec, what: &str) -> Result<Vec<f64>> {
     curve
         .segments()
         .iter()
         .enumerate()
-        .map(|(i, s)| {
-            let what = format!("{what}.segments[{i}]");
-            if spec.criterion == CriterionName::Bending {
-                Ok(bending_energy_at_ends(s, &what)?.iter().sum())
-            } else {
-                let c = segment_criterion(s, spec, &what)?;
-                Ok(c.value(&c.start()))
-            }
-        })
+        .map(|(i, s)| energy_segment(s, spec, &format!("{what}.segments[{i}]")))
         .collect()
 }

@@ -25,5 +25,5 @@ pub mod solve;
 pub mod surface;
 
 pub use error::{OptError, Result};
-pub use fair::{energy_curve, fair_curve, fair_segment, refair_segment, SegmentReport};
+pub use fair::{energy_curve, energy_segment, fair_curve, fair_segment, refair_segment, SegmentReport};
 pub use solve::{minimise, minimise_from, Solution, SolveOptions};

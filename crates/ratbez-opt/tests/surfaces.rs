@@ -198,7 +198,7 @@ fn plate_values_derivatives_and_minimum() {
 #[test]
 fn plate_boundary_at_the_midpoints() {
     let mut rng = Rng::new(44);
-    let p = skew().elevate_u();
+    let p = skew().elevate_u().unwrap();
     let at = [[0.5, 0.0], [1.0, 0.5], [0.5, 1.0], [0.0, 0.5]];
     let c = PlateCriterion::boundary(&p, &at, &[], "s").unwrap();
     assert_eq!(c.normalisation(), PlateNormalisation::BoundaryImposed { changed: false });

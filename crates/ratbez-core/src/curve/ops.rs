@@ -7,6 +7,7 @@ use super::{ParamCurve, RationalBezier};
 use crate::bernstein::{bernstein_product, bernstein_roots};
 use crate::error::{CoreError, Result};
 use crate::gauss::integrate_adaptive;
+use crate::limits::weight_scale;
 
 /// An axis-aligned box.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,11 +36,14 @@ impl Aabb {
     }
 }
 
-fn from_homog(h: &[DVec4], interval: [f64; 2]) -> RationalBezier {
+/// The segment of homogeneous points `h`. Lerps of positive weights stay between the smallest and the
+/// largest, so the weight checks pass for a valid input; the degree bound or a sub-interval below the
+/// smallest length can still refuse.
+/// `unscale` undoes the power-of-two scale of the homogeneous points, so the weights keep the caller's scale.
+fn from_homog(h: &[DVec4], interval: [f64; 2], unscale: f64) -> Result<RationalBezier> {
     let points = h.iter().map(|q| q.truncate() / q.w).collect();
-    let weights = h.iter().map(|q| q.w).collect();
-    // Lerps of positive weights are positive, so this cannot fail for a valid input.
-    RationalBezier::with_interval(points, weights, interval).expect("operation keeps a valid segment")
+    let weights = h.iter().map(|q| q.w * unscale).collect();
+    RationalBezier::with_interval(points, weights, interval)
 }
 
 impl RationalBezier {
@@ -64,12 +68,14 @@ impl RationalBezier {
         }
         let um = self.to_global(t);
         let [u0, u1] = self.interval();
-        Ok((from_homog(&left, [u0, um]), from_homog(&right, [um, u1])))
+        let k = 1.0 / weight_scale(self.weights());
+        Ok((from_homog(&left, [u0, um], k)?, from_homog(&right, [um, u1], k)?))
     }
 
     /// The same curve as a segment of degree n + 1 (seed 001 (4.8) on homogeneous points):
     /// P̄_i = i/(n+1) P_{i−1} + (1 − i/(n+1)) P_i.
-    pub fn elevate(&self) -> RationalBezier {
+    /// Fails only above [`crate::limits::MAX_CURVE_DEGREE`].
+    pub fn elevate(&self) -> Result<RationalBezier> {
         let h = self.homogeneous();
         let n = self.degree();
         let m = (n + 1) as f64;
@@ -80,14 +86,17 @@ impl RationalBezier {
             let cur = if i <= n { h[i] } else { DVec4::ZERO };
             out.push(a * prev + (1.0 - a) * cur);
         }
-        from_homog(&out, self.interval())
+        from_homog(&out, self.interval(), 1.0 / weight_scale(self.weights()))
     }
 
     /// The same points traversed backwards: X_rev(t) = X(1 − t), on the same interval.
     pub fn reversed(&self) -> RationalBezier {
-        let mut h = self.homogeneous().to_vec();
-        h.reverse();
-        from_homog(&h, self.interval())
+        RationalBezier::with_interval(
+            self.points().iter().rev().copied().collect(),
+            self.weights().iter().rev().copied().collect(),
+            self.interval(),
+        )
+        .expect("the reversed points and weights of a valid segment are valid")
     }
 
     /// The box of the control polygon (contains the curve: convex hull property, weights > 0).

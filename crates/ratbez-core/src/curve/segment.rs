@@ -25,6 +25,7 @@ use glam::{DVec3, DVec4};
 use super::ParamCurve;
 use crate::bernstein::binomial;
 use crate::error::{CoreError, Result};
+use crate::limits;
 
 /// Largest degree evaluated without a heap allocation.
 const STACK: usize = 16;
@@ -64,9 +65,12 @@ impl RationalBezier {
     /// Like [`RationalBezier::with_interval`] but names the element in errors (e.g. `curves[0].segments[2]`).
     pub fn named(points: Vec<DVec3>, weights: Vec<f64>, interval: [f64; 2], what: &str) -> Result<Self> {
         validate(&points, &weights, interval, what)?;
-        let homog = homogeneous(&points, &weights);
+        let homog = homogeneous_scaled(&points, &weights, limits::weight_scale(&weights));
         let mut s = RationalBezier { points, weights, homog, power: Vec::new(), interval };
         s.power = s.power_cache();
+        if !s.power_cache_is_accurate() {
+            s.power.clear();
+        }
         Ok(s)
     }
 
@@ -82,7 +86,8 @@ impl RationalBezier {
     pub fn weights(&self) -> &[f64] {
         &self.weights
     }
-    /// Homogeneous control points (ω_i b_i, ω_i).
+    /// Homogeneous control points (cω_i b_i, cω_i), c = [`limits::weight_scale`] (1 unless the weights are
+    /// extreme; any c > 0 gives the same curve).
     pub fn homogeneous(&self) -> &[DVec4] {
         &self.homog
     }
@@ -178,10 +183,44 @@ impl RationalBezier {
             .collect()
     }
 
+    /// Whether the power cache meets its a-priori error bound. Horner on Σ c_k x^k, |x| ≤ 1, errs by at most
+    /// about 2(n+1)ε Σ|c_k|, and the coefficients themselves carry about (n+1)ε·max|P_i| from their de
+    /// Casteljau differences; w(t) ≥ min ω_i (a convex combination of the weights). The cache is kept when
+    /// that bound, relative to w for the weight and to the coordinate scale for the point, is below 1e-11;
+    /// otherwise (weights far apart, as in [1e-12, 1, 1e-12]) evaluation takes the de Casteljau path,
+    /// whose steps are convex combinations of the positive homogeneous weights and so stay accurate.
+    fn power_cache_is_accurate(&self) -> bool {
+        if self.power.is_empty() {
+            return true;
+        }
+        let eps = f64::EPSILON * 4.0 * (self.degree() + 1) as f64;
+        let (lo, hi) = self.homog.iter().fold((f64::INFINITY, 0.0f64), |(l, h), q| (l.min(q.w), h.max(q.w)));
+        let sum_w: f64 = self.power.iter().map(|c| c.w.abs()).sum();
+        let sum_p: f64 = self.power.iter().map(|c| c.truncate().abs().max_element()).sum();
+        let max_p = self.homog.iter().fold(0.0f64, |m, q| m.max(q.truncate().abs().max_element()));
+        let scale = self.points.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element()));
+        let weight_ok = eps * (sum_w + hi) / lo <= 1e-11;
+        let point_ok = scale == 0.0 || eps * (sum_p + max_p) / lo <= 1e-11 * scale;
+        weight_ok && point_ok
+    }
+
+    /// The control point at t when t is an end of the segment: the ends of a Bézier segment are its end
+    /// control points for every positive weight, so they are returned bit for bit.
+    #[inline]
+    fn end_point(&self, t: f64) -> Option<DVec3> {
+        if t == 0.0 {
+            Some(self.points[0])
+        } else if t == 1.0 {
+            Some(self.points[self.points.len() - 1])
+        } else {
+            None
+        }
+    }
+
     /// [X, X', X'', X'''] with respect to t, without allocating: the hot path of evaluation.
     #[inline]
     pub fn eval_d3(&self, t: f64) -> [DVec3; 4] {
-        if !self.power.is_empty() {
+        if !self.power.is_empty() && self.end_point(t).is_none() {
             let x = 2.0 * t - 1.0;
             let (mut p0, mut p1, mut p2, mut p3) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
             for c in self.power.iter().rev() {
@@ -198,6 +237,14 @@ impl RationalBezier {
 
     /// [X, X', X'', X'''] by de Casteljau (the reference the cache is tested against).
     pub fn eval_d3_casteljau(&self, t: f64) -> [DVec3; 4] {
+        let mut d = self.eval_d3_casteljau_raw(t);
+        if let Some(p) = self.end_point(t) {
+            d[0] = p;
+        }
+        d
+    }
+
+    fn eval_d3_casteljau_raw(&self, t: f64) -> [DVec3; 4] {
         let n = self.degree();
         if !(3..=STACK).contains(&n) {
             let mut h = [DVec4::ZERO; 4];
@@ -257,10 +304,17 @@ impl ParamCurve for RationalBezier {
     fn derivatives(&self, t: f64, order: usize) -> Vec<DVec3> {
         let mut h = vec![DVec4::ZERO; order + 1];
         self.homogeneous_derivatives(t, order, &mut h);
-        project(&h)
+        let mut d = project(&h);
+        if let Some(p) = self.end_point(t) {
+            d[0] = p;
+        }
+        d
     }
 
     fn eval(&self, t: f64) -> DVec3 {
+        if let Some(p) = self.end_point(t) {
+            return p;
+        }
         if !self.power.is_empty() {
             let x = 2.0 * t - 1.0;
             let p = self.power.iter().rev().fold(DVec4::ZERO, |acc, c| acc * x + *c);
@@ -302,26 +356,19 @@ fn project3(h: &[DVec4; 4]) -> [DVec3; 4] {
     [x0, x1, x2, x3]
 }
 
-pub(crate) fn homogeneous(points: &[DVec3], weights: &[f64]) -> Vec<DVec4> {
-    points.iter().zip(weights).map(|(p, w)| (*p * *w).extend(*w)).collect()
+/// (cω_i b_i, cω_i) for the scale c of [`limits::weight_scale`].
+pub(crate) fn homogeneous_scaled(points: &[DVec3], weights: &[f64], c: f64) -> Vec<DVec4> {
+    points.iter().zip(weights).map(|(p, w)| (*p * (*w * c)).extend(*w * c)).collect()
 }
 
 fn validate(points: &[DVec3], weights: &[f64], interval: [f64; 2], what: &str) -> Result<()> {
     if points.len() < 2 {
         return Err(CoreError::DegreeTooLow { what: what.into(), min: 1, got: points.len().saturating_sub(1) });
     }
+    limits::check_degree(points.len() - 1, limits::MAX_CURVE_DEGREE, "curve", &format!("{what}.points"))?;
     if points.len() != weights.len() {
         return Err(CoreError::LengthMismatch { what: what.into(), points: points.len(), weights: weights.len() });
     }
-    if let Some(index) = points.iter().position(|p| !p.is_finite()) {
-        return Err(CoreError::NonFinitePoint { what: what.into(), index });
-    }
-    if let Some(index) = weights.iter().position(|w| !(w.is_finite() && *w > 0.0)) {
-        return Err(CoreError::BadWeight { what: what.into(), index, value: weights[index] });
-    }
-    let [u0, u1] = interval;
-    if !(u0.is_finite() && u1.is_finite() && u0 < u1) {
-        return Err(CoreError::BadInterval { what: what.into(), u0, u1 });
-    }
-    Ok(())
+    limits::check_values(points, weights, what, |k| format!("[{k}]"))?;
+    limits::check_interval(interval, &format!("{what}.interval"))
 }

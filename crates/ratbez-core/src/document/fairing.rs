@@ -141,11 +141,13 @@ impl FairingSpec {
         let uses_stiffness_weights =
             matches!(self.criterion, CriterionName::Stiffness | CriterionName::StiffnessIntegral);
         if !uses_stiffness_weights && (self.alpha.is_some() || self.beta.is_some()) {
-            return Err(bad("alpha", format!("criterion \"{name}\" has no α, β")));
+            let field = if self.alpha.is_some() { "alpha" } else { "beta" };
+            return Err(bad(field, format!("criterion \"{name}\" has no α, β")));
         }
         if self.criterion != CriterionName::Stiffness {
             if self.a0.is_some() || self.a1.is_some() {
-                return Err(bad("a0", format!("criterion \"{name}\" has no a0, a1")));
+                let field = if self.a0.is_some() { "a0" } else { "a1" };
+                return Err(bad(field, format!("criterion \"{name}\" has no a0, a1")));
             }
             if self.at.is_some() {
                 return Err(bad("at", format!("criterion \"{name}\" has no evaluation points")));

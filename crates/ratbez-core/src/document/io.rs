@@ -1,46 +1,202 @@
-//! Reading documents and writing files atomically.
+//! Reading documents (streamed, with a size bound) and writing files atomically.
+//!
+//! Saving. The contents go to a temporary file created exclusively (`create_new`, so a planted file or
+//! symlink at that name is never followed or reused) with a random suffix in the target's directory, with
+//! the target's permissions; it is flushed, renamed over the target and the directory is synced, so a
+//! crash leaves either the old file or the new one. The temporary file is removed on every error path.
+//! A target that is a symlink is written through: the file it points to is replaced (in its own
+//! directory), the link stays. A target that exists but is not a regular file (a device, a FIFO, a
+//! directory) and a read-only target are refused, not replaced.
 
-use std::io::Write;
-use std::path::Path;
+use std::fs::{File, OpenOptions};
+use std::io::{BufRead, BufReader, Read, Write};
+use std::path::{Path, PathBuf};
 
 use super::Document;
 use crate::error::{CoreError, Result};
+use crate::limits::MAX_DOCUMENT_BYTES;
 
-/// Read and validate a document file.
-pub fn read_document(path: &Path) -> Result<Document> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CoreError::Io { path: path.display().to_string(), reason: e.to_string() })?;
-    Document::from_json(&text).map_err(|e| match e {
-        CoreError::Parse(m) => CoreError::Parse(format!("{}: {m}", path.display())),
-        other => other,
-    })
+fn io_error(path: &Path, e: impl std::fmt::Display) -> CoreError {
+    CoreError::Io { path: path.display().to_string(), reason: e.to_string() }
 }
 
-/// Write `contents` to `path` atomically: a temporary file in the same directory, flushed to disk, then
-/// renamed over the target, so a crash leaves either the old file or the new one, never a torn one.
+fn too_large(what: &str, limit: u64) -> String {
+    format!("{what} is larger than {limit} bytes, the largest document ratbez reads")
+}
+
+/// A reader that fails once more than `left` bytes have been asked of it.
+struct Bounded<R> {
+    inner: R,
+    left: u64,
+    limit: u64,
+}
+
+impl<R: Read> Read for Bounded<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        if n as u64 > self.left {
+            return Err(std::io::Error::other(too_large("the document", self.limit)));
+        }
+        self.left -= n as u64;
+        Ok(n)
+    }
+}
+
+/// Read and validate a document file. Errors name the file; files (or streams) above
+/// [`MAX_DOCUMENT_BYTES`] are refused before they are read, or as soon as the bound is passed.
+pub fn read_document(path: &Path) -> Result<Document> {
+    read_document_limited(path, MAX_DOCUMENT_BYTES)
+}
+
+/// [`read_document`] with another size bound (tests use a small one).
+pub fn read_document_limited(path: &Path, limit: u64) -> Result<Document> {
+    let file = File::open(path).map_err(|e| io_error(path, e))?;
+    let meta = file.metadata().map_err(|e| io_error(path, e))?;
+    if meta.is_dir() {
+        return Err(io_error(path, "is a directory, not a document"));
+    }
+    if meta.is_file() && meta.len() > limit {
+        return Err(io_error(path, too_large(&format!("the file ({} bytes)", meta.len()), limit)));
+    }
+    let reader = BufReader::with_capacity(1 << 16, Bounded { inner: file, left: limit, limit });
+    Document::from_reader(reader).map_err(|e| e.in_file(path))
+}
+
+impl Document {
+    /// Parse (streaming) and validate a document from a reader; see [`Document::from_json`].
+    pub fn from_reader<R: Read>(mut reader: BufReader<R>) -> Result<Document> {
+        let first = loop {
+            let buf = reader.fill_buf().map_err(|e| CoreError::Parse(e.to_string()))?;
+            match buf.iter().position(|b| !b.is_ascii_whitespace()) {
+                Some(k) => break Some(buf[k]),
+                None if buf.is_empty() => break None,
+                None => {
+                    let n = buf.len();
+                    reader.consume(n);
+                }
+            }
+        };
+        match first {
+            None => return Err(CoreError::Parse("the document is empty (EOF before any JSON)".into())),
+            Some(b'{') => {}
+            Some(c) => {
+                let c = if c.is_ascii_graphic() { format!("'{}'", c as char) } else { format!("byte 0x{c:02x}") };
+                return Err(CoreError::Parse(format!(
+                    "a document is a JSON object {{ \"ratbez\": 1, \"curves\": [...] }}, but it starts with {c}"
+                )));
+            }
+        }
+        let mut de = serde_json::Deserializer::from_reader(reader);
+        let doc: Document = serde_path_to_error::deserialize(&mut de).map_err(parse_error)?;
+        de.end().map_err(|e| CoreError::Parse(format!("after the document: {e}")))?;
+        doc.validate()?;
+        Ok(doc)
+    }
+}
+
+/// A serde error with the path of the field it happened in (`curves[0].segments[1].interval: …`).
+pub(super) fn parse_error(e: serde_path_to_error::Error<serde_json::Error>) -> CoreError {
+    let path = e.path().to_string();
+    let inner = e.into_inner();
+    if path == "." || path.is_empty() {
+        CoreError::Parse(inner.to_string())
+    } else {
+        CoreError::Parse(format!("{path}: {inner}"))
+    }
+}
+
+/// Write `contents` to `path` atomically (see the module documentation).
 pub fn save_atomic(path: &Path, contents: &str) -> Result<()> {
     save_atomic_bytes(path, contents.as_bytes())
 }
 
 /// [`save_atomic`] for bytes (images, exports).
 pub fn save_atomic_bytes(path: &Path, contents: &[u8]) -> Result<()> {
-    let io_err = |e: std::io::Error| CoreError::Io { path: path.display().to_string(), reason: e.to_string() };
-    let dir = match path.parent() {
+    let target = resolve_target(path)?;
+    let dir = match target.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
+        _ => PathBuf::from("."),
     };
-    let name = path
-        .file_name()
-        .ok_or_else(|| CoreError::Io { path: path.display().to_string(), reason: "not a file name".into() })?;
-    let tmp = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    let name = target.file_name().ok_or_else(|| io_error(path, "not a file name"))?.to_string_lossy().into_owned();
+    let existing = std::fs::metadata(&target).ok();
+    if let Some(m) = &existing {
+        if !m.is_file() {
+            return Err(io_error(&target, "exists and is not a regular file; refusing to replace it"));
+        }
+        if m.permissions().readonly() {
+            return Err(io_error(&target, "is read-only; refusing to replace it"));
+        }
     }
-    result.map_err(io_err)
+    let (tmp, mut file) = create_temporary(&dir, &name)?;
+    let result = (|| -> std::io::Result<()> {
+        if let Some(m) = &existing {
+            file.set_permissions(m.permissions())?;
+        }
+        file.write_all(contents)?;
+        file.sync_all()?;
+        drop(file);
+        std::fs::rename(&tmp, &target)?;
+        sync_dir(&dir)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io_error(&target, e));
+    }
+    Ok(())
+}
+
+/// The file a save replaces: `path` itself, or what a symlink at `path` points to (written through).
+fn resolve_target(path: &Path) -> Result<PathBuf> {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => match std::fs::canonicalize(path) {
+            Ok(t) => Ok(t),
+            // A dangling link: resolve it one step and create its target.
+            Err(_) => {
+                let link = std::fs::read_link(path).map_err(|e| io_error(path, e))?;
+                Ok(if link.is_absolute() { link } else { path.parent().unwrap_or(Path::new(".")).join(link) })
+            }
+        },
+        _ => Ok(path.to_path_buf()),
+    }
+}
+
+/// A new file `.NAME.RANDOM.tmp` in `dir`, created exclusively (never an existing file or link).
+fn create_temporary(dir: &Path, name: &str) -> Result<(PathBuf, File)> {
+    let mut last = None;
+    for attempt in 0..16u64 {
+        let tmp = dir.join(format!(".{name}.{:016x}.tmp", random_suffix(attempt)));
+        match OpenOptions::new().write(true).create_new(true).open(&tmp) {
+            Ok(f) => return Ok((tmp, f)),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => last = Some(e),
+            Err(e) => {
+                let msg = format!("cannot create a temporary file {} for the save: {e}", tmp.display());
+                return Err(io_error(&dir.join(name), msg));
+            }
+        }
+    }
+    Err(io_error(dir, last.map_or_else(|| "no temporary file".into(), |e| e.to_string())))
+}
+
+/// 64 random bits from the standard library's per-process random hasher keys.
+fn random_suffix(attempt: u64) -> u64 {
+    use std::hash::{BuildHasher, Hasher};
+    let mut h = std::collections::hash_map::RandomState::new().build_hasher();
+    h.write_u64(attempt);
+    h.write_u32(std::process::id());
+    if let Ok(t) = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH) {
+        h.write_u128(t.as_nanos());
+    }
+    h.finish()
+}
+
+/// Make the rename durable: fsync the directory that holds the entry (a no-op where directories cannot
+/// be opened, as on Windows).
+fn sync_dir(dir: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    {
+        File::open(dir)?.sync_all()?;
+    }
+    #[cfg(not(unix))]
+    let _ = dir;
+    Ok(())
 }

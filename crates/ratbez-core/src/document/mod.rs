@@ -16,7 +16,7 @@ mod io;
 mod surface;
 
 pub use fairing::{At, CriterionName, FairingSpec};
-pub use io::{read_document, save_atomic, save_atomic_bytes};
+pub use io::{read_document, read_document_limited, save_atomic, save_atomic_bytes};
 pub use surface::{Patch, PatchDoc, Surface, SurfaceCriterionName, SurfaceDoc, SurfaceFairingSpec};
 
 use glam::DVec3;
@@ -60,7 +60,7 @@ pub struct SegmentDoc {
     pub points: Vec<Vec<f64>>,
     pub weights: Vec<f64>,
     /// Parameter interval; default [i, i+1] for segment i.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "interval_field")]
     pub interval: Option<[f64; 2]>,
 }
 
@@ -68,14 +68,13 @@ impl Document {
     /// Parse and validate a document: syntax and field names (serde), then every value (version, points,
     /// weights, intervals, junctions, closedness, fairing settings). The error names the element.
     pub fn from_json(text: &str) -> Result<Document> {
-        if let Some(c) = text.trim_start().chars().next().filter(|c| *c != '{') {
+        if text.len() as u64 > crate::limits::MAX_DOCUMENT_BYTES {
             return Err(CoreError::Parse(format!(
-                "a document is a JSON object {{ \"ratbez\": 1, \"curves\": [...] }}, but it starts with '{c}'"
+                "the document is larger than {} MiB, the largest document ratbez reads",
+                crate::limits::MAX_DOCUMENT_BYTES >> 20
             )));
         }
-        let doc: Document = serde_json::from_str(text).map_err(|e| CoreError::Parse(e.to_string()))?;
-        doc.validate()?;
-        Ok(doc)
+        Document::from_reader(std::io::BufReader::new(text.as_bytes()))
     }
 
     /// Pretty JSON.
@@ -87,7 +86,7 @@ impl Document {
     pub fn validate(&self) -> Result<()> {
         if self.ratbez != VERSION {
             return Err(CoreError::Invalid {
-                path: "ratbez".into(),
+                path: "\"ratbez\" (the version field)".into(),
                 reason: format!("unsupported document version {} (this ratbez reads version {VERSION})", self.ratbez),
             });
         }
@@ -122,14 +121,33 @@ impl Document {
     }
 }
 
-/// `surfaces[i] "name"`: how errors name a surface.
+/// `surfaces[i] "name"`: how errors name a surface (the name quoted with control characters escaped).
 pub fn surface_path(i: usize, s: &SurfaceDoc) -> String {
-    format!("surfaces[{i}] \"{}\"", s.name)
+    format!("surfaces[{i}] {}", quoted(&s.name))
 }
 
 /// `curves[i] "name"`: how errors name a curve.
 pub fn curve_path(i: usize, c: &CurveDoc) -> String {
-    format!("curves[{i}] \"{}\"", c.name)
+    format!("curves[{i}] {}", quoted(&c.name))
+}
+
+/// A name as it may be printed to a terminal: in double quotes, with quotes, backslashes and control
+/// characters (ESC, CR, LF, …) escaped, so a document cannot move the cursor or fake a line of output.
+pub fn quoted(name: &str) -> String {
+    format!("{name:?}")
+}
+
+/// `interval` is exactly two numbers; a clearer message than serde's for any other length.
+fn interval_field<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<[f64; 2]>, D::Error> {
+    let v: Vec<f64> = Vec::deserialize(d)?;
+    match v[..] {
+        [u0, u1] => Ok(Some([u0, u1])),
+        _ => Err(serde::de::Error::custom(format!(
+            "an interval is two numbers [u0, u1], got {} number{}",
+            v.len(),
+            if v.len() == 1 { "" } else { "s" }
+        ))),
+    }
 }
 
 impl CurveDoc {

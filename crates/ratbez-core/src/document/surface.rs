@@ -205,7 +205,8 @@ impl SurfaceFairingSpec {
         }
         let triangles = self.criterion == SurfaceCriterionName::Stiffness;
         if !triangles && (self.alpha.is_some() || self.beta.is_some()) {
-            return Err(bad("alpha", format!("criterion \"{name}\" has no α, β")));
+            let field = if self.alpha.is_some() { "alpha" } else { "beta" };
+            return Err(bad(field, format!("criterion \"{name}\" has no α, β")));
         }
         if triangles && self.alpha() + self.beta() <= 0.0 {
             return Err(bad("alpha", "α + β must be > 0".into()));

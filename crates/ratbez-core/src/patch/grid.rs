@@ -33,10 +33,13 @@ impl PatchGrid {
     /// Validates the layout: rows·cols patches, equal degrees across shared boundaries, and shared boundary
     /// control points that coincide (relative tolerance 1e-9).
     pub fn new(rows: usize, cols: usize, patches: Vec<TensorPatch>, what: &str) -> Result<Self> {
-        if rows == 0 || cols == 0 || rows * cols != patches.len() {
+        // rows · cols comes from the document: checked, so that a huge pair cannot wrap to the patch count.
+        let needed = rows.checked_mul(cols);
+        if rows == 0 || cols == 0 || needed != Some(patches.len()) {
+            let needed = needed.map_or_else(|| "at least 2^64".to_string(), |n| n.to_string());
             return Err(CoreError::Invalid {
                 path: format!("{what}.grid"),
-                reason: format!("a {rows} × {cols} grid needs {} patches, got {}", rows * cols, patches.len()),
+                reason: format!("a {rows} × {cols} grid needs {needed} patches, got {}", patches.len()),
             });
         }
         let g = PatchGrid { rows, cols, patches };

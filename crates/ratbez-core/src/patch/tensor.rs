@@ -10,6 +10,7 @@ use crate::bernstein::{basis_derivatives, basis_derivatives_fixed, bernstein_all
 use crate::curve::RationalBezier;
 use crate::error::{CoreError, Result};
 use crate::gauss;
+use crate::limits;
 
 /// A rational tensor-product patch. Points are stored row-major: b_ij at `i * (n + 1) + j`, i along u.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,24 +82,17 @@ impl TensorPatch {
         domain: [[f64; 2]; 2],
         what: &str,
     ) -> Result<Self> {
-        if let Some(k) = points.iter().position(|p| !p.is_finite()) {
-            return Err(CoreError::Invalid {
-                path: format!("{what}.points[{}][{}]", k / (n + 1), k % (n + 1)),
-                reason: "coordinates must be finite".into(),
-            });
+        limits::check_degree(m.max(n), limits::MAX_TENSOR_DEGREE, "tensor-patch", &format!("{what}.points"))?;
+        let count = (m + 1).checked_mul(n + 1);
+        if count != Some(points.len()) || points.len() != weights.len() {
+            return Err(CoreError::LengthMismatch { what: what.into(), points: points.len(), weights: weights.len() });
         }
-        if let Some(k) = weights.iter().position(|w| !(w.is_finite() && *w > 0.0)) {
-            return Err(CoreError::Invalid {
-                path: format!("{what}.weights[{}][{}]", k / (n + 1), k % (n + 1)),
-                reason: format!("weight is {}; weights must be finite and > 0", weights[k]),
-            });
+        limits::check_values(&points, &weights, what, |k| format!("[{}][{}]", k / (n + 1), k % (n + 1)))?;
+        for (axis, d) in domain.iter().enumerate() {
+            limits::check_interval(*d, &format!("{what}.domain[{axis}]"))?;
         }
-        for (axis, [a, b]) in domain.iter().enumerate() {
-            if !(a.is_finite() && b.is_finite() && a < b) {
-                return Err(CoreError::BadInterval { what: format!("{what} domain axis {axis}"), u0: *a, u1: *b });
-            }
-        }
-        let homog = points.iter().zip(&weights).map(|(p, w)| (*p * *w).extend(*w)).collect();
+        let c = limits::weight_scale(&weights);
+        let homog = points.iter().zip(&weights).map(|(p, w)| (*p * (*w * c)).extend(*w * c)).collect();
         Ok(TensorPatch { m, n, points, weights, homog, domain })
     }
 
@@ -352,24 +346,24 @@ impl TensorPatch {
         Ok((a.transposed(), b.transposed()))
     }
 
-    /// The same surface with degree (m + 1, n).
-    pub fn elevate_u(&self) -> TensorPatch {
+    /// The same surface with degree (m + 1, n); fails only above [`limits::MAX_TENSOR_DEGREE`].
+    pub fn elevate_u(&self) -> Result<TensorPatch> {
         let mut p = vec![DVec3::ZERO; (self.m + 2) * (self.n + 1)];
         let mut w = vec![0.0; (self.m + 2) * (self.n + 1)];
         for j in 0..=self.n {
             let col: Vec<DVec4> = (0..=self.m).map(|i| self.homog[i * (self.n + 1) + j]).collect();
-            let e = curve_from_homog(&col, [0.0, 1.0]).elevate();
+            let e = curve_from_homog(&col, [0.0, 1.0]).elevate()?;
             for i in 0..=self.m + 1 {
                 p[i * (self.n + 1) + j] = e.points()[i];
                 w[i * (self.n + 1) + j] = e.weights()[i];
             }
         }
-        TensorPatch::from_flat(self.m + 1, self.n, p, w, self.domain, "patch").expect("elevation keeps a valid patch")
+        TensorPatch::from_flat(self.m + 1, self.n, p, w, self.domain, "patch")
     }
 
     /// The same surface with degree (m, n + 1).
-    pub fn elevate_v(&self) -> TensorPatch {
-        self.transposed().elevate_u().transposed()
+    pub fn elevate_v(&self) -> Result<TensorPatch> {
+        Ok(self.transposed().elevate_u()?.transposed())
     }
 
     /// Prop. 5.1: corner weights 1 by ω̄_ij = c ρu^i ρv^j ω_ij, possible iff ω_m0/ω_00 = ω_mn/ω_0n (5.4)

@@ -26,9 +26,7 @@ pub struct TrianglePatch {
     homog: Vec<DVec4>,
 }
 
-/// Largest triangle degree accepted (the point count grows quadratically; this keeps every index computation
-/// far from overflow).
-pub const MAX_TRIANGLE_DEGREE: usize = 1000;
+pub use crate::limits::MAX_TRIANGLE_DEGREE;
 
 /// Position of b_ijk (k = n − i − j) in the document order.
 pub fn tri_index(n: usize, i: usize, j: usize) -> usize {
@@ -50,12 +48,7 @@ impl TrianglePatch {
         if n < 1 {
             return Err(CoreError::DegreeTooLow { what: what.into(), min: 1, got: n });
         }
-        if n > MAX_TRIANGLE_DEGREE {
-            return Err(CoreError::Invalid {
-                path: format!("{what}.degree"),
-                reason: format!("degree {n} is above the supported {MAX_TRIANGLE_DEGREE}"),
-            });
-        }
+        crate::limits::check_degree(n, MAX_TRIANGLE_DEGREE, "triangle", &format!("{what}.degree"))?;
         let count = (n + 1) * (n + 2) / 2;
         if points.len() != count {
             return Err(CoreError::Invalid {
@@ -66,13 +59,9 @@ impl TrianglePatch {
         if weights.len() != count {
             return Err(CoreError::LengthMismatch { what: what.into(), points: count, weights: weights.len() });
         }
-        if let Some(index) = points.iter().position(|p| !p.is_finite()) {
-            return Err(CoreError::NonFinitePoint { what: what.into(), index });
-        }
-        if let Some(index) = weights.iter().position(|w| !(w.is_finite() && *w > 0.0)) {
-            return Err(CoreError::BadWeight { what: what.into(), index, value: weights[index] });
-        }
-        let homog = points.iter().zip(&weights).map(|(p, w)| (*p * *w).extend(*w)).collect();
+        crate::limits::check_values(&points, &weights, what, |k| format!("[{k}]"))?;
+        let c = crate::limits::weight_scale(&weights);
+        let homog = points.iter().zip(&weights).map(|(p, w)| (*p * (*w * c)).extend(*w * c)).collect();
         Ok(TrianglePatch { n, points, weights, homog })
     }
 

@@ -1,0 +1,154 @@
+//! The limits a user can rely on, enforced with a located error before any work starts.
+//!
+//! Each bound keeps the work of one element small and every printed number finite:
+//! - degrees: the criteria solve a dense Newton system over an element's free weights, so cost grows like
+//!   (free weights)³ per iteration; the bounds keep one element's solve in milliseconds;
+//! - coordinates and parameters: squared second and third derivatives of points of size 10¹⁰⁰ on a unit
+//!   interval stay far below f64's 1.8·10³⁰⁸;
+//! - the weight ratio within one element: homogeneous points are scaled by a power of two so the largest
+//!   weight is about 1; beyond a ratio of 10³⁰⁰ the smallest would then underflow;
+//! - the document size: parsing streams the file and keeps memory linear in it.
+
+use crate::error::{CoreError, Result};
+use glam::DVec3;
+
+/// Largest degree of a curve segment.
+pub const MAX_CURVE_DEGREE: usize = 40;
+/// Largest degree of a tensor-product patch in each direction.
+pub const MAX_TENSOR_DEGREE: usize = 15;
+/// Largest degree of a triangular patch.
+pub const MAX_TRIANGLE_DEGREE: usize = 20;
+/// Largest absolute value of a control-point coordinate or of an interval end.
+pub const MAX_COORDINATE: f64 = 1e100;
+/// Smallest length of a parameter interval.
+pub const MIN_SPAN: f64 = 1e-100;
+/// Largest ratio of the largest to the smallest weight within one segment or patch.
+pub const MAX_WEIGHT_RATIO: f64 = 1e300;
+/// Largest document read, in bytes (512 MiB).
+pub const MAX_DOCUMENT_BYTES: u64 = 512 << 20;
+
+/// A number as a person reads it in a message: plain in the everyday range, with an exponent outside it
+/// (Rust's `{}` writes 1e-300 with 300 digits).
+pub fn show(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-6..1e15).contains(&a) || !a.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// Check control points and weights of one element; `at(k)` names the k-th entry (`points[2]`,
+/// `points[1][0]`, …) so that curves and patches report the same failure the same way.
+pub fn check_values(points: &[DVec3], weights: &[f64], what: &str, at: impl Fn(usize) -> String) -> Result<()> {
+    let invalid =
+        |field: &str, k: usize, reason: String| CoreError::Invalid { path: format!("{what}.{field}{}", at(k)), reason };
+    for (k, p) in points.iter().enumerate() {
+        if !p.is_finite() {
+            return Err(invalid("points", k, "coordinates must be finite".into()));
+        }
+        if p.abs().max_element() > MAX_COORDINATE {
+            return Err(invalid(
+                "points",
+                k,
+                format!(
+                    "coordinate {} is beyond ±{} (the limit of ratbez)",
+                    show(p.abs().max_element()),
+                    show(MAX_COORDINATE)
+                ),
+            ));
+        }
+    }
+    for (k, w) in weights.iter().enumerate() {
+        if !(w.is_finite() && *w > 0.0) {
+            return Err(invalid("weights", k, format!("weight is {}; weights must be finite and > 0", show(*w))));
+        }
+    }
+    let (lo, hi) = weights.iter().fold((f64::INFINITY, 0.0f64), |(l, h), w| (l.min(*w), h.max(*w)));
+    if hi / lo > MAX_WEIGHT_RATIO || (hi / lo).is_infinite() {
+        let k = weights.iter().position(|w| *w == lo).unwrap_or(0);
+        return Err(invalid(
+            "weights",
+            k,
+            format!(
+                "weight {} is {} times smaller than weight {}; the weights of one element must lie within a ratio of {}",
+                show(lo),
+                if (hi / lo).is_finite() { show(hi / lo) } else { "more than 1e308".into() },
+                show(hi),
+                show(MAX_WEIGHT_RATIO)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Check a parameter interval [u0, u1].
+pub fn check_interval([u0, u1]: [f64; 2], path: &str) -> Result<()> {
+    let ok = u0.is_finite() && u1.is_finite() && u0 < u1;
+    if !ok {
+        return Err(CoreError::Invalid {
+            path: path.into(),
+            reason: format!("[{}, {}] must be finite with u0 < u1", show(u0), show(u1)),
+        });
+    }
+    if u0.abs().max(u1.abs()) > MAX_COORDINATE || u1 - u0 < MIN_SPAN {
+        return Err(CoreError::Invalid {
+            path: path.into(),
+            reason: format!(
+                "[{}, {}]: interval ends must lie within ±{} and the length must be at least {}",
+                show(u0),
+                show(u1),
+                show(MAX_COORDINATE),
+                show(MIN_SPAN)
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Check a degree against its limit.
+pub fn check_degree(degree: usize, max: usize, kind: &str, path: &str) -> Result<()> {
+    if degree > max {
+        return Err(CoreError::Invalid {
+            path: path.into(),
+            reason: format!("degree {degree} is above the largest {kind} degree ratbez accepts, {max}"),
+        });
+    }
+    Ok(())
+}
+
+/// The power of two 2^-e that brings the largest weight into [0.5, 1) when it lies outside [2⁻⁶⁴, 2⁶⁴]
+/// (else 1, so ordinary documents see their own weights). Scaling all weights by one factor does not
+/// change a rational curve or patch, and a power of two scales exactly.
+pub fn weight_scale(weights: &[f64]) -> f64 {
+    let hi = weights.iter().fold(0.0f64, |h, w| h.max(*w));
+    if (2f64.powi(-64)..=2f64.powi(64)).contains(&hi) {
+        return 1.0;
+    }
+    let e = hi.log2().floor() as i32 + 1;
+    2f64.powi(-e)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn weight_scale_is_exact_and_brings_the_largest_near_one() {
+        for hi in [1e-300, 1e-30, 1e30, 1e300] {
+            let s = weight_scale(&[hi, hi * 0.5]);
+            let scaled = hi * s;
+            assert!((0.5..1.0).contains(&scaled), "{hi}: {scaled}");
+            assert_eq!(scaled / s, hi, "a power of two scales exactly");
+        }
+        assert_eq!(weight_scale(&[1.0, 3.0, 1e-10]), 1.0);
+    }
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        assert_eq!(show(-1e-300), "-1e-300");
+        assert_eq!(show(1e163), "1e163");
+        assert_eq!(show(0.25), "0.25");
+        assert_eq!(show(0.0), "0");
+    }
+}
