@@ -3,7 +3,7 @@
 //! message, every number printed is finite (`null` only where the README documents "undefined"), `fair -o`
 //! output re-reads and re-evaluates to the reported `after`, and runs are deterministic.
 //!
-//! `RATBEZ_FUZZ_CASES` sets the number of inputs per strategy (default 400 here; a longer run:
+//! `RATBEZ_FUZZ_CASES` sets the number of mutated inputs (default 400; a quarter as many are generated; a longer run:
 //! `RATBEZ_FUZZ_CASES=20000 cargo test --release --test fuzz`).
 
 use std::ffi::OsString;
@@ -31,8 +31,8 @@ fn corpus() -> Vec<String> {
 }
 
 /// Keys whose value may be `null` (the README: curvature and torsion where undefined, surface normal and
-/// curvatures where the patch is singular).
-const MAY_BE_NULL: &[&str] = &["curvature", "torsion", "normal", "gaussian", "mean", "k1", "k2"];
+/// curvatures where the patch is singular; a twist corner's `reason` where the closed form applied).
+const MAY_BE_NULL: &[&str] = &["curvature", "torsion", "normal", "gaussian", "mean", "k1", "k2", "reason"];
 
 fn no_stray_null(v: &serde_json::Value, key: &str, input: &str) {
     match v {
@@ -96,10 +96,15 @@ fn check_document(text: &str) {
         no_stray_null(&v, "", text);
         // What `-o` wrote re-reads, and each taken segment's criterion there is the reported `after`.
         let e = call(&["energy", o]);
-        let ev = report(&e).unwrap_or_else(|| panic!("fair -o output does not re-read: {:?}", e.err().map(|f| match f {
-            Failure::Error(m) => m,
-            _ => String::new(),
-        })));
+        let ev = report(&e).unwrap_or_else(|| {
+            panic!(
+                "fair -o output does not re-read: {:?}",
+                e.err().map(|f| match f {
+                    Failure::Error(m) => m,
+                    _ => String::new(),
+                })
+            )
+        });
         for (c, ec) in v["curves"].as_array().unwrap().iter().zip(ev["curves"].as_array().unwrap()) {
             for (s, es) in c["segments"].as_array().unwrap().iter().zip(ec["segments"].as_array().unwrap()) {
                 if s["converged"] == true && s["local_minimum"] == true {
@@ -115,8 +120,26 @@ fn check_document(text: &str) {
 
 /// Numbers that have broken parsers and kernels: zero, signs, the extremes of f64, huge integers.
 const NASTY: &[&str] = &[
-    "0", "-0", "-1", "1e-300", "1e300", "1e308", "-1e308", "1e-320", "1e999", "4.9e-324", "1e163", "1e-16",
-    "1e200", "12297829382473034411", "9223372036854775808", "18446744073709551616", "3", "1000", "0.5", "2.0",
+    "0",
+    "-0",
+    "-1",
+    "1e-300",
+    "1e300",
+    "1e308",
+    "-1e308",
+    "1e-320",
+    "1e999",
+    "4.9e-324",
+    "1e163",
+    "1e-16",
+    "1e200",
+    "12297829382473034411",
+    "9223372036854775808",
+    "18446744073709551616",
+    "3",
+    "1000",
+    "0.5",
+    "2.0",
 ];
 
 /// Byte offsets of the number tokens of a JSON text.
@@ -242,6 +265,12 @@ proptest! {
         let text = mutate(&corpus[k % corpus.len()], &muts);
         check_document(&text);
     }
+
+}
+
+proptest! {
+    // Generated documents are faired in full (integral criteria included), so a quarter as many.
+    #![proptest_config(ProptestConfig { cases: cases() / 4, failure_persistence: None, ..ProptestConfig::default() })]
 
     #[test]
     fn generated_documents_satisfy_the_invariants(text in generated()) {

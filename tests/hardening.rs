@@ -34,16 +34,25 @@ fn refused(args: &[&str], needle: &str) {
 }
 
 fn curve_doc(points: &str, weights: &str, extra: &str) -> String {
+    faired_doc(points, weights, extra, "")
+}
+
+/// One curve "c" of one segment; `fairing` is the curve's fairing object or "".
+fn faired_doc(points: &str, weights: &str, extra: &str, fairing: &str) -> String {
+    let fairing = if fairing.is_empty() { String::new() } else { format!(r#", "fairing": {fairing}"#) };
     format!(
-        r#"{{ "ratbez": 1, "curves": [ {{ "name": "c", "segments": [ {{ "points": {points}, "weights": {weights}{extra} }} ] }} ] }}"#
+        r#"{{ "ratbez": 1, "curves": [ {{ "name": "c", "segments": [ {{ "points": {points}, "weights": {weights}{extra} }} ]{fairing} }} ] }}"#
     )
 }
 
 #[test]
 fn huge_grids_are_refused_without_allocating() {
     let patch = r#"{ "type": "tensor", "points": [[[0,0,0],[1,0,0]],[[0,1,0],[1,1,0]]], "weights": [[1,1],[1,1]] }"#;
-    for grid in ["[3, 12297829382473034411]", "[2, 9223372036854775808]", "[18446744073709551615, 18446744073709551615]"] {
-        let doc = format!(r#"{{ "ratbez": 1, "surfaces": [ {{ "name": "g", "grid": {grid}, "patches": [{patch}] }} ] }}"#);
+    for grid in
+        ["[3, 12297829382473034411]", "[2, 9223372036854775808]", "[18446744073709551615, 18446744073709551615]"]
+    {
+        let doc =
+            format!(r#"{{ "ratbez": 1, "surfaces": [ {{ "name": "g", "grid": {grid}, "patches": [{patch}] }} ] }}"#);
         let p = scratch("grid.json", &doc);
         for cmd in ["energy", "fair"] {
             refused(&[cmd, p.to_str().unwrap()], "surfaces[0] \"g\".grid: a ");
@@ -105,9 +114,8 @@ fn documents_above_the_size_bound_are_refused_and_streams_are_bounded() {
 fn reference_point(points: &[DVec3], weights: &[f64], t: f64) -> DVec3 {
     let n = points.len() - 1;
     let ln_binom = |k: usize| (1..=k).map(|j| ((n - k + j) as f64 / j as f64).ln()).sum::<f64>();
-    let logs: Vec<f64> = (0..=n)
-        .map(|i| weights[i].ln() + ln_binom(i) + i as f64 * t.ln() + (n - i) as f64 * (1.0 - t).ln())
-        .collect();
+    let logs: Vec<f64> =
+        (0..=n).map(|i| weights[i].ln() + ln_binom(i) + i as f64 * t.ln() + (n - i) as f64 * (1.0 - t).ln()).collect();
     let m = logs.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     let (mut num, mut den) = (DVec3::ZERO, 0.0);
     for (p, l) in points.iter().zip(&logs) {
@@ -139,8 +147,10 @@ fn end_points_are_the_end_control_points_bit_for_bit() {
     let seg = &doc["curves"][0]["segments"][0]["points"];
     let last = seg.as_array().unwrap().len() - 1;
     let s = &v["curves"][0]["segments"][0]["samples"];
-    assert_eq!(s[0]["point"], seg[0], "X(0) = b0 exactly");
-    assert_eq!(s[1]["point"], seg[last], "X(1) = bn exactly");
+    let xyz =
+        |v: &serde_json::Value| -> Vec<f64> { v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
+    assert_eq!(xyz(&s[0]["point"]), xyz(&seg[0]), "X(0) = b0 exactly");
+    assert_eq!(xyz(&s[1]["point"]), xyz(&seg[last]), "X(1) = bn exactly");
 }
 
 #[test]
@@ -181,11 +191,21 @@ fn numbers_that_would_overflow_are_refused_with_a_location() {
     let pts = "[[0,0],[1,1],[2,0]]";
     // An interval whose length overflows, one too short for third derivatives, coordinates beyond 1e100.
     refused(
-        &["eval", scratch("iv1.json", &curve_doc(pts, "[1,1,1]", r#", "interval": [-1e308, 1e308]"#)).to_str().unwrap(), "--at", "0.5"],
+        &[
+            "eval",
+            scratch("iv1.json", &curve_doc(pts, "[1,1,1]", r#", "interval": [-1e308, 1e308]"#)).to_str().unwrap(),
+            "--at",
+            "0.5",
+        ],
         "curves[0] \"c\".segments[0].interval: [-1e308, 1e308]: interval ends must lie within ±1e100",
     );
     refused(
-        &["eval", scratch("iv2.json", &curve_doc(pts, "[1,1,1]", r#", "interval": [0, 1e-200]"#)).to_str().unwrap(), "--at", "0.5"],
+        &[
+            "eval",
+            scratch("iv2.json", &curve_doc(pts, "[1,1,1]", r#", "interval": [0, 1e-200]"#)).to_str().unwrap(),
+            "--at",
+            "0.5",
+        ],
         "the length must be at least 1e-100",
     );
     refused(
@@ -193,17 +213,19 @@ fn numbers_that_would_overflow_are_refused_with_a_location() {
         "curves[0] \"c\".segments[0].points[1]: coordinate 1e200 is beyond ±1e100",
     );
     // Allowed extremes whose derivatives still overflow: refused by name, never printed as null.
-    let p = scratch("d3.json", &curve_doc("[[0,0],[1e100,1e100],[2e100,0]]", "[1,1e-200,1]", r#", "interval": [0, 1e-100]"#));
-    let o = ratbez(&["eval", p.to_str().unwrap(), "--at", "0.5"]);
-    let out = String::from_utf8_lossy(&o.stdout);
-    assert!(!out.contains("null"), "{out}");
-    if !o.status.success() {
-        assert!(stderr(&o).contains("curves[0] \"c\".segments[0]: ") && stderr(&o).contains("not representable"));
-    }
-    let o = ratbez(&["energy", p.to_str().unwrap()]);
-    assert!(!String::from_utf8_lossy(&o.stdout).contains("null"));
-    if !o.status.success() {
-        assert!(stderr(&o).contains("curves[0] \"c\".segments[0]"), "{}", stderr(&o));
+    let p = scratch(
+        "d3.json",
+        &curve_doc("[[0,0],[5e99,1e100],[1e100,0]]", "[1,1e-200,1]", r#", "interval": [0, 1e-100]"#),
+    );
+    refused(
+        &["eval", p.to_str().unwrap(), "--at", "0.5"],
+        "d3.json: curves[0] \"c\".segments[0]: d3 at t = 0.5 is not representable",
+    );
+    for cmd in ["energy", "fair"] {
+        refused(
+            &[cmd, p.to_str().unwrap()],
+            "d3.json: curves[0] \"c\".segments[0]: the criterion at the document's weights is inf",
+        );
     }
 }
 
@@ -257,12 +279,13 @@ fn outlines_with_lines_fair_the_cubics_and_leave_the_lines() {
         assert!(e.status.success(), "{}", stderr(&e));
         let ev: serde_json::Value = serde_json::from_slice(&e.stdout).unwrap();
         for (k, s) in segs.iter().enumerate() {
-            let (after, now) = (s["after"].as_f64().unwrap(), ev["curves"][0]["segments"][k]["value"].as_f64().unwrap());
+            let (after, now) =
+                (s["after"].as_f64().unwrap(), ev["curves"][0]["segments"][k]["value"].as_f64().unwrap());
             assert!((after - now).abs() <= 1e-9 * after.abs().max(1.0), "{fairing} segment {k}: {after} vs {now}");
         }
     }
     // Every weight fixed: nothing to fair, the value is still reported.
-    let doc = curve_doc("[[0,0],[1,1],[2,0]]", "[1,2,1]", "").replace("] } ] }", r#"] } ], "fairing": { "criterion": "stiffness", "fixed": [1] } } ] }"#);
+    let doc = faired_doc("[[0,0],[1,1],[2,0]]", "[1,2,1]", "", r#"{ "criterion": "stiffness", "fixed": [1] }"#);
     let o = ratbez(&["fair", scratch("fixed.json", &doc).to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -275,9 +298,15 @@ fn outlines_with_lines_fair_the_cubics_and_leave_the_lines() {
 #[test]
 fn messages_say_where_once() {
     let iv = scratch("iv3.json", &curve_doc("[[0,0],[1,1]]", "[1,1]", r#", "interval": [0, 1, 2]"#));
-    refused(&["energy", iv.to_str().unwrap()], "curves[0].segments[0].interval: an interval is two numbers [u0, u1], got 3");
-    let beta = curve_doc("[[0,0],[1,1],[2,0]]", "[1,1,1]", "").replace("] } ] }", r#"] } ], "fairing": { "criterion": "bending-integral", "beta": 0.5 } } ] }"#);
-    refused(&["energy", scratch("beta.json", &beta).to_str().unwrap()], "fairing.beta: criterion \"bending-integral\" has no α, β");
+    refused(
+        &["energy", iv.to_str().unwrap()],
+        "curves[0].segments[0].interval: an interval is two numbers [u0, u1], got 3",
+    );
+    let beta = faired_doc("[[0,0],[1,1],[2,0]]", "[1,1,1]", "", r#"{ "criterion": "bending-integral", "beta": 0.5 }"#);
+    refused(
+        &["energy", scratch("beta.json", &beta).to_str().unwrap()],
+        "fairing.beta: criterion \"bending-integral\" has no α, β",
+    );
     let v = scratch("v2.json", r#"{ "ratbez": 2, "curves": [] }"#);
     let o = ratbez(&["energy", v.to_str().unwrap()]);
     assert_eq!(stderr(&o).matches("ratbez:").count(), 1, "{}", stderr(&o));
@@ -291,12 +320,17 @@ fn messages_say_where_once() {
     // A flag with nothing to evaluate is said; alone it is an error.
     refused(&["eval", a.to_str().unwrap(), "--at-bary", "1:0:0"], "--at-bary: ");
     let o = ratbez(&["eval", a.to_str().unwrap(), "--at", "0.5", "--at-bary", "1:0:0"]);
-    assert!(o.status.success() && stderr(&o).contains("warning: --at-bary") && stderr(&o).contains("no triangular patches"));
+    assert!(
+        o.status.success() && stderr(&o).contains("warning: --at-bary") && stderr(&o).contains("no triangular patches")
+    );
     // Weights the document gives are reported as the document gives them.
     let p = scratch("w.json", &curve_doc("[[0,0],[1,1],[2,0]]", "[1e163,1,1e-300]", ""));
     refused(&["energy", p.to_str().unwrap()], "segments[0].weights[2]: weight 1e-300 is");
     // Names are escaped: no raw ESC, CR or LF reaches the terminal.
-    let p = scratch("name.json", r#"{ "ratbez": 1, "curves": [ { "name": "a\u001b[2J\r\nfake \"ok\"", "segments": [ { "points": [[0,0],[1,1],[2,0]], "weights": [1,0,1] } ] } ] }"#);
+    let p = scratch(
+        "name.json",
+        r#"{ "ratbez": 1, "curves": [ { "name": "a\u001b[2J\r\nfake \"ok\"", "segments": [ { "points": [[0,0],[1,1],[2,0]], "weights": [1,0,1] } ] } ] }"#,
+    );
     let o = ratbez(&["energy", p.to_str().unwrap()]);
     let e = stderr(&o);
     assert!(!e.contains('\u{1b}') && !e.contains('\r') && e.lines().count() == 1, "{e:?}");

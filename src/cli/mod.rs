@@ -106,13 +106,23 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Output, Failure> 
             };
         }
     };
+    // Errors about an element of the document name the file too (reading errors already do).
+    let in_file = |file: &std::path::Path| {
+        let name = file.display().to_string();
+        move |f: Failure| match f {
+            Failure::Error(m) if m.starts_with("curves[") || m.starts_with("surfaces[") => {
+                Failure::Error(format!("{name}: {m}"))
+            }
+            other => other,
+        }
+    };
     match cli.command {
         Command::Eval { file, at, at_uv, at_bary } => {
-            eval::run(&file, at.as_deref(), at_uv.as_deref(), at_bary.as_deref())
+            eval::run(&file, at.as_deref(), at_uv.as_deref(), at_bary.as_deref()).map_err(in_file(&file))
         }
-        Command::Energy { file } => fairing::energy(&file).map(Output::from),
+        Command::Energy { file } => fairing::energy(&file).map(Output::from).map_err(in_file(&file)),
         Command::Fair { file, output, max_iters } => {
-            let (report, failed) = fairing::fair(&file, output.as_deref(), max_iters)?;
+            let (report, failed) = fairing::fair(&file, output.as_deref(), max_iters).map_err(in_file(&file))?;
             if failed.is_empty() {
                 Ok(report.into())
             } else {

@@ -70,7 +70,7 @@ fn junction_points_move_in_both_segments_and_bad_edits_change_nothing() {
     assert!(ed
         .apply(&Command::SetWeight { id: PointId { curve: 0, segment: 0, index: 1 }, value: -1.0 })
         .unwrap_err()
-        .contains("weight 1"));
+        .contains("weights[1]: weight is -1"));
     assert_eq!(ed.document(), &before);
     // The seam of a closed curve.
     let ed = EditorDocument::new(asset("fig15-closed-5-4-4-5.json"));

@@ -136,7 +136,7 @@ pub fn fair_surface(
             let at = (spec.criterion == SurfaceCriterionName::PlateBoundary).then(|| spec.at());
             let c = PlateCriterion::grid(grid, at.as_deref(), &fixed2(spec), what)?;
             let before = c.patch_values(&c.start());
-            let s = minimise(&c, opts)?;
+            let s = minimise(&c, opts).map_err(|e| e.located(&format!("{what}.grid")))?;
             let after = c.patch_values(&s.x);
             let weights = c.patch_weights(&s.x);
             return Ok((0..grid.patches().len())
@@ -161,7 +161,7 @@ pub fn fair_surface(
         .map(|(k, p)| {
             let own = spec.cloned().unwrap_or_else(|| default_spec(p));
             let what = name(k);
-            match (p, own.criterion) {
+            let r = (|| match (p, own.criterion) {
                 (Patch::Tensor(t), SurfaceCriterionName::Twist) => twist_report(t, &what),
                 (Patch::Tensor(t), SurfaceCriterionName::Plate) => {
                     let c = PlateCriterion::corners(t, &fixed2(&own), &what)?;
@@ -176,10 +176,11 @@ pub fn fair_surface(
                     Ok(solved(&c, opts, Some("corner weights 1 by Prop. 6.1".into()))?.0)
                 }
                 (_, crit) => Err(OptError::BadSettings {
-                    what,
+                    what: what.clone(),
                     reason: format!("criterion \"{}\" does not apply to this kind of patch", crit.as_str()),
                 }),
-            }
+            })();
+            r.map_err(|e| e.located(&what))
         })
         .collect()
 }
@@ -214,7 +215,7 @@ pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what
         .map(|(k, p)| {
             let own = spec.cloned().unwrap_or_else(|| default_spec(p));
             let what = format!("{what}.patches[{k}]");
-            match (p, own.criterion) {
+            let r = (|| match (p, own.criterion) {
                 (Patch::Tensor(t), SurfaceCriterionName::Twist) => Ok([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
                     .iter()
                     .map(|[s, u]| t.geometry(*s, *u).strain_density())
@@ -232,10 +233,11 @@ pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what
                     Ok(c.value(&c.start()))
                 }
                 (_, crit) => Err(OptError::BadSettings {
-                    what,
+                    what: what.clone(),
                     reason: format!("criterion \"{}\" does not apply to this kind of patch", crit.as_str()),
                 }),
-            }
+            })();
+            r.map_err(|e| e.located(&what))
         })
         .collect();
     reports
