@@ -3,22 +3,13 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+use common::assets;
+
 const COMMANDS: &[&str] = &["eval", "energy", "fair"];
 
 fn ratbez(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ratbez")).args(args).output().expect("runs")
-}
-
-fn assets() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
-        .collect();
-    v.sort();
-    assert!(v.len() >= 6);
-    v
 }
 
 fn scratch(name: &str, contents: &str) -> PathBuf {

@@ -7,11 +7,12 @@
 //! `RATBEZ_FUZZ_CASES=20000 cargo test --release --test fuzz`).
 
 use std::ffi::OsString;
-use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use proptest::prelude::*;
 use ratbez::cli::{run, Failure};
+
+mod common;
 
 static COUNTER: AtomicUsize = AtomicUsize::new(0);
 
@@ -20,14 +21,7 @@ fn cases() -> u32 {
 }
 
 fn corpus() -> Vec<String> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
-        .collect();
-    v.sort();
-    v.iter().map(|p| std::fs::read_to_string(p).unwrap()).collect()
+    common::assets().iter().map(|p| std::fs::read_to_string(p).unwrap()).collect()
 }
 
 /// Keys whose value may be `null` (the README: curvature and torsion where undefined, surface normal and

@@ -394,3 +394,28 @@ fn saves_cannot_be_subverted() {
     let _ = std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o644));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn energy_of_a_high_degree_integral_with_fixed_weights_matches_its_fair() {
+    // Degree 30 with all but three weights fixed: `fair` solves three, `energy` must not need all 29.
+    let pts: Vec<String> =
+        (0..=30).map(|i| format!("[{i},{},{}]", ((i * 7) % 5) as f64 * 0.3, (i % 3) as f64 * 0.2)).collect();
+    let fixed: Vec<usize> = (4..30).collect();
+    let doc = faired_doc(
+        &format!("[{}]", pts.join(",")),
+        &format!("{:?}", vec![1.0; 31]),
+        "",
+        &format!(r#"{{ "criterion": "stiffness-integral", "fixed": {fixed:?} }}"#),
+    );
+    let p = scratch("hi.json", &doc);
+    let e = ratbez(&["energy", p.to_str().unwrap()]);
+    assert!(e.status.success(), "{}", stderr(&e));
+    let f = ratbez(&["fair", p.to_str().unwrap()]);
+    let (ev, fv): (serde_json::Value, serde_json::Value) =
+        (serde_json::from_slice(&e.stdout).unwrap(), serde_json::from_slice(&f.stdout).unwrap());
+    let (a, b) = (
+        ev["curves"][0]["segments"][0]["value"].as_f64().unwrap(),
+        fv["curves"][0]["segments"][0]["before"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() <= 1e-9 * a, "energy {a} vs fair's before {b}");
+}

@@ -221,3 +221,43 @@ fn edits_that_break_the_criterion_are_refused() {
     assert_eq!(ed.document(), &before);
     assert!(!ed.can_undo());
 }
+
+/// Issue 14: an outline of lines and cubics (as every glyph and CAD profile is) fairs its cubics, leaves its
+/// lines, and the read-out names a failing segment once.
+#[test]
+fn outlines_with_lines_refair_and_read_out() {
+    let doc = Document::from_json(
+        r#"{ "ratbez": 1, "curves": [ { "name": "o", "closed": true, "segments": [
+            { "points": [[0,0],[4,0]], "weights": [1,1] },
+            { "points": [[4,0],[5.5,0.2],[6,1.5],[5,3]], "weights": [1,1,1,1] },
+            { "points": [[5,3],[1,3]], "weights": [1,1] },
+            { "points": [[1,3],[-0.8,2.5],[-1.2,0.8],[0,0]], "weights": [1,1,1,1] } ],
+            "fairing": { "criterion": "stiffness" } } ] }"#,
+    )
+    .unwrap();
+    let mut ed = EditorDocument::new(doc.clone());
+    let done = editor::fairing::refair_all(&mut ed, 0).unwrap();
+    assert_eq!(done.len(), 4);
+    assert!(done.iter().all(|r| r.ok()), "{done:?}");
+    for (s, r) in done.iter().enumerate() {
+        assert_eq!(r.report.nothing_to_fair, s % 2 == 0, "segment {s}");
+        let seg = doc.curves[0].segments[s].to_segment(s, "").unwrap();
+        let spec = doc.curves[0].fairing.clone().unwrap();
+        let lib = fair_segment(&seg, &spec, &SolveOptions::default(), "").unwrap();
+        assert_eq!(ed.document().curves[0].segments[s].weights, lib.weights, "segment {s}");
+    }
+    let r = editor::readout::curve_readout(ed.document(), 0).unwrap().unwrap();
+    assert_eq!(r.current.len(), 4);
+    assert_eq!((r.current[0], r.current[2]), (0.0, 0.0), "lines have no second derivative");
+    assert!(r.current[1] < r.unit[1] && r.current[3] < r.unit[3]);
+    // A segment whose criterion overflows is named once, not as segments[0].segments[0].
+    let bad = Document::from_json(
+        r#"{ "ratbez": 1, "curves": [ { "name": "x", "segments": [
+            { "points": [[0,0],[5e99,1e99],[1e99,0]], "weights": [1,1e150,1] } ],
+            "fairing": { "criterion": "stiffness" } } ] }"#,
+    )
+    .unwrap();
+    let e = editor::readout::curve_readout(&bad, 0).unwrap_err();
+    assert!(e.contains("curves[0] \"x\".segments[0]: the criterion"), "{e}");
+    assert_eq!(e.matches("segments[").count(), 1, "{e}");
+}

@@ -51,7 +51,7 @@ fn nothing_to_fair(seg: &RationalBezier, spec: &FairingSpec) -> Option<&'static 
 }
 
 /// The criterion of `spec` on one segment at its weights (after the criterion's normalisation). It does
-/// not depend on which weights are free, so it is evaluated with none fixed; a line has value 0 under
+/// not depend on which weights are free, so it is evaluated with whichever are cheapest; a line has value 0 under
 /// every criterion (its standard form, ω0 = ω1 = 1, is the linear parametrisation: X'' = X''' = 0, κ = 0),
 /// and so does `bending-integral` on collinear points.
 fn segment_value(seg: &RationalBezier, spec: &FairingSpec, what: &str) -> Result<f64> {
@@ -60,8 +60,13 @@ fn segment_value(seg: &RationalBezier, spec: &FairingSpec, what: &str) -> Result
     {
         return Ok(0.0);
     }
-    let unfixed = FairingSpec { fixed: None, ..spec.clone() };
-    let c = segment_criterion(seg, &unfixed, what)?;
+    // The integrals carry scalar jets over every free weight (at most MAX_FREE), so their value is taken with
+    // one free weight; the point criteria carry only the weights that touch a node, so none need be fixed.
+    let fixed = match spec.criterion {
+        CriterionName::StiffnessIntegral | CriterionName::BendingIntegral => Some((2..seg.degree()).collect()),
+        _ => None,
+    };
+    let c = segment_criterion(seg, &FairingSpec { fixed, ..spec.clone() }, what)?;
     let v = c.value(&c.start());
     check_finite(&[v], "the criterion at the document's weights", what)?;
     Ok(v)
