@@ -220,7 +220,8 @@ impl RationalBezier {
     /// [X, X', X'', X'''] with respect to t, without allocating: the hot path of evaluation.
     #[inline]
     pub fn eval_d3(&self, t: f64) -> [DVec3; 4] {
-        if !self.power.is_empty() && self.end_point(t).is_none() {
+        // t(1 − t) = 0 exactly at the two ends of [0, 1] only: one product instead of two compares here.
+        if !self.power.is_empty() && t * (1.0 - t) != 0.0 {
             let x = 2.0 * t - 1.0;
             let (mut p0, mut p1, mut p2, mut p3) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
             for c in self.power.iter().rev() {
