@@ -351,6 +351,13 @@ fn saves_cannot_be_subverted() {
     save_atomic(&t, "new").unwrap();
     assert_eq!(std::fs::read_to_string(&t).unwrap(), "new");
     assert_eq!(std::fs::metadata(&t).unwrap().permissions().mode() & 0o777, 0o600);
+    // The owner is kept where the saver may set it (as root: a file of another user stays theirs).
+    if std::os::unix::fs::chown(&t, Some(4321), Some(4321)).is_ok() {
+        use std::os::unix::fs::MetadataExt;
+        save_atomic(&t, "owned").unwrap();
+        let m = std::fs::metadata(&t).unwrap();
+        assert_eq!((m.uid(), m.gid()), (4321, 4321));
+    }
     // A symlink is written through: the file it points to changes, the link stays a link.
     let real = dir.join("real.json");
     std::fs::write(&real, "old").unwrap();

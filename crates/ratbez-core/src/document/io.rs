@@ -2,8 +2,8 @@
 //!
 //! Saving. The contents go to a temporary file created exclusively (`create_new`, so a planted file or
 //! symlink at that name is never followed or reused) with a random suffix in the target's directory, with
-//! the target's permissions; it is flushed, renamed over the target and the directory is synced, so a
-//! crash leaves either the old file or the new one. The temporary file is removed on every error path.
+//! the target's permissions (and owner, where the process may); it is flushed, renamed over the target
+//! and the directory is synced, so a crash leaves either the old file or the new one. The temporary file is removed on every error path.
 //! A target that is a symlink is written through: the file it points to is replaced (in its own
 //! directory), the link stays. A target that exists but is not a regular file (a device, a FIFO, a
 //! directory) and a read-only target are refused, not replaced.
@@ -131,6 +131,7 @@ pub fn save_atomic_bytes(path: &Path, contents: &[u8]) -> Result<()> {
     let result = (|| -> std::io::Result<()> {
         if let Some(m) = &existing {
             file.set_permissions(m.permissions())?;
+            keep_owner(&tmp, m);
         }
         file.write_all(contents)?;
         file.sync_all()?;
@@ -143,6 +144,18 @@ pub fn save_atomic_bytes(path: &Path, contents: &[u8]) -> Result<()> {
         return Err(io_error(&target, e));
     }
     Ok(())
+}
+
+/// Give the new file the old one's owner and group where this process may (as root, or its own group);
+/// where it may not, the new file is the saver's, as any editor's save is.
+fn keep_owner(tmp: &Path, old: &std::fs::Metadata) {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        let _ = std::os::unix::fs::chown(tmp, Some(old.uid()), Some(old.gid()));
+    }
+    #[cfg(not(unix))]
+    let _ = (tmp, old);
 }
 
 /// The file a save replaces: `path` itself, or what a symlink at `path` points to (written through).
