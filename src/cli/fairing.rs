@@ -3,8 +3,9 @@
 use std::path::Path;
 
 use ratbez_core::document::{
-    curve_path, read_document, save_atomic, surface_path, CriterionName, Document, FairingSpec, Patch,
+    curve_path, read_document, save_atomic, surface_path, Continuity, CriterionName, Document, FairingSpec, Patch,
 };
+use ratbez_opt::curve::fair_curve_g2;
 use ratbez_opt::surface::{default_spec, energy_surface, fair_surface, PatchReport};
 use ratbez_opt::{energy_curve, fair_curve, SolveOptions};
 use serde::Serialize;
@@ -135,6 +136,20 @@ struct FairCurve {
     name: String,
     criterion: &'static str,
     segments: Vec<FairSegment>,
+    /// With `continuity: "G2"`: per joint, reachable or why not, curvatures on both sides before and after.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    joints: Vec<serde_json::Value>,
+}
+
+fn joint_json(j: &ratbez_opt::curve::JointReport) -> serde_json::Value {
+    let mut v = serde_json::json!({
+        "index": j.index, "reachable": j.reachable,
+        "curvature_before": j.curvature_before, "curvature_after": j.curvature_after,
+    });
+    if let Some(r) = &j.reason {
+        v["reason"] = serde_json::json!(r);
+    }
+    v
 }
 
 #[derive(Serialize)]
@@ -173,7 +188,17 @@ pub(crate) fn fair(file: &Path, out: Option<&Path>, max_iters: u64) -> Result<(S
     for i in 0..doc.curves.len() {
         let spec = spec_of(&doc, i);
         let path = curve_path(i, &doc.curves[i]);
-        let reports = fair_curve(&doc.composite(i)?, &spec, &opts, &path)?;
+        let composite = doc.composite(i)?;
+        let (reports, joints) = if spec.continuity() == Continuity::G2 {
+            let r = fair_curve_g2(&composite, &spec, &opts, &path)?;
+            for j in &r.joints {
+                finite(&[j.curvature_before[0], j.curvature_before[1]], "a joint curvature", &path)?;
+                finite(&[j.curvature_after[0], j.curvature_after[1]], "a joint curvature", &path)?;
+            }
+            (r.segments, r.joints.iter().map(joint_json).collect())
+        } else {
+            (fair_curve(&composite, &spec, &opts, &path)?, Vec::new())
+        };
         let mut segments = Vec::new();
         for (j, r) in reports.into_iter().enumerate() {
             if r.converged && r.local_minimum {
@@ -196,7 +221,12 @@ pub(crate) fn fair(file: &Path, out: Option<&Path>, max_iters: u64) -> Result<(S
                 nothing_to_fair: r.nothing_to_fair,
             });
         }
-        curves.push(FairCurve { name: doc.curves[i].name.clone(), criterion: spec.criterion.as_str(), segments });
+        curves.push(FairCurve {
+            name: doc.curves[i].name.clone(),
+            criterion: spec.criterion.as_str(),
+            segments,
+            joints,
+        });
     }
     let mut surfaces = Vec::new();
     for i in 0..doc.surfaces.len() {

@@ -4,7 +4,7 @@
 
 use std::time::{Duration, Instant};
 
-use ratbez_core::document::{curve_path, CriterionName, FairingSpec};
+use ratbez_core::document::{curve_path, Continuity, CriterionName, FairingSpec};
 use ratbez_opt::{fair_curve, fair_segment, SegmentReport, SolveOptions};
 
 use crate::model::{Command, EditorDocument, PointId};
@@ -46,7 +46,8 @@ pub fn refair(
     let what = curve_path(curve, c);
     let opts = SolveOptions { max_iters: budget, ..Default::default() };
     let mut reports: Vec<(usize, SegmentReport, Duration)> = Vec::new();
-    if spec.criterion == CriterionName::Bending {
+    // `bending` (a closed form over the chain) and G2 (one joint solve) re-fair the whole curve.
+    if spec.criterion == CriterionName::Bending || spec.continuity() == Continuity::G2 {
         let t0 = Instant::now();
         let composite = c.to_composite(&what).map_err(|e| e.to_string())?;
         let r = fair_curve(&composite, &spec, &opts, &what).map_err(|e| e.to_string())?;

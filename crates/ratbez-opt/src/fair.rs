@@ -171,7 +171,8 @@ pub fn refair_segment(
     fair_segment(&seg, spec, &SolveOptions { max_iters: budget, ..Default::default() }, what)
 }
 
-/// Fair every segment of a curve (independently; `bending` by its closed form with chain weights).
+/// Fair every segment of a curve: independently, `bending` by its closed form with chain weights, and
+/// jointly with `continuity: "G2"` ([`crate::curve::fair_curve_g2`], whose joint report this drops).
 pub fn fair_curve(
     curve: &CompositeCurve,
     spec: &FairingSpec,
@@ -201,6 +202,9 @@ pub fn fair_curve(
                 })
             })
             .collect();
+    }
+    if spec.continuity() == ratbez_core::document::Continuity::G2 {
+        return Ok(crate::curve::fair_curve_g2(curve, spec, opts, what)?.segments);
     }
     curve
         .segments()

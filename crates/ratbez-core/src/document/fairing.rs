@@ -77,6 +77,16 @@ impl<'de> Deserialize<'de> for At {
     }
 }
 
+/// Which continuity the fairing keeps at the joints of a curve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Continuity {
+    /// Segments are faired independently; G1 (set by the points) is kept.
+    #[default]
+    G1,
+    /// The curve is faired jointly with equal curvature at every joint where weights can reach it.
+    G2,
+}
+
 /// The `fairing` object. Absent fields take the defaults of the criterion.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -95,12 +105,15 @@ pub struct FairingSpec {
     /// Weight indices held at their current values.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fixed: Option<Vec<usize>>,
+    /// `"G1"` (default) or `"G2"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub continuity: Option<Continuity>,
 }
 
 impl FairingSpec {
     /// A spec with only the criterion set.
     pub fn new(criterion: CriterionName) -> Self {
-        FairingSpec { criterion, alpha: None, beta: None, a0: None, a1: None, at: None, fixed: None }
+        FairingSpec { criterion, alpha: None, beta: None, a0: None, a1: None, at: None, fixed: None, continuity: None }
     }
     /// α (default 0.8).
     pub fn alpha(&self) -> f64 {
@@ -121,6 +134,10 @@ impl FairingSpec {
     /// Where the stiffness is evaluated (default the ends).
     pub fn at(&self) -> At {
         self.at.unwrap_or(At::Ends)
+    }
+    /// The continuity kept at the joints (default G1).
+    pub fn continuity(&self) -> Continuity {
+        self.continuity.unwrap_or_default()
     }
     /// The fixed weight indices (default none).
     pub fn fixed(&self) -> &[usize] {
@@ -162,6 +179,22 @@ impl FairingSpec {
         if let At::Params(a, b) = self.at() {
             if !(a > 0.0 && a < b && b < 1.0) {
                 return Err(bad("at", format!("needs 0 < a < b < 1, got [{a}, {b}]")));
+            }
+        }
+        if self.continuity() == Continuity::G2 {
+            if self.criterion == CriterionName::Bending {
+                return Err(bad(
+                    "continuity",
+                    "\"bending\" fixes every weight from the points by its chain form (Prop. 2.5), so it cannot \
+                     also make the joints G2"
+                        .into(),
+                ));
+            }
+            if matches!(self.at(), At::Params(..)) {
+                return Err(bad(
+                    "continuity",
+                    "G2 with the two-parameter form is not available yet; use \"at\": \"ends\"".into(),
+                ));
             }
         }
         if self.criterion == CriterionName::Bending {

@@ -15,7 +15,7 @@ mod fairing;
 mod io;
 mod surface;
 
-pub use fairing::{At, CriterionName, FairingSpec};
+pub use fairing::{At, Continuity, CriterionName, FairingSpec};
 pub use io::{read_document, read_document_limited, save_atomic, save_atomic_bytes};
 pub use surface::{Patch, PatchDoc, Surface, SurfaceCriterionName, SurfaceDoc, SurfaceFairingSpec};
 

@@ -3,8 +3,10 @@
 
 mod bending;
 mod criterion_eval;
+mod g2;
 mod segment_criterion;
 mod vector_jet;
 
 pub use bending::{bending_energy_at_ends, fair_bending, BendingSegment};
+pub use g2::{fair_curve_g2, make_g2, G2Report, JointReport};
 pub use segment_criterion::{Density, SegmentCriterion};

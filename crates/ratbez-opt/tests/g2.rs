@@ -1,0 +1,222 @@
+//! G2 fairing by weights (issue 10): curvatures from the evaluated curve agree at every reachable joint,
+//! the constrained optimum matches a penalty minimisation that never sees the closed form, the unreachable
+//! joints say why, and `make_g2` is the least-squares change in log-weights.
+
+mod common;
+
+use common::nelder_mead;
+use ratbez_core::curve::{CompositeCurve, ParamCurve, RationalBezier};
+use ratbez_core::document::{Continuity, CriterionName, Document, FairingSpec};
+use ratbez_core::DVec3;
+use ratbez_opt::curve::{fair_curve_g2, make_g2};
+use ratbez_opt::{energy_segment, SolveOptions};
+
+/// A convex oval of four cubics with G1 but not G2 joints (handle lengths differ on the two sides).
+const OVAL: [[[f64; 2]; 4]; 4] = [
+    [[3.0, 0.0], [3.0, 1.0], [1.8, 2.0], [0.0, 2.0]],
+    [[0.0, 2.0], [-1.2, 2.0], [-3.0, 1.4], [-3.0, 0.0]],
+    [[-3.0, 0.0], [-3.0, -1.1], [-1.5, -2.0], [0.0, -2.0]],
+    [[0.0, -2.0], [1.95, -2.0], [3.0, -0.9], [3.0, 0.0]],
+];
+
+fn oval(segments: usize, closed: bool) -> CompositeCurve {
+    let segs = OVAL[..segments]
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let pts = p.iter().map(|q| DVec3::new(q[0], q[1], 0.0)).collect();
+            RationalBezier::with_interval(pts, vec![1.0; 4], [i as f64, i as f64 + 1.0]).unwrap()
+        })
+        .collect();
+    CompositeCurve::new(segs, closed).unwrap()
+}
+
+fn g2(criterion: CriterionName) -> FairingSpec {
+    FairingSpec { continuity: Some(Continuity::G2), ..FairingSpec::new(criterion) }
+}
+
+fn with_weights(seg: &RationalBezier, w: &[f64]) -> RationalBezier {
+    RationalBezier::with_interval(seg.points().to_vec(), w.to_vec(), seg.interval()).unwrap()
+}
+
+#[test]
+fn curvatures_agree_at_every_joint_after_a_g2_fair() {
+    for criterion in [CriterionName::Stiffness, CriterionName::StiffnessIntegral, CriterionName::BendingIntegral] {
+        for (n, closed) in [(4, true), (3, false), (2, false)] {
+            let c = oval(n, closed);
+            let r = fair_curve_g2(&c, &g2(criterion), &SolveOptions::default(), "oval").unwrap();
+            assert_eq!(r.joints.len(), if closed { n } else { n - 1 });
+            for s in &r.segments {
+                assert!(s.converged && s.local_minimum, "{criterion:?} {n}: {}", s.termination);
+            }
+            for j in &r.joints {
+                assert!(j.reachable, "{j:?}");
+                let (l, rr) = (j.index, (j.index + 1) % n);
+                // Curvature from the evaluated faired segments, not from the report or the closed form.
+                let kl = with_weights(&c.segments()[l], &r.segments[l].weights).curvature(1.0);
+                let kr = with_weights(&c.segments()[rr], &r.segments[rr].weights).curvature(0.0);
+                assert!((kl - kr).abs() <= 1e-9 * kl.max(kr), "{criterion:?} {n} joint {}: {kl} vs {kr}", j.index);
+                assert!((j.curvature_after[0] - kl).abs() <= 1e-12 * kl);
+                // Before, with unit weights, the joints were not G2.
+                assert!((j.curvature_before[0] - j.curvature_before[1]).abs() > 1e-3);
+            }
+        }
+    }
+}
+
+/// Σ criterion + ρ Σ (ln κ_L − ln κ_R)², every curvature from the evaluated curve; variables: the log inner
+/// weights of each cubic (end weights 1, the standard form every criterion here uses).
+fn penalty(c: &CompositeCurve, spec: &FairingSpec, rho: f64, z: &[f64]) -> f64 {
+    let n = c.segments().len();
+    let segs: Vec<RationalBezier> =
+        (0..n).map(|s| with_weights(&c.segments()[s], &[1.0, z[2 * s].exp(), z[2 * s + 1].exp(), 1.0])).collect();
+    let f: f64 = segs.iter().map(|s| energy_segment(s, spec, "").unwrap_or(f64::INFINITY)).sum();
+    let joints = if c.is_closed() { n } else { n - 1 };
+    let v: f64 = (0..joints)
+        .map(|j| {
+            let d = segs[j].curvature(1.0).ln() - segs[(j + 1) % n].curvature(0.0).ln();
+            d * d
+        })
+        .sum();
+    f + rho * v
+}
+
+#[test]
+fn the_constrained_optimum_matches_a_penalty_minimisation() {
+    let c = oval(4, true);
+    let spec = FairingSpec::new(CriterionName::Stiffness);
+    let r = fair_curve_g2(&c, &g2(CriterionName::Stiffness), &SolveOptions::default(), "oval").unwrap();
+    let f_g2: f64 = r.segments.iter().map(|s| s.after).sum();
+    // Increasing penalties, each warm-started, with restarts of the simplex.
+    let mut z = vec![0.0; 8];
+    for rho in [1e1, 1e3, 1e5, 1e7] {
+        for _ in 0..3 {
+            z = nelder_mead(&|x| penalty(&c, &spec, rho, x), &z, 0.05, 2500).0;
+        }
+    }
+    let f_pen = penalty(&c, &spec, 0.0, &z);
+    assert!((f_pen - f_g2).abs() <= 1e-4 * f_g2, "penalty {f_pen} vs G2 {f_g2}");
+    for s in 0..4 {
+        for k in 0..2 {
+            let (a, b) = (z[2 * s + k].exp(), r.segments[s].weights[k + 1]);
+            assert!((a - b).abs() <= 2e-3 * b, "segment {s} weight {}: penalty {a} vs G2 {b}", k + 1);
+        }
+    }
+    // And G2 costs something: the G1 optimum (independent solves) is lower.
+    let f_g1: f64 = (0..4)
+        .map(|s| ratbez_opt::fair_segment(&c.segments()[s], &spec, &SolveOptions::default(), "").unwrap().after)
+        .sum();
+    assert!(f_g1 < f_g2);
+}
+
+fn doc_curve(json: &str) -> CompositeCurve {
+    Document::from_json(json).unwrap().composite(0).unwrap()
+}
+
+#[test]
+fn unreachable_joints_say_why_and_the_rest_is_faired() {
+    let spec = g2(CriterionName::Stiffness);
+    let run = |c: &CompositeCurve| fair_curve_g2(c, &spec, &SolveOptions::default(), "c").unwrap();
+    // An inflection at the joint: an S of two cubics.
+    let s = doc_curve(
+        r#"{ "ratbez": 1, "curves": [ { "name": "s", "segments": [
+        { "points": [[0,0],[1,1],[2,1.2],[3,1]], "weights": [1,1,1,1] },
+        { "points": [[3,1],[4,0.8],[5,1],[6,2]], "weights": [1,1,1,1] } ] } ] }"#,
+    );
+    let r = run(&s);
+    assert!(!r.joints[0].reachable && r.joints[0].reason.as_deref().unwrap().contains("opposite signs"));
+    // A line meeting a curve: zero curvature on one side only.
+    let l = doc_curve(
+        r#"{ "ratbez": 1, "curves": [ { "name": "l", "segments": [
+        { "points": [[0,0],[3,0]], "weights": [1,1] },
+        { "points": [[3,0],[4,0],[5,1],[5,2]], "weights": [1,1,1,1] } ] } ] }"#,
+    );
+    let r = run(&l);
+    assert!(r.joints[0].reason.as_deref().unwrap().contains("zero on one side only"), "{:?}", r.joints[0]);
+    assert!(r.segments[0].nothing_to_fair && r.segments[1].converged);
+    // A line meeting a curve whose first three points are collinear: G2 already, by the points.
+    let ll = doc_curve(
+        r#"{ "ratbez": 1, "curves": [ { "name": "l", "segments": [
+        { "points": [[0,0],[3,0]], "weights": [1,1] },
+        { "points": [[3,0],[4,0],[5,0],[6,2]], "weights": [1,1,1,1] } ] } ] }"#,
+    );
+    let r = run(&ll);
+    assert!(r.joints[0].reachable && r.joints[0].reason.as_deref().unwrap().contains("zero curvature on both sides"));
+    // 3-D: different osculating planes on the two sides of a G1 joint.
+    let p = doc_curve(
+        r#"{ "ratbez": 1, "curves": [ { "name": "p", "segments": [
+        { "points": [[0,0,0],[1,1,0],[2,1.3,0],[3,1.3,0]], "weights": [1,1,1,1] },
+        { "points": [[3,1.3,0],[4,1.3,0],[5,1.3,1],[6,0,2]], "weights": [1,1,1,1] } ] } ] }"#,
+    );
+    let r = run(&p);
+    assert!(r.joints[0].reason.as_deref().unwrap().contains("osculating planes"), "{:?}", r.joints[0]);
+    // A corner: not G1.
+    let k = doc_curve(
+        r#"{ "ratbez": 1, "curves": [ { "name": "k", "segments": [
+        { "points": [[0,0],[1,1],[2,1],[3,0]], "weights": [1,1,1,1] },
+        { "points": [[3,0],[4,1],[5,1],[6,0]], "weights": [1,1,1,1] } ] } ] }"#,
+    );
+    let r = run(&k);
+    assert!(r.joints[0].reason.as_deref().unwrap().contains("not G1"));
+    // Every weight at the joint fixed.
+    let fixed = FairingSpec { fixed: Some(vec![1, 2]), ..spec.clone() };
+    let r = fair_curve_g2(&oval(2, false), &fixed, &SolveOptions::default(), "c").unwrap();
+    assert!(r.joints[0].reason.as_deref().unwrap().contains("fixed"), "{:?}", r.joints[0]);
+    // Mixed: the oval's reachable joints are G2 while an S-joint elsewhere is only reported.
+    let mixed = doc_curve(
+        r#"{ "ratbez": 1, "curves": [ { "name": "m", "segments": [
+        { "points": [[3,0],[3,1],[1.8,2],[0,2]], "weights": [1,1,1,1] },
+        { "points": [[0,2],[-1.2,2],[-3,1.4],[-3,0]], "weights": [1,1,1,1] },
+        { "points": [[-3,0],[-3,-1],[-4,-2],[-5,-2]], "weights": [1,1,1,1] } ] } ] }"#,
+    );
+    let r = run(&mixed);
+    assert!(r.joints[0].reachable && !r.joints[1].reachable);
+    let j = &r.joints[0];
+    assert!((j.curvature_after[0] - j.curvature_after[1]).abs() <= 1e-9 * j.curvature_after[0]);
+}
+
+#[test]
+fn bending_and_two_parameter_forms_say_what_g2_means_for_them() {
+    let e = fair_curve_g2(&oval(2, false), &g2(CriterionName::Bending), &SolveOptions::default(), "c").unwrap_err();
+    assert!(e.to_string().contains("chain form"), "{e}");
+    let at = FairingSpec { at: Some(ratbez_core::document::At::Params(0.2, 0.8)), ..g2(CriterionName::Stiffness) };
+    let e = fair_curve_g2(&oval(2, false), &at, &SolveOptions::default(), "c").unwrap_err();
+    assert!(e.to_string().contains("two-parameter"), "{e}");
+}
+
+#[test]
+fn make_g2_is_the_least_squares_change_in_log_weights() {
+    let c = oval(4, true);
+    let (w, joints) = make_g2(&c, "oval").unwrap();
+    let n = 4;
+    for j in &joints {
+        let (l, r) = (j.index, (j.index + 1) % n);
+        let kl = with_weights(&c.segments()[l], &w[l]).curvature(1.0);
+        let kr = with_weights(&c.segments()[r], &w[r]).curvature(0.0);
+        assert!((kl - kr).abs() <= 1e-9 * kl, "joint {}: {kl} vs {kr}", j.index);
+    }
+    // Least squares: the change δ = ln w − ln w_doc lies in the row space of the constraints' Jacobian,
+    // here taken by central differences of ln κ_L − ln κ_R from the evaluated curve.
+    let z0: Vec<f64> = c.segments().iter().flat_map(|s| s.weights().iter().map(|v| v.ln())).collect();
+    let delta: Vec<f64> = w.iter().flatten().map(|v| v.ln()).zip(&z0).map(|(a, b)| a - b).collect();
+    let constraint = |z: &[f64], j: usize| -> f64 {
+        let seg =
+            |s: usize| with_weights(&c.segments()[s], &z[4 * s..4 * s + 4].iter().map(|v| v.exp()).collect::<Vec<_>>());
+        seg(j).curvature(1.0).ln() - seg((j + 1) % n).curvature(0.0).ln()
+    };
+    let m = z0.len();
+    let h = 1e-6;
+    let jac = nalgebra::DMatrix::from_fn(n, m, |j, k| {
+        let mut a = z0.clone();
+        let mut b = z0.clone();
+        a[k] += h;
+        b[k] -= h;
+        (constraint(&a, j) - constraint(&b, j)) / (2.0 * h)
+    });
+    let d = nalgebra::DVector::from_vec(delta);
+    let jjt = &jac * jac.transpose();
+    let coef = jjt.clone().lu().solve(&(&jac * &d)).unwrap();
+    let residual = &d - jac.transpose() * coef;
+    assert!(residual.amax() <= 1e-6 * d.amax().max(1e-12), "δ has a part along the constraint surface: {residual}");
+    assert!(d.amax() > 1e-3, "the oval was not G2, so something changed");
+}
