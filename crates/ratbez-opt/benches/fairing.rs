@@ -3,10 +3,10 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use ratbez_core::curve::{CompositeCurve, RationalBezier};
-use ratbez_core::document::{CriterionName, FairingSpec};
+use ratbez_core::document::{Continuity, CriterionName, FairingSpec};
 use ratbez_core::DVec3;
 use ratbez_opt::criterion::Criterion as _;
-use ratbez_opt::curve::{fair_bending, SegmentCriterion};
+use ratbez_opt::curve::{fair_bending, fair_curve_g2, make_g2, SegmentCriterion};
 use ratbez_opt::{fair_curve, fair_segment, refair_segment, SolveOptions};
 
 /// A quintic arch (the top segment of the Fig. 15 set-up), mirrored for odd k, shifted by 8k.
@@ -26,6 +26,22 @@ fn cubic(k: usize) -> Vec<DVec3> {
         DVec3::new(x + 2.0, y1, 0.0),
         DVec3::new(x + 3.0, y1, 0.0),
     ]
+}
+
+/// Segment k of a slowly opening spiral of quintics: G1 joints (the handles lie along the spiral's tangent),
+/// handle lengths varying from segment to segment so the curvature jumps, curvature of one sign: every
+/// joint is reachable for G2.
+fn spiral(k: usize) -> Vec<DVec3> {
+    let at = |a: f64| {
+        let r = 10.0 + 0.02 * a.to_degrees();
+        DVec3::new(r * a.cos(), r * a.sin(), 0.0)
+    };
+    let tangent = |a: f64| (at(a + 1e-6) - at(a - 1e-6)).normalize();
+    let (a0, a1) = (0.3 * k as f64, 0.3 * (k + 1) as f64);
+    let chord = at(a0).distance(at(a1));
+    let (h0, h1) = (0.3 + 0.01 * ((k * 7) % 5) as f64, 0.3 + 0.01 * ((k * 3 + 1) % 5) as f64);
+    let mid = |f: f64| at(a0 + f * (a1 - a0)) * 1.002;
+    vec![at(a0), at(a0) + tangent(a0) * h0 * chord, mid(0.4), mid(0.6), at(a1) - tangent(a1) * h1 * chord, at(a1)]
 }
 
 fn benches(c: &mut Criterion) {
@@ -75,5 +91,20 @@ fn benches(c: &mut Criterion) {
     });
 }
 
-criterion_group!(fairing, benches);
+fn g2_benches(c: &mut Criterion) {
+    let spec = FairingSpec { continuity: Some(Continuity::G2), ..FairingSpec::new(CriterionName::Stiffness) };
+    let opts = SolveOptions::default();
+    let segs: Vec<RationalBezier> = (0..200)
+        .map(|k| RationalBezier::with_interval(spiral(k), vec![1.0; 6], [k as f64, k as f64 + 1.0]).unwrap())
+        .collect();
+    let curve = CompositeCurve::new(segs, false).unwrap();
+    let r = fair_curve_g2(&curve, &spec, &opts, "c").unwrap();
+    assert!(r.joints.iter().all(|j| j.reachable) && r.segments[0].local_minimum, "{:?}", r.segments[0].termination);
+    c.bench_function("g2_stiffness_ends_200_quintics_from_unit_weights", |b| {
+        b.iter(|| fair_curve_g2(black_box(&curve), &spec, &opts, "c").unwrap())
+    });
+    c.bench_function("make_g2_200_quintics", |b| b.iter(|| make_g2(black_box(&curve), "c").unwrap()));
+}
+
+criterion_group!(fairing, benches, g2_benches);
 criterion_main!(fairing);

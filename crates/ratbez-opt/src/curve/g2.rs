@@ -114,8 +114,10 @@ struct Row {
     rhs: f64,
 }
 
-/// The per-segment criteria and where their variables sit in z.
+/// The per-segment criteria and where their variables sit in z. A held segment keeps its criterion (for
+/// its value) but no variables; its `normal` weights are the held ones.
 struct Layout {
+    held: Vec<bool>,
     criteria: Vec<Option<crate::curve::SegmentCriterion>>,
     /// Normal-form weights at the start, per segment.
     normal: Vec<Vec<f64>>,
@@ -148,12 +150,41 @@ pub fn fair_curve_g2(curve: &CompositeCurve, spec: &FairingSpec, opts: &SolveOpt
         _ => {}
     }
     let segs = curve.segments();
-    let layout = build_layout(segs, spec, what)?;
-    let (rows, mut joints) = constraints(curve, &layout);
-    let z_doc = start_point(&layout);
-    let mut z = project(&rows, &layout, &z_doc);
-    let before: Vec<f64> = (0..segs.len()).map(|s| segment_value(&layout, s, &z_doc)).collect();
-    let outcome = newton(&layout, &rows, &mut z, opts);
+    let before_layout = build_layout(segs, spec, what, &vec![None; segs.len()])?;
+    let z_doc = start_point(&before_layout);
+    let before: Vec<f64> = (0..segs.len()).map(|s| segment_value(&before_layout, s, &z_doc)).collect();
+    // A segment whose joint solve slides into the degenerate valley of Remark 3.5c (the stiffness at the
+    // ends has its infimum 0 at collapsing middle weights) is held at its own verified minimum and the
+    // solve is repeated: its joints are then met by its neighbours' weights.
+    let mut held: Vec<Option<Vec<f64>>> = vec![None; segs.len()];
+    let mut notes = Vec::new();
+    let (layout, mut joints, z, outcome) = loop {
+        let layout = build_layout(segs, spec, what, &held)?;
+        let (rows, joints) = constraints(curve, &layout);
+        // Start from the independent (G1) optima where they are verified minima; the SQP steps reach the
+        // constraint surface along the criterion's quadratic model (a Euclidean projection would move every
+        // weight alike and can land far up the criterion or in the degenerate valley).
+        let mut z = independent_optima(&layout, &start_point(&layout), opts);
+        let outcome = newton(&layout, &rows, &mut z, opts);
+        match outcome.degenerate.filter(|&s| held[s].is_none()) {
+            Some(s) => match own_optimum(&layout, s, opts) {
+                Some(w) => {
+                    notes.push(format!(
+                        "segment {s} held at its own minimum (the joint solve slid into the degenerate valley of \
+                         Remark 3.5c)"
+                    ));
+                    held[s] = Some(w);
+                }
+                None => break (layout, joints, z, outcome),
+            },
+            None => break (layout, joints, z, outcome),
+        }
+    };
+    let termination = if notes.is_empty() {
+        outcome.termination.clone()
+    } else {
+        format!("{}; {}", outcome.termination, notes.join("; "))
+    };
     let weights: Vec<Vec<f64>> = (0..segs.len()).map(|s| segment_weights(&layout, s, &z)).collect();
     let mut reports = Vec::with_capacity(segs.len());
     for (s, w) in weights.iter().enumerate() {
@@ -169,7 +200,7 @@ pub fn fair_curve_g2(curve: &CompositeCurve, spec: &FairingSpec, opts: &SolveOpt
             local_minimum: outcome.local_minimum,
             weights: w.clone(),
             gradient_norm: outcome.gradient_norm,
-            termination: outcome.termination.clone(),
+            termination: termination.clone(),
             nothing_to_fair: layout.criteria[s].is_none(),
         });
     }
@@ -185,22 +216,59 @@ pub fn fair_curve_g2(curve: &CompositeCurve, spec: &FairingSpec, opts: &SolveOpt
     Ok(G2Report { segments: reports, joints })
 }
 
-fn build_layout(segs: &[RationalBezier], spec: &FairingSpec, what: &str) -> Result<Layout> {
-    let mut layout = Layout { criteria: Vec::new(), normal: Vec::new(), free: Vec::new(), offset: Vec::new(), dim: 0 };
+/// Segment s's own verified minimum, as normal-form weights.
+fn own_optimum(layout: &Layout, s: usize, opts: &SolveOptions) -> Option<Vec<f64>> {
+    let c = layout.criteria[s].as_ref()?;
+    let sol = crate::solve::minimise_with_restart(c, opts).ok()?;
+    (sol.converged && sol.local_minimum).then(|| c.weights(&sol.x))
+}
+
+/// z with each segment's free weights replaced by its own verified minimum (the segment's solve from its
+/// normal-form weights, as `fair_segment` does it).
+fn independent_optima(layout: &Layout, z_doc: &DVector<f64>, opts: &SolveOptions) -> DVector<f64> {
+    let mut z = z_doc.clone();
+    for (s, c) in layout.criteria.iter().enumerate() {
+        let Some(c) = c.as_ref().filter(|_| !layout.held[s]) else { continue };
+        if let Ok(sol) = crate::solve::minimise_with_restart(c, opts) {
+            if sol.converged && sol.local_minimum {
+                for (k, x) in sol.x.iter().enumerate() {
+                    z[layout.offset[s] + k] = x.ln();
+                }
+            }
+        }
+    }
+    z
+}
+
+fn build_layout(segs: &[RationalBezier], spec: &FairingSpec, what: &str, held: &[Option<Vec<f64>>]) -> Result<Layout> {
+    let mut layout = Layout {
+        held: Vec::new(),
+        criteria: Vec::new(),
+        normal: Vec::new(),
+        free: Vec::new(),
+        offset: Vec::new(),
+        dim: 0,
+    };
     for (s, seg) in segs.iter().enumerate() {
         let at = format!("{what}.segments[{s}]");
         let movable = seg.degree() >= 2 && (1..seg.degree()).any(|i| !spec.fixed().contains(&i));
         let (c, normal, free) = if movable {
             let c = segment_criterion(seg, spec, &at).map_err(|e| e.located(&at))?;
-            let normal = c.weights(&c.start());
-            let free = c.free_indices().to_vec();
-            (Some(c), normal, free)
+            match &held[s] {
+                Some(w) => (Some(c), w.clone(), Vec::new()),
+                None => {
+                    let normal = c.weights(&c.start());
+                    let free = c.free_indices().to_vec();
+                    (Some(c), normal, free)
+                }
+            }
         } else {
             let normal = seg.standard_weights().map_err(|e| OptError::from(e).located(&at))?.0;
             (None, normal, Vec::new())
         };
         layout.offset.push(layout.dim);
         layout.dim += free.len();
+        layout.held.push(held[s].is_some());
         layout.criteria.push(c);
         layout.normal.push(normal);
         layout.free.push(free);
@@ -267,10 +335,17 @@ fn start_point(layout: &Layout) -> DVector<f64> {
 }
 
 fn segment_x(layout: &Layout, s: usize, z: &DVector<f64>) -> Vec<f64> {
+    if layout.held[s] {
+        let c = layout.criteria[s].as_ref().expect("held segments keep their criterion");
+        return c.free_indices().iter().map(|&i| layout.normal[s][i]).collect();
+    }
     (0..layout.free[s].len()).map(|k| z[layout.offset[s] + k].exp()).collect()
 }
 
 fn segment_weights(layout: &Layout, s: usize, z: &DVector<f64>) -> Vec<f64> {
+    if layout.held[s] {
+        return layout.normal[s].clone();
+    }
     match &layout.criteria[s] {
         Some(c) => c.weights(&segment_x(layout, s, z)),
         None => layout.normal[s].clone(),
@@ -410,6 +485,8 @@ fn project(rows: &[Row], layout: &Layout, z: &DVector<f64>) -> DVector<f64> {
 }
 
 struct Outcome {
+    /// The segment whose weights collapsed (Remark 3.5c), when that stopped the solve.
+    degenerate: Option<usize>,
     iterations: u64,
     converged: bool,
     local_minimum: bool,
@@ -423,7 +500,7 @@ fn log_derivatives(layout: &Layout, z: &DVector<f64>) -> (f64, DVector<f64>, Vec
     let mut g = DVector::zeros(layout.dim);
     let mut blocks = Vec::with_capacity(layout.free.len());
     for (s, c) in layout.criteria.iter().enumerate() {
-        let Some(c) = c else {
+        let Some(c) = c.as_ref().filter(|_| !layout.held[s]) else {
             blocks.push(DMatrix::zeros(0, 0));
             continue;
         };
@@ -471,8 +548,8 @@ fn inverse_blocks(blocks: &[DMatrix<f64>]) -> (Vec<DMatrix<f64>>, bool) {
 }
 
 fn newton(layout: &Layout, rows: &[Row], z: &mut DVector<f64>, opts: &SolveOptions) -> Outcome {
-    let f_start = total_value(layout, z);
     let mut out = Outcome {
+        degenerate: None,
         iterations: 0,
         converged: false,
         local_minimum: false,
@@ -486,55 +563,60 @@ fn newton(layout: &Layout, rows: &[Row], z: &mut DVector<f64>, opts: &SolveOptio
         out.termination = "nothing to fair: no free weight".into();
         return out;
     }
+    let b = DVector::from_iterator(rows.len(), rows.iter().map(|r| r.rhs));
+    let feasible_tol = 1e-12 * (1.0 + b.amax());
     let eye: Vec<DMatrix<f64>> = layout.free.iter().map(|f| DMatrix::identity(f.len(), f.len())).collect();
     let projector = schur(rows, layout, &eye);
+    let f_start = total_value(layout, z);
+    // The merit Σ F_s + ν‖b − Az‖₁ accepts the steps of an infeasible start (the independent optima).
+    let mut nu = 0.0f64;
+    let merit = |z: &DVector<f64>, nu: f64| total_value(layout, z) + nu * (&b - a_mul(rows, layout, z)).abs().sum();
     for it in 0..opts.max_iters {
         out.iterations = it + 1;
         let (f, g, blocks) = log_derivatives(layout, z);
+        let r = &b - a_mul(rows, layout, z);
+        let feasible = r.amax() <= feasible_tol;
         // The Lagrangian gradient with least-squares multipliers: the gradient's part tangent to A z = b.
         let mu_ls =
             solve_banded(projector.clone(), &(-a_mul(rows, layout, &g))).unwrap_or_else(|| DVector::zeros(rows.len()));
-        let r = &g + at_mul(rows, layout, &mu_ls);
-        out.gradient_norm = r.amax();
+        out.gradient_norm = (&g + at_mul(rows, layout, &mu_ls)).amax();
         let (inv, all_pd) = inverse_blocks(&blocks);
         let tol = opts.gtol * f.abs().max(1e-3 * f_start.abs()).max(1e-300);
-        if out.gradient_norm <= tol {
+        if feasible && out.gradient_norm <= tol {
             out.converged = true;
             out.local_minimum = all_pd || reduced_hessian_pd(layout, rows, &blocks);
             out.termination = "gradient tolerance on the constraint surface".into();
             return out;
         }
-        // Newton–KKT step p = −M(g + Aᵀμ), (A M Aᵀ)μ = −A M g with M = H⁻¹: a block may be indefinite while
-        // H restricted to the constraint surface is positive definite, so the exact step is tried first;
-        // where it is no descent with positive curvature, the step with every block shifted to
-        // positive definiteness is taken instead.
-        let exact = exact_inverse(&blocks).and_then(|m| kkt_step(layout, rows, &m, &g));
-        let curvature_ok = |p: &DVector<f64>| quad(layout, &blocks, p) > 0.0 && g.dot(p) < 0.0;
-        let p = match exact.filter(curvature_ok) {
-            Some(p) => p,
-            None => match kkt_step(layout, rows, &inv, &g) {
-                Some(p) => p,
-                None => {
-                    out.termination =
-                        "the joint constraints are dependent (no multiplier solves the KKT system)".into();
-                    return out;
-                }
-            },
+        // Newton–KKT step p = −M(g + Aᵀμ) with A p = r, i.e. (A M Aᵀ)μ = −A M g − r, M = H⁻¹: a block may be
+        // indefinite while H on the constraint surface is positive definite, so the exact step is tried
+        // first; where it lacks positive curvature along the surface, every block is shifted instead.
+        let reduced_pd = all_pd || reduced_hessian_pd(layout, rows, &blocks);
+        let exact =
+            if reduced_pd { exact_inverse(&blocks).and_then(|m| kkt_step(layout, rows, &m, &g, &r)) } else { None };
+        let curvature_ok = |(p, _): &(DVector<f64>, DVector<f64>)| quad(layout, &blocks, p) > 0.0;
+        let Some((p, mu)) = exact.filter(curvature_ok).or_else(|| kkt_step(layout, rows, &inv, &g, &r)) else {
+            out.termination = "the joint constraints are dependent (no multiplier solves the KKT system)".into();
+            return out;
         };
-        let slope = g.dot(&p);
+        // At most a factor e per weight and step, like the trust region of the segment solver.
+        let p = if p.amax() > 1.0 { &p / p.amax() } else { p };
+        nu = nu.max(2.0 * mu.amax());
+        let slope = g.dot(&p) - nu * r.abs().sum();
         if slope.is_nan() || slope >= 0.0 {
             // Rounding: the step is below what the values resolve.
-            out.converged = out.gradient_norm <= 1e3 * tol;
+            out.converged = feasible && out.gradient_norm <= 1e3 * tol;
             out.local_minimum = out.converged && (all_pd || reduced_hessian_pd(layout, rows, &blocks));
             out.termination = "no further descent on the constraint surface (rounding level)".into();
             return out;
         }
+        let here = merit(z, nu);
         let mut alpha = 1.0;
         let mut accepted = None;
         for _ in 0..40 {
-            let trial = project(rows, layout, &(&*z + &p * alpha));
-            let ft = total_value(layout, &trial);
-            if ft.is_finite() && ft <= f + 1e-4 * alpha * slope {
+            let trial = &*z + &p * alpha;
+            let m = merit(&trial, nu);
+            if m.is_finite() && m <= here + 1e-4 * alpha * slope {
                 accepted = Some(trial);
                 break;
             }
@@ -547,11 +629,12 @@ fn newton(layout: &Layout, rows: &[Row], z: &mut DVector<f64>, opts: &SolveOptio
         let step = (&next - &*z).amax();
         *z = next;
         if let Some(s) = degenerate_segment(layout, z) {
+            out.degenerate = Some(s);
             out.termination =
                 format!("weights of segment {s} drift towards zero (the degenerate minimum of Remark 3.5c)");
             return out;
         }
-        if step <= 1e-12 {
+        if step <= 1e-12 && feasible {
             let (_, _, blocks) = log_derivatives(layout, z);
             out.local_minimum = inverse_blocks(&blocks).1 || reduced_hessian_pd(layout, rows, &blocks);
             out.converged = out.local_minimum;
@@ -563,12 +646,18 @@ fn newton(layout: &Layout, rows: &[Row], z: &mut DVector<f64>, opts: &SolveOptio
     out
 }
 
-/// The KKT step for the block inverse `m`.
-fn kkt_step(layout: &Layout, rows: &[Row], m: &[DMatrix<f64>], g: &DVector<f64>) -> Option<DVector<f64>> {
+/// The KKT step for the block inverse `m` and the constraint residual `r` (A p = r), with its multipliers.
+fn kkt_step(
+    layout: &Layout,
+    rows: &[Row],
+    m: &[DMatrix<f64>],
+    g: &DVector<f64>,
+    r: &DVector<f64>,
+) -> Option<(DVector<f64>, DVector<f64>)> {
     let mg = block_mul(layout, m, g);
-    let mu = solve_banded(schur(rows, layout, m), &(-a_mul(rows, layout, &mg)))?;
+    let mu = solve_banded(schur(rows, layout, m), &(-a_mul(rows, layout, &mg) - r))?;
     let p = -block_mul(layout, m, &(g + at_mul(rows, layout, &mu)));
-    p.iter().all(|v| v.is_finite()).then_some(p)
+    p.iter().all(|v| v.is_finite()).then_some((p, mu))
 }
 
 /// The blocks' inverses, unshifted (None when one is singular).
@@ -615,6 +704,9 @@ fn degenerate_segment(layout: &Layout, z: &DVector<f64>) -> Option<usize> {
 /// only, when some block alone is not).
 fn reduced_hessian_pd(layout: &Layout, rows: &[Row], blocks: &[DMatrix<f64>]) -> bool {
     let n = layout.dim;
+    if let Some(pd) = finsler_banded(layout, rows, blocks) {
+        return pd;
+    }
     if n > 400 {
         return false;
     }
@@ -642,12 +734,83 @@ fn reduced_hessian_pd(layout: &Layout, rows: &[Row], blocks: &[DMatrix<f64>]) ->
     reduced.cholesky().is_some()
 }
 
+/// Finsler's lemma for long curves: Zᵀ H Z ≻ 0 on the null space Z of A exactly when H + ρAᵀA ≻ 0 for
+/// all large ρ. With the variables ordered by segment, H + ρAᵀA is banded (a row couples two neighbouring
+/// segments), so a banded Cholesky decides it in O(n·bandwidth²). ρ = 10⁴·max|H| / max|AᵀA| leaves the
+/// range of Aᵀ far more positive than any curvature of H while the rounding on the null space stays at
+/// ~10⁻¹² relative. A closed curve's seam row makes the band as wide as the curve: such a long closed
+/// curve goes to the dense test instead (None).
+fn finsler_banded(layout: &Layout, rows: &[Row], blocks: &[DMatrix<f64>]) -> Option<bool> {
+    let n = layout.dim;
+    fn pairs<'a>(layout: &'a Layout, r: &'a Row) -> impl Iterator<Item = (usize, usize, f64)> + 'a {
+        r.terms.iter().flat_map(move |&(sa, ka, ca)| {
+            r.terms.iter().map(move |&(sb, kb, cb)| (layout.offset[sa] + ka, layout.offset[sb] + kb, ca * cb))
+        })
+    }
+    let mut bw = blocks.iter().map(|b| b.nrows().saturating_sub(1)).max().unwrap_or(0);
+    let mut ata_max = 0.0f64;
+    for r in rows {
+        for (i, k, c) in pairs(layout, r) {
+            bw = bw.max(i.abs_diff(k));
+            ata_max = ata_max.max(c.abs());
+        }
+    }
+    if bw > 64 {
+        return None;
+    }
+    let h_max = blocks.iter().map(|b| b.amax()).fold(0.0f64, f64::max);
+    let rho = if ata_max > 0.0 { 1e4 * h_max.max(1e-300) / ata_max } else { 0.0 };
+    // Lower band: band[i][i − j] for j ≤ i, i − j ≤ bw.
+    let mut band = vec![vec![0.0; bw + 1]; n];
+    for (s, b) in blocks.iter().enumerate() {
+        let o = layout.offset[s];
+        for i in 0..b.nrows() {
+            for j in 0..=i {
+                band[o + i][i - j] += b[(i, j)];
+            }
+        }
+    }
+    for r in rows {
+        for (i, k, c) in pairs(layout, r) {
+            if k <= i {
+                band[i][i - k] += rho * c;
+            }
+        }
+    }
+    for i in 0..n {
+        for j in i.saturating_sub(bw)..=i {
+            let lo = i.saturating_sub(bw).max(j.saturating_sub(bw));
+            let mut sum = band[i][i - j];
+            for k in lo..j {
+                sum -= band[i][i - k] * band[j][j - k];
+            }
+            if i == j {
+                if sum.is_nan() || sum <= 0.0 {
+                    return Some(false);
+                }
+                band[i][0] = sum.sqrt();
+            } else {
+                band[i][i - j] = sum / band[j][0];
+            }
+        }
+    }
+    Some(true)
+}
+
 /// With fairing off: the smallest change of the weights, least squares in log-weights over all weights of
 /// all segments, that makes every reachable joint G2. Returns the new weights per segment and the joints.
 pub fn make_g2(curve: &CompositeCurve, what: &str) -> Result<(Vec<Vec<f64>>, Vec<JointReport>)> {
     let segs = curve.segments();
-    let mut layout = Layout { criteria: Vec::new(), normal: Vec::new(), free: Vec::new(), offset: Vec::new(), dim: 0 };
+    let mut layout = Layout {
+        held: Vec::new(),
+        criteria: Vec::new(),
+        normal: Vec::new(),
+        free: Vec::new(),
+        offset: Vec::new(),
+        dim: 0,
+    };
     for seg in segs {
+        layout.held.push(false);
         layout.offset.push(layout.dim);
         layout.dim += seg.weights().len();
         layout.criteria.push(None);
