@@ -398,3 +398,35 @@ fn malformed_surfaces_fail_cleanly() {
     expect_error(&["eval", a, "--at-uv", "2:0"], "outside [0, 1]²");
     expect_error(&["eval", a, "--at-bary", "0.5:0.5:0.5"], "not barycentric");
 }
+
+#[test]
+fn fair_with_g2_reports_every_joint() {
+    let doc = r#"{ "ratbez": 1, "curves": [ { "name": "oval", "closed": true, "segments": [
+        { "points": [[3,0],[3,1],[1.8,2],[0,2]], "weights": [1,1,1,1] },
+        { "points": [[0,2],[-1.2,2],[-3,1.4],[-3,0]], "weights": [1,1,1,1] },
+        { "points": [[-3,0],[-3,-1.1],[-1.5,-2],[0,-2]], "weights": [1,1,1,1] },
+        { "points": [[0,-2],[1.95,-2],[3,-0.9],[3,0]], "weights": [1,1,1,1] } ],
+        "fairing": { "criterion": "stiffness", "continuity": "G2" } } ] }"#;
+    let p = scratch("oval-g2.json", doc);
+    let out = p.with_file_name("oval-g2-out.json");
+    let f = ratbez(&["fair", p.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert!(f.status.success(), "{}", String::from_utf8_lossy(&f.stderr));
+    let v = json(&f);
+    let joints = v["curves"][0]["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), 4);
+    for j in joints {
+        assert_eq!(j["reachable"], true);
+        let k = j["curvature_after"].as_array().unwrap();
+        let (a, b) = (k[0].as_f64().unwrap(), k[1].as_f64().unwrap());
+        assert!((a - b).abs() <= 1e-9 * a, "{j}");
+    }
+    // The written document keeps `continuity` and is G2 by the library's own joint report.
+    let written = ratbez::geom::document::read_document(&out).unwrap();
+    let c = written.composite(0).unwrap();
+    let tol = ratbez::geom::curve::JointTolerances { relative: 1e-9, ..Default::default() };
+    assert!(c.joints(&tol).iter().all(|j| j.g2), "{:?}", c.joints(&tol));
+    assert_eq!(written.curves[0].fairing.as_ref().unwrap().continuity, Some(ratbez::geom::document::Continuity::G2));
+    // With `bending` G2 has no meaning: said, naming the field.
+    let bad = scratch("bend-g2.json", &doc.replace(r#""criterion": "stiffness""#, r#""criterion": "bending""#));
+    expect_error(&["fair", bad.to_str().unwrap()], "fairing.continuity: \"bending\" fixes every weight");
+}
