@@ -223,7 +223,11 @@ fn energy_and_fair_on_every_asset() {
                 let (v, before, after) =
                     (es["value"].as_f64().unwrap(), fs["before"].as_f64().unwrap(), fs["after"].as_f64().unwrap());
                 assert!((v - before).abs() <= 1e-12 * v.abs(), "{a}");
-                assert!(after <= before * (1.0 + 1e-12), "{a}");
+                // Independent solves never increase a segment's value; a G2 solve trades between segments
+                // (the document's weights are not G2, so they are no admissible point to compare with).
+                if fc.get("joints").is_none() {
+                    assert!(after <= before * (1.0 + 1e-12), "{a}");
+                }
                 assert_eq!(fs["converged"], true, "{a}");
                 assert_eq!(fs["local_minimum"], true, "{a}");
                 assert!(fs["weights"].as_array().unwrap().iter().all(|w| w.as_f64().unwrap() > 0.0));

@@ -235,13 +235,22 @@ fn generated() -> impl Strategy<Value = String> {
         Just(r#", "fairing": { "criterion": "stiffness-integral" }"#),
         Just(r#", "fairing": { "criterion": "bending-integral" }"#),
         Just(r#", "fairing": { "criterion": "stiffness", "fixed": [1] }"#),
+        Just(r#", "fairing": { "criterion": "stiffness", "continuity": "G2" }"#),
+        Just(r#", "fairing": { "criterion": "stiffness-integral", "continuity": "G2" }"#),
     ];
-    (prop::collection::vec(segment, 1..=4), criterion).prop_map(|(segs, crit)| {
+    (prop::collection::vec(segment, 1..=4), criterion, any::<bool>()).prop_map(|(segs, crit, smooth)| {
         let mut start = (0.0, 0.0, 0.0);
+        let mut before_start: Option<(f64, f64, f64)> = None;
         let mut out = Vec::new();
         for (pts, w) in segs {
             let mut all = vec![start];
             all.extend(pts.iter().copied());
+            // `smooth`: the first inner point continues the previous tangent (a G1 joint, for G2 to work on).
+            if let (true, Some(q), true) = (smooth, before_start, all.len() > 2) {
+                all[1] =
+                    (start.0 + 0.7 * (start.0 - q.0), start.1 + 0.7 * (start.1 - q.1), start.2 + 0.7 * (start.2 - q.2));
+            }
+            before_start = Some(all[all.len() - 2]);
             start = *all.last().unwrap();
             let p: Vec<String> = all.iter().map(|(x, y, z)| format!("[{x},{y},{z}]")).collect();
             out.push(format!(r#"{{ "points": [{}], "weights": {:?} }}"#, p.join(","), w));
