@@ -1,23 +1,15 @@
 //! The `ratbez` binary: every asset evaluates; malformed input gives exit 1 and a message naming the problem.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 mod common;
-use common::assets;
+use common::{assets, ratbez};
 
 const COMMANDS: &[&str] = &["eval", "energy", "fair"];
 
-fn ratbez(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ratbez")).args(args).output().expect("runs")
-}
-
 fn scratch(name: &str, contents: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ratbez-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, contents).unwrap();
-    p
+    common::scratch_in("cli", name, contents)
 }
 
 #[test]

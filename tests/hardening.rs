@@ -4,20 +4,15 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+use common::ratbez;
+
 use ratbez::geom::curve::{ParamCurve, RationalBezier};
 use ratbez::geom::document::{read_document, read_document_limited, save_atomic};
 use ratbez::geom::DVec3;
 
-fn ratbez(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ratbez")).args(args).output().expect("runs")
-}
-
 fn scratch(name: &str, contents: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ratbez-hard-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, contents).unwrap();
-    p
+    common::scratch_in("hard", name, contents)
 }
 
 fn stderr(o: &Output) -> String {

@@ -1,6 +1,22 @@
-//! Helpers shared by the workspace's integration tests.
+//! Helpers shared by the workspace's integration tests (each test crate uses some of them).
+#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Run the `ratbez` binary.
+pub fn ratbez(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ratbez")).args(args).output().expect("runs")
+}
+
+/// Write `contents` to `name` in this test process's scratch folder `ratbez-{prefix}-{pid}`.
+pub fn scratch_in(prefix: &str, name: &str, contents: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ratbez-{prefix}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, contents).unwrap();
+    p
+}
 
 /// Every JSON document in `assets/`, sorted (the examples, and the fuzzing corpus).
 pub fn assets() -> Vec<PathBuf> {

@@ -99,6 +99,11 @@ pub enum Action {
         curve: usize,
         spec: Option<FairingSpec>,
     },
+    /// With fairing off: the smallest change of the weights (least squares in log-weights) that makes every
+    /// reachable joint of the curve G2 (one undo step).
+    MakeG2 {
+        curve: usize,
+    },
     Undo,
     Redo,
     Fit,
@@ -320,6 +325,7 @@ impl EditorApp {
                 }
                 self.doc.end_group();
             }
+            Action::MakeG2 { curve } => self.make_g2(curve),
             Action::Undo => {
                 if !self.doc.undo() {
                     self.status = Status::info("nothing to undo");
@@ -535,6 +541,43 @@ impl EditorApp {
     }
 
     /// Keep the read-outs and say in the status bar what the solver reached.
+    /// Apply `ratbez_opt::curve::make_g2` to a curve as one undo step, saying which joints it could not reach.
+    fn make_g2(&mut self, curve: usize) {
+        let doc = self.doc.document();
+        let Some(c) = doc.curves.get(curve) else { return };
+        let path = ratbez_core::document::curve_path(curve, c);
+        let result = doc
+            .composite(curve)
+            .map_err(|e| e.to_string())
+            .and_then(|comp| ratbez_opt::curve::make_g2(&comp, &path).map_err(|e| e.to_string()));
+        let (weights, joints) = match result {
+            Ok(r) => r,
+            Err(e) => {
+                self.status = Status::error(format!("make G2 failed: {e}"));
+                return;
+            }
+        };
+        self.doc.begin_group();
+        for (segment, w) in weights.into_iter().enumerate() {
+            if let Err(e) = self.doc.apply(&Command::SetWeights { curve, segment, weights: w }) {
+                self.status = Status::error(format!("make G2 refused: {e}"));
+                self.doc.end_group();
+                return;
+            }
+        }
+        self.doc.end_group();
+        let missed: Vec<String> = joints
+            .iter()
+            .filter(|j| !j.reachable)
+            .map(|j| format!("joint {}: {}", j.index, j.reason.clone().unwrap_or_default()))
+            .collect();
+        self.status = if missed.is_empty() {
+            Status::info("every joint is G2")
+        } else {
+            Status::error(format!("G2 where weights can reach it; not at {}", missed.join("; ")))
+        };
+    }
+
     fn report(&mut self, r: Vec<Refaired>, time: Duration) {
         let bad: Vec<String> = r
             .iter()

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use ratbez_core::document::{At, CriterionName, FairingSpec};
+use ratbez_core::document::{At, Continuity, CriterionName, FairingSpec};
 
 use crate::app::{Action, Dialog, EditorApp, Level, Pending};
 use crate::model::{Command, PointId};
@@ -237,6 +237,8 @@ fn fairing_section(app: &mut EditorApp, ui: &mut egui::Ui) {
     app.active_curve = active;
     let curve = active;
     let current = doc.curves[curve].fairing.clone();
+    // Joints exist between segments, and at the seam of a closed curve.
+    let joined = doc.curves[curve].segments.len() > 1 || doc.curves[curve].closed;
     let mut chosen: Option<Option<FairingSpec>> = None;
     let name = current.as_ref().map_or("off", |f| f.criterion.as_str());
     egui::ComboBox::from_label("criterion").selected_text(name).show_ui(ui, |ui| {
@@ -273,8 +275,20 @@ fn fairing_section(app: &mut EditorApp, ui: &mut egui::Ui) {
             }
         }
     }
+    if let Some(spec) =
+        current.clone().filter(|s| joined && s.criterion != CriterionName::Bending && s.at() == At::Ends)
+    {
+        let mut g2 = spec.continuity() == Continuity::G2;
+        if ui.checkbox(&mut g2, "G2 joints (curvature continuous)").changed() {
+            let continuity = if g2 { Some(Continuity::G2) } else { None };
+            chosen = Some(Some(FairingSpec { continuity, ..spec }));
+        }
+    }
     if current.is_some() && ui.button("Fair all segments now").clicked() {
         chosen = Some(current.clone());
+    }
+    if current.is_none() && joined && ui.button("Make G2").clicked() {
+        app.push(Action::MakeG2 { curve });
     }
     if let Some(spec) = chosen {
         app.push(Action::SetCriterion { curve, spec });

@@ -387,3 +387,53 @@ fn save_in_the_prompt_without_a_file_asks_where_then_opens_what_was_asked() {
     assert_eq!(h.state().doc.document(), &read_document(&other).unwrap());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Curvature at the end of each segment and the start of the next, from the library's evaluation (what the
+/// comb's teeth show, scaled).
+fn joint_curvatures(doc: &Document) -> Vec<[f64; 2]> {
+    use ratbez_core::curve::ParamCurve;
+    let c = doc.composite(0).unwrap();
+    let s = c.segments();
+    (0..s.len()).map(|j| [s[j].curvature(1.0), s[(j + 1) % s.len()].curvature(0.0)]).collect()
+}
+
+#[test]
+fn the_g2_switch_and_make_g2_make_every_joint_curvature_continuous() {
+    let mut h = harness(EditorApp::new(Some(asset("g2-oval-four-cubics.json")), Recent::default()));
+    h.run_steps(2);
+    let g2 = |doc: &Document| joint_curvatures(doc).iter().all(|[a, b]| (a - b).abs() <= 1e-6 * a.max(*b));
+    // G2 off: every segment is faired on its own, as the library does it.
+    h.get_by_label("G2 joints (curvature continuous)").click();
+    h.run_steps(2);
+    let doc = h.state().doc.document().clone();
+    let spec = doc.curves[0].fairing.clone().unwrap();
+    assert_eq!(spec.continuity, None);
+    for s in 0..4 {
+        let unit = RationalBezier::with_interval(
+            segment(&doc, 0, s).points().to_vec(),
+            vec![1.0; 4],
+            segment(&doc, 0, s).interval(),
+        )
+        .unwrap();
+        assert_close(&doc.curves[0].segments[s].weights, &fair(&unit, &spec), 1e-7);
+    }
+    assert!(!g2(&doc), "{:?}", joint_curvatures(&doc));
+    // G2 on: the comb has the same tooth on both sides of every joint.
+    h.get_by_label("G2 joints (curvature continuous)").click();
+    h.run_steps(2);
+    let doc = h.state().doc.document().clone();
+    assert_eq!(doc.curves[0].fairing.as_ref().unwrap().continuity, Some(ratbez_core::document::Continuity::G2));
+    assert!(g2(&doc), "{:?}", joint_curvatures(&doc));
+    // Fairing off, unit weights back by undo, then Make G2; one undo restores the weights exactly.
+    h.state_mut().push(Action::SetCriterion { curve: 0, spec: None });
+    h.run_steps(2);
+    let before = h.state().doc.document().clone();
+    h.get_by_label("Make G2").click();
+    h.run_steps(2);
+    let doc = h.state().doc.document().clone();
+    assert!(g2(&doc), "{:?}", joint_curvatures(&doc));
+    assert_ne!(doc, before);
+    h.state_mut().push(Action::Undo);
+    h.step();
+    assert_eq!(h.state().doc.document(), &before);
+}

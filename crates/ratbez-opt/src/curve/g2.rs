@@ -116,6 +116,7 @@ struct Row {
 
 /// The per-segment criteria and where their variables sit in z. A held segment keeps its criterion (for
 /// its value) but no variables; its `normal` weights are the held ones.
+#[derive(Default)]
 struct Layout {
     held: Vec<bool>,
     criteria: Vec<Option<crate::curve::SegmentCriterion>>,
@@ -241,14 +242,7 @@ fn independent_optima(layout: &Layout, z_doc: &DVector<f64>, opts: &SolveOptions
 }
 
 fn build_layout(segs: &[RationalBezier], spec: &FairingSpec, what: &str, held: &[Option<Vec<f64>>]) -> Result<Layout> {
-    let mut layout = Layout {
-        held: Vec::new(),
-        criteria: Vec::new(),
-        normal: Vec::new(),
-        free: Vec::new(),
-        offset: Vec::new(),
-        dim: 0,
-    };
+    let mut layout = Layout::default();
     for (s, seg) in segs.iter().enumerate() {
         let at = format!("{what}.segments[{s}]");
         let movable = seg.degree() >= 2 && (1..seg.degree()).any(|i| !spec.fixed().contains(&i));
@@ -801,14 +795,7 @@ fn finsler_banded(layout: &Layout, rows: &[Row], blocks: &[DMatrix<f64>]) -> Opt
 /// all segments, that makes every reachable joint G2. Returns the new weights per segment and the joints.
 pub fn make_g2(curve: &CompositeCurve, what: &str) -> Result<(Vec<Vec<f64>>, Vec<JointReport>)> {
     let segs = curve.segments();
-    let mut layout = Layout {
-        held: Vec::new(),
-        criteria: Vec::new(),
-        normal: Vec::new(),
-        free: Vec::new(),
-        offset: Vec::new(),
-        dim: 0,
-    };
+    let mut layout = Layout::default();
     for seg in segs {
         layout.held.push(false);
         layout.offset.push(layout.dim);
