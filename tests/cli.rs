@@ -6,7 +6,7 @@ use std::process::Output;
 mod common;
 use common::{assets, ratbez};
 
-const COMMANDS: &[&str] = &["eval", "energy", "fair"];
+const COMMANDS: &[&str] = &["eval", "energy", "fair", "analyse"];
 
 fn scratch(name: &str, contents: &str) -> PathBuf {
     common::scratch_in("cli", name, contents)
@@ -425,4 +425,34 @@ fn fair_with_g2_reports_every_joint() {
     // With `bending` G2 has no meaning: said, naming the field.
     let bad = scratch("bend-g2.json", &doc.replace(r#""criterion": "stiffness""#, r#""criterion": "bending""#));
     expect_error(&["fair", bad.to_str().unwrap()], "fairing.continuity: \"bending\" fixes every weight");
+}
+
+#[test]
+fn analyse_reports_inflections_and_joint_numbers() {
+    // An S (inflection at t = 1/2 of the first segment) meeting an arch with a curvature jump.
+    let doc = r#"{ "ratbez": 1, "curves": [ { "name": "s", "segments": [
+        { "points": [[0,0],[1,1],[2,-1],[3,0]], "weights": [1,1,1,1] },
+        { "points": [[3,0],[4,1],[5,1],[6,0]], "weights": [1,1,1,1] } ] } ] }"#;
+    let p = scratch("analyse.json", doc);
+    let out = ratbez(&["analyse", p.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out);
+    let c = &v["curves"][0];
+    assert_eq!(c["planar"], true);
+    let f = c["segments"][0]["inflections"].as_array().unwrap();
+    assert_eq!(f.len(), 1);
+    assert!((f[0]["t"].as_f64().unwrap() - 0.5).abs() < 1e-14);
+    assert!(c["segments"][1]["inflections"].as_array().unwrap().is_empty());
+    // At the joint: tangents (1, 1) on both sides, G1; curvatures from κ = (n−1)/n·|Δ0×Δ1|/|Δ0|³:
+    // left end |(1,−2)×(1,1)|·(2/3)/|(1,1)|³ = 3·(2/3)/2^{3/2}, right start |(1,1)×(1,0)|·(2/3)/2^{3/2}.
+    let j = &c["joints"][0];
+    assert_eq!((j["g1"].clone(), j["g2"].clone()), (serde_json::json!(true), serde_json::json!(false)));
+    let s = 2f64.powf(1.5);
+    let (kl, kr) = (2.0 / s, (2.0 / 3.0) / s);
+    let k = j["curvature"].as_array().unwrap();
+    assert!((k[0].as_f64().unwrap() - kl).abs() < 1e-12 && (k[1].as_f64().unwrap() - kr).abs() < 1e-12, "{j}");
+    // The S turns left into the joint ((1,−2)×(1,1) = 3 > 0), the arch right out of it ((1,1)×(1,0) = −1):
+    // the curvature vectors point to opposite sides and differ by κl + κr.
+    assert!((j["curvature_jump"].as_f64().unwrap() - (kl + kr)).abs() < 1e-12, "{j}");
+    assert!((j["curvature_jump_relative"].as_f64().unwrap() - (kl + kr) / kl).abs() < 1e-12);
 }

@@ -3,7 +3,7 @@
 //! message, every number printed is finite (`null` only where the README documents "undefined"), `fair -o`
 //! output re-reads and re-evaluates to the reported `after`, and runs are deterministic.
 //!
-//! `RATBEZ_FUZZ_CASES` sets the number of mutated inputs (default 400; a quarter as many are generated; a longer run:
+//! `RATBEZ_FUZZ_CASES` sets the number of mutated inputs (default 400; an eighth as many are generated; a longer run:
 //! `RATBEZ_FUZZ_CASES=20000 cargo test --release --test fuzz`).
 
 use std::ffi::OsString;
@@ -25,8 +25,20 @@ fn corpus() -> Vec<String> {
 }
 
 /// Keys whose value may be `null` (the README: curvature and torsion where undefined, surface normal and
-/// curvatures where the patch is singular; a twist corner's `reason` where the closed form applied).
-const MAY_BE_NULL: &[&str] = &["curvature", "torsion", "normal", "gaussian", "mean", "k1", "k2", "reason"];
+/// curvatures where the patch is singular; a twist corner's `reason` where the closed form applied; the
+/// joint curvatures of `analyse` where a side's tangent vanishes).
+const MAY_BE_NULL: &[&str] = &[
+    "curvature",
+    "torsion",
+    "normal",
+    "gaussian",
+    "mean",
+    "k1",
+    "k2",
+    "reason",
+    "curvature_jump",
+    "curvature_jump_relative",
+];
 
 fn no_stray_null(v: &serde_json::Value, key: &str, input: &str) {
     match v {
@@ -72,6 +84,9 @@ fn check_document(text: &str) {
     };
     let eval = call(&["eval", i, "--at", "0,0.3,1", "--at-uv", "0:0,0.5:0.25", "--at-bary", "1:0:0,0.2:0.3:0.5"]);
     if let Some(v) = report(&eval) {
+        no_stray_null(&v, "", text);
+    }
+    if let Some(v) = report(&call(&["analyse", i])) {
         no_stray_null(&v, "", text);
     }
     let energy = call(&["energy", i]);
@@ -272,8 +287,8 @@ proptest! {
 }
 
 proptest! {
-    // Generated documents are faired in full (integral criteria included), so a quarter as many.
-    #![proptest_config(ProptestConfig { cases: cases() / 4, failure_persistence: None, ..ProptestConfig::default() })]
+    // Generated documents are faired in full (integral criteria and G2 included), so an eighth as many.
+    #![proptest_config(ProptestConfig { cases: cases() / 8, failure_persistence: None, ..ProptestConfig::default() })]
 
     #[test]
     fn generated_documents_satisfy_the_invariants(text in generated()) {

@@ -421,3 +421,19 @@ fn energy_of_a_high_degree_integral_with_fixed_weights_matches_its_fair() {
     );
     assert!((a - b).abs() <= 1e-9 * a, "energy {a} vs fair's before {b}");
 }
+
+/// Found by the fuzzer: `analyse` at a joint whose tangent vanishes (coincident control points) printed
+/// `null` for the curvature jump without saying so; now the curvatures and jumps are `null` exactly where
+/// a side's curvature is undefined, as the README says.
+#[test]
+fn analyse_at_a_degenerate_joint_says_undefined() {
+    let doc = r#"{ "ratbez": 1, "curves": [ { "name": "d", "segments": [
+        { "points": [[0,0],[1,1],[2,1],[2,1]], "weights": [1,1,1,1] },
+        { "points": [[2,1],[3,1],[4,0],[5,0]], "weights": [1,1,1,1] } ] } ] }"#;
+    let o = ratbez(&["analyse", scratch("degenerate.json", doc).to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let j = &v["curves"][0]["joints"][0];
+    assert!(j["curvature"][0].is_null() && j["curvature_jump"].is_null(), "{j}");
+    assert!(j["curvature"][1].as_f64().unwrap() > 0.0 && j["position_gap"] == 0.0);
+}

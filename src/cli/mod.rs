@@ -1,5 +1,6 @@
 //! Argument parsing and dispatch.
 
+mod analyse;
 mod eval;
 mod fairing;
 
@@ -62,6 +63,14 @@ enum Command {
         /// The document.
         file: PathBuf,
     },
+    /// Analyse every curve: the inflection points of planar segments (exact roots of det[P, P', P''] in
+    /// Bernstein form) and, at every joint, the gap, tangent angle and curvature jump (absolute and
+    /// relative) with the G0/G1/G2/C1/C2 verdicts; for grids of patches, the G1 report across every shared
+    /// boundary.
+    Analyse {
+        /// The document.
+        file: PathBuf,
+    },
     /// Fair the weights of every segment (control points stay) and report, per segment, the criterion
     /// before and after, iterations, convergence and whether the result is a local minimum. Exit code 2
     /// if some segment did not reach a verified local minimum.
@@ -100,7 +109,9 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Output, Failure> 
             return match e.kind() {
                 ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => Err(Failure::Help(e.to_string())),
                 ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand => {
-                    Err(Failure::Error("no command given: use eval, energy or fair (ratbez --help lists them)".into()))
+                    Err(Failure::Error(
+                        "no command given: use eval, energy, fair or analyse (ratbez --help lists them)".into(),
+                    ))
                 }
                 _ => Err(Failure::Error(e.to_string().trim_start_matches("error: ").trim_end().to_string())),
             };
@@ -121,6 +132,7 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Output, Failure> 
             eval::run(&file, at.as_deref(), at_uv.as_deref(), at_bary.as_deref()).map_err(in_file(&file))
         }
         Command::Energy { file } => fairing::energy(&file).map(Output::from).map_err(in_file(&file)),
+        Command::Analyse { file } => analyse::run(&file).map(Output::from).map_err(in_file(&file)),
         Command::Fair { file, output, max_iters } => {
             let (report, failed) = fairing::fair(&file, output.as_deref(), max_iters).map_err(in_file(&file))?;
             if failed.is_empty() {

@@ -1,5 +1,6 @@
 //! Analytic cases with known answers.
 
+mod common;
 use ratbez_core::curve::{plane_normal, CompositeCurve, Frame, JointTolerances, ParamCurve, RationalBezier};
 use ratbez_core::poly::{natural_cubic_spline, LagrangeCurve, UniformCubicBSpline};
 use ratbez_core::DVec3;
@@ -259,4 +260,68 @@ fn constructors_name_what_is_wrong() {
     let e = RationalBezier::with_interval(p, vec![1.0; 3], [1.0, 1.0]).unwrap_err().to_string();
     assert!(e.contains("interval"), "{e}");
     let _ = FRAC_1_SQRT_2;
+}
+
+/// Inflections against the sign changes of the evaluated curvature (x'y'' − y'x'' from the library's
+/// derivatives), found by dense sampling and bisection: independent of the Bernstein determinant.
+#[test]
+fn inflections_are_the_sign_changes_of_the_curvature() {
+    // The symmetric S: its only inflection is at t = 1/2.
+    let s = RationalBezier::polynomial(vec![
+        DVec3::ZERO,
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(2.0, -1.0, 0.0),
+        DVec3::new(3.0, 0.0, 0.0),
+    ])
+    .unwrap();
+    let f = s.inflections();
+    assert_eq!(f.len(), 1);
+    assert!((f[0].t - 0.5).abs() < 1e-14 && (f[0].point - DVec3::new(1.5, 0.0, 0.0)).length() < 1e-14);
+    // A convex arch has none; nor does a conic.
+    let arch = RationalBezier::polynomial(vec![
+        DVec3::ZERO,
+        DVec3::new(1.0, 2.0, 0.0),
+        DVec3::new(3.0, 2.0, 0.0),
+        DVec3::new(4.0, 0.0, 0.0),
+    ])
+    .unwrap();
+    assert!(arch.inflections().is_empty());
+    // Random rational planar quintics and sextics.
+    let mut rng = common::Rng::new(71);
+    let mut found = 0;
+    for case in 0..60 {
+        let n = 4 + case % 3;
+        let pts: Vec<DVec3> =
+            (0..=n).map(|i| DVec3::new(i as f64 + rng.range(-0.3, 0.3), rng.range(-2.0, 2.0), 0.0)).collect();
+        let w: Vec<f64> = (0..=n).map(|_| rng.range(0.3, 3.0)).collect();
+        let c = RationalBezier::new(pts, w).unwrap();
+        let k = |t: f64| {
+            let d = c.eval_d3(t);
+            d[1].x * d[2].y - d[1].y * d[2].x
+        };
+        let mut expect = Vec::new();
+        let m = 20000;
+        for i in 0..m {
+            let (mut a, mut b) = (i as f64 / m as f64, (i + 1) as f64 / m as f64);
+            if a == 0.0 || k(a) * k(b) >= 0.0 {
+                continue;
+            }
+            for _ in 0..60 {
+                let mid = 0.5 * (a + b);
+                if k(a) * k(mid) <= 0.0 {
+                    b = mid;
+                } else {
+                    a = mid;
+                }
+            }
+            expect.push(0.5 * (a + b));
+        }
+        let got: Vec<f64> = c.inflections().iter().map(|f| f.t).collect();
+        found += expect.len();
+        assert_eq!(got.len(), expect.len(), "case {case}: {got:?} vs {expect:?}");
+        for (g, e) in got.iter().zip(&expect) {
+            assert!((g - e).abs() < 1e-9, "case {case}: {got:?} vs {expect:?}");
+        }
+    }
+    assert!(found > 30, "the random wiggles should inflect often: {found}");
 }

@@ -3,6 +3,7 @@
 
 mod composite;
 mod frame;
+mod inflection;
 mod joints;
 mod ops;
 mod reparam;
@@ -10,6 +11,7 @@ mod segment;
 
 pub use composite::CompositeCurve;
 pub use frame::{collinear, plane_normal, Frame};
+pub use inflection::Inflection;
 pub use joints::{Joint, JointTolerances};
 pub use ops::Aabb;
 pub use reparam::Reparametrisation;
