@@ -418,13 +418,7 @@ fn the_g2_switch_and_make_g2_make_every_joint_curvature_continuous() {
         assert_close(&doc.curves[0].segments[s].weights, &fair(&unit, &spec), 1e-7);
     }
     assert!(!g2(&doc), "{:?}", joint_curvatures(&doc));
-    // G2 on: the comb has the same tooth on both sides of every joint.
-    h.get_by_label("G2 joints (curvature continuous)").click();
-    h.run_steps(2);
-    let doc = h.state().doc.document().clone();
-    assert_eq!(doc.curves[0].fairing.as_ref().unwrap().continuity, Some(ratbez_core::document::Continuity::G2));
-    assert!(g2(&doc), "{:?}", joint_curvatures(&doc));
-    // Fairing off, unit weights back by undo, then Make G2; one undo restores the weights exactly.
+    // Fairing off on these G1 weights, then Make G2; one undo restores the weights exactly.
     h.state_mut().push(Action::SetCriterion { curve: 0, spec: None });
     h.run_steps(2);
     let before = h.state().doc.document().clone();
@@ -436,4 +430,13 @@ fn the_g2_switch_and_make_g2_make_every_joint_curvature_continuous() {
     h.state_mut().push(Action::Undo);
     h.step();
     assert_eq!(h.state().doc.document(), &before);
+    // Stiffness again, then the G2 switch on: the comb has the same tooth on both sides of every joint.
+    h.state_mut().push(Action::SetCriterion { curve: 0, spec: Some(FairingSpec::new(CriterionName::Stiffness)) });
+    h.run_steps(2);
+    assert!(!g2(h.state().doc.document()));
+    h.get_by_label("G2 joints (curvature continuous)").click();
+    h.run_steps(2);
+    let doc = h.state().doc.document().clone();
+    assert_eq!(doc.curves[0].fairing.as_ref().unwrap().continuity, Some(ratbez_core::document::Continuity::G2));
+    assert!(g2(&doc), "{:?}", joint_curvatures(&doc));
 }

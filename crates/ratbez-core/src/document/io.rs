@@ -3,8 +3,8 @@
 //! Saving. The contents go to a temporary file created exclusively (`create_new`, so a planted file or
 //! symlink at that name is never followed or reused) with a random suffix in the target's directory, with
 //! the target's permissions (and owner, where the process may); it is flushed, renamed over the target
-//! and the directory is synced, so a crash leaves either the old file or the new one. The temporary file is removed on every error path.
-//! A target that is a symlink is written through: the file it points to is replaced (in its own
+//! and the directory is synced, so a crash leaves either the old file or the new one. The temporary file
+//! is removed on every error path. A target that is a symlink is written through: the file it points to is replaced (in its own
 //! directory), the link stays. A target that exists but is not a regular file (a device, a FIFO, a
 //! directory) and a read-only target are refused, not replaced.
 

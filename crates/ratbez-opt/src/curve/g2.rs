@@ -162,10 +162,16 @@ pub fn fair_curve_g2(curve: &CompositeCurve, spec: &FairingSpec, opts: &SolveOpt
     let (layout, mut joints, z, outcome) = loop {
         let layout = build_layout(segs, spec, what, &held)?;
         let (rows, joints) = constraints(curve, &layout);
-        // Start from the independent (G1) optima where they are verified minima; the SQP steps reach the
-        // constraint surface along the criterion's quadratic model (a Euclidean projection would move every
-        // weight alike and can land far up the criterion or in the degenerate valley).
-        let mut z = independent_optima(&layout, &start_point(&layout), opts);
+        // A document already (nearly) G2 — the last result, a small drag later — is its own warm start.
+        // Otherwise start from the independent (G1) optima where they are verified minima; the SQP steps
+        // reach the constraint surface along the criterion's quadratic model (a Euclidean projection would
+        // move every weight alike and can land far up the criterion or in the degenerate valley).
+        let z_here = start_point(&layout);
+        let mut z = if residual(&rows, &layout, &z_here) <= WARM_RESIDUAL {
+            z_here
+        } else {
+            independent_optima(&layout, &z_here, opts)
+        };
         let outcome = newton(&layout, &rows, &mut z, opts);
         match outcome.degenerate.filter(|&s| held[s].is_none()) {
             Some(s) => match own_optimum(&layout, s, opts) {
@@ -215,6 +221,15 @@ pub fn fair_curve_g2(curve: &CompositeCurve, spec: &FairingSpec, opts: &SolveOpt
         j.curvature_after = [at(l, &weights[l], 1.0), at(r, &weights[r], 0.0)];
     }
     Ok(G2Report { segments: reports, joints })
+}
+
+/// Largest |ln κ_L − ln κ_R| over the joints (about 0.1 % curvature mismatch) at which the document's own
+/// weights are taken as the start.
+const WARM_RESIDUAL: f64 = 1e-3;
+
+/// max_j |(Az − b)_j|: the largest joint mismatch in log-curvature.
+fn residual(rows: &[Row], layout: &Layout, z: &DVector<f64>) -> f64 {
+    rows.iter().zip(a_mul(rows, layout, z).iter()).map(|(r, v)| (v - r.rhs).abs()).fold(0.0, f64::max)
 }
 
 /// Segment s's own verified minimum, as normal-form weights.
