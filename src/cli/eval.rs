@@ -1,5 +1,6 @@
 //! `ratbez eval FILE --at T1,T2,...`.
 
+use ratbez_core::ElementPath;
 use std::path::Path;
 
 use ratbez_core::curve::RationalBezier;
@@ -33,7 +34,7 @@ fn opt(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
-fn tensor_sample(p: &TensorPatch, u: f64, v: f64, what: &str) -> Result<serde_json::Value, Failure> {
+fn tensor_sample(p: &TensorPatch, u: f64, v: f64, what: &ElementPath) -> Result<serde_json::Value, Failure> {
     let d = p.partials(u, v);
     let g = p.geometry(u, v);
     finite_vectors(
@@ -56,7 +57,7 @@ fn tensor_sample(p: &TensorPatch, u: f64, v: f64, what: &str) -> Result<serde_js
     }))
 }
 
-fn triangle_sample(p: &TrianglePatch, x: [f64; 3], what: &str) -> Result<serde_json::Value, Failure> {
+fn triangle_sample(p: &TrianglePatch, x: [f64; 3], what: &ElementPath) -> Result<serde_json::Value, Failure> {
     let g = p.geometry(x);
     let at = format!("(u, v, w) = ({}, {}, {})", show(x[0]), show(x[1]), show(x[2]));
     finite_vectors(&[("the point", g.point.to_array())], &at, what)?;
@@ -97,7 +98,7 @@ fn finite(v: f64) -> Option<f64> {
 pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// Points and derivatives must be numbers: an overflow is an error naming the element, never a `null`.
-fn finite_vectors(values: &[(&str, [f64; 3])], at: &str, what: &str) -> Result<(), Failure> {
+fn finite_vectors(values: &[(&str, [f64; 3])], at: &str, what: &ElementPath) -> Result<(), Failure> {
     for (name, v) in values {
         if !v.iter().all(|x| x.is_finite()) {
             return Err(Failure::Error(format!(
@@ -109,7 +110,7 @@ fn finite_vectors(values: &[(&str, [f64; 3])], at: &str, what: &str) -> Result<(
     Ok(())
 }
 
-fn sample(seg: &RationalBezier, t: f64, what: &str) -> Result<Sample, Failure> {
+fn sample(seg: &RationalBezier, t: f64, what: &ElementPath) -> Result<Sample, Failure> {
     let d = seg.eval_d3_u(t);
     let at = format!("t = {}", show(t));
     finite_vectors(
@@ -199,7 +200,7 @@ pub(crate) fn run(
             .iter()
             .enumerate()
             .map(|(j, s)| {
-                let what = format!("{path}.segments[{j}]");
+                let what = path.segment(j);
                 Ok(SegmentReport { samples: ts.iter().map(|&t| sample(s, t, &what)).collect::<Result<_, Failure>>()? })
             })
             .collect::<Result<_, Failure>>()?;
@@ -214,7 +215,7 @@ pub(crate) fn run(
             .iter()
             .enumerate()
             .map(|(k, p)| {
-                let what = format!("{path}.patches[{k}]");
+                let what = path.patch(k);
                 Ok(PatchReport {
                     samples: match p {
                         Patch::Tensor(t) => uvs

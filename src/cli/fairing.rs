@@ -1,5 +1,6 @@
 //! `ratbez energy FILE` and `ratbez fair FILE [-o OUT]`.
 
+use ratbez_core::ElementPath;
 use std::path::Path;
 
 use ratbez_core::document::{
@@ -85,7 +86,7 @@ pub(crate) fn energy(file: &Path) -> Result<String, Failure> {
         let path = surface_path(i, &doc.surfaces[i]);
         let values = energy_surface(&s, doc.surfaces[i].fairing.as_ref(), &path)?;
         for (k, v) in values.iter().enumerate() {
-            finite(&[*v], "the criterion", &format!("{path}.patches[{k}]"))?;
+            finite(&[*v], "the criterion", &path.patch(k))?;
         }
         surfaces.push(EnergySurface {
             name: doc.surfaces[i].name.clone(),
@@ -167,7 +168,7 @@ struct FairSegment {
 }
 
 /// Every number a report prints must be one: a non-finite value is an error naming the element.
-fn finite(values: &[f64], quantity: &str, what: &str) -> Result<(), Failure> {
+fn finite(values: &[f64], quantity: &str, what: &ElementPath) -> Result<(), Failure> {
     if let Some(v) = values.iter().find(|v| !v.is_finite()) {
         return Err(Failure::Error(format!(
             "{what}: {quantity} is {v}, not representable in f64 for these points and weights"
@@ -235,7 +236,7 @@ pub(crate) fn fair(file: &Path, out: Option<&Path>, max_iters: u64) -> Result<(S
         let reports = fair_surface(&s, doc.surfaces[i].fairing.as_ref(), &opts, &path)?;
         let mut patches = Vec::new();
         for (k, (p, r)) in s.patches.iter().zip(&reports).enumerate() {
-            let at = format!("{path}.patches[{k}]");
+            let at = path.patch(k);
             finite(&[r.before, r.after], "the criterion", &at)?;
             finite(&r.weights, "a faired weight", &at)?;
             for c in &r.corners {

@@ -5,6 +5,7 @@
 use egui::{Pos2, Sense};
 use ratbez_core::curve::ParamCurve;
 use ratbez_core::document::{At, CriterionName, FairingSpec};
+use ratbez_core::ElementPath;
 
 use crate::app::{Action, EditorApp};
 use crate::model::{Command, PointId};
@@ -81,7 +82,7 @@ fn marker_at(app: &EditorApp, view: &View, at: Pos2) -> Option<(usize, usize, us
     for (ci, c) in doc.curves.iter().enumerate() {
         let Some(f) = c.fairing.as_ref().filter(|f| f.criterion == CriterionName::Stiffness) else { continue };
         for si in 0..c.segments.len() {
-            let Ok(seg) = c.segments[si].to_segment(si, "") else { continue };
+            let Ok(seg) = c.segments[si].to_segment(si, &ElementPath::default()) else { continue };
             if let Some(ms) = scene::param_markers(&seg, f.at()) {
                 for (k, m) in ms.iter().enumerate() {
                     if screen(view, m.to_array()).distance(at) <= 7.0 {
@@ -96,7 +97,7 @@ fn marker_at(app: &EditorApp, view: &View, at: Pos2) -> Option<(usize, usize, us
 
 /// The local parameter of segment `si` of curve `ci` nearest to `at` on screen.
 fn nearest_parameter(app: &EditorApp, view: &View, ci: usize, si: usize, at: Pos2) -> Option<f64> {
-    let seg = app.doc.document().curves.get(ci)?.segments.get(si)?.to_segment(si, "").ok()?;
+    let seg = app.doc.document().curves.get(ci)?.segments.get(si)?.to_segment(si, &ElementPath::default()).ok()?;
     (1..200)
         .map(|k| k as f64 / 200.0)
         .map(|t| (screen(view, seg.eval(seg.to_global(t)).to_array()).distance(at), t))
@@ -333,7 +334,7 @@ fn joint_tooltip(app: &mut EditorApp, ui: &egui::Ui, view: &View, p: Pos2) {
     for (ci, js) in joints.iter().enumerate() {
         for j in js {
             let Some(q) = doc.curves[ci].segments[j.index].points.last() else { continue };
-            let Ok(q) = ratbez_core::document::point3(q, "") else { continue };
+            let Ok(q) = ratbez_core::document::point3(q, &ElementPath::default()) else { continue };
             if screen(view, q.to_array()).distance(p) <= 6.0 {
                 let text = scene::joint_summary(j);
                 egui::Tooltip::always_open(ui.ctx().clone(), ui.layer_id(), egui::Id::unique("joint"), p)

@@ -56,7 +56,7 @@ pub fn refair(
     } else {
         for &s in segments {
             let t0 = Instant::now();
-            let sp = format!("{what}.segments[{s}]");
+            let sp = what.segment(s);
             let seg = c.segments.get(s).ok_or_else(|| format!("no segment {s}"))?;
             let seg = seg.to_segment(s, &sp).map_err(|e| e.to_string())?;
             let r = fair_segment(&seg, &spec, &opts, &sp).map_err(|e| e.to_string())?;

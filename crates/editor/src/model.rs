@@ -177,7 +177,7 @@ impl EditorDocument {
         let path = curve_path(ci, &next);
         next.to_composite(&path).map_err(|e| e.to_string())?;
         if let Some(f) = &next.fairing {
-            f.validate(&format!("{path}.fairing"), &next).map_err(|e| e.to_string())?;
+            f.validate(&path.field("fairing"), &next).map_err(|e| e.to_string())?;
         }
         if next == *old {
             return Ok(());
@@ -221,7 +221,7 @@ impl EditorDocument {
         let curve = &mut self.doc.curves[ci];
         let result = edit_curve(curve, ci, cmd).and_then(|()| {
             segments.iter().try_for_each(|&s| {
-                curve.segments[s].to_segment(s, &format!("{path}.segments[{s}]")).map(|_| ()).map_err(|e| e.to_string())
+                curve.segments[s].to_segment(s, &path.segment(s)).map(|_| ()).map_err(|e| e.to_string())
             })
         });
         if let Err(e) = result {

@@ -383,9 +383,9 @@ fn readout_section(app: &mut EditorApp, ui: &mut egui::Ui) {
 
 /// Criterion values per element (segment or patch) with unit weights and now, their totals first; only the
 /// visible rows are laid out.
-pub(crate) fn value_table(ui: &mut egui::Ui, what: &str, unit: &[f64], current: &[f64]) {
-    egui::Grid::new((what, "head")).num_columns(3).min_col_width(90.0).show(ui, |ui| {
-        ui.label(what);
+pub(crate) fn value_table(ui: &mut egui::Ui, label: &str, unit: &[f64], current: &[f64]) {
+    egui::Grid::new((label, "head")).num_columns(3).min_col_width(90.0).show(ui, |ui| {
+        ui.label(label);
         ui.label("unit weights");
         ui.label("now");
         ui.end_row();
@@ -395,12 +395,12 @@ pub(crate) fn value_table(ui: &mut egui::Ui, what: &str, unit: &[f64], current: 
         ui.end_row();
     });
     let row = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
-    egui::ScrollArea::vertical().id_salt((what, "rows")).max_height(220.0).show_rows(
+    egui::ScrollArea::vertical().id_salt((label, "rows")).max_height(220.0).show_rows(
         ui,
         row,
         unit.len(),
         |ui, rows| {
-            egui::Grid::new((what, "values")).num_columns(3).min_col_width(90.0).striped(true).show(ui, |ui| {
+            egui::Grid::new((label, "values")).num_columns(3).min_col_width(90.0).striped(true).show(ui, |ui| {
                 for k in rows {
                     ui.label(k.to_string());
                     ui.label(format!("{:.6}", unit[k]));

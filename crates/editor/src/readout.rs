@@ -5,6 +5,7 @@
 
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{curve_path, Document, FairingSpec, SegmentDoc};
+use ratbez_core::ElementPath;
 use ratbez_opt::energy_segment;
 
 /// Per-segment criterion values of one curve.
@@ -23,8 +24,8 @@ pub struct ReadoutCache {
 }
 
 /// One segment's values: with unit weights, and as it is.
-fn segment_values(seg: &SegmentDoc, si: usize, spec: &FairingSpec, path: &str) -> Result<[f64; 2], String> {
-    let what = format!("{path}.segments[{si}]");
+fn segment_values(seg: &SegmentDoc, si: usize, spec: &FairingSpec, path: &ElementPath) -> Result<[f64; 2], String> {
+    let what = path.segment(si);
     let rb = seg.to_segment(si, &what).map_err(|e| e.to_string())?;
     let unit = RationalBezier::with_interval(rb.points().to_vec(), vec![1.0; rb.points().len()], rb.interval())
         .map_err(|e| e.to_string())?;

@@ -3,6 +3,7 @@
 //! ([`crate::export`]), so an export is exactly what is on screen. Curve samples are cached per segment and
 //! recomputed only for segments whose document entry changed (a drag resamples the touched segments only).
 
+use ratbez_core::ElementPath;
 use std::collections::{BTreeSet, HashMap};
 
 use ratbez_core::curve::{Joint, JointTolerances, ParamCurve, RationalBezier};
@@ -205,7 +206,7 @@ pub fn auto_scale(doc: &Document, kind: OffsetKind, share: f64) -> Option<f64> {
     for (ci, c) in doc.curves.iter().enumerate() {
         let mode = offset_mode(kind, doc, ci);
         for (si, s) in c.segments.iter().enumerate() {
-            let Ok(rb) = s.to_segment(si, "") else { continue };
+            let Ok(rb) = s.to_segment(si, &ElementPath::default()) else { continue };
             let b = rb.control_box();
             lo = lo.min(b.min);
             hi = hi.max(b.max);
@@ -261,7 +262,7 @@ impl SampleCache {
         let key = (kind, samples, plane.to_array().map(f64::to_bits), ab);
         let fresh = self.entries.get(&(ci, si)).is_some_and(|e| e.key == key && e.seg == *seg);
         if !fresh {
-            let rb = seg.to_segment(si, "segment").ok()?;
+            let rb = seg.to_segment(si, &ElementPath::element("segment")).ok()?;
             let s = SegmentSamples::new(&rb, plane, mode.unwrap_or(OffsetMode::Curvature), samples);
             let ghost =
                 RationalBezier::with_interval(rb.points().to_vec(), vec![1.0; rb.points().len()], rb.interval())
@@ -312,7 +313,11 @@ impl SampleCache {
             for i in 0..count {
                 let (a, b) = (&c.segments[i], &c.segments[(i + 1) % n]);
                 if memo.get(i).is_none_or(|m| m.0 != *a || m.1 != *b) {
-                    let (Ok(sa), Ok(sb)) = (a.to_segment(i, ""), b.to_segment((i + 1) % n, "")) else { continue };
+                    let (Ok(sa), Ok(sb)) =
+                        (a.to_segment(i, &ElementPath::default()), b.to_segment((i + 1) % n, &ElementPath::default()))
+                    else {
+                        continue;
+                    };
                     let j = Joint::between(i, &sa, &sb, &tol);
                     if i < memo.len() {
                         memo[i] = (a.clone(), b.clone(), j);
@@ -372,7 +377,12 @@ pub fn build(
             let colour = if display.segment_colours { PALETTE[si % PALETTE.len()] } else { CURVE };
             let Some(e) = cache.segment(doc, ci, si, display.offset, display.samples, plane) else { continue };
             if display.polygon {
-                let pts = e.seg.points.iter().filter_map(|p| ratbez_core::document::point3(p, "").ok()).map(to);
+                let pts = e
+                    .seg
+                    .points
+                    .iter()
+                    .filter_map(|p| ratbez_core::document::point3(p, &ElementPath::default()).ok())
+                    .map(to);
                 prims.push(Prim::Polyline { points: pts.collect(), width: 1.0, colour: POLYGON });
             }
             if display.ghost {
@@ -409,7 +419,7 @@ pub fn build(
                 prims.push(Prim::Lines { lines, width: 1.5, colour: CURVE });
             }
             if let Some(at) = at {
-                if let Ok(rb) = c.segments[si].to_segment(si, "") {
+                if let Ok(rb) = c.segments[si].to_segment(si, &ElementPath::default()) {
                     for p in param_markers(&rb, at).into_iter().flatten() {
                         prims.push(Prim::Disc { centre: to(p), radius: 5.0, colour: MARKER });
                     }
@@ -421,7 +431,7 @@ pub fn build(
         for (ci, js) in cache.joints(doc).iter().enumerate() {
             for j in js {
                 let Some(p) = doc.curves[ci].segments[j.index].points.last() else { continue };
-                let Ok(p) = ratbez_core::document::point3(p, "") else { continue };
+                let Ok(p) = ratbez_core::document::point3(p, &ElementPath::default()) else { continue };
                 prims.push(Prim::Square { centre: to(p), half: 6.0, colour: joint_colour(j) });
             }
         }
@@ -430,7 +440,7 @@ pub fn build(
         let handles = c.fairing.is_none();
         for (si, s) in c.segments.iter().enumerate() {
             for (k, p) in s.points.iter().enumerate() {
-                let Ok(p) = ratbez_core::document::point3(p, "") else { continue };
+                let Ok(p) = ratbez_core::document::point3(p, &ElementPath::default()) else { continue };
                 let id = PointId { curve: ci, segment: si, index: k };
                 let q = to(p);
                 let (radius, colour) = if marks.hover == Some(id) {

@@ -4,6 +4,7 @@
 //! intervals stay contiguous and fixed-weight indices that no longer exist are dropped.
 
 use ratbez_core::document::{point3, CurveDoc, SegmentDoc};
+use ratbez_core::ElementPath;
 
 use crate::model::PointId;
 
@@ -104,7 +105,7 @@ pub fn delete_point(c: &mut CurveDoc, segment: usize, index: usize) -> Result<()
 
 /// Degree elevation of a segment by the library (the curve is unchanged).
 pub fn elevate(c: &mut CurveDoc, segment: usize, ci: usize) -> Result<(), String> {
-    let path = format!("curves[{ci}].segments[{segment}]");
+    let path = ElementPath::default().entry("curves", ci).segment(segment);
     let s = segment_mut(c, segment)?;
     let e = s.to_segment(segment, &path).and_then(|s| s.elevate()).map_err(|e| e.located(&path).to_string())?;
     let planar = s.points.iter().all(|p| p.len() == 2);
@@ -121,7 +122,7 @@ pub fn append_segment(c: &mut CurveDoc) -> Result<(), String> {
     }
     let last = c.segments.last().ok_or("the curve has no segment")?;
     let n = last.points.len();
-    let p = |k: usize| point3(&last.points[k], "point").map_err(|e| e.to_string());
+    let p = |k: usize| point3(&last.points[k], &ElementPath::element("point")).map_err(|e| e.to_string());
     let end = p(n - 1)?;
     let mut step = end - p(n - 2)?;
     if step.length() == 0.0 {
@@ -172,7 +173,10 @@ pub fn set_closed(c: &mut CurveDoc, closed: bool) -> Result<(), String> {
     let first = c.segments.first().ok_or("the curve has no segment")?.points[0].clone();
     let last = c.segments.last().ok_or("the curve has no segment")?;
     let end = last.points.last().cloned().unwrap_or_default();
-    let (a, b) = (point3(&end, "end").map_err(|e| e.to_string())?, point3(&first, "start").map_err(|e| e.to_string())?);
+    let (a, b) = (
+        point3(&end, &ElementPath::element("end")).map_err(|e| e.to_string())?,
+        point3(&first, &ElementPath::element("start")).map_err(|e| e.to_string())?,
+    );
     if a.distance(b) > 1e-12 * (1.0 + a.length()) {
         let n = last.points.len();
         let planar = end.len() == 2 && first.len() == 2;

@@ -4,6 +4,7 @@
 //! plate criterion jointly, every other criterion per patch) and the weights of the patches that reached a
 //! verified minimum (or the closed form) are taken; the others keep theirs and say why.
 
+use ratbez_core::ElementPath;
 use std::time::{Duration, Instant};
 
 use ratbez_core::document::{point3, surface_path, Document, PatchDoc, Surface, SurfaceFairingSpec};
@@ -35,7 +36,7 @@ pub enum SurfaceCommand {
 /// The control points of a patch, flat.
 pub fn patch_points(p: &PatchDoc) -> Vec<DVec3> {
     // The document's own reading of a point (a validated document has no bad ones; NaN marks one anyway).
-    let v = |q: &Vec<f64>| point3(q, "point").unwrap_or(DVec3::NAN);
+    let v = |q: &Vec<f64>| point3(q, &ElementPath::element("point")).unwrap_or(DVec3::NAN);
     match p {
         PatchDoc::Tensor { points, .. } => points.iter().flatten().map(v).collect(),
         PatchDoc::Triangle { points, .. } => points.iter().map(v).collect(),

@@ -1,6 +1,7 @@
 //! The editor driven like a user drives it, headless with egui_kittest: pointer drags on the canvas, the
 //! side panel's widgets, files and prompts. Expected weights come from `ratbez-opt` called directly.
 
+use ratbez_core::ElementPath;
 use std::path::{Path, PathBuf};
 
 use editor::app::{Action, Dialog, Level};
@@ -47,7 +48,7 @@ fn segment(doc: &Document, c: usize, s: usize) -> RationalBezier {
 }
 
 fn fair(seg: &RationalBezier, spec: &FairingSpec) -> Vec<f64> {
-    let r = fair_segment(seg, spec, &SolveOptions::default(), "test").unwrap();
+    let r = fair_segment(seg, spec, &SolveOptions::default(), &ElementPath::element("test")).unwrap();
     assert!(r.converged && r.local_minimum, "{r:?}");
     r.weights
 }

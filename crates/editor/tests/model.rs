@@ -4,6 +4,7 @@ use editor::fairing::{refair, touched_segments, FRAME_BUDGET};
 use editor::model::{Command, EditorDocument, PointId};
 use editor::view::View;
 use ratbez_core::document::Document;
+use ratbez_core::ElementPath;
 use ratbez_opt::{fair_segment, SolveOptions};
 
 fn asset(name: &str) -> Document {
@@ -44,7 +45,13 @@ fn a_drag_refairs_the_touched_segments_only_and_undoes_as_one_step() {
     let moved_points = doc.composite(0).unwrap().segments()[1].points().to_vec();
     let before_drag = faired.composite(0).unwrap().segments()[1].weights().to_vec();
     let seg = ratbez_core::curve::RationalBezier::with_interval(moved_points, before_drag, [1.0, 2.0]).unwrap();
-    let lib = fair_segment(&seg, doc.curves[0].fairing.as_ref().unwrap(), &SolveOptions::default(), "s").unwrap();
+    let lib = fair_segment(
+        &seg,
+        doc.curves[0].fairing.as_ref().unwrap(),
+        &SolveOptions::default(),
+        &ElementPath::element("s"),
+    )
+    .unwrap();
     assert!(lib.converged && lib.local_minimum);
     for (a, b) in lib.weights.iter().zip(&doc.curves[0].segments[1].weights) {
         assert!((a - b).abs() < 1e-8, "{:?} vs {:?}", lib.weights, doc.curves[0].segments[1].weights);
@@ -241,9 +248,9 @@ fn outlines_with_lines_refair_and_read_out() {
     assert!(done.iter().all(|r| r.ok()), "{done:?}");
     for (s, r) in done.iter().enumerate() {
         assert_eq!(r.report.nothing_to_fair, s % 2 == 0, "segment {s}");
-        let seg = doc.curves[0].segments[s].to_segment(s, "").unwrap();
+        let seg = doc.curves[0].segments[s].to_segment(s, &ElementPath::default()).unwrap();
         let spec = doc.curves[0].fairing.clone().unwrap();
-        let lib = fair_segment(&seg, &spec, &SolveOptions::default(), "").unwrap();
+        let lib = fair_segment(&seg, &spec, &SolveOptions::default(), &ElementPath::default()).unwrap();
         assert_eq!(ed.document().curves[0].segments[s].weights, lib.weights, "segment {s}");
     }
     let r = editor::readout::curve_readout(ed.document(), 0).unwrap().unwrap();

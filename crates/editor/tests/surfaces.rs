@@ -1,6 +1,7 @@
 //! The surface editor: the tessellator against the library's evaluation, crack-free grids, the OBJ export
 //! read back, and the 3-D view driven with the pointer (egui_kittest), with one rendered image per colour map.
 
+use ratbez_core::ElementPath;
 use std::path::{Path, PathBuf};
 
 use editor::app::{Action, Level, Mode};
@@ -178,7 +179,8 @@ fn dragging_a_net_point_refairs_the_patch_as_the_library_says_and_undo_restores(
         *points = now.clone();
     }
     let spec: Option<SurfaceFairingSpec> = doc.surfaces[0].fairing.clone();
-    let lib = fair_surface(&surface(&moved, 0), spec.as_ref(), &SolveOptions::default(), "test").unwrap();
+    let lib = fair_surface(&surface(&moved, 0), spec.as_ref(), &SolveOptions::default(), &ElementPath::element("test"))
+        .unwrap();
     let w = editor::surface_edit::patch_weights(&doc.surfaces[0].patches[0]);
     for (a, b) in lib[0].weights.iter().zip(&w) {
         assert!((a - b).abs() < 1e-9, "{:?} vs {w:?}", lib[0].weights);

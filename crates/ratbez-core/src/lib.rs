@@ -27,7 +27,9 @@ pub mod error;
 pub mod gauss;
 pub mod limits;
 pub mod patch;
+pub mod path;
 pub mod poly;
 
 pub use error::{CoreError, Result};
 pub use glam::{DVec3, DVec4};
+pub use path::{ElementPath, Step};

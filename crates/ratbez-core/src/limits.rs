@@ -10,6 +10,7 @@
 //! - the document size: parsing streams the file and keeps memory linear in it.
 
 use crate::error::{CoreError, Result};
+use crate::path::ElementPath;
 use glam::DVec3;
 
 /// Largest degree of a curve segment.
@@ -38,62 +39,60 @@ pub fn show(v: f64) -> String {
     }
 }
 
-/// Check control points and weights of one element; `at(k)` names the k-th entry (`points[2]`,
-/// `points[1][0]`, …) so that curves and patches report the same failure the same way.
-pub fn check_values(points: &[DVec3], weights: &[f64], what: &str, at: impl Fn(usize) -> String) -> Result<()> {
-    let invalid =
-        |field: &str, k: usize, reason: String| CoreError::Invalid { path: format!("{what}.{field}{}", at(k)), reason };
+/// Check control points and weights of one element; `at(k)` is the path of the k-th point (`points[2]`,
+/// `points[1][0]`, …) and `weight_at(k)` of the k-th weight, so that curves and patches report the same
+/// failure the same way.
+pub fn check_values(
+    points: &[DVec3],
+    weights: &[f64],
+    at: impl Fn(usize) -> ElementPath,
+    weight_at: impl Fn(usize) -> ElementPath,
+) -> Result<()> {
     for (k, p) in points.iter().enumerate() {
         if !p.is_finite() {
-            return Err(invalid("points", k, "coordinates must be finite".into()));
+            return Err(CoreError::NonFinitePoint { what: at(k) });
         }
         if p.abs().max_element() > MAX_COORDINATE {
-            return Err(invalid(
-                "points",
-                k,
-                format!(
-                    "coordinate {} is beyond ±{} (the limit of ratbez)",
-                    show(p.abs().max_element()),
-                    show(MAX_COORDINATE)
-                ),
-            ));
+            return Err(CoreError::CoordinateTooLarge { what: at(k), value: p.abs().max_element() });
         }
     }
     for (k, w) in weights.iter().enumerate() {
         if !(w.is_finite() && *w > 0.0) {
-            return Err(invalid("weights", k, format!("weight is {}; weights must be finite and > 0", show(*w))));
+            return Err(CoreError::BadWeight {
+                what: weight_at(k),
+                reason: format!("weight is {}; weights must be finite and > 0", show(*w)),
+            });
         }
     }
     let (lo, hi) = weights.iter().fold((f64::INFINITY, 0.0f64), |(l, h), w| (l.min(*w), h.max(*w)));
     if hi / lo > MAX_WEIGHT_RATIO || (hi / lo).is_infinite() {
         let k = weights.iter().position(|w| *w == lo).unwrap_or(0);
-        return Err(invalid(
-            "weights",
-            k,
-            format!(
+        return Err(CoreError::BadWeight {
+            what: weight_at(k),
+            reason: format!(
                 "weight {} is {} times smaller than weight {}; the weights of one element must lie within a ratio of {}",
                 show(lo),
                 if (hi / lo).is_finite() { show(hi / lo) } else { "more than 1e308".into() },
                 show(hi),
                 show(MAX_WEIGHT_RATIO)
             ),
-        ));
+        });
     }
     Ok(())
 }
 
 /// Check a parameter interval [u0, u1].
-pub fn check_interval([u0, u1]: [f64; 2], path: &str) -> Result<()> {
+pub fn check_interval([u0, u1]: [f64; 2], what: &ElementPath) -> Result<()> {
     let ok = u0.is_finite() && u1.is_finite() && u0 < u1;
     if !ok {
-        return Err(CoreError::Invalid {
-            path: path.into(),
+        return Err(CoreError::BadInterval {
+            what: what.clone(),
             reason: format!("[{}, {}] must be finite with u0 < u1", show(u0), show(u1)),
         });
     }
     if u0.abs().max(u1.abs()) > MAX_COORDINATE || u1 - u0 < MIN_SPAN {
-        return Err(CoreError::Invalid {
-            path: path.into(),
+        return Err(CoreError::BadInterval {
+            what: what.clone(),
             reason: format!(
                 "[{}, {}]: interval ends must lie within ±{} and the length must be at least {}",
                 show(u0),
@@ -106,13 +105,10 @@ pub fn check_interval([u0, u1]: [f64; 2], path: &str) -> Result<()> {
     Ok(())
 }
 
-/// Check a degree against its limit.
-pub fn check_degree(degree: usize, max: usize, kind: &str, path: &str) -> Result<()> {
+/// Check a degree against its limit; `kind` is `curve`, `tensor-patch` or `triangle`.
+pub fn check_degree(degree: usize, max: usize, kind: &'static str, what: &ElementPath) -> Result<()> {
     if degree > max {
-        return Err(CoreError::Invalid {
-            path: path.into(),
-            reason: format!("degree {degree} is above the largest {kind} degree ratbez accepts, {max}"),
-        });
+        return Err(CoreError::DegreeTooHigh { what: what.clone(), kind, max, got: degree });
     }
     Ok(())
 }

@@ -1,5 +1,6 @@
 //! Law tests and analytic cases for tensor-product and triangular patches.
 
+use ratbez_core::ElementPath;
 mod common;
 
 use common::Rng;
@@ -237,7 +238,15 @@ fn sphere_cylinder_and_plane() {
     let mut rng = Rng::new(36);
     let mut flat = random_tensor(&mut rng, 3, 2);
     let pts: Vec<DVec3> = flat.points().iter().map(|p| DVec3::new(p.x, p.y, 0.0)).collect();
-    flat = TensorPatch::from_flat(3, 2, pts, flat.weights().to_vec(), [[0.0, 1.0], [0.0, 1.0]], "plane").unwrap();
+    flat = TensorPatch::from_flat(
+        3,
+        2,
+        pts,
+        flat.weights().to_vec(),
+        [[0.0, 1.0], [0.0, 1.0]],
+        &ElementPath::element("patch"),
+    )
+    .unwrap();
     let g = flat.geometry(0.3, 0.6);
     assert!(g.gaussian.abs() < 1e-12 && g.mean.abs() < 1e-12 && (g.normal.z.abs() - 1.0).abs() < 1e-12);
     let mut tri = random_triangle(&mut rng, 3);
@@ -255,7 +264,8 @@ fn grids_report_g1_along_shared_boundaries() {
     let (l, r) = p.subdivide_u(0.5).unwrap();
     let (l0, l1) = l.subdivide_v(0.5).unwrap();
     let (r0, r1) = r.subdivide_v(0.5).unwrap();
-    let g = PatchGrid::new(2, 2, vec![l0.clone(), r0.clone(), l1.clone(), r1.clone()], "s").unwrap();
+    let g = PatchGrid::new(2, 2, vec![l0.clone(), r0.clone(), l1.clone(), r1.clone()], &ElementPath::element("patch"))
+        .unwrap();
     let rep = g.boundary_report(8, 1e-9);
     assert_eq!(rep.len(), 4);
     assert!(rep.iter().all(|b| b.g0 && b.g1), "{rep:?}");
@@ -264,12 +274,13 @@ fn grids_report_g1_along_shared_boundaries() {
     for j in 0..4 {
         pts[4 + j].z += 0.5;
     }
-    let kinked = TensorPatch::from_flat(3, 3, pts, r0.weights().to_vec(), r0.domain(), "k").unwrap();
-    let g = PatchGrid::new(1, 2, vec![l0.clone(), kinked], "s").unwrap();
+    let kinked =
+        TensorPatch::from_flat(3, 3, pts, r0.weights().to_vec(), r0.domain(), &ElementPath::element("patch")).unwrap();
+    let g = PatchGrid::new(1, 2, vec![l0.clone(), kinked], &ElementPath::element("patch")).unwrap();
     let rep = g.boundary_report(8, 1e-6);
     assert!(rep[0].g0 && !rep[0].g1, "{rep:?}");
     // Mismatched boundary points are an error naming the patch.
-    let e = PatchGrid::new(1, 2, vec![l0, l1], "surfaces[0]").unwrap_err().to_string();
+    let e = PatchGrid::new(1, 2, vec![l0, l1], &ElementPath::default().entry("surfaces", 0)).unwrap_err().to_string();
     assert!(e.contains("surfaces[0].patches[1]"), "{e}");
 }
 
@@ -295,9 +306,15 @@ fn corner_partials_from_the_corner_net_equal_the_general_ones() {
     for (m, n) in [(1, 1), (1, 3), (2, 2), (3, 3), (5, 4)] {
         let t = random_tensor(&mut rng, m, n);
         // On a domain that is not the unit square too: derivatives scale with the spans.
-        let on =
-            TensorPatch::from_flat(m, n, t.points().to_vec(), t.weights().to_vec(), [[0.5, 2.0], [-1.0, 0.25]], "p")
-                .unwrap();
+        let on = TensorPatch::from_flat(
+            m,
+            n,
+            t.points().to_vec(),
+            t.weights().to_vec(),
+            [[0.5, 2.0], [-1.0, 0.25]],
+            &ElementPath::element("patch"),
+        )
+        .unwrap();
         for p in [&t, &on] {
             for (cu, cv) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
                 let fast = p.corner_partials(cu, cv);

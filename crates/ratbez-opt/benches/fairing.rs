@@ -5,6 +5,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use ratbez_core::curve::{CompositeCurve, RationalBezier};
 use ratbez_core::document::{Continuity, CriterionName, FairingSpec};
 use ratbez_core::DVec3;
+use ratbez_core::ElementPath;
 use ratbez_opt::criterion::Criterion as _;
 use ratbez_opt::curve::{fair_bending, fair_curve_g2, make_g2, SegmentCriterion};
 use ratbez_opt::{fair_curve, fair_segment, refair_segment, SolveOptions};
@@ -50,10 +51,11 @@ fn benches(c: &mut Criterion) {
     let quintic = RationalBezier::polynomial(arch(0)).unwrap();
 
     c.bench_function("stiffness_ends_quintic_from_unit_weights", |b| {
-        b.iter(|| fair_segment(black_box(&quintic), &spec, &opts, "s").unwrap())
+        b.iter(|| fair_segment(black_box(&quintic), &spec, &opts, &ElementPath::element("s")).unwrap())
     });
 
-    let crit = SegmentCriterion::stiffness_at_ends(&quintic, [0.8, 0.2], [0.5, 0.5], &[], "s").unwrap();
+    let crit =
+        SegmentCriterion::stiffness_at_ends(&quintic, [0.8, 0.2], [0.5, 0.5], &[], &ElementPath::element("s")).unwrap();
     let x = crit.start();
     c.bench_function("stiffness_ends_quintic_value_gradient_hessian", |b| b.iter(|| crit.derivatives(black_box(&x))));
 
@@ -62,25 +64,38 @@ fn benches(c: &mut Criterion) {
         .collect();
     let curve = CompositeCurve::new(segs, false).unwrap();
     c.bench_function("stiffness_ends_1000_quintics", |b| {
-        b.iter(|| fair_curve(black_box(&curve), &spec, &opts, "c").unwrap())
+        b.iter(|| fair_curve(black_box(&curve), &spec, &opts, &ElementPath::element("c")).unwrap())
     });
 
     let cubics: Vec<RationalBezier> = (0..1000)
         .map(|k| RationalBezier::with_interval(cubic(k), vec![1.0; 4], [k as f64, k as f64 + 1.0]).unwrap())
         .collect();
     let chain = CompositeCurve::new(cubics, false).unwrap();
-    c.bench_function("bending_closed_form_1000_cubics", |b| b.iter(|| fair_bending(black_box(&chain), "c").unwrap()));
+    c.bench_function("bending_closed_form_1000_cubics", |b| {
+        b.iter(|| fair_bending(black_box(&chain), &ElementPath::element("c")).unwrap())
+    });
 
     // Warm start: the faired weights of the quintic, then its b2 moved by 1 % of the arch's size.
-    let faired = fair_segment(&quintic, &spec, &opts, "s").unwrap();
+    let faired = fair_segment(&quintic, &spec, &opts, &ElementPath::element("s")).unwrap();
     let mut moved = arch(0);
     moved[2] += DVec3::new(0.05, 0.08, 0.0);
     c.bench_function("stiffness_ends_quintic_warm_refair_after_small_move", |b| {
-        b.iter(|| refair_segment(black_box(moved.clone()), faired.weights.clone(), [0.0, 1.0], &spec, 8, "s").unwrap())
+        b.iter(|| {
+            refair_segment(
+                black_box(moved.clone()),
+                faired.weights.clone(),
+                [0.0, 1.0],
+                &spec,
+                8,
+                &ElementPath::element("s"),
+            )
+            .unwrap()
+        })
     });
     // The editor's path: one criterion kept per segment, its points moved, re-solved from the last result.
     let seg = RationalBezier::new(arch(0), faired.weights.clone()).unwrap();
-    let mut crit = SegmentCriterion::stiffness_at_ends(&seg, [0.8, 0.2], [0.5, 0.5], &[], "s").unwrap();
+    let mut crit =
+        SegmentCriterion::stiffness_at_ends(&seg, [0.8, 0.2], [0.5, 0.5], &[], &ElementPath::element("s")).unwrap();
     let x_prev = crit.start();
     let budget = SolveOptions { max_iters: 8, ..Default::default() };
     c.bench_function("stiffness_ends_quintic_warm_refair_cached_criterion", |b| {
@@ -98,12 +113,14 @@ fn g2_benches(c: &mut Criterion) {
         .map(|k| RationalBezier::with_interval(spiral(k), vec![1.0; 6], [k as f64, k as f64 + 1.0]).unwrap())
         .collect();
     let curve = CompositeCurve::new(segs, false).unwrap();
-    let r = fair_curve_g2(&curve, &spec, &opts, "c").unwrap();
+    let r = fair_curve_g2(&curve, &spec, &opts, &ElementPath::element("c")).unwrap();
     assert!(r.joints.iter().all(|j| j.reachable) && r.segments[0].local_minimum, "{:?}", r.segments[0].termination);
     c.bench_function("g2_stiffness_ends_200_quintics_from_unit_weights", |b| {
-        b.iter(|| fair_curve_g2(black_box(&curve), &spec, &opts, "c").unwrap())
+        b.iter(|| fair_curve_g2(black_box(&curve), &spec, &opts, &ElementPath::element("c")).unwrap())
     });
-    c.bench_function("make_g2_200_quintics", |b| b.iter(|| make_g2(black_box(&curve), "c").unwrap()));
+    c.bench_function("make_g2_200_quintics", |b| {
+        b.iter(|| make_g2(black_box(&curve), &ElementPath::element("c")).unwrap())
+    });
 }
 
 criterion_group!(fairing, benches, g2_benches);

@@ -4,6 +4,7 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use ratbez_core::patch::{PatchGrid, TensorPatch};
 use ratbez_core::DVec3;
+use ratbez_core::ElementPath;
 use ratbez_opt::surface::{twist_weights, PlateCriterion};
 use ratbez_opt::{minimise, SolveOptions};
 
@@ -44,7 +45,7 @@ fn grid10() -> PatchGrid {
             patches.push(TensorPatch::new(pts, vec![vec![1.0; 4]; 4]).unwrap());
         }
     }
-    PatchGrid::new(10, 10, patches, "grid").unwrap()
+    PatchGrid::new(10, 10, patches, &ElementPath::element("grid")).unwrap()
 }
 
 fn benches(c: &mut Criterion) {
@@ -62,7 +63,7 @@ fn benches(c: &mut Criterion) {
     let opts = SolveOptions::default();
     c.bench_function("plate_one_bicubic", |b| {
         b.iter(|| {
-            let crit = PlateCriterion::corners(black_box(&q), &[], "p").unwrap();
+            let crit = PlateCriterion::corners(black_box(&q), &[], &ElementPath::element("p")).unwrap();
             minimise(&crit, &opts).unwrap()
         })
     });
@@ -74,7 +75,7 @@ fn benches(c: &mut Criterion) {
     c.bench_function("plate_10x10_bicubic_patches", |b| {
         b.iter(|| {
             for p in grid.patches() {
-                let crit = PlateCriterion::corners(black_box(p), &[], "p").unwrap();
+                let crit = PlateCriterion::corners(black_box(p), &[], &ElementPath::element("p")).unwrap();
                 black_box(minimise(&crit, &opts).unwrap());
             }
         })
@@ -85,7 +86,7 @@ fn benches(c: &mut Criterion) {
     c.bench_function("twist_100_bicubics", |b| {
         b.iter(|| {
             for p in &patches {
-                black_box(twist_weights(black_box(p), "t").unwrap());
+                black_box(twist_weights(black_box(p), &ElementPath::element("t")).unwrap());
             }
         })
     });

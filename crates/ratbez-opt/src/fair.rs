@@ -2,6 +2,7 @@
 
 use ratbez_core::curve::{CompositeCurve, RationalBezier};
 use ratbez_core::document::{At, CriterionName, FairingSpec};
+use ratbez_core::ElementPath;
 
 use crate::criterion::Criterion;
 use crate::curve::{bending_energy_at_ends, fair_bending, SegmentCriterion};
@@ -54,7 +55,7 @@ fn nothing_to_fair(seg: &RationalBezier, spec: &FairingSpec) -> Option<&'static 
 /// not depend on which weights are free, so it is evaluated with whichever are cheapest; a line has value 0 under
 /// every criterion (its standard form, ω0 = ω1 = 1, is the linear parametrisation: X'' = X''' = 0, κ = 0),
 /// and so does `bending-integral` on collinear points.
-fn segment_value(seg: &RationalBezier, spec: &FairingSpec, what: &str) -> Result<f64> {
+fn segment_value(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPath) -> Result<f64> {
     if seg.degree() < 2
         || (spec.criterion == CriterionName::BendingIntegral && ratbez_core::curve::collinear(seg.points(), 1e-12))
     {
@@ -73,7 +74,7 @@ fn segment_value(seg: &RationalBezier, spec: &FairingSpec, what: &str) -> Result
 }
 
 /// The iterative criterion of `spec` for one segment (everything but `bending`, which is a closed form).
-pub fn segment_criterion(seg: &RationalBezier, spec: &FairingSpec, what: &str) -> Result<SegmentCriterion> {
+pub fn segment_criterion(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPath) -> Result<SegmentCriterion> {
     let ab = [spec.alpha(), spec.beta()];
     match spec.criterion {
         CriterionName::Stiffness => match spec.at() {
@@ -85,7 +86,7 @@ pub fn segment_criterion(seg: &RationalBezier, spec: &FairingSpec, what: &str) -
         CriterionName::StiffnessIntegral => SegmentCriterion::stiffness_integral(seg, ab, spec.fixed(), what),
         CriterionName::BendingIntegral => SegmentCriterion::bending_integral(seg, spec.fixed(), what),
         CriterionName::Bending => Err(OptError::BadSettings {
-            what: what.into(),
+            what: what.clone(),
             reason: "\"bending\" is the closed form of Prop. 2.5 over a whole curve, not a per-segment criterion"
                 .into(),
         }),
@@ -97,12 +98,17 @@ pub fn fair_segment(
     seg: &RationalBezier,
     spec: &FairingSpec,
     opts: &SolveOptions,
-    what: &str,
+    what: &ElementPath,
 ) -> Result<SegmentReport> {
     fair_segment_at(seg, spec, opts, what).map_err(|e| e.located(what))
 }
 
-fn fair_segment_at(seg: &RationalBezier, spec: &FairingSpec, opts: &SolveOptions, what: &str) -> Result<SegmentReport> {
+fn fair_segment_at(
+    seg: &RationalBezier,
+    spec: &FairingSpec,
+    opts: &SolveOptions,
+    what: &ElementPath,
+) -> Result<SegmentReport> {
     if spec.criterion == CriterionName::Bending {
         let c = CompositeCurve::named(vec![seg.clone()], false, what)?;
         return Ok(fair_curve(&c, spec, opts, what)?.remove(0));
@@ -165,7 +171,7 @@ pub fn refair_segment(
     interval: [f64; 2],
     spec: &FairingSpec,
     budget: u64,
-    what: &str,
+    what: &ElementPath,
 ) -> Result<SegmentReport> {
     let seg = RationalBezier::named(points, previous_weights, interval, what)?;
     fair_segment(&seg, spec, &SolveOptions { max_iters: budget, ..Default::default() }, what)
@@ -177,14 +183,14 @@ pub fn fair_curve(
     curve: &CompositeCurve,
     spec: &FairingSpec,
     opts: &SolveOptions,
-    what: &str,
+    what: &ElementPath,
 ) -> Result<Vec<SegmentReport>> {
     if spec.criterion == CriterionName::Bending {
         return fair_bending(curve, what)?
             .into_iter()
             .enumerate()
             .map(|(i, b)| {
-                let at = format!("{what}.segments[{i}]");
+                let at = what.segment(i);
                 check_finite(&[b.before], "the bending energy at the document's weights", &at)?;
                 check_finite(&[b.after], "the faired bending energy", &at)?;
                 check_finite(&b.weights, "a chain weight", &at)?;
@@ -206,16 +212,11 @@ pub fn fair_curve(
     if spec.continuity() == ratbez_core::document::Continuity::G2 {
         return Ok(crate::curve::fair_curve_g2(curve, spec, opts, what)?.segments);
     }
-    curve
-        .segments()
-        .iter()
-        .enumerate()
-        .map(|(i, s)| fair_segment(s, spec, opts, &format!("{what}.segments[{i}]")))
-        .collect()
+    curve.segments().iter().enumerate().map(|(i, s)| fair_segment(s, spec, opts, &what.segment(i))).collect()
 }
 
 /// The criterion of `spec` on one segment with its weights; `bending` as its end energies (2.3).
-pub fn energy_segment(seg: &RationalBezier, spec: &FairingSpec, what: &str) -> Result<f64> {
+pub fn energy_segment(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPath) -> Result<f64> {
     if spec.criterion == CriterionName::Bending {
         let e: f64 = bending_energy_at_ends(seg, what)?.iter().sum();
         check_finite(&[e], "the bending energy", what)?;
@@ -226,11 +227,6 @@ pub fn energy_segment(seg: &RationalBezier, spec: &FairingSpec, what: &str) -> R
 }
 
 /// The criterion of `spec` on each segment with its current weights (after the criterion's normalisation).
-pub fn energy_curve(curve: &CompositeCurve, spec: &FairingSpec, what: &str) -> Result<Vec<f64>> {
-    curve
-        .segments()
-        .iter()
-        .enumerate()
-        .map(|(i, s)| energy_segment(s, spec, &format!("{what}.segments[{i}]")))
-        .collect()
+pub fn energy_curve(curve: &CompositeCurve, spec: &FairingSpec, what: &ElementPath) -> Result<Vec<f64>> {
+    curve.segments().iter().enumerate().map(|(i, s)| energy_segment(s, spec, &what.segment(i))).collect()
 }

@@ -23,6 +23,7 @@
 use argmin::core::{Error, Executor, IterState, Problem, Solver, State, TerminationReason, TerminationStatus, KV};
 use nalgebra::allocator::Allocator;
 use nalgebra::{Cholesky, Const, DMatrix, DVector, DefaultAllocator, Dim, Dyn, OMatrix, OVector, SymmetricEigen};
+use ratbez_core::ElementPath;
 
 use crate::criterion::{Criterion, MAX_FREE};
 use crate::error::{OptError, Result};
@@ -345,10 +346,13 @@ pub fn minimise<C: Criterion>(criterion: &C, opts: &SolveOptions) -> Result<Solu
 pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOptions) -> Result<Solution> {
     let n = criterion.dim();
     if n == 0 {
-        return Err(OptError::NoFreeWeights { what: "fairing".into() });
+        return Err(OptError::NoFreeWeights { what: ElementPath::element("fairing") });
     }
     if start.len() != n || start.iter().any(|v| !(*v > 0.0 && v.is_finite())) {
-        return Err(OptError::Solver { what: "fairing".into(), reason: "start weights must be finite and > 0".into() });
+        return Err(OptError::Solver {
+            what: ElementPath::element("fairing"),
+            reason: "start weights must be finite and > 0".into(),
+        });
     }
     if n <= MAX_FREE {
         with_dim!(n, N => minimise_in(criterion, start, opts, Const::<N>))
@@ -366,7 +370,7 @@ fn minimise_in<C: Criterion, D: SolverDim>(
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    let solver_err = |e: Error| OptError::Solver { what: "fairing".into(), reason: e.to_string() };
+    let solver_err = |e: Error| OptError::Solver { what: ElementPath::element("fairing"), reason: e.to_string() };
     let before = criterion.value(start);
     let y0 = Vector::<D>::from_fn_generic(dim, Const::<1>, |i, _| start[i].ln());
     let solver = TrustNewton::<D> {
@@ -384,8 +388,10 @@ where
         .map_err(solver_err)?;
     let iterations = res.state.get_iter();
     let reason = res.state.get_termination_reason().map(|r| r.text().to_string()).unwrap_or_default();
-    let cur =
-        res.solver.current.ok_or_else(|| OptError::Solver { what: "fairing".into(), reason: "no result".into() })?;
+    let cur = res
+        .solver
+        .current
+        .ok_or_else(|| OptError::Solver { what: ElementPath::element("fairing"), reason: "no result".into() })?;
     let converged = res.solver.converged && !res.solver.degenerate;
     let local_minimum = !res.solver.degenerate && Cholesky::new(cur.hw.clone()).is_some();
     Ok(Solution {

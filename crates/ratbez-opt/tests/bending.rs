@@ -5,6 +5,7 @@ mod common;
 use common::{Polygons, Rng};
 use ratbez_core::curve::{CompositeCurve, JointTolerances, ParamCurve, RationalBezier};
 use ratbez_core::DVec3;
+use ratbez_core::ElementPath;
 use ratbez_opt::curve::{bending_energy_at_ends, fair_bending};
 
 /// κ²‖X'‖ at both ends from the curve code (u-derivatives).
@@ -24,7 +25,7 @@ fn prop_2_3_matches_the_curve_code() {
         for _ in 0..4 {
             let s = rng.wiggly(n);
             let s = s.with_new_interval([0.5, 0.5 + rng.range(0.3, 3.0)]).unwrap();
-            let (a, b) = (bending_energy_at_ends(&s, "s").unwrap(), direct(&s));
+            let (a, b) = (bending_energy_at_ends(&s, &ElementPath::element("s")).unwrap(), direct(&s));
             for k in 0..2 {
                 assert!((a[k] - b[k]).abs() <= 1e-10 * b[k], "n {n}: {a:?} vs {b:?}");
             }
@@ -55,7 +56,7 @@ fn chain(rng: &mut Rng, p: usize) -> CompositeCurve {
 fn prop_2_5_is_the_minimum_and_balances_the_ends() {
     let mut rng = Rng::new(22);
     let curve = chain(&mut rng, 5);
-    let r = fair_bending(&curve, "c").unwrap();
+    let r = fair_bending(&curve, &ElementPath::element("c")).unwrap();
     assert_eq!(r[0].weights[0], 1.0);
     for (i, (seg, b)) in curve.segments().iter().zip(&r).enumerate() {
         // Chain form: (c, c, d, d), junction weights shared.
@@ -94,7 +95,7 @@ fn prop_2_5_is_the_minimum_and_balances_the_ends() {
     }
     // A C1 polynomial chain stays C1 with the chain weights (shared junction weights).
     let c1 = UniformLike::c1_chain();
-    let r = fair_bending(&c1, "c1").unwrap();
+    let r = fair_bending(&c1, &ElementPath::element("c1")).unwrap();
     let faired = CompositeCurve::new(
         c1.segments().iter().zip(&r).map(|(s, b)| s.with_weights(b.weights.to_vec()).unwrap()).collect(),
         false,
@@ -131,15 +132,17 @@ fn degenerate_polygons_are_typed_errors() {
     )
     .unwrap();
     let c = CompositeCurve::new(vec![ok.clone(), collinear], false).unwrap();
-    let e = fair_bending(&c, "curves[0]").unwrap_err().to_string();
+    let e = fair_bending(&c, &ElementPath::default().entry("curves", 0)).unwrap_err().to_string();
     assert!(e.contains("curves[0].segments[1]") && e.contains("collinear"), "{e}");
     let coincident = RationalBezier::polynomial(vec![p(0.0, 0.0), p(0.0, 0.0), p(2.0, 1.0), p(3.0, 0.0)]).unwrap();
     let c = CompositeCurve::new(vec![coincident], false).unwrap();
-    let e = fair_bending(&c, "curves[0]").unwrap_err().to_string();
+    let e = fair_bending(&c, &ElementPath::default().entry("curves", 0)).unwrap_err().to_string();
     assert!(e.contains("coincide"), "{e}");
     let quartic =
         RationalBezier::polynomial(vec![p(0.0, 0.0), p(1.0, 1.0), p(2.0, 1.0), p(3.0, 0.0), p(4.0, 1.0)]).unwrap();
-    let e = fair_bending(&CompositeCurve::new(vec![quartic], false).unwrap(), "q").unwrap_err().to_string();
+    let e = fair_bending(&CompositeCurve::new(vec![quartic], false).unwrap(), &ElementPath::element("q"))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("cubic"), "{e}");
     let _ = ok.eval(0.5);
 }

@@ -8,6 +8,7 @@ use common::nelder_mead;
 use ratbez_core::curve::{CompositeCurve, ParamCurve, RationalBezier};
 use ratbez_core::document::{Continuity, CriterionName, Document, FairingSpec};
 use ratbez_core::DVec3;
+use ratbez_core::ElementPath;
 use ratbez_opt::curve::{fair_curve_g2, make_g2};
 use ratbez_opt::{energy_segment, SolveOptions};
 
@@ -44,7 +45,7 @@ fn curvatures_agree_at_every_joint_after_a_g2_fair() {
     for criterion in [CriterionName::Stiffness, CriterionName::StiffnessIntegral, CriterionName::BendingIntegral] {
         for (n, closed) in [(4, true), (3, false), (2, false)] {
             let c = oval(n, closed);
-            let r = fair_curve_g2(&c, &g2(criterion), &SolveOptions::default(), "oval").unwrap();
+            let r = fair_curve_g2(&c, &g2(criterion), &SolveOptions::default(), &ElementPath::element("oval")).unwrap();
             assert_eq!(r.joints.len(), if closed { n } else { n - 1 });
             for s in &r.segments {
                 assert!(s.converged && s.local_minimum, "{criterion:?} {n}: {}", s.termination);
@@ -70,7 +71,7 @@ fn penalty(c: &CompositeCurve, spec: &FairingSpec, rho: f64, z: &[f64]) -> f64 {
     let n = c.segments().len();
     let segs: Vec<RationalBezier> =
         (0..n).map(|s| with_weights(&c.segments()[s], &[1.0, z[2 * s].exp(), z[2 * s + 1].exp(), 1.0])).collect();
-    let f: f64 = segs.iter().map(|s| energy_segment(s, spec, "").unwrap_or(f64::INFINITY)).sum();
+    let f: f64 = segs.iter().map(|s| energy_segment(s, spec, &ElementPath::default()).unwrap_or(f64::INFINITY)).sum();
     let joints = if c.is_closed() { n } else { n - 1 };
     let v: f64 = (0..joints)
         .map(|j| {
@@ -85,7 +86,8 @@ fn penalty(c: &CompositeCurve, spec: &FairingSpec, rho: f64, z: &[f64]) -> f64 {
 fn the_constrained_optimum_matches_a_penalty_minimisation() {
     let c = oval(4, true);
     let spec = FairingSpec::new(CriterionName::Stiffness);
-    let r = fair_curve_g2(&c, &g2(CriterionName::Stiffness), &SolveOptions::default(), "oval").unwrap();
+    let r = fair_curve_g2(&c, &g2(CriterionName::Stiffness), &SolveOptions::default(), &ElementPath::element("oval"))
+        .unwrap();
     let f_g2: f64 = r.segments.iter().map(|s| s.after).sum();
     // Increasing penalties, each warm-started, with restarts of the simplex.
     let mut z = vec![0.0; 8];
@@ -104,7 +106,11 @@ fn the_constrained_optimum_matches_a_penalty_minimisation() {
     }
     // And G2 costs something: the G1 optimum (independent solves) is lower.
     let f_g1: f64 = (0..4)
-        .map(|s| ratbez_opt::fair_segment(&c.segments()[s], &spec, &SolveOptions::default(), "").unwrap().after)
+        .map(|s| {
+            ratbez_opt::fair_segment(&c.segments()[s], &spec, &SolveOptions::default(), &ElementPath::default())
+                .unwrap()
+                .after
+        })
         .sum();
     assert!(f_g1 < f_g2);
 }
@@ -116,7 +122,8 @@ fn doc_curve(json: &str) -> CompositeCurve {
 #[test]
 fn unreachable_joints_say_why_and_the_rest_is_faired() {
     let spec = g2(CriterionName::Stiffness);
-    let run = |c: &CompositeCurve| fair_curve_g2(c, &spec, &SolveOptions::default(), "c").unwrap();
+    let run =
+        |c: &CompositeCurve| fair_curve_g2(c, &spec, &SolveOptions::default(), &ElementPath::element("c")).unwrap();
     // An inflection at the joint: an S of two cubics.
     let s = doc_curve(
         r#"{ "ratbez": 1, "curves": [ { "name": "s", "segments": [
@@ -160,7 +167,7 @@ fn unreachable_joints_say_why_and_the_rest_is_faired() {
     assert!(r.joints[0].reason.as_deref().unwrap().contains("not G1"));
     // Every weight at the joint fixed.
     let fixed = FairingSpec { fixed: Some(vec![1, 2]), ..spec.clone() };
-    let r = fair_curve_g2(&oval(2, false), &fixed, &SolveOptions::default(), "c").unwrap();
+    let r = fair_curve_g2(&oval(2, false), &fixed, &SolveOptions::default(), &ElementPath::element("c")).unwrap();
     assert!(r.joints[0].reason.as_deref().unwrap().contains("fixed"), "{:?}", r.joints[0]);
     // Mixed: the oval's reachable joints are G2 while an S-joint elsewhere is only reported.
     let mixed = doc_curve(
@@ -177,17 +184,23 @@ fn unreachable_joints_say_why_and_the_rest_is_faired() {
 
 #[test]
 fn bending_and_two_parameter_forms_say_what_g2_means_for_them() {
-    let e = fair_curve_g2(&oval(2, false), &g2(CriterionName::Bending), &SolveOptions::default(), "c").unwrap_err();
+    let e = fair_curve_g2(
+        &oval(2, false),
+        &g2(CriterionName::Bending),
+        &SolveOptions::default(),
+        &ElementPath::element("c"),
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("chain form"), "{e}");
     let at = FairingSpec { at: Some(ratbez_core::document::At::Params(0.2, 0.8)), ..g2(CriterionName::Stiffness) };
-    let e = fair_curve_g2(&oval(2, false), &at, &SolveOptions::default(), "c").unwrap_err();
+    let e = fair_curve_g2(&oval(2, false), &at, &SolveOptions::default(), &ElementPath::element("c")).unwrap_err();
     assert!(e.to_string().contains("two-parameter"), "{e}");
 }
 
 #[test]
 fn make_g2_is_the_least_squares_change_in_log_weights() {
     let c = oval(4, true);
-    let (w, joints) = make_g2(&c, "oval").unwrap();
+    let (w, joints) = make_g2(&c, &ElementPath::element("oval")).unwrap();
     let n = 4;
     for j in &joints {
         let (l, r) = (j.index, (j.index + 1) % n);

@@ -7,6 +7,7 @@ use common::{nelder_mead, Rng};
 use ratbez_core::document::read_document;
 use ratbez_core::patch::{tri_index, PatchGrid, TensorPatch, TrianglePatch};
 use ratbez_core::DVec3;
+use ratbez_core::ElementPath;
 use ratbez_opt::criterion::Criterion;
 use ratbez_opt::surface::{triangle_stiffness, twist_weights, PlateCriterion, PlateNormalisation, TRIANGLE_DIRECTIONS};
 use ratbez_opt::{minimise, SolveOptions};
@@ -81,9 +82,9 @@ fn check_derivatives(c: &dyn Criterion, x: &[f64], label: &str) {
 fn twist_closed_form_is_the_1d_minimum() {
     let mut rng = Rng::new(41);
     let fig18 = tensor("fig18-high-corner-curvature.json");
-    assert!(twist_weights(&fig18, "s").unwrap().0.iter().all(|c| c.ok));
+    assert!(twist_weights(&fig18, &ElementPath::element("s")).unwrap().0.iter().all(|c| c.ok));
     for p in [fig18, skew(), bumpy(&mut rng, 4, 5)] {
-        let (corners, weights) = twist_weights(&p, "s").unwrap();
+        let (corners, weights) = twist_weights(&p, &ElementPath::element("s")).unwrap();
         let (_, n) = p.degree();
         for c in corners.iter().filter(|c| c.ok) {
             // Golden-section search of the corner density over the twist weight alone.
@@ -116,7 +117,7 @@ fn twist_closed_form_is_the_1d_minimum() {
 fn twist_reports_what_it_cannot_do() {
     // A plane: every twist point is coplanar with its corner's neighbours.
     let plane = tensor("fig19-planar-bicubic-8-1-8.json");
-    let (corners, weights) = twist_weights(&plane, "s").unwrap();
+    let (corners, weights) = twist_weights(&plane, &ElementPath::element("s")).unwrap();
     assert!(corners.iter().all(|c| !c.ok && c.reason.as_ref().unwrap().contains("coplanar")));
     assert_eq!(weights, plane.weights());
     // Remark 4.5: a twist point barely off the tangent plane, on the wrong side, asks for a negative weight.
@@ -127,8 +128,9 @@ fn twist_reports_what_it_cannot_do() {
     while !found && tries < 40 {
         tries += 1;
         pts[5] += DVec3::new(0.0, 0.0, rng.range(-2.0, 2.0));
-        let q = TensorPatch::from_flat(3, 3, pts.clone(), p.weights().to_vec(), p.domain(), "q").unwrap();
-        let (corners, weights) = twist_weights(&q, "q").unwrap();
+        let q = TensorPatch::from_flat(3, 3, pts.clone(), p.weights().to_vec(), p.domain(), &ElementPath::element("q"))
+            .unwrap();
+        let (corners, weights) = twist_weights(&q, &ElementPath::element("q")).unwrap();
         if let Some(c) = corners.iter().find(|c| !c.ok) {
             assert!(c.reason.as_ref().unwrap().contains("Remark 4.5"), "{c:?}");
             assert_eq!(weights[5], q.weights()[5]);
@@ -136,7 +138,9 @@ fn twist_reports_what_it_cannot_do() {
         }
     }
     assert!(found, "no non-positive twist weight found");
-    let e = twist_weights(&bumpy(&mut rng, 2, 3), "surfaces[0].patches[0]").unwrap_err().to_string();
+    let e = twist_weights(&bumpy(&mut rng, 2, 3), &ElementPath::default().entry("surfaces", 0).entry("patches", 0))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("surfaces[0].patches[0]") && e.contains("m, n ≥ 3"), "{e}");
 }
 
@@ -150,7 +154,7 @@ fn plate_density(p: &TensorPatch, s: f64, t: f64) -> f64 {
 fn plate_values_derivatives_and_minimum() {
     let mut rng = Rng::new(43);
     let p = skew();
-    let c = PlateCriterion::corners(&p, &[], "s").unwrap();
+    let c = PlateCriterion::corners(&p, &[], &ElementPath::element("s")).unwrap();
     assert_eq!(c.normalisation(), PlateNormalisation::Reparametrised);
     assert_eq!(c.dim(), 12);
     let x: Vec<f64> = c.start().iter().map(|v| v * rng.range(0.8, 1.25)).collect();
@@ -183,15 +187,17 @@ fn plate_values_derivatives_and_minimum() {
     // (5.4) failing: corners imposed and reported.
     let mut w = p.weights().to_vec();
     w[0] = 3.0;
-    let c = PlateCriterion::corners(&p.with_weights(w).unwrap(), &[], "s").unwrap();
+    let c = PlateCriterion::corners(&p.with_weights(w).unwrap(), &[], &ElementPath::element("s")).unwrap();
     assert_eq!(c.normalisation(), PlateNormalisation::CornersImposed);
     // Fig. 19 satisfies (5.4).
     assert_eq!(
-        PlateCriterion::corners(&tensor("fig19-planar-bicubic-8-1-8.json"), &[], "s").unwrap().normalisation(),
+        PlateCriterion::corners(&tensor("fig19-planar-bicubic-8-1-8.json"), &[], &ElementPath::element("s"))
+            .unwrap()
+            .normalisation(),
         PlateNormalisation::Reparametrised
     );
     // Fixed weights are not free.
-    let c = PlateCriterion::corners(&p, &[[1, 1], [2, 2]], "s").unwrap();
+    let c = PlateCriterion::corners(&p, &[[1, 1], [2, 2]], &ElementPath::element("s")).unwrap();
     assert_eq!(c.dim(), 10);
 }
 
@@ -200,7 +206,7 @@ fn plate_boundary_at_the_midpoints() {
     let mut rng = Rng::new(44);
     let p = skew().elevate_u().unwrap();
     let at = [[0.5, 0.0], [1.0, 0.5], [0.5, 1.0], [0.0, 0.5]];
-    let c = PlateCriterion::boundary(&p, &at, &[], "s").unwrap();
+    let c = PlateCriterion::boundary(&p, &at, &[], &ElementPath::element("s")).unwrap();
     assert_eq!(c.normalisation(), PlateNormalisation::BoundaryImposed { changed: false });
     assert_eq!(c.dim(), 3 * 2);
     let x: Vec<f64> = c.start().iter().map(|v| v * rng.range(0.8, 1.25)).collect();
@@ -219,9 +225,12 @@ fn grid_fairing_keeps_g1() {
             .unwrap();
     let grid = doc.surface(0).unwrap().grid.unwrap();
     // At the corners ω22 … ω33 have no influence (i + j > 2 from every corner): nothing to move.
-    assert!(PlateCriterion::grid(&grid, None, &[], "fig20").unwrap_err().to_string().contains("no free weights"));
+    assert!(PlateCriterion::grid(&grid, None, &[], &ElementPath::element("fig20"))
+        .unwrap_err()
+        .to_string()
+        .contains("no free weights"));
     let at = [[0.5, 0.0], [1.0, 0.5], [0.5, 1.0], [0.0, 0.5]];
-    let c = PlateCriterion::grid(&grid, Some(&at), &[], "fig20").unwrap();
+    let c = PlateCriterion::grid(&grid, Some(&at), &[], &ElementPath::element("fig20")).unwrap();
     // Fig. 20: ω22, ω23, ω32, ω33 of each patch.
     assert_eq!(c.dim(), 16);
     for &(_, idx) in c.free_weights() {
@@ -233,7 +242,7 @@ fn grid_fairing_keeps_g1() {
     let new = c.patch_weights(&s.x);
     let patches: Vec<TensorPatch> =
         grid.patches().iter().zip(&new).map(|(p, w)| p.with_weights(w.clone()).unwrap()).collect();
-    let faired = PatchGrid::new(2, 2, patches, "fig20").unwrap();
+    let faired = PatchGrid::new(2, 2, patches, &ElementPath::element("fig20")).unwrap();
     let rep = faired.boundary_report(16, 1e-9);
     assert!(rep.iter().all(|b| b.g0 && b.g1), "{rep:?}");
     check_derivatives(&c, &s.x, "grid");
@@ -245,7 +254,7 @@ fn triangle_stiffness_values_derivatives_and_minimum() {
         ratbez_core::document::Patch::Triangle(t) => t,
         _ => panic!(),
     };
-    let c = triangle_stiffness(&t, [0.8, 0.2], &[], "t").unwrap();
+    let c = triangle_stiffness(&t, [0.8, 0.2], &[], &ElementPath::element("t")).unwrap();
     assert_eq!(c.dim(), 7);
     let mut rng = Rng::new(45);
     let x: Vec<f64> = c.start().iter().map(|v| v * rng.range(0.8, 1.25)).collect();
@@ -268,7 +277,7 @@ fn triangle_stiffness_values_derivatives_and_minimum() {
     // Corner weights are 1 and fixed weights stay.
     let w = c.weights(&s.x);
     assert_eq!((w[tri_index(3, 3, 0)], w[tri_index(3, 0, 3)], w[tri_index(3, 0, 0)]), (1.0, 1.0, 1.0));
-    let c2 = triangle_stiffness(&t, [0.8, 0.2], &[[1, 1, 1]], "t").unwrap();
+    let c2 = triangle_stiffness(&t, [0.8, 0.2], &[[1, 1, 1]], &ElementPath::element("t")).unwrap();
     assert_eq!(c2.dim(), 6);
-    assert!(triangle_stiffness(&t, [0.8, 0.2], &[[1, 1, 0]], "t").is_err());
+    assert!(triangle_stiffness(&t, [0.8, 0.2], &[[1, 1, 0]], &ElementPath::element("t")).is_err());
 }

@@ -3,6 +3,7 @@
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{At, CriterionName, FairingSpec};
 use ratbez_core::DVec3;
+use ratbez_core::ElementPath;
 use ratbez_opt::criterion::Criterion;
 use ratbez_opt::curve::SegmentCriterion;
 use ratbez_opt::{fair_segment, SolveOptions};
@@ -23,7 +24,7 @@ fn stiffness() -> FairingSpec {
 
 #[test]
 fn degree_four_example() {
-    let r = fair_segment(&degree4(), &stiffness(), &SolveOptions::default(), "fig14").unwrap();
+    let r = fair_segment(&degree4(), &stiffness(), &SolveOptions::default(), &ElementPath::element("fig14")).unwrap();
     assert!((r.before - 695.808).abs() < 1e-9, "{}", r.before);
     assert!((r.after - 53.2738).abs() < 5e-5, "{}", r.after);
     let want = [1.0, 0.72756, 0.65027, 0.71681, 1.0];
@@ -36,7 +37,7 @@ fn degree_four_example() {
 #[test]
 fn degree_four_example_with_fixed_weights() {
     let spec = FairingSpec { fixed: Some(vec![1, 3]), ..stiffness() };
-    let r = fair_segment(&degree4(), &spec, &SolveOptions::default(), "fig14").unwrap();
+    let r = fair_segment(&degree4(), &spec, &SolveOptions::default(), &ElementPath::element("fig14")).unwrap();
     assert!((r.weights[2] - 1.08365).abs() < 5e-6, "{:?}", r.weights);
     assert_eq!((r.weights[1], r.weights[3]), (1.0, 1.0));
     assert!((r.after - 510.397).abs() < 5e-4, "{}", r.after);
@@ -45,7 +46,7 @@ fn degree_four_example_with_fixed_weights() {
 
 #[test]
 fn cubic_example_3_3_3() {
-    let r = fair_segment(&cubic333(), &stiffness(), &SolveOptions::default(), "fig17").unwrap();
+    let r = fair_segment(&cubic333(), &stiffness(), &SolveOptions::default(), &ElementPath::element("fig17")).unwrap();
     assert!((r.before - 2332.8).abs() < 1e-9, "{}", r.before);
     assert!((r.after - 415.898).abs() < 5e-4, "{}", r.after);
     assert!(r.converged && r.local_minimum, "{r:?}");
@@ -55,7 +56,8 @@ fn cubic_example_3_3_3() {
 #[test]
 fn cubic_example_printed_polynomials() {
     // Seed 000 lines ~1590: d²X/dt²(0) = (0,−18,−18)ω1² + (0,6,6)ω1 + (0,12,30)ω2 with ω0 = ω3 = 1.
-    let c = SegmentCriterion::stiffness_at_ends(&cubic333(), [0.8, 0.2], [0.5, 0.5], &[], "c").unwrap();
+    let c = SegmentCriterion::stiffness_at_ends(&cubic333(), [0.8, 0.2], [0.5, 0.5], &[], &ElementPath::element("c"))
+        .unwrap();
     for (w1, w2) in [(1.0, 1.0), (0.6, 1.7), (2.0, 0.3)] {
         let seg = RationalBezier::new(cubic333().points().to_vec(), c.weights(&[w1, w2])).unwrap();
         let d = seg.eval_d3(0.0);
@@ -76,7 +78,7 @@ fn cubic_example_printed_polynomials() {
 #[test]
 fn two_parameter_example_runs() {
     let spec = FairingSpec { at: Some(At::Params(0.2, 0.8)), ..stiffness() };
-    let r = fair_segment(&cubic333(), &spec, &SolveOptions::default(), "fig17").unwrap();
+    let r = fair_segment(&cubic333(), &spec, &SolveOptions::default(), &ElementPath::element("fig17")).unwrap();
     eprintln!("two-point: {r:?}");
     assert!(r.converged && r.local_minimum, "{r:?}");
     assert!(r.after < r.before);
@@ -88,7 +90,7 @@ fn remark_3_5c_the_degenerate_valley_is_reported_not_claimed() {
     // second and third derivatives vanish at both ends (derivation in the criterion's docs).
     let p = [(-4.0, -1.0), (-4.0, -0.6), (-5.2, -0.8), (-5.2, 0.8), (-4.0, 0.6), (-4.0, 1.0)];
     let seg = RationalBezier::polynomial(p.iter().map(|&(x, y)| DVec3::new(x, y, 0.0)).collect()).unwrap();
-    let r = fair_segment(&seg, &stiffness(), &SolveOptions::default(), "bulge").unwrap();
+    let r = fair_segment(&seg, &stiffness(), &SolveOptions::default(), &ElementPath::element("bulge")).unwrap();
     assert!(!r.converged && !r.local_minimum, "{r:?}");
     assert!(r.termination.contains("Remark 3.5c"), "{r:?}");
     assert!(r.weights.iter().all(|w| *w > 0.0));
@@ -100,11 +102,25 @@ fn warm_started_refair_after_a_small_move() {
     // Fair, move b2 a little, re-fair from the previous weights with a small budget: the result is the cold
     // solve's result for the new polygon, reached in fewer iterations.
     let spec = stiffness();
-    let first = fair_segment(&degree4(), &spec, &SolveOptions::default(), "s").unwrap();
+    let first = fair_segment(&degree4(), &spec, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
     let mut moved = degree4().points().to_vec();
     moved[2] += DVec3::new(0.0, 0.05, 0.03);
-    let warm = ratbez_opt::refair_segment(moved.clone(), first.weights.clone(), [0.0, 1.0], &spec, 6, "s").unwrap();
-    let cold = fair_segment(&RationalBezier::polynomial(moved).unwrap(), &spec, &SolveOptions::default(), "s").unwrap();
+    let warm = ratbez_opt::refair_segment(
+        moved.clone(),
+        first.weights.clone(),
+        [0.0, 1.0],
+        &spec,
+        6,
+        &ElementPath::element("s"),
+    )
+    .unwrap();
+    let cold = fair_segment(
+        &RationalBezier::polynomial(moved).unwrap(),
+        &spec,
+        &SolveOptions::default(),
+        &ElementPath::element("s"),
+    )
+    .unwrap();
     assert!(warm.converged && warm.local_minimum, "{warm:?}");
     assert!(warm.iterations < cold.iterations, "{} vs {}", warm.iterations, cold.iterations);
     for (a, b) in warm.weights.iter().zip(&cold.weights) {
@@ -113,7 +129,8 @@ fn warm_started_refair_after_a_small_move() {
     // A budget of one iteration is honest about not being done.
     let mut far = degree4().points().to_vec();
     far[2] += DVec3::new(0.0, 0.5, 0.6);
-    let short = ratbez_opt::refair_segment(far, first.weights, [0.0, 1.0], &spec, 1, "s").unwrap();
+    let short =
+        ratbez_opt::refair_segment(far, first.weights, [0.0, 1.0], &spec, 1, &ElementPath::element("s")).unwrap();
     assert!(!short.converged && short.iterations == 1, "{short:?}");
 }
 
@@ -121,9 +138,10 @@ fn warm_started_refair_after_a_small_move() {
 fn a_kept_criterion_follows_moved_points() {
     // set_points + a warm solve equals building the criterion anew for the moved polygon.
     let spec = stiffness();
-    let first = fair_segment(&degree4(), &spec, &SolveOptions::default(), "s").unwrap();
+    let first = fair_segment(&degree4(), &spec, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
     let seg = RationalBezier::new(degree4().points().to_vec(), first.weights.clone()).unwrap();
-    let mut c = SegmentCriterion::stiffness_at_ends(&seg, [0.8, 0.2], [0.5, 0.5], &[], "s").unwrap();
+    let mut c =
+        SegmentCriterion::stiffness_at_ends(&seg, [0.8, 0.2], [0.5, 0.5], &[], &ElementPath::element("s")).unwrap();
     let mut moved = degree4().points().to_vec();
     moved[1] += DVec3::new(0.0, 0.1, -0.05);
     c.set_points(&moved).unwrap();
@@ -132,7 +150,7 @@ fn a_kept_criterion_follows_moved_points() {
         [0.8, 0.2],
         [0.5, 0.5],
         &[],
-        "s",
+        &ElementPath::element("s"),
     )
     .unwrap();
     let x = c.start();

@@ -5,6 +5,7 @@ use glam::DVec3;
 
 use super::{joints, Joint, JointTolerances, RationalBezier};
 use crate::error::{CoreError, Result};
+use crate::path::ElementPath;
 
 /// A composite rational Bézier curve.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,13 +21,13 @@ impl CompositeCurve {
     /// Validates: at least one segment; interval i ends where interval i+1 starts; the last control point of
     /// each segment equals the first of the next (and, if `closed`, the last of the curve equals the first).
     pub fn new(segments: Vec<RationalBezier>, closed: bool) -> Result<Self> {
-        Self::named(segments, closed, "curve")
+        Self::named(segments, closed, &ElementPath::element("curve"))
     }
 
     /// Like [`CompositeCurve::new`], naming the curve in errors.
-    pub fn named(segments: Vec<RationalBezier>, closed: bool, what: &str) -> Result<Self> {
+    pub fn named(segments: Vec<RationalBezier>, closed: bool, what: &ElementPath) -> Result<Self> {
         if segments.is_empty() {
-            return Err(CoreError::BadComposite { what: what.into(), reason: "no segments".into() });
+            return Err(CoreError::BadComposite { what: what.clone(), reason: "no segments".into() });
         }
         let scale =
             segments.iter().flat_map(|s| s.points().iter()).fold(0.0f64, |m, p| m.max(p.abs().max_element())).max(1.0);
@@ -35,14 +36,14 @@ impl CompositeCurve {
             let (ua, ub) = (a.interval()[1], b.interval()[0]);
             if (ua - ub).abs() > MEET_TOL * ua.abs().max(ub.abs()).max(1.0) {
                 return Err(CoreError::BadComposite {
-                    what: format!("{what}.segments[{}]", i + 1),
+                    what: what.segment(i + 1),
                     reason: format!("interval starts at {ub} but the previous segment ends at {ua}"),
                 });
             }
             let gap = a.points()[a.degree()].distance(b.points()[0]);
             if gap > MEET_TOL * scale {
                 return Err(CoreError::BadComposite {
-                    what: format!("{what}.segments[{}]", i + 1),
+                    what: what.segment(i + 1),
                     reason: format!("first point is {gap:e} away from the last point of segment {i}"),
                 });
             }
@@ -52,7 +53,7 @@ impl CompositeCurve {
             let gap = last.points()[last.degree()].distance(segments[0].points()[0]);
             if gap > MEET_TOL * scale {
                 return Err(CoreError::BadComposite {
-                    what: what.into(),
+                    what: what.clone(),
                     reason: format!("closed, but the last point is {gap:e} away from the first point"),
                 });
             }
@@ -85,12 +86,12 @@ impl CompositeCurve {
         let [lo, hi] = self.domain();
         let mut u = u;
         if !u.is_finite() {
-            return Err(CoreError::ParameterOutOfRange { what: "curve".into(), value: u, lo, hi });
+            return Err(CoreError::ParameterOutOfRange { what: ElementPath::element("curve"), value: u, lo, hi });
         }
         if self.closed {
             u = lo + (u - lo).rem_euclid(hi - lo);
         } else if u < lo || u > hi {
-            return Err(CoreError::ParameterOutOfRange { what: "curve".into(), value: u, lo, hi });
+            return Err(CoreError::ParameterOutOfRange { what: ElementPath::element("curve"), value: u, lo, hi });
         }
         let i = self.segments.partition_point(|s| s.interval()[1] <= u).min(self.segments.len() - 1);
         let s = &self.segments[i];
@@ -117,10 +118,10 @@ impl CompositeCurve {
 
     /// Replace segment `i`'s weights (the points and intervals stay).
     pub fn set_weights(&mut self, i: usize, weights: Vec<f64>) -> Result<()> {
-        let s = self
-            .segments
-            .get(i)
-            .ok_or_else(|| CoreError::Invalid { path: format!("segments[{i}]"), reason: "no such segment".into() })?;
+        let s = self.segments.get(i).ok_or_else(|| CoreError::NoSuchElement {
+            what: ElementPath::element("curve").segment(i),
+            kind: "segment",
+        })?;
         self.segments[i] = s.with_weights(weights)?;
         Ok(())
     }

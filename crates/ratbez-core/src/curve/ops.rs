@@ -51,7 +51,12 @@ impl RationalBezier {
     /// [u0, u(t)], the right one [u(t), u1]; together they trace the same points.
     pub fn subdivide(&self, t: f64) -> Result<(RationalBezier, RationalBezier)> {
         if !(t > 0.0 && t < 1.0) {
-            return Err(CoreError::ParameterOutOfRange { what: "subdivide".into(), value: t, lo: 0.0, hi: 1.0 });
+            return Err(CoreError::ParameterOutOfRange {
+                what: crate::path::ElementPath::element("segment"),
+                value: t,
+                lo: 0.0,
+                hi: 1.0,
+            });
         }
         let n = self.degree();
         let mut b = self.homogeneous().to_vec();

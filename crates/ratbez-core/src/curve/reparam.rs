@@ -68,8 +68,9 @@ impl RationalBezier {
         wt[n] = 1.0;
         if let Some(index) = wt.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
             return Err(CoreError::Degenerate {
-                what: format!("standard form, weight {index}"),
-                reason: "the weights are too extreme to normalise to end weights 1 in floating point".into(),
+                what: crate::ElementPath::element("segment").weight(index),
+                reason: "standard form: the weights are too extreme to normalise to end weights 1 in floating point"
+                    .into(),
             });
         }
         Ok((wt, Reparametrisation { rho: ln_rho.exp(), scale: 1.0 / w[0] }))
@@ -89,8 +90,8 @@ impl RationalBezier {
     pub fn two_point_form(&self, a: f64, b: f64) -> Result<(RationalBezier, Reparametrisation)> {
         if !(a > 0.0 && a < b && b < 1.0) {
             return Err(CoreError::Invalid {
-                path: "two-point reparametrisation".into(),
-                reason: format!("needs 0 < a < b < 1, got a = {a}, b = {b}"),
+                path: crate::ElementPath::element("segment"),
+                reason: format!("two-point reparametrisation needs 0 < a < b < 1, got a = {a}, b = {b}"),
             });
         }
         let n = self.degree();
@@ -111,8 +112,8 @@ impl RationalBezier {
             k += 1;
             if k > 12 {
                 return Err(CoreError::NoConvergence {
-                    what: "two-point reparametrisation".into(),
-                    reason: "no bracket for ρ (weights too extreme)".into(),
+                    what: crate::ElementPath::element("segment"),
+                    reason: "two-point reparametrisation: no bracket for ρ (weights too extreme)".into(),
                 });
             }
         }

@@ -26,6 +26,7 @@ use super::ParamCurve;
 use crate::bernstein::binomial;
 use crate::error::{CoreError, Result};
 use crate::limits;
+use crate::path::ElementPath;
 
 /// Largest degree evaluated without a heap allocation.
 const STACK: usize = 16;
@@ -59,11 +60,11 @@ impl RationalBezier {
 
     /// A segment on `interval` = [u0, u1], u0 < u1.
     pub fn with_interval(points: Vec<DVec3>, weights: Vec<f64>, interval: [f64; 2]) -> Result<Self> {
-        Self::named(points, weights, interval, "segment")
+        Self::named(points, weights, interval, &ElementPath::element("segment"))
     }
 
     /// Like [`RationalBezier::with_interval`] but names the element in errors (e.g. `curves[0].segments[2]`).
-    pub fn named(points: Vec<DVec3>, weights: Vec<f64>, interval: [f64; 2], what: &str) -> Result<Self> {
+    pub fn named(points: Vec<DVec3>, weights: Vec<f64>, interval: [f64; 2], what: &ElementPath) -> Result<Self> {
         validate(&points, &weights, interval, what)?;
         let homog = homogeneous_scaled(&points, &weights, limits::weight_scale(&weights));
         let mut s = RationalBezier { points, weights, homog, power: Vec::new(), interval };
@@ -362,14 +363,14 @@ pub(crate) fn homogeneous_scaled(points: &[DVec3], weights: &[f64], c: f64) -> V
     points.iter().zip(weights).map(|(p, w)| (*p * (*w * c)).extend(*w * c)).collect()
 }
 
-fn validate(points: &[DVec3], weights: &[f64], interval: [f64; 2], what: &str) -> Result<()> {
+fn validate(points: &[DVec3], weights: &[f64], interval: [f64; 2], what: &ElementPath) -> Result<()> {
     if points.len() < 2 {
-        return Err(CoreError::DegreeTooLow { what: what.into(), min: 1, got: points.len().saturating_sub(1) });
+        return Err(CoreError::DegreeTooLow { what: what.clone(), min: 1, got: points.len().saturating_sub(1) });
     }
-    limits::check_degree(points.len() - 1, limits::MAX_CURVE_DEGREE, "curve", &format!("{what}.points"))?;
+    limits::check_degree(points.len() - 1, limits::MAX_CURVE_DEGREE, "curve", &what.field("points"))?;
     if points.len() != weights.len() {
-        return Err(CoreError::LengthMismatch { what: what.into(), points: points.len(), weights: weights.len() });
+        return Err(CoreError::LengthMismatch { what: what.clone(), points: points.len(), weights: weights.len() });
     }
-    limits::check_values(points, weights, what, |k| format!("[{k}]"))?;
-    limits::check_interval(interval, &format!("{what}.interval"))
+    limits::check_values(points, weights, |k| what.point(k), |k| what.weight(k))?;
+    limits::check_interval(interval, &what.field("interval"))
 }

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::CurveDoc;
 use crate::error::{CoreError, Result};
+use crate::path::ElementPath;
 
 /// The criteria of the curve-fairing chapters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -145,8 +146,8 @@ impl FairingSpec {
     }
 
     /// Check the values against the criterion and the curve they apply to.
-    pub fn validate(&self, path: &str, curve: &CurveDoc) -> Result<()> {
-        let bad = |field: &str, reason: String| CoreError::Invalid { path: format!("{path}.{field}"), reason };
+    pub fn validate(&self, path: &ElementPath, curve: &CurveDoc) -> Result<()> {
+        let bad = |field: &'static str, reason: String| CoreError::Invalid { path: path.field(field), reason };
         let name = self.criterion.as_str();
         for (field, v) in [("alpha", self.alpha), ("beta", self.beta), ("a0", self.a0), ("a1", self.a1)] {
             if let Some(v) = v {
@@ -203,7 +204,7 @@ impl FairingSpec {
             }
             if let Some((j, s)) = curve.segments.iter().enumerate().find(|(_, s)| s.points.len() != 4) {
                 return Err(CoreError::Invalid {
-                    path: format!("{path}.criterion"),
+                    path: path.field("criterion"),
                     reason: format!(
                         "\"bending\" needs cubic segments; segment {j} has degree {}",
                         s.points.len().saturating_sub(1)

@@ -16,12 +16,17 @@ use super::Document;
 use crate::error::{CoreError, Result};
 use crate::limits::MAX_DOCUMENT_BYTES;
 
-fn io_error(path: &Path, e: impl std::fmt::Display) -> CoreError {
-    CoreError::Io { path: path.display().to_string(), reason: e.to_string() }
+fn io_error(path: &Path, reason: impl std::fmt::Display) -> CoreError {
+    CoreError::Io { path: path.display().to_string(), reason: reason.to_string(), source: None }
 }
 
-fn too_large(what: &str, limit: u64) -> String {
-    format!("{what} is larger than {limit} bytes, the largest document ratbez reads")
+/// An I/O error of the operating system, kept as the source.
+fn os_error(path: &Path, e: std::io::Error) -> CoreError {
+    CoreError::Io { path: path.display().to_string(), reason: e.to_string(), source: Some(std::sync::Arc::new(e)) }
+}
+
+fn too_large(subject: &str, limit: u64) -> String {
+    format!("{subject} is larger than {limit} bytes, the largest document ratbez reads")
 }
 
 /// A reader that fails once more than `left` bytes have been asked of it.
@@ -50,8 +55,8 @@ pub fn read_document(path: &Path) -> Result<Document> {
 
 /// [`read_document`] with another size bound (tests use a small one).
 pub fn read_document_limited(path: &Path, limit: u64) -> Result<Document> {
-    let file = File::open(path).map_err(|e| io_error(path, e))?;
-    let meta = file.metadata().map_err(|e| io_error(path, e))?;
+    let file = File::open(path).map_err(|e| os_error(path, e))?;
+    let meta = file.metadata().map_err(|e| os_error(path, e))?;
     if meta.is_dir() {
         return Err(io_error(path, "is a directory, not a document"));
     }
@@ -66,7 +71,7 @@ impl Document {
     /// Parse (streaming) and validate a document from a reader; see [`Document::from_json`].
     pub fn from_reader<R: Read>(mut reader: BufReader<R>) -> Result<Document> {
         let first = loop {
-            let buf = reader.fill_buf().map_err(|e| CoreError::Parse(e.to_string()))?;
+            let buf = reader.fill_buf().map_err(|e| CoreError::parse(e.to_string()))?;
             match buf.iter().position(|b| !b.is_ascii_whitespace()) {
                 Some(k) => break Some(buf[k]),
                 None if buf.is_empty() => break None,
@@ -77,18 +82,19 @@ impl Document {
             }
         };
         match first {
-            None => return Err(CoreError::Parse("the document is empty (EOF before any JSON)".into())),
+            None => return Err(CoreError::parse("the document is empty (EOF before any JSON)")),
             Some(b'{') => {}
             Some(c) => {
                 let c = if c.is_ascii_graphic() { format!("'{}'", c as char) } else { format!("byte 0x{c:02x}") };
-                return Err(CoreError::Parse(format!(
+                return Err(CoreError::parse(format!(
                     "a document is a JSON object {{ \"ratbez\": 1, \"curves\": [...] }}, but it starts with {c}"
                 )));
             }
         }
         let mut de = serde_json::Deserializer::from_reader(reader);
         let doc: Document = serde_path_to_error::deserialize(&mut de).map_err(parse_error)?;
-        de.end().map_err(|e| CoreError::Parse(format!("after the document: {e}")))?;
+        de.end()
+            .map_err(|e| CoreError::Parse { reason: format!("after the document: {e}"), source: Some(e.into()) })?;
         doc.validate()?;
         Ok(doc)
     }
@@ -98,11 +104,8 @@ impl Document {
 pub(super) fn parse_error(e: serde_path_to_error::Error<serde_json::Error>) -> CoreError {
     let path = e.path().to_string();
     let inner = e.into_inner();
-    if path == "." || path.is_empty() {
-        CoreError::Parse(inner.to_string())
-    } else {
-        CoreError::Parse(format!("{path}: {inner}"))
-    }
+    let reason = if path == "." || path.is_empty() { inner.to_string() } else { format!("{path}: {inner}") };
+    CoreError::Parse { reason, source: Some(std::sync::Arc::new(inner)) }
 }
 
 /// Write `contents` to `path` atomically (see the module documentation).
@@ -141,7 +144,7 @@ pub fn save_atomic_bytes(path: &Path, contents: &[u8]) -> Result<()> {
     })();
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
-        return Err(io_error(&target, e));
+        return Err(os_error(&target, e));
     }
     Ok(())
 }
@@ -165,7 +168,7 @@ fn resolve_target(path: &Path) -> Result<PathBuf> {
             Ok(t) => Ok(t),
             // A dangling link: resolve it one step and create its target.
             Err(_) => {
-                let link = std::fs::read_link(path).map_err(|e| io_error(path, e))?;
+                let link = std::fs::read_link(path).map_err(|e| os_error(path, e))?;
                 Ok(if link.is_absolute() { link } else { path.parent().unwrap_or(Path::new(".")).join(link) })
             }
         },

@@ -24,6 +24,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::curve::{CompositeCurve, RationalBezier};
 use crate::error::{CoreError, Result};
+use crate::path::ElementPath;
 
 /// The document version this library reads and writes.
 pub const VERSION: u32 = 1;
@@ -69,7 +70,7 @@ impl Document {
     /// weights, intervals, junctions, closedness, fairing settings). The error names the element.
     pub fn from_json(text: &str) -> Result<Document> {
         if text.len() as u64 > crate::limits::MAX_DOCUMENT_BYTES {
-            return Err(CoreError::Parse(format!(
+            return Err(CoreError::parse(format!(
                 "the document is larger than {} MiB, the largest document ratbez reads",
                 crate::limits::MAX_DOCUMENT_BYTES >> 20
             )));
@@ -86,7 +87,7 @@ impl Document {
     pub fn validate(&self) -> Result<()> {
         if self.ratbez != VERSION {
             return Err(CoreError::Invalid {
-                path: "\"ratbez\" (the version field)".into(),
+                path: ElementPath::default().field("\"ratbez\" (the version field)"),
                 reason: format!("unsupported document version {} (this ratbez reads version {VERSION})", self.ratbez),
             });
         }
@@ -96,7 +97,7 @@ impl Document {
         for (i, c) in self.curves.iter().enumerate() {
             c.to_composite(&curve_path(i, c))?;
             if let Some(f) = &c.fairing {
-                f.validate(&format!("{}.fairing", curve_path(i, c)), c)?;
+                f.validate(&curve_path(i, c).field("fairing"), c)?;
             }
         }
         Ok(())
@@ -104,31 +105,31 @@ impl Document {
 
     /// Curve `i` as a validated [`CompositeCurve`].
     pub fn composite(&self, i: usize) -> Result<CompositeCurve> {
-        let c = self
-            .curves
-            .get(i)
-            .ok_or_else(|| CoreError::Invalid { path: format!("curves[{i}]"), reason: "no such curve".into() })?;
+        let c = self.curves.get(i).ok_or_else(|| CoreError::NoSuchElement {
+            what: ElementPath::default().entry("curves", i),
+            kind: "curve",
+        })?;
         c.to_composite(&curve_path(i, c))
     }
 
     /// Surface `i`, validated.
     pub fn surface(&self, i: usize) -> Result<Surface> {
-        let s = self
-            .surfaces
-            .get(i)
-            .ok_or_else(|| CoreError::Invalid { path: format!("surfaces[{i}]"), reason: "no such surface".into() })?;
+        let s = self.surfaces.get(i).ok_or_else(|| CoreError::NoSuchElement {
+            what: ElementPath::default().entry("surfaces", i),
+            kind: "surface",
+        })?;
         s.to_surface(&surface_path(i, s))
     }
 }
 
 /// `surfaces[i] "name"`: how errors name a surface (the name quoted with control characters escaped).
-pub fn surface_path(i: usize, s: &SurfaceDoc) -> String {
-    format!("surfaces[{i}] {}", quoted(&s.name))
+pub fn surface_path(i: usize, s: &SurfaceDoc) -> ElementPath {
+    ElementPath::surface(i, &s.name)
 }
 
 /// `curves[i] "name"`: how errors name a curve.
-pub fn curve_path(i: usize, c: &CurveDoc) -> String {
-    format!("curves[{i}] {}", quoted(&c.name))
+pub fn curve_path(i: usize, c: &CurveDoc) -> ElementPath {
+    ElementPath::curve(i, &c.name)
 }
 
 /// A name as it may be printed to a terminal: in double quotes, with quotes, backslashes and control
@@ -152,12 +153,12 @@ fn interval_field<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result
 
 impl CurveDoc {
     /// Validate into a composite curve; `path` names the curve in errors.
-    pub fn to_composite(&self, path: &str) -> Result<CompositeCurve> {
+    pub fn to_composite(&self, path: &ElementPath) -> Result<CompositeCurve> {
         let segs = self
             .segments
             .iter()
             .enumerate()
-            .map(|(j, s)| s.to_segment(j, &format!("{path}.segments[{j}]")))
+            .map(|(j, s)| s.to_segment(j, &path.segment(j)))
             .collect::<Result<Vec<_>>>()?;
         CompositeCurve::named(segs, self.closed, path)
     }
@@ -165,32 +166,28 @@ impl CurveDoc {
 
 impl SegmentDoc {
     /// Validate segment `index` into a [`RationalBezier`].
-    pub fn to_segment(&self, index: usize, path: &str) -> Result<RationalBezier> {
-        let points = self
-            .points
-            .iter()
-            .enumerate()
-            .map(|(k, p)| point3(p, &format!("{path}.points[{k}]")))
-            .collect::<Result<Vec<_>>>()?;
+    pub fn to_segment(&self, index: usize, path: &ElementPath) -> Result<RationalBezier> {
+        let points =
+            self.points.iter().enumerate().map(|(k, p)| point3(p, &path.point(k))).collect::<Result<Vec<_>>>()?;
         let interval = self.interval.unwrap_or([index as f64, index as f64 + 1.0]);
         RationalBezier::named(points, self.weights.clone(), interval, path)
     }
 }
 
 /// `[x, y]` (z = 0) or `[x, y, z]`, finite.
-pub fn point3(p: &[f64], path: &str) -> Result<DVec3> {
+pub fn point3(p: &[f64], path: &ElementPath) -> Result<DVec3> {
     let v = match p {
         [x, y] => DVec3::new(*x, *y, 0.0),
         [x, y, z] => DVec3::new(*x, *y, *z),
         _ => {
             return Err(CoreError::Invalid {
-                path: path.into(),
+                path: path.clone(),
                 reason: format!("a point has 2 or 3 coordinates, got {}", p.len()),
             })
         }
     };
     if !v.is_finite() {
-        return Err(CoreError::Invalid { path: path.into(), reason: "coordinates must be finite".into() });
+        return Err(CoreError::NonFinitePoint { what: path.clone() });
     }
     Ok(v)
 }

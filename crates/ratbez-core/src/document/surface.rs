@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 use super::point3;
 use crate::error::{CoreError, Result};
 use crate::patch::{PatchGrid, TensorPatch, TrianglePatch};
+use crate::path::ElementPath;
 
 /// One surface: patches, an optional grid layout and fairing settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -115,16 +116,12 @@ impl SurfaceFairingSpec {
 
 impl SurfaceDoc {
     /// Validate into patches (and the grid); `path` names the surface in errors.
-    pub fn to_surface(&self, path: &str) -> Result<Surface> {
+    pub fn to_surface(&self, path: &ElementPath) -> Result<Surface> {
         if self.patches.is_empty() {
-            return Err(CoreError::Invalid { path: format!("{path}.patches"), reason: "no patches".into() });
+            return Err(CoreError::Invalid { path: path.field("patches"), reason: "no patches".into() });
         }
-        let patches = self
-            .patches
-            .iter()
-            .enumerate()
-            .map(|(k, p)| p.to_patch(&format!("{path}.patches[{k}]")))
-            .collect::<Result<Vec<_>>>()?;
+        let patches =
+            self.patches.iter().enumerate().map(|(k, p)| p.to_patch(&path.patch(k))).collect::<Result<Vec<_>>>()?;
         let grid = match self.grid {
             None => None,
             Some([rows, cols]) => {
@@ -134,7 +131,7 @@ impl SurfaceDoc {
                     .map(|(k, p)| match p {
                         Patch::Tensor(t) => Ok(t.clone()),
                         Patch::Triangle(_) => Err(CoreError::Invalid {
-                            path: format!("{path}.patches[{k}]"),
+                            path: path.patch(k),
                             reason: "a grid holds tensor-product patches only".into(),
                         }),
                     })
@@ -143,7 +140,7 @@ impl SurfaceDoc {
             }
         };
         if let Some(f) = &self.fairing {
-            f.validate(&format!("{path}.fairing"), &patches)?;
+            f.validate(&path.field("fairing"), &patches)?;
         }
         Ok(Surface { patches, grid })
     }
@@ -151,7 +148,7 @@ impl SurfaceDoc {
 
 impl PatchDoc {
     /// Validate one patch.
-    pub fn to_patch(&self, path: &str) -> Result<Patch> {
+    pub fn to_patch(&self, path: &ElementPath) -> Result<Patch> {
         match self {
             PatchDoc::Tensor { points, weights } => {
                 let rows = points
@@ -160,18 +157,15 @@ impl PatchDoc {
                     .map(|(i, row)| {
                         row.iter()
                             .enumerate()
-                            .map(|(j, p)| point3(p, &format!("{path}.points[{i}][{j}]")))
+                            .map(|(j, p)| point3(p, &path.point(i).index(j)))
                             .collect::<Result<Vec<_>>>()
                     })
                     .collect::<Result<Vec<_>>>()?;
                 Ok(Patch::Tensor(TensorPatch::named(rows, weights.clone(), path)?))
             }
             PatchDoc::Triangle { degree, points, weights } => {
-                let pts = points
-                    .iter()
-                    .enumerate()
-                    .map(|(k, p)| point3(p, &format!("{path}.points[{k}]")))
-                    .collect::<Result<Vec<_>>>()?;
+                let pts =
+                    points.iter().enumerate().map(|(k, p)| point3(p, &path.point(k))).collect::<Result<Vec<_>>>()?;
                 Ok(Patch::Triangle(TrianglePatch::named(*degree, pts, weights.clone(), path)?))
             }
         }
@@ -193,59 +187,60 @@ impl PatchDoc {
 
 impl SurfaceFairingSpec {
     /// Check the settings against the criterion and the patches.
-    pub fn validate(&self, path: &str, patches: &[Patch]) -> Result<()> {
-        let bad = |field: &str, reason: String| CoreError::Invalid { path: format!("{path}.{field}"), reason };
+    pub fn validate(&self, path: &ElementPath, patches: &[Patch]) -> Result<()> {
+        let bad = |field: ElementPath, reason: String| CoreError::Invalid { path: field, reason };
+        let f = |name: &'static str| path.field(name);
         let name = self.criterion.as_str();
         for (field, v) in [("alpha", self.alpha), ("beta", self.beta)] {
             if let Some(v) = v {
                 if !(v.is_finite() && v >= 0.0) {
-                    return Err(bad(field, format!("must be finite and ≥ 0, got {v}")));
+                    return Err(bad(f(field), format!("must be finite and ≥ 0, got {v}")));
                 }
             }
         }
         let triangles = self.criterion == SurfaceCriterionName::Stiffness;
         if !triangles && (self.alpha.is_some() || self.beta.is_some()) {
             let field = if self.alpha.is_some() { "alpha" } else { "beta" };
-            return Err(bad(field, format!("criterion \"{name}\" has no α, β")));
+            return Err(bad(f(field), format!("criterion \"{name}\" has no α, β")));
         }
         if triangles && self.alpha() + self.beta() <= 0.0 {
-            return Err(bad("alpha", "α + β must be > 0".into()));
+            return Err(bad(f("alpha"), "α + β must be > 0".into()));
         }
         if self.at.is_some() && self.criterion != SurfaceCriterionName::PlateBoundary {
-            return Err(bad("at", format!("criterion \"{name}\" has no evaluation points")));
+            return Err(bad(f("at"), format!("criterion \"{name}\" has no evaluation points")));
         }
         for (k, [u, v]) in self.at().iter().enumerate() {
             let on_boundary = *u == 0.0 || *u == 1.0 || *v == 0.0 || *v == 1.0;
             if !((0.0..=1.0).contains(u) && (0.0..=1.0).contains(v) && on_boundary) {
-                return Err(bad(&format!("at[{k}]"), format!("[{u}, {v}] is not a boundary point of [0, 1]²")));
+                return Err(bad(path.entry("at", k), format!("[{u}, {v}] is not a boundary point of [0, 1]²")));
             }
         }
         if self.criterion == SurfaceCriterionName::Twist && self.fixed.is_some() {
-            return Err(bad("fixed", "\"twist\" is a closed form with no fixed weights".into()));
+            return Err(bad(f("fixed"), "\"twist\" is a closed form with no fixed weights".into()));
         }
         for (k, p) in patches.iter().enumerate() {
             match (p, triangles) {
                 (Patch::Tensor(_), true) => {
                     return Err(bad(
-                        "criterion",
+                        f("criterion"),
                         format!("\"stiffness\" is the triangle criterion; patch {k} is tensor-product"),
                     ))
                 }
                 (Patch::Triangle(_), false) => {
                     return Err(bad(
-                        "criterion",
+                        f("criterion"),
                         format!("\"{name}\" is a tensor-product criterion; patch {k} is a triangle"),
                     ))
                 }
                 _ => {}
             }
-            for f in self.fixed() {
+            for ix in self.fixed() {
                 let ok = match p {
-                    Patch::Tensor(t) => f.len() == 2 && f[0] <= t.degree().0 && f[1] <= t.degree().1,
-                    Patch::Triangle(t) => f.len() == 3 && f.iter().sum::<usize>() == t.degree(),
+                    Patch::Tensor(t) => ix.len() == 2 && ix[0] <= t.degree().0 && ix[1] <= t.degree().1,
+                    Patch::Triangle(t) => ix.len() == 3 && ix.iter().sum::<usize>() == t.degree(),
                 };
                 if !ok {
-                    return Err(bad("fixed", format!("{f:?} is not a weight index of patch {k}")));
+                    return Err(bad(f("fixed"), format!("{ix:?} is not a weight index of patch {k}")));
                 }
             }
         }

@@ -32,13 +32,13 @@ pub struct BoundaryReport {
 impl PatchGrid {
     /// Validates the layout: rows·cols patches, equal degrees across shared boundaries, and shared boundary
     /// control points that coincide (relative tolerance 1e-9).
-    pub fn new(rows: usize, cols: usize, patches: Vec<TensorPatch>, what: &str) -> Result<Self> {
+    pub fn new(rows: usize, cols: usize, patches: Vec<TensorPatch>, what: &crate::ElementPath) -> Result<Self> {
         // rows · cols comes from the document: checked, so that a huge pair cannot wrap to the patch count.
         let needed = rows.checked_mul(cols);
         if rows == 0 || cols == 0 || needed != Some(patches.len()) {
             let needed = needed.map_or_else(|| "at least 2^64".to_string(), |n| n.to_string());
             return Err(CoreError::Invalid {
-                path: format!("{what}.grid"),
+                path: what.field("grid"),
                 reason: format!("a {rows} × {cols} grid needs {needed} patches, got {}", patches.len()),
             });
         }
@@ -47,7 +47,7 @@ impl PatchGrid {
         for (a, b, along_u) in g.neighbours() {
             let (pa, pb) = (&g.patches[a], &g.patches[b]);
             let ((ma, na), (mb, nb)) = (pa.degree(), pb.degree());
-            let bad = |reason: String| CoreError::Invalid { path: format!("{what}.patches[{b}]"), reason };
+            let bad = |reason: String| CoreError::Invalid { path: what.patch(b), reason };
             if along_u {
                 if na != nb {
                     return Err(bad(format!(

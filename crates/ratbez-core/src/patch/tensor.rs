@@ -11,6 +11,7 @@ use crate::curve::RationalBezier;
 use crate::error::{CoreError, Result};
 use crate::gauss;
 use crate::limits;
+use crate::path::ElementPath;
 
 /// A rational tensor-product patch. Points are stored row-major: b_ij at `i * (n + 1) + j`, i along u.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,35 +38,31 @@ pub enum StandardForm {
 impl TensorPatch {
     /// From rows `points[i][j]` = b_ij (i = 0..=m along u) and matching weights, on [0, 1]².
     pub fn new(points: Vec<Vec<DVec3>>, weights: Vec<Vec<f64>>) -> Result<Self> {
-        Self::named(points, weights, "patch")
+        Self::named(points, weights, &ElementPath::element("patch"))
     }
 
     /// Like [`TensorPatch::new`], naming the patch in errors.
-    pub fn named(points: Vec<Vec<DVec3>>, weights: Vec<Vec<f64>>, what: &str) -> Result<Self> {
+    pub fn named(points: Vec<Vec<DVec3>>, weights: Vec<Vec<f64>>, what: &ElementPath) -> Result<Self> {
         let m1 = points.len();
         if m1 < 2 {
-            return Err(CoreError::DegreeTooLow { what: format!("{what} (u)"), min: 1, got: m1.saturating_sub(1) });
+            return Err(CoreError::DegreeTooLow { what: what.field("points"), min: 1, got: m1.saturating_sub(1) });
         }
         let n1 = points[0].len();
         if n1 < 2 {
-            return Err(CoreError::DegreeTooLow { what: format!("{what} (v)"), min: 1, got: n1.saturating_sub(1) });
+            return Err(CoreError::DegreeTooLow { what: what.point(0), min: 1, got: n1.saturating_sub(1) });
         }
         if weights.len() != m1 {
-            return Err(CoreError::LengthMismatch { what: format!("{what} rows"), points: m1, weights: weights.len() });
+            return Err(CoreError::LengthMismatch { what: what.field("weights"), points: m1, weights: weights.len() });
         }
         for i in 0..m1 {
             if points[i].len() != n1 {
                 return Err(CoreError::Invalid {
-                    path: format!("{what}.points[{i}]"),
+                    path: what.point(i),
                     reason: format!("row has {} points, row 0 has {n1}", points[i].len()),
                 });
             }
             if weights[i].len() != n1 {
-                return Err(CoreError::LengthMismatch {
-                    what: format!("{what} row {i}"),
-                    points: n1,
-                    weights: weights[i].len(),
-                });
+                return Err(CoreError::LengthMismatch { what: what.weight(i), points: n1, weights: weights[i].len() });
             }
         }
         let flat_p: Vec<DVec3> = points.into_iter().flatten().collect();
@@ -80,16 +77,17 @@ impl TensorPatch {
         points: Vec<DVec3>,
         weights: Vec<f64>,
         domain: [[f64; 2]; 2],
-        what: &str,
+        what: &ElementPath,
     ) -> Result<Self> {
-        limits::check_degree(m.max(n), limits::MAX_TENSOR_DEGREE, "tensor-patch", &format!("{what}.points"))?;
+        limits::check_degree(m.max(n), limits::MAX_TENSOR_DEGREE, "tensor-patch", &what.field("points"))?;
         let count = (m + 1).checked_mul(n + 1);
         if count != Some(points.len()) || points.len() != weights.len() {
-            return Err(CoreError::LengthMismatch { what: what.into(), points: points.len(), weights: weights.len() });
+            return Err(CoreError::LengthMismatch { what: what.clone(), points: points.len(), weights: weights.len() });
         }
-        limits::check_values(&points, &weights, what, |k| format!("[{}][{}]", k / (n + 1), k % (n + 1)))?;
+        let at = |field: &'static str, k: usize| what.entry(field, k / (n + 1)).index(k % (n + 1));
+        limits::check_values(&points, &weights, |k| at("points", k), |k| at("weights", k))?;
         for (axis, d) in domain.iter().enumerate() {
-            limits::check_interval(*d, &format!("{what}.domain[{axis}]"))?;
+            limits::check_interval(*d, &what.entry("domain", axis))?;
         }
         let c = limits::weight_scale(&weights);
         let homog = points.iter().zip(&weights).map(|(p, w)| (*p * (*w * c)).extend(*w * c)).collect();
@@ -128,12 +126,12 @@ impl TensorPatch {
     pub fn with_weights(&self, weights: Vec<f64>) -> Result<Self> {
         if weights.len() != self.weights.len() {
             return Err(CoreError::LengthMismatch {
-                what: "patch".into(),
+                what: ElementPath::element("patch"),
                 points: self.points.len(),
                 weights: weights.len(),
             });
         }
-        Self::from_flat(self.m, self.n, self.points.clone(), weights, self.domain, "patch")
+        Self::from_flat(self.m, self.n, self.points.clone(), weights, self.domain, &ElementPath::element("patch"))
     }
 
     /// Partials X^(a,b), a + b ≤ 3, with respect to the domain parameters (u, v), at local (s, t) ∈ [0, 1]².
@@ -311,7 +309,8 @@ impl TensorPatch {
             }
         }
         let domain = [self.domain[1], self.domain[0]];
-        TensorPatch::from_flat(n, m, p, w, domain, "patch").expect("a valid patch transposes to a valid patch")
+        TensorPatch::from_flat(n, m, p, w, domain, &ElementPath::element("patch"))
+            .expect("a valid patch transposes to a valid patch")
     }
 
     /// Split at local s ∈ (0, 1) (de Casteljau on every column of the homogeneous net).
@@ -334,7 +333,7 @@ impl TensorPatch {
                     w.push(c.weights()[i]);
                 }
             }
-            TensorPatch::from_flat(self.m, self.n, p, w, [dom, self.domain[1]], "patch")
+            TensorPatch::from_flat(self.m, self.n, p, w, [dom, self.domain[1]], &ElementPath::element("patch"))
                 .expect("subdivision keeps a valid patch")
         };
         Ok((build(&left, [self.domain[0][0], um]), build(&right, [um, self.domain[0][1]])))
@@ -358,7 +357,7 @@ impl TensorPatch {
                 w[i * (self.n + 1) + j] = e.weights()[i];
             }
         }
-        TensorPatch::from_flat(self.m + 1, self.n, p, w, self.domain, "patch")
+        TensorPatch::from_flat(self.m + 1, self.n, p, w, self.domain, &ElementPath::element("patch"))
     }
 
     /// The same surface with degree (m, n + 1).

@@ -40,26 +40,26 @@ pub const DIR_V: [f64; 3] = [0.0, 1.0, -1.0];
 impl TrianglePatch {
     /// Degree `n` with (n+1)(n+2)/2 points and weights in the document order.
     pub fn new(n: usize, points: Vec<DVec3>, weights: Vec<f64>) -> Result<Self> {
-        Self::named(n, points, weights, "triangle")
+        Self::named(n, points, weights, &crate::ElementPath::element("triangle"))
     }
 
     /// Like [`TrianglePatch::new`], naming the patch in errors.
-    pub fn named(n: usize, points: Vec<DVec3>, weights: Vec<f64>, what: &str) -> Result<Self> {
+    pub fn named(n: usize, points: Vec<DVec3>, weights: Vec<f64>, what: &crate::ElementPath) -> Result<Self> {
         if n < 1 {
-            return Err(CoreError::DegreeTooLow { what: what.into(), min: 1, got: n });
+            return Err(CoreError::DegreeTooLow { what: what.clone(), min: 1, got: n });
         }
-        crate::limits::check_degree(n, MAX_TRIANGLE_DEGREE, "triangle", &format!("{what}.degree"))?;
+        crate::limits::check_degree(n, MAX_TRIANGLE_DEGREE, "triangle", &what.field("degree"))?;
         let count = (n + 1) * (n + 2) / 2;
         if points.len() != count {
             return Err(CoreError::Invalid {
-                path: format!("{what}.points"),
+                path: what.field("points"),
                 reason: format!("degree {n} needs {count} points, got {}", points.len()),
             });
         }
         if weights.len() != count {
-            return Err(CoreError::LengthMismatch { what: what.into(), points: count, weights: weights.len() });
+            return Err(CoreError::LengthMismatch { what: what.clone(), points: count, weights: weights.len() });
         }
-        crate::limits::check_values(&points, &weights, what, |k| format!("[{k}]"))?;
+        crate::limits::check_values(&points, &weights, |k| what.point(k), |k| what.weight(k))?;
         let c = crate::limits::weight_scale(&weights);
         let homog = points.iter().zip(&weights).map(|(p, w)| (*p * (*w * c)).extend(*w * c)).collect();
         Ok(TrianglePatch { n, points, weights, homog })

@@ -118,7 +118,7 @@ impl HermiteCubic {
     pub fn to_segment(&self) -> Result<RationalBezier> {
         let b = self.to_bezier();
         if b.iter().any(|p| !p.is_finite()) {
-            return Err(CoreError::NonFinitePoint { what: "Hermite cubic".into(), index: 0 });
+            return Err(CoreError::NonFinitePoint { what: crate::ElementPath::element("Hermite cubic").point(0) });
         }
         RationalBezier::polynomial(b.to_vec())
     }

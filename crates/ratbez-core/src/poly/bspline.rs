@@ -20,10 +20,14 @@ impl UniformCubicBSpline {
     /// Validates that there are ≥ 4 finite vertices.
     pub fn new(vertices: Vec<DVec3>) -> Result<Self> {
         if vertices.len() < 4 {
-            return Err(CoreError::DegreeTooLow { what: "B-spline".into(), min: 4, got: vertices.len() });
+            return Err(CoreError::DegreeTooLow {
+                what: crate::ElementPath::element("B-spline"),
+                min: 4,
+                got: vertices.len(),
+            });
         }
         if let Some(index) = vertices.iter().position(|p| !p.is_finite()) {
-            return Err(CoreError::NonFinitePoint { what: "B-spline".into(), index });
+            return Err(CoreError::NonFinitePoint { what: crate::ElementPath::element("B-spline").point(index) });
         }
         Ok(UniformCubicBSpline { vertices })
     }
@@ -32,7 +36,11 @@ impl UniformCubicBSpline {
     /// V_{m+1} = 2V_m − V_{m−1} added (seed 001: R_{−1}(0) = V_0, R'_{−1}(0) = V_1 − V_0). Needs ≥ 2 vertices.
     pub fn with_imaginary_end_vertices(vertices: &[DVec3]) -> Result<Self> {
         if vertices.len() < 2 {
-            return Err(CoreError::DegreeTooLow { what: "B-spline".into(), min: 2, got: vertices.len() });
+            return Err(CoreError::DegreeTooLow {
+                what: crate::ElementPath::element("B-spline"),
+                min: 2,
+                got: vertices.len(),
+            });
         }
         let m = vertices.len() - 1;
         let mut v = Vec::with_capacity(m + 3);
@@ -73,7 +81,7 @@ impl UniformCubicBSpline {
     /// outer vertices from b_0 = (V_0 + 4V_1 + V_2)/6 and b_3 of the last span.
     pub fn from_bezier_spans(spans: &[[DVec3; 4]]) -> Result<Self> {
         if spans.is_empty() {
-            return Err(CoreError::DegreeTooLow { what: "Bézier spans".into(), min: 1, got: 0 });
+            return Err(CoreError::DegreeTooLow { what: crate::ElementPath::element("Bézier spans"), min: 1, got: 0 });
         }
         let mut v = Vec::with_capacity(spans.len() + 3);
         let first = &spans[0];

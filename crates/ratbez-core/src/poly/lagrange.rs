@@ -18,13 +18,13 @@ impl LagrangeCurve {
     pub fn new(params: Vec<f64>, points: Vec<DVec3>) -> Result<Self> {
         if params.len() != points.len() || points.is_empty() {
             return Err(CoreError::LengthMismatch {
-                what: "Lagrange data".into(),
+                what: crate::ElementPath::element("Lagrange data"),
                 points: points.len(),
                 weights: params.len(),
             });
         }
         if let Some(index) = points.iter().position(|p| !p.is_finite()) {
-            return Err(CoreError::NonFinitePoint { what: "Lagrange data".into(), index });
+            return Err(CoreError::NonFinitePoint { what: crate::ElementPath::element("Lagrange data").point(index) });
         }
         let mut bary = vec![1.0; params.len()];
         for i in 0..params.len() {
@@ -33,7 +33,7 @@ impl LagrangeCurve {
                     let d = params[i] - params[j];
                     if d == 0.0 || !d.is_finite() {
                         return Err(CoreError::Degenerate {
-                            what: format!("Lagrange parameter {j}"),
+                            what: crate::ElementPath::element("Lagrange data").entry("params", j),
                             reason: "parameters must be finite and distinct".into(),
                         });
                     }

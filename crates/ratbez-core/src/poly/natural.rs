@@ -18,10 +18,16 @@ use crate::error::{CoreError, Result};
 pub fn natural_cubic_spline(data: &[DVec3]) -> Result<CompositeCurve> {
     let n = data.len();
     if n < 2 {
-        return Err(CoreError::DegreeTooLow { what: "natural spline data".into(), min: 2, got: n });
+        return Err(CoreError::DegreeTooLow {
+            what: crate::ElementPath::element("natural spline data"),
+            min: 2,
+            got: n,
+        });
     }
     if let Some(index) = data.iter().position(|p| !p.is_finite()) {
-        return Err(CoreError::NonFinitePoint { what: "natural spline data".into(), index });
+        return Err(CoreError::NonFinitePoint {
+            what: crate::ElementPath::element("natural spline data").point(index),
+        });
     }
     let mut v = vec![DVec3::ZERO; n + 2];
     v[1] = data[0];

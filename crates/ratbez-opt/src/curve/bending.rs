@@ -26,6 +26,7 @@
 
 use ratbez_core::curve::{CompositeCurve, RationalBezier};
 use ratbez_core::DVec3;
+use ratbez_core::ElementPath;
 
 use crate::error::{OptError, Result};
 
@@ -44,7 +45,7 @@ pub struct BendingSegment {
 
 /// D = ‖(p1 − p0)×(p2 − p0)‖² / ‖p1 − p0‖⁵, with a typed error for coincident or collinear points. `what`
 /// is only formatted when there is an error (this runs per segment in a hot loop).
-fn end_coefficient(p0: DVec3, p1: DVec3, p2: DVec3, end: &str, what: impl Fn() -> String) -> Result<f64> {
+fn end_coefficient(p0: DVec3, p1: DVec3, p2: DVec3, end: &str, what: impl Fn() -> ElementPath) -> Result<f64> {
     let e = p1 - p0;
     let f = p2 - p0;
     let (el, fl) = (e.length(), f.length());
@@ -70,16 +71,17 @@ fn end_coefficient(p0: DVec3, p1: DVec3, p2: DVec3, end: &str, what: impl Fn() -
 }
 
 /// [κ²‖X'‖(u0), κ²‖X'‖(u1)] by Prop. 2.3 for a segment of degree n ≥ 2 and any positive weights.
-pub fn bending_energy_at_ends(seg: &RationalBezier, what: &str) -> Result<[f64; 2]> {
+pub fn bending_energy_at_ends(seg: &RationalBezier, what: &ElementPath) -> Result<[f64; 2]> {
     let n = seg.degree();
     if n < 2 {
         return Err(OptError::DegreeTooLow {
-            what: what.into(), reason: "the bending energy needs degree ≥ 2".into()
+            what: what.clone(),
+            reason: "the bending energy needs degree ≥ 2".into(),
         });
     }
     let b = seg.points();
-    let d_plus = end_coefficient(b[0], b[1], b[2], "start", || what.to_string())?;
-    let d_minus = end_coefficient(b[n], b[n - 1], b[n - 2], "end", || what.to_string())?;
+    let d_plus = end_coefficient(b[0], b[1], b[2], "start", || what.clone())?;
+    let d_minus = end_coefficient(b[n], b[n - 1], b[n - 2], "end", || what.clone())?;
     Ok(end_energies(n, seg.span(), seg.weights(), d_plus, d_minus))
 }
 
@@ -93,11 +95,11 @@ fn end_energies(n: usize, span: f64, w: &[f64], d_plus: f64, d_minus: f64) -> [f
 }
 
 /// Prop. 2.5 for every segment of a composite cubic curve.
-pub fn fair_bending(curve: &CompositeCurve, what: &str) -> Result<Vec<BendingSegment>> {
+pub fn fair_bending(curve: &CompositeCurve, what: &ElementPath) -> Result<Vec<BendingSegment>> {
     let mut c = 1.0;
     let mut out = Vec::with_capacity(curve.segments().len());
     for (i, seg) in curve.segments().iter().enumerate() {
-        let name = || format!("{what}.segments[{i}]");
+        let name = || what.segment(i);
         if seg.degree() != 3 {
             return Err(OptError::DegreeTooLow {
                 what: name(),

@@ -4,6 +4,7 @@
 
 use glam::DVec3;
 use nalgebra::{DMatrix, DVector};
+use ratbez_core::ElementPath;
 
 use super::segment_criterion::{Density, Node, SegmentCriterion};
 use super::vector_jet::{stiffness_at_node, NodeData};
@@ -97,7 +98,7 @@ impl SegmentCriterion {
             });
         }
         if let Some(k) = points.iter().position(|p| !p.is_finite()) {
-            return Err(OptError::Core(ratbez_core::CoreError::NonFinitePoint { what: self.what.clone(), index: k }));
+            return Err(OptError::Core(ratbez_core::CoreError::NonFinitePoint { what: self.what.point(k) }));
         }
         for (dst, p) in self.points.iter_mut().zip(points) {
             *dst = (*p - points[0]).to_array();
@@ -142,7 +143,7 @@ impl SegmentCriterion {
     }
 
     /// The element this criterion belongs to (for messages).
-    pub fn what(&self) -> &str {
+    pub fn what(&self) -> &ElementPath {
         &self.what
     }
     /// Indices of the free weights.

@@ -30,6 +30,7 @@ use nalgebra::{DMatrix, DVector};
 use ratbez_core::curve::{CompositeCurve, JointTolerances, ParamCurve, RationalBezier};
 use ratbez_core::document::{At, CriterionName, FairingSpec};
 use ratbez_core::DVec3;
+use ratbez_core::ElementPath;
 
 use crate::criterion::Criterion;
 use crate::error::{check_finite, OptError, Result};
@@ -129,11 +130,16 @@ struct Layout {
 }
 
 /// Fair `curve` with `spec` jointly so that every joint where weights can reach G2 is G2.
-pub fn fair_curve_g2(curve: &CompositeCurve, spec: &FairingSpec, opts: &SolveOptions, what: &str) -> Result<G2Report> {
+pub fn fair_curve_g2(
+    curve: &CompositeCurve,
+    spec: &FairingSpec,
+    opts: &SolveOptions,
+    what: &ElementPath,
+) -> Result<G2Report> {
     match (spec.criterion, spec.at()) {
         (CriterionName::Bending, _) => {
             return Err(OptError::BadSettings {
-                what: what.into(),
+                what: what.clone(),
                 reason: "\"bending\" with G2: the chain form ω_{3i±1} = ω_{3i} of Prop. 2.5 fixes every weight from \
                          the points, so the curvatures at the joints are what the points give; use \"stiffness\" or \
                          an integral criterion for G2"
@@ -142,7 +148,7 @@ pub fn fair_curve_g2(curve: &CompositeCurve, spec: &FairingSpec, opts: &SolveOpt
         }
         (CriterionName::Stiffness, At::Params(..)) => {
             return Err(OptError::BadSettings {
-                what: what.into(),
+                what: what.clone(),
                 reason: "G2 with the two-parameter form is not available yet: its eliminated weights make the joint \
                          condition nonlinear; use \"at\": \"ends\" or an integral criterion"
                     .into(),
@@ -195,7 +201,7 @@ pub fn fair_curve_g2(curve: &CompositeCurve, spec: &FairingSpec, opts: &SolveOpt
     let weights: Vec<Vec<f64>> = (0..segs.len()).map(|s| segment_weights(&layout, s, &z)).collect();
     let mut reports = Vec::with_capacity(segs.len());
     for (s, w) in weights.iter().enumerate() {
-        let at = format!("{what}.segments[{s}]");
+        let at = what.segment(s);
         let after = segment_value(&layout, s, &z);
         check_finite(&[before[s], after], "the criterion", &at)?;
         check_finite(w, "a faired weight", &at)?;
@@ -256,10 +262,15 @@ fn independent_optima(layout: &Layout, z_doc: &DVector<f64>, opts: &SolveOptions
     z
 }
 
-fn build_layout(segs: &[RationalBezier], spec: &FairingSpec, what: &str, held: &[Option<Vec<f64>>]) -> Result<Layout> {
+fn build_layout(
+    segs: &[RationalBezier],
+    spec: &FairingSpec,
+    what: &ElementPath,
+    held: &[Option<Vec<f64>>],
+) -> Result<Layout> {
     let mut layout = Layout::default();
     for (s, seg) in segs.iter().enumerate() {
-        let at = format!("{what}.segments[{s}]");
+        let at = what.segment(s);
         let movable = seg.degree() >= 2 && (1..seg.degree()).any(|i| !spec.fixed().contains(&i));
         let (c, normal, free) = if movable {
             let c = segment_criterion(seg, spec, &at).map_err(|e| e.located(&at))?;
@@ -808,7 +819,7 @@ fn finsler_banded(layout: &Layout, rows: &[Row], blocks: &[DMatrix<f64>]) -> Opt
 
 /// With fairing off: the smallest change of the weights, least squares in log-weights over all weights of
 /// all segments, that makes every reachable joint G2. Returns the new weights per segment and the joints.
-pub fn make_g2(curve: &CompositeCurve, what: &str) -> Result<(Vec<Vec<f64>>, Vec<JointReport>)> {
+pub fn make_g2(curve: &CompositeCurve, what: &ElementPath) -> Result<(Vec<Vec<f64>>, Vec<JointReport>)> {
     let segs = curve.segments();
     let mut layout = Layout::default();
     for seg in segs {
@@ -824,7 +835,7 @@ pub fn make_g2(curve: &CompositeCurve, what: &str) -> Result<(Vec<Vec<f64>>, Vec
     let mut weights = Vec::with_capacity(segs.len());
     for (s, _) in segs.iter().enumerate() {
         let w: Vec<f64> = (0..layout.free[s].len()).map(|k| z[layout.offset[s] + k].exp()).collect();
-        check_finite(&w, "a weight of make_g2", &format!("{what}.segments[{s}]"))?;
+        check_finite(&w, "a weight of make_g2", &what.segment(s))?;
         weights.push(w);
     }
     let n = segs.len();

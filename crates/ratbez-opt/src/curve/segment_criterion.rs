@@ -41,6 +41,7 @@ use ratbez_core::bernstein::bernstein_all;
 use ratbez_core::curve::{collinear, RationalBezier};
 use ratbez_core::gauss;
 use ratbez_core::DVec3;
+use ratbez_core::ElementPath;
 
 use crate::basis::basis_derivatives;
 use crate::criterion::{Criterion, MAX_FREE};
@@ -83,7 +84,7 @@ pub(super) struct Elimination {
 /// A criterion on one segment; see the module documentation.
 #[derive(Debug, Clone)]
 pub struct SegmentCriterion {
-    pub(super) what: String,
+    pub(super) what: ElementPath,
     pub(super) points: Vec<[f64; 3]>,
     pub(super) span: f64,
     pub(super) density: Density,
@@ -106,7 +107,7 @@ impl SegmentCriterion {
         [alpha, beta]: [f64; 2],
         [a0, a1]: [f64; 2],
         fixed: &[usize],
-        what: &str,
+        what: &ElementPath,
     ) -> Result<Self> {
         check_stiffness(alpha, beta, what)?;
         check_coefficients(a0, a1, what)?;
@@ -126,13 +127,13 @@ impl SegmentCriterion {
         [a, b]: [f64; 2],
         fixed: &[usize],
         eliminate: Option<[usize; 2]>,
-        what: &str,
+        what: &ElementPath,
     ) -> Result<Self> {
         check_stiffness(alpha, beta, what)?;
         check_coefficients(a0, a1, what)?;
         if !(a > 0.0 && a < b && b < 1.0) {
             return Err(OptError::BadSettings {
-                what: what.into(),
+                what: what.clone(),
                 reason: format!("needs 0 < a < b < 1, got [{a}, {b}]"),
             });
         }
@@ -140,12 +141,12 @@ impl SegmentCriterion {
         let n = normal.degree();
         let [ia, ib] = match eliminate {
             Some(e) => e,
-            None => closest_abscissae(n, a, b, fixed).ok_or_else(|| OptError::NoFreeWeights { what: what.into() })?,
+            None => closest_abscissae(n, a, b, fixed).ok_or_else(|| OptError::NoFreeWeights { what: what.clone() })?,
         };
         let (ia, ib) = (ia.min(ib), ia.max(ib));
         if ia == ib || ib > n || fixed.contains(&ia) || fixed.contains(&ib) {
             return Err(OptError::BadSettings {
-                what: what.into(),
+                what: what.clone(),
                 reason: format!("cannot eliminate weights {ia} and {ib} (distinct, not fixed, ≤ {n})"),
             });
         }
@@ -164,24 +165,29 @@ impl SegmentCriterion {
         seg: &RationalBezier,
         [alpha, beta]: [f64; 2],
         fixed: &[usize],
-        what: &str,
+        what: &ElementPath,
     ) -> Result<Self> {
         check_stiffness(alpha, beta, what)?;
         Self::integral(seg, Density::Stiffness { alpha, beta }, fixed, what)
     }
 
     /// ∫ κ² ds on the standard form.
-    pub fn bending_integral(seg: &RationalBezier, fixed: &[usize], what: &str) -> Result<Self> {
+    pub fn bending_integral(seg: &RationalBezier, fixed: &[usize], what: &ElementPath) -> Result<Self> {
         if collinear(seg.points(), 1e-12) {
             return Err(OptError::DegeneratePolygon {
-                what: what.into(),
+                what: what.clone(),
                 reason: "the control points are collinear: κ = 0 for every choice of weights".into(),
             });
         }
         Self::integral(seg, Density::Bending, fixed, what)
     }
 
-    pub(super) fn integral(seg: &RationalBezier, density: Density, fixed: &[usize], what: &str) -> Result<Self> {
+    pub(super) fn integral(
+        seg: &RationalBezier,
+        density: Density,
+        fixed: &[usize],
+        what: &ElementPath,
+    ) -> Result<Self> {
         let (weights, _) = seg.standard_weights()?;
         let (n, span) = (seg.degree(), seg.span());
         let mut c = Self::build(what, seg.points(), weights, span, density, panel_nodes(n, span, 1), fixed, None, 1)?;
@@ -222,7 +228,7 @@ impl SegmentCriterion {
 
     #[allow(clippy::too_many_arguments)]
     pub(super) fn build(
-        what: &str,
+        what: &ElementPath,
         points: &[DVec3],
         weights: Vec<f64>,
         span: f64,
@@ -235,13 +241,13 @@ impl SegmentCriterion {
         let n = points.len() - 1;
         if n < 2 {
             return Err(OptError::DegreeTooLow {
-                what: what.into(),
+                what: what.clone(),
                 reason: format!("degree {n}: the criterion needs degree ≥ 2 (a weight it can move)"),
             });
         }
         if let Some(&k) = fixed.iter().find(|&&k| k > n) {
             return Err(OptError::BadSettings {
-                what: what.into(),
+                what: what.clone(),
                 reason: format!("fixed weight {k} does not exist (degree {n})"),
             });
         }
@@ -257,7 +263,7 @@ impl SegmentCriterion {
     /// and the weight function must be constant at every node (the corner weights are fixed). The
     /// derivatives then follow the curve recurrence (3.2) exactly as for a segment's ends.
     pub fn from_line_nodes(
-        what: &str,
+        what: &ElementPath,
         points: &[DVec3],
         weights: Vec<f64>,
         nodes: Vec<(f64, [Vec<f64>; 4])>,
@@ -276,7 +282,7 @@ impl SegmentCriterion {
         let c = Self::assemble(what, points, weights, 1.0, Density::Stiffness { alpha, beta }, nodes, free, None, 0)?;
         if let Some(k) = c.nodes.iter().position(|n| !n.w0_const) {
             return Err(OptError::BadSettings {
-                what: what.into(),
+                what: what.clone(),
                 reason: format!("node {k}: the weight function is not fixed there"),
             });
         }
@@ -285,7 +291,7 @@ impl SegmentCriterion {
 
     #[allow(clippy::too_many_arguments)]
     pub(super) fn assemble(
-        what: &str,
+        what: &ElementPath,
         points: &[DVec3],
         weights: Vec<f64>,
         span: f64,
@@ -296,10 +302,10 @@ impl SegmentCriterion {
         panels: usize,
     ) -> Result<Self> {
         if free.is_empty() {
-            return Err(OptError::NoFreeWeights { what: what.into() });
+            return Err(OptError::NoFreeWeights { what: what.clone() });
         }
         let mut c = SegmentCriterion {
-            what: what.into(),
+            what: what.clone(),
             // Derivatives do not see translations; working relative to b0 keeps P_k free of the cancellation
             // that far-from-origin coordinates would cause.
             points: points.iter().map(|p| (*p - points[0]).to_array()).collect(),
@@ -319,7 +325,7 @@ impl SegmentCriterion {
         let widest = c.nodes.iter().map(|n| n.local.len()).max().unwrap_or(0);
         let count = if c.all_fast() { widest } else { c.free.len() };
         if count > MAX_FREE {
-            return Err(OptError::TooManyFreeWeights { what: what.into(), count, max: MAX_FREE });
+            return Err(OptError::TooManyFreeWeights { what: what.clone(), count, max: MAX_FREE });
         }
         Ok(c)
     }
@@ -367,20 +373,20 @@ fn closest_abscissae(n: usize, a: f64, b: f64, fixed: &[usize]) -> Option<[usize
 }
 
 /// A pair of factors (α, β or a0, a1) must be finite, ≥ 0 and not both 0.
-fn check_pair([x, y]: [f64; 2], [nx, ny]: [&str; 2], what: &str) -> Result<()> {
+fn check_pair([x, y]: [f64; 2], [nx, ny]: [&str; 2], what: &ElementPath) -> Result<()> {
     if !(x.is_finite() && y.is_finite() && x >= 0.0 && y >= 0.0 && x + y > 0.0) {
         return Err(OptError::BadSettings {
-            what: what.into(),
+            what: what.clone(),
             reason: format!("needs {nx}, {ny} ≥ 0 with {nx} + {ny} > 0, got {x}, {y}"),
         });
     }
     Ok(())
 }
 
-fn check_stiffness(alpha: f64, beta: f64, what: &str) -> Result<()> {
+fn check_stiffness(alpha: f64, beta: f64, what: &ElementPath) -> Result<()> {
     check_pair([alpha, beta], ["α", "β"], what)
 }
 
-fn check_coefficients(a0: f64, a1: f64, what: &str) -> Result<()> {
+fn check_coefficients(a0: f64, a1: f64, what: &ElementPath) -> Result<()> {
     check_pair([a0, a1], ["a0", "a1"], what)
 }

@@ -2,6 +2,7 @@
 
 use ratbez_core::document::{Patch, Surface, SurfaceCriterionName, SurfaceFairingSpec};
 use ratbez_core::patch::TensorPatch;
+use ratbez_core::ElementPath;
 
 use super::{triangle_stiffness, twist_weights, PlateCriterion, PlateNormalisation, TwistCorner};
 use crate::criterion::Criterion;
@@ -58,7 +59,7 @@ fn fixed3(spec: &SurfaceFairingSpec) -> Vec<[usize; 3]> {
     spec.fixed().iter().filter(|f| f.len() == 3).map(|f| [f[0], f[1], f[2]]).collect()
 }
 
-fn twist_report(t: &TensorPatch, what: &str) -> Result<PatchReport> {
+fn twist_report(t: &TensorPatch, what: &ElementPath) -> Result<PatchReport> {
     let (corners, weights) = twist_weights(t, what)?;
     let ok = corners.iter().all(|c| c.ok);
     let termination = if ok {
@@ -128,15 +129,15 @@ pub fn fair_surface(
     surface: &Surface,
     spec: Option<&SurfaceFairingSpec>,
     opts: &SolveOptions,
-    what: &str,
+    what: &ElementPath,
 ) -> Result<Vec<PatchReport>> {
-    let name = |k: usize| format!("{what}.patches[{k}]");
+    let name = |k: usize| what.patch(k);
     if let (Some(grid), Some(spec)) = (&surface.grid, spec) {
         if matches!(spec.criterion, SurfaceCriterionName::Plate | SurfaceCriterionName::PlateBoundary) {
             let at = (spec.criterion == SurfaceCriterionName::PlateBoundary).then(|| spec.at());
             let c = PlateCriterion::grid(grid, at.as_deref(), &fixed2(spec), what)?;
             let before = c.patch_values(&c.start());
-            let s = minimise(&c, opts).map_err(|e| e.located(&format!("{what}.grid")))?;
+            let s = minimise(&c, opts).map_err(|e| e.located(&what.field("grid")))?;
             let after = c.patch_values(&s.x);
             let weights = c.patch_weights(&s.x);
             return Ok((0..grid.patches().len())
@@ -197,7 +198,7 @@ fn plate_sum(t: &TensorPatch, at: &[[f64; 2]]) -> f64 {
 
 /// The criterion on each patch with the document's weights (after the criterion's normalisation; a grid
 /// is not normalised).
-pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what: &str) -> Result<Vec<f64>> {
+pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what: &ElementPath) -> Result<Vec<f64>> {
     if let (Some(grid), Some(spec)) = (&surface.grid, spec) {
         let at = match spec.criterion {
             SurfaceCriterionName::Plate => Some(vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]),
@@ -214,7 +215,7 @@ pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what
         .enumerate()
         .map(|(k, p)| {
             let own = spec.cloned().unwrap_or_else(|| default_spec(p));
-            let what = format!("{what}.patches[{k}]");
+            let what = what.patch(k);
             let r = (|| match (p, own.criterion) {
                 (Patch::Tensor(t), SurfaceCriterionName::Twist) => Ok([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
                     .iter()

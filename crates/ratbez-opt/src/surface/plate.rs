@@ -26,6 +26,7 @@
 
 use ratbez_core::bernstein::basis_derivatives;
 use ratbez_core::patch::{PatchGrid, StandardForm, TensorPatch};
+use ratbez_core::ElementPath;
 
 use crate::criterion::{Criterion, MAX_FREE};
 use crate::error::{OptError, Result};
@@ -70,7 +71,7 @@ struct PlateNode {
 /// The plate criterion over one or more patches.
 #[derive(Debug, Clone)]
 pub struct PlateCriterion {
-    what: String,
+    what: ElementPath,
     patches: Vec<PatchData>,
     /// (patch, flat index) of each free variable.
     free: Vec<(usize, usize)>,
@@ -82,7 +83,7 @@ const CORNERS: [[f64; 2]; 4] = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
 
 impl PlateCriterion {
     /// `plate` on one patch: (5.2) at the four corners.
-    pub fn corners(patch: &TensorPatch, fixed: &[[usize; 2]], what: &str) -> Result<Self> {
+    pub fn corners(patch: &TensorPatch, fixed: &[[usize; 2]], what: &ElementPath) -> Result<Self> {
         let (m, n) = patch.degree();
         check_degree(m, n, what)?;
         let (normal, normalisation) = match patch.standard_form(1e-9) {
@@ -100,7 +101,7 @@ impl PlateCriterion {
     }
 
     /// `plate-boundary` on one patch: (5.8) at boundary points `at`, all boundary weights 1.
-    pub fn boundary(patch: &TensorPatch, at: &[[f64; 2]], fixed: &[[usize; 2]], what: &str) -> Result<Self> {
+    pub fn boundary(patch: &TensorPatch, at: &[[f64; 2]], fixed: &[[usize; 2]], what: &ElementPath) -> Result<Self> {
         let (m, n) = patch.degree();
         check_degree(m, n, what)?;
         let on_boundary = |i: usize, j: usize| i == 0 || i == m || j == 0 || j == n;
@@ -126,7 +127,7 @@ impl PlateCriterion {
     }
 
     /// A grid of patches jointly, at the corners (`at` = None) or at boundary points of every patch.
-    pub fn grid(grid: &PatchGrid, at: Option<&[[f64; 2]]>, fixed: &[[usize; 2]], what: &str) -> Result<Self> {
+    pub fn grid(grid: &PatchGrid, at: Option<&[[f64; 2]]>, fixed: &[[usize; 2]], what: &ElementPath) -> Result<Self> {
         let pts = at.map_or(CORNERS.to_vec(), |a| a.to_vec());
         let patches = grid.patches();
         for p in patches {
@@ -141,7 +142,7 @@ impl PlateCriterion {
     }
 
     fn build(
-        what: &str,
+        what: &ElementPath,
         patches: &[TensorPatch],
         points: &[Vec<[f64; 2]>],
         may_move: impl Fn(usize, usize, usize) -> bool,
@@ -194,7 +195,7 @@ impl PlateCriterion {
             }
         }
         if free.is_empty() {
-            return Err(OptError::NoFreeWeights { what: what.into() });
+            return Err(OptError::NoFreeWeights { what: what.clone() });
         }
         for nd in &mut nodes {
             for &idx in &nd.stencil {
@@ -207,10 +208,10 @@ impl PlateCriterion {
                 }
             }
             if nd.vars.len() > MAX_FREE {
-                return Err(OptError::TooManyFreeWeights { what: what.into(), count: nd.vars.len(), max: MAX_FREE });
+                return Err(OptError::TooManyFreeWeights { what: what.clone(), count: nd.vars.len(), max: MAX_FREE });
             }
         }
-        Ok(PlateCriterion { what: what.into(), patches: data, free, nodes, normalisation })
+        Ok(PlateCriterion { what: what.clone(), patches: data, free, nodes, normalisation })
     }
 
     /// How the weights were normalised.
@@ -222,7 +223,7 @@ impl PlateCriterion {
         &self.free
     }
     /// The element this criterion belongs to.
-    pub fn what(&self) -> &str {
+    pub fn what(&self) -> &ElementPath {
         &self.what
     }
     /// All weights of every patch (normal form) for free weights x.
@@ -340,10 +341,10 @@ impl PlateCriterion {
     }
 }
 
-fn check_degree(m: usize, n: usize, what: &str) -> Result<()> {
+fn check_degree(m: usize, n: usize, what: &ElementPath) -> Result<()> {
     if m < 2 || n < 2 {
         return Err(OptError::DegreeTooLow {
-            what: what.into(),
+            what: what.clone(),
             reason: format!("degree ({m}, {n}): the plate criterion needs m, n ≥ 2"),
         });
     }

@@ -11,6 +11,7 @@
 //! fast path on these nine nodes.
 
 use ratbez_core::patch::{corner_terms, tri_index, TrianglePatch};
+use ratbez_core::ElementPath;
 
 use crate::curve::SegmentCriterion;
 use crate::error::{OptError, Result};
@@ -23,12 +24,12 @@ pub fn triangle_stiffness(
     patch: &TrianglePatch,
     alpha_beta: [f64; 2],
     fixed: &[[usize; 3]],
-    what: &str,
+    what: &ElementPath,
 ) -> Result<SegmentCriterion> {
     let n = patch.degree();
     if n < 2 {
         return Err(OptError::DegreeTooLow {
-            what: what.into(),
+            what: what.clone(),
             reason: format!("degree {n}: (6.1) needs second derivatives"),
         });
     }
@@ -38,7 +39,7 @@ pub fn triangle_stiffness(
     for f in fixed {
         if f.iter().sum::<usize>() != n {
             return Err(OptError::BadSettings {
-                what: what.into(),
+                what: what.clone(),
                 reason: format!("fixed weight {f:?} is not an index of degree {n}"),
             });
         }

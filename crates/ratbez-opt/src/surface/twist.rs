@@ -18,6 +18,7 @@
 //! optimum ≤ 0 (Remark 4.5) is no weight at all: both are reported and that corner is left unchanged.
 
 use ratbez_core::patch::{SurfaceGeometry, TensorPatch};
+use ratbez_core::ElementPath;
 
 use crate::error::{OptError, Result};
 
@@ -41,11 +42,11 @@ pub struct TwistCorner {
 
 /// Prop. 4.4 at the four corners. Returns the corner reports and the new weights (row-major); corners that
 /// are not `ok` keep their weight.
-pub fn twist_weights(patch: &TensorPatch, what: &str) -> Result<(Vec<TwistCorner>, Vec<f64>)> {
+pub fn twist_weights(patch: &TensorPatch, what: &ElementPath) -> Result<(Vec<TwistCorner>, Vec<f64>)> {
     let (m, n) = patch.degree();
     if m < 3 || n < 3 {
         return Err(OptError::DegreeTooLow {
-            what: what.into(),
+            what: what.clone(),
             reason: format!("degree ({m}, {n}): twist weights need m, n ≥ 3 (four distinct twist weights)"),
         });
     }
