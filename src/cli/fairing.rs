@@ -7,8 +7,8 @@ use ratbez_core::document::{
     curve_path, read_document, save_atomic, surface_path, Continuity, CriterionName, Document, FairingSpec, Patch,
 };
 use ratbez_opt::curve::fair_curve_g2;
-use ratbez_opt::surface::{default_spec, energy_surface, fair_surface, PatchReport};
-use ratbez_opt::{energy_curve, fair_curve, SolveOptions};
+use ratbez_opt::surface::{default_spec, energy_surface, fair_surface};
+use ratbez_opt::{energy_curve, fair_curve, FairingReport, SolveOptions};
 use serde::Serialize;
 
 use super::{to_json, Failure};
@@ -112,23 +112,10 @@ struct FairSurface {
     patches: Vec<serde_json::Value>,
 }
 
-fn patch_json(p: &Patch, r: &PatchReport) -> serde_json::Value {
-    let mut v = serde_json::json!({
-        "before": r.before, "after": r.after, "iterations": r.iterations, "converged": r.converged,
-        "local_minimum": r.local_minimum, "weights": weights_json(p, &r.weights), "termination": r.termination,
-    });
-    if let Some(n) = &r.normalisation {
-        v["normalisation"] = serde_json::json!(n);
-    }
-    if !r.corners.is_empty() {
-        v["corners"] = r
-            .corners
-            .iter()
-            .map(|c| {
-                serde_json::json!({ "index": c.index, "weight": c.weight, "before": c.before, "after": c.after, "ok": c.ok, "reason": c.reason })
-            })
-            .collect();
-    }
+/// The report with the weights as the document writes them (rows for tensor patches).
+fn patch_json(p: &Patch, r: &FairingReport) -> serde_json::Value {
+    let mut v = serde_json::json!(r);
+    v["weights"] = weights_json(p, &r.weights);
     v
 }
 
@@ -136,7 +123,7 @@ fn patch_json(p: &Patch, r: &PatchReport) -> serde_json::Value {
 struct FairCurve {
     name: String,
     criterion: &'static str,
-    segments: Vec<FairSegment>,
+    segments: Vec<FairingReport>,
     /// With `continuity: "G2"`: per joint, reachable or why not, curvatures on both sides before and after.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     joints: Vec<serde_json::Value>,
@@ -151,20 +138,6 @@ fn joint_json(j: &ratbez_opt::curve::JointReport) -> serde_json::Value {
         v["reason"] = serde_json::json!(r);
     }
     v
-}
-
-#[derive(Serialize)]
-struct FairSegment {
-    before: f64,
-    after: f64,
-    iterations: u64,
-    converged: bool,
-    local_minimum: bool,
-    weights: Vec<f64>,
-    termination: String,
-    /// Only on segments with no weight to move (a line, every weight fixed).
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    nothing_to_fair: bool,
 }
 
 /// Every number a report prints must be one: a non-finite value is an error naming the element.
@@ -200,28 +173,19 @@ pub(crate) fn fair(file: &Path, out: Option<&Path>, max_iters: u64) -> Result<(S
         } else {
             (fair_curve(&composite, &spec, &opts, &path)?, Vec::new())
         };
-        let mut segments = Vec::new();
-        for (j, r) in reports.into_iter().enumerate() {
-            if r.converged && r.local_minimum {
+        for (j, r) in reports.iter().enumerate() {
+            if r.is_verified_minimum() {
                 doc.curves[i].segments[j].weights = r.weights.clone();
             } else {
                 failed.push(format!(
-                    "{path}.segments[{j}] ({}{})",
+                    "{} ({}{})",
+                    path.segment(j),
                     r.termination,
-                    if r.local_minimum { "" } else { ", Hessian not positive definite" }
+                    if r.local_minimum() { "" } else { ", Hessian not positive definite" }
                 ));
             }
-            segments.push(FairSegment {
-                before: r.before,
-                after: r.after,
-                iterations: r.iterations,
-                converged: r.converged,
-                local_minimum: r.local_minimum,
-                weights: r.weights,
-                termination: r.termination,
-                nothing_to_fair: r.nothing_to_fair,
-            });
         }
+        let segments = reports;
         curves.push(FairCurve {
             name: doc.curves[i].name.clone(),
             criterion: spec.criterion.as_str(),
@@ -242,10 +206,10 @@ pub(crate) fn fair(file: &Path, out: Option<&Path>, max_iters: u64) -> Result<(S
             for c in &r.corners {
                 finite(&[c.before, c.after, c.weight], &format!("corner {:?} of the twist report", c.index), &at)?;
             }
-            if r.converged && r.local_minimum {
+            if r.is_verified_minimum() {
                 doc.surfaces[i].patches[k].set_weights(&r.weights);
             } else {
-                failed.push(format!("{path}.patches[{k}] ({})", r.termination));
+                failed.push(format!("{at} ({})", r.termination));
             }
             patches.push(patch_json(p, r));
         }

@@ -583,7 +583,7 @@ impl EditorApp {
             .iter()
             .filter(|x| !x.ok())
             .map(|x| {
-                let why = if !x.report.converged { "not converged" } else { "not a local minimum (saddle)" };
+                let why = if !x.report.converged() { "not converged" } else { "not a local minimum (saddle)" };
                 format!(
                     "segment {}: {why} after {} iterations ({})",
                     x.segment, x.report.iterations, x.report.termination

@@ -5,7 +5,7 @@
 use std::time::{Duration, Instant};
 
 use ratbez_core::document::{curve_path, Continuity, CriterionName, FairingSpec};
-use ratbez_opt::{fair_curve, fair_segment, SegmentReport, SolveOptions};
+use ratbez_opt::{fair_curve, fair_segment, FairingReport, SolveOptions};
 
 use crate::model::{Command, EditorDocument, PointId};
 
@@ -20,7 +20,7 @@ pub const FULL_BUDGET: u64 = 100;
 pub struct Refaired {
     pub curve: usize,
     pub segment: usize,
-    pub report: SegmentReport,
+    pub report: FairingReport,
     /// Wall time of this segment's solve.
     pub time: Duration,
 }
@@ -28,7 +28,7 @@ pub struct Refaired {
 impl Refaired {
     /// A verified local minimum (the weights were taken).
     pub fn ok(&self) -> bool {
-        self.report.converged && self.report.local_minimum
+        self.report.converged() && self.report.local_minimum()
     }
 }
 
@@ -45,7 +45,7 @@ pub fn refair(
     let Some(spec) = c.fairing.clone() else { return Ok(Vec::new()) };
     let what = curve_path(curve, c);
     let opts = SolveOptions { max_iters: budget, ..Default::default() };
-    let mut reports: Vec<(usize, SegmentReport, Duration)> = Vec::new();
+    let mut reports: Vec<(usize, FairingReport, Duration)> = Vec::new();
     // `bending` (a closed form over the chain) and G2 (one joint solve) re-fair the whole curve.
     if spec.criterion == CriterionName::Bending || spec.continuity() == Continuity::G2 {
         let t0 = Instant::now();

@@ -9,7 +9,8 @@ use std::time::{Duration, Instant};
 
 use ratbez_core::document::{point3, surface_path, Document, PatchDoc, Surface, SurfaceFairingSpec};
 use ratbez_core::DVec3;
-use ratbez_opt::surface::{fair_surface, PatchReport};
+use ratbez_opt::surface::fair_surface;
+use ratbez_opt::FairingReport;
 use ratbez_opt::SolveOptions;
 
 use crate::model::EditorDocument;
@@ -111,7 +112,7 @@ pub fn edit(doc: &mut Document, cmd: &SurfaceCommand) -> Result<usize, String> {
 /// What a surface re-fair did.
 #[derive(Debug, Clone, Default)]
 pub struct SurfaceRefair {
-    pub reports: Vec<PatchReport>,
+    pub reports: Vec<FairingReport>,
     pub time: Duration,
     /// Patches whose weights were kept, with the reason.
     pub kept: Vec<(usize, String)>,
@@ -133,7 +134,7 @@ pub fn refair_surface(ed: &mut EditorDocument, i: usize, budget: u64) -> Result<
             kept.push((k, format!("twist weight {:?} kept (Remark 4.5): {why}", c.index)));
         }
         // Twist: the closed form's weights are optimal where it applies and unchanged elsewhere.
-        if (r.converged && r.local_minimum) || !r.corners.is_empty() {
+        if (r.converged() && r.local_minimum()) || !r.corners.is_empty() {
             ed.apply_surface(&SurfaceCommand::SetWeights { surface: i, patch: k, weights: r.weights.clone() })?;
         } else {
             kept.push((k, format!("weights kept: not a verified minimum ({})", r.termination)));

@@ -49,7 +49,7 @@ fn segment(doc: &Document, c: usize, s: usize) -> RationalBezier {
 
 fn fair(seg: &RationalBezier, spec: &FairingSpec) -> Vec<f64> {
     let r = fair_segment(seg, spec, &SolveOptions::default(), &ElementPath::element("test")).unwrap();
-    assert!(r.converged && r.local_minimum, "{r:?}");
+    assert!(r.converged() && r.local_minimum(), "{r:?}");
     r.weights
 }
 

@@ -35,7 +35,7 @@ fn a_drag_refairs_the_touched_segments_only_and_undoes_as_one_step() {
         last = refair(&mut ed, 0, &touched, FRAME_BUDGET).unwrap();
     }
     ed.end_group();
-    assert!(last.iter().all(|r| r.report.converged && r.report.local_minimum), "{last:?}");
+    assert!(last.iter().all(|r| r.report.converged() && r.report.local_minimum()), "{last:?}");
     let doc = ed.document();
     // Untouched segments keep their weights; the touched one has what the library computes for the polygon.
     for s in [0, 2, 3] {
@@ -52,7 +52,7 @@ fn a_drag_refairs_the_touched_segments_only_and_undoes_as_one_step() {
         &ElementPath::element("s"),
     )
     .unwrap();
-    assert!(lib.converged && lib.local_minimum);
+    assert!(lib.converged() && lib.local_minimum());
     for (a, b) in lib.weights.iter().zip(&doc.curves[0].segments[1].weights) {
         assert!((a - b).abs() < 1e-8, "{:?} vs {:?}", lib.weights, doc.curves[0].segments[1].weights);
     }
@@ -247,7 +247,7 @@ fn outlines_with_lines_refair_and_read_out() {
     assert_eq!(done.len(), 4);
     assert!(done.iter().all(|r| r.ok()), "{done:?}");
     for (s, r) in done.iter().enumerate() {
-        assert_eq!(r.report.nothing_to_fair, s % 2 == 0, "segment {s}");
+        assert_eq!(r.report.nothing_to_fair(), s % 2 == 0, "segment {s}");
         let seg = doc.curves[0].segments[s].to_segment(s, &ElementPath::default()).unwrap();
         let spec = doc.curves[0].fairing.clone().unwrap();
         let lib = fair_segment(&seg, &spec, &SolveOptions::default(), &ElementPath::default()).unwrap();

@@ -114,7 +114,7 @@ fn g2_benches(c: &mut Criterion) {
         .collect();
     let curve = CompositeCurve::new(segs, false).unwrap();
     let r = fair_curve_g2(&curve, &spec, &opts, &ElementPath::element("c")).unwrap();
-    assert!(r.joints.iter().all(|j| j.reachable) && r.segments[0].local_minimum, "{:?}", r.segments[0].termination);
+    assert!(r.joints.iter().all(|j| j.reachable) && r.segments[0].local_minimum(), "{:?}", r.segments[0].termination);
     c.bench_function("g2_stiffness_ends_200_quintics_from_unit_weights", |b| {
         b.iter(|| fair_curve_g2(black_box(&curve), &spec, &opts, &ElementPath::element("c")).unwrap())
     });

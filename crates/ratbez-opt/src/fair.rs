@@ -7,28 +7,8 @@ use ratbez_core::ElementPath;
 use crate::criterion::Criterion;
 use crate::curve::{bending_energy_at_ends, fair_bending, SegmentCriterion};
 use crate::error::{check_finite, OptError, Result};
+use crate::report::{FairingReport, Outcome};
 use crate::solve::SolveOptions;
-
-/// The outcome for one segment. Weights are in the criterion's normal form: end weights 1 for `"ends"`
-/// and the integrals, w(a) = w(b) = 1 for two parameters, chain form for `"bending"`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SegmentReport {
-    pub before: f64,
-    pub after: f64,
-    pub iterations: u64,
-    pub converged: bool,
-    pub local_minimum: bool,
-    pub weights: Vec<f64>,
-    /// max_i |ω_i ∂F/∂ω_i| at the result (0 for closed forms).
-    pub gradient_norm: f64,
-    /// Why the solver stopped ("closed form" for `bending`, "nothing to fair: …" below).
-    pub termination: String,
-    /// The segment has no weight the criterion could move — a line (degree 1), every weight fixed, or
-    /// `bending-integral` on collinear points (κ = 0 for every weight) — and was left as it is. Its
-    /// `before` = `after` is the criterion at its weights; `converged` and `local_minimum` hold trivially
-    /// (the only admissible point is the minimum), so such a segment is not a failure.
-    pub nothing_to_fair: bool,
-}
 
 /// Why a segment has no weight to fair under `spec`, if it has none.
 fn nothing_to_fair(seg: &RationalBezier, spec: &FairingSpec) -> Option<&'static str> {
@@ -99,7 +79,7 @@ pub fn fair_segment(
     spec: &FairingSpec,
     opts: &SolveOptions,
     what: &ElementPath,
-) -> Result<SegmentReport> {
+) -> Result<FairingReport> {
     fair_segment_at(seg, spec, opts, what).map_err(|e| e.located(what))
 }
 
@@ -108,7 +88,7 @@ fn fair_segment_at(
     spec: &FairingSpec,
     opts: &SolveOptions,
     what: &ElementPath,
-) -> Result<SegmentReport> {
+) -> Result<FairingReport> {
     if spec.criterion == CriterionName::Bending {
         let c = CompositeCurve::named(vec![seg.clone()], false, what)?;
         return Ok(fair_curve(&c, spec, opts, what)?.remove(0));
@@ -121,17 +101,7 @@ fn fair_segment_at(
             }
             _ => seg.standard_weights()?.0,
         };
-        return Ok(SegmentReport {
-            before: value,
-            after: value,
-            iterations: 0,
-            converged: true,
-            local_minimum: true,
-            weights,
-            gradient_norm: 0.0,
-            termination: why.into(),
-            nothing_to_fair: true,
-        });
+        return Ok(FairingReport::exact(Outcome::NothingToFair, value, value, weights, why));
     }
     let mut c = segment_criterion(seg, spec, what)?;
     check_finite(&[c.value(&c.start())], "the criterion at the document's weights", what)?;
@@ -140,27 +110,17 @@ fn fair_segment_at(
     let mut iterations = s.iterations;
     // Integral criteria: the quadrature was sized at the start; re-check it at the result.
     for _ in 0..3 {
-        if c.quadrature_error(&s.x) <= 1e-11 {
+        if c.quadrature_error(&s.weights) <= 1e-11 {
             break;
         }
-        c.refine_quadrature(&s.x);
-        s = crate::solve::minimise_from(&c, &s.x, opts)?;
+        c.refine_quadrature(&s.weights);
+        s = crate::solve::minimise_from(&c, &s.weights, opts)?;
         iterations += s.iterations;
     }
-    let weights = c.weights(&s.x);
+    let weights = c.weights(&s.weights);
     check_finite(&[before, s.after], "the criterion", what)?;
     check_finite(&weights, "a faired weight", what)?;
-    Ok(SegmentReport {
-        before,
-        after: s.after,
-        iterations,
-        converged: s.converged,
-        local_minimum: s.local_minimum,
-        weights,
-        gradient_norm: s.gradient_norm,
-        termination: s.termination,
-        nothing_to_fair: false,
-    })
+    Ok(FairingReport { before, iterations, weights, ..s })
 }
 
 /// Re-fair a segment whose control points moved, warm-started from `previous_weights` (the last result,
@@ -172,7 +132,7 @@ pub fn refair_segment(
     spec: &FairingSpec,
     budget: u64,
     what: &ElementPath,
-) -> Result<SegmentReport> {
+) -> Result<FairingReport> {
     let seg = RationalBezier::named(points, previous_weights, interval, what)?;
     fair_segment(&seg, spec, &SolveOptions { max_iters: budget, ..Default::default() }, what)
 }
@@ -184,7 +144,7 @@ pub fn fair_curve(
     spec: &FairingSpec,
     opts: &SolveOptions,
     what: &ElementPath,
-) -> Result<Vec<SegmentReport>> {
+) -> Result<Vec<FairingReport>> {
     if spec.criterion == CriterionName::Bending {
         return fair_bending(curve, what)?
             .into_iter()
@@ -194,18 +154,14 @@ pub fn fair_curve(
                 check_finite(&[b.before], "the bending energy at the document's weights", &at)?;
                 check_finite(&[b.after], "the faired bending energy", &at)?;
                 check_finite(&b.weights, "a chain weight", &at)?;
-                Ok(SegmentReport {
-                    before: b.before,
-                    after: b.after,
-                    iterations: 0,
-                    converged: true,
-                    // D⁺α + D⁻/α is strictly convex in α > 0: the closed form is the (global) minimum.
-                    local_minimum: true,
-                    weights: b.weights.to_vec(),
-                    gradient_norm: 0.0,
-                    termination: "closed form (Prop. 2.5)".into(),
-                    nothing_to_fair: false,
-                })
+                // D⁺α + D⁻/α is strictly convex in α > 0: the closed form is the (global) minimum.
+                Ok(FairingReport::exact(
+                    Outcome::ClosedForm,
+                    b.before,
+                    b.after,
+                    b.weights.to_vec(),
+                    "closed form (Prop. 2.5)",
+                ))
             })
             .collect();
     }

@@ -27,6 +27,7 @@ use ratbez_core::ElementPath;
 
 use crate::criterion::{Criterion, MAX_FREE};
 use crate::error::{OptError, Result};
+use crate::report::{FairingReport, Outcome};
 use crate::with_dim;
 
 /// Solver settings.
@@ -44,28 +45,6 @@ impl Default for SolveOptions {
     fn default() -> Self {
         SolveOptions { max_iters: 100, gtol: 1e-10, radius: 1.0 }
     }
-}
-
-/// What a solve reached.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Solution {
-    /// Free weights at the result.
-    pub x: Vec<f64>,
-    /// Value at the start and at the result.
-    pub before: f64,
-    pub after: f64,
-    /// Newton iterations taken (accepted or rejected steps).
-    pub iterations: u64,
-    /// The gradient test passed.
-    pub converged: bool,
-    /// ∇²F is positive definite at the result.
-    pub local_minimum: bool,
-    /// max_i |ω_i ∂F/∂ω_i| at the result.
-    pub gradient_norm: f64,
-    /// Why the iteration stopped.
-    pub termination: String,
-    /// The iteration was stopped because weights collapsed towards zero (Remark 3.5c).
-    pub degenerate: bool,
 }
 
 /// Values below this count as zero in the relative gradient test.
@@ -338,12 +317,12 @@ fn eigen(m: DMatrix<f64>) -> (DVector<f64>, DMatrix<f64>) {
 }
 
 /// Minimise `criterion` from its own start.
-pub fn minimise<C: Criterion>(criterion: &C, opts: &SolveOptions) -> Result<Solution> {
+pub fn minimise<C: Criterion>(criterion: &C, opts: &SolveOptions) -> Result<FairingReport> {
     minimise_from(criterion, &criterion.start(), opts)
 }
 
 /// Minimise `criterion` from the free weights `start` (a warm start).
-pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOptions) -> Result<Solution> {
+pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOptions) -> Result<FairingReport> {
     let n = criterion.dim();
     if n == 0 {
         return Err(OptError::NoFreeWeights { what: ElementPath::element("fairing") });
@@ -366,7 +345,7 @@ fn minimise_in<C: Criterion, D: SolverDim>(
     start: &[f64],
     opts: &SolveOptions,
     dim: D,
-) -> Result<Solution>
+) -> Result<FairingReport>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -392,33 +371,39 @@ where
         .solver
         .current
         .ok_or_else(|| OptError::Solver { what: ElementPath::element("fairing"), reason: "no result".into() })?;
-    let converged = res.solver.converged && !res.solver.degenerate;
-    let local_minimum = !res.solver.degenerate && Cholesky::new(cur.hw.clone()).is_some();
-    Ok(Solution {
+    let positive_definite = Cholesky::new(cur.hw.clone()).is_some();
+    let outcome = Outcome::of_iteration(
+        res.solver.converged,
+        positive_definite,
+        res.solver.degenerate,
+        iterations >= opts.max_iters,
+    );
+    Ok(FairingReport {
+        outcome,
         before,
         after: cur.f,
-        gradient_norm: cur.gy.amax(),
         iterations,
-        converged,
-        local_minimum,
+        weights: cur.y.iter().map(|v| v.exp()).collect(),
+        gradient_norm: cur.gy.amax(),
+        hessian_positive_definite: positive_definite && !res.solver.degenerate,
         termination: reason,
-        degenerate: res.solver.degenerate,
-        x: cur.y.iter().map(|v| v.exp()).collect(),
+        normalisation: None,
+        corners: Vec::new(),
     })
 }
 
 /// [`minimise`], and when the iteration from the criterion's start collapses towards zero weights
 /// (Remark 3.5c), once more from unit free weights (the polynomial-like start); the second result is taken
 /// only if it is a verified local minimum, and its `termination` says that it came from the restart.
-pub fn minimise_with_restart<C: Criterion>(criterion: &C, opts: &SolveOptions) -> Result<Solution> {
+pub fn minimise_with_restart<C: Criterion>(criterion: &C, opts: &SolveOptions) -> Result<FairingReport> {
     let first = minimise(criterion, opts)?;
     let ones = vec![1.0; criterion.dim()];
-    if !first.degenerate || criterion.start() == ones || criterion.value(&ones).is_infinite() {
+    if first.outcome != Outcome::DegenerateDrift || criterion.start() == ones || criterion.value(&ones).is_infinite() {
         return Ok(first);
     }
     let second = minimise_from(criterion, &ones, opts)?;
-    if second.converged && second.local_minimum {
-        Ok(Solution {
+    if second.is_verified_minimum() {
+        Ok(FairingReport {
             before: first.before,
             iterations: first.iterations + second.iterations,
             termination: format!(
@@ -470,8 +455,8 @@ mod tests {
     fn finds_the_minimum_of_a_quadratic() {
         let q = Quad { target: vec![0.3, 2.0, 5.0], saddle: false };
         let s = minimise(&q, &SolveOptions::default()).unwrap();
-        assert!(s.converged && s.local_minimum, "{s:?}");
-        for (a, b) in s.x.iter().zip(&q.target) {
+        assert!(s.converged() && s.local_minimum(), "{s:?}");
+        for (a, b) in s.weights.iter().zip(&q.target) {
             assert!((a - b).abs() < 1e-8);
         }
     }
@@ -480,8 +465,8 @@ mod tests {
     fn more_free_weights_than_the_static_solver_takes() {
         let q = Quad { target: (0..(MAX_FREE + 4)).map(|i| 0.5 + 0.1 * i as f64).collect(), saddle: false };
         let s = minimise(&q, &SolveOptions::default()).unwrap();
-        assert!(s.converged && s.local_minimum, "{s:?}");
-        for (a, b) in s.x.iter().zip(&q.target) {
+        assert!(s.converged() && s.local_minimum(), "{s:?}");
+        for (a, b) in s.weights.iter().zip(&q.target) {
             assert!((a - b).abs() < 1e-8);
         }
     }
@@ -492,14 +477,14 @@ mod tests {
         // Hessian test must say so. Start at x0 = target0 exactly.
         let q = Quad { target: vec![1.0, 2.0], saddle: true };
         let s = minimise_from(&q, &[1.0, 1.5], &SolveOptions::default()).unwrap();
-        assert!(!s.local_minimum, "{s:?}");
+        assert!(!s.local_minimum(), "{s:?}");
     }
 
     #[test]
     fn the_budget_is_reported_as_not_converged() {
         let q = Quad { target: vec![50.0, 0.02], saddle: false };
         let s = minimise(&q, &SolveOptions { max_iters: 1, ..Default::default() }).unwrap();
-        assert!(!s.converged && s.iterations == 1, "{s:?}");
+        assert!(!s.converged() && s.iterations == 1, "{s:?}");
     }
 
     #[test]

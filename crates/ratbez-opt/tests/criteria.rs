@@ -157,7 +157,7 @@ fn minima_agree_with_nelder_mead() {
             let seg = rng.arch(n);
             let c = build(kind, &seg, &[]);
             let s = minimise(&c, &SolveOptions::default()).unwrap();
-            if !(s.converged && s.local_minimum) {
+            if !(s.converged() && s.local_minimum()) {
                 panic!("kind {kind} n {n}: {s:?}");
             }
             // Derivative-free search from the Newton result's neighbourhood start (the same basin), in
@@ -170,22 +170,22 @@ fn minima_agree_with_nelder_mead() {
                 }
                 reference(kind, &RationalBezier::with_interval(seg.points().to_vec(), w, seg.interval()).unwrap())
             };
-            let y0: Vec<f64> = s.x.iter().map(|v| v.ln() + 0.05).collect();
+            let y0: Vec<f64> = s.weights.iter().map(|v| v.ln() + 0.05).collect();
             let (y, fmin) = nelder_mead(&f, &y0, 0.1, 3000);
             // The criterion's own value (for integrals: its fixed quadrature) is the independent value at the
             // Newton point to 1e-10, and no point the search found is lower.
-            let at_newton = f(&s.x.iter().map(|v| v.ln()).collect::<Vec<_>>());
-            assert!(c.quadrature_error(&s.x) <= 1e-10, "kind {kind} n {n}");
+            let at_newton = f(&s.weights.iter().map(|v| v.ln()).collect::<Vec<_>>());
+            assert!(c.quadrature_error(&s.weights) <= 1e-10, "kind {kind} n {n}");
             assert!((s.after - at_newton).abs() <= 1e-10 * at_newton, "kind {kind} n {n}: {} vs {at_newton}", s.after);
             assert!(at_newton <= fmin * (1.0 + 1e-10), "kind {kind} n {n}: Newton {at_newton} vs NM {fmin}");
             assert!((at_newton - fmin).abs() <= 1e-7 * fmin, "kind {kind} n {n}: Newton {at_newton} vs NM {fmin}");
-            for (a, b) in s.x.iter().zip(&y) {
-                assert!((a.ln() - b).abs() < 1e-3, "kind {kind} n {n}: {:?} vs {y:?}", s.x);
+            for (a, b) in s.weights.iter().zip(&y) {
+                assert!((a.ln() - b).abs() < 1e-3, "kind {kind} n {n}: {:?} vs {y:?}", s.weights);
             }
             // Perturbations increase the value.
             for i in 0..c.dim() {
                 for d in [-1e-3, 1e-3] {
-                    let mut x = s.x.clone();
+                    let mut x = s.weights.clone();
                     x[i] *= 1.0 + d;
                     assert!(c.value(&x) > s.after, "kind {kind} n {n} i {i}");
                 }
@@ -201,10 +201,10 @@ fn fixed_weights_stay() {
     let c = build(0, &seg, &[2, 4]);
     assert_eq!(c.free_indices(), &[1, 3, 5]);
     let s = minimise(&c, &SolveOptions::default()).unwrap();
-    let w = c.weights(&s.x);
+    let w = c.weights(&s.weights);
     let w0 = c.weights(&c.start());
     assert_eq!((w[2], w[4]), (w0[2], w0[4]));
-    assert!(s.converged);
+    assert!(s.converged());
 }
 
 #[test]
@@ -271,15 +271,15 @@ fn no_success_is_claimed_that_was_not_reached() {
         let seg = rng.wiggly(n);
         let c = build(0, &seg, &[]);
         let s = minimise(&c, &SolveOptions::default()).unwrap();
-        assert!(c.weights(&s.x).iter().all(|w| *w > 0.0));
-        if s.converged {
+        assert!(c.weights(&s.weights).iter().all(|w| *w > 0.0));
+        if s.converged() {
             ok += 1;
-            let (f, g, _) = c.derivatives(&s.x);
-            let gy = g.iter().zip(&s.x).map(|(g, x)| (g * x).abs()).fold(0.0, f64::max);
+            let (f, g, _) = c.derivatives(&s.weights);
+            let gy = g.iter().zip(&s.weights).map(|(g, x)| (g * x).abs()).fold(0.0, f64::max);
             assert!(gy <= 1e-10 * f.abs().max(1e-14 * s.before), "{s:?}");
-            if s.local_minimum {
+            if s.local_minimum() {
                 for i in 0..c.dim() {
-                    let mut x = s.x.clone();
+                    let mut x = s.weights.clone();
                     x[i] *= 1.0 + 1e-4;
                     assert!(c.value(&x) >= s.after, "{} vs {} {s:?}", c.value(&x), s.after);
                 }

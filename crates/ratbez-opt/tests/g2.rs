@@ -48,7 +48,7 @@ fn curvatures_agree_at_every_joint_after_a_g2_fair() {
             let r = fair_curve_g2(&c, &g2(criterion), &SolveOptions::default(), &ElementPath::element("oval")).unwrap();
             assert_eq!(r.joints.len(), if closed { n } else { n - 1 });
             for s in &r.segments {
-                assert!(s.converged && s.local_minimum, "{criterion:?} {n}: {}", s.termination);
+                assert!(s.converged() && s.local_minimum(), "{criterion:?} {n}: {}", s.termination);
             }
             for j in &r.joints {
                 assert!(j.reachable, "{j:?}");
@@ -140,7 +140,7 @@ fn unreachable_joints_say_why_and_the_rest_is_faired() {
     );
     let r = run(&l);
     assert!(r.joints[0].reason.as_deref().unwrap().contains("zero on one side only"), "{:?}", r.joints[0]);
-    assert!(r.segments[0].nothing_to_fair && r.segments[1].converged);
+    assert!(r.segments[0].nothing_to_fair() && r.segments[1].converged());
     // A line meeting a curve whose first three points are collinear: G2 already, by the points.
     let ll = doc_curve(
         r#"{ "ratbez": 1, "curves": [ { "name": "l", "segments": [

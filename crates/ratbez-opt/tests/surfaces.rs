@@ -165,23 +165,23 @@ fn plate_values_derivatives_and_minimum() {
     assert!((c.value(&x) - want).abs() <= 1e-10 * want);
     check_derivatives(&c, &x, "plate bicubic");
     let s = minimise(&c, &SolveOptions::default()).unwrap();
-    assert!(s.converged && s.local_minimum, "{s:?}");
+    assert!(s.converged() && s.local_minimum(), "{s:?}");
     for i in 0..c.dim() {
         for d in [-1e-3, 1e-3] {
-            let mut y = s.x.clone();
+            let mut y = s.weights.clone();
             y[i] *= 1.0 + d;
             assert!(
                 c.value(&y) > s.after,
                 "i {i} d {d}: {} vs {} at {:?} {:?}",
                 c.value(&y),
                 s.after,
-                s.x,
+                s.weights,
                 c.free_weights()
             );
         }
     }
     let f = |y: &[f64]| c.value(&y.iter().map(|v| v.exp()).collect::<Vec<_>>());
-    let y0: Vec<f64> = s.x.iter().map(|v| v.ln() + 0.03).collect();
+    let y0: Vec<f64> = s.weights.iter().map(|v| v.ln() + 0.03).collect();
     let (_, fmin) = nelder_mead(&f, &y0, 0.05, 20000);
     assert!(s.after <= fmin * (1.0 + 1e-9), "{} vs {fmin}", s.after);
     // (5.4) failing: corners imposed and reported.
@@ -215,7 +215,7 @@ fn plate_boundary_at_the_midpoints() {
     assert!((c.value(&x) - want).abs() <= 1e-10 * want);
     check_derivatives(&c, &x, "plate-boundary");
     let s = minimise(&c, &SolveOptions::default()).unwrap();
-    assert!(s.converged && s.local_minimum, "{s:?}");
+    assert!(s.converged() && s.local_minimum(), "{s:?}");
 }
 
 #[test]
@@ -238,14 +238,14 @@ fn grid_fairing_keeps_g1() {
         assert!((2..=3).contains(&i) && (2..=3).contains(&j));
     }
     let s = minimise(&c, &SolveOptions::default()).unwrap();
-    assert!(s.converged && s.local_minimum, "{s:?}");
-    let new = c.patch_weights(&s.x);
+    assert!(s.converged() && s.local_minimum(), "{s:?}");
+    let new = c.patch_weights(&s.weights);
     let patches: Vec<TensorPatch> =
         grid.patches().iter().zip(&new).map(|(p, w)| p.with_weights(w.clone()).unwrap()).collect();
     let faired = PatchGrid::new(2, 2, patches, &ElementPath::element("fig20")).unwrap();
     let rep = faired.boundary_report(16, 1e-9);
     assert!(rep.iter().all(|b| b.g0 && b.g1), "{rep:?}");
-    check_derivatives(&c, &s.x, "grid");
+    check_derivatives(&c, &s.weights, "grid");
 }
 
 #[test]
@@ -269,13 +269,13 @@ fn triangle_stiffness_values_derivatives_and_minimum() {
     assert!((c.value(&x) - want).abs() <= 1e-10 * want, "{} vs {want}", c.value(&x));
     check_derivatives(&c, &x, "triangle");
     let s = minimise(&c, &SolveOptions::default()).unwrap();
-    assert!(s.converged && s.local_minimum, "{s:?}");
+    assert!(s.converged() && s.local_minimum(), "{s:?}");
     let f = |y: &[f64]| c.value(&y.iter().map(|v| v.exp()).collect::<Vec<_>>());
-    let y0: Vec<f64> = s.x.iter().map(|v| v.ln() + 0.03).collect();
+    let y0: Vec<f64> = s.weights.iter().map(|v| v.ln() + 0.03).collect();
     let (_, fmin) = nelder_mead(&f, &y0, 0.05, 20000);
     assert!(s.after <= fmin * (1.0 + 1e-9), "{} vs {fmin}", s.after);
     // Corner weights are 1 and fixed weights stay.
-    let w = c.weights(&s.x);
+    let w = c.weights(&s.weights);
     assert_eq!((w[tri_index(3, 3, 0)], w[tri_index(3, 0, 3)], w[tri_index(3, 0, 0)]), (1.0, 1.0, 1.0));
     let c2 = triangle_stiffness(&t, [0.8, 0.2], &[[1, 1, 1]], &ElementPath::element("t")).unwrap();
     assert_eq!(c2.dim(), 6);

@@ -31,7 +31,7 @@ fn degree_four_example() {
     for (w, e) in r.weights.iter().zip(want) {
         assert!((w - e).abs() < 5e-5, "{:?}", r.weights);
     }
-    assert!(r.converged && r.local_minimum, "{r:?}");
+    assert!(r.converged() && r.local_minimum(), "{r:?}");
 }
 
 #[test]
@@ -41,7 +41,7 @@ fn degree_four_example_with_fixed_weights() {
     assert!((r.weights[2] - 1.08365).abs() < 5e-6, "{:?}", r.weights);
     assert_eq!((r.weights[1], r.weights[3]), (1.0, 1.0));
     assert!((r.after - 510.397).abs() < 5e-4, "{}", r.after);
-    assert!(r.converged && r.local_minimum);
+    assert!(r.converged() && r.local_minimum());
 }
 
 #[test]
@@ -49,7 +49,7 @@ fn cubic_example_3_3_3() {
     let r = fair_segment(&cubic333(), &stiffness(), &SolveOptions::default(), &ElementPath::element("fig17")).unwrap();
     assert!((r.before - 2332.8).abs() < 1e-9, "{}", r.before);
     assert!((r.after - 415.898).abs() < 5e-4, "{}", r.after);
-    assert!(r.converged && r.local_minimum, "{r:?}");
+    assert!(r.converged() && r.local_minimum(), "{r:?}");
     eprintln!("cubic 3.3.3 weights: {:?}", r.weights);
 }
 
@@ -80,7 +80,7 @@ fn two_parameter_example_runs() {
     let spec = FairingSpec { at: Some(At::Params(0.2, 0.8)), ..stiffness() };
     let r = fair_segment(&cubic333(), &spec, &SolveOptions::default(), &ElementPath::element("fig17")).unwrap();
     eprintln!("two-point: {r:?}");
-    assert!(r.converged && r.local_minimum, "{r:?}");
+    assert!(r.converged() && r.local_minimum(), "{r:?}");
     assert!(r.after < r.before);
 }
 
@@ -91,7 +91,7 @@ fn remark_3_5c_the_degenerate_valley_is_reported_not_claimed() {
     let p = [(-4.0, -1.0), (-4.0, -0.6), (-5.2, -0.8), (-5.2, 0.8), (-4.0, 0.6), (-4.0, 1.0)];
     let seg = RationalBezier::polynomial(p.iter().map(|&(x, y)| DVec3::new(x, y, 0.0)).collect()).unwrap();
     let r = fair_segment(&seg, &stiffness(), &SolveOptions::default(), &ElementPath::element("bulge")).unwrap();
-    assert!(!r.converged && !r.local_minimum, "{r:?}");
+    assert!(!r.converged() && !r.local_minimum(), "{r:?}");
     assert!(r.termination.contains("Remark 3.5c"), "{r:?}");
     assert!(r.weights.iter().all(|w| *w > 0.0));
     assert!((r.weights[1] - 0.2).abs() < 1e-3 && r.weights[2] < 1e-4, "{:?}", r.weights);
@@ -121,7 +121,7 @@ fn warm_started_refair_after_a_small_move() {
         &ElementPath::element("s"),
     )
     .unwrap();
-    assert!(warm.converged && warm.local_minimum, "{warm:?}");
+    assert!(warm.converged() && warm.local_minimum(), "{warm:?}");
     assert!(warm.iterations < cold.iterations, "{} vs {}", warm.iterations, cold.iterations);
     for (a, b) in warm.weights.iter().zip(&cold.weights) {
         assert!((a - b).abs() < 1e-8);
@@ -131,7 +131,7 @@ fn warm_started_refair_after_a_small_move() {
     far[2] += DVec3::new(0.0, 0.5, 0.6);
     let short =
         ratbez_opt::refair_segment(far, first.weights, [0.0, 1.0], &spec, 1, &ElementPath::element("s")).unwrap();
-    assert!(!short.converged && short.iterations == 1, "{short:?}");
+    assert!(!short.converged() && short.iterations == 1, "{short:?}");
 }
 
 #[test]
@@ -158,6 +158,6 @@ fn a_kept_criterion_follows_moved_points() {
     let (a, b) = (c.derivatives(&x), fresh.derivatives(&x));
     assert!((a.1 - b.1).amax() <= 1e-9 && (a.2 - b.2).amax() <= 1e-8);
     let s = ratbez_opt::minimise_from(&c, &x, &SolveOptions::default()).unwrap();
-    assert!(s.converged && s.local_minimum);
+    assert!(s.converged() && s.local_minimum());
     assert!(c.set_points(&moved[..3]).is_err());
 }

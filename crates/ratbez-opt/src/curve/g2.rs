@@ -34,7 +34,8 @@ use ratbez_core::ElementPath;
 
 use crate::criterion::Criterion;
 use crate::error::{check_finite, OptError, Result};
-use crate::fair::{segment_criterion, SegmentReport};
+use crate::fair::segment_criterion;
+use crate::report::{FairingReport, Outcome};
 use crate::solve::SolveOptions;
 
 /// The G2 outcome at one joint.
@@ -54,7 +55,7 @@ pub struct JointReport {
 /// A G2 fairing: per segment as [`crate::fair_curve`] reports it, and per joint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct G2Report {
-    pub segments: Vec<SegmentReport>,
+    pub segments: Vec<FairingReport>,
     pub joints: Vec<JointReport>,
 }
 
@@ -205,16 +206,18 @@ pub fn fair_curve_g2(
         let after = segment_value(&layout, s, &z);
         check_finite(&[before[s], after], "the criterion", &at)?;
         check_finite(w, "a faired weight", &at)?;
-        reports.push(SegmentReport {
+        let own = if layout.criteria[s].is_none() { Outcome::NothingToFair } else { outcome.outcome(opts) };
+        reports.push(FairingReport {
+            outcome: own,
             before: before[s],
             after,
             iterations: outcome.iterations,
-            converged: outcome.converged,
-            local_minimum: outcome.local_minimum,
             weights: w.clone(),
             gradient_norm: outcome.gradient_norm,
+            hessian_positive_definite: outcome.local_minimum || own == Outcome::NothingToFair,
             termination: termination.clone(),
-            nothing_to_fair: layout.criteria[s].is_none(),
+            normalisation: None,
+            corners: Vec::new(),
         });
     }
     let n = segs.len();
@@ -242,7 +245,7 @@ fn residual(rows: &[Row], layout: &Layout, z: &DVector<f64>) -> f64 {
 fn own_optimum(layout: &Layout, s: usize, opts: &SolveOptions) -> Option<Vec<f64>> {
     let c = layout.criteria[s].as_ref()?;
     let sol = crate::solve::minimise_with_restart(c, opts).ok()?;
-    (sol.converged && sol.local_minimum).then(|| c.weights(&sol.x))
+    sol.is_verified_minimum().then(|| c.weights(&sol.weights))
 }
 
 /// z with each segment's free weights replaced by its own verified minimum (the segment's solve from its
@@ -252,8 +255,8 @@ fn independent_optima(layout: &Layout, z_doc: &DVector<f64>, opts: &SolveOptions
     for (s, c) in layout.criteria.iter().enumerate() {
         let Some(c) = c.as_ref().filter(|_| !layout.held[s]) else { continue };
         if let Ok(sol) = crate::solve::minimise_with_restart(c, opts) {
-            if sol.converged && sol.local_minimum {
-                for (k, x) in sol.x.iter().enumerate() {
+            if sol.is_verified_minimum() {
+                for (k, x) in sol.weights.iter().enumerate() {
                     z[layout.offset[s] + k] = x.ln();
                 }
             }
@@ -504,7 +507,7 @@ fn project(rows: &[Row], layout: &Layout, z: &DVector<f64>) -> DVector<f64> {
     }
 }
 
-struct Outcome {
+struct SqpOutcome {
     /// The segment whose weights collapsed (Remark 3.5c), when that stopped the solve.
     degenerate: Option<usize>,
     iterations: u64,
@@ -512,6 +515,14 @@ struct Outcome {
     local_minimum: bool,
     gradient_norm: f64,
     termination: String,
+}
+
+impl SqpOutcome {
+    /// The report's outcome: the iteration's test, ∇² on the constraint surface, a collapse, the budget.
+    fn outcome(&self, opts: &SolveOptions) -> Outcome {
+        let budget_spent = self.iterations >= opts.max_iters && !self.converged;
+        Outcome::of_iteration(self.converged, self.local_minimum, self.degenerate.is_some(), budget_spent)
+    }
 }
 
 /// Per-segment value, gradient and Hessian in log-weights at z.
@@ -567,8 +578,8 @@ fn inverse_blocks(blocks: &[DMatrix<f64>]) -> (Vec<DMatrix<f64>>, bool) {
     (inv, all_pd)
 }
 
-fn newton(layout: &Layout, rows: &[Row], z: &mut DVector<f64>, opts: &SolveOptions) -> Outcome {
-    let mut out = Outcome {
+fn newton(layout: &Layout, rows: &[Row], z: &mut DVector<f64>, opts: &SolveOptions) -> SqpOutcome {
+    let mut out = SqpOutcome {
         degenerate: None,
         iterations: 0,
         converged: false,

@@ -4,27 +4,11 @@ use ratbez_core::document::{Patch, Surface, SurfaceCriterionName, SurfaceFairing
 use ratbez_core::patch::TensorPatch;
 use ratbez_core::ElementPath;
 
-use super::{triangle_stiffness, twist_weights, PlateCriterion, PlateNormalisation, TwistCorner};
+use super::{triangle_stiffness, twist_weights, PlateCriterion, PlateNormalisation};
 use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
+use crate::report::{FairingReport, Outcome};
 use crate::solve::{minimise, SolveOptions};
-
-/// The outcome for one patch. `weights` are row-major for tensor patches and in document order for
-/// triangles, in the criterion's normal form.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PatchReport {
-    pub before: f64,
-    pub after: f64,
-    pub iterations: u64,
-    pub converged: bool,
-    pub local_minimum: bool,
-    pub weights: Vec<f64>,
-    pub termination: String,
-    /// How the weights were normalised (plate criteria), in words.
-    pub normalisation: Option<String>,
-    /// `twist`: the report of each corner.
-    pub corners: Vec<TwistCorner>,
-}
 
 /// The criterion a patch gets when the surface has no `fairing`: plate for tensor patches, stiffness
 /// for triangles.
@@ -59,7 +43,7 @@ fn fixed3(spec: &SurfaceFairingSpec) -> Vec<[usize; 3]> {
     spec.fixed().iter().filter(|f| f.len() == 3).map(|f| [f[0], f[1], f[2]]).collect()
 }
 
-fn twist_report(t: &TensorPatch, what: &ElementPath) -> Result<PatchReport> {
+fn twist_report(t: &TensorPatch, what: &ElementPath) -> Result<FairingReport> {
     let (corners, weights) = twist_weights(t, what)?;
     let ok = corners.iter().all(|c| c.ok);
     let termination = if ok {
@@ -67,34 +51,16 @@ fn twist_report(t: &TensorPatch, what: &ElementPath) -> Result<PatchReport> {
     } else {
         corners.iter().filter_map(|c| c.reason.clone()).collect::<Vec<_>>().join("; ")
     };
-    Ok(PatchReport {
-        before: corners.iter().map(|c| c.before).sum(),
-        after: corners.iter().map(|c| c.after).sum(),
-        iterations: 0,
-        converged: ok,
-        // The corner density is a convex quadratic in the twist weight's h12.
-        local_minimum: ok,
-        weights,
-        termination,
-        normalisation: None,
-        corners,
-    })
+    // The corner density is a convex quadratic in the twist weight's h12: the closed form is its minimum.
+    let outcome = if ok { Outcome::ClosedForm } else { Outcome::NoClosedForm };
+    let (before, after) = (corners.iter().map(|c| c.before).sum(), corners.iter().map(|c| c.after).sum());
+    Ok(FairingReport { corners, ..FairingReport::exact(outcome, before, after, weights, &termination) })
 }
 
-fn solved(c: &dyn Criterion, opts: &SolveOptions, normalisation: Option<String>) -> Result<(PatchReport, Vec<f64>)> {
+fn solved(c: &dyn Criterion, opts: &SolveOptions, normalisation: Option<String>) -> Result<(FairingReport, Vec<f64>)> {
     let s = crate::solve::minimise_with_restart(&DynCriterion(c), opts)?;
-    let report = PatchReport {
-        before: s.before,
-        after: s.after,
-        iterations: s.iterations,
-        converged: s.converged,
-        local_minimum: s.local_minimum,
-        weights: c.weights(&s.x),
-        termination: s.termination,
-        normalisation,
-        corners: Vec::new(),
-    };
-    Ok((report, s.x))
+    let free = s.weights.clone();
+    Ok((FairingReport { weights: c.weights(&free), normalisation, ..s }, free))
 }
 
 /// Lets the generic solver take a `&dyn Criterion`.
@@ -130,7 +96,7 @@ pub fn fair_surface(
     spec: Option<&SurfaceFairingSpec>,
     opts: &SolveOptions,
     what: &ElementPath,
-) -> Result<Vec<PatchReport>> {
+) -> Result<Vec<FairingReport>> {
     let name = |k: usize| what.patch(k);
     if let (Some(grid), Some(spec)) = (&surface.grid, spec) {
         if matches!(spec.criterion, SurfaceCriterionName::Plate | SurfaceCriterionName::PlateBoundary) {
@@ -138,19 +104,15 @@ pub fn fair_surface(
             let c = PlateCriterion::grid(grid, at.as_deref(), &fixed2(spec), what)?;
             let before = c.patch_values(&c.start());
             let s = minimise(&c, opts).map_err(|e| e.located(&what.field("grid")))?;
-            let after = c.patch_values(&s.x);
-            let weights = c.patch_weights(&s.x);
+            let after = c.patch_values(&s.weights);
+            let weights = c.patch_weights(&s.weights);
             return Ok((0..grid.patches().len())
-                .map(|k| PatchReport {
+                .map(|k| FairingReport {
                     before: before[k],
                     after: after[k],
-                    iterations: s.iterations,
-                    converged: s.converged,
-                    local_minimum: s.local_minimum,
                     weights: weights[k].clone(),
-                    termination: s.termination.clone(),
                     normalisation: Some(describe(c.normalisation())),
-                    corners: Vec::new(),
+                    ..s.clone()
                 })
                 .collect());
         }
