@@ -9,6 +9,7 @@ use ratbez_core::ElementPath;
 use ratbez_opt::criterion::Criterion as _;
 use ratbez_opt::curve::{fair_bending, fair_curve_g2, make_g2, SegmentCriterion};
 use ratbez_opt::{fair_curve, fair_segment, refair_segment, SolveOptions};
+use ratbez_opt::{EndFactors, Stiffness};
 
 /// A quintic arch (the top segment of the Fig. 15 set-up), mirrored for odd k, shifted by 8k.
 fn arch(k: usize) -> Vec<DVec3> {
@@ -54,8 +55,14 @@ fn benches(c: &mut Criterion) {
         b.iter(|| fair_segment(black_box(&quintic), &spec, &opts, &ElementPath::element("s")).unwrap())
     });
 
-    let crit =
-        SegmentCriterion::stiffness_at_ends(&quintic, [0.8, 0.2], [0.5, 0.5], &[], &ElementPath::element("s")).unwrap();
+    let crit = SegmentCriterion::stiffness_at_ends(
+        &quintic,
+        Stiffness { alpha: 0.8, beta: 0.2 },
+        EndFactors::EQUAL,
+        &[],
+        &ElementPath::element("s"),
+    )
+    .unwrap();
     let x = crit.start();
     c.bench_function("stiffness_ends_quintic_value_gradient_hessian", |b| b.iter(|| crit.derivatives(black_box(&x))));
 
@@ -94,8 +101,14 @@ fn benches(c: &mut Criterion) {
     });
     // The editor's path: one criterion kept per segment, its points moved, re-solved from the last result.
     let seg = RationalBezier::new(arch(0), faired.weights.clone()).unwrap();
-    let mut crit =
-        SegmentCriterion::stiffness_at_ends(&seg, [0.8, 0.2], [0.5, 0.5], &[], &ElementPath::element("s")).unwrap();
+    let mut crit = SegmentCriterion::stiffness_at_ends(
+        &seg,
+        Stiffness { alpha: 0.8, beta: 0.2 },
+        EndFactors::EQUAL,
+        &[],
+        &ElementPath::element("s"),
+    )
+    .unwrap();
     let x_prev = crit.start();
     let budget = SolveOptions { max_iters: 8, ..Default::default() };
     c.bench_function("stiffness_ends_quintic_warm_refair_cached_criterion", |b| {

@@ -7,6 +7,7 @@ use ratbez_core::ElementPath;
 use crate::criterion::Criterion;
 use crate::curve::{bending_energy_at_ends, fair_bending, SegmentCriterion};
 use crate::error::{check_finite, OptError, Result};
+use crate::params::{EndFactors, Stiffness, TwoParameters};
 use crate::report::{FairingReport, Outcome};
 use crate::solve::SolveOptions;
 
@@ -55,12 +56,13 @@ fn segment_value(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPath) -
 
 /// The iterative criterion of `spec` for one segment (everything but `bending`, which is a closed form).
 pub fn segment_criterion(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPath) -> Result<SegmentCriterion> {
-    let ab = [spec.alpha(), spec.beta()];
+    let ab = Stiffness { alpha: spec.alpha(), beta: spec.beta() };
+    let factors = EndFactors { a0: spec.a0(), a1: spec.a1() };
     match spec.criterion {
         CriterionName::Stiffness => match spec.at() {
-            At::Ends => SegmentCriterion::stiffness_at_ends(seg, ab, [spec.a0(), spec.a1()], spec.fixed(), what),
+            At::Ends => SegmentCriterion::stiffness_at_ends(seg, ab, factors, spec.fixed(), what),
             At::Params(a, b) => {
-                SegmentCriterion::stiffness_at_params(seg, ab, [spec.a0(), spec.a1()], [a, b], spec.fixed(), None, what)
+                SegmentCriterion::stiffness_at_params(seg, ab, factors, TwoParameters::new(a, b), spec.fixed(), what)
             }
         },
         CriterionName::StiffnessIntegral => SegmentCriterion::stiffness_integral(seg, ab, spec.fixed(), what),

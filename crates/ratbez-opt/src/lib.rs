@@ -21,11 +21,13 @@ pub mod curve;
 pub mod error;
 pub mod fair;
 pub mod jet;
+pub mod params;
 pub mod report;
 pub mod solve;
 pub mod surface;
 
 pub use error::{OptError, Result};
 pub use fair::{energy_curve, energy_segment, fair_curve, fair_segment, refair_segment};
+pub use params::{EndFactors, Stiffness, TwoParameters};
 pub use report::{FairingReport, Outcome};
 pub use solve::{minimise, minimise_from, SolveOptions};

@@ -11,13 +11,14 @@ use ratbez_core::ElementPath;
 use ratbez_opt::criterion::Criterion;
 use ratbez_opt::curve::SegmentCriterion;
 use ratbez_opt::{minimise, SolveOptions};
+use ratbez_opt::{EndFactors, Stiffness, TwoParameters};
 
-const AB: [f64; 2] = [0.8, 0.2];
+const AB: Stiffness = Stiffness { alpha: 0.8, beta: 0.2 };
 
 /// α‖X''‖² + β‖X'''‖² at local t of the segment with `weights`, by the core's evaluator.
 fn stiffness_density(seg: &RationalBezier, t: f64) -> f64 {
     let d = seg.eval_d3_u(t);
-    AB[0] * d[2].length_squared() + AB[1] * d[3].length_squared()
+    AB.alpha * d[2].length_squared() + AB.beta * d[3].length_squared()
 }
 
 fn with_weights(c: &SegmentCriterion, base: &RationalBezier, x: &[f64]) -> RationalBezier {
@@ -48,14 +49,15 @@ fn reference(kind: usize, seg: &RationalBezier) -> f64 {
 
 fn build(kind: usize, seg: &RationalBezier, fixed: &[usize]) -> SegmentCriterion {
     match kind {
-        0 => SegmentCriterion::stiffness_at_ends(seg, AB, [0.5, 0.5], fixed, &ElementPath::element("s")).unwrap(),
+        0 => {
+            SegmentCriterion::stiffness_at_ends(seg, AB, EndFactors::EQUAL, fixed, &ElementPath::element("s")).unwrap()
+        }
         1 => SegmentCriterion::stiffness_at_params(
             seg,
             AB,
-            [0.5, 0.5],
-            [0.25, 0.7],
+            EndFactors::EQUAL,
+            TwoParameters::new(0.25, 0.7),
             fixed,
-            None,
             &ElementPath::element("s"),
         )
         .unwrap(),
@@ -212,14 +214,26 @@ fn two_point_elimination_choice() {
     let mut rng = Rng::new(16);
     let seg = rng.wiggly(4);
     // Abscissae 0, .25, .5, .75, 1: a = 0.2 → 1 (0.25), b = 0.8 → 3 (0.75).
-    let c =
-        SegmentCriterion::stiffness_at_params(&seg, AB, [0.5, 0.5], [0.2, 0.8], &[], None, &ElementPath::element("s"))
-            .unwrap();
+    let c = SegmentCriterion::stiffness_at_params(
+        &seg,
+        AB,
+        EndFactors::EQUAL,
+        TwoParameters::new(0.2, 0.8),
+        &[],
+        &ElementPath::element("s"),
+    )
+    .unwrap();
     assert_eq!(c.eliminated(), Some([1, 3]));
     // With 1 fixed the next closest to a is taken.
-    let c =
-        SegmentCriterion::stiffness_at_params(&seg, AB, [0.5, 0.5], [0.2, 0.8], &[1], None, &ElementPath::element("s"))
-            .unwrap();
+    let c = SegmentCriterion::stiffness_at_params(
+        &seg,
+        AB,
+        EndFactors::EQUAL,
+        TwoParameters::new(0.2, 0.8),
+        &[1],
+        &ElementPath::element("s"),
+    )
+    .unwrap();
     assert_eq!(c.eliminated(), Some([0, 3]));
 }
 
@@ -231,29 +245,41 @@ fn bad_settings_are_errors() {
     let e = SegmentCriterion::stiffness_at_ends(
         &line,
         AB,
-        [0.5, 0.5],
+        EndFactors::EQUAL,
         &[],
         &ElementPath::element("c").entry("segments", 0),
     )
     .unwrap_err()
     .to_string();
     assert!(e.contains("c.segments[0]") && e.contains("degree"), "{e}");
-    let e = SegmentCriterion::stiffness_at_ends(&seg, AB, [0.5, 0.5], &[1, 2], &ElementPath::element("s"))
+    let e = SegmentCriterion::stiffness_at_ends(&seg, AB, EndFactors::EQUAL, &[1, 2], &ElementPath::element("s"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("no free weights"), "{e}");
-    let e = SegmentCriterion::stiffness_at_ends(&seg, [0.0, 0.0], [0.5, 0.5], &[], &ElementPath::element("s"))
-        .unwrap_err()
-        .to_string();
+    let e = SegmentCriterion::stiffness_at_ends(
+        &seg,
+        Stiffness { alpha: 0.0, beta: 0.0 },
+        EndFactors::EQUAL,
+        &[],
+        &ElementPath::element("s"),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("α + β > 0"), "{e}");
-    let e = SegmentCriterion::stiffness_at_ends(&seg, AB, [0.5, 0.5], &[9], &ElementPath::element("s"))
+    let e = SegmentCriterion::stiffness_at_ends(&seg, AB, EndFactors::EQUAL, &[9], &ElementPath::element("s"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("fixed weight 9"), "{e}");
-    let e =
-        SegmentCriterion::stiffness_at_params(&seg, AB, [0.5, 0.5], [0.7, 0.2], &[], None, &ElementPath::element("s"))
-            .unwrap_err()
-            .to_string();
+    let e = SegmentCriterion::stiffness_at_params(
+        &seg,
+        AB,
+        EndFactors::EQUAL,
+        TwoParameters::new(0.7, 0.2),
+        &[],
+        &ElementPath::element("s"),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("0 < a < b < 1"), "{e}");
     let collinear = RationalBezier::polynomial((0..4).map(|i| ratbez_core::DVec3::X * i as f64).collect()).unwrap();
     let e = SegmentCriterion::bending_integral(&collinear, &[], &ElementPath::element("s")).unwrap_err().to_string();
@@ -316,14 +342,20 @@ fn high_degrees_work_or_say_why() {
     // free weights at once, more than the jets carry: a typed error, not a panic.
     let mut rng = Rng::new(20);
     let seg = rng.arch(20);
-    let c = SegmentCriterion::stiffness_at_ends(&seg, AB, [0.5, 0.5], &[], &ElementPath::element("s")).unwrap();
+    let c = SegmentCriterion::stiffness_at_ends(&seg, AB, EndFactors::EQUAL, &[], &ElementPath::element("s")).unwrap();
     assert_eq!(c.dim(), 19);
     let s = minimise(&c, &SolveOptions::default()).unwrap();
     assert!(s.iterations > 0);
-    let e =
-        SegmentCriterion::stiffness_at_params(&seg, AB, [0.5, 0.5], [0.3, 0.6], &[], None, &ElementPath::element("s"))
-            .unwrap_err()
-            .to_string();
+    let e = SegmentCriterion::stiffness_at_params(
+        &seg,
+        AB,
+        EndFactors::EQUAL,
+        TwoParameters::new(0.3, 0.6),
+        &[],
+        &ElementPath::element("s"),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("free weights; at most 16"), "{e}");
     let e = SegmentCriterion::stiffness_integral(&seg, AB, &[], &ElementPath::element("s")).unwrap_err().to_string();
     assert!(e.contains("at most 16"), "{e}");

@@ -10,6 +10,7 @@ use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
 use ratbez_opt::criterion::Criterion;
 use ratbez_opt::surface::{triangle_stiffness, twist_weights, PlateCriterion, PlateNormalisation, TRIANGLE_DIRECTIONS};
+use ratbez_opt::Stiffness;
 use ratbez_opt::{minimise, SolveOptions};
 
 fn asset_patch(name: &str, k: usize) -> ratbez_core::document::Patch {
@@ -254,7 +255,7 @@ fn triangle_stiffness_values_derivatives_and_minimum() {
         ratbez_core::document::Patch::Triangle(t) => t,
         _ => panic!(),
     };
-    let c = triangle_stiffness(&t, [0.8, 0.2], &[], &ElementPath::element("t")).unwrap();
+    let c = triangle_stiffness(&t, Stiffness { alpha: 0.8, beta: 0.2 }, &[], &ElementPath::element("t")).unwrap();
     assert_eq!(c.dim(), 7);
     let mut rng = Rng::new(45);
     let x: Vec<f64> = c.start().iter().map(|v| v * rng.range(0.8, 1.25)).collect();
@@ -277,7 +278,10 @@ fn triangle_stiffness_values_derivatives_and_minimum() {
     // Corner weights are 1 and fixed weights stay.
     let w = c.weights(&s.weights);
     assert_eq!((w[tri_index(3, 3, 0)], w[tri_index(3, 0, 3)], w[tri_index(3, 0, 0)]), (1.0, 1.0, 1.0));
-    let c2 = triangle_stiffness(&t, [0.8, 0.2], &[[1, 1, 1]], &ElementPath::element("t")).unwrap();
+    let c2 =
+        triangle_stiffness(&t, Stiffness { alpha: 0.8, beta: 0.2 }, &[[1, 1, 1]], &ElementPath::element("t")).unwrap();
     assert_eq!(c2.dim(), 6);
-    assert!(triangle_stiffness(&t, [0.8, 0.2], &[[1, 1, 0]], &ElementPath::element("t")).is_err());
+    assert!(
+        triangle_stiffness(&t, Stiffness { alpha: 0.8, beta: 0.2 }, &[[1, 1, 0]], &ElementPath::element("t")).is_err()
+    );
 }

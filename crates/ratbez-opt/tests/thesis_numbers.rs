@@ -7,6 +7,7 @@ use ratbez_core::ElementPath;
 use ratbez_opt::criterion::Criterion;
 use ratbez_opt::curve::SegmentCriterion;
 use ratbez_opt::{fair_segment, SolveOptions};
+use ratbez_opt::{EndFactors, Stiffness};
 
 fn degree4() -> RationalBezier {
     let p = [(0.0, 0.0, 0.0), (0.0, 1.0, 1.2), (0.0, 2.0, 0.8), (0.0, 3.0, 1.0), (0.0, 4.0, 0.0)];
@@ -56,8 +57,14 @@ fn cubic_example_3_3_3() {
 #[test]
 fn cubic_example_printed_polynomials() {
     // Seed 000 lines ~1590: d²X/dt²(0) = (0,−18,−18)ω1² + (0,6,6)ω1 + (0,12,30)ω2 with ω0 = ω3 = 1.
-    let c = SegmentCriterion::stiffness_at_ends(&cubic333(), [0.8, 0.2], [0.5, 0.5], &[], &ElementPath::element("c"))
-        .unwrap();
+    let c = SegmentCriterion::stiffness_at_ends(
+        &cubic333(),
+        Stiffness { alpha: 0.8, beta: 0.2 },
+        EndFactors::EQUAL,
+        &[],
+        &ElementPath::element("c"),
+    )
+    .unwrap();
     for (w1, w2) in [(1.0, 1.0), (0.6, 1.7), (2.0, 0.3)] {
         let seg = RationalBezier::new(cubic333().points().to_vec(), c.weights(&[w1, w2])).unwrap();
         let d = seg.eval_d3(0.0);
@@ -140,15 +147,21 @@ fn a_kept_criterion_follows_moved_points() {
     let spec = stiffness();
     let first = fair_segment(&degree4(), &spec, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
     let seg = RationalBezier::new(degree4().points().to_vec(), first.weights.clone()).unwrap();
-    let mut c =
-        SegmentCriterion::stiffness_at_ends(&seg, [0.8, 0.2], [0.5, 0.5], &[], &ElementPath::element("s")).unwrap();
+    let mut c = SegmentCriterion::stiffness_at_ends(
+        &seg,
+        Stiffness { alpha: 0.8, beta: 0.2 },
+        EndFactors::EQUAL,
+        &[],
+        &ElementPath::element("s"),
+    )
+    .unwrap();
     let mut moved = degree4().points().to_vec();
     moved[1] += DVec3::new(0.0, 0.1, -0.05);
     c.set_points(&moved).unwrap();
     let fresh = SegmentCriterion::stiffness_at_ends(
         &RationalBezier::new(moved.clone(), first.weights.clone()).unwrap(),
-        [0.8, 0.2],
-        [0.5, 0.5],
+        Stiffness { alpha: 0.8, beta: 0.2 },
+        EndFactors::EQUAL,
         &[],
         &ElementPath::element("s"),
     )

@@ -46,6 +46,7 @@ use ratbez_core::ElementPath;
 use crate::basis::basis_derivatives;
 use crate::criterion::{Criterion, MAX_FREE};
 use crate::error::{OptError, Result};
+use crate::params::{EndFactors, Stiffness, TwoParameters};
 
 /// What is evaluated at each node.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -97,6 +98,18 @@ pub struct SegmentCriterion {
     pub(super) jac: Vec<Vec<f64>>,
 }
 
+/// What a criterion is made of, before its free weights are chosen.
+struct Parts<'a> {
+    what: &'a ElementPath,
+    points: &'a [DVec3],
+    weights: Vec<f64>,
+    span: f64,
+    density: Density,
+    nodes: Vec<Node>,
+    elim: Option<Elimination>,
+    panels: usize,
+}
+
 /// Points per Gauss–Legendre panel of the integral criteria.
 const GL_POINTS: usize = 8;
 
@@ -104,32 +117,30 @@ impl SegmentCriterion {
     /// (3.5): a0(α‖X''(u0)‖² + β‖X'''(u0)‖²) + a1(α‖X''(u1)‖² + β‖X'''(u1)‖²) on the standard form.
     pub fn stiffness_at_ends(
         seg: &RationalBezier,
-        [alpha, beta]: [f64; 2],
-        [a0, a1]: [f64; 2],
+        stiffness: Stiffness,
+        EndFactors { a0, a1 }: EndFactors,
         fixed: &[usize],
         what: &ElementPath,
     ) -> Result<Self> {
-        check_stiffness(alpha, beta, what)?;
+        let density = check_stiffness(stiffness, what)?;
         check_coefficients(a0, a1, what)?;
         let (weights, _) = seg.standard_weights()?;
         let (n, span) = (seg.degree(), seg.span());
         let nodes = vec![node(n, 0.0, span, a0), node(n, 1.0, span, a1)];
-        Self::build(what, seg.points(), weights, span, Density::Stiffness { alpha, beta }, nodes, fixed, None, 0)
+        Self::build(Parts { what, points: seg.points(), weights, span, density, nodes, elim: None, panels: 0 }, fixed)
     }
 
     /// (3.7): the same functional at local parameters a < b, on the two-point form w(a) = w(b) = 1.
-    /// `eliminate` overrides the two weights solved from the normalisation conditions.
-    #[allow(clippy::too_many_arguments)]
+    /// `at.eliminate` overrides the two weights solved from the normalisation conditions.
     pub fn stiffness_at_params(
         seg: &RationalBezier,
-        [alpha, beta]: [f64; 2],
-        [a0, a1]: [f64; 2],
-        [a, b]: [f64; 2],
+        stiffness: Stiffness,
+        EndFactors { a0, a1 }: EndFactors,
+        TwoParameters { a, b, eliminate }: TwoParameters,
         fixed: &[usize],
-        eliminate: Option<[usize; 2]>,
         what: &ElementPath,
     ) -> Result<Self> {
-        check_stiffness(alpha, beta, what)?;
+        let density = check_stiffness(stiffness, what)?;
         check_coefficients(a0, a1, what)?;
         if !(a > 0.0 && a < b && b < 1.0) {
             return Err(OptError::BadSettings {
@@ -156,19 +167,20 @@ impl SegmentCriterion {
         let elim = Elimination { ia, ib, ba, bb, det };
         let span = normal.span();
         let nodes = vec![node(n, a, span, a0), node(n, b, span, a1)];
-        let w = normal.weights().to_vec();
-        Self::build(what, normal.points(), w, span, Density::Stiffness { alpha, beta }, nodes, fixed, Some(elim), 0)
+        let weights = normal.weights().to_vec();
+        let elim = Some(elim);
+        Self::build(Parts { what, points: normal.points(), weights, span, density, nodes, elim, panels: 0 }, fixed)
     }
 
     /// ∫_{u0}^{u1} α‖X''‖² + β‖X'''‖² du on the standard form.
     pub fn stiffness_integral(
         seg: &RationalBezier,
-        [alpha, beta]: [f64; 2],
+        stiffness: Stiffness,
         fixed: &[usize],
         what: &ElementPath,
     ) -> Result<Self> {
-        check_stiffness(alpha, beta, what)?;
-        Self::integral(seg, Density::Stiffness { alpha, beta }, fixed, what)
+        let density = check_stiffness(stiffness, what)?;
+        Self::integral(seg, density, fixed, what)
     }
 
     /// ∫ κ² ds on the standard form.
@@ -190,7 +202,11 @@ impl SegmentCriterion {
     ) -> Result<Self> {
         let (weights, _) = seg.standard_weights()?;
         let (n, span) = (seg.degree(), seg.span());
-        let mut c = Self::build(what, seg.points(), weights, span, density, panel_nodes(n, span, 1), fixed, None, 1)?;
+        let nodes = panel_nodes(n, span, 1);
+        let mut c = Self::build(
+            Parts { what, points: seg.points(), weights, span, density, nodes, elim: None, panels: 1 },
+            fixed,
+        )?;
         // Size the rule at the start and at a perturbed start: with unit weights the stiffness integrand is
         // a polynomial that any rule integrates exactly, which says nothing about rational neighbours.
         let x0 = c.start();
@@ -226,19 +242,10 @@ impl SegmentCriterion {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn build(
-        what: &ElementPath,
-        points: &[DVec3],
-        weights: Vec<f64>,
-        span: f64,
-        density: Density,
-        nodes: Vec<Node>,
-        fixed: &[usize],
-        elim: Option<Elimination>,
-        panels: usize,
-    ) -> Result<Self> {
-        let n = points.len() - 1;
+    /// The criterion on `parts` with the weights of its normal form free except `fixed`.
+    fn build(parts: Parts, fixed: &[usize]) -> Result<Self> {
+        let what = parts.what;
+        let n = parts.points.len() - 1;
         if n < 2 {
             return Err(OptError::DegreeTooLow {
                 what: what.clone(),
@@ -251,11 +258,11 @@ impl SegmentCriterion {
                 reason: format!("fixed weight {k} does not exist (degree {n})"),
             });
         }
-        let free: Vec<usize> = match &elim {
+        let free: Vec<usize> = match &parts.elim {
             None => (1..n).filter(|i| !fixed.contains(i)).collect(),
             Some(e) => (0..=n).filter(|i| !fixed.contains(i) && *i != e.ia && *i != e.ib).collect(),
         };
-        Self::assemble(what, points, weights, span, density, nodes, free, elim, panels)
+        Self::assemble(parts, free)
     }
 
     /// A stiffness criterion from arbitrary nodes on lines through a patch or curve: `tables[k][i]` is the
@@ -268,9 +275,9 @@ impl SegmentCriterion {
         weights: Vec<f64>,
         nodes: Vec<(f64, [Vec<f64>; 4])>,
         free: Vec<usize>,
-        [alpha, beta]: [f64; 2],
+        stiffness: Stiffness,
     ) -> Result<Self> {
-        check_stiffness(alpha, beta, what)?;
+        let density = check_stiffness(stiffness, what)?;
         let nodes = nodes
             .into_iter()
             .map(|(coef, table)| {
@@ -279,7 +286,8 @@ impl SegmentCriterion {
                 nd
             })
             .collect();
-        let c = Self::assemble(what, points, weights, 1.0, Density::Stiffness { alpha, beta }, nodes, free, None, 0)?;
+        let c =
+            Self::assemble(Parts { what, points, weights, span: 1.0, density, nodes, elim: None, panels: 0 }, free)?;
         if let Some(k) = c.nodes.iter().position(|n| !n.w0_const) {
             return Err(OptError::BadSettings {
                 what: what.clone(),
@@ -289,18 +297,9 @@ impl SegmentCriterion {
         Ok(c)
     }
 
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn assemble(
-        what: &ElementPath,
-        points: &[DVec3],
-        weights: Vec<f64>,
-        span: f64,
-        density: Density,
-        nodes: Vec<Node>,
-        free: Vec<usize>,
-        elim: Option<Elimination>,
-        panels: usize,
-    ) -> Result<Self> {
+    /// The criterion on `parts` with the weights `free` free.
+    fn assemble(parts: Parts, free: Vec<usize>) -> Result<Self> {
+        let Parts { what, points, weights, span, density, nodes, elim, panels } = parts;
         if free.is_empty() {
             return Err(OptError::NoFreeWeights { what: what.clone() });
         }
@@ -383,8 +382,10 @@ fn check_pair([x, y]: [f64; 2], [nx, ny]: [&str; 2], what: &ElementPath) -> Resu
     Ok(())
 }
 
-fn check_stiffness(alpha: f64, beta: f64, what: &ElementPath) -> Result<()> {
-    check_pair([alpha, beta], ["α", "β"], what)
+/// The density of valid stiffness settings.
+fn check_stiffness(Stiffness { alpha, beta }: Stiffness, what: &ElementPath) -> Result<Density> {
+    check_pair([alpha, beta], ["α", "β"], what)?;
+    Ok(Density::Stiffness { alpha, beta })
 }
 
 fn check_coefficients(a0: f64, a1: f64, what: &ElementPath) -> Result<()> {

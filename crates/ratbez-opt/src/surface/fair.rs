@@ -7,6 +7,7 @@ use ratbez_core::ElementPath;
 use super::{triangle_stiffness, twist_weights, PlateCriterion, PlateNormalisation};
 use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
+use crate::params::Stiffness;
 use crate::report::{FairingReport, Outcome};
 use crate::solve::{minimise, SolveOptions};
 
@@ -135,7 +136,12 @@ pub fn fair_surface(
                     Ok(solved(&c, opts, Some(describe(c.normalisation())))?.0)
                 }
                 (Patch::Triangle(t), SurfaceCriterionName::Stiffness) => {
-                    let c = triangle_stiffness(t, [own.alpha(), own.beta()], &fixed3(&own), &what)?;
+                    let c = triangle_stiffness(
+                        t,
+                        Stiffness { alpha: own.alpha(), beta: own.beta() },
+                        &fixed3(&own),
+                        &what,
+                    )?;
                     Ok(solved(&c, opts, Some("corner weights 1 by Prop. 6.1".into()))?.0)
                 }
                 (_, crit) => Err(OptError::BadSettings {
@@ -192,7 +198,7 @@ pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what
                     Ok(c.value(&c.start()))
                 }
                 (Patch::Triangle(t), SurfaceCriterionName::Stiffness) => {
-                    let c = triangle_stiffness(t, [own.alpha(), own.beta()], &[], &what)?;
+                    let c = triangle_stiffness(t, Stiffness { alpha: own.alpha(), beta: own.beta() }, &[], &what)?;
                     Ok(c.value(&c.start()))
                 }
                 (_, crit) => Err(OptError::BadSettings {

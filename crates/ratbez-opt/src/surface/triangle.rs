@@ -15,6 +15,7 @@ use ratbez_core::ElementPath;
 
 use crate::curve::SegmentCriterion;
 use crate::error::{OptError, Result};
+use crate::params::Stiffness;
 
 /// The three directions of (6.1).
 pub const TRIANGLE_DIRECTIONS: [[f64; 3]; 3] = [[0.0, -1.0, 1.0], [1.0, 0.0, -1.0], [-1.0, 1.0, 0.0]];
@@ -22,7 +23,7 @@ pub const TRIANGLE_DIRECTIONS: [[f64; 3]; 3] = [[0.0, -1.0, 1.0], [1.0, 0.0, -1.
 /// The criterion (6.1) for `patch`; `fixed` lists [i, j, k] weights held (in the standard form).
 pub fn triangle_stiffness(
     patch: &TrianglePatch,
-    alpha_beta: [f64; 2],
+    stiffness: Stiffness,
     fixed: &[[usize; 3]],
     what: &ElementPath,
 ) -> Result<SegmentCriterion> {
@@ -59,5 +60,5 @@ pub fn triangle_stiffness(
             nodes.push((1.0, table));
         }
     }
-    SegmentCriterion::from_line_nodes(what, normal.points(), normal.weights().to_vec(), nodes, free, alpha_beta)
+    SegmentCriterion::from_line_nodes(what, normal.points(), normal.weights().to_vec(), nodes, free, stiffness)
 }
