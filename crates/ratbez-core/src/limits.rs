@@ -125,6 +125,13 @@ pub fn weight_scale(weights: &[f64]) -> f64 {
     2f64.powi(-e)
 }
 
+/// The homogeneous points (cω_i b_i, cω_i) of curves, tensor patches and triangles alike, with the exact
+/// scale c of [`weight_scale`].
+pub fn homogeneous(points: &[DVec3], weights: &[f64]) -> Vec<glam::DVec4> {
+    let c = weight_scale(weights);
+    points.iter().zip(weights).map(|(p, w)| (*p * (*w * c)).extend(*w * c)).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

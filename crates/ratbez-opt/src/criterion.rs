@@ -112,3 +112,28 @@ macro_rules! with_dim {
         }
     };
 }
+
+/// A reference to a criterion is the criterion (so `&dyn Criterion` and borrowed criteria need no wrapper).
+impl<C: Criterion + ?Sized> Criterion for &C {
+    fn dim(&self) -> usize {
+        (**self).dim()
+    }
+    fn start(&self) -> Vec<f64> {
+        (**self).start()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        (**self).value(x)
+    }
+    fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
+        (**self).derivatives(x)
+    }
+    fn derivatives_into(&self, x: &[f64], g: &mut [f64], h: &mut [f64]) -> f64 {
+        (**self).derivatives_into(x, g, h)
+    }
+    fn weights(&self, x: &[f64]) -> Vec<f64> {
+        (**self).weights(x)
+    }
+    fn weight_ratio(&self, x: &[f64]) -> f64 {
+        (**self).weight_ratio(x)
+    }
+}

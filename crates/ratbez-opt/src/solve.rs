@@ -74,7 +74,7 @@ where
 impl<D: Dim + Copy> SolverDim for D where DefaultAllocator: Allocator<D> + Allocator<D, D> {}
 
 /// argmin problem: the criterion seen in log-weights.
-struct LogProblem<'a, C: Criterion, D> {
+struct LogProblem<'a, C: Criterion + ?Sized, D> {
     criterion: &'a C,
     dim: D,
 }
@@ -96,7 +96,7 @@ where
     chol: Option<Cholesky<f64, D>>,
 }
 
-impl<C: Criterion, D: SolverDim> LogProblem<'_, C, D>
+impl<C: Criterion + ?Sized, D: SolverDim> LogProblem<'_, C, D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -148,7 +148,7 @@ where
 
 type St<D> = IterState<Vector<D>, (), (), (), (), f64>;
 
-impl<C: Criterion, D: SolverDim> Solver<LogProblem<'_, C, D>, St<D>> for TrustNewton<D>
+impl<C: Criterion + ?Sized, D: SolverDim> Solver<LogProblem<'_, C, D>, St<D>> for TrustNewton<D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -317,12 +317,16 @@ fn eigen(m: DMatrix<f64>) -> (DVector<f64>, DMatrix<f64>) {
 }
 
 /// Minimise `criterion` from its own start.
-pub fn minimise<C: Criterion>(criterion: &C, opts: &SolveOptions) -> Result<FairingReport> {
+pub fn minimise<C: Criterion + ?Sized>(criterion: &C, opts: &SolveOptions) -> Result<FairingReport> {
     minimise_from(criterion, &criterion.start(), opts)
 }
 
 /// Minimise `criterion` from the free weights `start` (a warm start).
-pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOptions) -> Result<FairingReport> {
+pub fn minimise_from<C: Criterion + ?Sized>(
+    criterion: &C,
+    start: &[f64],
+    opts: &SolveOptions,
+) -> Result<FairingReport> {
     let n = criterion.dim();
     if n == 0 {
         return Err(OptError::NoFreeWeights { what: ElementPath::element("fairing") });
@@ -340,7 +344,7 @@ pub fn minimise_from<C: Criterion>(criterion: &C, start: &[f64], opts: &SolveOpt
     }
 }
 
-fn minimise_in<C: Criterion, D: SolverDim>(
+fn minimise_in<C: Criterion + ?Sized, D: SolverDim>(
     criterion: &C,
     start: &[f64],
     opts: &SolveOptions,
@@ -395,7 +399,7 @@ where
 /// [`minimise`], and when the iteration from the criterion's start collapses towards zero weights
 /// (Remark 3.5c), once more from unit free weights (the polynomial-like start); the second result is taken
 /// only if it is a verified local minimum, and its `termination` says that it came from the restart.
-pub fn minimise_with_restart<C: Criterion>(criterion: &C, opts: &SolveOptions) -> Result<FairingReport> {
+pub fn minimise_with_restart<C: Criterion + ?Sized>(criterion: &C, opts: &SolveOptions) -> Result<FairingReport> {
     let first = minimise(criterion, opts)?;
     let ones = vec![1.0; criterion.dim()];
     if first.outcome != Outcome::DegenerateDrift || criterion.start() == ones || criterion.value(&ones).is_infinite() {

@@ -66,7 +66,7 @@ impl RationalBezier {
     /// Like [`RationalBezier::with_interval`] but names the element in errors (e.g. `curves[0].segments[2]`).
     pub fn named(points: Vec<DVec3>, weights: Vec<f64>, interval: [f64; 2], what: &ElementPath) -> Result<Self> {
         validate(&points, &weights, interval, what)?;
-        let homog = homogeneous_scaled(&points, &weights, limits::weight_scale(&weights));
+        let homog = limits::homogeneous(&points, &weights);
         let mut s = RationalBezier { points, weights, homog, power: Vec::new(), interval };
         s.power = s.power_cache();
         if !s.power_cache_is_accurate() {
@@ -356,11 +356,6 @@ fn project3(h: &[DVec4; 4]) -> [DVec3; 4] {
     let x2 = (h[2].truncate() - 2.0 * w1 * x1 - w2 * x0) * inv;
     let x3 = (h[3].truncate() - 3.0 * w1 * x2 - 3.0 * w2 * x1 - w3 * x0) * inv;
     [x0, x1, x2, x3]
-}
-
-/// (cω_i b_i, cω_i) for the scale c of [`limits::weight_scale`].
-pub(crate) fn homogeneous_scaled(points: &[DVec3], weights: &[f64], c: f64) -> Vec<DVec4> {
-    points.iter().zip(weights).map(|(p, w)| (*p * (*w * c)).extend(*w * c)).collect()
 }
 
 fn validate(points: &[DVec3], weights: &[f64], interval: [f64; 2], what: &ElementPath) -> Result<()> {

@@ -89,8 +89,7 @@ impl TensorPatch {
         for (axis, d) in domain.iter().enumerate() {
             limits::check_interval(*d, &what.entry("domain", axis))?;
         }
-        let c = limits::weight_scale(&weights);
-        let homog = points.iter().zip(&weights).map(|(p, w)| (*p * (*w * c)).extend(*w * c)).collect();
+        let homog = limits::homogeneous(&points, &weights);
         Ok(TensorPatch { m, n, points, weights, homog, domain })
     }
 

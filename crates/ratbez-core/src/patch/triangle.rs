@@ -60,8 +60,7 @@ impl TrianglePatch {
             return Err(CoreError::LengthMismatch { what: what.clone(), points: count, weights: weights.len() });
         }
         crate::limits::check_values(&points, &weights, |k| what.point(k), |k| what.weight(k))?;
-        let c = crate::limits::weight_scale(&weights);
-        let homog = points.iter().zip(&weights).map(|(p, w)| (*p * (*w * c)).extend(*w * c)).collect();
+        let homog = crate::limits::homogeneous(&points, &weights);
         Ok(TrianglePatch { n, points, weights, homog })
     }
 

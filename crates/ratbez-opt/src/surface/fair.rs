@@ -58,38 +58,70 @@ fn twist_report(t: &TensorPatch, what: &ElementPath) -> Result<FairingReport> {
     Ok(FairingReport { corners, ..FairingReport::exact(outcome, before, after, weights, &termination) })
 }
 
-fn solved(c: &dyn Criterion, opts: &SolveOptions, normalisation: Option<String>) -> Result<(FairingReport, Vec<f64>)> {
-    let s = crate::solve::minimise_with_restart(&DynCriterion(c), opts)?;
+fn solved(c: &dyn Criterion, opts: &SolveOptions, normalisation: String) -> Result<FairingReport> {
+    let s = crate::solve::minimise_with_restart(c, opts)?;
     let free = s.weights.clone();
-    Ok((FairingReport { weights: c.weights(&free), normalisation, ..s }, free))
+    Ok(FairingReport { weights: c.weights(&free), normalisation: Some(normalisation), ..s })
 }
 
-/// Lets the generic solver take a `&dyn Criterion`.
-struct DynCriterion<'a>(&'a dyn Criterion);
+/// How one patch is faired under `spec`: the one dispatch of [`fair_surface`] and [`energy_surface`].
+enum PatchMethod<'a> {
+    /// Prop. 4.4's closed form at the corners.
+    Twist(&'a TensorPatch),
+    /// An iterative criterion, and how it normalised the weights (in words).
+    Solve(Box<dyn Criterion>, String),
+}
 
-impl Criterion for DynCriterion<'_> {
-    fn dim(&self) -> usize {
-        self.0.dim()
-    }
-    fn start(&self) -> Vec<f64> {
-        self.0.start()
-    }
-    fn value(&self, x: &[f64]) -> f64 {
-        self.0.value(x)
-    }
-    fn derivatives(&self, x: &[f64]) -> (f64, nalgebra::DVector<f64>, nalgebra::DMatrix<f64>) {
-        self.0.derivatives(x)
-    }
-    fn derivatives_into(&self, x: &[f64], g: &mut [f64], h: &mut [f64]) -> f64 {
-        self.0.derivatives_into(x, g, h)
-    }
-    fn weights(&self, x: &[f64]) -> Vec<f64> {
-        self.0.weights(x)
-    }
-    fn weight_ratio(&self, x: &[f64]) -> f64 {
-        self.0.weight_ratio(x)
+/// The method for patch `p`; `with_fixed` applies the spec's fixed weights (the energy needs none).
+fn patch_method<'a>(
+    p: &'a Patch,
+    spec: &SurfaceFairingSpec,
+    with_fixed: bool,
+    what: &ElementPath,
+) -> Result<PatchMethod<'a>> {
+    let (f2, f3) = if with_fixed { (fixed2(spec), fixed3(spec)) } else { (Vec::new(), Vec::new()) };
+    match (p, spec.criterion) {
+        (Patch::Tensor(t), SurfaceCriterionName::Twist) => Ok(PatchMethod::Twist(t)),
+        (Patch::Tensor(t), SurfaceCriterionName::Plate) => {
+            let c = PlateCriterion::corners(t, &f2, what)?;
+            let n = describe(c.normalisation());
+            Ok(PatchMethod::Solve(Box::new(c), n))
+        }
+        (Patch::Tensor(t), SurfaceCriterionName::PlateBoundary) => {
+            let c = PlateCriterion::boundary(t, &spec.at(), &f2, what)?;
+            let n = describe(c.normalisation());
+            Ok(PatchMethod::Solve(Box::new(c), n))
+        }
+        (Patch::Triangle(t), SurfaceCriterionName::Stiffness) => {
+            let c = triangle_stiffness(t, Stiffness { alpha: spec.alpha(), beta: spec.beta() }, &f3, what)?;
+            Ok(PatchMethod::Solve(Box::new(c), "corner weights 1 by Prop. 6.1".into()))
+        }
+        (_, crit) => Err(OptError::BadSettings {
+            what: what.clone(),
+            reason: format!("criterion \"{}\" does not apply to this kind of patch", crit.as_str()),
+        }),
     }
 }
+
+/// `f` on every patch with its own spec (the surface's, or the patch kind's default), errors located.
+fn each_patch<T>(
+    surface: &Surface,
+    spec: Option<&SurfaceFairingSpec>,
+    what: &ElementPath,
+    f: impl Fn(&Patch, &SurfaceFairingSpec, &ElementPath) -> Result<T>,
+) -> Result<Vec<T>> {
+    let patches = surface.patches.iter().enumerate();
+    patches
+        .map(|(k, p)| {
+            let own = spec.cloned().unwrap_or_else(|| default_spec(p));
+            let what = what.patch(k);
+            f(p, &own, &what).map_err(|e| e.located(&what))
+        })
+        .collect()
+}
+
+/// The corners of the unit square, in local parameters.
+const CORNERS: [[f64; 2]; 4] = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
 
 /// Fair every patch of a surface (jointly for a grid).
 pub fn fair_surface(
@@ -98,7 +130,6 @@ pub fn fair_surface(
     opts: &SolveOptions,
     what: &ElementPath,
 ) -> Result<Vec<FairingReport>> {
-    let name = |k: usize| what.patch(k);
     if let (Some(grid), Some(spec)) = (&surface.grid, spec) {
         if matches!(spec.criterion, SurfaceCriterionName::Plate | SurfaceCriterionName::PlateBoundary) {
             let at = (spec.criterion == SurfaceCriterionName::PlateBoundary).then(|| spec.at());
@@ -118,40 +149,10 @@ pub fn fair_surface(
                 .collect());
         }
     }
-    surface
-        .patches
-        .iter()
-        .enumerate()
-        .map(|(k, p)| {
-            let own = spec.cloned().unwrap_or_else(|| default_spec(p));
-            let what = name(k);
-            let r = (|| match (p, own.criterion) {
-                (Patch::Tensor(t), SurfaceCriterionName::Twist) => twist_report(t, &what),
-                (Patch::Tensor(t), SurfaceCriterionName::Plate) => {
-                    let c = PlateCriterion::corners(t, &fixed2(&own), &what)?;
-                    Ok(solved(&c, opts, Some(describe(c.normalisation())))?.0)
-                }
-                (Patch::Tensor(t), SurfaceCriterionName::PlateBoundary) => {
-                    let c = PlateCriterion::boundary(t, &own.at(), &fixed2(&own), &what)?;
-                    Ok(solved(&c, opts, Some(describe(c.normalisation())))?.0)
-                }
-                (Patch::Triangle(t), SurfaceCriterionName::Stiffness) => {
-                    let c = triangle_stiffness(
-                        t,
-                        Stiffness { alpha: own.alpha(), beta: own.beta() },
-                        &fixed3(&own),
-                        &what,
-                    )?;
-                    Ok(solved(&c, opts, Some("corner weights 1 by Prop. 6.1".into()))?.0)
-                }
-                (_, crit) => Err(OptError::BadSettings {
-                    what: what.clone(),
-                    reason: format!("criterion \"{}\" does not apply to this kind of patch", crit.as_str()),
-                }),
-            })();
-            r.map_err(|e| e.located(&what))
-        })
-        .collect()
+    each_patch(surface, spec, what, |p, own, what| match patch_method(p, own, true, what)? {
+        PatchMethod::Twist(t) => twist_report(t, what),
+        PatchMethod::Solve(c, normalisation) => solved(&*c, opts, normalisation),
+    })
 }
 
 /// Σ ‖Xuu‖² + 2‖Xuv‖² + ‖Xvv‖² at local points, from the geometry crate.
@@ -169,7 +170,7 @@ fn plate_sum(t: &TensorPatch, at: &[[f64; 2]]) -> f64 {
 pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what: &ElementPath) -> Result<Vec<f64>> {
     if let (Some(grid), Some(spec)) = (&surface.grid, spec) {
         let at = match spec.criterion {
-            SurfaceCriterionName::Plate => Some(vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]),
+            SurfaceCriterionName::Plate => Some(CORNERS.to_vec()),
             SurfaceCriterionName::PlateBoundary => Some(spec.at()),
             _ => None,
         };
@@ -177,37 +178,8 @@ pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what
             return Ok(grid.patches().iter().map(|t| plate_sum(t, &at)).collect());
         }
     }
-    let reports: Result<Vec<f64>> = surface
-        .patches
-        .iter()
-        .enumerate()
-        .map(|(k, p)| {
-            let own = spec.cloned().unwrap_or_else(|| default_spec(p));
-            let what = what.patch(k);
-            let r = (|| match (p, own.criterion) {
-                (Patch::Tensor(t), SurfaceCriterionName::Twist) => Ok([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]
-                    .iter()
-                    .map(|[s, u]| t.geometry(*s, *u).strain_density())
-                    .sum()),
-                (Patch::Tensor(t), SurfaceCriterionName::Plate) => {
-                    let c = PlateCriterion::corners(t, &[], &what)?;
-                    Ok(c.value(&c.start()))
-                }
-                (Patch::Tensor(t), SurfaceCriterionName::PlateBoundary) => {
-                    let c = PlateCriterion::boundary(t, &own.at(), &[], &what)?;
-                    Ok(c.value(&c.start()))
-                }
-                (Patch::Triangle(t), SurfaceCriterionName::Stiffness) => {
-                    let c = triangle_stiffness(t, Stiffness { alpha: own.alpha(), beta: own.beta() }, &[], &what)?;
-                    Ok(c.value(&c.start()))
-                }
-                (_, crit) => Err(OptError::BadSettings {
-                    what: what.clone(),
-                    reason: format!("criterion \"{}\" does not apply to this kind of patch", crit.as_str()),
-                }),
-            })();
-            r.map_err(|e| e.located(&what))
-        })
-        .collect();
-    reports
+    each_patch(surface, spec, what, |p, own, what| match patch_method(p, own, false, what)? {
+        PatchMethod::Twist(t) => Ok(CORNERS.iter().map(|[s, u]| t.geometry(*s, *u).strain_density()).sum()),
+        PatchMethod::Solve(c, _) => Ok(c.value(&c.start())),
+    })
 }
