@@ -4,13 +4,14 @@
 //! scene building, tessellation; no GPU).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use editor::app::Action;
-use editor::fairing::{refair, refair_all, touched_segments, FRAME_BUDGET};
-use editor::files::Recent;
-use editor::headless::Headless;
-use editor::model::{Command, EditorDocument, PointId};
-use editor::scene::{Display, SampleCache};
-use editor::view::View;
+use editor::app::headless::Headless;
+use editor::curve::refair::{refair, refair_all, touched_segments, FRAME_BUDGET};
+use editor::curve::scene::{Display, SampleCache};
+use editor::curve::view::View;
+use editor::curve::CurveAction;
+use editor::curve::{Command, PointId};
+use editor::session::Recent;
+use editor::session::{EditorDocument, Session};
 use editor::EditorApp;
 use ratbez_core::document::{CriterionName, CurveDoc, Document, FairingSpec, SegmentDoc};
 
@@ -55,37 +56,38 @@ fn faired(n: usize) -> EditorDocument {
 }
 
 fn drag_event(c: &mut Criterion) {
-    let mut ed = faired(200);
+    let mut s = Session::of(faired(200).document().clone());
     let view = View::fit((0, 1), [0.0, -1.0], [300.0, 1.0], [0.0, 0.0], 1600.0, 900.0, 20.0);
     let display = Display { samples: 64, ..Display::default() };
     let mut cache = SampleCache::default();
-    cache.refresh(ed.document(), &view, &display);
+    cache.refresh(&s, &view, &display);
     for (name, id) in [
         ("inner point (1 segment)", PointId { curve: 0, segment: 100, index: 2 }),
         ("junction (2 segments)", PointId { curve: 0, segment: 100, index: 5 }),
     ] {
-        let base = ed.point(id).unwrap();
+        let base = s.doc.point(id).unwrap();
         let mut k = 0u64;
-        ed.begin_group();
+        s.doc.begin_group();
         c.bench_function(&format!("drag event, 200 quintics, {name}: move + re-fair + resample comb"), |b| {
             b.iter(|| {
                 k += 1;
                 let dy = 0.02 * ((k % 8) as f64 - 3.5);
-                ed.apply(&Command::MovePoints { moves: vec![(id, [base[0], base[1] + dy, 0.0])] }).unwrap();
-                let touched = touched_segments(&ed, &[id]);
-                let r = refair(&mut ed, 0, &touched, FRAME_BUDGET).unwrap();
-                let n = cache.refresh(ed.document(), &view, &display);
+                s.doc.apply(&Command::MovePoints { moves: vec![(id, [base[0], base[1] + dy, 0.0])] }).unwrap();
+                let touched = touched_segments(&s.doc, &[id]);
+                let r = refair(&mut s.doc, 0, &touched, FRAME_BUDGET).unwrap();
+                s.refresh();
+                let n = cache.refresh(&s, &view, &display);
                 (r.len(), n)
             })
         });
-        ed.end_group();
+        s.doc.end_group();
     }
 }
 
 fn frame(c: &mut Criterion) {
     let mut app = EditorApp::new(None, Recent::default());
-    app.doc = faired(200);
-    app.display.samples = 64;
+    app.session.doc = faired(200);
+    app.curves.display.samples = 64;
     let frames = Headless::new(1600.0, 900.0);
     // Warm up: fit the view, fill the caches.
     for _ in 0..3 {
@@ -95,24 +97,23 @@ fn frame(c: &mut Criterion) {
         b.iter(|| frames.frame(&mut app))
     });
     // Its parts: the scene alone, and egui's tessellation of the painted scene alone.
-    let view = app.view.unwrap();
+    let view = app.curves.view.unwrap();
     let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1200.0, 860.0));
     c.bench_function("scene build, 200 quintics, comb 64 samples (cached samples)", |b| {
         b.iter(|| {
-            editor::scene::build(
-                app.doc.document(),
+            editor::curve::scene::build(
+                &app.session,
                 &view,
-                &app.display,
-                &app.marks,
-                &mut app.cache,
-                [0.0, 0.0],
-                [rect.width(), rect.height()],
+                &app.curves.display,
+                &app.curves.marks,
+                &mut app.curves.cache,
+                [[0.0, 0.0], [rect.width(), rect.height()]],
             )
             .prims
             .len()
         })
     });
-    let scene = app.scene.clone().unwrap();
+    let scene = app.scene().cloned().unwrap();
     let mut buffer: [std::sync::Arc<egui::Mesh>; 2] = Default::default();
     c.bench_function("paint + tessellate the scene, 200 quintics, comb 64 samples", |b| {
         b.iter(|| {
@@ -123,21 +124,21 @@ fn frame(c: &mut Criterion) {
             };
             let out = ctx.run_ui(input, |ui| {
                 let painter = ui.painter().clone();
-                editor::canvas::paint(&painter, &scene, &mut buffer);
+                editor::render::paint::paint(&painter, &scene, &mut buffer);
             });
             ctx.tessellate(out.shapes, out.pixels_per_point).len()
         })
     });
     // A frame during a drag: one point moved, its segment re-faired and resampled, everything drawn.
     let id = PointId { curve: 0, segment: 100, index: 2 };
-    let base = app.doc.point(id).unwrap();
+    let base = app.session.doc.point(id).unwrap();
     let mut k = 0u64;
-    app.push(Action::BeginDrag);
+    app.push(CurveAction::BeginDrag);
     c.bench_function("frame during a drag, 200 quintics, comb 64 samples", |b| {
         b.iter(|| {
             k += 1;
             let dy = 0.02 * ((k % 8) as f64 - 3.5);
-            app.push(Action::DragPoints(vec![(id, [base[0], base[1] + dy, 0.0])]));
+            app.push(CurveAction::DragPoints(vec![(id, [base[0], base[1] + dy, 0.0])]));
             frames.frame(&mut app)
         })
     });

@@ -5,12 +5,12 @@
 //! wgpu pipeline with its depth buffer, egui_kittest's wgpu renderer, Mesa's llvmpipe, read-back included).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use editor::files::Recent;
-use editor::headless::Headless;
-use editor::model::EditorDocument;
-use editor::surface_edit::{SurfaceCommand, SurfacePointId};
-use editor::surface_view::{auto_range, colour, signed, MeshCache};
-use editor::tessellate::ColourMap;
+use editor::app::headless::Headless;
+use editor::session::Recent;
+use editor::session::{EditorDocument, Session};
+use editor::surface::commands::{SurfaceCommand, SurfacePointId};
+use editor::surface::mesh::ColourMap;
+use editor::surface::view::{auto_range, colour, signed, MeshCache};
 use editor::EditorApp;
 use ratbez_core::document::{Document, PatchDoc, SurfaceDoc};
 
@@ -41,24 +41,25 @@ fn grid_doc() -> Document {
 }
 
 fn retessellate(c: &mut Criterion) {
-    let mut ed = EditorDocument::new(grid_doc());
+    let mut s = Session::of(grid_doc());
     let mut cache = MeshCache::default();
-    cache.update(ed.document(), 0, Some(32));
+    cache.update(&s, 0, Some(32));
     for (name, id) in [
         ("inner point (1 patch)", SurfacePointId { surface: 0, patch: 55, index: 5 }),
         ("shared corner (4 patches)", SurfacePointId { surface: 0, patch: 55, index: 0 }),
     ] {
-        let base = editor::surface_edit::patch_points(&ed.document().surfaces[0].patches[id.patch])[id.index];
+        let base = editor::surface::commands::patch_points(&s.doc.document().surfaces[0].patches[id.patch])[id.index];
         let mut k = 0u64;
-        ed.begin_group();
+        s.doc.begin_group();
         c.bench_function(
             &format!("10x10 bicubic grid, 32x32 per patch, drag of an {name}: re-tessellate + colour"),
             |b| {
                 b.iter(|| {
                     k += 1;
                     let to = base + ratbez_core::DVec3::Z * (0.01 * ((k % 8) as f64 - 3.5));
-                    ed.apply_surface(&SurfaceCommand::MovePoint { id, to: to.to_array() }).unwrap();
-                    let meshes = cache.update(ed.document(), 0, Some(32)).unwrap();
+                    s.doc.apply_surface(&SurfaceCommand::MovePoint { id, to: to.to_array() }).unwrap();
+                    s.refresh();
+                    let meshes = cache.update(&s, 0, Some(32)).unwrap();
                     let map = ColourMap::StrainDensity;
                     let range = auto_range(meshes, map);
                     let colours: usize = meshes
@@ -73,15 +74,15 @@ fn retessellate(c: &mut Criterion) {
                 })
             },
         );
-        ed.end_group();
+        s.doc.end_group();
     }
 }
 
 fn frame(c: &mut Criterion) {
     let mut app = EditorApp::new(None, Recent::default());
-    app.doc = EditorDocument::new(grid_doc());
+    app.session.doc = EditorDocument::new(grid_doc());
     app.mode = editor::app::Mode::Surfaces;
-    app.surface.samples = Some(32);
+    app.surfaces.view.samples = Some(32);
     let frames = Headless::new(1600.0, 900.0);
     for _ in 0..3 {
         frames.frame(&mut app);
@@ -90,9 +91,9 @@ fn frame(c: &mut Criterion) {
         b.iter(|| frames.frame(&mut app))
     });
     let mut app = EditorApp::new(None, Recent::default());
-    app.doc = EditorDocument::new(grid_doc());
+    app.session.doc = EditorDocument::new(grid_doc());
     app.mode = editor::app::Mode::Surfaces;
-    app.surface.samples = Some(32);
+    app.surfaces.view.samples = Some(32);
     // As the window runs it: an eframe app with the wgpu device, surfaces drawn into the depth-buffered target.
     let mut h = egui_kittest::Harness::builder().with_size([1600.0, 900.0]).wgpu().build_eframe(move |_cc| app);
     h.run_steps(2);

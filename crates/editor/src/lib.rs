@@ -1,42 +1,35 @@
-//! The ratbez editor, kept as a library so it can be tested headless: the editable document with its
-//! commands and undo history ([`model`], [`structure`]), live re-fairing of the segments an edit touched
-//! ([`fairing`]), the thesis' offset drawings ([`overlay`]), the scene the canvas draws and exports
-//! ([`scene`], [`export`]), the model ↔ screen transform ([`view`]), and the egui application
-//! ([`app`] with its [`panels`] and [`canvas`]).
+//! The ratbez editor, kept as a library so it can be tested headless. Layers, each using only those
+//! above it in this list:
+//! - [`session`]: the open document, its validated geometry, history, files, status — no egui;
+//! - [`render`]: screen primitives, the palette, painting and SVG/PNG export;
+//! - [`widgets`]: the criterion choice, value tables and shortcuts the panels share;
+//! - [`workspace`]: what the shell needs of a workspace;
+//! - [`curve`] and [`surface`]: the two workspaces (commands, re-fairing, read-outs, scene, view, panel);
+//! - [`app`]: the shell (menus, dialogs, routing) that nothing else imports.
 
 pub mod app;
-pub mod camera;
-pub mod canvas;
-pub mod export;
-pub mod fairing;
-pub mod files;
-pub mod gpu;
-pub mod headless;
-pub mod model;
-pub mod overlay;
-pub mod panels;
-pub mod readout;
-pub mod scene;
-pub mod structure;
-pub mod surface_edit;
-pub mod surface_panel;
-pub mod surface_view;
-pub mod tessellate;
-pub mod view;
-pub mod viewport;
+pub mod curve;
+pub mod render;
+pub mod session;
+pub mod surface;
+pub mod widgets;
+pub mod workspace;
 
 pub use app::EditorApp;
 
 impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         // The 3-D view renders its surfaces with the window's wgpu device.
-        self.render_state = frame.wgpu_render_state().cloned();
+        self.surfaces.render_state = frame.wgpu_render_state().cloned();
+        if self.native.is_none() {
+            self.native = app::dialogs::NativeDialogs::available(ui.ctx());
+        }
         // Files dropped on the window open (through the unsaved-changes prompt).
         let dropped: Vec<std::path::PathBuf> = ui.input(|i| {
             i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).filter(|p| !p.as_os_str().is_empty()).collect()
         });
         if let Some(p) = dropped.into_iter().next() {
-            self.push(app::Action::Open(p));
+            self.push(session::ShellAction::Open(p));
         }
         EditorApp::ui(self, ui);
     }

@@ -1,7 +1,7 @@
 //! The ratbez editor window: `editor [FILE.json]` opens the file, or the default document (the thesis'
 //! degree-4 example and a composite curve). Everything but the window lives in the `editor` library.
 
-use editor::files::Recent;
+use editor::session::Recent;
 use editor::EditorApp;
 
 fn main() -> eframe::Result {

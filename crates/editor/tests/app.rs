@@ -4,9 +4,10 @@
 use ratbez_core::ElementPath;
 use std::path::{Path, PathBuf};
 
-use editor::app::{Action, Dialog, Level};
-use editor::files::Recent;
-use editor::model::PointId;
+use editor::curve::CurveAction;
+use editor::curve::PointId;
+use editor::session::Recent;
+use editor::session::{Dialog, Level, ShellAction};
 use editor::EditorApp;
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
@@ -24,7 +25,7 @@ fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
 
 fn screen_of(h: &Harness<'_, EditorApp>, id: PointId) -> egui::Pos2 {
     let app = h.state();
-    let s = app.view.expect("a view after the first frame").to_screen(app.doc.point(id).unwrap());
+    let s = app.curves.view.expect("a view after the first frame").to_screen(app.session.doc.point(id).unwrap());
     egui::pos2(s[0] as f32, s[1] as f32)
 }
 
@@ -71,20 +72,20 @@ fn scratch(name: &str) -> PathBuf {
 fn a_pointer_drag_moves_the_point_refairs_only_its_segment_and_undoes_in_one_step() {
     let mut h = harness(EditorApp::new(None, Recent::default()));
     h.run_steps(2);
-    let original = h.state().doc.document().clone();
+    let original = h.state().session.doc.document().clone();
     // Curve 1 is the composite cubic; point 2 of segment 1 is inside segment 1 only.
     let id = PointId { curve: 1, segment: 1, index: 2 };
     let from = screen_of(&h, id);
-    let p0 = h.state().doc.point(id).unwrap();
+    let p0 = h.state().session.doc.point(id).unwrap();
     let by = egui::vec2(30.0, -24.0);
     drag(&mut h, from, by, 6);
     let app = h.state();
-    let scale = app.view.unwrap().scale;
-    let (a, b) = app.view.unwrap().axes;
-    let p1 = app.doc.point(id).unwrap();
+    let scale = app.curves.view.unwrap().scale;
+    let (a, b) = app.curves.view.unwrap().axes;
+    let p1 = app.session.doc.point(id).unwrap();
     assert!((p1[a] - p0[a] - by.x as f64 / scale).abs() < 1e-9, "{p0:?} → {p1:?}");
     assert!((p1[b] - p0[b] + by.y as f64 / scale).abs() < 1e-9, "{p0:?} → {p1:?}");
-    let doc = app.doc.document();
+    let doc = app.session.doc.document();
     // The touched segment has what the library computes for the new polygon (from the weights it had).
     let moved = segment(doc, 1, 1);
     let from_before = RationalBezier::with_interval(moved.points().to_vec(), vec![1.0; 4], moved.interval()).unwrap();
@@ -98,25 +99,25 @@ fn a_pointer_drag_moves_the_point_refairs_only_its_segment_and_undoes_in_one_ste
         assert_eq!(doc.curves[1].segments[s].weights, original.curves[1].segments[s].weights);
     }
     assert_eq!(doc.curves[0], original.curves[0]);
-    assert!(app.last_refair.segments.iter().all(|r| r.ok()));
+    assert!(app.curves.last_refair.segments.iter().all(|r| r.ok()));
     // One undo restores everything.
-    h.state_mut().push(Action::Undo);
+    h.state_mut().push(ShellAction::Undo);
     h.step();
-    assert_eq!(h.state().doc.document(), &original);
+    assert_eq!(h.state().session.doc.document(), &original);
 }
 
 #[test]
 fn criterion_switch_alpha_slider_and_fixed_toggle_refair_as_the_library_says() {
     let mut h = harness(EditorApp::new(None, Recent::default()));
     h.run_steps(2);
-    let original = h.state().doc.document().clone();
+    let original = h.state().session.doc.document().clone();
     let seg0 = segment(&original, 0, 0);
     // The criterion combo box: pick stiffness-integral.
     h.get_by_label("criterion").click();
     h.run_steps(2);
     h.get_by_label("stiffness-integral").click();
     h.run_steps(2);
-    let doc = h.state().doc.document().clone();
+    let doc = h.state().session.doc.document().clone();
     let spec = doc.curves[0].fairing.clone().unwrap();
     assert_eq!(spec.criterion, CriterionName::StiffnessIntegral);
     assert_close(&doc.curves[0].segments[0].weights, &fair(&seg0, &spec), 1e-7);
@@ -131,7 +132,7 @@ fn criterion_switch_alpha_slider_and_fixed_toggle_refair_as_the_library_says() {
     h.step();
     h.drop_at(egui::pos2(r.left() + 0.3 * r.width(), r.center().y));
     h.run_steps(2);
-    let doc = h.state().doc.document().clone();
+    let doc = h.state().session.doc.document().clone();
     let spec = doc.curves[0].fairing.clone().unwrap();
     assert!((spec.alpha() - 0.8).abs() > 0.05 && (spec.alpha() + spec.beta() - 1.0).abs() < 1e-12, "{spec:?}");
     assert_close(&doc.curves[0].segments[0].weights, &fair(&before_alpha, &spec), 1e-7);
@@ -140,7 +141,7 @@ fn criterion_switch_alpha_slider_and_fixed_toggle_refair_as_the_library_says() {
     let before_fix = segment(&doc, 0, 0);
     h.get_by_label("ω2").click();
     h.run_steps(2);
-    let doc = h.state().doc.document().clone();
+    let doc = h.state().session.doc.document().clone();
     let spec = doc.curves[0].fairing.clone().unwrap();
     assert_eq!(spec.fixed(), &[2]);
     let expect = fair(&before_fix, &spec);
@@ -151,24 +152,24 @@ fn criterion_switch_alpha_slider_and_fixed_toggle_refair_as_the_library_says() {
 fn with_fairing_off_the_weight_handle_changes_the_weight_and_the_curve() {
     let mut h = harness(EditorApp::new(None, Recent::default()));
     h.run_steps(2);
-    h.state_mut().push(Action::SetCriterion { curve: 0, spec: None });
+    h.state_mut().push(CurveAction::SetCriterion { curve: 0, spec: None });
     h.run_steps(2);
     let id = PointId { curve: 0, segment: 0, index: 2 };
-    let before = h.state().doc.document().clone();
+    let before = h.state().session.doc.document().clone();
     let x0 = before.composite(0).unwrap().eval(0.5).unwrap();
     let handle = screen_of(&h, id) + egui::vec2(0.0, -16.0);
     // Up by 60 px multiplies the weight by e.
     drag(&mut h, handle, egui::vec2(0.0, -60.0), 4);
-    let doc = h.state().doc.document().clone();
+    let doc = h.state().session.doc.document().clone();
     let w = doc.curves[0].segments[0].weights[2];
     assert!((w - std::f64::consts::E).abs() < 1e-9, "{w}");
     let x1 = doc.composite(0).unwrap().eval(0.5).unwrap();
     assert!((x1 - x0).length() > 1e-3);
     // The point itself did not move, and one undo restores the weight.
     assert_eq!(doc.curves[0].segments[0].points, before.curves[0].segments[0].points);
-    h.state_mut().push(Action::Undo);
+    h.state_mut().push(ShellAction::Undo);
     h.step();
-    assert_eq!(h.state().doc.document().curves[0].segments[0].weights[2], 1.0);
+    assert_eq!(h.state().session.doc.document().curves[0].segments[0].weights[2], 1.0);
 }
 
 #[test]
@@ -182,28 +183,28 @@ fn open_edit_save_reopen_round_trips_and_a_bad_file_changes_nothing() {
     let id = PointId { curve: 0, segment: 2, index: 1 };
     let from = screen_of(&h, id);
     drag(&mut h, from, egui::vec2(12.0, 20.0), 3);
-    assert!(h.state().doc.dirty);
+    assert!(h.state().session.doc.dirty);
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
     h.run_steps(2);
-    assert!(!h.state().doc.dirty, "{:?}", h.state().status);
-    let edited = h.state().doc.document().clone();
+    assert!(!h.state().session.doc.dirty, "{:?}", h.state().session.status);
+    let edited = h.state().session.doc.document().clone();
     assert_eq!(read_document(&file).unwrap(), edited);
     // The recent list has the file.
     assert_eq!(Recent::load(Some(dir.join("recent.json"))).files, vec![std::fs::canonicalize(&file).unwrap()]);
     // A malformed file: an error that names the field, and the document is untouched.
     let bad = dir.join("bad.json");
     std::fs::write(&bad, r#"{ "ratbez": 1, "curves": [], "colour": "red" }"#).unwrap();
-    h.state_mut().push(Action::Open(bad));
+    h.state_mut().push(ShellAction::Open(bad));
     h.run_steps(2);
     let app = h.state();
-    assert_eq!(app.status.level, Level::Error);
-    assert!(app.status.text.contains("colour"), "{}", app.status.text);
-    assert_eq!(app.doc.document(), &edited);
-    assert_eq!(app.path.as_deref(), Some(file.as_path()));
+    assert_eq!(app.session.status.level, Level::Error);
+    assert!(app.session.status.text.contains("colour"), "{}", app.session.status.text);
+    assert_eq!(app.session.doc.document(), &edited);
+    assert_eq!(app.session.path.as_deref(), Some(file.as_path()));
     // Reopen: exactly what was saved.
-    h.state_mut().push(Action::Open(file.clone()));
+    h.state_mut().push(ShellAction::Open(file.clone()));
     h.run_steps(2);
-    assert_eq!(h.state().doc.document(), &edited);
+    assert_eq!(h.state().session.doc.document(), &edited);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -214,28 +215,28 @@ fn unsaved_changes_prompt_before_opening_another_file() {
     let id = PointId { curve: 0, segment: 0, index: 1 };
     let from = screen_of(&h, id);
     drag(&mut h, from, egui::vec2(0.0, 25.0), 3);
-    let edited = h.state().doc.document().clone();
-    h.state_mut().push(Action::Open(asset("fig11-cubic-segment.json")));
+    let edited = h.state().session.doc.document().clone();
+    h.state_mut().push(ShellAction::Open(asset("fig11-cubic-segment.json")));
     h.run_steps(3);
     assert!(matches!(h.state().dialog, Some(Dialog::Unsaved { .. })));
     h.get_by_label("Unsaved changes");
     h.get_by_label("Cancel").click();
     h.run_steps(2);
     assert!(h.state().dialog.is_none());
-    assert_eq!(h.state().doc.document(), &edited);
-    h.state_mut().push(Action::Open(asset("fig11-cubic-segment.json")));
+    assert_eq!(h.state().session.doc.document(), &edited);
+    h.state_mut().push(ShellAction::Open(asset("fig11-cubic-segment.json")));
     h.run_steps(3);
     h.get_by_label("Discard").click();
     h.run_steps(2);
-    assert_eq!(h.state().doc.document(), &read_document(&asset("fig11-cubic-segment.json")).unwrap());
-    assert!(!h.state().doc.dirty);
+    assert_eq!(h.state().session.doc.document(), &read_document(&asset("fig11-cubic-segment.json")).unwrap());
+    assert!(!h.state().session.doc.dirty);
 }
 
 #[test]
 fn delete_key_removes_selected_inner_points_and_undo_restores_them() {
     let mut h = harness(EditorApp::new(None, Recent::default()));
     h.run_steps(2);
-    let original = h.state().doc.document().clone();
+    let original = h.state().session.doc.document().clone();
     let id = PointId { curve: 0, segment: 0, index: 2 };
     let at = screen_of(&h, id);
     h.hover_at(at);
@@ -244,11 +245,11 @@ fn delete_key_removes_selected_inner_points_and_undo_restores_them() {
     h.step();
     h.drop_at(at);
     h.run_steps(2);
-    assert!(h.state().marks.selection.contains(&id));
+    assert!(h.state().curves.marks.selection.contains(&id));
     h.key_press(egui::Key::Delete);
     h.run_steps(2);
-    let doc = h.state().doc.document().clone();
-    assert_eq!(doc.curves[0].segments[0].points.len(), 4, "{:?}", h.state().status);
+    let doc = h.state().session.doc.document().clone();
+    assert_eq!(doc.curves[0].segments[0].points.len(), 4, "{:?}", h.state().session.status);
     // The cubic that is left was re-faired with the curve's criterion.
     let seg = RationalBezier::with_interval(
         segment(&doc, 0, 0).points().to_vec(),
@@ -259,13 +260,13 @@ fn delete_key_removes_selected_inner_points_and_undo_restores_them() {
     assert_close(&doc.curves[0].segments[0].weights, &fair(&seg, doc.curves[0].fairing.as_ref().unwrap()), 1e-7);
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(2);
-    assert_eq!(h.state().doc.document(), &original);
+    assert_eq!(h.state().session.doc.document(), &original);
 }
 
 #[test]
 fn the_comb_tooth_at_u0_is_scale_times_the_curvature_on_screen() {
     let mut app = EditorApp::new(Some(asset("fig14-degree4.json")), Recent::default());
-    app.display.scale = 0.4;
+    app.curves.display.scale = 0.4;
     let mut h = harness(app);
     h.run_steps(2);
     let app = h.state();
@@ -277,14 +278,14 @@ fn the_comb_tooth_at_u0_is_scale_times_the_curvature_on_screen() {
     );
     let (d0, d1) = (b1 - b0, b2 - b1);
     let kappa = 3.0 / 4.0 * d0.cross(d1).length() / d0.length().powi(3);
-    let view = app.view.unwrap();
+    let view = app.curves.view.unwrap();
     let base = view.to_screen([0.0, 0.0, 0.0]);
-    let scene = app.scene.as_ref().unwrap();
+    let scene = app.scene().unwrap();
     let tooth = scene
         .prims
         .iter()
         .find_map(|p| match p {
-            editor::scene::Prim::Lines { lines, .. }
+            editor::render::Prim::Lines { lines, .. }
                 if (lines[0][0][0] as f64 - base[0]).abs() < 1e-3 && (lines[0][0][1] as f64 - base[1]).abs() < 1e-3 =>
             {
                 Some(lines[0])
@@ -303,11 +304,11 @@ fn export_writes_the_drawn_scene_as_svg_and_png() {
     let mut h = harness(EditorApp::new(None, Recent::default()));
     h.run_steps(2);
     for name in ["view.svg", "view.png"] {
-        h.state_mut().push(Action::Export(dir.join(name)));
+        h.state_mut().push(ShellAction::Export(dir.join(name)));
         h.run_steps(1);
-        assert_eq!(h.state().status.level, Level::Info, "{:?}", h.state().status);
+        assert_eq!(h.state().session.status.level, Level::Info, "{:?}", h.state().session.status);
     }
-    let scene = h.state().scene.clone().unwrap();
+    let scene = h.state().scene().cloned().unwrap();
     let svg = std::fs::read_to_string(dir.join("view.svg")).unwrap();
     assert!(svg.starts_with("<svg"));
     assert_eq!(
@@ -315,18 +316,18 @@ fn export_writes_the_drawn_scene_as_svg_and_png() {
         scene
             .prims
             .iter()
-            .filter(|p| matches!(p, editor::scene::Prim::Polyline { points, .. } if points.len() >= 2))
+            .filter(|p| matches!(p, editor::render::Prim::Polyline { points, .. } if points.len() >= 2))
             .count()
     );
     let png = tiny_skia::Pixmap::load_png(dir.join("view.png")).unwrap();
     assert_eq!((png.width() as f32, png.height() as f32), (scene.size[0].round(), scene.size[1].round()));
-    let bg = editor::scene::BACKGROUND;
+    let bg = editor::render::BACKGROUND;
     let drawn = png.pixels().iter().filter(|p| [p.red(), p.green(), p.blue()] != [bg[0], bg[1], bg[2]]).count();
     assert!(drawn > 1000, "{drawn}");
     // A file name without .svg / .png is refused with a message.
-    h.state_mut().push(Action::Export(dir.join("view.txt")));
+    h.state_mut().push(ShellAction::Export(dir.join("view.txt")));
     h.run_steps(1);
-    assert_eq!(h.state().status.level, Level::Error);
+    assert_eq!(h.state().session.status.level, Level::Error);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -336,24 +337,24 @@ fn two_parameter_markers_drag_along_the_curve_and_refair_with_the_new_parameters
     h.run_steps(2);
     h.get_by_label("at two parameters a, b (else at the ends)").click();
     h.run_steps(2);
-    let spec = h.state().doc.document().curves[0].fairing.clone().unwrap();
+    let spec = h.state().session.doc.document().curves[0].fairing.clone().unwrap();
     assert_eq!(spec.at(), ratbez_core::document::At::Params(0.25, 0.75));
     // Drag the a marker of curve 0 towards the middle of the curve.
-    let doc = h.state().doc.document().clone();
+    let doc = h.state().session.doc.document().clone();
     let seg = segment(&doc, 0, 0);
-    let view = h.state().view.unwrap();
+    let view = h.state().curves.view.unwrap();
     let on = |t: f64| {
         let s = view.to_screen(ratbez_core::curve::ParamCurve::eval(&seg, t).to_array());
         egui::pos2(s[0] as f32, s[1] as f32)
     };
     let (from, to) = (on(0.25), on(0.4));
     drag(&mut h, from, to - from, 5);
-    let doc = h.state().doc.document().clone();
+    let doc = h.state().session.doc.document().clone();
     let spec = doc.curves[0].fairing.clone().unwrap();
     let ratbez_core::document::At::Params(a, b) = spec.at() else { panic!("{spec:?}") };
     assert!((a - 0.4).abs() < 0.02 && b == 0.75, "a = {a}, b = {b}");
     // The weights are the library's for the new a, b (fairing the polygon with the weights it had).
-    let before = segment(&h.state().doc.document().clone(), 0, 0);
+    let before = segment(&h.state().session.doc.document().clone(), 0, 0);
     let expect = fair(
         &RationalBezier::with_interval(before.points().to_vec(), before.weights().to_vec(), before.interval()).unwrap(),
         &spec,
@@ -373,19 +374,19 @@ fn save_in_the_prompt_without_a_file_asks_where_then_opens_what_was_asked() {
     let id = PointId { curve: 0, segment: 0, index: 1 };
     let from = screen_of(&h, id);
     drag(&mut h, from, egui::vec2(0.0, 25.0), 3);
-    let edited = h.state().doc.document().clone();
+    let edited = h.state().session.doc.document().clone();
     let other = asset("fig11-cubic-segment.json");
-    h.state_mut().push(Action::Open(other.clone()));
+    h.state_mut().push(ShellAction::Open(other.clone()));
     h.run_steps(3);
     h.get_by_label("Save").click();
     h.run_steps(3);
     assert!(matches!(h.state().dialog, Some(Dialog::SaveAs { .. })), "{:?}", h.state().dialog);
     let target = dir.join("kept.json");
-    h.state_mut().push(Action::SaveAs(target.clone()));
+    h.state_mut().push(ShellAction::SaveAs(target.clone()));
     h.run_steps(2);
     // The edit is on disk and the file asked for is open.
     assert_eq!(read_document(&target).unwrap(), edited);
-    assert_eq!(h.state().doc.document(), &read_document(&other).unwrap());
+    assert_eq!(h.state().session.doc.document(), &read_document(&other).unwrap());
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -406,7 +407,7 @@ fn the_g2_switch_and_make_g2_make_every_joint_curvature_continuous() {
     // G2 off: every segment is faired on its own, as the library does it.
     h.get_by_label("G2 joints (curvature continuous)").click();
     h.run_steps(2);
-    let doc = h.state().doc.document().clone();
+    let doc = h.state().session.doc.document().clone();
     let spec = doc.curves[0].fairing.clone().unwrap();
     assert_eq!(spec.continuity, None);
     for s in 0..4 {
@@ -420,24 +421,24 @@ fn the_g2_switch_and_make_g2_make_every_joint_curvature_continuous() {
     }
     assert!(!g2(&doc), "{:?}", joint_curvatures(&doc));
     // Fairing off on these G1 weights, then Make G2; one undo restores the weights exactly.
-    h.state_mut().push(Action::SetCriterion { curve: 0, spec: None });
+    h.state_mut().push(CurveAction::SetCriterion { curve: 0, spec: None });
     h.run_steps(2);
-    let before = h.state().doc.document().clone();
+    let before = h.state().session.doc.document().clone();
     h.get_by_label("Make G2").click();
     h.run_steps(2);
-    let doc = h.state().doc.document().clone();
+    let doc = h.state().session.doc.document().clone();
     assert!(g2(&doc), "{:?}", joint_curvatures(&doc));
     assert_ne!(doc, before);
-    h.state_mut().push(Action::Undo);
+    h.state_mut().push(ShellAction::Undo);
     h.step();
-    assert_eq!(h.state().doc.document(), &before);
+    assert_eq!(h.state().session.doc.document(), &before);
     // Stiffness again, then the G2 switch on: the comb has the same tooth on both sides of every joint.
-    h.state_mut().push(Action::SetCriterion { curve: 0, spec: Some(FairingSpec::new(CriterionName::Stiffness)) });
+    h.state_mut().push(CurveAction::SetCriterion { curve: 0, spec: Some(FairingSpec::new(CriterionName::Stiffness)) });
     h.run_steps(2);
-    assert!(!g2(h.state().doc.document()));
+    assert!(!g2(h.state().session.doc.document()));
     h.get_by_label("G2 joints (curvature continuous)").click();
     h.run_steps(2);
-    let doc = h.state().doc.document().clone();
+    let doc = h.state().session.doc.document().clone();
     assert_eq!(doc.curves[0].fairing.as_ref().unwrap().continuity, Some(ratbez_core::document::Continuity::G2));
     assert!(g2(&doc), "{:?}", joint_curvatures(&doc));
 }

@@ -1,8 +1,10 @@
 //! The editor's logic without a window: edits, validation, undo, live re-fairing, the view transform.
 
-use editor::fairing::{refair, touched_segments, FRAME_BUDGET};
-use editor::model::{Command, EditorDocument, PointId};
-use editor::view::View;
+use editor::curve::refair::{refair, touched_segments, FRAME_BUDGET};
+use editor::curve::view::View;
+use editor::curve::{Command, PointId};
+use editor::session::EditorDocument;
+use editor::session::Session;
 use ratbez_core::document::Document;
 use ratbez_core::ElementPath;
 use ratbez_opt::{fair_segment, SolveOptions};
@@ -122,7 +124,7 @@ fn view_transform_round_trips_and_zooms_about_the_cursor() {
 
 #[test]
 fn comb_teeth_have_the_density_as_length() {
-    use editor::overlay::{teeth, OffsetMode};
+    use editor::curve::overlay::{teeth, OffsetMode};
     let doc = asset("fig14-degree4.json");
     let seg = doc.composite(0).unwrap().segments()[0].clone();
     let plane = ratbez_core::DVec3::X; // the curve lies in x = 0
@@ -243,7 +245,7 @@ fn outlines_with_lines_refair_and_read_out() {
     )
     .unwrap();
     let mut ed = EditorDocument::new(doc.clone());
-    let done = editor::fairing::refair_all(&mut ed, 0).unwrap();
+    let done = editor::curve::refair::refair_all(&mut ed, 0).unwrap();
     assert_eq!(done.len(), 4);
     assert!(done.iter().all(|r| r.ok()), "{done:?}");
     for (s, r) in done.iter().enumerate() {
@@ -253,7 +255,7 @@ fn outlines_with_lines_refair_and_read_out() {
         let lib = fair_segment(&seg, &spec, &SolveOptions::default(), &ElementPath::default()).unwrap();
         assert_eq!(ed.document().curves[0].segments[s].weights, lib.weights, "segment {s}");
     }
-    let r = editor::readout::curve_readout(ed.document(), 0).unwrap().unwrap();
+    let r = editor::curve::readout::curve_readout(&Session::of(ed.document().clone()), 0).unwrap().unwrap();
     assert_eq!(r.current.len(), 4);
     assert_eq!((r.current[0], r.current[2]), (0.0, 0.0), "lines have no second derivative");
     assert!(r.current[1] < r.unit[1] && r.current[3] < r.unit[3]);
@@ -264,7 +266,7 @@ fn outlines_with_lines_refair_and_read_out() {
             "fairing": { "criterion": "stiffness" } } ] }"#,
     )
     .unwrap();
-    let e = editor::readout::curve_readout(&bad, 0).unwrap_err();
+    let e = editor::curve::readout::curve_readout(&Session::of(bad), 0).unwrap_err();
     assert!(e.contains("curves[0] \"x\".segments[0]: the criterion"), "{e}");
     assert_eq!(e.matches("segments[").count(), 1, "{e}");
 }

@@ -4,9 +4,9 @@
 
 use std::path::Path;
 
-use editor::app::Action;
-use editor::files::Recent;
-use editor::scene::OffsetKind;
+use editor::curve::scene::OffsetKind;
+use editor::curve::CurveAction;
+use editor::session::Recent;
 use editor::EditorApp;
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
@@ -14,9 +14,9 @@ use egui_kittest::Harness;
 fn editor_on_fig14(offset: Option<OffsetKind>) -> Harness<'static, EditorApp> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/fig14-degree4.json");
     let mut app = EditorApp::new(Some(path), Recent::default());
-    app.display.offset = offset;
-    app.display.ghost = true;
-    app.display.scale = match offset {
+    app.curves.display.offset = offset;
+    app.curves.display.ghost = true;
+    app.curves.display.scale = match offset {
         Some(OffsetKind::Curvature) => 0.5,
         Some(OffsetKind::Bending) => 0.1,
         _ => 0.004,
@@ -25,8 +25,8 @@ fn editor_on_fig14(offset: Option<OffsetKind>) -> Harness<'static, EditorApp> {
         Harness::builder().with_size([1200.0, 720.0]).wgpu().build_ui_state(|ui, app: &mut EditorApp| app.ui(ui), app);
     h.run_steps(2);
     // Fair with the document's criterion (stiffness at the ends), as after a first edit.
-    let spec = h.state().doc.document().curves[0].fairing.clone();
-    h.state_mut().push(Action::SetCriterion { curve: 0, spec });
+    let spec = h.state().session.doc.document().curves[0].fairing.clone();
+    h.state_mut().push(CurveAction::SetCriterion { curve: 0, spec });
     h.run_steps(3);
     h
 }
@@ -42,7 +42,7 @@ fn one_image_per_offset_mode() {
     ] {
         let mut h = editor_on_fig14(offset);
         // The thesis' optimum of this example: ω = (1, .72756, .65027, .71681, 1).
-        let w = &h.state().doc.document().curves[0].segments[0].weights;
+        let w = &h.state().session.doc.document().curves[0].segments[0].weights;
         assert!((w[2] - 0.65027).abs() < 1e-4, "{w:?}");
         // Solve times differ from run to run, and the file's path from checkout to checkout: mask them.
         let masks: Vec<egui::Rect> =

@@ -4,12 +4,13 @@
 use ratbez_core::ElementPath;
 use std::path::{Path, PathBuf};
 
-use editor::app::{Action, Level, Mode};
-use editor::files::Recent;
-use editor::scene::Prim;
-use editor::surface_edit::{patch_points, SurfacePointId};
-use editor::surface_view::MeshCache;
-use editor::tessellate::{tensor_mesh, triangle_mesh, ColourMap};
+use editor::app::Mode;
+use editor::render::Prim;
+use editor::session::Recent;
+use editor::session::{Level, Session, ShellAction};
+use editor::surface::commands::{patch_points, SurfacePointId};
+use editor::surface::mesh::{tensor_mesh, triangle_mesh, ColourMap};
+use editor::surface::view::MeshCache;
 use editor::EditorApp;
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
@@ -62,7 +63,7 @@ fn tessellated_vertices_lie_on_the_surface_with_the_library_normals() {
 fn a_grid_has_no_cracks_and_only_changed_patches_are_retessellated() {
     let mut doc = read_document(&asset("fig20-biquintic-2x2.json")).unwrap();
     let mut cache = MeshCache::default();
-    let meshes = cache.update(&doc, 0, Some(12)).unwrap().to_vec();
+    let meshes = cache.update(&Session::of(doc.clone()), 0, Some(12)).unwrap().to_vec();
     assert_eq!(cache.retessellated, 4);
     let grid = surface(&doc, 0).grid.unwrap();
     for (a, b, along_u) in grid.neighbours() {
@@ -80,7 +81,7 @@ fn a_grid_has_no_cracks_and_only_changed_patches_are_retessellated() {
     if let ratbez_core::document::PatchDoc::Tensor { points, .. } = &mut doc.surfaces[0].patches[3] {
         points[2][2][2] += 0.1;
     }
-    cache.update(&doc, 0, Some(12)).unwrap();
+    cache.update(&Session::of(doc), 0, Some(12)).unwrap();
     assert_eq!(cache.retessellated, 1);
 }
 
@@ -90,9 +91,9 @@ fn the_obj_export_reads_back_with_the_same_vertices() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("fig20.obj");
     let mut app = EditorApp::new(Some(asset("fig20-biquintic-2x2.json")), Recent::default());
-    app.surface.samples = Some(10);
-    app.act(Action::Export(file.clone()), &egui::Context::default());
-    assert_eq!(app.status.level, Level::Info, "{:?}", app.status);
+    app.surfaces.view.samples = Some(10);
+    app.act(ShellAction::Export(file.clone()).into(), &egui::Context::default());
+    assert_eq!(app.session.status.level, Level::Info, "{:?}", app.session.status);
     let text = std::fs::read_to_string(&file).unwrap();
     let read: Vec<[f64; 6]> = text
         .lines()
@@ -102,7 +103,7 @@ fn the_obj_export_reads_back_with_the_same_vertices() {
             [v[0], v[1], v[2], v[3], v[4], v[5]]
         })
         .collect();
-    let meshes: Vec<_> = app.surface.cache.all().cloned().collect();
+    let meshes: Vec<_> = app.surfaces.view.cache.all().cloned().collect();
     let expect: Vec<ratbez_core::DVec3> = meshes.iter().flat_map(|m| m.positions.iter().copied()).collect();
     assert_eq!(read.len(), expect.len());
     assert_eq!(read.len(), 4 * 11 * 11);
@@ -132,8 +133,8 @@ fn every_surface_asset_opens_in_the_3d_view() {
         h.run_steps(2);
         let app = h.state();
         assert_eq!(app.mode, Mode::Surfaces, "{name}");
-        assert_ne!(app.status.level, Level::Error, "{name}: {:?}", app.status);
-        let tris = app.scene.as_ref().unwrap().prims.iter().find_map(|p| match p {
+        assert_ne!(app.session.status.level, Level::Error, "{name}: {:?}", app.session.status);
+        let tris = app.scene().unwrap().prims.iter().find_map(|p| match p {
             Prim::Triangles { indices, .. } => Some(indices.len() / 3),
             _ => None,
         });
@@ -145,10 +146,10 @@ fn every_surface_asset_opens_in_the_3d_view() {
 fn dragging_a_net_point_refairs_the_patch_as_the_library_says_and_undo_restores() {
     let mut h = harness(EditorApp::new(Some(asset("fig18-high-corner-curvature.json")), Recent::default()));
     h.run_steps(2);
-    let original = h.state().doc.document().clone();
+    let original = h.state().session.doc.document().clone();
     // b11, an inner point whose twist weight the criterion sets.
     let id = SurfacePointId { surface: 0, patch: 0, index: 5 };
-    let cam = h.state().surface.camera.unwrap();
+    let cam = h.state().surfaces.view.camera.unwrap();
     let p0 = patch_points(&original.surfaces[0].patches[0])[5];
     let s = cam.project(p0).screen;
     let from = egui::pos2(s[0] as f32, s[1] as f32);
@@ -162,7 +163,7 @@ fn dragging_a_net_point_refairs_the_patch_as_the_library_says_and_undo_restores(
     }
     h.drop_at(from + egui::vec2(30.0, -20.0));
     h.run_steps(2);
-    let doc = h.state().doc.document().clone();
+    let doc = h.state().session.doc.document().clone();
     let p1 = patch_points(&doc.surfaces[0].patches[0])[5];
     assert!(p1.distance(p0) > 1e-3, "the point moved");
     // In the view plane: the displacement is perpendicular to the viewing direction at the point.
@@ -181,16 +182,16 @@ fn dragging_a_net_point_refairs_the_patch_as_the_library_says_and_undo_restores(
     let spec: Option<SurfaceFairingSpec> = doc.surfaces[0].fairing.clone();
     let lib = fair_surface(&surface(&moved, 0), spec.as_ref(), &SolveOptions::default(), &ElementPath::element("test"))
         .unwrap();
-    let w = editor::surface_edit::patch_weights(&doc.surfaces[0].patches[0]);
+    let w = editor::surface::commands::patch_weights(&doc.surfaces[0].patches[0]);
     for (a, b) in lib[0].weights.iter().zip(&w) {
         assert!((a - b).abs() < 1e-9, "{:?} vs {w:?}", lib[0].weights);
     }
-    assert_ne!(w, editor::surface_edit::patch_weights(&original.surfaces[0].patches[0]));
+    assert_ne!(w, editor::surface::commands::patch_weights(&original.surfaces[0].patches[0]));
     let _ = id;
     // One undo restores the net and the weights.
-    h.state_mut().push(Action::Undo);
+    h.state_mut().push(ShellAction::Undo);
     h.step();
-    assert_eq!(h.state().doc.document(), &original);
+    assert_eq!(h.state().session.doc.document(), &original);
 }
 
 /// The editor as the window runs it: an eframe app with the wgpu device, so the 3-D view renders its
@@ -205,11 +206,11 @@ fn one_image_per_colour_map() {
     let mut images = Vec::new();
     for map in ColourMap::ALL {
         let mut app = EditorApp::new(Some(asset("fig18-high-corner-curvature.json")), Recent::default());
-        app.surface.map = map;
-        app.surface.samples = Some(24);
+        app.surfaces.view.map = map;
+        app.surfaces.view.samples = Some(24);
         let mut h = gpu_harness(app);
         h.run_steps(3);
-        assert!(h.state().gpu.is_some(), "the GPU path drew");
+        assert!(h.state().surfaces.gpu.is_some(), "the GPU path drew");
         let masks: Vec<egui::Rect> = h.get_all_by_label_contains(".json").map(|n| n.rect()).collect();
         // Whole rows: the labels' widths follow the checkout's path.
         for r in masks {
@@ -234,21 +235,21 @@ fn one_image_per_colour_map() {
 fn the_gpu_image_matches_the_cpu_drawing() {
     let make = || {
         let mut app = EditorApp::new(Some(asset("fig18-high-corner-curvature.json")), Recent::default());
-        app.surface.samples = Some(24);
-        app.surface.net = false;
-        app.surface.ground = false;
+        app.surfaces.view.samples = Some(24);
+        app.surfaces.view.net = false;
+        app.surfaces.view.ground = false;
         app
     };
     let mut h = gpu_harness(make());
     h.run_steps(3);
-    assert!(h.state().gpu.is_some());
+    assert!(h.state().surfaces.gpu.is_some());
     let a = h.render().unwrap();
-    h.state_mut().surface.cpu_surface = true;
+    h.state_mut().surfaces.view.cpu_surface = true;
     h.run_steps(2);
     let b = h.render().unwrap();
     assert_eq!(a.dimensions(), b.dimensions());
     // Same camera, same colours, same shading: apart from edge pixels, the two images agree.
-    let view = h.state().surface.camera.unwrap();
+    let view = h.state().surfaces.view.camera.unwrap();
     let (mut differ, mut inside) = (0usize, 0usize);
     for y in view.min[1] as u32 + 2..(view.min[1] + view.size[1]) as u32 - 2 {
         for x in view.min[0] as u32 + 2..(view.min[0] + view.size[0]) as u32 - 2 {

@@ -83,12 +83,14 @@ pub enum CoreError {
     /// let e = RationalBezier::polynomial(vec![DVec3::ZERO, DVec3::X * 1e200]).unwrap_err();
     /// assert!(matches!(e, CoreError::CoordinateTooLarge { .. }));
     /// ```
-    #[error("{what}: coordinate {} is beyond ±{} (the limit of ratbez)", crate::limits::show(*.value), crate::limits::show(crate::limits::MAX_COORDINATE))]
+    #[error("{what}: coordinate {} is beyond ±{} (the limit of ratbez)", show(*.value), show(*.limit))]
     CoordinateTooLarge {
         /// The point.
         what: ElementPath,
         /// Its largest |coordinate|.
         value: f64,
+        /// The limit, [`crate::limits::MAX_COORDINATE`].
+        limit: f64,
     },
     /// A weight that is not finite and positive, or weights of one element too far apart to compute with.
     ///
@@ -296,6 +298,17 @@ impl CoreError {
     /// A parse error with no JSON error behind it.
     pub(crate) fn parse(reason: impl Into<String>) -> CoreError {
         CoreError::Parse { reason: reason.into(), source: None }
+    }
+}
+
+/// A number as a person reads it in a message: plain in the everyday range, with an exponent outside it
+/// (Rust's `{}` writes 1e-300 with 300 digits).
+pub fn show(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-6..1e15).contains(&a) || !a.is_finite() {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
     }
 }
 

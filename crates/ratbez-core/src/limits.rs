@@ -9,6 +9,7 @@
 //!   weight is about 1; beyond a ratio of 10³⁰⁰ the smallest would then underflow;
 //! - the document size: parsing streams the file and keeps memory linear in it.
 
+pub use crate::error::show;
 use crate::error::{CoreError, Result};
 use crate::path::ElementPath;
 use glam::DVec3;
@@ -28,17 +29,6 @@ pub const MAX_WEIGHT_RATIO: f64 = 1e300;
 /// Largest document read, in bytes (512 MiB).
 pub const MAX_DOCUMENT_BYTES: u64 = 512 << 20;
 
-/// A number as a person reads it in a message: plain in the everyday range, with an exponent outside it
-/// (Rust's `{}` writes 1e-300 with 300 digits).
-pub fn show(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 || (1e-6..1e15).contains(&a) || !a.is_finite() {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
-
 /// Check control points and weights of one element; `at(k)` is the path of the k-th point (`points[2]`,
 /// `points[1][0]`, …) and `weight_at(k)` of the k-th weight, so that curves and patches report the same
 /// failure the same way.
@@ -53,7 +43,11 @@ pub fn check_values(
             return Err(CoreError::NonFinitePoint { what: at(k) });
         }
         if p.abs().max_element() > MAX_COORDINATE {
-            return Err(CoreError::CoordinateTooLarge { what: at(k), value: p.abs().max_element() });
+            return Err(CoreError::CoordinateTooLarge {
+                what: at(k),
+                value: p.abs().max_element(),
+                limit: MAX_COORDINATE,
+            });
         }
     }
     for (k, w) in weights.iter().enumerate() {

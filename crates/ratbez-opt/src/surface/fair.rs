@@ -166,20 +166,25 @@ fn plate_sum(t: &TensorPatch, at: &[[f64; 2]]) -> f64 {
 }
 
 /// The criterion on each patch with the document's weights (after the criterion's normalisation; a grid
-/// is not normalised).
+/// with a plate criterion is not normalised).
 pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what: &ElementPath) -> Result<Vec<f64>> {
-    if let (Some(grid), Some(spec)) = (&surface.grid, spec) {
-        let at = match spec.criterion {
-            SurfaceCriterionName::Plate => Some(CORNERS.to_vec()),
-            SurfaceCriterionName::PlateBoundary => Some(spec.at()),
-            _ => None,
-        };
-        if let Some(at) = at {
-            return Ok(grid.patches().iter().map(|t| plate_sum(t, &at)).collect());
+    let in_grid = surface.grid.is_some();
+    each_patch(surface, spec, what, |p, own, what| energy_patch(p, own, in_grid && spec.is_some(), what))
+}
+
+/// The criterion `spec` on one patch with its weights; `grid_plate`: the patch belongs to a grid with the
+/// document's own plate criterion, whose value is not normalised (the grid is faired jointly). A
+/// read-out can keep this per patch and recompute only the patches that changed.
+pub fn energy_patch(p: &Patch, spec: &SurfaceFairingSpec, grid_plate: bool, what: &ElementPath) -> Result<f64> {
+    if let (true, Patch::Tensor(t)) = (grid_plate, p) {
+        match spec.criterion {
+            SurfaceCriterionName::Plate => return Ok(plate_sum(t, &CORNERS)),
+            SurfaceCriterionName::PlateBoundary => return Ok(plate_sum(t, &spec.at())),
+            _ => {}
         }
     }
-    each_patch(surface, spec, what, |p, own, what| match patch_method(p, own, false, what)? {
+    match patch_method(p, spec, false, what).map_err(|e| e.located(what))? {
         PatchMethod::Twist(t) => Ok(CORNERS.iter().map(|[s, u]| t.geometry(*s, *u).strain_density()).sum()),
         PatchMethod::Solve(c, _) => Ok(c.value(&c.start())),
-    })
+    }
 }

@@ -7,7 +7,7 @@ mod plate;
 mod triangle;
 mod twist;
 
-pub use fair::{default_spec, energy_surface, fair_surface};
+pub use fair::{default_spec, energy_patch, energy_surface, fair_surface};
 pub use plate::{PlateCriterion, PlateNormalisation};
 pub use triangle::{triangle_stiffness, TRIANGLE_DIRECTIONS};
 pub use twist::{twist_weights, TwistCorner};

@@ -4,13 +4,15 @@
 
 use std::fmt::Write as _;
 
-use ratbez_core::document::{surface_path, Document, Patch, PatchDoc, Surface, SurfaceDoc, SurfaceFairingSpec};
+use ratbez_core::document::{Patch, PatchDoc, SurfaceFairingSpec};
 use ratbez_core::DVec3;
 
-use crate::camera::Camera;
-use crate::scene::Rgba;
-use crate::surface_edit::{SurfacePointId, SurfaceRefair};
-use crate::tessellate::{tensor_mesh, tensor_samples, triangle_mesh, ColourMap, PatchMesh};
+use super::camera::Camera;
+use super::commands::{SurfacePointId, SurfaceRefair};
+use super::mesh::{tensor_mesh, tensor_samples, triangle_mesh, ColourMap, PatchMesh};
+use crate::render::palette::{DIVERGING, SEQUENTIAL};
+use crate::render::Rgba;
+use crate::session::Session;
 
 /// The 3-D view's settings and state.
 #[derive(Debug, Clone)]
@@ -72,9 +74,6 @@ type Key = (PatchDoc, Option<SurfaceFairingSpec>, usize);
 /// Meshes per surface and patch, with what they were made from.
 #[derive(Debug, Clone, Default)]
 pub struct MeshCache {
-    /// The validated surfaces with the document entries they came from (validating a 100-patch grid every
-    /// frame would be wasted work while nothing changes).
-    surfaces: Vec<Option<(SurfaceDoc, Surface)>>,
     keys: Vec<Vec<Option<Key>>>,
     meshes: Vec<Vec<PatchMesh>>,
     /// Patches tessellated by the last [`MeshCache::update`] (benchmarks and tests).
@@ -84,20 +83,16 @@ pub struct MeshCache {
 impl MeshCache {
     /// Bring surface `i`'s meshes up to date, tessellating only the patches that changed; shared grid
     /// boundaries are stitched (identical vertices). `None` (and no meshes) if the surface does not validate.
-    pub fn update(&mut self, doc: &Document, i: usize, samples: Option<usize>) -> Option<&[PatchMesh]> {
+    pub fn update(&mut self, session: &Session, i: usize, samples: Option<usize>) -> Option<&[PatchMesh]> {
+        let doc = session.doc.document();
         let count = doc.surfaces.len();
-        self.surfaces.resize_with(count, || None);
         self.keys.resize_with(count, Vec::new);
         self.meshes.resize_with(count, Vec::new);
-        self.surfaces.truncate(count);
         self.keys.truncate(count);
         self.meshes.truncate(count);
         self.retessellated = 0;
         let sd = doc.surfaces.get(i)?;
-        if self.surfaces[i].as_ref().is_none_or(|(d, _)| d != sd) {
-            self.surfaces[i] = sd.to_surface(&surface_path(i, sd)).ok().map(|s| (sd.clone(), s));
-        }
-        let Some((_, surface)) = &self.surfaces[i] else {
+        let Some(surface) = session.geometry().surface(i) else {
             self.keys[i].clear();
             self.meshes[i].clear();
             return None;
@@ -134,7 +129,7 @@ impl MeshCache {
             }
         }
         if let Some(g) = &surface.grid {
-            crate::tessellate::stitch(meshes, g.cols(), &g.neighbours());
+            super::mesh::stitch(meshes, g.cols(), &g.neighbours());
         }
         Some(&self.meshes[i])
     }
@@ -142,11 +137,6 @@ impl MeshCache {
     /// Every surface's meshes as last updated.
     pub fn all(&self) -> impl Iterator<Item = &PatchMesh> {
         self.meshes.iter().flatten()
-    }
-
-    /// Surface `i` as validated by the last [`MeshCache::update`] (`None` if it did not validate).
-    pub fn surface(&self, i: usize) -> Option<&Surface> {
-        self.surfaces.get(i)?.as_ref().map(|(_, s)| s)
     }
 
     /// Surface `i`'s meshes as last updated.
@@ -194,10 +184,6 @@ pub fn auto_range<'a>(meshes: impl IntoIterator<Item = &'a PatchMesh>, map: Colo
 fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
     [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t]
 }
-
-/// The palettes' stops: blue-white-red for signed maps, a dark-blue-to-yellow ramp otherwise.
-const DIVERGING: [[f64; 3]; 3] = [[0.15, 0.3, 0.85], [0.95, 0.95, 0.95], [0.85, 0.2, 0.15]];
-const SEQUENTIAL: [[f64; 3]; 4] = [[0.1, 0.1, 0.45], [0.1, 0.55, 0.75], [0.3, 0.8, 0.45], [0.98, 0.9, 0.2]];
 
 /// A palette interpolated at 1024 levels (colouring 10⁵ vertices a frame by interpolating the stops each
 /// time costs a millisecond or two).

@@ -7,13 +7,13 @@ use std::time::{Duration, Instant};
 use ratbez_core::document::{curve_path, Continuity, CriterionName, FairingSpec};
 use ratbez_opt::{fair_curve, fair_segment, FairingReport, SolveOptions};
 
-use crate::model::{Command, EditorDocument, PointId};
+use super::commands::{Command, PointId};
+use crate::session::EditorDocument;
 
 /// Newton iterations per segment per frame while dragging.
 pub const FRAME_BUDGET: u64 = 8;
 
-/// Newton iterations for a full re-fair (after a drag ends, on a criterion change).
-pub const FULL_BUDGET: u64 = 100;
+pub use crate::session::FULL_BUDGET;
 
 /// What a re-fair did to one segment.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::scene::{Prim, Rgba, Scene};
+use super::{Prim, Rgba, Scene};
 
 fn css(c: Rgba) -> String {
     format!("rgb({},{},{})", c[0], c[1], c[2])

@@ -1,80 +1,20 @@
 //! What the canvas shows, as a list of screen-space primitives built from the document, the view and the
 //! display settings. The same scene is painted by egui, written as SVG and rasterised to PNG
-//! ([`crate::export`]), so an export is exactly what is on screen. Curve samples are cached per segment and
+//! ([`crate::render::export`]), so an export is exactly what is on screen. Curve samples are cached per segment and
 //! recomputed only for segments whose document entry changed (a drag resamples the touched segments only).
 
-use ratbez_core::ElementPath;
 use std::collections::{BTreeSet, HashMap};
 
 use ratbez_core::curve::{Joint, JointTolerances, ParamCurve, RationalBezier};
 use ratbez_core::document::{At, CriterionName, Document, SegmentDoc};
 use ratbez_core::DVec3;
 
-use crate::model::PointId;
-use crate::overlay::{OffsetMode, SegmentSamples};
-use crate::view::View;
-
-/// RGBA, 8 bits each.
-pub type Rgba = [u8; 4];
-
-pub const BACKGROUND: Rgba = [24, 26, 30, 255];
-const POLYGON: Rgba = [128, 128, 128, 255];
-const CURVE: Rgba = [240, 240, 240, 255];
-const GHOST: Rgba = [120, 120, 120, 255];
-const TEETH: Rgba = [90, 160, 255, 255];
-const ENVELOPE: Rgba = [140, 200, 255, 255];
-const POINT: Rgba = [150, 200, 240, 255];
-const HOT: Rgba = [255, 220, 0, 255];
-const SELECTED: Rgba = [255, 120, 60, 255];
-const GRID: Rgba = [44, 48, 54, 255];
-const AXIS: Rgba = [70, 76, 86, 255];
-const MARKER: Rgba = [255, 150, 40, 255];
-const HANDLE: Rgba = [120, 230, 140, 255];
-/// Alternating segment colours (per-segment colouring of curve and teeth).
-const PALETTE: [Rgba; 4] = [[240, 240, 240, 255], [255, 190, 120, 255], [150, 230, 170, 255], [220, 160, 255, 255]];
-
-/// One primitive, in screen pixels.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Prim {
-    Polyline {
-        points: Vec<[f32; 2]>,
-        width: f32,
-        colour: Rgba,
-    },
-    /// Disjoint line segments (teeth, ticks, grid) sharing one stroke.
-    Lines {
-        lines: Vec<[[f32; 2]; 2]>,
-        width: f32,
-        colour: Rgba,
-    },
-    Disc {
-        centre: [f32; 2],
-        radius: f32,
-        colour: Rgba,
-    },
-    Square {
-        centre: [f32; 2],
-        half: f32,
-        colour: Rgba,
-    },
-    /// Filled triangles with a colour per vertex (the 3-D view's shaded surface, back to front).
-    Triangles {
-        points: Vec<[f32; 2]>,
-        colours: Vec<Rgba>,
-        indices: Vec<u32>,
-    },
-}
-
-/// A built scene: a rectangle of the screen and what is drawn in it, back to front.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Scene {
-    /// Where the GPU-rendered surface image goes among the primitives (3-D view), if it is drawn so.
-    pub image_at: Option<usize>,
-    pub min: [f32; 2],
-    pub size: [f32; 2],
-    pub background: Rgba,
-    pub prims: Vec<Prim>,
-}
+use super::overlay::{OffsetMode, SegmentSamples};
+use super::view::View;
+use super::PointId;
+use crate::render::palette::*;
+use crate::render::{Prim, Scene};
+use crate::session::Session;
 
 /// Which density the offset curve shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -143,19 +83,19 @@ pub struct Marks {
 }
 
 /// The colour of a joint marker: green C2, teal G2, blue C1, yellow G1, orange G0, red broken.
-pub fn joint_colour(j: &Joint) -> Rgba {
+pub fn joint_colour(j: &Joint) -> crate::render::Rgba {
     if j.c2 {
-        [80, 220, 120, 255]
+        JOINT_C2
     } else if j.g2 {
-        [80, 210, 210, 255]
+        JOINT_G2
     } else if j.c1 {
-        [90, 140, 255, 255]
+        JOINT_C1
     } else if j.g1 {
-        [240, 220, 80, 255]
+        JOINT_G1
     } else if j.g0 {
-        [255, 150, 60, 255]
+        JOINT_G0
     } else {
-        [255, 60, 60, 255]
+        JOINT_BROKEN
     }
 }
 
@@ -200,17 +140,17 @@ pub fn offset_mode(kind: OffsetKind, doc: &Document, curve: usize) -> OffsetMode
 
 /// An offset scale that makes the longest teeth of `kind` about `share` of the document's size (the 95th
 /// percentile of the density over every segment, so one spike does not flatten the rest).
-pub fn auto_scale(doc: &Document, kind: OffsetKind, share: f64) -> Option<f64> {
+pub fn auto_scale(session: &Session, kind: OffsetKind, share: f64) -> Option<f64> {
+    let doc = session.doc.document();
     let mut f = Vec::new();
     let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-    for (ci, c) in doc.curves.iter().enumerate() {
+    for ci in 0..doc.curves.len() {
         let mode = offset_mode(kind, doc, ci);
-        for (si, s) in c.segments.iter().enumerate() {
-            let Ok(rb) = s.to_segment(si, &ElementPath::default()) else { continue };
+        for (_, rb) in session.geometry().segments(ci) {
             let b = rb.control_box();
             lo = lo.min(b.min);
             hi = hi.max(b.max);
-            f.extend((0..=32).map(|k| crate::overlay::density(&rb, k as f64 / 32.0, mode)).filter(|v| v.is_finite()));
+            f.extend((0..=32).map(|k| super::overlay::density(rb, k as f64 / 32.0, mode)).filter(|v| v.is_finite()));
         }
     }
     f.sort_by(|a, b| a.total_cmp(b));
@@ -246,13 +186,14 @@ pub struct SampleCache {
 impl SampleCache {
     fn segment(
         &mut self,
-        doc: &Document,
+        session: &Session,
         ci: usize,
         si: usize,
         kind: Option<OffsetKind>,
         samples: usize,
         plane: DVec3,
     ) -> Option<&Entry> {
+        let doc = session.doc.document();
         let seg = doc.curves.get(ci)?.segments.get(si)?;
         let mode = kind.map(|k| offset_mode(k, doc, ci));
         let ab = match mode {
@@ -262,8 +203,8 @@ impl SampleCache {
         let key = (kind, samples, plane.to_array().map(f64::to_bits), ab);
         let fresh = self.entries.get(&(ci, si)).is_some_and(|e| e.key == key && e.seg == *seg);
         if !fresh {
-            let rb = seg.to_segment(si, &ElementPath::element("segment")).ok()?;
-            let s = SegmentSamples::new(&rb, plane, mode.unwrap_or(OffsetMode::Curvature), samples);
+            let rb = session.geometry().segment(ci, si)?;
+            let s = SegmentSamples::new(rb, plane, mode.unwrap_or(OffsetMode::Curvature), samples);
             let ghost =
                 RationalBezier::with_interval(rb.points().to_vec(), vec![1.0; rb.points().len()], rb.interval())
                     .map(|g| (0..=samples).map(|k| g.eval(k as f64 / samples as f64)).collect())
@@ -282,13 +223,14 @@ impl SampleCache {
 
     /// Resample every segment whose document entry changed (what [`build`] does before drawing); returns
     /// how many were resampled.
-    pub fn refresh(&mut self, doc: &Document, view: &View, display: &Display) -> usize {
+    pub fn refresh(&mut self, session: &Session, view: &View, display: &Display) -> usize {
+        let doc = session.doc.document();
         self.retain(doc);
         let plane = view_plane(view);
         let before = self.resampled;
         for (ci, c) in doc.curves.iter().enumerate() {
             for si in 0..c.segments.len() {
-                self.segment(doc, ci, si, display.offset, display.samples, plane);
+                self.segment(session, ci, si, display.offset, display.samples, plane);
             }
         }
         self.resampled - before
@@ -300,7 +242,8 @@ impl SampleCache {
     }
 
     /// The joint report of every curve; a junction is recomputed only when one of its two segments changed.
-    pub fn joints(&mut self, doc: &Document) -> Vec<Vec<Joint>> {
+    pub fn joints(&mut self, session: &Session) -> Vec<Vec<Joint>> {
+        let doc = session.doc.document();
         let tol = JointTolerances::default();
         self.joints.resize_with(doc.curves.len(), Vec::new);
         let mut out = Vec::with_capacity(doc.curves.len());
@@ -313,12 +256,9 @@ impl SampleCache {
             for i in 0..count {
                 let (a, b) = (&c.segments[i], &c.segments[(i + 1) % n]);
                 if memo.get(i).is_none_or(|m| m.0 != *a || m.1 != *b) {
-                    let (Ok(sa), Ok(sb)) =
-                        (a.to_segment(i, &ElementPath::default()), b.to_segment((i + 1) % n, &ElementPath::default()))
-                    else {
-                        continue;
-                    };
-                    let j = Joint::between(i, &sa, &sb, &tol);
+                    let g = session.geometry();
+                    let (Some(sa), Some(sb)) = (g.segment(ci, i), g.segment(ci, (i + 1) % n)) else { continue };
+                    let j = Joint::between(i, sa, sb, &tol);
                     if i < memo.len() {
                         memo[i] = (a.clone(), b.clone(), j);
                     } else {
@@ -348,17 +288,16 @@ pub fn param_markers(seg: &RationalBezier, at: At) -> Option<[DVec3; 2]> {
     }
 }
 
-/// Build the scene of `doc` in the screen rectangle [min, min + size].
-#[allow(clippy::too_many_arguments)]
+/// Build the scene of the session's document in the screen rectangle [min, min + size].
 pub fn build(
-    doc: &Document,
+    session: &Session,
     view: &View,
     display: &Display,
     marks: &Marks,
     cache: &mut SampleCache,
-    min: [f32; 2],
-    size: [f32; 2],
+    [min, size]: [[f32; 2]; 2],
 ) -> Scene {
+    let doc = session.doc.document();
     let to = |p: DVec3| {
         let s = view.to_screen(p.to_array());
         [s[0] as f32, s[1] as f32]
@@ -374,15 +313,11 @@ pub fn build(
     for (ci, c) in doc.curves.iter().enumerate() {
         let at = c.fairing.as_ref().filter(|f| f.criterion == CriterionName::Stiffness).map(|f| f.at());
         for si in 0..c.segments.len() {
-            let colour = if display.segment_colours { PALETTE[si % PALETTE.len()] } else { CURVE };
-            let Some(e) = cache.segment(doc, ci, si, display.offset, display.samples, plane) else { continue };
+            let colour = if display.segment_colours { SEGMENTS[si % SEGMENTS.len()] } else { CURVE };
+            let Some(e) = cache.segment(session, ci, si, display.offset, display.samples, plane) else { continue };
+            let Some(rb) = session.geometry().segment(ci, si) else { continue };
             if display.polygon {
-                let pts = e
-                    .seg
-                    .points
-                    .iter()
-                    .filter_map(|p| ratbez_core::document::point3(p, &ElementPath::default()).ok())
-                    .map(to);
+                let pts = rb.points().iter().map(|p| to(*p));
                 prims.push(Prim::Polyline { points: pts.collect(), width: 1.0, colour: POLYGON });
             }
             if display.ghost {
@@ -419,30 +354,26 @@ pub fn build(
                 prims.push(Prim::Lines { lines, width: 1.5, colour: CURVE });
             }
             if let Some(at) = at {
-                if let Ok(rb) = c.segments[si].to_segment(si, &ElementPath::default()) {
-                    for p in param_markers(&rb, at).into_iter().flatten() {
-                        prims.push(Prim::Disc { centre: to(p), radius: 5.0, colour: MARKER });
-                    }
+                for p in param_markers(rb, at).into_iter().flatten() {
+                    prims.push(Prim::Disc { centre: to(p), radius: 5.0, colour: MARKER });
                 }
             }
         }
     }
     if display.joints {
-        for (ci, js) in cache.joints(doc).iter().enumerate() {
+        for (ci, js) in cache.joints(session).iter().enumerate() {
             for j in js {
-                let Some(p) = doc.curves[ci].segments[j.index].points.last() else { continue };
-                let Ok(p) = ratbez_core::document::point3(p, &ElementPath::default()) else { continue };
-                prims.push(Prim::Square { centre: to(p), half: 6.0, colour: joint_colour(j) });
+                let Some(p) = session.geometry().segment(ci, j.index).and_then(|s| s.points().last()) else { continue };
+                prims.push(Prim::Square { centre: to(*p), half: 6.0, colour: joint_colour(j) });
             }
         }
     }
     for (ci, c) in doc.curves.iter().enumerate() {
         let handles = c.fairing.is_none();
-        for (si, s) in c.segments.iter().enumerate() {
-            for (k, p) in s.points.iter().enumerate() {
-                let Ok(p) = ratbez_core::document::point3(p, &ElementPath::default()) else { continue };
+        for (si, s) in session.geometry().segments(ci) {
+            for (k, p) in s.points().iter().enumerate() {
                 let id = PointId { curve: ci, segment: si, index: k };
-                let q = to(p);
+                let q = to(*p);
                 let (radius, colour) = if marks.hover == Some(id) {
                     (6.0, HOT)
                 } else if marks.selection.contains(&id) {

@@ -3,47 +3,15 @@
 //! shared boundaries, what the last re-fair kept), and the display settings (colour map and range, offset
 //! surface, curvature hairs, net, ghost, ground, tessellation density).
 
-use ratbez_core::document::{surface_path, Document, PatchDoc, SurfaceCriterionName, SurfaceFairingSpec};
+use ratbez_core::document::{Document, PatchDoc, SurfaceCriterionName, SurfaceFairingSpec};
 use ratbez_core::patch::tri_index;
-use ratbez_opt::surface::energy_surface;
 
-use crate::app::{Action, EditorApp};
-use crate::panels::{short, value_table};
-use crate::surface_edit::patch_weights;
-use crate::tessellate::ColourMap;
-
-/// The numbers of one surface.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SurfaceReadout {
-    pub unit: Vec<f64>,
-    pub current: Vec<f64>,
-    /// (patches, normal angle in radians, G1) per shared boundary.
-    pub boundaries: Vec<([usize; 2], f64, bool)>,
-}
-
-/// The read-out of surface `i`: its criterion per patch with unit weights and now, and the boundary report.
-pub fn surface_readout(doc: &Document, i: usize) -> Result<SurfaceReadout, String> {
-    let sd = doc.surfaces.get(i).ok_or_else(|| format!("no surface {i}"))?;
-    let path = surface_path(i, sd);
-    let surface = sd.to_surface(&path).map_err(|e| e.to_string())?;
-    let mut unit_doc = sd.clone();
-    for p in &mut unit_doc.patches {
-        let n = patch_weights(p).len();
-        p.set_weights(&vec![1.0; n]);
-    }
-    let unit_surface = unit_doc.to_surface(&path).map_err(|e| e.to_string())?;
-    let spec = sd.fairing.as_ref();
-    let boundaries = surface
-        .grid
-        .as_ref()
-        .map(|g| g.boundary_report(16, 1e-6).into_iter().map(|b| (b.between, b.normal_angle, b.g1)).collect())
-        .unwrap_or_default();
-    Ok(SurfaceReadout {
-        unit: energy_surface(&unit_surface, spec, &path).map_err(|e| e.to_string())?,
-        current: energy_surface(&surface, spec, &path).map_err(|e| e.to_string())?,
-        boundaries,
-    })
-}
+use super::commands::patch_weights;
+use super::mesh::ColourMap;
+use super::{SurfaceAction, SurfaceWorkspace};
+use crate::session::Session;
+use crate::widgets::{criterion_choice, element_choice, error_label, stiffness_ratio, value_table, warning_label};
+use crate::workspace::Out;
 
 const CRITERIA: [SurfaceCriterionName; 4] = [
     SurfaceCriterionName::Twist,
@@ -73,48 +41,32 @@ fn weight_index(p: &PatchDoc, k: usize) -> Vec<usize> {
     }
 }
 
-pub fn surface_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
-    let doc = app.doc.document().clone();
+/// The side panel's sections.
+pub fn surface_panel(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui, out: &mut Out<SurfaceAction>) {
+    let doc = session.doc.document();
     ui.heading("Surface fairing");
     if doc.surfaces.is_empty() {
         ui.label("the document has no surfaces");
     } else {
-        let i = app.surface.active.min(doc.surfaces.len() - 1);
-        let mut active = i;
-        egui::ComboBox::from_label("surface").width(220.0).selected_text(short(&doc.surfaces[i].name)).show_ui(
-            ui,
-            |ui| {
-                for (k, s) in doc.surfaces.iter().enumerate() {
-                    ui.selectable_value(&mut active, k, short(&s.name));
-                }
-            },
-        );
-        app.surface.active = active;
+        let names: Vec<&str> = doc.surfaces.iter().map(|s| s.name.as_str()).collect();
+        let active = element_choice(ui, "surface", &names, ws.view.active);
+        ws.view.active = active;
         let sd = &doc.surfaces[active];
         let current = sd.fairing.clone();
-        let name = current.as_ref().map_or("default (plate / stiffness)", |f| f.criterion.as_str());
-        let mut chosen: Option<Option<SurfaceFairingSpec>> = None;
-        egui::ComboBox::from_label("criterion").selected_text(name).show_ui(ui, |ui| {
-            if ui.selectable_label(current.is_none(), "default (plate / stiffness)").clicked() {
-                chosen = Some(None);
-            }
-            for c in CRITERIA {
-                if ui.selectable_label(current.as_ref().is_some_and(|f| f.criterion == c), c.as_str()).clicked() {
-                    chosen = Some(Some(SurfaceFairingSpec::new(c)));
-                }
-            }
-        });
+        let off = "default (plate / stiffness)";
+        let mut chosen: Option<Option<SurfaceFairingSpec>> =
+            criterion_choice(ui, current.as_ref().map(|f| f.criterion), off, &CRITERIA, |c| c.as_str())
+                .map(|c| c.map(SurfaceFairingSpec::new));
         if let Some(spec) = current.clone().filter(|s| s.criterion == SurfaceCriterionName::Stiffness) {
-            let mut alpha = spec.alpha() / (spec.alpha() + spec.beta());
-            if ui.add(egui::Slider::new(&mut alpha, 0.0..=1.0).text("α (β = 1 − α)")).changed() {
-                chosen = Some(Some(SurfaceFairingSpec { alpha: Some(alpha), beta: Some(1.0 - alpha), ..spec }));
+            if let Some((alpha, beta)) = stiffness_ratio(ui, spec.alpha(), spec.beta()) {
+                chosen = Some(Some(SurfaceFairingSpec { alpha: Some(alpha), beta: Some(beta), ..spec }));
             }
         }
-        ui.checkbox(&mut app.surface.live, "live fairing while dragging");
-        if let Some(sel) = app.surface.selected.filter(|s| s.surface == active) {
+        ui.checkbox(&mut ws.view.live, "live fairing while dragging");
+        if let Some(sel) = ws.view.selected.filter(|s| s.surface == active) {
             if let Some(p) = sd.patches.get(sel.patch) {
                 let idx = weight_index(p, sel.index);
-                let spec = current.clone().unwrap_or_else(|| default_for(&doc, active));
+                let spec = current.clone().unwrap_or_else(|| default_for(doc, active));
                 let mut on = spec.fixed().contains(&idx);
                 let w = patch_weights(p).get(sel.index).copied().unwrap_or(f64::NAN);
                 if ui.checkbox(&mut on, format!("fix weight {idx:?} of patch {} (now {w:.5})", sel.patch)).changed() {
@@ -133,13 +85,13 @@ pub fn surface_panel(app: &mut EditorApp, ui: &mut egui::Ui) {
             chosen = Some(current.clone());
         }
         if let Some(spec) = chosen {
-            app.push(Action::SetSurfaceCriterion { surface: active, spec });
+            out.push(SurfaceAction::SetCriterion { surface: active, spec });
         }
         ui.separator();
-        readouts(app, ui, &doc, active);
+        readouts(ws, session, ui, active);
     }
     ui.separator();
-    display(app, ui);
+    display(ws, ui);
 }
 
 /// The criterion the panel edits when the surface has none: its first patch's default.
@@ -151,14 +103,9 @@ fn default_for(doc: &Document, i: usize) -> SurfaceFairingSpec {
     }
 }
 
-fn readouts(app: &mut EditorApp, ui: &mut egui::Ui, doc: &Document, i: usize) {
+fn readouts(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui, i: usize) {
     ui.heading("Read-outs");
-    let rev = app.doc.revision();
-    if app.surface_readout.as_ref().is_none_or(|(r, s, _)| *r != rev || *s != i) {
-        app.surface_readout = Some((rev, i, surface_readout(doc, i)));
-    }
-    let Some((_, _, r)) = app.surface_readout.as_ref() else { return };
-    match r {
+    match ws.readout.get(session, i) {
         Ok(r) => {
             value_table(ui, "patch", &r.unit, &r.current);
             if !r.boundaries.is_empty() {
@@ -175,25 +122,23 @@ fn readouts(app: &mut EditorApp, ui: &mut egui::Ui, doc: &Document, i: usize) {
                         r.boundaries.len()
                     ));
                 } else {
-                    ui.colored_label(egui::Color32::from_rgb(255, 200, 60), format!("not G1: {}", bad.join(", ")));
+                    warning_label(ui, format!("not G1: {}", bad.join(", ")));
                 }
             }
         }
-        Err(e) => {
-            ui.colored_label(egui::Color32::from_rgb(255, 90, 90), e);
-        }
+        Err(e) => error_label(ui, e),
     }
-    for (p, why) in &app.surface.last.kept {
-        ui.colored_label(egui::Color32::from_rgb(255, 200, 60), format!("patch {p}: {why}"));
+    for (p, why) in &ws.view.last.kept {
+        warning_label(ui, format!("patch {p}: {why}"));
     }
-    if !app.surface.last.reports.is_empty() {
-        ui.label(format!("last re-fair: {:.1} µs", app.surface.last.time.as_secs_f64() * 1e6));
+    if !ws.view.last.reports.is_empty() {
+        ui.label(format!("last re-fair: {:.1} µs", ws.view.last.time.as_secs_f64() * 1e6));
     }
 }
 
-fn display(app: &mut EditorApp, ui: &mut egui::Ui) {
+fn display(ws: &mut SurfaceWorkspace, ui: &mut egui::Ui) {
     ui.heading("Display");
-    let v = &mut app.surface;
+    let v = &mut ws.view;
     egui::ComboBox::from_label("colour").selected_text(v.map.label()).show_ui(ui, |ui| {
         for m in ColourMap::ALL {
             ui.selectable_value(&mut v.map, m, m.label());

@@ -1,5 +1,5 @@
 //! The 3-D view of the document's surfaces: shaded patches coloured by the chosen map (rendered with wgpu
-//! and a depth buffer by [`crate::gpu`] when the window's device is there, else triangles sorted back to
+//! and a depth buffer by [`super::gpu`] when the window's device is there, else triangles sorted back to
 //! front on the CPU; headlight shading either way), the control net and points, the
 //! offset surface X + s·f·N as iso-lines, curvature hairs along iso-curves, the unit-weight ghost, a
 //! ground grid with axes, and the legend. Primary drag on a control point moves it in the view plane (Alt:
@@ -11,20 +11,15 @@ use ratbez_core::curve::Frame;
 use ratbez_core::document::{Document, Patch};
 use ratbez_core::DVec3;
 
-use crate::app::{Action, EditorApp};
-use crate::camera::Camera;
-use crate::scene::{Prim, Rgba, Scene, BACKGROUND};
-use crate::surface_edit::{patch_points, SurfacePointId};
-use crate::surface_view::{auto_range, colour, signed, to_rgba, SurfaceView};
-use crate::tessellate::PatchMesh;
-
-const NET: Rgba = [150, 150, 150, 255];
-const POINT: Rgba = [150, 200, 240, 255];
-const HOT: Rgba = [255, 220, 0, 255];
-const OFFSET: Rgba = [140, 200, 255, 255];
-const HAIR: Rgba = [255, 150, 60, 255];
-const GHOST: Rgba = [110, 110, 110, 255];
-const GRID: Rgba = [52, 56, 62, 255];
+use super::camera::Camera;
+use super::commands::{patch_points, SurfacePointId};
+use super::mesh::PatchMesh;
+use super::view::{auto_range, colour, signed, to_rgba, SurfaceView};
+use super::{SurfaceAction, SurfaceWorkspace};
+use crate::render::palette::{AXES, BACKGROUND, GROUND, HAIR, HOT, NET, OFFSET, POINT, SURFACE_GHOST};
+use crate::render::{Prim, Rgba, Scene};
+use crate::session::Session;
+use crate::workspace::Out;
 
 /// The model box of every surface's control points.
 pub fn surfaces_box(doc: &Document) -> Option<(DVec3, DVec3)> {
@@ -41,11 +36,12 @@ fn screen(c: &Camera, p: DVec3) -> [f32; 2] {
 }
 
 /// The control point nearest to `at` within `radius` pixels.
-pub fn pick(doc: &Document, c: &Camera, at: Pos2, radius: f32) -> Option<SurfacePointId> {
+pub fn pick(session: &Session, c: &Camera, at: Pos2, radius: f32) -> Option<SurfacePointId> {
     let mut best: Option<(f32, SurfacePointId)> = None;
-    for (si, s) in doc.surfaces.iter().enumerate() {
+    for si in 0..session.doc.document().surfaces.len() {
+        let Some(s) = session.geometry().surface(si) else { continue };
         for (pi, p) in s.patches.iter().enumerate() {
-            for (k, q) in patch_points(p).iter().enumerate() {
+            for (k, q) in points_of(p).iter().enumerate() {
                 let d = Pos2::from(screen(c, *q)).distance(at);
                 if d <= radius && best.is_none_or(|(b, _)| d < b) {
                     best = Some((d, SurfacePointId { surface: si, patch: pi, index: k }));
@@ -54,6 +50,14 @@ pub fn pick(doc: &Document, c: &Camera, at: Pos2, radius: f32) -> Option<Surface
         }
     }
     best.map(|(_, id)| id)
+}
+
+/// A validated patch's control points, flat in the order of [`SurfacePointId::index`].
+pub fn points_of(p: &Patch) -> &[DVec3] {
+    match p {
+        Patch::Tensor(t) => t.points(),
+        Patch::Triangle(t) => t.points(),
+    }
 }
 
 /// The drag of a surface point: the point's position and the model point under the pointer at the press.
@@ -65,15 +69,15 @@ pub struct SurfaceDrag {
 }
 
 /// The view of one frame.
-pub fn viewport(app: &mut EditorApp, ui: &mut egui::Ui) {
+pub fn viewport(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui, out: &mut Out<SurfaceAction>) {
     let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
     let rect = response.rect;
     let min = [rect.min.x as f64, rect.min.y as f64];
     let size = [rect.width() as f64, rect.height() as f64];
-    let mut cam = match app.surface.camera {
+    let mut cam = match ws.view.camera {
         Some(c) => Camera { min, size, ..c },
         None => {
-            let (lo, hi) = surfaces_box(app.doc.document()).unwrap_or((DVec3::splat(-1.0), DVec3::splat(1.0)));
+            let (lo, hi) = surfaces_box(session.doc.document()).unwrap_or((DVec3::splat(-1.0), DVec3::splat(1.0)));
             Camera::fit(lo, hi, min, size)
         }
     };
@@ -82,22 +86,22 @@ pub fn viewport(app: &mut EditorApp, ui: &mut egui::Ui) {
         cam.zoom((scroll as f64 * 0.002).exp());
     }
     let hover_pos = response.hover_pos();
-    app.surface.hover = hover_pos.and_then(|p| pick(app.doc.document(), &cam, p, 9.0));
+    ws.view.hover = hover_pos.and_then(|p| pick(session, &cam, p, 9.0));
     if response.drag_started_by(egui::PointerButton::Primary) {
         let at = ui.input(|i| i.pointer.press_origin()).or(response.interact_pointer_pos());
-        if let Some(id) = at.and_then(|p| pick(app.doc.document(), &cam, p, 9.0)) {
-            let start = patch_points(&app.doc.document().surfaces[id.surface].patches[id.patch])[id.index];
+        if let Some(id) = at.and_then(|p| pick(session, &cam, p, 9.0)) {
+            let start = patch_points(&session.doc.document().surfaces[id.surface].patches[id.patch])[id.index];
             let p = at.unwrap_or_default();
             let press = cam.unproject_in_plane([p.x as f64, p.y as f64], start);
-            app.surface_drag = Some(SurfaceDrag { id, start, press });
-            app.surface.selected = Some(id);
-            app.surface.active = id.surface;
-            app.push(Action::BeginDrag);
+            ws.drag = Some(SurfaceDrag { id, start, press });
+            ws.view.selected = Some(id);
+            ws.view.active = id.surface;
+            out.push(SurfaceAction::BeginDrag);
         }
     }
     if response.dragged() {
         let d = response.drag_delta();
-        match (app.surface_drag, response.interact_pointer_pos()) {
+        match (ws.drag, response.interact_pointer_pos()) {
             (Some(drag), Some(p)) => {
                 let now = cam.unproject_in_plane([p.x as f64, p.y as f64], drag.start);
                 let mut delta = now - drag.press;
@@ -108,40 +112,34 @@ pub fn viewport(app: &mut EditorApp, ui: &mut egui::Ui) {
                         .unwrap_or(DVec3::X);
                     delta = axis * delta.dot(axis);
                 }
-                app.push(Action::DragSurfacePoint(drag.id, (drag.start + delta).to_array()));
+                out.push(SurfaceAction::DragPoint(drag.id, (drag.start + delta).to_array()));
             }
             _ if response.dragged_by(egui::PointerButton::Primary) => cam.orbit([d.x as f64, d.y as f64]),
             _ => cam.pan([d.x as f64, d.y as f64]),
         }
     }
-    if response.drag_stopped() && app.surface_drag.is_some() {
-        app.push(Action::EndDrag);
+    if response.drag_stopped() && ws.drag.is_some() {
+        out.push(SurfaceAction::EndDrag);
     }
-    app.surface.camera = Some(cam);
-    let gpu = app.render_state.clone().filter(|_| !app.surface.cpu_surface);
-    let s = build(
-        app.doc.document(),
-        &mut app.surface,
-        &cam,
-        [rect.min.x, rect.min.y],
-        [rect.width(), rect.height()],
-        gpu.is_none(),
-    );
+    ws.view.camera = Some(cam);
+    let gpu = ws.render_state.clone().filter(|_| !ws.view.cpu_surface);
+    let s =
+        build(session, &mut ws.view, &cam, [[rect.min.x, rect.min.y], [rect.width(), rect.height()]], gpu.is_none());
     let image = gpu.map(|rs| {
-        let range = app.surface.shown_range.unwrap_or([0.0, 1.0]);
-        let key = (app.doc.revision(), app.surface.map, range.map(f64::to_bits), app.surface.samples);
-        let view = app.gpu.get_or_insert_with(|| crate::gpu::GpuView::new(&rs));
-        if app.gpu_key != Some(key) {
-            let (v, i) = gpu_mesh(&app.surface, range);
+        let range = ws.view.shown_range.unwrap_or([0.0, 1.0]);
+        let key = (session.doc.revision(), ws.view.map, range.map(f64::to_bits), ws.view.samples);
+        let view = ws.gpu.get_or_insert_with(|| super::gpu::GpuView::new(&rs));
+        if ws.gpu_key != Some(key) {
+            let (v, i) = gpu_mesh(&ws.view, range);
             view.upload(&rs, &v, &i);
-            app.gpu_key = Some(key);
+            ws.gpu_key = Some(key);
         }
         let ppp = ui.ctx().pixels_per_point();
         view.render(&rs, &cam, [(rect.width() * ppp).round() as u32, (rect.height() * ppp).round() as u32])
     });
-    crate::canvas::paint_with_image(&painter.with_clip_rect(rect), &s, image, &mut app.mesh);
-    app.scene = Some(s);
-    legend(app, ui, rect);
+    crate::render::paint::paint_with_image(&painter.with_clip_rect(rect), &s, image, &mut ws.mesh);
+    ws.scene = Some(s);
+    legend(ws, ui, rect);
 }
 
 /// The range in use for the active map.
@@ -152,17 +150,17 @@ pub fn range_of<'a>(view: &SurfaceView, meshes: impl IntoIterator<Item = &'a Pat
 /// The scene of the 3-D view; with `cpu_surface` false the shaded triangles are left out and
 /// [`Scene::image_at`] marks where the GPU image of the surfaces goes.
 pub fn build(
-    doc: &Document,
+    session: &Session,
     view: &mut SurfaceView,
     cam: &Camera,
-    min: [f32; 2],
-    size: [f32; 2],
+    [min, size]: [[f32; 2]; 2],
     cpu_surface: bool,
 ) -> Scene {
+    let doc = session.doc.document();
     let mut prims = Vec::new();
     let mut retessellated = 0;
     for i in 0..doc.surfaces.len() {
-        view.cache.update(doc, i, view.samples);
+        view.cache.update(session, i, view.samples);
         retessellated += view.cache.retessellated;
     }
     view.cache.retessellated = retessellated;
@@ -185,22 +183,21 @@ pub fn build(
         }
     }
     for i in 0..doc.surfaces.len() {
-        let sd = &doc.surfaces[i];
-        let Some(surface) = view.cache.surface(i) else { continue };
-        for (pi, p) in surface.patches.iter().enumerate() {
+        let Some(surface) = session.geometry().surface(i) else { continue };
+        for p in &surface.patches {
             if view.ghost {
-                prims.push(Prim::Lines { lines: ghost_lines(p, cam), width: 1.0, colour: GHOST });
+                prims.push(Prim::Lines { lines: ghost_lines(p, cam), width: 1.0, colour: SURFACE_GHOST });
             }
             if view.hairs {
                 prims.push(Prim::Lines { lines: hairs(p, view.hair_scale, cam), width: 1.0, colour: HAIR });
             }
             if view.net {
-                prims.push(Prim::Lines { lines: net_lines(&sd.patches[pi], p, cam), width: 1.0, colour: NET });
+                prims.push(Prim::Lines { lines: net_lines(p, cam), width: 1.0, colour: NET });
             }
         }
         if view.net {
-            for (pi, p) in sd.patches.iter().enumerate() {
-                for (k, q) in patch_points(p).iter().enumerate() {
+            for (pi, p) in surface.patches.iter().enumerate() {
+                for (k, q) in points_of(p).iter().enumerate() {
                     let id = SurfacePointId { surface: i, patch: pi, index: k };
                     let hot = view.hover == Some(id) || view.selected == Some(id);
                     prims.push(Prim::Disc {
@@ -242,7 +239,7 @@ fn cpu_triangles(flat: &[&PatchMesh], view: &SurfaceView, cam: &Camera, range: [
 }
 
 /// The surfaces as GPU vertices (position, normal, mapped colour) and triangle indices.
-pub fn gpu_mesh(view: &SurfaceView, range: [f64; 2]) -> (Vec<crate::gpu::GpuVertex>, Vec<u32>) {
+pub fn gpu_mesh(view: &SurfaceView, range: [f64; 2]) -> (Vec<super::gpu::GpuVertex>, Vec<u32>) {
     let mut v = Vec::new();
     let mut idx = Vec::new();
     for m in view.cache.all() {
@@ -250,7 +247,7 @@ pub fn gpu_mesh(view: &SurfaceView, range: [f64; 2]) -> (Vec<crate::gpu::GpuVert
         for (k, p) in m.positions.iter().enumerate() {
             let n = if m.normals[k].is_finite() { m.normals[k] } else { DVec3::Z };
             let c = to_rgba(colour(m.value(k, view.map), range, signed(view.map)), 1.0);
-            v.push(crate::gpu::GpuVertex {
+            v.push(super::gpu::GpuVertex {
                 position: [p.x as f32, p.y as f32, p.z as f32],
                 normal: [n.x as f32, n.y as f32, n.z as f32],
                 colour: c,
@@ -308,8 +305,8 @@ fn offset_lines(m: &PatchMesh, view: &SurfaceView, cam: &Camera) -> Vec<[[f32; 2
 }
 
 /// The control net: rows and columns of a tensor patch, the triangles of a triangular one.
-fn net_lines(pd: &ratbez_core::document::PatchDoc, p: &Patch, cam: &Camera) -> Vec<[[f32; 2]; 2]> {
-    let pts = patch_points(pd);
+fn net_lines(p: &Patch, cam: &Camera) -> Vec<[[f32; 2]; 2]> {
+    let pts = points_of(p);
     let mut out = Vec::new();
     match p {
         Patch::Tensor(t) => {
@@ -429,16 +426,16 @@ fn ground(doc: &Document, cam: &Camera) -> Vec<Prim> {
         colour,
     };
     vec![
-        Prim::Lines { lines, width: 1.0, colour: GRID },
-        axis(DVec3::X, [220, 80, 80, 255]),
-        axis(DVec3::Y, [80, 200, 90, 255]),
-        axis(DVec3::Z, [90, 130, 240, 255]),
+        Prim::Lines { lines, width: 1.0, colour: GROUND },
+        axis(DVec3::X, AXES[0]),
+        axis(DVec3::Y, AXES[1]),
+        axis(DVec3::Z, AXES[2]),
     ]
 }
 
 /// The colour legend in the view's corner.
-fn legend(app: &mut EditorApp, ui: &egui::Ui, rect: egui::Rect) {
-    let Some(r) = app.surface.shown_range.filter(|_| app.surface.cache.all().next().is_some()) else { return };
+fn legend(ws: &SurfaceWorkspace, ui: &egui::Ui, rect: egui::Rect) {
+    let Some(r) = ws.view.shown_range.filter(|_| ws.view.cache.all().next().is_some()) else { return };
     let painter = ui.painter_at(rect);
     let bar = egui::Rect::from_min_size(rect.right_top() + egui::vec2(-46.0, 40.0), egui::vec2(16.0, 200.0));
     let mut mesh = egui::Mesh::default();
@@ -446,7 +443,7 @@ fn legend(app: &mut EditorApp, ui: &egui::Ui, rect: egui::Rect) {
         let t0 = k as f32 / 32.0;
         let t1 = (k + 1) as f32 / 32.0;
         let v = r[1] - (r[1] - r[0]) * (t0 as f64 + 0.5 / 32.0);
-        let c = to_rgba(colour(v, r, signed(app.surface.map)), 1.0);
+        let c = to_rgba(colour(v, r, signed(ws.view.map)), 1.0);
         let band = egui::Rect::from_min_max(
             egui::pos2(bar.left(), bar.top() + t0 * bar.height()),
             egui::pos2(bar.right(), bar.top() + t1 * bar.height()),
@@ -459,5 +456,5 @@ fn legend(app: &mut EditorApp, ui: &egui::Ui, rect: egui::Rect) {
     };
     text(bar.left_top() + egui::vec2(-4.0, 0.0), format!("{:.3e}", r[1]), egui::Align2::RIGHT_TOP);
     text(bar.left_bottom() + egui::vec2(-4.0, 0.0), format!("{:.3e}", r[0]), egui::Align2::RIGHT_BOTTOM);
-    text(bar.center_top() + egui::vec2(0.0, -6.0), app.surface.map.label().to_string(), egui::Align2::RIGHT_BOTTOM);
+    text(bar.center_top() + egui::vec2(0.0, -6.0), ws.view.map.label().to_string(), egui::Align2::RIGHT_BOTTOM);
 }

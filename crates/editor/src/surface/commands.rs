@@ -7,13 +7,13 @@
 use ratbez_core::ElementPath;
 use std::time::{Duration, Instant};
 
-use ratbez_core::document::{point3, surface_path, Document, PatchDoc, Surface, SurfaceFairingSpec};
+use ratbez_core::document::{point3, surface_path, Document, PatchDoc, Surface, SurfaceDoc, SurfaceFairingSpec};
 use ratbez_core::DVec3;
 use ratbez_opt::surface::fair_surface;
 use ratbez_opt::FairingReport;
 use ratbez_opt::SolveOptions;
 
-use crate::model::EditorDocument;
+use crate::session::EditorDocument;
 
 /// A surface control point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -79,32 +79,52 @@ pub fn coincident(doc: &Document, id: SurfacePointId) -> Vec<SurfacePointId> {
     out
 }
 
-/// Apply a surface command to a document (the caller validates).
-pub fn edit(doc: &mut Document, cmd: &SurfaceCommand) -> Result<usize, String> {
+impl SurfaceCommand {
+    /// The surface the command changes.
+    pub fn surface(&self) -> usize {
+        match self {
+            SurfaceCommand::MovePoint { id, .. } => id.surface,
+            SurfaceCommand::SetWeights { surface, .. } | SurfaceCommand::SetFairing { surface, .. } => *surface,
+        }
+    }
+}
+
+impl EditorDocument {
+    /// Apply a surface command: validated on the surface it changes, one undo step (or part of a group).
+    pub fn apply_surface(&mut self, cmd: &SurfaceCommand) -> Result<(), String> {
+        let moved = match cmd {
+            SurfaceCommand::MovePoint { id, .. } => coincident(self.document(), *id),
+            _ => Vec::new(),
+        };
+        self.edit_surface(cmd.surface(), |s| edit(s, cmd, &moved))
+    }
+}
+
+/// Apply a surface command to a copy of its surface (`moved`: the points a move moves).
+fn edit(s: &mut SurfaceDoc, cmd: &SurfaceCommand, moved: &[SurfacePointId]) -> Result<(), String> {
     match cmd {
-        SurfaceCommand::MovePoint { id, to } => {
+        SurfaceCommand::MovePoint { to, .. } => {
             if !to.iter().all(|c| c.is_finite()) {
                 return Err("the new position is not finite".into());
             }
-            for q in coincident(doc, *id) {
-                let s = doc.surfaces.get_mut(q.surface).ok_or("no such surface")?;
+            for q in moved {
                 let p = s.patches.get_mut(q.patch).ok_or("no such patch")?;
                 let pt = point_mut(p, q.index).ok_or_else(|| format!("no point {} in patch {}", q.index, q.patch))?;
-                crate::structure::set_coords(pt, *to);
+                crate::session::document::set_coords(pt, *to);
             }
-            Ok(id.surface)
+            Ok(())
         }
-        SurfaceCommand::SetWeights { surface, patch, weights } => {
-            let p = doc.surfaces.get_mut(*surface).and_then(|s| s.patches.get_mut(*patch)).ok_or("no such patch")?;
+        SurfaceCommand::SetWeights { patch, weights, .. } => {
+            let p = s.patches.get_mut(*patch).ok_or("no such patch")?;
             if patch_weights(p).len() != weights.len() {
                 return Err(format!("{} weights for a patch of {}", weights.len(), patch_weights(p).len()));
             }
             p.set_weights(weights);
-            Ok(*surface)
+            Ok(())
         }
-        SurfaceCommand::SetFairing { surface, spec } => {
-            doc.surfaces.get_mut(*surface).ok_or("no such surface")?.fairing = spec.clone();
-            Ok(*surface)
+        SurfaceCommand::SetFairing { spec, .. } => {
+            s.fairing = spec.clone();
+            Ok(())
         }
     }
 }
@@ -123,6 +143,7 @@ pub fn refair_surface(ed: &mut EditorDocument, i: usize, budget: u64) -> Result<
     let t0 = Instant::now();
     let sd = ed.document().surfaces.get(i).ok_or_else(|| format!("no surface {i}"))?;
     let path = surface_path(i, sd);
+    // The document changed since the frame's geometry was made (this is an action): validated here.
     let surface: Surface = sd.to_surface(&path).map_err(|e| e.to_string())?;
     let opts = SolveOptions { max_iters: budget, ..Default::default() };
     let reports = fair_surface(&surface, sd.fairing.as_ref(), &opts, &path).map_err(|e| e.to_string())?;
@@ -134,7 +155,7 @@ pub fn refair_surface(ed: &mut EditorDocument, i: usize, budget: u64) -> Result<
             kept.push((k, format!("twist weight {:?} kept (Remark 4.5): {why}", c.index)));
         }
         // Twist: the closed form's weights are optimal where it applies and unchanged elsewhere.
-        if (r.converged() && r.local_minimum()) || !r.corners.is_empty() {
+        if r.is_verified_minimum() || !r.corners.is_empty() {
             ed.apply_surface(&SurfaceCommand::SetWeights { surface: i, patch: k, weights: r.weights.clone() })?;
         } else {
             kept.push((k, format!("weights kept: not a verified minimum ({})", r.termination)));

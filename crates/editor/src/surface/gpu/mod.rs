@@ -3,7 +3,7 @@
 //! Vertices carry the position, the unit normal and the colour-mapped value; the fragment shader applies
 //! the same headlight shading as the CPU path, 0.3 + 0.7·|N·F| with F the viewing direction.
 
-use crate::camera::Camera;
+use super::camera::Camera;
 use eframe::egui_wgpu::RenderState;
 use eframe::wgpu;
 use eframe::wgpu::util::DeviceExt;

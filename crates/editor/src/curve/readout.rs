@@ -4,9 +4,11 @@
 //! recomputes one or two segments, not all of them.
 
 use ratbez_core::curve::RationalBezier;
-use ratbez_core::document::{curve_path, Document, FairingSpec, SegmentDoc};
+use ratbez_core::document::{curve_path, FairingSpec, SegmentDoc};
 use ratbez_core::ElementPath;
 use ratbez_opt::energy_segment;
+
+use crate::session::Session;
 
 /// Per-segment criterion values of one curve.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,18 +26,24 @@ pub struct ReadoutCache {
 }
 
 /// One segment's values: with unit weights, and as it is.
-fn segment_values(seg: &SegmentDoc, si: usize, spec: &FairingSpec, path: &ElementPath) -> Result<[f64; 2], String> {
+fn segment_values(
+    rb: Option<&RationalBezier>,
+    si: usize,
+    spec: &FairingSpec,
+    path: &ElementPath,
+) -> Result<[f64; 2], String> {
     let what = path.segment(si);
-    let rb = seg.to_segment(si, &what).map_err(|e| e.to_string())?;
+    let rb = rb.ok_or_else(|| format!("{what}: not a valid segment"))?;
     let unit = RationalBezier::with_interval(rb.points().to_vec(), vec![1.0; rb.points().len()], rb.interval())
         .map_err(|e| e.to_string())?;
-    let value = |s: RationalBezier| energy_segment(&s, spec, &what).map_err(|e| e.to_string());
-    Ok([value(unit)?, value(rb)?])
+    let value = |s: &RationalBezier| energy_segment(s, spec, &what).map_err(|e| e.to_string());
+    Ok([value(&unit)?, value(rb)?])
 }
 
 impl ReadoutCache {
     /// The read-out of curve `i` (`None` when it has no criterion).
-    pub fn get(&mut self, doc: &Document, i: usize) -> Result<Option<CurveReadout>, String> {
+    pub fn get(&mut self, session: &Session, i: usize) -> Result<Option<CurveReadout>, String> {
+        let doc = session.doc.document();
         let Some(c) = doc.curves.get(i) else { return Ok(None) };
         let Some(spec) = c.fairing.as_ref() else { return Ok(None) };
         let path = curve_path(i, c);
@@ -46,7 +54,11 @@ impl ReadoutCache {
         for (si, seg) in c.segments.iter().enumerate() {
             let fresh = memo[si].as_ref().is_some_and(|(s, f, _)| s == seg && f == spec);
             if !fresh {
-                memo[si] = Some((seg.clone(), spec.clone(), segment_values(seg, si, spec, &path)));
+                memo[si] = Some((
+                    seg.clone(),
+                    spec.clone(),
+                    segment_values(session.geometry().segment(i, si), si, spec, &path),
+                ));
             }
             let [u, v] = memo[si].as_ref().expect("just set").2.clone()?;
             out.unit.push(u);
@@ -57,6 +69,6 @@ impl ReadoutCache {
 }
 
 /// The read-out of curve `i`, computed afresh.
-pub fn curve_readout(doc: &Document, i: usize) -> Result<Option<CurveReadout>, String> {
-    ReadoutCache::default().get(doc, i)
+pub fn curve_readout(session: &Session, i: usize) -> Result<Option<CurveReadout>, String> {
+    ReadoutCache::default().get(session, i)
 }

@@ -6,7 +6,8 @@
 use ratbez_core::document::{point3, CurveDoc, SegmentDoc};
 use ratbez_core::ElementPath;
 
-use crate::model::PointId;
+use super::PointId;
+use crate::session::document::set_coords;
 
 /// Every point of curve `c` that is the same point as `id`.
 pub fn coincident(c: &CurveDoc, id: PointId) -> Vec<PointId> {
@@ -47,11 +48,6 @@ pub fn move_point(c: &mut CurveDoc, id: PointId, to: [f64; 3]) -> Result<(), Str
         set_coords(q, to);
     }
     Ok(())
-}
-
-/// Write `to` into a document point, keeping a 2-D point 2-D while it stays in z = 0.
-pub fn set_coords(q: &mut Vec<f64>, to: [f64; 3]) {
-    *q = if q.len() == 2 && to[2] == 0.0 { vec![to[0], to[1]] } else { to.to_vec() };
 }
 
 /// A document point: `[x, y]` for planar curves, else `[x, y, z]`.

@@ -1,0 +1,177 @@
+//! The menu bar, the status bar and the shell's shortcuts. They read the state and push actions; the
+//! view menu's settings (mode, projection, grid, snap) belong to the shell and the curve workspace.
+
+use super::{EditorApp, Mode};
+use crate::curve::{Command, CurveAction};
+use crate::render::palette::{egui_colour, ERROR_TEXT, WARNING_TEXT};
+use crate::session::{Dialog, Level, ShellAction};
+use crate::widgets::shortcuts::{self as keys, pressed};
+
+/// The shell's shortcuts, then the active workspace's.
+pub fn shortcuts(app: &mut EditorApp, ui: &egui::Ui) {
+    // Save as before save: egui matches Ctrl+S on Ctrl+Shift+S too.
+    if pressed(ui, keys::SAVE_AS) {
+        app.ask(ui.ctx(), save_as_dialog(app));
+    } else if pressed(ui, keys::SAVE) {
+        app.push(ShellAction::Save);
+    }
+    if pressed(ui, keys::UNDO) {
+        app.push(ShellAction::Undo);
+    }
+    if pressed(ui, keys::REDO) {
+        app.push(ShellAction::Redo);
+    }
+    if pressed(ui, keys::OPEN) {
+        app.ask(ui.ctx(), open_dialog(app));
+    }
+    if pressed(ui, keys::EXPORT) {
+        app.ask(ui.ctx(), Dialog::Export { path: default_export(app) });
+    }
+    if pressed(ui, keys::FIT) {
+        app.push(ShellAction::Fit);
+    }
+    if pressed(ui, keys::HELP) || pressed(ui, keys::HELP_KEY) {
+        app.help = !app.help;
+    }
+    if pressed(ui, keys::ESCAPE) {
+        if app.dialog.is_some() {
+            app.push(ShellAction::ShowDialog(None));
+        } else {
+            app.curves.marks.selection.clear();
+            app.surfaces.view.selected = None;
+            app.help = false;
+        }
+    }
+    app.workspace_shortcuts(ui);
+}
+
+fn open_dialog(app: &EditorApp) -> Dialog {
+    let dir = app.session.path.as_ref().and_then(|p| p.parent()).map_or(".".into(), |d| d.display().to_string());
+    Dialog::Open { path: format!("{dir}/") }
+}
+
+fn save_as_dialog(app: &EditorApp) -> Dialog {
+    Dialog::SaveAs { path: app.session.path.as_ref().map_or("untitled.json".into(), |p| p.display().to_string()) }
+}
+
+fn default_export(app: &EditorApp) -> String {
+    app.session.path.as_ref().map_or("ratbez-view.svg".into(), |p| p.with_extension("svg").display().to_string())
+}
+
+/// A menu button showing its shortcut.
+fn item(ui: &mut egui::Ui, label: &str, key: &[egui::KeyboardShortcut]) -> egui::Response {
+    ui.add(egui::Button::new(label).shortcut_text(keys::text(ui.ctx(), key)))
+}
+
+/// The menu bar.
+pub fn top_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
+    egui::Panel::top("menu").show(ui, |ui| {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                if ui.button("New").clicked() {
+                    app.push(ShellAction::New);
+                }
+                if item(ui, "Open…", &[keys::OPEN]).clicked() {
+                    app.ask(ui.ctx(), open_dialog(app));
+                }
+                ui.menu_button("Open recent", |ui| {
+                    if app.session.recent.files.is_empty() {
+                        ui.label("(none yet)");
+                    }
+                    for f in app.session.recent.files.clone() {
+                        if ui.button(f.display().to_string()).clicked() {
+                            app.push(ShellAction::Open(f));
+                        }
+                    }
+                });
+                if item(ui, "Save", &[keys::SAVE]).clicked() {
+                    app.push(ShellAction::Save);
+                }
+                if item(ui, "Save as…", &[keys::SAVE_AS]).clicked() {
+                    app.ask(ui.ctx(), save_as_dialog(app));
+                }
+                if item(ui, "Export view…", &[keys::EXPORT]).clicked() {
+                    app.ask(ui.ctx(), Dialog::Export { path: default_export(app) });
+                }
+                if ui.button("Quit").clicked() {
+                    app.push(ShellAction::Quit);
+                }
+            });
+            ui.menu_button("Edit", |ui| {
+                if ui
+                    .add_enabled(
+                        app.session.doc.can_undo(),
+                        egui::Button::new("Undo").shortcut_text(keys::text(ui.ctx(), &[keys::UNDO])),
+                    )
+                    .clicked()
+                {
+                    app.push(ShellAction::Undo);
+                }
+                if ui
+                    .add_enabled(
+                        app.session.doc.can_redo(),
+                        egui::Button::new("Redo").shortcut_text(keys::text(ui.ctx(), &[keys::REDO])),
+                    )
+                    .clicked()
+                {
+                    app.push(ShellAction::Redo);
+                }
+                if item(ui, "Delete selected points", &[keys::DELETE]).clicked() {
+                    app.push(CurveAction::DeleteSelection);
+                }
+                let c = app.curves.active_curve;
+                if ui.button("Append segment").clicked() {
+                    app.push(CurveAction::Edit(Command::AppendSegment { curve: c }));
+                }
+                let closed = app.session.doc.document().curves.get(c).is_some_and(|c| c.closed);
+                if ui.button(if closed { "Open curve" } else { "Close curve" }).clicked() {
+                    app.push(CurveAction::Edit(Command::SetClosed { curve: c, closed: !closed }));
+                }
+            });
+            ui.menu_button("View", |ui| {
+                if ui.radio(app.mode == Mode::Curves, "Curves (2-D)").clicked() {
+                    app.mode = Mode::Curves;
+                }
+                if ui.radio(app.mode == Mode::Surfaces, "Surfaces (3-D)").clicked() {
+                    app.mode = Mode::Surfaces;
+                }
+                ui.separator();
+                if item(ui, "Zoom to fit", &[keys::FIT]).clicked() {
+                    app.push(ShellAction::Fit);
+                }
+                ui.label("projection");
+                for (label, axes) in [("auto", None), ("xy", Some((0, 1))), ("yz", Some((1, 2))), ("xz", Some((0, 2)))]
+                {
+                    if ui.radio(app.curves.axes == axes, label).clicked() {
+                        app.curves.axes = axes;
+                        app.push(ShellAction::Fit);
+                    }
+                }
+                ui.checkbox(&mut app.curves.display.grid, "grid");
+                ui.checkbox(&mut app.curves.snap, format!("snap to grid ({})", keys::text(ui.ctx(), &[keys::SNAP])));
+            });
+            if item(ui, "Help", &[keys::HELP]).clicked() {
+                app.help = !app.help;
+            }
+            ui.separator();
+            ui.label(app.session.title());
+        });
+    });
+}
+
+/// The status bar: the last message, coloured by level.
+pub fn status_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
+    egui::Panel::bottom("status").show(ui, |ui| {
+        ui.horizontal_wrapped(|ui| {
+            let colour = match app.session.status.level {
+                Level::Info => ui.visuals().text_color(),
+                Level::Warning => egui_colour(WARNING_TEXT),
+                Level::Error => egui_colour(ERROR_TEXT),
+            };
+            if app.session.doc.dirty {
+                ui.label("unsaved changes");
+            }
+            ui.colored_label(colour, &app.session.status.text);
+        });
+    });
+}

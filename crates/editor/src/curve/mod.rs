@@ -1,0 +1,176 @@
+//! The curve workspace: the 2-D canvas of the document's curves with their offset curves, the side panel
+//! (criterion, weights, read-outs, display), and the actions they emit, applied with live re-fairing.
+
+pub mod actions;
+pub mod canvas;
+pub mod commands;
+pub mod overlay;
+pub mod panel;
+pub mod readout;
+pub mod refair;
+pub mod scene;
+pub mod structure;
+pub mod view;
+
+use std::path::Path;
+use std::time::Duration;
+
+use ratbez_core::document::FairingSpec;
+
+pub use commands::{Command, PointId};
+use refair::Refaired;
+use scene::{Display, Marks, SampleCache};
+use view::View;
+
+use crate::render::Scene;
+use crate::session::Session;
+use crate::workspace::{Out, Workspace};
+
+/// The last re-fair, for the read-outs.
+#[derive(Debug, Clone, Default)]
+pub struct LastRefair {
+    /// What each re-faired segment reached.
+    pub segments: Vec<Refaired>,
+    /// Wall time of the whole re-fair.
+    pub time: Duration,
+}
+
+/// What the curve canvas and panel ask for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CurveAction {
+    /// A one-step edit; the curve is re-faired after structural edits.
+    Edit(Command),
+    /// Start a drag (the changes until `EndDrag` undo as one step).
+    BeginDrag,
+    /// Move points during a drag; the touched segments are re-faired within the frame budget.
+    DragPoints(Vec<(PointId, [f64; 3])>),
+    /// Set a weight during a drag of its handle (fairing off).
+    DragWeight(PointId, f64),
+    /// End a drag; the touched segments get a full re-fair.
+    EndDrag,
+    /// Set a curve's criterion and re-fair all of it (one undo step).
+    SetCriterion {
+        /// The curve.
+        curve: usize,
+        /// Its criterion, or none (fairing off).
+        spec: Option<FairingSpec>,
+    },
+    /// With fairing off: the smallest change of the weights (least squares in log-weights) that makes every
+    /// reachable joint of the curve G2 (one undo step).
+    MakeG2 {
+        /// The curve.
+        curve: usize,
+    },
+    /// Delete the selected inner control points (one undo step).
+    DeleteSelection,
+}
+
+/// The curve workspace's own state: view, display settings, interaction, caches.
+pub struct CurveWorkspace {
+    /// None: fit on the next frame.
+    pub view: Option<View>,
+    /// The projection (model axes shown); None: the two of largest extent.
+    pub axes: Option<(usize, usize)>,
+    /// What is drawn.
+    pub display: Display,
+    /// Hover, selection and the selection box.
+    pub marks: Marks,
+    /// Per-segment samples of the drawing.
+    pub cache: SampleCache,
+    /// Per-segment criterion values of the side panel.
+    pub readout: readout::ReadoutCache,
+    /// The curve the side panel edits.
+    pub active_curve: usize,
+    /// The last re-fair.
+    pub last_refair: LastRefair,
+    /// Snap dragged points to the grid.
+    pub snap: bool,
+    /// The drag in progress.
+    pub drag: Option<canvas::DragState>,
+    /// The scene drawn in the last frame (exports write it).
+    pub scene: Option<Scene>,
+    /// The canvas mesh, kept so its memory is reused from frame to frame.
+    pub mesh: [std::sync::Arc<egui::Mesh>; 2],
+    /// The canvas' top-left corner in the last frame.
+    pub canvas_min: Option<egui::Pos2>,
+}
+
+impl CurveWorkspace {
+    /// The workspace for `session`'s document.
+    pub fn new(session: &Session) -> Self {
+        let mut ws = CurveWorkspace {
+            view: None,
+            axes: None,
+            display: Display::default(),
+            marks: Marks::default(),
+            cache: SampleCache::default(),
+            readout: Default::default(),
+            active_curve: 0,
+            last_refair: LastRefair::default(),
+            snap: false,
+            drag: None,
+            scene: None,
+            mesh: Default::default(),
+            canvas_min: None,
+        };
+        ws.auto_scale(session);
+        ws
+    }
+
+    /// Size the offset curve to the document (about a sixth of its extent for the longest teeth).
+    pub fn auto_scale(&mut self, session: &Session) {
+        if let Some(k) = self.display.offset {
+            if let Some(s) = scene::auto_scale(session, k, 0.15) {
+                self.display.scale = s;
+            }
+        }
+    }
+}
+
+impl Workspace for CurveWorkspace {
+    type Action = CurveAction;
+
+    fn shortcuts(&mut self, _session: &Session, ui: &egui::Ui, out: &mut Out<CurveAction>) {
+        use crate::widgets::shortcuts::{pressed, DELETE, DELETE_BACK, SNAP};
+        if pressed(ui, DELETE) || pressed(ui, DELETE_BACK) {
+            out.push(CurveAction::DeleteSelection);
+        }
+        if pressed(ui, SNAP) {
+            self.snap = !self.snap;
+        }
+    }
+
+    fn side_panel(&mut self, session: &Session, ui: &mut egui::Ui, out: &mut Out<CurveAction>) {
+        panel::side_panel(self, session, ui, out);
+    }
+
+    fn central(&mut self, session: &Session, ui: &mut egui::Ui, out: &mut Out<CurveAction>) {
+        canvas::canvas(self, session, ui, out);
+    }
+
+    fn apply(&mut self, session: &mut Session, action: CurveAction) {
+        actions::apply(self, session, action);
+    }
+
+    fn after_history(&mut self, session: &Session) {
+        actions::clamp_selection(self, session);
+    }
+
+    fn fit(&mut self) {
+        self.view = None;
+    }
+
+    fn reset(&mut self, session: &Session) {
+        *self = CurveWorkspace { display: self.display.clone(), snap: self.snap, ..CurveWorkspace::new(session) };
+        self.auto_scale(session);
+    }
+
+    fn export(&mut self, _session: &Session, path: &Path) -> Result<(), String> {
+        let s = self.scene.as_ref().ok_or("nothing drawn yet to export")?;
+        crate::render::export::export(s, path)
+    }
+
+    fn escape(&mut self) {
+        self.marks.selection.clear();
+    }
+}

@@ -1,0 +1,69 @@
+//! Every colour the editor draws with, in one place (sRGB, 8 bits a channel).
+
+use super::Rgba;
+
+/// The canvas and 3-D view background.
+pub const BACKGROUND: Rgba = [24, 26, 30, 255];
+
+/// Curves: the control polygon.
+pub const POLYGON: Rgba = [128, 128, 128, 255];
+/// Curves: the curve.
+pub const CURVE: Rgba = [240, 240, 240, 255];
+/// Curves: the unit-weight "before" ghost.
+pub const GHOST: Rgba = [120, 120, 120, 255];
+/// Curves: the offset curve's teeth.
+pub const TEETH: Rgba = [90, 160, 255, 255];
+/// Curves: the offset curve's envelope.
+pub const ENVELOPE: Rgba = [140, 200, 255, 255];
+/// Control points.
+pub const POINT: Rgba = [150, 200, 240, 255];
+/// The hovered point.
+pub const HOT: Rgba = [255, 220, 0, 255];
+/// Selected points.
+pub const SELECTED: Rgba = [255, 120, 60, 255];
+/// The 2-D grid.
+pub const GRID: Rgba = [44, 48, 54, 255];
+/// The 2-D axes.
+pub const AXIS: Rgba = [70, 76, 86, 255];
+/// The two-parameter markers a, b.
+pub const MARKER: Rgba = [255, 150, 40, 255];
+/// Weight handles (fairing off).
+pub const HANDLE: Rgba = [120, 230, 140, 255];
+/// Alternating segment colours (per-segment colouring of curve and teeth).
+pub const SEGMENTS: [Rgba; 4] =
+    [[240, 240, 240, 255], [255, 190, 120, 255], [150, 230, 170, 255], [220, 160, 255, 255]];
+
+/// Joint markers: C2, G2, C1, G1, G0, broken.
+pub const JOINT_C2: Rgba = [80, 220, 120, 255];
+pub const JOINT_G2: Rgba = [80, 210, 210, 255];
+pub const JOINT_C1: Rgba = [90, 140, 255, 255];
+pub const JOINT_G1: Rgba = [240, 220, 80, 255];
+pub const JOINT_G0: Rgba = [255, 150, 60, 255];
+pub const JOINT_BROKEN: Rgba = [255, 60, 60, 255];
+
+/// Surfaces: the control net.
+pub const NET: Rgba = [150, 150, 150, 255];
+/// Surfaces: the offset surface's iso-lines.
+pub const OFFSET: Rgba = [140, 200, 255, 255];
+/// Surfaces: curvature hairs.
+pub const HAIR: Rgba = [255, 150, 60, 255];
+/// Surfaces: the unit-weight ghost.
+pub const SURFACE_GHOST: Rgba = [110, 110, 110, 255];
+/// Surfaces: the ground grid.
+pub const GROUND: Rgba = [52, 56, 62, 255];
+/// Surfaces: the x, y, z axes.
+pub const AXES: [Rgba; 3] = [[220, 80, 80, 255], [80, 200, 90, 255], [90, 130, 240, 255]];
+
+/// Colour maps' stops, RGB in [0, 1]: blue-white-red for signed values.
+pub const DIVERGING: [[f64; 3]; 3] = [[0.15, 0.3, 0.85], [0.95, 0.95, 0.95], [0.85, 0.2, 0.15]];
+/// A dark-blue-to-yellow ramp for unsigned values.
+pub const SEQUENTIAL: [[f64; 3]; 4] = [[0.1, 0.1, 0.45], [0.1, 0.55, 0.75], [0.3, 0.8, 0.45], [0.98, 0.9, 0.2]];
+
+/// Status and read-out text: warnings and errors.
+pub const WARNING_TEXT: Rgba = [255, 200, 60, 255];
+pub const ERROR_TEXT: Rgba = [255, 90, 90, 255];
+
+/// An egui colour.
+pub fn egui_colour(c: Rgba) -> egui::Color32 {
+    egui::Color32::from_rgba_unmultiplied(c[0], c[1], c[2], c[3])
+}

@@ -1,0 +1,55 @@
+//! What the shell is asked for by menus, shortcuts and dialogs: files, history, dialogs. The workspaces'
+//! own actions are `crate::curve::CurveAction` and `crate::surface::SurfaceAction`.
+
+use std::path::PathBuf;
+
+/// What waits behind the unsaved-changes prompt.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Pending {
+    /// Open a file.
+    Open(PathBuf),
+    /// A new document.
+    New,
+    /// Close the window.
+    Quit,
+}
+
+/// A dialog window of the shell (the in-window fallback of the native file dialogs, and the prompt).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Dialog {
+    /// Type a file to open.
+    Open { path: String },
+    /// Type where to save.
+    SaveAs { path: String },
+    /// Type where to export the view.
+    Export { path: String },
+    /// Unsaved changes: save, discard or cancel what waits.
+    Unsaved { then: Pending },
+}
+
+/// A request to the shell.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ShellAction {
+    /// Undo one step.
+    Undo,
+    /// Redo one step.
+    Redo,
+    /// Zoom the active view to fit.
+    Fit,
+    /// Open a file (asks first when there are unsaved changes).
+    Open(PathBuf),
+    /// A new document (asks first when there are unsaved changes).
+    New,
+    /// Save to the document's file (asks where when it has none).
+    Save,
+    /// Save to a file.
+    SaveAs(PathBuf),
+    /// Export the active view (SVG or PNG; OBJ for the surfaces).
+    Export(PathBuf),
+    /// Close the window (asks first when there are unsaved changes).
+    Quit,
+    /// The prompt's answer: save (true) or discard (false) and go on, or cancel (`None`).
+    Resolve(Option<bool>),
+    /// Show a dialog, or close it.
+    ShowDialog(Option<Dialog>),
+}

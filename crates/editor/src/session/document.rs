@@ -1,0 +1,179 @@
+//! The document being edited: changes are made on a copy of the part they touch and committed only when
+//! the result validates (a bad edit leaves the document untouched), with an undo [`History`] in which a
+//! whole drag is one step. What the edits are lives with their workspace (`crate::curve::commands`,
+//! `crate::surface::commands`); this type only guarantees validation, history and the revision count.
+
+use ratbez_core::document::{curve_path, surface_path, CurveDoc, Document, SurfaceDoc};
+
+use super::history::{History, Part};
+
+/// How many steps the history keeps.
+const HISTORY: usize = 500;
+
+/// The document being edited, with its history.
+#[derive(Debug, Clone)]
+pub struct EditorDocument {
+    doc: Document,
+    history: History,
+    /// Unsaved changes.
+    pub dirty: bool,
+    /// Counts every change (edits, undo, redo), for caches keyed on the document.
+    revision: u64,
+}
+
+impl EditorDocument {
+    /// A document with an empty history.
+    pub fn new(doc: Document) -> Self {
+        EditorDocument { doc, history: History::new(HISTORY), dirty: false, revision: 0 }
+    }
+
+    /// The document as it is now.
+    pub fn document(&self) -> &Document {
+        &self.doc
+    }
+
+    /// The revision: it changes with every change.
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// Whether there is a step to undo.
+    pub fn can_undo(&self) -> bool {
+        self.history.can_undo()
+    }
+
+    /// Whether there is a step to redo.
+    pub fn can_redo(&self) -> bool {
+        self.history.can_redo()
+    }
+
+    /// Start a group (a drag): the changes until [`EditorDocument::end_group`] undo as one step.
+    pub fn begin_group(&mut self) {
+        self.history.begin_group();
+    }
+
+    /// End a group.
+    pub fn end_group(&mut self) {
+        self.history.end_group();
+    }
+
+    /// Change curve `ci` with `edit` on a copy; committed when the whole curve (and its criterion)
+    /// validates.
+    pub fn edit_curve(
+        &mut self,
+        ci: usize,
+        edit: impl FnOnce(&mut CurveDoc) -> Result<(), String>,
+    ) -> Result<(), String> {
+        let old = self.doc.curves.get(ci).ok_or_else(|| format!("no curve {ci}"))?;
+        let mut next = old.clone();
+        edit(&mut next)?;
+        let path = curve_path(ci, &next);
+        next.to_composite(&path).map_err(|e| e.to_string())?;
+        if let Some(f) = &next.fairing {
+            f.validate(&path.field("fairing"), &next).map_err(|e| e.to_string())?;
+        }
+        if next == *old {
+            return Ok(());
+        }
+        self.history.record(&self.doc, Part::Curve(ci));
+        self.doc.curves[ci] = next;
+        self.changed();
+        Ok(())
+    }
+
+    /// Change `segments` of curve `ci` in place with `edit`, validated on those segments only: for edits
+    /// that keep the curve's structure, junctions and criterion valid by construction (moving points, setting
+    /// weights), so a drag costs what its segments cost, not what the whole curve costs.
+    pub fn edit_segments(
+        &mut self,
+        ci: usize,
+        segments: &[usize],
+        edit: impl FnOnce(&mut CurveDoc) -> Result<(), String>,
+    ) -> Result<(), String> {
+        let c = self.doc.curves.get(ci).ok_or_else(|| format!("no curve {ci}"))?;
+        let saved: Vec<(usize, ratbez_core::document::SegmentDoc)> = segments
+            .iter()
+            .map(|&s| c.segments.get(s).cloned().map(|d| (s, d)).ok_or_else(|| format!("no segment {s}")))
+            .collect::<Result<_, String>>()?;
+        let path = curve_path(ci, c);
+        // Kept before the change only when the history will save it (the first change of a drag).
+        let before = self.history.saves(Part::Curve(ci)).then(|| c.clone());
+        let curve = &mut self.doc.curves[ci];
+        let result = edit(curve).and_then(|()| {
+            segments.iter().try_for_each(|&s| {
+                curve.segments[s].to_segment(s, &path.segment(s)).map(|_| ()).map_err(|e| e.to_string())
+            })
+        });
+        if let Err(e) = result {
+            for (s, d) in saved {
+                curve.segments[s] = d;
+            }
+            return Err(e);
+        }
+        if saved.iter().all(|(s, d)| curve.segments[*s] == *d) {
+            return Ok(());
+        }
+        match before {
+            Some(b) => self.history.record_curve(ci, b),
+            None => self.history.record(&self.doc, Part::Curve(ci)),
+        }
+        self.changed();
+        Ok(())
+    }
+
+    /// Change surface `i` with `edit` on a copy; committed when the surface validates.
+    pub fn edit_surface(
+        &mut self,
+        i: usize,
+        edit: impl FnOnce(&mut SurfaceDoc) -> Result<(), String>,
+    ) -> Result<(), String> {
+        let old = self.doc.surfaces.get(i).ok_or("no such surface")?;
+        let mut next = old.clone();
+        edit(&mut next)?;
+        next.to_surface(&surface_path(i, &next)).map_err(|e| e.to_string())?;
+        if next == *old {
+            return Ok(());
+        }
+        self.history.record(&self.doc, Part::Surface(i));
+        self.doc.surfaces[i] = next;
+        self.changed();
+        Ok(())
+    }
+
+    /// Replace the whole document (e.g. a re-read file) as one undoable step.
+    pub fn replace(&mut self, doc: Document) -> Result<(), String> {
+        doc.validate().map_err(|e| e.to_string())?;
+        self.history.record(&self.doc, Part::Whole);
+        self.doc = doc;
+        self.changed();
+        Ok(())
+    }
+
+    fn changed(&mut self) {
+        self.dirty = true;
+        self.revision += 1;
+    }
+
+    /// Undo one step; false if there is none.
+    pub fn undo(&mut self) -> bool {
+        let done = self.history.undo(&mut self.doc);
+        if done {
+            self.changed();
+        }
+        done
+    }
+
+    /// Redo one step; false if there is none.
+    pub fn redo(&mut self) -> bool {
+        let done = self.history.redo(&mut self.doc);
+        if done {
+            self.changed();
+        }
+        done
+    }
+}
+
+/// Write `to` into a document point, keeping a 2-D point 2-D while it stays in z = 0.
+pub fn set_coords(q: &mut Vec<f64>, to: [f64; 3]) {
+    *q = if q.len() == 2 && to[2] == 0.0 { vec![to[0], to[1]] } else { to.to_vec() };
+}

@@ -1,0 +1,61 @@
+//! The document's curves and surfaces, validated once per change: drawing, picking and read-outs read
+//! these instead of re-building them from the JSON arrays every frame. A segment or surface is rebuilt
+//! only when its document entry changed, so a drag revalidates the segments it moves.
+
+use ratbez_core::curve::RationalBezier;
+use ratbez_core::document::{curve_path, surface_path, Document, SegmentDoc, Surface, SurfaceDoc};
+
+/// The validated geometry of one document revision.
+#[derive(Debug, Clone, Default)]
+pub struct Geometry {
+    revision: Option<u64>,
+    /// Per curve, per segment: its entry and the segment (`None` where it does not validate).
+    curves: Vec<Vec<(SegmentDoc, Option<RationalBezier>)>>,
+    surfaces: Vec<(SurfaceDoc, Option<Surface>)>,
+}
+
+impl Geometry {
+    /// Bring the geometry to `revision` of `doc` (nothing to do when it is there already).
+    pub fn update(&mut self, doc: &Document, revision: u64) {
+        if self.revision == Some(revision) {
+            return;
+        }
+        self.revision = Some(revision);
+        self.curves.resize_with(doc.curves.len(), Vec::new);
+        for (ci, (c, cached)) in doc.curves.iter().zip(&mut self.curves).enumerate() {
+            cached.truncate(c.segments.len());
+            for (si, s) in c.segments.iter().enumerate() {
+                let build = || s.to_segment(si, &curve_path(ci, c).segment(si)).ok();
+                match cached.get_mut(si) {
+                    Some(entry) if entry.0 == *s => {}
+                    Some(entry) => *entry = (s.clone(), build()),
+                    None => cached.push((s.clone(), build())),
+                }
+            }
+        }
+        self.surfaces.truncate(doc.surfaces.len());
+        for (i, s) in doc.surfaces.iter().enumerate() {
+            let build = || s.to_surface(&surface_path(i, s)).ok();
+            match self.surfaces.get_mut(i) {
+                Some(entry) if entry.0 == *s => {}
+                Some(entry) => *entry = (s.clone(), build()),
+                None => self.surfaces.push((s.clone(), build())),
+            }
+        }
+    }
+
+    /// Segment `si` of curve `ci`, if it exists and validates.
+    pub fn segment(&self, ci: usize, si: usize) -> Option<&RationalBezier> {
+        self.curves.get(ci)?.get(si)?.1.as_ref()
+    }
+
+    /// The valid segments of curve `ci` with their indices.
+    pub fn segments(&self, ci: usize) -> impl Iterator<Item = (usize, &RationalBezier)> {
+        self.curves.get(ci).into_iter().flatten().enumerate().filter_map(|(si, e)| Some((si, e.1.as_ref()?)))
+    }
+
+    /// Surface `i`, if it exists and validates.
+    pub fn surface(&self, i: usize) -> Option<&Surface> {
+        self.surfaces.get(i)?.1.as_ref()
+    }
+}

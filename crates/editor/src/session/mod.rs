@@ -1,0 +1,170 @@
+//! The open document and everything about it that is not drawing: its validated geometry, its history,
+//! its file, the recent files and the status message. Nothing here knows egui; the workspaces read a
+//! [`Session`] and change it only through their actions.
+
+pub mod action;
+pub mod document;
+pub mod files;
+pub mod geometry;
+pub mod history;
+
+use std::path::{Path, PathBuf};
+
+use ratbez_core::document::{read_document, save_atomic, Document};
+
+pub use action::{Dialog, Pending, ShellAction};
+pub use document::EditorDocument;
+pub use files::Recent;
+pub use geometry::Geometry;
+
+/// The document opened when no file is given: the thesis' degree-4 example and a composite curve.
+pub const DEFAULT_DOCUMENT: &str = include_str!("../../../../assets/editor-default.json");
+
+/// The default document, parsed.
+pub fn default_document() -> Document {
+    Document::from_json(DEFAULT_DOCUMENT).expect("the default document is valid")
+}
+
+/// Newton iterations for a full re-fair (after a drag ends, on a criterion change).
+pub const FULL_BUDGET: u64 = 100;
+
+/// How serious a status message is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Level {
+    /// Something done.
+    Info,
+    /// Done in part, or something to look at.
+    Warning,
+    /// Refused: the document is unchanged.
+    Error,
+}
+
+/// The status bar.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Status {
+    /// The message.
+    pub text: String,
+    /// How serious it is.
+    pub level: Level,
+}
+
+impl Status {
+    /// An information.
+    pub fn info(t: impl Into<String>) -> Self {
+        Status { text: t.into(), level: Level::Info }
+    }
+    /// A warning.
+    pub fn warn(t: impl Into<String>) -> Self {
+        Status { text: t.into(), level: Level::Warning }
+    }
+    /// An error.
+    pub fn error(t: impl Into<String>) -> Self {
+        Status { text: t.into(), level: Level::Error }
+    }
+}
+
+/// The open document, its file and its validated geometry.
+pub struct Session {
+    /// The document with its history.
+    pub doc: EditorDocument,
+    /// Its file, once opened or saved.
+    pub path: Option<PathBuf>,
+    /// The status bar's message.
+    pub status: Status,
+    /// The recent files.
+    pub recent: Recent,
+    geometry: Geometry,
+}
+
+impl Session {
+    /// A session on `doc`.
+    pub fn new(doc: Document, path: Option<PathBuf>, status: Status, recent: Recent) -> Self {
+        let mut s = Session { doc: EditorDocument::new(doc), path, status, recent, geometry: Geometry::default() };
+        s.refresh();
+        s
+    }
+
+    /// A session on `doc` with no file (tests, benchmarks).
+    pub fn of(doc: Document) -> Self {
+        Session::new(doc, None, Status::info(""), Recent::default())
+    }
+
+    /// A session on `path` (or the default document when it is `None` or cannot be read; the status says
+    /// which).
+    pub fn open_or_default(path: Option<PathBuf>, recent: Recent) -> Self {
+        let (doc, status, path) = match path {
+            Some(p) => match read_document(&p) {
+                Ok(d) => {
+                    let p = std::fs::canonicalize(&p).unwrap_or(p);
+                    (d, Status::info(format!("opened {}", p.display())), Some(p))
+                }
+                Err(e) => (default_document(), Status::error(format!("{e} — showing the default document")), None),
+            },
+            None => {
+                (default_document(), Status::info("drag a control point: the segments it touches are re-faired"), None)
+            }
+        };
+        let mut s = Session::new(doc, None, status, recent);
+        if let Some(p) = path {
+            s.recent.add(&p);
+            s.path = Some(p);
+        }
+        s
+    }
+
+    /// Bring the validated geometry to the document's revision (cheap when it is there already).
+    pub fn refresh(&mut self) {
+        self.geometry.update(self.doc.document(), self.doc.revision());
+    }
+
+    /// The validated geometry of the current revision (as of the last [`Session::refresh`]).
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    /// The window title.
+    pub fn title(&self) -> String {
+        let name = self.path.as_ref().map_or("default document".to_string(), |p| p.display().to_string());
+        format!("ratbez — {name}{}", if self.doc.dirty { " (modified)" } else { "" })
+    }
+
+    /// Read `p` as the new document; on failure the current one stays and the status says why.
+    pub fn open(&mut self, p: &Path) -> bool {
+        match read_document(p) {
+            Ok(d) => {
+                self.replace_with(d, Some(std::fs::canonicalize(p).unwrap_or(p.to_path_buf())));
+                self.recent.add(p);
+                self.status = Status::info(format!("opened {}", p.display()));
+                true
+            }
+            Err(e) => {
+                self.status = Status::error(format!("not opened (document unchanged): {e}"));
+                false
+            }
+        }
+    }
+
+    /// A fresh history on `doc`.
+    pub fn replace_with(&mut self, doc: Document, path: Option<PathBuf>) {
+        self.doc = EditorDocument::new(doc);
+        self.path = path;
+        self.refresh();
+    }
+
+    /// Save atomically to `p`; true on success (the status says what happened).
+    pub fn save_to(&mut self, p: &Path) -> bool {
+        match save_atomic(p, &self.doc.document().to_json()) {
+            Ok(()) => {
+                self.doc.dirty = false;
+                self.path = Some(p.to_path_buf());
+                self.recent.add(p);
+                self.status = Status::info(format!("saved {}", p.display()));
+                true
+            }
+            Err(e) => {
+                self.status = Status::error(format!("not saved: {e}"));
+                false
+            }
+        }
+    }
+}

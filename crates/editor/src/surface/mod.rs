@@ -1,0 +1,207 @@
+//! The surface workspace: the 3-D view of the document's surfaces coloured by their energy, the side
+//! panel (criterion with live fairing, fixed weights, read-outs, display), and the actions they emit.
+
+pub mod camera;
+pub mod commands;
+pub mod gpu;
+pub mod mesh;
+pub mod panel;
+pub mod readout;
+pub mod view;
+pub mod viewport;
+
+use std::path::Path;
+
+use ratbez_core::document::SurfaceFairingSpec;
+
+use commands::{refair_surface, SurfaceCommand, SurfacePointId};
+use view::SurfaceView;
+use viewport::SurfaceDrag;
+
+use crate::render::Scene;
+use crate::session::{Session, Status};
+use crate::workspace::{Out, Workspace};
+
+/// Newton iterations per frame for a surface while a point is dragged.
+pub const SURFACE_FRAME_BUDGET: u64 = 12;
+
+/// What the 3-D view and its panel ask for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SurfaceAction {
+    /// Start a drag (the changes until `EndDrag` undo as one step).
+    BeginDrag,
+    /// Move a surface control point during a drag (the surface is re-faired when live fairing is on).
+    DragPoint(SurfacePointId, [f64; 3]),
+    /// End a drag; the surface gets a full re-fair when live fairing is on.
+    EndDrag,
+    /// Set a surface's criterion and re-fair it (one undo step).
+    SetCriterion {
+        /// The surface.
+        surface: usize,
+        /// Its criterion, or none (each patch's default).
+        spec: Option<SurfaceFairingSpec>,
+    },
+}
+
+/// The surface workspace's own state.
+#[derive(Default)]
+pub struct SurfaceWorkspace {
+    /// The view's settings, camera, meshes, hover and selection.
+    pub view: SurfaceView,
+    /// The drag in progress.
+    pub drag: Option<SurfaceDrag>,
+    /// Per-patch criterion values and the boundary report.
+    pub readout: readout::ReadoutCache,
+    /// The wgpu device of the window (none headless: the view then draws on the CPU).
+    pub render_state: Option<eframe::egui_wgpu::RenderState>,
+    /// The GPU renderer, once made.
+    pub gpu: Option<gpu::GpuView>,
+    /// What the mesh on the GPU was made from (document revision, map, range, density).
+    pub gpu_key: Option<(u64, mesh::ColourMap, [u64; 2], Option<usize>)>,
+    /// The scene drawn in the last frame (exports write it).
+    pub scene: Option<Scene>,
+    /// The view's mesh buffers, reused from frame to frame.
+    pub mesh: [std::sync::Arc<egui::Mesh>; 2],
+}
+
+impl SurfaceWorkspace {
+    /// Re-fair a surface and say what the solver reached.
+    fn refair(&mut self, s: &mut Session, surface: usize, budget: u64) {
+        match refair_surface(&mut s.doc, surface, budget) {
+            Ok(r) => {
+                let its: u64 = r.reports.iter().map(|x| x.iterations).max().unwrap_or(0);
+                s.status = if r.kept.is_empty() {
+                    Status::info(format!(
+                        "re-faired {} patch(es): {its} iterations, {:.1} µs",
+                        r.reports.len(),
+                        r.time.as_secs_f64() * 1e6
+                    ))
+                } else {
+                    let k: Vec<String> = r.kept.iter().map(|(p, why)| format!("patch {p}: {why}")).collect();
+                    Status::warn(k.join("; "))
+                };
+                self.view.last = r;
+            }
+            Err(e) => s.status = Status::error(format!("surface fairing failed: {e}")),
+        }
+    }
+
+    /// The tessellated surfaces as OBJ, coloured by the current map and range.
+    pub fn export_obj(&mut self, session: &Session, p: &Path) -> Result<(), String> {
+        for i in 0..session.doc.document().surfaces.len() {
+            self.view.cache.update(session, i, self.view.samples);
+        }
+        let meshes: Vec<&mesh::PatchMesh> = self.view.cache.all().collect();
+        if meshes.is_empty() {
+            return Err("the document has no surface to export".into());
+        }
+        let range = viewport::range_of(&self.view, meshes.iter().copied());
+        let text = view::obj(&meshes, self.view.map, range);
+        ratbez_core::document::save_atomic(p, &text).map_err(|e| e.to_string())
+    }
+
+    /// The scene an export writes: what the view drew, with the surfaces drawn on the CPU when the view
+    /// showed them as a GPU image.
+    fn export_scene(&mut self, session: &Session) -> Option<Scene> {
+        let s = self.scene.clone()?;
+        match (s.image_at, self.view.camera) {
+            (Some(_), Some(cam)) => Some(viewport::build(session, &mut self.view, &cam, [s.min, s.size], true)),
+            _ => Some(s),
+        }
+    }
+}
+
+impl Workspace for SurfaceWorkspace {
+    type Action = SurfaceAction;
+
+    fn shortcuts(&mut self, _session: &Session, _ui: &egui::Ui, _out: &mut Out<SurfaceAction>) {}
+
+    fn side_panel(&mut self, session: &Session, ui: &mut egui::Ui, out: &mut Out<SurfaceAction>) {
+        panel::surface_panel(self, session, ui, out);
+    }
+
+    fn central(&mut self, session: &Session, ui: &mut egui::Ui, out: &mut Out<SurfaceAction>) {
+        viewport::viewport(self, session, ui, out);
+    }
+
+    fn apply(&mut self, s: &mut Session, action: SurfaceAction) {
+        match action {
+            SurfaceAction::BeginDrag => s.doc.begin_group(),
+            SurfaceAction::DragPoint(id, to) => match s.doc.apply_surface(&SurfaceCommand::MovePoint { id, to }) {
+                Ok(()) if self.view.live => self.refair(s, id.surface, SURFACE_FRAME_BUDGET),
+                Ok(()) => {}
+                Err(e) => s.status = Status::error(format!("move refused: {e}")),
+            },
+            SurfaceAction::EndDrag => {
+                if let Some(d) = self.drag.take() {
+                    if self.view.live {
+                        self.refair(s, d.id.surface, crate::session::FULL_BUDGET);
+                    }
+                }
+                s.doc.end_group();
+            }
+            SurfaceAction::SetCriterion { surface, spec } => {
+                s.doc.begin_group();
+                match s.doc.apply_surface(&SurfaceCommand::SetFairing { surface, spec }) {
+                    Ok(()) => self.refair(s, surface, crate::session::FULL_BUDGET),
+                    Err(e) => s.status = Status::error(format!("criterion refused: {e}")),
+                }
+                s.doc.end_group();
+            }
+        }
+    }
+
+    fn after_history(&mut self, session: &Session) {
+        let n = session.doc.document().surfaces.len();
+        let exists = |id: &SurfacePointId| {
+            session
+                .doc
+                .document()
+                .surfaces
+                .get(id.surface)
+                .and_then(|s| s.patches.get(id.patch))
+                .is_some_and(|p| id.index < commands::patch_weights(p).len())
+        };
+        if !self.view.selected.as_ref().is_none_or(exists) {
+            self.view.selected = None;
+        }
+        if !self.view.hover.as_ref().is_none_or(exists) {
+            self.view.hover = None;
+        }
+        if self.view.active >= n {
+            self.view.active = 0;
+        }
+    }
+
+    fn fit(&mut self) {
+        self.view.camera = None;
+    }
+
+    fn reset(&mut self, _session: &Session) {
+        let settings = self.view.clone();
+        self.view = SurfaceView {
+            camera: None,
+            cache: Default::default(),
+            hover: None,
+            selected: None,
+            active: 0,
+            last: Default::default(),
+            ..settings
+        };
+        self.drag = None;
+        self.readout = Default::default();
+        self.gpu_key = None;
+    }
+
+    fn export(&mut self, session: &Session, path: &Path) -> Result<(), String> {
+        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")) {
+            return self.export_obj(session, path);
+        }
+        let s = self.export_scene(session).ok_or("nothing drawn yet to export")?;
+        crate::render::export::export(&s, path)
+    }
+
+    fn escape(&mut self) {
+        self.view.selected = None;
+    }
+}
