@@ -1,24 +1,7 @@
 //! The solver: a trust-region Newton method in log-weights, written as an argmin [`Solver`] so that argmin's
 //! `Executor` drives the iterations, counts evaluations and applies the iteration budget.
 //!
-//! Why log-weights. The weights must stay strictly positive, and the stiffness functional has its global
-//! minimum at zero weights (Remark 3.5c), so an unconstrained Newton step may jump towards the degenerate
-//! curve. With y = ln ω every y is a positive weight; the trust region, measured in y, bounds the factor
-//! by which one step can change a weight (e^Δ), so the iteration moves to the *local* minimum next to the
-//! start instead of leaping across. With D = diag(ω): ∇_y F = D∇F and ∇²_y F = D∇²F D + diag(D∇F); at a
-//! stationary point the last term vanishes, so ∇²_y F is positive definite exactly when ∇²F is.
-//!
-//! Each iteration: the exact trust-region subproblem min g·p + ½pᵀHp, ‖p‖ ≤ Δ (Newton step when H is
-//! positive definite and the step fits; otherwise the Moré–Sorensen characterisation p = −(H + λI)⁻¹g with
-//! λ ≥ max(0, −λ_min) and ‖p‖ = Δ, solved on the eigen-decomposition, including the hard case); the step
-//! is taken when the actual decrease is at least 10⁻⁴ of the predicted one, and Δ is shrunk (ratio < ¼) or
-//! grown (ratio > ¾ at the boundary) as usual. A step that makes an (eliminated) weight non-positive has
-//! value +∞ and is rejected like any other bad step.
-//!
-//! Convergence: ‖∇_y F‖_∞ = max_i |ω_i ∂F/∂ω_i| ≤ `gtol` · max(|F|, 10⁻³|F(start)|), or, for a minimum value
-//! of 0 up to rounding, a positive definite ∇²_y F whose Newton step is below 10⁻¹² in every log-weight. The report's `local_minimum`
-//! is whether ∇²F (in the weights) admits a Cholesky factorisation at the result (Remark 3.5b); a saddle or a
-//! maximum is reported, never hidden, and a solve that stops on the budget is `converged: false`.
+//! The derivation and its checks: [`docs/derivations/solve.md`](../../../docs/derivations/solve.md).
 
 use argmin::core::{Error, Executor, IterState, Problem, Solver, State, TerminationReason, TerminationStatus, KV};
 use nalgebra::allocator::Allocator;

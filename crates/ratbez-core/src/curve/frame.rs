@@ -1,4 +1,4 @@
-//! The Frenet frame, curvature and torsion of any regular parametrisation (thesis §1.1, lines 201-300).
+//! The Frenet frame, curvature and torsion of any regular parametrisation (thesis §1.1).
 //!
 //! With X', X'', X''' the derivatives with respect to any regular parameter u:
 //! T = X'/‖X'‖, B = X'×X''/‖X'×X''‖, N = B×T, κ = ‖X'×X''‖/‖X'‖³, τ = det(X',X'',X''')/‖X'×X''‖².

@@ -1,24 +1,6 @@
 //! [`RationalBezier`]: one rational Bézier segment of any degree n ≥ 1 in 3-D (thesis (1.28)).
 //!
-//! X(t) = Σ ω_i b_i B_i^n(t) / Σ ω_i B_i^n(t), t = (u − u0)/(u1 − u0) in [0, 1].
-//!
-//! The segment is stored in homogeneous form P_i = (ω_i b_i, ω_i) so that evaluation is a polynomial de
-//! Casteljau in 4-D followed by one projection. Derivatives: with P(t) = Σ P_i B_i^n(t) = (p(t), w(t)),
-//! p = w X, Leibniz gives p^(k) = Σ_{i=0}^{k} C(k,i) w^(i) X^(k−i), hence the recurrence (thesis (3.2))
-//!
-//!   X^(k) = ( p^(k) − Σ_{i=1}^{k} C(k,i) w^(i) X^(k−i) ) / w,
-//!
-//! and the homogeneous derivatives come from the de Casteljau levels: after n − k steps the k + 1 points
-//! q_0 … q_k of that level give P^(k)(t) = n!/(n−k)! Δ^k q_0.
-//!
-//! Fast path. [`RationalBezier::eval_d3`] is what every sampler calls, so for degrees up to
-//! [`CACHE_MAX_DEGREE`] the constructor also caches the homogeneous curve as a polynomial in the centred
-//! variable x = 2t − 1 ∈ [−1, 1], with coefficients c_k = P^(k)(½) / (k! 2^k) taken from the exact de
-//! Casteljau derivatives at t = ½ (the Taylor expansion about the middle, the same idea as the local power
-//! cache of CAD kernels). One simultaneous Horner pass then gives P, P', P'', P''' with 4(n+1) fused steps
-//! per coordinate instead of the (n+1)(n+2)/2 lerps of de Casteljau. The monomial basis on [−1, 1] is
-//! well conditioned for these degrees (its condition number grows like (1+√2)^n, under 10⁴ at n = 10);
-//! the law tests check the cache against de Casteljau to 1e-10 relative on random curves.
+//! The derivation and its checks: [`docs/derivations/segment.md`](../../../../docs/derivations/segment.md).
 
 use glam::{DVec3, DVec4};
 

@@ -1,4 +1,4 @@
-//! Local differential geometry of a parametric surface (thesis §1.2, lines 300-388): fundamental forms,
+//! Local differential geometry of a parametric surface (thesis §1.2): fundamental forms,
 //! normal, Gaussian and mean curvature, principal curvatures and directions, the strain-energy density.
 //!
 //! N = Xu×Xv/‖Xu×Xv‖; g11 = Xu·Xu, g12 = Xu·Xv, g22 = Xv·Xv, g = g11 g22 − g12²; h_ij = X_ij·N.

@@ -1,28 +1,7 @@
 //! The local bending energy κ²‖X'‖ at segment ends (thesis ch. 2) and its closed-form minimum for composite
 //! cubic curves (Prop. 2.5).
 //!
-//! Derivation (Prop. 2.3, redone). On [u0, u1], h = u1 − u0, from (3.2) at t = 0:
-//!   X'(u0) = (n/h)(ω1/ω0)(b1 − b0),
-//!   X''(u0) = (n/(h²ω0²))[2(ω0ω1 − nω1²)(b1 − b0) + (n−1)ω0ω2(b2 − b0)],
-//! so X'×X'' = (n²(n−1)/h³)(ω1ω2/ω0²)(b1 − b0)×(b2 − b0) and
-//!   κ²‖X'‖(u0) = ‖X'×X''‖²/‖X'‖⁵ = ((n−1)²/(n h)) · D⁺ · ω2²ω0/ω1³,  D⁺ = ‖(b1−b0)×(b2−b0)‖²/‖b1−b0‖⁵,
-//! and by reversal κ²‖X'‖(u1) = ((n−1)²/(n h)) · D⁻ · ω_{n−2}²ω_n/ω_{n−1}³ with
-//! D⁻ = ‖(b_{n−1}−b_n)×(b_{n−2}−b_n)‖²/‖b_{n−1}−b_n‖⁵. (The thesis' proof of Prop. 2.4 prints ω_{n(i+1)}²
-//! and D⁺_{i+1} in the second term; the derivation gives ω_{n(i+1)} to the first power and D⁻_{i+1}, as in
-//! (2.3) itself.)
-//!
-//! Cubic case (2.4)-(2.8). Unconstrained, ∂/∂ω_{3i} of (2.4) is a sum of positive terms, so there is no
-//! interior minimum (the infimum is the control polygon, zero energy). Under (2.6), ω_{3i+1} = ω_{3i} and
-//! ω_{3i+2} = ω_{3i+3}, the two end energies of segment i become (4/(3h_i))(D⁺_i α_i + D⁻_{i+1}/α_i) with
-//! α_i = ω_{3i+3}²/ω_{3i}². Each term is strictly convex in α_i > 0 with minimum at α_i = √(D⁻_{i+1}/D⁺_i),
-//! where both ends carry the same energy (Remark 2.6b) and the segment's energy is (8/(3h_i))√(D⁺_i D⁻_{i+1}).
-//! Hence ω_{3i+3}/ω_{3i} = (D⁻_{i+1}/D⁺_i)^{1/4}, which is Prop. 2.5's formula.
-//!
-//! Weights are reported in chain form: ω_0 = 1, segment i gets (c_i, c_i, c_{i+1}, c_{i+1}) with
-//! c_{i+1} = c_i (D⁻/D⁺)^{1/4}. Junction weights are shared, so a C1 polynomial polygon stays C1
-//! (X'(u_i^±) keep their polynomial values because ω_{3i±1} = ω_{3i}). On a closed curve the chain does not
-//! in general close up (c_p ≠ c_0): each segment's shape is unaffected (weights of one segment are defined up
-//! to a common factor), but C1 at the seam is then lost while G1 stays.
+//! The derivation and its checks: [`docs/derivations/bending.md`](../../../../docs/derivations/bending.md).
 
 use ratbez_core::curve::{CompositeCurve, RationalBezier};
 use ratbez_core::DVec3;

@@ -1,41 +1,7 @@
 //! [`SegmentCriterion`]: the stiffness criterion of chapter 3 at the ends (3.5) or at two parameters (3.7),
 //! and the integral criteria, as exact functions of one segment's free weights.
 //!
-//! Every criterion here is Σ_nodes c_node · density(X at the node), with density
-//! - stiffness: α‖X''‖² + β‖X'''‖² (derivatives with respect to the segment's parameter u, as in (3.5));
-//! - bending: κ²‖X'‖ = ‖X'×X''‖²/‖X'‖⁵ (so Σ c·density with quadrature weights c is ∫ κ² ds).
-//!
-//! The derivatives come from the recurrence (3.2), X^(d) = (p^(d) − Σ_{k<d} C(d,k) X^(k) w^(d−k)) / w, with
-//! p^(k) = Σ_i ω_i b_i B_i^(n)(k)(t), w^(k) = Σ_i ω_i B_i^(n)(k)(t) linear in the weights. Evaluated on
-//! [`Jet`]s seeded with the free weights it gives F, ∇F and ∇²F exactly. With ω_0 = 1 (standard form) the
-//! end values are polynomials in the weights, which is the thesis' Prop. 3.4; for instance for the degree-4
-//! example X''(0) = (0,−32,−38.4)ω1² + (0,8,9.6)ω1 + (0,24,9.6)ω2 (tested).
-//!
-//! Normal forms (which weights are free):
-//! - ends: the segment is put in standard form (Prop. 3.2: ω_0 = ω_n = 1); the free weights are ω_1 … ω_{n−1}
-//!   minus `fixed`. The reparametrisation family ω_i → cρ^iω_i has two degrees of freedom and the two fixed
-//!   end weights remove exactly them.
-//! - two parameters a < b: the segment is put in two-point form (Prop. 3.6: w(a) = w(b) = 1). The conditions
-//!   Σ ω_i B_i(a) = 1, Σ ω_i B_i(b) = 1 are linear, so two weights ω_ia, ω_ib (by default those whose
-//!   abscissae i/n are closest to a and b, remark after Prop. 3.7) are affine functions of the others, found
-//!   by Cramer's rule; the 2×2 determinant B_ia(a)B_ib(b) − B_ib(a)B_ia(b) is > 0 for ia < ib and a < b by
-//!   the total positivity of the Bernstein basis. With w(a) = w(b) = 1 the values at a and b are again
-//!   polynomials in the weights (Prop. 3.7). Eliminated weights are not sign-constrained by the
-//!   parametrisation, so the value is +∞ where one becomes ≤ 0 and the solver treats that as infeasible.
-//! - integrals: standard form, composite Gauss–Legendre (8 points a panel) on fixed nodes: the panels are
-//!   doubled until the rule agrees with one of twice as many panels to 1e-11 relative, at the start and at
-//!   a perturbed start; a fixed rule is a smooth function of the weights, so its derivatives are exact.
-//!   [`crate::fair::fair_segment`] re-checks the rule at the result and re-solves on a finer one if needed.
-//!
-//! `fixed` weights keep their value *in the normal form*.
-//!
-//! The degenerate valley of the ends criterion (Remark 3.5c, made explicit). With ω_0 = 1,
-//! X''(0) = n(n−1)[ω2(b2−b0) − 2ω1(b1−b0)] − 2n²ω1(ω1−1)(b1−b0), which at ω2 = 0 is 2nω1(1 − nω1)(b1−b0):
-//! it vanishes for ω1 = 1/n. There, with ω2 = ω3 = 0, X''' = p''' − 3w''X' − w'''b0 =
-//! 3n(n−1)(n−2)ω1(b1−b0) − 3(n−1)(n−2)(b1−b0) = 0 as well. So ω1 = ω_{n−1} = 1/n with all middle weights
-//! → 0 drives the criterion to 0 at both ends for every n ≥ 4, with no positive minimiser; the solver
-//! detects that drift and reports it instead of a result. For n ≥ 6 the ends share no weight but ω3 … and
-//! starts from unit weights often lie in that basin.
+//! The derivation and its checks: [`docs/derivations/segment-criterion.md`](../../../../docs/derivations/segment-criterion.md).
 
 use ratbez_core::bernstein::bernstein_all;
 use ratbez_core::curve::{collinear, RationalBezier};

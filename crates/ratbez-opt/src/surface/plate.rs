@@ -1,28 +1,7 @@
 //! The plate criterion (thesis ch. 5): Σ over parameter points of ‖Xuu‖² + 2‖Xuv‖² + ‖Xvv‖², at the four
 //! corners ((5.1), (5.2)) or at boundary points ((5.8)), for one patch or jointly for a grid of patches.
 //!
-//! The second partials come from the two-variable quotient rule (see `ratbez_core::patch::rational_partials`):
-//! X = P/w, Xu = (Pu − wu X)/w, Xuu = (Puu − 2 wu Xu − wuu X)/w, Xuv = (Puv − wu Xv − wv Xu − wuv X)/w, with
-//! the homogeneous partials Σ P_ij B_i^(a)(s) B_j^(b)(t) linear in the weights. Evaluated on jets over the
-//! free weights that touch each point, they give exact gradients and Hessians. At a corner only the weights
-//! with i + j ≤ 2 (counted from that corner) enter, since B_i^(a)(0) = 0 for i > a and a + b ≤ 2.
-//!
-//! Fig. 20 of the thesis says the corner criterion was minimised over ω22, ω23, ω32, ω33 of biquintic
-//! patches; by the stencil just derived those weights do not enter any corner's second derivatives, so the
-//! corner criterion cannot move them (this crate reports "no free weights"). At boundary points, (5.8),
-//! they do enter (through Xvv at v = 0, for instance), so the Fig. 20 asset uses `plate-boundary`.
-//!
-//! Normal forms.
-//! - `plate` (corners): if (5.4) holds the patch is reparametrised by Prop. 5.1 (same surface, corner weights
-//!   1); otherwise the corner weights are set to 1, which changes the surface, and the report says so. The
-//!   free weights are the non-corner weights the corner stencils contain (with m, n ≥ 5 the weights in the
-//!   middle do not influence the criterion and are left alone), minus `fixed`.
-//! - `plate-boundary`: all boundary weights set to 1 (imposed when they are not); free: the inner weights
-//!   the points' stencils contain, minus `fixed`.
-//! - grids: no reparametrisation (it would break the parametric match of shared boundaries). On every
-//!   patch the boundary rows and columns and the ones next to them are frozen, so neither the boundary curves
-//!   nor the cross-boundary tangent planes change: G1 along shared boundaries depends only on those weights.
-//!   The remaining weights of all patches are free together (for biquintics: ω22, ω23, ω32, ω33, Fig. 20).
+//! The derivation and its checks: [`docs/derivations/plate.md`](../../../../docs/derivations/plate.md).
 
 use ratbez_core::bernstein::basis_derivatives;
 use ratbez_core::patch::{PatchGrid, StandardForm, TensorPatch};

@@ -1,21 +1,6 @@
 //! Minimum-energy twist weights (thesis ch. 4), closed form.
 //!
-//! Theorem 4.1, redone. With 2H = (g11 h22 − 2 g12 h12 + g22 h11)/g and K = (h11 h22 − h12²)/g,
-//! (κ1² + κ2²)√g = (4H² − 2K)√g = [ (A − 2 g12 x)²/g² − 2(h11 h22 − x²)/g ] √g with x = h12 and
-//! A = g11 h22 + g22 h11. Its x-derivative is (4√g/g²)[(g + 2 g12²) x − g12 A], so the density is a convex
-//! quadratic in h12 with minimum at
-//!   h12* = g12 (g11 h22 + g22 h11) / (g + 2 g12²)  =  g12 A / (g11 g22 + g12²).
-//! The thesis prints the denominator of (4.1) as g11 g22 − g12² = g; its own derivative in the proof gives
-//! g + 2 g12², which is what is used here (a finite-difference minimisation confirms it, see the tests).
-//!
-//! Prop. 4.2, redone. At the corner (u0, v0), with X = b00, the terms w_u X_v, w_v X_u of the quotient rule
-//! are tangent and drop out of h12 = X_uv·N, and so do b10 − b00, b01 − b00:
-//!   h12 = (m n / (h_u h_v)) (ω11/ω00) (b11 − b00)·N,
-//! while g_ij, h11, h22 involve only ω00, ω10, ω01, ω20, ω02. So h12 is proportional to the twist weight
-//! and the optimum is ω11* = ω11 · h12*/h12 (the same at the other corners with indices mirrored, Remark
-//! 4.3; the sign of N cancels). For m, n ≥ 3 the four twist weights do not enter each other's corners, so
-//! all four are set at once. A coplanar b00, b10, b01, b11 makes h12 ≡ 0 (no dependence on ω11), and an
-//! optimum ≤ 0 (Remark 4.5) is no weight at all: both are reported and that corner is left unchanged.
+//! The derivation and its checks: [`docs/derivations/twist.md`](../../../../docs/derivations/twist.md).
 
 use ratbez_core::patch::{SurfaceGeometry, TensorPatch};
 use ratbez_core::ElementPath;

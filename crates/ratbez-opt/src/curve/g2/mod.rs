@@ -1,0 +1,209 @@
+//! Curvature-continuous (G2) fairing of a composite curve by its weights alone.
+//!
+//! The derivation and its checks: [`docs/derivations/g2.md`](../../../../../docs/derivations/g2.md).
+
+mod banded;
+mod layout;
+mod sqp;
+
+use nalgebra::DVector;
+use ratbez_core::curve::{CompositeCurve, ParamCurve, RationalBezier};
+use ratbez_core::document::{At, CriterionName, FairingSpec};
+use ratbez_core::ElementPath;
+
+use crate::criterion::Criterion;
+use crate::error::{check_finite, OptError, Result};
+use crate::report::{FairingReport, Outcome};
+use crate::solve::SolveOptions;
+use banded::project;
+use layout::{a_mul, build_layout, constraints, segment_value, segment_weights, start_point, Layout, Row};
+use sqp::newton;
+
+/// The G2 outcome at one joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointReport {
+    /// The joint between segment `index` and the next (the first, at the seam of a closed curve).
+    pub index: usize,
+    /// Whether weights can make this joint G2; otherwise `reason` says why not.
+    pub reachable: bool,
+    pub reason: Option<String>,
+    /// Curvatures at the end of the left and the start of the right segment, with the document's weights
+    /// and after the solve (from the evaluated curve, not from the closed form).
+    pub curvature_before: [f64; 2],
+    pub curvature_after: [f64; 2],
+}
+
+/// A G2 fairing: per segment as [`crate::fair_curve`] reports it, and per joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct G2Report {
+    pub segments: Vec<FairingReport>,
+    pub joints: Vec<JointReport>,
+}
+
+/// Fair `curve` with `spec` jointly so that every joint where weights can reach G2 is G2.
+pub fn fair_curve_g2(
+    curve: &CompositeCurve,
+    spec: &FairingSpec,
+    opts: &SolveOptions,
+    what: &ElementPath,
+) -> Result<G2Report> {
+    match (spec.criterion, spec.at()) {
+        (CriterionName::Bending, _) => {
+            return Err(OptError::BadSettings {
+                what: what.clone(),
+                reason: "\"bending\" with G2: the chain form ω_{3i±1} = ω_{3i} of Prop. 2.5 fixes every weight from \
+                         the points, so the curvatures at the joints are what the points give; use \"stiffness\" or \
+                         an integral criterion for G2"
+                    .into(),
+            })
+        }
+        (CriterionName::Stiffness, At::Params(..)) => {
+            return Err(OptError::BadSettings {
+                what: what.clone(),
+                reason: "G2 with the two-parameter form is not available yet: its eliminated weights make the joint \
+                         condition nonlinear; use \"at\": \"ends\" or an integral criterion"
+                    .into(),
+            })
+        }
+        _ => {}
+    }
+    let segs = curve.segments();
+    let before_layout = build_layout(segs, spec, what, &vec![None; segs.len()])?;
+    let z_doc = start_point(&before_layout);
+    let before: Vec<f64> = (0..segs.len()).map(|s| segment_value(&before_layout, s, &z_doc)).collect();
+    // A segment whose joint solve slides into the degenerate valley of Remark 3.5c (the stiffness at the
+    // ends has its infimum 0 at collapsing middle weights) is held at its own verified minimum and the
+    // solve is repeated: its joints are then met by its neighbours' weights.
+    let mut held: Vec<Option<Vec<f64>>> = vec![None; segs.len()];
+    let mut notes = Vec::new();
+    let (layout, mut joints, z, outcome) = loop {
+        let layout = build_layout(segs, spec, what, &held)?;
+        let (rows, joints) = constraints(curve, &layout);
+        // A document already (nearly) G2 — the last result, a small drag later — is its own warm start.
+        // Otherwise start from the independent (G1) optima where they are verified minima; the SQP steps
+        // reach the constraint surface along the criterion's quadratic model (a Euclidean projection would
+        // move every weight alike and can land far up the criterion or in the degenerate valley).
+        let z_here = start_point(&layout);
+        let mut z = if residual(&rows, &layout, &z_here) <= WARM_RESIDUAL {
+            z_here
+        } else {
+            independent_optima(&layout, &z_here, opts)
+        };
+        let outcome = newton(&layout, &rows, &mut z, opts);
+        match outcome.degenerate.filter(|&s| held[s].is_none()) {
+            Some(s) => match own_optimum(&layout, s, opts) {
+                Some(w) => {
+                    notes.push(format!(
+                        "segment {s} held at its own minimum (the joint solve slid into the degenerate valley of \
+                         Remark 3.5c)"
+                    ));
+                    held[s] = Some(w);
+                }
+                None => break (layout, joints, z, outcome),
+            },
+            None => break (layout, joints, z, outcome),
+        }
+    };
+    let termination = if notes.is_empty() {
+        outcome.termination.clone()
+    } else {
+        format!("{}; {}", outcome.termination, notes.join("; "))
+    };
+    let weights: Vec<Vec<f64>> = (0..segs.len()).map(|s| segment_weights(&layout, s, &z)).collect();
+    let mut reports = Vec::with_capacity(segs.len());
+    for (s, w) in weights.iter().enumerate() {
+        let at = what.segment(s);
+        let after = segment_value(&layout, s, &z);
+        check_finite(&[before[s], after], "the criterion", &at)?;
+        check_finite(w, "a faired weight", &at)?;
+        let own = if layout.criteria[s].is_none() { Outcome::NothingToFair } else { outcome.outcome(opts) };
+        reports.push(FairingReport {
+            outcome: own,
+            before: before[s],
+            after,
+            iterations: outcome.iterations,
+            weights: w.clone(),
+            gradient_norm: outcome.gradient_norm,
+            hessian_positive_definite: outcome.local_minimum || own == Outcome::NothingToFair,
+            termination: termination.clone(),
+            normalisation: None,
+            corners: Vec::new(),
+        });
+    }
+    let n = segs.len();
+    for j in joints.iter_mut() {
+        let (l, r) = (j.index, (j.index + 1) % n);
+        let at = |s: usize, w: &[f64], t: f64| {
+            RationalBezier::with_interval(segs[s].points().to_vec(), w.to_vec(), segs[s].interval())
+                .map_or(f64::NAN, |c| c.curvature(t))
+        };
+        j.curvature_after = [at(l, &weights[l], 1.0), at(r, &weights[r], 0.0)];
+    }
+    Ok(G2Report { segments: reports, joints })
+}
+
+/// Largest |ln κ_L − ln κ_R| over the joints (about 0.1 % curvature mismatch) at which the document's own
+/// weights are taken as the start.
+const WARM_RESIDUAL: f64 = 1e-3;
+
+/// max_j |(Az − b)_j|: the largest joint mismatch in log-curvature.
+fn residual(rows: &[Row], layout: &Layout, z: &DVector<f64>) -> f64 {
+    rows.iter().zip(a_mul(rows, layout, z).iter()).map(|(r, v)| (v - r.rhs).abs()).fold(0.0, f64::max)
+}
+
+/// Segment s's own verified minimum, as normal-form weights.
+fn own_optimum(layout: &Layout, s: usize, opts: &SolveOptions) -> Option<Vec<f64>> {
+    let c = layout.criteria[s].as_ref()?;
+    let sol = crate::solve::minimise_with_restart(c, opts).ok()?;
+    sol.is_verified_minimum().then(|| c.weights(&sol.weights))
+}
+
+/// z with each segment's free weights replaced by its own verified minimum (the segment's solve from its
+/// normal-form weights, as `fair_segment` does it).
+fn independent_optima(layout: &Layout, z_doc: &DVector<f64>, opts: &SolveOptions) -> DVector<f64> {
+    let mut z = z_doc.clone();
+    for (s, c) in layout.criteria.iter().enumerate() {
+        let Some(c) = c.as_ref().filter(|_| !layout.held[s]) else { continue };
+        if let Ok(sol) = crate::solve::minimise_with_restart(c, opts) {
+            if sol.is_verified_minimum() {
+                for (k, x) in sol.weights.iter().enumerate() {
+                    z[layout.offset[s] + k] = x.ln();
+                }
+            }
+        }
+    }
+    z
+}
+
+/// With fairing off: the smallest change of the weights, least squares in log-weights over all weights of
+/// all segments, that makes every reachable joint G2. Returns the new weights per segment and the joints.
+pub fn make_g2(curve: &CompositeCurve, what: &ElementPath) -> Result<(Vec<Vec<f64>>, Vec<JointReport>)> {
+    let segs = curve.segments();
+    let mut layout = Layout::default();
+    for seg in segs {
+        layout.held.push(false);
+        layout.offset.push(layout.dim);
+        layout.dim += seg.weights().len();
+        layout.criteria.push(None);
+        layout.normal.push(seg.weights().to_vec());
+        layout.free.push((0..seg.weights().len()).collect());
+    }
+    let (rows, mut joints) = constraints(curve, &layout);
+    let z = project(&rows, &layout, &start_point(&layout));
+    let mut weights = Vec::with_capacity(segs.len());
+    for (s, _) in segs.iter().enumerate() {
+        let w: Vec<f64> = (0..layout.free[s].len()).map(|k| z[layout.offset[s] + k].exp()).collect();
+        check_finite(&w, "a weight of make_g2", &what.segment(s))?;
+        weights.push(w);
+    }
+    let n = segs.len();
+    for j in joints.iter_mut() {
+        let (l, r) = (j.index, (j.index + 1) % n);
+        let at = |s: usize, t: f64| {
+            RationalBezier::with_interval(segs[s].points().to_vec(), weights[s].clone(), segs[s].interval())
+                .map_or(f64::NAN, |c| c.curvature(t))
+        };
+        j.curvature_after = [at(l, 1.0), at(r, 0.0)];
+    }
+    Ok((weights, joints))
+}

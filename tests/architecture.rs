@@ -1,0 +1,217 @@
+//! The shape of the code, checked: no import cycle between the modules of any crate, no source file over
+//! 500 lines, and no function that takes an element's location as a string (`what: &str`).
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+const CRATES: [&str; 4] = ["src", "crates/ratbez-core/src", "crates/ratbez-opt/src", "crates/editor/src"];
+const MAX_LINES: usize = 500;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            rust_files(&p, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// The module path of a file (`a/b.rs` and `a/b/mod.rs` are `a::b`; `lib.rs`, `main.rs` the root).
+fn module_of(src: &Path, file: &Path) -> Vec<String> {
+    let rel = file.strip_prefix(src).unwrap().with_extension("");
+    let mut parts: Vec<String> = rel.iter().map(|c| c.to_string_lossy().into_owned()).collect();
+    if matches!(parts.last().map(String::as_str), Some("mod" | "lib" | "main")) {
+        parts.pop();
+    }
+    parts
+}
+
+fn is_ident(c: char) -> bool {
+    c.is_alphanumeric() || c == '_'
+}
+
+/// Every `crate::…`, `super::…`, `self::…` path in `text` (comments removed), with `use a::{b, c}` groups
+/// expanded one level.
+fn paths(text: &str) -> Vec<Vec<String>> {
+    let code: String = text.lines().map(|l| l.split("//").next().unwrap_or("")).collect::<Vec<_>>().join("\n");
+    let chars: Vec<char> = code.chars().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < chars.len() {
+        let starts = ["crate::", "super::", "self::"].iter().any(|k| code_at(&chars, i, k));
+        if !starts || (i > 0 && is_ident(chars[i - 1])) {
+            i += 1;
+            continue;
+        }
+        let mut segs = Vec::new();
+        let mut j = i;
+        loop {
+            let s = j;
+            while j < chars.len() && is_ident(chars[j]) {
+                j += 1;
+            }
+            segs.push(chars[s..j].iter().collect::<String>());
+            if code_at(&chars, j, "::") && j + 2 < chars.len() && is_ident(chars[j + 2]) {
+                j += 2;
+            } else {
+                break;
+            }
+        }
+        if code_at(&chars, j, "::{") {
+            let end = chars[j..].iter().position(|c| *c == '}').map_or(chars.len(), |k| j + k);
+            let body: String = chars[j + 3..end].iter().collect();
+            for item in body.split(',') {
+                let item = item.trim().split(" as ").next().unwrap_or("").trim();
+                if !item.is_empty() {
+                    let mut p = segs.clone();
+                    p.extend(item.split("::").map(str::to_string));
+                    out.push(p);
+                }
+            }
+        }
+        out.push(segs);
+        i = j.max(i + 1);
+    }
+    out
+}
+
+fn code_at(chars: &[char], i: usize, s: &str) -> bool {
+    s.chars().enumerate().all(|(k, c)| chars.get(i + k) == Some(&c))
+}
+
+/// The module graph of a crate: module → the modules it imports (not its own submodules or ancestors).
+fn graph(src: &Path) -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
+    let mut files = Vec::new();
+    rust_files(src, &mut files);
+    let modules: BTreeMap<Vec<String>, String> =
+        files.iter().map(|f| (module_of(src, f), std::fs::read_to_string(f).unwrap())).collect();
+    let mut g = BTreeMap::new();
+    for (m, text) in &modules {
+        let mut deps = BTreeSet::new();
+        for p in paths(text) {
+            let mut target: Vec<String> = Vec::new();
+            let mut rest = p.as_slice();
+            if rest[0] == "crate" {
+                rest = &rest[1..];
+            } else {
+                target = m.clone();
+                while let Some(first) = rest.first().filter(|s| *s == "super" || *s == "self") {
+                    if first == "super" {
+                        target.pop();
+                    }
+                    rest = &rest[1..];
+                }
+            }
+            target.extend(rest.iter().cloned());
+            while !target.is_empty() && !modules.contains_key(&target) {
+                target.pop();
+            }
+            if !(target.starts_with(m) || m.starts_with(&target)) {
+                deps.insert(target);
+            }
+        }
+        g.insert(m.clone(), deps);
+    }
+    g
+}
+
+fn find_cycle(g: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>) -> Option<Vec<Vec<String>>> {
+    fn visit(
+        m: &Vec<String>,
+        g: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>,
+        state: &mut BTreeMap<Vec<String>, u8>,
+        stack: &mut Vec<Vec<String>>,
+    ) -> Option<Vec<Vec<String>>> {
+        state.insert(m.clone(), 1);
+        stack.push(m.clone());
+        for t in g.get(m).into_iter().flatten() {
+            match state.get(t) {
+                Some(1) => {
+                    let k = stack.iter().position(|s| s == t).unwrap();
+                    let mut c = stack[k..].to_vec();
+                    c.push(t.clone());
+                    return Some(c);
+                }
+                Some(_) => {}
+                None => {
+                    if let Some(c) = visit(t, g, state, stack) {
+                        return Some(c);
+                    }
+                }
+            }
+        }
+        stack.pop();
+        state.insert(m.clone(), 2);
+        None
+    }
+    let mut state = BTreeMap::new();
+    for m in g.keys() {
+        if !state.contains_key(m) {
+            if let Some(c) = visit(m, g, &mut state, &mut Vec::new()) {
+                return Some(c);
+            }
+        }
+    }
+    None
+}
+
+#[test]
+fn no_module_imports_a_module_that_imports_it_back() {
+    for c in CRATES {
+        let g = graph(&root().join(c));
+        if let Some(cycle) = find_cycle(&g) {
+            let shown: Vec<String> =
+                cycle.iter().map(|m| if m.is_empty() { "crate".into() } else { m.join("::") }).collect();
+            panic!("{c}: import cycle {}", shown.join(" -> "));
+        }
+    }
+}
+
+#[test]
+fn the_cycle_check_sees_a_cycle() {
+    // Its own test: two modules naming each other are a cycle; a module and its submodule are not.
+    let dir = std::env::temp_dir().join(format!("ratbez-arch-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("a")).unwrap();
+    std::fs::write(dir.join("lib.rs"), "mod a; mod b;").unwrap();
+    std::fs::write(dir.join("a/mod.rs"), "mod c; use crate::b::X; use self::c::Y;").unwrap();
+    std::fs::write(dir.join("a/c.rs"), "use super::Z;").unwrap();
+    std::fs::write(dir.join("b.rs"), "use crate::{a::c::Y, x};").unwrap();
+    assert!(find_cycle(&graph(&dir)).is_none());
+    std::fs::write(dir.join("b.rs"), "// crate::a::Z in a comment\nuse crate::{a::Z};").unwrap();
+    assert!(find_cycle(&graph(&dir)).is_some());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn no_source_file_is_longer_than_500_lines() {
+    let mut long = Vec::new();
+    for c in CRATES {
+        let mut files = Vec::new();
+        rust_files(&root().join(c), &mut files);
+        for f in files {
+            let n = std::fs::read_to_string(&f).unwrap().lines().count();
+            if n > MAX_LINES {
+                long.push(format!("{} ({n} lines)", f.strip_prefix(root()).unwrap().display()));
+            }
+        }
+    }
+    assert!(long.is_empty(), "over {MAX_LINES} lines: {}", long.join(", "));
+}
+
+#[test]
+fn no_function_takes_a_location_as_a_string() {
+    for c in CRATES {
+        let mut files = Vec::new();
+        rust_files(&root().join(c), &mut files);
+        for f in files {
+            let text = std::fs::read_to_string(&f).unwrap();
+            assert!(!text.contains("what: &str"), "{}: an element's place is an ElementPath", f.display());
+        }
+    }
+}
