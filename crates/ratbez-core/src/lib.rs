@@ -19,6 +19,7 @@
 // Numeric kernels index several arrays with one loop variable (bu[a][i], homog[i * (n + 1) + j]);
 // iterator chains would hide the formulas.
 #![allow(clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
 pub mod bernstein;
 pub mod curve;

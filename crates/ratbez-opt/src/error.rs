@@ -9,30 +9,135 @@ use thiserror::Error;
 #[derive(Debug, Clone, Error)]
 pub enum OptError {
     /// The geometry or the document was rejected by `ratbez-core`.
+    ///
+    /// ```
+    /// # use ratbez_core::{curve::RationalBezier, DVec3};
+    /// # use ratbez_opt::OptError;
+    /// let e: OptError = RationalBezier::new(vec![DVec3::ZERO], vec![1.0]).unwrap_err().into();
+    /// assert!(matches!(e, OptError::Core(_)));
+    /// ```
     #[error(transparent)]
     Core(#[from] CoreError),
     /// The segment's degree leaves no weight for the criterion to move (or is not the degree it needs).
+    ///
+    /// ```
+    /// # use ratbez_core::{curve::RationalBezier, DVec3, ElementPath};
+    /// # use ratbez_opt::{curve::SegmentCriterion, EndFactors, OptError, Stiffness};
+    /// let line = RationalBezier::polynomial(vec![DVec3::ZERO, DVec3::X]).unwrap();
+    /// let e = SegmentCriterion::stiffness_at_ends(&line, Stiffness { alpha: 1.0, beta: 0.0 }, EndFactors::EQUAL, &[],
+    ///     &ElementPath::element("segment")).unwrap_err();
+    /// assert!(matches!(e, OptError::DegreeTooLow { .. }));
+    /// ```
     #[error("{what}: {reason}")]
-    DegreeTooLow { what: ElementPath, reason: String },
+    DegreeTooLow {
+        /// The element.
+        what: ElementPath,
+        /// What the criterion needs.
+        reason: String,
+    },
     /// The control polygon is degenerate for the criterion (collinear or coincident points).
+    ///
+    /// ```
+    /// # use ratbez_core::{curve::RationalBezier, DVec3, ElementPath};
+    /// # use ratbez_opt::{curve::SegmentCriterion, OptError};
+    /// let flat = RationalBezier::polynomial(vec![DVec3::ZERO, DVec3::X, DVec3::X * 2.0]).unwrap();
+    /// let e = SegmentCriterion::bending_integral(&flat, &[], &ElementPath::element("segment")).unwrap_err();
+    /// assert!(matches!(e, OptError::DegeneratePolygon { .. }));
+    /// ```
     #[error("{what}: {reason}")]
-    DegeneratePolygon { what: ElementPath, reason: String },
+    DegeneratePolygon {
+        /// The element.
+        what: ElementPath,
+        /// Why the polygon is degenerate.
+        reason: String,
+    },
     /// Every weight the criterion could move is fixed.
+    ///
+    /// ```
+    /// # use ratbez_core::{curve::RationalBezier, DVec3, ElementPath};
+    /// # use ratbez_opt::{curve::SegmentCriterion, EndFactors, OptError, Stiffness};
+    /// let q = RationalBezier::polynomial(vec![DVec3::ZERO, DVec3::Y, DVec3::X]).unwrap();
+    /// let e = SegmentCriterion::stiffness_at_ends(&q, Stiffness { alpha: 1.0, beta: 0.0 }, EndFactors::EQUAL, &[1],
+    ///     &ElementPath::element("segment")).unwrap_err();
+    /// assert!(matches!(e, OptError::NoFreeWeights { .. }));
+    /// ```
     #[error("{what}: no free weights (all are fixed or eliminated)")]
-    NoFreeWeights { what: ElementPath },
-    /// More free weights than the exact-derivative evaluator supports.
+    NoFreeWeights {
+        /// The element.
+        what: ElementPath,
+    },
+    /// More free weights than the exact-derivative evaluator supports ([`crate::criterion::MAX_FREE`]).
+    ///
+    /// ```
+    /// # use ratbez_core::{curve::RationalBezier, DVec3, ElementPath};
+    /// # use ratbez_opt::{curve::SegmentCriterion, OptError};
+    /// let pts = (0..20).map(|k| DVec3::new(k as f64, (k * k % 7) as f64, 0.0)).collect();
+    /// let seg = RationalBezier::polynomial(pts).unwrap();
+    /// let e = SegmentCriterion::bending_integral(&seg, &[], &ElementPath::element("segment")).unwrap_err();
+    /// assert!(matches!(e, OptError::TooManyFreeWeights { count: 18, max: 16, .. }));
+    /// ```
     #[error("{what}: {count} free weights; at most {max} are supported")]
-    TooManyFreeWeights { what: ElementPath, count: usize, max: usize },
+    TooManyFreeWeights {
+        /// The element.
+        what: ElementPath,
+        /// How many weights would be free.
+        count: usize,
+        /// The most the evaluator supports.
+        max: usize,
+    },
     /// Settings of the criterion that cannot work (e.g. α = β = 0).
+    ///
+    /// ```
+    /// # use ratbez_core::{curve::RationalBezier, DVec3, ElementPath};
+    /// # use ratbez_opt::{curve::SegmentCriterion, EndFactors, OptError, Stiffness};
+    /// let q = RationalBezier::polynomial(vec![DVec3::ZERO, DVec3::Y, DVec3::X]).unwrap();
+    /// let e = SegmentCriterion::stiffness_at_ends(&q, Stiffness { alpha: 0.0, beta: 0.0 }, EndFactors::EQUAL, &[],
+    ///     &ElementPath::element("segment")).unwrap_err();
+    /// assert!(matches!(e, OptError::BadSettings { .. }));
+    /// ```
     #[error("{what}: {reason}")]
-    BadSettings { what: ElementPath, reason: String },
-    /// The solver framework failed (not a non-convergence, which is reported, not raised).
+    BadSettings {
+        /// The element.
+        what: ElementPath,
+        /// Which setting and why.
+        reason: String,
+    },
+    /// The solver could not start or failed inside (not a non-convergence, which is reported, not raised).
+    ///
+    /// ```
+    /// # use ratbez_core::{curve::RationalBezier, DVec3, ElementPath};
+    /// # use ratbez_opt::{curve::SegmentCriterion, minimise_from, EndFactors, OptError, SolveOptions, Stiffness};
+    /// let q = RationalBezier::polynomial(vec![DVec3::ZERO, DVec3::Y, DVec3::X]).unwrap();
+    /// let c = SegmentCriterion::stiffness_at_ends(&q, Stiffness { alpha: 1.0, beta: 0.0 }, EndFactors::EQUAL, &[],
+    ///     &ElementPath::element("segment")).unwrap();
+    /// let e = minimise_from(&c, &[-1.0], &SolveOptions::default()).unwrap_err();
+    /// assert!(matches!(e, OptError::Solver { .. }));
+    /// ```
     #[error("{what}: solver failed: {reason}")]
-    Solver { what: ElementPath, reason: String },
+    Solver {
+        /// The element (`fairing` until a caller locates it).
+        what: ElementPath,
+        /// What failed.
+        reason: String,
+    },
     /// A value the result would contain is not representable in f64 (it overflows, or is undefined), so
     /// no number can honestly be reported for it.
+    ///
+    /// ```
+    /// # use ratbez_core::{curve::RationalBezier, DVec3, ElementPath, document::{CriterionName, FairingSpec}};
+    /// # use ratbez_opt::{energy_segment, OptError};
+    /// let pts = vec![DVec3::ZERO, DVec3::new(5e99, 1e99, 0.0), DVec3::new(1e99, 0.0, 0.0)];
+    /// let seg = RationalBezier::new(pts, vec![1.0, 1e150, 1.0]).unwrap();
+    /// let e = energy_segment(&seg, &FairingSpec::new(CriterionName::Stiffness), &ElementPath::element("segment"));
+    /// assert!(matches!(e, Err(OptError::NotFinite { .. })));
+    /// ```
     #[error("{what}: {reason}")]
-    NotFinite { what: ElementPath, reason: String },
+    NotFinite {
+        /// The element.
+        what: ElementPath,
+        /// Which value.
+        reason: String,
+    },
 }
 
 impl OptError {

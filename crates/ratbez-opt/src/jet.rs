@@ -43,8 +43,11 @@ impl Real for f64 {
 /// is computed (halving the work); read entries with [`Jet::hess`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Jet<const N: usize> {
+    /// The value.
     pub v: f64,
+    /// The gradient.
     pub g: [f64; N],
+    /// The Hessian's upper triangle (`h[i][j]`, j ≥ i).
     pub h: [[f64; N]; N],
 }
 
@@ -203,27 +206,35 @@ impl<const N: usize> Mul<f64> for Jet<N> {
 pub struct V3<T>(pub [T; 3]);
 
 impl<T: Real> V3<T> {
+    /// (0, 0, 0).
     pub fn zero() -> Self {
         V3([T::cst(0.0); 3])
     }
+    /// The sum.
     pub fn plus(self, o: Self) -> Self {
         V3([self.0[0] + o.0[0], self.0[1] + o.0[1], self.0[2] + o.0[2]])
     }
+    /// The difference.
     pub fn minus(self, o: Self) -> Self {
         V3([self.0[0] - o.0[0], self.0[1] - o.0[1], self.0[2] - o.0[2]])
     }
+    /// Times a scalar jet.
     pub fn scale(self, s: T) -> Self {
         V3([self.0[0] * s, self.0[1] * s, self.0[2] * s])
     }
+    /// Times a number.
     pub fn scale_f(self, s: f64) -> Self {
         V3([self.0[0] * s, self.0[1] * s, self.0[2] * s])
     }
+    /// The dot product.
     pub fn dot(self, o: Self) -> T {
         self.0[0] * o.0[0] + self.0[1] * o.0[1] + self.0[2] * o.0[2]
     }
+    /// The squared length.
     pub fn norm2(self) -> T {
         self.dot(self)
     }
+    /// The cross product.
     pub fn cross(self, o: Self) -> Self {
         let [a, b, c] = self.0;
         let [d, e, f] = o.0;

@@ -14,6 +14,7 @@
 // The numeric kernels index several arrays with one loop variable (points[i][q], dp[k][j][q]); iterator
 // chains would hide the formulas they implement.
 #![allow(clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
 pub mod basis;
 pub mod criterion;

@@ -1,5 +1,5 @@
 //! The canvas: pointer interaction (hover, select, drag points, weight handles and two-parameter markers,
-//! box selection, pan, zoom, context menu) turned into [`Action`]s, and the painting of the
+//! box selection, pan, zoom, context menu) turned into [`CurveAction`]s, and the painting of the
 //! [`super::scene`]. Primary drag on empty space draws a selection box; secondary or middle drag pans.
 
 use egui::{Pos2, Sense};

@@ -179,7 +179,7 @@ struct Entry {
 pub struct SampleCache {
     entries: HashMap<(usize, usize), Entry>,
     joints: Vec<Vec<(SegmentDoc, SegmentDoc, Joint)>>,
-    /// Segments sampled by the last [`SampleCache::segment`] calls (for benchmarks and tests).
+    /// Segments sampled by the last `SampleCache::segment` calls (for benchmarks and tests).
     pub resampled: usize,
 }
 

@@ -16,7 +16,9 @@ use crate::bernstein::{bernstein_product, bernstein_roots};
 /// One inflection: local parameter and point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inflection {
+    /// The local parameter in (0, 1).
     pub t: f64,
+    /// The point of the curve there.
     pub point: DVec3,
 }
 

@@ -49,10 +49,15 @@ pub struct Joint {
     pub curvature_gap: f64,
     /// Curvatures on both sides.
     pub curvature: [f64; 2],
+    /// The segments meet (position gap within tolerance).
     pub g0: bool,
+    /// The tangent directions agree.
     pub g1: bool,
+    /// G1, and the curvature vectors agree.
     pub g2: bool,
+    /// The first derivatives agree (with respect to the global parameter).
     pub c1: bool,
+    /// C1, and the second derivatives agree.
     pub c2: bool,
 }
 

@@ -12,7 +12,9 @@ use crate::limits::weight_scale;
 /// An axis-aligned box.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Aabb {
+    /// The smallest corner.
     pub min: DVec3,
+    /// The largest corner.
     pub max: DVec3,
 }
 

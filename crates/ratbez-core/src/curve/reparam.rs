@@ -12,7 +12,9 @@ use crate::error::{CoreError, Result};
 /// The map between the new parameter s and the old t: t = ρs / ((1−s) + ρs); weights scaled by c ρ^i.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reparametrisation {
+    /// ρ of ω_i → cρ^i ω_i.
     pub rho: f64,
+    /// c of ω_i → cρ^i ω_i.
     pub scale: f64,
 }
 
@@ -82,7 +84,7 @@ impl RationalBezier {
     /// Why a positive solution exists and is unique: with c_i = ω_i B_i(a), d_i = ω_i B_i(b) (all > 0),
     /// the ratio g(ρ) = w̃(a)/w̃(b) = Σ c_i ρ^i / Σ d_i ρ^i does not depend on c. The quotients
     /// c_i/d_i = (a/b)^i ((1−a)/(1−b))^(n−i) strictly decrease in i because a/b < 1 < (1−a)/(1−b). Then
-    /// d ln g / d ln ρ = E_c[i] − E_d[i], the difference of the means of i under the distributions ∝ c_i ρ^i
+    /// d ln g / d ln ρ = E_c\[i\] − E_d\[i\], the difference of the means of i under the distributions ∝ c_i ρ^i
     /// and ∝ d_i ρ^i; a decreasing likelihood ratio makes the first mean smaller, so ln g is strictly
     /// decreasing in σ = ln ρ, from n ln((1−a)/(1−b)) > 0 (ρ → 0) to n ln(a/b) < 0 (ρ → ∞). Hence exactly one
     /// root σ*, found here by bracketing and safeguarded Newton on the monotone function ln g(e^σ) (evaluated

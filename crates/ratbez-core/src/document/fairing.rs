@@ -37,7 +37,9 @@ impl CriterionName {
 /// Where the stiffness criterion is evaluated: at the segment ends, or at two parameters 0 < a < b < 1.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum At {
+    /// At the segment's ends (3.5).
     Ends,
+    /// At the local parameters a < b (3.7).
     Params(f64, f64),
 }
 
@@ -92,16 +94,22 @@ pub enum Continuity {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FairingSpec {
+    /// Which criterion.
     pub criterion: CriterionName,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// α, the weight of ‖X''‖² (default 0.8).
     pub alpha: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// β, the weight of ‖X'''‖² (default 0.2).
     pub beta: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// a0, the factor of the first evaluation point (default ½).
     pub a0: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// a1, the factor of the second evaluation point (default ½).
     pub a1: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Where `stiffness` is evaluated (default the ends).
     pub at: Option<At>,
     /// Weight indices held at their current values.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -36,8 +36,10 @@ pub struct Document {
     /// Format version; must be 1.
     pub ratbez: u32,
     #[serde(default)]
+    /// The curves.
     pub curves: Vec<CurveDoc>,
     #[serde(default)]
+    /// The surfaces (none by default).
     pub surfaces: Vec<SurfaceDoc>,
 }
 
@@ -45,11 +47,15 @@ pub struct Document {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CurveDoc {
+    /// A name for messages and the editor.
     pub name: String,
     #[serde(default)]
+    /// The last segment ends where the first starts.
     pub closed: bool,
+    /// The segments, each starting where the previous ends.
     pub segments: Vec<SegmentDoc>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// The criterion the curve is faired with, if any.
     pub fairing: Option<FairingSpec>,
 }
 
@@ -59,6 +65,7 @@ pub struct CurveDoc {
 pub struct SegmentDoc {
     /// Control points, `[x, y]` or `[x, y, z]`.
     pub points: Vec<Vec<f64>>,
+    /// One weight per point, finite and > 0.
     pub weights: Vec<f64>,
     /// Parameter interval; default [i, i+1] for segment i.
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "interval_field")]

@@ -22,11 +22,15 @@ use crate::path::ElementPath;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SurfaceDoc {
+    /// A name for messages and the editor.
     pub name: String,
+    /// The patches.
     pub patches: Vec<PatchDoc>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// [rows, cols] when the tensor patches form a grid sharing boundaries (row-major).
     pub grid: Option<[usize; 2]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// The criterion the surface is faired with; none: each patch's default.
     pub fairing: Option<SurfaceFairingSpec>,
 }
 
@@ -34,20 +38,37 @@ pub struct SurfaceDoc {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "lowercase", deny_unknown_fields)]
 pub enum PatchDoc {
-    Tensor { points: Vec<Vec<Vec<f64>>>, weights: Vec<Vec<f64>> },
-    Triangle { degree: usize, points: Vec<Vec<f64>>, weights: Vec<f64> },
+    /// A tensor-product patch: rows of points (u) of equal length (v).
+    Tensor {
+        /// `points[i][j]` = b_ij, 2 or 3 coordinates.
+        points: Vec<Vec<Vec<f64>>>,
+        /// `weights[i][j]` = ω_ij.
+        weights: Vec<Vec<f64>>,
+    },
+    /// A triangular patch of `degree` n with (n+1)(n+2)/2 points in the order of `tri_index`.
+    Triangle {
+        /// The degree n.
+        degree: usize,
+        /// The points b_ijk.
+        points: Vec<Vec<f64>>,
+        /// The weights ω_ijk.
+        weights: Vec<f64>,
+    },
 }
 
 /// A validated patch.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Patch {
+    /// A tensor-product patch.
     Tensor(TensorPatch),
+    /// A triangular patch.
     Triangle(TrianglePatch),
 }
 
 /// A validated surface.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Surface {
+    /// The patches, validated.
     pub patches: Vec<Patch>,
     /// Present when the document gives `grid` (all patches are then tensor-product patches).
     pub grid: Option<PatchGrid>,
@@ -68,6 +89,7 @@ pub enum SurfaceCriterionName {
 }
 
 impl SurfaceCriterionName {
+    /// The name the document uses.
     pub fn as_str(&self) -> &'static str {
         match self {
             SurfaceCriterionName::Twist => "twist",
@@ -82,10 +104,13 @@ impl SurfaceCriterionName {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SurfaceFairingSpec {
+    /// Which criterion.
     pub criterion: SurfaceCriterionName,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// α of the triangle stiffness (6.1) (default 0.8).
     pub alpha: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// β of the triangle stiffness (6.1) (default 0.2).
     pub beta: Option<f64>,
     /// `plate-boundary`: boundary parameter points [u, v] (default the midpoints of the four boundary curves).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -96,12 +121,15 @@ pub struct SurfaceFairingSpec {
 }
 
 impl SurfaceFairingSpec {
+    /// The criterion with its defaults.
     pub fn new(criterion: SurfaceCriterionName) -> Self {
         SurfaceFairingSpec { criterion, alpha: None, beta: None, at: None, fixed: None }
     }
+    /// α, or its default.
     pub fn alpha(&self) -> f64 {
         self.alpha.unwrap_or(0.8)
     }
+    /// β, or its default.
     pub fn beta(&self) -> f64 {
         self.beta.unwrap_or(0.2)
     }
@@ -109,6 +137,7 @@ impl SurfaceFairingSpec {
     pub fn at(&self) -> Vec<[f64; 2]> {
         self.at.clone().unwrap_or_else(|| vec![[0.5, 0.0], [1.0, 0.5], [0.5, 1.0], [0.0, 0.5]])
     }
+    /// The fixed weight indices ([i, j] or [i, j, k]; default none).
     pub fn fixed(&self) -> &[Vec<usize>] {
         self.fixed.as_deref().unwrap_or(&[])
     }

@@ -25,7 +25,9 @@ pub struct BoundaryReport {
     pub position_gap: f64,
     /// Largest angle between the two normals, radians.
     pub normal_angle: f64,
+    /// The patches meet along the boundary.
     pub g0: bool,
+    /// Their normals agree along it (within the angle tolerance).
     pub g1: bool,
 }
 
@@ -75,12 +77,15 @@ impl PatchGrid {
         Ok(g)
     }
 
+    /// Rows of patches.
     pub fn rows(&self) -> usize {
         self.rows
     }
+    /// Columns of patches.
     pub fn cols(&self) -> usize {
         self.cols
     }
+    /// The patches, row-major.
     pub fn patches(&self) -> &[TensorPatch] {
         &self.patches
     }

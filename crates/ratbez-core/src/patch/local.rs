@@ -11,21 +11,33 @@ use glam::DVec3;
 /// Geometry at one point of a regular surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SurfaceGeometry {
+    /// X.
     pub point: DVec3,
+    /// The unit normal N = Xu × Xv / ‖Xu × Xv‖.
     pub normal: DVec3,
+    /// First fundamental form g11 = Xu·Xu.
     pub g11: f64,
+    /// g12 = Xu·Xv.
     pub g12: f64,
+    /// g22 = Xv·Xv.
     pub g22: f64,
+    /// Second fundamental form h11 = Xuu·N.
     pub h11: f64,
+    /// h12 = Xuv·N.
     pub h12: f64,
+    /// h22 = Xvv·N.
     pub h22: f64,
+    /// Gaussian curvature K = det h / det g.
     pub gaussian: f64,
+    /// Mean curvature H = (κ1 + κ2)/2.
     pub mean: f64,
     /// κ1 ≥ κ2.
     pub k1: f64,
+    /// The smaller principal curvature.
     pub k2: f64,
     /// Unit principal directions for κ1 and κ2 (tangent vectors).
     pub dir1: DVec3,
+    /// The principal direction of κ2.
     pub dir2: DVec3,
     /// √g, the area element.
     pub sqrt_g: f64,

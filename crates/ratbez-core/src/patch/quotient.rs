@@ -15,25 +15,32 @@ const BIN: [[f64; 4]; 4] = [[1.0, 0.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0], [1.0, 2.
 /// X^(a,b) = ∂^(a+b) X / ∂u^a ∂v^b for a + b ≤ 3; `d[a][b]` (entries with a + b > 3 are zero).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Partials {
+    /// `d[a][b]` = X^(a,b).
     pub d: [[DVec3; 4]; 4],
 }
 
 impl Partials {
+    /// X.
     pub fn point(&self) -> DVec3 {
         self.d[0][0]
     }
+    /// Xu.
     pub fn du(&self) -> DVec3 {
         self.d[1][0]
     }
+    /// Xv.
     pub fn dv(&self) -> DVec3 {
         self.d[0][1]
     }
+    /// Xuu.
     pub fn duu(&self) -> DVec3 {
         self.d[2][0]
     }
+    /// Xuv.
     pub fn duv(&self) -> DVec3 {
         self.d[1][1]
     }
+    /// Xvv.
     pub fn dvv(&self) -> DVec3 {
         self.d[0][2]
     }

@@ -28,9 +28,23 @@ pub struct TensorPatch {
 #[derive(Debug, Clone, PartialEq)]
 pub enum StandardForm {
     /// (5.4) holds: the same surface with corner weights 1; ω̄_ij = c ρu^i ρv^j ω_ij.
-    Reparametrised { patch: TensorPatch, rho_u: f64, rho_v: f64, scale: f64 },
+    Reparametrised {
+        /// The patch with corner weights 1.
+        patch: TensorPatch,
+        /// ρu.
+        rho_u: f64,
+        /// ρv.
+        rho_v: f64,
+        /// c.
+        scale: f64,
+    },
     /// (5.4) fails: ω_m0/ω_00 ≠ ω_mn/ω_0n, no rational-linear reparametrisation gives corner weights 1.
-    Impossible { left: f64, right: f64 },
+    Impossible {
+        /// ω_m0/ω_00.
+        left: f64,
+        /// ω_mn/ω_0n.
+        right: f64,
+    },
     /// (5.4) holds but the reparametrised weights are not representable in floating point (extreme weights).
     Unrepresentable,
 }

@@ -35,6 +35,7 @@ pub fn tri_index(n: usize, i: usize, j: usize) -> usize {
 
 /// Barycentric unit directions of the domain parameters u and v (w = 1 − u − v).
 pub const DIR_U: [f64; 3] = [1.0, 0.0, -1.0];
+/// The barycentric direction of v.
 pub const DIR_V: [f64; 3] = [0.0, 1.0, -1.0];
 
 impl TrianglePatch {
@@ -64,12 +65,15 @@ impl TrianglePatch {
         Ok(TrianglePatch { n, points, weights, homog })
     }
 
+    /// The degree n.
     pub fn degree(&self) -> usize {
         self.n
     }
+    /// The control points in the document order.
     pub fn points(&self) -> &[DVec3] {
         &self.points
     }
+    /// The weights in the document order.
     pub fn weights(&self) -> &[f64] {
         &self.weights
     }

@@ -56,7 +56,7 @@ pub fn monomial_to_bezier(a: &[DVec3]) -> Vec<DVec3> {
 
 /// The matrix M_B of seed 001 for degree n: rows are powers u^n … u^0 (the seed's order), columns b_0 … b_n,
 /// so that R(u) = [u^n … 1] M_B [b_0 … b_n]^T. For n = 3 it is
-/// [[−1,3,−3,1],[3,−6,3,0],[−3,3,0,0],[1,0,0,0]].
+/// `[[−1,3,−3,1],[3,−6,3,0],[−3,3,0,0],[1,0,0,0]]`.
 pub fn bezier_matrix(n: usize) -> Vec<Vec<f64>> {
     (0..=n)
         .rev()
@@ -82,9 +82,13 @@ pub const HERMITE_MATRIX: [[f64; 4]; 4] =
 /// A Hermite–Coons cubic (seed 001 (4.4)): end points and end tangents.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HermiteCubic {
+    /// The point at t = 0.
     pub p0: DVec3,
+    /// The point at t = 1.
     pub p1: DVec3,
+    /// The tangent at t = 0.
     pub t0: DVec3,
+    /// The tangent at t = 1.
     pub t1: DVec3,
 }
 

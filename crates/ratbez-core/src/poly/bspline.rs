@@ -13,6 +13,7 @@ use crate::error::{CoreError, Result};
 /// A uniform cubic B-spline with control vertices V_0 … V_m (m ≥ 3): m − 2 spans.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UniformCubicBSpline {
+    /// The control vertices (at least four).
     pub vertices: Vec<DVec3>,
 }
 

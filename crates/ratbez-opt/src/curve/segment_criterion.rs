@@ -18,7 +18,12 @@ use crate::params::{EndFactors, Stiffness, TwoParameters};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Density {
     /// α‖X''‖² + β‖X'''‖².
-    Stiffness { alpha: f64, beta: f64 },
+    Stiffness {
+        /// α.
+        alpha: f64,
+        /// β.
+        beta: f64,
+    },
     /// κ²‖X'‖.
     Bending,
 }

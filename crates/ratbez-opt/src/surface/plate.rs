@@ -20,7 +20,10 @@ pub enum PlateNormalisation {
     /// (5.4) fails: corner weights set to 1 (the surface changes).
     CornersImposed,
     /// `plate-boundary`: boundary weights set to 1; `changed` says whether any was not 1 already.
-    BoundaryImposed { changed: bool },
+    BoundaryImposed {
+        /// Some boundary weight was not 1 before.
+        changed: bool,
+    },
     /// A grid: nothing reparametrised, boundary rows/columns and their neighbours frozen.
     GridFrozen,
 }

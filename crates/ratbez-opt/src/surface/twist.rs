@@ -16,12 +16,15 @@ pub struct TwistCorner {
     pub corner: [f64; 2],
     /// The weight before and the optimal one (equal to `weight_before` when not `ok`).
     pub weight_before: f64,
+    /// The optimal weight.
     pub weight: f64,
     /// (κ1² + κ2²)√g at the corner before and after.
     pub before: f64,
+    /// The same after.
     pub after: f64,
     /// The closed form applied; otherwise `reason` says why not.
     pub ok: bool,
+    /// Why not, when not `ok`.
     pub reason: Option<String>,
 }
 

@@ -26,17 +26,21 @@ pub struct JointReport {
     pub index: usize,
     /// Whether weights can make this joint G2; otherwise `reason` says why not.
     pub reachable: bool,
+    /// Why weights cannot make it G2, when they cannot.
     pub reason: Option<String>,
     /// Curvatures at the end of the left and the start of the right segment, with the document's weights
     /// and after the solve (from the evaluated curve, not from the closed form).
     pub curvature_before: [f64; 2],
+    /// The same after the solve.
     pub curvature_after: [f64; 2],
 }
 
 /// A G2 fairing: per segment as [`crate::fair_curve`] reports it, and per joint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct G2Report {
+    /// Per segment.
     pub segments: Vec<FairingReport>,
+    /// Per joint.
     pub joints: Vec<JointReport>,
 }
 
