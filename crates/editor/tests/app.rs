@@ -1,7 +1,7 @@
 //! The editor driven like a user drives it, headless with egui_kittest: pointer drags on the canvas, the
 //! side panel's widgets, files and prompts. Expected weights come from `ratbez-opt` called directly.
 
-use ratbez_core::ElementPath;
+use ratbez_core::{assert_near, ElementPath};
 use std::path::{Path, PathBuf};
 
 use editor::curve::CurveAction;
@@ -54,13 +54,6 @@ fn fair(seg: &RationalBezier, spec: &FairingSpec) -> Vec<f64> {
     r.weights
 }
 
-fn assert_close(a: &[f64], b: &[f64], tol: f64) {
-    assert_eq!(a.len(), b.len());
-    for (x, y) in a.iter().zip(b) {
-        assert!((x - y).abs() <= tol, "{a:?} vs {b:?}");
-    }
-}
-
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("ratbez-editor-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -89,7 +82,7 @@ fn a_pointer_drag_moves_the_point_refairs_only_its_segment_and_undoes_in_one_ste
     // The touched segment has what the library computes for the new polygon (from the weights it had).
     let moved = segment(doc, 1, 1);
     let from_before = RationalBezier::with_interval(moved.points().to_vec(), vec![1.0; 4], moved.interval()).unwrap();
-    assert_close(
+    assert_near!(
         &doc.curves[1].segments[1].weights,
         &fair(&from_before, doc.curves[1].fairing.as_ref().unwrap()),
         1e-7,
@@ -120,7 +113,7 @@ fn criterion_switch_alpha_slider_and_fixed_toggle_refair_as_the_library_says() {
     let doc = h.state().session.doc.document().clone();
     let spec = doc.curves[0].fairing.clone().unwrap();
     assert_eq!(spec.criterion, CriterionName::StiffnessIntegral);
-    assert_close(&doc.curves[0].segments[0].weights, &fair(&seg0, &spec), 1e-7);
+    assert_near!(&doc.curves[0].segments[0].weights, &fair(&seg0, &spec), 1e-7);
 
     // The α slider: click on its rail; the weights are the library's for the α it set.
     let before_alpha = segment(&doc, 0, 0);
@@ -135,7 +128,7 @@ fn criterion_switch_alpha_slider_and_fixed_toggle_refair_as_the_library_says() {
     let doc = h.state().session.doc.document().clone();
     let spec = doc.curves[0].fairing.clone().unwrap();
     assert!((spec.alpha() - 0.8).abs() > 0.05 && (spec.alpha() + spec.beta() - 1.0).abs() < 1e-12, "{spec:?}");
-    assert_close(&doc.curves[0].segments[0].weights, &fair(&before_alpha, &spec), 1e-7);
+    assert_near!(&doc.curves[0].segments[0].weights, &fair(&before_alpha, &spec), 1e-7);
 
     // Fix ω2: the others move, ω2 keeps its value.
     let before_fix = segment(&doc, 0, 0);
@@ -145,7 +138,7 @@ fn criterion_switch_alpha_slider_and_fixed_toggle_refair_as_the_library_says() {
     let spec = doc.curves[0].fairing.clone().unwrap();
     assert_eq!(spec.fixed(), &[2]);
     let expect = fair(&before_fix, &spec);
-    assert_close(&doc.curves[0].segments[0].weights, &expect, 1e-7);
+    assert_near!(&doc.curves[0].segments[0].weights, &expect, 1e-7);
 }
 
 #[test]
@@ -257,7 +250,7 @@ fn delete_key_removes_selected_inner_points_and_undo_restores_them() {
         segment(&doc, 0, 0).interval(),
     )
     .unwrap();
-    assert_close(&doc.curves[0].segments[0].weights, &fair(&seg, doc.curves[0].fairing.as_ref().unwrap()), 1e-7);
+    assert_near!(&doc.curves[0].segments[0].weights, &fair(&seg, doc.curves[0].fairing.as_ref().unwrap()), 1e-7);
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run_steps(2);
     assert_eq!(h.state().session.doc.document(), &original);
@@ -361,7 +354,7 @@ fn two_parameter_markers_drag_along_the_curve_and_refair_with_the_new_parameters
     );
     let w = &doc.curves[0].segments[0].weights;
     // Normal form ω(a) = ω(b) = 1: the library's weights from its own result are a fixed point.
-    assert_close(w, &expect, 1e-6);
+    assert_near!(w, &expect, 1e-6);
     let rb = segment(&doc, 0, 0);
     assert!((rb.weight_at(a) - 1.0).abs() < 1e-9 && (rb.weight_at(b) - 1.0).abs() < 1e-9);
 }
@@ -417,7 +410,7 @@ fn the_g2_switch_and_make_g2_make_every_joint_curvature_continuous() {
             segment(&doc, 0, s).interval(),
         )
         .unwrap();
-        assert_close(&doc.curves[0].segments[s].weights, &fair(&unit, &spec), 1e-7);
+        assert_near!(&doc.curves[0].segments[s].weights, &fair(&unit, &spec), 1e-7);
     }
     assert!(!g2(&doc), "{:?}", joint_curvatures(&doc));
     // Fairing off on these G1 weights, then Make G2; one undo restores the weights exactly.

@@ -30,6 +30,7 @@ pub mod limits;
 pub mod patch;
 pub mod path;
 pub mod poly;
+pub mod testing;
 
 pub use error::{CoreError, Result};
 pub use glam::{DVec3, DVec4};

@@ -124,6 +124,28 @@ impl TrianglePatch {
         falling * self.blossom(&args)
     }
 
+    /// The boundary curve where barycentric coordinate `c` (0: u, 1: v, 2: w) is 0, as a rational
+    /// Bézier segment of degree n on [0, 1]: B^n_ijk with one index 0 is the univariate Bernstein
+    /// polynomial of the other two, so the edge's control points and weights are the patch's along it.
+    /// Edge 0 runs from the v-corner to the w-corner, edge 1 from w to u, edge 2 from u to v: at t it is
+    /// the patch at (0, 1−t, t), (t, 0, 1−t) and (1−t, t, 0).
+    pub fn edge(&self, c: usize) -> Result<crate::curve::RationalBezier> {
+        let n = self.n;
+        if c > 2 {
+            return Err(CoreError::NoSuchElement {
+                what: crate::ElementPath::element("triangle").entry("edges", c),
+                kind: "edge",
+            });
+        }
+        let at = |k: usize| match c {
+            0 => (0, n - k),
+            1 => (k, 0),
+            _ => (n - k, k),
+        };
+        let (points, weights) = (0..=n).map(|k| at(k)).map(|(i, j)| (self.point(i, j), self.weight(i, j))).unzip();
+        crate::curve::RationalBezier::new(points, weights)
+    }
+
     /// X at barycentric x.
     pub fn eval(&self, x: [f64; 3]) -> DVec3 {
         let h = self.homogeneous_derivative(x, &[]);

@@ -1,5 +1,10 @@
-//! Shared helpers for the law tests: a small deterministic generator of random curves.
+//! Shared helpers of the core tests: a small deterministic generator of random curves ([`Rng`]), proptest
+//! strategies over random positive weights ([`strategies`]), and the laws every curve-like type obeys
+//! ([`laws`]).
 #![allow(dead_code)]
+
+pub mod laws;
+pub mod strategies;
 
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::DVec3;
