@@ -5,7 +5,7 @@
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::DVec3;
 
-#[path = "../../../ratbez-core/tests/common.rs"]
+#[path = "../../../ratbez-core/tests/common/mod.rs"]
 mod rng;
 pub use rng::Rng;
 
