@@ -142,7 +142,7 @@ impl TrianglePatch {
             1 => (k, 0),
             _ => (n - k, k),
         };
-        let (points, weights) = (0..=n).map(|k| at(k)).map(|(i, j)| (self.point(i, j), self.weight(i, j))).unzip();
+        let (points, weights) = (0..=n).map(at).map(|(i, j)| (self.point(i, j), self.weight(i, j))).unzip();
         crate::curve::RationalBezier::new(points, weights)
     }
 
