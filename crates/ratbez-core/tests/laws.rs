@@ -65,12 +65,12 @@ proptest! {
             _ => [1.0 - s, s, 0.0],
         };
         let direction = [[0.0, -1.0, 1.0], [1.0, 0.0, -1.0], [-1.0, 1.0, 0.0]];
-        for c in 0..3 {
+        for (c, dir) in direction.into_iter().enumerate() {
             let e = p.edge(c).unwrap();
             segment_laws(&e, t, &format!("edge {c}"));
             // The edge is the patch along it, derivatives included (D_d along the edge's direction).
             let on_patch = Restriction(|s: f64| {
-                let d = p.derivatives_along(line(c, s), direction[c], 3);
+                let d = p.derivatives_along(line(c, s), dir, 3);
                 [d[0], d[1], d[2], d[3]]
             });
             same_points(&e, &on_patch, |s| s, 1e-11, &format!("edge {c} on the patch"));
