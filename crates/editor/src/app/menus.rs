@@ -98,23 +98,15 @@ pub fn top_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 }
             });
             ui.menu_button("Edit", |ui| {
-                if ui
-                    .add_enabled(
-                        app.session.doc.can_undo(),
-                        egui::Button::new("Undo").shortcut_text(keys::text(ui.ctx(), &[keys::UNDO])),
-                    )
-                    .clicked()
-                {
-                    app.push(ShellAction::Undo);
-                }
-                if ui
-                    .add_enabled(
-                        app.session.doc.can_redo(),
-                        egui::Button::new("Redo").shortcut_text(keys::text(ui.ctx(), &[keys::REDO])),
-                    )
-                    .clicked()
-                {
-                    app.push(ShellAction::Redo);
+                let history = [
+                    ("Undo", keys::UNDO, app.session.doc.can_undo(), ShellAction::Undo),
+                    ("Redo", keys::REDO, app.session.doc.can_redo(), ShellAction::Redo),
+                ];
+                for (label, key, enabled, action) in history {
+                    let button = egui::Button::new(label).shortcut_text(keys::text(ui.ctx(), &[key]));
+                    if ui.add_enabled(enabled, button).clicked() {
+                        app.push(action);
+                    }
                 }
                 if item(ui, "Delete selected points", &[keys::DELETE]).clicked() {
                     app.push(CurveAction::DeleteSelection);

@@ -72,12 +72,11 @@ impl EditorDocument {
         if let Some(f) = &next.fairing {
             f.validate(&path.field("fairing"), &next).map_err(|e| e.to_string())?;
         }
-        if next == *old {
-            return Ok(());
+        if next != *old {
+            self.history.record(&self.doc, Part::Curve(ci));
+            self.doc.curves[ci] = next;
+            self.changed();
         }
-        self.history.record(&self.doc, Part::Curve(ci));
-        self.doc.curves[ci] = next;
-        self.changed();
         Ok(())
     }
 
@@ -131,12 +130,11 @@ impl EditorDocument {
         let mut next = old.clone();
         edit(&mut next)?;
         next.to_surface(&surface_path(i, &next)).map_err(|e| e.to_string())?;
-        if next == *old {
-            return Ok(());
+        if next != *old {
+            self.history.record(&self.doc, Part::Surface(i));
+            self.doc.surfaces[i] = next;
+            self.changed();
         }
-        self.history.record(&self.doc, Part::Surface(i));
-        self.doc.surfaces[i] = next;
-        self.changed();
         Ok(())
     }
 
