@@ -168,8 +168,15 @@ pub enum CoreError {
         /// Why it is degenerate.
         reason: String,
     },
-    /// An iterative method inside the geometry code did not reach its tolerance (e.g. a reparametrisation
-    /// whose end weights cannot be matched).
+    /// An iterative method inside the geometry code did not reach its tolerance (the two-point
+    /// reparametrisation's bracket for ρ, |ln ρ| ≤ 4096: a guard, reached by no input within the limits
+    /// of ratbez that the tests or the fuzzer have found).
+    ///
+    /// ```
+    /// # use ratbez_core::{CoreError, ElementPath};
+    /// let e = CoreError::NoConvergence { what: ElementPath::element("segment"), reason: "no bracket for ρ".into() };
+    /// assert_eq!(e.to_string(), "segment: no bracket for ρ");
+    /// ```
     #[error("{what}: {reason}")]
     NoConvergence {
         /// The element.
