@@ -2,10 +2,11 @@
 //! view menu's settings (mode, projection, grid, snap) belong to the shell and the curve workspace.
 
 use super::{EditorApp, Mode};
-use crate::curve::{Command, CurveAction};
+use crate::curve::{Command, CurveAction, ViewChange};
 use crate::render::palette::{egui_colour, ERROR_TEXT, WARNING_TEXT};
 use crate::session::{Dialog, Level, ShellAction};
 use crate::widgets::shortcuts::{self as keys, pressed};
+use crate::workspace::Workspace;
 
 /// The shell's shortcuts, then the active workspace's.
 pub fn shortcuts(app: &mut EditorApp, ui: &egui::Ui) {
@@ -37,8 +38,8 @@ pub fn shortcuts(app: &mut EditorApp, ui: &egui::Ui) {
         if app.dialog.is_some() {
             app.push(ShellAction::ShowDialog(None));
         } else {
-            app.curves.marks.selection.clear();
-            app.surfaces.view.selected = None;
+            app.curves.escape();
+            app.surfaces.escape();
             app.help = false;
         }
     }
@@ -135,12 +136,17 @@ pub fn top_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 for (label, axes) in [("auto", None), ("xy", Some((0, 1))), ("yz", Some((1, 2))), ("xz", Some((0, 2)))]
                 {
                     if ui.radio(app.curves.axes == axes, label).clicked() {
-                        app.curves.axes = axes;
-                        app.push(ShellAction::Fit);
+                        app.push(CurveAction::View(ViewChange::Projection(axes)));
                     }
                 }
-                ui.checkbox(&mut app.curves.display.grid, "grid");
-                ui.checkbox(&mut app.curves.snap, format!("snap to grid ({})", keys::text(ui.ctx(), &[keys::SNAP])));
+                let mut grid = app.curves.display.grid;
+                if ui.checkbox(&mut grid, "grid").changed() {
+                    app.push(CurveAction::View(ViewChange::Grid(grid)));
+                }
+                let mut snap = app.curves.snap;
+                if ui.checkbox(&mut snap, format!("snap to grid ({})", keys::text(ui.ctx(), &[keys::SNAP]))).changed() {
+                    app.push(CurveAction::View(ViewChange::Snap(snap)));
+                }
             });
             if item(ui, "Help", &[keys::HELP]).clicked() {
                 app.help = !app.help;

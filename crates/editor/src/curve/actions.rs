@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 
 use super::canvas::DragState;
 use super::refair::{refair, refair_all, touched_segments, Refaired, FRAME_BUDGET, FULL_BUDGET};
-use super::{Command, CurveAction, CurveWorkspace, LastRefair, PointId};
+use super::{Command, CurveAction, CurveWorkspace, LastRefair, PointId, ViewChange};
 use crate::session::{Session, Status};
 
 /// Apply one action.
@@ -39,6 +39,12 @@ pub fn apply(ws: &mut CurveWorkspace, s: &mut Session, a: CurveAction) {
         }
         CurveAction::MakeG2 { curve } => make_g2(s, curve),
         CurveAction::DeleteSelection => delete_selection(ws, s),
+        CurveAction::View(ViewChange::Projection(axes)) => {
+            ws.axes = axes;
+            ws.view = None;
+        }
+        CurveAction::View(ViewChange::Grid(on)) => ws.display.grid = on,
+        CurveAction::View(ViewChange::Snap(on)) => ws.snap = on,
     }
 }
 

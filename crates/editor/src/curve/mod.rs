@@ -63,6 +63,19 @@ pub enum CurveAction {
     },
     /// Delete the selected inner control points (one undo step).
     DeleteSelection,
+    /// A setting of the view (the menus' View entries).
+    View(ViewChange),
+}
+
+/// A setting of the curve view that the shell's menus change.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ViewChange {
+    /// The projection (model axes shown); `None`: the two of largest extent. The view is fitted anew.
+    Projection(Option<(usize, usize)>),
+    /// The grid on or off.
+    Grid(bool),
+    /// Snapping to the grid on or off.
+    Snap(bool),
 }
 
 /// The curve workspace's own state: view, display settings, interaction, caches.
