@@ -435,3 +435,14 @@ fn the_g2_switch_and_make_g2_make_every_joint_curvature_continuous() {
     assert_eq!(doc.curves[0].fairing.as_ref().unwrap().continuity, Some(ratbez_core::document::Continuity::G2));
     assert!(g2(&doc), "{:?}", joint_curvatures(&doc));
 }
+
+#[test]
+fn ctrl_shift_s_asks_where_to_save_and_ctrl_s_saves() {
+    // Without a native dialog (headless) the in-window one asks; Ctrl+S alone would save in place.
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::S);
+    h.run_steps(2);
+    assert!(matches!(h.state().dialog, Some(Dialog::SaveAs { .. })), "{:?}", h.state().dialog);
+    assert!(h.state().session.path.is_none(), "nothing saved yet");
+}

@@ -270,3 +270,55 @@ fn outlines_with_lines_refair_and_read_out() {
     assert!(e.contains("curves[0] \"x\".segments[0]: the criterion"), "{e}");
     assert_eq!(e.matches("segments[").count(), 1, "{e}");
 }
+
+#[test]
+fn the_geometry_is_validated_once_per_change_and_only_where_it_changed() {
+    let mut s = Session::of(asset("fig12-cubic-four-segments.json"));
+    let segments: usize = s.doc.document().curves.iter().map(|c| c.segments.len()).sum();
+    assert_eq!(s.geometry().rebuilt, segments, "every segment at the start");
+    // A frame without a change validates nothing.
+    s.refresh();
+    assert_eq!(s.geometry().rebuilt, segments, "unchanged revision: the last count stands");
+    // An inner point moves: its segment alone is validated again.
+    let id = PointId { curve: 0, segment: 2, index: 1 };
+    let p = s.doc.point(id).unwrap();
+    s.doc.apply(&Command::MovePoint { id, to: [p[0] + 0.1, p[1], p[2]] }).unwrap();
+    s.refresh();
+    assert_eq!(s.geometry().rebuilt, 1);
+    let seg = s.geometry().segment(0, 2).unwrap();
+    assert_eq!(seg.points()[1].x, p[0] + 0.1);
+    // A junction moves: both of its segments.
+    let id = PointId { curve: 0, segment: 1, index: 3 };
+    let p = s.doc.point(id).unwrap();
+    s.doc.apply(&Command::MovePoint { id, to: [p[0], p[1] + 0.1, p[2]] }).unwrap();
+    s.refresh();
+    assert_eq!(s.geometry().rebuilt, 2);
+    // Undo brings the geometry back with the document.
+    assert!(s.doc.undo());
+    s.refresh();
+    assert_eq!(s.geometry().segment(0, 1).unwrap().points()[3].y, p[1]);
+}
+
+#[test]
+fn the_history_keeps_only_the_curve_an_edit_changed() {
+    // Undo and redo across two curves restore exactly the documents between the steps.
+    let doc = asset("editor-default.json");
+    let mut ed = EditorDocument::new(doc.clone());
+    let a = PointId { curve: 0, segment: 0, index: 1 };
+    let b = PointId { curve: 1, segment: 0, index: 1 };
+    let mut states = vec![doc];
+    for (k, id) in [a, b, a].into_iter().enumerate() {
+        let p = ed.point(id).unwrap();
+        ed.apply(&Command::MovePoint { id, to: [p[0], p[1] + 0.1 * (k + 1) as f64, p[2]] }).unwrap();
+        states.push(ed.document().clone());
+    }
+    for k in (0..3).rev() {
+        assert!(ed.undo());
+        assert_eq!(ed.document(), &states[k], "undo to state {k}");
+    }
+    assert!(!ed.undo());
+    for (k, state) in states.iter().enumerate().skip(1) {
+        assert!(ed.redo());
+        assert_eq!(ed.document(), state, "redo to state {k}");
+    }
+}

@@ -274,3 +274,33 @@ fn readme_screenshot() {
     let image = h.render().expect("the software renderer draws");
     image.save(asset("editor-fig20.png")).expect("writes the picture");
 }
+
+#[test]
+fn surface_read_outs_are_recomputed_for_the_patches_that_changed_only() {
+    let doc = read_document(&asset("fig20-biquintic-2x2.json")).unwrap();
+    let mut s = Session::of(doc);
+    let mut cache = editor::surface::readout::ReadoutCache::default();
+    let first = cache.get(&s, 0).unwrap();
+    assert_eq!(cache.evaluated, 4);
+    // The library's energy of the whole surface, patch by patch.
+    let sd = &s.doc.document().surfaces[0];
+    let lib =
+        ratbez_opt::surface::energy_surface(&surface(s.doc.document(), 0), sd.fairing.as_ref(), &surface_path(0, sd))
+            .unwrap();
+    assert_eq!(first.current, lib);
+    // Nothing changed: nothing evaluated.
+    assert_eq!(cache.get(&s, 0).unwrap(), first);
+    assert_eq!(cache.evaluated, 0);
+    // An inner point of patch 3 moves: patch 3 alone is evaluated, and agrees with a fresh read-out.
+    let id = SurfacePointId { surface: 0, patch: 3, index: 14 };
+    let p = patch_points(&s.doc.document().surfaces[0].patches[3])[14];
+    s.doc
+        .apply_surface(&editor::surface::commands::SurfaceCommand::MovePoint { id, to: [p.x, p.y, p.z + 0.1] })
+        .unwrap();
+    s.refresh();
+    let moved = cache.get(&s, 0).unwrap();
+    assert_eq!(cache.evaluated, 1);
+    assert_eq!(moved, editor::surface::readout::ReadoutCache::default().get(&s, 0).unwrap());
+    assert_ne!(moved.current[3], first.current[3]);
+    assert_eq!(moved.current[..3], first.current[..3]);
+}

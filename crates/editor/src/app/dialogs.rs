@@ -209,3 +209,37 @@ pub fn dialogs(app: &mut EditorApp, ui: &mut egui::Ui) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn waiting(answer: Option<PathBuf>, asked: Duration) -> NativeDialogs {
+        let (tx, rx) = channel();
+        tx.send(answer).unwrap();
+        let since = Instant::now().checked_sub(asked).unwrap_or_else(Instant::now);
+        let d = Dialog::Open { path: "./".into() };
+        NativeDialogs { ctx: egui::Context::default(), waiting: Some((rx, d, since)), broken: false }
+    }
+
+    #[test]
+    fn a_chosen_file_is_opened() {
+        let mut n = waiting(Some(PathBuf::from("a.json")), Duration::from_secs(3));
+        assert_eq!(n.poll(), Some(ShellAction::Open(PathBuf::from("a.json")).into()));
+        assert!(n.usable());
+    }
+
+    #[test]
+    fn a_late_nothing_is_a_cancel() {
+        let mut n = waiting(None, Duration::from_secs(3));
+        assert_eq!(n.poll(), None);
+        assert!(n.usable());
+    }
+
+    #[test]
+    fn an_instant_nothing_means_no_native_dialog_and_falls_back_to_the_window() {
+        let mut n = waiting(None, Duration::ZERO);
+        assert_eq!(n.poll(), Some(ShellAction::ShowDialog(Some(Dialog::Open { path: "./".into() })).into()));
+        assert!(!n.usable(), "the in-window dialog from now on");
+    }
+}

@@ -12,6 +12,8 @@ pub struct Geometry {
     /// Per curve, per segment: its entry and the segment (`None` where it does not validate).
     curves: Vec<Vec<(SegmentDoc, Option<RationalBezier>)>>,
     surfaces: Vec<(SurfaceDoc, Option<Surface>)>,
+    /// Segments and surfaces validated by the last [`Geometry::update`] (tests and benchmarks).
+    pub rebuilt: usize,
 }
 
 impl Geometry {
@@ -21,11 +23,15 @@ impl Geometry {
             return;
         }
         self.revision = Some(revision);
+        let mut rebuilt = 0;
         self.curves.resize_with(doc.curves.len(), Vec::new);
         for (ci, (c, cached)) in doc.curves.iter().zip(&mut self.curves).enumerate() {
             cached.truncate(c.segments.len());
             for (si, s) in c.segments.iter().enumerate() {
-                let build = || s.to_segment(si, &curve_path(ci, c).segment(si)).ok();
+                let mut build = || {
+                    rebuilt += 1;
+                    s.to_segment(si, &curve_path(ci, c).segment(si)).ok()
+                };
                 match cached.get_mut(si) {
                     Some(entry) if entry.0 == *s => {}
                     Some(entry) => *entry = (s.clone(), build()),
@@ -35,13 +41,17 @@ impl Geometry {
         }
         self.surfaces.truncate(doc.surfaces.len());
         for (i, s) in doc.surfaces.iter().enumerate() {
-            let build = || s.to_surface(&surface_path(i, s)).ok();
+            let mut build = || {
+                rebuilt += 1;
+                s.to_surface(&surface_path(i, s)).ok()
+            };
             match self.surfaces.get_mut(i) {
                 Some(entry) if entry.0 == *s => {}
                 Some(entry) => *entry = (s.clone(), build()),
                 None => self.surfaces.push((s.clone(), build())),
             }
         }
+        self.rebuilt = rebuilt;
     }
 
     /// Segment `si` of curve `ci`, if it exists and validates.
