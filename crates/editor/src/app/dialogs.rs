@@ -188,7 +188,7 @@ pub fn dialogs(app: &mut EditorApp, ui: &mut egui::Ui) {
         Dialog::Unsaved { then } => {
             let what = match then {
                 Pending::Open(p) => format!("opening {}", p.display()),
-                Pending::New => "starting a new document".into(),
+                Pending::New | Pending::Example(_) => "starting a new document".into(),
                 Pending::Quit => "quitting".into(),
             };
             egui::Modal::new(egui::Id::unique("unsaved")).show(&ctx, |ui| {

@@ -72,6 +72,13 @@ pub fn top_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 if ui.button("New").clicked() {
                     app.push(ShellAction::New);
                 }
+                ui.menu_button("New from example", |ui| {
+                    for (k, (what, _)) in crate::session::examples::EXAMPLES.iter().enumerate() {
+                        if ui.button(*what).clicked() {
+                            app.push(ShellAction::NewFromExample(k));
+                        }
+                    }
+                });
                 if item(ui, "Open…", &[keys::OPEN]).clicked() {
                     app.ask(ui.ctx(), open_dialog(app));
                 }

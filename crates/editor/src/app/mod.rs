@@ -9,7 +9,7 @@ pub mod menus;
 use std::path::PathBuf;
 
 use crate::curve::{CurveAction, CurveWorkspace};
-use crate::session::{default_document, Dialog, Pending, Recent, Session, ShellAction, Status};
+use crate::session::{Dialog, Pending, Recent, Session, ShellAction, Status};
 use crate::surface::{SurfaceAction, SurfaceWorkspace};
 use crate::workspace::{Emitted, Out, Workspace};
 
@@ -194,6 +194,7 @@ impl EditorApp {
             }
             ShellAction::Open(p) => self.guard(Pending::Open(p), ctx),
             ShellAction::New => self.guard(Pending::New, ctx),
+            ShellAction::NewFromExample(k) => self.guard(Pending::Example(k), ctx),
             ShellAction::Quit => self.guard(Pending::Quit, ctx),
             ShellAction::Save => match s.path.clone() {
                 Some(p) => {
@@ -281,10 +282,20 @@ impl EditorApp {
                 }
             }
             Pending::New => {
-                self.session.replace_with(default_document(), None);
+                self.session.replace_with(crate::session::examples::empty(), None);
                 self.reset();
-                self.session.status = Status::info("new document (the default curves)");
+                self.session.status =
+                    Status::info("new document: draw with the pen (P), or add a surface in the 3-D view");
             }
+            Pending::Example(k) => match crate::session::examples::example(k) {
+                Ok(d) => {
+                    self.session.replace_with(d, None);
+                    self.reset();
+                    self.session.status =
+                        Status::info(format!("new document from {}", crate::session::examples::EXAMPLES[k].0));
+                }
+                Err(e) => self.session.status = Status::error(format!("not opened: {e}")),
+            },
             Pending::Quit => {
                 self.quit_confirmed = true;
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);

@@ -45,6 +45,29 @@ pub fn apply(ws: &mut CurveWorkspace, s: &mut Session, a: CurveAction) {
         }
         CurveAction::View(ViewChange::Grid(on)) => ws.display.grid = on,
         CurveAction::View(ViewChange::Snap(on)) => ws.snap = on,
+        CurveAction::Pen(a) => super::pen::apply(ws, s, a),
+        CurveAction::DeleteCurve(c) => match s.doc.delete_curve(c) {
+            Ok(()) => {
+                ws.marks.curve = None;
+                ws.pen.drawing = None;
+                clamp_selection(ws, s);
+                s.status = Status::info(format!("deleted curve {c}"));
+            }
+            Err(e) => s.status = Status::error(format!("not deleted: {e}")),
+        },
+        CurveAction::DuplicateCurve(c) => {
+            // Moved by a tenth of the curve's extent, so the copy is seen beside the original.
+            let (lo, hi) = super::scene::model_box(s.doc.document(), (0, 1)).unwrap_or(([0.0; 2], [1.0; 2]));
+            let step = 0.1 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-9);
+            match s.doc.duplicate_curve(c, [step, -step, 0.0]) {
+                Ok(i) => {
+                    ws.marks.curve = Some(i);
+                    ws.active_curve = i;
+                    s.status = Status::info(format!("duplicated curve {c} as curve {i}"));
+                }
+                Err(e) => s.status = Status::error(format!("not duplicated: {e}")),
+            }
+        }
     }
 }
 
@@ -193,5 +216,11 @@ pub fn clamp_selection(ws: &mut CurveWorkspace, s: &Session) {
     }
     if ws.active_curve >= doc.curves.len() {
         ws.active_curve = 0;
+    }
+    if ws.marks.curve.is_some_and(|c| c >= doc.curves.len()) {
+        ws.marks.curve = None;
+    }
+    if ws.pen.drawing.as_ref().and_then(|d| d.curve).is_some_and(|c| c >= doc.curves.len()) {
+        ws.pen.drawing = None;
     }
 }

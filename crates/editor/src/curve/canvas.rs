@@ -8,13 +8,12 @@ use ratbez_core::document::{At, CriterionName, FairingSpec};
 
 use super::scene;
 use super::view::View;
-use super::{Command, CurveAction, CurveWorkspace, PointId};
+use super::{Command, CurveAction, CurveWorkspace, PointId, Tool};
 use crate::render::paint::{paint, pos};
 use crate::session::{EditorDocument, Session};
 use crate::workspace::Out;
 
-/// Pick radius, pixels.
-pub const PICK: f32 = 9.0;
+pub use super::view::PICK;
 
 /// What the current drag does.
 #[derive(Debug, Clone, PartialEq)]
@@ -98,16 +97,6 @@ fn nearest_parameter(s: &Session, view: &View, ci: usize, si: usize, at: Pos2) -
         .map(|(_, t)| t)
 }
 
-fn snap(on: bool, view: &View, mut p: [f64; 3]) -> [f64; 3] {
-    if on {
-        let step = scene::grid_step(view);
-        let (a, b) = view.axes;
-        p[a] = (p[a] / step).round() * step;
-        p[b] = (p[b] / step).round() * step;
-    }
-    p
-}
-
 /// The canvas of one frame.
 pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut Out<CurveAction>) {
     let (response, painter) = ui.allocate_painter(ui.available_size(), Sense::click_and_drag());
@@ -131,8 +120,14 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
     }
     ws.marks.hover = hover_pos.and_then(|p| nearest_point(&s.doc, &view, p, PICK));
     let shift = ui.input(|i| i.modifiers.shift);
+    let pen = ws.tool == Tool::Pen;
+    if pen {
+        super::pen::input(ws, s, ui, &response, &view, out);
+    } else {
+        ws.marks.pen = None;
+    }
 
-    if response.drag_started_by(egui::PointerButton::Primary) {
+    if response.drag_started_by(egui::PointerButton::Primary) && !pen {
         // Hit-test where the button went down, not where the drag was recognised.
         if let Some(p) = ui.input(|i| i.pointer.press_origin()).or(response.interact_pointer_pos()) {
             ws.drag = start_drag(ws, s, &view, p, shift);
@@ -151,7 +146,7 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
                 Some(DragState::Points { ids, press, starts }) => {
                     let now = view.to_model([p.x as f64, p.y as f64], press);
                     let grabbed = [0, 1, 2].map(|k| starts[0][k] + now[k] - press[k]);
-                    let to = snap(ws.snap, &view, grabbed);
+                    let to = view.snapped(ws.snap, grabbed);
                     let d = [0, 1, 2].map(|k| to[k] - starts[0][k]);
                     let moves: Vec<(PointId, [f64; 3])> =
                         ids.iter().zip(&starts).map(|(id, s)| (*id, [s[0] + d[0], s[1] + d[1], s[2] + d[2]])).collect();
@@ -202,9 +197,10 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
             Some(_) => out.push(CurveAction::EndDrag),
         }
     }
-    if response.clicked() {
+    if response.clicked() && !pen {
         match hover_pos.and_then(|p| nearest_point(&s.doc, &view, p, PICK)) {
             Some(id) => {
+                ws.marks.curve = None;
                 ws.active_curve = id.curve;
                 if shift {
                     if !ws.marks.selection.remove(&id) {
@@ -214,8 +210,16 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
                     ws.marks.selection = [id].into();
                 }
             }
-            None if !shift => ws.marks.selection.clear(),
-            None => {}
+            None => {
+                if !shift {
+                    ws.marks.selection.clear();
+                }
+                // A click on a curve (not a point) selects it whole.
+                ws.marks.curve = hover_pos.and_then(|p| super::select::curve_at(s, &view, p, PICK));
+                if let Some(c) = ws.marks.curve {
+                    ws.active_curve = c;
+                }
+            }
         }
     }
     let target = ws.marks.hover.or_else(|| ws.marks.selection.iter().next().copied());
@@ -262,6 +266,15 @@ fn start_drag(ws: &mut CurveWorkspace, s: &Session, view: &View, p: Pos2, shift:
         let starts: Vec<[f64; 3]> = ids.iter().filter_map(|i| s.doc.point(*i)).collect();
         let press = view.to_model([p.x as f64, p.y as f64], starts[0]);
         return Some(DragState::Points { press, ids, starts });
+    }
+    // A drag on the selected curve moves all of it.
+    if let Some(c) = ws.marks.curve.filter(|c| super::select::curve_at(s, view, p, PICK) == Some(*c)) {
+        let ids = super::select::curve_points(s, c);
+        let starts: Vec<[f64; 3]> = ids.iter().filter_map(|i| s.doc.point(*i)).collect();
+        if let Some(first) = starts.first() {
+            let press = view.to_model([p.x as f64, p.y as f64], *first);
+            return Some(DragState::Points { press, ids, starts });
+        }
     }
     Some(DragState::Band { start: p })
 }

@@ -40,6 +40,11 @@ pub enum Command {
     DeleteSegment { curve: usize, segment: usize },
     /// Open or close a curve (closing adds a straight segment when the ends are apart).
     SetClosed { curve: usize, closed: bool },
+    /// Add a segment after the last one through `points` (its first point is the curve's end, so `points`
+    /// are the others), with unit weights.
+    AddSegment { curve: usize, points: Vec<[f64; 3]> },
+    /// Rename a curve.
+    Rename { curve: usize, name: String },
 }
 
 impl Command {
@@ -54,7 +59,9 @@ impl Command {
             | Command::ElevateDegree { curve, .. }
             | Command::AppendSegment { curve }
             | Command::DeleteSegment { curve, .. }
-            | Command::SetClosed { curve, .. } => *curve,
+            | Command::SetClosed { curve, .. }
+            | Command::AddSegment { curve, .. }
+            | Command::Rename { curve, .. } => *curve,
         })
     }
 
@@ -69,6 +76,7 @@ impl Command {
                 | Command::AppendSegment { .. }
                 | Command::DeleteSegment { .. }
                 | Command::SetClosed { .. }
+                | Command::AddSegment { .. }
         )
     }
 }
@@ -166,5 +174,46 @@ fn edit_curve(c: &mut CurveDoc, ci: usize, cmd: &Command) -> Result<(), String> 
         Command::AppendSegment { .. } => structure::append_segment(c),
         Command::DeleteSegment { segment, .. } => structure::delete_segment(c, *segment),
         Command::SetClosed { closed, .. } => structure::set_closed(c, *closed),
+        Command::AddSegment { points, .. } => structure::add_segment(c, points),
+        Command::Rename { name, .. } => {
+            c.name = name.clone();
+            Ok(())
+        }
+    }
+}
+
+impl EditorDocument {
+    /// Add `curve` at the end of the list (one undo step); its index.
+    pub fn add_curve(&mut self, curve: CurveDoc) -> Result<usize, String> {
+        let i = self.document().curves.len();
+        self.edit_curve_list(|cs| {
+            cs.push(curve);
+            Ok(())
+        })?;
+        Ok(i)
+    }
+
+    /// Remove curve `i` (one undo step).
+    pub fn delete_curve(&mut self, i: usize) -> Result<(), String> {
+        self.edit_curve_list(|cs| {
+            if i >= cs.len() {
+                return Err(format!("no curve {i}"));
+            }
+            cs.remove(i);
+            Ok(())
+        })
+    }
+
+    /// A copy of curve `i` moved by `offset`, named after it, at the end of the list; its index.
+    pub fn duplicate_curve(&mut self, i: usize, offset: [f64; 3]) -> Result<usize, String> {
+        let mut c = self.document().curves.get(i).cloned().ok_or_else(|| format!("no curve {i}"))?;
+        c.name = format!("{} copy", c.name);
+        for s in &mut c.segments {
+            for p in &mut s.points {
+                let q = structure::point_of(p);
+                crate::session::document::set_coords(p, [q[0] + offset[0], q[1] + offset[1], q[2] + offset[2]]);
+            }
+        }
+        self.add_curve(c)
     }
 }

@@ -4,11 +4,14 @@
 pub mod actions;
 pub mod canvas;
 pub mod commands;
+pub mod display;
 pub mod overlay;
 pub mod panel;
+pub mod pen;
 pub mod readout;
 pub mod refair;
 pub mod scene;
+pub mod select;
 pub mod structure;
 pub mod view;
 
@@ -65,6 +68,22 @@ pub enum CurveAction {
     DeleteSelection,
     /// A setting of the view (the menus' View entries).
     View(ViewChange),
+    /// What the pen does.
+    Pen(pen::PenAction),
+    /// Delete a whole curve (one undo step).
+    DeleteCurve(usize),
+    /// Duplicate a curve, moved a little, and select the copy (one undo step).
+    DuplicateCurve(usize),
+}
+
+/// What a click on the canvas does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Tool {
+    /// Select and move points, or whole curves.
+    #[default]
+    Select,
+    /// Place control points to draw a curve.
+    Pen,
 }
 
 /// A setting of the curve view that the shell's menus change.
@@ -106,6 +125,12 @@ pub struct CurveWorkspace {
     pub mesh: [std::sync::Arc<egui::Mesh>; 2],
     /// The canvas' top-left corner in the last frame.
     pub canvas_min: Option<egui::Pos2>,
+    /// The tool of a click.
+    pub tool: Tool,
+    /// The pen's settings and drawing.
+    pub pen: pen::Pen,
+    /// The active curve's name while it is being typed.
+    pub name_edit: String,
 }
 
 impl CurveWorkspace {
@@ -125,6 +150,9 @@ impl CurveWorkspace {
             scene: None,
             mesh: Default::default(),
             canvas_min: None,
+            tool: Tool::Select,
+            pen: pen::Pen::default(),
+            name_edit: String::new(),
         };
         ws.auto_scale(session);
         ws
@@ -144,12 +172,33 @@ impl Workspace for CurveWorkspace {
     type Action = CurveAction;
 
     fn shortcuts(&mut self, _session: &Session, ui: &egui::Ui, out: &mut Out<CurveAction>) {
-        use crate::widgets::shortcuts::{pressed, DELETE, DELETE_BACK, SNAP};
-        if pressed(ui, DELETE) || pressed(ui, DELETE_BACK) {
-            out.push(CurveAction::DeleteSelection);
+        use crate::widgets::shortcuts::{pressed, DELETE, DELETE_BACK, DUPLICATE, FINISH, PEN, SELECT, SNAP};
+        let drawing = self.pen.drawing.is_some();
+        if drawing && pressed(ui, FINISH) {
+            out.push(CurveAction::Pen(pen::PenAction::Finish));
+        }
+        if drawing && pressed(ui, DELETE_BACK) {
+            out.push(CurveAction::Pen(pen::PenAction::Backspace));
+        } else if pressed(ui, DELETE) || pressed(ui, DELETE_BACK) {
+            match self.marks.curve.filter(|_| self.marks.selection.is_empty()) {
+                Some(c) => out.push(CurveAction::DeleteCurve(c)),
+                None => out.push(CurveAction::DeleteSelection),
+            }
+        }
+        if let Some(c) = self.marks.curve.filter(|_| pressed(ui, DUPLICATE)) {
+            out.push(CurveAction::DuplicateCurve(c));
         }
         if pressed(ui, SNAP) {
             self.snap = !self.snap;
+        }
+        if pressed(ui, PEN) {
+            self.tool = Tool::Pen;
+        }
+        if pressed(ui, SELECT) {
+            if drawing {
+                out.push(CurveAction::Pen(pen::PenAction::Finish));
+            }
+            self.tool = Tool::Select;
         }
     }
 
@@ -166,6 +215,8 @@ impl Workspace for CurveWorkspace {
     }
 
     fn after_history(&mut self, session: &Session) {
+        // The curve being drawn may have lost its last segment: start again.
+        self.pen.drawing = None;
         actions::clamp_selection(self, session);
     }
 
@@ -174,7 +225,9 @@ impl Workspace for CurveWorkspace {
     }
 
     fn reset(&mut self, session: &Session) {
-        *self = CurveWorkspace { display: self.display.clone(), snap: self.snap, ..CurveWorkspace::new(session) };
+        let (display, snap, tool) = (self.display.clone(), self.snap, self.tool);
+        let pen = pen::Pen { drawing: None, ..self.pen.clone() };
+        *self = CurveWorkspace { display, snap, tool, pen, ..CurveWorkspace::new(session) };
         self.auto_scale(session);
     }
 
@@ -184,6 +237,9 @@ impl Workspace for CurveWorkspace {
     }
 
     fn escape(&mut self) {
-        self.marks.selection.clear();
+        if self.pen.drawing.take().is_none() {
+            self.marks.selection.clear();
+            self.marks.curve = None;
+        }
     }
 }

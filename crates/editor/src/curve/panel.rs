@@ -4,14 +4,17 @@
 
 use ratbez_core::document::{At, Continuity, CriterionName, FairingSpec};
 
+use super::pen::PenAction;
 use super::scene::OffsetKind;
-use super::{Command, CurveAction, CurveWorkspace, PointId};
+use super::{Command, CurveAction, CurveWorkspace, PointId, Tool};
 use crate::session::Session;
 use crate::widgets::{criterion_choice, element_choice, error_label, stiffness_ratio, value_table};
 use crate::workspace::Out;
 
 /// The side panel's sections.
 pub fn side_panel(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut Out<CurveAction>) {
+    tools_section(ws, ui, out);
+    ui.separator();
     fairing_section(ws, s, ui, out);
     ui.separator();
     weights_section(ws, s, ui, out);
@@ -19,6 +22,32 @@ pub fn side_panel(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: 
     readout_section(ws, s, ui);
     ui.separator();
     display_section(ws, s, ui);
+}
+
+/// The tools: select or pen, and the pen's degree and joints.
+fn tools_section(ws: &mut CurveWorkspace, ui: &mut egui::Ui, out: &mut Out<CurveAction>) {
+    use crate::widgets::shortcuts::{text, PEN, SELECT};
+    ui.horizontal(|ui| {
+        let select = format!("Select ({})", text(ui.ctx(), &[SELECT]));
+        if ui.selectable_label(ws.tool == Tool::Select, select).clicked() {
+            if ws.pen.drawing.is_some() {
+                out.push(CurveAction::Pen(PenAction::Finish));
+            }
+            ws.tool = Tool::Select;
+        }
+        let pen = format!("Pen ({})", text(ui.ctx(), &[PEN]));
+        if ui.selectable_label(ws.tool == Tool::Pen, pen).clicked() {
+            ws.tool = Tool::Pen;
+        }
+    });
+    if ws.tool == Tool::Pen {
+        ui.add(egui::Slider::new(&mut ws.pen.degree, 1..=7).text("degree of the segments drawn"));
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut ws.pen.g1, true, "G1 joints");
+            ui.radio_value(&mut ws.pen.g1, false, "free");
+        });
+        ui.label("click to place points · first point closes · Enter or double-click finishes · Esc drops · Backspace undoes a point");
+    }
 }
 
 const CRITERIA: [CriterionName; 4] = [
@@ -38,6 +67,24 @@ fn fairing_section(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out:
     let names: Vec<&str> = doc.curves.iter().map(|c| c.name.as_str()).collect();
     let active = element_choice(ui, "curve", &names, ws.active_curve);
     ws.active_curve = active;
+    ui.horizontal(|ui| {
+        // The name being typed lives in the workspace until the field loses focus; then it is one edit.
+        let id = egui::Id::unique("curve-name");
+        if !ui.memory(|m| m.has_focus(id)) {
+            ws.name_edit = doc.curves[active].name.clone();
+        }
+        let label = ui.label("name");
+        let field = egui::TextEdit::singleline(&mut ws.name_edit).desired_width(140.0).id(id);
+        if ui.add(field).labelled_by(label.id).lost_focus() && ws.name_edit != doc.curves[active].name {
+            out.push(CurveAction::Edit(Command::Rename { curve: active, name: ws.name_edit.clone() }));
+        }
+        if ui.button("Duplicate").clicked() {
+            out.push(CurveAction::DuplicateCurve(active));
+        }
+        if ui.button("Delete").clicked() {
+            out.push(CurveAction::DeleteCurve(active));
+        }
+    });
     let curve = active;
     let current = doc.curves[curve].fairing.clone();
     // Joints exist between segments, and at the seam of a closed curve.

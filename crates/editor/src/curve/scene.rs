@@ -3,84 +3,20 @@
 //! ([`crate::render::export`]), so an export is exactly what is on screen. Curve samples are cached per segment and
 //! recomputed only for segments whose document entry changed (a drag resamples the touched segments only).
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::HashMap;
 
 use ratbez_core::curve::{Joint, JointTolerances, ParamCurve, RationalBezier};
 use ratbez_core::document::{At, CriterionName, Document, SegmentDoc};
 use ratbez_core::DVec3;
 
 use super::overlay::{OffsetMode, SegmentSamples};
-use super::view::View;
+use super::view::{grid_step, View};
 use super::PointId;
 use crate::render::palette::*;
 use crate::render::{Prim, Scene};
 use crate::session::Session;
 
-/// Which density the offset curve shows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum OffsetKind {
-    Curvature,
-    Bending,
-    Stiffness,
-}
-
-impl OffsetKind {
-    pub const ALL: [OffsetKind; 3] = [OffsetKind::Curvature, OffsetKind::Bending, OffsetKind::Stiffness];
-
-    pub fn label(&self) -> &'static str {
-        match self {
-            OffsetKind::Curvature => "curvature κ",
-            OffsetKind::Bending => "bending energy κ²|X'|",
-            OffsetKind::Stiffness => "stiffness α|X''|²+β|X'''|²",
-        }
-    }
-}
-
-/// Display settings (view state, not saved in the document).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Display {
-    /// The offset curve, or none.
-    pub offset: Option<OffsetKind>,
-    /// Model units of offset per unit of density.
-    pub scale: f64,
-    /// Teeth per segment.
-    pub samples: usize,
-    pub polygon: bool,
-    /// The "before" ghost: the same control points with unit weights.
-    pub ghost: bool,
-    /// Uniform parameter ticks (ten per segment).
-    pub ticks: bool,
-    /// Joint markers coloured by the continuity report.
-    pub joints: bool,
-    pub grid: bool,
-    /// Alternate colours per segment.
-    pub segment_colours: bool,
-}
-
-impl Default for Display {
-    fn default() -> Self {
-        Display {
-            offset: Some(OffsetKind::Curvature),
-            scale: 0.5,
-            samples: 64,
-            polygon: true,
-            ghost: true,
-            ticks: false,
-            joints: true,
-            grid: true,
-            segment_colours: false,
-        }
-    }
-}
-
-/// Interaction state the scene highlights.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Marks {
-    pub hover: Option<PointId>,
-    pub selection: BTreeSet<PointId>,
-    /// A selection box being dragged, screen corners.
-    pub rubber_band: Option<[[f32; 2]; 2]>,
-}
+pub use super::display::{Display, Marks, OffsetKind};
 
 /// The colour of a joint marker: green C2, teal G2, blue C1, yellow G1, orange G0, red broken.
 pub fn joint_colour(j: &Joint) -> crate::render::Rgba {
@@ -116,13 +52,6 @@ pub fn joint_summary(j: &Joint) -> String {
         j.curvature[0],
         j.curvature[1]
     )
-}
-
-/// The grid spacing for a view: a power of ten times 1, 2 or 5, at least 24 pixels.
-pub fn grid_step(view: &View) -> f64 {
-    let min = 24.0 / view.scale;
-    let p = 10f64.powf(min.log10().floor());
-    [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * p).find(|s| *s >= min).unwrap_or(10.0 * p)
 }
 
 /// The offset mode of `kind` for a curve (the stiffness density uses the curve's α, β).
@@ -313,7 +242,11 @@ pub fn build(
     for (ci, c) in doc.curves.iter().enumerate() {
         let at = c.fairing.as_ref().filter(|f| f.criterion == CriterionName::Stiffness).map(|f| f.at());
         for si in 0..c.segments.len() {
-            let colour = if display.segment_colours { SEGMENTS[si % SEGMENTS.len()] } else { CURVE };
+            let colour = match (marks.curve == Some(ci), display.segment_colours) {
+                (true, _) => SELECTED,
+                (false, true) => SEGMENTS[si % SEGMENTS.len()],
+                (false, false) => CURVE,
+            };
             let Some(e) = cache.segment(session, ci, si, display.offset, display.samples, plane) else { continue };
             let Some(rb) = session.geometry().segment(ci, si) else { continue };
             if display.polygon {
@@ -388,11 +321,26 @@ pub fn build(
             }
         }
     }
+    if let Some(pts) = marks.pen.as_ref().filter(|p| !p.is_empty()) {
+        prims.extend(pen_preview(pts, &to));
+    }
     if let Some([a, b]) = marks.rubber_band {
         let pts = vec![a, [b[0], a[1]], b, [a[0], b[1]], a];
         prims.push(Prim::Polyline { points: pts, width: 1.0, colour: SELECTED });
     }
     Scene { image_at: None, min, size, background: BACKGROUND, prims }
+}
+
+/// The pen's unfinished segment: its control polygon, the polynomial segment through it, its points.
+fn pen_preview(pts: &[[f64; 3]], to: &impl Fn(DVec3) -> [f32; 2]) -> Vec<Prim> {
+    let model: Vec<DVec3> = pts.iter().map(|p| DVec3::from_array(*p)).collect();
+    let mut prims = vec![Prim::Polyline { points: model.iter().map(|p| to(*p)).collect(), width: 1.0, colour: HOT }];
+    if let Ok(seg) = RationalBezier::polynomial(model.clone()) {
+        let curve = (0..=64).map(|k| to(seg.eval(k as f64 / 64.0))).collect();
+        prims.push(Prim::Polyline { points: curve, width: 2.0, colour: MARKER });
+    }
+    prims.extend(model.iter().map(|p| Prim::Disc { centre: to(*p), radius: 4.0, colour: HOT }));
+    prims
 }
 
 /// Screen points of a polyline, dropping points within half a pixel of the last kept one (the last point is

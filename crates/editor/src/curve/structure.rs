@@ -134,6 +134,39 @@ pub fn append_segment(c: &mut CurveDoc) -> Result<(), String> {
     Ok(())
 }
 
+/// A segment after the last one: from the curve's end through `points`, with unit weights, on the next
+/// unit interval (or the next one of the last segment's length).
+pub fn add_segment(c: &mut CurveDoc, points: &[[f64; 3]]) -> Result<(), String> {
+    if c.closed {
+        return Err("the curve is closed; open it before adding a segment".into());
+    }
+    if points.is_empty() {
+        return Err("a segment needs at least one point after the curve's end".into());
+    }
+    let last = c.segments.last().ok_or("the curve has no segment")?;
+    let start = last.points.last().cloned().ok_or("the last segment has no point")?;
+    let planar = start.len() == 2 && points.iter().all(|p| p[2] == 0.0);
+    let mut seg: Vec<Vec<f64>> = vec![start];
+    for p in points {
+        let mut q = vec![0.0; if planar { 2 } else { 3 }];
+        crate::session::document::set_coords(&mut q, *p);
+        seg.push(q);
+    }
+    let interval = last.interval.map(|[a, b]| [b, 2.0 * b - a]);
+    c.segments.push(SegmentDoc { weights: vec![1.0; seg.len()], points: seg, interval });
+    drop_missing_fixed(c);
+    Ok(())
+}
+
+/// A document point as [x, y, z] (z = 0 for a 2-D point; NaN for a malformed one, which validation refuses).
+pub fn point_of(q: &[f64]) -> [f64; 3] {
+    match q {
+        [x, y] => [*x, *y, 0.0],
+        [x, y, z] => [*x, *y, *z],
+        _ => [f64::NAN; 3],
+    }
+}
+
 /// Remove a segment. Removing an inner segment of an open curve joins its neighbours at the end point of
 /// the one before it; a closed curve opens at the removed segment.
 pub fn delete_segment(c: &mut CurveDoc, segment: usize) -> Result<(), String> {

@@ -64,4 +64,25 @@ impl View {
         self.center[0] -= d[0] / self.scale;
         self.center[1] += d[1] / self.scale;
     }
+
+    /// `p` on the grid when snapping is on.
+    pub fn snapped(&self, on: bool, mut p: [f64; 3]) -> [f64; 3] {
+        if on {
+            let step = grid_step(self);
+            let (a, b) = self.axes;
+            p[a] = (p[a] / step).round() * step;
+            p[b] = (p[b] / step).round() * step;
+        }
+        p
+    }
+}
+
+/// Pick radius, pixels.
+pub const PICK: f32 = 9.0;
+
+/// The grid spacing for a view: a power of ten times 1, 2 or 5, at least 24 pixels.
+pub fn grid_step(view: &View) -> f64 {
+    let min = 24.0 / view.scale;
+    let p = 10f64.powf(min.log10().floor());
+    [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * p).find(|s| *s >= min).unwrap_or(10.0 * p)
 }

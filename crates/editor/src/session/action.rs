@@ -8,8 +8,10 @@ use std::path::PathBuf;
 pub enum Pending {
     /// Open a file.
     Open(PathBuf),
-    /// A new document.
+    /// A new, empty document.
     New,
+    /// A new document from example `k` of `examples::EXAMPLES`.
+    Example(usize),
     /// Close the window.
     Quit,
 }
@@ -38,8 +40,10 @@ pub enum ShellAction {
     Fit,
     /// Open a file (asks first when there are unsaved changes).
     Open(PathBuf),
-    /// A new document (asks first when there are unsaved changes).
+    /// A new, empty document (asks first when there are unsaved changes).
     New,
+    /// A new document from an example (asks first when there are unsaved changes).
+    NewFromExample(usize),
     /// Save to the document's file (asks where when it has none).
     Save,
     /// Save to a file.

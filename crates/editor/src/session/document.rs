@@ -138,6 +138,48 @@ impl EditorDocument {
         Ok(())
     }
 
+    /// Add, remove or reorder curves with `edit` on a copy of the list; committed when every curve of it
+    /// validates.
+    pub fn edit_curve_list(
+        &mut self,
+        edit: impl FnOnce(&mut Vec<CurveDoc>) -> Result<(), String>,
+    ) -> Result<(), String> {
+        let mut next = self.doc.curves.clone();
+        edit(&mut next)?;
+        for (i, c) in next.iter().enumerate() {
+            let path = curve_path(i, c);
+            c.to_composite(&path).map_err(|e| e.to_string())?;
+            if let Some(f) = &c.fairing {
+                f.validate(&path.field("fairing"), c).map_err(|e| e.to_string())?;
+            }
+        }
+        if next != self.doc.curves {
+            self.history.record(&self.doc, Part::Curves);
+            self.doc.curves = next;
+            self.changed();
+        }
+        Ok(())
+    }
+
+    /// Add, remove or reorder surfaces with `edit` on a copy of the list; committed when every surface
+    /// validates.
+    pub fn edit_surface_list(
+        &mut self,
+        edit: impl FnOnce(&mut Vec<SurfaceDoc>) -> Result<(), String>,
+    ) -> Result<(), String> {
+        let mut next = self.doc.surfaces.clone();
+        edit(&mut next)?;
+        for (i, s) in next.iter().enumerate() {
+            s.to_surface(&surface_path(i, s)).map_err(|e| e.to_string())?;
+        }
+        if next != self.doc.surfaces {
+            self.history.record(&self.doc, Part::Surfaces);
+            self.doc.surfaces = next;
+            self.changed();
+        }
+        Ok(())
+    }
+
     /// Replace the whole document (e.g. a re-read file) as one undoable step.
     pub fn replace(&mut self, doc: Document) -> Result<(), String> {
         doc.validate().map_err(|e| e.to_string())?;

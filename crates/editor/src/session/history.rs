@@ -13,8 +13,23 @@ pub enum Part {
     Curve(usize),
     /// `surfaces[i]`.
     Surface(usize),
+    /// The list of curves (one added, removed or duplicated).
+    Curves,
+    /// The list of surfaces.
+    Surfaces,
     /// Everything (a replaced document).
     Whole,
+}
+
+impl Part {
+    /// Whether saving `self` also saves `other`.
+    fn covers(self, other: Part) -> bool {
+        match (self, other) {
+            (Part::Whole, _) => true,
+            (Part::Curves, Part::Curve(_)) | (Part::Surfaces, Part::Surface(_)) => true,
+            (a, b) => a == b,
+        }
+    }
 }
 
 /// A part as it was.
@@ -22,6 +37,8 @@ pub enum Part {
 enum Saved {
     Curve(usize, CurveDoc),
     Surface(usize, SurfaceDoc),
+    Curves(Vec<CurveDoc>),
+    Surfaces(Vec<SurfaceDoc>),
     Whole(Box<Document>),
 }
 
@@ -30,6 +47,8 @@ impl Saved {
         match self {
             Saved::Curve(i, _) => Part::Curve(*i),
             Saved::Surface(i, _) => Part::Surface(*i),
+            Saved::Curves(_) => Part::Curves,
+            Saved::Surfaces(_) => Part::Surfaces,
             Saved::Whole(_) => Part::Whole,
         }
     }
@@ -38,6 +57,8 @@ impl Saved {
         match part {
             Part::Curve(i) => Saved::Curve(i, doc.curves[i].clone()),
             Part::Surface(i) => Saved::Surface(i, doc.surfaces[i].clone()),
+            Part::Curves => Saved::Curves(doc.curves.clone()),
+            Part::Surfaces => Saved::Surfaces(doc.surfaces.clone()),
             Part::Whole => Saved::Whole(Box::new(doc.clone())),
         }
     }
@@ -47,6 +68,8 @@ impl Saved {
         match self {
             Saved::Curve(i, c) => Saved::Curve(i, std::mem::replace(&mut doc.curves[i], c)),
             Saved::Surface(i, s) => Saved::Surface(i, std::mem::replace(&mut doc.surfaces[i], s)),
+            Saved::Curves(c) => Saved::Curves(std::mem::replace(&mut doc.curves, c)),
+            Saved::Surfaces(s) => Saved::Surfaces(std::mem::replace(&mut doc.surfaces, s)),
             Saved::Whole(d) => Saved::Whole(Box::new(std::mem::replace(doc, *d))),
         }
     }
@@ -105,7 +128,7 @@ impl History {
         if self.depth == 0 || !self.open {
             return true;
         }
-        self.undo.back().is_none_or(|step| !step.0.iter().any(|s| s.part() == part || s.part() == Part::Whole))
+        self.undo.back().is_none_or(|step| !step.0.iter().any(|s| s.part().covers(part)))
     }
 
     fn push(&mut self, part: Part, saved: impl FnOnce() -> Saved) {
@@ -117,8 +140,8 @@ impl History {
             self.open = self.depth > 0;
         }
         let step = self.undo.back_mut().expect("just pushed or open");
-        // A part already saved in this step (or the whole document) keeps its first state.
-        if !step.0.iter().any(|s| s.part() == part || s.part() == Part::Whole) {
+        // A part already saved in this step (or the list it is in, or the whole document) keeps its first state.
+        if !step.0.iter().any(|s| s.part().covers(part)) {
             step.0.push(saved());
         }
         self.redo.clear();

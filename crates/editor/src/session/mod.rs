@@ -4,6 +4,7 @@
 
 pub mod action;
 pub mod document;
+pub mod examples;
 pub mod files;
 pub mod geometry;
 pub mod history;

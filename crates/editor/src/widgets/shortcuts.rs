@@ -26,6 +26,14 @@ pub const SNAP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::G
 pub const HELP: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::F1);
 /// The help window (the "?" key).
 pub const HELP_KEY: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Questionmark);
+/// The pen tool.
+pub const PEN: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::P);
+/// The select tool.
+pub const SELECT: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::V);
+/// Finish the curve being drawn.
+pub const FINISH: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Enter);
+/// Duplicate the selected curve.
+pub const DUPLICATE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::COMMAND, Key::D);
 /// Close a dialog, clear the selection.
 pub const ESCAPE: KeyboardShortcut = KeyboardShortcut::new(Modifiers::NONE, Key::Escape);
 
@@ -36,7 +44,12 @@ pub const KEYS: &[(&[KeyboardShortcut], &str)] = &[
     (&[SAVE_AS], "save as"),
     (&[EXPORT], "export the view (SVG or PNG; OBJ for surfaces)"),
     (&[UNDO, REDO], "undo / redo (a whole drag is one step)"),
-    (&[DELETE], "delete the selected inner control points"),
+    (&[DELETE], "delete the selected inner control points, or the selected curve"),
+    (&[PEN], "pen: click to place points; a segment completes after n + 1"),
+    (&[FINISH], "pen: finish the curve (or double-click)"),
+    (&[DELETE_BACK], "pen: remove the last placed point"),
+    (&[SELECT], "select: points, or a whole curve by clicking it"),
+    (&[DUPLICATE], "duplicate the selected curve"),
     (&[FIT], "zoom to fit"),
     (&[SNAP], "snap to the grid on / off"),
     (&[HELP, HELP_KEY], "this help"),
@@ -46,6 +59,9 @@ pub const KEYS: &[(&[KeyboardShortcut], &str)] = &[
 /// What the pointer does, as the help lists it.
 pub const POINTER: &[(&str, &str)] = &[
     ("drag a point", "move it; the segments it touches are re-faired live"),
+    ("drag a selected curve", "move the whole curve"),
+    ("pen: click the first point", "close the curve"),
+    ("pen: Shift while placing", "keep a joint on the previous tangent (G1) with free joints"),
     ("shift-click / drag a box", "select points (shift adds)"),
     ("drag a green handle", "change a weight (fairing off): up makes it larger"),
     ("drag an orange marker", "move a or b of the two-parameter stiffness"),

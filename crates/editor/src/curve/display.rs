@@ -1,0 +1,76 @@
+//! What the canvas draws (display settings, view state not saved in the document) and the interaction
+//! state it highlights.
+
+use std::collections::BTreeSet;
+
+use super::PointId;
+
+/// Which density the offset curve shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum OffsetKind {
+    Curvature,
+    Bending,
+    Stiffness,
+}
+
+impl OffsetKind {
+    pub const ALL: [OffsetKind; 3] = [OffsetKind::Curvature, OffsetKind::Bending, OffsetKind::Stiffness];
+
+    pub fn label(&self) -> &'static str {
+        match self {
+            OffsetKind::Curvature => "curvature κ",
+            OffsetKind::Bending => "bending energy κ²|X'|",
+            OffsetKind::Stiffness => "stiffness α|X''|²+β|X'''|²",
+        }
+    }
+}
+
+/// Display settings (view state, not saved in the document).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Display {
+    /// The offset curve, or none.
+    pub offset: Option<OffsetKind>,
+    /// Model units of offset per unit of density.
+    pub scale: f64,
+    /// Teeth per segment.
+    pub samples: usize,
+    pub polygon: bool,
+    /// The "before" ghost: the same control points with unit weights.
+    pub ghost: bool,
+    /// Uniform parameter ticks (ten per segment).
+    pub ticks: bool,
+    /// Joint markers coloured by the continuity report.
+    pub joints: bool,
+    pub grid: bool,
+    /// Alternate colours per segment.
+    pub segment_colours: bool,
+}
+
+impl Default for Display {
+    fn default() -> Self {
+        Display {
+            offset: Some(OffsetKind::Curvature),
+            scale: 0.5,
+            samples: 64,
+            polygon: true,
+            ghost: true,
+            ticks: false,
+            joints: true,
+            grid: true,
+            segment_colours: false,
+        }
+    }
+}
+
+/// Interaction state the scene highlights.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Marks {
+    pub hover: Option<PointId>,
+    pub selection: BTreeSet<PointId>,
+    /// A selection box being dragged, screen corners.
+    pub rubber_band: Option<[[f32; 2]; 2]>,
+    /// The curve selected as a whole.
+    pub curve: Option<usize>,
+    /// The pen's unfinished segment through the pointer, model points.
+    pub pen: Option<Vec<[f64; 3]>>,
+}

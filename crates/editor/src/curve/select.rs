@@ -1,0 +1,51 @@
+//! Whole curves as objects: hit-testing a curve by its drawn shape, and the distinct control points that
+//! move when it is dragged.
+
+use egui::Pos2;
+use ratbez_core::curve::ParamCurve;
+
+use super::view::View;
+use super::PointId;
+use crate::session::Session;
+
+/// The curve whose drawn shape passes within `radius` pixels of `at` (the nearest one).
+pub fn curve_at(s: &Session, view: &View, at: Pos2, radius: f32) -> Option<usize> {
+    let mut best: Option<(f32, usize)> = None;
+    for ci in 0..s.doc.document().curves.len() {
+        for (_, seg) in s.geometry().segments(ci) {
+            let screen: Vec<Pos2> = (0..=48)
+                .map(|k| {
+                    let q = view.to_screen(seg.eval(k as f64 / 48.0).to_array());
+                    egui::pos2(q[0] as f32, q[1] as f32)
+                })
+                .collect();
+            for w in screen.windows(2) {
+                let d = distance_to_segment(at, w[0], w[1]);
+                if d <= radius && best.is_none_or(|(b, _)| d < b) {
+                    best = Some((d, ci));
+                }
+            }
+        }
+    }
+    best.map(|(_, c)| c)
+}
+
+fn distance_to_segment(p: Pos2, a: Pos2, b: Pos2) -> f32 {
+    let ab = b - a;
+    let t = if ab.length_sq() > 0.0 { ((p - a).dot(ab) / ab.length_sq()).clamp(0.0, 1.0) } else { 0.0 };
+    p.distance(a + ab * t)
+}
+
+/// Every control point of curve `c` once: a junction is the end of one segment and the start of the next,
+/// and the seam of a closed curve its first point (the model moves their twins).
+pub fn curve_points(s: &Session, c: usize) -> Vec<PointId> {
+    let Some(curve) = s.doc.document().curves.get(c) else { return Vec::new() };
+    let n = curve.segments.len();
+    let mut ids = Vec::new();
+    for (si, seg) in curve.segments.iter().enumerate() {
+        let first = usize::from(si > 0);
+        let last = if curve.closed && si + 1 == n { seg.points.len() - 1 } else { seg.points.len() };
+        ids.extend((first..last).map(|k| PointId { curve: c, segment: si, index: k }));
+    }
+    ids
+}

@@ -1,0 +1,234 @@
+//! Drawing from scratch, driven like a user with egui_kittest: the pen places points through the view
+//! transform, completes segments of the chosen degree with G1 joints, closes, finishes, drops and takes
+//! back points; whole curves are selected, moved, duplicated, renamed and deleted, one undo step each.
+
+use std::path::{Path, PathBuf};
+
+use editor::curve::{Command, CurveAction, Tool};
+use editor::session::{Recent, ShellAction};
+use editor::EditorApp;
+use egui_kittest::Harness;
+use ratbez_core::assert_near;
+use ratbez_core::curve::{JointTolerances, ParamCurve};
+use ratbez_core::document::read_document;
+
+fn harness(app: EditorApp) -> Harness<'static, EditorApp> {
+    Harness::builder().with_size([1200.0, 800.0]).build_ui_state(|ui, app: &mut EditorApp| app.ui(ui), app)
+}
+
+/// A fresh editor on an empty document with the pen.
+fn empty_with_pen() -> Harness<'static, EditorApp> {
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.state_mut().push(ShellAction::New);
+    h.run_steps(2);
+    assert!(h.state().session.doc.document().curves.is_empty());
+    h.key_press(egui::Key::P);
+    h.run_steps(2);
+    assert_eq!(h.state().curves.tool, Tool::Pen);
+    h
+}
+
+/// Press and release at `pos` with `modifiers`, then let the double-click time pass.
+fn click(h: &mut Harness<'_, EditorApp>, pos: egui::Pos2, modifiers: egui::Modifiers) {
+    h.hover_at(pos);
+    h.step();
+    let button = |pressed| egui::Event::PointerButton { pos, button: egui::PointerButton::Primary, pressed, modifiers };
+    h.event_modifiers(button(true), modifiers);
+    h.step();
+    h.event_modifiers(button(false), modifiers);
+    h.run_steps(4);
+}
+
+fn model(h: &Harness<'_, EditorApp>, p: egui::Pos2) -> [f64; 3] {
+    h.state().curves.view.expect("a view").to_model([p.x as f64, p.y as f64], [0.0; 3])
+}
+
+fn screen(h: &Harness<'_, EditorApp>, q: [f64; 3]) -> egui::Pos2 {
+    let s = h.state().curves.view.expect("a view").to_screen(q);
+    egui::pos2(s[0] as f32, s[1] as f32)
+}
+
+fn points(h: &Harness<'_, EditorApp>, c: usize, s: usize) -> Vec<[f64; 3]> {
+    let seg = &h.state().session.doc.document().curves[c].segments[s];
+    seg.points.iter().map(|p| [p[0], p[1], p.get(2).copied().unwrap_or(0.0)]).collect()
+}
+
+#[test]
+fn the_pen_draws_cubics_through_the_clicked_points_with_g1_joints() {
+    let mut h = empty_with_pen();
+    let first = [(150.0, 400.0), (250.0, 250.0), (400.0, 250.0), (500.0, 400.0)].map(|(x, y)| egui::pos2(x, y));
+    for p in first {
+        click(&mut h, p, egui::Modifiers::NONE);
+    }
+    // Four points make the first cubic: a curve with one segment through the clicked model points.
+    let doc = h.state().session.doc.document().clone();
+    assert_eq!(doc.curves.len(), 1);
+    assert_eq!(doc.curves[0].segments.len(), 1);
+    let expected: Vec<[f64; 3]> = first.iter().map(|p| model(&h, *p)).collect();
+    for (got, want) in points(&h, 0, 0).iter().zip(&expected) {
+        assert_near!(*got, *want, 1e-9);
+    }
+    // It has the default criterion and was faired: the weights are the library's minimum for these points.
+    let spec = doc.curves[0].fairing.clone().expect("a criterion");
+    let seg = doc.composite(0).unwrap().segments()[0].clone();
+    let unit = ratbez_core::curve::RationalBezier::new(seg.points().to_vec(), vec![1.0; 4]).unwrap();
+    let lib =
+        ratbez_opt::fair_segment(&unit, &spec, &Default::default(), &ratbez_core::ElementPath::element("s")).unwrap();
+    assert!(lib.is_verified_minimum());
+    assert_near!(doc.curves[0].segments[0].weights, lib.weights, 1e-7);
+    assert!(lib.weights.iter().any(|w| (w - 1.0).abs() > 1e-3), "{:?}", lib.weights);
+    // Three more points: the second cubic starts at the first's end, its first inner point on the tangent.
+    for p in [(560.0, 520.0), (700.0, 520.0), (800.0, 400.0)].map(|(x, y)| egui::pos2(x, y)) {
+        click(&mut h, p, egui::Modifiers::NONE);
+    }
+    h.key_press(egui::Key::Enter);
+    h.run_steps(2);
+    let doc = h.state().session.doc.document().clone();
+    assert_eq!(doc.curves[0].segments.len(), 2);
+    assert_eq!(doc.curves[0].segments.iter().map(|s| s.points.len() - 1).collect::<Vec<_>>(), vec![3, 3]);
+    assert_eq!(points(&h, 0, 1)[0], points(&h, 0, 0)[3]);
+    let joints = doc.composite(0).unwrap().joints(&JointTolerances::default());
+    assert!(joints[0].g1, "{:?}", joints[0]);
+    assert!(h.state().curves.pen.drawing.is_none(), "Enter finished the curve");
+    // One undo takes back the last segment, another the curve.
+    h.state_mut().push(ShellAction::Undo);
+    h.run_steps(1);
+    assert_eq!(h.state().session.doc.document().curves[0].segments.len(), 1);
+    h.state_mut().push(ShellAction::Undo);
+    h.run_steps(1);
+    assert!(h.state().session.doc.document().curves.is_empty());
+}
+
+#[test]
+fn free_joints_keep_the_clicked_point_and_shift_makes_them_g1() {
+    let mut h = empty_with_pen();
+    h.state_mut().curves.pen.g1 = false;
+    h.state_mut().curves.pen.degree = 2;
+    for (x, y) in [(200.0, 400.0), (300.0, 250.0), (400.0, 400.0)] {
+        click(&mut h, egui::pos2(x, y), egui::Modifiers::NONE);
+    }
+    let free = egui::pos2(380.0, 550.0);
+    click(&mut h, free, egui::Modifiers::NONE);
+    click(&mut h, egui::pos2(600.0, 500.0), egui::Modifiers::NONE);
+    assert_near!(points(&h, 0, 1)[1], model(&h, free), 1e-9, "a free joint keeps the click");
+    let joints = h.state().session.doc.document().composite(0).unwrap().joints(&JointTolerances::default());
+    assert!(!joints[0].g1);
+    // With Shift the next joint is G1.
+    click(&mut h, egui::pos2(700.0, 300.0), egui::Modifiers::SHIFT);
+    click(&mut h, egui::pos2(800.0, 400.0), egui::Modifiers::NONE);
+    let joints = h.state().session.doc.document().composite(0).unwrap().joints(&JointTolerances::default());
+    assert!(joints[1].g1, "{:?}", joints[1]);
+}
+
+#[test]
+fn backspace_takes_a_point_back_escape_drops_the_segment_and_the_first_point_closes() {
+    let mut h = empty_with_pen();
+    for (x, y) in [(200.0, 300.0), (300.0, 200.0)] {
+        click(&mut h, egui::pos2(x, y), egui::Modifiers::NONE);
+    }
+    h.key_press(egui::Key::Backspace);
+    h.run_steps(1);
+    assert_eq!(h.state().curves.pen.drawing.as_ref().unwrap().points.len(), 1);
+    h.key_press(egui::Key::Escape);
+    h.run_steps(1);
+    assert!(h.state().curves.pen.drawing.is_none());
+    assert!(h.state().session.doc.document().curves.is_empty(), "nothing unfinished reaches the document");
+    // Four points, a cubic; two more and a click on the first point closes the curve with a third segment.
+    let start = egui::pos2(200.0, 500.0);
+    for p in [start, egui::pos2(200.0, 250.0), egui::pos2(450.0, 200.0), egui::pos2(700.0, 250.0)] {
+        click(&mut h, p, egui::Modifiers::NONE);
+    }
+    click(&mut h, egui::pos2(800.0, 500.0), egui::Modifiers::NONE);
+    let first = screen(&h, points(&h, 0, 0)[0]);
+    click(&mut h, first, egui::Modifiers::NONE);
+    let c = &h.state().session.doc.document().curves[0];
+    assert!(c.closed, "clicking the first point closes");
+    assert_eq!(c.segments.len(), 2);
+    assert_eq!(c.segments[1].points.last().unwrap(), c.segments[0].points.first().unwrap());
+    assert!(h.state().curves.pen.drawing.is_none());
+}
+
+#[test]
+fn a_whole_curve_is_selected_moved_duplicated_renamed_and_deleted_one_undo_each() {
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    let before = h.state().session.doc.document().clone();
+    // Click the curve between its control points: it is selected as a whole.
+    let seg = before.composite(0).unwrap().segments()[0].clone();
+    let on_curve = screen(&h, seg.eval(0.4).to_array());
+    click(&mut h, on_curve, egui::Modifiers::NONE);
+    assert_eq!(h.state().curves.marks.curve, Some(0));
+    // Drag it: every point moves by the same model displacement.
+    h.hover_at(on_curve);
+    h.step();
+    h.drag_at(on_curve);
+    h.step();
+    for k in 1..=4 {
+        h.hover_at(on_curve + egui::vec2(8.0, 5.0) * k as f32);
+        h.step();
+    }
+    h.drop_at(on_curve + egui::vec2(32.0, 20.0));
+    h.run_steps(2);
+    let moved = h.state().session.doc.document().clone();
+    let d = {
+        let (a, b) = (&before.curves[0].segments[0].points[0], &moved.curves[0].segments[0].points[0]);
+        [b[0] - a[0], b[1] - a[1]]
+    };
+    assert!(d[0] > 0.0 && d[1] < 0.0, "{d:?}");
+    for (p, q) in before.curves[0].segments[0].points.iter().zip(&moved.curves[0].segments[0].points) {
+        assert_near!([q[0] - p[0], q[1] - p[1]], d, 1e-9);
+    }
+    assert_eq!(moved.curves[1], before.curves[1], "the other curve stays");
+    h.state_mut().push(ShellAction::Undo);
+    h.run_steps(1);
+    assert_eq!(h.state().session.doc.document(), &before, "one undo for the whole move");
+    // Ctrl+D duplicates the selected curve, Delete removes the selection, each one undo step.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::D);
+    h.run_steps(2);
+    let doc = h.state().session.doc.document().clone();
+    assert_eq!(doc.curves.len(), 3);
+    assert_eq!(doc.curves[2].name, format!("{} copy", before.curves[0].name));
+    assert_eq!(h.state().curves.marks.curve, Some(2), "the copy is selected");
+    h.key_press(egui::Key::Delete);
+    h.run_steps(2);
+    assert_eq!(h.state().session.doc.document().curves.len(), 2);
+    h.state_mut().push(ShellAction::Undo);
+    h.run_steps(1);
+    assert_eq!(h.state().session.doc.document().curves.len(), 3);
+    h.state_mut().push(ShellAction::Undo);
+    h.run_steps(1);
+    assert_eq!(h.state().session.doc.document(), &before);
+    // Rename.
+    h.state_mut().push(CurveAction::Edit(Command::Rename { curve: 1, name: "wing".into() }));
+    h.run_steps(1);
+    assert_eq!(h.state().session.doc.document().curves[1].name, "wing");
+    h.state_mut().push(ShellAction::Undo);
+    h.run_steps(1);
+    assert_eq!(h.state().session.doc.document(), &before);
+}
+
+#[test]
+fn a_curve_drawn_in_an_opened_file_is_saved_by_ctrl_s() {
+    let dir = std::env::temp_dir().join(format!("ratbez-drawing-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file: PathBuf = dir.join("fig14.json");
+    let asset = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/fig14-degree4.json");
+    std::fs::copy(asset, &file).unwrap();
+    let mut h = harness(EditorApp::new(Some(file.clone()), Recent::default()));
+    h.run_steps(2);
+    h.key_press(egui::Key::P);
+    h.run_steps(1);
+    for (x, y) in [(150.0, 650.0), (300.0, 600.0), (450.0, 650.0), (600.0, 600.0)] {
+        click(&mut h, egui::pos2(x, y), egui::Modifiers::NONE);
+    }
+    h.key_press(egui::Key::Enter);
+    h.run_steps(1);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::S);
+    h.run_steps(2);
+    assert!(h.state().dialog.is_none(), "Ctrl+S saves to the open file without asking");
+    let saved = read_document(&file).unwrap();
+    assert_eq!(saved.curves.len(), 2);
+    assert_eq!(&saved, h.state().session.doc.document());
+    let _ = std::fs::remove_dir_all(&dir);
+}
