@@ -232,3 +232,85 @@ fn a_curve_drawn_in_an_opened_file_is_saved_by_ctrl_s() {
     assert_eq!(&saved, h.state().session.doc.document());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn new_surfaces_of_every_kind_are_valid_and_shown_and_a_surface_is_an_object() {
+    use editor::app::Mode;
+    use editor::render::Prim;
+    use editor::surface::create::{flat, NewSurface};
+    use editor::surface::SurfaceAction;
+    use egui_kittest::kittest::Queryable;
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.state_mut().push(ShellAction::New);
+    h.run_steps(2);
+    h.state_mut().mode = Mode::Surfaces;
+    h.run_steps(2);
+    // The panel's button adds its default, a bicubic patch.
+    h.get_by_label("Add surface").click();
+    h.run_steps(3);
+    for kind in [NewSurface::Grid { m: 2, n: 3, rows: 2, cols: 3 }, NewSurface::Triangle { n: 4 }] {
+        h.state_mut().push(SurfaceAction::Add(flat(kind, 1.5, "s")));
+        h.run_steps(3);
+    }
+    let doc = h.state().session.doc.document().clone();
+    assert_eq!(doc.surfaces.len(), 3);
+    doc.validate().unwrap();
+    assert_eq!(doc.surfaces[1].grid, Some([2, 3]));
+    assert!(matches!(doc.surfaces[2].patches[0], ratbez_core::document::PatchDoc::Triangle { degree: 4, .. }));
+    let shaded = |h: &Harness<'_, EditorApp>| {
+        h.state().scene().map_or(0, |s| {
+            s.prims.iter().map(|p| if let Prim::Triangles { indices, .. } = p { indices.len() } else { 0 }).sum()
+        })
+    };
+    assert!(shaded(&h) > 0, "the view draws them");
+    // Keep only the first: click its middle to select it whole, then Ctrl+D and Delete, one undo each.
+    for _ in 0..2 {
+        h.state_mut().push(SurfaceAction::Delete(1));
+        h.run_steps(2);
+    }
+    h.state_mut().curves.tool = Tool::Select;
+    h.state_mut().push(ShellAction::Fit);
+    h.run_steps(3);
+    let cam = h.state().surfaces.view.camera.expect("a camera");
+    let middle = ratbez_core::DVec3::ZERO;
+    let s = cam.project(middle).screen;
+    click(&mut h, egui::pos2(s[0] as f32, s[1] as f32), egui::Modifiers::NONE);
+    assert_eq!(h.state().surfaces.view.selected_surface, Some(0));
+    let one = h.state().session.doc.document().clone();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::D);
+    h.run_steps(2);
+    assert_eq!(h.state().session.doc.document().surfaces.len(), 2);
+    assert_eq!(h.state().session.doc.document().surfaces[1].name, "surface copy");
+    h.key_press(egui::Key::Delete);
+    h.run_steps(2);
+    assert_eq!(h.state().session.doc.document(), &one, "the copy deleted");
+    h.state_mut().push(ShellAction::Undo);
+    h.run_steps(1);
+    assert_eq!(h.state().session.doc.document().surfaces.len(), 2);
+    h.state_mut().push(ShellAction::Undo);
+    h.run_steps(1);
+    assert_eq!(h.state().session.doc.document(), &one);
+    // Move it whole: a drag on the selected surface translates every point alike, one undo step.
+    h.state_mut().surfaces.view.selected_surface = Some(0);
+    let from = egui::pos2(s[0] as f32, s[1] as f32);
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    for k in 1..=4 {
+        h.hover_at(from + egui::vec2(10.0, 0.0) * k as f32);
+        h.step();
+    }
+    h.drop_at(from + egui::vec2(40.0, 0.0));
+    h.run_steps(2);
+    let moved = h.state().session.doc.document().clone();
+    let pts = |d: &ratbez_core::document::Document| editor::surface::commands::patch_points(&d.surfaces[0].patches[0]);
+    let shift = pts(&moved)[0] - pts(&one)[0];
+    assert!(shift.length() > 1e-3, "it moved");
+    for (a, b) in pts(&one).iter().zip(pts(&moved)) {
+        assert_near!(b - *a, shift, 1e-9);
+    }
+    h.state_mut().push(ShellAction::Undo);
+    h.run_steps(1);
+    assert_eq!(h.state().session.doc.document(), &one, "one undo for the whole move");
+}

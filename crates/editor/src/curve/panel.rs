@@ -8,7 +8,9 @@ use super::pen::PenAction;
 use super::scene::OffsetKind;
 use super::{Command, CurveAction, CurveWorkspace, PointId, Tool};
 use crate::session::Session;
-use crate::widgets::{criterion_choice, element_choice, error_label, stiffness_ratio, value_table};
+use crate::widgets::{
+    criterion_choice, element_choice, error_label, object_row, stiffness_ratio, value_table, ObjectRequest,
+};
 use crate::workspace::Out;
 
 /// The side panel's sections.
@@ -67,24 +69,12 @@ fn fairing_section(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out:
     let names: Vec<&str> = doc.curves.iter().map(|c| c.name.as_str()).collect();
     let active = element_choice(ui, "curve", &names, ws.active_curve);
     ws.active_curve = active;
-    ui.horizontal(|ui| {
-        // The name being typed lives in the workspace until the field loses focus; then it is one edit.
-        let id = egui::Id::unique("curve-name");
-        if !ui.memory(|m| m.has_focus(id)) {
-            ws.name_edit = doc.curves[active].name.clone();
-        }
-        let label = ui.label("name");
-        let field = egui::TextEdit::singleline(&mut ws.name_edit).desired_width(140.0).id(id);
-        if ui.add(field).labelled_by(label.id).lost_focus() && ws.name_edit != doc.curves[active].name {
-            out.push(CurveAction::Edit(Command::Rename { curve: active, name: ws.name_edit.clone() }));
-        }
-        if ui.button("Duplicate").clicked() {
-            out.push(CurveAction::DuplicateCurve(active));
-        }
-        if ui.button("Delete").clicked() {
-            out.push(CurveAction::DeleteCurve(active));
-        }
-    });
+    match object_row(ui, "curve-name", &mut ws.name_edit, &doc.curves[active].name) {
+        Some(ObjectRequest::Rename(name)) => out.push(CurveAction::Edit(Command::Rename { curve: active, name })),
+        Some(ObjectRequest::Duplicate) => out.push(CurveAction::DuplicateCurve(active)),
+        Some(ObjectRequest::Delete) => out.push(CurveAction::DeleteCurve(active)),
+        None => {}
+    }
     let curve = active;
     let current = doc.curves[curve].fairing.clone();
     // Joints exist between segments, and at the seam of a closed curve.

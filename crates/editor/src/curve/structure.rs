@@ -7,7 +7,7 @@ use ratbez_core::document::{point3, CurveDoc, SegmentDoc};
 use ratbez_core::ElementPath;
 
 use super::PointId;
-use crate::session::document::set_coords;
+pub use crate::session::document::{point_of, set_coords};
 
 /// Every point of curve `c` that is the same point as `id`.
 pub fn coincident(c: &CurveDoc, id: PointId) -> Vec<PointId> {
@@ -156,15 +156,6 @@ pub fn add_segment(c: &mut CurveDoc, points: &[[f64; 3]]) -> Result<(), String> 
     c.segments.push(SegmentDoc { weights: vec![1.0; seg.len()], points: seg, interval });
     drop_missing_fixed(c);
     Ok(())
-}
-
-/// A document point as [x, y, z] (z = 0 for a 2-D point; NaN for a malformed one, which validation refuses).
-pub fn point_of(q: &[f64]) -> [f64; 3] {
-    match q {
-        [x, y] => [*x, *y, 0.0],
-        [x, y, z] => [*x, *y, *z],
-        _ => [f64::NAN; 3],
-    }
 }
 
 /// Remove a segment. Removing an inner segment of an open curve joins its neighbours at the end point of

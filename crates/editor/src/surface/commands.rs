@@ -32,6 +32,10 @@ pub enum SurfaceCommand {
     SetWeights { surface: usize, patch: usize, weights: Vec<f64> },
     /// Set or clear the surface's criterion (cleared: each patch's default, plate or stiffness).
     SetFairing { surface: usize, spec: Option<SurfaceFairingSpec> },
+    /// Move every point of the surface by `by`.
+    Translate { surface: usize, by: [f64; 3] },
+    /// Rename the surface.
+    Rename { surface: usize, name: String },
 }
 
 /// The control points of a patch, flat.
@@ -84,7 +88,10 @@ impl SurfaceCommand {
     pub fn surface(&self) -> usize {
         match self {
             SurfaceCommand::MovePoint { id, .. } => id.surface,
-            SurfaceCommand::SetWeights { surface, .. } | SurfaceCommand::SetFairing { surface, .. } => *surface,
+            SurfaceCommand::SetWeights { surface, .. }
+            | SurfaceCommand::SetFairing { surface, .. }
+            | SurfaceCommand::Translate { surface, .. }
+            | SurfaceCommand::Rename { surface, .. } => *surface,
         }
     }
 }
@@ -126,6 +133,62 @@ fn edit(s: &mut SurfaceDoc, cmd: &SurfaceCommand, moved: &[SurfacePointId]) -> R
             s.fairing = spec.clone();
             Ok(())
         }
+        SurfaceCommand::Translate { by, .. } => {
+            if !by.iter().all(|c| c.is_finite()) {
+                return Err("the displacement is not finite".into());
+            }
+            translate(s, *by);
+            Ok(())
+        }
+        SurfaceCommand::Rename { name, .. } => {
+            s.name = name.clone();
+            Ok(())
+        }
+    }
+}
+
+/// Every point of `s` moved by `by`.
+fn translate(s: &mut SurfaceDoc, by: [f64; 3]) {
+    for p in &mut s.patches {
+        let points: Vec<&mut Vec<f64>> = match p {
+            PatchDoc::Tensor { points, .. } => points.iter_mut().flatten().collect(),
+            PatchDoc::Triangle { points, .. } => points.iter_mut().collect(),
+        };
+        for q in points {
+            let at = crate::session::document::point_of(q);
+            crate::session::document::set_coords(q, [at[0] + by[0], at[1] + by[1], at[2] + by[2]]);
+        }
+    }
+}
+
+impl EditorDocument {
+    /// Add `surface` at the end of the list (one undo step); its index.
+    pub fn add_surface(&mut self, surface: SurfaceDoc) -> Result<usize, String> {
+        let i = self.document().surfaces.len();
+        self.edit_surface_list(|ss| {
+            ss.push(surface);
+            Ok(())
+        })?;
+        Ok(i)
+    }
+
+    /// Remove surface `i` (one undo step).
+    pub fn delete_surface(&mut self, i: usize) -> Result<(), String> {
+        self.edit_surface_list(|ss| {
+            if i >= ss.len() {
+                return Err(format!("no surface {i}"));
+            }
+            ss.remove(i);
+            Ok(())
+        })
+    }
+
+    /// A copy of surface `i` moved by `offset`, named after it, at the end of the list; its index.
+    pub fn duplicate_surface(&mut self, i: usize, offset: [f64; 3]) -> Result<usize, String> {
+        let mut s = self.document().surfaces.get(i).cloned().ok_or_else(|| format!("no surface {i}"))?;
+        s.name = format!("{} copy", s.name);
+        translate(&mut s, offset);
+        self.add_surface(s)
     }
 }
 

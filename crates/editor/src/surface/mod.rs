@@ -1,12 +1,16 @@
 //! The surface workspace: the 3-D view of the document's surfaces coloured by their energy, the side
 //! panel (criterion with live fairing, fixed weights, read-outs, display), and the actions they emit.
 
+pub mod actions;
 pub mod camera;
 pub mod commands;
+pub mod create;
 pub mod gpu;
+pub mod legend;
 pub mod mesh;
 pub mod panel;
 pub mod readout;
+pub mod select;
 pub mod view;
 pub mod viewport;
 
@@ -14,12 +18,12 @@ use std::path::Path;
 
 use ratbez_core::document::SurfaceFairingSpec;
 
-use commands::{refair_surface, SurfaceCommand, SurfacePointId};
+use commands::SurfacePointId;
 use view::SurfaceView;
 use viewport::SurfaceDrag;
 
 use crate::render::Scene;
-use crate::session::{Session, Status};
+use crate::session::Session;
 use crate::workspace::{Out, Workspace};
 
 /// Newton iterations per frame for a surface while a point is dragged.
@@ -34,6 +38,26 @@ pub enum SurfaceAction {
     DragPoint(SurfacePointId, [f64; 3]),
     /// End a drag; the surface gets a full re-fair when live fairing is on.
     EndDrag,
+    /// Add a surface (one undo step) and make it the active one.
+    Add(ratbez_core::document::SurfaceDoc),
+    /// Delete a surface (one undo step).
+    Delete(usize),
+    /// Duplicate a surface, moved a little, and select the copy (one undo step).
+    Duplicate(usize),
+    /// Rename a surface.
+    Rename {
+        /// The surface.
+        surface: usize,
+        /// Its new name.
+        name: String,
+    },
+    /// Move all of a surface by `by` (a drag of the selected surface).
+    Translate {
+        /// The surface.
+        surface: usize,
+        /// The displacement.
+        by: [f64; 3],
+    },
     /// Set a surface's criterion and re-fair it (one undo step).
     SetCriterion {
         /// The surface.
@@ -44,12 +68,14 @@ pub enum SurfaceAction {
 }
 
 /// The surface workspace's own state.
-#[derive(Default)]
 pub struct SurfaceWorkspace {
     /// The view's settings, camera, meshes, hover and selection.
     pub view: SurfaceView,
-    /// The drag in progress.
+    /// The drag of a point in progress.
     pub drag: Option<SurfaceDrag>,
+    /// The drag of a whole surface in progress: the surface, the model point under the pointer at the
+    /// press, and the displacement applied so far.
+    pub whole_drag: Option<(usize, ratbez_core::DVec3, ratbez_core::DVec3)>,
     /// Per-patch criterion values and the boundary report.
     pub readout: readout::ReadoutCache,
     /// The wgpu device of the window (none headless: the view then draws on the CPU).
@@ -62,30 +88,31 @@ pub struct SurfaceWorkspace {
     pub scene: Option<Scene>,
     /// The view's mesh buffers, reused from frame to frame.
     pub mesh: [std::sync::Arc<egui::Mesh>; 2],
+    /// What "Add surface" creates, and how large.
+    pub new_surface: (create::NewSurface, f64),
+    /// The active surface's name while it is being typed.
+    pub name_edit: String,
+}
+
+impl Default for SurfaceWorkspace {
+    fn default() -> Self {
+        SurfaceWorkspace {
+            view: SurfaceView::default(),
+            drag: None,
+            whole_drag: None,
+            readout: Default::default(),
+            render_state: None,
+            gpu: None,
+            gpu_key: None,
+            scene: None,
+            mesh: Default::default(),
+            new_surface: (create::NewSurface::Tensor { m: 3, n: 3 }, 2.0),
+            name_edit: String::new(),
+        }
+    }
 }
 
 impl SurfaceWorkspace {
-    /// Re-fair a surface and say what the solver reached.
-    fn refair(&mut self, s: &mut Session, surface: usize, budget: u64) {
-        match refair_surface(&mut s.doc, surface, budget) {
-            Ok(r) => {
-                let its: u64 = r.reports.iter().map(|x| x.iterations).max().unwrap_or(0);
-                s.status = if r.kept.is_empty() {
-                    Status::info(format!(
-                        "re-faired {} patch(es): {its} iterations, {:.1} µs",
-                        r.reports.len(),
-                        r.time.as_secs_f64() * 1e6
-                    ))
-                } else {
-                    let k: Vec<String> = r.kept.iter().map(|(p, why)| format!("patch {p}: {why}")).collect();
-                    Status::warn(k.join("; "))
-                };
-                self.view.last = r;
-            }
-            Err(e) => s.status = Status::error(format!("surface fairing failed: {e}")),
-        }
-    }
-
     /// The tessellated surfaces as OBJ, coloured by the current map and range.
     pub fn export_obj(&mut self, session: &Session, p: &Path) -> Result<(), String> {
         for i in 0..session.doc.document().surfaces.len() {
@@ -114,7 +141,16 @@ impl SurfaceWorkspace {
 impl Workspace for SurfaceWorkspace {
     type Action = SurfaceAction;
 
-    fn shortcuts(&mut self, _session: &Session, _ui: &egui::Ui, _out: &mut Out<SurfaceAction>) {}
+    fn shortcuts(&mut self, _session: &Session, ui: &egui::Ui, out: &mut Out<SurfaceAction>) {
+        use crate::widgets::shortcuts::{pressed, DELETE, DELETE_BACK, DUPLICATE};
+        let Some(i) = self.view.selected_surface else { return };
+        if pressed(ui, DUPLICATE) {
+            out.push(SurfaceAction::Duplicate(i));
+        }
+        if pressed(ui, DELETE) || pressed(ui, DELETE_BACK) {
+            out.push(SurfaceAction::Delete(i));
+        }
+    }
 
     fn side_panel(&mut self, session: &Session, ui: &mut egui::Ui, out: &mut Out<SurfaceAction>) {
         panel::surface_panel(self, session, ui, out);
@@ -125,30 +161,7 @@ impl Workspace for SurfaceWorkspace {
     }
 
     fn apply(&mut self, s: &mut Session, action: SurfaceAction) {
-        match action {
-            SurfaceAction::BeginDrag => s.doc.begin_group(),
-            SurfaceAction::DragPoint(id, to) => match s.doc.apply_surface(&SurfaceCommand::MovePoint { id, to }) {
-                Ok(()) if self.view.live => self.refair(s, id.surface, SURFACE_FRAME_BUDGET),
-                Ok(()) => {}
-                Err(e) => s.status = Status::error(format!("move refused: {e}")),
-            },
-            SurfaceAction::EndDrag => {
-                if let Some(d) = self.drag.take() {
-                    if self.view.live {
-                        self.refair(s, d.id.surface, crate::session::FULL_BUDGET);
-                    }
-                }
-                s.doc.end_group();
-            }
-            SurfaceAction::SetCriterion { surface, spec } => {
-                s.doc.begin_group();
-                match s.doc.apply_surface(&SurfaceCommand::SetFairing { surface, spec }) {
-                    Ok(()) => self.refair(s, surface, crate::session::FULL_BUDGET),
-                    Err(e) => s.status = Status::error(format!("criterion refused: {e}")),
-                }
-                s.doc.end_group();
-            }
-        }
+        actions::apply(self, s, action);
     }
 
     fn after_history(&mut self, session: &Session) {
@@ -171,6 +184,9 @@ impl Workspace for SurfaceWorkspace {
         if self.view.active >= n {
             self.view.active = 0;
         }
+        if self.view.selected_surface.is_some_and(|i| i >= n) {
+            self.view.selected_surface = None;
+        }
     }
 
     fn fit(&mut self) {
@@ -184,6 +200,7 @@ impl Workspace for SurfaceWorkspace {
             cache: Default::default(),
             hover: None,
             selected: None,
+            selected_surface: None,
             active: 0,
             last: Default::default(),
             ..settings
@@ -203,5 +220,6 @@ impl Workspace for SurfaceWorkspace {
 
     fn escape(&mut self) {
         self.view.selected = None;
+        self.view.selected_surface = None;
     }
 }

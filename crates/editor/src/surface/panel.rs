@@ -10,7 +10,10 @@ use super::commands::patch_weights;
 use super::mesh::ColourMap;
 use super::{SurfaceAction, SurfaceWorkspace};
 use crate::session::Session;
-use crate::widgets::{criterion_choice, element_choice, error_label, stiffness_ratio, value_table, warning_label};
+use crate::widgets::{
+    criterion_choice, element_choice, error_label, object_row, stiffness_ratio, value_table, warning_label,
+    ObjectRequest,
+};
 use crate::workspace::Out;
 
 const CRITERIA: [SurfaceCriterionName; 4] = [
@@ -52,6 +55,12 @@ pub fn surface_panel(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui
         let active = element_choice(ui, "surface", &names, ws.view.active);
         ws.view.active = active;
         let sd = &doc.surfaces[active];
+        match object_row(ui, "surface-name", &mut ws.name_edit, &sd.name) {
+            Some(ObjectRequest::Rename(name)) => out.push(SurfaceAction::Rename { surface: active, name }),
+            Some(ObjectRequest::Duplicate) => out.push(SurfaceAction::Duplicate(active)),
+            Some(ObjectRequest::Delete) => out.push(SurfaceAction::Delete(active)),
+            None => {}
+        }
         let current = sd.fairing.clone();
         let off = "default (plate / stiffness)";
         let mut chosen: Option<Option<SurfaceFairingSpec>> =
@@ -91,7 +100,48 @@ pub fn surface_panel(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui
         readouts(ws, session, ui, active);
     }
     ui.separator();
+    new_surface(ws, ui, out);
+    ui.separator();
     display(ws, ui);
+}
+
+/// "New surface": a kind, its degrees (and grid size), its size; flat on the ground plane.
+fn new_surface(ws: &mut SurfaceWorkspace, ui: &mut egui::Ui, out: &mut Out<SurfaceAction>) {
+    use super::create::{flat, NewSurface};
+    ui.heading("New surface");
+    let (kind, size) = &mut ws.new_surface;
+    let kinds = [
+        NewSurface::Tensor { m: 3, n: 3 },
+        NewSurface::Grid { m: 3, n: 3, rows: 2, cols: 2 },
+        NewSurface::Triangle { n: 3 },
+    ];
+    egui::ComboBox::from_label("kind").selected_text(kind.label()).show_ui(ui, |ui| {
+        for k in kinds {
+            if ui.selectable_label(k.label() == kind.label(), k.label()).clicked() {
+                *kind = k;
+            }
+        }
+    });
+    let degree = |ui: &mut egui::Ui, d: &mut usize, text: &str| ui.add(egui::Slider::new(d, 1..=7).text(text));
+    match kind {
+        NewSurface::Tensor { m, n } => {
+            degree(ui, m, "degree in u");
+            degree(ui, n, "degree in v");
+        }
+        NewSurface::Grid { m, n, rows, cols } => {
+            degree(ui, m, "degree in u");
+            degree(ui, n, "degree in v");
+            ui.add(egui::Slider::new(rows, 1..=10).text("rows"));
+            ui.add(egui::Slider::new(cols, 1..=10).text("columns"));
+        }
+        NewSurface::Triangle { n } => {
+            degree(ui, n, "degree");
+        }
+    }
+    ui.add(egui::Slider::new(size, 0.1..=100.0).logarithmic(true).text("size"));
+    if ui.button("Add surface").clicked() {
+        out.push(SurfaceAction::Add(flat(*kind, *size, "surface")));
+    }
 }
 
 /// The criterion the panel edits when the surface has none: its first patch's default.

@@ -37,6 +37,8 @@ pub struct SurfaceView {
     pub cache: MeshCache,
     pub hover: Option<SurfacePointId>,
     pub selected: Option<SurfacePointId>,
+    /// The surface selected as a whole.
+    pub selected_surface: Option<usize>,
     /// Draw the surfaces on the CPU even when a wgpu device is there (sorted triangles, no depth buffer).
     pub cpu_surface: bool,
     /// The colour range the last frame used (the legend shows it).
@@ -63,6 +65,7 @@ impl Default for SurfaceView {
             cache: MeshCache::default(),
             hover: None,
             selected: None,
+            selected_surface: None,
             shown_range: None,
             cpu_surface: false,
         }

@@ -97,11 +97,28 @@ pub fn viewport(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui,
             ws.view.selected = Some(id);
             ws.view.active = id.surface;
             out.push(SurfaceAction::BeginDrag);
+        } else if let Some(p) = at {
+            // A drag on the selected surface (not a point) moves all of it, in the view plane.
+            let surfaces = session.doc.document().surfaces.len();
+            let under = super::select::surface_at(&ws.view.cache, surfaces, &cam, p);
+            if let Some(i) = ws.view.selected_surface.filter(|i| under == Some(*i)) {
+                let reference = surfaces_box(session.doc.document()).map_or(DVec3::ZERO, |(lo, hi)| 0.5 * (lo + hi));
+                let press = cam.unproject_in_plane([p.x as f64, p.y as f64], reference);
+                ws.whole_drag = Some((i, press, DVec3::ZERO));
+                out.push(SurfaceAction::BeginDrag);
+            }
         }
     }
     if response.dragged() {
         let d = response.drag_delta();
         match (ws.drag, response.interact_pointer_pos()) {
+            (None, Some(p)) if ws.whole_drag.is_some() => {
+                let (i, press, applied) = ws.whole_drag.expect("a whole-surface drag");
+                let now = cam.unproject_in_plane([p.x as f64, p.y as f64], press);
+                let by = now - press - applied;
+                ws.whole_drag = Some((i, press, applied + by));
+                out.push(SurfaceAction::Translate { surface: i, by: by.to_array() });
+            }
             (Some(drag), Some(p)) => {
                 let now = cam.unproject_in_plane([p.x as f64, p.y as f64], drag.start);
                 let mut delta = now - drag.press;
@@ -118,8 +135,27 @@ pub fn viewport(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui,
             _ => cam.pan([d.x as f64, d.y as f64]),
         }
     }
-    if response.drag_stopped() && ws.drag.is_some() {
+    if response.drag_stopped() && (ws.drag.is_some() || ws.whole_drag.is_some()) {
         out.push(SurfaceAction::EndDrag);
+    }
+    if response.clicked() {
+        let surfaces = session.doc.document().surfaces.len();
+        let at = response.interact_pointer_pos();
+        match at.and_then(|p| pick(session, &cam, p, 9.0)) {
+            Some(id) => {
+                ws.view.selected = Some(id);
+                ws.view.selected_surface = None;
+                ws.view.active = id.surface;
+            }
+            None => {
+                ws.view.selected = None;
+                ws.view.selected_surface =
+                    at.and_then(|p| super::select::surface_at(&ws.view.cache, surfaces, &cam, p));
+                if let Some(i) = ws.view.selected_surface {
+                    ws.view.active = i;
+                }
+            }
+        }
     }
     ws.view.camera = Some(cam);
     let gpu = ws.render_state.clone().filter(|_| !ws.view.cpu_surface);
@@ -139,7 +175,7 @@ pub fn viewport(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui,
     });
     crate::render::paint::paint_with_image(&painter.with_clip_rect(rect), &s, image, &mut ws.mesh);
     ws.scene = Some(s);
-    legend(ws, ui, rect);
+    super::legend::legend(ws, ui, rect);
 }
 
 /// The range in use for the active map.
@@ -192,7 +228,8 @@ pub fn build(
                 prims.push(Prim::Lines { lines: hairs(p, view.hair_scale, cam), width: 1.0, colour: HAIR });
             }
             if view.net {
-                prims.push(Prim::Lines { lines: net_lines(p, cam), width: 1.0, colour: NET });
+                let (width, colour) = if view.selected_surface == Some(i) { (2.0, HOT) } else { (1.0, NET) };
+                prims.push(Prim::Lines { lines: net_lines(p, cam), width, colour });
             }
         }
         if view.net {
@@ -431,30 +468,4 @@ fn ground(doc: &Document, cam: &Camera) -> Vec<Prim> {
         axis(DVec3::Y, AXES[1]),
         axis(DVec3::Z, AXES[2]),
     ]
-}
-
-/// The colour legend in the view's corner.
-fn legend(ws: &SurfaceWorkspace, ui: &egui::Ui, rect: egui::Rect) {
-    let Some(r) = ws.view.shown_range.filter(|_| ws.view.cache.all().next().is_some()) else { return };
-    let painter = ui.painter_at(rect);
-    let bar = egui::Rect::from_min_size(rect.right_top() + egui::vec2(-46.0, 40.0), egui::vec2(16.0, 200.0));
-    let mut mesh = egui::Mesh::default();
-    for k in 0..32 {
-        let t0 = k as f32 / 32.0;
-        let t1 = (k + 1) as f32 / 32.0;
-        let v = r[1] - (r[1] - r[0]) * (t0 as f64 + 0.5 / 32.0);
-        let c = to_rgba(colour(v, r, signed(ws.view.map)), 1.0);
-        let band = egui::Rect::from_min_max(
-            egui::pos2(bar.left(), bar.top() + t0 * bar.height()),
-            egui::pos2(bar.right(), bar.top() + t1 * bar.height()),
-        );
-        mesh.add_colored_rect(band, egui::Color32::from_rgb(c[0], c[1], c[2]));
-    }
-    painter.add(egui::Shape::mesh(mesh));
-    let text = |p: Pos2, s: String, a: egui::Align2| {
-        painter.text(p, a, s, egui::FontId::proportional(12.0), egui::Color32::LIGHT_GRAY);
-    };
-    text(bar.left_top() + egui::vec2(-4.0, 0.0), format!("{:.3e}", r[1]), egui::Align2::RIGHT_TOP);
-    text(bar.left_bottom() + egui::vec2(-4.0, 0.0), format!("{:.3e}", r[0]), egui::Align2::RIGHT_BOTTOM);
-    text(bar.center_top() + egui::vec2(0.0, -6.0), ws.view.map.label().to_string(), egui::Align2::RIGHT_BOTTOM);
 }

@@ -47,6 +47,41 @@ pub fn element_choice(ui: &mut egui::Ui, label: &str, names: &[&str], active: us
     chosen
 }
 
+/// What the object row asked for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ObjectRequest {
+    /// The name typed, when it lost focus changed.
+    Rename(String),
+    /// The Duplicate button.
+    Duplicate,
+    /// The Delete button.
+    Delete,
+}
+
+/// A curve's or surface's row: its name (typed into `buffer`, which follows `current` while the field is
+/// not focused), Duplicate and Delete.
+pub fn object_row(ui: &mut egui::Ui, salt: &str, buffer: &mut String, current: &str) -> Option<ObjectRequest> {
+    let mut asked = None;
+    ui.horizontal(|ui| {
+        let id = egui::Id::unique(salt);
+        if !ui.memory(|m| m.has_focus(id)) {
+            *buffer = current.to_string();
+        }
+        let label = ui.label("name");
+        let field = egui::TextEdit::singleline(buffer).desired_width(140.0).id(id);
+        if ui.add(field).labelled_by(label.id).lost_focus() && buffer != current {
+            asked = Some(ObjectRequest::Rename(buffer.clone()));
+        }
+        if ui.button("Duplicate").clicked() {
+            asked = Some(ObjectRequest::Duplicate);
+        }
+        if ui.button("Delete").clicked() {
+            asked = Some(ObjectRequest::Delete);
+        }
+    });
+    asked
+}
+
 /// A message in the palette's error colour.
 pub fn error_label(ui: &mut egui::Ui, text: impl Into<egui::RichText>) {
     ui.colored_label(crate::render::palette::egui_colour(crate::render::palette::ERROR_TEXT), text);
