@@ -144,9 +144,66 @@ fn frame(c: &mut Criterion) {
     });
 }
 
+/// The pen on a 200-segment curve: the click that completes a quintic (the segment added, faired within the
+/// frame budget, the geometry revalidated where it changed), and a click that only places a point.
+fn pen_event(c: &mut Criterion) {
+    use editor::curve::pen::{Drawing, PenAction};
+    use editor::curve::{CurveWorkspace, Tool};
+    let doc = faired(200).document().clone();
+    let end = {
+        let last = doc.curves[0].segments.last().unwrap().points.last().unwrap();
+        [last[0], last[1], 0.0]
+    };
+    let drawing = |ws: &mut CurveWorkspace| {
+        ws.tool = Tool::Pen;
+        ws.pen.degree = 5;
+        ws.pen.drawing = Some(Drawing { curve: Some(0), points: vec![end] });
+    };
+    let at = |k: usize| [end[0] + 0.3 * k as f64, 0.4 * (k % 2) as f64, 0.0];
+    let place = |ws: &mut CurveWorkspace, s: &mut Session, k: usize| {
+        ws.apply(s, CurveAction::Pen(PenAction::Place { at: at(k), shift: false }));
+        s.refresh();
+    };
+    use editor::workspace::Workspace;
+    c.bench_function("pen, 200 quintics: the click that completes a quintic (add + fair + revalidate)", |b| {
+        b.iter_batched(
+            || {
+                let mut s = Session::of(doc.clone());
+                let mut ws = CurveWorkspace::new(&s);
+                drawing(&mut ws);
+                for k in 1..5 {
+                    place(&mut ws, &mut s, k);
+                }
+                (s, ws)
+            },
+            |(mut s, mut ws)| {
+                place(&mut ws, &mut s, 5);
+                assert_eq!(s.doc.document().curves[0].segments.len(), 201);
+                (s, ws)
+            },
+            criterion::BatchSize::LargeInput,
+        )
+    });
+    c.bench_function("pen, 200 quintics: a click that places a point", |b| {
+        b.iter_batched(
+            || {
+                let s = Session::of(doc.clone());
+                let mut ws = CurveWorkspace::new(&s);
+                drawing(&mut ws);
+                (s, ws)
+            },
+            |(mut s, mut ws)| {
+                place(&mut ws, &mut s, 1);
+                (s, ws)
+            },
+            criterion::BatchSize::LargeInput,
+        )
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(4));
-    targets = drag_event, frame
+    targets = drag_event, frame, pen_event
 }
 criterion_main!(benches);

@@ -322,3 +322,14 @@ fn the_history_keeps_only_the_curve_an_edit_changed() {
         assert_eq!(ed.document(), state, "redo to state {k}");
     }
 }
+
+#[test]
+fn a_replaced_document_gets_its_own_geometry_even_unedited() {
+    // Both documents are fresh (no edit yet): their revisions must still differ.
+    let mut s = Session::of(asset("fig14-degree4.json"));
+    let b = asset("fig12-cubic-four-segments.json");
+    s.replace_with(b.clone(), None);
+    let seg = s.geometry().segment(0, 3).expect("fig12 has four segments");
+    assert_eq!(seg.points()[0].x, b.curves[0].segments[3].points[0][0]);
+    assert!(s.geometry().segment(0, 0).unwrap().degree() == 3);
+}

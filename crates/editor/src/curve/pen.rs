@@ -163,7 +163,12 @@ fn commit(ws: &mut CurveWorkspace, s: &mut Session, budget: u64) -> Option<usize
     // The segment and its fairing are one undo step.
     s.doc.begin_group();
     let result = match d.curve {
-        Some(c) => s.doc.apply(&Command::AddSegment { curve: c, points: points[1..].to_vec() }).map(|()| c),
+        // Appended on the fast path (validated on the new segment); where the criterion's fixed weights do
+        // not fit the new degree, the whole-curve command adjusts them.
+        Some(c) => super::structure::next_segment(&s.doc.document().curves[c], &points[1..])
+            .and_then(|seg| s.doc.append_segment(c, seg))
+            .or_else(|_| s.doc.apply(&Command::AddSegment { curve: c, points: points[1..].to_vec() }))
+            .map(|()| c),
         None => {
             let planar = points.iter().all(|p| p[2] == 0.0);
             let coords = |p: &[f64; 3]| if planar { vec![p[0], p[1]] } else { p.to_vec() };

@@ -137,6 +137,14 @@ pub fn append_segment(c: &mut CurveDoc) -> Result<(), String> {
 /// A segment after the last one: from the curve's end through `points`, with unit weights, on the next
 /// unit interval (or the next one of the last segment's length).
 pub fn add_segment(c: &mut CurveDoc, points: &[[f64; 3]]) -> Result<(), String> {
+    let seg = next_segment(c, points)?;
+    c.segments.push(seg);
+    drop_missing_fixed(c);
+    Ok(())
+}
+
+/// The segment [`add_segment`] appends (the curve unchanged).
+pub fn next_segment(c: &CurveDoc, points: &[[f64; 3]]) -> Result<SegmentDoc, String> {
     if c.closed {
         return Err("the curve is closed; open it before adding a segment".into());
     }
@@ -153,9 +161,7 @@ pub fn add_segment(c: &mut CurveDoc, points: &[[f64; 3]]) -> Result<(), String> 
         seg.push(q);
     }
     let interval = last.interval.map(|[a, b]| [b, 2.0 * b - a]);
-    c.segments.push(SegmentDoc { weights: vec![1.0; seg.len()], points: seg, interval });
-    drop_missing_fixed(c);
-    Ok(())
+    Ok(SegmentDoc { weights: vec![1.0; seg.len()], points: seg, interval })
 }
 
 /// Remove a segment. Removing an inner segment of an open curve joins its neighbours at the end point of

@@ -10,6 +10,14 @@ use super::history::{History, Part};
 /// How many steps the history keeps.
 const HISTORY: usize = 500;
 
+/// Revisions are unique across documents (a fresh document never shares one with the document it
+/// replaces), so caches keyed on the revision cannot mistake one document for another.
+static REVISIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+fn next_revision() -> u64 {
+    REVISIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1
+}
+
 /// The document being edited, with its history.
 #[derive(Debug, Clone)]
 pub struct EditorDocument {
@@ -17,14 +25,15 @@ pub struct EditorDocument {
     history: History,
     /// Unsaved changes.
     pub dirty: bool,
-    /// Counts every change (edits, undo, redo), for caches keyed on the document.
+    /// Changes with every change (edits, undo, redo) and differs between documents, for caches keyed on
+    /// the document.
     revision: u64,
 }
 
 impl EditorDocument {
     /// A document with an empty history.
     pub fn new(doc: Document) -> Self {
-        EditorDocument { doc, history: History::new(HISTORY), dirty: false, revision: 0 }
+        EditorDocument { doc, history: History::new(HISTORY), dirty: false, revision: next_revision() }
     }
 
     /// The document as it is now.
@@ -95,8 +104,11 @@ impl EditorDocument {
             .map(|&s| c.segments.get(s).cloned().map(|d| (s, d)).ok_or_else(|| format!("no segment {s}")))
             .collect::<Result<_, String>>()?;
         let path = curve_path(ci, c);
-        // Kept before the change only when the history will save it (the first change of a drag).
-        let before = self.history.saves(Part::Curve(ci)).then(|| c.clone());
+        // The segments from the first one touched on are kept before the change, and only when the history
+        // will save them (the first change of a drag; a pen's new segment is saved already).
+        let from = segments.iter().copied().min().unwrap_or(0);
+        let part = Part::CurveTail(ci, from);
+        let before = self.history.saves(part).then(|| c.segments[from..].to_vec());
         let curve = &mut self.doc.curves[ci];
         let result = edit(curve).and_then(|()| {
             segments.iter().try_for_each(|&s| {
@@ -113,9 +125,38 @@ impl EditorDocument {
             return Ok(());
         }
         match before {
-            Some(b) => self.history.record_curve(ci, b),
-            None => self.history.record(&self.doc, Part::Curve(ci)),
+            Some(b) => self.history.record_tail(ci, from, b),
+            None => self.history.record(&self.doc, part),
         }
+        self.changed();
+        Ok(())
+    }
+
+    /// Append `segment` to open curve `ci`, validated on the new segment and its junction only (the rest
+    /// of the curve is unchanged, so a pen click costs what one segment costs); the history keeps the
+    /// length, not the curve.
+    pub fn append_segment(&mut self, ci: usize, segment: ratbez_core::document::SegmentDoc) -> Result<(), String> {
+        let c = self.doc.curves.get(ci).ok_or_else(|| format!("no curve {ci}"))?;
+        if c.closed {
+            return Err("the curve is closed; open it before adding a segment".into());
+        }
+        let last = c.segments.last().ok_or("the curve has no segment")?;
+        if last.points.last() != segment.points.first() {
+            return Err("a new segment starts at the curve's end".into());
+        }
+        if c.fairing.as_ref().is_some_and(|f| f.fixed().iter().any(|&k| k >= segment.points.len())) {
+            return Err("a fixed weight index of the criterion does not exist in the new segment".into());
+        }
+        let n = c.segments.len();
+        let path = curve_path(ci, c);
+        let new = segment.to_segment(n, &path.segment(n)).map_err(|e| e.to_string())?;
+        let prev = last.to_segment(n - 1, &path.segment(n - 1)).map_err(|e| e.to_string())?;
+        // The intervals follow each other (CompositeCurve's rule) when both are given or both are implied.
+        if new.interval()[0] != prev.interval()[1] && (last.interval.is_some() || segment.interval.is_some()) {
+            return Err(format!("{}: the interval must start where the last one ends", path.segment(n)));
+        }
+        self.history.record(&self.doc, Part::CurveTail(ci, n));
+        self.doc.curves[ci].segments.push(segment);
         self.changed();
         Ok(())
     }
@@ -191,7 +232,7 @@ impl EditorDocument {
 
     fn changed(&mut self) {
         self.dirty = true;
-        self.revision += 1;
+        self.revision = next_revision();
     }
 
     /// Undo one step; false if there is none.

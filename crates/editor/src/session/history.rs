@@ -11,6 +11,8 @@ use ratbez_core::document::{CurveDoc, Document, SurfaceDoc};
 pub enum Part {
     /// `curves[i]`.
     Curve(usize),
+    /// The segments of `curves[i]` from `from` on (an append saves none).
+    CurveTail(usize, usize),
     /// `surfaces[i]`.
     Surface(usize),
     /// The list of curves (one added, removed or duplicated).
@@ -26,7 +28,9 @@ impl Part {
     fn covers(self, other: Part) -> bool {
         match (self, other) {
             (Part::Whole, _) => true,
-            (Part::Curves, Part::Curve(_)) | (Part::Surfaces, Part::Surface(_)) => true,
+            (Part::Curves, Part::Curve(_) | Part::CurveTail(..)) | (Part::Surfaces, Part::Surface(_)) => true,
+            (Part::Curve(i), Part::CurveTail(j, _)) => i == j,
+            (Part::CurveTail(i, a), Part::CurveTail(j, b)) => i == j && a <= b,
             (a, b) => a == b,
         }
     }
@@ -36,6 +40,7 @@ impl Part {
 #[derive(Debug, Clone)]
 enum Saved {
     Curve(usize, CurveDoc),
+    CurveTail(usize, usize, Vec<ratbez_core::document::SegmentDoc>),
     Surface(usize, SurfaceDoc),
     Curves(Vec<CurveDoc>),
     Surfaces(Vec<SurfaceDoc>),
@@ -46,6 +51,7 @@ impl Saved {
     fn part(&self) -> Part {
         match self {
             Saved::Curve(i, _) => Part::Curve(*i),
+            Saved::CurveTail(i, from, _) => Part::CurveTail(*i, *from),
             Saved::Surface(i, _) => Part::Surface(*i),
             Saved::Curves(_) => Part::Curves,
             Saved::Surfaces(_) => Part::Surfaces,
@@ -56,6 +62,7 @@ impl Saved {
     fn of(doc: &Document, part: Part) -> Saved {
         match part {
             Part::Curve(i) => Saved::Curve(i, doc.curves[i].clone()),
+            Part::CurveTail(i, from) => Saved::CurveTail(i, from, doc.curves[i].segments[from..].to_vec()),
             Part::Surface(i) => Saved::Surface(i, doc.surfaces[i].clone()),
             Part::Curves => Saved::Curves(doc.curves.clone()),
             Part::Surfaces => Saved::Surfaces(doc.surfaces.clone()),
@@ -67,6 +74,13 @@ impl Saved {
     fn swap_into(self, doc: &mut Document) -> Saved {
         match self {
             Saved::Curve(i, c) => Saved::Curve(i, std::mem::replace(&mut doc.curves[i], c)),
+            Saved::CurveTail(i, from, tail) => {
+                // LIFO order keeps the curve at least `from` long here; the bound only keeps this total.
+                let from = from.min(doc.curves[i].segments.len());
+                let now = doc.curves[i].segments.split_off(from);
+                doc.curves[i].segments.extend(tail);
+                Saved::CurveTail(i, from, now)
+            }
             Saved::Surface(i, s) => Saved::Surface(i, std::mem::replace(&mut doc.surfaces[i], s)),
             Saved::Curves(c) => Saved::Curves(std::mem::replace(&mut doc.curves, c)),
             Saved::Surfaces(s) => Saved::Surfaces(std::mem::replace(&mut doc.surfaces, s)),
@@ -118,9 +132,10 @@ impl History {
         self.push(part, || Saved::of(doc, part));
     }
 
-    /// [`History::record`] of curve `i` with its state `before` the change, given by the caller.
-    pub fn record_curve(&mut self, i: usize, before: CurveDoc) {
-        self.push(Part::Curve(i), || Saved::Curve(i, before));
+    /// [`History::record`] of curve `i`'s segments from `from` on, with their state `before` the change
+    /// given by the caller.
+    pub fn record_tail(&mut self, i: usize, from: usize, before: Vec<ratbez_core::document::SegmentDoc>) {
+        self.push(Part::CurveTail(i, from), || Saved::CurveTail(i, from, before));
     }
 
     /// Whether a change of `part` now would save it (it opens a step, or the open step lacks it).
@@ -217,6 +232,30 @@ mod tests {
         assert!(h.redo(&mut d));
         assert_eq!(d, after);
         assert!(!h.redo(&mut d));
+    }
+
+    #[test]
+    fn a_tail_step_keeps_only_the_segments_from_its_start() {
+        let mut d = doc();
+        let original = d.clone();
+        let mut h = History::new(10);
+        // An append saves no segment; a later edit of the appended segment in the same group none either.
+        let n = d.curves[1].segments.len();
+        h.begin_group();
+        h.record(&d, Part::CurveTail(1, n));
+        let appended = d.curves[1].segments[n - 1].clone();
+        d.curves[1].segments.push(appended);
+        assert!(!h.saves(Part::CurveTail(1, n)));
+        d.curves[1].segments[n].weights[1] = 2.0;
+        h.end_group();
+        let after = d.clone();
+        if let Some(Saved::CurveTail(_, _, tail)) = h.undo.back().map(|s| &s.0[0]) {
+            assert!(tail.is_empty());
+        }
+        assert!(h.undo(&mut d));
+        assert_eq!(d, original);
+        assert!(h.redo(&mut d));
+        assert_eq!(d, after);
     }
 
     #[test]
