@@ -39,6 +39,20 @@ fn click(h: &mut Harness<'_, EditorApp>, pos: egui::Pos2, modifiers: egui::Modif
     h.run_steps(4);
 }
 
+/// Press at `from`, move by `by` in four steps, release.
+fn drag(h: &mut Harness<'_, EditorApp>, from: egui::Pos2, by: egui::Vec2) {
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    for k in 1..=4 {
+        h.hover_at(from + by * (k as f32 / 4.0));
+        h.step();
+    }
+    h.drop_at(from + by);
+    h.run_steps(2);
+}
+
 fn model(h: &Harness<'_, EditorApp>, p: egui::Pos2) -> [f64; 3] {
     h.state().curves.view.expect("a view").to_model([p.x as f64, p.y as f64], [0.0; 3])
 }
@@ -159,16 +173,7 @@ fn a_whole_curve_is_selected_moved_duplicated_renamed_and_deleted_one_undo_each(
     click(&mut h, on_curve, egui::Modifiers::NONE);
     assert_eq!(h.state().curves.marks.curve, Some(0));
     // Drag it: every point moves by the same model displacement.
-    h.hover_at(on_curve);
-    h.step();
-    h.drag_at(on_curve);
-    h.step();
-    for k in 1..=4 {
-        h.hover_at(on_curve + egui::vec2(8.0, 5.0) * k as f32);
-        h.step();
-    }
-    h.drop_at(on_curve + egui::vec2(32.0, 20.0));
-    h.run_steps(2);
+    drag(&mut h, on_curve, egui::vec2(32.0, 20.0));
     let moved = h.state().session.doc.document().clone();
     let d = {
         let (a, b) = (&before.curves[0].segments[0].points[0], &moved.curves[0].segments[0].points[0]);
@@ -293,16 +298,7 @@ fn new_surfaces_of_every_kind_are_valid_and_shown_and_a_surface_is_an_object() {
     // Move it whole: a drag on the selected surface translates every point alike, one undo step.
     h.state_mut().surfaces.view.selected_surface = Some(0);
     let from = egui::pos2(s[0] as f32, s[1] as f32);
-    h.hover_at(from);
-    h.step();
-    h.drag_at(from);
-    h.step();
-    for k in 1..=4 {
-        h.hover_at(from + egui::vec2(10.0, 0.0) * k as f32);
-        h.step();
-    }
-    h.drop_at(from + egui::vec2(40.0, 0.0));
-    h.run_steps(2);
+    drag(&mut h, from, egui::vec2(40.0, 0.0));
     let moved = h.state().session.doc.document().clone();
     let pts = |d: &ratbez_core::document::Document| editor::surface::commands::patch_points(&d.surfaces[0].patches[0]);
     let shift = pts(&moved)[0] - pts(&one)[0];

@@ -46,7 +46,7 @@ pub fn apply(ws: &mut CurveWorkspace, s: &mut Session, a: CurveAction) {
         CurveAction::View(ViewChange::Grid(on)) => ws.display.grid = on,
         CurveAction::View(ViewChange::Snap(on)) => ws.snap = on,
         CurveAction::Pen(a) => super::pen::apply(ws, s, a),
-        CurveAction::DeleteCurve(c) => match s.doc.delete_curve(c) {
+        CurveAction::DeleteCurve(c) => match s.doc.delete::<ratbez_core::document::CurveDoc>(c) {
             Ok(()) => {
                 ws.marks.curve = None;
                 ws.pen.drawing = None;
@@ -59,7 +59,7 @@ pub fn apply(ws: &mut CurveWorkspace, s: &mut Session, a: CurveAction) {
             // Moved by a tenth of the curve's extent, so the copy is seen beside the original.
             let (lo, hi) = super::scene::model_box(s.doc.document(), (0, 1)).unwrap_or(([0.0; 2], [1.0; 2]));
             let step = 0.1 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-9);
-            match s.doc.duplicate_curve(c, [step, -step, 0.0]) {
+            match s.doc.duplicate::<ratbez_core::document::CurveDoc>(c, [step, -step, 0.0]) {
                 Ok(i) => {
                     ws.marks.curve = Some(i);
                     ws.active_curve = i;

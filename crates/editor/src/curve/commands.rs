@@ -181,39 +181,3 @@ fn edit_curve(c: &mut CurveDoc, ci: usize, cmd: &Command) -> Result<(), String> 
         }
     }
 }
-
-impl EditorDocument {
-    /// Add `curve` at the end of the list (one undo step); its index.
-    pub fn add_curve(&mut self, curve: CurveDoc) -> Result<usize, String> {
-        let i = self.document().curves.len();
-        self.edit_curve_list(|cs| {
-            cs.push(curve);
-            Ok(())
-        })?;
-        Ok(i)
-    }
-
-    /// Remove curve `i` (one undo step).
-    pub fn delete_curve(&mut self, i: usize) -> Result<(), String> {
-        self.edit_curve_list(|cs| {
-            if i >= cs.len() {
-                return Err(format!("no curve {i}"));
-            }
-            cs.remove(i);
-            Ok(())
-        })
-    }
-
-    /// A copy of curve `i` moved by `offset`, named after it, at the end of the list; its index.
-    pub fn duplicate_curve(&mut self, i: usize, offset: [f64; 3]) -> Result<usize, String> {
-        let mut c = self.document().curves.get(i).cloned().ok_or_else(|| format!("no curve {i}"))?;
-        c.name = format!("{} copy", c.name);
-        for s in &mut c.segments {
-            for p in &mut s.points {
-                let q = structure::point_of(p);
-                crate::session::document::set_coords(p, [q[0] + offset[0], q[1] + offset[1], q[2] + offset[2]]);
-            }
-        }
-        self.add_curve(c)
-    }
-}

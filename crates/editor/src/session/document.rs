@@ -5,6 +5,7 @@
 
 use ratbez_core::document::{curve_path, surface_path, CurveDoc, Document, SurfaceDoc};
 
+use super::elements::Element;
 use super::history::{History, Part};
 
 /// How many steps the history keeps.
@@ -179,46 +180,50 @@ impl EditorDocument {
         Ok(())
     }
 
-    /// Add, remove or reorder curves with `edit` on a copy of the list; committed when every curve of it
-    /// validates.
-    pub fn edit_curve_list(
+    /// Add, remove or reorder curves or surfaces with `edit` on a copy of their list; committed when every
+    /// element of it validates.
+    pub fn edit_list<T: Element>(
         &mut self,
-        edit: impl FnOnce(&mut Vec<CurveDoc>) -> Result<(), String>,
+        edit: impl FnOnce(&mut Vec<T>) -> Result<(), String>,
     ) -> Result<(), String> {
-        let mut next = self.doc.curves.clone();
+        let mut next = T::list(&self.doc).clone();
         edit(&mut next)?;
-        for (i, c) in next.iter().enumerate() {
-            let path = curve_path(i, c);
-            c.to_composite(&path).map_err(|e| e.to_string())?;
-            if let Some(f) = &c.fairing {
-                f.validate(&path.field("fairing"), c).map_err(|e| e.to_string())?;
-            }
-        }
-        if next != self.doc.curves {
-            self.history.record(&self.doc, Part::Curves);
-            self.doc.curves = next;
+        next.iter().enumerate().try_for_each(|(i, e)| e.validate(i))?;
+        if next != *T::list(&self.doc) {
+            self.history.record(&self.doc, T::LIST);
+            *T::list_mut(&mut self.doc) = next;
             self.changed();
         }
         Ok(())
     }
 
-    /// Add, remove or reorder surfaces with `edit` on a copy of the list; committed when every surface
-    /// validates.
-    pub fn edit_surface_list(
-        &mut self,
-        edit: impl FnOnce(&mut Vec<SurfaceDoc>) -> Result<(), String>,
-    ) -> Result<(), String> {
-        let mut next = self.doc.surfaces.clone();
-        edit(&mut next)?;
-        for (i, s) in next.iter().enumerate() {
-            s.to_surface(&surface_path(i, s)).map_err(|e| e.to_string())?;
-        }
-        if next != self.doc.surfaces {
-            self.history.record(&self.doc, Part::Surfaces);
-            self.doc.surfaces = next;
-            self.changed();
-        }
-        Ok(())
+    /// Add `e` at the end of its list (one undo step); its index.
+    pub fn add<T: Element>(&mut self, e: T) -> Result<usize, String> {
+        let i = T::list(&self.doc).len();
+        self.edit_list(|l| {
+            l.push(e);
+            Ok(())
+        })?;
+        Ok(i)
+    }
+
+    /// Remove element `i` of its list (one undo step).
+    pub fn delete<T: Element>(&mut self, i: usize) -> Result<(), String> {
+        self.edit_list::<T>(|l| {
+            if i >= l.len() {
+                return Err(format!("no {} {i}", T::KIND));
+            }
+            l.remove(i);
+            Ok(())
+        })
+    }
+
+    /// A copy of element `i` moved by `offset`, named after it, at the end of its list; its index.
+    pub fn duplicate<T: Element>(&mut self, i: usize, offset: [f64; 3]) -> Result<usize, String> {
+        let mut e = T::list(&self.doc).get(i).cloned().ok_or_else(|| format!("no {} {i}", T::KIND))?;
+        *e.name_mut() = format!("{} copy", e.name_mut());
+        e.translate(offset);
+        self.add(e)
     }
 
     /// Replace the whole document (e.g. a re-read file) as one undoable step.

@@ -4,6 +4,7 @@
 
 pub mod action;
 pub mod document;
+pub mod elements;
 pub mod examples;
 pub mod files;
 pub mod geometry;

@@ -31,7 +31,7 @@ pub fn apply(ws: &mut SurfaceWorkspace, s: &mut Session, action: SurfaceAction) 
             }
             s.doc.end_group();
         }
-        SurfaceAction::Add(surface) => match s.doc.add_surface(surface) {
+        SurfaceAction::Add(surface) => match s.doc.add(surface) {
             Ok(i) => {
                 ws.view.active = i;
                 ws.view.selected_surface = Some(i);
@@ -40,7 +40,7 @@ pub fn apply(ws: &mut SurfaceWorkspace, s: &mut Session, action: SurfaceAction) 
             }
             Err(e) => s.status = Status::error(format!("not added: {e}")),
         },
-        SurfaceAction::Delete(i) => match s.doc.delete_surface(i) {
+        SurfaceAction::Delete(i) => match s.doc.delete::<ratbez_core::document::SurfaceDoc>(i) {
             Ok(()) => {
                 ws.view.selected_surface = None;
                 ws.view.selected = None;
@@ -53,7 +53,7 @@ pub fn apply(ws: &mut SurfaceWorkspace, s: &mut Session, action: SurfaceAction) 
         SurfaceAction::Duplicate(i) => {
             let step =
                 super::viewport::surfaces_box(s.doc.document()).map_or(0.1, |(lo, hi)| 0.1 * (hi - lo).max_element());
-            match s.doc.duplicate_surface(i, [step, step, 0.0]) {
+            match s.doc.duplicate::<ratbez_core::document::SurfaceDoc>(i, [step, step, 0.0]) {
                 Ok(k) => {
                     ws.view.active = k;
                     ws.view.selected_surface = Some(k);

@@ -137,58 +137,13 @@ fn edit(s: &mut SurfaceDoc, cmd: &SurfaceCommand, moved: &[SurfacePointId]) -> R
             if !by.iter().all(|c| c.is_finite()) {
                 return Err("the displacement is not finite".into());
             }
-            translate(s, *by);
+            crate::session::elements::Element::translate(s, *by);
             Ok(())
         }
         SurfaceCommand::Rename { name, .. } => {
             s.name = name.clone();
             Ok(())
         }
-    }
-}
-
-/// Every point of `s` moved by `by`.
-fn translate(s: &mut SurfaceDoc, by: [f64; 3]) {
-    for p in &mut s.patches {
-        let points: Vec<&mut Vec<f64>> = match p {
-            PatchDoc::Tensor { points, .. } => points.iter_mut().flatten().collect(),
-            PatchDoc::Triangle { points, .. } => points.iter_mut().collect(),
-        };
-        for q in points {
-            let at = crate::session::document::point_of(q);
-            crate::session::document::set_coords(q, [at[0] + by[0], at[1] + by[1], at[2] + by[2]]);
-        }
-    }
-}
-
-impl EditorDocument {
-    /// Add `surface` at the end of the list (one undo step); its index.
-    pub fn add_surface(&mut self, surface: SurfaceDoc) -> Result<usize, String> {
-        let i = self.document().surfaces.len();
-        self.edit_surface_list(|ss| {
-            ss.push(surface);
-            Ok(())
-        })?;
-        Ok(i)
-    }
-
-    /// Remove surface `i` (one undo step).
-    pub fn delete_surface(&mut self, i: usize) -> Result<(), String> {
-        self.edit_surface_list(|ss| {
-            if i >= ss.len() {
-                return Err(format!("no surface {i}"));
-            }
-            ss.remove(i);
-            Ok(())
-        })
-    }
-
-    /// A copy of surface `i` moved by `offset`, named after it, at the end of the list; its index.
-    pub fn duplicate_surface(&mut self, i: usize, offset: [f64; 3]) -> Result<usize, String> {
-        let mut s = self.document().surfaces.get(i).cloned().ok_or_else(|| format!("no surface {i}"))?;
-        s.name = format!("{} copy", s.name);
-        translate(&mut s, offset);
-        self.add_surface(s)
     }
 }
 
