@@ -7,7 +7,7 @@ use ratbez_core::document::{point3, CurveDoc, SegmentDoc};
 use ratbez_core::ElementPath;
 
 use super::PointId;
-pub use crate::session::document::{point_of, set_coords};
+pub use crate::session::coords::{point_of, set_coords};
 
 /// Every point of curve `c` that is the same point as `id`.
 pub fn coincident(c: &CurveDoc, id: PointId) -> Vec<PointId> {
@@ -157,7 +157,7 @@ pub fn next_segment(c: &CurveDoc, points: &[[f64; 3]]) -> Result<SegmentDoc, Str
     let mut seg: Vec<Vec<f64>> = vec![start];
     for p in points {
         let mut q = vec![0.0; if planar { 2 } else { 3 }];
-        crate::session::document::set_coords(&mut q, *p);
+        crate::session::coords::set_coords(&mut q, *p);
         seg.push(q);
     }
     let interval = last.interval.map(|[a, b]| [b, 2.0 * b - a]);

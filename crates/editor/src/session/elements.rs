@@ -3,7 +3,7 @@
 
 use ratbez_core::document::{curve_path, surface_path, CurveDoc, Document, PatchDoc, SurfaceDoc};
 
-use super::document::{point_of, set_coords};
+use super::coords::{point_of, set_coords};
 use super::history::Part;
 
 /// A curve or a surface of the document.

@@ -3,6 +3,7 @@
 //! [`Session`] and change it only through their actions.
 
 pub mod action;
+pub mod coords;
 pub mod document;
 pub mod elements;
 pub mod examples;

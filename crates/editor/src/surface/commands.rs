@@ -117,7 +117,7 @@ fn edit(s: &mut SurfaceDoc, cmd: &SurfaceCommand, moved: &[SurfacePointId]) -> R
             for q in moved {
                 let p = s.patches.get_mut(q.patch).ok_or("no such patch")?;
                 let pt = point_mut(p, q.index).ok_or_else(|| format!("no point {} in patch {}", q.index, q.patch))?;
-                crate::session::document::set_coords(pt, *to);
+                crate::session::coords::set_coords(pt, *to);
             }
             Ok(())
         }
