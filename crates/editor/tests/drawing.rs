@@ -310,3 +310,48 @@ fn new_surfaces_of_every_kind_are_valid_and_shown_and_a_surface_is_an_object() {
     h.run_steps(1);
     assert_eq!(h.state().session.doc.document(), &one, "one undo for the whole move");
 }
+
+#[test]
+fn inflections_are_marked_and_the_osculating_circle_follows_the_pointer() {
+    use editor::render::palette::{INFLECTION, OSCULATING};
+    use editor::render::Prim;
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    let doc = h.state().session.doc.document().clone();
+    // One marker per inflection of every planar segment, where the library finds them.
+    let expected: usize = (0..doc.curves.len())
+        .flat_map(|c| doc.composite(c).unwrap().segments().to_vec())
+        .map(|s| s.inflections().len())
+        .sum();
+    assert!(expected > 0, "the default composite cubic has inflections");
+    let markers = |h: &Harness<'_, EditorApp>| {
+        let s = h.state().scene().unwrap();
+        s.prims.iter().filter(|p| matches!(p, Prim::Square { colour, .. } if *colour == INFLECTION)).count()
+    };
+    assert_eq!(markers(&h), expected);
+    // Hover the fig14 curve: the circle drawn through the point, of radius 1/κ there.
+    let seg = doc.composite(0).unwrap().segments()[0].clone();
+    let at = screen(&h, seg.eval(0.4).to_array());
+    h.hover_at(at);
+    h.run_steps(2);
+    let (c, s, t) = h.state().curves.marks.on_curve.expect("a point on the curve under the pointer");
+    assert_eq!((c, s), (0, 0));
+    assert!((t - 0.4).abs() < 0.03, "t = {t}");
+    let scene = h.state().scene().unwrap().clone();
+    let circle = scene
+        .prims
+        .iter()
+        .find_map(|p| match p {
+            Prim::Polyline { points, colour, .. } if *colour == OSCULATING => Some(points.clone()),
+            _ => None,
+        })
+        .expect("the osculating circle");
+    let view = h.state().curves.view.unwrap();
+    let frame = seg.frame(t);
+    let centre = view.to_screen((seg.eval(t) + frame.normal / frame.curvature).to_array());
+    let r = view.scale / frame.curvature;
+    for p in &circle {
+        let d = ((p[0] as f64 - centre[0]).powi(2) + (p[1] as f64 - centre[1]).powi(2)).sqrt();
+        assert!((d - r).abs() < 1e-3 * r + 0.01, "{d} vs {r}");
+    }
+}

@@ -233,3 +233,25 @@ fn make_g2_is_the_least_squares_change_in_log_weights() {
     assert!(residual.amax() <= 1e-6 * d.amax().max(1e-12), "δ has a part along the constraint surface: {residual}");
     assert!(d.amax() > 1e-3, "the oval was not G2, so something changed");
 }
+
+#[test]
+fn reachability_from_the_points_alone_names_each_reason() {
+    let seg = |p: [[f64; 2]; 4], u0: f64| {
+        let pts = p.iter().map(|q| DVec3::new(q[0], q[1], 0.0)).collect();
+        RationalBezier::with_interval(pts, vec![1.0; 4], [u0, u0 + 1.0]).unwrap()
+    };
+    // Bending the same way on both sides: reachable. Then an S at the joint: opposite signs. Then a corner.
+    let a = seg([[0.0, 0.0], [1.0, 1.0], [2.0, 1.5], [3.0, 1.5]], 0.0);
+    let b = seg([[3.0, 1.5], [4.0, 1.5], [5.0, 1.0], [6.0, 0.0]], 1.0);
+    let c = seg([[6.0, 0.0], [7.0, -1.0], [8.0, -1.0], [9.0, -2.0]], 2.0);
+    let d = seg([[9.0, -2.0], [9.0, 0.0], [10.0, 1.0], [11.0, 1.0]], 3.0);
+    let curve = CompositeCurve::new(vec![a, b, c, d], false).unwrap();
+    let r = ratbez_opt::curve::g2_reachability(&curve);
+    assert_eq!(r.len(), 3);
+    assert!(r[0].reachable && r[0].reason.is_none(), "{:?}", r[0]);
+    assert!(!r[1].reachable && r[1].reason.as_deref().unwrap().contains("opposite signs"), "{:?}", r[1]);
+    assert!(!r[2].reachable && r[2].reason.as_deref().unwrap().contains("not G1"), "{:?}", r[2]);
+    // The curvatures reported are the evaluated curve's.
+    let k = curve.segments()[0].curvature(1.0);
+    assert_eq!(r[0].curvature_before[0], k);
+}

@@ -119,6 +119,10 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
         view.zoom_about([p.x as f64, p.y as f64], (scroll as f64 * 0.002).exp());
     }
     ws.marks.hover = hover_pos.and_then(|p| nearest_point(&s.doc, &view, p, PICK));
+    ws.marks.on_curve = match (ws.marks.hover, hover_pos) {
+        (None, Some(p)) => super::select::point_on_curve(s, &view, p, PICK),
+        _ => None,
+    };
     let shift = ui.input(|i| i.modifiers.shift);
     let pen = ws.tool == Tool::Pen;
     if pen {
@@ -232,6 +236,7 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
     ws.scene = Some(drawn);
     if let Some(p) = hover_pos {
         joint_tooltip(ws, s, ui, &view, p);
+        curvature_tooltip(ws, s, ui, p);
     }
 }
 
@@ -320,6 +325,22 @@ fn context_menu(session: &Session, ui: &mut egui::Ui, target: Option<PointId>, o
         out.push(CurveAction::Edit(cmd));
         ui.close();
     }
+}
+
+/// κ and the radius of curvature at the curve point under the pointer (with the osculating circle on).
+fn curvature_tooltip(ws: &CurveWorkspace, s: &Session, ui: &egui::Ui, p: Pos2) {
+    let Some((ci, si, t)) = ws.marks.on_curve.filter(|_| ws.display.osculating) else { return };
+    let Some(seg) = s.geometry().segment(ci, si) else { return };
+    let k = seg.curvature(t);
+    let radius = if k > 0.0 { format!("{:.6}", 1.0 / k) } else { "∞".into() };
+    let text = format!("curve {ci}, segment {si}, t = {t:.3}: κ = {k:.6}, radius {radius}");
+    egui::Tooltip::always_open(
+        ui.ctx().clone(),
+        ui.layer_id(),
+        egui::Id::unique("curvature"),
+        p + egui::vec2(12.0, 12.0),
+    )
+    .show(|ui| ui.label(text));
 }
 
 fn joint_tooltip(ws: &mut CurveWorkspace, s: &Session, ui: &egui::Ui, view: &View, p: Pos2) {

@@ -44,6 +44,10 @@ pub struct Display {
     pub grid: bool,
     /// Alternate colours per segment.
     pub segment_colours: bool,
+    /// Markers at the inflection points of planar curves.
+    pub inflections: bool,
+    /// The osculating circle at the curve point under the pointer, with κ and radius.
+    pub osculating: bool,
 }
 
 impl Default for Display {
@@ -58,6 +62,8 @@ impl Default for Display {
             joints: true,
             grid: true,
             segment_colours: false,
+            inflections: true,
+            osculating: true,
         }
     }
 }
@@ -73,4 +79,6 @@ pub struct Marks {
     pub curve: Option<usize>,
     /// The pen's unfinished segment through the pointer, model points.
     pub pen: Option<Vec<[f64; 3]>>,
+    /// The curve point under the pointer: (curve, segment, local t).
+    pub on_curve: Option<(usize, usize, f64)>,
 }

@@ -101,6 +101,7 @@ struct Entry {
     samples: SegmentSamples,
     ghost: Vec<DVec3>,
     ticks: Vec<(DVec3, DVec3)>,
+    inflections: Vec<DVec3>,
 }
 
 /// Per-segment samples, recomputed only when a segment's document entry or the sampling settings change.
@@ -145,7 +146,8 @@ impl SampleCache {
                 })
                 .collect();
             self.resampled += 1;
-            self.entries.insert((ci, si), Entry { seg: seg.clone(), key, samples: s, ghost, ticks });
+            let inflections = rb.inflections().into_iter().map(|i| i.point).collect();
+            self.entries.insert((ci, si), Entry { seg: seg.clone(), key, samples: s, ghost, ticks, inflections });
         }
         self.entries.get(&(ci, si))
     }
@@ -286,6 +288,11 @@ pub fn build(
                     .collect();
                 prims.push(Prim::Lines { lines, width: 1.5, colour: CURVE });
             }
+            if display.inflections {
+                for p in &e.inflections {
+                    prims.push(Prim::Square { centre: to(*p), half: 3.5, colour: INFLECTION });
+                }
+            }
             if let Some(at) = at {
                 for p in param_markers(rb, at).into_iter().flatten() {
                     prims.push(Prim::Disc { centre: to(p), radius: 5.0, colour: MARKER });
@@ -321,6 +328,13 @@ pub fn build(
             }
         }
     }
+    if let Some(c) = marks
+        .on_curve
+        .filter(|_| display.osculating)
+        .and_then(|(ci, si, t)| session.geometry().segment(ci, si).and_then(|seg| osculating_circle(seg, t)))
+    {
+        prims.push(Prim::Polyline { points: c.iter().map(|p| to(*p)).collect(), width: 1.0, colour: OSCULATING });
+    }
     if let Some(pts) = marks.pen.as_ref().filter(|p| !p.is_empty()) {
         prims.extend(pen_preview(pts, &to));
     }
@@ -329,6 +343,25 @@ pub fn build(
         prims.push(Prim::Polyline { points: pts, width: 1.0, colour: SELECTED });
     }
     Scene { image_at: None, min, size, background: BACKGROUND, prims }
+}
+
+/// The osculating circle at local `t` (centre X + N/κ, radius 1/κ, in the osculating plane), or `None`
+/// where the curvature is 0 or not defined.
+pub fn osculating_circle(seg: &RationalBezier, t: f64) -> Option<Vec<DVec3>> {
+    let f = seg.frame(t);
+    let k = f.curvature;
+    if !(k.is_finite() && k > 1e-12 && f.normal.is_finite()) {
+        return None;
+    }
+    let (r, centre) = (1.0 / k, seg.eval(t) + f.normal / k);
+    Some(
+        (0..=96)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / 96.0;
+                centre + r * (a.cos() * -f.normal + a.sin() * f.tangent)
+            })
+            .collect(),
+    )
 }
 
 /// The pen's unfinished segment: its control polygon, the polynomial segment through it, its points.

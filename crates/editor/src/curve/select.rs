@@ -10,30 +10,37 @@ use crate::session::Session;
 
 /// The curve whose drawn shape passes within `radius` pixels of `at` (the nearest one).
 pub fn curve_at(s: &Session, view: &View, at: Pos2, radius: f32) -> Option<usize> {
-    let mut best: Option<(f32, usize)> = None;
+    point_on_curve(s, view, at, radius).map(|(c, _, _)| c)
+}
+
+/// The point of a curve's drawn shape nearest to `at` within `radius` pixels: (curve, segment, local t).
+pub fn point_on_curve(s: &Session, view: &View, at: Pos2, radius: f32) -> Option<(usize, usize, f64)> {
+    const STEPS: usize = 48;
+    let mut best: Option<(f32, (usize, usize, f64))> = None;
     for ci in 0..s.doc.document().curves.len() {
-        for (_, seg) in s.geometry().segments(ci) {
-            let screen: Vec<Pos2> = (0..=48)
+        for (si, seg) in s.geometry().segments(ci) {
+            let screen: Vec<Pos2> = (0..=STEPS)
                 .map(|k| {
-                    let q = view.to_screen(seg.eval(k as f64 / 48.0).to_array());
+                    let q = view.to_screen(seg.eval(k as f64 / STEPS as f64).to_array());
                     egui::pos2(q[0] as f32, q[1] as f32)
                 })
                 .collect();
-            for w in screen.windows(2) {
-                let d = distance_to_segment(at, w[0], w[1]);
+            for (k, w) in screen.windows(2).enumerate() {
+                let (d, f) = distance_to_segment(at, w[0], w[1]);
                 if d <= radius && best.is_none_or(|(b, _)| d < b) {
-                    best = Some((d, ci));
+                    best = Some((d, (ci, si, (k as f64 + f as f64) / STEPS as f64)));
                 }
             }
         }
     }
-    best.map(|(_, c)| c)
+    best.map(|(_, p)| p)
 }
 
-fn distance_to_segment(p: Pos2, a: Pos2, b: Pos2) -> f32 {
+/// The distance from `p` to the screen segment [a, b] and where along it the nearest point lies.
+fn distance_to_segment(p: Pos2, a: Pos2, b: Pos2) -> (f32, f32) {
     let ab = b - a;
     let t = if ab.length_sq() > 0.0 { ((p - a).dot(ab) / ab.length_sq()).clamp(0.0, 1.0) } else { 0.0 };
-    p.distance(a + ab * t)
+    (p.distance(a + ab * t), t)
 }
 
 /// Every control point of curve `c` once: a junction is the end of one segment and the start of the next,

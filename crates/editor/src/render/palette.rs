@@ -27,6 +27,10 @@ pub const GRID: Rgba = [44, 48, 54, 255];
 pub const AXIS: Rgba = [70, 76, 86, 255];
 /// The two-parameter markers a, b.
 pub const MARKER: Rgba = [255, 150, 40, 255];
+/// Inflection points.
+pub const INFLECTION: Rgba = [255, 100, 200, 255];
+/// The osculating circle.
+pub const OSCULATING: Rgba = [200, 200, 120, 255];
 /// Weight handles (fairing off).
 pub const HANDLE: Rgba = [120, 230, 140, 255];
 /// Alternating segment colours (per-segment colouring of curve and teeth).

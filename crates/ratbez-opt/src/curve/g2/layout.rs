@@ -118,6 +118,30 @@ pub(super) fn build_layout(
 }
 
 /// The joints and the rows of A z = b for the reachable ones.
+/// Joint `j`'s report from the points alone (reachable or why not, the curvatures on both sides), and
+/// whether its G2 condition is an equation on the weights (`Ok(true)`).
+pub(super) fn joint_report(
+    curve: &CompositeCurve,
+    j: usize,
+    g1: bool,
+) -> (JointReport, std::result::Result<bool, String>) {
+    let segs = curve.segments();
+    let (l, r) = (j, (j + 1) % segs.len());
+    let before = [segs[l].curvature(1.0), segs[r].curvature(0.0)];
+    let mut report =
+        JointReport { index: j, reachable: true, reason: None, curvature_before: before, curvature_after: before };
+    let reach = reachability(&segs[l], &segs[r], g1);
+    match &reach {
+        Err(why) => {
+            report.reachable = false;
+            report.reason = Some(why.clone());
+        }
+        Ok(false) => report.reason = Some("G2 by the points: zero curvature on both sides".into()),
+        Ok(true) => {}
+    }
+    (report, reach)
+}
+
 pub(super) fn constraints(curve: &CompositeCurve, layout: &Layout) -> (Vec<Row>, Vec<JointReport>) {
     let segs = curve.segments();
     let n = segs.len();
@@ -128,15 +152,9 @@ pub(super) fn constraints(curve: &CompositeCurve, layout: &Layout) -> (Vec<Row>,
     let mut joints = Vec::new();
     for j in 0..count {
         let (l, r) = (j, (j + 1) % n);
-        let before = [segs[l].curvature(1.0), segs[r].curvature(0.0)];
-        let mut report =
-            JointReport { index: j, reachable: true, reason: None, curvature_before: before, curvature_after: before };
-        match reachability(&segs[l], &segs[r], g1.get(j).copied().unwrap_or(false)) {
-            Err(why) => {
-                report.reachable = false;
-                report.reason = Some(why);
-            }
-            Ok(false) => report.reason = Some("G2 by the points: zero curvature on both sides".into()),
+        let (mut report, reach) = joint_report(curve, j, g1.get(j).copied().unwrap_or(false));
+        match reach {
+            Err(_) | Ok(false) => {}
             Ok(true) => {
                 let (kl, _, _) = end_constant(&segs[l], true);
                 let (kr, _, _) = end_constant(&segs[r], false);

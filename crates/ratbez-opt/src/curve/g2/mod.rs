@@ -179,6 +179,13 @@ fn independent_optima(layout: &Layout, z_doc: &DVector<f64>, opts: &SolveOptions
     z
 }
 
+/// Whether weights can make each joint of `curve` G2, from its control points alone: per joint, reachable
+/// or the reason why not, with the curvatures on both sides now (what the editor marks and explains).
+pub fn g2_reachability(curve: &CompositeCurve) -> Vec<JointReport> {
+    let g1: Vec<bool> = curve.joints(&ratbez_core::curve::JointTolerances::default()).iter().map(|j| j.g1).collect();
+    (0..g1.len()).map(|j| layout::joint_report(curve, j, g1[j]).0).collect()
+}
+
 /// With fairing off: the smallest change of the weights, least squares in log-weights over all weights of
 /// all segments, that makes every reachable joint G2. Returns the new weights per segment and the joints.
 pub fn make_g2(curve: &CompositeCurve, what: &ElementPath) -> Result<(Vec<Vec<f64>>, Vec<JointReport>)> {
