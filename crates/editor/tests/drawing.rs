@@ -355,3 +355,38 @@ fn inflections_are_marked_and_the_osculating_circle_follows_the_pointer() {
         assert!((d - r).abs() < 1e-3 * r + 0.01, "{d} vs {r}");
     }
 }
+
+#[test]
+fn a_joint_weights_cannot_make_g2_is_crossed_out_and_says_why() {
+    use editor::render::palette::JOINT_BROKEN;
+    use editor::render::Prim;
+    let dir = std::env::temp_dir().join(format!("ratbez-g2-marks-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("s.json");
+    // Two cubics bending opposite ways at their joint (an inflection there), faired with G2.
+    std::fs::write(
+        &file,
+        r#"{ "ratbez": 1, "curves": [ { "name": "s", "segments": [
+            { "points": [[0,0],[1,1],[2,1.5],[3,1.5]], "weights": [1,1,1,1] },
+            { "points": [[3,1.5],[4,1.5],[5,1],[6,0]], "weights": [1,1,1,1] },
+            { "points": [[6,0],[7,-1],[8,-1],[9,-2]], "weights": [1,1,1,1] } ],
+          "fairing": { "criterion": "stiffness", "continuity": "G2" } } ] }"#,
+    )
+    .unwrap();
+    let mut h = harness(EditorApp::new(Some(file), Recent::default()));
+    h.run_steps(2);
+    let app = h.state_mut();
+    let reasons = app.curves.cache.unreachable(&app.session).to_vec();
+    assert!(reasons[0][0].is_none(), "{reasons:?}");
+    assert!(reasons[0][1].as_deref().is_some_and(|r| r.contains("opposite signs")), "{reasons:?}");
+    let crosses = h
+        .state()
+        .scene()
+        .unwrap()
+        .prims
+        .iter()
+        .filter(|p| matches!(p, Prim::Lines { colour, lines, .. } if *colour == JOINT_BROKEN && lines.len() == 2))
+        .count();
+    assert_eq!(crosses, 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}

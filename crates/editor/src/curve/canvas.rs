@@ -348,11 +348,15 @@ fn joint_tooltip(ws: &mut CurveWorkspace, s: &Session, ui: &egui::Ui, view: &Vie
         return;
     }
     let joints = ws.cache.joints(s);
+    let unreachable = ws.cache.unreachable(s).to_vec();
     for (ci, js) in joints.iter().enumerate() {
         for j in js {
             let Some(q) = s.geometry().segment(ci, j.index).and_then(|seg| seg.points().last()) else { continue };
             if screen(view, q.to_array()).distance(p) <= 6.0 {
-                let text = scene::joint_summary(j);
+                let mut text = scene::joint_summary(j);
+                if let Some(Some(why)) = unreachable.get(ci).and_then(|u| u.get(j.index)) {
+                    text.push_str(&format!("\nG2 not reachable by weights: {why}"));
+                }
                 egui::Tooltip::always_open(ui.ctx().clone(), ui.layer_id(), egui::Id::unique("joint"), p)
                     .show(|ui| ui.label(text));
                 return;

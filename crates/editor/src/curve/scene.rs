@@ -109,6 +109,9 @@ struct Entry {
 pub struct SampleCache {
     entries: HashMap<(usize, usize), Entry>,
     joints: Vec<Vec<(SegmentDoc, SegmentDoc, Joint)>>,
+    /// Per curve with `continuity: "G2"`: why each joint weights cannot make G2 (`None`: they can), by
+    /// document revision.
+    unreachable: Option<(u64, Vec<Vec<Option<String>>>)>,
     /// Segments sampled by the last `SampleCache::segment` calls (for benchmarks and tests).
     pub resampled: usize,
 }
@@ -170,6 +173,33 @@ impl SampleCache {
     /// Forget segments that no longer exist.
     fn retain(&mut self, doc: &Document) {
         self.entries.retain(|(c, s), _| doc.curves.get(*c).is_some_and(|c| *s < c.segments.len()));
+    }
+
+    /// Per curve and joint, why weights cannot make the joint G2 — for curves faired with
+    /// `continuity: "G2"` (`ratbez_opt::curve::g2_reachability`); empty for the others.
+    pub fn unreachable(&mut self, session: &Session) -> &[Vec<Option<String>>] {
+        let rev = session.doc.revision();
+        if self.unreachable.as_ref().is_none_or(|(r, _)| *r != rev) {
+            let doc = session.doc.document();
+            let per_curve = (0..doc.curves.len())
+                .map(|ci| {
+                    let g2 = doc.curves[ci]
+                        .fairing
+                        .as_ref()
+                        .is_some_and(|f| f.continuity() == ratbez_core::document::Continuity::G2);
+                    let segs: Vec<RationalBezier> = session.geometry().segments(ci).map(|(_, s)| s.clone()).collect();
+                    match ratbez_core::curve::CompositeCurve::new(segs, doc.curves[ci].closed) {
+                        Ok(c) if g2 => ratbez_opt::curve::g2_reachability(&c)
+                            .into_iter()
+                            .map(|j| j.reason.filter(|_| !j.reachable))
+                            .collect(),
+                        _ => Vec::new(),
+                    }
+                })
+                .collect();
+            self.unreachable = Some((rev, per_curve));
+        }
+        &self.unreachable.as_ref().expect("just set").1
     }
 
     /// The joint report of every curve; a junction is recomputed only when one of its two segments changed.
@@ -301,10 +331,19 @@ pub fn build(
         }
     }
     if display.joints {
-        for (ci, js) in cache.joints(session).iter().enumerate() {
+        let joints = cache.joints(session);
+        let unreachable = cache.unreachable(session);
+        for (ci, js) in joints.iter().enumerate() {
             for j in js {
                 let Some(p) = session.geometry().segment(ci, j.index).and_then(|s| s.points().last()) else { continue };
-                prims.push(Prim::Square { centre: to(*p), half: 6.0, colour: joint_colour(j) });
+                let q = to(*p);
+                prims.push(Prim::Square { centre: q, half: 6.0, colour: joint_colour(j) });
+                // A joint weights cannot make G2 on a G2 curve: crossed out (its reason is in the hover).
+                if unreachable.get(ci).and_then(|u| u.get(j.index)).is_some_and(|r| r.is_some()) {
+                    let (a, b) = ([q[0] - 9.0, q[1] - 9.0], [q[0] + 9.0, q[1] + 9.0]);
+                    let lines = vec![[a, b], [[a[0], b[1]], [b[0], a[1]]]];
+                    prims.push(Prim::Lines { lines, width: 2.0, colour: JOINT_BROKEN });
+                }
             }
         }
     }
