@@ -3,6 +3,9 @@
 
 use std::collections::BTreeSet;
 
+use ratbez_core::document::{CriterionName, Document};
+
+use super::overlay::OffsetMode;
 use super::PointId;
 
 /// Which density the offset curve shows.
@@ -81,4 +84,17 @@ pub struct Marks {
     pub pen: Option<Vec<[f64; 3]>>,
     /// The curve point under the pointer: (curve, segment, local t).
     pub on_curve: Option<(usize, usize, f64)>,
+}
+
+/// The offset mode of `kind` for a curve (the stiffness density uses the curve's α, β).
+pub fn offset_mode(kind: OffsetKind, doc: &Document, curve: usize) -> OffsetMode {
+    match kind {
+        OffsetKind::Curvature => OffsetMode::Curvature,
+        OffsetKind::Bending => OffsetMode::BendingEnergy,
+        OffsetKind::Stiffness => {
+            let f = doc.curves.get(curve).and_then(|c| c.fairing.as_ref());
+            let uses = f.filter(|f| matches!(f.criterion, CriterionName::Stiffness | CriterionName::StiffnessIntegral));
+            OffsetMode::Stiffness { alpha: uses.map_or(0.8, |f| f.alpha()), beta: uses.map_or(0.2, |f| f.beta()) }
+        }
+    }
 }

@@ -10,6 +10,7 @@ pub mod panel;
 pub mod pen;
 pub mod readout;
 pub mod refair;
+pub mod samples;
 pub mod scene;
 pub mod select;
 pub mod structure;

@@ -86,3 +86,9 @@ pub fn grid_step(view: &View) -> f64 {
     let p = 10f64.powf(min.log10().floor());
     [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * p).find(|s| *s >= min).unwrap_or(10.0 * p)
 }
+
+/// The normal of the view plane.
+pub fn view_plane(view: &View) -> ratbez_core::DVec3 {
+    let (a, b) = view.axes;
+    ratbez_core::DVec3::from_array(std::array::from_fn(|k| if k != a && k != b { 1.0 } else { 0.0 }))
+}

@@ -1,0 +1,157 @@
+//! Per-segment samples of the drawing (curve points, the offset curve's teeth, the unit-weight ghost,
+//! parameter ticks, inflections) and the joint reports, recomputed only for segments whose document entry
+//! or the sampling settings changed: a drag resamples the touched segments only.
+
+use std::collections::HashMap;
+
+use ratbez_core::curve::{Joint, JointTolerances, ParamCurve, RationalBezier};
+use ratbez_core::document::{Document, SegmentDoc};
+use ratbez_core::DVec3;
+
+use super::display::offset_mode;
+use super::display::{Display, OffsetKind};
+use super::overlay::{OffsetMode, SegmentSamples};
+use super::view::{view_plane, View};
+use crate::session::Session;
+
+#[derive(Debug, Clone)]
+pub(super) struct Entry {
+    pub(super) seg: SegmentDoc,
+    pub(super) key: (Option<OffsetKind>, usize, [u64; 3], [u64; 2]),
+    pub(super) samples: SegmentSamples,
+    pub(super) ghost: Vec<DVec3>,
+    pub(super) ticks: Vec<(DVec3, DVec3)>,
+    pub(super) inflections: Vec<DVec3>,
+}
+
+/// Per-segment samples, recomputed only when a segment's document entry or the sampling settings change.
+#[derive(Debug, Default, Clone)]
+pub struct SampleCache {
+    entries: HashMap<(usize, usize), Entry>,
+    joints: Vec<Vec<(SegmentDoc, SegmentDoc, Joint)>>,
+    /// Per curve with `continuity: "G2"`: why each joint weights cannot make G2 (`None`: they can), by
+    /// document revision.
+    unreachable: Option<(u64, Vec<Vec<Option<String>>>)>,
+    /// Segments sampled by the last `SampleCache::segment` calls (for benchmarks and tests).
+    pub resampled: usize,
+}
+
+impl SampleCache {
+    pub(super) fn segment(
+        &mut self,
+        session: &Session,
+        ci: usize,
+        si: usize,
+        kind: Option<OffsetKind>,
+        samples: usize,
+        plane: DVec3,
+    ) -> Option<&Entry> {
+        let doc = session.doc.document();
+        let seg = doc.curves.get(ci)?.segments.get(si)?;
+        let mode = kind.map(|k| offset_mode(k, doc, ci));
+        let ab = match mode {
+            Some(OffsetMode::Stiffness { alpha, beta }) => [alpha.to_bits(), beta.to_bits()],
+            _ => [0, 0],
+        };
+        let key = (kind, samples, plane.to_array().map(f64::to_bits), ab);
+        let fresh = self.entries.get(&(ci, si)).is_some_and(|e| e.key == key && e.seg == *seg);
+        if !fresh {
+            let rb = session.geometry().segment(ci, si)?;
+            let s = SegmentSamples::new(rb, plane, mode.unwrap_or(OffsetMode::Curvature), samples);
+            let ghost =
+                RationalBezier::with_interval(rb.points().to_vec(), vec![1.0; rb.points().len()], rb.interval())
+                    .map(|g| (0..=samples).map(|k| g.eval(k as f64 / samples as f64)).collect())
+                    .unwrap_or_default();
+            let ticks = (0..=10)
+                .map(|k| {
+                    let d = rb.eval_d3_u(k as f64 / 10.0);
+                    (d[0], d[1])
+                })
+                .collect();
+            self.resampled += 1;
+            let inflections = rb.inflections().into_iter().map(|i| i.point).collect();
+            self.entries.insert((ci, si), Entry { seg: seg.clone(), key, samples: s, ghost, ticks, inflections });
+        }
+        self.entries.get(&(ci, si))
+    }
+
+    /// Resample every segment whose document entry changed (what [`build`] does before drawing); returns
+    /// how many were resampled.
+    pub fn refresh(&mut self, session: &Session, view: &View, display: &Display) -> usize {
+        let doc = session.doc.document();
+        self.retain(doc);
+        let plane = view_plane(view);
+        let before = self.resampled;
+        for (ci, c) in doc.curves.iter().enumerate() {
+            for si in 0..c.segments.len() {
+                self.segment(session, ci, si, display.offset, display.samples, plane);
+            }
+        }
+        self.resampled - before
+    }
+
+    /// Forget segments that no longer exist.
+    pub(super) fn retain(&mut self, doc: &Document) {
+        self.entries.retain(|(c, s), _| doc.curves.get(*c).is_some_and(|c| *s < c.segments.len()));
+    }
+
+    /// Per curve and joint, why weights cannot make the joint G2 — for curves faired with
+    /// `continuity: "G2"` (`ratbez_opt::curve::g2_reachability`); empty for the others.
+    pub fn unreachable(&mut self, session: &Session) -> &[Vec<Option<String>>] {
+        let rev = session.doc.revision();
+        if self.unreachable.as_ref().is_none_or(|(r, _)| *r != rev) {
+            let doc = session.doc.document();
+            let per_curve = (0..doc.curves.len())
+                .map(|ci| {
+                    let g2 = doc.curves[ci]
+                        .fairing
+                        .as_ref()
+                        .is_some_and(|f| f.continuity() == ratbez_core::document::Continuity::G2);
+                    let segs: Vec<RationalBezier> = session.geometry().segments(ci).map(|(_, s)| s.clone()).collect();
+                    match ratbez_core::curve::CompositeCurve::new(segs, doc.curves[ci].closed) {
+                        Ok(c) if g2 => ratbez_opt::curve::g2_reachability(&c)
+                            .into_iter()
+                            .map(|j| j.reason.filter(|_| !j.reachable))
+                            .collect(),
+                        _ => Vec::new(),
+                    }
+                })
+                .collect();
+            self.unreachable = Some((rev, per_curve));
+        }
+        &self.unreachable.as_ref().expect("just set").1
+    }
+
+    /// The joint report of every curve; a junction is recomputed only when one of its two segments changed.
+    pub fn joints(&mut self, session: &Session) -> Vec<Vec<Joint>> {
+        let doc = session.doc.document();
+        let tol = JointTolerances::default();
+        self.joints.resize_with(doc.curves.len(), Vec::new);
+        let mut out = Vec::with_capacity(doc.curves.len());
+        for (ci, c) in doc.curves.iter().enumerate() {
+            let n = c.segments.len();
+            let count = if c.closed { n } else { n.saturating_sub(1) };
+            let memo = &mut self.joints[ci];
+            memo.truncate(count);
+            let mut js = Vec::with_capacity(count);
+            for i in 0..count {
+                let (a, b) = (&c.segments[i], &c.segments[(i + 1) % n]);
+                if memo.get(i).is_none_or(|m| m.0 != *a || m.1 != *b) {
+                    let g = session.geometry();
+                    let (Some(sa), Some(sb)) = (g.segment(ci, i), g.segment(ci, (i + 1) % n)) else { continue };
+                    let j = Joint::between(i, sa, sb, &tol);
+                    if i < memo.len() {
+                        memo[i] = (a.clone(), b.clone(), j);
+                    } else {
+                        memo.push((a.clone(), b.clone(), j));
+                    }
+                }
+                if let Some(m) = memo.get(i) {
+                    js.push(m.2);
+                }
+            }
+            out.push(js);
+        }
+        out
+    }
+}
