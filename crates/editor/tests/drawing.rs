@@ -390,3 +390,55 @@ fn a_joint_weights_cannot_make_g2_is_crossed_out_and_says_why() {
     assert_eq!(crosses, 1);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_curvature_plot_shows_kappa_against_arclength_links_to_the_curve_and_follows_a_drag() {
+    use editor::curve::PointId;
+    use editor::render::palette::OSCULATING;
+    use editor::render::Prim;
+    let mut app = EditorApp::new(None, Recent::default());
+    app.curves.display.plot = true;
+    app.curves.active_curve = 1;
+    let mut h = harness(app);
+    h.run_steps(3);
+    let check = |h: &Harness<'_, EditorApp>| {
+        let doc = h.state().session.doc.document();
+        let curve = doc.composite(1).unwrap();
+        let p = &h.state().curves.plot;
+        assert_eq!(p.key.map(|k| k.0), Some(h.state().session.doc.revision()), "made from this revision");
+        assert!(p.signed, "a planar curve in its plane: signed curvature");
+        assert_eq!(p.joints.len(), curve.segments().len() - 1);
+        let mut last = 0.0;
+        for &(si, t, arc, k) in &p.samples {
+            let seg = &curve.segments()[si];
+            let d = seg.eval_d3(t);
+            let signed = seg.curvature(t) * d[1].cross(d[2]).z.signum();
+            assert_near!(k, signed, 1e-12 * (1.0 + k.abs()));
+            assert!(arc >= last, "arclength grows");
+            last = arc;
+        }
+    };
+    check(&h);
+    // Hovering the plot marks the curve: the osculating circle is drawn there.
+    let plot_y = 800.0 - 60.0;
+    h.hover_at(egui::pos2(300.0, plot_y));
+    h.run_steps(2);
+    assert!(h.state().curves.marks.plot_hover.is_some_and(|m| m.0 == 1));
+    let circles = h
+        .state()
+        .scene()
+        .unwrap()
+        .prims
+        .iter()
+        .filter(|p| matches!(p, Prim::Polyline { colour, .. } if *colour == OSCULATING))
+        .count();
+    assert_eq!(circles, 1);
+    // A drag changes the curve: the plot is made again from the new revision.
+    let id = PointId { curve: 1, segment: 2, index: 1 };
+    let p = h.state().session.doc.point(id).unwrap();
+    h.state_mut().push(CurveAction::BeginDrag);
+    h.state_mut().push(CurveAction::DragPoints(vec![(id, [p[0], p[1] + 0.3, p[2]])]));
+    h.state_mut().push(CurveAction::EndDrag);
+    h.run_steps(2);
+    check(&h);
+}

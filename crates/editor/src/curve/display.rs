@@ -51,6 +51,8 @@ pub struct Display {
     pub inflections: bool,
     /// The osculating circle at the curve point under the pointer, with κ and radius.
     pub osculating: bool,
+    /// The curvature plot under the canvas.
+    pub plot: bool,
 }
 
 impl Default for Display {
@@ -67,6 +69,7 @@ impl Default for Display {
             segment_colours: false,
             inflections: true,
             osculating: true,
+            plot: false,
         }
     }
 }
@@ -84,6 +87,8 @@ pub struct Marks {
     pub pen: Option<Vec<[f64; 3]>>,
     /// The curve point under the pointer: (curve, segment, local t).
     pub on_curve: Option<(usize, usize, f64)>,
+    /// The curve point the pointer marks in the curvature plot.
+    pub plot_hover: Option<(usize, usize, f64)>,
 }
 
 /// The offset mode of `kind` for a curve (the stiffness density uses the curve's α, β).

@@ -8,6 +8,7 @@ pub mod display;
 pub mod overlay;
 pub mod panel;
 pub mod pen;
+pub mod plot;
 pub mod readout;
 pub mod refair;
 pub mod samples;
@@ -132,6 +133,8 @@ pub struct CurveWorkspace {
     pub pen: pen::Pen,
     /// The active curve's name while it is being typed.
     pub name_edit: String,
+    /// The curvature plot's data.
+    pub plot: plot::CurvaturePlot,
 }
 
 impl CurveWorkspace {
@@ -154,6 +157,7 @@ impl CurveWorkspace {
             tool: Tool::Select,
             pen: pen::Pen::default(),
             name_edit: String::new(),
+            plot: Default::default(),
         };
         ws.auto_scale(session);
         ws
@@ -208,7 +212,14 @@ impl Workspace for CurveWorkspace {
     }
 
     fn central(&mut self, session: &Session, ui: &mut egui::Ui, out: &mut Out<CurveAction>) {
-        canvas::canvas(self, session, ui, out);
+        if !self.display.plot {
+            self.marks.plot_hover = None;
+            return canvas::canvas(self, session, ui, out);
+        }
+        let h = ui.available_height();
+        let plot_h = (0.25 * h).clamp(90.0, 220.0);
+        ui.allocate_ui(egui::vec2(ui.available_width(), h - plot_h), |ui| canvas::canvas(self, session, ui, out));
+        plot::plot(self, session, ui);
     }
 
     fn apply(&mut self, session: &mut Session, action: CurveAction) {

@@ -242,6 +242,7 @@ fn display_section(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui) {
     ui.checkbox(&mut d.segment_colours, "colour per segment");
     ui.checkbox(&mut d.inflections, "inflection points");
     ui.checkbox(&mut d.osculating, "osculating circle under the pointer");
+    ui.checkbox(&mut d.plot, "curvature plot of the active curve");
     ui.checkbox(&mut d.grid, "grid");
     ui.checkbox(&mut ws.snap, "snap to grid");
 }

@@ -210,6 +210,7 @@ pub fn build(
     }
     if let Some(c) = marks
         .on_curve
+        .or(marks.plot_hover)
         .filter(|_| display.osculating)
         .and_then(|(ci, si, t)| session.geometry().segment(ci, si).and_then(|seg| osculating_circle(seg, t)))
     {

@@ -65,6 +65,11 @@ impl View {
         self.center[1] += d[1] / self.scale;
     }
 
+    /// The normal of the view plane.
+    pub fn plane(&self) -> ratbez_core::DVec3 {
+        view_plane(self)
+    }
+
     /// `p` on the grid when snapping is on.
     pub fn snapped(&self, on: bool, mut p: [f64; 3]) -> [f64; 3] {
         if on {
