@@ -456,3 +456,22 @@ fn analyse_reports_inflections_and_joint_numbers() {
     assert!((j["curvature_jump"].as_f64().unwrap() - (kl + kr)).abs() < 1e-12, "{j}");
     assert!((j["curvature_jump_relative"].as_f64().unwrap() - (kl + kr) / kl).abs() < 1e-12);
 }
+
+#[test]
+fn analyse_reports_the_normal_curvature_jump_across_grid_boundaries() {
+    // A plane (x ≤ 0) meets a quarter cylinder of radius 0.5 tangentially along x = 0: G1, and the normal
+    // curvature across the boundary jumps from 0 to 1/r = 2.
+    let w = std::f64::consts::FRAC_1_SQRT_2;
+    let doc = format!(
+        r#"{{ "ratbez": 1, "curves": [], "surfaces": [ {{ "name": "plane and cylinder", "grid": [1, 2], "patches": [
+        {{ "type": "tensor", "points": [[[-1,0,0],[-1,1,0]],[[0,0,0],[0,1,0]]], "weights": [[1,1],[1,1]] }},
+        {{ "type": "tensor", "points": [[[0,0,0],[0,1,0]],[[0.5,0,0],[0.5,1,0]],[[0.5,0,0.5],[0.5,1,0.5]]],
+          "weights": [[1,1],[{w},{w}],[1,1]] }} ] }} ] }}"#
+    );
+    let p = scratch("analyse-grid.json", &doc);
+    let out = ratbez(&["analyse", p.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let b = &json(&out)["surfaces"][0]["boundaries"][0];
+    assert_eq!(b["g1"], true, "{b}");
+    assert!((b["normal_curvature_jump"].as_f64().unwrap() - 2.0).abs() < 1e-9, "{b}");
+}

@@ -57,8 +57,13 @@ pub(crate) fn run(file: &Path) -> Result<String, Failure> {
             g.boundary_report(BOUNDARY_SAMPLES, BOUNDARY_ANGLE)
                 .iter()
                 .map(|b| {
-                    json!({ "between": b.between, "position_gap": b.position_gap, "normal_angle": b.normal_angle,
-                            "g0": b.g0, "g1": b.g1 })
+                    let mut v = json!({ "between": b.between, "position_gap": b.position_gap,
+                                        "normal_angle": b.normal_angle, "g0": b.g0, "g1": b.g1 });
+                    // Left out where the derivatives along the boundary are degenerate (never printed as null).
+                    if b.curvature_jump.is_finite() {
+                        v["normal_curvature_jump"] = json!(b.curvature_jump);
+                    }
+                    v
                 })
                 .collect()
         });

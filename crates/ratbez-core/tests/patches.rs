@@ -332,3 +332,39 @@ fn corner_partials_from_the_corner_net_equal_the_general_ones() {
         }
     }
 }
+
+#[test]
+fn the_normal_curvature_jump_across_a_boundary_is_the_curvature_difference() {
+    use ratbez_core::DVec3;
+    // A plane (x ≤ 0) meets a quarter cylinder of radius r tangentially along x = 0: G1, and the normal
+    // curvature across the boundary jumps from 0 to 1/r. Two planes (or the cylinder split at its middle)
+    // do not jump.
+    let r = 0.5;
+    let plane = TensorPatch::new(
+        vec![vec![DVec3::new(-1.0, 0.0, 0.0), DVec3::new(-1.0, 1.0, 0.0)], vec![DVec3::ZERO, DVec3::Y]],
+        vec![vec![1.0; 2]; 2],
+    )
+    .unwrap();
+    let arc = [DVec3::ZERO, DVec3::new(r, 0.0, 0.0), DVec3::new(r, 0.0, r)];
+    let w = [1.0, std::f64::consts::FRAC_1_SQRT_2, 1.0];
+    let cylinder = TensorPatch::new(
+        arc.iter().map(|p| vec![*p, *p + DVec3::Y]).collect(),
+        w.iter().map(|w| vec![*w; 2]).collect(),
+    )
+    .unwrap();
+    let grid = PatchGrid::new(1, 2, vec![plane.clone(), cylinder], &ElementPath::element("grid")).unwrap();
+    let rep = grid.boundary_report(8, 1e-9);
+    assert!(rep[0].g1, "{rep:?}");
+    assert!((rep[0].curvature_jump - 1.0 / r).abs() < 1e-9, "{rep:?}");
+    let shifted = TensorPatch::from_flat(
+        1,
+        1,
+        plane.points().iter().map(|p| *p + DVec3::X).collect(),
+        vec![1.0; 4],
+        plane.domain(),
+        &ElementPath::element("patch"),
+    )
+    .unwrap();
+    let flat = PatchGrid::new(1, 2, vec![plane, shifted], &ElementPath::element("grid")).unwrap();
+    assert!(flat.boundary_report(8, 1e-9)[0].curvature_jump < 1e-12);
+}

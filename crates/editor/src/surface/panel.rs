@@ -162,10 +162,10 @@ fn readouts(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui, i: 
                 let bad: Vec<String> = r
                     .boundaries
                     .iter()
-                    .filter(|b| !b.2)
-                    .map(|b| format!("{}|{}: {:.2e} rad", b.0[0], b.0[1], b.1))
+                    .filter(|b| !b.g1)
+                    .map(|b| format!("{}|{}: {:.2e} rad", b.between[0], b.between[1], b.normal_angle))
                     .collect();
-                let worst = r.boundaries.iter().map(|b| b.1).fold(0.0, f64::max);
+                let worst = r.boundaries.iter().map(|b| b.normal_angle).fold(0.0, f64::max);
                 if bad.is_empty() {
                     ui.label(format!(
                         "G1 across all {} shared boundaries (max normal angle {worst:.1e} rad)",
@@ -173,6 +173,13 @@ fn readouts(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui, i: 
                     ));
                 } else {
                     warning_label(ui, format!("not G1: {}", bad.join(", ")));
+                }
+                // G2: the normal curvature across each boundary, on both sides.
+                if let Some(b) = r.boundaries.iter().max_by(|a, b| a.curvature_jump.total_cmp(&b.curvature_jump)) {
+                    ui.label(format!(
+                        "normal curvature jump across boundaries: at most {:.3e} ({}|{})",
+                        b.curvature_jump, b.between[0], b.between[1]
+                    ));
                 }
             }
         }

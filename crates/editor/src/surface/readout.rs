@@ -4,6 +4,7 @@
 //! across a grid's shared boundaries.
 
 use ratbez_core::document::{surface_path, PatchDoc, SurfaceDoc, SurfaceFairingSpec};
+use ratbez_core::patch::BoundaryReport;
 use ratbez_opt::surface::{default_spec, energy_patch};
 
 use super::commands::patch_weights;
@@ -16,12 +17,12 @@ pub struct SurfaceReadout {
     pub unit: Vec<f64>,
     /// Per patch: the criterion now.
     pub current: Vec<f64>,
-    /// (patches, normal angle in radians, G1) per shared boundary.
-    pub boundaries: Vec<([usize; 2], f64, bool)>,
+    /// The G1 and G2 report of each shared boundary of a grid.
+    pub boundaries: Vec<BoundaryReport>,
 }
 
 type Memo = (PatchDoc, Option<SurfaceFairingSpec>, bool, Result<[f64; 2], String>);
-type Boundaries = Vec<([usize; 2], f64, bool)>;
+type Boundaries = Vec<BoundaryReport>;
 
 /// The read-outs, memoised per patch.
 #[derive(Debug, Clone, Default)]
@@ -67,11 +68,7 @@ impl ReadoutCache {
             out.current.push(v);
         }
         if self.boundaries[i].as_ref().is_none_or(|(d, _)| d != sd) {
-            let report = surface
-                .grid
-                .as_ref()
-                .map(|g| g.boundary_report(16, 1e-6).into_iter().map(|b| (b.between, b.normal_angle, b.g1)).collect())
-                .unwrap_or_default();
+            let report = surface.grid.as_ref().map(|g| g.boundary_report(16, 1e-6)).unwrap_or_default();
             self.boundaries[i] = Some((sd.clone(), report));
         }
         out.boundaries = self.boundaries[i].as_ref().map(|(_, b)| b.clone()).unwrap_or_default();

@@ -27,6 +27,10 @@ pub struct BoundaryReport {
     pub normal_angle: f64,
     /// The patches meet along the boundary.
     pub g0: bool,
+    /// Largest jump of the normal curvature across the boundary: κ_n in the tangent direction
+    /// perpendicular to the boundary, on each side from its own fundamental forms (0 where the sides
+    /// curve alike: the G2 condition for surfaces).
+    pub curvature_jump: f64,
     /// Their normals agree along it (within the angle tolerance).
     pub g1: bool,
 }
@@ -113,7 +117,7 @@ impl PatchGrid {
             .into_iter()
             .map(|(a, b, along_u)| {
                 let (pa, pb) = (&self.patches[a], &self.patches[b]);
-                let (mut gap, mut ang) = (0.0f64, 0.0f64);
+                let (mut gap, mut ang, mut jump) = (0.0f64, 0.0f64, 0.0f64);
                 for k in 0..=samples {
                     let t = k as f64 / samples.max(1) as f64;
                     let (ga, gb) = if along_u {
@@ -125,15 +129,34 @@ impl PatchGrid {
                     // atan2(|a×b|, a·b) keeps full precision for nearly parallel normals (acos does not).
                     let an = ga.normal.cross(gb.normal).length().atan2(ga.normal.dot(gb.normal));
                     ang = ang.max(if an.is_finite() { an } else { std::f64::consts::PI });
+                    let (a_at, b_at) = if along_u { ([1.0, t], [0.0, t]) } else { ([t, 1.0], [t, 0.0]) };
+                    let (da, db) = (pa.partials(a_at[0], a_at[1]), pb.partials(b_at[0], b_at[1]));
+                    // Across the boundary: in the tangent plane, perpendicular to the boundary curve.
+                    let along = if along_u { da.dv() } else { da.du() };
+                    let across = ga.normal.cross(along).normalize_or_zero();
+                    let k = (normal_curvature(&da, ga.normal, across) - normal_curvature(&db, ga.normal, across)).abs();
+                    jump = jump.max(if k.is_finite() { k } else { f64::INFINITY });
                 }
                 BoundaryReport {
                     between: [a, b],
                     position_gap: gap,
                     normal_angle: ang,
+                    curvature_jump: jump,
                     g0: gap <= 1e-9,
                     g1: gap <= 1e-9 && ang <= angle,
                 }
             })
             .collect()
     }
+}
+
+/// κ_n = II(w, w) for the unit tangent `w` = αX_u + βX_v (α, β from the first fundamental form), with
+/// the normal `n` both sides share at a G1 boundary.
+fn normal_curvature(d: &super::Partials, n: glam::DVec3, w: glam::DVec3) -> f64 {
+    let (xu, xv) = (d.du(), d.dv());
+    let (g11, g12, g22) = (xu.dot(xu), xu.dot(xv), xv.dot(xv));
+    let (r1, r2) = (w.dot(xu), w.dot(xv));
+    let det = g11 * g22 - g12 * g12;
+    let (a, b) = ((g22 * r1 - g12 * r2) / det, (g11 * r2 - g12 * r1) / det);
+    a * a * d.duu().dot(n) + 2.0 * a * b * d.duv().dot(n) + b * b * d.dvv().dot(n)
 }
