@@ -43,6 +43,11 @@ fn tessellated_vertices_lie_on_the_surface_with_the_library_normals() {
                     let g = t.geometry(*u, *v);
                     assert!(m.normals[k].distance(g.normal) < 1e-12);
                     assert!((m.value(k, ColourMap::Gaussian) - g.gaussian).abs() <= 1e-9 * (1.0 + g.gaussian.abs()));
+                    // Zebra: the light bars along x seen from +z, the reflected view ray's angle about x.
+                    let n = g.normal;
+                    let r = ratbez_core::DVec3::new(2.0 * n.z * n.x, 2.0 * n.z * n.y, -1.0 + 2.0 * n.z * n.z);
+                    let phi = r.y.atan2(-r.z) / std::f64::consts::PI;
+                    assert!((m.value(k, ColourMap::Zebra) - phi).abs() < 1e-9);
                 }
             }
             Patch::Triangle(t) => {

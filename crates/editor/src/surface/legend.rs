@@ -2,7 +2,7 @@
 
 use egui::Pos2;
 
-use super::view::{colour, signed, to_rgba};
+use super::view::{map_colour, to_rgba};
 use super::SurfaceWorkspace;
 
 /// The colour legend in the view's corner.
@@ -15,7 +15,7 @@ pub fn legend(ws: &SurfaceWorkspace, ui: &egui::Ui, rect: egui::Rect) {
         let t0 = k as f32 / 32.0;
         let t1 = (k + 1) as f32 / 32.0;
         let v = r[1] - (r[1] - r[0]) * (t0 as f64 + 0.5 / 32.0);
-        let c = to_rgba(colour(v, r, signed(ws.view.map)), 1.0);
+        let c = to_rgba(map_colour(ws.view.map, v, r), 1.0);
         let band = egui::Rect::from_min_max(
             egui::pos2(bar.left(), bar.top() + t0 * bar.height()),
             egui::pos2(bar.right(), bar.top() + t1 * bar.height()),

@@ -12,16 +12,44 @@ use ratbez_core::DVec3;
 /// The colour maps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ColourMap {
+    /// Gaussian curvature K.
     Gaussian,
+    /// Mean curvature H.
     Mean,
+    /// κ1² + κ2².
     CurvatureSq,
+    /// The strain-energy density (κ1² + κ2²)√g.
     StrainDensity,
+    /// The active criterion's density.
     Criterion,
+    /// Zebra stripes: the reflection of parallel light bars (see [`zebra`]).
+    Zebra,
+}
+
+/// Light bars of the zebra map across the half turn of reflected directions (a dark and a light band each).
+pub const ZEBRA_STRIPES: f64 = 6.0;
+
+/// The zebra value at a unit normal n: the surface is seen from far along +z (the view direction
+/// e = −z), the light comes from infinitely long bars parallel to the x axis, and the reflected direction
+/// r = e − 2(e·n)n meets them at the angle φ = atan2(r_y, −r_z) about the x axis; the value is φ/π ∈
+/// [−1, 1], with ZEBRA_STRIPES light bars over that range. Reflection lines depend on the normal
+/// only, so a kink in them shows a G1 break, a kink in their direction a G2 one.
+pub fn zebra(n: DVec3) -> f64 {
+    let e = -DVec3::Z;
+    let r = e - 2.0 * e.dot(n) * n;
+    r.y.atan2(-r.z) / std::f64::consts::PI
 }
 
 impl ColourMap {
-    pub const ALL: [ColourMap; 5] =
-        [ColourMap::Gaussian, ColourMap::Mean, ColourMap::CurvatureSq, ColourMap::StrainDensity, ColourMap::Criterion];
+    /// Every map, in the order the panel lists them.
+    pub const ALL: [ColourMap; 6] = [
+        ColourMap::Gaussian,
+        ColourMap::Mean,
+        ColourMap::CurvatureSq,
+        ColourMap::StrainDensity,
+        ColourMap::Criterion,
+        ColourMap::Zebra,
+    ];
 
     pub fn label(&self) -> &'static str {
         match self {
@@ -30,6 +58,7 @@ impl ColourMap {
             ColourMap::CurvatureSq => "κ1² + κ2²",
             ColourMap::StrainDensity => "strain energy (κ1²+κ2²)√g",
             ColourMap::Criterion => "criterion density",
+            ColourMap::Zebra => "zebra (reflection lines)",
         }
     }
 
@@ -39,7 +68,7 @@ impl ColourMap {
 }
 
 /// The per-vertex values of every map (so switching the map needs no re-tessellation).
-pub type Values = [f64; 5];
+pub type Values = [f64; 6];
 
 /// One patch tessellated.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,7 +105,8 @@ fn criterion_density(d: &Partials, spec: &SurfaceFairingSpec) -> f64 {
 
 fn vertex(d: &Partials, spec: &SurfaceFairingSpec) -> (DVec3, DVec3, Values) {
     let g = SurfaceGeometry::from_partials(d.point(), d.du(), d.dv(), d.duu(), d.duv(), d.dvv());
-    let values = [g.gaussian, g.mean, g.curvature_sum_sq(), g.strain_density(), criterion_density(d, spec)];
+    let values =
+        [g.gaussian, g.mean, g.curvature_sum_sq(), g.strain_density(), criterion_density(d, spec), zebra(g.normal)];
     (g.point, g.normal, values)
 }
 

@@ -208,6 +208,22 @@ fn table(signed: bool) -> &'static [[f64; 3]] {
 }
 
 /// The colour of `value` in `range` (NaN, a singular point, is grey).
+/// The colour of `value` under `map`: dark and light bands for the zebra map, else [`colour`].
+pub fn map_colour(map: ColourMap, value: f64, range: [f64; 2]) -> [f64; 3] {
+    if map != ColourMap::Zebra {
+        return colour(value, range, signed(map));
+    }
+    if !value.is_finite() {
+        return [0.5, 0.5, 0.5];
+    }
+    // A smooth band profile: the colours are interpolated across each triangle, and hard bands would
+    // show the tessellation as steps along every stripe.
+    let g = 0.5 - 0.5 * (std::f64::consts::PI * super::mesh::ZEBRA_STRIPES * (value + 1.0)).cos();
+    let g = 0.06 + 0.9 * g;
+    [g, g, g]
+}
+
+/// A value's colour in the range (the diverging palette for signed maps, else the sequential one).
 pub fn colour(value: f64, range: [f64; 2], signed: bool) -> [f64; 3] {
     if !value.is_finite() {
         return [0.5, 0.5, 0.5];
@@ -231,7 +247,7 @@ pub fn obj(meshes: &[&PatchMesh], map: ColourMap, range: [f64; 2]) -> String {
     for (k, m) in meshes.iter().enumerate() {
         let _ = writeln!(s, "g patch{k}");
         for (i, p) in m.positions.iter().enumerate() {
-            let c = colour(m.value(i, map), range, signed(map));
+            let c = map_colour(map, m.value(i, map), range);
             let _ = writeln!(s, "v {} {} {} {:.4} {:.4} {:.4}", p.x, p.y, p.z, c[0], c[1], c[2]);
         }
         for n in &m.normals {

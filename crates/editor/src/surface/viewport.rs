@@ -14,7 +14,7 @@ use ratbez_core::DVec3;
 use super::camera::Camera;
 use super::commands::{patch_points, SurfacePointId};
 use super::mesh::PatchMesh;
-use super::view::{auto_range, colour, signed, to_rgba, SurfaceView};
+use super::view::{auto_range, map_colour, to_rgba, SurfaceView};
 use super::{SurfaceAction, SurfaceWorkspace};
 use crate::render::palette::{AXES, BACKGROUND, GROUND, HAIR, HOT, NET, OFFSET, POINT, SURFACE_GHOST};
 use crate::render::{Prim, Rgba, Scene};
@@ -267,7 +267,7 @@ fn cpu_triangles(flat: &[&PatchMesh], view: &SurfaceView, cam: &Camera, range: [
             depth.push(pr.depth);
             let shade = 0.3 + 0.7 * m.normals[k].dot(forward).abs().min(1.0);
             let shade = if shade.is_finite() { shade } else { 0.6 };
-            colours.push(to_rgba(colour(m.value(k, view.map), range, signed(view.map)), shade));
+            colours.push(to_rgba(map_colour(view.map, m.value(k, view.map), range), shade));
         }
         tris.extend(m.triangles.iter().map(|t| t.map(|i| i + base)));
     }
@@ -283,7 +283,7 @@ pub fn gpu_mesh(view: &SurfaceView, range: [f64; 2]) -> (Vec<super::gpu::GpuVert
         let base = v.len() as u32;
         for (k, p) in m.positions.iter().enumerate() {
             let n = if m.normals[k].is_finite() { m.normals[k] } else { DVec3::Z };
-            let c = to_rgba(colour(m.value(k, view.map), range, signed(view.map)), 1.0);
+            let c = to_rgba(map_colour(view.map, m.value(k, view.map), range), 1.0);
             v.push(super::gpu::GpuVertex {
                 position: [p.x as f32, p.y as f32, p.z as f32],
                 normal: [n.x as f32, n.y as f32, n.z as f32],
