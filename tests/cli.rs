@@ -475,3 +475,21 @@ fn analyse_reports_the_normal_curvature_jump_across_grid_boundaries() {
     assert_eq!(b["g1"], true, "{b}");
     assert!((b["normal_curvature_jump"].as_f64().unwrap() - 2.0).abs() < 1e-9, "{b}");
 }
+
+#[test]
+fn analyse_reports_curvature_extrema_of_planar_segments() {
+    // The symmetric S: κ(1 − t) = −κ(t), so its extrema come in a pair t, 1 − t with opposite curvature,
+    // one maximum and one minimum.
+    let doc = r#"{ "ratbez": 1, "curves": [ { "name": "s", "segments": [
+        { "points": [[0,0],[1,1],[2,-1],[3,0]], "weights": [1,1,1,1] } ] } ] }"#;
+    let p = scratch("analyse-extrema.json", doc);
+    let out = ratbez(&["analyse", p.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let e = json(&out)["curves"][0]["segments"][0]["curvature_extrema"].as_array().unwrap().clone();
+    assert_eq!(e.len(), 2, "{e:?}");
+    let t = |k: usize| e[k]["t"].as_f64().unwrap();
+    let c = |k: usize| e[k]["curvature"].as_f64().unwrap();
+    assert!((t(0) + t(1) - 1.0).abs() < 1e-12, "{e:?}");
+    assert!((c(0) + c(1)).abs() < 1e-9 * c(0).abs(), "{e:?}");
+    assert_ne!(e[0]["kind"], e[1]["kind"]);
+}

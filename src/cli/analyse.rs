@@ -30,7 +30,16 @@ pub(crate) fn run(file: &Path) -> Result<String, Failure> {
             .map(|s| {
                 let inflections: Vec<_> =
                     s.inflections().iter().map(|f| json!({ "t": f.t, "point": f.point.to_array() })).collect();
-                json!({ "inflections": inflections })
+                let extrema: Vec<_> = s
+                    .curvature_extrema()
+                    .iter()
+                    .filter(|e| e.curvature.is_finite())
+                    .map(|e| {
+                        json!({ "t": e.t, "curvature": e.curvature, "point": e.point.to_array(),
+                                "kind": if e.maximum { "maximum" } else { "minimum" } })
+                    })
+                    .collect();
+                json!({ "inflections": inflections, "curvature_extrema": extrema })
             })
             .collect();
         let joints: Vec<_> = c

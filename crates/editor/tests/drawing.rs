@@ -329,6 +329,19 @@ fn inflections_are_marked_and_the_osculating_circle_follows_the_pointer() {
         s.prims.iter().filter(|p| matches!(p, Prim::Square { colour, .. } if *colour == INFLECTION)).count()
     };
     assert_eq!(markers(&h), expected);
+    let extrema: usize = (0..doc.curves.len())
+        .flat_map(|c| doc.composite(c).unwrap().segments().to_vec())
+        .map(|s| s.curvature_extrema().len())
+        .sum();
+    let discs = h
+        .state()
+        .scene()
+        .unwrap()
+        .prims
+        .iter()
+        .filter(|p| matches!(p, Prim::Disc { colour, .. } if *colour == editor::render::palette::EXTREMUM))
+        .count();
+    assert_eq!(discs, extrema);
     // Hover the fig14 curve: the circle drawn through the point, of radius 1/κ there.
     let seg = doc.composite(0).unwrap().segments()[0].clone();
     let at = screen(&h, seg.eval(0.4).to_array());

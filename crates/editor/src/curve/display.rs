@@ -47,7 +47,7 @@ pub struct Display {
     pub grid: bool,
     /// Alternate colours per segment.
     pub segment_colours: bool,
-    /// Markers at the inflection points of planar curves.
+    /// Markers at the inflection points and curvature extrema of planar curves.
     pub inflections: bool,
     /// The osculating circle at the curve point under the pointer, with κ and radius.
     pub osculating: bool,

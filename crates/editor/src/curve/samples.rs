@@ -22,6 +22,7 @@ pub(super) struct Entry {
     pub(super) ghost: Vec<DVec3>,
     pub(super) ticks: Vec<(DVec3, DVec3)>,
     pub(super) inflections: Vec<DVec3>,
+    pub(super) extrema: Vec<DVec3>,
 }
 
 /// Per-segment samples, recomputed only when a segment's document entry or the sampling settings change.
@@ -70,7 +71,9 @@ impl SampleCache {
                 .collect();
             self.resampled += 1;
             let inflections = rb.inflections().into_iter().map(|i| i.point).collect();
-            self.entries.insert((ci, si), Entry { seg: seg.clone(), key, samples: s, ghost, ticks, inflections });
+            let extrema = rb.curvature_extrema().into_iter().map(|e| e.point).collect();
+            let entry = Entry { seg: seg.clone(), key, samples: s, ghost, ticks, inflections, extrema };
+            self.entries.insert((ci, si), entry);
         }
         self.entries.get(&(ci, si))
     }

@@ -163,6 +163,9 @@ pub fn build(
                 for p in &e.inflections {
                     prims.push(Prim::Square { centre: to(*p), half: 3.5, colour: INFLECTION });
                 }
+                for p in &e.extrema {
+                    prims.push(Prim::Disc { centre: to(*p), radius: 3.5, colour: EXTREMUM });
+                }
             }
             if let Some(at) = at {
                 for p in param_markers(rb, at).into_iter().flatten() {

@@ -29,6 +29,8 @@ pub const AXIS: Rgba = [70, 76, 86, 255];
 pub const MARKER: Rgba = [255, 150, 40, 255];
 /// Inflection points.
 pub const INFLECTION: Rgba = [255, 100, 200, 255];
+/// Curvature extrema.
+pub const EXTREMUM: Rgba = [255, 240, 120, 255];
 /// The osculating circle.
 pub const OSCULATING: Rgba = [200, 200, 120, 255];
 /// Weight handles (fairing off).

@@ -2,6 +2,7 @@
 //! them, reparametrisations and composite curves with their joint report.
 
 mod composite;
+mod extrema;
 mod frame;
 mod inflection;
 mod joints;
@@ -10,6 +11,7 @@ mod reparam;
 mod segment;
 
 pub use composite::CompositeCurve;
+pub use extrema::CurvatureExtremum;
 pub use frame::{collinear, plane_normal, Frame};
 pub use inflection::Inflection;
 pub use joints::{Joint, JointTolerances};

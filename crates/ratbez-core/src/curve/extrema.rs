@@ -1,0 +1,96 @@
+//! Curvature extrema of planar rational segments, exactly: the roots of dκ/dt as a polynomial in
+//! Bernstein form, isolated by subdivision.
+//!
+//! With P = (wx, wy, w) as in [`super::inflection`], X' = q/w² where q = p'w − pw' (p = (wx, wy)), and
+//! X'×X'' = D/w³ with D = det[P, P', P'']; so the signed curvature is κ = w³D/|q|³. Differentiating,
+//! κ' = [|q|²(3w'D + wD') − 3wD (q·q')] · w²/|q|⁵, and as w > 0 and |q| > 0 on a regular segment, the
+//! extrema are the sign changes of M = |q|²(3w'D + wD') − 3wD(q·q'), a polynomial of degree ≤ 8n − 6
+//! written here in the Bernstein basis of that degree from products of P, P', P'' and their derivatives.
+
+use glam::DVec3;
+
+use super::RationalBezier;
+use crate::bernstein::{bernstein_all, bernstein_product, bernstein_roots};
+
+/// A local maximum or minimum of the signed curvature inside a segment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurvatureExtremum {
+    /// The local parameter in (0, 1).
+    pub t: f64,
+    /// The signed curvature there (positive turning counter-clockwise in the xy plane).
+    pub curvature: f64,
+    /// The point of the curve there.
+    pub point: DVec3,
+    /// A maximum of the signed curvature (else a minimum).
+    pub maximum: bool,
+}
+
+/// d/dt of a Bernstein polynomial: degree m − 1 with coefficients m(c_{i+1} − c_i).
+fn derivative(c: &[f64]) -> Vec<f64> {
+    let m = c.len() - 1;
+    if m == 0 {
+        return vec![0.0];
+    }
+    (0..m).map(|i| m as f64 * (c[i + 1] - c[i])).collect()
+}
+
+fn add(a: &[f64], b: &[f64], s: f64) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| x + s * y).collect()
+}
+
+fn value(c: &[f64], t: f64) -> f64 {
+    bernstein_all(c.len() - 1, t).iter().zip(c).map(|(b, v)| b * v).sum()
+}
+
+impl RationalBezier {
+    /// The extrema of the signed curvature in (0, 1) of a segment in a plane z = const (empty outside
+    /// such a plane and for degree < 2: a line has κ = 0).
+    pub fn curvature_extrema(&self) -> Vec<CurvatureExtremum> {
+        let n = self.degree();
+        if n < 2 || !self.is_planar_xy() {
+            return Vec::new();
+        }
+        let o = self.points()[0];
+        let comp = |f: &dyn Fn(DVec3, f64) -> f64| -> Vec<f64> {
+            self.points().iter().zip(self.weights()).map(|(p, w)| f(*p - o, *w)).collect()
+        };
+        let (x, y, w) = (comp(&|p, w| p.x * w), comp(&|p, w| p.y * w), comp(&|_, w| w));
+        let (x1, y1, w1) = (derivative(&x), derivative(&y), derivative(&w));
+        let (x2, y2, w2) = (derivative(&x1), derivative(&y1), derivative(&w1));
+        let mul = bernstein_product;
+        // D = x(y'w'' − w'y'') − y(x'w'' − w'x'') + w(x'y'' − y'x'').
+        let minor = |a: &[f64], b: &[f64], c: &[f64], d: &[f64]| add(&mul(a, b), &mul(c, d), -1.0);
+        let d = add(
+            &add(&mul(&x, &minor(&y1, &w2, &w1, &y2)), &mul(&y, &minor(&x1, &w2, &w1, &x2)), -1.0),
+            &mul(&w, &minor(&x1, &y2, &y1, &x2)),
+            1.0,
+        );
+        // q = p'w − pw', per coordinate; |q|² and q·q'.
+        let (qx, qy) = (minor(&x1, &w, &x, &w1), minor(&y1, &w, &y, &w1));
+        let q2 = add(&mul(&qx, &qx), &mul(&qy, &qy), 1.0);
+        let qq = add(&mul(&qx, &derivative(&qx)), &mul(&qy, &derivative(&qy)), 1.0);
+        // 3w'D + wD'.
+        let wd = mul(&w1, &d);
+        let inner = add(&add(&wd, &wd, 2.0), &mul(&w, &derivative(&d)), 1.0);
+        let (t1, t2) = (mul(&q2, &inner), mul(&mul(&w, &d), &qq));
+        let m = add(&t1, &t2, -3.0);
+        // M is a difference of two large terms that cancel where κ is constant (a circle): zero is judged
+        // against their size, not against M's.
+        let scale = t1.iter().chain(&t2).fold(0.0f64, |s, v| s.max(v.abs()));
+        bernstein_roots(&m, 1e-11 * scale)
+            .into_iter()
+            .filter(|&t| t > 0.0 && t < 1.0)
+            .filter_map(|t| {
+                // Only sign changes of κ' are extrema (a double root is a flat point of κ).
+                let h = 1e-7_f64.max(t * 1e-9);
+                let (before, after) = (value(&m, (t - h).max(0.0)), value(&m, (t + h).min(1.0)));
+                (before * after < 0.0).then(|| {
+                    let f = super::ParamCurve::frame(self, t);
+                    let d = self.eval_d3(t);
+                    let sign = if d[1].cross(d[2]).z < 0.0 { -1.0 } else { 1.0 };
+                    CurvatureExtremum { t, curvature: sign * f.curvature, point: f.point, maximum: before > 0.0 }
+                })
+            })
+            .collect()
+    }
+}
