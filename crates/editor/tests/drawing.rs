@@ -455,3 +455,36 @@ fn the_curvature_plot_shows_kappa_against_arclength_links_to_the_curve_and_follo
     h.run_steps(2);
     check(&h);
 }
+
+#[test]
+fn density_colours_band_the_curve_by_its_curvature_with_the_legend_range() {
+    use editor::render::Prim;
+    let mut app = EditorApp::new(None, Recent::default());
+    app.curves.display.density_colours = true;
+    let mut h = harness(app);
+    h.run_steps(2);
+    let doc = h.state().session.doc.document().clone();
+    // The range's top is the 98th percentile of κ at the drawn samples (the comb shows κ).
+    let samples = h.state().curves.display.samples;
+    let mut kappa: Vec<f64> = (0..doc.curves.len())
+        .flat_map(|c| doc.composite(c).unwrap().segments().to_vec())
+        .flat_map(|s| (0..=samples).map(move |k| s.curvature(k as f64 / samples as f64)).collect::<Vec<_>>())
+        .collect();
+    kappa.sort_by(|a, b| a.total_cmp(b));
+    let top = kappa[(kappa.len() as f64 * 0.98) as usize];
+    let range = h.state().curves.cache.colour_range.expect("a legend range");
+    assert_near!(range[1], top, 1e-9 * top);
+    // The curve is drawn in bands of the sequential palette, not as plain polylines.
+    let scene = h.state().scene().unwrap();
+    let bands: std::collections::BTreeSet<[u8; 4]> = scene
+        .prims
+        .iter()
+        .filter_map(|p| match p {
+            Prim::Lines { width, colour, .. } if *width == 3.0 => Some(*colour),
+            _ => None,
+        })
+        .collect();
+    assert!(bands.len() >= 4, "{bands:?}");
+    let plain = scene.prims.iter().filter(|p| matches!(p, Prim::Polyline { width, .. } if *width == 2.0)).count();
+    assert_eq!(plain, 0);
+}

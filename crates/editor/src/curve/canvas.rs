@@ -233,6 +233,11 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
     let rect_px = [[rect.min.x, rect.min.y], [rect.width(), rect.height()]];
     let drawn = scene::build(s, &view, &ws.display, &ws.marks, &mut ws.cache, rect_px);
     paint(&painter.with_clip_rect(rect), &drawn, &mut ws.mesh);
+    if let Some(r) = ws.cache.colour_range {
+        let label = ws.display.offset.map_or("curvature κ", |k| k.label());
+        let colour = |v: f64| crate::render::palette::to_rgba(crate::render::palette::colour(v, r, false), 1.0);
+        crate::render::legend::legend(ui, rect, r, label, colour);
+    }
     ws.scene = Some(drawn);
     if let Some(p) = hover_pos {
         joint_tooltip(ws, s, ui, &view, p);

@@ -53,6 +53,9 @@ pub struct Display {
     pub osculating: bool,
     /// The curvature plot under the canvas.
     pub plot: bool,
+    /// The curve and its teeth coloured by the offset's density (|κ|, the bending energy or the stiffness
+    /// density; |κ| without an offset curve), with a legend.
+    pub density_colours: bool,
 }
 
 impl Default for Display {
@@ -70,6 +73,7 @@ impl Default for Display {
             inflections: true,
             osculating: true,
             plot: false,
+            density_colours: false,
         }
     }
 }

@@ -240,6 +240,7 @@ fn display_section(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui) {
     ui.checkbox(&mut d.ticks, "parameter ticks");
     ui.checkbox(&mut d.joints, "joint markers (G0/G1/G2/C1/C2)");
     ui.checkbox(&mut d.segment_colours, "colour per segment");
+    ui.checkbox(&mut d.density_colours, "colour by the density (legend)");
     ui.checkbox(&mut d.inflections, "inflection points and curvature extrema");
     ui.checkbox(&mut d.osculating, "osculating circle under the pointer");
     ui.checkbox(&mut d.plot, "curvature plot of the active curve");

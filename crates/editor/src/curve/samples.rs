@@ -33,6 +33,8 @@ pub struct SampleCache {
     /// Per curve with `continuity: "G2"`: why each joint weights cannot make G2 (`None`: they can), by
     /// document revision.
     unreachable: Option<(u64, Vec<Vec<Option<String>>>)>,
+    /// The range of the density colours the last scene used (its legend shows it).
+    pub colour_range: Option<[f64; 2]>,
     /// Segments sampled by the last `SampleCache::segment` calls (for benchmarks and tests).
     pub resampled: usize,
 }

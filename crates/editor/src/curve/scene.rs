@@ -111,6 +111,7 @@ pub fn build(
     }
     cache.retain(doc);
     cache.resampled = 0;
+    let mut coloured: Vec<Coloured> = Vec::new();
     let scale = display.scale;
     for (ci, c) in doc.curves.iter().enumerate() {
         let at = c.fairing.as_ref().filter(|f| f.criterion == CriterionName::Stiffness).map(|f| f.at());
@@ -129,7 +130,18 @@ pub fn build(
             if display.ghost {
                 prims.push(Prim::Polyline { points: decimated(&e.ghost, to), width: 1.0, colour: GHOST });
             }
-            if display.offset.is_some() {
+            if display.density_colours {
+                // Coloured after the loop, once the range over every segment is known.
+                let s = &e.samples;
+                for k in 0..s.points.len() {
+                    let f = s.offsets[k].length();
+                    let tooth =
+                        display.offset.is_some().then(|| [to(s.points[k]), to(s.points[k] + s.offsets[k] * scale)]);
+                    let next = (k + 1 < s.points.len()).then(|| [to(s.points[k]), to(s.points[k + 1])]);
+                    let f_next = s.offsets.get(k + 1).map_or(f, |o| 0.5 * (f + o.length()));
+                    coloured.push((f, f_next, next, tooth));
+                }
+            } else if display.offset.is_some() {
                 let teeth: Vec<(DVec3, DVec3)> = e.samples.teeth(scale).collect();
                 let tc = if display.segment_colours { colour } else { TEETH };
                 prims.push(Prim::Lines {
@@ -144,7 +156,9 @@ pub fn build(
                     colour: ec,
                 });
             }
-            prims.push(Prim::Polyline { points: decimated(&e.samples.points, to), width: 2.0, colour });
+            if !display.density_colours {
+                prims.push(Prim::Polyline { points: decimated(&e.samples.points, to), width: 2.0, colour });
+            }
             if display.ticks {
                 let lines = e
                     .ticks
@@ -173,6 +187,10 @@ pub fn build(
                 }
             }
         }
+    }
+    cache.colour_range = None;
+    if display.density_colours && !coloured.is_empty() {
+        prims.extend(density_prims(&coloured, &mut cache.colour_range));
     }
     if display.joints {
         let joints = cache.joints(session);
@@ -227,6 +245,40 @@ pub fn build(
         prims.push(Prim::Polyline { points: pts, width: 1.0, colour: SELECTED });
     }
     Scene { image_at: None, min, size, background: BACKGROUND, prims }
+}
+
+/// One sample for the density colours: |f| there, |f| on the interval after it, that interval and the
+/// sample's tooth, in screen points.
+type Coloured = (f64, f64, Option<[[f32; 2]; 2]>, Option<[[f32; 2]; 2]>);
+
+/// The curve and its teeth coloured by the density |f| (32 bands over 0 … the 98th percentile), one
+/// primitive per band.
+fn density_prims(coloured: &[Coloured], range: &mut Option<[f64; 2]>) -> Vec<Prim> {
+    let mut values: Vec<f64> = coloured.iter().map(|c| c.0).filter(|v| v.is_finite()).collect();
+    values.sort_by(|a, b| a.total_cmp(b));
+    let top = values.get((values.len() as f64 * 0.98) as usize).or(values.last()).copied().unwrap_or(1.0).max(1e-300);
+    *range = Some([0.0, top]);
+    const BANDS: usize = 32;
+    let band = |f: f64| (((f / top).clamp(0.0, 1.0) * (BANDS - 1) as f64).round()) as usize;
+    let (mut curve, mut teeth) = (vec![Vec::new(); BANDS], vec![Vec::new(); BANDS]);
+    for (f, f_next, interval, tooth) in coloured {
+        if let Some(l) = interval {
+            curve[band(*f_next)].push(*l);
+        }
+        if let Some(l) = tooth {
+            teeth[band(*f)].push(*l);
+        }
+    }
+    let colour =
+        |b: usize| to_rgba(crate::render::palette::colour(b as f64 / (BANDS - 1) as f64, [0.0, 1.0], false), 1.0);
+    let mut prims = Vec::new();
+    for (b, lines) in teeth.into_iter().enumerate().filter(|(_, l)| !l.is_empty()) {
+        prims.push(Prim::Lines { lines, width: 1.0, colour: colour(b) });
+    }
+    for (b, lines) in curve.into_iter().enumerate().filter(|(_, l)| !l.is_empty()) {
+        prims.push(Prim::Lines { lines, width: 3.0, colour: colour(b) });
+    }
+    prims
 }
 
 /// The osculating circle at local `t` (centre X + N/κ, radius 1/κ, in the osculating plane), or `None`

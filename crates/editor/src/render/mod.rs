@@ -2,6 +2,7 @@
 //! rasterised to PNG ([`export`]), so an export is exactly what is on screen. Colours live in [`palette`].
 
 pub mod export;
+pub mod legend;
 pub mod paint;
 pub mod palette;
 

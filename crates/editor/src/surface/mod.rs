@@ -6,7 +6,6 @@ pub mod camera;
 pub mod commands;
 pub mod create;
 pub mod gpu;
-pub mod legend;
 pub mod mesh;
 pub mod panel;
 pub mod readout;

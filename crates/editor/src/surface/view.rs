@@ -10,8 +10,6 @@ use ratbez_core::DVec3;
 use super::camera::Camera;
 use super::commands::{SurfacePointId, SurfaceRefair};
 use super::mesh::{tensor_mesh, tensor_samples, triangle_mesh, ColourMap, PatchMesh};
-use crate::render::palette::{DIVERGING, SEQUENTIAL};
-use crate::render::Rgba;
 use crate::session::Session;
 
 /// The 3-D view's settings and state.
@@ -184,30 +182,6 @@ pub fn auto_range<'a>(meshes: impl IntoIterator<Item = &'a PatchMesh>, map: Colo
     }
 }
 
-fn lerp(a: [f64; 3], b: [f64; 3], t: f64) -> [f64; 3] {
-    [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t]
-}
-
-/// A palette interpolated at 1024 levels (colouring 10⁵ vertices a frame by interpolating the stops each
-/// time costs a millisecond or two).
-fn table(signed: bool) -> &'static [[f64; 3]] {
-    static TABLES: std::sync::OnceLock<[Vec<[f64; 3]>; 2]> = std::sync::OnceLock::new();
-    let t = TABLES.get_or_init(|| {
-        let make = |stops: &[[f64; 3]]| -> Vec<[f64; 3]> {
-            (0..1024)
-                .map(|i| {
-                    let x = i as f64 / 1023.0 * (stops.len() - 1) as f64;
-                    let k = (x.floor() as usize).min(stops.len() - 2);
-                    lerp(stops[k], stops[k + 1], x - k as f64)
-                })
-                .collect()
-        };
-        [make(&SEQUENTIAL), make(&DIVERGING)]
-    });
-    &t[signed as usize]
-}
-
-/// The colour of `value` in `range` (NaN, a singular point, is grey).
 /// The colour of `value` under `map`: dark and light bands for the zebra map, else [`colour`].
 pub fn map_colour(map: ColourMap, value: f64, range: [f64; 2]) -> [f64; 3] {
     if map != ColourMap::Zebra {
@@ -223,20 +197,7 @@ pub fn map_colour(map: ColourMap, value: f64, range: [f64; 2]) -> [f64; 3] {
     [g, g, g]
 }
 
-/// A value's colour in the range (the diverging palette for signed maps, else the sequential one).
-pub fn colour(value: f64, range: [f64; 2], signed: bool) -> [f64; 3] {
-    if !value.is_finite() {
-        return [0.5, 0.5, 0.5];
-    }
-    let t = ((value - range[0]) / (range[1] - range[0])).clamp(0.0, 1.0);
-    let lut = table(signed);
-    lut[((t * (lut.len() - 1) as f64) + 0.5) as usize]
-}
-
-pub fn to_rgba(c: [f64; 3], shade: f64) -> Rgba {
-    let f = |x: f64| ((x * shade).clamp(0.0, 1.0) * 255.0).round() as u8;
-    [f(c[0]), f(c[1]), f(c[2]), 255]
-}
+pub use crate::render::palette::{colour, to_rgba};
 
 /// The meshes as an OBJ file: per vertex the position and the mapped colour (`v x y z r g b`), the normal,
 /// one group per patch.

@@ -175,7 +175,10 @@ pub fn viewport(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui,
     });
     crate::render::paint::paint_with_image(&painter.with_clip_rect(rect), &s, image, &mut ws.mesh);
     ws.scene = Some(s);
-    super::legend::legend(ws, ui, rect);
+    if let Some(r) = ws.view.shown_range.filter(|_| ws.view.cache.all().next().is_some()) {
+        let map = ws.view.map;
+        crate::render::legend::legend(ui, rect, r, map.label(), |v| to_rgba(map_colour(map, v, r), 1.0));
+    }
 }
 
 /// The range in use for the active map.
