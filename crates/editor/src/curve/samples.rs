@@ -80,7 +80,7 @@ impl SampleCache {
         self.entries.get(&(ci, si))
     }
 
-    /// Resample every segment whose document entry changed (what [`build`] does before drawing); returns
+    /// Resample every segment whose document entry changed (what [`super::scene::build`] does before drawing); returns
     /// how many were resampled.
     pub fn refresh(&mut self, session: &Session, view: &View, display: &Display) -> usize {
         let doc = session.doc.document();
