@@ -94,11 +94,15 @@ fn native(d: &Dialog) -> Option<PathBuf> {
 }
 
 impl EditorApp {
-    /// Ask with a file dialog: the native one where it is usable, else the in-window one.
-    pub fn ask(&mut self, _ctx: &egui::Context, d: Dialog) {
+    /// Ask with a file dialog: the native one where it is usable, else the in-window one. Any other
+    /// dialog than save-as gives up what waited for a save-as (as closing that dialog does).
+    pub fn ask(&mut self, d: Dialog) {
+        if !matches!(d, Dialog::SaveAs { .. }) {
+            self.after_save = None;
+        }
         match self.native.as_mut().filter(|n| n.usable()) {
             Some(n) => n.ask(&d),
-            None => self.push(ShellAction::ShowDialog(Some(d))),
+            None => self.dialog = Some(d),
         }
     }
 }

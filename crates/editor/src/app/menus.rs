@@ -12,7 +12,7 @@ use crate::workspace::Workspace;
 pub fn shortcuts(app: &mut EditorApp, ui: &egui::Ui) {
     // Save as before save: egui matches Ctrl+S on Ctrl+Shift+S too.
     if pressed(ui, keys::SAVE_AS) {
-        app.ask(ui.ctx(), save_as_dialog(app));
+        app.ask(save_as_dialog(app));
     } else if pressed(ui, keys::SAVE) {
         app.push(ShellAction::Save);
     }
@@ -23,10 +23,10 @@ pub fn shortcuts(app: &mut EditorApp, ui: &egui::Ui) {
         app.push(ShellAction::Redo);
     }
     if pressed(ui, keys::OPEN) {
-        app.ask(ui.ctx(), open_dialog(app));
+        app.ask(open_dialog(app));
     }
     if pressed(ui, keys::EXPORT) {
-        app.ask(ui.ctx(), Dialog::Export { path: default_export(app) });
+        app.ask(Dialog::Export { path: default_export(app) });
     }
     if pressed(ui, keys::FIT) {
         app.push(ShellAction::Fit);
@@ -80,7 +80,7 @@ pub fn top_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                     }
                 });
                 if item(ui, "Open…", &[keys::OPEN]).clicked() {
-                    app.ask(ui.ctx(), open_dialog(app));
+                    app.ask(open_dialog(app));
                 }
                 ui.menu_button("Open recent", |ui| {
                     if app.session.recent.files.is_empty() {
@@ -96,10 +96,10 @@ pub fn top_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                     app.push(ShellAction::Save);
                 }
                 if item(ui, "Save as…", &[keys::SAVE_AS]).clicked() {
-                    app.ask(ui.ctx(), save_as_dialog(app));
+                    app.ask(save_as_dialog(app));
                 }
                 if item(ui, "Export view…", &[keys::EXPORT]).clicked() {
-                    app.ask(ui.ctx(), Dialog::Export { path: default_export(app) });
+                    app.ask(Dialog::Export { path: default_export(app) });
                 }
                 if ui.button("Quit").clicked() {
                     app.push(ShellAction::Quit);

@@ -257,11 +257,7 @@ impl EditorApp {
     /// Ask where to save: the native dialog, or the in-window one.
     fn ask_save_as(&mut self) {
         let path = self.session.path.as_ref().map_or("untitled.json".into(), |p| p.display().to_string());
-        let dialog = Dialog::SaveAs { path };
-        match self.native.as_mut().filter(|n| n.usable()) {
-            Some(n) => n.ask(&dialog),
-            None => self.dialog = Some(dialog),
-        }
+        self.ask(Dialog::SaveAs { path });
     }
 
     /// Run `then` now, or ask first when there are unsaved changes.

@@ -240,6 +240,7 @@ impl Workspace for CurveWorkspace {
         let (display, snap, tool) = (self.display.clone(), self.snap, self.tool);
         let pen = pen::Pen { drawing: None, ..self.pen.clone() };
         *self = CurveWorkspace { display, snap, tool, pen, ..CurveWorkspace::new(session) };
+        // `new` scaled the offset for its default display; the kept display is scaled to the new document.
         self.auto_scale(session);
     }
 

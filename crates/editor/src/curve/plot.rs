@@ -91,9 +91,8 @@ pub fn plot(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui) {
     });
     let marked = ws.marks.plot_hover.or(ws.marks.on_curve.filter(|m| m.0 == ci));
     if let Some(x) = marked.and_then(|(_, si, t)| {
-        p.samples.iter().min_by(|a, b| {
-            ((a.0 != si) as u8, (a.1 - t).abs()).partial_cmp(&((b.0 != si) as u8, (b.1 - t).abs())).unwrap()
-        })
+        let key = |x: &(usize, f64, f64, f64)| ((x.0 != si) as u8, (x.1 - t).abs());
+        p.samples.iter().min_by(|a, b| key(a).0.cmp(&key(b).0).then(key(a).1.total_cmp(&key(b).1)))
     }) {
         painter.line_segment([to(x.2, lo), to(x.2, hi)], stroke(HOT));
         painter.circle_filled(to(x.2, x.3), 3.5, egui_colour(JOINT_G1));
