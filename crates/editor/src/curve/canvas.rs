@@ -120,7 +120,7 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
     }
     ws.marks.hover = hover_pos.and_then(|p| nearest_point(&s.doc, &view, p, PICK));
     ws.marks.on_curve = match (ws.marks.hover, hover_pos) {
-        (None, Some(p)) => super::select::point_on_curve(s, &view, p, PICK),
+        (None, Some(p)) => super::select::point_on_curve(s, &ws.cache, &view, p, PICK),
         _ => None,
     };
     let shift = ui.input(|i| i.modifiers.shift);
@@ -219,7 +219,7 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
                     ws.marks.selection.clear();
                 }
                 // A click on a curve (not a point) selects it whole.
-                ws.marks.curve = hover_pos.and_then(|p| super::select::curve_at(s, &view, p, PICK));
+                ws.marks.curve = hover_pos.and_then(|p| super::select::curve_at(s, &ws.cache, &view, p, PICK));
                 if let Some(c) = ws.marks.curve {
                     ws.active_curve = c;
                 }
@@ -278,7 +278,7 @@ fn start_drag(ws: &mut CurveWorkspace, s: &Session, view: &View, p: Pos2, shift:
         return Some(DragState::Points { press, ids, starts });
     }
     // A drag on the selected curve moves all of it.
-    if let Some(c) = ws.marks.curve.filter(|c| super::select::curve_at(s, view, p, PICK) == Some(*c)) {
+    if let Some(c) = ws.marks.curve.filter(|c| super::select::curve_at(s, &ws.cache, view, p, PICK) == Some(*c)) {
         let ids = super::select::curve_points(s, c);
         let starts: Vec<[f64; 3]> = ids.iter().filter_map(|i| s.doc.point(*i)).collect();
         if let Some(first) = starts.first() {

@@ -80,6 +80,13 @@ impl SampleCache {
         self.entries.get(&(ci, si))
     }
 
+    /// The drawn sample points of segment `si` of curve `ci` (at uniform local parameters), if they were
+    /// made from its current document entry.
+    pub fn points(&self, session: &Session, ci: usize, si: usize) -> Option<&[DVec3]> {
+        let seg = session.doc.document().curves.get(ci)?.segments.get(si)?;
+        self.entries.get(&(ci, si)).filter(|e| e.seg == *seg).map(|e| e.samples.points.as_slice())
+    }
+
     /// Resample every segment whose document entry changed (what [`super::scene::build`] does before drawing); returns
     /// how many were resampled.
     pub fn refresh(&mut self, session: &Session, view: &View, display: &Display) -> usize {

@@ -3,32 +3,45 @@
 
 use egui::Pos2;
 use ratbez_core::curve::ParamCurve;
+use ratbez_core::DVec3;
 
+use super::samples::SampleCache;
 use super::view::View;
 use super::PointId;
 use crate::session::Session;
 
 /// The curve whose drawn shape passes within `radius` pixels of `at` (the nearest one).
-pub fn curve_at(s: &Session, view: &View, at: Pos2, radius: f32) -> Option<usize> {
-    point_on_curve(s, view, at, radius).map(|(c, _, _)| c)
+pub fn curve_at(s: &Session, cache: &SampleCache, view: &View, at: Pos2, radius: f32) -> Option<usize> {
+    point_on_curve(s, cache, view, at, radius).map(|(c, _, _)| c)
 }
 
 /// The point of a curve's drawn shape nearest to `at` within `radius` pixels: (curve, segment, local t).
-pub fn point_on_curve(s: &Session, view: &View, at: Pos2, radius: f32) -> Option<(usize, usize, f64)> {
+/// The drawn samples are used where they are current (a hover costs no evaluation), else the segment is
+/// sampled here.
+pub fn point_on_curve(
+    s: &Session,
+    cache: &SampleCache,
+    view: &View,
+    at: Pos2,
+    radius: f32,
+) -> Option<(usize, usize, f64)> {
     const STEPS: usize = 48;
     let mut best: Option<(f32, (usize, usize, f64))> = None;
+    let screen = |p: DVec3| {
+        let q = view.to_screen(p.to_array());
+        egui::pos2(q[0] as f32, q[1] as f32)
+    };
     for ci in 0..s.doc.document().curves.len() {
         for (si, seg) in s.geometry().segments(ci) {
-            let screen: Vec<Pos2> = (0..=STEPS)
-                .map(|k| {
-                    let q = view.to_screen(seg.eval(k as f64 / STEPS as f64).to_array());
-                    egui::pos2(q[0] as f32, q[1] as f32)
-                })
-                .collect();
-            for (k, w) in screen.windows(2).enumerate() {
+            let pts: Vec<Pos2> = match cache.points(s, ci, si) {
+                Some(drawn) => drawn.iter().map(|p| screen(*p)).collect(),
+                None => (0..=STEPS).map(|k| screen(seg.eval(k as f64 / STEPS as f64))).collect(),
+            };
+            let steps = (pts.len() - 1).max(1) as f64;
+            for (k, w) in pts.windows(2).enumerate() {
                 let (d, f) = distance_to_segment(at, w[0], w[1]);
                 if d <= radius && best.is_none_or(|(b, _)| d < b) {
-                    best = Some((d, (ci, si, (k as f64 + f as f64) / STEPS as f64)));
+                    best = Some((d, (ci, si, (k as f64 + f as f64) / steps)));
                 }
             }
         }
