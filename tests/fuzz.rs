@@ -252,6 +252,7 @@ fn generated() -> impl Strategy<Value = String> {
         Just(r#", "fairing": { "criterion": "stiffness", "fixed": [1] }"#),
         Just(r#", "fairing": { "criterion": "stiffness", "continuity": "G2" }"#),
         Just(r#", "fairing": { "criterion": "stiffness-integral", "continuity": "G2" }"#),
+        Just(r#", "fairing": { "criterion": "stiffness", "at": [0.2, 0.8], "continuity": "G2" }"#),
     ];
     (prop::collection::vec(segment, 1..=4), criterion, any::<bool>()).prop_map(|(segs, crit, smooth)| {
         let mut start = (0.0, 0.0, 0.0);

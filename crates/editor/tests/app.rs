@@ -434,6 +434,13 @@ fn the_g2_switch_and_make_g2_make_every_joint_curvature_continuous() {
     let doc = h.state().session.doc.document().clone();
     assert_eq!(doc.curves[0].fairing.as_ref().unwrap().continuity, Some(ratbez_core::document::Continuity::G2));
     assert!(g2(&doc), "{:?}", joint_curvatures(&doc));
+    // The two-parameter form keeps the switch, and the joints stay G2 with it.
+    h.get_by_label("at two parameters a, b (else at the ends)").click();
+    h.run_steps(2);
+    let doc = h.state().session.doc.document().clone();
+    let spec = doc.curves[0].fairing.as_ref().unwrap();
+    assert!(matches!(spec.at, Some(ratbez_core::document::At::Params(..))) && spec.continuity.is_some());
+    assert!(g2(&doc), "{:?}", joint_curvatures(&doc));
 }
 
 #[test]

@@ -6,7 +6,7 @@ mod common;
 
 use common::nelder_mead;
 use ratbez_core::curve::{CompositeCurve, ParamCurve, RationalBezier};
-use ratbez_core::document::{Continuity, CriterionName, Document, FairingSpec};
+use ratbez_core::document::{At, Continuity, CriterionName, Document, FairingSpec};
 use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
 use ratbez_opt::curve::{fair_curve_g2, make_g2};
@@ -82,12 +82,15 @@ fn penalty(c: &CompositeCurve, spec: &FairingSpec, rho: f64, z: &[f64]) -> f64 {
     f + rho * v
 }
 
-#[test]
-fn the_constrained_optimum_matches_a_penalty_minimisation() {
+/// The G2 fair of `spec` (a stiffness form) on the closed oval against the penalty minimisation; the faired
+/// weights compared in the standard form (end weights 1), where the penalty's variables live.
+fn assert_matches_penalty(spec: FairingSpec) {
     let c = oval(4, true);
-    let spec = FairingSpec::new(CriterionName::Stiffness);
-    let r = fair_curve_g2(&c, &g2(CriterionName::Stiffness), &SolveOptions::default(), &ElementPath::element("oval"))
-        .unwrap();
+    let g2_spec = FairingSpec { continuity: Some(Continuity::G2), ..spec.clone() };
+    let r = fair_curve_g2(&c, &g2_spec, &SolveOptions::default(), &ElementPath::element("oval")).unwrap();
+    for s in &r.segments {
+        assert!(s.is_verified_minimum(), "{:?}: {}", spec.at, s.termination);
+    }
     let f_g2: f64 = r.segments.iter().map(|s| s.after).sum();
     // Increasing penalties, each warm-started, with restarts of the simplex.
     let mut z = vec![0.0; 8];
@@ -97,11 +100,12 @@ fn the_constrained_optimum_matches_a_penalty_minimisation() {
         }
     }
     let f_pen = penalty(&c, &spec, 0.0, &z);
-    assert!((f_pen - f_g2).abs() <= 1e-4 * f_g2, "penalty {f_pen} vs G2 {f_g2}");
+    assert!((f_pen - f_g2).abs() <= 1e-4 * f_g2, "{:?}: penalty {f_pen} vs G2 {f_g2}", spec.at);
     for s in 0..4 {
+        let standard = with_weights(&c.segments()[s], &r.segments[s].weights).standard_weights().unwrap().0;
         for k in 0..2 {
-            let (a, b) = (z[2 * s + k].exp(), r.segments[s].weights[k + 1]);
-            assert!((a - b).abs() <= 2e-3 * b, "segment {s} weight {}: penalty {a} vs G2 {b}", k + 1);
+            let (a, b) = (z[2 * s + k].exp(), standard[k + 1]);
+            assert!((a - b).abs() <= 2e-3 * b, "{:?} segment {s} weight {}: penalty {a} vs G2 {b}", spec.at, k + 1);
         }
     }
     // And G2 costs something: the G1 optimum (independent solves) is lower.
@@ -113,6 +117,35 @@ fn the_constrained_optimum_matches_a_penalty_minimisation() {
         })
         .sum();
     assert!(f_g1 < f_g2);
+}
+
+#[test]
+fn the_constrained_optimum_matches_a_penalty_minimisation() {
+    assert_matches_penalty(FairingSpec::new(CriterionName::Stiffness));
+}
+
+/// The two-point form (3.7): the eliminated weights are affine in the free ones, so the joint condition is
+/// nonlinear in the log free weights; the optimum still matches the penalty minimisation, which sees only
+/// the evaluated curves and the criterion's value.
+#[test]
+fn the_two_parameter_form_reaches_the_penalty_minimum_too() {
+    let spec = FairingSpec { at: Some(At::Params(0.2, 0.8)), ..FairingSpec::new(CriterionName::Stiffness) };
+    assert_matches_penalty(spec.clone());
+    // Open and closed, with curvatures from the evaluated curve.
+    for (n, closed) in [(3, false), (2, false), (4, true)] {
+        let c = oval(n, closed);
+        let g2_spec = FairingSpec { continuity: Some(Continuity::G2), ..spec.clone() };
+        let r = fair_curve_g2(&c, &g2_spec, &SolveOptions::default(), &ElementPath::element("oval")).unwrap();
+        for j in &r.joints {
+            let (l, rr) = (j.index, (j.index + 1) % n);
+            let kl = with_weights(&c.segments()[l], &r.segments[l].weights).curvature(1.0);
+            let kr = with_weights(&c.segments()[rr], &r.segments[rr].weights).curvature(0.0);
+            assert!((kl - kr).abs() <= 1e-9 * kl.max(kr), "{n} joint {}: {kl} vs {kr}", j.index);
+        }
+        for s in &r.segments {
+            assert!(s.is_verified_minimum() && s.weights.iter().all(|w| *w > 0.0), "{n}: {}", s.termination);
+        }
+    }
 }
 
 fn doc_curve(json: &str) -> CompositeCurve {
@@ -183,7 +216,7 @@ fn unreachable_joints_say_why_and_the_rest_is_faired() {
 }
 
 #[test]
-fn bending_and_two_parameter_forms_say_what_g2_means_for_them() {
+fn bending_says_what_g2_means_for_it() {
     let e = fair_curve_g2(
         &oval(2, false),
         &g2(CriterionName::Bending),
@@ -192,9 +225,6 @@ fn bending_and_two_parameter_forms_say_what_g2_means_for_them() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("chain form"), "{e}");
-    let at = FairingSpec { at: Some(ratbez_core::document::At::Params(0.2, 0.8)), ..g2(CriterionName::Stiffness) };
-    let e = fair_curve_g2(&oval(2, false), &at, &SolveOptions::default(), &ElementPath::element("c")).unwrap_err();
-    assert!(e.to_string().contains("two-parameter"), "{e}");
 }
 
 #[test]

@@ -104,9 +104,7 @@ fn fairing_section(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out:
             }
         }
     }
-    if let Some(spec) =
-        current.clone().filter(|s| joined && s.criterion != CriterionName::Bending && s.at() == At::Ends)
-    {
+    if let Some(spec) = current.clone().filter(|s| joined && s.criterion != CriterionName::Bending) {
         let mut g2 = spec.continuity() == Continuity::G2;
         if ui.checkbox(&mut g2, "G2 joints (curvature continuous)").changed() {
             let continuity = if g2 { Some(Continuity::G2) } else { None };

@@ -190,21 +190,13 @@ impl FairingSpec {
                 return Err(bad("at", format!("needs 0 < a < b < 1, got [{a}, {b}]")));
             }
         }
-        if self.continuity() == Continuity::G2 {
-            if self.criterion == CriterionName::Bending {
-                return Err(bad(
-                    "continuity",
-                    "\"bending\" fixes every weight from the points by its chain form (Prop. 2.5), so it cannot \
-                     also make the joints G2"
-                        .into(),
-                ));
-            }
-            if matches!(self.at(), At::Params(..)) {
-                return Err(bad(
-                    "continuity",
-                    "G2 with the two-parameter form is not available yet; use \"at\": \"ends\"".into(),
-                ));
-            }
+        if self.continuity() == Continuity::G2 && self.criterion == CriterionName::Bending {
+            return Err(bad(
+                "continuity",
+                "\"bending\" fixes every weight from the points by its chain form (Prop. 2.5), so it cannot \
+                 also make the joints G2"
+                    .into(),
+            ));
         }
         if self.criterion == CriterionName::Bending {
             if self.fixed.is_some() {

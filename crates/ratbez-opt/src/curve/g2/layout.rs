@@ -1,67 +1,16 @@
-//! The joints' linear constraints in log-weights and the layout of every segment's free weights in the
-//! global vector z (derivation in the parent module).
+//! The layout of every segment's free weights in the global vector z of log-weights, and the sparse rows
+//! of the joints' (linearised) conditions over it (derivation in `docs/derivations/g2.md`).
 
 use nalgebra::DVector;
-use ratbez_core::curve::{CompositeCurve, JointTolerances, ParamCurve, RationalBezier};
+use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::FairingSpec;
-use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
 
-use super::JointReport;
 use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
 use crate::fair::segment_criterion;
 
-/// K = (n−1)/n·‖Δ×Δ‖/‖Δ‖³ and the binormal at the start (`end` false) or the end of a segment.
-pub(super) fn end_constant(seg: &RationalBezier, end: bool) -> (f64, DVec3, f64) {
-    let b = seg.points();
-    let n = seg.degree();
-    if n < 2 {
-        let t = b[1] - b[0];
-        return (0.0, DVec3::ZERO, t.length());
-    }
-    let f = (n - 1) as f64 / n as f64;
-    let (t, nx) = if end { (b[n] - b[n - 1], b[n - 1] - b[n - 2]) } else { (b[1] - b[0], b[2] - b[1]) };
-    let binormal = if end { nx.cross(t) } else { t.cross(nx) };
-    let l = t.length();
-    (f * binormal.length() / (l * l * l), binormal, l)
-}
-
-/// Why the joint after segment `l` cannot be made G2 by weights, or `None` when it can (or already is,
-/// with zero curvature on both sides: `Some(None)`-like cases are returned as `Ok(false)`).
-pub(super) fn reachability(l: &RationalBezier, r: &RationalBezier, g1: bool) -> std::result::Result<bool, String> {
-    if !g1 {
-        return Err("the joint is not G1 (the points decide tangent continuity; weights cannot make it)".into());
-    }
-    let (kl, bl, tl) = end_constant(l, true);
-    let (kr, br, tr) = end_constant(r, false);
-    if tl == 0.0 || tr == 0.0 {
-        return Err("coincident control points at the joint: the tangent is not defined by the polygon".into());
-    }
-    let scale = bl.length().max(br.length());
-    let zero = |b: DVec3| b.length() <= 1e-12 * scale.max(f64::MIN_POSITIVE);
-    match (kl == 0.0 || zero(bl), kr == 0.0 || zero(br)) {
-        (true, true) => return Ok(false),
-        (true, false) | (false, true) => {
-            return Err(
-                "the curvature is zero on one side only (its first three points are collinear, or it is a line) \
-                 and no positive weight makes the other side's zero"
-                    .into(),
-            )
-        }
-        _ => {}
-    }
-    let (ul, ur) = (bl.normalize(), br.normalize());
-    if ul.cross(ur).length() > 1e-7 {
-        return Err("the osculating planes of the two sides differ (the points decide them)".into());
-    }
-    if ul.dot(ur) < 0.0 {
-        return Err("the curvature has opposite signs on the two sides (an inflection at the joint)".into());
-    }
-    Ok(true)
-}
-
-/// One linear constraint Σ coef·z = rhs over the global variable vector.
+/// One linear constraint Σ coef·z = rhs over the global variable vector (a joint's condition linearised).
 #[derive(Debug, Clone)]
 pub(super) struct Row {
     /// (segment, local variable, coefficient).
@@ -81,6 +30,47 @@ pub(super) struct Layout {
     pub(super) free: Vec<Vec<usize>>,
     pub(super) offset: Vec<usize>,
     pub(super) dim: usize,
+}
+
+impl Layout {
+    /// How many of z's variables are segment s's.
+    pub(super) fn variables(&self, s: usize) -> usize {
+        if self.held[s] {
+            0
+        } else {
+            self.free[s].len()
+        }
+    }
+
+    /// Whether segment s's weights include eliminated ones (the two-point form): then they are not each a
+    /// single e^{z_k} or a constant.
+    pub(super) fn eliminates(&self, s: usize) -> bool {
+        !self.held[s] && self.criteria[s].as_ref().is_some_and(|c| c.eliminated().is_some())
+    }
+
+    /// Every weight of segment s at z (normal form).
+    pub(super) fn weights_at(&self, s: usize, z: &DVector<f64>) -> Vec<f64> {
+        if self.criteria[s].is_none() && !self.held[s] {
+            // Every weight its own variable where it has one (make_g2's layout), else the normal form's.
+            let mut w = self.normal[s].clone();
+            for (k, &i) in self.free[s].iter().enumerate() {
+                w[i] = z[self.offset[s] + k].exp();
+            }
+            return w;
+        }
+        segment_weights(self, s, z)
+    }
+
+    /// ∂ω_i/∂z_k for segment s's local variable k: J_ik e^{z_k}, J the criterion's constant Jacobian of the
+    /// weights in the free ones (the identity's columns without an elimination).
+    pub(super) fn weight_derivative(&self, s: usize, z: &DVector<f64>, i: usize, k: usize) -> f64 {
+        let x = z[self.offset[s] + k].exp();
+        match &self.criteria[s] {
+            Some(c) => c.jac[i][k] * x,
+            None if self.free[s][k] == i => x,
+            None => 0.0,
+        }
+    }
 }
 
 pub(super) fn build_layout(
@@ -115,72 +105,6 @@ pub(super) fn build_layout(
         layout.free.push(free);
     }
     Ok(layout)
-}
-
-/// The joints and the rows of A z = b for the reachable ones.
-/// Joint `j`'s report from the points alone (reachable or why not, the curvatures on both sides), and
-/// whether its G2 condition is an equation on the weights (`Ok(true)`).
-pub(super) fn joint_report(
-    curve: &CompositeCurve,
-    j: usize,
-    g1: bool,
-) -> (JointReport, std::result::Result<bool, String>) {
-    let segs = curve.segments();
-    let (l, r) = (j, (j + 1) % segs.len());
-    let before = [segs[l].curvature(1.0), segs[r].curvature(0.0)];
-    let mut report =
-        JointReport { index: j, reachable: true, reason: None, curvature_before: before, curvature_after: before };
-    let reach = reachability(&segs[l], &segs[r], g1);
-    match &reach {
-        Err(why) => {
-            report.reachable = false;
-            report.reason = Some(why.clone());
-        }
-        Ok(false) => report.reason = Some("G2 by the points: zero curvature on both sides".into()),
-        Ok(true) => {}
-    }
-    (report, reach)
-}
-
-pub(super) fn constraints(curve: &CompositeCurve, layout: &Layout) -> (Vec<Row>, Vec<JointReport>) {
-    let segs = curve.segments();
-    let n = segs.len();
-    let tol = JointTolerances::default();
-    let g1: Vec<bool> = curve.joints(&tol).iter().map(|j| j.g1).collect();
-    let count = if curve.is_closed() { n } else { n - 1 };
-    let mut rows = Vec::new();
-    let mut joints = Vec::new();
-    for j in 0..count {
-        let (l, r) = (j, (j + 1) % n);
-        let (mut report, reach) = joint_report(curve, j, g1.get(j).copied().unwrap_or(false));
-        match reach {
-            Err(_) | Ok(false) => {}
-            Ok(true) => {
-                let (kl, _, _) = end_constant(&segs[l], true);
-                let (kr, _, _) = end_constant(&segs[r], false);
-                let mut row = Row { terms: Vec::new(), rhs: kr.ln() - kl.ln() };
-                let nl = segs[l].degree();
-                for (s, idx, coef) in
-                    [(l, nl, 1.0), (l, nl - 2, 1.0), (l, nl - 1, -2.0), (r, 0, -1.0), (r, 2, -1.0), (r, 1, 2.0)]
-                {
-                    match layout.free[s].iter().position(|&f| f == idx) {
-                        Some(k) => row.terms.push((s, k, coef)),
-                        None => row.rhs -= coef * layout.normal[s][idx].ln(),
-                    }
-                }
-                if row.terms.iter().all(|t| t.2 == 0.0) || row.terms.is_empty() {
-                    if row.rhs.abs() > 1e-12 {
-                        report.reachable = false;
-                        report.reason = Some("every weight that sets the curvature at this joint is fixed".into());
-                    }
-                } else {
-                    rows.push(row);
-                }
-            }
-        }
-        joints.push(report);
-    }
-    (rows, joints)
 }
 
 pub(super) fn start_point(layout: &Layout) -> DVector<f64> {

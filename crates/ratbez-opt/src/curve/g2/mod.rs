@@ -3,12 +3,13 @@
 //! The derivation and its checks: [`docs/derivations/g2.md`](../../../../../docs/derivations/g2.md).
 
 mod banded;
+mod condition;
 mod layout;
 mod sqp;
 
 use nalgebra::DVector;
 use ratbez_core::curve::{CompositeCurve, ParamCurve, RationalBezier};
-use ratbez_core::document::{At, CriterionName, FairingSpec};
+use ratbez_core::document::{CriterionName, FairingSpec};
 use ratbez_core::ElementPath;
 
 use crate::criterion::Criterion;
@@ -16,7 +17,8 @@ use crate::error::{check_finite, OptError, Result};
 use crate::report::{FairingReport, Outcome};
 use crate::solve::SolveOptions;
 use banded::project;
-use layout::{a_mul, build_layout, constraints, segment_value, segment_weights, start_point, Layout, Row};
+use condition::{constraints, linearise, values, Condition};
+use layout::{build_layout, segment_value, segment_weights, start_point, Layout};
 use sqp::newton;
 
 /// The G2 outcome at one joint.
@@ -51,25 +53,14 @@ pub fn fair_curve_g2(
     opts: &SolveOptions,
     what: &ElementPath,
 ) -> Result<G2Report> {
-    match (spec.criterion, spec.at()) {
-        (CriterionName::Bending, _) => {
-            return Err(OptError::BadSettings {
-                what: what.clone(),
-                reason: "\"bending\" with G2: the chain form ω_{3i±1} = ω_{3i} of Prop. 2.5 fixes every weight from \
-                         the points, so the curvatures at the joints are what the points give; use \"stiffness\" or \
-                         an integral criterion for G2"
-                    .into(),
-            })
-        }
-        (CriterionName::Stiffness, At::Params(..)) => {
-            return Err(OptError::BadSettings {
-                what: what.clone(),
-                reason: "G2 with the two-parameter form is not available yet: its eliminated weights make the joint \
-                         condition nonlinear; use \"at\": \"ends\" or an integral criterion"
-                    .into(),
-            })
-        }
-        _ => {}
+    if spec.criterion == CriterionName::Bending {
+        return Err(OptError::BadSettings {
+            what: what.clone(),
+            reason: "\"bending\" with G2: the chain form ω_{3i±1} = ω_{3i} of Prop. 2.5 fixes every weight from \
+                     the points, so the curvatures at the joints are what the points give; use \"stiffness\" or \
+                     an integral criterion for G2"
+                .into(),
+        });
     }
     let segs = curve.segments();
     let before_layout = build_layout(segs, spec, what, &vec![None; segs.len()])?;
@@ -82,18 +73,18 @@ pub fn fair_curve_g2(
     let mut notes = Vec::new();
     let (layout, mut joints, z, outcome) = loop {
         let layout = build_layout(segs, spec, what, &held)?;
-        let (rows, joints) = constraints(curve, &layout);
+        let z_here = start_point(&layout);
+        let (conditions, joints) = constraints(curve, &layout, &z_here);
         // A document already (nearly) G2 — the last result, a small drag later — is its own warm start.
         // Otherwise start from the independent (G1) optima where they are verified minima; the SQP steps
         // reach the constraint surface along the criterion's quadratic model (a Euclidean projection would
         // move every weight alike and can land far up the criterion or in the degenerate valley).
-        let z_here = start_point(&layout);
-        let mut z = if residual(&rows, &layout, &z_here) <= WARM_RESIDUAL {
+        let mut z = if residual(&conditions, &layout, &z_here) <= WARM_RESIDUAL {
             z_here
         } else {
             independent_optima(&layout, &z_here, opts)
         };
-        let outcome = newton(&layout, &rows, &mut z, opts);
+        let outcome = newton(&layout, &conditions, &mut z, opts);
         match outcome.degenerate.filter(|&s| held[s].is_none()) {
             Some(s) => match own_optimum(&layout, s, opts) {
                 Some(w) => {
@@ -150,9 +141,9 @@ pub fn fair_curve_g2(
 /// weights are taken as the start.
 const WARM_RESIDUAL: f64 = 1e-3;
 
-/// max_j |(Az − b)_j|: the largest joint mismatch in log-curvature.
-fn residual(rows: &[Row], layout: &Layout, z: &DVector<f64>) -> f64 {
-    rows.iter().zip(a_mul(rows, layout, z).iter()).map(|(r, v)| (v - r.rhs).abs()).fold(0.0, f64::max)
+/// max_j |c_j(z)|: the largest joint mismatch in log-curvature.
+fn residual(conditions: &[Condition], layout: &Layout, z: &DVector<f64>) -> f64 {
+    values(conditions, layout, z).amax()
 }
 
 /// Segment s's own verified minimum, as normal-form weights.
@@ -183,7 +174,7 @@ fn independent_optima(layout: &Layout, z_doc: &DVector<f64>, opts: &SolveOptions
 /// or the reason why not, with the curvatures on both sides now (what the editor marks and explains).
 pub fn g2_reachability(curve: &CompositeCurve) -> Vec<JointReport> {
     let g1: Vec<bool> = curve.joints(&ratbez_core::curve::JointTolerances::default()).iter().map(|j| j.g1).collect();
-    (0..g1.len()).map(|j| layout::joint_report(curve, j, g1[j]).0).collect()
+    (0..g1.len()).map(|j| condition::joint_report(curve, j, g1[j]).0).collect()
 }
 
 /// With fairing off: the smallest change of the weights, least squares in log-weights over all weights of
@@ -199,8 +190,10 @@ pub fn make_g2(curve: &CompositeCurve, what: &ElementPath) -> Result<(Vec<Vec<f6
         layout.normal.push(seg.weights().to_vec());
         layout.free.push((0..seg.weights().len()).collect());
     }
-    let (rows, mut joints) = constraints(curve, &layout);
-    let z = project(&rows, &layout, &start_point(&layout));
+    let z0 = start_point(&layout);
+    let (conditions, mut joints) = constraints(curve, &layout, &z0);
+    // Every weight is its own variable, so the conditions are linear in z and one projection is exact.
+    let z = project(&linearise(&conditions, &layout, &z0).rows, &layout, &z0);
     let mut weights = Vec::with_capacity(segs.len());
     for (s, _) in segs.iter().enumerate() {
         let w: Vec<f64> = (0..layout.free[s].len()).map(|k| z[layout.offset[s] + k].exp()).collect();

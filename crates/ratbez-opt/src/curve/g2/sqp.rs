@@ -4,6 +4,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::banded::{reduced_hessian_pd, schur, solve_banded};
+use super::condition::{linearise, values, Condition, Linearised};
 use super::layout::{a_mul, at_mul, segment_value, segment_weights, segment_x, Layout, Row};
 use crate::criterion::Criterion;
 use crate::report::Outcome;
@@ -80,7 +81,41 @@ pub(super) fn inverse_blocks(blocks: &[DMatrix<f64>]) -> (Vec<DMatrix<f64>>, boo
     (inv, all_pd)
 }
 
-pub(super) fn newton(layout: &Layout, rows: &[Row], z: &mut DVector<f64>, opts: &SolveOptions) -> SqpOutcome {
+/// The model of the problem at one iterate: the criteria's value and gradient, the Lagrangian's Hessian
+/// blocks (the criteria's plus Σ μ_j ∇²c_j with the least-squares multipliers μ, which the two-point
+/// form's nonlinear conditions need for Newton's rate), the conditions linearised, and the gradient's
+/// largest component off the constraints' tangent space.
+struct Model {
+    f: f64,
+    g: DVector<f64>,
+    blocks: Vec<DMatrix<f64>>,
+    lin: Linearised,
+    gradient_norm: f64,
+}
+
+fn model(layout: &Layout, conditions: &[Condition], z: &DVector<f64>, eye: &[DMatrix<f64>]) -> Model {
+    let (f, g, mut blocks) = log_derivatives(layout, z);
+    let lin = linearise(conditions, layout, z);
+    let rows = &lin.rows;
+    let mu = solve_banded(schur(rows, layout, eye), &(-a_mul(rows, layout, &g)))
+        .unwrap_or_else(|| DVector::zeros(rows.len()));
+    let gradient_norm = (&g + at_mul(rows, layout, &mu)).amax();
+    for ((c, [hl, hr]), m) in conditions.iter().zip(&lin.curvature).zip(mu.iter()) {
+        for (s, h) in [(c.left, hl), (c.right, hr)] {
+            if let Some(h) = h.as_ref().filter(|h| h.nrows() == blocks[s].nrows()) {
+                blocks[s] += h * *m;
+            }
+        }
+    }
+    Model { f, g, blocks, lin, gradient_norm }
+}
+
+pub(super) fn newton(
+    layout: &Layout,
+    conditions: &[Condition],
+    z: &mut DVector<f64>,
+    opts: &SolveOptions,
+) -> SqpOutcome {
     let mut out = SqpOutcome {
         degenerate: None,
         iterations: 0,
@@ -96,23 +131,19 @@ pub(super) fn newton(layout: &Layout, rows: &[Row], z: &mut DVector<f64>, opts: 
         out.termination = "nothing to fair: no free weight".into();
         return out;
     }
-    let b = DVector::from_iterator(rows.len(), rows.iter().map(|r| r.rhs));
-    let feasible_tol = 1e-12 * (1.0 + b.amax());
+    let feasible_tol = 1e-12 * (1.0 + conditions.iter().map(|c| c.rhs.abs()).fold(0.0, f64::max));
     let eye: Vec<DMatrix<f64>> = layout.free.iter().map(|f| DMatrix::identity(f.len(), f.len())).collect();
-    let projector = schur(rows, layout, &eye);
     let f_start = total_value(layout, z);
-    // The merit Σ F_s + ν‖b − Az‖₁ accepts the steps of an infeasible start (the independent optima).
+    // The merit Σ F_s + ν‖c(z)‖₁ accepts the steps of an infeasible start (the independent optima).
     let mut nu = 0.0f64;
-    let merit = |z: &DVector<f64>, nu: f64| total_value(layout, z) + nu * (&b - a_mul(rows, layout, z)).abs().sum();
+    let merit = |z: &DVector<f64>, nu: f64| total_value(layout, z) + nu * values(conditions, layout, z).abs().sum();
     for it in 0..opts.max_iters {
         out.iterations = it + 1;
-        let (f, g, blocks) = log_derivatives(layout, z);
-        let r = &b - a_mul(rows, layout, z);
+        let Model { f, g, blocks, lin, gradient_norm } = model(layout, conditions, z, &eye);
+        let rows = &lin.rows;
+        let r = -&lin.values;
         let feasible = r.amax() <= feasible_tol;
-        // The Lagrangian gradient with least-squares multipliers: the gradient's part tangent to A z = b.
-        let mu_ls =
-            solve_banded(projector.clone(), &(-a_mul(rows, layout, &g))).unwrap_or_else(|| DVector::zeros(rows.len()));
-        out.gradient_norm = (&g + at_mul(rows, layout, &mu_ls)).amax();
+        out.gradient_norm = gradient_norm;
         let (inv, all_pd) = inverse_blocks(&blocks);
         let tol = opts.gtol * f.abs().max(1e-3 * f_start.abs()).max(1e-300);
         if feasible && out.gradient_norm <= tol {
@@ -168,8 +199,8 @@ pub(super) fn newton(layout: &Layout, rows: &[Row], z: &mut DVector<f64>, opts: 
             return out;
         }
         if step <= 1e-12 && feasible {
-            let (_, _, blocks) = log_derivatives(layout, z);
-            out.local_minimum = inverse_blocks(&blocks).1 || reduced_hessian_pd(layout, rows, &blocks);
+            let m = model(layout, conditions, z, &eye);
+            out.local_minimum = inverse_blocks(&m.blocks).1 || reduced_hessian_pd(layout, &m.lin.rows, &m.blocks);
             out.converged = out.local_minimum;
             out.termination = "Newton step below 1e-12 in every log-weight".into();
             return out;
