@@ -273,18 +273,27 @@ where
     while step_norm(hi) > delta {
         hi *= 2.0;
     }
-    // Bisection on the monotone ‖p(λ)‖ (fine: dimensions are tiny); 100 halvings reach machine precision.
+    // Newton's method on the secular equation 1/‖p(λ)‖ = 1/Δ (Moré–Sorensen): the left side is concave in λ,
+    // so from a λ with ‖p(λ)‖ > Δ the iterates increase monotonically to the root; a step that leaves the
+    // bracket [lo, hi] is replaced by bisection. A handful of iterations reach machine precision.
+    let mut lambda = lo;
     for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if step_norm(mid) > delta {
-            lo = mid;
+        let norm = step_norm(lambda);
+        if norm > delta {
+            lo = lambda;
         } else {
-            hi = mid;
+            hi = lambda;
         }
-        if hi - lo <= 1e-15 * hi {
+        if (norm - delta).abs() <= 1e-14 * delta || hi - lo <= 1e-15 * hi {
             break;
         }
+        let d3: f64 = gq.iter().zip(lam.iter()).map(|(gi, li)| gi * gi / (li + lambda).powi(3)).sum();
+        let phi = 1.0 / norm - 1.0 / delta;
+        let dphi = d3 / (norm * norm * norm);
+        let next = lambda - phi / dphi;
+        lambda = if next > lo && next < hi && next.is_finite() { next } else { 0.5 * (lo + hi) };
     }
+    let hi = if step_norm(lambda) <= delta * (1.0 + 1e-12) { lambda } else { hi };
     let mut p = Vector::<D>::zeros_generic(dim, Const::<1>);
     for i in 0..n {
         p -= column(i) * (gq[i] / (lam[i] + hi));
@@ -484,5 +493,26 @@ mod tests {
         // Better than the Cauchy point.
         let c = -&g * (0.5 / g.norm());
         assert!(m(&p) <= m(&c) + 1e-12);
+    }
+
+    /// A positive definite H whose Newton step is longer than Δ: the step is the constrained minimiser of the
+    /// model, checked against a brute-force scan of the boundary circle (the model's minimum over the
+    /// ball lies on it).
+    #[test]
+    fn trust_step_is_the_model_minimiser_on_the_boundary() {
+        let g = nalgebra::Vector2::new(3.0, -1.0);
+        let h = nalgebra::Matrix2::new(2.0, 0.5, 0.5, 0.4);
+        let delta = 0.7;
+        assert!(Cholesky::new(h).unwrap().solve(&g).norm() > delta);
+        let p = trust_step(&g, &h, Cholesky::new(h).as_ref(), delta);
+        assert!((p.norm() - delta).abs() <= 1e-12 * delta, "{p}");
+        let m = |p: &nalgebra::Vector2<f64>| g.dot(p) + 0.5 * p.dot(&(h * p));
+        let best = (0..200_000)
+            .map(|k| {
+                let t = k as f64 / 200_000.0 * std::f64::consts::TAU;
+                m(&nalgebra::Vector2::new(t.cos(), t.sin()).scale(delta))
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(m(&p) <= best + 1e-10 && m(&p) >= best - 1e-8, "{} vs scan {best}", m(&p));
     }
 }

@@ -16,24 +16,43 @@ pub(super) fn schur(rows: &[Row], layout: &Layout, m: &[DMatrix<f64>]) -> Sym {
             by_segment[s].push((j, k, c));
         }
     }
-    let mut entries = std::collections::BTreeMap::new();
+    let n = rows.len();
+    let mut sym = Sym { n, diag: vec![0.0; n], off: vec![0.0; n.saturating_sub(1)], other: Default::default() };
     for (s, terms) in by_segment.iter().enumerate() {
         for &(a, ka, ca) in terms {
             for &(b, kb, cb) in terms {
-                if a <= b {
-                    *entries.entry((a, b)).or_insert(0.0) += ca * cb * m[s][(ka, kb)];
+                let v = ca * cb * m[s][(ka, kb)];
+                match b.checked_sub(a) {
+                    Some(0) => sym.diag[a] += v,
+                    Some(1) => sym.off[a] += v,
+                    Some(_) => *sym.other.entry((a, b)).or_insert(0.0) += v,
+                    None => {}
                 }
             }
         }
     }
-    Sym { n: rows.len(), entries }
+    sym
 }
 
-/// A symmetric matrix by its upper entries.
+/// A symmetric matrix by its diagonal, first superdiagonal and any other upper entries (the seam of a
+/// closed curve couples the first row with the last).
 #[derive(Clone)]
 pub(super) struct Sym {
     pub(super) n: usize,
-    pub(super) entries: std::collections::BTreeMap<(usize, usize), f64>,
+    pub(super) diag: Vec<f64>,
+    pub(super) off: Vec<f64>,
+    pub(super) other: std::collections::BTreeMap<(usize, usize), f64>,
+}
+
+impl Sym {
+    fn get(&self, a: usize, b: usize) -> f64 {
+        let (a, b) = (a.min(b), a.max(b));
+        match b - a {
+            0 => self.diag[a],
+            1 => self.off[a],
+            _ => self.other.get(&(a, b)).copied().unwrap_or(0.0),
+        }
+    }
 }
 
 /// Solve S x = r: by the tridiagonal (Thomas) recurrence when S is tridiagonal, with the Sherman–Morrison–
@@ -44,21 +63,18 @@ pub(super) fn solve_banded(s: Sym, r: &DVector<f64>) -> Option<DVector<f64>> {
     if n == 0 {
         return Some(DVector::zeros(0));
     }
-    let get = |a: usize, b: usize| s.entries.get(&(a.min(b), a.max(b))).copied().unwrap_or(0.0);
-    let banded = s.entries.keys().all(|&(a, b)| b <= a + 1);
-    let corner_only = n > 3 && s.entries.keys().all(|&(a, b)| b <= a + 1 || (a == 0 && b == n - 1));
+    let banded = s.other.is_empty();
+    let corner_only = n > 3 && s.other.keys().all(|&k| k == (0, n - 1));
     if !banded && !corner_only {
-        let dense = DMatrix::from_fn(n, n, get);
+        let dense = DMatrix::from_fn(n, n, |a, b| s.get(a, b));
         return dense.cholesky().map(|c| c.solve(r));
     }
-    let diag: Vec<f64> = (0..n).map(|i| get(i, i)).collect();
-    let off: Vec<f64> = (0..n.saturating_sub(1)).map(|i| get(i, i + 1)).collect();
-    let thomas = |rhs: &DVector<f64>| tridiagonal(&diag, &off, rhs);
+    let thomas = |rhs: &DVector<f64>| tridiagonal(&s.diag, &s.off, rhs);
     if banded {
         return thomas(r);
     }
     // S = T + c(e0 e_{n−1}ᵀ + e_{n−1} e0ᵀ) = T + U C Uᵀ with U = [e0, e_{n−1}], C = [[0, c], [c, 0]].
-    let c = get(0, n - 1);
+    let c = s.get(0, n - 1);
     let y = thomas(r)?;
     let mut e0 = DVector::zeros(n);
     e0[0] = 1.0;

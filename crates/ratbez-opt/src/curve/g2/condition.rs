@@ -89,6 +89,9 @@ pub(super) struct Condition {
     pub(super) right: usize,
     /// ln K_R − ln K_L: the points' part of the curvatures.
     pub(super) rhs: f64,
+    /// The condition as a row when it is linear in z (neither side eliminates a weight): then
+    /// c(z) = row·z − row.rhs for every z and its linearisation is the row itself.
+    linear: Option<Row>,
 }
 
 /// The joints' reports and the G2 conditions of the reachable ones. A joint whose condition no free
@@ -111,10 +114,13 @@ pub(super) fn constraints(
         if reach == Ok(true) {
             let (kl, _, _) = end_constant(&segs[l], true);
             let (kr, _, _) = end_constant(&segs[r], false);
-            let cond = Condition { left: l, right: r, rhs: kr.ln() - kl.ln() };
+            let mut cond = Condition { left: l, right: r, rhs: kr.ln() - kl.ln(), linear: None };
             let (left, right) = (side(layout, l, true, z), side(layout, r, false, z));
             let moved = left.grad.iter().chain(&right.grad).any(|g| *g != 0.0);
             if moved {
+                if !layout.eliminates(l) && !layout.eliminates(r) {
+                    cond.linear = Some(linearise_one(&cond, layout, z).0);
+                }
                 conditions.push(cond);
             } else if (left.value - right.value - cond.rhs).abs() > 1e-12 {
                 report.reachable = false;
@@ -162,12 +168,26 @@ pub(super) fn side(layout: &Layout, s: usize, end: bool, z: &DVector<f64>) -> Si
     Side { value, grad, hess }
 }
 
+impl Condition {
+    /// Linear in z: its row is the same at every z.
+    pub(super) fn is_linear(&self) -> bool {
+        self.linear.is_some()
+    }
+}
+
 /// The conditions' values c(z).
 pub(super) fn values(conditions: &[Condition], layout: &Layout, z: &DVector<f64>) -> DVector<f64> {
     DVector::from_iterator(
         conditions.len(),
-        conditions.iter().map(|c| side(layout, c.left, true, z).value - side(layout, c.right, false, z).value - c.rhs),
+        conditions.iter().map(|c| match &c.linear {
+            Some(row) => row_dot(row, layout, z) - row.rhs,
+            None => side(layout, c.left, true, z).value - side(layout, c.right, false, z).value - c.rhs,
+        }),
     )
+}
+
+fn row_dot(row: &Row, layout: &Layout, z: &DVector<f64>) -> f64 {
+    row.terms.iter().map(|&(s, k, g)| g * z[layout.offset[s] + k]).sum()
 }
 
 /// The conditions linearised at z, as rows of A p = −c(z) in the step p (each row's `rhs` is (Az − c)_j,
@@ -183,17 +203,27 @@ pub(super) fn linearise(conditions: &[Condition], layout: &Layout, z: &DVector<f
     let mut vals = Vec::with_capacity(conditions.len());
     let mut curvature = Vec::with_capacity(conditions.len());
     for c in conditions {
-        let (l, r) = (side(layout, c.left, true, z), side(layout, c.right, false, z));
-        let value = l.value - r.value - c.rhs;
-        let mut terms = Vec::with_capacity(l.grad.len() + r.grad.len());
-        terms.extend(l.grad.iter().enumerate().filter(|g| *g.1 != 0.0).map(|(k, g)| (c.left, k, *g)));
-        terms.extend(r.grad.iter().enumerate().filter(|g| *g.1 != 0.0).map(|(k, g)| (c.right, k, -*g)));
-        let az: f64 = terms.iter().map(|&(s, k, g)| g * z[layout.offset[s] + k]).sum();
-        rows.push(Row { terms, rhs: az - value });
+        let (row, value, hess) = match &c.linear {
+            Some(row) => (row.clone(), row_dot(row, layout, z) - row.rhs, [None, None]),
+            None => linearise_one(c, layout, z),
+        };
+        rows.push(row);
         vals.push(value);
-        curvature.push([l.hess, r.hess.map(|h| -h)]);
+        curvature.push(hess);
     }
     Linearised { rows, values: DVector::from_vec(vals), curvature }
+}
+
+/// One condition's row, value and side Hessians at z.
+fn linearise_one(c: &Condition, layout: &Layout, z: &DVector<f64>) -> (Row, f64, [Option<DMatrix<f64>>; 2]) {
+    let (l, r) = (side(layout, c.left, true, z), side(layout, c.right, false, z));
+    let value = l.value - r.value - c.rhs;
+    let mut terms = Vec::with_capacity(l.grad.len() + r.grad.len());
+    terms.extend(l.grad.iter().enumerate().filter(|g| *g.1 != 0.0).map(|(k, g)| (c.left, k, *g)));
+    terms.extend(r.grad.iter().enumerate().filter(|g| *g.1 != 0.0).map(|(k, g)| (c.right, k, -*g)));
+    let row = Row { terms, rhs: 0.0 };
+    let rhs = row_dot(&row, layout, z) - value;
+    (Row { rhs, ..row }, value, [l.hess, r.hess.map(|h| -h)])
 }
 
 #[cfg(test)]

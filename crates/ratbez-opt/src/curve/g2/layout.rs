@@ -79,11 +79,11 @@ pub(super) fn build_layout(
     what: &ElementPath,
     held: &[Option<Vec<f64>>],
 ) -> Result<Layout> {
-    let mut layout = Layout::default();
-    for (s, seg) in segs.iter().enumerate() {
+    let parts = (0..segs.len()).map(|s| -> Result<_> {
+        let seg = &segs[s];
         let at = what.segment(s);
         let movable = seg.degree() >= 2 && (1..seg.degree()).any(|i| !spec.fixed().contains(&i));
-        let (c, normal, free) = if movable {
+        Ok(if movable {
             let c = segment_criterion(seg, spec, &at).map_err(|e| e.located(&at))?;
             match &held[s] {
                 Some(w) => (Some(c), w.clone(), Vec::new()),
@@ -96,7 +96,11 @@ pub(super) fn build_layout(
         } else {
             let normal = seg.standard_weights().map_err(|e| OptError::from(e).located(&at))?.0;
             (None, normal, Vec::new())
-        };
+        })
+    });
+    let mut layout = Layout::default();
+    for (s, part) in parts.enumerate() {
+        let (c, normal, free) = part?;
         layout.offset.push(layout.dim);
         layout.dim += free.len();
         layout.held.push(held[s].is_some());
@@ -118,11 +122,37 @@ pub(super) fn start_point(layout: &Layout) -> DVector<f64> {
 }
 
 pub(super) fn segment_x(layout: &Layout, s: usize, z: &DVector<f64>) -> Vec<f64> {
-    if layout.held[s] {
-        let c = layout.criteria[s].as_ref().expect("held segments keep their criterion");
-        return c.free_indices().iter().map(|&i| layout.normal[s][i]).collect();
+    with_x(layout, s, z, <[f64]>::to_vec)
+}
+
+/// `f` of segment s's free weights at z, without allocating for the usual few.
+fn with_x<R>(layout: &Layout, s: usize, z: &DVector<f64>, f: impl FnOnce(&[f64]) -> R) -> R {
+    let fill = |x: &mut [f64]| {
+        if layout.held[s] {
+            let c = layout.criteria[s].as_ref().expect("held segments keep their criterion");
+            for (x, &i) in x.iter_mut().zip(c.free_indices()) {
+                *x = layout.normal[s][i];
+            }
+        } else {
+            for (k, x) in x.iter_mut().enumerate() {
+                *x = z[layout.offset[s] + k].exp();
+            }
+        }
+    };
+    let n = if layout.held[s] {
+        layout.criteria[s].as_ref().map_or(0, |c| c.free_indices().len())
+    } else {
+        layout.free[s].len()
+    };
+    let mut stack = [0.0; 16];
+    if n <= stack.len() {
+        fill(&mut stack[..n]);
+        f(&stack[..n])
+    } else {
+        let mut heap = vec![0.0; n];
+        fill(&mut heap);
+        f(&heap)
     }
-    (0..layout.free[s].len()).map(|k| z[layout.offset[s] + k].exp()).collect()
 }
 
 pub(super) fn segment_weights(layout: &Layout, s: usize, z: &DVector<f64>) -> Vec<f64> {
@@ -130,14 +160,14 @@ pub(super) fn segment_weights(layout: &Layout, s: usize, z: &DVector<f64>) -> Ve
         return layout.normal[s].clone();
     }
     match &layout.criteria[s] {
-        Some(c) => c.weights(&segment_x(layout, s, z)),
+        Some(c) => with_x(layout, s, z, |x| c.weights(x)),
         None => layout.normal[s].clone(),
     }
 }
 
 pub(super) fn segment_value(layout: &Layout, s: usize, z: &DVector<f64>) -> f64 {
     match &layout.criteria[s] {
-        Some(c) => c.value(&segment_x(layout, s, z)),
+        Some(c) => with_x(layout, s, z, |x| c.value(x)),
         // Lines and fully fixed segments: the value does not change; see `fair::segment_value`.
         None => 0.0,
     }

@@ -63,16 +63,22 @@ pub fn fair_curve_g2(
         });
     }
     let segs = curve.segments();
-    let before_layout = build_layout(segs, spec, what, &vec![None; segs.len()])?;
-    let z_doc = start_point(&before_layout);
-    let before: Vec<f64> = (0..segs.len()).map(|s| segment_value(&before_layout, s, &z_doc)).collect();
+    let mut unheld = Some(build_layout(segs, spec, what, &vec![None; segs.len()])?);
+    let before = {
+        let layout = unheld.as_ref().expect("just built");
+        let z_doc = start_point(layout);
+        (0..segs.len()).map(|s| segment_value(layout, s, &z_doc)).collect::<Vec<f64>>()
+    };
     // A segment whose joint solve slides into the degenerate valley of Remark 3.5c (the stiffness at the
     // ends has its infimum 0 at collapsing middle weights) is held at its own verified minimum and the
     // solve is repeated: its joints are then met by its neighbours' weights.
     let mut held: Vec<Option<Vec<f64>>> = vec![None; segs.len()];
     let mut notes = Vec::new();
     let (layout, mut joints, z, outcome) = loop {
-        let layout = build_layout(segs, spec, what, &held)?;
+        let layout = match unheld.take() {
+            Some(layout) => layout,
+            None => build_layout(segs, spec, what, &held)?,
+        };
         let z_here = start_point(&layout);
         let (conditions, joints) = constraints(curve, &layout, &z_here);
         // A document already (nearly) G2 — the last result, a small drag later — is its own warm start.
@@ -125,16 +131,30 @@ pub fn fair_curve_g2(
             corners: Vec::new(),
         });
     }
-    let n = segs.len();
-    for j in joints.iter_mut() {
-        let (l, r) = (j.index, (j.index + 1) % n);
-        let at = |s: usize, w: &[f64], t: f64| {
-            RationalBezier::with_interval(segs[s].points().to_vec(), w.to_vec(), segs[s].interval())
-                .map_or(f64::NAN, |c| c.curvature(t))
-        };
-        j.curvature_after = [at(l, &weights[l], 1.0), at(r, &weights[r], 0.0)];
-    }
+    curvatures_after(segs, &weights, &mut joints);
     Ok(G2Report { segments: reports, joints })
+}
+
+/// Each joint's curvatures on both sides with the new weights, from the evaluated segments.
+fn curvatures_after(segs: &[RationalBezier], weights: &[Vec<f64>], joints: &mut [JointReport]) {
+    let n = segs.len();
+    let mut at_joint = vec![false; n];
+    for j in joints.iter() {
+        at_joint[j.index] = true;
+        at_joint[(j.index + 1) % n] = true;
+    }
+    let faired: Vec<Option<RationalBezier>> = (0..n)
+        .map(|s| {
+            let seg = &segs[s];
+            at_joint[s]
+                .then(|| RationalBezier::with_interval(seg.points().to_vec(), weights[s].clone(), seg.interval()).ok())
+                .flatten()
+        })
+        .collect();
+    let at = |s: usize, t: f64| faired[s].as_ref().map_or(f64::NAN, |c| c.curvature(t));
+    for j in joints.iter_mut() {
+        j.curvature_after = [at(j.index, 1.0), at((j.index + 1) % n, 0.0)];
+    }
 }
 
 /// Largest |ln κ_L − ln κ_R| over the joints (about 0.1 % curvature mismatch) at which the document's own
@@ -157,15 +177,30 @@ fn own_optimum(layout: &Layout, s: usize, opts: &SolveOptions) -> Option<Vec<f64
 /// normal-form weights, as `fair_segment` does it).
 fn independent_optima(layout: &Layout, z_doc: &DVector<f64>, opts: &SolveOptions) -> DVector<f64> {
     let mut z = z_doc.clone();
+    // Neighbouring segments of a designed curve are alike, so the last optimum is often a far better start
+    // than the segment's own weights: taken where the criterion is lower there (a start, not a result:
+    // only verified minima are kept).
+    let mut last: Option<Vec<f64>> = None;
     for (s, c) in layout.criteria.iter().enumerate() {
         let Some(c) = c.as_ref().filter(|_| !layout.held[s]) else { continue };
-        if let Ok(sol) = crate::solve::minimise_with_restart(c, opts) {
-            if sol.is_verified_minimum() {
-                for (k, x) in sol.weights.iter().enumerate() {
-                    z[layout.offset[s] + k] = x.ln();
-                }
+        let own = c.start();
+        let start = match last.as_ref().filter(|w| w.len() == own.len()) {
+            Some(w) if c.value(w) < c.value(&own) => w.clone(),
+            _ => own,
+        };
+        let Ok(sol) = crate::solve::minimise_from(c, &start, opts) else { continue };
+        let sol = if sol.is_verified_minimum() {
+            sol
+        } else {
+            match crate::solve::minimise_with_restart(c, opts) {
+                Ok(sol) if sol.is_verified_minimum() => sol,
+                _ => continue,
             }
+        };
+        for (k, x) in sol.weights.iter().enumerate() {
+            z[layout.offset[s] + k] = x.ln();
         }
+        last = Some(sol.weights);
     }
     z
 }
@@ -200,14 +235,6 @@ pub fn make_g2(curve: &CompositeCurve, what: &ElementPath) -> Result<(Vec<Vec<f6
         check_finite(&w, "a weight of make_g2", &what.segment(s))?;
         weights.push(w);
     }
-    let n = segs.len();
-    for j in joints.iter_mut() {
-        let (l, r) = (j.index, (j.index + 1) % n);
-        let at = |s: usize, t: f64| {
-            RationalBezier::with_interval(segs[s].points().to_vec(), weights[s].clone(), segs[s].interval())
-                .map_or(f64::NAN, |c| c.curvature(t))
-        };
-        j.curvature_after = [at(l, 1.0), at(r, 0.0)];
-    }
+    curvatures_after(segs, &weights, &mut joints);
     Ok((weights, joints))
 }

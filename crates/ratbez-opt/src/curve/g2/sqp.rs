@@ -3,7 +3,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::banded::{reduced_hessian_pd, schur, solve_banded};
+use super::banded::{reduced_hessian_pd, schur, solve_banded, Sym};
 use super::condition::{linearise, values, Condition, Linearised};
 use super::layout::{a_mul, at_mul, segment_value, segment_weights, segment_x, Layout, Row};
 use crate::criterion::Criterion;
@@ -30,25 +30,30 @@ impl SqpOutcome {
 
 /// Per-segment value, gradient and Hessian in log-weights at z.
 pub(super) fn log_derivatives(layout: &Layout, z: &DVector<f64>) -> (f64, DVector<f64>, Vec<DMatrix<f64>>) {
+    let parts = (0..layout.free.len()).map(|s| {
+        let c = layout.criteria[s].as_ref().filter(|_| !layout.held[s])?;
+        let x = segment_x(layout, s, z);
+        let m = x.len();
+        let mut gx = vec![0.0; m];
+        let mut hx = vec![0.0; m * m];
+        let v = c.derivatives_into(&x, &mut gx, &mut hx);
+        // In log-weights: ∂F/∂z_k = x_k ∂F/∂x_k, ∂²F/∂z_k∂z_l = x_k x_l ∂²F/∂x_k∂x_l + δ_kl x_k ∂F/∂x_k.
+        let gy = DVector::from_fn(m, |k, _| x[k] * gx[k]);
+        let hy = DMatrix::from_fn(m, m, |k, l| x[k] * hx[k * m + l] * x[l] + if k == l { gy[k] } else { 0.0 });
+        Some((v, gy, hy))
+    });
     let mut f = 0.0;
     let mut g = DVector::zeros(layout.dim);
     let mut blocks = Vec::with_capacity(layout.free.len());
-    for (s, c) in layout.criteria.iter().enumerate() {
-        let Some(c) = c.as_ref().filter(|_| !layout.held[s]) else {
-            blocks.push(DMatrix::zeros(0, 0));
-            continue;
-        };
-        let x = segment_x(layout, s, z);
-        let (v, gx, hx) = c.derivatives(&x);
-        f += v;
-        let d = DVector::from_vec(x);
-        let gy = gx.component_mul(&d);
-        let mut hy = DMatrix::from_diagonal(&d) * hx * DMatrix::from_diagonal(&d);
-        for k in 0..d.len() {
-            hy[(k, k)] += gy[k];
-            g[layout.offset[s] + k] = gy[k];
+    for (s, part) in parts.enumerate() {
+        match part {
+            Some((v, gy, hy)) => {
+                f += v;
+                g.rows_mut(layout.offset[s], gy.len()).copy_from(&gy);
+                blocks.push(hy);
+            }
+            None => blocks.push(DMatrix::zeros(0, 0)),
         }
-        blocks.push(hy);
     }
     (f, g, blocks)
 }
@@ -93,12 +98,21 @@ struct Model {
     gradient_norm: f64,
 }
 
-fn model(layout: &Layout, conditions: &[Condition], z: &DVector<f64>, eye: &[DMatrix<f64>]) -> Model {
+/// AAᵀ for the least-squares multipliers: constant when every condition is linear, so kept.
+enum Projector<'a> {
+    Fixed(Sym),
+    PerStep(&'a [DMatrix<f64>]),
+}
+
+fn model(layout: &Layout, conditions: &[Condition], z: &DVector<f64>, projector: &Projector) -> Model {
     let (f, g, mut blocks) = log_derivatives(layout, z);
     let lin = linearise(conditions, layout, z);
     let rows = &lin.rows;
-    let mu = solve_banded(schur(rows, layout, eye), &(-a_mul(rows, layout, &g)))
-        .unwrap_or_else(|| DVector::zeros(rows.len()));
+    let aat = match projector {
+        Projector::Fixed(s) => s.clone(),
+        Projector::PerStep(eye) => schur(rows, layout, eye),
+    };
+    let mu = solve_banded(aat, &(-a_mul(rows, layout, &g))).unwrap_or_else(|| DVector::zeros(rows.len()));
     let gradient_norm = (&g + at_mul(rows, layout, &mu)).amax();
     for ((c, [hl, hr]), m) in conditions.iter().zip(&lin.curvature).zip(mu.iter()) {
         for (s, h) in [(c.left, hl), (c.right, hr)] {
@@ -133,13 +147,21 @@ pub(super) fn newton(
     }
     let feasible_tol = 1e-12 * (1.0 + conditions.iter().map(|c| c.rhs.abs()).fold(0.0, f64::max));
     let eye: Vec<DMatrix<f64>> = layout.free.iter().map(|f| DMatrix::identity(f.len(), f.len())).collect();
+    let projector = if conditions.iter().all(Condition::is_linear) {
+        Projector::Fixed(schur(&linearise(conditions, layout, z).rows, layout, &eye))
+    } else {
+        Projector::PerStep(&eye)
+    };
     let f_start = total_value(layout, z);
     // The merit Σ F_s + ν‖c(z)‖₁ accepts the steps of an infeasible start (the independent optima).
     let mut nu = 0.0f64;
-    let merit = |z: &DVector<f64>, nu: f64| total_value(layout, z) + nu * values(conditions, layout, z).abs().sum();
+    // The merit's two parts (Σ F_s, ‖c‖₁) at a point: kept for the accepted trial, so each iteration
+    // evaluates the criteria once per trial and not again at its start.
+    let parts = |z: &DVector<f64>| (total_value(layout, z), values(conditions, layout, z).abs().sum());
+    let mut at_z = parts(z);
     for it in 0..opts.max_iters {
         out.iterations = it + 1;
-        let Model { f, g, blocks, lin, gradient_norm } = model(layout, conditions, z, &eye);
+        let Model { f, g, blocks, lin, gradient_norm } = model(layout, conditions, z, &projector);
         let rows = &lin.rows;
         let r = -&lin.values;
         let feasible = r.amax() <= feasible_tol;
@@ -156,8 +178,14 @@ pub(super) fn newton(
         // indefinite while H on the constraint surface is positive definite, so the exact step is tried
         // first; where it lacks positive curvature along the surface, every block is shifted instead.
         let reduced_pd = all_pd || reduced_hessian_pd(layout, rows, &blocks);
-        let exact =
-            if reduced_pd { exact_inverse(&blocks).and_then(|m| kkt_step(layout, rows, &m, &g, &r)) } else { None };
+        let exact = if all_pd {
+            // Every block positive definite: `inv` holds the exact inverses (no shift applied).
+            kkt_step(layout, rows, &inv, &g, &r)
+        } else if reduced_pd {
+            exact_inverse(&blocks).and_then(|m| kkt_step(layout, rows, &m, &g, &r))
+        } else {
+            None
+        };
         let curvature_ok = |(p, _): &(DVector<f64>, DVector<f64>)| quad(layout, &blocks, p) > 0.0;
         let Some((p, mu)) = exact.filter(curvature_ok).or_else(|| kkt_step(layout, rows, &inv, &g, &r)) else {
             out.termination = "the joint constraints are dependent (no multiplier solves the KKT system)".into();
@@ -174,24 +202,32 @@ pub(super) fn newton(
             out.termination = "no further descent on the constraint surface (rounding level)".into();
             return out;
         }
-        let here = merit(z, nu);
+        let here = at_z.0 + nu * at_z.1;
+        // Near the solution the predicted decrease is below the merit's rounding level and Armijo's test
+        // measures noise: there a step that does not measurably raise the merit is taken whole, as the
+        // segment solver does, so Newton's method keeps driving the exact gradient down.
+        let noise = 1e-13 * here.abs().max(1e-300);
+        let unmeasurable = -slope <= noise;
         let mut alpha = 1.0;
         let mut accepted = None;
         for _ in 0..40 {
             let trial = &*z + &p * alpha;
-            let m = merit(&trial, nu);
-            if m.is_finite() && m <= here + 1e-4 * alpha * slope {
-                accepted = Some(trial);
+            let (tf, tc) = parts(&trial);
+            let m = tf + nu * tc;
+            let armijo = m <= here + 1e-4 * alpha * slope || (unmeasurable && m <= here + noise);
+            if m.is_finite() && armijo {
+                accepted = Some((trial, (tf, tc)));
                 break;
             }
             alpha *= 0.5;
         }
-        let Some(next) = accepted else {
+        let Some((next, next_parts)) = accepted else {
             out.termination = "the line search found no decrease".into();
             return out;
         };
         let step = (&next - &*z).amax();
         *z = next;
+        at_z = next_parts;
         if let Some(s) = degenerate_segment(layout, z) {
             out.degenerate = Some(s);
             out.termination =
@@ -199,7 +235,7 @@ pub(super) fn newton(
             return out;
         }
         if step <= 1e-12 && feasible {
-            let m = model(layout, conditions, z, &eye);
+            let m = model(layout, conditions, z, &projector);
             out.local_minimum = inverse_blocks(&m.blocks).1 || reduced_hessian_pd(layout, &m.lin.rows, &m.blocks);
             out.converged = out.local_minimum;
             out.termination = "Newton step below 1e-12 in every log-weight".into();
