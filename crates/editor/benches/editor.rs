@@ -13,7 +13,7 @@ use editor::curve::{Command, PointId};
 use editor::session::Recent;
 use editor::session::{EditorDocument, Session};
 use editor::EditorApp;
-use ratbez_core::document::{CriterionName, CurveDoc, Document, FairingSpec, SegmentDoc};
+use ratbez_core::document::{Continuity, CriterionName, CurveDoc, Document, FairingSpec, SegmentDoc};
 
 /// A wavy G1 chain of `n` quintic segments in the plane, with the stiffness criterion.
 fn quintic_chain(n: usize) -> Document {
@@ -46,6 +46,45 @@ fn quintic_chain(n: usize) -> Document {
     };
     let doc = Document { ratbez: 1, curves: vec![curve], surfaces: vec![] };
     doc.validate().expect("the benchmark chain is a valid document");
+    doc
+}
+
+/// A slowly opening spiral of `n` quintics (G1 joints, handle lengths varying so that the curvature jumps,
+/// curvature of one sign: every joint reachable for G2) with the stiffness criterion and G2.
+fn quintic_spiral(n: usize) -> Document {
+    let at = |a: f64| {
+        let r = 10.0 + 0.02 * a.to_degrees();
+        [r * a.cos(), r * a.sin()]
+    };
+    let tangent = |a: f64| {
+        let (p, q) = (at(a + 1e-6), at(a - 1e-6));
+        let d = [p[0] - q[0], p[1] - q[1]];
+        let l = d[0].hypot(d[1]);
+        [d[0] / l, d[1] / l]
+    };
+    let segments = (0..n)
+        .map(|k| {
+            let (a0, a1) = (0.3 * k as f64, 0.3 * (k + 1) as f64);
+            let (p0, p5) = (at(a0), at(a1));
+            let chord = (p5[0] - p0[0]).hypot(p5[1] - p0[1]);
+            let (h0, h1) = (0.3 + 0.01 * ((k * 7) % 5) as f64, 0.3 + 0.01 * ((k * 3 + 1) % 5) as f64);
+            let (t0, t1) = (tangent(a0), tangent(a1));
+            let mid = |f: f64| at(a0 + f * (a1 - a0)).map(|v| v * 1.002).to_vec();
+            let points = vec![
+                p0.to_vec(),
+                vec![p0[0] + t0[0] * h0 * chord, p0[1] + t0[1] * h0 * chord],
+                mid(0.4),
+                mid(0.6),
+                vec![p5[0] - t1[0] * h1 * chord, p5[1] - t1[1] * h1 * chord],
+                p5.to_vec(),
+            ];
+            SegmentDoc { points, weights: vec![1.0; 6], interval: None }
+        })
+        .collect();
+    let fairing = Some(FairingSpec { continuity: Some(Continuity::G2), ..FairingSpec::new(CriterionName::Stiffness) });
+    let curve = CurveDoc { name: format!("{n} quintics, G2"), closed: false, segments, fairing };
+    let doc = Document { ratbez: 1, curves: vec![curve], surfaces: vec![] };
+    doc.validate().expect("the benchmark spiral is a valid document");
     doc
 }
 
@@ -82,6 +121,76 @@ fn drag_event(c: &mut Criterion) {
         });
         s.doc.end_group();
     }
+}
+
+/// The drag event with G2 on: point 2 of segment 100 of the spiral dragged out and back in steps of 0.1
+/// (a pixel at 1600 px for the spiral's 160 units), re-solving the window around it within the frame
+/// budget, resampling the comb. Along the tangent the joint curvature barely changes; across it (radially)
+/// it changes by a factor of up to 4 per step on this spiral (its inner points lie near the handles'
+/// lines), which takes more Newton steps than one frame has: the share of such events whose window
+/// converged within the budget is printed before the measurement.
+fn g2_drag_event(c: &mut Criterion) {
+    let mut ed = EditorDocument::new(quintic_spiral(200));
+    refair_all(&mut ed, 0).expect("fairs");
+    let doc = ed.document().clone();
+    let view = View::fit((0, 1), [-80.0, -80.0], [80.0, 80.0], [0.0, 0.0], 1600.0, 900.0, 20.0);
+    let display = Display { samples: 64, ..Display::default() };
+    let id = PointId { curve: 0, segment: 100, index: 2 };
+    for direction in ["tangential", "radial"] {
+        let mut s = Session::of(doc.clone());
+        let mut cache = SampleCache::default();
+        cache.refresh(&s, &view, &display);
+        let base = s.doc.point(id).unwrap();
+        let next = s.doc.point(PointId { index: 1, ..id }).unwrap();
+        let dir = match direction {
+            "tangential" => [base[0] - next[0], base[1] - next[1]],
+            _ => [base[0], base[1]],
+        };
+        let l = dir[0].hypot(dir[1]);
+        let dir = [dir[0] / l, dir[1] / l];
+        let mut event = |s: &mut Session, k: u64| {
+            let d = 0.1 * [0.0, 1.0, 2.0, 3.0, 4.0, 3.0, 2.0, 1.0][(k % 8) as usize];
+            let to = [base[0] + d * dir[0], base[1] + d * dir[1], 0.0];
+            s.doc.apply(&Command::MovePoints { moves: vec![(id, to)] }).unwrap();
+            let touched = touched_segments(&s.doc, &[id]);
+            let r = refair(&mut s.doc, 0, &touched, FRAME_BUDGET).unwrap();
+            s.refresh();
+            let n = cache.refresh(s, &view, &display);
+            (r, n)
+        };
+        s.doc.begin_group();
+        let converged = (0..32).filter(|&k| event(&mut s, k).0.iter().all(|r| r.ok())).count();
+        eprintln!("G2 drag, {direction}: {converged} of 32 events converged within the frame budget");
+        let mut k = 0u64;
+        c.bench_function(
+            &format!("drag event, 200 quintics with G2, {direction}: move + window re-fair + comb"),
+            |b| {
+                b.iter(|| {
+                    k += 1;
+                    let (r, n) = event(&mut s, k);
+                    (r.len(), n)
+                })
+            },
+        );
+        s.doc.end_group();
+    }
+}
+
+/// A frame of the G2 spiral with the curvature plot under the canvas.
+fn frame_with_plot(c: &mut Criterion) {
+    let mut app = EditorApp::new(None, Recent::default());
+    let mut ed = EditorDocument::new(quintic_spiral(200));
+    refair_all(&mut ed, 0).expect("fairs");
+    app.session.doc = ed;
+    app.curves.display.samples = 64;
+    app.curves.display.plot = true;
+    let frames = Headless::new(1600.0, 900.0);
+    for _ in 0..3 {
+        frames.frame(&mut app);
+    }
+    c.bench_function("frame, 200 quintics with G2, comb 64 samples, curvature plot", |b| {
+        b.iter(|| frames.frame(&mut app))
+    });
 }
 
 fn frame(c: &mut Criterion) {
@@ -204,6 +313,6 @@ fn pen_event(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(4));
-    targets = drag_event, frame, pen_event
+    targets = drag_event, g2_drag_event, frame, frame_with_plot, pen_event
 }
 criterion_main!(benches);

@@ -434,6 +434,22 @@ fn the_g2_switch_and_make_g2_make_every_joint_curvature_continuous() {
     let doc = h.state().session.doc.document().clone();
     assert_eq!(doc.curves[0].fairing.as_ref().unwrap().continuity, Some(ratbez_core::document::Continuity::G2));
     assert!(g2(&doc), "{:?}", joint_curvatures(&doc));
+    // A drag with G2 on re-solves a window around the moved point: every joint stays G2. The handle moves
+    // along its tangent (away from its joint point), so the joint stays G1.
+    let id = PointId { curve: 0, segment: 1, index: 2 };
+    let p = h.state().session.doc.point(id).unwrap();
+    let q = h.state().session.doc.point(PointId { index: 3, ..id }).unwrap();
+    h.state_mut().push(CurveAction::BeginDrag);
+    for k in 1..=3 {
+        let f = 1.0 + 0.03 * k as f64;
+        let to = [q[0] + (p[0] - q[0]) * f, q[1] + (p[1] - q[1]) * f, 0.0];
+        h.state_mut().push(CurveAction::DragPoints(vec![(id, to)]));
+        h.step();
+        assert!(g2(h.state().session.doc.document()), "{:?}", joint_curvatures(h.state().session.doc.document()));
+    }
+    h.state_mut().push(CurveAction::EndDrag);
+    h.run_steps(2);
+    assert!(g2(h.state().session.doc.document()));
     // The two-parameter form keeps the switch, and the joints stay G2 with it.
     h.get_by_label("at two parameters a, b (else at the ends)").click();
     h.run_steps(2);

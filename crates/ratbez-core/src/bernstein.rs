@@ -109,25 +109,52 @@ pub fn basis_derivatives_fixed(n: usize, t: f64, span: f64, order: usize) -> [[f
 pub fn bernstein_product(a: &[f64], b: &[f64]) -> Vec<f64> {
     let p = a.len() - 1;
     let q = b.len() - 1;
+    // In the scaled basis C(n,i)B_i^n the product is a plain convolution; one row of binomials each.
+    let row = |n: usize| -> Vec<f64> {
+        let mut r = Vec::with_capacity(n + 1);
+        let mut c = 1.0f64;
+        for i in 0..=n {
+            r.push(c.round());
+            c = c * (n - i) as f64 / (i + 1) as f64;
+        }
+        r
+    };
+    let (bp, bq, bs) = (row(p), row(q), row(p + q));
+    let sa: Vec<f64> = a.iter().zip(&bp).map(|(x, c)| x * c).collect();
+    let sb: Vec<f64> = b.iter().zip(&bq).map(|(x, c)| x * c).collect();
     let mut c = vec![0.0; p + q + 1];
-    for (i, ai) in a.iter().enumerate() {
-        for (j, bj) in b.iter().enumerate() {
-            c[i + j] += ai * bj * binomial(p, i) * binomial(q, j) / binomial(p + q, i + j);
+    for (i, ai) in sa.iter().enumerate() {
+        for (j, bj) in sb.iter().enumerate() {
+            c[i + j] += ai * bj;
         }
     }
+    c.iter_mut().zip(&bs).for_each(|(x, b)| *x /= b);
     c
 }
 
-/// Value of a scalar Bernstein polynomial by de Casteljau.
+/// Value of a scalar Bernstein polynomial: Σ c_i C(n,i) tⁱ(1−t)ⁿ⁻ⁱ = (1−t)ⁿ Σ c_i C(n,i) sⁱ with
+/// s = t/(1−t) by Horner's rule for t ≤ ½, and the mirror image for t > ½ (so |s| ≤ 1): O(n) and no
+/// allocation, where de Casteljau is O(n²) — the root isolation evaluates often.
 pub fn bernstein_eval(c: &[f64], t: f64) -> f64 {
-    let mut w = c.to_vec();
-    let n = w.len() - 1;
-    for r in 1..=n {
-        for i in 0..=n - r {
-            w[i] = (1.0 - t) * w[i] + t * w[i + 1];
-        }
+    let n = c.len() - 1;
+    if n == 0 {
+        return c[0];
     }
-    w[0]
+    let horner = |coef: &dyn Fn(usize) -> f64, u: f64| {
+        let s = u / (1.0 - u);
+        let mut binom = 1.0;
+        let mut acc = coef(n);
+        for i in (0..n).rev() {
+            binom = binom * (i + 1) as f64 / (n - i) as f64;
+            acc = acc * s + coef(i) * binom.round();
+        }
+        acc * (1.0 - u).powi(n as i32)
+    };
+    if t <= 0.5 {
+        horner(&|i| c[i], t)
+    } else {
+        horner(&|i| c[n - i], 1.0 - t)
+    }
 }
 
 /// Split a scalar Bernstein polynomial at t into the coefficients over [0, t] and over [t, 1].
@@ -210,14 +237,16 @@ fn roots_rec(c: &[f64], lo: f64, hi: f64, depth: usize, out: &mut Vec<f64>) {
     out.extend(r_out);
 }
 
-/// The single sign change of a Bernstein polynomial on [0, 1] whose end values have opposite signs.
+/// The single sign change of a Bernstein polynomial on [0, 1] whose end values have opposite signs: the
+/// Illinois variant of regula falsi (an end kept twice in a row has its value halved, so neither end
+/// stalls), which keeps the bracket and converges superlinearly — a dozen evaluations, not hundreds.
 fn bracket_root(c: &[f64]) -> f64 {
     let (mut a, mut b) = (0.0, 1.0);
     let (mut fa, mut fb) = (c[0], c[c.len() - 1]);
+    let mut kept = 0i8;
     for _ in 0..200 {
-        // Regula falsi, falling back to bisection when the secant step would barely move.
-        let mut m = a - fa * (b - a) / (fb - fa);
-        if !(m > a + 0.01 * (b - a) && m < b - 0.01 * (b - a)) {
+        let mut m = (a * fb - b * fa) / (fb - fa);
+        if !(m > a && m < b) {
             m = 0.5 * (a + b);
         }
         let fm = bernstein_eval(c, m);
@@ -227,9 +256,20 @@ fn bracket_root(c: &[f64]) -> f64 {
         if (fm > 0.0) == (fa > 0.0) {
             a = m;
             fa = fm;
+            if kept == 1 {
+                fb *= 0.5;
+            }
+            kept = 1;
         } else {
             b = m;
             fb = fm;
+            if kept == -1 {
+                fa *= 0.5;
+            }
+            kept = -1;
+        }
+        if b - a <= 4.0 * f64::EPSILON * m.abs().max(f64::MIN_POSITIVE) {
+            return 0.5 * (a + b);
         }
     }
     0.5 * (a + b)
@@ -238,6 +278,29 @@ fn bracket_root(c: &[f64]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The O(n) evaluation against de Casteljau's triangle, degrees 0–40, across [0, 1].
+    #[test]
+    fn horner_evaluation_matches_de_casteljau() {
+        let casteljau = |c: &[f64], t: f64| {
+            let mut w = c.to_vec();
+            for r in 1..w.len() {
+                for i in 0..w.len() - r {
+                    w[i] = (1.0 - t) * w[i] + t * w[i + 1];
+                }
+            }
+            w[0]
+        };
+        for n in 0..=40usize {
+            let c: Vec<f64> = (0..=n).map(|i| ((i * 7919 + n * 104_729) % 997) as f64 / 498.5 - 1.0).collect();
+            let size: f64 = c.iter().map(|v| v.abs()).sum();
+            for k in 0..=50 {
+                let t = k as f64 / 50.0;
+                let (a, b) = (bernstein_eval(&c, t), casteljau(&c, t));
+                assert!((a - b).abs() <= 1e-13 * size, "degree {n} at {t}: {a} vs {b}");
+            }
+        }
+    }
 
     #[test]
     fn binomials() {

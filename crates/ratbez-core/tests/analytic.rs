@@ -401,3 +401,74 @@ fn curvature_extrema_are_the_turning_points_of_the_evaluated_curvature() {
     .unwrap();
     assert!(arc.curvature_extrema().is_empty(), "{:?}", arc.curvature_extrema());
 }
+
+#[test]
+fn curvature_extrema_of_space_curves_are_the_turning_points_of_the_evaluated_curvature() {
+    // As for planar segments, against a dense scan of the evaluated κ = |X'×X''|/|X'|³ refined by golden
+    // section, on random rational segments off every plane z = const.
+    let mut rng = common::Rng::new(43);
+    let mut found = 0;
+    for n in [2usize, 3, 4, 5] {
+        for _ in 0..6 {
+            let pts: Vec<DVec3> =
+                (0..=n).map(|_| DVec3::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-2.0, 2.0))).collect();
+            let w: Vec<f64> = (0..=n).map(|_| rng.range(0.4, 2.5)).collect();
+            let c = RationalBezier::new(pts, w).unwrap();
+            let lib = c.curvature_extrema();
+            let k = |t: f64| {
+                let d = c.eval_d3(t);
+                d[1].cross(d[2]).length() / d[1].length().powi(3)
+            };
+            let steps = 4000;
+            let mut brute = Vec::new();
+            for i in 1..steps {
+                let (a, b, m) =
+                    (k((i - 1) as f64 / steps as f64), k((i + 1) as f64 / steps as f64), k(i as f64 / steps as f64));
+                let (max, min) = (m > a && m >= b, m < a && m <= b);
+                if max || min {
+                    let s = if max { 1.0 } else { -1.0 };
+                    let (mut lo, mut hi) = ((i - 1) as f64 / steps as f64, (i + 1) as f64 / steps as f64);
+                    let g = (5f64.sqrt() - 1.0) / 2.0;
+                    for _ in 0..80 {
+                        let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+                        if s * k(x1) > s * k(x2) {
+                            hi = x2
+                        } else {
+                            lo = x1
+                        }
+                    }
+                    brute.push((0.5 * (lo + hi), max));
+                }
+            }
+            let sharp: Vec<_> = brute
+                .iter()
+                .filter(|(t, _)| {
+                    let h = 1e-3;
+                    (k(t + h) - 2.0 * k(*t) + k(t - h)).abs() > 1e-9
+                })
+                .collect();
+            for (t, max) in &sharp {
+                let hit = lib.iter().find(|e| (e.t - t).abs() < 1e-5);
+                let e = hit.unwrap_or_else(|| panic!("degree {n}: extremum at {t} not found in {lib:?}"));
+                assert_eq!(e.maximum, *max, "degree {n} at {t}");
+                assert!(e.curvature >= 0.0 && (e.curvature - k(e.t)).abs() < 1e-9 * (1.0 + e.curvature));
+                found += 1;
+            }
+            for e in &lib {
+                assert!(
+                    brute.iter().any(|(t, _)| (e.t - t).abs() < 1e-4),
+                    "degree {n}: {e:?} is no turning point of κ"
+                );
+            }
+        }
+    }
+    assert!(found > 10, "the random segments had extrema to compare ({found})");
+    // A circle arc in a tilted plane has none (constant κ).
+    let tilt = |x: f64, y: f64| DVec3::new(x, y * 0.6, y * 0.8);
+    let arc = RationalBezier::new(
+        vec![tilt(1.0, 0.0), tilt(1.0, 1.0), tilt(0.0, 1.0)],
+        vec![1.0, std::f64::consts::FRAC_1_SQRT_2, 1.0],
+    )
+    .unwrap();
+    assert!(arc.curvature_extrema().is_empty(), "{:?}", arc.curvature_extrema());
+}

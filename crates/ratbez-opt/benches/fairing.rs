@@ -7,7 +7,7 @@ use ratbez_core::document::{Continuity, CriterionName, FairingSpec};
 use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
 use ratbez_opt::criterion::Criterion as _;
-use ratbez_opt::curve::{fair_bending, fair_curve_g2, make_g2, SegmentCriterion};
+use ratbez_opt::curve::{fair_bending, fair_curve_g2, make_g2, refair_curve_g2, SegmentCriterion};
 use ratbez_opt::{fair_curve, fair_segment, refair_segment, SolveOptions};
 use ratbez_opt::{EndFactors, Stiffness};
 
@@ -130,6 +130,35 @@ fn g2_benches(c: &mut Criterion) {
     assert!(r.joints.iter().all(|j| j.reachable) && r.segments[0].local_minimum(), "{:?}", r.segments[0].termination);
     c.bench_function("g2_stiffness_ends_200_quintics_from_unit_weights", |b| {
         b.iter(|| fair_curve_g2(black_box(&curve), &spec, &opts, &ElementPath::element("c")).unwrap())
+    });
+    // The warm re-fair: the faired curve, point 2 of segment 100 moved a little (towards the polygon's
+    // centroid and back, alternately), the window around it solved again.
+    let weights: Vec<Vec<f64>> = r.segments.iter().map(|s| s.weights.clone()).collect();
+    let faired: Vec<RationalBezier> = curve
+        .segments()
+        .iter()
+        .zip(&weights)
+        .map(|(s, w)| RationalBezier::with_interval(s.points().to_vec(), w.clone(), s.interval()).unwrap())
+        .collect();
+    let moved: Vec<CompositeCurve> = [0.01, -0.01]
+        .iter()
+        .map(|f| {
+            let mut segs = faired.clone();
+            let mut pts = segs[100].points().to_vec();
+            let centroid = pts.iter().copied().sum::<DVec3>() / pts.len() as f64;
+            pts[2] = pts[2] + (centroid - pts[2]) * *f;
+            segs[100] = RationalBezier::with_interval(pts, weights[100].clone(), segs[100].interval()).unwrap();
+            CompositeCurve::new(segs, false).unwrap()
+        })
+        .collect();
+    let w = refair_curve_g2(&moved[0], &spec, &[100], &opts, &ElementPath::element("c")).unwrap();
+    assert!(w.report.segments.iter().all(|s| s.is_verified_minimum()), "{}", w.report.segments[0].termination);
+    let mut k = 0;
+    c.bench_function("g2_warm_refair_200_quintics_after_one_point_moves", |b| {
+        b.iter(|| {
+            k += 1;
+            refair_curve_g2(black_box(&moved[k % 2]), &spec, &[100], &opts, &ElementPath::element("c")).unwrap()
+        })
     });
     c.bench_function("make_g2_200_quintics", |b| {
         b.iter(|| make_g2(black_box(&curve), &ElementPath::element("c")).unwrap())

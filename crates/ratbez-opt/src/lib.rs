@@ -26,6 +26,7 @@ pub mod params;
 pub mod report;
 pub mod solve;
 pub mod surface;
+mod trust_step;
 
 pub use error::{OptError, Result};
 pub use fair::{energy_curve, energy_segment, fair_curve, fair_segment, refair_segment};

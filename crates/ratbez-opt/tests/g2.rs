@@ -285,3 +285,128 @@ fn reachability_from_the_points_alone_names_each_reason() {
     let k = curve.segments()[0].curvature(1.0);
     assert_eq!(r[0].curvature_before[0], k);
 }
+
+/// Segment k of N quintics around the ellipse x²/36 + y²/16 = 1 (closed) or of a slowly opening spiral
+/// (open): G1 joints (handles along the tangent), handle lengths varying so that the curvature jumps,
+/// inner points just outside the curve: every joint is reachable.
+fn quintic_loop(count: usize, closed: bool) -> CompositeCurve {
+    let at = |a: f64| {
+        if closed {
+            DVec3::new(6.0 * a.cos(), 4.0 * a.sin(), 0.0)
+        } else {
+            let r = 10.0 + 0.02 * a.to_degrees();
+            DVec3::new(r * a.cos(), r * a.sin(), 0.0)
+        }
+    };
+    let tangent = |a: f64| (at(a + 1e-6) - at(a - 1e-6)).normalize();
+    let step = if closed { std::f64::consts::TAU / count as f64 } else { 0.3 };
+    let segs = (0..count)
+        .map(|k| {
+            let (a0, a1) = (step * k as f64, step * (k + 1) as f64);
+            let chord = at(a0).distance(at(a1));
+            let (h0, h1) = (0.3 + 0.01 * ((k * 7) % 5) as f64, 0.3 + 0.01 * ((k * 3 + 1) % 5) as f64);
+            let mid = |f: f64| at(a0 + f * (a1 - a0)) * 1.002;
+            let end = if closed && k + 1 == count { at(0.0) } else { at(a1) };
+            let pts = vec![
+                at(a0),
+                at(a0) + tangent(a0) * h0 * chord,
+                mid(0.4),
+                mid(0.6),
+                end - tangent(a1) * h1 * chord,
+                end,
+            ];
+            RationalBezier::with_interval(pts, vec![1.0; 6], [k as f64, k as f64 + 1.0]).unwrap()
+        })
+        .collect();
+    CompositeCurve::new(segs, closed).unwrap()
+}
+
+fn reweighted(c: &CompositeCurve, weights: &[Vec<f64>]) -> CompositeCurve {
+    let segs = c.segments().iter().zip(weights).map(|(s, w)| with_weights(s, w)).collect();
+    CompositeCurve::new(segs, c.is_closed()).unwrap()
+}
+
+/// The warm re-fair after one inner point moves: a window around it is solved again, and the result is the
+/// full re-solve's (weights to 1e-7 in log) with every joint G2 from the evaluated curve; the edit's effect
+/// dies away along the curve (each joint passes on a fraction of it), which is why a window is enough.
+#[test]
+fn a_window_around_an_edit_reaches_the_full_re_solve() {
+    let spec = g2(CriterionName::Stiffness);
+    let opts = SolveOptions::default();
+    for (count, closed, edited) in [(40, false, 20), (24, true, 0)] {
+        let c = quintic_loop(count, closed);
+        let faired = fair_curve_g2(&c, &spec, &opts, &ElementPath::element("c")).unwrap();
+        let weights: Vec<Vec<f64>> = faired.segments.iter().map(|s| s.weights.clone()).collect();
+        // Move point 2 of the edited segment a little towards the polygon's centroid (it sets the curvature
+        // at the segment's start, not G1, and keeps its sign).
+        let mut segs: Vec<RationalBezier> = reweighted(&c, &weights).segments().to_vec();
+        let mut pts = segs[edited].points().to_vec();
+        let centroid = pts.iter().copied().sum::<DVec3>() / pts.len() as f64;
+        pts[2] = pts[2] + (centroid - pts[2]) * 0.05;
+        segs[edited] = RationalBezier::with_interval(pts, weights[edited].clone(), segs[edited].interval()).unwrap();
+        let moved = CompositeCurve::new(segs, closed).unwrap();
+        let win =
+            ratbez_opt::curve::refair_curve_g2(&moved, &spec, &[edited], &opts, &ElementPath::element("c")).unwrap();
+        let full = fair_curve_g2(&moved, &spec, &opts, &ElementPath::element("c")).unwrap();
+        assert!(win.half_width < count / 2, "{count}: the window grew to {}", win.half_width);
+        let mut after = weights.clone();
+        for (i, s) in win.report.segments.iter().enumerate() {
+            assert!(s.is_verified_minimum(), "{}", s.termination);
+            after[(win.first + i) % count] = s.weights.clone();
+        }
+        let mut change_by_distance = vec![0.0f64; count];
+        for s in 0..count {
+            let d = s.abs_diff(edited).min(count - s.abs_diff(edited));
+            for (a, b) in after[s].iter().zip(&full.segments[s].weights) {
+                assert!((a.ln() - b.ln()).abs() <= 1e-7, "{count} segment {s}: window {a} vs full {b}");
+            }
+            for (b, w) in full.segments[s].weights.iter().zip(&weights[s]) {
+                change_by_distance[d] = change_by_distance[d].max((b.ln() - w.ln()).abs());
+            }
+        }
+        let result = reweighted(&moved, &after);
+        for j in result.joints(&Default::default()).iter().take(if closed { count } else { count - 1 }).enumerate() {
+            let (l, r) = (j.0, (j.0 + 1) % count);
+            let (kl, kr) = (result.segments()[l].curvature(1.0), result.segments()[r].curvature(0.0));
+            assert!((kl - kr).abs() <= 1e-9 * kl.max(kr), "{count} joint {l}: {kl} vs {kr}: {:?}", full.joints[l]);
+        }
+        // The decay that makes a window enough: five segments away the full re-solve's change is below a
+        // thousandth of the change at the edit.
+        assert!(change_by_distance[5] <= 1e-3 * change_by_distance[0], "{change_by_distance:?}");
+    }
+}
+
+/// A closed curve of four with one corner: three conditions whose Schur complement is not tridiagonal
+/// (the first and last share a segment) and, with an indefinite block at the solution, indefinite; the
+/// exact Newton–KKT step still solves it, so a frame's budget of 8 iterations reaches a verified minimum.
+#[test]
+fn a_corner_on_a_short_closed_curve_converges_within_a_frame_budget() {
+    let spec = g2(CriterionName::Stiffness);
+    let c = oval(4, true);
+    let mut segs: Vec<RationalBezier> = c.segments().to_vec();
+    let mut pts = segs[1].points().to_vec();
+    pts[2].x *= 0.99;
+    segs[1] = RationalBezier::with_interval(pts, vec![1.0; 4], segs[1].interval()).unwrap();
+    let corner = CompositeCurve::new(segs, true).unwrap();
+    let full = fair_curve_g2(&corner, &spec, &SolveOptions::default(), &ElementPath::element("c")).unwrap();
+    assert!(!full.joints[1].reachable && full.joints.iter().filter(|j| j.reachable).count() == 3);
+    let weights: Vec<Vec<f64>> = full.segments.iter().map(|s| s.weights.clone()).collect();
+    // From the G2 result of the curve before the corner, as the editor's drag would.
+    let before = fair_curve_g2(&c, &spec, &SolveOptions::default(), &ElementPath::element("c")).unwrap();
+    let start: Vec<Vec<f64>> = before.segments.iter().map(|s| s.weights.clone()).collect();
+    let opts = SolveOptions { max_iters: 8, ..Default::default() };
+    let w = ratbez_opt::curve::refair_curve_g2(
+        &reweighted(&corner, &start),
+        &spec,
+        &[1],
+        &opts,
+        &ElementPath::element("c"),
+    )
+    .unwrap();
+    for (s, r) in w.report.segments.iter().enumerate() {
+        assert!(r.is_verified_minimum(), "segment {s}: {}", r.termination);
+        for (a, b) in r.weights.iter().zip(&weights[(w.first + s) % 4]) {
+            assert!((a - b).abs() <= 1e-8 * b, "segment {s}: {a} vs {b}");
+        }
+    }
+}

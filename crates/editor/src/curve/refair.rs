@@ -5,6 +5,7 @@
 use std::time::{Duration, Instant};
 
 use ratbez_core::document::{curve_path, Continuity, CriterionName, FairingSpec};
+use ratbez_opt::curve::refair_curve_g2;
 use ratbez_opt::{fair_curve, fair_segment, FairingReport, SolveOptions};
 
 use super::commands::{Command, PointId};
@@ -46,13 +47,22 @@ pub fn refair(
     let what = curve_path(curve, c);
     let opts = SolveOptions { max_iters: budget, ..Default::default() };
     let mut reports: Vec<(usize, FairingReport, Duration)> = Vec::new();
-    // `bending` (a closed form over the chain) and G2 (one joint solve) re-fair the whole curve.
-    if spec.criterion == CriterionName::Bending || spec.continuity() == Continuity::G2 {
+    let g2 = spec.continuity() == Continuity::G2;
+    // `bending` (a closed form over the chain) and a G2 fair of every segment re-fair the whole curve; a G2
+    // re-fair after an edit solves a window around the edited segments (the rest stays at the last result).
+    if spec.criterion == CriterionName::Bending || (g2 && segments.len() >= c.segments.len()) {
         let t0 = Instant::now();
         let composite = c.to_composite(&what).map_err(|e| e.to_string())?;
         let r = fair_curve(&composite, &spec, &opts, &what).map_err(|e| e.to_string())?;
         let each = t0.elapsed() / r.len().max(1) as u32;
         reports.extend(r.into_iter().enumerate().map(|(s, r)| (s, r, each)));
+    } else if g2 {
+        let t0 = Instant::now();
+        let composite = c.to_composite(&what).map_err(|e| e.to_string())?;
+        let w = refair_curve_g2(&composite, &spec, segments, &opts, &what).map_err(|e| e.to_string())?;
+        let each = t0.elapsed() / w.report.segments.len().max(1) as u32;
+        let n = c.segments.len();
+        reports.extend(w.report.segments.into_iter().enumerate().map(|(i, r)| ((w.first + i) % n, r, each)));
     } else {
         for &s in segments {
             let t0 = Instant::now();

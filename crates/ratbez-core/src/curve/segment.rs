@@ -344,10 +344,14 @@ fn validate(points: &[DVec3], weights: &[f64], interval: [f64; 2], what: &Elemen
     if points.len() < 2 {
         return Err(CoreError::DegreeTooLow { what: what.clone(), min: 1, got: points.len().saturating_sub(1) });
     }
-    limits::check_degree(points.len() - 1, limits::MAX_CURVE_DEGREE, "curve", &what.field("points"))?;
+    // The paths are built only for an error: segments are validated on every edit.
+    if points.len() - 1 > limits::MAX_CURVE_DEGREE {
+        limits::check_degree(points.len() - 1, limits::MAX_CURVE_DEGREE, "curve", &what.field("points"))?;
+    }
     if points.len() != weights.len() {
         return Err(CoreError::LengthMismatch { what: what.clone(), points: points.len(), weights: weights.len() });
     }
     limits::check_values(points, weights, |k| what.point(k), |k| what.weight(k))?;
-    limits::check_interval(interval, &what.field("interval"))
+    limits::check_interval(interval, &ElementPath::default())
+        .or_else(|_| limits::check_interval(interval, &what.field("interval")))
 }

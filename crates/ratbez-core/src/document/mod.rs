@@ -175,7 +175,7 @@ impl SegmentDoc {
     /// Validate segment `index` into a [`RationalBezier`].
     pub fn to_segment(&self, index: usize, path: &ElementPath) -> Result<RationalBezier> {
         let points =
-            self.points.iter().enumerate().map(|(k, p)| point3(p, &path.point(k))).collect::<Result<Vec<_>>>()?;
+            self.points.iter().enumerate().map(|(k, p)| point3_at(p, || path.point(k))).collect::<Result<Vec<_>>>()?;
         let interval = self.interval.unwrap_or([index as f64, index as f64 + 1.0]);
         RationalBezier::named(points, self.weights.clone(), interval, path)
     }
@@ -183,18 +183,23 @@ impl SegmentDoc {
 
 /// `[x, y]` (z = 0) or `[x, y, z]`, finite.
 pub fn point3(p: &[f64], path: &ElementPath) -> Result<DVec3> {
+    point3_at(p, || path.clone())
+}
+
+/// [`point3`] with the path built only for an error (validation runs per point on every edit).
+fn point3_at(p: &[f64], path: impl FnOnce() -> ElementPath) -> Result<DVec3> {
     let v = match p {
         [x, y] => DVec3::new(*x, *y, 0.0),
         [x, y, z] => DVec3::new(*x, *y, *z),
         _ => {
             return Err(CoreError::Invalid {
-                path: path.clone(),
+                path: path(),
                 reason: format!("a point has 2 or 3 coordinates, got {}", p.len()),
             })
         }
     };
     if !v.is_finite() {
-        return Err(CoreError::NonFinitePoint { what: path.clone() });
+        return Err(CoreError::NonFinitePoint { what: path() });
     }
     Ok(v)
 }

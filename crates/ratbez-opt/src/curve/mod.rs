@@ -8,5 +8,7 @@ mod segment_criterion;
 mod vector_jet;
 
 pub use bending::{bending_energy_at_ends, fair_bending, BendingSegment};
-pub use g2::{fair_curve_g2, g2_reachability, make_g2, G2Report, JointReport};
+pub use g2::{
+    fair_curve_g2, g2_reachability, make_g2, refair_curve_g2, G2Report, G2Window, JointReport, WINDOW_TOLERANCE,
+};
 pub use segment_criterion::{Density, SegmentCriterion};

@@ -66,8 +66,9 @@ pub(super) fn solve_banded(s: Sym, r: &DVector<f64>) -> Option<DVector<f64>> {
     let banded = s.other.is_empty();
     let corner_only = n > 3 && s.other.keys().all(|&k| k == (0, n - 1));
     if !banded && !corner_only {
+        // LU, not Cholesky: with an indefinite block (a reduced-Hessian-positive step) S is indefinite.
         let dense = DMatrix::from_fn(n, n, |a, b| s.get(a, b));
-        return dense.cholesky().map(|c| c.solve(r));
+        return dense.lu().solve(r);
     }
     let thomas = |rhs: &DVector<f64>| tridiagonal(&s.diag, &s.off, rhs);
     if banded {
@@ -87,7 +88,8 @@ pub(super) fn solve_banded(s: Sym, r: &DVector<f64>) -> Option<DVector<f64>> {
     Some(y - z0 * w[0] - z1 * w[1])
 }
 
-/// The Thomas algorithm for a symmetric tridiagonal system (no pivoting: S is positive definite).
+/// The Thomas algorithm for a symmetric tridiagonal system (no pivoting: S is positive definite for the
+/// shifted steps; an exact step with an indefinite block that meets a zero pivot falls back to them).
 pub(super) fn tridiagonal(diag: &[f64], off: &[f64], r: &DVector<f64>) -> Option<DVector<f64>> {
     let n = diag.len();
     let mut c = vec![0.0; n];

@@ -239,7 +239,8 @@ mod tests {
         let pts = [[0.0, 0.0], [1.0, 2.0], [3.0, 2.5], [4.0, 0.5]].map(|p| DVec3::new(p[0], p[1], 0.0)).to_vec();
         let seg = RationalBezier::new(pts, vec![1.0, 1.3, 0.8, 1.1]).unwrap();
         let spec = FairingSpec { at: Some(At::Params(0.2, 0.8)), ..FairingSpec::new(CriterionName::Stiffness) };
-        let layout = super::super::layout::build_layout(&[seg], &spec, &ElementPath::default(), &[None]).unwrap();
+        let held = [super::super::layout::Hold::Free];
+        let layout = super::super::layout::build_layout(&[seg], &[0], &spec, &ElementPath::default(), &held).unwrap();
         assert!(layout.eliminates(0));
         let z = super::super::layout::start_point(&layout) + DVector::from_vec(vec![0.1, -0.2]);
         for end in [false, true] {

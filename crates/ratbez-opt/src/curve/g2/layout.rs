@@ -73,21 +73,37 @@ impl Layout {
     }
 }
 
+/// Whether a segment's weights are variables of the joint solve.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) enum Hold {
+    Free,
+    /// Held at its current weights (normal form): a segment outside a re-fair's window.
+    Current,
+    /// Held at these normal-form weights (its own minimum, after the degenerate valley).
+    At(Vec<f64>),
+}
+
+/// The layout of `segs`, where `global[s]` is segment s's index in the curve (the name in messages).
 pub(super) fn build_layout(
     segs: &[RationalBezier],
+    global: &[usize],
     spec: &FairingSpec,
     what: &ElementPath,
-    held: &[Option<Vec<f64>>],
+    held: &[Hold],
 ) -> Result<Layout> {
     let parts = (0..segs.len()).map(|s| -> Result<_> {
         let seg = &segs[s];
-        let at = what.segment(s);
+        let at = what.segment(global[s]);
         let movable = seg.degree() >= 2 && (1..seg.degree()).any(|i| !spec.fixed().contains(&i));
         Ok(if movable {
             let c = segment_criterion(seg, spec, &at).map_err(|e| e.located(&at))?;
             match &held[s] {
-                Some(w) => (Some(c), w.clone(), Vec::new()),
-                None => {
+                Hold::At(w) => (Some(c), w.clone(), Vec::new()),
+                Hold::Current => {
+                    let normal = c.weights(&c.start());
+                    (Some(c), normal, Vec::new())
+                }
+                Hold::Free => {
                     let normal = c.weights(&c.start());
                     let free = c.free_indices().to_vec();
                     (Some(c), normal, free)
@@ -103,7 +119,7 @@ pub(super) fn build_layout(
         let (c, normal, free) = part?;
         layout.offset.push(layout.dim);
         layout.dim += free.len();
-        layout.held.push(held[s].is_some());
+        layout.held.push(held[s] != Hold::Free);
         layout.criteria.push(c);
         layout.normal.push(normal);
         layout.free.push(free);

@@ -6,6 +6,7 @@ mod banded;
 mod condition;
 mod layout;
 mod sqp;
+mod window;
 
 use nalgebra::DVector;
 use ratbez_core::curve::{CompositeCurve, ParamCurve, RationalBezier};
@@ -18,8 +19,9 @@ use crate::report::{FairingReport, Outcome};
 use crate::solve::SolveOptions;
 use banded::project;
 use condition::{constraints, linearise, values, Condition};
-use layout::{build_layout, segment_value, segment_weights, start_point, Layout};
+use layout::{build_layout, segment_value, segment_weights, start_point, Hold, Layout};
 use sqp::newton;
+pub use window::{refair_curve_g2, G2Window, WINDOW_TOLERANCE};
 
 /// The G2 outcome at one joint.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,6 +55,37 @@ pub fn fair_curve_g2(
     opts: &SolveOptions,
     what: &ElementPath,
 ) -> Result<G2Report> {
+    let n = curve.segments().len();
+    let global: Vec<usize> = (0..n).collect();
+    Ok(solve(curve, &global, spec, opts, what, vec![Hold::Free; n], Start::Auto)?.report)
+}
+
+/// Where the joint solve starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Start {
+    /// From the document's weights where they are (nearly) G2 already, else from the independent optima.
+    Auto,
+    /// From the document's weights: the last result, a small move ago (a window re-fair).
+    Current,
+}
+
+/// A solve's report and the largest change of any log-weight per segment.
+struct Solved {
+    report: G2Report,
+    moved: Vec<f64>,
+}
+
+/// The joint solve of `curve` (a whole curve, or a window with its held neighbours), `global` naming each
+/// segment by its index in the whole curve.
+fn solve(
+    curve: &CompositeCurve,
+    global: &[usize],
+    spec: &FairingSpec,
+    opts: &SolveOptions,
+    what: &ElementPath,
+    mut held: Vec<Hold>,
+    start: Start,
+) -> Result<Solved> {
     if spec.criterion == CriterionName::Bending {
         return Err(OptError::BadSettings {
             what: what.clone(),
@@ -63,21 +96,20 @@ pub fn fair_curve_g2(
         });
     }
     let segs = curve.segments();
-    let mut unheld = Some(build_layout(segs, spec, what, &vec![None; segs.len()])?);
-    let before = {
-        let layout = unheld.as_ref().expect("just built");
+    let mut first = Some(build_layout(segs, global, spec, what, &held)?);
+    let (before, z_doc) = {
+        let layout = first.as_ref().expect("just built");
         let z_doc = start_point(layout);
-        (0..segs.len()).map(|s| segment_value(layout, s, &z_doc)).collect::<Vec<f64>>()
+        ((0..segs.len()).map(|s| segment_value(layout, s, &z_doc)).collect::<Vec<f64>>(), z_doc)
     };
     // A segment whose joint solve slides into the degenerate valley of Remark 3.5c (the stiffness at the
     // ends has its infimum 0 at collapsing middle weights) is held at its own verified minimum and the
     // solve is repeated: its joints are then met by its neighbours' weights.
-    let mut held: Vec<Option<Vec<f64>>> = vec![None; segs.len()];
     let mut notes = Vec::new();
     let (layout, mut joints, z, outcome) = loop {
-        let layout = match unheld.take() {
+        let layout = match first.take() {
             Some(layout) => layout,
-            None => build_layout(segs, spec, what, &held)?,
+            None => build_layout(segs, global, spec, what, &held)?,
         };
         let z_here = start_point(&layout);
         let (conditions, joints) = constraints(curve, &layout, &z_here);
@@ -85,20 +117,18 @@ pub fn fair_curve_g2(
         // Otherwise start from the independent (G1) optima where they are verified minima; the SQP steps
         // reach the constraint surface along the criterion's quadratic model (a Euclidean projection would
         // move every weight alike and can land far up the criterion or in the degenerate valley).
-        let mut z = if residual(&conditions, &layout, &z_here) <= WARM_RESIDUAL {
-            z_here
-        } else {
-            independent_optima(&layout, &z_here, opts)
-        };
+        let warm = start == Start::Current || residual(&conditions, &layout, &z_here) <= WARM_RESIDUAL;
+        let mut z = if warm { z_here } else { independent_optima(&layout, &z_here, opts) };
         let outcome = newton(&layout, &conditions, &mut z, opts);
-        match outcome.degenerate.filter(|&s| held[s].is_none()) {
+        match outcome.degenerate.filter(|&s| held[s] == Hold::Free) {
             Some(s) => match own_optimum(&layout, s, opts) {
                 Some(w) => {
                     notes.push(format!(
-                        "segment {s} held at its own minimum (the joint solve slid into the degenerate valley of \
-                         Remark 3.5c)"
+                        "segment {} held at its own minimum (the joint solve slid into the degenerate valley of \
+                         Remark 3.5c)",
+                        global[s]
                     ));
-                    held[s] = Some(w);
+                    held[s] = Hold::At(w);
                 }
                 None => break (layout, joints, z, outcome),
             },
@@ -113,7 +143,7 @@ pub fn fair_curve_g2(
     let weights: Vec<Vec<f64>> = (0..segs.len()).map(|s| segment_weights(&layout, s, &z)).collect();
     let mut reports = Vec::with_capacity(segs.len());
     for (s, w) in weights.iter().enumerate() {
-        let at = what.segment(s);
+        let at = what.segment(global[s]);
         let after = segment_value(&layout, s, &z);
         check_finite(&[before[s], after], "the criterion", &at)?;
         check_finite(w, "a faired weight", &at)?;
@@ -132,7 +162,18 @@ pub fn fair_curve_g2(
         });
     }
     curvatures_after(segs, &weights, &mut joints);
-    Ok(G2Report { segments: reports, joints })
+    let moved = (0..segs.len())
+        .map(|s| {
+            let o = layout.offset[s];
+            (0..layout.variables(s))
+                .map(|k| (z[o + k] - z_doc.get(o + k).copied().unwrap_or(z[o + k])).abs())
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    for j in joints.iter_mut() {
+        j.index = global[j.index];
+    }
+    Ok(Solved { report: G2Report { segments: reports, joints }, moved })
 }
 
 /// Each joint's curvatures on both sides with the new weights, from the evaluated segments.

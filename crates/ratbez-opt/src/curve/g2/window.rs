@@ -1,0 +1,124 @@
+//! The warm G2 re-fair after an edit: only a window of segments around the edited ones is solved again,
+//! the segments beyond it held at their weights.
+//!
+//! Why a window is enough: the joint conditions couple each segment to its two neighbours only, so a change
+//! at one segment reaches the k-th segment away through k joint multipliers, each passing on a fraction
+//! of it (a factor of about 0.1–0.3 per joint on the test curves). The window is therefore widened until
+//! its outermost re-solved segments moved by at most [`WINDOW_TOLERANCE`] in every log-weight (a relative
+//! weight change of 1e-7, below what the full solve's own gradient test resolves): the held segments
+//! beyond would have moved by less still, so the result is the full re-solve's to about that (tested
+//! against it). G2 holds exactly at every joint either way: a joint at
+//! the window's edge is one more condition on the window's weights, the held side a constant.
+
+use ratbez_core::curve::{CompositeCurve, RationalBezier};
+use ratbez_core::document::FairingSpec;
+use ratbez_core::ElementPath;
+
+use super::layout::Hold;
+use super::{solve, G2Report, Start};
+use crate::error::{OptError, Result};
+use crate::solve::SolveOptions;
+
+/// Largest change of a log-weight of the window's outermost re-solved segments at which the window is
+/// taken as wide enough.
+pub const WINDOW_TOLERANCE: f64 = 1e-7;
+
+/// Segments re-solved on each side of the edited ones at first; a wider one is then predicted from how fast
+/// the change fell along this one.
+const FIRST_HALF_WIDTH: usize = 6;
+
+/// A G2 re-fair of part of a curve: `report.segments[i]` is segment `(first + i) mod n`; the joints are
+/// those inside the window and at its two edges, by their index in the whole curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct G2Window {
+    /// The first re-solved segment.
+    pub first: usize,
+    /// Per re-solved segment and joint, as [`super::fair_curve_g2`] reports them.
+    pub report: G2Report,
+    /// Segments re-solved on each side of the edited ones (the whole curve when it reached its size).
+    pub half_width: usize,
+}
+
+/// After the points of segments `edited` moved: re-fair `curve` (whose weights are the last G2 result)
+/// with G2 in a window around them, widened until it is wide enough (see the module documentation).
+pub fn refair_curve_g2(
+    curve: &CompositeCurve,
+    spec: &FairingSpec,
+    edited: &[usize],
+    opts: &SolveOptions,
+    what: &ElementPath,
+) -> Result<G2Window> {
+    let segs = curve.segments();
+    let n = segs.len();
+    let (Some(&lo), Some(&hi)) = (edited.iter().min(), edited.iter().max()) else {
+        return Ok(G2Window { first: 0, report: G2Report { segments: Vec::new(), joints: Vec::new() }, half_width: 0 });
+    };
+    let mut w = FIRST_HALF_WIDTH;
+    loop {
+        // The window [first, last] (unwrapped indices) and its held neighbours, if any.
+        let (first, last) = if curve.is_closed() {
+            (lo as isize - w as isize, (hi + w) as isize)
+        } else {
+            (lo.saturating_sub(w) as isize, (hi + w).min(n - 1) as isize)
+        };
+        let span = (last - first + 1) as usize;
+        let whole = if curve.is_closed() { span + 2 >= n } else { first == 0 && last as usize == n - 1 };
+        if whole {
+            let global: Vec<usize> = (0..n).collect();
+            let solved = solve(curve, &global, spec, opts, what, vec![Hold::Free; n], Start::Current)?;
+            return Ok(G2Window { first: 0, report: solved.report, half_width: n });
+        }
+        let left = curve.is_closed() || first > 0;
+        let right = curve.is_closed() || (last as usize) < n - 1;
+        let from = first - left as isize;
+        let to = last + right as isize;
+        let global: Vec<usize> = (from..=to).map(|i| i.rem_euclid(n as isize) as usize).collect();
+        // Intervals laid end to end from the first one (a window over a closed curve's seam wraps), each
+        // of its own length: the criteria depend on the length, not on where the interval starts.
+        let mut t = segs[global[0]].interval()[0];
+        let mut parts = Vec::with_capacity(global.len());
+        for &s in &global {
+            let [u0, u1] = segs[s].interval();
+            parts.push(if u0 == t {
+                segs[s].clone()
+            } else {
+                RationalBezier::with_interval(segs[s].points().to_vec(), segs[s].weights().to_vec(), [t, t + u1 - u0])
+                    .map_err(OptError::from)?
+            });
+            t += u1 - u0;
+        }
+        let sub = CompositeCurve::new(parts, false).map_err(OptError::from)?;
+        let mut held = vec![Hold::Free; global.len()];
+        if left {
+            held[0] = Hold::Current;
+        }
+        if right {
+            held[global.len() - 1] = Hold::Current;
+        }
+        let solved = solve(&sub, &global, spec, opts, what, held, Start::Current)?;
+        // The outermost re-solved segments, where they are not the curve's own ends.
+        let edges = [left.then_some(left as usize), right.then(|| global.len() - 1 - right as usize)];
+        let edge_move = edges.iter().flatten().map(|&s| solved.moved[s]).fold(0.0, f64::max);
+        if edge_move <= WINDOW_TOLERANCE {
+            let mut report = solved.report;
+            if right {
+                report.segments.pop();
+            }
+            if left {
+                report.segments.remove(0);
+            }
+            return Ok(G2Window { first: first.rem_euclid(n as isize) as usize, report, half_width: w });
+        }
+        // The change falls geometrically along the window, ρ^d at d segments from the edit: the width at
+        // which it falls below the tolerance, with one segment to spare (and at least one more).
+        let centre = edited.iter().filter_map(|&e| global.iter().position(|&g| g == e)).map(|s| solved.moved[s]);
+        let at_edit = centre.fold(0.0, f64::max);
+        let predicted = if at_edit > edge_move && edge_move > 0.0 {
+            let rate = (edge_move / at_edit).ln() / w as f64;
+            ((WINDOW_TOLERANCE / at_edit).ln() / rate).ceil() as usize + 1
+        } else {
+            2 * w
+        };
+        w = predicted.clamp(w + 1, 4 * w + 4);
+    }
+}
