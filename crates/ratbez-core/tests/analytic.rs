@@ -333,10 +333,55 @@ fn signed_curvature(c: &RationalBezier, t: f64) -> f64 {
     cross / d[1].length().powi(3)
 }
 
+/// Check `c`'s curvature extrema against a brute-force search of the evaluated curvature `k`: a dense scan
+/// for changes of direction, each refined by golden-section search. Returns how many were compared.
+fn check_extrema_against_a_scan(c: &RationalBezier, k: &dyn Fn(f64) -> f64, n: usize) -> usize {
+    let lib = c.curvature_extrema();
+    let steps = 4000;
+    let mut brute = Vec::new();
+    for i in 1..steps {
+        let (a, b, m) =
+            (k((i - 1) as f64 / steps as f64), k((i + 1) as f64 / steps as f64), k(i as f64 / steps as f64));
+        let (max, min) = (m > a && m >= b, m < a && m <= b);
+        if max || min {
+            // Golden section on [t − h, t + h] for the maximum (or the minimum).
+            let s = if max { 1.0 } else { -1.0 };
+            let (mut lo, mut hi) = ((i - 1) as f64 / steps as f64, (i + 1) as f64 / steps as f64);
+            let g = (5f64.sqrt() - 1.0) / 2.0;
+            for _ in 0..80 {
+                let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+                if s * k(x1) > s * k(x2) {
+                    hi = x2
+                } else {
+                    lo = x1
+                }
+            }
+            brute.push((0.5 * (lo + hi), max));
+        }
+    }
+    // Extrema too flat to be resolved by the scan (|κ''| tiny) are left out of the comparison.
+    let sharp: Vec<_> = brute
+        .iter()
+        .filter(|(t, _)| {
+            let h = 1e-3;
+            (k(t + h) - 2.0 * k(*t) + k(t - h)).abs() > 1e-9
+        })
+        .collect();
+    for (t, max) in &sharp {
+        let hit = lib.iter().find(|e| (e.t - t).abs() < 1e-5);
+        let e = hit.unwrap_or_else(|| panic!("degree {n}: extremum at {t} not found in {lib:?}"));
+        assert_eq!(e.maximum, *max, "degree {n} at {t}");
+        assert!((e.curvature - k(e.t)).abs() < 1e-9 * (1.0 + e.curvature.abs()));
+    }
+    for e in &lib {
+        assert!(brute.iter().any(|(t, _)| (e.t - t).abs() < 1e-4), "degree {n}: {e:?} is no turning point of κ");
+    }
+    sharp.len()
+}
+
 #[test]
 fn curvature_extrema_are_the_turning_points_of_the_evaluated_curvature() {
-    // The library's roots of dκ/dt against a brute-force search of κ itself: a dense scan for changes of
-    // direction, each refined by golden-section search on the evaluated curvature.
+    // The library's roots of dκ/dt against a brute-force search of κ itself.
     let mut rng = common::Rng::new(41);
     let mut found = 0;
     for n in [2usize, 3, 4, 5] {
@@ -345,51 +390,7 @@ fn curvature_extrema_are_the_turning_points_of_the_evaluated_curvature() {
                 (0..=n).map(|_| DVec3::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), 0.0)).collect();
             let w: Vec<f64> = (0..=n).map(|_| rng.range(0.4, 2.5)).collect();
             let c = RationalBezier::new(pts, w).unwrap();
-            let lib = c.curvature_extrema();
-            let k = |t: f64| signed_curvature(&c, t);
-            let steps = 4000;
-            let mut brute = Vec::new();
-            for i in 1..steps {
-                let (a, b, m) =
-                    (k((i - 1) as f64 / steps as f64), k((i + 1) as f64 / steps as f64), k(i as f64 / steps as f64));
-                let (max, min) = (m > a && m >= b, m < a && m <= b);
-                if max || min {
-                    // Golden section on [t − h, t + h] for the maximum (or the minimum).
-                    let s = if max { 1.0 } else { -1.0 };
-                    let (mut lo, mut hi) = ((i - 1) as f64 / steps as f64, (i + 1) as f64 / steps as f64);
-                    let g = (5f64.sqrt() - 1.0) / 2.0;
-                    for _ in 0..80 {
-                        let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
-                        if s * k(x1) > s * k(x2) {
-                            hi = x2
-                        } else {
-                            lo = x1
-                        }
-                    }
-                    brute.push((0.5 * (lo + hi), max));
-                }
-            }
-            // Extrema too flat to be resolved by the scan (|κ''| tiny) are left out of the comparison.
-            let sharp: Vec<_> = brute
-                .iter()
-                .filter(|(t, _)| {
-                    let h = 1e-3;
-                    (k(t + h) - 2.0 * k(*t) + k(t - h)).abs() > 1e-9
-                })
-                .collect();
-            for (t, max) in &sharp {
-                let hit = lib.iter().find(|e| (e.t - t).abs() < 1e-5);
-                let e = hit.unwrap_or_else(|| panic!("degree {n}: extremum at {t} not found in {lib:?}"));
-                assert_eq!(e.maximum, *max, "degree {n} at {t}");
-                assert!((e.curvature - k(e.t)).abs() < 1e-9 * (1.0 + e.curvature.abs()));
-                found += 1;
-            }
-            for e in &lib {
-                assert!(
-                    brute.iter().any(|(t, _)| (e.t - t).abs() < 1e-4),
-                    "degree {n}: {e:?} is no turning point of κ"
-                );
-            }
+            found += check_extrema_against_a_scan(&c, &|t| signed_curvature(&c, t), n);
         }
     }
     assert!(found > 10, "the random segments had extrema to compare ({found})");
@@ -404,8 +405,8 @@ fn curvature_extrema_are_the_turning_points_of_the_evaluated_curvature() {
 
 #[test]
 fn curvature_extrema_of_space_curves_are_the_turning_points_of_the_evaluated_curvature() {
-    // As for planar segments, against a dense scan of the evaluated κ = |X'×X''|/|X'|³ refined by golden
-    // section, on random rational segments off every plane z = const.
+    // As for planar segments, with κ = |X'×X''|/|X'|³ ≥ 0, on random rational segments off every plane
+    // z = const.
     let mut rng = common::Rng::new(43);
     let mut found = 0;
     for n in [2usize, 3, 4, 5] {
@@ -414,52 +415,12 @@ fn curvature_extrema_of_space_curves_are_the_turning_points_of_the_evaluated_cur
                 (0..=n).map(|_| DVec3::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0), rng.range(-2.0, 2.0))).collect();
             let w: Vec<f64> = (0..=n).map(|_| rng.range(0.4, 2.5)).collect();
             let c = RationalBezier::new(pts, w).unwrap();
-            let lib = c.curvature_extrema();
             let k = |t: f64| {
                 let d = c.eval_d3(t);
                 d[1].cross(d[2]).length() / d[1].length().powi(3)
             };
-            let steps = 4000;
-            let mut brute = Vec::new();
-            for i in 1..steps {
-                let (a, b, m) =
-                    (k((i - 1) as f64 / steps as f64), k((i + 1) as f64 / steps as f64), k(i as f64 / steps as f64));
-                let (max, min) = (m > a && m >= b, m < a && m <= b);
-                if max || min {
-                    let s = if max { 1.0 } else { -1.0 };
-                    let (mut lo, mut hi) = ((i - 1) as f64 / steps as f64, (i + 1) as f64 / steps as f64);
-                    let g = (5f64.sqrt() - 1.0) / 2.0;
-                    for _ in 0..80 {
-                        let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
-                        if s * k(x1) > s * k(x2) {
-                            hi = x2
-                        } else {
-                            lo = x1
-                        }
-                    }
-                    brute.push((0.5 * (lo + hi), max));
-                }
-            }
-            let sharp: Vec<_> = brute
-                .iter()
-                .filter(|(t, _)| {
-                    let h = 1e-3;
-                    (k(t + h) - 2.0 * k(*t) + k(t - h)).abs() > 1e-9
-                })
-                .collect();
-            for (t, max) in &sharp {
-                let hit = lib.iter().find(|e| (e.t - t).abs() < 1e-5);
-                let e = hit.unwrap_or_else(|| panic!("degree {n}: extremum at {t} not found in {lib:?}"));
-                assert_eq!(e.maximum, *max, "degree {n} at {t}");
-                assert!(e.curvature >= 0.0 && (e.curvature - k(e.t)).abs() < 1e-9 * (1.0 + e.curvature));
-                found += 1;
-            }
-            for e in &lib {
-                assert!(
-                    brute.iter().any(|(t, _)| (e.t - t).abs() < 1e-4),
-                    "degree {n}: {e:?} is no turning point of κ"
-                );
-            }
+            found += check_extrema_against_a_scan(&c, &k, n);
+            assert!(c.curvature_extrema().iter().all(|e| e.curvature >= 0.0));
         }
     }
     assert!(found > 10, "the random segments had extrema to compare ({found})");
