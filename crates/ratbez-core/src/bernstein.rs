@@ -111,11 +111,10 @@ pub fn bernstein_product(a: &[f64], b: &[f64]) -> Vec<f64> {
     let q = b.len() - 1;
     // In the scaled basis C(n,i)B_i^n the product is a plain convolution; one row of binomials each.
     let row = |n: usize| -> Vec<f64> {
-        let mut r = Vec::with_capacity(n + 1);
-        let mut c = 1.0f64;
-        for i in 0..=n {
-            r.push(c.round());
-            c = c * (n - i) as f64 / (i + 1) as f64;
+        let mut b = Binomials::new(n);
+        let mut r = vec![1.0; n + 1];
+        for i in (0..n).rev() {
+            r[i] = b.next_down(i);
         }
         r
     };
@@ -142,11 +141,10 @@ pub fn bernstein_eval(c: &[f64], t: f64) -> f64 {
     }
     let horner = |coef: &dyn Fn(usize) -> f64, u: f64| {
         let s = u / (1.0 - u);
-        let mut binom = 1.0;
+        let mut binom = Binomials::new(n);
         let mut acc = coef(n);
         for i in (0..n).rev() {
-            binom = binom * (i + 1) as f64 / (n - i) as f64;
-            acc = acc * s + coef(i) * binom.round();
+            acc = acc * s + coef(i) * binom.next_down(i);
         }
         acc * (1.0 - u).powi(n as i32)
     };
@@ -154,6 +152,30 @@ pub fn bernstein_eval(c: &[f64], t: f64) -> f64 {
         horner(&|i| c[i], t)
     } else {
         horner(&|i| c[n - i], 1.0 - t)
+    }
+}
+
+/// C(n, n), C(n, n − 1), … C(n, 0) in turn, exactly (integer arithmetic) where they fit in u128.
+struct Binomials {
+    n: usize,
+    exact: u128,
+    approx: f64,
+}
+
+impl Binomials {
+    fn new(n: usize) -> Self {
+        Binomials { n, exact: 1, approx: 1.0 }
+    }
+
+    /// C(n, i) from the previous C(n, i + 1): C(n, i) = C(n, i + 1)(i + 1)/(n − i).
+    fn next_down(&mut self, i: usize) -> f64 {
+        if self.n <= 120 {
+            self.exact = self.exact * (i as u128 + 1) / (self.n - i) as u128;
+            self.exact as f64
+        } else {
+            self.approx = self.approx * (i + 1) as f64 / (self.n - i) as f64;
+            self.approx
+        }
     }
 }
 
