@@ -84,6 +84,10 @@ enum Command {
         /// Newton iteration budget per segment.
         #[arg(long, default_value_t = 100, value_name = "N")]
         max_iters: u64,
+        /// Threads for curves of many independently faired segments (default: all cores); the report is
+        /// the same for every count.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+        jobs: Option<u16>,
     },
 }
 
@@ -133,8 +137,14 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Output, Failure> 
         }
         Command::Energy { file } => fairing::energy(&file).map(Output::from).map_err(in_file(&file)),
         Command::Analyse { file } => analyse::run(&file).map(Output::from).map_err(in_file(&file)),
-        Command::Fair { file, output, max_iters } => {
-            let (report, failed) = fairing::fair(&file, output.as_deref(), max_iters).map_err(in_file(&file))?;
+        Command::Fair { file, output, max_iters, jobs } => {
+            let mut pool = rayon::ThreadPoolBuilder::new();
+            if let Some(n) = jobs {
+                pool = pool.num_threads(n as usize);
+            }
+            let pool = pool.build().map_err(|e| Failure::Error(format!("--jobs: cannot start the threads: {e}")))?;
+            let (report, failed) =
+                pool.install(|| fairing::fair(&file, output.as_deref(), max_iters)).map_err(in_file(&file))?;
             if failed.is_empty() {
                 Ok(report.into())
             } else {

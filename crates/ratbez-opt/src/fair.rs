@@ -170,8 +170,21 @@ pub fn fair_curve(
     if spec.continuity() == ratbez_core::document::Continuity::G2 {
         return Ok(crate::curve::fair_curve_g2(curve, spec, opts, what)?.segments);
     }
-    curve.segments().iter().enumerate().map(|(i, s)| fair_segment(s, spec, opts, &what.segment(i))).collect()
+    let segs = curve.segments();
+    let one = |i: usize| fair_segment(&segs[i], spec, opts, &what.segment(i));
+    // Long curves on rayon's pool (the caller's, e.g. `ratbez fair --jobs N`): each segment alone, in order,
+    // and the first failure in segment order reported, so the result never depends on the thread count.
+    // Short ones stay on this thread, where a hand-off to the pool costs more than it saves.
+    if segs.len() < PARALLEL_SEGMENTS {
+        return (0..segs.len()).map(one).collect();
+    }
+    use rayon::prelude::*;
+    let reports: Vec<Result<FairingReport>> = (0..segs.len()).into_par_iter().with_min_len(16).map(one).collect();
+    reports.into_iter().collect()
 }
+
+/// Segments from which [`fair_curve`] fairs independent segments in parallel.
+pub const PARALLEL_SEGMENTS: usize = 256;
 
 /// The criterion of `spec` on one segment with its weights; `bending` as its end energies (2.3).
 pub fn energy_segment(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPath) -> Result<f64> {
