@@ -524,4 +524,10 @@ fn fair_gives_the_same_report_for_every_thread_count() {
         assert!(many.stdout == one.stdout, "--jobs {jobs} printed a different report");
     }
     expect_error(&["fair", file.to_str().unwrap(), "--jobs", "0"], "--jobs");
+    // Not a terminal here: no progress bar on stderr, with or without --quiet, and the same report.
+    let quiet = ratbez(&["fair", file.to_str().unwrap(), "--quiet"]);
+    assert!(quiet.stdout == one.stdout);
+    for out in [&one, &quiet] {
+        assert!(!String::from_utf8_lossy(&out.stderr).contains("fairing"), "{}", String::from_utf8_lossy(&out.stderr));
+    }
 }

@@ -8,9 +8,10 @@ use ratbez_core::document::{
 };
 use ratbez_opt::curve::fair_curve_g2;
 use ratbez_opt::surface::{default_spec, energy_surface, fair_surface};
-use ratbez_opt::{energy_curve, fair_curve, FairingReport, SolveOptions};
+use ratbez_opt::{energy_curve, fair_curve_observed, FairingReport, SolveOptions};
 use serde::Serialize;
 
+use super::progress::Progress;
 use super::{to_json, Failure};
 
 /// A curve without a `fairing` object is treated with `stiffness` and its defaults.
@@ -154,24 +155,46 @@ fn finite(values: &[f64], quantity: &str, what: &ElementPath) -> Result<(), Fail
 pub const NOT_CONVERGED: u8 = 2;
 
 /// Runs the fairing; returns the report and the names of segments that did not reach a local minimum.
-pub(crate) fn fair(file: &Path, out: Option<&Path>, max_iters: u64) -> Result<(String, Vec<String>), Failure> {
+pub(crate) fn fair(
+    file: &Path,
+    out: Option<&Path>,
+    max_iters: u64,
+    quiet: bool,
+) -> Result<(String, Vec<String>), Failure> {
     let mut doc = read_document(file)?;
     let opts = SolveOptions { max_iters, ..Default::default() };
+    let items = doc.curves.iter().map(|c| c.segments.len()).sum::<usize>()
+        + doc.surfaces.iter().map(|s| s.patches.len()).sum::<usize>();
+    let progress = Progress::new(items, quiet);
+    let result = fair_with(&mut doc, &opts, &progress);
+    progress.finish();
+    let (report, failed) = result?;
+    if let Some(out) = out {
+        // Only verified minima were written into `doc`; the others keep the weights they had.
+        doc.validate()?;
+        save_atomic(out, &doc.to_json())?;
+    }
+    Ok((report, failed))
+}
+
+/// The fairing of every curve and surface of `doc`, writing verified minima into it.
+fn fair_with(doc: &mut Document, opts: &SolveOptions, progress: &Progress) -> Result<(String, Vec<String>), Failure> {
     let mut curves = Vec::new();
     let mut failed = Vec::new();
     for i in 0..doc.curves.len() {
-        let spec = spec_of(&doc, i);
+        let spec = spec_of(doc, i);
         let path = curve_path(i, &doc.curves[i]);
         let composite = doc.composite(i)?;
         let (reports, joints) = if spec.continuity() == Continuity::G2 {
-            let r = fair_curve_g2(&composite, &spec, &opts, &path)?;
+            let r = fair_curve_g2(&composite, &spec, opts, &path)?;
+            progress.inc(r.segments.len());
             for j in &r.joints {
                 finite(&[j.curvature_before[0], j.curvature_before[1]], "a joint curvature", &path)?;
                 finite(&[j.curvature_after[0], j.curvature_after[1]], "a joint curvature", &path)?;
             }
             (r.segments, r.joints.iter().map(joint_json).collect())
         } else {
-            (fair_curve(&composite, &spec, &opts, &path)?, Vec::new())
+            (fair_curve_observed(&composite, &spec, opts, &path, &|k| progress.inc(k))?, Vec::new())
         };
         for (j, r) in reports.iter().enumerate() {
             if r.is_verified_minimum() {
@@ -197,7 +220,8 @@ pub(crate) fn fair(file: &Path, out: Option<&Path>, max_iters: u64) -> Result<(S
     for i in 0..doc.surfaces.len() {
         let s = doc.surface(i)?;
         let path = surface_path(i, &doc.surfaces[i]);
-        let reports = fair_surface(&s, doc.surfaces[i].fairing.as_ref(), &opts, &path)?;
+        let reports = fair_surface(&s, doc.surfaces[i].fairing.as_ref(), opts, &path)?;
+        progress.inc(reports.len());
         let mut patches = Vec::new();
         for (k, (p, r)) in s.patches.iter().zip(&reports).enumerate() {
             let at = path.patch(k);
@@ -215,14 +239,9 @@ pub(crate) fn fair(file: &Path, out: Option<&Path>, max_iters: u64) -> Result<(S
         }
         surfaces.push(FairSurface {
             name: doc.surfaces[i].name.clone(),
-            criterion: surface_criteria(&doc, i, &s.patches),
+            criterion: surface_criteria(doc, i, &s.patches),
             patches,
         });
-    }
-    if let Some(out) = out {
-        // Only verified minima were written into `doc`; the others keep the weights they had.
-        doc.validate()?;
-        save_atomic(out, &doc.to_json())?;
     }
     Ok((to_json(&FairReport { curves, surfaces }), failed))
 }

@@ -3,6 +3,7 @@
 mod analyse;
 mod eval;
 mod fairing;
+mod progress;
 
 pub use fairing::NOT_CONVERGED;
 
@@ -88,6 +89,9 @@ enum Command {
         /// the same for every count.
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
         jobs: Option<u16>,
+        /// No progress bar (it is shown on stderr, when stderr is a terminal, for runs over half a second).
+        #[arg(long)]
+        quiet: bool,
     },
 }
 
@@ -137,14 +141,14 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Output, Failure> 
         }
         Command::Energy { file } => fairing::energy(&file).map(Output::from).map_err(in_file(&file)),
         Command::Analyse { file } => analyse::run(&file).map(Output::from).map_err(in_file(&file)),
-        Command::Fair { file, output, max_iters, jobs } => {
+        Command::Fair { file, output, max_iters, jobs, quiet } => {
             let mut pool = rayon::ThreadPoolBuilder::new();
             if let Some(n) = jobs {
                 pool = pool.num_threads(n as usize);
             }
             let pool = pool.build().map_err(|e| Failure::Error(format!("--jobs: cannot start the threads: {e}")))?;
             let (report, failed) =
-                pool.install(|| fairing::fair(&file, output.as_deref(), max_iters)).map_err(in_file(&file))?;
+                pool.install(|| fairing::fair(&file, output.as_deref(), max_iters, quiet)).map_err(in_file(&file))?;
             if failed.is_empty() {
                 Ok(report.into())
             } else {

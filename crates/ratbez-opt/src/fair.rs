@@ -147,31 +147,34 @@ pub fn fair_curve(
     opts: &SolveOptions,
     what: &ElementPath,
 ) -> Result<Vec<FairingReport>> {
+    fair_curve_observed(curve, spec, opts, what, &|_| {})
+}
+
+/// [`fair_curve`], calling `done(k)` as each k more segments are faired (from the pool's threads: a
+/// progress count, in no particular order).
+pub fn fair_curve_observed(
+    curve: &CompositeCurve,
+    spec: &FairingSpec,
+    opts: &SolveOptions,
+    what: &ElementPath,
+    done: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<FairingReport>> {
+    let whole = |r: Result<Vec<FairingReport>>| {
+        done(curve.segments().len());
+        r
+    };
     if spec.criterion == CriterionName::Bending {
-        return fair_bending(curve, what)?
-            .into_iter()
-            .enumerate()
-            .map(|(i, b)| {
-                let at = what.segment(i);
-                check_finite(&[b.before], "the bending energy at the document's weights", &at)?;
-                check_finite(&[b.after], "the faired bending energy", &at)?;
-                check_finite(&b.weights, "a chain weight", &at)?;
-                // D⁺α + D⁻/α is strictly convex in α > 0: the closed form is the (global) minimum.
-                Ok(FairingReport::exact(
-                    Outcome::ClosedForm,
-                    b.before,
-                    b.after,
-                    b.weights.to_vec(),
-                    "closed form (Prop. 2.5)",
-                ))
-            })
-            .collect();
+        return whole(bending_reports(curve, what));
     }
     if spec.continuity() == ratbez_core::document::Continuity::G2 {
-        return Ok(crate::curve::fair_curve_g2(curve, spec, opts, what)?.segments);
+        return whole(Ok(crate::curve::fair_curve_g2(curve, spec, opts, what)?.segments));
     }
     let segs = curve.segments();
-    let one = |i: usize| fair_segment(&segs[i], spec, opts, &what.segment(i));
+    let one = |i: usize| {
+        let r = fair_segment(&segs[i], spec, opts, &what.segment(i));
+        done(1);
+        r
+    };
     // Long curves on rayon's pool (the caller's, e.g. `ratbez fair --jobs N`): each segment alone, in order,
     // and the first failure in segment order reported, so the result never depends on the thread count.
     // Short ones stay on this thread, where a hand-off to the pool costs more than it saves.
@@ -181,6 +184,28 @@ pub fn fair_curve(
     use rayon::prelude::*;
     let reports: Vec<Result<FairingReport>> = (0..segs.len()).into_par_iter().with_min_len(16).map(one).collect();
     reports.into_iter().collect()
+}
+
+/// `bending`'s closed form per segment as reports.
+fn bending_reports(curve: &CompositeCurve, what: &ElementPath) -> Result<Vec<FairingReport>> {
+    fair_bending(curve, what)?
+        .into_iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let at = what.segment(i);
+            check_finite(&[b.before], "the bending energy at the document's weights", &at)?;
+            check_finite(&[b.after], "the faired bending energy", &at)?;
+            check_finite(&b.weights, "a chain weight", &at)?;
+            // D⁺α + D⁻/α is strictly convex in α > 0: the closed form is the (global) minimum.
+            Ok(FairingReport::exact(
+                Outcome::ClosedForm,
+                b.before,
+                b.after,
+                b.weights.to_vec(),
+                "closed form (Prop. 2.5)",
+            ))
+        })
+        .collect()
 }
 
 /// Segments from which [`fair_curve`] fairs independent segments in parallel.

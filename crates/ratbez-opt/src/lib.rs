@@ -29,7 +29,7 @@ pub mod surface;
 mod trust_step;
 
 pub use error::{OptError, Result};
-pub use fair::{energy_curve, energy_segment, fair_curve, fair_segment, refair_segment};
+pub use fair::{energy_curve, energy_segment, fair_curve, fair_curve_observed, fair_segment, refair_segment};
 pub use params::{EndFactors, Stiffness, TwoParameters};
 pub use report::{FairingReport, Outcome};
 pub use solve::{minimise, minimise_from, SolveOptions};
