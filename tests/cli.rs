@@ -511,7 +511,7 @@ fn quintic_arches(n: usize) -> String {
 }
 
 #[test]
-fn fair_gives_the_same_report_for_every_thread_count() {
+fn fair_and_energy_give_the_same_report_for_every_thread_count() {
     // 600 segments: above the count from which segments are faired on the thread pool.
     let file = scratch("arches-600.json", &quintic_arches(600));
     let run = |jobs: &str| ratbez(&["fair", file.to_str().unwrap(), "--jobs", jobs]);
@@ -524,6 +524,8 @@ fn fair_gives_the_same_report_for_every_thread_count() {
         assert!(many.stdout == one.stdout, "--jobs {jobs} printed a different report");
     }
     expect_error(&["fair", file.to_str().unwrap(), "--jobs", "0"], "--jobs");
+    let energy = |jobs: &str| ratbez(&["energy", file.to_str().unwrap(), "--jobs", jobs]).stdout;
+    assert!(energy("1") == energy("2"), "energy differs between thread counts");
     // Not a terminal here: no progress bar on stderr, with or without --quiet, and the same report.
     let quiet = ratbez(&["fair", file.to_str().unwrap(), "--quiet"]);
     assert!(quiet.stdout == one.stdout);

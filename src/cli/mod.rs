@@ -38,6 +38,10 @@ impl<E: std::fmt::Display> From<E> for Failure {
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Threads for curves of many segments (`fair`, `energy`; default: all cores); the output is the same
+    /// for every count.
+    #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    jobs: Option<u16>,
 }
 
 #[derive(Subcommand)]
@@ -85,10 +89,6 @@ enum Command {
         /// Newton iteration budget per segment.
         #[arg(long, default_value_t = 100, value_name = "N")]
         max_iters: u64,
-        /// Threads for curves of many independently faired segments (default: all cores); the report is
-        /// the same for every count.
-        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
-        jobs: Option<u16>,
         /// No progress bar (it is shown on stderr, when stderr is a terminal, for runs over half a second).
         #[arg(long)]
         quiet: bool,
@@ -135,20 +135,28 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Output, Failure> 
             other => other,
         }
     };
-    match cli.command {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(n) = cli.jobs {
+        pool = pool.num_threads(n as usize);
+    }
+    let pool = pool.build().map_err(|e| Failure::Error(format!("--jobs: cannot start the threads: {e}")))?;
+    pool.install(|| dispatch(cli.command, in_file))
+}
+
+/// Run one command (on the caller's thread pool).
+fn dispatch<F, G>(command: Command, in_file: F) -> Result<Output, Failure>
+where
+    F: Fn(&std::path::Path) -> G,
+    G: FnOnce(Failure) -> Failure,
+{
+    match command {
         Command::Eval { file, at, at_uv, at_bary } => {
             eval::run(&file, at.as_deref(), at_uv.as_deref(), at_bary.as_deref()).map_err(in_file(&file))
         }
         Command::Energy { file } => fairing::energy(&file).map(Output::from).map_err(in_file(&file)),
         Command::Analyse { file } => analyse::run(&file).map(Output::from).map_err(in_file(&file)),
-        Command::Fair { file, output, max_iters, jobs, quiet } => {
-            let mut pool = rayon::ThreadPoolBuilder::new();
-            if let Some(n) = jobs {
-                pool = pool.num_threads(n as usize);
-            }
-            let pool = pool.build().map_err(|e| Failure::Error(format!("--jobs: cannot start the threads: {e}")))?;
-            let (report, failed) =
-                pool.install(|| fairing::fair(&file, output.as_deref(), max_iters, quiet)).map_err(in_file(&file))?;
+        Command::Fair { file, output, max_iters, quiet } => {
+            let (report, failed) = fairing::fair(&file, output.as_deref(), max_iters, quiet).map_err(in_file(&file))?;
             if failed.is_empty() {
                 Ok(report.into())
             } else {

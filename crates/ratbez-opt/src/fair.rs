@@ -175,15 +175,9 @@ pub fn fair_curve_observed(
         done(1);
         r
     };
-    // Long curves on rayon's pool (the caller's, e.g. `ratbez fair --jobs N`): each segment alone, in order,
-    // and the first failure in segment order reported, so the result never depends on the thread count.
-    // Short ones stay on this thread, where a hand-off to the pool costs more than it saves.
-    if segs.len() < PARALLEL_SEGMENTS {
-        return (0..segs.len()).map(one).collect();
-    }
-    use rayon::prelude::*;
-    let reports: Vec<Result<FairingReport>> = (0..segs.len()).into_par_iter().with_min_len(16).map(one).collect();
-    reports.into_iter().collect()
+    // Long curves on rayon's pool (the caller's, e.g. `ratbez fair --jobs N`); short ones stay on this
+    // thread, where a hand-off to the pool costs more than it saves.
+    in_order(segs.len(), one)
 }
 
 /// `bending`'s closed form per segment as reports.
@@ -223,6 +217,20 @@ pub fn energy_segment(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPa
 }
 
 /// The criterion of `spec` on each segment with its current weights (after the criterion's normalisation).
+/// Long curves on rayon's pool, as [`fair_curve`] does it.
 pub fn energy_curve(curve: &CompositeCurve, spec: &FairingSpec, what: &ElementPath) -> Result<Vec<f64>> {
-    curve.segments().iter().enumerate().map(|(i, s)| energy_segment(s, spec, &what.segment(i))).collect()
+    let segs = curve.segments();
+    let one = |i: usize| energy_segment(&segs[i], spec, &what.segment(i));
+    in_order(segs.len(), one)
+}
+
+/// `f(0), …, f(n − 1)` with the first error in index order: on rayon's pool from [`PARALLEL_SEGMENTS`]
+/// items, each alone, so the result never depends on the thread count.
+fn in_order<T: Send>(n: usize, f: impl Fn(usize) -> Result<T> + Sync + Send) -> Result<Vec<T>> {
+    if n < PARALLEL_SEGMENTS {
+        return (0..n).map(f).collect();
+    }
+    use rayon::prelude::*;
+    let all: Vec<Result<T>> = (0..n).into_par_iter().with_min_len(16).map(f).collect();
+    all.into_iter().collect()
 }
