@@ -494,26 +494,10 @@ fn analyse_reports_curvature_extrema_of_planar_segments() {
     assert_ne!(e[0]["kind"], e[1]["kind"]);
 }
 
-/// `n` quintic arches (the Fig. 15 set-up's top segment, mirrored for odd k, shifted by 8k) with varied
-/// weights: a document generated here, not stored.
-fn quintic_arches(n: usize) -> String {
-    let p = [(-4.0, 1.0), (-4.0, 3.0), (-1.5, 4.0), (1.5, 4.0), (4.0, 3.0), (4.0, 1.0)];
-    let segs: Vec<String> = (0..n)
-        .map(|k| {
-            let s = if k % 2 == 0 { 1.0 } else { -1.0 };
-            let points: Vec<String> =
-                p.iter().map(|(x, y)| format!("[{}, {}]", x + 8.0 * k as f64, 1.0 + s * (y - 1.0))).collect();
-            let w: Vec<String> = (0..6).map(|i| format!("{}", 1.0 + 0.1 * ((k * 7 + i * 3) % 5) as f64)).collect();
-            format!(r#"{{ "points": [{}], "weights": [{}] }}"#, points.join(", "), w.join(", "))
-        })
-        .collect();
-    format!(r#"{{ "ratbez": 1, "curves": [ {{ "name": "arches", "segments": [{}] }} ] }}"#, segs.join(",\n"))
-}
-
 #[test]
 fn fair_and_energy_give_the_same_report_for_every_thread_count() {
     // 600 segments: above the count from which segments are faired on the thread pool.
-    let file = scratch("arches-600.json", &quintic_arches(600));
+    let file = scratch("arches-600.json", &common::fixtures::quintic_arches(600));
     let run = |jobs: &str| ratbez(&["fair", file.to_str().unwrap(), "--jobs", jobs]);
     let one = run("1");
     assert!(one.status.success(), "{}", String::from_utf8_lossy(&one.stderr));

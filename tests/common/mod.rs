@@ -1,6 +1,8 @@
 //! Helpers shared by the workspace's integration tests (each test crate uses some of them).
 #![allow(dead_code)]
 
+pub mod fixtures;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
