@@ -155,10 +155,10 @@ pub fn bernstein_eval(c: &[f64], t: f64) -> f64 {
     }
 }
 
-/// C(n, n), C(n, n − 1), … C(n, 0) in turn, exactly (integer arithmetic) where they fit in u128.
+/// C(n, n), C(n, n − 1), … C(n, 0) in turn, exactly (integer arithmetic) where they fit in u64.
 struct Binomials {
     n: usize,
-    exact: u128,
+    exact: u64,
     approx: f64,
 }
 
@@ -169,13 +169,43 @@ impl Binomials {
 
     /// C(n, i) from the previous C(n, i + 1): C(n, i) = C(n, i + 1)(i + 1)/(n − i).
     fn next_down(&mut self, i: usize) -> f64 {
-        if self.n <= 120 {
-            self.exact = self.exact * (i as u128 + 1) / (self.n - i) as u128;
+        // C(60, 30)·31 < 2⁶³: the product before the (exact) division fits.
+        if self.n <= 60 {
+            self.exact = self.exact * (i as u64 + 1) / (self.n - i) as u64;
             self.exact as f64
         } else {
             self.approx = self.approx * (i + 1) as f64 / (self.n - i) as f64;
             self.approx
         }
+    }
+}
+
+/// A Bernstein polynomial prepared for many evaluations: c_i C(n,i) from both ends, for the Horner form
+/// of [`bernstein_eval`].
+struct Prepared {
+    forward: Vec<f64>,
+    backward: Vec<f64>,
+}
+
+impl Prepared {
+    fn new(c: &[f64]) -> Self {
+        let n = c.len() - 1;
+        let mut b = Binomials::new(n);
+        let mut binom = vec![1.0; n + 1];
+        for i in (0..n).rev() {
+            binom[i] = b.next_down(i);
+        }
+        let forward: Vec<f64> = c.iter().zip(&binom).map(|(x, b)| x * b).collect();
+        let backward = forward.iter().rev().copied().collect();
+        Prepared { forward, backward }
+    }
+
+    fn eval(&self, t: f64) -> f64 {
+        let n = self.forward.len() - 1;
+        let (coef, u) = if t <= 0.5 { (&self.forward, t) } else { (&self.backward, 1.0 - t) };
+        let s = u / (1.0 - u);
+        let acc = coef.iter().rev().fold(0.0, |acc, c| acc * s + c);
+        acc * (1.0 - u).powi(n as i32)
     }
 }
 
@@ -263,6 +293,7 @@ fn roots_rec(c: &[f64], lo: f64, hi: f64, depth: usize, out: &mut Vec<f64>) {
 /// Illinois variant of regula falsi (an end kept twice in a row has its value halved, so neither end
 /// stalls), which keeps the bracket and converges superlinearly — a dozen evaluations, not hundreds.
 fn bracket_root(c: &[f64]) -> f64 {
+    let p = Prepared::new(c);
     let (mut a, mut b) = (0.0, 1.0);
     let (mut fa, mut fb) = (c[0], c[c.len() - 1]);
     let mut kept = 0i8;
@@ -271,7 +302,7 @@ fn bracket_root(c: &[f64]) -> f64 {
         if !(m > a && m < b) {
             m = 0.5 * (a + b);
         }
-        let fm = bernstein_eval(c, m);
+        let fm = p.eval(m);
         if fm == 0.0 || b - a < 1e-15 {
             return m;
         }

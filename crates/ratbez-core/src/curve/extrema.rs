@@ -17,7 +17,7 @@
 use glam::DVec3;
 
 use super::RationalBezier;
-use crate::bernstein::{bernstein_all, bernstein_product, bernstein_roots};
+use crate::bernstein::{bernstein_product, bernstein_roots};
 
 /// A local maximum or minimum of the signed curvature inside a segment.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,7 +47,7 @@ fn add(a: &[f64], b: &[f64], s: f64) -> Vec<f64> {
 }
 
 fn value(c: &[f64], t: f64) -> f64 {
-    bernstein_all(c.len() - 1, t).iter().zip(c).map(|(b, v)| b * v).sum()
+    crate::bernstein::bernstein_eval(c, t)
 }
 
 impl RationalBezier {
