@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use editor::app::headless::Headless;
-use editor::curve::refair::{refair, refair_all, touched_segments, FRAME_BUDGET};
+use editor::curve::refair::{refair, refair_all, refair_with, touched_segments, FRAME_BUDGET};
 use editor::curve::scene::{Display, SampleCache};
 use editor::curve::view::View;
 use editor::curve::CurveAction;
@@ -153,7 +153,9 @@ fn g2_drag_event(c: &mut Criterion) {
             let to = [base[0] + d * dir[0], base[1] + d * dir[1], 0.0];
             s.doc.apply(&Command::MovePoints { moves: vec![(id, to)] }).unwrap();
             let touched = touched_segments(&s.doc, &[id]);
-            let r = refair(&mut s.doc, 0, &touched, FRAME_BUDGET).unwrap();
+            // As the editor does it: the curve's segments from the session's validated geometry.
+            let (doc, geometry) = s.refreshed();
+            let r = refair_with(doc, Some(geometry), 0, &touched, FRAME_BUDGET).unwrap();
             s.refresh();
             let n = cache.refresh(s, &view, &display);
             (r, n)

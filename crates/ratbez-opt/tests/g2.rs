@@ -349,6 +349,22 @@ fn a_window_around_an_edit_reaches_the_full_re_solve() {
             ratbez_opt::curve::refair_curve_g2(&moved, &spec, &[edited], &opts, &ElementPath::element("c")).unwrap();
         let full = fair_curve_g2(&moved, &spec, &opts, &ElementPath::element("c")).unwrap();
         assert!(win.half_width < count / 2, "{count}: the window grew to {}", win.half_width);
+        // A looser window (an editor's drag event) is narrower and within ten times its tolerance.
+        let loose = ratbez_opt::curve::refair_curve_g2_within(
+            &moved,
+            &spec,
+            &[edited],
+            &opts,
+            &ElementPath::element("c"),
+            1e-5,
+        )
+        .unwrap();
+        assert!(loose.half_width <= win.half_width);
+        for (i, s) in loose.report.segments.iter().enumerate() {
+            for (a, b) in s.weights.iter().zip(&full.segments[(loose.first + i) % count].weights) {
+                assert!((a.ln() - b.ln()).abs() <= 1e-4, "{count}: loose window {a} vs full {b}");
+            }
+        }
         let mut after = weights.clone();
         for (i, s) in win.report.segments.iter().enumerate() {
             assert!(s.is_verified_minimum(), "{}", s.termination);

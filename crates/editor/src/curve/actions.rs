@@ -4,7 +4,7 @@
 use std::time::{Duration, Instant};
 
 use super::canvas::DragState;
-use super::refair::{refair, refair_all, touched_segments, Refaired, FRAME_BUDGET, FULL_BUDGET};
+use super::refair::{refair_all, refair_with, touched_segments, Refaired, FRAME_BUDGET, FULL_BUDGET};
 use super::{Command, CurveAction, CurveWorkspace, LastRefair, PointId, ViewChange};
 use crate::session::{Session, Status};
 
@@ -110,7 +110,8 @@ fn drag_points(ws: &mut CurveWorkspace, s: &mut Session, moves: Vec<(PointId, [f
 
 fn run_refair(ws: &mut CurveWorkspace, s: &mut Session, curve: usize, segments: &[usize], budget: u64) {
     let t0 = Instant::now();
-    match refair(&mut s.doc, curve, segments, budget) {
+    let (doc, geometry) = s.refreshed();
+    match refair_with(doc, Some(geometry), curve, segments, budget) {
         Ok(r) if r.is_empty() => {}
         Ok(r) => report(ws, s, r, t0.elapsed()),
         Err(e) => s.status = Status::error(format!("fairing failed: {e}")),

@@ -4,12 +4,13 @@
 
 use std::time::{Duration, Instant};
 
+use ratbez_core::curve::{CompositeCurve, RationalBezier};
 use ratbez_core::document::{curve_path, Continuity, CriterionName, FairingSpec};
-use ratbez_opt::curve::refair_curve_g2;
+use ratbez_opt::curve::{refair_curve_g2_within, WINDOW_TOLERANCE};
 use ratbez_opt::{fair_curve, fair_segment, FairingReport, SolveOptions};
 
 use super::commands::{Command, PointId};
-use crate::session::EditorDocument;
+use crate::session::{EditorDocument, Geometry};
 
 /// Newton iterations per segment per frame while dragging.
 pub const FRAME_BUDGET: u64 = 8;
@@ -33,11 +34,27 @@ impl Refaired {
     }
 }
 
+/// Window tolerance of a G2 re-fair within a frame's budget (a drag event): the window's edges may move by
+/// this much in log-weight; the re-fair at the drag's end uses the library's exact [`WINDOW_TOLERANCE`].
+pub const DRAG_WINDOW_TOLERANCE: f64 = 1e-5;
+
 /// Re-fair `segments` of `curve` with the curve's criterion (nothing without one). Segments that reach a
 /// verified local minimum get the new weights; the others keep theirs and are returned with their report so
 /// the status bar can show them. `bending` is a closed form over the whole chain and re-fairs all segments.
 pub fn refair(
     doc: &mut EditorDocument,
+    curve: usize,
+    segments: &[usize],
+    budget: u64,
+) -> Result<Vec<Refaired>, String> {
+    refair_with(doc, None, curve, segments, budget)
+}
+
+/// [`refair`] reading the curve's segments from `geometry` where it holds all of them (validated for the
+/// document's current revision), instead of validating the whole curve again.
+pub fn refair_with(
+    doc: &mut EditorDocument,
+    geometry: Option<&Geometry>,
     curve: usize,
     segments: &[usize],
     budget: u64,
@@ -58,8 +75,17 @@ pub fn refair(
         reports.extend(r.into_iter().enumerate().map(|(s, r)| (s, r, each)));
     } else if g2 {
         let t0 = Instant::now();
-        let composite = c.to_composite(&what).map_err(|e| e.to_string())?;
-        let w = refair_curve_g2(&composite, &spec, segments, &opts, &what).map_err(|e| e.to_string())?;
+        let cached: Option<Vec<RationalBezier>> = geometry
+            .map(|g| g.segments(curve).map(|(_, s)| s.clone()).collect::<Vec<_>>())
+            .filter(|s| s.len() == c.segments.len());
+        let composite = match cached {
+            Some(segs) => CompositeCurve::named(segs, c.closed, &what),
+            None => c.to_composite(&what),
+        }
+        .map_err(|e| e.to_string())?;
+        let tolerance = if budget < FULL_BUDGET { DRAG_WINDOW_TOLERANCE } else { WINDOW_TOLERANCE };
+        let w =
+            refair_curve_g2_within(&composite, &spec, segments, &opts, &what, tolerance).map_err(|e| e.to_string())?;
         let each = t0.elapsed() / w.report.segments.len().max(1) as u32;
         let n = c.segments.len();
         reports.extend(w.report.segments.into_iter().enumerate().map(|(i, r)| ((w.first + i) % n, r, each)));

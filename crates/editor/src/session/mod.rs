@@ -120,6 +120,13 @@ impl Session {
         self.geometry.update(self.doc.document(), self.doc.revision());
     }
 
+    /// The document to edit and its validated geometry at the current revision (refreshed first): what a
+    /// re-fair reads its segments from instead of validating the whole curve again.
+    pub fn refreshed(&mut self) -> (&mut EditorDocument, &Geometry) {
+        self.refresh();
+        (&mut self.doc, &self.geometry)
+    }
+
     /// The validated geometry of the current revision (as of the last [`Session::refresh`]).
     pub fn geometry(&self) -> &Geometry {
         &self.geometry

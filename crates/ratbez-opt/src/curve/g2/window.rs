@@ -23,9 +23,12 @@ use crate::solve::SolveOptions;
 /// taken as wide enough.
 pub const WINDOW_TOLERANCE: f64 = 1e-7;
 
-/// Segments re-solved on each side of the edited ones at first; a wider one is then predicted from how fast
-/// the change fell along this one.
-const FIRST_HALF_WIDTH: usize = 6;
+/// The first window's half width for `tolerance`: where a typical edit's change (≈ 0.05 in log-weight at
+/// the edit) has fallen below it at ≈ 0.1 per joint (6 for [`WINDOW_TOLERANCE`]); a wider one is then
+/// predicted from how fast the change fell along this one.
+fn first_half_width(tolerance: f64) -> usize {
+    ((tolerance / 0.05).log10() / -1.0).ceil().clamp(2.0, 12.0) as usize
+}
 
 /// A G2 re-fair of part of a curve: `report.segments[i]` is segment `(first + i) mod n`; the joints are
 /// those inside the window and at its two edges, by their index in the whole curve.
@@ -48,12 +51,26 @@ pub fn refair_curve_g2(
     opts: &SolveOptions,
     what: &ElementPath,
 ) -> Result<G2Window> {
+    refair_curve_g2_within(curve, spec, edited, opts, what, WINDOW_TOLERANCE)
+}
+
+/// [`refair_curve_g2`] with the window accepted once its edges moved by at most `tolerance` in log-weight
+/// (an editor's drag may take a looser one per event and [`WINDOW_TOLERANCE`] at the release; G2 holds
+/// exactly either way).
+pub fn refair_curve_g2_within(
+    curve: &CompositeCurve,
+    spec: &FairingSpec,
+    edited: &[usize],
+    opts: &SolveOptions,
+    what: &ElementPath,
+    tolerance: f64,
+) -> Result<G2Window> {
     let segs = curve.segments();
     let n = segs.len();
     let (Some(&lo), Some(&hi)) = (edited.iter().min(), edited.iter().max()) else {
         return Ok(G2Window { first: 0, report: G2Report { segments: Vec::new(), joints: Vec::new() }, half_width: 0 });
     };
-    let mut w = FIRST_HALF_WIDTH;
+    let mut w = first_half_width(tolerance);
     loop {
         // The window [first, last] (unwrapped indices) and its held neighbours, if any.
         let (first, last) = if curve.is_closed() {
@@ -99,7 +116,7 @@ pub fn refair_curve_g2(
         // The outermost re-solved segments, where they are not the curve's own ends.
         let edges = [left.then_some(left as usize), right.then(|| global.len() - 1 - right as usize)];
         let edge_move = edges.iter().flatten().map(|&s| solved.moved[s]).fold(0.0, f64::max);
-        if edge_move <= WINDOW_TOLERANCE {
+        if edge_move <= tolerance {
             let mut report = solved.report;
             if right {
                 report.segments.pop();
@@ -115,7 +132,7 @@ pub fn refair_curve_g2(
         let at_edit = centre.fold(0.0, f64::max);
         let predicted = if at_edit > edge_move && edge_move > 0.0 {
             let rate = (edge_move / at_edit).ln() / w as f64;
-            ((WINDOW_TOLERANCE / at_edit).ln() / rate).ceil() as usize + 1
+            ((tolerance / at_edit).ln() / rate).ceil() as usize + 1
         } else {
             2 * w
         };
