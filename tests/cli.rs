@@ -495,7 +495,7 @@ fn analyse_reports_curvature_extrema_of_planar_segments() {
 }
 
 #[test]
-fn fair_and_energy_give_the_same_report_for_every_thread_count() {
+fn fair_energy_and_eval_give_the_same_report_for_every_thread_count() {
     // 600 segments: above the count from which segments are faired on the thread pool.
     let file = scratch("arches-600.json", &common::fixtures::quintic_arches(600));
     let run = |jobs: &str| ratbez(&["fair", file.to_str().unwrap(), "--jobs", jobs]);
@@ -510,6 +510,8 @@ fn fair_and_energy_give_the_same_report_for_every_thread_count() {
     expect_error(&["fair", file.to_str().unwrap(), "--jobs", "0"], "--jobs");
     let energy = |jobs: &str| ratbez(&["energy", file.to_str().unwrap(), "--jobs", jobs]).stdout;
     assert!(energy("1") == energy("2"), "energy differs between thread counts");
+    let eval = |jobs: &str| ratbez(&["eval", file.to_str().unwrap(), "--at", "0,0.3,1", "--jobs", jobs]).stdout;
+    assert!(eval("1") == eval("2"), "eval differs between thread counts");
     // Not a terminal here: no progress bar on stderr, with or without --quiet, and the same report.
     let quiet = ratbez(&["fair", file.to_str().unwrap(), "--quiet"]);
     assert!(quiet.stdout == one.stdout);

@@ -195,15 +195,13 @@ pub(crate) fn run(
     for i in 0..doc.curves.len() {
         let c = doc.composite(i)?;
         let path = curve_path(i, &doc.curves[i]);
-        let segments = c
-            .segments()
-            .iter()
-            .enumerate()
-            .map(|(j, s)| {
-                let what = path.segment(j);
-                Ok(SegmentReport { samples: ts.iter().map(|&t| sample(s, t, &what)).collect::<Result<_, Failure>>()? })
+        // Long curves on the thread pool (`--jobs`), in order: the output is the same for every count.
+        let segments = ratbez_opt::fair::in_order(c.segments().len(), |j| {
+            let (s, what) = (&c.segments()[j], path.segment(j));
+            Ok::<_, Failure>(SegmentReport {
+                samples: ts.iter().map(|&t| sample(s, t, &what)).collect::<Result<_, Failure>>()?,
             })
-            .collect::<Result<_, Failure>>()?;
+        })?;
         curves.push(CurveReport { name: doc.curves[i].name.clone(), segments });
     }
     let mut surfaces = Vec::new();

@@ -38,8 +38,8 @@ impl<E: std::fmt::Display> From<E> for Failure {
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// Threads for curves of many segments (`fair`, `energy`; default: all cores); the output is the same
-    /// for every count.
+    /// Threads for curves of many segments (`fair`, `energy`, `eval`; default: all cores); the output is the
+    /// same for every count.
     #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     jobs: Option<u16>,
 }

@@ -226,11 +226,14 @@ pub fn energy_curve(curve: &CompositeCurve, spec: &FairingSpec, what: &ElementPa
 
 /// `f(0), …, f(n − 1)` with the first error in index order: on rayon's pool from [`PARALLEL_SEGMENTS`]
 /// items, each alone, so the result never depends on the thread count.
-fn in_order<T: Send>(n: usize, f: impl Fn(usize) -> Result<T> + Sync + Send) -> Result<Vec<T>> {
+pub fn in_order<T: Send, E: Send>(
+    n: usize,
+    f: impl Fn(usize) -> std::result::Result<T, E> + Sync + Send,
+) -> std::result::Result<Vec<T>, E> {
     if n < PARALLEL_SEGMENTS {
         return (0..n).map(f).collect();
     }
     use rayon::prelude::*;
-    let all: Vec<Result<T>> = (0..n).into_par_iter().with_min_len(16).map(f).collect();
+    let all: Vec<std::result::Result<T, E>> = (0..n).into_par_iter().with_min_len(16).map(f).collect();
     all.into_iter().collect()
 }
