@@ -389,6 +389,15 @@ fn a_window_around_an_edit_reaches_the_full_re_solve() {
         // The decay that makes a window enough: five segments away the full re-solve's change is below a
         // thousandth of the change at the edit.
         assert!(change_by_distance[5] <= 1e-3 * change_by_distance[0], "{change_by_distance:?}");
+        // An edited segment that is not there is an error naming it, not a panic.
+        let e =
+            ratbez_opt::curve::refair_curve_g2(&moved, &spec, &[count], &opts, &ElementPath::element("c")).unwrap_err();
+        assert!(e.to_string().contains("does not exist"), "{e}");
+        let what = ElementPath::element("c");
+        for bad in [0.0, -1e-5, f64::NAN] {
+            let e = ratbez_opt::curve::refair_curve_g2_within(&moved, &spec, &[edited], &opts, &what, bad).unwrap_err();
+            assert!(e.to_string().contains("tolerance"), "{e}");
+        }
     }
 }
 

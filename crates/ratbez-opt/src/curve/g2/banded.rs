@@ -58,7 +58,7 @@ impl Sym {
 /// Solve S x = r: by the tridiagonal (Thomas) recurrence when S is tridiagonal, with the Sherman–Morrison–
 /// Woodbury correction for the corner of a closed curve, and densely only for the tiny systems (J ≤ 3)
 /// where the corner and the band overlap.
-pub(super) fn solve_banded(s: Sym, r: &DVector<f64>) -> Option<DVector<f64>> {
+pub(super) fn solve_banded(s: &Sym, r: &DVector<f64>) -> Option<DVector<f64>> {
     let n = s.n;
     if n == 0 {
         return Some(DVector::zeros(0));
@@ -124,7 +124,7 @@ pub(super) fn project(rows: &[Row], layout: &Layout, z: &DVector<f64>) -> DVecto
     let eye: Vec<DMatrix<f64>> = layout.free.iter().map(|f| DMatrix::identity(f.len(), f.len())).collect();
     let b = DVector::from_iterator(rows.len(), rows.iter().map(|r| r.rhs));
     let res = a_mul(rows, layout, z) - b;
-    match solve_banded(schur(rows, layout, &eye), &res) {
+    match solve_banded(&schur(rows, layout, &eye), &res) {
         Some(mu) => z - at_mul(rows, layout, &mu),
         None => z.clone(),
     }

@@ -97,10 +97,10 @@ fn solve(
     }
     let segs = curve.segments();
     let mut first = Some(build_layout(segs, global, spec, what, &held)?);
-    let (before, z_doc) = {
+    let (before, start_weights) = {
         let layout = first.as_ref().expect("just built");
         let z_doc = start_point(layout);
-        ((0..segs.len()).map(|s| segment_value(layout, s, &z_doc)).collect::<Vec<f64>>(), z_doc)
+        ((0..segs.len()).map(|s| segment_value(layout, s, &z_doc)).collect::<Vec<f64>>(), layout.normal.clone())
     };
     // A segment whose joint solve slides into the degenerate valley of Remark 3.5c (the stiffness at the
     // ends has its infimum 0 at collapsing middle weights) is held at its own verified minimum and the
@@ -162,13 +162,11 @@ fn solve(
         });
     }
     curvatures_after(segs, &weights, &mut joints);
-    let moved = (0..segs.len())
-        .map(|s| {
-            let o = layout.offset[s];
-            (0..layout.variables(s))
-                .map(|k| (z[o + k] - z_doc.get(o + k).copied().unwrap_or(z[o + k])).abs())
-                .fold(0.0, f64::max)
-        })
+    // By the weights, not by z: a segment held after the degenerate valley changes the layout's variables.
+    let moved = weights
+        .iter()
+        .zip(&start_weights)
+        .map(|(w, w0)| w.iter().zip(w0).map(|(a, b)| (a.ln() - b.ln()).abs()).fold(0.0, f64::max))
         .collect();
     for j in joints.iter_mut() {
         j.index = global[j.index];

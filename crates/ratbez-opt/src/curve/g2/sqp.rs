@@ -108,9 +108,13 @@ fn model(layout: &Layout, conditions: &[Condition], z: &DVector<f64>, projector:
     let (f, g, mut blocks) = log_derivatives(layout, z);
     let lin = linearise(conditions, layout, z);
     let rows = &lin.rows;
+    let per_step;
     let aat = match projector {
-        Projector::Fixed(s) => s.clone(),
-        Projector::PerStep(eye) => schur(rows, layout, eye),
+        Projector::Fixed(s) => s,
+        Projector::PerStep(eye) => {
+            per_step = schur(rows, layout, eye);
+            &per_step
+        }
     };
     let mu = solve_banded(aat, &(-a_mul(rows, layout, &g))).unwrap_or_else(|| DVector::zeros(rows.len()));
     let gradient_norm = (&g + at_mul(rows, layout, &mu)).amax();
@@ -255,7 +259,7 @@ pub(super) fn kkt_step(
     r: &DVector<f64>,
 ) -> Option<(DVector<f64>, DVector<f64>)> {
     let mg = block_mul(layout, m, g);
-    let mu = solve_banded(schur(rows, layout, m), &(-a_mul(rows, layout, &mg) - r))?;
+    let mu = solve_banded(&schur(rows, layout, m), &(-a_mul(rows, layout, &mg) - r))?;
     let p = -block_mul(layout, m, &(g + at_mul(rows, layout, &mu)));
     p.iter().all(|v| v.is_finite()).then_some((p, mu))
 }

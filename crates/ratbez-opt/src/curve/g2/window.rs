@@ -70,6 +70,18 @@ pub fn refair_curve_g2_within(
     let (Some(&lo), Some(&hi)) = (edited.iter().min(), edited.iter().max()) else {
         return Ok(G2Window { first: 0, report: G2Report { segments: Vec::new(), joints: Vec::new() }, half_width: 0 });
     };
+    if !(tolerance > 0.0 && tolerance.is_finite()) {
+        return Err(OptError::BadSettings {
+            what: what.clone(),
+            reason: format!("the window tolerance must be finite and > 0, got {tolerance}"),
+        });
+    }
+    if hi >= n {
+        return Err(OptError::BadSettings {
+            what: what.segment(hi),
+            reason: format!("edited segment {hi} does not exist (the curve has {n})"),
+        });
+    }
     let mut w = first_half_width(tolerance);
     loop {
         // The window [first, last] (unwrapped indices) and its held neighbours, if any.
@@ -114,7 +126,7 @@ pub fn refair_curve_g2_within(
         }
         let solved = solve(&sub, &global, spec, opts, what, held, Start::Current)?;
         // The outermost re-solved segments, where they are not the curve's own ends.
-        let edges = [left.then_some(left as usize), right.then(|| global.len() - 1 - right as usize)];
+        let edges = [left.then_some(1), right.then(|| global.len() - 2)];
         let edge_move = edges.iter().flatten().map(|&s| solved.moved[s]).fold(0.0, f64::max);
         if edge_move <= tolerance {
             let mut report = solved.report;
