@@ -92,7 +92,7 @@ fn nearest_parameter(s: &Session, view: &View, ci: usize, si: usize, at: Pos2) -
     let seg = s.geometry().segment(ci, si)?;
     (1..200)
         .map(|k| k as f64 / 200.0)
-        .map(|t| (screen(view, seg.eval(seg.to_global(t)).to_array()).distance(at), t))
+        .map(|t| (screen(view, seg.eval(t).to_array()).distance(at), t))
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, t)| t)
 }

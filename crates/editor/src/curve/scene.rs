@@ -82,10 +82,11 @@ pub fn weight_handle(screen: [f32; 2]) -> [f32; 2] {
     [screen[0], screen[1] - 16.0]
 }
 
-/// The model points of the two-parameter markers of a segment (criterion stiffness at [a, b]).
+/// The model points of the two-parameter markers of a segment (criterion stiffness at [a, b], local
+/// parameters: `eval` takes the local t).
 pub fn param_markers(seg: &RationalBezier, at: At) -> Option<[DVec3; 2]> {
     match at {
-        At::Params(a, b) => Some([seg.eval(seg.to_global(a)), seg.eval(seg.to_global(b))]),
+        At::Params(a, b) => Some([seg.eval(a), seg.eval(b)]),
         At::Ends => None,
     }
 }
@@ -397,4 +398,20 @@ pub fn best_axes(doc: &Document) -> (usize, usize) {
     let mut axes = [0usize, 1, 2];
     axes.sort_by(|a, b| ext[*b].total_cmp(&ext[*a]));
     (axes[0].min(axes[1]), axes[0].max(axes[1]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The markers sit on the curve at the local parameters a, b of a segment whose interval is not [0, 1]
+    /// (de Casteljau's point, not the evaluation the markers use).
+    #[test]
+    fn two_parameter_markers_lie_on_a_segment_of_any_interval() {
+        let pts = [[0.0, 0.0], [1.0, 2.0], [3.0, 2.0], [4.0, 0.0]].map(|p| DVec3::new(p[0], p[1], 0.0)).to_vec();
+        let seg = RationalBezier::with_interval(pts, vec![1.0, 0.8, 1.3, 1.0], [2.0, 3.5]).unwrap();
+        let [pa, pb] = param_markers(&seg, At::Params(0.25, 0.75)).unwrap();
+        assert!(pa.distance(seg.eval_d3_casteljau(0.25)[0]) < 1e-12, "{pa:?}");
+        assert!(pb.distance(seg.eval_d3_casteljau(0.75)[0]) < 1e-12, "{pb:?}");
+    }
 }
