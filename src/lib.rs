@@ -24,6 +24,7 @@ pub use ratbez_core as geom;
 /// The `ratbez` command line, as a library so tests can drive it in-process.
 #[doc(hidden)]
 pub mod cli;
+pub use ratbez_exchange as exchange;
 pub use ratbez_opt as fair;
 
 /// The README's examples run as doc-tests.

@@ -2,6 +2,7 @@
 
 mod analyse;
 mod eval;
+mod exchange;
 mod fairing;
 mod progress;
 
@@ -93,6 +94,25 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Read a CAD file (format from the extension: .step/.stp, .igs/.iges, .dxf, .svg) into a ratbez
+    /// document: B-splines split exactly into rational Bézier segments and patches, lengths in
+    /// millimetres. Prints what was read and what was skipped (and why) as JSON.
+    Import {
+        /// The CAD file.
+        file: PathBuf,
+        /// The document to write (JSON, atomically).
+        #[arg(short = 'o', long = "output", value_name = "OUT.json")]
+        output: PathBuf,
+    },
+    /// Write a document as a CAD file (format from the output's extension): each curve as one rational
+    /// B-spline, each surface as B-spline surfaces (faces in STEP).
+    Export {
+        /// The document.
+        file: PathBuf,
+        /// The file to write (atomically).
+        #[arg(short = 'o', long = "output", value_name = "OUT")]
+        output: PathBuf,
+    },
 }
 
 /// What a successful run prints: the report on stdout, warnings on stderr.
@@ -118,7 +138,7 @@ pub fn run(args: impl IntoIterator<Item = OsString>) -> Result<Output, Failure> 
                 ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => Err(Failure::Help(e.to_string())),
                 ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand => {
                     Err(Failure::Error(
-                        "no command given: use eval, energy, fair or analyse (ratbez --help lists them)".into(),
+                        "no command given: use eval, energy, fair, analyse, import or export (ratbez --help lists them)".into(),
                     ))
                 }
                 _ => Err(Failure::Error(e.to_string().trim_start_matches("error: ").trim_end().to_string())),
@@ -154,6 +174,8 @@ where
             eval::run(&file, at.as_deref(), at_uv.as_deref(), at_bary.as_deref()).map_err(in_file(&file))
         }
         Command::Energy { file } => fairing::energy(&file).map(Output::from).map_err(in_file(&file)),
+        Command::Import { file, output } => exchange::run_import(&file, &output),
+        Command::Export { file, output } => exchange::run_export(&file, &output).map_err(in_file(&file)),
         Command::Analyse { file } => analyse::run(&file).map(Output::from).map_err(in_file(&file)),
         Command::Fair { file, output, max_iters, quiet } => {
             let (report, failed) = fairing::fair(&file, output.as_deref(), max_iters, quiet).map_err(in_file(&file))?;

@@ -1,0 +1,116 @@
+//! What an import found, assembled into a ratbez document, and the summary the CLI prints.
+
+use ratbez_core::curve::RationalBezier;
+use ratbez_core::document::{CurveDoc, Document, PatchDoc, SegmentDoc, SurfaceDoc, VERSION};
+use ratbez_core::patch::TensorPatch;
+
+use crate::error::Result;
+use crate::nurbs::PatchLayout;
+
+/// An entity that was not imported, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Skipped {
+    /// The entity as the format names it (`#12 OFFSET_SURFACE`, `IGES 120 at D17`, `DXF TEXT at line 80`).
+    pub entity: String,
+    /// Why it was skipped.
+    pub reason: String,
+}
+
+/// What an import read.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ImportReport {
+    /// `STEP`, `IGES`, `DXF` or `SVG`.
+    pub format: &'static str,
+    /// The file's length unit, in words.
+    pub unit: String,
+    /// Millimetres per file unit (applied to every coordinate).
+    pub scale: f64,
+    /// Curves made.
+    pub curves: usize,
+    /// Their segments.
+    pub segments: usize,
+    /// Surfaces made.
+    pub surfaces: usize,
+    /// Their patches.
+    pub patches: usize,
+    /// Entities not imported.
+    pub skipped: Vec<Skipped>,
+}
+
+/// A document under construction.
+#[derive(Debug, Default)]
+pub struct Builder {
+    doc: Option<Document>,
+    /// The report so far.
+    pub report: ImportReport,
+}
+
+impl Builder {
+    /// An empty document for `format`.
+    pub fn new(format: &'static str) -> Self {
+        Builder {
+            doc: Some(Document { ratbez: VERSION, curves: Vec::new(), surfaces: Vec::new() }),
+            report: ImportReport { format, unit: "millimetre".into(), scale: 1.0, ..Default::default() },
+        }
+    }
+
+    fn doc(&mut self) -> &mut Document {
+        self.doc.get_or_insert_with(|| Document { ratbez: VERSION, curves: Vec::new(), surfaces: Vec::new() })
+    }
+
+    /// Note an entity that was not imported.
+    pub fn skip(&mut self, entity: impl Into<String>, reason: impl Into<String>) {
+        self.report.skipped.push(Skipped { entity: entity.into(), reason: reason.into() });
+    }
+
+    /// Add a curve of consecutive segments; closed when its ends meet.
+    pub fn curve(&mut self, name: String, segments: Vec<RationalBezier>) {
+        let closed = closes(&segments);
+        self.report.curves += 1;
+        self.report.segments += segments.len();
+        let segments = segments.iter().map(segment_doc).collect();
+        self.doc().curves.push(CurveDoc { name, closed, segments, fairing: None });
+    }
+
+    /// Add a surface: a grid of patches (one patch: no grid).
+    pub fn surface(&mut self, name: String, layout: PatchLayout) {
+        self.report.surfaces += 1;
+        self.report.patches += layout.patches.len();
+        let grid = (layout.patches.len() > 1).then_some([layout.rows, layout.cols]);
+        let patches = layout.patches.iter().map(tensor_doc).collect();
+        self.doc().surfaces.push(SurfaceDoc { name, patches, grid, fairing: None });
+    }
+
+    /// The document, validated as a whole (every reader's result passes the document's own checks).
+    pub fn finish(mut self) -> Result<(Document, ImportReport)> {
+        let doc =
+            self.doc.take().unwrap_or_else(|| Document { ratbez: VERSION, curves: Vec::new(), surfaces: Vec::new() });
+        doc.validate()?;
+        Ok((doc, self.report))
+    }
+}
+
+/// The segment as the document writes it (3-D points, its interval).
+pub fn segment_doc(s: &RationalBezier) -> SegmentDoc {
+    SegmentDoc {
+        points: s.points().iter().map(|p| p.to_array().to_vec()).collect(),
+        weights: s.weights().to_vec(),
+        interval: Some(s.interval()),
+    }
+}
+
+/// The patch as the document writes it.
+pub fn tensor_doc(t: &TensorPatch) -> PatchDoc {
+    let (n, m) = t.degree();
+    PatchDoc::Tensor {
+        points: (0..=n).map(|i| (0..=m).map(|j| t.point(i, j).to_array().to_vec()).collect()).collect(),
+        weights: t.weight_rows(),
+    }
+}
+
+/// Whether the last point of the run is its first (relative 1e-12 of its size): a closed curve.
+fn closes(segs: &[RationalBezier]) -> bool {
+    let (Some(a), Some(b)) = (segs.first(), segs.last()) else { return false };
+    let size = segs.iter().flat_map(|s| s.points()).fold(0.0f64, |m, p| m.max(p.abs().max_element())).max(1e-300);
+    segs.len() > 1 && a.points()[0].distance(b.points()[b.degree()]) <= 1e-12 * size
+}

@@ -1,0 +1,40 @@
+//! The document's elements as the B-spline geometry every format writes.
+
+use ratbez_core::document::{Document, Patch, Surface};
+
+use crate::error::{ExchangeError, Result};
+use crate::nurbs::{triangle_as_tensor, NurbsCurve, NurbsSurface, PatchLayout};
+
+/// Curve `i` of `doc` as one rational B-spline (see [`NurbsCurve::from_segments`]).
+pub fn curve_nurbs(doc: &Document, i: usize) -> Result<NurbsCurve> {
+    let c = doc.composite(i)?;
+    NurbsCurve::from_segments(c.segments()).map_err(|e| match e {
+        ExchangeError::Export { reason, .. } => {
+            ExchangeError::export(format!("curve {i} {:?}", doc.curves[i].name), reason)
+        }
+        e => e,
+    })
+}
+
+/// A surface as B-spline surfaces: a grid whose degrees and shared weights agree as one surface (the flag
+/// is true), otherwise one surface per patch; a triangular patch as its exact degenerate tensor patch.
+pub fn surface_nurbs(s: &Surface, name: &str) -> Result<Vec<(NurbsSurface, bool)>> {
+    if let Some(g) = &s.grid {
+        let layout = PatchLayout { rows: g.rows(), cols: g.cols(), patches: g.patches().to_vec() };
+        if let Some(one) = NurbsSurface::from_grid(&layout) {
+            return Ok(vec![(one, true)]);
+        }
+    }
+    let whole = s.patches.len() == 1;
+    s.patches
+        .iter()
+        .map(|p| {
+            let t = match p {
+                Patch::Tensor(t) => t.clone(),
+                Patch::Triangle(t) => triangle_as_tensor(t)
+                    .map_err(|e| ExchangeError::export(format!("surface {name:?}"), e.to_string()))?,
+            };
+            Ok((NurbsSurface::from_patch(&t), whole))
+        })
+        .collect()
+}

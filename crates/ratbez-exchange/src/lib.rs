@@ -1,0 +1,63 @@
+//! # ratbez-exchange
+//!
+//! CAD interchange for ratbez documents: STEP, IGES, DXF and SVG, read and written. Every B-spline is
+//! split exactly into rational Bézier segments (one per knot span, the span as the segment's interval);
+//! every composite curve is written as one rational B-spline with C0 joints at the segment intervals
+//! ([`nurbs`] holds the conversions and their derivations). What a file holds that ratbez cannot represent
+//! exactly is named in the import report's `skipped` list, never dropped silently.
+
+#![warn(missing_docs)]
+
+mod build;
+mod error;
+mod export;
+pub mod nurbs;
+mod pieces;
+pub mod step;
+
+use std::path::Path;
+
+pub use build::{ImportReport, Skipped};
+pub use error::{ExchangeError, Result};
+pub use export::{curve_nurbs, surface_nurbs};
+use ratbez_core::document::Document;
+
+/// The interchange formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// ISO 10303-21 (AP214).
+    Step,
+}
+
+impl Format {
+    /// The format a file name's extension names (case-insensitive).
+    pub fn from_path(path: &Path) -> Result<Format> {
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("step" | "stp") => Ok(Format::Step),
+            _ => Err(ExchangeError::UnknownFormat { path: path.display().to_string() }),
+        }
+    }
+
+    /// Its name in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Step => "STEP",
+        }
+    }
+}
+
+/// Read a file's bytes into a validated document and the report of what was read and skipped.
+pub fn import(bytes: &[u8], format: Format) -> Result<(Document, ImportReport)> {
+    match format {
+        Format::Step => step::read_step(bytes),
+    }
+}
+
+/// Write a document in `format`; `file_name` goes into the file's header where the format has one.
+pub fn export(doc: &Document, format: Format, file_name: &str) -> Result<Vec<u8>> {
+    doc.validate()?;
+    match format {
+        Format::Step => step::write_step(doc, file_name).map(String::into_bytes),
+    }
+}

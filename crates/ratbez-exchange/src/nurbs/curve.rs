@@ -1,0 +1,193 @@
+//! Rational B-spline curves as the formats store them, and their exact conversion to and from rational
+//! Bézier segments.
+//!
+//! **Import** (B-spline → segments). A degree-p B-spline with knots U and homogeneous poles Pʷ_j = (w_j P_j,
+//! w_j) is, on a non-empty span [U_k, U_k+1] (p ≤ k ≤ n), the polynomial of degree p whose blossom f is
+//! evaluated by de Boor's recursion with a different argument x_r at each level r: for r = 1..p and
+//! j = p down to r, α = (x_r − U_{k−p+j}) / (U_{k+1+j−r} − U_{k−p+j}), d_j ← (1 − α) d_{j−1} + α d_j
+//! (de Boor's algorithm is the blossom's evaluation on the diagonal; its symmetry lets each level take its
+//! own argument). The span's Bézier points are b_i = f(U_k^{p−i}, U_{k+1}^i) — the same as inserting U_k
+//! and U_{k+1} to multiplicity p — computed in homogeneous coordinates, so the rational curve is exact.
+//! The denominators are ≥ U_{k+1} − U_k > 0 for every j ≥ r. Only knots U_1 … U_{n+p} enter, so an
+//! unclamped (or periodic, once unrolled) knot vector needs no separate clamping: the span recursion is
+//! the clamping.
+//!
+//! **Export** (segments → B-spline). Segments are raised to the curve's highest degree p (exact degree
+//! elevation). Segment k's homogeneous points are scaled by s_k with s_0 = 1 and
+//! s_{k+1} = s_k · w_{k,p} / w_{k+1,0}, so the shared end point has one weight (a common factor of a
+//! segment's weights does not change it). Knots: u_0 (p + 1 times), each interior joint p times, u_end
+//! (p + 1 times); the joints are C0, the segment intervals the knot spans.
+
+use glam::{DVec3, DVec4};
+use ratbez_core::curve::RationalBezier;
+
+use crate::error::{ExchangeError, Result};
+
+/// A rational B-spline curve: `poles.len() + degree + 1` knots, one weight per pole.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NurbsCurve {
+    /// The degree p ≥ 1.
+    pub degree: usize,
+    /// The knot vector, non-decreasing, with multiplicities written out.
+    pub knots: Vec<f64>,
+    /// The control points.
+    pub poles: Vec<DVec3>,
+    /// Their weights, finite and > 0.
+    pub weights: Vec<f64>,
+}
+
+impl NurbsCurve {
+    /// Checks the counts, the knot order, finiteness and the signs of the weights; `what` names the entity.
+    pub fn validate(&self, what: &str) -> Result<()> {
+        let bad = |reason: String| Err(ExchangeError::entity(what, reason));
+        let (p, n) = (self.degree, self.poles.len());
+        if p == 0 {
+            return bad("degree 0 (a curve needs degree ≥ 1)".into());
+        }
+        if p > ratbez_core::limits::MAX_CURVE_DEGREE {
+            return bad(format!(
+                "degree {p} is above the largest ratbez accepts, {}",
+                ratbez_core::limits::MAX_CURVE_DEGREE
+            ));
+        }
+        if n < p + 1 {
+            return bad(format!("{n} control points for degree {p} (at least {} needed)", p + 1));
+        }
+        if self.weights.len() != n {
+            return bad(format!("{n} control points but {} weights", self.weights.len()));
+        }
+        if self.knots.len() != n + p + 1 {
+            return bad(format!(
+                "{} knots for {n} control points of degree {p} ({} expected)",
+                self.knots.len(),
+                n + p + 1
+            ));
+        }
+        if let Some(i) = self.knots.iter().position(|k| !k.is_finite()) {
+            return bad(format!("knot {i} is not a finite number"));
+        }
+        if let Some(i) = self.knots.windows(2).position(|w| w[1] < w[0]) {
+            return bad(format!(
+                "the knots decrease at index {}: {} after {}",
+                i + 1,
+                self.knots[i + 1],
+                self.knots[i]
+            ));
+        }
+        if let Some(i) = self.poles.iter().position(|q| !q.is_finite()) {
+            return bad(format!("control point {i} is not finite"));
+        }
+        if let Some(i) = self.weights.iter().position(|w| !(w.is_finite() && *w > 0.0)) {
+            return bad(format!("weight {i} is {} (weights must be finite and > 0)", self.weights[i]));
+        }
+        if self.knots[n] <= self.knots[p] {
+            return bad(format!("the domain [{}, {}] is empty", self.knots[p], self.knots[n]));
+        }
+        Ok(())
+    }
+
+    /// The parameter domain [U_p, U_n].
+    pub fn domain(&self) -> [f64; 2] {
+        [self.knots[self.degree], self.knots[self.poles.len()]]
+    }
+
+    /// The exact rational Bézier segments, one per non-empty knot span, each with its span as interval
+    /// (see the module notes). Call [`NurbsCurve::validate`] first.
+    pub fn to_segments(&self, what: &str) -> Result<Vec<RationalBezier>> {
+        self.validate(what)?;
+        let hom: Vec<DVec4> = self.poles.iter().zip(&self.weights).map(|(q, &w)| (*q * w).extend(w)).collect();
+        bezier_spans(&hom, &self.knots, self.degree)
+            .into_iter()
+            .map(|(interval, bez)| segment_from_homogeneous(&bez, interval, what))
+            .collect()
+    }
+
+    /// One B-spline through `segments` (consecutive, each starting where the previous ends), exactly (see
+    /// the module notes). Segments whose intervals do not follow each other keep their lengths and are
+    /// placed one after the other from the first segment's start.
+    pub fn from_segments(segments: &[RationalBezier]) -> Result<NurbsCurve> {
+        let Some(first) = segments.first() else { return Err(ExchangeError::export("a curve", "no segments")) };
+        let p = segments.iter().map(RationalBezier::degree).max().unwrap_or(1);
+        let mut knots = vec![first.interval()[0]; p + 1];
+        let (mut poles, mut weights) = (Vec::new(), Vec::new());
+        let mut u = first.interval()[0];
+        for (k, s) in segments.iter().enumerate() {
+            let s = elevate_to(s, p)?;
+            let w = s.weights();
+            // The shared end point keeps the previous segment's (scaled) weight.
+            let scale = if k > 0 { weights.last().copied().unwrap_or(1.0) / w[0] } else { 1.0 };
+            if k > 0 {
+                knots.extend(std::iter::repeat_n(u, p));
+            }
+            let skip = usize::from(k > 0);
+            poles.extend(s.points()[skip..].iter().copied());
+            weights.extend(w[skip..].iter().map(|x| x * scale));
+            u += s.span();
+        }
+        knots.extend(std::iter::repeat_n(u, p + 1));
+        Ok(NurbsCurve { degree: p, knots, poles, weights })
+    }
+}
+
+/// Segment `s` raised to degree `p` (≥ its own).
+pub fn elevate_to(s: &RationalBezier, p: usize) -> Result<RationalBezier> {
+    let mut s = s.clone();
+    while s.degree() < p {
+        s = s.elevate().map_err(|e| ExchangeError::export("a segment", e.to_string()))?;
+    }
+    Ok(s)
+}
+
+/// The Bézier form of every non-empty span of the B-spline with homogeneous poles `hom`, `knots` and
+/// degree `p` (validated): (span, p + 1 homogeneous Bézier points).
+pub(crate) fn bezier_spans(hom: &[DVec4], knots: &[f64], p: usize) -> Vec<([f64; 2], Vec<DVec4>)> {
+    let mut out = Vec::new();
+    for k in p..hom.len() {
+        let (a, b) = (knots[k], knots[k + 1]);
+        if b <= a {
+            continue;
+        }
+        let (local, t) = (&hom[k - p..=k], &knots[k + 1 - p..=k + p]);
+        out.push(([a, b], (0..=p).map(|i| blossom(local, t, p, |r| if r < p - i { a } else { b })).collect()));
+    }
+    out
+}
+
+/// The blossom of the span with local homogeneous poles `d` (p + 1) and knots `t` = U_{k−p+1} … U_{k+p}
+/// (2p), at arguments x_1 … x_p given by `arg(r)` for r = 0..p (de Boor's recursion, one argument a level).
+fn blossom(d: &[DVec4], t: &[f64], p: usize, arg: impl Fn(usize) -> f64) -> DVec4 {
+    let mut d = d.to_vec();
+    for r in 1..=p {
+        let x = arg(r - 1);
+        for j in (r..=p).rev() {
+            // U_{k−p+j} is t[j − 1]; U_{k+1+j−r} is t[j + p − r].
+            let (lo, hi) = (t[j - 1], t[j + p - r]);
+            let alpha = (x - lo) / (hi - lo);
+            d[j] = d[j - 1] * (1.0 - alpha) + d[j] * alpha;
+        }
+    }
+    d[p]
+}
+
+/// A segment from homogeneous points (w·P, w).
+pub(crate) fn segment_from_homogeneous(h: &[DVec4], interval: [f64; 2], what: &str) -> Result<RationalBezier> {
+    let weights: Vec<f64> = h.iter().map(|q| q.w).collect();
+    if let Some(i) = weights.iter().position(|w| !(w.is_finite() && *w > 0.0)) {
+        return Err(ExchangeError::entity(
+            what,
+            format!("a Bézier weight of the span {interval:?} is {} (index {i})", weights[i]),
+        ));
+    }
+    let points = h.iter().map(|q| q.truncate() / q.w).collect();
+    RationalBezier::with_interval(points, weights, interval).map_err(|e| ExchangeError::entity(what, e.to_string()))
+}
+
+/// Evaluate a B-spline at `u` by de Boor (for tests: independent of the Bézier conversion).
+pub fn de_boor(c: &NurbsCurve, u: f64) -> DVec3 {
+    let p = c.degree;
+    let n = c.poles.len();
+    let k = (p..n).rev().find(|&k| c.knots[k] <= u && c.knots[k + 1] > c.knots[k]).unwrap_or(p);
+    let hom: Vec<DVec4> = c.poles.iter().zip(&c.weights).map(|(q, &w)| (*q * w).extend(w)).collect();
+    let h = blossom(&hom[k - p..=k], &c.knots[k + 1 - p..=k + p], p, |_| u);
+    h.truncate() / h.w
+}

@@ -1,0 +1,238 @@
+//! STEP import: which instances become curves and surfaces, the file's units, B-spline surfaces.
+//!
+//! Imported: the curves of every GEOMETRIC_CURVE_SET / GEOMETRIC_SET and every curve listed as an item of
+//! a shape representation or referred to by nothing (loose wireframe geometry); the surface of every face
+//! (ADVANCED_FACE, FACE_SURFACE) and every loose B-spline surface. Edges' curves are the boundaries of
+//! their faces and are not imported again. Coordinates are converted to millimetres by the length unit of
+//! the file's GLOBAL_UNIT_ASSIGNED_CONTEXT (SI prefixes, CONVERSION_BASED_UNIT such as INCH); angles to
+//! radians by its plane angle unit.
+
+use std::collections::{HashMap, HashSet};
+
+use glam::DVec3;
+
+use super::curves::{CURVE_ENTITIES, UNSUPPORTED_CURVES};
+use super::entities::{Entity, Model};
+use super::part21::{parse, Exchange, Value};
+use crate::build::{Builder, ImportReport};
+use crate::error::Result;
+use crate::nurbs::{NurbsSurface, PatchLayout};
+use ratbez_core::document::Document;
+
+const SURFACE_ENTITIES: &[&str] = &["B_SPLINE_SURFACE_WITH_KNOTS", "B_SPLINE_SURFACE", "BEZIER_SURFACE"];
+const ANALYTIC_SURFACES: &[&str] = &[
+    "PLANE",
+    "CYLINDRICAL_SURFACE",
+    "CONICAL_SURFACE",
+    "SPHERICAL_SURFACE",
+    "TOROIDAL_SURFACE",
+    "SURFACE_OF_REVOLUTION",
+    "SURFACE_OF_LINEAR_EXTRUSION",
+    "OFFSET_SURFACE",
+    "RECTANGULAR_TRIMMED_SURFACE",
+];
+
+/// Read a STEP file into a document.
+pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
+    let ex = parse(bytes)?;
+    let mut b = Builder::new("STEP");
+    let (length, unit) = length_unit(&ex);
+    let angle = angle_unit(&ex);
+    b.report.unit = unit;
+    b.report.scale = length;
+    let m = Model { ex: &ex, length, angle };
+    let refs = referrers(&ex);
+    let mut curves: Vec<u64> = Vec::new();
+    let mut surfaces: Vec<u64> = Vec::new();
+    let mut seen = HashSet::new();
+    for &id in &ex.order {
+        let e = Entity { id, inst: &ex.instances[&id] };
+        let name = e.name();
+        let members = match name {
+            "GEOMETRIC_CURVE_SET" | "GEOMETRIC_SET" => e.references(name, 1).unwrap_or_default(),
+            "ADVANCED_FACE" | "FACE_SURFACE" => e.reference(name, 2).into_iter().collect(),
+            n if n.ends_with("REPRESENTATION") && n != "DEFINITIONAL_REPRESENTATION" => {
+                e.references(name, 1).unwrap_or_default()
+            }
+            _ if refs.get(&id).is_none_or(Vec::is_empty) => vec![id],
+            _ => Vec::new(),
+        };
+        for r in members {
+            let Some(inst) = ex.instances.get(&r) else { continue };
+            let c = Entity { id: r, inst };
+            if !seen.insert(r) {
+                continue;
+            }
+            if CURVE_ENTITIES.iter().any(|n| c.is(n)) {
+                curves.push(r);
+            } else if SURFACE_ENTITIES.iter().any(|n| c.is(n)) {
+                surfaces.push(r);
+            } else if UNSUPPORTED_CURVES.contains(&c.name()) || ANALYTIC_SURFACES.contains(&c.name()) {
+                b.skip(c.label(), "no exact rational Bézier form in ratbez (only B-spline, Bézier, line, conic, trimmed, composite and polyline curves and B-spline surfaces are read)");
+            }
+        }
+    }
+    for id in curves {
+        let e = Entity { id, inst: &ex.instances[&id] };
+        let segs = m.curve(&e)?;
+        b.curve(name_of(&m, &e, "curve"), segs);
+    }
+    for id in surfaces {
+        let e = Entity { id, inst: &ex.instances[&id] };
+        let layout = m.surface(&e)?;
+        b.surface(name_of(&m, &e, "surface"), layout);
+    }
+    b.finish()
+}
+
+/// The entity's name, else its basis's (a trimmed curve of a named curve), else `kind #id`.
+fn name_of(m: &Model, e: &Entity, kind: &str) -> String {
+    let own = e.label_attr();
+    if !own.is_empty() {
+        return own;
+    }
+    if e.name() == "TRIMMED_CURVE" {
+        if let Ok(basis) = e.reference("TRIMMED_CURVE", 1).and_then(|r| m.get(r, e)) {
+            let n = basis.label_attr();
+            if !n.is_empty() {
+                return n;
+            }
+        }
+    }
+    format!("{kind} #{}", e.id)
+}
+
+impl Model<'_> {
+    /// A B-spline (or Bézier) surface entity, simple or complex.
+    fn surface(&self, e: &Entity) -> Result<PatchLayout> {
+        let base = if e.is("B_SPLINE_SURFACE") { "B_SPLINE_SURFACE" } else { e.name() };
+        let simple = e.inst.parts.len() == 1;
+        let off = usize::from(simple);
+        let degree = [e.count(base, off)?, e.count(base, off + 1)?];
+        let rows = e.list(base, off + 2)?;
+        let mut poles = Vec::with_capacity(rows.len());
+        for row in rows {
+            let Value::List(row) = row else { return Err(e.err("the control points are not a list of lists")) };
+            poles.push(
+                row.iter()
+                    .map(|v| match v {
+                        Value::Ref(r) => self.point(*r, e),
+                        _ => Err(e.err("a control point that is not a reference")),
+                    })
+                    .collect::<Result<Vec<DVec3>>>()?,
+            );
+        }
+        let (nu, nv) = (poles.len(), poles.first().map_or(0, Vec::len));
+        let (knots_u, knots_v) = if e.is("B_SPLINE_SURFACE_WITH_KNOTS") {
+            let k = if simple { 8 } else { 0 };
+            let part = "B_SPLINE_SURFACE_WITH_KNOTS";
+            let expand = |m: usize, v: usize| -> Result<Vec<f64>> {
+                let (mults, values) = (e.numbers(part, m)?, e.numbers(part, v)?);
+                if mults.len() != values.len() || mults.iter().any(|m| m.fract() != 0.0 || !(1.0..=1e6).contains(m)) {
+                    return Err(e.err("the knot multiplicities do not match the knots"));
+                }
+                Ok(mults.iter().zip(&values).flat_map(|(&m, &v)| std::iter::repeat_n(v, m as usize)).collect())
+            };
+            (expand(k, k + 2)?, expand(k + 1, k + 3)?)
+        } else if e.is("BEZIER_SURFACE") {
+            ([vec![0.0; nu], vec![1.0; nu]].concat(), [vec![0.0; nv], vec![1.0; nv]].concat())
+        } else {
+            return Err(e.err("a B-spline surface without knots"));
+        };
+        let weights = if e.is("RATIONAL_B_SPLINE_SURFACE") {
+            e.list("RATIONAL_B_SPLINE_SURFACE", 0)?
+                .iter()
+                .map(|row| match row {
+                    Value::List(r) => r.iter().map(|v| e.as_number(v, "a weight")).collect::<Result<Vec<f64>>>(),
+                    _ => Err(e.err("the weights are not a list of lists")),
+                })
+                .collect::<Result<Vec<_>>>()?
+        } else {
+            vec![vec![1.0; nv]; nu]
+        };
+        NurbsSurface { degree, knots_u, knots_v, poles, weights }.to_patches(&e.label())
+    }
+}
+
+/// For every instance, the instances that refer to it.
+fn referrers(ex: &Exchange) -> HashMap<u64, Vec<u64>> {
+    fn walk(v: &Value, from: u64, out: &mut HashMap<u64, Vec<u64>>) {
+        match v {
+            Value::Ref(r) => out.entry(*r).or_default().push(from),
+            Value::List(l) | Value::Typed(_, l) => l.iter().for_each(|x| walk(x, from, out)),
+            _ => {}
+        }
+    }
+    let mut out = HashMap::new();
+    for (&id, inst) in &ex.instances {
+        for (_, params) in &inst.parts {
+            params.iter().for_each(|v| walk(v, id, &mut out));
+        }
+    }
+    out
+}
+
+/// Millimetres per length unit and the unit's name (millimetre when the file names none).
+fn length_unit(ex: &Exchange) -> (f64, String) {
+    for id in &ex.order {
+        let inst = &ex.instances[id];
+        let e = Entity { id: *id, inst };
+        if e.is("LENGTH_UNIT") {
+            if let Some(f) = unit_factor(ex, &e) {
+                return f;
+            }
+        }
+    }
+    (1.0, "millimetre".into())
+}
+
+fn unit_factor(ex: &Exchange, e: &Entity) -> Option<(f64, String)> {
+    if e.is("SI_UNIT") {
+        let prefix = match e.part("SI_UNIT").ok()?.first() {
+            Some(Value::Enum(p)) => p.clone(),
+            _ => String::new(),
+        };
+        let f = match prefix.as_str() {
+            "" => 1000.0,
+            "MILLI" => 1.0,
+            "CENTI" => 10.0,
+            "DECI" => 100.0,
+            "MICRO" => 1e-3,
+            "NANO" => 1e-6,
+            "KILO" => 1e6,
+            _ => return None,
+        };
+        return Some((f, format!("{}metre", prefix.to_lowercase())));
+    }
+    if e.is("CONVERSION_BASED_UNIT") {
+        let name = match e.part("CONVERSION_BASED_UNIT").ok()?.first() {
+            Some(Value::Str(s)) => s.clone(),
+            _ => String::new(),
+        };
+        let r = e.reference("CONVERSION_BASED_UNIT", 1).ok()?;
+        let m = Entity { id: r, inst: ex.instances.get(&r)? };
+        let value = m.number(m.name(), 0).ok()?;
+        let base = m.reference(m.name(), 1).ok()?;
+        let (f, _) = unit_factor(ex, &Entity { id: base, inst: ex.instances.get(&base)? })?;
+        return Some((value * f, name.to_lowercase()));
+    }
+    None
+}
+
+/// Radians per plane angle unit (1 unless the file declares degrees).
+fn angle_unit(ex: &Exchange) -> f64 {
+    for id in &ex.order {
+        let e = Entity { id: *id, inst: &ex.instances[id] };
+        if e.is("PLANE_ANGLE_UNIT") && e.is("CONVERSION_BASED_UNIT") {
+            if let Ok(r) = e.reference("CONVERSION_BASED_UNIT", 1) {
+                if let Some(inst) = ex.instances.get(&r) {
+                    let m = Entity { id: r, inst };
+                    if let Ok(v) = m.number(m.name(), 0) {
+                        return v;
+                    }
+                }
+            }
+        }
+    }
+    1.0
+}

@@ -1,0 +1,72 @@
+//! STEP: document → file → document round trips, files written by OpenCASCADE, bad files.
+
+mod common;
+
+use ratbez_core::assert_near;
+use ratbez_core::document::{Document, Patch};
+use ratbez_exchange::nurbs::triangle_as_tensor;
+use ratbez_exchange::{export, import, Format};
+
+fn assets() -> Vec<(String, Document)> {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets");
+    let mut out: Vec<(String, Document)> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| {
+            let p = e.ok()?.path();
+            (p.extension()? == "json")
+                .then(|| (p.display().to_string(), Document::from_json(&std::fs::read_to_string(&p).unwrap()).unwrap()))
+        })
+        .collect();
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out
+}
+
+/// Same curves (segments, intervals, points; weights up to one factor per segment) and the same surfaces
+/// point for point (a triangle through its degenerate tensor form; a grid merged or not).
+pub fn assert_same_geometry(a: &Document, b: &Document, tol: f64, what: &str) {
+    assert_eq!(a.curves.len(), b.curves.len(), "{what}: curves");
+    for (i, (ca, cb)) in a.curves.iter().zip(&b.curves).enumerate() {
+        assert_eq!(ca.name, cb.name, "{what}: curve {i} name");
+        assert_eq!(ca.closed, cb.closed, "{what}: curve {i} closed");
+        let (x, y) = (a.composite(i).unwrap(), b.composite(i).unwrap());
+        assert_eq!(x.segments().len(), y.segments().len(), "{what}: curve {i} segments");
+        for (k, (s, t)) in x.segments().iter().zip(y.segments()).enumerate() {
+            assert_near!(s.interval().to_vec(), t.interval().to_vec(), tol, "{what}: curve {i} segment {k} interval");
+            // A composite of mixed degrees is written at its highest degree (exact elevation).
+            let s = &ratbez_exchange::nurbs::curve::elevate_to(s, t.degree()).unwrap();
+            assert_eq!(s.degree(), t.degree(), "{what}: curve {i} segment {k} degree");
+            assert_near!(s.points().to_vec(), t.points().to_vec(), tol, "{what}: curve {i} segment {k} points");
+            let (fs, ft) = (s.weights()[0], t.weights()[0]);
+            let ws: Vec<f64> = s.weights().iter().map(|w| w / fs).collect();
+            let wt: Vec<f64> = t.weights().iter().map(|w| w / ft).collect();
+            assert_near!(ws, wt, tol, "{what}: curve {i} segment {k} weights");
+        }
+    }
+    assert_eq!(a.surfaces.len(), b.surfaces.len(), "{what}: surfaces");
+    for (i, (sa, sb)) in a.surfaces.iter().zip(&b.surfaces).enumerate() {
+        assert_eq!(sa.name, sb.name, "{what}: surface {i} name");
+        let (x, y) = (a.surface(i).unwrap(), b.surface(i).unwrap());
+        assert_eq!(x.patches.len(), y.patches.len(), "{what}: surface {i} patches");
+        for (k, (p, q)) in x.patches.iter().zip(&y.patches).enumerate() {
+            let p = match p {
+                Patch::Tensor(t) => t.clone(),
+                Patch::Triangle(t) => triangle_as_tensor(t).unwrap(),
+            };
+            let Patch::Tensor(q) = q else { panic!("{what}: an imported patch is a tensor patch") };
+            for (u, v) in [(0.0, 0.0), (0.25, 0.5), (0.7, 0.9), (1.0, 1.0), (0.5, 0.1)] {
+                assert_near!(p.eval(u, v), q.eval(u, v), tol, "{what}: surface {i} patch {k} at ({u}, {v})");
+            }
+        }
+    }
+}
+
+#[test]
+fn every_asset_survives_a_step_round_trip() {
+    for (path, doc) in assets() {
+        let bytes = export(&doc, Format::Step, "x.step").unwrap();
+        let (back, report) =
+            import(&bytes, Format::Step).unwrap_or_else(|e| panic!("{path}: {e}\n{}", String::from_utf8_lossy(&bytes)));
+        assert!(report.skipped.is_empty(), "{path}: {:?}", report.skipped);
+        assert_same_geometry(&doc, &back, 1e-12, &path);
+    }
+}

@@ -1,0 +1,89 @@
+//! `import` and `export`: CAD files to and from ratbez documents (the formats are ratbez-exchange's).
+
+use std::path::Path;
+
+use ratbez_core::document::{read_document, save_atomic, save_atomic_bytes};
+use ratbez_core::limits::MAX_DOCUMENT_BYTES;
+use ratbez_exchange::{export, import, Format};
+use serde::Serialize;
+
+use super::{to_json, Failure, Output};
+
+#[derive(Serialize)]
+struct SkippedEntry {
+    entity: String,
+    reason: String,
+}
+
+#[derive(Serialize)]
+struct ImportSummary {
+    input: String,
+    format: &'static str,
+    output: String,
+    /// The file's length unit; coordinates were multiplied by `scale` into millimetres.
+    unit: String,
+    scale: f64,
+    curves: usize,
+    segments: usize,
+    surfaces: usize,
+    patches: usize,
+    skipped: Vec<SkippedEntry>,
+}
+
+#[derive(Serialize)]
+struct ExportSummary {
+    input: String,
+    format: &'static str,
+    output: String,
+    curves: usize,
+    surfaces: usize,
+    bytes: usize,
+}
+
+/// `ratbez import IN -o OUT.json`.
+pub fn run_import(input: &Path, output: &Path) -> Result<Output, Failure> {
+    let format = Format::from_path(input)?;
+    let name = input.display().to_string();
+    let size = std::fs::metadata(input).map_err(|e| Failure::Error(format!("{name}: {e}")))?.len();
+    if size > MAX_DOCUMENT_BYTES {
+        return Err(Failure::Error(format!(
+            "{name}: {size} bytes, more than the {} MiB ratbez reads",
+            MAX_DOCUMENT_BYTES >> 20
+        )));
+    }
+    let bytes = std::fs::read(input).map_err(|e| Failure::Error(format!("{name}: {e}")))?;
+    let (doc, report) = import(&bytes, format).map_err(|e| Failure::Error(format!("{name}: {e}")))?;
+    save_atomic(output, &doc.to_json())?;
+    let warnings = report.skipped.iter().map(|s| format!("{name}: skipped {}: {}", s.entity, s.reason)).collect();
+    let summary = ImportSummary {
+        input: name,
+        format: format.name(),
+        output: output.display().to_string(),
+        unit: report.unit,
+        scale: report.scale,
+        curves: report.curves,
+        segments: report.segments,
+        surfaces: report.surfaces,
+        patches: report.patches,
+        skipped: report.skipped.into_iter().map(|s| SkippedEntry { entity: s.entity, reason: s.reason }).collect(),
+    };
+    Ok(Output { stdout: to_json(&summary), warnings })
+}
+
+/// `ratbez export DOC -o OUT.{step,stp,…}`.
+pub fn run_export(input: &Path, output: &Path) -> Result<Output, Failure> {
+    let format = Format::from_path(output)?;
+    let doc = read_document(input)?;
+    let file_name = output.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let bytes = export(&doc, format, &file_name).map_err(|e| Failure::Error(format!("{}: {e}", input.display())))?;
+    save_atomic_bytes(output, &bytes)?;
+    let summary = ExportSummary {
+        input: input.display().to_string(),
+        format: format.name(),
+        output: output.display().to_string(),
+        curves: doc.curves.len(),
+        surfaces: doc.surfaces.len(),
+        bytes: bytes.len(),
+    };
+    Ok(to_json(&summary).into())
+}

@@ -1,0 +1,170 @@
+#!/usr/bin/env python3
+"""Read a file ratbez exported in OpenCASCADE and compare it with the document it came from.
+
+usage: occt_check.py DOC.json EXPORTED.{step,igs} EVAL.json
+
+EVAL.json is `ratbez eval DOC --at 0,0.25,0.5,0.75,1 --at-uv ... --at-bary ...` (UV and BARY below).
+Checked: for every curve the B-spline OCCT reads has the poles, weights (up to one factor) and knots that
+the document's segments give (elevated to the highest degree, shared weights rescaled, interior knots of
+multiplicity p), and its point and first derivative at u = the segment's parameter agree with ratbez's
+evaluation; for every surface, OCCT's surface at the patch parameters agrees with ratbez's points.
+Exit 1 with the first disagreement."""
+import json
+import sys
+
+from OCP.BRep import BRep_Tool
+from OCP.GeomAdaptor import GeomAdaptor_Curve
+from OCP.gp import gp_Pnt, gp_Vec
+from OCP.IFSelect import IFSelect_RetDone
+from OCP.TopAbs import TopAbs_EDGE, TopAbs_FACE
+from OCP.TopExp import TopExp_Explorer
+from OCP.TopoDS import TopoDS
+
+TS = [0, 0.25, 0.5, 0.75, 1]
+UV = [(0, 0), (0.25, 0.5), (0.7, 0.9), (1, 1), (0.5, 0.1)]
+TOL = 1e-11
+
+
+def fail(msg):
+    print(f"occt_check: {msg}", file=sys.stderr)
+    sys.exit(1)
+
+
+def near(a, b, scale, what):
+    d = max(abs(x - y) for x, y in zip(a, b))
+    if d > TOL * max(1.0, scale):
+        fail(f"{what}: {a} vs {b} (difference {d:.3e})")
+
+
+def read(path):
+    if path.lower().endswith((".step", ".stp")):
+        from OCP.STEPControl import STEPControl_Reader as R
+    else:
+        from OCP.IGESControl import IGESControl_Reader as R
+        from OCP.Interface import Interface_Static
+        Interface_Static.SetIVal_s("read.iges.bspline.continuity", 0)
+    r = R()
+    if r.ReadFile(path) != IFSelect_RetDone:
+        fail(f"{path}: OpenCASCADE cannot read it")
+    r.TransferRoots()
+    return r.OneShape()
+
+
+def elevate(h):
+    n = len(h) - 1
+    out = []
+    for i in range(n + 2):
+        a = i / (n + 1)
+        prev = h[i - 1] if i > 0 else [0, 0, 0, 0]
+        cur = h[i] if i <= n else [0, 0, 0, 0]
+        out.append([a * p + (1 - a) * c for p, c in zip(prev, cur)])
+    return out
+
+
+def expected_bspline(curve):
+    segs = curve["segments"]
+    p = max(len(s["points"]) - 1 for s in segs)
+    poles, weights, knots = [], [], []
+    u = segs[0].get("interval", [0, 1])[0]
+    knots += [u] * (p + 1)
+    for k, s in enumerate(segs):
+        pts = [list(q) + [0.0] * (3 - len(q)) for q in s["points"]]
+        h = [[w * x for x in q] + [w] for q, w in zip(pts, s["weights"])]
+        while len(h) - 1 < p:
+            h = elevate(h)
+        scale = weights[-1] / h[0][3] if k else 1.0
+        if k:
+            knots += [u] * p
+        for q in h[1 if k else 0:]:
+            poles.append([x / q[3] for x in q[:3]])
+            weights.append(q[3] * scale)
+        iv = s.get("interval", [k, k + 1])
+        u += iv[1] - iv[0]
+    knots += [u] * (p + 1)
+    return p, poles, weights, knots
+
+
+def occ_knots(c):
+    out = []
+    for i in range(1, c.NbKnots() + 1):
+        out += [c.Knot(i)] * c.Multiplicity(i)
+    return out
+
+
+def main():
+    doc_path, path, eval_path = sys.argv[1:4]
+    doc = json.load(open(doc_path))
+    ev = json.load(open(eval_path))
+    shape = read(path)
+    edges = []
+    ex = TopExp_Explorer(shape, TopAbs_EDGE)
+    faces_edges = set()
+    fx = TopExp_Explorer(shape, TopAbs_FACE)
+    faces = []
+    while fx.More():
+        faces.append(TopoDS.Face(fx.Current()))
+        e2 = TopExp_Explorer(fx.Current(), TopAbs_EDGE)
+        while e2.More():
+            faces_edges.add(e2.Current().__hash__())
+            e2.Next()
+        fx.Next()
+    while ex.More():
+        if ex.Current().__hash__() not in faces_edges:
+            edges.append(TopoDS.Edge(ex.Current()))
+        ex.Next()
+    curves = doc.get("curves", [])
+    if len(edges) != len(curves):
+        fail(f"{path}: OpenCASCADE reads {len(edges)} loose edges, the document has {len(curves)} curves")
+    for ci, (edge, curve) in enumerate(zip(edges, curves)):
+        geom = BRep_Tool.Curve_s(edge, 0.0, 0.0)
+        bs = GeomAdaptor_Curve(geom).BSpline()
+        p, poles, weights, knots = expected_bspline(curve)
+        what = f"{path}: curve {ci} {curve['name']!r}"
+        size = max(abs(x) for q in poles for x in q)
+        if bs.Degree() != p or bs.NbPoles() != len(poles):
+            fail(f"{what}: degree {bs.Degree()} with {bs.NbPoles()} poles, expected {p} with {len(poles)}")
+        for i, (q, w) in enumerate(zip(poles, weights)):
+            g = bs.Pole(i + 1)
+            near([g.X(), g.Y(), g.Z()], q, size, f"{what} pole {i}")
+            near([bs.Weight(i + 1) / bs.Weight(1)], [w / weights[0]], 1, f"{what} weight {i}")
+        near(occ_knots(bs), knots, max(abs(k) for k in knots), f"{what} knots")
+        for si, (seg, sev) in enumerate(zip(curve["segments"], ev["curves"][ci]["segments"])):
+            iv = seg.get("interval", [si, si + 1])
+            for smp in sev["samples"]:
+                u = iv[0] + smp["t"] * (iv[1] - iv[0])
+                pnt, d1 = gp_Pnt(), gp_Vec()
+                # On the segment's own span: at a C0 knot the two sides' derivatives differ.
+                bs.LocalD1(u, si + 1, si + 2, pnt, d1)
+                near([pnt.X(), pnt.Y(), pnt.Z()], smp["point"], size, f"{what} segment {si} point at u = {u}")
+                near([d1.X(), d1.Y(), d1.Z()], smp["d1"], size / (iv[1] - iv[0]), f"{what} segment {si} X' at u = {u}")
+    surfaces = doc.get("surfaces", [])
+    fi = 0
+    for si, s in enumerate(surfaces):
+        grid = s.get("grid")
+        n = len(s["patches"])
+        pev = ev["surfaces"][si]["patches"]
+        # A grid whose shared weights agree is one B-spline face; otherwise one face per patch.
+        merged = bool(grid) and n > 1 and len(faces) - fi < n
+        for k, patch in enumerate(s["patches"]):
+            face = faces[fi] if merged else faces[fi + k]
+            surf = BRep_Tool.Surface_s(face)
+            rows, cols = grid if grid else (1, 1)
+            r, c = (k // cols, k % cols) if merged else (0, 0)
+            what = f"{path}: surface {si} {s['name']!r} patch {k}"
+            pts = patch["points"]
+            size = max(abs(x) for q in (pts if patch["type"] == "triangle" else [y for row in pts for y in row]) for x in q)
+            for smp in pev[k]["samples"]:
+                if patch["type"] == "triangle":
+                    a, b, _ = smp["bary"]
+                    uu, vv = a, (b / (1 - a) if a < 1 else 0.0)
+                else:
+                    uu, vv = smp["uv"] if "uv" in smp else (smp["u"], smp["v"])
+                g = surf.Value(c + uu, r + vv)
+                near([g.X(), g.Y(), g.Z()], smp["point"], size, f"{what} at ({uu}, {vv})")
+        fi += 1 if merged else n
+    if fi != len(faces):
+        fail(f"{path}: OpenCASCADE reads {len(faces)} faces, the document gives {fi}")
+    print(f"occt_check: {path}: {len(edges)} curves, {len(faces)} faces agree")
+
+
+main()

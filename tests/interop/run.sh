@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Interop check: every asset exported by the ratbez CLI, read back by OpenCASCADE (cadquery-ocp-novtk)
+# and compared with ratbez's own evaluation of the document. Needs python3 with cadquery-ocp-novtk.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+if ! python3 -c "import OCP" 2>/dev/null; then
+    echo "interop: OpenCASCADE for Python is missing: pip install cadquery-ocp-novtk ezdxf" >&2
+    exit 1
+fi
+cargo build -q --bin ratbez
+bin=target/debug/ratbez
+out=target/interop
+mkdir -p "$out"
+uv="0:0,0.25:0.5,0.7:0.9,1:1,0.5:0.1"
+# The same (s, t) on triangles: barycentric (s, (1 - s) t, (1 - s)(1 - t)).
+bary="0:0:1,0.25:0.375:0.375,0.7:0.27:0.03,1:0:0,0.5:0.05:0.45"
+start=$(date +%s)
+for doc in assets/*.json; do
+    name=$(basename "$doc" .json)
+    "$bin" eval "$doc" --at 0,0.25,0.5,0.75,1 --at-uv "$uv" --at-bary "$bary" > "$out/$name.eval.json" 2>/dev/null
+    for ext in step; do
+        "$bin" export "$doc" -o "$out/$name.$ext" > /dev/null
+        python3 tests/interop/occt_check.py "$doc" "$out/$name.$ext" "$out/$name.eval.json"
+    done
+done
+echo "interop: done in $(( $(date +%s) - start )) s"
