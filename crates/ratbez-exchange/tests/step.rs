@@ -70,3 +70,13 @@ fn every_asset_survives_a_step_round_trip() {
         assert_same_geometry(&doc, &back, 1e-12, &path);
     }
 }
+
+#[test]
+fn files_written_by_opencascade_read_as_opencascade_evaluates_them() {
+    let (bytes, reference) = common::occt::fixture("occt-shapes.step");
+    let (doc, report) = import(&bytes, Format::Step).unwrap();
+    assert!(report.skipped.is_empty(), "{:?}", report.skipped);
+    assert_eq!(report.unit, "millimetre");
+    // The fixture script's surface: knots 0, 1.5, 2 in v.
+    common::occt::check(&doc, &reference, &[0.0, 1.5, 2.0], "occt-shapes.step");
+}

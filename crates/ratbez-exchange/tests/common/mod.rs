@@ -1,6 +1,8 @@
 //! Shared helpers of the exchange tests: a deterministic generator and random B-splines.
 #![allow(dead_code)]
 
+pub mod occt;
+
 use glam::{DVec3, DVec4};
 use ratbez_exchange::nurbs::{NurbsCurve, NurbsSurface};
 
