@@ -41,9 +41,11 @@ def read(path):
         from OCP.STEPControl import STEPControl_Reader as R
     else:
         from OCP.IGESControl import IGESControl_Reader as R
+    r = R()
+    if not path.lower().endswith((".step", ".stp")):
+        # After the reader exists (it initialises the statics): keep C0 B-splines whole.
         from OCP.Interface import Interface_Static
         Interface_Static.SetIVal_s("read.iges.bspline.continuity", 0)
-    r = R()
     if r.ReadFile(path) != IFSelect_RetDone:
         fail(f"{path}: OpenCASCADE cannot read it")
     r.TransferRoots()

@@ -18,7 +18,7 @@ start=$(date +%s)
 for doc in assets/*.json; do
     name=$(basename "$doc" .json)
     "$bin" eval "$doc" --at 0,0.25,0.5,0.75,1 --at-uv "$uv" --at-bary "$bary" > "$out/$name.eval.json" 2>/dev/null
-    for ext in step; do
+    for ext in step igs; do
         "$bin" export "$doc" -o "$out/$name.$ext" > /dev/null
         python3 tests/interop/occt_check.py "$doc" "$out/$name.$ext" "$out/$name.eval.json"
     done

@@ -11,6 +11,7 @@
 mod build;
 mod error;
 mod export;
+pub mod iges;
 pub mod nurbs;
 mod pieces;
 pub mod step;
@@ -27,6 +28,8 @@ use ratbez_core::document::Document;
 pub enum Format {
     /// ISO 10303-21 (AP214).
     Step,
+    /// IGES 5.3, fixed format.
+    Iges,
 }
 
 impl Format {
@@ -35,6 +38,7 @@ impl Format {
         let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         match ext.as_deref() {
             Some("step" | "stp") => Ok(Format::Step),
+            Some("igs" | "iges") => Ok(Format::Iges),
             _ => Err(ExchangeError::UnknownFormat { path: path.display().to_string() }),
         }
     }
@@ -43,6 +47,7 @@ impl Format {
     pub fn name(self) -> &'static str {
         match self {
             Format::Step => "STEP",
+            Format::Iges => "IGES",
         }
     }
 }
@@ -51,6 +56,7 @@ impl Format {
 pub fn import(bytes: &[u8], format: Format) -> Result<(Document, ImportReport)> {
     match format {
         Format::Step => step::read_step(bytes),
+        Format::Iges => iges::read_iges(bytes),
     }
 }
 
@@ -59,5 +65,6 @@ pub fn export(doc: &Document, format: Format, file_name: &str) -> Result<Vec<u8>
     doc.validate()?;
     match format {
         Format::Step => step::write_step(doc, file_name).map(String::into_bytes),
+        Format::Iges => iges::write_iges(doc, file_name).map(String::into_bytes),
     }
 }

@@ -80,3 +80,26 @@ fn files_written_by_opencascade_read_as_opencascade_evaluates_them() {
     // The fixture script's surface: knots 0, 1.5, 2 in v.
     common::occt::check(&doc, &reference, &[0.0, 1.5, 2.0], "occt-shapes.step");
 }
+
+#[test]
+fn every_asset_survives_an_iges_round_trip() {
+    for (path, doc) in assets() {
+        let bytes = export(&doc, Format::Iges, "x.igs").unwrap();
+        for (k, l) in String::from_utf8(bytes.clone()).unwrap().lines().enumerate() {
+            assert_eq!(l.len(), 80, "{path}: IGES record {} has {} columns", k + 1, l.len());
+        }
+        let (back, report) =
+            import(&bytes, Format::Iges).unwrap_or_else(|e| panic!("{path}: {e}\n{}", String::from_utf8_lossy(&bytes)));
+        assert!(report.skipped.is_empty(), "{path}: {:?}", report.skipped);
+        // Names (ASCII here) travel in Name properties (406 form 15); the label keeps 8 characters.
+        assert_same_geometry(&doc, &back, 1e-12, &path);
+    }
+}
+
+#[test]
+fn iges_files_written_by_opencascade_read_as_opencascade_evaluates_them() {
+    let (bytes, reference) = common::occt::fixture("occt-shapes.igs");
+    let (doc, report) = import(&bytes, Format::Iges).unwrap();
+    assert!(report.skipped.is_empty(), "{:?}", report.skipped);
+    common::occt::check(&doc, &reference, &[0.0, 1.5, 2.0], "occt-shapes.igs");
+}

@@ -247,7 +247,7 @@ impl<'a> Lexer<'a> {
 }
 
 /// Undo `\X2\…\X0\` (UCS-2 hex), `\X\hh` (one byte) and `\\`; other directives stay as they are.
-fn decode_string(s: &str) -> String {
+pub fn decode_string(s: &str) -> String {
     if !s.contains('\\') {
         return s.to_string();
     }

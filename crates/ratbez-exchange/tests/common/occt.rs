@@ -50,10 +50,17 @@ pub fn check(doc: &Document, reference: &Value, v_knots: &[f64], what: &str) {
                 }
                 continue;
             }
-            let (k, t) = c.locate(u).unwrap();
+            // A line's parameter is affine in any format's (IGES: [0, 1]; OpenCASCADE: arclength).
+            let (ours, rate) = if kind == "Geom_Line" {
+                let (r, d) = ([r["range"][0].as_f64().unwrap(), r["range"][1].as_f64().unwrap()], c.domain());
+                (d[0] + (u - r[0]) / (r[1] - r[0]) * (d[1] - d[0]), (d[1] - d[0]) / (r[1] - r[0]))
+            } else {
+                (u, 1.0)
+            };
+            let (k, t) = c.locate(ours).unwrap();
             let d = c.segments()[k].eval_d3_u(t);
             assert_near!(d[0], p, tol, "{what}: curve {i} ({kind}) point at u = {u}");
-            assert_near!(d[1], d1, 1e-11 * (1.0 + d1.length()), "{what}: curve {i} ({kind}) X' at u = {u}");
+            assert_near!(d[1] * rate, d1, 1e-11 * (1.0 + d1.length()), "{what}: curve {i} ({kind}) X' at u = {u}");
         }
         if kind == "Geom_Circle" || kind == "Geom_Ellipse" {
             assert!(ends >= 2, "{what}: curve {i} ({kind}): only {ends} segment ends among the samples");

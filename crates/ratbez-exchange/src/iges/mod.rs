@@ -1,0 +1,8 @@
+//! IGES 5.3 (fixed format): read and write.
+
+pub mod file;
+mod read;
+mod write;
+
+pub use read::read_iges;
+pub use write::write_iges;

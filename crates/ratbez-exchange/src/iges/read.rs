@@ -1,0 +1,405 @@
+//! IGES import: 126 (rational B-spline curve), 128 (rational B-spline surface), 110 (line), 100 (circular
+//! arc), 104 (ellipse arcs), 102 (composite curve), 106 (copious data: polylines), 124 (transformation
+//! matrix, applied to control points, weights kept) and 144 (trimmed surface: its 128 is imported; holes
+//! are named in the report, the patches being untrimmed). Curves that are part of another entity (a
+//! composite's members, a trimmed surface's boundaries) are not imported again. Coordinates go to
+//! millimetres by the global section's unit flag.
+
+use std::collections::HashSet;
+
+use glam::{DMat3, DVec3};
+use ratbez_core::curve::RationalBezier;
+use ratbez_core::document::Document;
+
+use super::file::{parse, Entry, IgesFile, Param};
+use crate::build::{Builder, ImportReport};
+use crate::error::{ExchangeError, Result};
+use crate::nurbs::{line, Ellipse, NurbsCurve, NurbsSurface, PatchLayout};
+use crate::pieces::{chain, cut};
+
+/// Entities that structure a file without being geometry of their own.
+const STRUCTURE: &[i64] = &[0, 124, 142, 402, 406, 314, 212, 410, 404];
+
+struct Reader<'a> {
+    file: &'a IgesFile,
+    scale: f64,
+}
+
+fn label(e: &Entry) -> String {
+    format!("IGES entity {} (form {}) at D{}", e.kind, e.form, e.de)
+}
+
+fn err(e: &Entry, reason: impl Into<String>) -> ExchangeError {
+    ExchangeError::entity(format!("{} (line {})", label(e), e.line), reason)
+}
+
+fn num(e: &Entry, k: usize) -> Result<f64> {
+    match e.params.get(k) {
+        Some(Param::Number(x)) => Ok(*x),
+        Some(Param::Default) => Ok(0.0),
+        Some(Param::Text(t)) => Err(err(e, format!("parameter {} is the string {t:?}, not a number", k + 1))),
+        None => Err(err(e, format!("parameter {} is missing (the entity has {})", k + 1, e.params.len()))),
+    }
+}
+
+fn int(e: &Entry, k: usize) -> Result<usize> {
+    let x = num(e, k)?;
+    if x.fract() != 0.0 || !(0.0..=1e8).contains(&x) {
+        return Err(err(e, format!("parameter {} should be a count or pointer, found {x}", k + 1)));
+    }
+    Ok(x as usize)
+}
+
+impl Reader<'_> {
+    fn entry(&self, de: usize, from: &Entry) -> Result<&Entry> {
+        self.file.at(de).ok_or_else(|| err(from, format!("points to D{de}, which is not an entity of the file")))
+    }
+
+    /// The entity's transformation (124 chain) as (matrix, translation), identity if none.
+    fn transform(&self, e: &Entry, depth: usize) -> Result<(DMat3, DVec3)> {
+        if e.transform == 0 {
+            return Ok((DMat3::IDENTITY, DVec3::ZERO));
+        }
+        if depth > 16 {
+            return Err(err(e, "transformation matrices nested deeper than 16 (a cycle?)"));
+        }
+        let t = self.entry(e.transform, e)?;
+        if t.kind != 124 {
+            return Err(err(
+                e,
+                format!("its transformation field points to entity {} at D{}, not a 124", t.kind, t.de),
+            ));
+        }
+        let v: Vec<f64> = (0..12).map(|k| num(t, k)).collect::<Result<_>>()?;
+        let m =
+            DMat3::from_cols(DVec3::new(v[0], v[4], v[8]), DVec3::new(v[1], v[5], v[9]), DVec3::new(v[2], v[6], v[10]));
+        let (outer, shift) = self.transform(t, depth + 1)?;
+        Ok((outer * m, outer * DVec3::new(v[3], v[7], v[11]) + shift))
+    }
+
+    fn place(&self, e: &Entry, p: DVec3) -> Result<DVec3> {
+        let (m, t) = self.transform(e, 0)?;
+        Ok((m * p + t) * self.scale)
+    }
+
+    fn curve(&self, e: &Entry, depth: usize) -> Result<Vec<RationalBezier>> {
+        if depth > 32 {
+            return Err(err(e, "curves nested deeper than 32 (a cycle?)"));
+        }
+        let what = label(e);
+        match e.kind {
+            126 => {
+                let (k, m) = (int(e, 0)?, int(e, 1)?);
+                let n = k + 1;
+                let at = 6;
+                let knots: Vec<f64> = (0..n + m + 1).map(|i| num(e, at + i)).collect::<Result<_>>()?;
+                let w0 = at + n + m + 1;
+                let weights: Vec<f64> = (0..n).map(|i| num(e, w0 + i)).collect::<Result<_>>()?;
+                let p0 = w0 + n;
+                let poles = (0..n)
+                    .map(|i| {
+                        self.place(e, DVec3::new(num(e, p0 + 3 * i)?, num(e, p0 + 3 * i + 1)?, num(e, p0 + 3 * i + 2)?))
+                    })
+                    .collect::<Result<Vec<_>>>()?;
+                let (v0, v1) = (num(e, p0 + 3 * n)?, num(e, p0 + 3 * n + 1)?);
+                let c = NurbsCurve { degree: m, knots, poles, weights };
+                let segs = c.to_segments(&what)?;
+                let [a, b] = c.domain();
+                if v1 <= v0 {
+                    return Err(err(e, format!("start parameter {v0} is not below the end parameter {v1}")));
+                }
+                if v0 > a + 1e-12 * (b - a) || v1 < b - 1e-12 * (b - a) {
+                    return cut(&segs, v0, v1).ok_or_else(|| {
+                        err(e, format!("the parameter range [{v0}, {v1}] leaves nothing of the curve"))
+                    });
+                }
+                Ok(segs)
+            }
+            110 => {
+                let v: Vec<f64> = (0..6).map(|k| num(e, k)).collect::<Result<_>>()?;
+                let (a, b) =
+                    (self.place(e, DVec3::new(v[0], v[1], v[2]))?, self.place(e, DVec3::new(v[3], v[4], v[5]))?);
+                Ok(vec![line(a, b, [0.0, 1.0], &what)?])
+            }
+            100 => {
+                let v: Vec<f64> = (0..7).map(|k| num(e, k)).collect::<Result<_>>()?;
+                let (zt, c) = (v[0], [v[1], v[2]]);
+                let r = (v[3] - c[0]).hypot(v[4] - c[1]);
+                let a0 = (v[4] - c[1]).atan2(v[3] - c[0]);
+                let mut a1 = (v[6] - c[1]).atan2(v[5] - c[0]);
+                while a1 <= a0 + 1e-14 {
+                    a1 += std::f64::consts::TAU;
+                }
+                self.conic(
+                    e,
+                    Ellipse { center: DVec3::new(c[0], c[1], zt), x: DVec3::X, y: DVec3::Y, a: r, b: r },
+                    a0,
+                    a1,
+                )
+            }
+            104 => {
+                let v: Vec<f64> = (0..11).map(|k| num(e, k)).collect::<Result<_>>()?;
+                let [a, b, c, d, ee, f, zt, x1, y1, x2, y2] =
+                    [v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]];
+                // The standard-position ellipse A x² + C y² + F = 0 (form 1), as IGES writes it.
+                if e.form != 1
+                    || b.abs() > 1e-12 * (a.abs() + c.abs())
+                    || d != 0.0
+                    || ee != 0.0
+                    || !(a * f < 0.0 && c * f < 0.0)
+                {
+                    return Err(err(e, "only ellipses in standard position (form 1: A x² + C y² + F = 0) are read; parabolas and hyperbolas are not"));
+                }
+                let (ra, rb) = ((-f / a).sqrt(), (-f / c).sqrt());
+                let t0 = (y1 / rb).atan2(x1 / ra);
+                let mut t1 = (y2 / rb).atan2(x2 / ra);
+                while t1 <= t0 + 1e-14 {
+                    t1 += std::f64::consts::TAU;
+                }
+                self.conic(
+                    e,
+                    Ellipse { center: DVec3::new(0.0, 0.0, zt), x: DVec3::X, y: DVec3::Y, a: ra, b: rb },
+                    t0,
+                    t1,
+                )
+            }
+            102 => {
+                let n = int(e, 0)?;
+                let mut parts = Vec::new();
+                for k in 0..n {
+                    let member = self.entry(int(e, 1 + k)?, e)?;
+                    let segs = self.curve(member, depth + 1)?;
+                    parts.push(segs);
+                }
+                // A composite's members are placed by their own matrices and then by the composite's.
+                let segs = chain(parts).ok_or_else(|| err(e, "a composite curve of no curves"))?;
+                let (m, t) = self.transform(e, 0)?;
+                if e.transform == 0 {
+                    return Ok(segs);
+                }
+                // The members are in millimetres already: scale only the translation.
+                segs.iter().map(|s| moved(s, m, t * self.scale, 1.0, &what)).collect()
+            }
+            106 if matches!(e.form, 1 | 2 | 11 | 12 | 63) => {
+                let (ip, n) = (int(e, 0)?, int(e, 1)?);
+                let pts: Vec<DVec3> = match ip {
+                    1 => {
+                        let zt = num(e, 2)?;
+                        (0..n)
+                            .map(|i| self.place(e, DVec3::new(num(e, 3 + 2 * i)?, num(e, 4 + 2 * i)?, zt)))
+                            .collect::<Result<_>>()?
+                    }
+                    2 | 3 => {
+                        let stride = if ip == 2 { 3 } else { 6 };
+                        (0..n)
+                            .map(|i| {
+                                self.place(
+                                    e,
+                                    DVec3::new(
+                                        num(e, 2 + stride * i)?,
+                                        num(e, 3 + stride * i)?,
+                                        num(e, 4 + stride * i)?,
+                                    ),
+                                )
+                            })
+                            .collect::<Result<_>>()?
+                    }
+                    _ => return Err(err(e, format!("copious data with IP = {ip} (1, 2 or 3 expected)"))),
+                };
+                let mut pts = pts;
+                pts.dedup();
+                if e.form == 63 && pts.first() != pts.last() {
+                    pts.push(pts[0]);
+                }
+                if pts.len() < 2 {
+                    return Err(err(e, "a polyline of fewer than 2 distinct points"));
+                }
+                (0..pts.len() - 1).map(|i| line(pts[i], pts[i + 1], [i as f64, i as f64 + 1.0], &what)).collect()
+            }
+            _ => Err(err(e, "not a curve entity ratbez reads")),
+        }
+    }
+
+    /// A conic arc of the definition plane, then placed.
+    fn conic(&self, e: &Entry, el: Ellipse, t0: f64, t1: f64) -> Result<Vec<RationalBezier>> {
+        let (m, t) = self.transform(e, 0)?;
+        el.arc(t0, t1, &label(e))?.iter().map(|s| moved(s, m, t, self.scale, &label(e))).collect()
+    }
+
+    fn surface(&self, e: &Entry) -> Result<PatchLayout> {
+        let (k1, k2, m1, m2) = (int(e, 0)?, int(e, 1)?, int(e, 2)?, int(e, 3)?);
+        let (nu, nv) = (k1 + 1, k2 + 1);
+        let at = 9;
+        let knots_u: Vec<f64> = (0..nu + m1 + 1).map(|i| num(e, at + i)).collect::<Result<_>>()?;
+        let kv = at + nu + m1 + 1;
+        let knots_v: Vec<f64> = (0..nv + m2 + 1).map(|i| num(e, kv + i)).collect::<Result<_>>()?;
+        let w0 = kv + nv + m2 + 1;
+        let p0 = w0 + nu * nv;
+        // IGES lists the net with u fastest: index (i, j) at j·nu + i.
+        let mut poles = vec![Vec::with_capacity(nv); nu];
+        let mut weights = vec![Vec::with_capacity(nv); nu];
+        for j in 0..nv {
+            for i in 0..nu {
+                let q = j * nu + i;
+                weights[i].push(num(e, w0 + q)?);
+                poles[i].push(
+                    self.place(e, DVec3::new(num(e, p0 + 3 * q)?, num(e, p0 + 3 * q + 1)?, num(e, p0 + 3 * q + 2)?))?,
+                );
+            }
+        }
+        NurbsSurface { degree: [m1, m2], knots_u, knots_v, poles, weights }.to_patches(&label(e))
+    }
+}
+
+/// A segment moved by an affine map (control points; weights unchanged) and scaled to millimetres.
+fn moved(s: &RationalBezier, m: DMat3, t: DVec3, scale: f64, what: &str) -> Result<RationalBezier> {
+    let pts = s.points().iter().map(|p| (m * *p + t) * scale).collect();
+    RationalBezier::with_interval(pts, s.weights().to_vec(), s.interval())
+        .map_err(|e| ExchangeError::entity(what, e.to_string()))
+}
+
+/// Millimetres per model unit by the global unit flag (field 14) and the unit's name.
+fn unit(global: &[Param]) -> (f64, String) {
+    let flag = match global.get(13) {
+        Some(Param::Number(x)) => *x as i64,
+        _ => 2,
+    };
+    let name = match global.get(14) {
+        Some(Param::Text(t)) => t.to_ascii_uppercase(),
+        _ => String::new(),
+    };
+    match flag {
+        1 => (25.4, "inch".into()),
+        3 if name.contains("IN") => (25.4, "inch".into()),
+        4 => (304.8, "foot".into()),
+        5 => (1_609_344.0, "mile".into()),
+        6 => (1000.0, "metre".into()),
+        7 => (1e6, "kilometre".into()),
+        8 => (0.0254, "mil".into()),
+        9 => (1e-3, "micron".into()),
+        10 => (10.0, "centimetre".into()),
+        11 => (2.54e-5, "microinch".into()),
+        _ => (1.0, "millimetre".into()),
+    }
+}
+
+/// Read an IGES file into a document.
+pub fn read_iges(bytes: &[u8]) -> Result<(Document, ImportReport)> {
+    let file = parse(bytes)?;
+    let (scale, unit_name) = unit(&file.global);
+    let r = Reader { file: &file, scale };
+    let mut b = Builder::new("IGES");
+    b.report.unit = unit_name;
+    b.report.scale = scale;
+    // What other entities consume: a composite's members, a trimmed surface's surface and boundaries.
+    let mut part_of: HashSet<usize> = HashSet::new();
+    for e in &file.entries {
+        let ptrs: Vec<usize> = match e.kind {
+            102 => (0..int(e, 0)?).map(|k| int(e, 1 + k)).collect::<Result<_>>()?,
+            142 => vec![int(e, 1)?, int(e, 2)?, int(e, 3)?],
+            144 => {
+                let n2 = int(e, 2)?;
+                [int(e, 0)?, int(e, 3)?].into_iter().chain((0..n2).map(|k| int(e, 4 + k).unwrap_or(0))).collect()
+            }
+            _ => Vec::new(),
+        };
+        part_of.extend(ptrs);
+    }
+    // Members of members (a 142's model-space 102 and its curves).
+    let mut stack: Vec<usize> = part_of.iter().copied().collect();
+    while let Some(de) = stack.pop() {
+        if let Some(e) = file.at(de) {
+            if e.kind == 102 {
+                for k in 0..int(e, 0)? {
+                    let m = int(e, 1 + k)?;
+                    if part_of.insert(m) {
+                        stack.push(m);
+                    }
+                }
+            }
+        }
+    }
+    for e in &file.entries {
+        let name = full_name(&file, e).unwrap_or_else(|| {
+            if e.label.is_empty() {
+                format!("{} {}", kind_name(e.kind), e.de)
+            } else {
+                e.label.clone()
+            }
+        });
+        match e.kind {
+            126 | 110 | 100 | 104 | 102 | 106 if !part_of.contains(&e.de) => {
+                if e.kind == 104 && e.form != 1 || e.kind == 106 && !matches!(e.form, 1 | 2 | 11 | 12 | 63) {
+                    b.skip(
+                        label(e),
+                        "no exact rational Bézier form in ratbez (parabola, hyperbola or copious data of vectors)",
+                    );
+                    continue;
+                }
+                let segs = r.curve(e, 0)?;
+                b.curve(name, segs);
+            }
+            128 if !part_of.contains(&e.de) => {
+                let layout = r.surface(e)?;
+                b.surface(name, layout);
+            }
+            144 => {
+                let s = r.entry(int(e, 0)?, e)?;
+                if s.kind != 128 {
+                    b.skip(label(e), format!("a trimmed surface on entity {} (only 128 surfaces are read)", s.kind));
+                    continue;
+                }
+                if int(e, 2)? > 0 {
+                    b.skip(
+                        label(e),
+                        format!("{} inner boundaries (holes) not applied: ratbez patches are untrimmed", int(e, 2)?),
+                    );
+                }
+                let layout = r.surface(s)?;
+                let name =
+                    full_name(&file, s).or_else(|| (!s.label.is_empty()).then(|| s.label.clone())).unwrap_or(name);
+                b.surface(name, layout);
+            }
+            k if STRUCTURE.contains(&k) || part_of.contains(&e.de) => {}
+            _ => b.skip(label(e), "an entity type ratbez does not read"),
+        }
+    }
+    b.finish()
+}
+
+/// The parameters an entity of this kind has before its optional back pointers (126 and 128 only).
+fn own_params(e: &Entry) -> Option<usize> {
+    let n = |k: usize| int(e, k).ok();
+    match e.kind {
+        126 => {
+            let (k, m) = (n(0)?, n(1)?);
+            Some(6 + (k + 1 + m + 1) + 4 * (k + 1) + 5)
+        }
+        128 => {
+            let (k1, k2, m1, m2) = (n(0)?, n(1)?, n(2)?, n(3)?);
+            Some(9 + (k1 + m1 + 2) + (k2 + m2 + 2) + 4 * (k1 + 1) * (k2 + 1) + 4)
+        }
+        _ => None,
+    }
+}
+
+/// The entity's name from a Name property (406 form 15) among its back pointers.
+fn full_name(file: &IgesFile, e: &Entry) -> Option<String> {
+    let at = own_params(e)?;
+    let na = int(e, at).ok()?;
+    let np = int(e, at + 1 + na).ok()?;
+    (0..np).find_map(|k| {
+        let p = file.at(int(e, at + 2 + na + k).ok()?)?;
+        match (p.kind, p.form, p.params.get(1)) {
+            (406, 15, Some(Param::Text(t))) => Some(t.clone()),
+            _ => None,
+        }
+    })
+}
+
+fn kind_name(kind: i64) -> &'static str {
+    match kind {
+        126 | 110 | 100 | 104 | 102 | 106 => "curve",
+        _ => "surface",
+    }
+}
