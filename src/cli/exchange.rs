@@ -38,6 +38,8 @@ struct ExportSummary {
     curves: usize,
     surfaces: usize,
     bytes: usize,
+    /// Elements the format cannot hold, not written.
+    skipped: Vec<String>,
 }
 
 /// `ratbez import IN -o OUT.json`.
@@ -75,15 +77,18 @@ pub fn run_export(input: &Path, output: &Path) -> Result<Output, Failure> {
     let format = Format::from_path(output)?;
     let doc = read_document(input)?;
     let file_name = output.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let bytes = export(&doc, format, &file_name).map_err(|e| Failure::Error(format!("{}: {e}", input.display())))?;
-    save_atomic_bytes(output, &bytes)?;
+    let out = export(&doc, format, &file_name).map_err(|e| Failure::Error(format!("{}: {e}", input.display())))?;
+    save_atomic_bytes(output, &out.bytes)?;
+    let warnings =
+        out.skipped.iter().map(|s| format!("{}: not written to {}: {s}", input.display(), output.display())).collect();
     let summary = ExportSummary {
         input: input.display().to_string(),
         format: format.name(),
         output: output.display().to_string(),
         curves: doc.curves.len(),
         surfaces: doc.surfaces.len(),
-        bytes: bytes.len(),
+        bytes: out.bytes.len(),
+        skipped: out.skipped,
     };
-    Ok(to_json(&summary).into())
+    Ok(Output { stdout: to_json(&summary), warnings })
 }

@@ -12,6 +12,8 @@ Exit 1 with the first disagreement."""
 import json
 import sys
 
+from expected import expected_bspline
+
 from OCP.BRep import BRep_Tool
 from OCP.GeomAdaptor import GeomAdaptor_Curve
 from OCP.gp import gp_Pnt, gp_Vec
@@ -50,40 +52,6 @@ def read(path):
         fail(f"{path}: OpenCASCADE cannot read it")
     r.TransferRoots()
     return r.OneShape()
-
-
-def elevate(h):
-    n = len(h) - 1
-    out = []
-    for i in range(n + 2):
-        a = i / (n + 1)
-        prev = h[i - 1] if i > 0 else [0, 0, 0, 0]
-        cur = h[i] if i <= n else [0, 0, 0, 0]
-        out.append([a * p + (1 - a) * c for p, c in zip(prev, cur)])
-    return out
-
-
-def expected_bspline(curve):
-    segs = curve["segments"]
-    p = max(len(s["points"]) - 1 for s in segs)
-    poles, weights, knots = [], [], []
-    u = segs[0].get("interval", [0, 1])[0]
-    knots += [u] * (p + 1)
-    for k, s in enumerate(segs):
-        pts = [list(q) + [0.0] * (3 - len(q)) for q in s["points"]]
-        h = [[w * x for x in q] + [w] for q, w in zip(pts, s["weights"])]
-        while len(h) - 1 < p:
-            h = elevate(h)
-        scale = weights[-1] / h[0][3] if k else 1.0
-        if k:
-            knots += [u] * p
-        for q in h[1 if k else 0:]:
-            poles.append([x / q[3] for x in q[:3]])
-            weights.append(q[3] * scale)
-        iv = s.get("interval", [k, k + 1])
-        u += iv[1] - iv[0]
-    knots += [u] * (p + 1)
-    return p, poles, weights, knots
 
 
 def occ_knots(c):

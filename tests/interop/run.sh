@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Interop check: every asset exported by the ratbez CLI, read back by OpenCASCADE (cadquery-ocp-novtk)
-# and compared with ratbez's own evaluation of the document. Needs python3 with cadquery-ocp-novtk.
+# and ezdxf, compared with ratbez's own evaluation of the document. Needs python3 with
+# cadquery-ocp-novtk and ezdxf.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-if ! python3 -c "import OCP" 2>/dev/null; then
+if ! python3 -c "import OCP, ezdxf" 2>/dev/null; then
     echo "interop: OpenCASCADE for Python is missing: pip install cadquery-ocp-novtk ezdxf" >&2
     exit 1
 fi
@@ -22,5 +23,7 @@ for doc in assets/*.json; do
         "$bin" export "$doc" -o "$out/$name.$ext" > /dev/null
         python3 tests/interop/occt_check.py "$doc" "$out/$name.$ext" "$out/$name.eval.json"
     done
+    "$bin" export "$doc" -o "$out/$name.dxf" > /dev/null 2>&1
+    python3 tests/interop/ezdxf_check.py "$doc" "$out/$name.dxf" "$out/$name.eval.json"
 done
 echo "interop: done in $(( $(date +%s) - start )) s"

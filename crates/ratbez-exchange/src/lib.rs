@@ -9,6 +9,7 @@
 #![warn(missing_docs)]
 
 mod build;
+pub mod dxf;
 mod error;
 mod export;
 pub mod iges;
@@ -30,6 +31,8 @@ pub enum Format {
     Step,
     /// IGES 5.3, fixed format.
     Iges,
+    /// AutoCAD DXF (R2000 written; ASCII or binary read).
+    Dxf,
 }
 
 impl Format {
@@ -39,6 +42,7 @@ impl Format {
         match ext.as_deref() {
             Some("step" | "stp") => Ok(Format::Step),
             Some("igs" | "iges") => Ok(Format::Iges),
+            Some("dxf") => Ok(Format::Dxf),
             _ => Err(ExchangeError::UnknownFormat { path: path.display().to_string() }),
         }
     }
@@ -48,6 +52,7 @@ impl Format {
         match self {
             Format::Step => "STEP",
             Format::Iges => "IGES",
+            Format::Dxf => "DXF",
         }
     }
 }
@@ -57,14 +62,26 @@ pub fn import(bytes: &[u8], format: Format) -> Result<(Document, ImportReport)> 
     match format {
         Format::Step => step::read_step(bytes),
         Format::Iges => iges::read_iges(bytes),
+        Format::Dxf => dxf::read_dxf(bytes),
     }
 }
 
+/// A written file and what of the document it could not hold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Exported {
+    /// The file's bytes.
+    pub bytes: Vec<u8>,
+    /// Elements not written, each with the reason (DXF holds no surfaces).
+    pub skipped: Vec<String>,
+}
+
 /// Write a document in `format`; `file_name` goes into the file's header where the format has one.
-pub fn export(doc: &Document, format: Format, file_name: &str) -> Result<Vec<u8>> {
+pub fn export(doc: &Document, format: Format, file_name: &str) -> Result<Exported> {
     doc.validate()?;
+    let whole = |s: String| Exported { bytes: s.into_bytes(), skipped: Vec::new() };
     match format {
-        Format::Step => step::write_step(doc, file_name).map(String::into_bytes),
-        Format::Iges => iges::write_iges(doc, file_name).map(String::into_bytes),
+        Format::Step => step::write_step(doc, file_name).map(whole),
+        Format::Iges => iges::write_iges(doc, file_name).map(whole),
+        Format::Dxf => dxf::write_dxf(doc).map(|(s, skipped)| Exported { bytes: s.into_bytes(), skipped }),
     }
 }

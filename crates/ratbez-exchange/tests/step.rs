@@ -63,7 +63,7 @@ pub fn assert_same_geometry(a: &Document, b: &Document, tol: f64, what: &str) {
 #[test]
 fn every_asset_survives_a_step_round_trip() {
     for (path, doc) in assets() {
-        let bytes = export(&doc, Format::Step, "x.step").unwrap();
+        let bytes = export(&doc, Format::Step, "x.step").unwrap().bytes;
         let (back, report) =
             import(&bytes, Format::Step).unwrap_or_else(|e| panic!("{path}: {e}\n{}", String::from_utf8_lossy(&bytes)));
         assert!(report.skipped.is_empty(), "{path}: {:?}", report.skipped);
@@ -84,7 +84,7 @@ fn files_written_by_opencascade_read_as_opencascade_evaluates_them() {
 #[test]
 fn every_asset_survives_an_iges_round_trip() {
     for (path, doc) in assets() {
-        let bytes = export(&doc, Format::Iges, "x.igs").unwrap();
+        let bytes = export(&doc, Format::Iges, "x.igs").unwrap().bytes;
         for (k, l) in String::from_utf8(bytes.clone()).unwrap().lines().enumerate() {
             assert_eq!(l.len(), 80, "{path}: IGES record {} has {} columns", k + 1, l.len());
         }

@@ -1,0 +1,221 @@
+//! DXF import with the `dxf` crate: SPLINE (rational or not, any degree), LINE, ARC, CIRCLE, ELLIPSE,
+//! LWPOLYLINE and 2-D POLYLINE with bulges (exact circular arcs). Arcs, circles and polylines lie in their
+//! entity's object coordinate system (the arbitrary axis algorithm of the DXF reference on the extrusion
+//! direction). A curve's name is its layer's (numbered when a layer holds several). Coordinates go to
+//! millimetres by $INSUNITS (unitless drawings are taken as millimetres).
+
+use std::collections::HashMap;
+use std::f64::consts::TAU;
+
+use dxf::entities::{Entity, EntityType};
+use dxf::enums::Units;
+use dxf::{Drawing, Point, Vector};
+use glam::DVec3;
+use ratbez_core::curve::RationalBezier;
+use ratbez_core::document::Document;
+
+use crate::build::{Builder, ImportReport};
+use crate::error::{ExchangeError, Result};
+use crate::nurbs::{line, Ellipse, NurbsCurve};
+use crate::pieces::chain;
+
+fn p3(p: &Point) -> DVec3 {
+    DVec3::new(p.x, p.y, p.z)
+}
+
+fn v3(v: &Vector) -> DVec3 {
+    DVec3::new(v.x, v.y, v.z)
+}
+
+/// The object coordinate system of extrusion direction `n`: (x axis, y axis, n) by the arbitrary axis
+/// algorithm (DXF reference, "Arbitrary Axis Algorithm").
+pub fn ocs(n: DVec3) -> Option<(DVec3, DVec3, DVec3)> {
+    let n = n.try_normalize()?;
+    let ax = if n.x.abs() < 1.0 / 64.0 && n.y.abs() < 1.0 / 64.0 { DVec3::Y.cross(n) } else { DVec3::Z.cross(n) }
+        .normalize();
+    Some((ax, n.cross(ax), n))
+}
+
+/// Millimetres per drawing unit.
+fn unit(u: Units) -> (f64, &'static str) {
+    match u {
+        Units::Inches => (25.4, "inch"),
+        Units::Feet => (304.8, "foot"),
+        Units::Miles => (1_609_344.0, "mile"),
+        Units::Centimeters => (10.0, "centimetre"),
+        Units::Meters => (1000.0, "metre"),
+        Units::Kilometers => (1e6, "kilometre"),
+        Units::Microinches => (2.54e-5, "microinch"),
+        Units::Mils => (0.0254, "mil"),
+        Units::Yards => (914.4, "yard"),
+        Units::Angstroms => (1e-7, "angstrom"),
+        Units::Nanometers => (1e-6, "nanometre"),
+        Units::Microns => (1e-3, "micron"),
+        Units::Decimeters => (100.0, "decimetre"),
+        _ => (1.0, "millimetre"),
+    }
+}
+
+/// The entity as DXF names it, with its handle.
+fn label(e: &Entity) -> String {
+    let kind = match &e.specific {
+        EntityType::Spline(_) => "SPLINE",
+        EntityType::Line(_) => "LINE",
+        EntityType::Arc(_) => "ARC",
+        EntityType::Circle(_) => "CIRCLE",
+        EntityType::Ellipse(_) => "ELLIPSE",
+        EntityType::LwPolyline(_) => "LWPOLYLINE",
+        EntityType::Polyline(_) => "POLYLINE",
+        _ => "entity",
+    };
+    format!("DXF {kind} (handle {:X})", e.common.handle.0)
+}
+
+/// The segments of one curve entity, unscaled; `None` for entities that are not curves.
+fn curve(e: &Entity) -> Option<Result<Vec<RationalBezier>>> {
+    let what = label(e);
+    let bad = |r: &str| Some(Err(ExchangeError::entity(&what, r)));
+    Some(match &e.specific {
+        EntityType::Spline(s) => {
+            if s.control_points.is_empty() {
+                return bad("a SPLINE given by fit points only (ratbez reads control points)");
+            }
+            let n = s.control_points.len();
+            let weights = if s.weight_values.is_empty() { vec![1.0; n] } else { s.weight_values.clone() };
+            let c = NurbsCurve {
+                degree: s.degree_of_curve.max(0) as usize,
+                knots: s.knot_values.clone(),
+                poles: s.control_points.iter().map(p3).collect(),
+                weights,
+            };
+            c.to_segments(&what)
+        }
+        EntityType::Line(l) => line(p3(&l.p1), p3(&l.p2), [0.0, 1.0], &what).map(|s| vec![s]),
+        EntityType::Arc(a) => {
+            arc(&what, p3(&a.center), a.radius, v3(&a.normal), a.start_angle.to_radians(), a.end_angle.to_radians())
+        }
+        EntityType::Circle(c) => arc(&what, p3(&c.center), c.radius, v3(&c.normal), 0.0, TAU),
+        EntityType::Ellipse(el) => {
+            let major = v3(&el.major_axis);
+            let a = major.length();
+            let n = v3(&el.normal).try_normalize();
+            let (Some(x), Some(n)) = (major.try_normalize(), n) else {
+                return bad("an ellipse with a zero axis or normal");
+            };
+            let ellipse = Ellipse { center: p3(&el.center), x, y: n.cross(x), a, b: a * el.minor_axis_ratio };
+            let (t0, mut t1) = (el.start_parameter, el.end_parameter);
+            while t1 <= t0 {
+                t1 += TAU;
+            }
+            ellipse.arc(t0, t1.min(t0 + TAU), &what)
+        }
+        EntityType::LwPolyline(p) => {
+            let pts: Vec<(DVec3, f64)> = p.vertices.iter().map(|v| (DVec3::new(v.x, v.y, 0.0), v.bulge)).collect();
+            bulged(&what, &pts, p.flags & 1 == 1, v3(&p.extrusion_direction))
+        }
+        EntityType::Polyline(p) => {
+            if p.flags & (16 | 64) != 0 {
+                return bad("a polygon or polyface mesh is not a curve");
+            }
+            let pts: Vec<(DVec3, f64)> = p.vertices().map(|v| (p3(&v.location), v.bulge)).collect();
+            if p.flags & 8 != 0 {
+                // A 3-D polyline: world coordinates, no bulges.
+                let pts: Vec<(DVec3, f64)> = pts.into_iter().map(|(q, _)| (q, 0.0)).collect();
+                bulged(&what, &pts, p.flags & 1 == 1, DVec3::Z)
+            } else {
+                bulged(&what, &pts, p.flags & 1 == 1, v3(&p.normal))
+            }
+        }
+        _ => return None,
+    })
+}
+
+/// A circular arc of the OCS of `normal`, counter-clockwise from `a0` to `a1`.
+fn arc(what: &str, center: DVec3, r: f64, normal: DVec3, a0: f64, a1: f64) -> Result<Vec<RationalBezier>> {
+    let (x, y, z) = ocs(normal).ok_or_else(|| ExchangeError::entity(what, "an extrusion direction of length 0"))?;
+    let c = x * center.x + y * center.y + z * center.z;
+    let mut a1 = a1;
+    while a1 <= a0 {
+        a1 += TAU;
+    }
+    Ellipse { center: c, x, y, a: r, b: r }.arc(a0, a1.min(a0 + TAU), what)
+}
+
+/// A polyline with bulges in the OCS of `normal`: a bulge b ≠ 0 makes the piece to the next vertex the
+/// circular arc of included angle 4·atan(b) (counter-clockwise for b > 0), exactly; its centre lies at
+/// distance d·(1 − b²)/(4b) from the chord's midpoint along the chord's left normal (chord length d).
+fn bulged(what: &str, pts: &[(DVec3, f64)], closed: bool, normal: DVec3) -> Result<Vec<RationalBezier>> {
+    let (x, y, z) = ocs(normal).ok_or_else(|| ExchangeError::entity(what, "an extrusion direction of length 0"))?;
+    let world = |p: DVec3| x * p.x + y * p.y + z * p.z;
+    let n = pts.len();
+    let pieces = if closed { n } else { n.saturating_sub(1) };
+    let mut parts = Vec::new();
+    for i in 0..pieces {
+        let (a, b) = (pts[i], pts[(i + 1) % n]);
+        if a.0 == b.0 {
+            continue;
+        }
+        if a.1 == 0.0 {
+            parts.push(vec![line(world(a.0), world(b.0), [0.0, 1.0], what)?]);
+            continue;
+        }
+        let chord = b.0 - a.0;
+        let d = chord.truncate().length();
+        let left = DVec3::new(-chord.y, chord.x, 0.0) / d;
+        let mid = (a.0 + b.0) * 0.5;
+        let center = mid + left * (d * (1.0 - a.1 * a.1) / (4.0 * a.1));
+        let r = (a.0 - center).truncate().length();
+        let sweep = 4.0 * a.1.atan();
+        let a0 = (a.0.y - center.y).atan2(a.0.x - center.x);
+        let el = Ellipse { center: world(center), x, y, a: r, b: r };
+        let segs = if sweep > 0.0 {
+            el.arc(a0, a0 + sweep, what)?
+        } else {
+            crate::pieces::reversed(&el.arc(a0 + sweep, a0, what)?)
+        };
+        parts.push(segs);
+    }
+    chain(parts).ok_or_else(|| ExchangeError::entity(what, "a polyline of fewer than 2 distinct vertices"))
+}
+
+/// Read a DXF file (ASCII or binary) into a document.
+pub fn read_dxf(bytes: &[u8]) -> Result<(Document, ImportReport)> {
+    let drawing = Drawing::load(&mut std::io::Cursor::new(bytes))
+        .map_err(|e| ExchangeError::syntax("DXF", line_of(&e), e.to_string()))?;
+    let (scale, unit_name) = unit(drawing.header.default_drawing_units);
+    let mut b = Builder::new("DXF");
+    b.report.unit = unit_name.into();
+    b.report.scale = scale;
+    let mut per_layer: HashMap<String, usize> = HashMap::new();
+    for e in drawing.entities() {
+        match curve(e) {
+            None => {
+                b.skip(label(e), "not a curve ratbez reads (SPLINE, LINE, ARC, CIRCLE, ELLIPSE, LWPOLYLINE, POLYLINE)")
+            }
+            Some(segs) => {
+                let segs: Vec<RationalBezier> = segs?
+                    .iter()
+                    .map(|s| {
+                        RationalBezier::with_interval(
+                            s.points().iter().map(|p| *p * scale).collect(),
+                            s.weights().to_vec(),
+                            s.interval(),
+                        )
+                    })
+                    .collect::<std::result::Result<_, _>>()
+                    .map_err(|err| ExchangeError::entity(label(e), err.to_string()))?;
+                let k = per_layer.entry(e.common.layer.clone()).or_insert(0);
+                *k += 1;
+                let name = if *k == 1 { e.common.layer.clone() } else { format!("{} {}", e.common.layer, k) };
+                b.curve(name, segs);
+            }
+        }
+    }
+    b.finish()
+}
+
+/// The line/offset a dxf error names, if any (1 otherwise).
+fn line_of(e: &dxf::DxfError) -> usize {
+    let s = e.to_string();
+    s.rsplit("line/offset ").next().and_then(|t| t.trim().parse().ok()).unwrap_or(1)
+}

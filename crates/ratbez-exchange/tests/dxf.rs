@@ -1,0 +1,109 @@
+//! DXF: round trips of the assets' curves, the ezdxf fixture against ezdxf's own evaluation, bad files.
+
+mod common;
+
+use glam::DVec3;
+use ratbez_core::assert_near;
+use ratbez_core::curve::{CompositeCurve, ParamCurve};
+use ratbez_core::document::Document;
+use ratbez_exchange::dxf::layer_name;
+use ratbez_exchange::{export, import, Format};
+use serde_json::Value;
+
+const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures");
+
+/// The distance from `q` to the curve: the closest of 256 samples per segment, refined by golden-section
+/// search on the neighbouring interval.
+fn distance_to_curve(c: &CompositeCurve, q: DVec3) -> f64 {
+    let mut best = f64::INFINITY;
+    for s in c.segments() {
+        let d = |t: f64| s.eval(t.clamp(0.0, 1.0)).distance_squared(q);
+        let k = (0..=256).min_by(|&a, &b| d(a as f64 / 256.0).total_cmp(&d(b as f64 / 256.0))).unwrap();
+        let (mut lo, mut hi) = ((k as f64 - 1.0) / 256.0, (k as f64 + 1.0) / 256.0);
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..100 {
+            let (a, b) = (hi - g * (hi - lo), lo + g * (hi - lo));
+            if d(a) < d(b) {
+                hi = b;
+            } else {
+                lo = a;
+            }
+        }
+        best = best.min(d(0.5 * (lo + hi)).sqrt());
+    }
+    best
+}
+
+fn vec3(v: &Value) -> DVec3 {
+    DVec3::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap(), v[2].as_f64().unwrap())
+}
+
+#[test]
+fn curves_written_by_ezdxf_read_as_ezdxf_evaluates_them() {
+    let bytes = std::fs::read(format!("{FIXTURES}/ezdxf-curves.dxf")).unwrap();
+    let reference: Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{FIXTURES}/ezdxf-reference.json")).unwrap()).unwrap();
+    let (doc, report) = import(&bytes, Format::Dxf).unwrap();
+    assert_eq!(report.unit, "millimetre");
+    assert!(report.skipped.is_empty(), "{:?}", report.skipped);
+    let entities = reference.as_array().unwrap();
+    assert_eq!(doc.curves.len(), entities.len());
+    for (i, r) in entities.iter().enumerate() {
+        let what = format!("{} on layer {}", r["type"], r["layer"]);
+        assert_eq!(doc.curves[i].name, r["layer"].as_str().unwrap(), "{what}");
+        let c = doc.composite(i).unwrap();
+        for p in r["points"].as_array().unwrap() {
+            let p = vec3(p);
+            assert!(
+                distance_to_curve(&c, p) < 1e-11 * (1.0 + p.length()),
+                "{what}: {p} is {:e} from the curve",
+                distance_to_curve(&c, p)
+            );
+        }
+        // Same ends, in the same order (direction of arcs and bulges).
+        let pts = r["points"].as_array().unwrap();
+        let first = c.segments()[0].eval(0.0);
+        assert_near!(first, vec3(&pts[0]), 1e-11, "{what}: start");
+        if let Some(samples) = r["samples"].as_array() {
+            for s in samples {
+                let t = s["t"].as_f64().unwrap();
+                let (k, local) = c.locate(t).unwrap();
+                let d = c.segments()[k].eval_d3_u(local);
+                assert_near!(d[0], vec3(&s["point"]), 1e-11, "{what}: point at {t}");
+                assert_near!(d[1], vec3(&s["d1"]), 1e-10, "{what}: X' at {t}");
+            }
+        }
+    }
+    // The closed polyline closes, the arc does not.
+    assert!(doc.curves[6].closed && !doc.curves[3].closed);
+}
+
+#[test]
+fn every_assets_curves_survive_a_dxf_round_trip() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets");
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "json") {
+            continue;
+        }
+        let doc = Document::from_json(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let out = export(&doc, Format::Dxf, "x.dxf").unwrap();
+        assert_eq!(out.skipped.len(), doc.surfaces.len(), "{path:?}: every surface is named as not written");
+        let (back, _) = import(&out.bytes, Format::Dxf).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+        assert_eq!(back.curves.len(), doc.curves.len());
+        for (i, (a, b)) in doc.curves.iter().zip(&back.curves).enumerate() {
+            assert_eq!(b.name, layer_name(&a.name, i), "{path:?}");
+            assert_eq!(a.closed, b.closed, "{path:?}: curve {i} closed");
+            let (x, y) = (doc.composite(i).unwrap(), back.composite(i).unwrap());
+            for (s, t) in x.segments().iter().zip(y.segments()) {
+                let s = ratbez_exchange::nurbs::curve::elevate_to(s, t.degree()).unwrap();
+                assert_near!(s.interval().to_vec(), t.interval().to_vec(), 1e-15);
+                assert_near!(s.points().to_vec(), t.points().to_vec(), 1e-12, "{path:?}: curve {i}");
+                let (fs, ft) = (s.weights()[0], t.weights()[0]);
+                let (ws, wt): (Vec<f64>, Vec<f64>) =
+                    (s.weights().iter().map(|w| w / fs).collect(), t.weights().iter().map(|w| w / ft).collect());
+                assert_near!(ws, wt, 1e-12, "{path:?}: curve {i} weights");
+            }
+        }
+    }
+}
