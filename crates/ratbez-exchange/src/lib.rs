@@ -16,6 +16,7 @@ pub mod iges;
 pub mod nurbs;
 mod pieces;
 pub mod step;
+pub mod svg;
 
 use std::path::Path;
 
@@ -33,6 +34,8 @@ pub enum Format {
     Iges,
     /// AutoCAD DXF (R2000 written; ASCII or binary read).
     Dxf,
+    /// SVG 1.1 paths and shapes.
+    Svg,
 }
 
 impl Format {
@@ -43,6 +46,7 @@ impl Format {
             Some("step" | "stp") => Ok(Format::Step),
             Some("igs" | "iges") => Ok(Format::Iges),
             Some("dxf") => Ok(Format::Dxf),
+            Some("svg") => Ok(Format::Svg),
             _ => Err(ExchangeError::UnknownFormat { path: path.display().to_string() }),
         }
     }
@@ -53,6 +57,7 @@ impl Format {
             Format::Step => "STEP",
             Format::Iges => "IGES",
             Format::Dxf => "DXF",
+            Format::Svg => "SVG",
         }
     }
 }
@@ -63,6 +68,7 @@ pub fn import(bytes: &[u8], format: Format) -> Result<(Document, ImportReport)> 
         Format::Step => step::read_step(bytes),
         Format::Iges => iges::read_iges(bytes),
         Format::Dxf => dxf::read_dxf(bytes),
+        Format::Svg => svg::read_svg(bytes),
     }
 }
 
@@ -75,13 +81,42 @@ pub struct Exported {
     pub skipped: Vec<String>,
 }
 
-/// Write a document in `format`; `file_name` goes into the file's header where the format has one.
+/// Settings of an export.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExportOptions {
+    /// SVG: the bound on the distance of the cubics that stand for rational segments SVG cannot hold,
+    /// relative to the drawing's size (default [`svg::DEFAULT_RELATIVE_TOLERANCE`]).
+    pub tolerance: f64,
+}
+
+impl Default for ExportOptions {
+    fn default() -> Self {
+        ExportOptions { tolerance: svg::DEFAULT_RELATIVE_TOLERANCE }
+    }
+}
+
+/// Write a document in `format` with the default options; `file_name` goes into the file's header where
+/// the format has one.
 pub fn export(doc: &Document, format: Format, file_name: &str) -> Result<Exported> {
+    export_with(doc, format, file_name, &ExportOptions::default())
+}
+
+/// [`export`] with options.
+pub fn export_with(doc: &Document, format: Format, file_name: &str, options: &ExportOptions) -> Result<Exported> {
+    if !(options.tolerance > 0.0 && options.tolerance.is_finite()) {
+        return Err(ExchangeError::export(
+            "the options",
+            format!("the tolerance must be a positive number, got {}", options.tolerance),
+        ));
+    }
     doc.validate()?;
     let whole = |s: String| Exported { bytes: s.into_bytes(), skipped: Vec::new() };
     match format {
         Format::Step => step::write_step(doc, file_name).map(whole),
         Format::Iges => iges::write_iges(doc, file_name).map(whole),
         Format::Dxf => dxf::write_dxf(doc).map(|(s, skipped)| Exported { bytes: s.into_bytes(), skipped }),
+        Format::Svg => {
+            svg::write_svg(doc, options.tolerance).map(|(s, skipped)| Exported { bytes: s.into_bytes(), skipped })
+        }
     }
 }

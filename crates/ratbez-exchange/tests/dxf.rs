@@ -19,7 +19,7 @@ fn distance_to_curve(c: &CompositeCurve, q: DVec3) -> f64 {
     for s in c.segments() {
         let d = |t: f64| s.eval(t.clamp(0.0, 1.0)).distance_squared(q);
         let k = (0..=256).min_by(|&a, &b| d(a as f64 / 256.0).total_cmp(&d(b as f64 / 256.0))).unwrap();
-        let (mut lo, mut hi) = ((k as f64 - 1.0) / 256.0, (k as f64 + 1.0) / 256.0);
+        let (mut lo, mut hi) = (((k as f64 - 1.0) / 256.0).max(0.0), ((k as f64 + 1.0) / 256.0).min(1.0));
         let g = 0.5 * (5f64.sqrt() - 1.0);
         for _ in 0..100 {
             let (a, b) = (hi - g * (hi - lo), lo + g * (hi - lo));

@@ -1,0 +1,184 @@
+//! SVG export: one `<path>` per curve, y flipped back (y_svg = −y_doc). Polynomial segments of degree ≤ 3
+//! are written exactly (L, Q, C), elliptic rational quadratics exactly as arcs (A), every other segment as
+//! cubics within a tolerance that is a guaranteed bound (below).
+//!
+//! **The arc of a rational quadratic.** In standard form (end weights 1, middle w = w1/√(w0 w2)) with
+//! w < 1 the segment is the ellipse arc C + U cos θ + V sin θ, θ ∈ [−α, α], cos α = w: the end tangents
+//! meet at P1 = C + U/cos α, the chord's midpoint is M = C + U cos α, so C = (M − w² P1)/(1 − w²),
+//! U = w (P1 − C) and V = (P2 − P0)/(2 sin α). The radii are the singular values of [U V], the rotation the
+//! angle of its first left singular vector; the arc spans 2α < π (large-arc 0) and runs with increasing θ,
+//! which is SVG's positive (sweep 1) direction when det[U V] > 0.
+//!
+//! **The guaranteed bound.** A segment X = N/w (N the homogeneous numerator, w > 0 its weight polynomial,
+//! degree n) is replaced by the cubic P with the same end points and end derivatives. Then
+//! w (X − P) = N − w P is a polynomial of degree n + 3 whose Bernstein coefficients c_k are computed
+//! exactly (products in the Bernstein basis), and by the convex hull property of both Bernstein forms
+//! |X(t) − P(t)| ≤ max_k |c_k| / min_i w_i. Pieces whose bound exceeds the tolerance are halved (de
+//! Casteljau) until it holds.
+
+use std::fmt::Write;
+
+use glam::{DVec2, DVec3};
+use ratbez_core::bernstein::bernstein_product;
+use ratbez_core::curve::RationalBezier;
+use ratbez_core::document::Document;
+
+use crate::error::{ExchangeError, Result};
+
+/// Relative tolerance of the cubic approximations: of the drawing's size (control-box diagonal).
+pub const DEFAULT_RELATIVE_TOLERANCE: f64 = 1e-4;
+
+/// `(x, −y)`: document to SVG coordinates.
+fn svg(p: DVec3) -> DVec2 {
+    DVec2::new(p.x, -p.y)
+}
+
+fn pt(p: DVec2) -> String {
+    format!("{:?} {:?}", p.x, p.y)
+}
+
+/// The arc command of an elliptic rational quadratic (module notes), or `None` if it is not one.
+pub fn arc_command(s: &RationalBezier) -> Option<String> {
+    if s.degree() != 2 {
+        return None;
+    }
+    let w = s.weights();
+    let k = w[1] / (w[0] * w[2]).sqrt();
+    if k >= 1.0 - 1e-12 {
+        return None;
+    }
+    let p: Vec<DVec2> = s.points().iter().map(|q| svg(*q)).collect();
+    let m = (p[0] + p[2]) * 0.5;
+    let c = (m - p[1] * (k * k)) / (1.0 - k * k);
+    let u = (p[1] - c) * k;
+    let v = (p[2] - p[0]) / (2.0 * (1.0 - k * k).sqrt());
+    // [U V][U V]ᵀ = R diag(rx², ry²) Rᵀ.
+    let (a, b, d) = (u.x * u.x + v.x * v.x, u.x * u.y + v.x * v.y, u.y * u.y + v.y * v.y);
+    let mean = 0.5 * (a + d);
+    let diff = (0.25 * (a - d) * (a - d) + b * b).sqrt();
+    let (rx, ry) = ((mean + diff).sqrt(), (mean - diff).max(0.0).sqrt());
+    if ry.is_nan() || ry <= 0.0 {
+        return None;
+    }
+    let phi = 0.5 * (2.0 * b).atan2(a - d);
+    let sweep = u.perp_dot(v) > 0.0;
+    Some(format!("A{:?} {:?} {:?} 0 {} {}", rx, ry, phi.to_degrees(), u8::from(sweep), pt(p[2])))
+}
+
+/// Cubic Bézier pieces (SVG coordinates) within `tol` of `s` (module notes), each with the range of the
+/// segment's local parameter it stands for; and the largest bound.
+pub fn cubics(s: &RationalBezier, tol: f64) -> Result<(Vec<([DVec2; 4], [f64; 2])>, f64)> {
+    let mut out = Vec::new();
+    let mut worst = 0.0f64;
+    let mut stack = vec![(s.clone(), 0usize, [0.0, 1.0])];
+    while let Some((piece, depth, range)) = stack.pop() {
+        let (cubic, bound) = hermite(&piece);
+        if bound <= tol || depth >= 40 {
+            if bound > tol {
+                return Err(ExchangeError::export(
+                    "a segment",
+                    format!("no cubic approximation within {tol:e} after 2^40 pieces"),
+                ));
+            }
+            worst = worst.max(bound);
+            out.push((cubic.map(svg), range));
+            continue;
+        }
+        let (a, b) = piece.subdivide(0.5).map_err(|e| ExchangeError::export("a segment", e.to_string()))?;
+        let mid = 0.5 * (range[0] + range[1]);
+        stack.push((b, depth + 1, [mid, range[1]]));
+        stack.push((a, depth + 1, [range[0], mid]));
+    }
+    Ok((out, worst))
+}
+
+/// The Hermite cubic of a segment (same ends and end derivatives) and the bound on its distance.
+fn hermite(s: &RationalBezier) -> ([DVec3; 4], f64) {
+    let (a, b) = (s.eval_d3(0.0), s.eval_d3(1.0));
+    let c = [a[0], a[0] + a[1] / 3.0, b[0] - b[1] / 3.0, b[0]];
+    let w = s.weights();
+    let h = s.homogeneous();
+    let ones = [1.0; 4];
+    let mut bound = 0.0f64;
+    let wp: Vec<Vec<f64>> = (0..3).map(|k| bernstein_product(w, &c.iter().map(|p| p[k]).collect::<Vec<_>>())).collect();
+    let nk: Vec<Vec<f64>> =
+        (0..3).map(|k| bernstein_product(&h.iter().map(|q| q[k]).collect::<Vec<_>>(), &ones)).collect();
+    for i in 0..wp[0].len() {
+        let d = DVec3::new(nk[0][i] - wp[0][i], nk[1][i] - wp[1][i], nk[2][i] - wp[2][i]);
+        bound = bound.max(d.length());
+    }
+    let wmin = w.iter().copied().fold(f64::INFINITY, f64::min);
+    (c, bound / wmin)
+}
+
+/// The document's curves as an SVG drawing; also what it could not hold (surfaces, z coordinates).
+pub fn write_svg(doc: &Document, relative_tolerance: f64) -> Result<(String, Vec<String>)> {
+    let mut skipped: Vec<String> =
+        doc.surfaces.iter().map(|s| format!("surface {:?}: SVG holds curves only", s.name)).collect();
+    let curves: Vec<_> = (0..doc.curves.len()).map(|i| doc.composite(i)).collect::<std::result::Result<_, _>>()?;
+    let pts: Vec<DVec2> =
+        curves.iter().flat_map(|c| c.segments().iter().flat_map(|s| s.points().iter().map(|p| svg(*p)))).collect();
+    let (lo, hi) = pts
+        .iter()
+        .fold((DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)), |(a, b), p| (a.min(*p), b.max(*p)));
+    let size = if pts.is_empty() { 1.0 } else { (hi - lo).length().max(1e-300) };
+    let tol = relative_tolerance * size;
+    let mut body = String::new();
+    let mut worst = 0.0f64;
+    let mut approximated = 0usize;
+    for (i, c) in curves.iter().enumerate() {
+        let name = &doc.curves[i].name;
+        if c.segments().iter().flat_map(|s| s.points()).any(|p| p.z != 0.0) {
+            skipped.push(format!("curve {i} {name:?}: z ≠ 0, projected onto the xy plane"));
+        }
+        let mut d = format!("M{}", pt(svg(c.segments()[0].points()[0])));
+        for s in c.segments() {
+            let w = s.weights();
+            let polynomial = w.iter().all(|&x| x == w[0]);
+            let p: Vec<DVec2> = s.points().iter().map(|q| svg(*q)).collect();
+            match (s.degree(), polynomial) {
+                (1, true) => d += &format!(" L{}", pt(p[1])),
+                (2, true) => d += &format!(" Q{} {}", pt(p[1]), pt(p[2])),
+                (3, true) => d += &format!(" C{} {} {}", pt(p[1]), pt(p[2]), pt(p[3])),
+                _ => match arc_command(s) {
+                    Some(a) => d += &format!(" {a}"),
+                    None => {
+                        let (pieces, bound) = cubics(s, tol)?;
+                        worst = worst.max(bound);
+                        approximated += 1;
+                        for (q, _) in pieces {
+                            d += &format!(" C{} {} {}", pt(q[1]), pt(q[2]), pt(q[3]));
+                        }
+                    }
+                },
+            }
+        }
+        if c.is_closed() {
+            d += " Z";
+        }
+        let id: String =
+            name.chars().map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '_' }).collect();
+        let id = format!("c{i}-{id}");
+        let _ =
+            writeln!(body, "  <path id=\"{}\" d=\"{d}\"><title>{}</title></path>", xml_escape(&id), xml_escape(name));
+    }
+    let margin = 0.02 * size;
+    let (x, y, w, h) = if pts.is_empty() {
+        (0.0, 0.0, 1.0, 1.0)
+    } else {
+        (lo.x - margin, lo.y - margin, hi.x - lo.x + 2.0 * margin, hi.y - lo.y + 2.0 * margin)
+    };
+    let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let _ = writeln!(
+        out,
+        "<!-- ratbez export: polynomial segments (L, Q, C) and elliptic arcs (A) exact; {approximated} other rational segments as cubics within {tol:e} (guaranteed bound; largest bound reached {worst:e}) -->"
+    );
+    let _ = writeln!(out, "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"{x:?} {y:?} {w:?} {h:?}\" fill=\"none\" stroke=\"black\" stroke-width=\"{:?}\">", size * 2e-3);
+    out.push_str(&body);
+    out.push_str("</svg>\n");
+    Ok((out, skipped))
+}
+
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
