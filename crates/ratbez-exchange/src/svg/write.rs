@@ -65,9 +65,12 @@ pub fn arc_command(s: &RationalBezier) -> Option<String> {
     Some(format!("A{:?} {:?} {:?} 0 {} {}", rx, ry, phi.to_degrees(), u8::from(sweep), pt(p[2])))
 }
 
+/// A cubic's control points (SVG coordinates) and the range of the segment's parameter it stands for.
+pub type CubicPiece = ([DVec2; 4], [f64; 2]);
+
 /// Cubic Bézier pieces (SVG coordinates) within `tol` of `s` (module notes), each with the range of the
 /// segment's local parameter it stands for; and the largest bound.
-pub fn cubics(s: &RationalBezier, tol: f64) -> Result<(Vec<([DVec2; 4], [f64; 2])>, f64)> {
+pub fn cubics(s: &RationalBezier, tol: f64) -> Result<(Vec<CubicPiece>, f64)> {
     let mut out = Vec::new();
     let mut worst = 0.0f64;
     let mut stack = vec![(s.clone(), 0usize, [0.0, 1.0])];
