@@ -4,7 +4,7 @@ use std::path::Path;
 
 use ratbez_core::document::{read_document, save_atomic, save_atomic_bytes};
 use ratbez_core::limits::MAX_DOCUMENT_BYTES;
-use ratbez_exchange::{export, import, Format};
+use ratbez_exchange::{export_with, import, ExportOptions, Format};
 use serde::Serialize;
 
 use super::{to_json, Failure, Output};
@@ -72,12 +72,13 @@ pub fn run_import(input: &Path, output: &Path) -> Result<Output, Failure> {
     Ok(Output { stdout: to_json(&summary), warnings })
 }
 
-/// `ratbez export DOC -o OUT.{step,stp,…}`.
-pub fn run_export(input: &Path, output: &Path) -> Result<Output, Failure> {
+/// `ratbez export DOC -o OUT.{step,stp,igs,iges,dxf,svg} [--tolerance REL]`.
+pub fn run_export(input: &Path, output: &Path, tolerance: f64) -> Result<Output, Failure> {
     let format = Format::from_path(output)?;
     let doc = read_document(input)?;
     let file_name = output.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let out = export(&doc, format, &file_name).map_err(|e| Failure::Error(format!("{}: {e}", input.display())))?;
+    let out = export_with(&doc, format, &file_name, &ExportOptions { tolerance })
+        .map_err(|e| Failure::Error(format!("{}: {e}", input.display())))?;
     save_atomic_bytes(output, &out.bytes)?;
     let warnings =
         out.skipped.iter().map(|s| format!("{}: not written to {}: {s}", input.display(), output.display())).collect();

@@ -112,6 +112,10 @@ enum Command {
         /// The file to write (atomically).
         #[arg(short = 'o', long = "output", value_name = "OUT")]
         output: PathBuf,
+        /// SVG: the bound on the distance of the cubics written for rational segments SVG cannot hold, as
+        /// a fraction of the drawing's size (stated in the file).
+        #[arg(long, default_value_t = 1e-4, value_name = "REL")]
+        tolerance: f64,
     },
 }
 
@@ -175,7 +179,9 @@ where
         }
         Command::Energy { file } => fairing::energy(&file).map(Output::from).map_err(in_file(&file)),
         Command::Import { file, output } => exchange::run_import(&file, &output),
-        Command::Export { file, output } => exchange::run_export(&file, &output).map_err(in_file(&file)),
+        Command::Export { file, output, tolerance } => {
+            exchange::run_export(&file, &output, tolerance).map_err(in_file(&file))
+        }
         Command::Analyse { file } => analyse::run(&file).map(Output::from).map_err(in_file(&file)),
         Command::Fair { file, output, max_iters, quiet } => {
             let (report, failed) = fairing::fair(&file, output.as_deref(), max_iters, quiet).map_err(in_file(&file))?;

@@ -7,6 +7,7 @@ use std::sync::mpsc::{channel, Receiver};
 use std::time::{Duration, Instant};
 
 use super::{Action, EditorApp};
+use crate::session::interchange::CAD_EXTENSIONS;
 use crate::session::{Dialog, Pending, ShellAction};
 use crate::widgets::shortcuts as keys;
 
@@ -58,6 +59,8 @@ impl NativeDialogs {
             (Some(p), Dialog::Open { .. }) => ShellAction::Open(p).into(),
             (Some(p), Dialog::SaveAs { .. }) => ShellAction::SaveAs(p).into(),
             (Some(p), Dialog::Export { .. }) => ShellAction::Export(p).into(),
+            (Some(p), Dialog::Import { .. }) => ShellAction::Import(p).into(),
+            (Some(p), Dialog::ExportCad { .. }) => ShellAction::ExportCad(p).into(),
             (None, d) if quick => {
                 self.broken = true;
                 ShellAction::ShowDialog(Some(d)).into()
@@ -88,6 +91,15 @@ fn native(d: &Dialog) -> Option<PathBuf> {
             .add_filter("SVG drawing", &["svg"])
             .add_filter("PNG image", &["png"])
             .add_filter("OBJ mesh (surfaces)", &["obj"])
+            .save_file(),
+        Dialog::Import { path } => {
+            start(path).add_filter("CAD file (STEP, IGES, DXF, SVG)", CAD_EXTENSIONS).pick_file()
+        }
+        Dialog::ExportCad { path } => start(path)
+            .add_filter("STEP", &["step", "stp"])
+            .add_filter("IGES", &["igs", "iges"])
+            .add_filter("DXF", &["dxf"])
+            .add_filter("SVG paths", &["svg"])
             .save_file(),
         Dialog::Unsaved { .. } => None,
     }
@@ -163,18 +175,38 @@ pub fn dialogs(app: &mut EditorApp, ui: &mut egui::Ui) {
                 app.push(a);
             }
         }
-        Dialog::SaveAs { mut path } | Dialog::Export { mut path } => {
-            let export = matches!(app.dialog, Some(Dialog::Export { .. }));
+        Dialog::SaveAs { mut path }
+        | Dialog::Export { mut path }
+        | Dialog::Import { mut path }
+        | Dialog::ExportCad { mut path } => {
+            let kind = app.dialog.clone();
+            let (title, hint, button) = match kind {
+                Some(Dialog::Export { .. }) => (
+                    "Export view",
+                    "the extension chooses the format: .svg or .png (the view), .obj (the surfaces)",
+                    "Export",
+                ),
+                Some(Dialog::Import { .. }) => ("Import", "a CAD file: .step/.stp, .igs/.iges, .dxf or .svg", "Import"),
+                Some(Dialog::ExportCad { .. }) => {
+                    ("Export", "the extension chooses the format: .step, .igs, .dxf or .svg", "Export")
+                }
+                _ => ("Save as", "", "Save"),
+            };
             let mut act = None;
-            egui::Window::new(if export { "Export view" } else { "Save as" }).collapsible(false).show(&ctx, |ui| {
-                if export {
-                    ui.label("the extension chooses the format: .svg or .png (the view), .obj (the surfaces)");
+            egui::Window::new(title).collapsible(false).show(&ctx, |ui| {
+                if !hint.is_empty() {
+                    ui.label(hint);
                 }
                 ui.add(egui::TextEdit::singleline(&mut path).desired_width(420.0).id_salt("save-path"));
                 ui.horizontal(|ui| {
-                    if ui.button(if export { "Export" } else { "Save" }).clicked() {
+                    if ui.button(button).clicked() {
                         let p = PathBuf::from(&path);
-                        act = Some(if export { ShellAction::Export(p) } else { ShellAction::SaveAs(p) });
+                        act = Some(match kind {
+                            Some(Dialog::Export { .. }) => ShellAction::Export(p),
+                            Some(Dialog::Import { .. }) => ShellAction::Import(p),
+                            Some(Dialog::ExportCad { .. }) => ShellAction::ExportCad(p),
+                            _ => ShellAction::SaveAs(p),
+                        });
                     }
                     if ui.button("Cancel").clicked() {
                         act = Some(ShellAction::ShowDialog(None));
@@ -182,7 +214,10 @@ pub fn dialogs(app: &mut EditorApp, ui: &mut egui::Ui) {
                 });
             });
             match app.dialog.as_mut() {
-                Some(Dialog::SaveAs { path: p }) | Some(Dialog::Export { path: p }) => *p = path,
+                Some(Dialog::SaveAs { path: p })
+                | Some(Dialog::Export { path: p })
+                | Some(Dialog::Import { path: p })
+                | Some(Dialog::ExportCad { path: p }) => *p = path,
                 _ => {}
             }
             if let Some(a) = act {
@@ -192,6 +227,7 @@ pub fn dialogs(app: &mut EditorApp, ui: &mut egui::Ui) {
         Dialog::Unsaved { then } => {
             let what = match then {
                 Pending::Open(p) => format!("opening {}", p.display()),
+                Pending::Import(p) => format!("importing {}", p.display()),
                 Pending::New | Pending::Example(_) => "starting a new document".into(),
                 Pending::Quit => "quitting".into(),
             };

@@ -98,6 +98,23 @@ pub fn top_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 if item(ui, "Save as…", &[keys::SAVE_AS]).clicked() {
                     app.ask(save_as_dialog(app));
                 }
+                if ui.button("Import… (STEP, IGES, DXF, SVG)").clicked() {
+                    let dir = app
+                        .session
+                        .path
+                        .as_ref()
+                        .and_then(|p| p.parent())
+                        .map_or(".".into(), |d| d.display().to_string());
+                    app.ask(Dialog::Import { path: format!("{dir}/") });
+                }
+                if ui.button("Export… (STEP, IGES, DXF, SVG)").clicked() {
+                    let path = app
+                        .session
+                        .path
+                        .as_ref()
+                        .map_or("ratbez.step".into(), |p| p.with_extension("step").display().to_string());
+                    app.ask(Dialog::ExportCad { path });
+                }
                 if item(ui, "Export view…", &[keys::EXPORT]).clicked() {
                     app.ask(Dialog::Export { path: default_export(app) });
                 }

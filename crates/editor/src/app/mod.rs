@@ -193,6 +193,12 @@ impl EditorApp {
                 self.surfaces.fit();
             }
             ShellAction::Open(p) => self.guard(Pending::Open(p), ctx),
+            ShellAction::Import(p) => self.guard(Pending::Import(p), ctx),
+            ShellAction::ExportCad(p) => {
+                if self.session.export_cad(&p) {
+                    self.dialog = None;
+                }
+            }
             ShellAction::New => self.guard(Pending::New, ctx),
             ShellAction::NewFromExample(k) => self.guard(Pending::Example(k), ctx),
             ShellAction::Quit => self.guard(Pending::Quit, ctx),
@@ -273,6 +279,12 @@ impl EditorApp {
         match then {
             Pending::Open(p) => {
                 if self.session.open(&p) {
+                    self.dialog = None;
+                    self.reset();
+                }
+            }
+            Pending::Import(p) => {
+                if self.session.import(&p) {
                     self.dialog = None;
                     self.reset();
                 }

@@ -8,6 +8,8 @@ use std::path::PathBuf;
 pub enum Pending {
     /// Open a file.
     Open(PathBuf),
+    /// Import a CAD file as a new document.
+    Import(PathBuf),
     /// A new, empty document.
     New,
     /// A new document from example `k` of `examples::EXAMPLES`.
@@ -25,6 +27,10 @@ pub enum Dialog {
     SaveAs { path: String },
     /// Type where to export the view.
     Export { path: String },
+    /// Type a CAD file to import (STEP, IGES, DXF, SVG).
+    Import { path: String },
+    /// Type where to export the document as a CAD file.
+    ExportCad { path: String },
     /// Unsaved changes: save, discard or cancel what waits.
     Unsaved { then: Pending },
 }
@@ -50,6 +56,10 @@ pub enum ShellAction {
     SaveAs(PathBuf),
     /// Export the active view (SVG or PNG; OBJ for the surfaces).
     Export(PathBuf),
+    /// Import a CAD file as a new document (asks first when there are unsaved changes).
+    Import(PathBuf),
+    /// Export the document as a CAD file (STEP, IGES, DXF, SVG).
+    ExportCad(PathBuf),
     /// Close the window (asks first when there are unsaved changes).
     Quit,
     /// The prompt's answer: save (true) or discard (false) and go on, or cancel (`None`).

@@ -10,6 +10,7 @@ pub mod examples;
 pub mod files;
 pub mod geometry;
 pub mod history;
+pub mod interchange;
 
 use std::path::{Path, PathBuf};
 

@@ -50,6 +50,14 @@ fn int(e: &Entry, k: usize) -> Result<usize> {
     Ok(x as usize)
 }
 
+/// The entity has at least `count` parameters (checked before anything is allocated for them).
+fn need(e: &Entry, count: usize) -> Result<()> {
+    if e.params.len() < count {
+        return Err(err(e, format!("{} parameters where its counts need {count}", e.params.len())));
+    }
+    Ok(())
+}
+
 impl Reader<'_> {
     fn entry(&self, de: usize, from: &Entry) -> Result<&Entry> {
         self.file.at(de).ok_or_else(|| err(from, format!("points to D{de}, which is not an entity of the file")))
@@ -91,6 +99,7 @@ impl Reader<'_> {
             126 => {
                 let (k, m) = (int(e, 0)?, int(e, 1)?);
                 let n = k + 1;
+                need(e, 6 + (n + m + 1) + 4 * n + 2)?;
                 let at = 6;
                 let knots: Vec<f64> = (0..n + m + 1).map(|i| num(e, at + i)).collect::<Result<_>>()?;
                 let w0 = at + n + m + 1;
@@ -229,6 +238,7 @@ impl Reader<'_> {
     fn surface(&self, e: &Entry) -> Result<PatchLayout> {
         let (k1, k2, m1, m2) = (int(e, 0)?, int(e, 1)?, int(e, 2)?, int(e, 3)?);
         let (nu, nv) = (k1 + 1, k2 + 1);
+        need(e, 9 + (nu + m1 + 1) + (nv + m2 + 1) + 4 * nu * nv + 4)?;
         let at = 9;
         let knots_u: Vec<f64> = (0..nu + m1 + 1).map(|i| num(e, at + i)).collect::<Result<_>>()?;
         let kv = at + nu + m1 + 1;

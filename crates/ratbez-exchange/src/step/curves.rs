@@ -208,6 +208,11 @@ fn expand_knots(e: &Entity, mults: &[f64], values: &[f64]) -> Result<Vec<f64>> {
     if mults.len() != values.len() {
         return Err(e.err(format!("{} knot multiplicities for {} knots", mults.len(), values.len())));
     }
+    // Their sum is the knot count, which the curve's pole count bounds: refuse absurd ones before expanding.
+    let total: f64 = mults.iter().sum();
+    if total.is_nan() || total > 1e6 {
+        return Err(e.err(format!("the knot multiplicities add up to {total}, more than a curve of ratbez can have")));
+    }
     let mut out = Vec::new();
     for (k, (&m, &v)) in mults.iter().zip(values).enumerate() {
         if m.fract() != 0.0 || !(1.0..=1e6).contains(&m) {

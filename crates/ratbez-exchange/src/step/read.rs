@@ -58,8 +58,7 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
             _ => Vec::new(),
         };
         for r in members {
-            let Some(inst) = ex.instances.get(&r) else { continue };
-            let c = Entity { id: r, inst };
+            let c = m.get(r, &e)?;
             if !seen.insert(r) {
                 continue;
             }
@@ -128,7 +127,10 @@ impl Model<'_> {
             let part = "B_SPLINE_SURFACE_WITH_KNOTS";
             let expand = |m: usize, v: usize| -> Result<Vec<f64>> {
                 let (mults, values) = (e.numbers(part, m)?, e.numbers(part, v)?);
-                if mults.len() != values.len() || mults.iter().any(|m| m.fract() != 0.0 || !(1.0..=1e6).contains(m)) {
+                if mults.len() != values.len()
+                    || mults.iter().any(|m| m.fract() != 0.0 || !(1.0..=1e6).contains(m))
+                    || mults.iter().sum::<f64>() > 1e6
+                {
                     return Err(e.err("the knot multiplicities do not match the knots"));
                 }
                 Ok(mults.iter().zip(&values).flat_map(|(&m, &v)| std::iter::repeat_n(v, m as usize)).collect())

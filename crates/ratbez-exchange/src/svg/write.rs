@@ -33,6 +33,29 @@ fn svg(p: DVec3) -> DVec2 {
     DVec2::new(p.x, -p.y)
 }
 
+/// An orthonormal basis (e1, e2) of the one plane through the origin's parallel that holds every point,
+/// oriented so that the xy plane keeps (x, y); `None` when the points span space.
+fn common_plane(points: &[DVec3]) -> Option<(DVec3, DVec3)> {
+    let p0 = *points.first()?;
+    let size = points.iter().map(|p| p.distance(p0)).fold(0.0, f64::max);
+    if points.iter().all(|p| p.z == p0.z) {
+        return Some((DVec3::X, DVec3::Y));
+    }
+    let a = points.iter().map(|p| *p - p0).find(|v| v.length() > 1e-9 * size)?.normalize();
+    let n =
+        points.iter().map(|p| a.cross(*p - p0)).max_by(|x, y| x.length().total_cmp(&y.length()))?.try_normalize()?;
+    if points.iter().any(|p| (*p - p0).dot(n).abs() > 1e-12 * size) {
+        return None;
+    }
+    // The axes of the plane closest to x and y (the yz plane: y then z).
+    let e1 = [DVec3::X, DVec3::Y, DVec3::Z]
+        .into_iter()
+        .map(|e| e - n * e.dot(n))
+        .max_by(|x, y| x.length().total_cmp(&y.length()))?
+        .normalize();
+    Some((e1, n.cross(e1)))
+}
+
 fn pt(p: DVec2) -> String {
     format!("{:?} {:?}", p.x, p.y)
 }
@@ -119,6 +142,23 @@ pub fn write_svg(doc: &Document, relative_tolerance: f64) -> Result<(String, Vec
     let mut skipped: Vec<String> =
         doc.surfaces.iter().map(|s| format!("surface {:?}: SVG holds curves only", s.name)).collect();
     let curves: Vec<_> = (0..doc.curves.len()).map(|i| doc.composite(i)).collect::<std::result::Result<_, _>>()?;
+    // A drawing in one plane (the thesis' examples lie in the yz plane) is drawn in that plane; curves that
+    // span space are projected onto xy, and the export says so.
+    let all: Vec<DVec3> =
+        curves.iter().flat_map(|c| c.segments().iter().flat_map(|s| s.points().iter().copied())).collect();
+    let plane = common_plane(&all);
+    let (e1, e2) = plane.unwrap_or((DVec3::X, DVec3::Y));
+    let curves: Vec<_> = curves
+        .iter()
+        .map(|c| {
+            let segs = c.segments().iter().map(|s| {
+                let pts = s.points().iter().map(|p| DVec3::new(p.dot(e1), p.dot(e2), 0.0)).collect();
+                RationalBezier::with_interval(pts, s.weights().to_vec(), s.interval())
+            });
+            segs.collect::<std::result::Result<Vec<_>, _>>()
+                .and_then(|segs| ratbez_core::curve::CompositeCurve::new(segs, c.is_closed()))
+        })
+        .collect::<std::result::Result<_, _>>()?;
     let pts: Vec<DVec2> =
         curves.iter().flat_map(|c| c.segments().iter().flat_map(|s| s.points().iter().map(|p| svg(*p)))).collect();
     let (lo, hi) = pts
@@ -131,8 +171,9 @@ pub fn write_svg(doc: &Document, relative_tolerance: f64) -> Result<(String, Vec
     let mut approximated = 0usize;
     for (i, c) in curves.iter().enumerate() {
         let name = &doc.curves[i].name;
-        if c.segments().iter().flat_map(|s| s.points()).any(|p| p.z != 0.0) {
-            skipped.push(format!("curve {i} {name:?}: z ≠ 0, projected onto the xy plane"));
+        if plane.is_none() {
+            skipped
+                .push(format!("curve {i} {name:?}: the curves do not lie in one plane; projected onto the xy plane"));
         }
         let mut d = format!("M{}", pt(svg(c.segments()[0].points()[0])));
         for s in c.segments() {
@@ -172,6 +213,9 @@ pub fn write_svg(doc: &Document, relative_tolerance: f64) -> Result<(String, Vec
         (lo.x - margin, lo.y - margin, hi.x - lo.x + 2.0 * margin, hi.y - lo.y + 2.0 * margin)
     };
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    if plane.is_some() && (e1, e2) != (DVec3::X, DVec3::Y) {
+        let _ = writeln!(out, "<!-- ratbez export: the drawing's plane drawn with x along {e1} and y along {e2} (document coordinates) -->");
+    }
     let _ = writeln!(
         out,
         "<!-- ratbez export: polynomial segments (L, Q, C) and elliptic arcs (A) exact; {approximated} other rational segments as cubics within {tol:e} (guaranteed bound; largest bound reached {worst:e}) -->"

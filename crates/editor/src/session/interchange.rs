@@ -1,0 +1,72 @@
+//! CAD files in the editor: File → Import… opens a STEP, IGES, DXF or SVG file as a new, unsaved document
+//! (Save asks where to write its JSON); File → Export… writes the document in one of those formats. The
+//! conversions are `ratbez-exchange`'s; nothing here re-implements them.
+
+use std::path::Path;
+
+use ratbez_core::document::save_atomic_bytes;
+use ratbez_exchange::{export, import, Format};
+
+use super::{Session, Status};
+
+/// The extensions File → Import… and File → Export… offer.
+pub const CAD_EXTENSIONS: &[&str] = &["step", "stp", "igs", "iges", "dxf", "svg"];
+
+impl Session {
+    /// Import `p` as a new document (the old one is replaced only on success); the status says what was
+    /// read and what was skipped.
+    pub fn import(&mut self, p: &Path) -> bool {
+        let result = Format::from_path(p)
+            .map_err(|e| e.to_string())
+            .and_then(|f| std::fs::read(p).map(|b| (f, b)).map_err(|e| format!("{}: {e}", p.display())))
+            .and_then(|(f, bytes)| import(&bytes, f).map_err(|e| format!("{}: {e}", p.display())));
+        match result {
+            Ok((doc, report)) => {
+                self.replace_with(doc, None);
+                let mut msg = format!(
+                    "imported {} ({}): {} curves, {} surfaces; turn on a criterion to fair",
+                    p.display(),
+                    report.format,
+                    report.curves,
+                    report.surfaces
+                );
+                if !report.skipped.is_empty() {
+                    let names: Vec<String> =
+                        report.skipped.iter().map(|s| format!("{} ({})", s.entity, s.reason)).collect();
+                    msg += &format!("; skipped {}: {}", names.len(), names.join("; "));
+                }
+                self.status = if report.skipped.is_empty() { Status::info(msg) } else { Status::warn(msg) };
+                true
+            }
+            Err(e) => {
+                self.status = Status::error(format!("not imported (document unchanged): {e}"));
+                false
+            }
+        }
+    }
+
+    /// Export the document to `p` in the format of its extension; the status names what the format could
+    /// not hold.
+    pub fn export_cad(&mut self, p: &Path) -> bool {
+        let result = Format::from_path(p).map_err(|e| e.to_string()).and_then(|f| {
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            let out = export(self.doc.document(), f, &name).map_err(|e| e.to_string())?;
+            save_atomic_bytes(p, &out.bytes).map_err(|e| e.to_string())?;
+            Ok(out.skipped)
+        });
+        match result {
+            Ok(skipped) if skipped.is_empty() => {
+                self.status = Status::info(format!("exported {}", p.display()));
+                true
+            }
+            Ok(skipped) => {
+                self.status = Status::warn(format!("exported {}; not written: {}", p.display(), skipped.join("; ")));
+                true
+            }
+            Err(e) => {
+                self.status = Status::error(format!("not exported: {e}"));
+                false
+            }
+        }
+    }
+}

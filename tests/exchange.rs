@@ -1,0 +1,117 @@
+//! `ratbez import` and `ratbez export`: every asset through every format and back, the summaries, and
+//! hostile files (truncated, binary, wrong references, bad weights and knots) that must fail with exit 1
+//! and a message naming the entity or line, never a panic.
+
+use std::path::PathBuf;
+
+mod common;
+use common::{assets, ratbez};
+
+fn scratch(name: &str, contents: &[u8]) -> PathBuf {
+    let p = common::scratch_in("exchange", name, "");
+    std::fs::write(&p, contents).unwrap();
+    p
+}
+
+fn json(bytes: &[u8]) -> serde_json::Value {
+    serde_json::from_slice(bytes).unwrap()
+}
+
+#[test]
+fn every_asset_goes_through_every_format_and_back() {
+    for a in assets() {
+        let doc = json(&std::fs::read(&a).unwrap());
+        let curves = doc["curves"].as_array().map_or(0, Vec::len);
+        let surfaces = doc["surfaces"].as_array().map_or(0, Vec::len);
+        for ext in ["step", "stp", "igs", "iges", "dxf", "svg"] {
+            let file = scratch(&format!("{}.{ext}", a.file_stem().unwrap().to_string_lossy()), b"");
+            let out = ratbez(&["export", a.to_str().unwrap(), "-o", file.to_str().unwrap()]);
+            assert!(out.status.success(), "{a:?} → {ext}: {}", String::from_utf8_lossy(&out.stderr));
+            let summary = json(&out.stdout);
+            assert_eq!(summary["curves"], curves);
+            let holds_surfaces = matches!(ext, "step" | "stp" | "igs" | "iges");
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(
+                summary["skipped"].as_array().unwrap().is_empty(),
+                holds_surfaces || surfaces == 0,
+                "{a:?} → {ext}: {summary}"
+            );
+            if !holds_surfaces && surfaces > 0 {
+                assert!(stderr.contains("not written"), "{ext}: the surfaces left out are named on stderr: {stderr}");
+            }
+            let back = scratch(&format!("{}-{ext}.json", a.file_stem().unwrap().to_string_lossy()), b"");
+            let out = ratbez(&["import", file.to_str().unwrap(), "-o", back.to_str().unwrap()]);
+            assert!(out.status.success(), "{a:?} ← {ext}: {}", String::from_utf8_lossy(&out.stderr));
+            let summary = json(&out.stdout);
+            assert_eq!(summary["curves"], curves, "{a:?} ← {ext}");
+            assert_eq!(summary["surfaces"], if holds_surfaces { surfaces } else { 0 }, "{a:?} ← {ext}");
+            // The written document is a valid document the other commands read.
+            let eval = ratbez(&["eval", back.to_str().unwrap(), "--at", "0.5"]);
+            assert!(eval.status.success() || curves == 0, "{a:?} ← {ext}: {}", String::from_utf8_lossy(&eval.stderr));
+        }
+    }
+}
+
+fn expect_failure(name: &str, contents: &[u8], needles: &[&str]) {
+    let file = scratch(name, contents);
+    let out_json = scratch(&format!("{name}.json"), b"untouched");
+    let out = ratbez(&["import", file.to_str().unwrap(), "-o", out_json.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{name}: exit 1, got {:?}: {stderr}", out.status);
+    for n in needles {
+        assert!(stderr.contains(n), "{name}: the message names {n:?}: {stderr}");
+    }
+    assert_eq!(std::fs::read(&out_json).unwrap(), b"untouched", "{name}: nothing written");
+}
+
+fn step_of(asset: &str) -> String {
+    let file = scratch(&format!("{asset}.step"), b"");
+    let a = assets().into_iter().find(|p| p.file_name().unwrap() == asset).unwrap();
+    assert!(ratbez(&["export", a.to_str().unwrap(), "-o", file.to_str().unwrap()]).status.success());
+    std::fs::read_to_string(file).unwrap()
+}
+
+#[test]
+fn hostile_step_files_fail_with_the_entity_or_line() {
+    let good = step_of("fig12-cubic-four-segments.json");
+    expect_failure("truncated.step", &good.as_bytes()[..good.len() / 2], &["STEP line"]);
+    expect_failure("binary.step", b"ISO-10303-21;\0\x01\x02\xff", &["binary"]);
+    expect_failure("empty.step", b"", &["not a STEP file"]);
+    // The rational curve's first weight made negative, then zero.
+    let rational = step_of("fig13-weights-1-1-1-20.json");
+    for (w, name) in [("-1.0", "negative"), ("0.0", "zero")] {
+        let bad = rational.replacen("RATIONAL_B_SPLINE_CURVE((1.0,", &format!("RATIONAL_B_SPLINE_CURVE(({w},"), 1);
+        assert_ne!(bad, rational, "the fixture has the weight list");
+        expect_failure(&format!("{name}-weight.step"), bad.as_bytes(), &["B_SPLINE_CURVE", "weight 0 is"]);
+    }
+    // Knots that decrease: the interior knot 1 written as 5.
+    let dec = good.replacen("(0.0,1.0,2.0,3.0,4.0)", "(0.0,5.0,2.0,3.0,4.0)", 1);
+    assert_ne!(dec, good, "the fixture has the knot list");
+    expect_failure("decreasing-knots.step", dec.as_bytes(), &["B_SPLINE_CURVE", "knots decrease"]);
+    // A reference to an instance that does not exist.
+    let at = good.find("GEOMETRIC_CURVE_SET('curves',(#").unwrap() + "GEOMETRIC_CURVE_SET('curves',(".len();
+    let end = at + good[at..].find([',', ')']).unwrap();
+    let bad = format!("{}#99999{}", &good[..at], &good[end..]);
+    expect_failure("dangling.step", bad.as_bytes(), &["#99999"]);
+    expect_failure("unknown.xyz", b"whatever", &["unknown file format"]);
+}
+
+#[test]
+fn hostile_iges_dxf_and_svg_files_fail_cleanly() {
+    let a = assets().into_iter().find(|p| p.file_name().unwrap() == "fig14-degree4.json").unwrap();
+    let igs = scratch("fig14.igs", b"");
+    assert!(ratbez(&["export", a.to_str().unwrap(), "-o", igs.to_str().unwrap()]).status.success());
+    let text = std::fs::read_to_string(&igs).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    expect_failure("truncated.igs", lines[..lines.len() - 3].join("\n").as_bytes(), &["IGES"]);
+    expect_failure("binary.igs", b"\0\0\0\x07", &["binary"]);
+    let short: String = text.lines().map(|l| &l[..40]).collect::<Vec<_>>().join("\n");
+    expect_failure("short-records.igs", short.as_bytes(), &["IGES line 1", "columns"]);
+    expect_failure("garbage.dxf", b"  0\nSECTION\n  2\nENTITIES\n  0\nLINE\n 10\nnot a number\n", &["DXF"]);
+    expect_failure(
+        "broken.svg",
+        b"<svg xmlns='http://www.w3.org/2000/svg'><path d='M 0 0 L'/></svg>",
+        &["SVG", "path"],
+    );
+    expect_failure("not-xml.svg", b"<svg><g></svg>", &["SVG line 1"]);
+}
