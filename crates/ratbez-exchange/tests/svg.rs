@@ -210,3 +210,18 @@ fn the_approximation_bound_holds_on_random_rational_segments() {
         assert!(worst <= bound * (1.0 + 1e-9) + 1e-15, "measured {worst} above the bound {bound}");
     }
 }
+
+#[test]
+fn bad_path_data_is_an_error_naming_the_place() {
+    for (d, needle) in [
+        ("M 0 0 L 1 1 Z 5", "after Z"),
+        ("L 1 1", "moveto"),
+        ("M 0 0 L 1", "number"),
+        ("M 0 0 A 1 1 0 2 0 1 1", "arc flag"),
+        ("M0 0 Q", "number"),
+    ] {
+        let svg = format!("<svg xmlns='http://www.w3.org/2000/svg'><path d='{d}'/></svg>");
+        let e = import(svg.as_bytes(), Format::Svg).unwrap_err().to_string();
+        assert!(e.contains(needle) && e.contains("<path>"), "{d}: {e}");
+    }
+}

@@ -16,7 +16,7 @@ use ratbez_core::document::Document;
 
 use crate::build::{Builder, ImportReport};
 use crate::error::{ExchangeError, Result};
-use crate::nurbs::{line, Ellipse, NurbsCurve};
+use crate::nurbs::{ccw_end, line, Ellipse, NurbsCurve};
 use crate::pieces::chain;
 
 fn p3(p: &Point) -> DVec3 {
@@ -71,14 +71,22 @@ fn label(e: &Entity) -> String {
     format!("DXF {kind} (handle {:X})", e.common.handle.0)
 }
 
-/// The segments of one curve entity, unscaled; `None` for entities that are not curves.
-fn curve(e: &Entity) -> Option<Result<Vec<RationalBezier>>> {
+/// Why an entity gives no curve.
+enum NoCurve {
+    /// Not a curve at all (text, hatches, …).
+    NotACurve,
+    /// A curve ratbez cannot represent exactly.
+    Unsupported(&'static str),
+}
+
+/// The segments of one curve entity, unscaled.
+fn curve(e: &Entity) -> std::result::Result<Result<Vec<RationalBezier>>, NoCurve> {
     let what = label(e);
-    let bad = |r: &str| Some(Err(ExchangeError::entity(&what, r)));
-    Some(match &e.specific {
+    let bad = |r: &str| Ok(Err(ExchangeError::entity(&what, r)));
+    Ok(match &e.specific {
         EntityType::Spline(s) => {
             if s.control_points.is_empty() {
-                return bad("a SPLINE given by fit points only (ratbez reads control points)");
+                return Err(NoCurve::Unsupported("a SPLINE given by fit points only: its curve depends on the fitting method (ratbez reads control points)"));
             }
             let n = s.control_points.len();
             let weights = if s.weight_values.is_empty() { vec![1.0; n] } else { s.weight_values.clone() };
@@ -103,11 +111,8 @@ fn curve(e: &Entity) -> Option<Result<Vec<RationalBezier>>> {
                 return bad("an ellipse with a zero axis or normal");
             };
             let ellipse = Ellipse { center: p3(&el.center), x, y: n.cross(x), a, b: a * el.minor_axis_ratio };
-            let (t0, mut t1) = (el.start_parameter, el.end_parameter);
-            while t1 <= t0 {
-                t1 += TAU;
-            }
-            ellipse.arc(t0, t1.min(t0 + TAU), &what)
+            let t0 = el.start_parameter;
+            ellipse.arc(t0, ccw_end(t0, el.end_parameter), &what)
         }
         EntityType::LwPolyline(p) => {
             let pts: Vec<(DVec3, f64)> = p.vertices.iter().map(|v| (DVec3::new(v.x, v.y, 0.0), v.bulge)).collect();
@@ -115,7 +120,7 @@ fn curve(e: &Entity) -> Option<Result<Vec<RationalBezier>>> {
         }
         EntityType::Polyline(p) => {
             if p.flags & (16 | 64) != 0 {
-                return bad("a polygon or polyface mesh is not a curve");
+                return Err(NoCurve::Unsupported("a polygon or polyface mesh, not a curve"));
             }
             let pts: Vec<(DVec3, f64)> = p.vertices().map(|v| (p3(&v.location), v.bulge)).collect();
             if p.flags & 8 != 0 {
@@ -126,7 +131,7 @@ fn curve(e: &Entity) -> Option<Result<Vec<RationalBezier>>> {
                 bulged(&what, &pts, p.flags & 1 == 1, v3(&p.normal))
             }
         }
-        _ => return None,
+        _ => return Err(NoCurve::NotACurve),
     })
 }
 
@@ -134,11 +139,7 @@ fn curve(e: &Entity) -> Option<Result<Vec<RationalBezier>>> {
 fn arc(what: &str, center: DVec3, r: f64, normal: DVec3, a0: f64, a1: f64) -> Result<Vec<RationalBezier>> {
     let (x, y, z) = ocs(normal).ok_or_else(|| ExchangeError::entity(what, "an extrusion direction of length 0"))?;
     let c = x * center.x + y * center.y + z * center.z;
-    let mut a1 = a1;
-    while a1 <= a0 {
-        a1 += TAU;
-    }
-    Ellipse { center: c, x, y, a: r, b: r }.arc(a0, a1.min(a0 + TAU), what)
+    Ellipse { center: c, x, y, a: r, b: r }.arc(a0, ccw_end(a0, a1), what)
 }
 
 /// A polyline with bulges in the OCS of `normal`: a bulge b ≠ 0 makes the piece to the next vertex the
@@ -178,10 +179,61 @@ fn bulged(what: &str, pts: &[(DVec3, f64)], closed: bool, normal: DVec3) -> Resu
     chain(parts).ok_or_else(|| ExchangeError::entity(what, "a polyline of fewer than 2 distinct vertices"))
 }
 
+/// An ASCII DXF whose HEADER keeps only $ACADVER and $INSUNITS, the variables the import uses; every
+/// other header pair becomes a 999 comment pair, so line numbers stay those of the file. The `dxf` crate
+/// panics on some out-of-range header values (dates past chrono's range, found by the fuzzer), and
+/// nothing else of the header matters for the geometry.
+fn reduced_header(text: &str) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    let trimmed = |k: usize| lines.get(k).map(|l| l.trim());
+    let mut out: Vec<&str> = Vec::with_capacity(lines.len());
+    let (mut k, mut in_header, mut keeping) = (0, false, false);
+    while k + 1 < lines.len() {
+        let (code, value) = (trimmed(k), trimmed(k + 1));
+        if code == Some("0")
+            && value == Some("SECTION")
+            && trimmed(k + 2) == Some("2")
+            && trimmed(k + 3) == Some("HEADER")
+        {
+            out.extend(&lines[k..k + 4]);
+            (k, in_header) = (k + 4, true);
+            continue;
+        }
+        if in_header && code == Some("0") {
+            in_header = false;
+        }
+        if in_header {
+            if code == Some("9") {
+                keeping = matches!(value, Some("$ACADVER" | "$INSUNITS"));
+            }
+            if !keeping {
+                out.extend(["999", "ratbez: header value not read"]);
+                k += 2;
+                continue;
+            }
+        }
+        out.extend(&lines[k..k + 2]);
+        k += 2;
+    }
+    out.extend(&lines[k..]);
+    out.join("\n")
+}
+
 /// Read a DXF file (ASCII or binary) into a document.
 pub fn read_dxf(bytes: &[u8]) -> Result<(Document, ImportReport)> {
-    let drawing = Drawing::load(&mut std::io::Cursor::new(bytes))
-        .map_err(|e| ExchangeError::syntax("DXF", line_of(&e), e.to_string()))?;
+    let reduced;
+    let input: &[u8] = if bytes.starts_with(b"AutoCAD Binary DXF") {
+        bytes
+    } else {
+        let text = std::str::from_utf8(bytes)
+            .map_err(|e| ExchangeError::syntax("DXF", 1, format!("neither text nor binary DXF: {e}")))?;
+        reduced = reduced_header(text);
+        reduced.as_bytes()
+    };
+    // A panic inside the `dxf` crate on data it does not expect is an error about the file, not a crash.
+    let loaded = std::panic::catch_unwind(|| Drawing::load(&mut std::io::Cursor::new(input)))
+        .map_err(|_| ExchangeError::syntax("DXF", 1, "the DXF reader stopped on malformed data"))?;
+    let drawing = loaded.map_err(|e| ExchangeError::syntax("DXF", line_of(&e), e.to_string()))?;
     let (scale, unit_name) = unit(drawing.header.default_drawing_units);
     let mut b = Builder::new("DXF");
     b.report.unit = unit_name.into();
@@ -189,10 +241,11 @@ pub fn read_dxf(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     let mut per_layer: HashMap<String, usize> = HashMap::new();
     for e in drawing.entities() {
         match curve(e) {
-            None => {
+            Err(NoCurve::NotACurve) => {
                 b.skip(label(e), "not a curve ratbez reads (SPLINE, LINE, ARC, CIRCLE, ELLIPSE, LWPOLYLINE, POLYLINE)")
             }
-            Some(segs) => {
+            Err(NoCurve::Unsupported(why)) => b.skip(label(e), why),
+            Ok(segs) => {
                 let segs: Vec<RationalBezier> = segs?
                     .iter()
                     .map(|s| {

@@ -14,7 +14,7 @@ use ratbez_core::document::Document;
 use super::file::{parse, Entry, IgesFile, Param};
 use crate::build::{Builder, ImportReport};
 use crate::error::{ExchangeError, Result};
-use crate::nurbs::{line, Ellipse, NurbsCurve, NurbsSurface, PatchLayout};
+use crate::nurbs::{ccw_end, line, Ellipse, NurbsCurve, NurbsSurface, PatchLayout};
 use crate::pieces::{chain, cut};
 
 /// Entities that structure a file without being geometry of their own.
@@ -135,10 +135,7 @@ impl Reader<'_> {
                 let (zt, c) = (v[0], [v[1], v[2]]);
                 let r = (v[3] - c[0]).hypot(v[4] - c[1]);
                 let a0 = (v[4] - c[1]).atan2(v[3] - c[0]);
-                let mut a1 = (v[6] - c[1]).atan2(v[5] - c[0]);
-                while a1 <= a0 + 1e-14 {
-                    a1 += std::f64::consts::TAU;
-                }
+                let a1 = ccw_end(a0, (v[6] - c[1]).atan2(v[5] - c[0]));
                 self.conic(
                     e,
                     Ellipse { center: DVec3::new(c[0], c[1], zt), x: DVec3::X, y: DVec3::Y, a: r, b: r },
@@ -161,10 +158,7 @@ impl Reader<'_> {
                 }
                 let (ra, rb) = ((-f / a).sqrt(), (-f / c).sqrt());
                 let t0 = (y1 / rb).atan2(x1 / ra);
-                let mut t1 = (y2 / rb).atan2(x2 / ra);
-                while t1 <= t0 + 1e-14 {
-                    t1 += std::f64::consts::TAU;
-                }
+                let t1 = ccw_end(t0, (y2 / rb).atan2(x2 / ra));
                 self.conic(
                     e,
                     Ellipse { center: DVec3::new(0.0, 0.0, zt), x: DVec3::X, y: DVec3::Y, a: ra, b: rb },

@@ -65,6 +65,16 @@ impl Ellipse {
     }
 }
 
+/// The end angle of the counter-clockwise arc from `t0` towards `t1`: t0 + d with d in (0, 2π] (equal
+/// angles, or a whole turn apart, give the full turn). Constant time for any finite angles (a loop adding
+/// 2π would never end at 1e300).
+pub fn ccw_end(t0: f64, t1: f64) -> f64 {
+    let tau = 2.0 * PI;
+    let d = (t1 - t0).rem_euclid(tau);
+    let d = if d <= 1e-12 * tau || tau - d <= 1e-12 * tau { tau } else { d };
+    t0 + d
+}
+
 /// The straight segment from `a` to `b` with the parameter interval `interval`.
 pub fn line(a: DVec3, b: DVec3, interval: [f64; 2], what: &str) -> Result<RationalBezier> {
     if a == b {

@@ -1,22 +1,13 @@
 //! Rational B-spline curves as the formats store them, and their exact conversion to and from rational
-//! Bézier segments.
+//! Bézier segments ([derivation](../../../docs/derivations/interchange.md)).
 //!
-//! **Import** (B-spline → segments). A degree-p B-spline with knots U and homogeneous poles Pʷ_j = (w_j P_j,
-//! w_j) is, on a non-empty span [U_k, U_k+1] (p ≤ k ≤ n), the polynomial of degree p whose blossom f is
-//! evaluated by de Boor's recursion with a different argument x_r at each level r: for r = 1..p and
-//! j = p down to r, α = (x_r − U_{k−p+j}) / (U_{k+1+j−r} − U_{k−p+j}), d_j ← (1 − α) d_{j−1} + α d_j
-//! (de Boor's algorithm is the blossom's evaluation on the diagonal; its symmetry lets each level take its
-//! own argument). The span's Bézier points are b_i = f(U_k^{p−i}, U_{k+1}^i) — the same as inserting U_k
-//! and U_{k+1} to multiplicity p — computed in homogeneous coordinates, so the rational curve is exact.
-//! The denominators are ≥ U_{k+1} − U_k > 0 for every j ≥ r. Only knots U_1 … U_{n+p} enter, so an
-//! unclamped (or periodic, once unrolled) knot vector needs no separate clamping: the span recursion is
-//! the clamping.
+//! **Import**: span [U_k, U_k+1] of a degree-p B-spline has the Bézier points b_i = f(U_k^{p−i}, U_{k+1}^i),
+//! f the span's blossom, evaluated by de Boor's recursion with one argument per level on the homogeneous
+//! poles (w P, w). Only the span's own 2p knots enter, so unclamped knot vectors need no clamping step.
 //!
-//! **Export** (segments → B-spline). Segments are raised to the curve's highest degree p (exact degree
-//! elevation). Segment k's homogeneous points are scaled by s_k with s_0 = 1 and
-//! s_{k+1} = s_k · w_{k,p} / w_{k+1,0}, so the shared end point has one weight (a common factor of a
-//! segment's weights does not change it). Knots: u_0 (p + 1 times), each interior joint p times, u_end
-//! (p + 1 times); the joints are C0, the segment intervals the knot spans.
+//! **Export**: segments raised to the highest degree p, segment k's weights scaled by s_k
+//! (s_0 = 1, s_{k+1} = s_k w_{k,p} / w_{k+1,0}) so a shared end point has one weight, interior knots of
+//! multiplicity p (C0 joints) at the segment intervals.
 
 use glam::{DVec3, DVec4};
 use ratbez_core::curve::RationalBezier;

@@ -1,19 +1,12 @@
-//! A triangular patch as an exact degenerate tensor patch.
+//! A triangular patch as an exact degenerate tensor patch ([derivation](../../../docs/derivations/interchange.md)).
 //!
-//! The map φ(s, t) = (u, v, w) = (s, (1 − s)t, (1 − s)(1 − t)) sends the unit square onto the domain
-//! triangle, the edge s = 1 to the u-corner. Each barycentric coordinate is bilinear in (s, t), so the
-//! degree-n triangle X∘φ is a tensor polynomial of degree (n, n) (in homogeneous coordinates, hence
-//! exactly rational). Its tensor blossom is the triangle blossom p̂ averaged over the pairings of the s and
-//! t arguments, f(s_1…s_n; t_1…t_n) = (1/n!) Σ_σ p̂(φ(s_1, t_σ1), …, φ(s_n, t_σn)) — multi-affine and
-//! symmetric in each group, and X∘φ on the diagonal — and the control point P_ab = f(1^a 0^(n−a); 1^b
-//! 0^(n−b)). With a ones among the s and b among the t, a pairing with k (1, 1) pairs has a − k (1, 0),
-//! b − k (0, 1) and n − a − b + k (0, 0) pairs; φ(1, ·) = e_u, φ(0, 1) = e_v, φ(0, 0) = e_w; the share of
-//! pairings with k such pairs is hypergeometric. So, homogeneously,
+//! Through φ(s, t) = (s, (1 − s)t, (1 − s)(1 − t)) a degree-n triangle is a tensor patch of degree (n, n)
+//! whose homogeneous control points are
 //!
-//! P_ab = Σ_k C(a, k) C(n − a, b − k) / C(n, b) · b_(a, b − k, n − a − b + k),  max(0, a + b − n) ≤ k ≤ min(a, b).
+//! P_ab = Σ_k C(a, k) C(n − a, b − k) / C(n, b) · b_(a, b − k, n − a − b + k),  max(0, a + b − n) ≤ k ≤ min(a, b)
 //!
-//! The coefficients are positive and sum to 1, so the weights stay positive; row a = n is the u-corner
-//! n + 1 times (the collapsed edge).
+//! (the triangle blossom averaged over the pairings of the s and t arguments); the edge s = 1 collapses to
+//! the u-corner.
 
 use glam::DVec4;
 use ratbez_core::patch::{TensorPatch, TrianglePatch};

@@ -6,7 +6,7 @@ use ratbez_core::curve::RationalBezier;
 use super::entities::{describe, Entity, Model};
 use super::part21::Value;
 use crate::error::Result;
-use crate::nurbs::{line, Ellipse, NurbsCurve};
+use crate::nurbs::{ccw_end, line, Ellipse, NurbsCurve};
 use crate::pieces::{chain, cut, reversed};
 
 /// Entities read as curves.
@@ -141,15 +141,7 @@ impl Model<'_> {
             }
             "CIRCLE" | "ELLIPSE" => {
                 let el = self.ellipse(&basis)?;
-                let tau = 2.0 * std::f64::consts::PI;
-                let mut hi = hi;
-                while hi <= lo {
-                    hi += tau;
-                }
-                while hi - lo > tau * (1.0 + 1e-12) {
-                    hi -= tau;
-                }
-                el.arc(lo, hi, &e.label())?
+                el.arc(lo, ccw_end(lo, hi), &e.label())?
             }
             _ => {
                 let segs = self.curve(&basis)?;
@@ -163,8 +155,9 @@ impl Model<'_> {
     /// A trim select list: PARAMETER_VALUE preferred, else a point projected on a line or conic.
     fn trim(&self, e: &Entity, basis: &Entity, list: &[Value]) -> Result<f64> {
         for v in list {
-            if let Value::Typed(n, inner) = v {
-                if n == "PARAMETER_VALUE" && inner.len() == 1 {
+            if let Value::Typed(t) = v {
+                let (n, inner) = &**t;
+                if &**n == "PARAMETER_VALUE" && inner.len() == 1 {
                     let t = e.as_number(&inner[0], "a PARAMETER_VALUE")?;
                     return Ok(if matches!(basis.name(), "CIRCLE" | "ELLIPSE") { t * self.angle } else { t });
                 }

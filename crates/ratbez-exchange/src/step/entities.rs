@@ -18,7 +18,7 @@ pub struct Entity<'a> {
 impl<'a> Entity<'a> {
     /// `#id NAME` (the first part's name; a complex instance names its parts joined by `+`).
     pub fn label(&self) -> String {
-        let names: Vec<&str> = self.inst.parts.iter().map(|(n, _)| n.as_str()).collect();
+        let names: Vec<&str> = self.inst.parts.iter().map(|(n, _)| &**n).collect();
         format!("#{} {}", self.id, names.join("+"))
     }
 
@@ -29,12 +29,12 @@ impl<'a> Entity<'a> {
 
     /// Whether a simple instance is `name` or a complex one has a part `name`.
     pub fn is(&self, name: &str) -> bool {
-        self.inst.parts.iter().any(|(n, _)| n == name)
+        self.inst.parts.iter().any(|(n, _)| &**n == name)
     }
 
     /// The simple instance's name (the first part's for a complex one).
     pub fn name(&self) -> &'a str {
-        self.inst.parts.first().map_or("", |(n, _)| n.as_str())
+        self.inst.parts.first().map_or("", |(n, _)| &**n)
     }
 
     /// The parameters of part `name` (or of the simple instance).
@@ -42,7 +42,7 @@ impl<'a> Entity<'a> {
         self.inst
             .parts
             .iter()
-            .find(|(n, _)| n == name)
+            .find(|(n, _)| &**n == name)
             .map(|(_, p)| p.as_slice())
             .ok_or_else(|| self.err(format!("no {name} part")))
     }
@@ -73,7 +73,7 @@ impl<'a> Entity<'a> {
     pub fn as_number(&self, v: &Value, what: &str) -> Result<f64> {
         match v {
             Value::Number(x) => Ok(*x),
-            Value::Typed(_, inner) if inner.len() == 1 => self.as_number(&inner[0], what),
+            Value::Typed(t) if t.1.len() == 1 => self.as_number(&t.1[0], what),
             other => Err(self.err(format!("{what} should be a number, found {}", describe(other)))),
         }
     }
@@ -148,7 +148,7 @@ pub fn describe(v: &Value) -> String {
         Value::Enum(e) => format!(".{e}."),
         Value::Ref(r) => format!("#{r}"),
         Value::List(l) => format!("a list of {}", l.len()),
-        Value::Typed(n, _) => format!("{n}(…)"),
+        Value::Typed(t) => format!("{}(…)", t.0),
     }
 }
 

@@ -23,9 +23,13 @@ pub enum Value {
     Ref(u64),
     /// `(a, b, …)`
     List(Vec<Value>),
-    /// `NAME(value)`, a typed parameter such as `PARAMETER_VALUE(0.5)`.
-    Typed(String, Vec<Value>),
+    /// `NAME(value)`, a typed parameter such as `PARAMETER_VALUE(0.5)` (boxed: rare, and it keeps a
+    /// value at 32 bytes).
+    Typed(Box<(Name, Vec<Value>)>),
 }
+
+/// A keyword, shared by every instance that uses it (a file of 10⁵ points has one `CARTESIAN_POINT`).
+pub type Name = std::rc::Rc<str>;
 
 /// One instance of the DATA section.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,14 +37,36 @@ pub struct Instance {
     /// The line it starts on (1-based).
     pub line: usize,
     /// Its parts: one `(NAME, params)` for a simple instance, several for a complex one.
-    pub parts: Vec<(String, Vec<Value>)>,
+    pub parts: Vec<(Name, Vec<Value>)>,
 }
+
+/// A hasher for instance numbers (small integers, no adversary to resist: a multiplicative mix is enough
+/// and much faster than SipHash on 10⁵–10⁶ lookups).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct IdHasher(u64);
+
+impl std::hash::Hasher for IdHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0.rotate_left(8) ^ u64::from(b)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (x ^ (x >> 29)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+}
+
+/// Maps keyed by instance number.
+pub type IdMap<V> = HashMap<u64, V, std::hash::BuildHasherDefault<IdHasher>>;
 
 /// A parsed file.
 #[derive(Debug, Clone, Default)]
 pub struct Exchange {
     /// The instances by id.
-    pub instances: HashMap<u64, Instance>,
+    pub instances: IdMap<Instance>,
     /// Their ids in file order.
     pub order: Vec<u64>,
     /// The first schema name of FILE_SCHEMA.
@@ -51,6 +77,7 @@ struct Lexer<'a> {
     s: &'a [u8],
     i: usize,
     line: usize,
+    names: HashMap<Box<[u8]>, Name>,
 }
 
 impl<'a> Lexer<'a> {
@@ -106,7 +133,7 @@ impl<'a> Lexer<'a> {
         }
     }
 
-    fn keyword(&mut self) -> Result<String> {
+    fn keyword(&mut self) -> Result<Name> {
         self.skip()?;
         let start = self.i;
         while self.s.get(self.i).is_some_and(|c| c.is_ascii_alphanumeric() || *c == b'_' || *c == b'-') {
@@ -118,7 +145,13 @@ impl<'a> Lexer<'a> {
                 None => self.err("the file ends where a keyword was expected"),
             };
         }
-        Ok(String::from_utf8_lossy(&self.s[start..self.i]).to_ascii_uppercase())
+        let raw = &self.s[start..self.i];
+        if let Some(n) = self.names.get(raw) {
+            return Ok(n.clone());
+        }
+        let name: Name = String::from_utf8_lossy(raw).to_ascii_uppercase().into();
+        self.names.insert(raw.into(), name.clone());
+        Ok(name)
     }
 
     fn number(&mut self) -> Result<f64> {
@@ -127,13 +160,8 @@ impl<'a> Lexer<'a> {
             self.i += 1;
         }
         let t = std::str::from_utf8(&self.s[start..self.i]).unwrap_or("");
-        // Part 21 writes reals like `1.` and `1.E-07`; Rust's parser takes both once a digit follows the dot.
-        let fixed = if t.contains('.') && !t.contains(['E', 'e']) && t.ends_with('.') {
-            format!("{t}0")
-        } else {
-            t.replace(".E", ".0E").replace(".e", ".0e")
-        };
-        match fixed.parse::<f64>() {
+        // Part 21 writes reals like `1.` and `1.E-07`, which Rust's parser takes as they are.
+        match t.parse::<f64>() {
             Ok(v) if v.is_finite() => Ok(v),
             Ok(_) => self.err(format!("the number {t} is not finite")),
             Err(_) => self.err(format!("'{t}' is not a number")),
@@ -194,7 +222,7 @@ impl<'a> Lexer<'a> {
                 self.i += 1;
                 let name = self.keyword()?;
                 self.expect(b'.')?;
-                Value::Enum(name)
+                Value::Enum(name.to_string())
             }
             b'#' => {
                 self.i += 1;
@@ -204,7 +232,7 @@ impl<'a> Lexer<'a> {
             c if c.is_ascii_digit() || matches!(c, b'+' | b'-' | b'.') => Value::Number(self.number()?),
             c if c.is_ascii_alphabetic() => {
                 let name = self.keyword()?;
-                Value::Typed(name, self.list(depth + 1)?)
+                Value::Typed(Box::new((name, self.list(depth + 1)?)))
             }
             c => return self.err(format!("unexpected character '{}'", (c as char).escape_default())),
         })
@@ -306,29 +334,29 @@ pub fn parse(bytes: &[u8]) -> Result<Exchange> {
     if bytes.contains(&0) {
         return Err(ExchangeError::syntax("STEP", 1, "the file holds binary data (a NUL byte), not Part 21 text"));
     }
-    let mut lx = Lexer { s: bytes, i: 0, line: 1 };
+    let mut lx = Lexer { s: bytes, i: 0, line: 1, names: HashMap::new() };
     let magic = lx
         .keyword()
         .map_err(|_| ExchangeError::syntax("STEP", 1, "not a STEP file: it does not start with ISO-10303-21;"))?;
-    if magic != "ISO-10303-21" {
+    if &*magic != "ISO-10303-21" {
         return lx.err(format!("not a STEP file: it starts with {magic}, not ISO-10303-21"));
     }
     lx.expect(b';')?;
     let mut ex = Exchange::default();
     loop {
         let section = lx.keyword()?;
-        match section.as_str() {
+        match &*section {
             "HEADER" => {
                 lx.expect(b';')?;
                 loop {
                     let k = lx.keyword()?;
-                    if k == "ENDSEC" {
+                    if &*k == "ENDSEC" {
                         lx.expect(b';')?;
                         break;
                     }
                     let params = lx.list(1)?;
                     lx.expect(b';')?;
-                    if k == "FILE_SCHEMA" {
+                    if &*k == "FILE_SCHEMA" {
                         if let Some(Value::List(l)) = params.first() {
                             if let Some(Value::Str(s)) = l.first() {
                                 ex.schema = s.clone();
@@ -359,7 +387,7 @@ fn data(lx: &mut Lexer, ex: &mut Exchange) -> Result<()> {
             Some(b'#') => {}
             Some(_) => {
                 let k = lx.keyword()?;
-                if k != "ENDSEC" {
+                if &*k != "ENDSEC" {
                     return lx.err(format!("expected an instance or ENDSEC, found {k}"));
                 }
                 return lx.expect(b';');

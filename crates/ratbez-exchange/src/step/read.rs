@@ -7,13 +7,13 @@
 //! the file's GLOBAL_UNIT_ASSIGNED_CONTEXT (SI prefixes, CONVERSION_BASED_UNIT such as INCH); angles to
 //! radians by its plane angle unit.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 
 use glam::DVec3;
 
 use super::curves::{CURVE_ENTITIES, UNSUPPORTED_CURVES};
 use super::entities::{Entity, Model};
-use super::part21::{parse, Exchange, Value};
+use super::part21::{parse, Exchange, IdHasher, Value};
 use crate::build::{Builder, ImportReport};
 use crate::error::Result;
 use crate::nurbs::{NurbsSurface, PatchLayout};
@@ -41,10 +41,10 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     b.report.unit = unit;
     b.report.scale = length;
     let m = Model { ex: &ex, length, angle };
-    let refs = referrers(&ex);
+    let refs = referenced(&ex);
     let mut curves: Vec<u64> = Vec::new();
     let mut surfaces: Vec<u64> = Vec::new();
-    let mut seen = HashSet::new();
+    let mut seen: HashSet<u64, std::hash::BuildHasherDefault<IdHasher>> = HashSet::default();
     for &id in &ex.order {
         let e = Entity { id, inst: &ex.instances[&id] };
         let name = e.name();
@@ -54,7 +54,7 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
             n if n.ends_with("REPRESENTATION") && n != "DEFINITIONAL_REPRESENTATION" => {
                 e.references(name, 1).unwrap_or_default()
             }
-            _ if refs.get(&id).is_none_or(Vec::is_empty) => vec![id],
+            _ if !refs.contains(&id) => vec![id],
             _ => Vec::new(),
         };
         for r in members {
@@ -73,6 +73,10 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     }
     for id in curves {
         let e = Entity { id, inst: &ex.instances[&id] };
+        if e.name() == "LINE" {
+            b.skip(e.label(), "an unbounded line (only a trimmed line has ends)");
+            continue;
+        }
         let segs = m.curve(&e)?;
         b.curve(name_of(&m, &e, "curve"), segs);
     }
@@ -81,6 +85,9 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
         let layout = m.surface(&e)?;
         b.surface(name_of(&m, &e, "surface"), layout);
     }
+    // The parse tree is no longer needed: free it before the document is validated (peak memory).
+    drop(refs);
+    drop(ex);
     b.finish()
 }
 
@@ -156,19 +163,22 @@ impl Model<'_> {
     }
 }
 
-/// For every instance, the instances that refer to it.
-fn referrers(ex: &Exchange) -> HashMap<u64, Vec<u64>> {
-    fn walk(v: &Value, from: u64, out: &mut HashMap<u64, Vec<u64>>) {
+/// The instances some other instance refers to.
+fn referenced(ex: &Exchange) -> HashSet<u64, std::hash::BuildHasherDefault<IdHasher>> {
+    fn walk(v: &Value, out: &mut HashSet<u64, std::hash::BuildHasherDefault<IdHasher>>) {
         match v {
-            Value::Ref(r) => out.entry(*r).or_default().push(from),
-            Value::List(l) | Value::Typed(_, l) => l.iter().for_each(|x| walk(x, from, out)),
+            Value::Ref(r) => {
+                out.insert(*r);
+            }
+            Value::List(l) => l.iter().for_each(|x| walk(x, out)),
+            Value::Typed(t) => t.1.iter().for_each(|x| walk(x, out)),
             _ => {}
         }
     }
-    let mut out = HashMap::new();
-    for (&id, inst) in &ex.instances {
+    let mut out = HashSet::default();
+    for inst in ex.instances.values() {
         for (_, params) in &inst.parts {
-            params.iter().for_each(|v| walk(v, id, &mut out));
+            params.iter().for_each(|v| walk(v, &mut out));
         }
     }
     out

@@ -28,20 +28,63 @@ impl Writer {
     }
 
     fn point(&mut self, p: DVec3) -> u64 {
-        self.add(format!("CARTESIAN_POINT('',({},{},{}))", real(p.x), real(p.y), real(p.z)))
+        let id = self.next;
+        self.next += 1;
+        let _ = write!(self.out, "#{id}=CARTESIAN_POINT('',(");
+        push_real(&mut self.out, p.x);
+        self.out.push(',');
+        push_real(&mut self.out, p.y);
+        self.out.push(',');
+        push_real(&mut self.out, p.z);
+        self.out.push_str("));\n");
+        id
+    }
+}
+
+/// Append [`real`]`(x)` to `out` without an allocation of its own.
+pub fn push_real(out: &mut String, x: f64) {
+    let start = out.len();
+    let _ = write!(out, "{x:?}");
+    let written = &out[start..];
+    match written.find('e') {
+        None => {
+            if !written.contains('.') && !written.contains("inf") && !written.contains("NaN") {
+                out.push('.');
+            }
+        }
+        Some(k) => {
+            let at = start + k;
+            let exp = out[at + 1..].to_string();
+            out.truncate(at);
+            if !out[start..].contains('.') {
+                out.push('.');
+            }
+            out.push('E');
+            out.push_str(&exp);
+        }
     }
 }
 
 /// A real as Part 21 writes it: the shortest decimal that reads back to the same f64, always with a
 /// decimal point and an upper-case exponent.
 pub fn real(x: f64) -> String {
-    let s = format!("{x:?}");
-    let (mantissa, exp) = match s.split_once('e') {
-        Some((m, e)) => (m.to_string(), format!("E{e}")),
-        None => (s, String::new()),
-    };
-    let mantissa = if mantissa.contains('.') { mantissa } else { format!("{mantissa}.") };
-    format!("{mantissa}{exp}")
+    let mut s = String::with_capacity(24);
+    push_real(&mut s, x);
+    s
+}
+
+/// `(x,y,…)` of reals.
+fn reals(items: &[f64]) -> String {
+    let mut s = String::with_capacity(items.len() * 20 + 2);
+    s.push('(');
+    for (k, &x) in items.iter().enumerate() {
+        if k > 0 {
+            s.push(',');
+        }
+        push_real(&mut s, x);
+    }
+    s.push(')');
+    s
 }
 
 fn list<T>(items: impl IntoIterator<Item = T>, f: impl Fn(T) -> String) -> String {
@@ -60,7 +103,7 @@ fn knot_lists(knots: &[f64]) -> (String, String) {
             mults.push(1);
         }
     }
-    (list(mults, |m| m.to_string()), list(values, real))
+    (list(mults, |m| m.to_string()), reals(&values))
 }
 
 impl Writer {
@@ -78,7 +121,7 @@ impl Writer {
         self.add(format!(
             "(BOUNDED_CURVE() B_SPLINE_CURVE({},{pl},.UNSPECIFIED.,.F.,.F.) B_SPLINE_CURVE_WITH_KNOTS({mults},{knots},.UNSPECIFIED.) CURVE() GEOMETRIC_REPRESENTATION_ITEM() RATIONAL_B_SPLINE_CURVE({}) REPRESENTATION_ITEM({}))",
             c.degree,
-            list(&c.weights, |w| real(*w)),
+            reals(&c.weights),
             encode_string(name)
         ))
     }
@@ -88,7 +131,7 @@ impl Writer {
         let net = list(&rows, |r| list(r, |x| format!("#{x}")));
         let (mu, ku) = knot_lists(&s.knots_u);
         let (mv, kv) = knot_lists(&s.knots_v);
-        let w = list(&s.weights, |r| list(r, |x| real(*x)));
+        let w = list(&s.weights, |r| reals(r));
         self.add(format!(
             "(BOUNDED_SURFACE() B_SPLINE_SURFACE({},{},{net},.UNSPECIFIED.,.F.,.F.,.F.) B_SPLINE_SURFACE_WITH_KNOTS({mu},{mv},{ku},{kv},.UNSPECIFIED.) GEOMETRIC_REPRESENTATION_ITEM() RATIONAL_B_SPLINE_SURFACE({w}) REPRESENTATION_ITEM({}) SURFACE())",
             s.degree[0],

@@ -203,6 +203,8 @@ pub fn parse_path(d: &str) -> Result<Vec<Subpath>> {
                 // Repeated parameters repeat the command (a moveto's become linetos).
                 Some(b'M') => b'L',
                 Some(b'm') => b'l',
+                // Z takes no numbers: repeating it would consume nothing.
+                Some(b'Z' | b'z') => return Err(bad(format!("a number after Z at character {}", t.i))),
                 Some(c) => c,
                 None => return Err(bad("path data must start with a moveto (M or m)".into())),
             },

@@ -1,20 +1,11 @@
 //! SVG export: one `<path>` per curve, y flipped back (y_svg = −y_doc). Polynomial segments of degree ≤ 3
 //! are written exactly (L, Q, C), elliptic rational quadratics exactly as arcs (A), every other segment as
-//! cubics within a tolerance that is a guaranteed bound (below).
+//! cubics within a tolerance that is a guaranteed bound ([derivations](../../../docs/derivations/interchange.md)):
 //!
-//! **The arc of a rational quadratic.** In standard form (end weights 1, middle w = w1/√(w0 w2)) with
-//! w < 1 the segment is the ellipse arc C + U cos θ + V sin θ, θ ∈ [−α, α], cos α = w: the end tangents
-//! meet at P1 = C + U/cos α, the chord's midpoint is M = C + U cos α, so C = (M − w² P1)/(1 − w²),
-//! U = w (P1 − C) and V = (P2 − P0)/(2 sin α). The radii are the singular values of [U V], the rotation the
-//! angle of its first left singular vector; the arc spans 2α < π (large-arc 0) and runs with increasing θ,
-//! which is SVG's positive (sweep 1) direction when det[U V] > 0.
-//!
-//! **The guaranteed bound.** A segment X = N/w (N the homogeneous numerator, w > 0 its weight polynomial,
-//! degree n) is replaced by the cubic P with the same end points and end derivatives. Then
-//! w (X − P) = N − w P is a polynomial of degree n + 3 whose Bernstein coefficients c_k are computed
-//! exactly (products in the Bernstein basis), and by the convex hull property of both Bernstein forms
-//! |X(t) − P(t)| ≤ max_k |c_k| / min_i w_i. Pieces whose bound exceeds the tolerance are halved (de
-//! Casteljau) until it holds.
+//! - the arc of a standard-form quadratic (middle weight w < 1): centre C = (M − w² P1)/(1 − w²), conjugate
+//!   semi-diameters U = w (P1 − C) and V = (P2 − P0)/(2√(1 − w²)), radii the singular values of [U V];
+//! - the Hermite cubic P of a segment X = N/w is within max_k |c_k| / min_i w_i of it at every parameter,
+//!   c_k the Bernstein coefficients of N − w P (degree n + 3); pieces are halved until that is ≤ tol.
 
 use std::fmt::Write;
 
@@ -88,6 +79,9 @@ pub fn arc_command(s: &RationalBezier) -> Option<String> {
     Some(format!("A{:?} {:?} {:?} 0 {} {}", rx, ry, phi.to_degrees(), u8::from(sweep), pt(p[2])))
 }
 
+/// The most cubics one segment may become (a bound on the work and the file).
+const MAX_PIECES: usize = 100_000;
+
 /// A cubic's control points (SVG coordinates) and the range of the segment's parameter it stands for.
 pub type CubicPiece = ([DVec2; 4], [f64; 2]);
 
@@ -99,6 +93,12 @@ pub fn cubics(s: &RationalBezier, tol: f64) -> Result<(Vec<CubicPiece>, f64)> {
     let mut stack = vec![(s.clone(), 0usize, [0.0, 1.0])];
     while let Some((piece, depth, range)) = stack.pop() {
         let (cubic, bound) = hermite(&piece);
+        if out.len() >= MAX_PIECES {
+            return Err(ExchangeError::export(
+                "a segment",
+                format!("more than {MAX_PIECES} cubics would be needed for a tolerance of {tol:e}"),
+            ));
+        }
         if bound <= tol || depth >= 40 {
             if bound > tol {
                 return Err(ExchangeError::export(
