@@ -103,3 +103,34 @@ fn iges_files_written_by_opencascade_read_as_opencascade_evaluates_them() {
     assert!(report.skipped.is_empty(), "{:?}", report.skipped);
     common::occt::check(&doc, &reference, &[0.0, 1.5, 2.0], "occt-shapes.igs");
 }
+
+#[test]
+fn planar_faces_with_straight_edges_are_bilinear_patches_and_the_rest_is_named() {
+    // make_occt_fixtures.py: a 10 × 20 × 30 box at (1, 2, 3) and a cylinder (curved faces, round caps).
+    let bytes = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/occt-box.step")).unwrap();
+    let (doc, report) = import(&bytes, Format::Step).unwrap();
+    assert_eq!(doc.surfaces.len(), 6, "the box's faces");
+    let (lo, hi) = (glam::DVec3::new(1.0, 2.0, 3.0), glam::DVec3::new(11.0, 22.0, 33.0));
+    let mut corners = Vec::new();
+    for i in 0..6 {
+        let s = doc.surface(i).unwrap();
+        let Patch::Tensor(t) = &s.patches[0] else { panic!("a tensor patch") };
+        assert_eq!(t.degree(), (1, 1));
+        // Each face lies in one of the box's six planes and spans it.
+        let c: Vec<glam::DVec3> = [(0, 0), (1, 0), (1, 1), (0, 1)].iter().map(|&(a, b)| t.point(a, b)).collect();
+        let on = (0..3).find(|&k| c.iter().all(|p| p[k] == c[0][k])).expect("a face of constant x, y or z");
+        assert!(c[0][on] == lo[on] || c[0][on] == hi[on]);
+        for p in &c {
+            assert!((0..3).all(|k| p[k] == lo[k] || p[k] == hi[k]), "{p} is a box corner");
+        }
+        let mid = t.eval(0.5, 0.5);
+        assert_near!(mid, c.iter().copied().sum::<glam::DVec3>() / 4.0, 1e-12);
+        corners.extend(c);
+    }
+    corners.sort_by(|a, b| a.to_array().partial_cmp(&b.to_array()).unwrap());
+    corners.dedup();
+    assert_eq!(corners.len(), 8, "the faces meet at the box's eight corners");
+    let skipped: Vec<&str> = report.skipped.iter().map(|s| s.reason.as_str()).collect();
+    assert!(skipped.iter().any(|r| r.contains("analytic surface")), "{skipped:?}");
+    assert_eq!(skipped.iter().filter(|r| r.contains("curved edge")).count(), 2, "the cylinder's caps: {skipped:?}");
+}

@@ -2,6 +2,7 @@
 
 mod curves;
 mod entities;
+mod faces;
 pub mod part21;
 mod read;
 mod write;

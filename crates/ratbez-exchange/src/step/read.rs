@@ -44,13 +44,21 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     let refs = referenced(&ex);
     let mut curves: Vec<u64> = Vec::new();
     let mut surfaces: Vec<u64> = Vec::new();
+    let mut planar: Vec<u64> = Vec::new();
     let mut seen: HashSet<u64, std::hash::BuildHasherDefault<IdHasher>> = HashSet::default();
     for &id in &ex.order {
         let e = Entity { id, inst: &ex.instances[&id] };
         let name = e.name();
         let members = match name {
             "GEOMETRIC_CURVE_SET" | "GEOMETRIC_SET" => e.references(name, 1).unwrap_or_default(),
-            "ADVANCED_FACE" | "FACE_SURFACE" => e.reference(name, 2).into_iter().collect(),
+            "ADVANCED_FACE" | "FACE_SURFACE" => {
+                let s = e.reference(name, 2)?;
+                if m.get(s, &e)?.name() == "PLANE" {
+                    planar.push(id);
+                    continue;
+                }
+                vec![s]
+            }
             n if n.ends_with("REPRESENTATION") && n != "DEFINITIONAL_REPRESENTATION" => {
                 e.references(name, 1).unwrap_or_default()
             }
@@ -66,8 +74,10 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
                 curves.push(r);
             } else if SURFACE_ENTITIES.iter().any(|n| c.is(n)) {
                 surfaces.push(r);
-            } else if UNSUPPORTED_CURVES.contains(&c.name()) || ANALYTIC_SURFACES.contains(&c.name()) {
-                b.skip(c.label(), "no exact rational Bézier form in ratbez (only B-spline, Bézier, line, conic, trimmed, composite and polyline curves and B-spline surfaces are read)");
+            } else if UNSUPPORTED_CURVES.contains(&c.name()) {
+                b.skip(c.label(), "no exact rational Bézier form in ratbez (B-spline, Bézier, line, conic, trimmed, composite and polyline curves are read)");
+            } else if ANALYTIC_SURFACES.contains(&c.name()) {
+                b.skip(c.label(), "an analytic surface bounded by its face: not read (B-spline and Bézier surfaces and planar faces with three or four straight edges are)");
             }
         }
     }
@@ -84,6 +94,13 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
         let e = Entity { id, inst: &ex.instances[&id] };
         let layout = m.surface(&e)?;
         b.surface(name_of(&m, &e, "surface"), layout);
+    }
+    for id in planar {
+        let e = Entity { id, inst: &ex.instances[&id] };
+        match m.planar_face(&e)? {
+            Ok(patch) => b.surface(name_of(&m, &e, "face"), PatchLayout { rows: 1, cols: 1, patches: vec![patch] }),
+            Err(why) => b.skip(e.label(), why),
+        }
     }
     // The parse tree is no longer needed: free it before the document is validated (peak memory).
     drop(refs);
