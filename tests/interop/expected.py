@@ -1,7 +1,23 @@
-"""What a ratbez document's curve is as one rational B-spline: the exporters' mapping, re-derived here
+"""Shared by the interop checks: the failure and comparison helpers, and what a ratbez document's curve is as one rational B-spline: the exporters' mapping, re-derived here
 independently of the Rust code (degree elevation P'_i = i/(n+1) P_{i-1} + (1 - i/(n+1)) P_i on homogeneous
 points, each segment's weights scaled so the shared end point keeps one weight, interior knots of
 multiplicity p at the segment intervals)."""
+import sys
+
+
+def checks(prefix, tol):
+    """`fail(msg)` (message on stderr, exit 1) and `near(a, b, scale, what)` (entries within tol·max(1, scale))."""
+
+    def fail(msg):
+        print(f"{prefix}: {msg}", file=sys.stderr)
+        sys.exit(1)
+
+    def near(a, b, scale, what):
+        d = max(abs(x - y) for x, y in zip(a, b))
+        if d > tol * max(1.0, scale):
+            fail(f"{what}: {list(a)} vs {list(b)} (difference {d:.3e})")
+
+    return fail, near
 
 
 def elevate(h):

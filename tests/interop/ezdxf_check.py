@@ -12,20 +12,12 @@ import sys
 
 import ezdxf
 
-from expected import expected_bspline
+from expected import checks, expected_bspline
 
 TOL = 1e-11
 
 
-def fail(msg):
-    print(f"ezdxf_check: {msg}", file=sys.stderr)
-    sys.exit(1)
-
-
-def near(a, b, scale, what):
-    d = max(abs(x - y) for x, y in zip(a, b))
-    if d > TOL * max(1.0, scale):
-        fail(f"{what}: {list(a)} vs {list(b)} (difference {d:.3e})")
+fail, near = checks("ezdxf_check", TOL)
 
 
 def main():

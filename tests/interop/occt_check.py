@@ -12,7 +12,7 @@ Exit 1 with the first disagreement."""
 import json
 import sys
 
-from expected import expected_bspline
+from expected import checks, expected_bspline
 
 from OCP.BRep import BRep_Tool
 from OCP.GeomAdaptor import GeomAdaptor_Curve
@@ -27,15 +27,7 @@ UV = [(0, 0), (0.25, 0.5), (0.7, 0.9), (1, 1), (0.5, 0.1)]
 TOL = 1e-11
 
 
-def fail(msg):
-    print(f"occt_check: {msg}", file=sys.stderr)
-    sys.exit(1)
-
-
-def near(a, b, scale, what):
-    d = max(abs(x - y) for x, y in zip(a, b))
-    if d > TOL * max(1.0, scale):
-        fail(f"{what}: {a} vs {b} (difference {d:.3e})")
+fail, near = checks("occt_check", TOL)
 
 
 def read(path):

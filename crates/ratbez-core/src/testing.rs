@@ -81,3 +81,37 @@ macro_rules! assert_near {
         }
     }};
 }
+
+/// xorshift64*: a small deterministic generator for tests (no dependency, the same numbers everywhere).
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from `seed`.
+    pub fn new(seed: u64) -> Self {
+        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+    }
+    /// Uniform in [0, 1).
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next_f64()
+    }
+    /// A point of the cube [−2, 2)³.
+    pub fn point(&mut self) -> DVec3 {
+        DVec3::new(self.range(-2.0, 2.0), self.range(-2.0, 2.0), self.range(-2.0, 2.0))
+    }
+    /// A random segment of degree n with weights in [0.3, 3] on a random interval.
+    pub fn segment(&mut self, n: usize) -> crate::curve::RationalBezier {
+        let pts = (0..=n).map(|_| self.point()).collect();
+        let w = (0..=n).map(|_| self.range(0.3, 3.0)).collect();
+        let u0 = self.range(-1.0, 1.0);
+        let u1 = u0 + self.range(0.5, 2.0);
+        crate::curve::RationalBezier::with_interval(pts, w, [u0, u1])
+            .expect("random points and positive weights make a segment")
+    }
+}

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{eval_curve, eval_surface, Rng};
+use common::{eval_curve, eval_surface, RandomBspline, Rng};
 use glam::DVec3;
 use ratbez_core::assert_near;
 use ratbez_core::curve::ParamCurve;

@@ -6,28 +6,19 @@ pub mod occt;
 use glam::{DVec3, DVec4};
 use ratbez_exchange::nurbs::{NurbsCurve, NurbsSurface};
 
-/// xorshift64*: deterministic, no dependency.
-pub struct Rng(u64);
+#[allow(unused_imports)]
+pub use ratbez_core::testing::Rng;
 
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
-    }
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-    pub fn point(&mut self) -> DVec3 {
-        DVec3::new(self.range(-2.0, 2.0), self.range(-2.0, 2.0), self.range(-2.0, 2.0))
-    }
+/// Random B-splines.
+pub trait RandomBspline {
     /// Non-decreasing knots for `n` poles of degree `p`: clamped or not, interior knots of multiplicity up
     /// to p.
-    pub fn knots(&mut self, n: usize, p: usize, clamped: bool) -> Vec<f64> {
+    fn knots(&mut self, n: usize, p: usize, clamped: bool) -> Vec<f64>;
+    fn curve(&mut self, n: usize, p: usize, clamped: bool) -> NurbsCurve;
+}
+
+impl RandomBspline for Rng {
+    fn knots(&mut self, n: usize, p: usize, clamped: bool) -> Vec<f64> {
         let mut k = Vec::new();
         let mut u = self.range(-1.0, 1.0);
         if clamped {
@@ -47,7 +38,7 @@ impl Rng {
         }
         k
     }
-    pub fn curve(&mut self, n: usize, p: usize, clamped: bool) -> NurbsCurve {
+    fn curve(&mut self, n: usize, p: usize, clamped: bool) -> NurbsCurve {
         NurbsCurve {
             degree: p,
             knots: self.knots(n, p, clamped),
