@@ -211,18 +211,17 @@ impl Prepared {
 
 /// Split a scalar Bernstein polynomial at t into the coefficients over [0, t] and over [t, 1].
 pub fn bernstein_split(c: &[f64], t: f64) -> (Vec<f64>, Vec<f64>) {
+    // de Casteljau in place: after level r the right piece's coefficient n − r is w[n − r], the left
+    // piece's r is w[0]; the working array becomes the right piece.
     let n = c.len() - 1;
-    let mut w = c.to_vec();
+    let mut right = c.to_vec();
     let mut left = Vec::with_capacity(n + 1);
-    let mut right = vec![0.0; n + 1];
-    left.push(w[0]);
-    right[n] = w[n];
+    left.push(right[0]);
     for r in 1..=n {
         for i in 0..=n - r {
-            w[i] = (1.0 - t) * w[i] + t * w[i + 1];
+            right[i] = (1.0 - t) * right[i] + t * right[i + 1];
         }
-        left.push(w[0]);
-        right[n - r] = w[n - r];
+        left.push(right[0]);
     }
     (left, right)
 }
@@ -283,10 +282,7 @@ fn roots_rec(c: &[f64], lo: f64, hi: f64, depth: usize, out: &mut Vec<f64>) {
     let (l, r) = bernstein_split(c, 0.5);
     let mid = 0.5 * (lo + hi);
     roots_rec(&l, lo, mid, depth + 1, out);
-    // Skip a right-half root at its left end: the left half already reported it as its right end would.
-    let mut r_out = Vec::new();
-    roots_rec(&r, mid, hi, depth + 1, &mut r_out);
-    out.extend(r_out);
+    roots_rec(&r, mid, hi, depth + 1, out);
 }
 
 /// The single sign change of a Bernstein polynomial on [0, 1] whose end values have opposite signs: the

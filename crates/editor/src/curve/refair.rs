@@ -4,9 +4,9 @@
 
 use std::time::{Duration, Instant};
 
-use ratbez_core::curve::{CompositeCurve, RationalBezier};
+use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{curve_path, Continuity, CriterionName, FairingSpec};
-use ratbez_opt::curve::{refair_curve_g2_within, WINDOW_TOLERANCE};
+use ratbez_opt::curve::{refair_segments_g2_within, WINDOW_TOLERANCE};
 use ratbez_opt::{fair_curve, fair_segment, FairingReport, SolveOptions};
 
 use super::commands::{Command, PointId};
@@ -75,17 +75,22 @@ pub fn refair_with(
         reports.extend(r.into_iter().enumerate().map(|(s, r)| (s, r, each)));
     } else if g2 {
         let t0 = Instant::now();
-        let cached: Option<Vec<RationalBezier>> = geometry
-            .map(|g| g.segments(curve).map(|(_, s)| s.clone()).collect::<Vec<_>>())
-            .filter(|s| s.len() == c.segments.len());
-        let composite = match cached {
-            Some(segs) => CompositeCurve::named(segs, c.closed, &what),
-            None => c.to_composite(&what),
-        }
-        .map_err(|e| e.to_string())?;
         let tolerance = if budget < FULL_BUDGET { DRAG_WINDOW_TOLERANCE } else { WINDOW_TOLERANCE };
-        let w =
-            refair_curve_g2_within(&composite, &spec, segments, &opts, &what, tolerance).map_err(|e| e.to_string())?;
+        // The session's validated segments by reference (the window checks its own junctions); the whole
+        // curve is validated only where the geometry does not hold it.
+        let cached: Option<Vec<&RationalBezier>> = geometry
+            .map(|g| g.segments(curve).map(|(_, s)| s).collect::<Vec<_>>())
+            .filter(|s| s.len() == c.segments.len());
+        let owned;
+        let segs = match cached {
+            Some(segs) => segs,
+            None => {
+                owned = c.to_composite(&what).map_err(|e| e.to_string())?;
+                owned.segments().iter().collect()
+            }
+        };
+        let w = refair_segments_g2_within(&segs, c.closed, &spec, segments, &opts, &what, tolerance)
+            .map_err(|e| e.to_string())?;
         let each = t0.elapsed() / w.report.segments.len().max(1) as u32;
         let n = c.segments.len();
         reports.extend(w.report.segments.into_iter().enumerate().map(|(i, r)| ((w.first + i) % n, r, each)));

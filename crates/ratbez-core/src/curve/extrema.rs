@@ -17,7 +17,7 @@
 use glam::DVec3;
 
 use super::RationalBezier;
-use crate::bernstein::{bernstein_product, bernstein_roots};
+use crate::bernstein::{bernstein_roots, binomial};
 
 /// A local maximum or minimum of the signed curvature inside a segment.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,17 +33,46 @@ pub struct CurvatureExtremum {
     pub maximum: bool,
 }
 
-/// d/dt of a Bernstein polynomial: degree m − 1 with coefficients m(c_{i+1} − c_i).
-fn derivative(c: &[f64]) -> Vec<f64> {
-    let m = c.len() - 1;
-    if m == 0 {
+// The polynomial algebra below works in the scaled Bernstein basis t^i (1 − t)^(n−i): a coefficient is
+// s_i = C(n, i) c_i, so a product is a plain convolution (t^i(1−t)^(m−i) · t^j(1−t)^(n−j) =
+// t^(i+j)(1−t)^(m+n−i−j)), with no binomial in the inner loop and no table to build; the signs of the
+// coefficients, which the root isolation counts, are those of the Bernstein form. Only the final M is
+// converted back (one row of binomials) for the subdivision.
+
+/// d/dt in the scaled basis: s'_i = (i + 1) s_{i+1} − (n − i) s_i (from p' = n Σ (c_{i+1} − c_i) B_i^{n−1}
+/// and n C(n−1, i) = (i + 1) C(n, i + 1) = (n − i) C(n, i)).
+fn derivative(s: &[f64]) -> Vec<f64> {
+    let n = s.len() - 1;
+    if n == 0 {
         return vec![0.0];
     }
-    (0..m).map(|i| m as f64 * (c[i + 1] - c[i])).collect()
+    (0..n).map(|i| (i + 1) as f64 * s[i + 1] - (n - i) as f64 * s[i]).collect()
 }
 
-fn add(a: &[f64], b: &[f64], s: f64) -> Vec<f64> {
-    a.iter().zip(b).map(|(x, y)| x + s * y).collect()
+fn add(a: &[f64], b: &[f64], k: f64) -> Vec<f64> {
+    a.iter().zip(b).map(|(x, y)| x + k * y).collect()
+}
+
+/// The product in the scaled basis: a convolution.
+fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut c = vec![0.0; a.len() + b.len() - 1];
+    for (i, x) in a.iter().enumerate() {
+        for (j, y) in b.iter().enumerate() {
+            c[i + j] += x * y;
+        }
+    }
+    c
+}
+
+/// Scaled coefficients from Bernstein ones, and back.
+fn scaled(c: &[f64]) -> Vec<f64> {
+    let n = c.len() - 1;
+    c.iter().enumerate().map(|(i, x)| x * binomial(n, i)).collect()
+}
+
+fn unscaled(s: &[f64]) -> Vec<f64> {
+    let n = s.len() - 1;
+    s.iter().enumerate().map(|(i, x)| x / binomial(n, i)).collect()
 }
 
 fn value(c: &[f64], t: f64) -> f64 {
@@ -64,19 +93,18 @@ impl RationalBezier {
         }
     }
 
-    /// The homogeneous coordinates (wx, wy, wz relative to the first point, and w) as Bernstein
+    /// The homogeneous coordinates (wx, wy, wz relative to the first point, and w) as scaled Bernstein
     /// coefficients.
     fn relative_homogeneous(&self) -> [Vec<f64>; 4] {
         let o = self.points()[0];
         let comp = |f: &dyn Fn(DVec3, f64) -> f64| -> Vec<f64> {
             self.points().iter().zip(self.weights()).map(|(p, w)| f(*p - o, *w)).collect()
         };
-        [comp(&|p, w| p.x * w), comp(&|p, w| p.y * w), comp(&|p, w| p.z * w), comp(&|_, w| w)]
+        [comp(&|p, w| p.x * w), comp(&|p, w| p.y * w), comp(&|p, w| p.z * w), comp(&|_, w| w)].map(|c| scaled(&c))
     }
 
     fn space_extrema(&self) -> Vec<CurvatureExtremum> {
         let [x, y, z, w] = self.relative_homogeneous();
-        let mul = bernstein_product;
         let minor = |a: &[f64], b: &[f64], c: &[f64], d: &[f64]| add(&mul(a, b), &mul(c, d), -1.0);
         let w1 = derivative(&w);
         // q = p'w − pw' per coordinate, and its first two derivatives.
@@ -95,7 +123,7 @@ impl RationalBezier {
         let inner = add(&add(&wcc, &wcc, 1.0), &mul(&w, &ccp), 1.0);
         let (t1, t2) = (mul(&qq, &inner), mul(&mul(&w, &cc), &qqp));
         let m = add(&t1, &t2, -3.0);
-        self.sign_changes(&m, &t1, &t2, |f, _| f.curvature)
+        self.sign_changes(&unscaled(&m), &unscaled(&t1), &unscaled(&t2), |f, _| f.curvature)
     }
 
     /// The sign changes of M = t1 − 3 t2 in (0, 1) as extrema, with `curvature` giving κ at each from the
@@ -130,7 +158,6 @@ impl RationalBezier {
         let [x, y, _, w] = self.relative_homogeneous();
         let (x1, y1, w1) = (derivative(&x), derivative(&y), derivative(&w));
         let (x2, y2, w2) = (derivative(&x1), derivative(&y1), derivative(&w1));
-        let mul = bernstein_product;
         // D = x(y'w'' − w'y'') − y(x'w'' − w'x'') + w(x'y'' − y'x'').
         let minor = |a: &[f64], b: &[f64], c: &[f64], d: &[f64]| add(&mul(a, b), &mul(c, d), -1.0);
         let d = add(
@@ -147,6 +174,12 @@ impl RationalBezier {
         let inner = add(&add(&wd, &wd, 2.0), &mul(&w, &derivative(&d)), 1.0);
         let (t1, t2) = (mul(&q2, &inner), mul(&mul(&w, &d), &qq));
         let m = add(&t1, &t2, -3.0);
-        self.sign_changes(&m, &t1, &t2, |f, d| if d[1].cross(d[2]).z < 0.0 { -f.curvature } else { f.curvature })
+        self.sign_changes(&unscaled(&m), &unscaled(&t1), &unscaled(&t2), |f, d| {
+            if d[1].cross(d[2]).z < 0.0 {
+                -f.curvature
+            } else {
+                f.curvature
+            }
+        })
     }
 }

@@ -9,7 +9,7 @@ mod vector_jet;
 
 pub use bending::{bending_energy_at_ends, fair_bending, BendingSegment};
 pub use g2::{
-    fair_curve_g2, g2_reachability, make_g2, refair_curve_g2, refair_curve_g2_within, G2Report, G2Window, JointReport,
-    WINDOW_TOLERANCE,
+    fair_curve_g2, g2_reachability, make_g2, refair_curve_g2, refair_curve_g2_within, refair_segments_g2_within,
+    G2Report, G2Window, JointReport, WINDOW_TOLERANCE,
 };
 pub use segment_criterion::{Density, SegmentCriterion};

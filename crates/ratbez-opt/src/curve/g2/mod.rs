@@ -21,7 +21,7 @@ use banded::project;
 use condition::{constraints, linearise, values, Condition};
 use layout::{build_layout, segment_value, segment_weights, start_point, Hold, Layout};
 use sqp::newton;
-pub use window::{refair_curve_g2, refair_curve_g2_within, G2Window, WINDOW_TOLERANCE};
+pub use window::{refair_curve_g2, refair_curve_g2_within, refair_segments_g2_within, G2Window, WINDOW_TOLERANCE};
 
 /// The G2 outcome at one joint.
 #[derive(Debug, Clone, PartialEq)]

@@ -65,7 +65,22 @@ pub fn refair_curve_g2_within(
     what: &ElementPath,
     tolerance: f64,
 ) -> Result<G2Window> {
-    let segs = curve.segments();
+    let segs: Vec<&RationalBezier> = curve.segments().iter().collect();
+    refair_segments_g2_within(&segs, curve.is_closed(), spec, edited, opts, what, tolerance)
+}
+
+/// [`refair_curve_g2_within`] on the segments of a curve given by reference (consecutive, as a
+/// [`CompositeCurve`] holds them; the window's own junctions are checked): an editor that keeps its
+/// validated segments need not copy the whole curve for a window of a few.
+pub fn refair_segments_g2_within(
+    segs: &[&RationalBezier],
+    closed: bool,
+    spec: &FairingSpec,
+    edited: &[usize],
+    opts: &SolveOptions,
+    what: &ElementPath,
+    tolerance: f64,
+) -> Result<G2Window> {
     let n = segs.len();
     let (Some(&lo), Some(&hi)) = (edited.iter().min(), edited.iter().max()) else {
         return Ok(G2Window { first: 0, report: G2Report { segments: Vec::new(), joints: Vec::new() }, half_width: 0 });
@@ -85,20 +100,22 @@ pub fn refair_curve_g2_within(
     let mut w = first_half_width(tolerance);
     loop {
         // The window [first, last] (unwrapped indices) and its held neighbours, if any.
-        let (first, last) = if curve.is_closed() {
+        let (first, last) = if closed {
             (lo as isize - w as isize, (hi + w) as isize)
         } else {
             (lo.saturating_sub(w) as isize, (hi + w).min(n - 1) as isize)
         };
         let span = (last - first + 1) as usize;
-        let whole = if curve.is_closed() { span + 2 >= n } else { first == 0 && last as usize == n - 1 };
+        let whole = if closed { span + 2 >= n } else { first == 0 && last as usize == n - 1 };
         if whole {
             let global: Vec<usize> = (0..n).collect();
-            let solved = solve(curve, &global, spec, opts, what, vec![Hold::Free; n], Start::Current)?;
+            let curve =
+                CompositeCurve::new(segs.iter().map(|s| (*s).clone()).collect(), closed).map_err(OptError::from)?;
+            let solved = solve(&curve, &global, spec, opts, what, vec![Hold::Free; n], Start::Current)?;
             return Ok(G2Window { first: 0, report: solved.report, half_width: n });
         }
-        let left = curve.is_closed() || first > 0;
-        let right = curve.is_closed() || (last as usize) < n - 1;
+        let left = closed || first > 0;
+        let right = closed || (last as usize) < n - 1;
         let from = first - left as isize;
         let to = last + right as isize;
         let global: Vec<usize> = (from..=to).map(|i| i.rem_euclid(n as isize) as usize).collect();
@@ -128,7 +145,10 @@ pub fn refair_curve_g2_within(
         // The outermost re-solved segments, where they are not the curve's own ends.
         let edges = [left.then_some(1), right.then(|| global.len() - 2)];
         let edge_move = edges.iter().flatten().map(|&s| solved.moved[s]).fold(0.0, f64::max);
-        if edge_move <= tolerance {
+        // A solve that ran out of its iteration budget (an editor's frame) is reported as it is: a wider
+        // window would only spend the next budget on the same unfinished step.
+        let finished = solved.report.segments.iter().all(|r| r.converged());
+        if edge_move <= tolerance || !finished {
             let mut report = solved.report;
             if right {
                 report.segments.pop();
