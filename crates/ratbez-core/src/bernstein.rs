@@ -104,21 +104,23 @@ pub fn basis_derivatives_fixed(n: usize, t: f64, span: f64, order: usize) -> [[f
     out
 }
 
+/// C(n, 0), …, C(n, n) (exact in u64 up to n = 60, then by the same recurrence in f64).
+pub fn binomial_row(n: usize) -> Vec<f64> {
+    let mut b = Binomials::new(n);
+    let mut r = vec![1.0; n + 1];
+    for i in (0..n).rev() {
+        r[i] = b.next_down(i);
+    }
+    r
+}
+
 /// Coefficients of the product of two scalar Bernstein polynomials of degrees `a.len()-1` and `b.len()-1`, in
 /// the Bernstein basis of the summed degree: B_i^p B_j^q = C(p,i) C(q,j) / C(p+q,i+j) B_{i+j}^{p+q}.
 pub fn bernstein_product(a: &[f64], b: &[f64]) -> Vec<f64> {
     let p = a.len() - 1;
     let q = b.len() - 1;
     // In the scaled basis C(n,i)B_i^n the product is a plain convolution; one row of binomials each.
-    let row = |n: usize| -> Vec<f64> {
-        let mut b = Binomials::new(n);
-        let mut r = vec![1.0; n + 1];
-        for i in (0..n).rev() {
-            r[i] = b.next_down(i);
-        }
-        r
-    };
-    let (bp, bq, bs) = (row(p), row(q), row(p + q));
+    let (bp, bq, bs) = (binomial_row(p), binomial_row(q), binomial_row(p + q));
     let sa: Vec<f64> = a.iter().zip(&bp).map(|(x, c)| x * c).collect();
     let sb: Vec<f64> = b.iter().zip(&bq).map(|(x, c)| x * c).collect();
     let mut c = vec![0.0; p + q + 1];
@@ -293,11 +295,18 @@ fn bracket_root(c: &[f64]) -> f64 {
     let (mut a, mut b) = (0.0, 1.0);
     let (mut fa, mut fb) = (c[0], c[c.len() - 1]);
     let mut kept = 0i8;
+    let mut previous = f64::NAN;
     for _ in 0..200 {
         let mut m = (a * fb - b * fa) / (fb - fa);
         if !(m > a && m < b) {
             m = 0.5 * (a + b);
         }
+        // Converged when the iterate stops moving (regula falsi keeps one end far away for a while, so
+        // the bracket alone would ask for many more evaluations than the root's precision needs).
+        if (m - previous).abs() <= 1e-14 {
+            return m;
+        }
+        previous = m;
         let fm = p.eval(m);
         if fm == 0.0 || b - a < 1e-15 {
             return m;

@@ -17,7 +17,7 @@
 use glam::DVec3;
 
 use super::RationalBezier;
-use crate::bernstein::{bernstein_roots, binomial};
+use crate::bernstein::{bernstein_roots, binomial_row};
 
 /// A local maximum or minimum of the signed curvature inside a segment.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,13 +66,11 @@ fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
 
 /// Scaled coefficients from Bernstein ones, and back.
 fn scaled(c: &[f64]) -> Vec<f64> {
-    let n = c.len() - 1;
-    c.iter().enumerate().map(|(i, x)| x * binomial(n, i)).collect()
+    c.iter().zip(binomial_row(c.len() - 1)).map(|(x, b)| x * b).collect()
 }
 
 fn unscaled(s: &[f64]) -> Vec<f64> {
-    let n = s.len() - 1;
-    s.iter().enumerate().map(|(i, x)| x / binomial(n, i)).collect()
+    s.iter().zip(binomial_row(s.len() - 1)).map(|(x, b)| x / b).collect()
 }
 
 fn value(c: &[f64], t: f64) -> f64 {
