@@ -98,6 +98,12 @@ pub fn refair_segments_g2_within(
         });
     }
     let mut w = first_half_width(tolerance);
+    // A wider window starts from the narrower one's solution where it has one (those segments are
+    // nearly where they end up: the re-solve then takes a step or two, not the whole path again).
+    let mut seed: Vec<Option<Vec<f64>>> = vec![None; n];
+    // The change at the edit relative to the document's weights, from the first solve (the decay-rate
+    // prediction needs it; a seeded solve measures changes from its seed).
+    let mut at_edit_first: Option<f64> = None;
     loop {
         // The window [first, last] (unwrapped indices) and its held neighbours, if any.
         let (first, last) = if closed {
@@ -125,11 +131,14 @@ pub fn refair_segments_g2_within(
         let mut parts = Vec::with_capacity(global.len());
         for &s in &global {
             let [u0, u1] = segs[s].interval();
-            parts.push(if u0 == t {
-                segs[s].clone()
-            } else {
-                RationalBezier::with_interval(segs[s].points().to_vec(), segs[s].weights().to_vec(), [t, t + u1 - u0])
-                    .map_err(OptError::from)?
+            parts.push(match (&seed[s], u0 == t) {
+                (None, true) => segs[s].clone(),
+                (weights, _) => RationalBezier::with_interval(
+                    segs[s].points().to_vec(),
+                    weights.clone().unwrap_or_else(|| segs[s].weights().to_vec()),
+                    [t, t + u1 - u0],
+                )
+                .map_err(OptError::from)?,
             });
             t += u1 - u0;
         }
@@ -161,7 +170,14 @@ pub fn refair_segments_g2_within(
         // The change falls geometrically along the window, ρ^d at d segments from the edit: the width at
         // which it falls below the tolerance, with one segment to spare (and at least one more).
         let centre = edited.iter().filter_map(|&e| global.iter().position(|&g| g == e)).map(|s| solved.moved[s]);
-        let at_edit = centre.fold(0.0, f64::max);
+        let at_edit = *at_edit_first.get_or_insert(centre.fold(0.0, f64::max));
+        let last_i = global.len() - 1;
+        for (i, &g) in global.iter().enumerate() {
+            let is_held = (left && i == 0) || (right && i == last_i);
+            if !is_held {
+                seed[g] = Some(solved.report.segments[i].weights.clone());
+            }
+        }
         let predicted = if at_edit > edge_move && edge_move > 0.0 {
             let rate = (edge_move / at_edit).ln() / w as f64;
             ((tolerance / at_edit).ln() / rate).ceil() as usize + 1
