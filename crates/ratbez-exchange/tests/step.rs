@@ -60,15 +60,22 @@ pub fn assert_same_geometry(a: &Document, b: &Document, tol: f64, what: &str) {
     }
 }
 
-#[test]
-fn every_asset_survives_a_step_round_trip() {
+/// Every asset through `format` and back: nothing skipped, the same geometry to 1e-12; each file's text is
+/// handed to `check` first.
+fn round_trip(format: Format, check: impl Fn(&str, &[u8])) {
     for (path, doc) in assets() {
-        let bytes = export(&doc, Format::Step, "x.step").unwrap().bytes;
+        let bytes = export(&doc, format, "x").unwrap().bytes;
+        check(&path, &bytes);
         let (back, report) =
-            import(&bytes, Format::Step).unwrap_or_else(|e| panic!("{path}: {e}\n{}", String::from_utf8_lossy(&bytes)));
+            import(&bytes, format).unwrap_or_else(|e| panic!("{path}: {e}\n{}", String::from_utf8_lossy(&bytes)));
         assert!(report.skipped.is_empty(), "{path}: {:?}", report.skipped);
         assert_same_geometry(&doc, &back, 1e-12, &path);
     }
+}
+
+#[test]
+fn every_asset_survives_a_step_round_trip() {
+    round_trip(Format::Step, |_, _| {});
 }
 
 #[test]
@@ -83,17 +90,12 @@ fn files_written_by_opencascade_read_as_opencascade_evaluates_them() {
 
 #[test]
 fn every_asset_survives_an_iges_round_trip() {
-    for (path, doc) in assets() {
-        let bytes = export(&doc, Format::Iges, "x.igs").unwrap().bytes;
-        for (k, l) in String::from_utf8(bytes.clone()).unwrap().lines().enumerate() {
+    // Names (ASCII here) travel in Name properties (406 form 15); the label keeps 8 characters.
+    round_trip(Format::Iges, |path, bytes| {
+        for (k, l) in String::from_utf8(bytes.to_vec()).unwrap().lines().enumerate() {
             assert_eq!(l.len(), 80, "{path}: IGES record {} has {} columns", k + 1, l.len());
         }
-        let (back, report) =
-            import(&bytes, Format::Iges).unwrap_or_else(|e| panic!("{path}: {e}\n{}", String::from_utf8_lossy(&bytes)));
-        assert!(report.skipped.is_empty(), "{path}: {:?}", report.skipped);
-        // Names (ASCII here) travel in Name properties (406 form 15); the label keeps 8 characters.
-        assert_same_geometry(&doc, &back, 1e-12, &path);
-    }
+    });
 }
 
 #[test]
