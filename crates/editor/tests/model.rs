@@ -333,3 +333,46 @@ fn a_replaced_document_gets_its_own_geometry_even_unedited() {
     assert_eq!(seg.points()[0].x, b.curves[0].segments[3].points[0][0]);
     assert!(s.geometry().segment(0, 0).unwrap().degree() == 3);
 }
+
+/// The curvature on both sides of every joint of curve 0, from the evaluated curve.
+fn joint_curvatures(doc: &Document) -> Vec<[f64; 2]> {
+    use ratbez_core::curve::ParamCurve;
+    let c = doc.composite(0).unwrap();
+    let s = c.segments();
+    (0..s.len()).map(|k| [s[k].curvature(1.0), s[(k + 1) % s.len()].curvature(0.0)]).collect()
+}
+
+#[test]
+fn a_fast_g2_drag_keeps_every_joint_g2_at_every_frame_and_finishes_at_the_release() {
+    let mut doc = asset("g2-oval-four-cubics.json");
+    let mut spec = doc.curves[0].fairing.clone().unwrap_or_else(editor::curve::refair::default_spec);
+    spec.continuity = Some(ratbez_core::document::Continuity::G2);
+    doc.curves[0].fairing = Some(spec);
+    let mut ed = EditorDocument::new(doc);
+    editor::curve::refair::refair_all(&mut ed, 0).unwrap();
+    // Pull the handle b1 of segment 0 far out along its tangent (G1 stays) in big steps: some frames end on
+    // the iteration budget.
+    let id = PointId { curve: 0, segment: 0, index: 1 };
+    ed.begin_group();
+    let mut interim = 0;
+    for k in 1..=6 {
+        let p = ed.point(id).unwrap();
+        ed.apply(&Command::MovePoint { id, to: [p[0], p[1] + 0.3, p[2]] }).unwrap();
+        let touched = touched_segments(&ed, &[id]);
+        let r = refair(&mut ed, 0, &touched, 2).unwrap();
+        interim += r.iter().filter(|x| x.interim).count();
+        if !r.iter().all(|x| x.ok() || x.interim) {
+            // G2 not restored within the budget: the weights are kept, as for any unfinished solve.
+            continue;
+        }
+        // Finished, or stopped on the budget with G2 restored: either way every joint is G2.
+        for [a, b] in joint_curvatures(ed.document()) {
+            assert!((a - b).abs() <= 1e-8 * a.abs().max(b.abs()), "frame {k}: {a} vs {b}");
+        }
+    }
+    assert!(interim > 0, "a two-iteration budget leaves some frames unfinished");
+    let touched = touched_segments(&ed, &[id]);
+    let r = refair(&mut ed, 0, &touched, editor::curve::refair::FULL_BUDGET).unwrap();
+    ed.end_group();
+    assert!(r.iter().all(|x| x.ok() && !x.interim), "the release reaches the minimum: {r:?}");
+}

@@ -159,14 +159,20 @@ fn make_g2(s: &mut Session, curve: usize) {
 fn report(ws: &mut CurveWorkspace, s: &mut Session, r: Vec<Refaired>, time: Duration) {
     let bad: Vec<String> = r
         .iter()
-        .filter(|x| !x.ok())
+        .filter(|x| !x.ok() && !x.interim)
         .map(|x| {
             let why = if !x.report.converged() { "not converged" } else { "not a local minimum (saddle)" };
             format!("segment {}: {why} after {} iterations ({})", x.segment, x.report.iterations, x.report.termination)
         })
         .collect();
     let its: u64 = r.iter().map(|x| x.report.iterations).sum();
-    s.status = if bad.is_empty() {
+    let interim = r.iter().filter(|x| x.interim).count();
+    s.status = if bad.is_empty() && interim > 0 {
+        Status::info(format!(
+            "re-faired {} segment(s): G2 holds; {interim} still descending to their minimum (the next frames or the release finish it)",
+            r.len()
+        ))
+    } else if bad.is_empty() {
         Status::info(format!("re-faired {} segment(s): {its} iterations, {:.1} µs", r.len(), time.as_secs_f64() * 1e6))
     } else {
         Status::warn(format!("weights kept where the solver failed — {}", bad.join("; ")))

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{curve_path, Continuity, CriterionName, FairingSpec};
 use ratbez_opt::curve::{refair_segments_g2_within, WINDOW_TOLERANCE};
-use ratbez_opt::{fair_curve, fair_segment, FairingReport, SolveOptions};
+use ratbez_opt::{fair_curve, fair_segment, FairingReport, Outcome, SolveOptions};
 
 use super::commands::{Command, PointId};
 use crate::session::{EditorDocument, Geometry};
@@ -25,6 +25,9 @@ pub struct Refaired {
     pub report: FairingReport,
     /// Wall time of this segment's solve.
     pub time: Duration,
+    /// A G2 drag frame's unfinished iterate, taken for the frame (every joint G2 already, the minimum not
+    /// yet reached): the next frame continues from it and the release solves in full.
+    pub interim: bool,
 }
 
 impl Refaired {
@@ -64,6 +67,7 @@ pub fn refair_with(
     let what = curve_path(curve, c);
     let opts = SolveOptions { max_iters: budget, ..Default::default() };
     let mut reports: Vec<(usize, FairingReport, Duration)> = Vec::new();
+    let mut interim = false;
     let g2 = spec.continuity() == Continuity::G2;
     // `bending` (a closed form over the chain) and a G2 fair of every segment re-fair the whole curve; a G2
     // re-fair after an edit solves a window around the edited segments (the rest stays at the last result).
@@ -93,6 +97,16 @@ pub fn refair_with(
             .map_err(|e| e.to_string())?;
         let each = t0.elapsed() / w.report.segments.len().max(1) as u32;
         let n = c.segments.len();
+        // A drag frame whose window ran out of its iteration budget once G2 held again at every joint (the
+        // SQP restores the conditions in its first steps, then descends) keeps its iterate: the next
+        // frame starts from there instead of from the old weights, so a fast drag catches up within a few
+        // frames rather than stalling; the segments stay reported as short of a minimum.
+        interim = budget < FULL_BUDGET
+            && w.report.segments.iter().all(|r| r.converged() || r.outcome == Outcome::IterationBudget)
+            && w.report.joints.iter().filter(|j| j.reachable).all(|j| {
+                let [a, b] = j.curvature_after;
+                (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-300)
+            });
         reports.extend(w.report.segments.into_iter().enumerate().map(|(i, r)| ((w.first + i) % n, r, each)));
     } else {
         for &s in segments {
@@ -106,8 +120,14 @@ pub fn refair_with(
     }
     let mut out = Vec::new();
     for (s, report, time) in reports {
-        let r = Refaired { curve, segment: s, report, time };
-        if r.ok() {
+        let r = Refaired {
+            curve,
+            segment: s,
+            interim: interim && !(report.converged() && report.local_minimum()),
+            report,
+            time,
+        };
+        if r.ok() || r.interim {
             doc.apply(&Command::SetWeights { curve, segment: s, weights: r.report.weights.clone() })?;
         }
         out.push(r);
