@@ -136,3 +136,48 @@ fn planar_faces_with_straight_edges_are_bilinear_patches_and_the_rest_is_named()
     assert!(skipped.iter().any(|r| r.contains("analytic surface")), "{skipped:?}");
     assert_eq!(skipped.iter().filter(|r| r.contains("curved edge")).count(), 2, "the cylinder's caps: {skipped:?}");
 }
+
+/// A one-entity IGES file (fixed columns) holding entity 104 (form `form`) with `params`.
+fn iges_104(form: u32, params: &str) -> Vec<u8> {
+    let line = |body: &str, letter: char, n: usize| format!("{body:<72}{letter}{n:>7}\n");
+    let mut out = line("hand-written conic", 'S', 1);
+    out += &line("1H,,1H;,4Htest,8Htest.igs,4Htest,4Htest,32,308,15,308,15,", 'G', 1);
+    out += &line("4Htest,1.,2,2HMM,1,0.01,15H20261215.000000,1.E-07,0.,0H,0H,11,0;", 'G', 2);
+    let f = |v: &str| format!("{v:>8}");
+    out += &line(&["104", "1", "0", "0", "0", "0", "0", "0", "00000000"].map(f).concat(), 'D', 1);
+    out += &line(&["104", "0", "0", "1", &form.to_string(), "", "", "CONIC", "0"].map(f).concat(), 'D', 2);
+    out += &line(&format!("{:<64}{:>8}", format!("104,{params};"), 1), 'P', 1);
+    out += &line(&format!("S{:>7}G{:>7}D{:>7}P{:>7}", 1, 2, 2, 1), 'T', 1);
+    out.into_bytes()
+}
+
+#[test]
+fn iges_parabolas_and_hyperbolas_are_exact_rational_quadratics() {
+    use ratbez_core::curve::ParamCurve;
+    // y = x² from (−1, 1) to (2, 4): x² − y = 0, form 3; and the hyperbola xy = 1 from (0.5, 2) to (4, 0.25).
+    type Conic = fn(f64, f64) -> f64;
+    let cases: [(u32, &str, Conic); 2] = [
+        (3, "1.,0.,0.,0.,-1.,0.,0.,-1.,1.,2.,4.", |x, y| x * x - y),
+        (2, "0.,1.,0.,0.,0.,-1.,0.,0.5,2.,4.,0.25", |x, y| x * y - 1.0),
+    ];
+    for (form, params, conic) in cases {
+        let (doc, report) = import(&iges_104(form, params), Format::Iges).unwrap();
+        assert!(report.skipped.is_empty(), "{:?}", report.skipped);
+        let c = doc.composite(0).unwrap();
+        let s = &c.segments()[0];
+        let w = s.weights();
+        let k = w[1] / (w[0] * w[2]).sqrt();
+        if form == 3 {
+            assert_near!(k, 1.0, 1e-12, "a parabola is a polynomial quadratic");
+        } else {
+            assert!(k > 1.0, "a hyperbola's middle weight exceeds 1: {k}");
+        }
+        for i in 0..=20 {
+            let p = s.eval(i as f64 / 20.0);
+            assert_near!(conic(p.x, p.y), 0.0, 1e-12, "form {form} at t = {}", i as f64 / 20.0);
+        }
+    }
+    // Points on two branches of the hyperbola are no arc: an error naming the entity.
+    let e = import(&iges_104(2, "0.,1.,0.,0.,0.,-1.,0.,-1.,-1.,1.,1."), Format::Iges).unwrap_err().to_string();
+    assert!(e.contains("IGES entity 104"), "{e}");
+}

@@ -14,7 +14,7 @@ use ratbez_core::document::Document;
 use super::file::{parse, Entry, IgesFile, Param};
 use crate::build::{Builder, ImportReport};
 use crate::error::{ExchangeError, Result};
-use crate::nurbs::{ccw_end, line, Ellipse, NurbsCurve, NurbsSurface, PatchLayout};
+use crate::nurbs::{ccw_end, conic_arc, line, Ellipse, NurbsCurve, NurbsSurface, PatchLayout};
 use crate::pieces::{chain, cut};
 
 /// Entities that structure a file without being geometry of their own.
@@ -147,14 +147,25 @@ impl Reader<'_> {
                 let v: Vec<f64> = (0..11).map(|k| num(e, k)).collect::<Result<_>>()?;
                 let [a, b, c, d, ee, f, zt, x1, y1, x2, y2] =
                     [v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]];
-                // The standard-position ellipse A x² + C y² + F = 0 (form 1), as IGES writes it.
-                if e.form != 1
-                    || b.abs() > 1e-12 * (a.abs() + c.abs())
-                    || d != 0.0
-                    || ee != 0.0
-                    || !(a * f < 0.0 && c * f < 0.0)
-                {
-                    return Err(err(e, "only ellipses in standard position (form 1: A x² + C y² + F = 0) are read; parabolas and hyperbolas are not"));
+                // The standard-position ellipse A x² + C y² + F = 0 (form 1), as IGES writes it: its arc runs
+                // counter-clockwise and may exceed half a turn. Any other conic arc (parabola, hyperbola, a
+                // general ellipse) is one rational quadratic between its end points.
+                let standard = e.form == 1
+                    && b.abs() <= 1e-12 * (a.abs() + c.abs())
+                    && d == 0.0
+                    && ee == 0.0
+                    && a * f < 0.0
+                    && c * f < 0.0;
+                if !standard {
+                    let (m, t) = self.transform(e, 0)?;
+                    let arc = conic_arc(
+                        [a, b, c, d, ee, f],
+                        glam::DVec2::new(x1, y1),
+                        glam::DVec2::new(x2, y2),
+                        zt,
+                        &label(e),
+                    )?;
+                    return Ok(vec![moved(&arc, m, t, self.scale, &label(e))?]);
                 }
                 let (ra, rb) = ((-f / a).sqrt(), (-f / c).sqrt());
                 let t0 = (y1 / rb).atan2(x1 / ra);
@@ -333,11 +344,8 @@ pub fn read_iges(bytes: &[u8]) -> Result<(Document, ImportReport)> {
         });
         match e.kind {
             126 | 110 | 100 | 104 | 102 | 106 if !part_of.contains(&e.de) => {
-                if e.kind == 104 && e.form != 1 || e.kind == 106 && !matches!(e.form, 1 | 2 | 11 | 12 | 63) {
-                    b.skip(
-                        label(e),
-                        "no exact rational Bézier form in ratbez (parabola, hyperbola or copious data of vectors)",
-                    );
+                if e.kind == 106 && !matches!(e.form, 1 | 2 | 11 | 12 | 63) {
+                    b.skip(label(e), "copious data of another form than points (1, 2, 11, 12, 63)");
                     continue;
                 }
                 let segs = r.curve(e, 0)?;

@@ -5,7 +5,7 @@ pub mod curve;
 pub mod surface;
 pub mod triangle;
 
-pub use conic::{ccw_end, line, Ellipse};
+pub use conic::{ccw_end, conic_arc, line, Ellipse};
 pub use curve::{de_boor, NurbsCurve};
 pub use surface::{NurbsSurface, PatchLayout};
 pub use triangle::triangle_as_tensor;
