@@ -107,3 +107,34 @@ fn every_assets_curves_survive_a_dxf_round_trip() {
         }
     }
 }
+
+#[test]
+fn degenerate_entities_are_skipped_by_name_and_the_rest_is_read() {
+    let pair = |c: &str, v: &str| format!("{c:>3}\n{v}\n");
+    let line = |x1: &str| {
+        ["LINE"].iter().map(|t| pair("0", t)).collect::<String>()
+            + &pair("8", "0")
+            + &pair("10", "0")
+            + &pair("20", "0")
+            + &pair("30", "0")
+            + &pair("11", x1)
+            + &pair("21", "0")
+            + &pair("31", "0")
+    };
+    let text = pair("0", "SECTION")
+        + &pair("2", "ENTITIES")
+        + &line("0")
+        + &line("2")
+        + &pair("0", "CIRCLE")
+        + &pair("8", "0")
+        + &pair("10", "1")
+        + &pair("20", "1")
+        + &pair("30", "0")
+        + &pair("40", "0")
+        + &pair("0", "ENDSEC")
+        + &pair("0", "EOF");
+    let (doc, report) = import(text.as_bytes(), Format::Dxf).unwrap();
+    assert_eq!(doc.curves.len(), 1, "the real line");
+    let reasons: Vec<&str> = report.skipped.iter().map(|s| s.reason.as_str()).collect();
+    assert_eq!(reasons, ["a line of zero length", "a circle of radius ≤ 0"], "{:?}", report.skipped);
+}

@@ -98,6 +98,14 @@ fn curve(e: &Entity) -> std::result::Result<Result<Vec<RationalBezier>>, NoCurve
             };
             c.to_segments(&what)
         }
+        // Degenerate entities (stray points drawn as lines or circles) are skipped by name, not fatal.
+        EntityType::Line(l) if l.p1 == l.p2 => return Err(NoCurve::Unsupported("a line of zero length")),
+        EntityType::Arc(a) if a.radius.is_nan() || a.radius <= 0.0 => {
+            return Err(NoCurve::Unsupported("an arc of radius ≤ 0"))
+        }
+        EntityType::Circle(c) if c.radius.is_nan() || c.radius <= 0.0 => {
+            return Err(NoCurve::Unsupported("a circle of radius ≤ 0"))
+        }
         EntityType::Line(l) => line(p3(&l.p1), p3(&l.p2), [0.0, 1.0], &what).map(|s| vec![s]),
         EntityType::Arc(a) => {
             arc(&what, p3(&a.center), a.radius, v3(&a.normal), a.start_angle.to_radians(), a.end_angle.to_radians())

@@ -348,6 +348,10 @@ pub fn read_iges(bytes: &[u8]) -> Result<(Document, ImportReport)> {
                     b.skip(label(e), "copious data of another form than points (1, 2, 11, 12, 63)");
                     continue;
                 }
+                if e.kind == 110 && (0..3).all(|k| num(e, k).ok() == num(e, k + 3).ok()) {
+                    b.skip(label(e), "a line of zero length");
+                    continue;
+                }
                 let segs = r.curve(e, 0)?;
                 b.curve(name, segs);
             }

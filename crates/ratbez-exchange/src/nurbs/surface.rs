@@ -51,6 +51,9 @@ impl NurbsSurface {
     pub fn validate(&self, what: &str) -> Result<()> {
         let rows = self.poles.len();
         let cols = self.poles.first().map_or(0, Vec::len);
+        if rows == 0 || cols == 0 {
+            return Err(ExchangeError::entity(what, "a surface without control points"));
+        }
         if self.poles.iter().any(|r| r.len() != cols)
             || self.weights.len() != rows
             || self.weights.iter().any(|r| r.len() != cols)
