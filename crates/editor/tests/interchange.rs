@@ -71,3 +71,14 @@ fn a_bad_file_is_a_visible_message_and_the_document_stays() {
     app.act(ShellAction::ExportCad(scratch().join("x.docx")).into(), &ctx);
     assert_eq!(app.session.status.level, Level::Error);
 }
+
+#[test]
+fn a_cad_file_on_the_command_line_or_through_open_is_imported() {
+    let app = EditorApp::new(Some(fixture("ezdxf-curves.dxf")), Recent::default());
+    assert_eq!(app.session.status.level, Level::Info, "{:?}", app.session.status);
+    assert_eq!(app.session.doc.document().curves.len(), 9);
+    assert!(app.session.path.is_none());
+    let mut app = EditorApp::new(None, Recent::default());
+    app.act(ShellAction::Open(fixture("inkscape-style.svg")).into(), &egui::Context::default());
+    assert_eq!(app.session.doc.document().curves.len(), 10, "{:?}", app.session.status);
+}

@@ -12,6 +12,11 @@ use super::{Session, Status};
 /// The extensions File → Import… and File → Export… offer.
 pub const CAD_EXTENSIONS: &[&str] = &["step", "stp", "igs", "iges", "dxf", "svg"];
 
+/// Whether `p` names a CAD file by its extension (Open and the command line import those).
+pub fn is_cad(p: &Path) -> bool {
+    p.extension().and_then(|e| e.to_str()).is_some_and(|e| CAD_EXTENSIONS.iter().any(|x| x.eq_ignore_ascii_case(e)))
+}
+
 impl Session {
     /// Import `p` as a new document (the old one is replaced only on success); the status says what was
     /// read and what was skipped.

@@ -96,6 +96,15 @@ impl Session {
     /// A session on `path` (or the default document when it is `None` or cannot be read; the status says
     /// which).
     pub fn open_or_default(path: Option<PathBuf>, recent: Recent) -> Self {
+        // A CAD file on the command line is imported as a new, unsaved document.
+        if let Some(p) = path.as_ref().filter(|p| interchange::is_cad(p)) {
+            let mut s = Session::new(default_document(), None, Status::info(""), recent);
+            if !s.import(p) {
+                let why = s.status.text.clone();
+                s.status = Status::error(format!("{why} — showing the default document"));
+            }
+            return s;
+        }
         let (doc, status, path) = match path {
             Some(p) => match read_document(&p) {
                 Ok(d) => {
@@ -141,6 +150,9 @@ impl Session {
 
     /// Read `p` as the new document; on failure the current one stays and the status says why.
     pub fn open(&mut self, p: &Path) -> bool {
+        if interchange::is_cad(p) {
+            return self.import(p);
+        }
         match read_document(p) {
             Ok(d) => {
                 self.replace_with(d, Some(std::fs::canonicalize(p).unwrap_or(p.to_path_buf())));
