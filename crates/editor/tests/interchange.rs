@@ -28,6 +28,7 @@ fn an_imported_file_opens_unsaved_and_ready_to_fair_and_exports_back() {
     let doc = app.session.doc.document().clone();
     assert_eq!((doc.curves.len(), doc.surfaces.len()), (4, 1));
     assert!(app.session.path.is_none(), "Save asks where: the JSON is a new file");
+    assert!(app.session.title().contains("occt-shapes.step (imported"), "{}", app.session.title());
     // Ready to fair: switch the B-spline curve's criterion on and fair it.
     let mut spec = default_spec();
     spec.alpha = Some(0.8);

@@ -28,6 +28,7 @@ impl Session {
         match result {
             Ok((doc, report)) => {
                 self.replace_with(doc, None);
+                self.untitled = Some(format!("{} (imported, not saved as a document yet)", p.display()));
                 let mut msg = format!(
                     "imported {} ({}): {} curves, {} surfaces; turn on a criterion to fair",
                     p.display(),

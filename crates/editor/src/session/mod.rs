@@ -77,13 +77,22 @@ pub struct Session {
     pub status: Status,
     /// The recent files.
     pub recent: Recent,
+    /// What the title says of a document that has no file yet (an import names its source).
+    pub untitled: Option<String>,
     geometry: Geometry,
 }
 
 impl Session {
     /// A session on `doc`.
     pub fn new(doc: Document, path: Option<PathBuf>, status: Status, recent: Recent) -> Self {
-        let mut s = Session { doc: EditorDocument::new(doc), path, status, recent, geometry: Geometry::default() };
+        let mut s = Session {
+            doc: EditorDocument::new(doc),
+            path,
+            status,
+            recent,
+            untitled: None,
+            geometry: Geometry::default(),
+        };
         s.refresh();
         s
     }
@@ -144,7 +153,11 @@ impl Session {
 
     /// The window title.
     pub fn title(&self) -> String {
-        let name = self.path.as_ref().map_or("default document".to_string(), |p| p.display().to_string());
+        let name = match (&self.path, &self.untitled) {
+            (Some(p), _) => p.display().to_string(),
+            (None, Some(u)) => u.clone(),
+            (None, None) => "default document".to_string(),
+        };
         format!("ratbez — {name}{}", if self.doc.dirty { " (modified)" } else { "" })
     }
 
@@ -171,6 +184,7 @@ impl Session {
     pub fn replace_with(&mut self, doc: Document, path: Option<PathBuf>) {
         self.doc = EditorDocument::new(doc);
         self.path = path;
+        self.untitled = None;
         self.refresh();
     }
 
