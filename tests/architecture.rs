@@ -1,10 +1,12 @@
 //! The shape of the code, checked: no import cycle between the modules of any crate, no source file over
-//! 500 lines, and no function that takes an element's location as a string (`what: &str`).
+//! 500 lines, no function that takes an element's location as a string (`what: &str`), and nothing in the
+//! editor that fails only in the browser.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-const CRATES: [&str; 4] = ["src", "crates/ratbez-core/src", "crates/ratbez-opt/src", "crates/editor/src"];
+const CRATES: [&str; 5] =
+    ["src", "crates/ratbez-core/src", "crates/ratbez-opt/src", "crates/ratbez-exchange/src", "crates/editor/src"];
 const MAX_LINES: usize = 500;
 
 fn root() -> PathBuf {
@@ -206,12 +208,30 @@ fn no_source_file_is_longer_than_500_lines() {
 
 #[test]
 fn no_function_takes_a_location_as_a_string() {
-    for c in CRATES {
+    // The exchange crate's `what: &str` names an entity of the foreign file (`#12=B_SPLINE_CURVE…`, a DXF
+    // handle), which has no place in a document yet.
+    for c in CRATES.iter().filter(|c| !c.contains("ratbez-exchange")) {
         let mut files = Vec::new();
         rust_files(&root().join(c), &mut files);
         for f in files {
             let text = std::fs::read_to_string(&f).unwrap();
             assert!(!text.contains("what: &str"), "{}: an element's place is an ElementPath", f.display());
+        }
+    }
+}
+
+#[test]
+fn the_editor_uses_nothing_that_panics_in_the_browser() {
+    // On wasm32-unknown-unknown `std::time::Instant::now()` and `SystemTime::now()` panic and threads cannot
+    // be spawned; the page runs the editor's code as it is, so only the desktop's own file dialogs
+    // (`app/native.rs`, not compiled for the web) may use them. `web_time::Instant` is std's on the desktop.
+    let src = root().join("crates/editor/src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    for f in files.iter().filter(|f| !f.ends_with("app/native.rs")) {
+        let text = std::fs::read_to_string(f).unwrap();
+        for banned in ["std::time::Instant", "time::{Duration, Instant}", "SystemTime", "std::thread::spawn"] {
+            assert!(!text.contains(banned), "{}: {banned} fails in the browser", f.display());
         }
     }
 }

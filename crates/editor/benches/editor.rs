@@ -5,7 +5,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use editor::app::headless::Headless;
-use editor::curve::refair::{refair, refair_all, refair_with, touched_segments, FRAME_BUDGET};
+use editor::app::workloads::{faired_chain, DragEvent};
+use editor::curve::refair::{refair_all, refair_with, touched_segments, FRAME_BUDGET};
 use editor::curve::scene::{Display, SampleCache};
 use editor::curve::view::View;
 use editor::curve::CurveAction;
@@ -14,40 +15,6 @@ use editor::session::Recent;
 use editor::session::{EditorDocument, Session};
 use editor::EditorApp;
 use ratbez_core::document::{Continuity, CriterionName, CurveDoc, Document, FairingSpec, SegmentDoc};
-
-/// A wavy G1 chain of `n` quintic segments in the plane, with the stiffness criterion.
-fn quintic_chain(n: usize) -> Document {
-    let mut segments = Vec::new();
-    let mut start = [0.0, 0.0];
-    let mut tangent = [1.0, 0.6];
-    for i in 0..n {
-        let up = if i % 2 == 0 { 1.0 } else { -1.0 };
-        let p1 = [start[0] + 0.25 * tangent[0], start[1] + 0.25 * tangent[1]];
-        let end = [start[0] + 1.5, 0.0];
-        let out = [1.0, -0.6 * up];
-        let p4 = [end[0] - 0.25 * out[0], end[1] - 0.25 * out[1]];
-        let points = vec![
-            start.to_vec(),
-            p1.to_vec(),
-            vec![start[0] + 0.55, 0.55 * up],
-            vec![start[0] + 0.95, 0.45 * up],
-            p4.to_vec(),
-            end.to_vec(),
-        ];
-        segments.push(SegmentDoc { points, weights: vec![1.0; 6], interval: None });
-        start = end;
-        tangent = out;
-    }
-    let curve = CurveDoc {
-        name: format!("{n} quintics"),
-        closed: false,
-        segments,
-        fairing: Some(FairingSpec::new(CriterionName::Stiffness)),
-    };
-    let doc = Document { ratbez: 1, curves: vec![curve], surfaces: vec![] };
-    doc.validate().expect("the benchmark chain is a valid document");
-    doc
-}
 
 /// A slowly opening spiral of `n` quintics (G1 joints, handle lengths varying so that the curvature jumps,
 /// curvature of one sign: every joint reachable for G2) with the stiffness criterion and G2.
@@ -88,38 +55,16 @@ fn quintic_spiral(n: usize) -> Document {
     doc
 }
 
-fn faired(n: usize) -> EditorDocument {
-    let mut ed = EditorDocument::new(quintic_chain(n));
-    refair_all(&mut ed, 0).expect("fairs");
-    ed
-}
-
+/// The drag event as the page times it too (`editor::app::workloads::DragEvent`).
 fn drag_event(c: &mut Criterion) {
-    let mut s = Session::of(faired(200).document().clone());
-    let view = View::fit((0, 1), [0.0, -1.0], [300.0, 1.0], [0.0, 0.0], 1600.0, 900.0, 20.0);
-    let display = Display { samples: 64, ..Display::default() };
-    let mut cache = SampleCache::default();
-    cache.refresh(&s, &view, &display);
-    for (name, id) in [
-        ("inner point (1 segment)", PointId { curve: 0, segment: 100, index: 2 }),
-        ("junction (2 segments)", PointId { curve: 0, segment: 100, index: 5 }),
-    ] {
-        let base = s.doc.point(id).unwrap();
-        let mut k = 0u64;
-        s.doc.begin_group();
+    for (name, index) in [("inner point (1 segment)", 2), ("junction (2 segments)", 5)] {
+        let mut w = DragEvent::new(index);
         c.bench_function(&format!("drag event, 200 quintics, {name}: move + re-fair + resample comb"), |b| {
             b.iter(|| {
-                k += 1;
-                let dy = 0.02 * ((k % 8) as f64 - 3.5);
-                s.doc.apply(&Command::MovePoints { moves: vec![(id, [base[0], base[1] + dy, 0.0])] }).unwrap();
-                let touched = touched_segments(&s.doc, &[id]);
-                let r = refair(&mut s.doc, 0, &touched, FRAME_BUDGET).unwrap();
-                s.refresh();
-                let n = cache.refresh(&s, &view, &display);
+                let (r, n) = w.event();
                 (r.len(), n)
             })
         });
-        s.doc.end_group();
     }
 }
 
@@ -197,7 +142,7 @@ fn frame_with_plot(c: &mut Criterion) {
 
 fn frame(c: &mut Criterion) {
     let mut app = EditorApp::new(None, Recent::default());
-    app.session.doc = faired(200);
+    app.session.doc = faired_chain(200);
     app.curves.display.samples = 64;
     let frames = Headless::new(1600.0, 900.0);
     // Warm up: fit the view, fill the caches.
@@ -260,7 +205,7 @@ fn frame(c: &mut Criterion) {
 fn pen_event(c: &mut Criterion) {
     use editor::curve::pen::{Drawing, PenAction};
     use editor::curve::{CurveWorkspace, Tool};
-    let doc = faired(200).document().clone();
+    let doc = faired_chain(200).document().clone();
     let end = {
         let last = doc.curves[0].segments.last().unwrap().points.last().unwrap();
         [last[0], last[1], 0.0]

@@ -5,7 +5,8 @@
 //! - [`widgets`]: the criterion choice, value tables and shortcuts the panels share;
 //! - [`workspace`]: what the shell needs of a workspace;
 //! - [`curve`] and [`surface`]: the two workspaces (commands, re-fairing, read-outs, scene, view, panel);
-//! - [`app`]: the shell (menus, dialogs, routing) that nothing else imports.
+//! - [`app`]: the shell (menus, dialogs, routing) that nothing else imports;
+//! - `web` (wasm32 only): the page's entry point.
 
 pub mod app;
 pub mod curve;
@@ -14,6 +15,9 @@ pub mod session;
 pub mod surface;
 pub mod widgets;
 pub mod workspace;
+
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 
 pub use app::EditorApp;
 
@@ -24,13 +28,18 @@ impl eframe::App for EditorApp {
         if self.native.is_none() {
             self.native = app::dialogs::NativeDialogs::available(ui.ctx());
         }
-        // Files dropped on the window open (through the unsaved-changes prompt).
-        let dropped: Vec<std::path::PathBuf> = ui.input(|i| {
-            i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).filter(|p| !p.as_os_str().is_empty()).collect()
-        });
-        if let Some(p) = dropped.into_iter().next() {
+        // Files dropped on the window open (through the unsaved-changes prompt); in a browser a dropped
+        // file is read first (asynchronously) and opens in a later frame.
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(p) =
+            ui.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).find(|p| !p.as_os_str().is_empty()))
+        {
             self.push(session::ShellAction::Open(p));
         }
+        #[cfg(target_arch = "wasm32")]
+        web::before_frame(self, ui);
         EditorApp::ui(self, ui);
+        #[cfg(target_arch = "wasm32")]
+        web::after_frame(self);
     }
 }

@@ -1,10 +1,12 @@
 //! The ratbez editor window: `editor [FILE.json]` opens the file, or the default document (the thesis'
 //! degree-4 example and a composite curve). Everything but the window lives in the `editor` library.
+//! Built for wasm32 it is the web page's entry point instead (`web/build.sh`).
 
-use editor::session::Recent;
-use editor::EditorApp;
-
+#[cfg(not(target_arch = "wasm32"))]
 fn main() -> eframe::Result {
+    use editor::session::Recent;
+    use editor::EditorApp;
+
     let path = std::env::args_os().nth(1).map(std::path::PathBuf::from);
     let options = eframe::NativeOptions {
         viewport: eframe::egui::ViewportBuilder::default().with_inner_size([1280.0, 800.0]).with_drag_and_drop(true),
@@ -12,4 +14,9 @@ fn main() -> eframe::Result {
     };
     let recent = Recent::load(Recent::default_store());
     eframe::run_native("ratbez", options, Box::new(move |_cc| Ok(Box::new(EditorApp::new(path, recent)))))
+}
+
+#[cfg(target_arch = "wasm32")]
+fn main() {
+    wasm_bindgen_futures::spawn_local(editor::web::start());
 }

@@ -20,7 +20,9 @@ impl Headless {
             screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, self.size)),
             ..Default::default()
         };
-        let out = self.ctx.run_ui(input, |ui| app.ui(ui));
+        let mut out = self.ctx.run_ui(input, |ui| app.ui(ui));
+        // No GPU takes the font atlas: dropped on purpose.
+        out.textures_delta.clear();
         self.ctx.tessellate(out.shapes, out.pixels_per_point).len()
     }
 

@@ -118,7 +118,8 @@ pub fn top_bar(app: &mut EditorApp, ui: &mut egui::Ui) {
                 if item(ui, "Export view…", &[keys::EXPORT]).clicked() {
                     app.ask(Dialog::Export { path: default_export(app) });
                 }
-                if ui.button("Quit").clicked() {
+                // A page is closed by the browser (its tab asks nothing of the app).
+                if cfg!(not(target_arch = "wasm32")) && ui.button("Quit").clicked() {
                     app.push(ShellAction::Quit);
                 }
             });

@@ -5,6 +5,8 @@
 pub mod dialogs;
 pub mod headless;
 pub mod menus;
+pub mod probe;
+pub mod workloads;
 
 use std::path::PathBuf;
 

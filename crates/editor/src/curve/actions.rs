@@ -1,7 +1,9 @@
 //! The curve workspace's actions applied to the session: every change goes through here (validation,
 //! re-fairing of what an edit touched, undo grouping, the status message).
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use web_time::Instant;
 
 use super::canvas::DragState;
 use super::refair::{refair_all, refair_with, touched_segments, Refaired, FRAME_BUDGET, FULL_BUDGET};
@@ -177,7 +179,7 @@ fn report(ws: &mut CurveWorkspace, s: &mut Session, r: Vec<Refaired>, time: Dura
     } else {
         Status::warn(format!("weights kept where the solver failed — {}", bad.join("; ")))
     };
-    ws.last_refair = LastRefair { segments: r, time };
+    ws.last_refair = LastRefair { segments: r, time, count: ws.last_refair.count + 1 };
 }
 
 fn delete_selection(ws: &mut CurveWorkspace, s: &mut Session) {

@@ -38,6 +38,8 @@ pub struct LastRefair {
     pub segments: Vec<Refaired>,
     /// Wall time of the whole re-fair.
     pub time: Duration,
+    /// Re-fairs so far (the page's timing of a drag counts them).
+    pub count: u64,
 }
 
 /// What the curve canvas and panel ask for.

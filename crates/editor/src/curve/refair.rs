@@ -2,7 +2,9 @@
 //! current weights with a fixed iteration budget per frame (the library does the work; nothing is
 //! re-implemented here).
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use web_time::Instant;
 
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{curve_path, Continuity, CriterionName, FairingSpec};

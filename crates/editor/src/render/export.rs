@@ -143,5 +143,5 @@ pub fn export(scene: &Scene, path: &Path) -> Result<(), String> {
         Some("png") => raster(scene)?.encode_png().map_err(|e| format!("PNG encoding failed: {e}"))?,
         _ => return Err(format!("{}: export writes .svg or .png files", path.display())),
     };
-    ratbez_core::document::save_atomic_bytes(path, &bytes).map_err(|e| e.to_string())
+    crate::session::storage::write(path, &bytes)
 }

@@ -35,7 +35,7 @@ impl Recent {
 
     /// Put `p` first and store the list (a failure to store is ignored: the list is a convenience).
     pub fn add(&mut self, p: &Path) {
-        let p = std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+        let p = super::storage::canonical(p);
         self.files.retain(|f| *f != p);
         self.files.insert(0, p);
         self.files.truncate(RECENT);

@@ -4,7 +4,6 @@
 
 use std::path::Path;
 
-use ratbez_core::document::save_atomic_bytes;
 use ratbez_exchange::{export, import, Format};
 
 use super::{Session, Status};
@@ -23,7 +22,7 @@ impl Session {
     pub fn import(&mut self, p: &Path) -> bool {
         let result = Format::from_path(p)
             .map_err(|e| e.to_string())
-            .and_then(|f| std::fs::read(p).map(|b| (f, b)).map_err(|e| format!("{}: {e}", p.display())))
+            .and_then(|f| super::storage::read(p).map(|b| (f, b)))
             .and_then(|(f, bytes)| import(&bytes, f).map_err(|e| format!("{}: {e}", p.display())));
         match result {
             Ok((doc, report)) => {
@@ -57,7 +56,7 @@ impl Session {
         let result = Format::from_path(p).map_err(|e| e.to_string()).and_then(|f| {
             let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
             let out = export(self.doc.document(), f, &name).map_err(|e| e.to_string())?;
-            save_atomic_bytes(p, &out.bytes).map_err(|e| e.to_string())?;
+            super::storage::write(p, &out.bytes)?;
             Ok(out.skipped)
         });
         match result {

@@ -11,10 +11,11 @@ pub mod files;
 pub mod geometry;
 pub mod history;
 pub mod interchange;
+pub mod storage;
 
 use std::path::{Path, PathBuf};
 
-use ratbez_core::document::{read_document, save_atomic, Document};
+use ratbez_core::document::Document;
 
 pub use action::{Dialog, Pending, ShellAction};
 pub use document::EditorDocument;
@@ -115,9 +116,9 @@ impl Session {
             return s;
         }
         let (doc, status, path) = match path {
-            Some(p) => match read_document(&p) {
+            Some(p) => match storage::read_document(&p) {
                 Ok(d) => {
-                    let p = std::fs::canonicalize(&p).unwrap_or(p);
+                    let p = storage::canonical(&p);
                     (d, Status::info(format!("opened {}", p.display())), Some(p))
                 }
                 Err(e) => (default_document(), Status::error(format!("{e} — showing the default document")), None),
@@ -166,9 +167,9 @@ impl Session {
         if interchange::is_cad(p) {
             return self.import(p);
         }
-        match read_document(p) {
+        match storage::read_document(p) {
             Ok(d) => {
-                self.replace_with(d, Some(std::fs::canonicalize(p).unwrap_or(p.to_path_buf())));
+                self.replace_with(d, Some(storage::canonical(p)));
                 self.recent.add(p);
                 self.status = Status::info(format!("opened {}", p.display()));
                 true
@@ -190,7 +191,7 @@ impl Session {
 
     /// Save atomically to `p`; true on success (the status says what happened).
     pub fn save_to(&mut self, p: &Path) -> bool {
-        match save_atomic(p, &self.doc.document().to_json()) {
+        match storage::write(p, self.doc.document().to_json().as_bytes()) {
             Ok(()) => {
                 self.doc.dirty = false;
                 self.path = Some(p.to_path_buf());

@@ -5,7 +5,9 @@
 //! verified minimum (or the closed form) are taken; the others keep theirs and say why.
 
 use ratbez_core::ElementPath;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use web_time::Instant;
 
 use ratbez_core::document::{point3, surface_path, Document, PatchDoc, Surface, SurfaceDoc, SurfaceFairingSpec};
 use ratbez_core::DVec3;

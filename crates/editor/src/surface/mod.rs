@@ -123,7 +123,7 @@ impl SurfaceWorkspace {
         }
         let range = viewport::range_of(&self.view, meshes.iter().copied());
         let text = view::obj(&meshes, self.view.map, range);
-        ratbez_core::document::save_atomic(p, &text).map_err(|e| e.to_string())
+        crate::session::storage::write(p, text.as_bytes())
     }
 
     /// The scene an export writes: what the view drew, with the surfaces drawn on the CPU when the view

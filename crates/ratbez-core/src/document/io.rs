@@ -138,6 +138,8 @@ pub fn save_atomic_bytes(path: &Path, contents: &[u8]) -> Result<()> {
         }
         file.write_all(contents)?;
         file.sync_all()?;
+        // Closed before the rename (on wasm32 a `File` is a stub with nothing to close).
+        #[cfg_attr(target_arch = "wasm32", allow(clippy::drop_non_drop))]
         drop(file);
         std::fs::rename(&tmp, &target)?;
         sync_dir(&dir)

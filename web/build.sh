@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Build the editor as a web page into target/web (or the folder given): the wasm32 release build of the
+# `editor` binary, `wasm-bindgen --target web`, `wasm-opt` when one is on the PATH, the page and the example
+# documents (for `?doc=assets/….json`). Serve the folder with any static server, e.g.
+#   python3 -m http.server -d target/web 8080      then open http://127.0.0.1:8080/
+# Needs the wasm32-unknown-unknown target (added with rustup if missing) and wasm-bindgen-cli at the version
+# of the `wasm-bindgen` crate in Cargo.lock (installed with cargo if missing; nothing is downloaded at
+# build time but crates).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+out=${1:-$root/target/web}
+cd "$root"
+
+if command -v rustup >/dev/null && ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
+    rustup target add wasm32-unknown-unknown
+fi
+want=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/[^0-9.]/, ""); print; exit }' Cargo.lock)
+have=$(wasm-bindgen --version 2>/dev/null | awk '{ print $2 }' || true)
+if [ "$have" != "$want" ]; then
+    echo "installing wasm-bindgen-cli $want (found: ${have:-none})" >&2
+    cargo install wasm-bindgen-cli --version "$want"
+fi
+
+cargo build --target wasm32-unknown-unknown --release -p editor --bin editor
+rm -rf "$out"
+mkdir -p "$out/assets"
+wasm-bindgen --target web --no-typescript --out-dir "$out" --out-name ratbez \
+    target/wasm32-unknown-unknown/release/editor.wasm
+if command -v wasm-opt >/dev/null; then
+    wasm-opt -O2 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+        "$out/ratbez_bg.wasm" -o "$out/ratbez_bg.opt.wasm"
+    mv "$out/ratbez_bg.opt.wasm" "$out/ratbez_bg.wasm"
+fi
+cp web/index.html "$out/"
+cp assets/*.json "$out/assets/"
+size=$(stat -c %s "$out/ratbez_bg.wasm")
+echo "built $out: ratbez_bg.wasm $size bytes ($(awk "BEGIN { printf \"%.2f\", $size / 1048576 }") MiB)" >&2
