@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Build the editor as a web page into target/web (or the folder given): the wasm32 release build of the
-# `editor` binary, `wasm-bindgen --target web`, `wasm-opt` when one is on the PATH, the page and the example
-# documents (for `?doc=assets/….json`). Serve the folder with any static server, e.g.
+# Build the editor as a web page into target/web (or the folder given): the wasm32 build of the `editor`
+# binary (profile `web`: release with fat LTO), `wasm-bindgen --target web`, `wasm-opt` (binaryen: the one on
+# the PATH, else npm's `binaryen` package installed under target/web-tools; skipped without npm), the page
+# and the example documents (for `?doc=assets/….json`). Serve the folder with any static server, e.g.
 #   python3 -m http.server -d target/web 8080      then open http://127.0.0.1:8080/
 # Needs the wasm32-unknown-unknown target (added with rustup if missing) and wasm-bindgen-cli at the version
 # of the `wasm-bindgen` crate in Cargo.lock (installed with cargo if missing; nothing is downloaded at
@@ -21,15 +22,27 @@ if [ "$have" != "$want" ]; then
     cargo install wasm-bindgen-cli --version "$want"
 fi
 
-cargo build --target wasm32-unknown-unknown --release -p editor --bin editor
+cargo build --target wasm32-unknown-unknown --profile web -p editor --bin editor
 rm -rf "$out"
 mkdir -p "$out/assets"
 wasm-bindgen --target web --no-typescript --out-dir "$out" --out-name ratbez \
-    target/wasm32-unknown-unknown/release/editor.wasm
-if command -v wasm-opt >/dev/null; then
-    wasm-opt -O2 --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+    target/wasm32-unknown-unknown/web/editor.wasm
+opt=$(command -v wasm-opt || true)
+tools=$root/target/web-tools
+if [ -z "$opt" ] && command -v npm >/dev/null; then
+    [ -x "$tools/node_modules/.bin/wasm-opt" ] || npm install -s --no-audit --no-fund --prefix "$tools" binaryen@132
+    opt=$tools/node_modules/.bin/wasm-opt
+fi
+if [ -n "$opt" ]; then
+    before=$(stat -c %s "$out/ratbez_bg.wasm")
+    # The features rustc's wasm32 target enables (wasm-opt refuses what it was not told of).
+    "$opt" -O2 --strip-debug --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+        --enable-mutable-globals --enable-reference-types --enable-multivalue \
         "$out/ratbez_bg.wasm" -o "$out/ratbez_bg.opt.wasm"
     mv "$out/ratbez_bg.opt.wasm" "$out/ratbez_bg.wasm"
+    echo "wasm-opt -O2: $before -> $(stat -c %s "$out/ratbez_bg.wasm") bytes" >&2
+else
+    echo "no wasm-opt (binaryen) and no npm: the wasm is not optimised further" >&2
 fi
 cp web/index.html "$out/"
 cp assets/*.json "$out/assets/"

@@ -227,6 +227,28 @@ def drop_and_save(browser, base, out):
     page.close()
 
 
+def bad_inputs(browser, base):
+    """A missing `?doc=` and a malformed dropped file: a visible error, the document unchanged."""
+    page = browser.new_page(viewport={"width": 1280, "height": 800})
+    page.goto(f"{base}/?probe=1&doc=assets/no-such-document.json")
+    s = wait_state(page, lambda s: s["curves"], "the first frame")
+    assert s["status"]["level"] == "error" and "HTTP 404" in s["status"]["text"], s["status"]
+    assert "default document" in s["title"] and len(s["curves"]) == 2, s["title"]
+    before = [c["segments"] for c in s["curves"]]
+    page.evaluate(
+        """() => {
+            const dt = new DataTransfer();
+            dt.items.add(new File(['{"ratbez": 1, "curves": [{"name": "x", "segments": [{"points": [[0, 0]], "weights": [-1]}]}]}'],
+                                  "broken.json", { type: "application/json" }));
+            document.getElementById("ratbez").dispatchEvent(new DragEvent("drop", { dataTransfer: dt, bubbles: true, cancelable: true }));
+        }"""
+    )
+    s = wait_state(page, lambda s: "broken.json" in s["status"]["text"], "the refusal of the broken file")
+    assert s["status"]["level"] == "error" and "not opened" in s["status"]["text"], s["status"]
+    assert [c["segments"] for c in s["curves"]] == before and "default document" in s["title"]
+    page.close()
+
+
 def main():
     dist, cli = sys.argv[1], sys.argv[2]
     out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "target", "web-test")
@@ -246,11 +268,15 @@ def main():
         page.screenshot(path=os.path.join(out, "default.png"))
         drag_and_check(page, cli, timings)
         page.screenshot(path=os.path.join(out, "dragged.png"))
-        timings["bench_drag_event_ms"] = page.evaluate("ratbezBench(400)")
+        # The best of three runs of 400 events (this machine's timings drift between runs).
+        runs = [page.evaluate("ratbezBench(400)") for _ in range(3)]
+        timings["bench_drag_event_ms_runs"] = runs
+        timings["bench_drag_event_ms"] = min(runs)
         assert not errors, errors
         page.close()
         open_surface_by_url(browser, base, out)
         drop_and_save(browser, base, out)
+        bad_inputs(browser, base)
         browser.close()
     server.shutdown()
     with open(os.path.join(out, "timings.json"), "w") as f:

@@ -29,6 +29,7 @@ struct Probe {
 
 thread_local! {
     static PROBE: RefCell<Probe> = RefCell::new(Probe::default());
+    static FRAMES: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
     /// Dropped files read so far: (name, bytes) or why one could not be read.
     static DROPPED: RefCell<Vec<Result<storage::GivenFile, String>>> = const { RefCell::new(Vec::new()) };
 }
@@ -98,6 +99,23 @@ fn show_message(text: &str) {
     }
 }
 
+/// Fair (and throw away) the first two segments of every faired curve of the document once, after the
+/// first frame: the browser compiles a wasm function when it is first called, which made the first drag's
+/// re-fair take 100 ms (0.1 ms after it; measured in headless Chromium, where
+/// `--no-wasm-lazy-compilation` removed the difference).
+fn warm_up(app: &EditorApp) {
+    let mut doc = app.session.doc.document().clone();
+    doc.surfaces.clear();
+    for c in &mut doc.curves {
+        c.segments.truncate(2);
+        c.closed = false;
+    }
+    let mut ed = crate::session::EditorDocument::new(doc);
+    for c in 0..ed.document().curves.len() {
+        let _ = crate::curve::refair::refair_all(&mut ed, c);
+    }
+}
+
 /// `window.ratbezBench(events)`: milliseconds per drag event of the native bench's workload.
 fn install_bench(window: &web_sys::Window) -> Result<(), JsValue> {
     let bench = Closure::<dyn Fn(u32) -> f64>::new(|events: u32| {
@@ -135,8 +153,12 @@ pub fn before_frame(app: &mut EditorApp, ui: &egui::Ui) {
     }
 }
 
-/// After each frame: publish the state for tests when `?probe=1` asked for it.
+/// After each frame: warm the solver up after the first one; publish the state for tests when `?probe=1`
+/// asked for it.
 pub fn after_frame(app: &EditorApp) {
+    if FRAMES.with(|f| f.replace(f.get() + 1)) == 1 {
+        warm_up(app);
+    }
     PROBE.with(|p| {
         let mut p = p.borrow_mut();
         if !p.on {
