@@ -228,7 +228,7 @@ def drop_and_save(browser, base, out):
 
 
 def bad_inputs(browser, base):
-    """A missing `?doc=` and a malformed dropped file: a visible error, the document unchanged."""
+    """A missing `?doc=`, a malformed and an unreadable dropped file: a visible error, the document unchanged."""
     page = browser.new_page(viewport={"width": 1280, "height": 800})
     page.goto(f"{base}/?probe=1&doc=assets/no-such-document.json")
     s = wait_state(page, lambda s: s["curves"], "the first frame")
@@ -245,6 +245,18 @@ def bad_inputs(browser, base):
     )
     s = wait_state(page, lambda s: "broken.json" in s["status"]["text"], "the refusal of the broken file")
     assert s["status"]["level"] == "error" and "not opened" in s["status"]["text"], s["status"]
+    assert [c["segments"] for c in s["curves"]] == before and "default document" in s["title"]
+    # A file the browser fails to read (its read rejected): refused with the browser's reason.
+    page.evaluate(
+        """() => {
+            File.prototype.arrayBuffer = () => Promise.reject(new Error("the disk went away"));
+            const dt = new DataTransfer();
+            dt.items.add(new File(["{}"], "unreadable.json"));
+            document.getElementById("ratbez").dispatchEvent(new DragEvent("drop", { dataTransfer: dt, bubbles: true, cancelable: true }));
+        }"""
+    )
+    s = wait_state(page, lambda s: "unreadable.json" in s["status"]["text"], "the refusal of the unreadable file")
+    assert s["status"]["level"] == "error" and "the disk went away" in s["status"]["text"], s["status"]
     assert [c["segments"] for c in s["curves"]] == before and "default document" in s["title"]
     page.close()
 

@@ -31,7 +31,7 @@ thread_local! {
     static PROBE: RefCell<Probe> = RefCell::new(Probe::default());
     static FRAMES: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
     /// Dropped files read so far: (name, bytes) or why one could not be read.
-    static DROPPED: RefCell<Vec<Result<storage::GivenFile, String>>> = const { RefCell::new(Vec::new()) };
+    static DROPPED: RefCell<Vec<storage::GivenFile>> = const { RefCell::new(Vec::new()) };
 }
 
 /// Start the editor on the page (the entry point of the wasm binary); a failure is shown on the page.
@@ -56,7 +56,7 @@ async fn run() -> Result<(), JsValue> {
     let mut failed = None;
     let path = match params.get("doc") {
         Some(url) => match fetch(&window, &url).await {
-            Ok(bytes) => Some(storage::provide(&url, bytes)),
+            Ok(bytes) => Some(storage::provide(&url, Ok(bytes))),
             Err(e) => {
                 failed = Some(format!("?doc={url}: {} — showing the default document", describe(&e)));
                 None
@@ -139,17 +139,15 @@ pub fn before_frame(app: &mut EditorApp, ui: &egui::Ui) {
         let ctx = ui.ctx().clone();
         wasm_bindgen_futures::spawn_local(async move {
             let name = f.path().to_string_lossy().into_owned();
-            let read = f.bytes_async().await.map(|b| (name.clone(), b)).map_err(|e| format!("{name}: {e}"));
-            DROPPED.with(|d| d.borrow_mut().push(read));
+            let read = f.bytes_async().await;
+            DROPPED.with(|d| d.borrow_mut().push((name, read)));
             ctx.request_repaint();
         });
     }
     let arrived = DROPPED.with(|d| std::mem::take(&mut *d.borrow_mut()));
-    for read in arrived {
-        match read {
-            Ok((name, bytes)) => app.push(ShellAction::Open(storage::provide(&name, bytes))),
-            Err(e) => app.session.status = Status::error(format!("the dropped file could not be read: {e}")),
-        }
+    // A file the browser could not read opens like any other and is refused with the reason.
+    for (name, bytes) in arrived {
+        app.push(ShellAction::Open(storage::provide(&name, bytes)));
     }
 }
 

@@ -80,7 +80,8 @@ fn pick(accept: &str, answer: Answer, ctx: egui::Context) -> Result<(), wasm_bin
         };
         wasm_bindgen_futures::spawn_local(async move {
             let read = wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await;
-            *on_change.borrow_mut() = Some(read.ok().map(|b| (file.name(), js_sys::Uint8Array::new(&b).to_vec())));
+            let bytes = read.map(|b| js_sys::Uint8Array::new(&b).to_vec()).map_err(|e| format!("{e:?}"));
+            *on_change.borrow_mut() = Some(Some((file.name(), bytes)));
             ctx_change.request_repaint();
         });
     });

@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 
 use ratbez_core::document::Document;
 
-/// A file the page was given: its name and bytes.
-pub type GivenFile = (String, Vec<u8>);
+/// A file the page was given: its name and its bytes, or why the browser could not read them.
+pub type GivenFile = (String, Result<Vec<u8>, String>);
 
 /// Read and validate the document file `p` (errors name the file).
 pub fn read_document(p: &Path) -> Result<Document, String> {
@@ -32,8 +32,9 @@ pub fn canonical(p: &Path) -> PathBuf {
 }
 
 /// Keep a file the page was given (picked, dropped or fetched) under `name`, for [`read`]; the path to
-/// open it by. On the desktop files are on disk and nothing is kept: the name is returned as it is.
-pub fn provide(name: &str, bytes: Vec<u8>) -> PathBuf {
+/// open it by. A file the browser could not read is kept with the reason, which [`read`] then reports. On
+/// the desktop files are on disk and nothing is kept: the name is returned as it is.
+pub fn provide(name: &str, bytes: Result<Vec<u8>, String>) -> PathBuf {
     imp::provide(name, bytes)
 }
 
@@ -59,7 +60,7 @@ mod imp {
         std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf())
     }
 
-    pub fn provide(name: &str, _bytes: Vec<u8>) -> PathBuf {
+    pub fn provide(name: &str, _bytes: Result<Vec<u8>, String>) -> PathBuf {
         PathBuf::from(name)
     }
 }
@@ -77,7 +78,7 @@ mod imp {
 
     thread_local! {
         /// The files the page was given or wrote, by name.
-        static FILES: RefCell<HashMap<PathBuf, Vec<u8>>> = RefCell::new(HashMap::new());
+        static FILES: RefCell<HashMap<PathBuf, Result<Vec<u8>, String>>> = RefCell::new(HashMap::new());
     }
 
     fn io_error(p: &Path, reason: &str) -> CoreError {
@@ -93,18 +94,20 @@ mod imp {
     }
 
     pub fn read(p: &Path) -> Result<Vec<u8>, String> {
-        FILES.with(|f| f.borrow().get(p).cloned()).ok_or_else(|| {
-            format!(
+        match FILES.with(|f| f.borrow().get(p).cloned()) {
+            Some(Ok(bytes)) => Ok(bytes),
+            Some(Err(why)) => Err(format!("{}: the browser could not read it: {why}", p.display())),
+            None => Err(format!(
                 "{}: not given to this page (open it with File → Open…, drop it on the page or name it in ?doc=)",
                 p.display()
-            )
-        })
+            )),
+        }
     }
 
     pub fn write(p: &Path, bytes: &[u8]) -> Result<(), String> {
         let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "ratbez.json".into());
         download(&name, bytes).map_err(|e| format!("{}: the download failed: {e:?}", p.display()))?;
-        FILES.with(|f| f.borrow_mut().insert(p.to_path_buf(), bytes.to_vec()));
+        FILES.with(|f| f.borrow_mut().insert(p.to_path_buf(), Ok(bytes.to_vec())));
         Ok(())
     }
 
@@ -134,7 +137,7 @@ mod imp {
         p.to_path_buf()
     }
 
-    pub fn provide(name: &str, bytes: Vec<u8>) -> PathBuf {
+    pub fn provide(name: &str, bytes: Result<Vec<u8>, String>) -> PathBuf {
         let p = PathBuf::from(name);
         FILES.with(|f| f.borrow_mut().insert(p.clone(), bytes));
         p
