@@ -40,10 +40,9 @@ impl NativeDialogs {
     /// Show the picker for `d`.
     pub fn ask(&mut self, d: &Dialog) {
         let answer: Answer = Rc::new(RefCell::new(None));
-        let accept = match d {
-            Dialog::Import { .. } => CAD_EXTENSIONS.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(","),
-            _ => ".json,".to_string() + &CAD_EXTENSIONS.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(","),
-        };
+        let cad = CAD_EXTENSIONS.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(",");
+        // Open… takes documents and CAD files alike (a CAD file is imported).
+        let accept = if matches!(d, Dialog::Import { .. }) { cad } else { format!(".json,{cad}") };
         if pick(&accept, answer.clone(), self.ctx.clone()).is_ok() {
             self.waiting = Some((answer, d.clone()));
         }
