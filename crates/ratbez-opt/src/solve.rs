@@ -1,5 +1,5 @@
 //! The solver: a trust-region Newton method in log-weights, written as an argmin [`Solver`] so that argmin's
-//! `Executor` drives the iterations, counts evaluations and applies the iteration budget.
+//! `Executor` drives the iterations and applies the iteration budget.
 //!
 //! The derivation and its checks: [`docs/derivations/solve.md`](../../../docs/derivations/solve.md).
 
@@ -40,6 +40,15 @@ const FTINY: f64 = 1e-12;
 const START_SHARE: f64 = 1e-3;
 /// Relative rounding level of a criterion value.
 const NOISE: f64 = 1e-13;
+/// Largest trust radius in log-weights (a factor e^20 on a weight in one step).
+const MAX_RADIUS: f64 = 20.0;
+/// Actual over predicted decrease above which a Newton step is taken to fall short (see [`extrapolate`]).
+const UNDERSHOOT: f64 = 1.02;
+/// The longest extrapolated step, in Newton steps. Going further (up to 8) reached the minimum along the
+/// first direction on the bench's arch, but on jittered arches the Newton model at such points was often
+/// poor enough to cost rejected steps: 7.0 evaluations with derivatives a solve against 6.7 (and 8.9 with
+/// no extrapolation).
+const EXTRAPOLATION: f64 = 2.0;
 /// Weights are declared degenerate below this ratio of smallest to largest (Remark 3.5c): there a control
 /// point has lost its influence, and a "minimum" is the criterion's infimum on the boundary ω → 0, where
 /// |ω ∂F/∂ω| is small only because ω is.
@@ -89,32 +98,30 @@ where
         self.criterion.value(x.as_slice())
     }
 
-    /// Smallest over largest of all the weights (free, fixed and eliminated) at y.
-    fn weight_ratio(&self, y: &Vector<D>) -> f64 {
-        self.criterion.weight_ratio(y.map(f64::exp).as_slice())
-    }
-
-    fn point(&self, y: Vector<D>) -> Point<D> {
-        let n = self.dim.value();
+    /// The evaluation at y, and the smallest over largest of all the weights (free, fixed and eliminated)
+    /// there.
+    fn point(&self, y: Vector<D>) -> (Point<D>, f64) {
         let w = y.map(f64::exp);
         let mut g = Vector::<D>::zeros_generic(self.dim, Const::<1>);
-        let mut stack = [0.0; MAX_FREE * MAX_FREE];
-        let mut heap;
-        let h: &mut [f64] = if n * n <= stack.len() {
-            &mut stack[..n * n]
-        } else {
-            heap = vec![0.0; n * n];
-            &mut heap
-        };
-        let f = self.criterion.derivatives_into(w.as_slice(), g.as_mut_slice(), h);
-        let hw = Matrix::<D>::from_fn_generic(self.dim, self.dim, |i, j| h[i * n + j]);
+        // ∇²F is symmetric, so the criterion's row-major layout is nalgebra's column-major one.
+        let mut hw = Matrix::<D>::zeros_generic(self.dim, self.dim);
+        let f = self.criterion.derivatives_into(w.as_slice(), g.as_mut_slice(), hw.as_mut_slice());
         let gy = w.component_mul(&g);
         let hy = Matrix::<D>::from_fn_generic(self.dim, self.dim, |i, j| {
             w[i] * hw[(i, j)] * w[j] + if i == j { gy[i] } else { 0.0 }
         });
         let chol = Cholesky::new(hy.clone());
-        Point { y, f, gy, hy, hw, chol }
+        let ratio = self.criterion.weight_ratio(w.as_slice());
+        (Point { y, f, gy, hy, hw, chol }, ratio)
     }
+}
+
+/// The problem inside argmin's wrapper. The solver calls it directly instead of through
+/// `Problem::problem`, whose evaluation counter (a SipHash map keyed by name) cost 4,200 of the 46,800
+/// instructions of the one-quintic solve, more than a Newton iteration (callgrind). Nothing read the
+/// counts; `tests/evaluations.rs` counts evaluations with a counting criterion instead.
+fn inner<O>(problem: &Problem<O>) -> std::result::Result<&O, Error> {
+    problem.problem.as_ref().ok_or_else(|| Error::msg("the problem was taken"))
 }
 
 /// The trust-region Newton solver (see the module documentation).
@@ -146,7 +153,7 @@ where
         mut state: St<D>,
     ) -> std::result::Result<(St<D>, Option<KV>), Error> {
         let y = state.take_param().ok_or_else(|| Error::msg("no initial weights"))?;
-        let p = problem.problem("hessian_count", |o| Ok(o.point(y)))?;
+        let (p, _) = inner(problem)?.point(y);
         if !p.f.is_finite() {
             return Err(Error::msg("the criterion is not finite at the starting weights"));
         }
@@ -163,10 +170,16 @@ where
         state: St<D>,
     ) -> std::result::Result<(St<D>, Option<KV>), Error> {
         let cur = self.current.as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
-        let step = trust_step(&cur.gy, &cur.hy, cur.chol.as_ref(), self.radius);
+        let newton = cur.chol.as_ref().map(|ch| -ch.solve(&cur.gy)).filter(|p| p.norm() <= self.radius);
+        let interior = newton.is_some();
+        let step = match newton {
+            Some(p) => p,
+            None => trust_step(&cur.gy, &cur.hy, cur.chol.as_ref(), self.radius),
+        };
         let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step)));
-        let y_new = &cur.y + &step;
-        let f_new = problem.problem("cost_count", |o| Ok(o.value(&y_new)))?;
+        let mut y_new = &cur.y + &step;
+        let o = inner(problem)?;
+        let f_new = o.value(&y_new);
         // Near the minimum the predicted decrease falls below the rounding level of F, and the measured
         // ratio is noise. A step that does not measurably increase F is then taken as a full one, so
         // Newton's method keeps driving the (exact) gradient down.
@@ -182,13 +195,18 @@ where
         if ratio < 0.25 {
             self.radius = 0.25 * snorm.min(self.radius);
         } else if ratio > 0.75 && snorm >= 0.99 * self.radius {
-            self.radius = (2.0 * self.radius).min(20.0);
+            self.radius = (2.0 * self.radius).min(MAX_RADIUS);
+        }
+        if interior && ratio > UNDERSHOOT && pred > 1e3 * noise {
+            let phi = |t: f64| o.value(&(&cur.y + &step * t));
+            let t = extrapolate(phi, (cur.f, f_new), (2.0 * self.radius / snorm).min(EXTRAPOLATION));
+            if t > 1.0 {
+                y_new = &cur.y + &step * t;
+                self.radius = self.radius.max(t * snorm).min(MAX_RADIUS);
+            }
         }
         if ratio > 1e-4 {
-            let (p, ratio) = problem.problem("hessian_count", |o| {
-                let r = o.weight_ratio(&y_new);
-                Ok((o.point(y_new), r))
-            })?;
+            let (p, ratio) = o.point(y_new);
             self.converged = self.test(&p);
             self.degenerate = ratio < DEGENERATE_RATIO || ratio.is_nan();
             let (y, f) = (p.y.clone(), p.f);
@@ -232,6 +250,35 @@ where
         }
         false
     }
+}
+
+/// The Newton step s from y fell short: F(y + s) decreased by more than the quadratic model predicted, as
+/// it does for criteria that grow faster than quadratically (the stiffness at the ends is a polynomial of
+/// degree 6 in the weights, and Newton's step on a p-th power goes 1/(p − 1) of the way). Walk on along s
+/// with values only, φ(t) = F(y + ts) at t = 2, 4, … up to `t_max` while it decreases, then try the vertex
+/// of the parabola through the last three samples. Returns the best t ≥ 1; φ(0), φ(1) are given.
+/// A value costs a fraction of a Newton iteration (no gradient, no Hessian, no factorisation).
+fn extrapolate(mut phi: impl FnMut(f64) -> f64, (f0, f1): (f64, f64), t_max: f64) -> f64 {
+    let (mut ta, mut fa) = (0.0, f0);
+    let (mut tb, mut fb) = (1.0, f1);
+    while 2.0 * tb <= t_max {
+        let (tc, fc) = (2.0 * tb, phi(2.0 * tb));
+        // NaN (a weight overflowed) stops the walk like an increase.
+        if fc.partial_cmp(&fb) != Some(std::cmp::Ordering::Less) {
+            // φ(ta) > φ(tb) ≤ φ(tc): a minimum lies in (ta, tc); the parabola's vertex is its estimate.
+            let (p, q) = ((tb - ta) * (fb - fc), (tb - tc) * (fb - fa));
+            let den = p - q;
+            if den != 0.0 {
+                let tv = tb - 0.5 * ((tb - ta) * p - (tb - tc) * q) / den;
+                if tv > ta && tv < tc && tv != tb && phi(tv) < fb {
+                    return tv;
+                }
+            }
+            return tb;
+        }
+        (ta, fa, tb, fb) = (tb, fb, tc, fc);
+    }
+    tb
 }
 
 /// Minimise `criterion` from its own start.
@@ -319,8 +366,11 @@ where
 /// only if it is a verified local minimum, and its `termination` says that it came from the restart.
 pub fn minimise_with_restart<C: Criterion + ?Sized>(criterion: &C, opts: &SolveOptions) -> Result<FairingReport> {
     let first = minimise(criterion, opts)?;
+    if first.outcome != Outcome::DegenerateDrift {
+        return Ok(first);
+    }
     let ones = vec![1.0; criterion.dim()];
-    if first.outcome != Outcome::DegenerateDrift || criterion.start() == ones || criterion.value(&ones).is_infinite() {
+    if criterion.start() == ones || criterion.value(&ones).is_infinite() {
         return Ok(first);
     }
     let second = minimise_from(criterion, &ones, opts)?;

@@ -21,29 +21,35 @@ struct Acc<'a> {
 }
 
 impl SegmentCriterion {
-    /// ∂ω_i/∂x_j for every weight i and free variable j (the weights are affine in the free variables).
-    pub(super) fn weight_jacobian(&self) -> Vec<Vec<f64>> {
+    /// ∂ω_i/∂x_j for every weight i and free variable j, row-major (the weights are affine in the free
+    /// variables).
+    pub(super) fn weight_jacobian(&self) -> Vec<f64> {
         let n = self.base.len();
         let m = self.free.len();
-        let mut a = vec![vec![0.0; m]; n];
+        let mut a = vec![0.0; n * m];
         for (j, &i) in self.free.iter().enumerate() {
-            a[i][j] = 1.0;
+            a[i * m + j] = 1.0;
         }
         if let Some(e) = &self.elim {
             // ω_ia = (r_a B_ib(b) − r_b B_ib(a))/det with r = 1 − Σ_{others} ω B: ∂r_a/∂x_j = −B_free(j)(a).
             for (j, &i) in self.free.iter().enumerate() {
                 let (da, db) = (-e.ba[i], -e.bb[i]);
-                a[e.ia][j] = (da * e.bb[e.ib] - db * e.ba[e.ib]) / e.det;
-                a[e.ib][j] = (db * e.ba[e.ia] - da * e.bb[e.ia]) / e.det;
+                a[e.ia * m + j] = (da * e.bb[e.ib] - db * e.ba[e.ib]) / e.det;
+                a[e.ib * m + j] = (db * e.ba[e.ia] - da * e.bb[e.ia]) / e.det;
             }
         }
         a
     }
 
+    /// ∂ω_i/∂x_j.
+    pub(super) fn jac(&self, i: usize, j: usize) -> f64 {
+        self.jac[i * self.free.len() + j]
+    }
+
     /// Precompute the constant derivatives of P_k and w_k at every node.
     pub(super) fn link(&mut self) {
-        let a = &self.jac;
         let m = self.free.len();
+        let a = |i: usize, j: usize| self.jac[i * m + j];
         let points = &self.points;
         for node in &mut self.nodes {
             for k in 0..4 {
@@ -57,7 +63,7 @@ impl SegmentCriterion {
                         continue;
                     }
                     for j in 0..m {
-                        let d = c * a[i][j];
+                        let d = c * a(i, j);
                         node.dw[k][j] += d;
                         for q in 0..3 {
                             node.dp[k][j][q] += d * points[i][q];
@@ -74,7 +80,7 @@ impl SegmentCriterion {
             node.local.clear();
             for j in 0..m {
                 let touches =
-                    (0..4).any(|k| node.table[k].iter().enumerate().any(|(i, &c)| c != 0.0 && a[i][j] != 0.0));
+                    (0..4).any(|k| node.table[k].iter().enumerate().any(|(i, &c)| c != 0.0 && a(i, j) != 0.0));
                 if touches {
                     node.local.push(j);
                 }
@@ -102,6 +108,10 @@ impl SegmentCriterion {
         }
         for (dst, p) in self.points.iter_mut().zip(points) {
             *dst = (*p - points[0]).to_array();
+        }
+        if let Some(e) = &mut self.ends {
+            e.ends[0].set_points(&self.points, true);
+            e.ends[1].set_points(&self.points, false);
         }
         self.link();
         Ok(())
@@ -355,6 +365,9 @@ impl SegmentCriterion {
         if self.dim() > crate::criterion::MAX_FREE {
             return self.derivatives(x);
         }
+        if let Some(c) = self.with_generic_nodes() {
+            return c.derivatives_generic(x);
+        }
         with_dim!(self.dim(), N => {
             let xs: Vec<Jet<N>> = (0..N).map(|k| Jet::var(x[k], k)).collect();
             let r = self.eval(&xs);
@@ -371,6 +384,9 @@ impl Criterion for SegmentCriterion {
         self.free.iter().map(|&i| self.base[i]).collect()
     }
     fn value(&self, x: &[f64]) -> f64 {
+        if let Some(e) = &self.ends {
+            return e.value(x);
+        }
         self.with_full(x, |w| {
             if w.iter().any(|v| !(*v > 0.0 && v.is_finite())) {
                 return f64::INFINITY;
@@ -379,6 +395,9 @@ impl Criterion for SegmentCriterion {
         })
     }
     fn weight_ratio(&self, x: &[f64]) -> f64 {
+        if let Some(e) = &self.ends {
+            return e.weight_ratio(x);
+        }
         self.with_full(x, |w| {
             let (lo, hi) = w.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
             lo / hi
@@ -393,8 +412,10 @@ impl Criterion for SegmentCriterion {
     fn derivatives_into(&self, x: &[f64], g: &mut [f64], h: &mut [f64]) -> f64 {
         g.fill(0.0);
         h.fill(0.0);
+        if let Some(e) = &self.ends {
+            return e.derivatives_into(x, g, h);
+        }
         let mut f = 0.0;
-        let mut acc = Acc { f: &mut f, g, h };
         let mut stack = [0.0; 32];
         let heap;
         let w: &[f64] = if self.base.len() <= stack.len() {
@@ -404,6 +425,7 @@ impl Criterion for SegmentCriterion {
             heap = self.full(x);
             &heap
         };
+        let mut acc = Acc { f: &mut f, g, h };
         if let (true, Density::Stiffness { alpha, beta }) = (self.all_fast(), self.density) {
             for node in &self.nodes {
                 self.add_stiffness_node(node, w, alpha, beta, &mut acc);

@@ -3,6 +3,7 @@
 
 mod bending;
 mod criterion_eval;
+mod end_stiffness;
 mod g2;
 mod segment_criterion;
 mod vector_jet;

@@ -9,6 +9,7 @@ use ratbez_core::gauss;
 use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
 
+use super::end_stiffness::{EndForm, EndStiffness};
 use crate::basis::basis_derivatives;
 use crate::criterion::{Criterion, MAX_FREE};
 use crate::error::{OptError, Result};
@@ -65,8 +66,10 @@ pub struct SegmentCriterion {
     pub(super) free: Vec<usize>,
     pub(super) elim: Option<Elimination>,
     pub(super) panels: usize,
-    /// ∂ω_i/∂x_j (constant: weights are affine in the free ones).
-    pub(super) jac: Vec<Vec<f64>>,
+    /// ∂ω_i/∂x_j, row-major (constant: weights are affine in the free ones).
+    pub(super) jac: Vec<f64>,
+    /// (3.5) in closed form at the two ends, for the stiffness at the ends (the solver's fast path).
+    pub(super) ends: Option<Box<EndForm>>,
 }
 
 /// What a criterion is made of, before its free weights are chosen.
@@ -96,9 +99,32 @@ impl SegmentCriterion {
         let density = check_stiffness(stiffness, what)?;
         check_coefficients(a0, a1, what)?;
         let (weights, _) = seg.standard_weights()?;
-        let (n, span) = (seg.degree(), seg.span());
-        let nodes = vec![node(n, 0.0, span, a0), node(n, 1.0, span, a1)];
-        Self::build(Parts { what, points: seg.points(), weights, span, density, nodes, elim: None, panels: 0 }, fixed)
+        let span = seg.span();
+        // The closed form replaces the nodes' tables; [`Self::with_generic_nodes`] makes them for tests.
+        let nodes = Vec::new();
+        let mut c = Self::build(
+            Parts { what, points: seg.points(), weights, span, density, nodes, elim: None, panels: 0 },
+            fixed,
+        )?;
+        let Stiffness { alpha, beta } = stiffness;
+        let end = |at_start, coef| EndStiffness::new(&c.points, at_start, span, coef, alpha, beta);
+        let ends = [end(true, a0), end(false, a1)];
+        c.ends = Some(Box::new(EndForm::new(ends, &c.base, &c.free, [a0, a1])));
+        Ok(c)
+    }
+
+    /// The criterion with the generic nodes of the recurrence (3.2) in place of the closed form at the ends
+    /// (the reference the closed form is tested against); `None` when it has them already.
+    pub(super) fn with_generic_nodes(&self) -> Option<Self> {
+        let e = self.ends.as_ref()?;
+        let (n, [a0, a1]) = (self.points.len() - 1, e.factors);
+        let mut c = SegmentCriterion {
+            nodes: vec![node(n, 0.0, self.span, a0), node(n, 1.0, self.span, a1)],
+            ends: None,
+            ..self.clone()
+        };
+        c.link();
+        Some(c)
     }
 
     /// (3.7): the same functional at local parameters a < b, on the two-point form w(a) = w(b) = 1.
@@ -287,6 +313,7 @@ impl SegmentCriterion {
             elim,
             panels,
             jac: Vec::new(),
+            ends: None,
         };
         c.jac = c.weight_jacobian();
         c.link();

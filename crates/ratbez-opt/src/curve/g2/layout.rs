@@ -66,7 +66,7 @@ impl Layout {
     pub(super) fn weight_derivative(&self, s: usize, z: &DVector<f64>, i: usize, k: usize) -> f64 {
         let x = z[self.offset[s] + k].exp();
         match &self.criteria[s] {
-            Some(c) => c.jac[i][k] * x,
+            Some(c) => c.jac(i, k) * x,
             None if self.free[s][k] == i => x,
             None => 0.0,
         }
