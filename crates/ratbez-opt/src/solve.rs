@@ -98,21 +98,35 @@ where
         self.criterion.value(x.as_slice())
     }
 
-    /// The evaluation at y, and the smallest over largest of all the weights (free, fixed and eliminated)
-    /// there.
-    fn point(&self, y: Vector<D>) -> (Point<D>, f64) {
+    /// The evaluation at y, written over `p` (a point of a dozen free weights is kilobytes, and moving it
+    /// each iteration cost a sixth of the plate solve), and the smallest over largest of all the weights
+    /// (free, fixed and eliminated) there.
+    fn evaluate(&self, y: &Vector<D>, p: &mut Point<D>) -> f64 {
         let w = y.map(f64::exp);
+        p.y.copy_from(y);
         let mut g = Vector::<D>::zeros_generic(self.dim, Const::<1>);
         // ∇²F is symmetric, so the criterion's row-major layout is nalgebra's column-major one.
-        let mut hw = Matrix::<D>::zeros_generic(self.dim, self.dim);
-        let f = self.criterion.derivatives_into(w.as_slice(), g.as_mut_slice(), hw.as_mut_slice());
-        let gy = w.component_mul(&g);
-        let hy = Matrix::<D>::from_fn_generic(self.dim, self.dim, |i, j| {
-            w[i] * hw[(i, j)] * w[j] + if i == j { gy[i] } else { 0.0 }
-        });
-        let chol = Cholesky::new(hy.clone());
-        let ratio = self.criterion.weight_ratio(w.as_slice());
-        (Point { y, f, gy, hy, hw, chol }, ratio)
+        p.hw.fill(0.0);
+        p.f = self.criterion.derivatives_into(w.as_slice(), g.as_mut_slice(), p.hw.as_mut_slice());
+        p.gy = w.component_mul(&g);
+        let n = self.dim.value();
+        let (hw, hy) = (p.hw.as_slice(), p.hy.as_mut_slice());
+        for (j, (hy_col, hw_col)) in hy.chunks_exact_mut(n).zip(hw.chunks_exact(n)).enumerate() {
+            for ((out, h), wi) in hy_col.iter_mut().zip(hw_col).zip(w.iter()) {
+                *out = wi * h * w[j];
+            }
+            hy_col[j] += p.gy[j];
+        }
+        p.chol = Cholesky::new(p.hy.clone());
+        self.criterion.weight_ratio(w.as_slice())
+    }
+
+    /// A point to evaluate into.
+    fn blank(&self) -> Point<D> {
+        let (d, one) = (self.dim, Const::<1>);
+        let zero = Matrix::<D>::zeros_generic(d, d);
+        let v = Vector::<D>::zeros_generic(d, one);
+        Point { y: v.clone(), f: 0.0, gy: v, hy: zero.clone(), hw: zero, chol: None }
     }
 }
 
@@ -153,7 +167,9 @@ where
         mut state: St<D>,
     ) -> std::result::Result<(St<D>, Option<KV>), Error> {
         let y = state.take_param().ok_or_else(|| Error::msg("no initial weights"))?;
-        let (p, _) = inner(problem)?.point(y);
+        let o = inner(problem)?;
+        let mut p = o.blank();
+        o.evaluate(&y, &mut p);
         if !p.f.is_finite() {
             return Err(Error::msg("the criterion is not finite at the starting weights"));
         }
@@ -206,11 +222,12 @@ where
             }
         }
         if ratio > 1e-4 {
-            let (p, ratio) = o.point(y_new);
-            self.converged = self.test(&p);
-            self.degenerate = ratio < DEGENERATE_RATIO || ratio.is_nan();
+            let p = self.current.as_mut().ok_or_else(|| Error::msg("solver not initialised"))?;
+            let ratio = o.evaluate(&y_new, p);
             let (y, f) = (p.y.clone(), p.f);
-            self.current = Some(p);
+            let p = self.current.as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
+            self.converged = self.test(p);
+            self.degenerate = ratio < DEGENERATE_RATIO || ratio.is_nan();
             return Ok((state.param(y).cost(f), None));
         }
         Ok((state, None))

@@ -285,3 +285,22 @@ fn triangle_stiffness_values_derivatives_and_minimum() {
         triangle_stiffness(&t, Stiffness { alpha: 0.8, beta: 0.2 }, &[[1, 1, 0]], &ElementPath::element("t")).is_err()
     );
 }
+
+#[test]
+fn corner_closed_form_equals_the_generic_jet_evaluation() {
+    let mut rng = Rng::new(47);
+    for (m, n) in [(2, 2), (2, 3), (3, 3), (3, 5), (4, 4), (5, 2)] {
+        let p = bumpy(&mut rng, m, n);
+        for fixed in [vec![], vec![[1, 1]], vec![[1, 0], [0, n - 1]]] {
+            let c = PlateCriterion::corners(&p, &fixed, &ElementPath::element("s")).unwrap();
+            let x: Vec<f64> = c.start().iter().map(|v| v * rng.range(0.7, 1.4)).collect();
+            let (f, g, h) = c.derivatives(&x);
+            let (f2, g2, h2) = c.derivatives_generic(&x).unwrap();
+            let s = f.abs().max(1.0);
+            assert!((f - f2).abs() <= 1e-12 * s, "({m}, {n}) {fixed:?}: {f} vs {f2}");
+            assert!((c.value(&x) - f2).abs() <= 1e-12 * s, "({m}, {n}) {fixed:?}");
+            assert!((&g - &g2).amax() <= 1e-10 * s, "({m}, {n}) {fixed:?}: {g} vs {g2}");
+            assert!((&h - &h2).amax() <= 1e-9 * s, "({m}, {n}) {fixed:?}: {h} vs {h2}");
+        }
+    }
+}

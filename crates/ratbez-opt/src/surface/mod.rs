@@ -2,6 +2,7 @@
 //! or at boundary points (ch. 5.2-5.3), jointly over a grid of patches (§5.4), and the stiffness criterion
 //! of triangular patches (ch. 6).
 
+mod corner_plate;
 mod fair;
 mod plate;
 mod triangle;

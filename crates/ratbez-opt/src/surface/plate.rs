@@ -7,6 +7,7 @@ use ratbez_core::bernstein::basis_derivatives;
 use ratbez_core::patch::{PatchGrid, StandardForm, TensorPatch};
 use ratbez_core::ElementPath;
 
+use super::corner_plate::CornerForms;
 use crate::criterion::{Criterion, MAX_FREE};
 use crate::error::{OptError, Result};
 use crate::jet::{Jet, Real, V3};
@@ -32,8 +33,23 @@ pub enum PlateNormalisation {
 struct PatchData {
     m: usize,
     n: usize,
+    domain: [[f64; 2]; 2],
     points: Vec<[f64; 3]>,
     base: Vec<f64>,
+}
+
+impl PatchData {
+    fn of(p: &TensorPatch) -> Self {
+        let (m, n) = p.degree();
+        let origin = p.points()[0];
+        PatchData {
+            m,
+            n,
+            domain: p.domain(),
+            points: p.points().iter().map(|q| (*q - origin).to_array()).collect(),
+            base: p.weights().to_vec(),
+        }
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -59,6 +75,10 @@ pub struct PlateCriterion {
     free: Vec<(usize, usize)>,
     nodes: Vec<PlateNode>,
     normalisation: PlateNormalisation,
+    /// (5.2) in closed form at the four corners of one patch with corner weights 1 (the solver's fast path).
+    corner_forms: Option<Box<CornerForms>>,
+    /// The smallest and largest weight that is not free.
+    fixed_range: (f64, f64),
 }
 
 const CORNERS: [[f64; 2]; 4] = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
@@ -79,7 +99,49 @@ impl PlateCriterion {
             }
         };
         let is_corner = |i: usize, j: usize| (i == 0 || i == m) && (j == 0 || j == n);
-        Self::build(what, &[normal], &[CORNERS.to_vec()], |_, i, j| !is_corner(i, j), fixed, normalisation)
+        // The second derivatives at a corner see the weights with i + j ≤ 2 counted from it (the Bernstein
+        // derivatives of order ≤ 2 vanish beyond), the same set the generic nodes' stencils give.
+        let near_corner = |i: usize, j: usize| i.min(m - i) + j.min(n - j) <= 2;
+        let data = PatchData::of(&normal);
+        let free: Vec<usize> = (0..=m)
+            .flat_map(|i| (0..=n).map(move |j| (i, j)))
+            .filter(|&(i, j)| !is_corner(i, j) && near_corner(i, j) && !fixed.contains(&[i, j]))
+            .map(|(i, j)| i * (n + 1) + j)
+            .collect();
+        let [[u0, u1], [v0, v1]] = data.domain;
+        let forms = CornerForms::new(m, n, &data.points, &data.base, [u1 - u0, v1 - v0], &free);
+        match forms {
+            Some(forms) if !free.is_empty() => {
+                let patches = vec![data];
+                let free: Vec<(usize, usize)> = free.into_iter().map(|i| (0, i)).collect();
+                Ok(PlateCriterion {
+                    what: what.clone(),
+                    fixed_range: fixed_range(&patches, &free),
+                    patches,
+                    free,
+                    nodes: Vec::new(),
+                    normalisation,
+                    corner_forms: Some(Box::new(forms)),
+                })
+            }
+            _ => Self::build(what, &[normal], &[CORNERS.to_vec()], |_, i, j| !is_corner(i, j), fixed, normalisation),
+        }
+    }
+
+    /// F, ∇F, ∇²F by the generic jet evaluation of the recurrence at every node, bypassing the corners'
+    /// closed form (the reference it is tested against).
+    pub fn derivatives_generic(&self, x: &[f64]) -> Result<(f64, nalgebra::DVector<f64>, nalgebra::DMatrix<f64>)> {
+        Ok(self.with_generic_nodes()?.derivatives(x))
+    }
+
+    /// The criterion on the generic nodes (the corners' closed form carries none).
+    fn with_generic_nodes(&self) -> Result<Self> {
+        if self.corner_forms.is_none() {
+            return Ok(self.clone());
+        }
+        let mut nodes = stencil_nodes(&self.patches, &[CORNERS.to_vec()]);
+        assign_locals(&mut nodes, &self.free, &self.what)?;
+        Ok(PlateCriterion { nodes, corner_forms: None, ..self.clone() })
     }
 
     /// `plate-boundary` on one patch: (5.8) at boundary points `at`, all boundary weights 1.
@@ -131,38 +193,8 @@ impl PlateCriterion {
         fixed: &[[usize; 2]],
         normalisation: PlateNormalisation,
     ) -> Result<Self> {
-        let data: Vec<PatchData> = patches
-            .iter()
-            .map(|p| {
-                let (m, n) = p.degree();
-                let origin = p.points()[0];
-                PatchData {
-                    m,
-                    n,
-                    points: p.points().iter().map(|q| (*q - origin).to_array()).collect(),
-                    base: p.weights().to_vec(),
-                }
-            })
-            .collect();
-        let mut nodes = Vec::new();
-        for (k, (p, pts)) in patches.iter().zip(points).enumerate() {
-            let (m, n) = p.degree();
-            let [[u0, u1], [v0, v1]] = p.domain();
-            for &[s, t] in pts {
-                let bu = basis_derivatives(m, s, u1 - u0);
-                let bv = basis_derivatives(n, t, v1 - v0);
-                let mut stencil = Vec::new();
-                for i in 0..=m {
-                    for j in 0..=n {
-                        let touches = (0..3).any(|a| (0..3 - a).any(|b| bu[a][i] * bv[b][j] != 0.0));
-                        if touches {
-                            stencil.push(i * (n + 1) + j);
-                        }
-                    }
-                }
-                nodes.push(PlateNode { patch: k, coef: 1.0, bu, bv, stencil, local: Vec::new(), vars: Vec::new() });
-            }
-        }
+        let data: Vec<PatchData> = patches.iter().map(PatchData::of).collect();
+        let mut nodes = stencil_nodes(&data, points);
         // Free: weights that may move, touch some node, and are not fixed.
         let mut free = Vec::new();
         for (k, d) in data.iter().enumerate() {
@@ -179,21 +211,17 @@ impl PlateCriterion {
         if free.is_empty() {
             return Err(OptError::NoFreeWeights { what: what.clone() });
         }
-        for nd in &mut nodes {
-            for &idx in &nd.stencil {
-                match free.iter().position(|&(k, i)| k == nd.patch && i == idx) {
-                    Some(g) => {
-                        nd.local.push(Some(nd.vars.len()));
-                        nd.vars.push(g);
-                    }
-                    None => nd.local.push(None),
-                }
-            }
-            if nd.vars.len() > MAX_FREE {
-                return Err(OptError::TooManyFreeWeights { what: what.clone(), count: nd.vars.len(), max: MAX_FREE });
-            }
-        }
-        Ok(PlateCriterion { what: what.clone(), patches: data, free, nodes, normalisation })
+        assign_locals(&mut nodes, &free, what)?;
+        let fixed_range = fixed_range(&data, &free);
+        Ok(PlateCriterion {
+            what: what.clone(),
+            patches: data,
+            free,
+            nodes,
+            normalisation,
+            corner_forms: None,
+            fixed_range,
+        })
     }
 
     /// How the weights were normalised.
@@ -219,6 +247,9 @@ impl PlateCriterion {
 
     /// The criterion's share of each patch at free weights x.
     pub fn patch_values(&self, x: &[f64]) -> Vec<f64> {
+        if self.corner_forms.is_some() {
+            return vec![self.value(x)];
+        }
         let all = self.patch_weights(x);
         let mut v = vec![0.0; self.patches.len()];
         for nd in &self.nodes {
@@ -323,6 +354,59 @@ impl PlateCriterion {
     }
 }
 
+/// The smallest and largest of the weights that are not free.
+fn fixed_range(patches: &[PatchData], free: &[(usize, usize)]) -> (f64, f64) {
+    let mut is_free: Vec<Vec<bool>> = patches.iter().map(|p| vec![false; p.base.len()]).collect();
+    for &(k, i) in free {
+        is_free[k][i] = true;
+    }
+    let fixed = patches.iter().zip(&is_free).flat_map(|(p, f)| p.base.iter().zip(f).filter(|(_, f)| !**f));
+    fixed.fold((f64::INFINITY, 0.0f64), |(l, h), (w, _)| (l.min(*w), h.max(*w)))
+}
+
+/// The nodes at parameter points `points[k]` of each patch k, with their basis tables and stencils.
+fn stencil_nodes(data: &[PatchData], points: &[Vec<[f64; 2]>]) -> Vec<PlateNode> {
+    let mut nodes = Vec::new();
+    for (k, (d, pts)) in data.iter().zip(points).enumerate() {
+        let (m, n) = (d.m, d.n);
+        let [[u0, u1], [v0, v1]] = d.domain;
+        for &[s, t] in pts {
+            let bu = basis_derivatives(m, s, u1 - u0);
+            let bv = basis_derivatives(n, t, v1 - v0);
+            let mut stencil = Vec::new();
+            for i in 0..=m {
+                for j in 0..=n {
+                    let touches = (0..3).any(|a| (0..3 - a).any(|b| bu[a][i] * bv[b][j] != 0.0));
+                    if touches {
+                        stencil.push(i * (n + 1) + j);
+                    }
+                }
+            }
+            nodes.push(PlateNode { patch: k, coef: 1.0, bu, bv, stencil, local: Vec::new(), vars: Vec::new() });
+        }
+    }
+    nodes
+}
+
+/// Each node's local variables: the free weights among its stencil.
+fn assign_locals(nodes: &mut [PlateNode], free: &[(usize, usize)], what: &ElementPath) -> Result<()> {
+    for nd in nodes {
+        for &idx in &nd.stencil {
+            match free.iter().position(|&(k, i)| k == nd.patch && i == idx) {
+                Some(g) => {
+                    nd.local.push(Some(nd.vars.len()));
+                    nd.vars.push(g);
+                }
+                None => nd.local.push(None),
+            }
+        }
+        if nd.vars.len() > MAX_FREE {
+            return Err(OptError::TooManyFreeWeights { what: what.clone(), count: nd.vars.len(), max: MAX_FREE });
+        }
+    }
+    Ok(())
+}
+
 fn check_degree(m: usize, n: usize, what: &ElementPath) -> Result<()> {
     if m < 2 || n < 2 {
         return Err(OptError::DegreeTooLow {
@@ -341,6 +425,9 @@ impl Criterion for PlateCriterion {
         self.free.iter().map(|&(k, i)| self.patches[k].base[i]).collect()
     }
     fn value(&self, x: &[f64]) -> f64 {
+        if let Some(c) = &self.corner_forms {
+            return c.value(x);
+        }
         if x.iter().any(|v| !(*v > 0.0 && v.is_finite())) {
             return f64::INFINITY;
         }
@@ -356,6 +443,9 @@ impl Criterion for PlateCriterion {
     fn derivatives_into(&self, x: &[f64], g: &mut [f64], h: &mut [f64]) -> f64 {
         g.fill(0.0);
         h.fill(0.0);
+        if let Some(c) = &self.corner_forms {
+            return c.derivatives_into(x, g, h);
+        }
         let all = self.patch_weights(x);
         let mut f = 0.0;
         for nd in &self.nodes {
@@ -370,5 +460,43 @@ impl Criterion for PlateCriterion {
     }
     fn weights(&self, x: &[f64]) -> Vec<f64> {
         self.patch_weights(x).concat()
+    }
+    fn weight_ratio(&self, x: &[f64]) -> f64 {
+        let (lo, hi) = x.iter().fold(self.fixed_range, |(l, h), v| (l.min(*v), h.max(*v)));
+        lo / hi
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ratbez_core::DVec3;
+
+    /// The closed form's free weights (i + j ≤ 2 from a corner) are the ones the generic nodes' stencils
+    /// give, in the same order.
+    #[test]
+    fn corner_free_weights_are_the_stencils_free_weights() {
+        for (m, n) in [(2, 2), (2, 5), (3, 3), (5, 4), (6, 6)] {
+            let pts = (0..=m)
+                .map(|i| (0..=n).map(|j| DVec3::new(i as f64, j as f64, ((i * j) % 3) as f64 * 0.2)).collect())
+                .collect();
+            let p = TensorPatch::new(pts, vec![vec![1.0; n + 1]; m + 1]).unwrap();
+            let what = ElementPath::element("p");
+            for fixed in [vec![], vec![[1, 1]], vec![[0, 1], [2, 0]]] {
+                let c = PlateCriterion::corners(&p, &fixed, &what).unwrap();
+                assert!(c.corner_forms.is_some());
+                let is_corner = |i: usize, j: usize| (i == 0 || i == m) && (j == 0 || j == n);
+                let generic = PlateCriterion::build(
+                    &what,
+                    std::slice::from_ref(&p),
+                    &[CORNERS.to_vec()],
+                    |_, i, j| !is_corner(i, j),
+                    &fixed,
+                    c.normalisation,
+                )
+                .unwrap();
+                assert_eq!(c.free, generic.free, "({m}, {n}) fixed {fixed:?}");
+            }
+        }
     }
 }
