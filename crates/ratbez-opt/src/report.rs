@@ -148,7 +148,7 @@ impl serde::Serialize for TwistCorner {
         st.serialize_field("before", &self.before)?;
         st.serialize_field("after", &self.after)?;
         st.serialize_field("ok", &self.ok)?;
-        st.serialize_field("reason", &self.reason)?;
+        st.serialize_field("reason", &self.reason.map(|r| r.to_string()))?;
         st.end()
     }
 }

@@ -109,6 +109,7 @@ fn twist_closed_form_is_the_1d_minimum() {
             assert!((best - c.weight).abs() <= 1e-4 * best, "{best} vs {c:?}");
             assert!(density(c.weight) <= density(best) * (1.0 + 1e-12));
             assert!(c.after <= c.before * (1.0 + 1e-12) && (c.after - density(best)).abs() <= 1e-9 * c.after);
+            assert!((c.before - density(c.weight_before)).abs() <= 1e-12 * c.before, "{c:?}");
             assert_eq!(weights[c.index[0] * (n + 1) + c.index[1]], c.weight);
         }
     }
@@ -119,7 +120,7 @@ fn twist_reports_what_it_cannot_do() {
     // A plane: every twist point is coplanar with its corner's neighbours.
     let plane = tensor("fig19-planar-bicubic-8-1-8.json");
     let (corners, weights) = twist_weights(&plane, &ElementPath::element("s")).unwrap();
-    assert!(corners.iter().all(|c| !c.ok && c.reason.as_ref().unwrap().contains("coplanar")));
+    assert!(corners.iter().all(|c| !c.ok && c.reason.unwrap().to_string().contains("coplanar")));
     assert_eq!(weights, plane.weights());
     // Remark 4.5: a twist point barely off the tangent plane, on the wrong side, asks for a negative weight.
     let mut rng = Rng::new(42);
@@ -133,7 +134,7 @@ fn twist_reports_what_it_cannot_do() {
             .unwrap();
         let (corners, weights) = twist_weights(&q, &ElementPath::element("q")).unwrap();
         if let Some(c) = corners.iter().find(|c| !c.ok) {
-            assert!(c.reason.as_ref().unwrap().contains("Remark 4.5"), "{c:?}");
+            assert!(c.reason.unwrap().to_string().contains("Remark 4.5"), "{c:?}");
             assert_eq!(weights[5], q.weights()[5]);
             found = true;
         }

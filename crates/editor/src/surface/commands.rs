@@ -171,7 +171,7 @@ pub fn refair_surface(ed: &mut EditorDocument, i: usize, budget: u64) -> Result<
     for (k, r) in reports.iter().enumerate() {
         let bad_corner = r.corners.iter().find(|c| !c.ok);
         if let Some(c) = bad_corner {
-            let why = c.reason.clone().unwrap_or_default();
+            let why = c.reason.map(|r| r.to_string()).unwrap_or_default();
             kept.push((k, format!("twist weight {:?} kept (Remark 4.5): {why}", c.index)));
         }
         // Twist: the closed form's weights are optimal where it applies and unchanged elsewhere.

@@ -50,7 +50,7 @@ fn twist_report(t: &TensorPatch, what: &ElementPath) -> Result<FairingReport> {
     let termination = if ok {
         "closed form (Prop. 4.4)".to_string()
     } else {
-        corners.iter().filter_map(|c| c.reason.clone()).collect::<Vec<_>>().join("; ")
+        corners.iter().filter_map(|c| c.reason.map(|r| r.to_string())).collect::<Vec<_>>().join("; ")
     };
     // The corner density is a convex quadratic in the twist weight's h12: the closed form is its minimum.
     let outcome = if ok { Outcome::ClosedForm } else { Outcome::NoClosedForm };

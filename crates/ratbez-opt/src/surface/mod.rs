@@ -11,4 +11,4 @@ mod twist;
 pub use fair::{default_spec, energy_patch, energy_surface, fair_surface};
 pub use plate::{PlateCriterion, PlateNormalisation};
 pub use triangle::{triangle_stiffness, TRIANGLE_DIRECTIONS};
-pub use twist::{twist_weights, TwistCorner};
+pub use twist::{twist_weights, TwistCorner, TwistRefusal};

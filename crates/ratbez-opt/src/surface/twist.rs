@@ -2,7 +2,7 @@
 //!
 //! The derivation and its checks: [`docs/derivations/twist.md`](../../../../docs/derivations/twist.md).
 
-use ratbez_core::patch::{SurfaceGeometry, TensorPatch};
+use ratbez_core::patch::TensorPatch;
 use ratbez_core::ElementPath;
 
 use crate::error::{OptError, Result};
@@ -25,7 +25,56 @@ pub struct TwistCorner {
     /// The closed form applied; otherwise `reason` says why not.
     pub ok: bool,
     /// Why not, when not `ok`.
-    pub reason: Option<String>,
+    pub reason: Option<TwistRefusal>,
+}
+
+/// Why the closed form was not applied at a corner (its text is made only when it is shown: formatting it
+/// for every refused corner cost more than the closed form itself).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TwistRefusal {
+    /// The control points around the corner are coplanar with the twist point, so the corner energy does
+    /// not depend on the twist weight.
+    Coplanar {
+        /// The corner in local parameters.
+        corner: [f64; 2],
+        /// The twist weight's indices.
+        index: [usize; 2],
+    },
+    /// Remark 4.5: the minimum-energy twist weight is not a usable positive weight (≤ 10⁻³ of the patch's
+    /// largest weight, or not finite).
+    NotPositive {
+        /// The twist weight's indices.
+        index: [usize; 2],
+        /// The closed form's weight.
+        optimum: f64,
+        /// The weight kept.
+        kept: f64,
+    },
+}
+
+impl std::fmt::Display for TwistRefusal {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            TwistRefusal::Coplanar { corner, index: [i, j] } => write!(
+                f,
+                "the control points around corner {corner:?} are coplanar with the twist point: the corner energy does not depend on ω{i}{j}"
+            ),
+            TwistRefusal::NotPositive { index: [i, j], optimum, kept } => write!(
+                f,
+                "the minimum-energy twist weight is {optimum:.6e} (Remark 4.5: not a usable positive weight); ω{i}{j} left at {kept}"
+            ),
+        }
+    }
+}
+
+/// The first and second fundamental forms at a corner.
+struct Forms {
+    g11: f64,
+    g12: f64,
+    g22: f64,
+    h11: f64,
+    h12: f64,
+    h22: f64,
 }
 
 /// Prop. 4.4 at the four corners. Returns the corner reports and the new weights (row-major); corners that
@@ -39,20 +88,34 @@ pub fn twist_weights(patch: &TensorPatch, what: &ElementPath) -> Result<(Vec<Twi
         });
     }
     let mut weights = patch.weights().to_vec();
+    let largest = weights.iter().fold(0.0f64, |m, v| m.max(*v));
     let mut corners = Vec::with_capacity(4);
     for (cu, cv) in [(0usize, 0usize), (1, 0), (0, 1), (1, 1)] {
         let index = [if cu == 0 { 1 } else { m - 1 }, if cv == 0 { 1 } else { n - 1 }];
         let corner = [cu as f64, cv as f64];
         let d = patch.corner_partials(cu, cv);
-        let g = SurfaceGeometry::from_partials(d.point(), d.du(), d.dv(), d.duu(), d.duv(), d.dvv());
+        // The fundamental forms at the corner (what SurfaceGeometry computes, without the principal
+        // directions the closed form does not need).
+        let (xu, xv) = (d.du(), d.dv());
+        let cross = xu.cross(xv);
+        let normal = cross / cross.length();
+        let g = Forms {
+            g11: xu.dot(xu),
+            g12: xu.dot(xv),
+            g22: xv.dot(xv),
+            h11: d.duu().dot(normal),
+            h12: d.duv().dot(normal),
+            h22: d.dvv().dot(normal),
+        };
         let wt = patch.weight(index[0], index[1]);
-        let before = g.strain_density();
         let det = g.g11 * g.g22 - g.g12 * g.g12;
         let a = g.g11 * g.h22 + g.g22 * g.h11;
         let h12_opt = g.g12 * a / (det + 2.0 * g.g12 * g.g12);
-        // The density as a function of h12 alone (g, h11, h22 do not depend on the twist weight).
+        // The density (κ1² + κ2²)√g = ((2H)² − 2K)√g as a function of h12 alone (g, h11, h22 do not depend
+        // on the twist weight).
         let density =
             |x: f64| ((a - 2.0 * g.g12 * x).powi(2) / (det * det) - 2.0 * (g.h11 * g.h22 - x * x) / det) * det.sqrt();
+        let before = density(g.h12);
         // Scale of h12 for the coplanarity test: |X_uv| at the corner.
         let scale = d.duv().length().max(g.g11.sqrt() * g.g22.sqrt()).max(1e-300);
         let mut report = TwistCorner {
@@ -66,20 +129,13 @@ pub fn twist_weights(patch: &TensorPatch, what: &ElementPath) -> Result<(Vec<Twi
             reason: None,
         };
         if g.h12.abs() <= 1e-12 * scale {
-            report.reason = Some(format!(
-                "the control points around corner {corner:?} are coplanar with the twist point: the corner energy does not depend on ω{}{}",
-                index[0], index[1]
-            ));
+            report.reason = Some(TwistRefusal::Coplanar { corner, index });
         } else {
             let w = wt * h12_opt / g.h12;
             // Remark 4.5: a non-positive optimum is no weight; a tiny one (below 10⁻³ of the patch's largest
             // weight) all but collapses the patch onto its corner polygon and is refused as well.
-            let largest = patch.weights().iter().fold(0.0f64, |m, v| m.max(*v));
             if !(w > 1e-3 * largest && w.is_finite()) {
-                report.reason = Some(format!(
-                    "the minimum-energy twist weight is {w:.6e} (Remark 4.5: not a usable positive weight); ω{}{} left at {wt}",
-                    index[0], index[1]
-                ));
+                report.reason = Some(TwistRefusal::NotPositive { index, optimum: w, kept: wt });
             } else {
                 report.weight = w;
                 report.after = density(h12_opt);
