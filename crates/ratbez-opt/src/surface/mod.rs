@@ -5,6 +5,7 @@
 mod corner_plate;
 mod fair;
 mod plate;
+mod plate_nodes;
 mod triangle;
 mod twist;
 

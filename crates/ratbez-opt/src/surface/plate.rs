@@ -3,12 +3,12 @@
 //!
 //! The derivation and its checks: [`docs/derivations/plate.md`](../../../../docs/derivations/plate.md).
 
-use ratbez_core::bernstein::basis_derivatives;
 use ratbez_core::patch::{PatchGrid, StandardForm, TensorPatch};
 use ratbez_core::ElementPath;
 
 use super::corner_plate::CornerForms;
-use crate::criterion::{Criterion, MAX_FREE};
+use super::plate_nodes::{assign_locals, fixed_range, stencil_nodes, PatchData, PlateNode};
+use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
 use crate::jet::{Jet, Real, V3};
 use crate::with_dim;
@@ -27,43 +27,6 @@ pub enum PlateNormalisation {
     },
     /// A grid: nothing reparametrised, boundary rows/columns and their neighbours frozen.
     GridFrozen,
-}
-
-#[derive(Debug, Clone)]
-struct PatchData {
-    m: usize,
-    n: usize,
-    domain: [[f64; 2]; 2],
-    points: Vec<[f64; 3]>,
-    base: Vec<f64>,
-}
-
-impl PatchData {
-    fn of(p: &TensorPatch) -> Self {
-        let (m, n) = p.degree();
-        let origin = p.points()[0];
-        PatchData {
-            m,
-            n,
-            domain: p.domain(),
-            points: p.points().iter().map(|q| (*q - origin).to_array()).collect(),
-            base: p.weights().to_vec(),
-        }
-    }
-}
-
-#[derive(Debug, Clone)]
-struct PlateNode {
-    patch: usize,
-    coef: f64,
-    bu: [Vec<f64>; 4],
-    bv: [Vec<f64>; 4],
-    /// Flat indices (in the patch) whose basis products are non-zero here.
-    stencil: Vec<usize>,
-    /// For each stencil entry, its local variable (index into `vars`), if free.
-    local: Vec<Option<usize>>,
-    /// Global free-variable index of each local variable.
-    vars: Vec<usize>,
 }
 
 /// The plate criterion over one or more patches.
@@ -352,59 +315,6 @@ impl PlateCriterion {
             }
         }
     }
-}
-
-/// The smallest and largest of the weights that are not free.
-fn fixed_range(patches: &[PatchData], free: &[(usize, usize)]) -> (f64, f64) {
-    let mut is_free: Vec<Vec<bool>> = patches.iter().map(|p| vec![false; p.base.len()]).collect();
-    for &(k, i) in free {
-        is_free[k][i] = true;
-    }
-    let fixed = patches.iter().zip(&is_free).flat_map(|(p, f)| p.base.iter().zip(f).filter(|(_, f)| !**f));
-    fixed.fold((f64::INFINITY, 0.0f64), |(l, h), (w, _)| (l.min(*w), h.max(*w)))
-}
-
-/// The nodes at parameter points `points[k]` of each patch k, with their basis tables and stencils.
-fn stencil_nodes(data: &[PatchData], points: &[Vec<[f64; 2]>]) -> Vec<PlateNode> {
-    let mut nodes = Vec::new();
-    for (k, (d, pts)) in data.iter().zip(points).enumerate() {
-        let (m, n) = (d.m, d.n);
-        let [[u0, u1], [v0, v1]] = d.domain;
-        for &[s, t] in pts {
-            let bu = basis_derivatives(m, s, u1 - u0);
-            let bv = basis_derivatives(n, t, v1 - v0);
-            let mut stencil = Vec::new();
-            for i in 0..=m {
-                for j in 0..=n {
-                    let touches = (0..3).any(|a| (0..3 - a).any(|b| bu[a][i] * bv[b][j] != 0.0));
-                    if touches {
-                        stencil.push(i * (n + 1) + j);
-                    }
-                }
-            }
-            nodes.push(PlateNode { patch: k, coef: 1.0, bu, bv, stencil, local: Vec::new(), vars: Vec::new() });
-        }
-    }
-    nodes
-}
-
-/// Each node's local variables: the free weights among its stencil.
-fn assign_locals(nodes: &mut [PlateNode], free: &[(usize, usize)], what: &ElementPath) -> Result<()> {
-    for nd in nodes {
-        for &idx in &nd.stencil {
-            match free.iter().position(|&(k, i)| k == nd.patch && i == idx) {
-                Some(g) => {
-                    nd.local.push(Some(nd.vars.len()));
-                    nd.vars.push(g);
-                }
-                None => nd.local.push(None),
-            }
-        }
-        if nd.vars.len() > MAX_FREE {
-            return Err(OptError::TooManyFreeWeights { what: what.clone(), count: nd.vars.len(), max: MAX_FREE });
-        }
-    }
-    Ok(())
 }
 
 fn check_degree(m: usize, n: usize, what: &ElementPath) -> Result<()> {
