@@ -97,6 +97,7 @@ impl EndStiffness {
         self.alpha * y2.length_squared() + if self.beta != 0.0 { self.beta * y3.length_squared() } else { 0.0 }
     }
 
+    #[inline]
     fn jets(&self, x: [f64; 3]) -> EndJets {
         let [n1, n2, n3] = self.falling;
         let [d1, d2, d3] = self.d;
@@ -129,21 +130,25 @@ impl EndStiffness {
         let e = self.jets(local);
         let (al, be) = (self.alpha, self.beta);
         *f += al * e.y2.length_squared() + be * e.y3.length_squared();
+        // Half the gradient and Hessian in (a, b, c), written out: ∂_cY'' = 0, and the only second
+        // derivatives are those of EndJets.
+        let [g2a, g2b, _] = e.g2;
+        let [g3a, g3b, g3c] = e.g3;
+        let lg = [al * e.y2.dot(g2a) + be * e.y3.dot(g3a), al * e.y2.dot(g2b) + be * e.y3.dot(g3b), be * e.y3.dot(g3c)];
+        let ab = al * g2a.dot(g2b) + be * (g3a.dot(g3b) + e.y3.dot(e.h3ab));
+        let (ac, bc) = (be * g3a.dot(g3c), be * g3b.dot(g3c));
+        let lh = [
+            [al * (g2a.dot(g2a) + e.y2.dot(e.h2aa)) + be * (g3a.dot(g3a) + e.y3.dot(e.h3aa)), ab, ac],
+            [ab, al * g2b.dot(g2b) + be * g3b.dot(g3b), bc],
+            [ac, bc, be * g3c.dot(g3c)],
+        ];
         let n = g.len();
         for j in 0..3 {
             let Some(sj) = free[j] else { continue };
-            g[sj] += 2.0 * (al * e.y2.dot(e.g2[j]) + be * e.y3.dot(e.g3[j]));
-            for l in j..3 {
-                let Some(sl) = free[l] else { continue };
-                let mut second = al * e.g2[j].dot(e.g2[l]) + be * e.g3[j].dot(e.g3[l]);
-                match (j, l) {
-                    (0, 0) => second += al * e.y2.dot(e.h2aa) + be * e.y3.dot(e.h3aa),
-                    (0, 1) => second += be * e.y3.dot(e.h3ab),
-                    _ => {}
-                }
-                h[sj * n + sl] += 2.0 * second;
-                if sl != sj {
-                    h[sl * n + sj] += 2.0 * second;
+            g[sj] += 2.0 * lg[j];
+            for l in 0..3 {
+                if let Some(sl) = free[l] {
+                    h[sj * n + sl] += 2.0 * lh[j][l];
                 }
             }
         }
