@@ -200,6 +200,28 @@ fn frame(c: &mut Criterion) {
     });
 }
 
+/// A 10,000-segment curve: a whole frame with the curve fitted to the window (every segment under a
+/// pixel: culling and level of detail decide what is built), and a drag event on it.
+fn large(c: &mut Criterion) {
+    let mut app = EditorApp::new(None, Recent::default());
+    app.session.doc = faired_chain(10_000);
+    app.curves.display.samples = 64;
+    let frames = Headless::new(1600.0, 900.0);
+    for _ in 0..3 {
+        frames.frame(&mut app);
+    }
+    c.bench_function("frame, 10,000 quintics fitted, comb 64 samples: egui pass + scene + tessellation", |b| {
+        b.iter(|| frames.frame(&mut app))
+    });
+    let mut w = DragEvent::on(10_000, 2);
+    c.bench_function("drag event, 10,000 quintics, inner point: move + re-fair + resample comb", |b| {
+        b.iter(|| {
+            let (r, n) = w.event();
+            (r.len(), n)
+        })
+    });
+}
+
 /// The pen on a 200-segment curve: the click that completes a quintic (the segment added, faired within the
 /// frame budget, the geometry revalidated where it changed), and a click that only places a point.
 fn pen_event(c: &mut Criterion) {
@@ -260,6 +282,6 @@ fn pen_event(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(4));
-    targets = drag_event, g2_drag_event, frame, frame_with_plot, pen_event
+    targets = drag_event, g2_drag_event, frame, frame_with_plot, pen_event, large
 }
 criterion_main!(benches);

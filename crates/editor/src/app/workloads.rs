@@ -70,7 +70,13 @@ impl DragEvent {
     /// The workload dragging point `index` of segment 100 (2: an inner point, one segment; 5: a junction,
     /// segments 100 and 101).
     pub fn new(index: usize) -> Self {
-        let mut session = Session::of(faired_chain(200).document().clone());
+        Self::on(200, index)
+    }
+
+    /// The same on a chain of `n` ≥ 101 quintics, the view showing segments 0 … 199 (what the 200-segment
+    /// chain shows).
+    pub fn on(n: usize, index: usize) -> Self {
+        let mut session = Session::of(faired_chain(n).document().clone());
         let view = View::fit((0, 1), [0.0, -1.0], [300.0, 1.0], [0.0, 0.0], 1600.0, 900.0, 20.0);
         let display = Display { samples: 64, ..Display::default() };
         let mut cache = SampleCache::default();

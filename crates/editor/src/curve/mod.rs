@@ -5,6 +5,7 @@ pub mod actions;
 pub mod canvas;
 pub mod commands;
 pub mod display;
+mod lod;
 pub mod overlay;
 pub mod panel;
 pub mod pen;

@@ -124,7 +124,8 @@ fn fairing_section(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out:
 
 fn weights_section(ws: &CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut Out<CurveAction>) {
     let curve = ws.active_curve;
-    let Some(c) = s.doc.document().curves.get(curve).cloned() else { return };
+    // Borrowed, not cloned: a copy of a 10,000-segment curve each frame cost more than drawing it.
+    let Some(c) = s.doc.document().curves.get(curve) else { return };
     ui.heading("Weights");
     let spec = c.fairing.clone();
     if let Some(spec) = spec.as_ref().filter(|s| s.criterion != CriterionName::Bending) {

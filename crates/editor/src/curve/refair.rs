@@ -121,7 +121,11 @@ pub fn refair_with(
         }
     }
     let mut out = Vec::new();
-    for (s, report, time) in reports {
+    // One undo step for the whole re-fair (inside a drag's group it joins the drag's): the first segment's
+    // change saves the curve's tail from it once, instead of every segment saving the tail after it, which
+    // made fairing a 10,000-segment curve quadratic (29 s).
+    doc.begin_group();
+    let applied = reports.into_iter().try_for_each(|(s, report, time)| {
         let r = Refaired {
             curve,
             segment: s,
@@ -133,8 +137,10 @@ pub fn refair_with(
             doc.apply(&Command::SetWeights { curve, segment: s, weights: r.report.weights.clone() })?;
         }
         out.push(r);
-    }
-    Ok(out)
+        Ok::<(), String>(())
+    });
+    doc.end_group();
+    applied.map(|()| out)
 }
 
 /// Re-fair every segment of a curve with the full budget.

@@ -23,6 +23,19 @@ pub(super) struct Entry {
     pub(super) ticks: Vec<(DVec3, DVec3)>,
     pub(super) inflections: Vec<DVec3>,
     pub(super) extrema: Vec<DVec3>,
+    /// The model box of the samples, the ghost and the control points, and the box of the offsets (the
+    /// teeth reach at most `bounds + scale · offset_bounds`): what culling and the level of detail read.
+    pub(super) bounds: [DVec3; 2],
+    pub(super) offset_bounds: [DVec3; 2],
+    /// The sample with the largest offset (kept when a small segment is drawn with few samples).
+    pub(super) peak: usize,
+}
+
+/// The smallest box holding `points`.
+fn bounds<'a>(points: impl IntoIterator<Item = &'a DVec3>) -> [DVec3; 2] {
+    points
+        .into_iter()
+        .fold([DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)], |[lo, hi], p| [lo.min(*p), hi.max(*p)])
 }
 
 /// Per-segment samples, recomputed only when a segment's document entry or the sampling settings change.
@@ -74,7 +87,23 @@ impl SampleCache {
             self.resampled += 1;
             let inflections = rb.inflections().into_iter().map(|i| i.point).collect();
             let extrema = rb.curvature_extrema().into_iter().map(|e| e.point).collect();
-            let entry = Entry { seg: seg.clone(), key, samples: s, ghost, ticks, inflections, extrema };
+            let [a, b] = bounds(s.points.iter().chain(&ghost).chain(rb.points()));
+            let offset_bounds = bounds(&s.offsets);
+            let peak = (0..s.offsets.len())
+                .max_by(|&i, &j| s.offsets[i].length_squared().total_cmp(&s.offsets[j].length_squared()))
+                .unwrap_or(0);
+            let entry = Entry {
+                seg: seg.clone(),
+                key,
+                samples: s,
+                ghost,
+                ticks,
+                inflections,
+                extrema,
+                bounds: [a, b],
+                offset_bounds,
+                peak,
+            };
             self.entries.insert((ci, si), entry);
         }
         self.entries.get(&(ci, si))

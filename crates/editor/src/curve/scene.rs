@@ -7,6 +7,7 @@ use ratbez_core::curve::{Joint, ParamCurve, RationalBezier};
 use ratbez_core::document::{At, CriterionName, Document};
 use ratbez_core::DVec3;
 
+use super::lod::{self, Detail, Run};
 use super::view::{grid_step, View};
 use super::PointId;
 use crate::render::palette::*;
@@ -114,43 +115,65 @@ pub fn build(
     cache.resampled = 0;
     let mut coloured: Vec<Coloured> = Vec::new();
     let scale = display.scale;
+    let canvas = [min, size];
+    // Per curve and segment, how much of it is drawn (culling and level of detail, see `lod`).
+    let mut details: Vec<Vec<Detail>> = Vec::with_capacity(doc.curves.len());
+    let mut run = Run::default();
     for (ci, c) in doc.curves.iter().enumerate() {
         let at = c.fairing.as_ref().filter(|f| f.criterion == CriterionName::Stiffness).map(|f| f.at());
+        let mut detail = vec![Detail::Hidden; c.segments.len()];
         for si in 0..c.segments.len() {
             let colour = match (marks.curve == Some(ci), display.segment_colours) {
                 (true, _) => SELECTED,
                 (false, true) => SEGMENTS[si % SEGMENTS.len()],
                 (false, false) => CURVE,
             };
-            let Some(e) = cache.segment(session, ci, si, display.offset, display.samples, plane) else { continue };
+            let Some(e) = cache.segment(session, ci, si, display.offset, display.samples, plane) else {
+                run.flush(&mut prims);
+                continue;
+            };
             let Some(rb) = session.geometry().segment(ci, si) else { continue };
-            if display.polygon {
+            let sb = lod::screen_box(e, view, display.offset.map(|_| scale));
+            let d = lod::detail(sb, canvas);
+            detail[si] = d;
+            let (tc, ec) = if display.segment_colours { (colour, colour) } else { (TEETH, ENVELOPE) };
+            if d == Detail::Hidden {
+                run.flush(&mut prims);
+                continue;
+            }
+            if d == Detail::Minimal && !display.density_colours {
+                run.add(e, [colour, tc, ec], display.offset.map(|_| scale), &to, &mut prims);
+                continue;
+            }
+            run.flush(&mut prims);
+            let s = &e.samples;
+            let idx = lod::sample_indices(s.points.len(), (sb[1][0] - sb[0][0]).max(sb[1][1] - sb[0][1]), e.peak, d);
+            let pick = |v: &[DVec3]| -> Vec<DVec3> { idx.iter().filter_map(|&k| v.get(k).copied()).collect() };
+            if display.polygon && d >= Detail::Reduced {
                 let pts = rb.points().iter().map(|p| to(*p));
                 prims.push(Prim::Polyline { points: pts.collect(), width: 1.0, colour: POLYGON });
             }
             if display.ghost {
-                prims.push(Prim::Polyline { points: decimated(&e.ghost, to), width: 1.0, colour: GHOST });
+                prims.push(Prim::Polyline { points: decimated(&pick(&e.ghost), to), width: 1.0, colour: GHOST });
             }
             if display.density_colours {
                 // Coloured after the loop, once the range over every segment is known.
-                let s = &e.samples;
-                for k in 0..s.points.len() {
+                for (j, &k) in idx.iter().enumerate() {
                     let f = s.offsets[k].length();
                     let tooth =
                         display.offset.is_some().then(|| [to(s.points[k]), to(s.points[k] + s.offsets[k] * scale)]);
-                    let next = (k + 1 < s.points.len()).then(|| [to(s.points[k]), to(s.points[k + 1])]);
-                    let f_next = s.offsets.get(k + 1).map_or(f, |o| 0.5 * (f + o.length()));
+                    let next = idx.get(j + 1).map(|&n| [to(s.points[k]), to(s.points[n])]);
+                    let f_next = idx.get(j + 1).map_or(f, |&n| 0.5 * (f + s.offsets[n].length()));
                     coloured.push((f, f_next, next, tooth));
                 }
             } else if display.offset.is_some() {
-                let teeth: Vec<(DVec3, DVec3)> = e.samples.teeth(scale).collect();
-                let tc = if display.segment_colours { colour } else { TEETH };
+                let teeth: Vec<(DVec3, DVec3)> =
+                    idx.iter().map(|&k| (s.points[k], s.points[k] + s.offsets[k] * scale)).collect();
                 prims.push(Prim::Lines {
                     lines: teeth.iter().map(|(b, t)| [to(*b), to(*t)]).collect(),
                     width: 1.0,
                     colour: tc,
                 });
-                let ec = if display.segment_colours { colour } else { ENVELOPE };
                 prims.push(Prim::Polyline {
                     points: teeth.iter().map(|(_, t)| to(*t)).collect(),
                     width: 1.0,
@@ -158,7 +181,10 @@ pub fn build(
                 });
             }
             if !display.density_colours {
-                prims.push(Prim::Polyline { points: decimated(&e.samples.points, to), width: 2.0, colour });
+                prims.push(Prim::Polyline { points: decimated(&pick(&s.points), to), width: 2.0, colour });
+            }
+            if d < Detail::Full {
+                continue;
             }
             if display.ticks {
                 let lines = e
@@ -188,7 +214,10 @@ pub fn build(
                 }
             }
         }
+        run.flush(&mut prims);
+        details.push(detail);
     }
+    run.flush(&mut prims);
     cache.colour_range = None;
     if display.density_colours && !coloured.is_empty() {
         prims.extend(density_prims(&coloured, &mut cache.colour_range));
@@ -198,6 +227,9 @@ pub fn build(
         let unreachable = cache.unreachable(session);
         for (ci, js) in joints.iter().enumerate() {
             for j in js {
+                if details[ci].get(j.index).is_none_or(|d| *d < Detail::Reduced) {
+                    continue;
+                }
                 let Some(p) = session.geometry().segment(ci, j.index).and_then(|s| s.points().last()) else { continue };
                 let q = to(*p);
                 prims.push(Prim::Square { centre: q, half: 6.0, colour: joint_colour(j) });
@@ -213,8 +245,19 @@ pub fn build(
     for (ci, c) in doc.curves.iter().enumerate() {
         let handles = c.fairing.is_none();
         for (si, s) in session.geometry().segments(ci) {
+            let d = details[ci].get(si).copied().unwrap_or(Detail::Full);
+            let last = s.points().len() - 1;
             for (k, p) in s.points().iter().enumerate() {
                 let id = PointId { curve: ci, segment: si, index: k };
+                let marked = marks.hover == Some(id) || marks.selection.contains(&id);
+                let shown = match d {
+                    Detail::Full => true,
+                    Detail::Reduced => k == 0 || k == last,
+                    Detail::Minimal | Detail::Hidden => false,
+                };
+                if !(shown || marked) {
+                    continue;
+                }
                 let q = to(*p);
                 let (radius, colour) = if marks.hover == Some(id) {
                     (6.0, HOT)
