@@ -120,3 +120,55 @@ fn a_small_segment_keeps_its_comb_peak_and_the_selected_point() {
     let (m_fitted, m_full) = (fitted as f64 / view.scale, full as f64 / zoomed.scale);
     assert!((m_fitted - m_full).abs() <= 0.02 * m_full, "{m_fitted} vs {m_full}");
 }
+
+#[test]
+fn the_document_says_which_segments_changed_until_something_else_changes() {
+    use editor::curve::Command;
+    let mut doc = EditorDocument::new(quintic_chain(20));
+    let r0 = doc.revision();
+    assert_eq!(doc.changes_since(r0), Some(vec![]));
+    let id = PointId { curve: 0, segment: 7, index: 5 };
+    let p = doc.point(id).unwrap();
+    // The end point of segment 7 is the start of segment 8: both change.
+    doc.apply(&Command::MovePoints { moves: vec![(id, [p[0], p[1] + 0.1, 0.0])] }).unwrap();
+    doc.apply(&Command::SetWeights { curve: 0, segment: 3, weights: vec![1.0, 0.9, 0.8, 0.8, 0.9, 1.0] }).unwrap();
+    assert_eq!(doc.changes_since(r0), Some(vec![(0, 3), (0, 7), (0, 8)]));
+    let r1 = doc.revision();
+    doc.apply(&Command::Rename { curve: 0, name: "renamed".into() }).unwrap();
+    assert_eq!(doc.changes_since(r1), None);
+    assert_eq!(doc.changes_since(r0), None);
+    assert_eq!(doc.changes_since(doc.revision()), Some(vec![]));
+    // Another document's revision is not this one's.
+    assert_eq!(EditorDocument::new(quintic_chain(2)).changes_since(r0), None);
+}
+
+#[test]
+fn geometry_and_samples_follow_a_drag_segment_by_segment_and_match_a_fresh_build() {
+    use editor::curve::Command;
+    let view = view_of(0.0, 30.0);
+    let display = Display { samples: 32, ..Display::default() };
+    let mut s = Session::of(faired_chain(40).document().clone());
+    let mut cache = SampleCache::default();
+    cache.refresh(&s, &view, &display);
+    let id = PointId { curve: 0, segment: 10, index: 2 };
+    let p = s.doc.point(id).unwrap();
+    for k in 1..=5 {
+        s.doc.apply(&Command::MovePoints { moves: vec![(id, [p[0], p[1] + 0.03 * k as f64, 0.0])] }).unwrap();
+        s.refresh();
+        assert_eq!(s.geometry().rebuilt, 1, "the drag revalidates its segment only");
+        assert_eq!(cache.refresh(&s, &view, &display), 1, "and resamples it only");
+    }
+    // A structural change (a segment deleted) and an undo: everything is checked again.
+    s.doc.apply(&Command::DeleteSegment { curve: 0, segment: 39 }).unwrap();
+    s.doc.undo();
+    s.refresh();
+    cache.refresh(&s, &view, &display);
+    let fresh = Session::of(s.doc.document().clone());
+    let mut fresh_cache = SampleCache::default();
+    fresh_cache.refresh(&fresh, &view, &display);
+    for si in 0..40 {
+        let (a, b) = (s.geometry().segment(0, si).unwrap(), fresh.geometry().segment(0, si).unwrap());
+        assert_eq!((a.points(), a.weights()), (b.points(), b.weights()), "segment {si}");
+        assert_eq!(cache.points(&s, 0, si), fresh_cache.points(&fresh, 0, si), "samples of segment {si}");
+    }
+}

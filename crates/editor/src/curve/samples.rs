@@ -2,10 +2,8 @@
 //! parameter ticks, inflections) and the joint reports, recomputed only for segments whose document entry
 //! or the sampling settings changed: a drag resamples the touched segments only.
 
-use std::collections::HashMap;
-
 use ratbez_core::curve::{Joint, JointTolerances, ParamCurve, RationalBezier};
-use ratbez_core::document::{Document, SegmentDoc};
+use ratbez_core::document::SegmentDoc;
 use ratbez_core::DVec3;
 
 use super::display::offset_mode;
@@ -41,8 +39,15 @@ fn bounds<'a>(points: impl IntoIterator<Item = &'a DVec3>) -> [DVec3; 2] {
 /// Per-segment samples, recomputed only when a segment's document entry or the sampling settings change.
 #[derive(Debug, Default, Clone)]
 pub struct SampleCache {
-    entries: HashMap<(usize, usize), Entry>,
+    /// Per curve, per segment (indexed, not hashed: a frame of a long curve visits every entry).
+    entries: Vec<Vec<Option<Entry>>>,
+    /// The document revision the entries were last checked against, and whether every entry that exists
+    /// is known to match the document at it (then a lookup need not compare the segment's entry).
+    revision: Option<u64>,
+    trusted: bool,
     joints: Vec<Vec<(SegmentDoc, SegmentDoc, Joint)>>,
+    /// The revision the joint reports were made at.
+    joints_revision: Option<u64>,
     /// Per curve with `continuity: "G2"`: why each joint weights cannot make G2 (`None`: they can), by
     /// document revision.
     unreachable: Option<(u64, Vec<Vec<Option<String>>>)>,
@@ -70,7 +75,8 @@ impl SampleCache {
             _ => [0, 0],
         };
         let key = (kind, samples, plane.to_array().map(f64::to_bits), ab);
-        let fresh = self.entries.get(&(ci, si)).is_some_and(|e| e.key == key && e.seg == *seg);
+        let trusted = self.trusted && self.revision == Some(session.doc.revision());
+        let fresh = self.get(ci, si).is_some_and(|e| e.key == key && (trusted || e.seg == *seg));
         if !fresh {
             let rb = session.geometry().segment(ci, si)?;
             let s = SegmentSamples::new(rb, plane, mode.unwrap_or(OffsetMode::Curvature), samples);
@@ -104,36 +110,82 @@ impl SampleCache {
                 offset_bounds,
                 peak,
             };
-            self.entries.insert((ci, si), entry);
+            if self.entries.len() <= ci {
+                self.entries.resize_with(ci + 1, Vec::new);
+            }
+            let row = &mut self.entries[ci];
+            if row.len() <= si {
+                row.resize_with(si + 1, || None);
+            }
+            row[si] = Some(entry);
         }
-        self.entries.get(&(ci, si))
+        self.get(ci, si)
+    }
+
+    /// Every segment was looked up since the last [`SampleCache::sync`]: every entry matches the document.
+    pub(super) fn checked(&mut self) {
+        self.trusted = true;
+    }
+
+    fn get(&self, ci: usize, si: usize) -> Option<&Entry> {
+        self.entries.get(ci)?.get(si)?.as_ref()
+    }
+
+    /// Bring the entries to the document's revision: forget the segments that changed since the last
+    /// check when the document can say which (a drag), else check every entry on its next lookup.
+    /// Returns the segments known to have changed, `None` when unknown.
+    pub(super) fn sync(&mut self, session: &Session) -> Option<Vec<(usize, usize)>> {
+        let doc = session.doc.document();
+        let rev = session.doc.revision();
+        self.entries.resize_with(doc.curves.len(), Vec::new);
+        for (row, c) in self.entries.iter_mut().zip(&doc.curves) {
+            row.truncate(c.segments.len());
+        }
+        let changed = self.revision.and_then(|r| session.doc.changes_since(r));
+        if let Some(ch) = &changed {
+            for &(ci, si) in ch {
+                if let Some(e) = self.entries.get_mut(ci).and_then(|r| r.get_mut(si)) {
+                    *e = None;
+                }
+            }
+        }
+        // Untrusted stays untrusted until every entry has been compared once (a full refresh).
+        self.trusted = changed.is_some() && self.trusted;
+        self.revision = Some(rev);
+        changed
     }
 
     /// The drawn sample points of segment `si` of curve `ci` (at uniform local parameters), if they were
     /// made from its current document entry.
     pub fn points(&self, session: &Session, ci: usize, si: usize) -> Option<&[DVec3]> {
         let seg = session.doc.document().curves.get(ci)?.segments.get(si)?;
-        self.entries.get(&(ci, si)).filter(|e| e.seg == *seg).map(|e| e.samples.points.as_slice())
+        self.get(ci, si).filter(|e| e.seg == *seg).map(|e| e.samples.points.as_slice())
     }
 
     /// Resample every segment whose document entry changed (what [`super::scene::build`] does before drawing); returns
     /// how many were resampled.
     pub fn refresh(&mut self, session: &Session, view: &View, display: &Display) -> usize {
         let doc = session.doc.document();
-        self.retain(doc);
+        let changed = self.sync(session);
         let plane = view_plane(view);
         let before = self.resampled;
-        for (ci, c) in doc.curves.iter().enumerate() {
-            for si in 0..c.segments.len() {
-                self.segment(session, ci, si, display.offset, display.samples, plane);
+        match changed.filter(|_| self.trusted) {
+            // Every other entry matches the document: only the changed ones are sampled again.
+            Some(ch) => {
+                for (ci, si) in ch {
+                    self.segment(session, ci, si, display.offset, display.samples, plane);
+                }
+            }
+            None => {
+                for (ci, c) in doc.curves.iter().enumerate() {
+                    for si in 0..c.segments.len() {
+                        self.segment(session, ci, si, display.offset, display.samples, plane);
+                    }
+                }
+                self.trusted = true;
             }
         }
         self.resampled - before
-    }
-
-    /// Forget segments that no longer exist.
-    pub(super) fn retain(&mut self, doc: &Document) {
-        self.entries.retain(|(c, s), _| doc.curves.get(*c).is_some_and(|c| *s < c.segments.len()));
     }
 
     /// Per curve and joint, why weights cannot make the joint G2 — for curves faired with
@@ -167,6 +219,13 @@ impl SampleCache {
     pub fn joints(&mut self, session: &Session) -> Vec<Vec<Joint>> {
         let doc = session.doc.document();
         let tol = JointTolerances::default();
+        // The junctions next to segments changed since the last call, when the document can say which: only
+        // those are compared (a drag on a long curve); otherwise every junction is.
+        let changed = self.joints_revision.and_then(|r| session.doc.changes_since(r));
+        self.joints_revision = Some(session.doc.revision());
+        let stale = |ci: usize, i: usize, n: usize| {
+            changed.as_ref().map(|ch| ch.iter().any(|&(c, s)| c == ci && (s == i || s == (i + 1) % n.max(1))))
+        };
         self.joints.resize_with(doc.curves.len(), Vec::new);
         let mut out = Vec::with_capacity(doc.curves.len());
         for (ci, c) in doc.curves.iter().enumerate() {
@@ -177,7 +236,12 @@ impl SampleCache {
             let mut js = Vec::with_capacity(count);
             for i in 0..count {
                 let (a, b) = (&c.segments[i], &c.segments[(i + 1) % n]);
-                if memo.get(i).is_none_or(|m| m.0 != *a || m.1 != *b) {
+                let redo = match (memo.get(i), stale(ci, i, n)) {
+                    (None, _) => true,
+                    (Some(_), Some(known)) => known,
+                    (Some(m), None) => m.0 != *a || m.1 != *b,
+                };
+                if redo {
                     let g = session.geometry();
                     let (Some(sa), Some(sb)) = (g.segment(ci, i), g.segment(ci, (i + 1) % n)) else { continue };
                     let j = Joint::between(i, sa, sb, &tol);

@@ -111,7 +111,7 @@ pub fn build(
     if display.grid {
         prims.extend(grid(view, min, size));
     }
-    cache.retain(doc);
+    cache.sync(session);
     cache.resampled = 0;
     let mut coloured: Vec<Coloured> = Vec::new();
     let scale = display.scale;
@@ -218,6 +218,7 @@ pub fn build(
         details.push(detail);
     }
     run.flush(&mut prims);
+    cache.checked();
     cache.colour_range = None;
     if display.density_colours && !coloured.is_empty() {
         prims.extend(density_prims(&coloured, &mut cache.colour_range));

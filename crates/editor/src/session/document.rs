@@ -29,12 +29,28 @@ pub struct EditorDocument {
     /// Changes with every change (edits, undo, redo) and differs between documents, for caches keyed on
     /// the document.
     revision: u64,
+    /// The last changes: (revision before, revision after, the (curve, segment) entries it changed, or
+    /// `None` for a change of anything else), so that caches can follow a drag segment by segment.
+    changes: std::collections::VecDeque<Change>,
 }
+
+/// One logged change: revision before, revision after, the (curve, segment) entries changed (`None`:
+/// something else).
+type Change = (u64, u64, Option<Vec<(usize, usize)>>);
+
+/// How many changes [`EditorDocument::changes_since`] can look back over.
+const CHANGE_LOG: usize = 64;
 
 impl EditorDocument {
     /// A document with an empty history.
     pub fn new(doc: Document) -> Self {
-        EditorDocument { doc, history: History::new(HISTORY), dirty: false, revision: next_revision() }
+        EditorDocument {
+            doc,
+            history: History::new(HISTORY),
+            dirty: false,
+            revision: next_revision(),
+            changes: Default::default(),
+        }
     }
 
     /// The document as it is now.
@@ -129,7 +145,7 @@ impl EditorDocument {
             Some(b) => self.history.record_tail(ci, from, b),
             None => self.history.record(&self.doc, part),
         }
-        self.changed();
+        self.changed_segments(ci, segments);
         Ok(())
     }
 
@@ -236,8 +252,44 @@ impl EditorDocument {
     }
 
     fn changed(&mut self) {
+        self.log(None);
+    }
+
+    /// A change of `segments` of curve `ci` only (their entries; the curve's structure is the same).
+    fn changed_segments(&mut self, ci: usize, segments: &[usize]) {
+        self.log(Some(segments.iter().map(|&s| (ci, s)).collect()));
+    }
+
+    fn log(&mut self, entries: Option<Vec<(usize, usize)>>) {
         self.dirty = true;
+        let before = self.revision;
         self.revision = next_revision();
+        if self.changes.len() == CHANGE_LOG {
+            self.changes.pop_front();
+        }
+        self.changes.push_back((before, self.revision, entries));
+    }
+
+    /// The (curve, segment) entries changed from `revision` to now, when every change since was one of
+    /// segments only (a drag, a re-fair) and is still in the log; `None` when something else changed or
+    /// `revision` is too old or not this document's.
+    pub fn changes_since(&self, revision: u64) -> Option<Vec<(usize, usize)>> {
+        let start = self.changes.iter().position(|(before, _, _)| *before == revision);
+        if revision == self.revision {
+            return Some(Vec::new());
+        }
+        let mut out = Vec::new();
+        let mut at = revision;
+        for (before, after, entries) in self.changes.iter().skip(start?) {
+            if *before != at {
+                return None;
+            }
+            out.extend(entries.as_ref()?);
+            at = *after;
+        }
+        out.sort_unstable();
+        out.dedup();
+        (at == self.revision).then_some(out)
     }
 
     /// Undo one step; false if there is none.

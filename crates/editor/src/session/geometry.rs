@@ -17,12 +17,36 @@ pub struct Geometry {
 }
 
 impl Geometry {
-    /// Bring the geometry to `revision` of `doc` (nothing to do when it is there already).
-    pub fn update(&mut self, doc: &Document, revision: u64) {
+    /// The revision the geometry is at.
+    pub fn revision(&self) -> Option<u64> {
+        self.revision
+    }
+
+    /// Bring the geometry to `revision` of `doc` (nothing to do when it is there already). `changed`, when
+    /// known, lists the only (curve, segment) entries that changed since the geometry's revision: then only
+    /// those are compared and rebuilt, so a drag on a long curve costs what its segments cost.
+    pub fn update(&mut self, doc: &Document, revision: u64, changed: Option<&[(usize, usize)]>) {
         if self.revision == Some(revision) {
             return;
         }
+        let known = self.revision.is_some() && changed.is_some();
         self.revision = Some(revision);
+        if let (true, Some(changed)) = (known, changed) {
+            let mut rebuilt = 0;
+            for &(ci, si) in changed {
+                let Some(c) = doc.curves.get(ci) else { continue };
+                let (Some(s), Some(entry)) = (c.segments.get(si), self.curves.get_mut(ci).and_then(|v| v.get_mut(si)))
+                else {
+                    continue;
+                };
+                if entry.0 != *s {
+                    rebuilt += 1;
+                    *entry = (s.clone(), s.to_segment(si, &curve_path(ci, c).segment(si)).ok());
+                }
+            }
+            self.rebuilt = rebuilt;
+            return;
+        }
         let mut rebuilt = 0;
         self.curves.resize_with(doc.curves.len(), Vec::new);
         for (ci, (c, cached)) in doc.curves.iter().zip(&mut self.curves).enumerate() {

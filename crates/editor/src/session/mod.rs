@@ -137,7 +137,8 @@ impl Session {
 
     /// Bring the validated geometry to the document's revision (cheap when it is there already).
     pub fn refresh(&mut self) {
-        self.geometry.update(self.doc.document(), self.doc.revision());
+        let changed = self.geometry.revision().and_then(|r| self.doc.changes_since(r));
+        self.geometry.update(self.doc.document(), self.doc.revision(), changed.as_deref());
     }
 
     /// The document to edit and its validated geometry at the current revision (refreshed first): what a
