@@ -17,10 +17,15 @@ use ratbez_core::document::{Document, PatchDoc, SurfaceDoc};
 /// A 10×10 grid of bicubic patches on the height field z = 0.3 sin(x) cos(y), control points shared (the
 /// grid runs in u along a row of patches).
 fn grid_doc() -> Document {
+    grid_of(10)
+}
+
+/// The same field as an n × n grid.
+fn grid_of(n: usize) -> Document {
     let z = |i: usize, j: usize| 0.3 * (i as f64 * 0.35).sin() * (j as f64 * 0.35).cos();
     let mut patches = Vec::new();
-    for r in 0..10 {
-        for c in 0..10 {
+    for r in 0..n {
+        for c in 0..n {
             let points = (0..4)
                 .map(|i| {
                     (0..4)
@@ -34,7 +39,7 @@ fn grid_doc() -> Document {
             patches.push(PatchDoc::Tensor { points, weights: vec![vec![1.0; 4]; 4] });
         }
     }
-    let s = SurfaceDoc { name: "10×10 bicubic grid".into(), patches, grid: Some([10, 10]), fairing: None };
+    let s = SurfaceDoc { name: format!("{n}×{n} bicubic grid"), patches, grid: Some([n, n]), fairing: None };
     let doc = Document { ratbez: 1, curves: vec![], surfaces: vec![s] };
     doc.validate().expect("the benchmark grid is valid");
     doc
@@ -108,9 +113,60 @@ fn frame(c: &mut Criterion) {
     );
 }
 
+/// A drag event on a 20 × 20 bicubic grid with live fairing (each patch its default plate criterion):
+/// move an inner point, re-fair the patch that holds it within the frame budget, bring the geometry to
+/// the new revision, re-tessellate the changed patches at 32 × 32 and colour every vertex.
+fn drag_20x20(c: &mut Criterion) {
+    use editor::surface::commands::{coincident, refair_surface_patches};
+    let mut s = Session::of(grid_of(20));
+    refair_surface_patches(&mut s.doc, 0, editor::session::FULL_BUDGET, None).unwrap();
+    s.refresh();
+    let mut cache = MeshCache::default();
+    cache.update(&s, 0, Some(32));
+    let id = SurfacePointId { surface: 0, patch: 210, index: 5 };
+    let base = editor::surface::commands::patch_points(&s.doc.document().surfaces[0].patches[id.patch])[id.index];
+    let mut k = 0u64;
+    s.doc.begin_group();
+    let mut event = |s: &mut Session, cache: &mut MeshCache| {
+        k += 1;
+        let to = base + ratbez_core::DVec3::Z * (0.01 * ((k % 8) as f64 - 3.5));
+        s.doc.apply_surface(&SurfaceCommand::MovePoint { id, to: to.to_array() }).unwrap();
+        let mut touched: Vec<usize> = coincident(s.doc.document(), id).iter().map(|q| q.patch).collect();
+        touched.sort_unstable();
+        touched.dedup();
+        let r = refair_surface_patches(&mut s.doc, 0, editor::surface::SURFACE_FRAME_BUDGET, Some(&touched)).unwrap();
+        s.refresh();
+        cache.update(s, 0, Some(32)).unwrap();
+        (r.reports.len(), cache.retessellated)
+    };
+    c.bench_function(
+        "20x20 bicubic grid, drag of an inner point: move + re-fair + refresh + re-tessellate 32x32",
+        |b| b.iter(|| event(&mut s, &mut cache)),
+    );
+    // The colour of every vertex of the 400 patches (440,000), which a frame recomputes when the range moves.
+    c.bench_function("20x20 bicubic grid, drag of an inner point: the same + colour every vertex", |b| {
+        b.iter(|| {
+            event(&mut s, &mut cache);
+            let meshes = cache.update(&s, 0, Some(32)).unwrap();
+            let map = ColourMap::StrainDensity;
+            let range = auto_range(meshes, map);
+            let colours: usize = meshes
+                .iter()
+                .map(|m| {
+                    (0..m.positions.len())
+                        .map(|v| colour(m.value(v, map), range, signed(map))[0] as usize)
+                        .sum::<usize>()
+                })
+                .sum();
+            colours
+        })
+    });
+    s.doc.end_group();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(std::time::Duration::from_secs(5));
-    targets = retessellate, frame
+    targets = retessellate, frame, drag_20x20
 }
 criterion_main!(benches);

@@ -309,3 +309,60 @@ fn surface_read_outs_are_recomputed_for_the_patches_that_changed_only() {
     assert_ne!(moved.current[3], first.current[3]);
     assert_eq!(moved.current[..3], first.current[..3]);
 }
+
+/// A rows × cols grid of bicubics over a bumpy height field, no criterion (each patch its default plate).
+fn bicubic_grid(rows: usize, cols: usize) -> Document {
+    use ratbez_core::document::{PatchDoc, SurfaceDoc};
+    let z = |i: usize, j: usize| 0.3 * (i as f64 * 0.7).sin() * (j as f64 * 0.5).cos() + 0.05 * ((i * j) % 3) as f64;
+    let mut patches = Vec::new();
+    for r in 0..rows {
+        for c in 0..cols {
+            let points = (0..4)
+                .map(|i| {
+                    (0..4)
+                        .map(|j| {
+                            let (gi, gj) = (3 * c + i, 3 * r + j);
+                            vec![gi as f64 / 3.0, gj as f64 / 3.0, z(gi, gj)]
+                        })
+                        .collect()
+                })
+                .collect();
+            patches.push(PatchDoc::Tensor { points, weights: vec![vec![1.0; 4]; 4] });
+        }
+    }
+    let s = SurfaceDoc { name: "grid".into(), patches, grid: Some([rows, cols]), fairing: None };
+    Document { ratbez: 1, curves: vec![], surfaces: vec![s] }
+}
+
+#[test]
+fn a_drag_refairs_the_patches_that_hold_the_point_as_a_full_refair_would() {
+    use editor::surface::commands::{coincident, refair_surface, refair_surface_patches, SurfaceCommand};
+    let mut s = Session::of(bicubic_grid(3, 3));
+    // The shared corner of patches 0, 1, 3, 4 (row-major, 3 a row).
+    let id = SurfacePointId { surface: 0, patch: 0, index: 15 };
+    let p = patch_points(&s.doc.document().surfaces[0].patches[0])[15];
+    s.doc.apply_surface(&SurfaceCommand::MovePoint { id, to: (p + ratbez_core::DVec3::Z * 0.2).to_array() }).unwrap();
+    let mut touched: Vec<usize> = coincident(s.doc.document(), id).iter().map(|q| q.patch).collect();
+    touched.sort_unstable();
+    touched.dedup();
+    assert_eq!(touched, [0, 1, 3, 4]);
+    let before = s.doc.document().clone();
+    let mut full = editor::session::EditorDocument::new(before.clone());
+    refair_surface(&mut full, 0, 100).unwrap();
+    let r = refair_surface_patches(&mut s.doc, 0, 100, Some(&touched)).unwrap();
+    assert_eq!(r.reports.len(), 4);
+    let (now, all) = (&s.doc.document().surfaces[0].patches, &full.document().surfaces[0].patches);
+    for k in 0..9 {
+        if touched.contains(&k) {
+            assert_eq!(now[k], all[k], "patch {k}: what a full re-fair gives it");
+        } else {
+            assert_eq!(now[k], before.surfaces[0].patches[k], "patch {k} untouched");
+        }
+    }
+    // Some touched patch reached a minimum and took new weights (others report why they kept theirs).
+    assert!(touched.iter().any(|&k| now[k] != before.surfaces[0].patches[k]), "{:?}", r.kept);
+    assert_eq!(r.kept.len() + touched.iter().filter(|&&k| now[k] != before.surfaces[0].patches[k]).count(), 4);
+    // One undo step takes the re-fair back.
+    s.doc.undo();
+    assert_eq!(s.doc.document(), &before);
+}

@@ -76,17 +76,22 @@ pub fn check_values(
 }
 
 /// Check a parameter interval [u0, u1].
-pub fn check_interval([u0, u1]: [f64; 2], what: &ElementPath) -> Result<()> {
+pub fn check_interval(interval: [f64; 2], what: &ElementPath) -> Result<()> {
+    check_interval_at(interval, || what.clone())
+}
+
+/// [`check_interval`] with the path built only for an error (patches are validated on every edit).
+pub fn check_interval_at([u0, u1]: [f64; 2], what: impl Fn() -> ElementPath) -> Result<()> {
     let ok = u0.is_finite() && u1.is_finite() && u0 < u1;
     if !ok {
         return Err(CoreError::BadInterval {
-            what: what.clone(),
+            what: what(),
             reason: format!("[{}, {}] must be finite with u0 < u1", show(u0), show(u1)),
         });
     }
     if u0.abs().max(u1.abs()) > MAX_COORDINATE || u1 - u0 < MIN_SPAN {
         return Err(CoreError::BadInterval {
-            what: what.clone(),
+            what: what(),
             reason: format!(
                 "[{}, {}]: interval ends must lie within ±{} and the length must be at least {}",
                 show(u0),
@@ -101,8 +106,18 @@ pub fn check_interval([u0, u1]: [f64; 2], what: &ElementPath) -> Result<()> {
 
 /// Check a degree against its limit; `kind` is `curve`, `tensor-patch` or `triangle`.
 pub fn check_degree(degree: usize, max: usize, kind: &'static str, what: &ElementPath) -> Result<()> {
+    check_degree_at(degree, max, kind, || what.clone())
+}
+
+/// [`check_degree`] with the path built only for an error.
+pub fn check_degree_at(
+    degree: usize,
+    max: usize,
+    kind: &'static str,
+    what: impl FnOnce() -> ElementPath,
+) -> Result<()> {
     if degree > max {
-        return Err(CoreError::DegreeTooHigh { what: what.clone(), kind, max, got: degree });
+        return Err(CoreError::DegreeTooHigh { what: what(), kind, max, got: degree });
     }
     Ok(())
 }

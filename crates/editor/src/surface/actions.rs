@@ -1,7 +1,7 @@
 //! The surface workspace's actions applied to the session: edits with live re-fairing, whole surfaces
 //! added, removed, duplicated, renamed and moved, each one undo step.
 
-use super::commands::{refair_surface, SurfaceCommand};
+use super::commands::{coincident, refair_surface_patches, SurfaceCommand};
 use super::{SurfaceAction, SurfaceWorkspace, SURFACE_FRAME_BUDGET};
 use crate::session::{Session, Status, FULL_BUDGET};
 
@@ -10,7 +10,13 @@ pub fn apply(ws: &mut SurfaceWorkspace, s: &mut Session, action: SurfaceAction) 
     match action {
         SurfaceAction::BeginDrag => s.doc.begin_group(),
         SurfaceAction::DragPoint(id, to) => match s.doc.apply_surface(&SurfaceCommand::MovePoint { id, to }) {
-            Ok(()) if ws.view.live => refair(ws, s, id.surface, SURFACE_FRAME_BUDGET),
+            Ok(()) if ws.view.live => {
+                // The patches that hold the point (it may be shared): the others' optima did not move.
+                let mut touched: Vec<usize> = coincident(s.doc.document(), id).iter().map(|q| q.patch).collect();
+                touched.sort_unstable();
+                touched.dedup();
+                refair_patches(ws, s, id.surface, SURFACE_FRAME_BUDGET, Some(&touched))
+            }
             Ok(()) => {}
             Err(e) => s.status = Status::error(format!("move refused: {e}")),
         },
@@ -77,7 +83,12 @@ pub fn apply(ws: &mut SurfaceWorkspace, s: &mut Session, action: SurfaceAction) 
 
 /// Re-fair a surface and say what the solver reached.
 pub(super) fn refair(ws: &mut SurfaceWorkspace, s: &mut Session, surface: usize, budget: u64) {
-    match refair_surface(&mut s.doc, surface, budget) {
+    refair_patches(ws, s, surface, budget, None)
+}
+
+/// [`refair`] of `patches` only where the criterion fairs patches on their own.
+fn refair_patches(ws: &mut SurfaceWorkspace, s: &mut Session, surface: usize, budget: u64, patches: Option<&[usize]>) {
+    match refair_surface_patches(&mut s.doc, surface, budget, patches) {
         Ok(r) => {
             let its: u64 = r.reports.iter().map(|x| x.iterations).max().unwrap_or(0);
             s.status = if r.kept.is_empty() {

@@ -11,7 +11,7 @@ use web_time::Instant;
 
 use ratbez_core::document::{point3, surface_path, Document, PatchDoc, Surface, SurfaceDoc, SurfaceFairingSpec};
 use ratbez_core::DVec3;
-use ratbez_opt::surface::fair_surface;
+use ratbez_opt::surface::{fair_patch, fair_surface, faired_jointly};
 use ratbez_opt::FairingReport;
 use ratbez_opt::SolveOptions;
 
@@ -32,6 +32,8 @@ pub enum SurfaceCommand {
     MovePoint { id: SurfacePointId, to: [f64; 3] },
     /// Replace a patch's weights (flat, as [`SurfacePointId::index`]).
     SetWeights { surface: usize, patch: usize, weights: Vec<f64> },
+    /// Replace the weights of several patches at once (one validation of the surface: a re-fair).
+    SetPatchWeights { surface: usize, weights: Vec<(usize, Vec<f64>)> },
     /// Set or clear the surface's criterion (cleared: each patch's default, plate or stiffness).
     SetFairing { surface: usize, spec: Option<SurfaceFairingSpec> },
     /// Move every point of the surface by `by`.
@@ -91,6 +93,7 @@ impl SurfaceCommand {
         match self {
             SurfaceCommand::MovePoint { id, .. } => id.surface,
             SurfaceCommand::SetWeights { surface, .. }
+            | SurfaceCommand::SetPatchWeights { surface, .. }
             | SurfaceCommand::SetFairing { surface, .. }
             | SurfaceCommand::Translate { surface, .. }
             | SurfaceCommand::Rename { surface, .. } => *surface,
@@ -109,6 +112,16 @@ impl EditorDocument {
     }
 }
 
+/// Replace the weights of patch `patch` (flat).
+fn set_weights(s: &mut SurfaceDoc, patch: usize, weights: &[f64]) -> Result<(), String> {
+    let p = s.patches.get_mut(patch).ok_or("no such patch")?;
+    if patch_weights(p).len() != weights.len() {
+        return Err(format!("{} weights for a patch of {}", weights.len(), patch_weights(p).len()));
+    }
+    p.set_weights(weights);
+    Ok(())
+}
+
 /// Apply a surface command to a copy of its surface (`moved`: the points a move moves).
 fn edit(s: &mut SurfaceDoc, cmd: &SurfaceCommand, moved: &[SurfacePointId]) -> Result<(), String> {
     match cmd {
@@ -123,13 +136,9 @@ fn edit(s: &mut SurfaceDoc, cmd: &SurfaceCommand, moved: &[SurfacePointId]) -> R
             }
             Ok(())
         }
-        SurfaceCommand::SetWeights { patch, weights, .. } => {
-            let p = s.patches.get_mut(*patch).ok_or("no such patch")?;
-            if patch_weights(p).len() != weights.len() {
-                return Err(format!("{} weights for a patch of {}", weights.len(), patch_weights(p).len()));
-            }
-            p.set_weights(weights);
-            Ok(())
+        SurfaceCommand::SetWeights { patch, weights, .. } => set_weights(s, *patch, weights),
+        SurfaceCommand::SetPatchWeights { weights, .. } => {
+            weights.iter().try_for_each(|(patch, w)| set_weights(s, *patch, w))
         }
         SurfaceCommand::SetFairing { spec, .. } => {
             s.fairing = spec.clone();
@@ -160,26 +169,58 @@ pub struct SurfaceRefair {
 
 /// Re-fair surface `i` and take the weights of every patch that reached its optimum.
 pub fn refair_surface(ed: &mut EditorDocument, i: usize, budget: u64) -> Result<SurfaceRefair, String> {
+    refair_surface_patches(ed, i, budget, None)
+}
+
+/// [`refair_surface`] of `patches` only (the patches a moved point belongs to), when the surface's
+/// criterion fairs each patch on its own; a grid faired jointly is re-faired whole.
+pub fn refair_surface_patches(
+    ed: &mut EditorDocument,
+    i: usize,
+    budget: u64,
+    patches: Option<&[usize]>,
+) -> Result<SurfaceRefair, String> {
     let t0 = Instant::now();
     let sd = ed.document().surfaces.get(i).ok_or_else(|| format!("no surface {i}"))?;
     let path = surface_path(i, sd);
-    // The document changed since the frame's geometry was made (this is an action): validated here.
-    let surface: Surface = sd.to_surface(&path).map_err(|e| e.to_string())?;
     let opts = SolveOptions { max_iters: budget, ..Default::default() };
-    let reports = fair_surface(&surface, sd.fairing.as_ref(), &opts, &path).map_err(|e| e.to_string())?;
+    let spec = sd.fairing.as_ref();
+    let reports: Vec<(usize, FairingReport)> = match patches.filter(|_| !faired_jointly(sd.grid.is_some(), spec)) {
+        // Each patch on its own: only the touched ones are read (validated) and faired.
+        Some(ps) => ps
+            .iter()
+            .map(|&k| {
+                let what = path.patch(k);
+                let doc = sd.patches.get(k).ok_or_else(|| format!("no patch {k}"))?;
+                let p = doc.to_patch(&what).map_err(|e| e.to_string())?;
+                fair_patch(&p, spec, &opts, &what).map(|r| (k, r)).map_err(|e| e.to_string())
+            })
+            .collect::<Result<_, String>>()?,
+        None => {
+            // The document changed since the frame's geometry was made (this is an action): validated here.
+            let surface: Surface = sd.to_surface(&path).map_err(|e| e.to_string())?;
+            fair_surface(&surface, spec, &opts, &path).map_err(|e| e.to_string())?.into_iter().enumerate().collect()
+        }
+    };
     let mut kept = Vec::new();
-    for (k, r) in reports.iter().enumerate() {
+    let mut taken = Vec::new();
+    for (k, r) in &reports {
         let bad_corner = r.corners.iter().find(|c| !c.ok);
         if let Some(c) = bad_corner {
             let why = c.reason.map(|r| r.to_string()).unwrap_or_default();
-            kept.push((k, format!("twist weight {:?} kept (Remark 4.5): {why}", c.index)));
+            kept.push((*k, format!("twist weight {:?} kept (Remark 4.5): {why}", c.index)));
         }
         // Twist: the closed form's weights are optimal where it applies and unchanged elsewhere.
         if r.is_verified_minimum() || !r.corners.is_empty() {
-            ed.apply_surface(&SurfaceCommand::SetWeights { surface: i, patch: k, weights: r.weights.clone() })?;
+            taken.push((*k, r.weights.clone()));
         } else {
-            kept.push((k, format!("weights kept: not a verified minimum ({})", r.termination)));
+            kept.push((*k, format!("weights kept: not a verified minimum ({})", r.termination)));
         }
     }
+    // One command: the surface is validated once, not once a patch (a 20 × 20 grid re-fair took 2 s).
+    if !taken.is_empty() {
+        ed.apply_surface(&SurfaceCommand::SetPatchWeights { surface: i, weights: taken })?;
+    }
+    let reports = reports.into_iter().map(|(_, r)| r).collect();
     Ok(SurfaceRefair { reports, time: t0.elapsed(), kept })
 }

@@ -187,7 +187,7 @@ pub fn point3(p: &[f64], path: &ElementPath) -> Result<DVec3> {
 }
 
 /// [`point3`] with the path built only for an error (validation runs per point on every edit).
-fn point3_at(p: &[f64], path: impl FnOnce() -> ElementPath) -> Result<DVec3> {
+pub(crate) fn point3_at(p: &[f64], path: impl FnOnce() -> ElementPath) -> Result<DVec3> {
     let v = match p {
         [x, y] => DVec3::new(*x, *y, 0.0),
         [x, y, z] => DVec3::new(*x, *y, *z),

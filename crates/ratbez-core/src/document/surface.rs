@@ -13,7 +13,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::point3;
+use super::point3_at;
 use crate::error::{CoreError, Result};
 use crate::patch::{PatchGrid, TensorPatch, TrianglePatch};
 use crate::path::ElementPath;
@@ -186,15 +186,18 @@ impl PatchDoc {
                     .map(|(i, row)| {
                         row.iter()
                             .enumerate()
-                            .map(|(j, p)| point3(p, &path.point(i).index(j)))
+                            .map(|(j, p)| point3_at(p, || path.point(i).index(j)))
                             .collect::<Result<Vec<_>>>()
                     })
                     .collect::<Result<Vec<_>>>()?;
                 Ok(Patch::Tensor(TensorPatch::named(rows, weights.clone(), path)?))
             }
             PatchDoc::Triangle { degree, points, weights } => {
-                let pts =
-                    points.iter().enumerate().map(|(k, p)| point3(p, &path.point(k))).collect::<Result<Vec<_>>>()?;
+                let pts = points
+                    .iter()
+                    .enumerate()
+                    .map(|(k, p)| point3_at(p, || path.point(k)))
+                    .collect::<Result<Vec<_>>>()?;
                 Ok(Patch::Triangle(TrianglePatch::named(*degree, pts, weights.clone(), path)?))
             }
         }

@@ -93,7 +93,7 @@ impl TensorPatch {
         domain: [[f64; 2]; 2],
         what: &ElementPath,
     ) -> Result<Self> {
-        limits::check_degree(m.max(n), limits::MAX_TENSOR_DEGREE, "tensor-patch", &what.field("points"))?;
+        limits::check_degree_at(m.max(n), limits::MAX_TENSOR_DEGREE, "tensor-patch", || what.field("points"))?;
         let count = (m + 1).checked_mul(n + 1);
         if count != Some(points.len()) || points.len() != weights.len() {
             return Err(CoreError::LengthMismatch { what: what.clone(), points: points.len(), weights: weights.len() });
@@ -101,7 +101,7 @@ impl TensorPatch {
         let at = |field: &'static str, k: usize| what.entry(field, k / (n + 1)).index(k % (n + 1));
         limits::check_values(&points, &weights, |k| at("points", k), |k| at("weights", k))?;
         for (axis, d) in domain.iter().enumerate() {
-            limits::check_interval(*d, &what.entry("domain", axis))?;
+            limits::check_interval_at(*d, || what.entry("domain", axis))?;
         }
         let homog = limits::homogeneous(&points, &weights);
         Ok(TensorPatch { m, n, points, weights, homog, domain })

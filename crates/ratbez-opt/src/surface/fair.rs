@@ -120,6 +120,30 @@ fn each_patch<T>(
         .collect()
 }
 
+/// Whether the patches of a surface are faired jointly: a grid under `plate` or `plate-boundary` (then
+/// moving one patch changes every patch's optimum); otherwise each patch is faired on its own.
+pub fn faired_jointly(grid: bool, spec: Option<&SurfaceFairingSpec>) -> bool {
+    grid && spec
+        .is_some_and(|s| matches!(s.criterion, SurfaceCriterionName::Plate | SurfaceCriterionName::PlateBoundary))
+}
+
+/// Fair one patch on its own under `spec` (its kind's default when `None`): what [`fair_surface`] does for
+/// each patch of a surface that is not [`faired_jointly`], and what an editor re-fairs after a point of
+/// the patch moved.
+pub fn fair_patch(
+    p: &Patch,
+    spec: Option<&SurfaceFairingSpec>,
+    opts: &SolveOptions,
+    what: &ElementPath,
+) -> Result<FairingReport> {
+    let own = spec.cloned().unwrap_or_else(|| default_spec(p));
+    match patch_method(p, &own, true, what)? {
+        PatchMethod::Twist(t) => twist_report(t, what),
+        PatchMethod::Solve(c, normalisation) => solved(&*c, opts, normalisation),
+    }
+    .map_err(|e| e.located(what))
+}
+
 /// The corners of the unit square, in local parameters.
 const CORNERS: [[f64; 2]; 4] = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
 
@@ -130,29 +154,25 @@ pub fn fair_surface(
     opts: &SolveOptions,
     what: &ElementPath,
 ) -> Result<Vec<FairingReport>> {
-    if let (Some(grid), Some(spec)) = (&surface.grid, spec) {
-        if matches!(spec.criterion, SurfaceCriterionName::Plate | SurfaceCriterionName::PlateBoundary) {
-            let at = (spec.criterion == SurfaceCriterionName::PlateBoundary).then(|| spec.at());
-            let c = PlateCriterion::grid(grid, at.as_deref(), &fixed2(spec), what)?;
-            let before = c.patch_values(&c.start());
-            let s = minimise(&c, opts).map_err(|e| e.located(&what.field("grid")))?;
-            let after = c.patch_values(&s.weights);
-            let weights = c.patch_weights(&s.weights);
-            return Ok((0..grid.patches().len())
-                .map(|k| FairingReport {
-                    before: before[k],
-                    after: after[k],
-                    weights: weights[k].clone(),
-                    normalisation: Some(describe(c.normalisation())),
-                    ..s.clone()
-                })
-                .collect());
-        }
+    if let (Some(grid), Some(spec)) = (&surface.grid, spec.filter(|s| faired_jointly(true, Some(s)))) {
+        let at = (spec.criterion == SurfaceCriterionName::PlateBoundary).then(|| spec.at());
+        let c = PlateCriterion::grid(grid, at.as_deref(), &fixed2(spec), what)?;
+        let before = c.patch_values(&c.start());
+        let s = minimise(&c, opts).map_err(|e| e.located(&what.field("grid")))?;
+        let after = c.patch_values(&s.weights);
+        let weights = c.patch_weights(&s.weights);
+        return Ok((0..grid.patches().len())
+            .map(|k| FairingReport {
+                before: before[k],
+                after: after[k],
+                weights: weights[k].clone(),
+                normalisation: Some(describe(c.normalisation())),
+                ..s.clone()
+            })
+            .collect());
     }
-    each_patch(surface, spec, what, |p, own, what| match patch_method(p, own, true, what)? {
-        PatchMethod::Twist(t) => twist_report(t, what),
-        PatchMethod::Solve(c, normalisation) => solved(&*c, opts, normalisation),
-    })
+    let patches = surface.patches.iter().enumerate();
+    patches.map(|(k, p)| fair_patch(p, spec, opts, &what.patch(k))).collect()
 }
 
 /// Σ ‖Xuu‖² + 2‖Xuv‖² + ‖Xvv‖² at local points, from the geometry crate.

@@ -9,7 +9,7 @@ mod plate_nodes;
 mod triangle;
 mod twist;
 
-pub use fair::{default_spec, energy_patch, energy_surface, fair_surface};
+pub use fair::{default_spec, energy_patch, energy_surface, fair_patch, fair_surface, faired_jointly};
 pub use plate::{PlateCriterion, PlateNormalisation};
 pub use triangle::{triangle_stiffness, TRIANGLE_DIRECTIONS};
 pub use twist::{twist_weights, TwistCorner, TwistRefusal};
