@@ -180,6 +180,25 @@ impl PatchDoc {
     pub fn to_patch(&self, path: &ElementPath) -> Result<Patch> {
         match self {
             PatchDoc::Tensor { points, weights } => {
+                // A well-shaped net (every row as long as the first, at least 2 × 2, weights alike) is read
+                // straight into the flat arrays a patch keeps (a grid is validated on every edit); any other
+                // goes through `TensorPatch::named`, whose messages say what is wrong with the shape.
+                let n1 = points.first().map_or(0, |r| r.len());
+                let shaped = points.len() >= 2
+                    && n1 >= 2
+                    && weights.len() == points.len()
+                    && points.iter().zip(weights).all(|(r, w)| r.len() == n1 && w.len() == n1);
+                if shaped {
+                    let mut flat = Vec::with_capacity(points.len() * n1);
+                    for (i, row) in points.iter().enumerate() {
+                        for (j, p) in row.iter().enumerate() {
+                            flat.push(point3_at(p, || path.point(i).index(j))?);
+                        }
+                    }
+                    let w = weights.iter().flatten().copied().collect();
+                    let (m, n) = (points.len() - 1, n1 - 1);
+                    return Ok(Patch::Tensor(TensorPatch::from_flat(m, n, flat, w, [[0.0, 1.0], [0.0, 1.0]], path)?));
+                }
                 let rows = points
                     .iter()
                     .enumerate()
