@@ -45,6 +45,17 @@ fn grid_of(n: usize) -> Document {
     doc
 }
 
+/// The strain-density colour of every vertex of `meshes` over their automatic range (a checksum of the
+/// red channels, so that nothing is optimised away).
+fn colour_every_vertex(meshes: &[editor::surface::mesh::PatchMesh]) -> usize {
+    let map = ColourMap::StrainDensity;
+    let range = auto_range(meshes, map);
+    meshes
+        .iter()
+        .map(|m| (0..m.positions.len()).map(|v| colour(m.value(v, map), range, signed(map))[0] as usize).sum::<usize>())
+        .sum()
+}
+
 fn retessellate(c: &mut Criterion) {
     let mut s = Session::of(grid_doc());
     let mut cache = MeshCache::default();
@@ -64,17 +75,7 @@ fn retessellate(c: &mut Criterion) {
                     let to = base + ratbez_core::DVec3::Z * (0.01 * ((k % 8) as f64 - 3.5));
                     s.doc.apply_surface(&SurfaceCommand::MovePoint { id, to: to.to_array() }).unwrap();
                     s.refresh();
-                    let meshes = cache.update(&s, 0, Some(32)).unwrap();
-                    let map = ColourMap::StrainDensity;
-                    let range = auto_range(meshes, map);
-                    let colours: usize = meshes
-                        .iter()
-                        .map(|m| {
-                            (0..m.positions.len())
-                                .map(|v| colour(m.value(v, map), range, signed(map))[0] as usize)
-                                .sum::<usize>()
-                        })
-                        .sum();
+                    let colours = colour_every_vertex(cache.update(&s, 0, Some(32)).unwrap());
                     (cache.retessellated, colours)
                 })
             },
@@ -147,18 +148,7 @@ fn drag_20x20(c: &mut Criterion) {
     c.bench_function("20x20 bicubic grid, drag of an inner point: the same + colour every vertex", |b| {
         b.iter(|| {
             event(&mut s, &mut cache);
-            let meshes = cache.update(&s, 0, Some(32)).unwrap();
-            let map = ColourMap::StrainDensity;
-            let range = auto_range(meshes, map);
-            let colours: usize = meshes
-                .iter()
-                .map(|m| {
-                    (0..m.positions.len())
-                        .map(|v| colour(m.value(v, map), range, signed(map))[0] as usize)
-                        .sum::<usize>()
-                })
-                .sum();
-            colours
+            colour_every_vertex(cache.update(&s, 0, Some(32)).unwrap())
         })
     });
     s.doc.end_group();
