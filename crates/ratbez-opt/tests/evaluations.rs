@@ -43,16 +43,17 @@ impl Criterion for Counted<'_> {
     }
 }
 
-/// Newton's method in log-weights with step halving, to a gradient of 1e-9 relative: the reference.
-fn plain_newton(c: &SegmentCriterion) -> Option<Vec<f64>> {
+/// Newton's method in log-weights with step halving, to a gradient of 1e-9 relative: the reference, with the
+/// number of evaluations with derivatives it took.
+fn plain_newton(c: &SegmentCriterion) -> Option<(Vec<f64>, u64)> {
     let n = c.dim();
     let mut y: DVector<f64> = DVector::from_iterator(n, c.start().iter().map(|v| v.ln()));
-    for _ in 0..200 {
+    for k in 1..=200 {
         let x = y.map(f64::exp);
         let (f, g, h) = c.derivatives(x.as_slice());
         let gy = g.component_mul(&x);
         if gy.amax() <= 1e-9 * f.abs() {
-            return Some(x.as_slice().to_vec());
+            return Some((x.as_slice().to_vec(), k));
         }
         let hy = DMatrix::from_fn(n, n, |i, j| x[i] * h[(i, j)] * x[j] + if i == j { gy[i] } else { 0.0 });
         let s = -hy.cholesky()?.solve(&gy);
@@ -84,31 +85,39 @@ fn points(p: &[(f64, f64, f64)]) -> Vec<DVec3> {
     p.iter().map(|&(x, y, z)| DVec3::new(x, y, z)).collect()
 }
 
-/// Solve counted; the result must be a verified minimum equal to the reference's.
-fn counted_solve(c: &SegmentCriterion) -> Option<(u64, u64)> {
+/// Solve counted; the result must be a verified minimum equal to the reference's. Returns the solver's
+/// evaluations with derivatives and values, and the reference's evaluations with derivatives.
+fn counted_solve(c: &SegmentCriterion) -> Option<(u64, u64, Option<u64>)> {
     let counted = Counted { inner: c, values: Cell::new(0), derivatives: Cell::new(0) };
     let r = minimise(&counted, &SolveOptions::default()).unwrap();
     if !r.is_verified_minimum() {
         return None;
     }
-    if let Some(reference) = plain_newton(c) {
-        for (a, b) in r.weights.iter().zip(&reference) {
-            assert!((a - b).abs() <= 1e-8 * b, "solver {:?} vs plain Newton {reference:?}", r.weights);
+    let reference = plain_newton(c);
+    if let Some((w, _)) = &reference {
+        for (a, b) in r.weights.iter().zip(w) {
+            assert!((a - b).abs() <= 1e-8 * b, "solver {:?} vs plain Newton {w:?}", r.weights);
         }
     }
-    Some((counted.derivatives.get(), counted.values.get()))
+    Some((counted.derivatives.get(), counted.values.get(), reference.map(|(_, k)| k)))
 }
 
 #[test]
 fn the_worked_examples_take_a_handful_of_newton_iterations() {
     let degree4 = points(&[(0.0, 0.0, 0.0), (0.0, 1.0, 1.2), (0.0, 2.0, 0.8), (0.0, 3.0, 1.0), (0.0, 4.0, 0.0)]);
     let cubic = points(&[(0.0, 0.0, 0.0), (0.0, 1.0, 1.0), (0.0, 2.0, 5.0), (0.0, 3.0, 0.0)]);
-    // The bounds are what the solver takes now; before the extrapolation it took 9, 9 and 9.
-    for (name, p, most) in [("degree 4 (Fig. 14)", degree4, 7), ("cubic 3.3.3", cubic, 9), ("quintic arch", arch(), 7)]
-    {
-        let (d, v) = counted_solve(&stiffness_at_ends(p)).unwrap_or_else(|| panic!("{name}: no verified minimum"));
-        eprintln!("{name}: {d} evaluations with derivatives, {v} values");
-        assert!(d <= most, "{name}: {d} evaluations with derivatives");
+    // Never more evaluations with derivatives than plain Newton from the same start (to its looser 1e-9
+    // test), and fewer on the arch, whose Newton steps go about a third of the way.
+    for (name, p) in [("degree 4 (Fig. 14)", degree4), ("cubic 3.3.3", cubic), ("quintic arch", arch())] {
+        let (d, v, plain) =
+            counted_solve(&stiffness_at_ends(p)).unwrap_or_else(|| panic!("{name}: no verified minimum"));
+        eprintln!("{name}: {d} evaluations with derivatives, {v} values; plain Newton {plain:?}");
+        if let Some(plain) = plain {
+            assert!(d <= plain, "{name}: {d} evaluations with derivatives, plain Newton {plain}");
+            if name == "quintic arch" {
+                assert!(d < plain, "{name}: {d} vs {plain}");
+            }
+        }
     }
 }
 
@@ -120,17 +129,24 @@ fn designer_like_quintics_take_fewer_newton_iterations() {
         (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     };
     let (mut solved, mut derivatives, mut values) = (0u64, 0u64, 0u64);
+    let (mut both, mut ours, mut plain) = (0u64, 0u64, 0u64);
     for _ in 0..1000 {
         let p: Vec<DVec3> = arch().iter().map(|p| *p + 0.6 * DVec3::new(jitter(), jitter(), 0.0)).collect();
-        if let Some((d, v)) = counted_solve(&stiffness_at_ends(p)) {
+        if let Some((d, v, reference)) = counted_solve(&stiffness_at_ends(p)) {
             solved += 1;
             derivatives += d;
             values += v;
+            if let Some(k) = reference {
+                (both, ours, plain) = (both + 1, ours + d, plain + k);
+            }
         }
     }
     let (d, v) = (derivatives as f64 / solved as f64, values as f64 / solved as f64);
+    let (ours, plain) = (ours as f64 / both as f64, plain as f64 / both as f64);
     eprintln!("{solved} verified minima; per solve {d:.2} evaluations with derivatives, {v:.2} values");
+    eprintln!("where plain Newton converged too ({both}): {ours:.2} against its {plain:.2}");
     assert!(solved >= 950, "{solved}");
-    // The same trust region without the extrapolation took 8.92 (and 8.92 values) on this set.
-    assert!(d <= 7.0, "{d}");
+    // Fewer Newton iterations than plain Newton by at least a fifth (the trust region without the
+    // extrapolation took 8.92 on this set, 6.73 with it).
+    assert!(ours <= 0.8 * plain, "{ours} vs plain Newton {plain}");
 }
