@@ -118,7 +118,12 @@ fn check_document(text: &str) {
             for (s, es) in c["segments"].as_array().unwrap().iter().zip(ec["segments"].as_array().unwrap()) {
                 if s["converged"] == true && s["local_minimum"] == true {
                     let (after, now) = (s["after"].as_f64().unwrap(), es["value"].as_f64().unwrap());
-                    assert!((after - now).abs() <= 1e-8 * after.abs().max(1e-300) + 1e-300, "{after} vs {now}\n{text}");
+                    // A minimum far below the start is a residual of terms of the start's size cancelling:
+                    // each of its r_k carries a rounding error of ~ε·√before, so the value is known only to
+                    // ~2ε·√(after·before) (seen: coordinates of 1e19 with β = 1e200, after/before = 1e-31).
+                    let noise = 1e-13 * (after.abs() * s["before"].as_f64().unwrap().abs()).sqrt();
+                    let tol = 1e-8 * after.abs().max(1e-300) + noise + 1e-300;
+                    assert!((after - now).abs() <= tol, "{after} vs {now}\n{text}");
                 }
             }
         }
@@ -273,6 +278,17 @@ fn generated() -> impl Strategy<Value = String> {
         }
         format!(r#"{{ "ratbez": 1, "curves": [ {{ "name": "g", "segments": [{}]{crit} }} ] }}"#, out.join(","))
     })
+}
+
+/// A case the fuzzer found: a coordinate of 1.2e19 under β = 1e200 at two parameters, whose minimum is
+/// 1e-31 of its start (the faired value is then rounding noise of the start's terms).
+#[test]
+fn a_minimum_at_the_rounding_floor_rereads_within_its_noise() {
+    check_document(
+        r#"{ "ratbez": 1, "curves": [ { "name": "spike", "segments": [
+            { "points": [[0, 0, 0], [0, 1, 12297829382473034411], [0, 2, 5], [0, 3, 0]], "weights": [1, 1, 1, 1] } ],
+            "fairing": { "criterion": "stiffness", "alpha": 0.8, "beta": 1e200, "at": [0.2, 0.8] } } ] }"#,
+    );
 }
 
 proptest! {
