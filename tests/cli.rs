@@ -518,4 +518,23 @@ fn fair_energy_and_eval_give_the_same_report_for_every_thread_count() {
     for out in [&one, &quiet] {
         assert!(!String::from_utf8_lossy(&out.stderr).contains("fairing"), "{}", String::from_utf8_lossy(&out.stderr));
     }
+    // Patches faired on their own go on the pool too: 400 bicubics under plate and under twist.
+    for criterion in [None, Some("twist")] {
+        let file = scratch("patches-400.json", &common::fixtures::bicubic_patches(400, criterion));
+        let run = |jobs: &str| ratbez(&["fair", file.to_str().unwrap(), "--jobs", jobs]);
+        let one = run("1");
+        // Under twist most of these corners are Remark 4.5's (a negative optimum): reported, exit code 1.
+        assert_eq!(
+            one.status.success(),
+            criterion.is_none(),
+            "{criterion:?}: {}",
+            String::from_utf8_lossy(&one.stderr)
+        );
+        assert_eq!(json(&one)["surfaces"][0]["patches"].as_array().unwrap().len(), 400);
+        let many = run("2");
+        assert!(many.stdout == one.stdout && many.stderr == one.stderr, "{criterion:?}: --jobs 2 printed otherwise");
+        assert_eq!(many.status.code(), one.status.code());
+        let energy = |jobs: &str| ratbez(&["energy", file.to_str().unwrap(), "--jobs", jobs]).stdout;
+        assert!(energy("1") == energy("2"), "{criterion:?}: energy differs between thread counts");
+    }
 }

@@ -114,9 +114,10 @@ fn frame(c: &mut Criterion) {
     );
 }
 
-/// A drag event on a 20 × 20 bicubic grid with live fairing (each patch its default plate criterion):
-/// move an inner point, re-fair the patch that holds it within the frame budget, bring the geometry to
-/// the new revision, re-tessellate the changed patches at 32 × 32 and colour every vertex.
+/// A drag event on a 20 × 20 bicubic grid with live fairing (no criterion: the grid's joint plate, which
+/// finds every weight of a bicubic grid on a shared boundary or next to one, and leaves them): move an
+/// inner point, re-fair, bring the geometry to the new revision, re-tessellate the changed patches at
+/// 32 × 32 and colour every vertex.
 fn drag_20x20(c: &mut Criterion) {
     use editor::surface::commands::{coincident, refair_surface_patches};
     let mut s = Session::of(grid_of(20));

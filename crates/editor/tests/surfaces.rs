@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use editor::app::Mode;
 use editor::render::Prim;
-use editor::session::Recent;
+use editor::session::{EditorDocument, Recent};
 use editor::session::{Level, Session, ShellAction};
 use editor::surface::commands::{patch_points, SurfacePointId};
 use editor::surface::mesh::{tensor_mesh, triangle_mesh, ColourMap};
@@ -310,10 +310,13 @@ fn surface_read_outs_are_recomputed_for_the_patches_that_changed_only() {
     assert_eq!(moved.current[..3], first.current[..3]);
 }
 
-/// A rows × cols grid of bicubics over a bumpy height field, no criterion (each patch its default plate).
-fn bicubic_grid(rows: usize, cols: usize) -> Document {
+/// A rows × cols grid of bicubics over a bumpy height field under `fairing` (`None`: the grid's default, the
+/// joint plate).
+fn bicubic_grid(rows: usize, cols: usize, fairing: Option<SurfaceFairingSpec>) -> Document {
     use ratbez_core::document::{PatchDoc, SurfaceDoc};
-    let z = |i: usize, j: usize| 0.3 * (i as f64 * 0.7).sin() * (j as f64 * 0.5).cos() + 0.05 * ((i * j) % 3) as f64;
+    let z = |i: usize, j: usize| {
+        0.3 * (i as f64 * 0.7 + 0.5).sin() * (j as f64 * 0.5 + 0.3).cos() + 0.05 * ((i * j) % 3) as f64
+    };
     let mut patches = Vec::new();
     for r in 0..rows {
         for c in 0..cols {
@@ -330,15 +333,14 @@ fn bicubic_grid(rows: usize, cols: usize) -> Document {
             patches.push(PatchDoc::Tensor { points, weights: vec![vec![1.0; 4]; 4] });
         }
     }
-    let s = SurfaceDoc { name: "grid".into(), patches, grid: Some([rows, cols]), fairing: None };
+    let s = SurfaceDoc { name: "grid".into(), patches, grid: Some([rows, cols]), fairing };
     Document { ratbez: 1, curves: vec![], surfaces: vec![s] }
 }
 
-#[test]
-fn a_drag_refairs_the_patches_that_hold_the_point_as_a_full_refair_would() {
-    use editor::surface::commands::{coincident, refair_surface, refair_surface_patches, SurfaceCommand};
-    let mut s = Session::of(bicubic_grid(3, 3));
-    // The shared corner of patches 0, 1, 3, 4 (row-major, 3 a row).
+/// Move the corner shared by patches 0, 1, 3, 4 of a 3 × 3 grid and re-fair the patches holding it; the
+/// document before the re-fair, a full re-fair of it, and the patches touched.
+fn drag_shared_corner(s: &mut Session) -> (Document, EditorDocument, Vec<usize>) {
+    use editor::surface::commands::{coincident, refair_surface, SurfaceCommand};
     let id = SurfacePointId { surface: 0, patch: 0, index: 15 };
     let p = patch_points(&s.doc.document().surfaces[0].patches[0])[15];
     s.doc.apply_surface(&SurfaceCommand::MovePoint { id, to: (p + ratbez_core::DVec3::Z * 0.2).to_array() }).unwrap();
@@ -347,8 +349,17 @@ fn a_drag_refairs_the_patches_that_hold_the_point_as_a_full_refair_would() {
     touched.dedup();
     assert_eq!(touched, [0, 1, 3, 4]);
     let before = s.doc.document().clone();
-    let mut full = editor::session::EditorDocument::new(before.clone());
+    let mut full = EditorDocument::new(before.clone());
     refair_surface(&mut full, 0, 100).unwrap();
+    (before, full, touched)
+}
+
+#[test]
+fn a_drag_refairs_the_patches_that_hold_the_point_as_a_full_refair_would() {
+    use editor::surface::commands::refair_surface_patches;
+    let twist = SurfaceFairingSpec::new(ratbez_core::document::SurfaceCriterionName::Twist);
+    let mut s = Session::of(bicubic_grid(3, 3, Some(twist)));
+    let (before, full, touched) = drag_shared_corner(&mut s);
     let r = refair_surface_patches(&mut s.doc, 0, 100, Some(&touched)).unwrap();
     assert_eq!(r.reports.len(), 4);
     let (now, all) = (&s.doc.document().surfaces[0].patches, &full.document().surfaces[0].patches);
@@ -359,10 +370,36 @@ fn a_drag_refairs_the_patches_that_hold_the_point_as_a_full_refair_would() {
             assert_eq!(now[k], before.surfaces[0].patches[k], "patch {k} untouched");
         }
     }
-    // Some touched patch reached a minimum and took new weights (others report why they kept theirs).
-    assert!(touched.iter().any(|&k| now[k] != before.surfaces[0].patches[k]), "{:?}", r.kept);
-    assert_eq!(r.kept.len() + touched.iter().filter(|&&k| now[k] != before.surfaces[0].patches[k]).count(), 4);
+    // Patch 0 holds the grid's corner (0, 0), whose twist weight it solves; every twist weight of patches
+    // 1, 3 and 4 is next to a shared boundary and stays (G1), which is no refusal.
+    assert_ne!(now[0], before.surfaces[0].patches[0], "{:?}", r.reports[0]);
+    for (k, rep) in touched.iter().zip(&r.reports).skip(1) {
+        assert!(rep.nothing_to_fair(), "patch {k}: {rep:?}");
+        assert_eq!(now[*k], before.surfaces[0].patches[*k]);
+    }
+    assert!(r.kept.is_empty(), "{:?}", r.kept);
+    // Along the shared boundaries nothing moved: the sides' points and normals are what they were.
+    let report = |d: &Document| d.surface(0).unwrap().grid.unwrap().boundary_report(16, 1e-6);
+    for (a, b) in report(s.doc.document()).iter().zip(&report(&before)) {
+        assert!((a.position_gap - b.position_gap).abs() < 1e-12 && (a.normal_angle - b.normal_angle).abs() < 1e-9);
+    }
     // One undo step takes the re-fair back.
     s.doc.undo();
     assert_eq!(s.doc.document(), &before);
+}
+
+#[test]
+fn a_grid_without_criterion_keeps_its_shared_boundaries_through_a_drag() {
+    use editor::surface::commands::refair_surface_patches;
+    let mut s = Session::of(bicubic_grid(3, 3, None));
+    let (before, full, touched) = drag_shared_corner(&mut s);
+    // Faired jointly (plate on each patch alone moved the boundary weights of each side on its own: cracks),
+    // and at the corners the joint plate has no free weight: nothing changes, and the reports say so.
+    let r = refair_surface_patches(&mut s.doc, 0, 100, Some(&touched)).unwrap();
+    assert_eq!(r.reports.len(), 9);
+    assert!(r.reports.iter().all(|rep| rep.nothing_to_fair()), "{:?}", r.reports);
+    assert_eq!(s.doc.document(), &before);
+    assert_eq!(full.document(), &before);
+    let grid = before.surface(0).unwrap().grid.unwrap();
+    assert!(grid.boundary_report(16, 1e-6).iter().all(|b| b.g0));
 }

@@ -4,12 +4,15 @@
 mod common;
 
 use common::{nelder_mead, Rng};
-use ratbez_core::document::read_document;
-use ratbez_core::patch::{tri_index, PatchGrid, TensorPatch, TrianglePatch};
+use ratbez_core::document::{read_document, SurfaceCriterionName, SurfaceFairingSpec};
+use ratbez_core::patch::{shared_sides, tri_index, PatchGrid, TensorPatch, TrianglePatch};
 use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
 use ratbez_opt::criterion::Criterion;
-use ratbez_opt::surface::{triangle_stiffness, twist_weights, PlateCriterion, PlateNormalisation, TRIANGLE_DIRECTIONS};
+use ratbez_opt::surface::{
+    energy_surface, fair_patch, fair_surface, faired_jointly, triangle_stiffness, twist_weights, PlateCriterion,
+    PlateNormalisation, TwistRefusal, TRIANGLE_DIRECTIONS,
+};
 use ratbez_opt::Stiffness;
 use ratbez_opt::{minimise, SolveOptions};
 
@@ -304,4 +307,91 @@ fn corner_closed_form_equals_the_generic_jet_evaluation() {
             assert!((&h - &h2).amax() <= 1e-9 * s, "({m}, {n}) {fixed:?}: {h} vs {h2}");
         }
     }
+}
+
+fn fig20() -> ratbez_core::document::Surface {
+    let doc =
+        read_document(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/fig20-biquintic-2x2.json"))
+            .unwrap();
+    doc.surface(0).unwrap()
+}
+
+fn regrid(grid: &PatchGrid, weights: impl Iterator<Item = Vec<f64>>) -> PatchGrid {
+    let patches = grid.patches().iter().zip(weights).map(|(p, w)| p.with_weights(w).unwrap()).collect();
+    PatchGrid::new(grid.rows(), grid.cols(), patches, &ElementPath::element("grid")).unwrap()
+}
+
+#[test]
+fn a_grid_without_criterion_is_faired_jointly() {
+    let surface = fig20();
+    let grid = surface.grid.clone().unwrap();
+    let what = ElementPath::element("fig20");
+    assert!(faired_jointly(true, None) && !faired_jointly(false, None));
+    // Plate on each patch alone (what a grid without criterion got before) moves each side's boundary
+    // weights on its own: the shared boundary curves part.
+    let alone = grid.patches().iter().map(|t| {
+        let p = ratbez_core::document::Patch::Tensor(t.clone());
+        fair_patch(&p, None, [false; 4], &SolveOptions::default(), &what).unwrap().weights
+    });
+    let cracked = regrid(&grid, alone).boundary_report(16, 1e-6);
+    assert!(cracked.iter().any(|b| !b.g0 && b.position_gap > 1e-3), "{cracked:?}");
+    // Jointly at the corners no weight is free ((5.2) at a corner reaches i + j ≤ 2, the grid keeps
+    // i, j < 2 and the rows next to them): every patch is left as it is, and says so.
+    let reports = fair_surface(&surface, None, &SolveOptions::default(), &what).unwrap();
+    for (r, t) in reports.iter().zip(grid.patches()) {
+        assert!(r.nothing_to_fair() && r.termination.contains("plate-boundary"), "{r:?}");
+        assert_eq!(r.weights, t.weights());
+    }
+    let energy = energy_surface(&surface, None, &what).unwrap();
+    for (e, r) in energy.iter().zip(&reports) {
+        assert_eq!(*e, r.after);
+    }
+    // A patch of a grid is not faired alone under plate.
+    let p = &surface.patches[0];
+    assert!(fair_patch(p, None, grid.shared_sides(0), &SolveOptions::default(), &what).is_err());
+}
+
+#[test]
+fn twist_in_a_grid_keeps_the_shared_boundaries_g1() {
+    use ratbez_core::document::{Patch, Surface};
+    // A doubly curved bicubic split at u = 1/2: a 1 × 2 grid, C∞ across its shared boundary.
+    let dome = |i: usize, j: usize| {
+        let (x, y) = (i as f64, j as f64);
+        DVec3::new(x + 0.2 * y, y, 0.3 * x * (3.0 - x) + 0.2 * y * (3.0 - y) + 0.05 * x * y * y)
+    };
+    let dome = TensorPatch::new((0..4).map(|i| (0..4).map(|j| dome(i, j)).collect()).collect(), vec![vec![1.0; 4]; 4]);
+    let (a, b) = dome.unwrap().subdivide_u(0.5).unwrap();
+    let what = ElementPath::element("split");
+    let grid = PatchGrid::new(1, 2, vec![a.clone(), b.clone()], &what).unwrap();
+    assert!(grid.boundary_report(16, 1e-6).iter().all(|r| r.g0 && r.g1));
+    assert_eq!(shared_sides(1, 2, 0), [false, true, false, false]);
+    assert_eq!(shared_sides(2, 2, 3), [true, false, true, false]);
+    assert_eq!(shared_sides(3, 3, 4), [true; 4]);
+    // Why such a twist weight stays: moving ω21 of the left half (next to the shared side u = 1) turns its
+    // cross-boundary tangent out of the right half's tangent plane.
+    let mut w = a.weights().to_vec();
+    w[2 * 4 + 1] = 1.5;
+    let moved = regrid(&grid, vec![w, b.weights().to_vec()].into_iter()).boundary_report(16, 1e-6);
+    assert!(moved.iter().all(|r| r.g0) && moved.iter().all(|r| !r.g1 && r.normal_angle > 1e-2), "{moved:?}");
+    // In the grid: the corners next to the shared side keep their weights and say why; the others are what
+    // the closed form gives the patch alone.
+    let surface = Surface { patches: vec![Patch::Tensor(a), Patch::Tensor(b)], grid: Some(grid.clone()) };
+    let spec = SurfaceFairingSpec::new(SurfaceCriterionName::Twist);
+    let reports = fair_surface(&surface, Some(&spec), &SolveOptions::default(), &what).unwrap();
+    let mut solved = 0;
+    for (k, r) in reports.iter().enumerate() {
+        let alone = twist_weights(&grid.patches()[k], &what).unwrap().0;
+        for (c, free) in r.corners.iter().zip(&alone) {
+            if c.corner[0] as usize == 1 - k {
+                assert!(matches!(c.reason, Some(TwistRefusal::SharedBoundary { .. })), "patch {k}: {c:?}");
+                assert_eq!(c.weight, c.weight_before);
+            } else {
+                assert_eq!(c, free);
+                solved += c.ok as usize;
+            }
+        }
+    }
+    assert!(solved > 0, "{reports:?}");
+    let faired = regrid(&grid, reports.into_iter().map(|r| r.weights)).boundary_report(16, 1e-6);
+    assert!(faired.iter().all(|r| r.g0 && r.g1), "{faired:?}");
 }

@@ -10,8 +10,9 @@ use std::time::Duration;
 use web_time::Instant;
 
 use ratbez_core::document::{point3, surface_path, Document, PatchDoc, Surface, SurfaceDoc, SurfaceFairingSpec};
+use ratbez_core::patch::shared_sides;
 use ratbez_core::DVec3;
-use ratbez_opt::surface::{fair_patch, fair_surface, faired_jointly};
+use ratbez_opt::surface::{fair_patch, fair_surface, faired_jointly, TwistCorner, TwistRefusal};
 use ratbez_opt::FairingReport;
 use ratbez_opt::SolveOptions;
 
@@ -193,7 +194,8 @@ pub fn refair_surface_patches(
                 let what = path.patch(k);
                 let doc = sd.patches.get(k).ok_or_else(|| format!("no patch {k}"))?;
                 let p = doc.to_patch(&what).map_err(|e| e.to_string())?;
-                fair_patch(&p, spec, &opts, &what).map(|r| (k, r)).map_err(|e| e.to_string())
+                let shared = sd.grid.map_or([false; 4], |[rows, cols]| shared_sides(rows, cols, k));
+                fair_patch(&p, spec, shared, &opts, &what).map(|r| (k, r)).map_err(|e| e.to_string())
             })
             .collect::<Result<_, String>>()?,
         None => {
@@ -205,7 +207,9 @@ pub fn refair_surface_patches(
     let mut kept = Vec::new();
     let mut taken = Vec::new();
     for (k, r) in &reports {
-        let bad_corner = r.corners.iter().find(|c| !c.ok);
+        // A corner next to a boundary shared in a grid is kept on purpose (G1), not refused.
+        let in_grid = |c: &&TwistCorner| matches!(c.reason, Some(TwistRefusal::SharedBoundary { .. }));
+        let bad_corner = r.corners.iter().find(|c| !c.ok && !in_grid(c));
         if let Some(c) = bad_corner {
             let why = c.reason.map(|r| r.to_string()).unwrap_or_default();
             kept.push((*k, format!("twist weight {:?} kept (Remark 4.5): {why}", c.index)));

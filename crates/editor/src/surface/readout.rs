@@ -5,7 +5,7 @@
 
 use ratbez_core::document::{surface_path, PatchDoc, SurfaceDoc, SurfaceFairingSpec};
 use ratbez_core::patch::BoundaryReport;
-use ratbez_opt::surface::{default_spec, energy_patch};
+use ratbez_opt::surface::{default_spec, energy_patch, faired_jointly};
 
 use super::commands::patch_weights;
 use crate::session::Session;
@@ -45,7 +45,7 @@ impl ReadoutCache {
         let memo = &mut self.memo[i];
         memo.resize_with(sd.patches.len(), || None);
         memo.truncate(sd.patches.len());
-        let grid_plate = surface.grid.is_some() && sd.fairing.is_some();
+        let grid_plate = faired_jointly(surface.grid.is_some(), sd.fairing.as_ref());
         self.evaluated = 0;
         let mut out = SurfaceReadout { unit: Vec::new(), current: Vec::new(), boundaries: Vec::new() };
         for (k, (pd, p)) in sd.patches.iter().zip(&surface.patches).enumerate() {

@@ -16,6 +16,14 @@ pub struct PatchGrid {
     patches: Vec<TensorPatch>,
 }
 
+/// Which sides of patch `k` (row-major) of a `rows` × `cols` grid another patch shares, in the order
+/// u = 0, u = 1, v = 0, v = 1. A criterion faired patch by patch must keep the weights on those sides
+/// (else the boundary curves part: a crack) and on the rows next to them (else the normals do: G1 lost).
+pub fn shared_sides(rows: usize, cols: usize, k: usize) -> [bool; 4] {
+    let (r, c) = (k / cols.max(1), k % cols.max(1));
+    [c > 0, c + 1 < cols, r > 0, r + 1 < rows]
+}
+
 /// Continuity along one shared boundary, sampled.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BoundaryReport {
@@ -92,6 +100,11 @@ impl PatchGrid {
     /// The patches, row-major.
     pub fn patches(&self) -> &[TensorPatch] {
         &self.patches
+    }
+
+    /// Which sides of patch `k` (row-major) another patch shares: see [`shared_sides`].
+    pub fn shared_sides(&self, k: usize) -> [bool; 4] {
+        shared_sides(self.rows, self.cols, k)
     }
 
     /// Pairs (a, b, along_u) of neighbouring patches: b follows a in u (same row) or in v (next row).

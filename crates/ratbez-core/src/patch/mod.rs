@@ -8,7 +8,7 @@ mod quotient;
 mod tensor;
 mod triangle;
 
-pub use grid::{BoundaryReport, PatchGrid};
+pub use grid::{shared_sides, BoundaryReport, PatchGrid};
 pub use local::SurfaceGeometry;
 pub use quotient::{rational_partials, rational_partials_to, Partials};
 pub use tensor::{StandardForm, TensorPatch};

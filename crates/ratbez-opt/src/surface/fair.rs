@@ -1,12 +1,14 @@
 //! Fairing surfaces as the document describes them.
 
 use ratbez_core::document::{Patch, Surface, SurfaceCriterionName, SurfaceFairingSpec};
-use ratbez_core::patch::TensorPatch;
+use ratbez_core::patch::{PatchGrid, TensorPatch};
 use ratbez_core::ElementPath;
 
-use super::{triangle_stiffness, twist_weights, PlateCriterion, PlateNormalisation};
+use super::twist::{twist_weights_in_grid, TwistCorner, TwistRefusal};
+use super::{triangle_stiffness, PlateCriterion, PlateNormalisation};
 use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
+use crate::fair::in_order;
 use crate::params::Stiffness;
 use crate::report::{FairingReport, Outcome};
 use crate::solve::{minimise, SolveOptions};
@@ -44,16 +46,27 @@ fn fixed3(spec: &SurfaceFairingSpec) -> Vec<[usize; 3]> {
     spec.fixed().iter().filter(|f| f.len() == 3).map(|f| [f[0], f[1], f[2]]).collect()
 }
 
-fn twist_report(t: &TensorPatch, what: &ElementPath) -> Result<FairingReport> {
-    let (corners, weights) = twist_weights(t, what)?;
-    let ok = corners.iter().all(|c| c.ok);
-    let termination = if ok {
-        "closed form (Prop. 4.4)".to_string()
-    } else {
-        corners.iter().filter_map(|c| c.reason.map(|r| r.to_string())).collect::<Vec<_>>().join("; ")
+fn twist_report(t: &TensorPatch, shared: [bool; 4], what: &ElementPath) -> Result<FairingReport> {
+    let (corners, weights) = twist_weights_in_grid(t, shared, what)?;
+    // A corner kept for its grid neighbour is not free, not a failure of the closed form.
+    let in_grid = |c: &TwistCorner| matches!(c.reason, Some(TwistRefusal::SharedBoundary { .. }));
+    let ok = corners.iter().all(|c| c.ok || in_grid(c));
+    let solved = corners.iter().filter(|c| c.ok).count();
+    let termination = match (ok, solved) {
+        (true, 0) => "nothing to fair: every twist weight is next to a boundary shared in the grid (G1 kept)".into(),
+        (true, 4) => "closed form (Prop. 4.4)".to_string(),
+        (true, k) => format!("closed form (Prop. 4.4) at {k} corners; the others are next to shared boundaries"),
+        (false, _) => {
+            let refused = corners.iter().filter(|c| !c.ok && !in_grid(c));
+            refused.filter_map(|c| c.reason.map(|r| r.to_string())).collect::<Vec<_>>().join("; ")
+        }
     };
     // The corner density is a convex quadratic in the twist weight's h12: the closed form is its minimum.
-    let outcome = if ok { Outcome::ClosedForm } else { Outcome::NoClosedForm };
+    let outcome = match (ok, solved) {
+        (true, 0) => Outcome::NothingToFair,
+        (true, _) => Outcome::ClosedForm,
+        (false, _) => Outcome::NoClosedForm,
+    };
     let (before, after) = (corners.iter().map(|c| c.before).sum(), corners.iter().map(|c| c.after).sum());
     Ok(FairingReport { corners, ..FairingReport::exact(outcome, before, after, weights, &termination) })
 }
@@ -104,41 +117,49 @@ fn patch_method<'a>(
 }
 
 /// `f` on every patch with its own spec (the surface's, or the patch kind's default), errors located.
-fn each_patch<T>(
+fn each_patch<T: Send>(
     surface: &Surface,
     spec: Option<&SurfaceFairingSpec>,
     what: &ElementPath,
-    f: impl Fn(&Patch, &SurfaceFairingSpec, &ElementPath) -> Result<T>,
+    f: impl Fn(&Patch, &SurfaceFairingSpec, &ElementPath) -> Result<T> + Sync + Send,
 ) -> Result<Vec<T>> {
-    let patches = surface.patches.iter().enumerate();
-    patches
-        .map(|(k, p)| {
-            let own = spec.cloned().unwrap_or_else(|| default_spec(p));
-            let what = what.patch(k);
-            f(p, &own, &what).map_err(|e| e.located(&what))
-        })
-        .collect()
+    let patches = &surface.patches;
+    in_order(patches.len(), |k| {
+        let p = &patches[k];
+        let own = spec.cloned().unwrap_or_else(|| default_spec(p));
+        let what = what.patch(k);
+        f(p, &own, &what).map_err(|e| e.located(&what))
+    })
 }
 
-/// Whether the patches of a surface are faired jointly: a grid under `plate` or `plate-boundary` (then
-/// moving one patch changes every patch's optimum); otherwise each patch is faired on its own.
+/// Whether the patches of a surface are faired jointly: a grid under `plate` or `plate-boundary`, or
+/// under no criterion (plate is then the default, and a grid must be faired jointly: plate on each patch
+/// alone moves the boundary weights of each side on its own, which opens cracks). Moving one patch then
+/// changes every patch's optimum; otherwise each patch is faired on its own.
 pub fn faired_jointly(grid: bool, spec: Option<&SurfaceFairingSpec>) -> bool {
     grid && spec
-        .is_some_and(|s| matches!(s.criterion, SurfaceCriterionName::Plate | SurfaceCriterionName::PlateBoundary))
+        .is_none_or(|s| matches!(s.criterion, SurfaceCriterionName::Plate | SurfaceCriterionName::PlateBoundary))
 }
 
 /// Fair one patch on its own under `spec` (its kind's default when `None`): what [`fair_surface`] does for
 /// each patch of a surface that is not [`faired_jointly`], and what an editor re-fairs after a point of
-/// the patch moved.
+/// the patch moved. `shared`: the sides of the patch its grid shares with other patches
+/// ([`ratbez_core::patch::shared_sides`]; all `false` outside a grid), whose weights and neighbouring
+/// rows stay as they are.
 pub fn fair_patch(
     p: &Patch,
     spec: Option<&SurfaceFairingSpec>,
+    shared: [bool; 4],
     opts: &SolveOptions,
     what: &ElementPath,
 ) -> Result<FairingReport> {
     let own = spec.cloned().unwrap_or_else(|| default_spec(p));
     match patch_method(p, &own, true, what)? {
-        PatchMethod::Twist(t) => twist_report(t, what),
+        PatchMethod::Twist(t) => twist_report(t, shared, what),
+        PatchMethod::Solve(..) if shared.contains(&true) => Err(OptError::BadSettings {
+            what: what.clone(),
+            reason: format!("criterion \"{}\" fairs the patches of a grid jointly", own.criterion.as_str()),
+        }),
         PatchMethod::Solve(c, normalisation) => solved(&*c, opts, normalisation),
     }
     .map_err(|e| e.located(what))
@@ -147,32 +168,68 @@ pub fn fair_patch(
 /// The corners of the unit square, in local parameters.
 const CORNERS: [[f64; 2]; 4] = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
 
-/// Fair every patch of a surface (jointly for a grid).
+/// Every patch of a grid left as it is, when the joint plate criterion has no free weight.
+fn grid_unchanged(grid: &PatchGrid, at: Option<&[[f64; 2]]>) -> Vec<FairingReport> {
+    let why = match at {
+        None => {
+            "nothing to fair: at the corners (5.2) depends only on the weights on a boundary or next to one, \
+                 which a grid keeps (G1); `plate-boundary` reaches the inner weights"
+        }
+        Some(_) => {
+            "nothing to fair: every weight of the grid is fixed, or on a boundary or next to one (G1 kept; \
+                    degree ≥ 4 in u and v frees the inner ones)"
+        }
+    };
+    let patches = grid.patches().iter();
+    patches
+        .map(|t| {
+            let value = plate_sum(t, at.unwrap_or(&CORNERS));
+            FairingReport::exact(Outcome::NothingToFair, value, value, t.weights().to_vec(), why)
+        })
+        .collect()
+}
+
+/// Fair every patch of a surface (jointly for a grid, see [`faired_jointly`]).
 pub fn fair_surface(
     surface: &Surface,
     spec: Option<&SurfaceFairingSpec>,
     opts: &SolveOptions,
     what: &ElementPath,
 ) -> Result<Vec<FairingReport>> {
-    if let (Some(grid), Some(spec)) = (&surface.grid, spec.filter(|s| faired_jointly(true, Some(s)))) {
-        let at = (spec.criterion == SurfaceCriterionName::PlateBoundary).then(|| spec.at());
-        let c = PlateCriterion::grid(grid, at.as_deref(), &fixed2(spec), what)?;
-        let before = c.patch_values(&c.start());
-        let s = minimise(&c, opts).map_err(|e| e.located(&what.field("grid")))?;
-        let after = c.patch_values(&s.weights);
-        let weights = c.patch_weights(&s.weights);
-        return Ok((0..grid.patches().len())
-            .map(|k| FairingReport {
-                before: before[k],
-                after: after[k],
-                weights: weights[k].clone(),
-                normalisation: Some(describe(c.normalisation())),
-                ..s.clone()
-            })
-            .collect());
+    // Patches faired on their own go on rayon's pool when there are many, in document order.
+    let Some(grid) = &surface.grid else {
+        let patches = &surface.patches;
+        return in_order(patches.len(), |k| fair_patch(&patches[k], spec, [false; 4], opts, &what.patch(k)));
+    };
+    if !faired_jointly(true, spec) {
+        let patches = &surface.patches;
+        return in_order(patches.len(), |k| fair_patch(&patches[k], spec, grid.shared_sides(k), opts, &what.patch(k)));
     }
-    let patches = surface.patches.iter().enumerate();
-    patches.map(|(k, p)| fair_patch(p, spec, opts, &what.patch(k))).collect()
+    let spec = spec.cloned().unwrap_or_else(|| SurfaceFairingSpec::new(SurfaceCriterionName::Plate));
+    let at = (spec.criterion == SurfaceCriterionName::PlateBoundary).then(|| spec.at());
+    // The free weights are the inner ones, i in 2..=m-2 and j in 2..=n-2 (see [`PlateCriterion::grid`]), and
+    // a corner's (5.2) reaches only i + j ≤ 2.
+    let inner = |t: &TensorPatch| t.degree().0 >= 4 && t.degree().1 >= 4;
+    if at.is_none() || !grid.patches().iter().any(inner) {
+        return Ok(grid_unchanged(grid, at.as_deref()));
+    }
+    let c = match PlateCriterion::grid(grid, at.as_deref(), &fixed2(&spec), what) {
+        Err(OptError::NoFreeWeights { .. }) => return Ok(grid_unchanged(grid, at.as_deref())),
+        c => c?,
+    };
+    let before = c.patch_values(&c.start());
+    let s = minimise(&c, opts).map_err(|e| e.located(&what.field("grid")))?;
+    let after = c.patch_values(&s.weights);
+    let weights = c.patch_weights(&s.weights);
+    Ok((0..grid.patches().len())
+        .map(|k| FairingReport {
+            before: before[k],
+            after: after[k],
+            weights: weights[k].clone(),
+            normalisation: Some(describe(c.normalisation())),
+            ..s.clone()
+        })
+        .collect())
 }
 
 /// Σ ‖Xuu‖² + 2‖Xuv‖² + ‖Xvv‖² at local points, from the geometry crate.
@@ -186,14 +243,14 @@ fn plate_sum(t: &TensorPatch, at: &[[f64; 2]]) -> f64 {
 }
 
 /// The criterion on each patch with the document's weights (after the criterion's normalisation; a grid
-/// with a plate criterion is not normalised).
+/// faired jointly is not normalised).
 pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what: &ElementPath) -> Result<Vec<f64>> {
-    let in_grid = surface.grid.is_some();
-    each_patch(surface, spec, what, |p, own, what| energy_patch(p, own, in_grid && spec.is_some(), what))
+    let jointly = faired_jointly(surface.grid.is_some(), spec);
+    each_patch(surface, spec, what, |p, own, what| energy_patch(p, own, jointly, what))
 }
 
-/// The criterion `spec` on one patch with its weights; `grid_plate`: the patch belongs to a grid with the
-/// document's own plate criterion, whose value is not normalised (the grid is faired jointly). A
+/// The criterion `spec` on one patch with its weights; `grid_plate`: the patch belongs to a grid
+/// [`faired_jointly`], whose plate value is not normalised. A
 /// read-out can keep this per patch and recompute only the patches that changed.
 pub fn energy_patch(p: &Patch, spec: &SurfaceFairingSpec, grid_plate: bool, what: &ElementPath) -> Result<f64> {
     if let (true, Patch::Tensor(t)) = (grid_plate, p) {

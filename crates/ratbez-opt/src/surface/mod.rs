@@ -12,4 +12,4 @@ mod twist;
 pub use fair::{default_spec, energy_patch, energy_surface, fair_patch, fair_surface, faired_jointly};
 pub use plate::{PlateCriterion, PlateNormalisation};
 pub use triangle::{triangle_stiffness, TRIANGLE_DIRECTIONS};
-pub use twist::{twist_weights, TwistCorner, TwistRefusal};
+pub use twist::{twist_weights, twist_weights_in_grid, TwistCorner, TwistRefusal};

@@ -40,6 +40,12 @@ pub enum TwistRefusal {
         /// The twist weight's indices.
         index: [usize; 2],
     },
+    /// The twist weight is next to a side the patch shares with another patch of its grid: it is kept, so
+    /// that the grid stays G1 there.
+    SharedBoundary {
+        /// The twist weight's indices.
+        index: [usize; 2],
+    },
     /// Remark 4.5: the minimum-energy twist weight is not a usable positive weight (≤ 10⁻³ of the patch's
     /// largest weight, or not finite).
     NotPositive {
@@ -58,6 +64,10 @@ impl std::fmt::Display for TwistRefusal {
             TwistRefusal::Coplanar { corner, index: [i, j] } => write!(
                 f,
                 "the control points around corner {corner:?} are coplanar with the twist point: the corner energy does not depend on ω{i}{j}"
+            ),
+            TwistRefusal::SharedBoundary { index: [i, j] } => write!(
+                f,
+                "ω{i}{j} kept: it is next to a boundary shared with another patch of the grid (moving it would lose G1 there)"
             ),
             TwistRefusal::NotPositive { index: [i, j], optimum, kept } => write!(
                 f,
@@ -80,6 +90,19 @@ struct Forms {
 /// Prop. 4.4 at the four corners. Returns the corner reports and the new weights (row-major); corners that
 /// are not `ok` keep their weight.
 pub fn twist_weights(patch: &TensorPatch, what: &ElementPath) -> Result<(Vec<TwistCorner>, Vec<f64>)> {
+    twist_weights_in_grid(patch, [false; 4], what)
+}
+
+/// [`twist_weights`] of a patch in a grid whose sides `shared` (u = 0, u = 1, v = 0, v = 1, as
+/// [`ratbez_core::patch::shared_sides`] gives them) other patches share: a twist weight ω11 is next to
+/// the sides u = 0 and v = 0, and moving it turns the cross-boundary tangent X_u(0, v) out of the
+/// neighbour's tangent plane (G1 lost), so a corner touching a shared side keeps its weight
+/// ([`TwistRefusal::SharedBoundary`]).
+pub fn twist_weights_in_grid(
+    patch: &TensorPatch,
+    shared: [bool; 4],
+    what: &ElementPath,
+) -> Result<(Vec<TwistCorner>, Vec<f64>)> {
     let (m, n) = patch.degree();
     if m < 3 || n < 3 {
         return Err(OptError::DegreeTooLow {
@@ -128,7 +151,9 @@ pub fn twist_weights(patch: &TensorPatch, what: &ElementPath) -> Result<(Vec<Twi
             ok: false,
             reason: None,
         };
-        if g.h12.abs() <= 1e-12 * scale {
+        if shared[cu] || shared[2 + cv] {
+            report.reason = Some(TwistRefusal::SharedBoundary { index });
+        } else if g.h12.abs() <= 1e-12 * scale {
             report.reason = Some(TwistRefusal::Coplanar { corner, index });
         } else {
             let w = wt * h12_opt / g.h12;
