@@ -1,4 +1,4 @@
-//! Reading documents (streamed, with a size bound) and writing files atomically.
+//! Reading documents (with a size bound) and writing files atomically.
 //!
 //! Saving. The contents go to a temporary file created exclusively (`create_new`, so a planted file or
 //! symlink at that name is never followed or reused) with a random suffix in the target's directory, with
@@ -68,8 +68,11 @@ pub fn read_document_limited(path: &Path, limit: u64) -> Result<Document> {
 }
 
 impl Document {
-    /// Parse (streaming) and validate a document from a reader; see [`Document::from_json`].
+    /// Parse and validate a document from a reader (read whole; a bounded reader stops it); see
+    /// [`Document::from_json`].
     pub fn from_reader<R: Read>(mut reader: BufReader<R>) -> Result<Document> {
+        // What is not a JSON object is refused at its first byte (a device streaming zeros is not read to
+        // the bound).
         let first = loop {
             let buf = reader.fill_buf().map_err(|e| CoreError::parse(e.to_string()))?;
             match buf.iter().position(|b| !b.is_ascii_whitespace()) {
@@ -81,22 +84,47 @@ impl Document {
                 }
             }
         };
-        match first {
-            None => return Err(CoreError::parse("the document is empty (EOF before any JSON)")),
-            Some(b'{') => {}
-            Some(c) => {
-                let c = if c.is_ascii_graphic() { format!("'{}'", c as char) } else { format!("byte 0x{c:02x}") };
-                return Err(CoreError::parse(format!(
-                    "a document is a JSON object {{ \"ratbez\": 1, \"curves\": [...] }}, but it starts with {c}"
-                )));
+        starts_an_object(first)?;
+        // Then read whole (the bound stops it) and parsed from the bytes: serde_json reads a slice several
+        // times faster than a stream.
+        let mut bytes = Vec::new();
+        reader.read_to_end(&mut bytes).map_err(|e| CoreError::parse(e.to_string()))?;
+        Document::from_slice(&bytes)
+    }
+
+    /// Parse and validate a document from its bytes; see [`Document::from_json`].
+    pub(super) fn from_slice(bytes: &[u8]) -> Result<Document> {
+        starts_an_object(bytes.iter().copied().find(|b| !b.is_ascii_whitespace()))?;
+        let doc = match serde_json::from_slice::<Document>(bytes) {
+            Ok(doc) => doc,
+            // Tracking the path of every value cost a third of the parse: the path of the field an error is
+            // in is found by parsing again, only when there is an error.
+            Err(_) => {
+                let mut de = serde_json::Deserializer::from_slice(bytes);
+                let doc: Document = serde_path_to_error::deserialize(&mut de).map_err(parse_error)?;
+                de.end().map_err(|e| CoreError::Parse {
+                    reason: format!("after the document: {e}"),
+                    source: Some(e.into()),
+                })?;
+                doc
             }
-        }
-        let mut de = serde_json::Deserializer::from_reader(reader);
-        let doc: Document = serde_path_to_error::deserialize(&mut de).map_err(parse_error)?;
-        de.end()
-            .map_err(|e| CoreError::Parse { reason: format!("after the document: {e}"), source: Some(e.into()) })?;
+        };
         doc.validate()?;
         Ok(doc)
+    }
+}
+
+/// Whether `first`, a document's first byte that is not white space, can start it.
+fn starts_an_object(first: Option<u8>) -> Result<()> {
+    match first {
+        None => Err(CoreError::parse("the document is empty (EOF before any JSON)")),
+        Some(b'{') => Ok(()),
+        Some(c) => {
+            let c = if c.is_ascii_graphic() { format!("'{}'", c as char) } else { format!("byte 0x{c:02x}") };
+            Err(CoreError::parse(format!(
+                "a document is a JSON object {{ \"ratbez\": 1, \"curves\": [...] }}, but it starts with {c}"
+            )))
+        }
     }
 }
 

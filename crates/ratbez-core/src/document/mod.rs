@@ -82,7 +82,7 @@ impl Document {
                 crate::limits::MAX_DOCUMENT_BYTES >> 20
             )));
         }
-        Document::from_reader(std::io::BufReader::new(text.as_bytes()))
+        Document::from_slice(text.as_bytes())
     }
 
     /// Pretty JSON.
