@@ -396,10 +396,13 @@ fn a_grid_without_criterion_keeps_its_shared_boundaries_through_a_drag() {
     // Faired jointly (plate on each patch alone moved the boundary weights of each side on its own: cracks),
     // and at the corners the joint plate has no free weight: nothing changes, and the reports say so.
     let r = refair_surface_patches(&mut s.doc, 0, 100, Some(&touched)).unwrap();
+    assert!(r.reports.is_empty() && r.kept.is_empty(), "a drag skips a grid with nothing to fair: {r:?}");
+    assert_eq!(s.doc.document(), &before);
+    assert_eq!(full.document(), &before);
+    let r = refair_surface_patches(&mut s.doc, 0, 100, None).unwrap();
     assert_eq!(r.reports.len(), 9);
     assert!(r.reports.iter().all(|rep| rep.nothing_to_fair()), "{:?}", r.reports);
     assert_eq!(s.doc.document(), &before);
-    assert_eq!(full.document(), &before);
     let grid = before.surface(0).unwrap().grid.unwrap();
     assert!(grid.boundary_report(16, 1e-6).iter().all(|b| b.g0));
 }

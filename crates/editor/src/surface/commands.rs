@@ -12,7 +12,9 @@ use web_time::Instant;
 use ratbez_core::document::{point3, surface_path, Document, PatchDoc, Surface, SurfaceDoc, SurfaceFairingSpec};
 use ratbez_core::patch::shared_sides;
 use ratbez_core::DVec3;
-use ratbez_opt::surface::{fair_patch, fair_surface, faired_jointly, TwistCorner, TwistRefusal};
+use ratbez_opt::surface::{
+    fair_patch, fair_surface, faired_jointly, grid_has_nothing_to_fair, TwistCorner, TwistRefusal,
+};
 use ratbez_opt::FairingReport;
 use ratbez_opt::SolveOptions;
 
@@ -174,7 +176,8 @@ pub fn refair_surface(ed: &mut EditorDocument, i: usize, budget: u64) -> Result<
 }
 
 /// [`refair_surface`] of `patches` only (the patches a moved point belongs to), when the surface's
-/// criterion fairs each patch on its own; a grid faired jointly is re-faired whole.
+/// criterion fairs each patch on its own; a grid faired jointly is re-faired whole, or not at all when its
+/// criterion frees no weight ([`grid_has_nothing_to_fair`]: no reports then).
 pub fn refair_surface_patches(
     ed: &mut EditorDocument,
     i: usize,
@@ -186,7 +189,19 @@ pub fn refair_surface_patches(
     let path = surface_path(i, sd);
     let opts = SolveOptions { max_iters: budget, ..Default::default() };
     let spec = sd.fairing.as_ref();
-    let reports: Vec<(usize, FairingReport)> = match patches.filter(|_| !faired_jointly(sd.grid.is_some(), spec)) {
+    let jointly = faired_jointly(sd.grid.is_some(), spec);
+    // A drag on a grid whose joint criterion frees no weight (plate, or low degrees) changes nothing: the
+    // grid is not validated and solved on every event for that (a 20 × 20 bicubic grid: 2.7 ms).
+    let degrees = sd.patches.iter().map(|p| match p {
+        PatchDoc::Tensor { points, .. } => {
+            (points.len().saturating_sub(1), points.first().map_or(0, |r| r.len().saturating_sub(1)))
+        }
+        PatchDoc::Triangle { degree, .. } => (*degree, *degree),
+    });
+    if patches.is_some() && jointly && grid_has_nothing_to_fair(degrees, spec) {
+        return Ok(SurfaceRefair { reports: Vec::new(), time: t0.elapsed(), kept: Vec::new() });
+    }
+    let reports: Vec<(usize, FairingReport)> = match patches.filter(|_| !jointly) {
         // Each patch on its own: only the touched ones are read (validated) and faired.
         Some(ps) => ps
             .iter()
@@ -216,7 +231,11 @@ pub fn refair_surface_patches(
         }
         // Twist: the closed form's weights are optimal where it applies and unchanged elsewhere.
         if r.is_verified_minimum() || !r.corners.is_empty() {
-            taken.push((*k, r.weights.clone()));
+            // Weights a re-fair left as they were (nothing to fair, a kept corner) are not set again: the
+            // command would mark the patch changed and have it re-tessellated (every patch of a grid).
+            if sd.patches.get(*k).is_none_or(|pd| patch_weights(pd) != r.weights) {
+                taken.push((*k, r.weights.clone()));
+            }
         } else {
             kept.push((*k, format!("weights kept: not a verified minimum ({})", r.termination)));
         }

@@ -168,6 +168,21 @@ pub fn fair_patch(
 /// The corners of the unit square, in local parameters.
 const CORNERS: [[f64; 2]; 4] = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
 
+/// Whether a grid [`faired_jointly`] under `spec` has no weight that may move, from its patches' degrees
+/// alone (so a caller can skip validating and fairing it): the joint plate frees the inner weights,
+/// i in 2..=m−2 and j in 2..=n−2 (see [`PlateCriterion::grid`]), and a corner's (5.2) reaches only
+/// i + j ≤ 2, so `plate` (the default) never has one and `plate-boundary` has one from degree 4.
+pub fn grid_has_nothing_to_fair(
+    mut degrees: impl Iterator<Item = (usize, usize)>,
+    spec: Option<&SurfaceFairingSpec>,
+) -> bool {
+    match spec.map_or(SurfaceCriterionName::Plate, |s| s.criterion) {
+        SurfaceCriterionName::Plate => true,
+        SurfaceCriterionName::PlateBoundary => !degrees.any(|(m, n)| m >= 4 && n >= 4),
+        _ => false,
+    }
+}
+
 /// Every patch of a grid left as it is, when the joint plate criterion has no free weight.
 fn grid_unchanged(grid: &PatchGrid, at: Option<&[[f64; 2]]>) -> Vec<FairingReport> {
     let why = match at {
@@ -207,10 +222,7 @@ pub fn fair_surface(
     }
     let spec = spec.cloned().unwrap_or_else(|| SurfaceFairingSpec::new(SurfaceCriterionName::Plate));
     let at = (spec.criterion == SurfaceCriterionName::PlateBoundary).then(|| spec.at());
-    // The free weights are the inner ones, i in 2..=m-2 and j in 2..=n-2 (see [`PlateCriterion::grid`]), and
-    // a corner's (5.2) reaches only i + j ≤ 2.
-    let inner = |t: &TensorPatch| t.degree().0 >= 4 && t.degree().1 >= 4;
-    if at.is_none() || !grid.patches().iter().any(inner) {
+    if grid_has_nothing_to_fair(grid.patches().iter().map(|t| t.degree()), Some(&spec)) {
         return Ok(grid_unchanged(grid, at.as_deref()));
     }
     let c = match PlateCriterion::grid(grid, at.as_deref(), &fixed2(&spec), what) {

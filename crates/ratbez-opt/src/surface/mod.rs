@@ -9,7 +9,9 @@ mod plate_nodes;
 mod triangle;
 mod twist;
 
-pub use fair::{default_spec, energy_patch, energy_surface, fair_patch, fair_surface, faired_jointly};
+pub use fair::{
+    default_spec, energy_patch, energy_surface, fair_patch, fair_surface, faired_jointly, grid_has_nothing_to_fair,
+};
 pub use plate::{PlateCriterion, PlateNormalisation};
 pub use triangle::{triangle_stiffness, TRIANGLE_DIRECTIONS};
 pub use twist::{twist_weights, twist_weights_in_grid, TwistCorner, TwistRefusal};
