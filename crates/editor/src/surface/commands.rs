@@ -12,9 +12,7 @@ use web_time::Instant;
 use ratbez_core::document::{point3, surface_path, Document, PatchDoc, Surface, SurfaceDoc, SurfaceFairingSpec};
 use ratbez_core::patch::shared_sides;
 use ratbez_core::DVec3;
-use ratbez_opt::surface::{
-    fair_patch, fair_surface, faired_jointly, grid_has_nothing_to_fair, TwistCorner, TwistRefusal,
-};
+use ratbez_opt::surface::{fair_patch, fair_surface, faired_jointly, grid_has_nothing_to_fair};
 use ratbez_opt::FairingReport;
 use ratbez_opt::SolveOptions;
 
@@ -223,8 +221,7 @@ pub fn refair_surface_patches(
     let mut taken = Vec::new();
     for (k, r) in &reports {
         // A corner next to a boundary shared in a grid is kept on purpose (G1), not refused.
-        let in_grid = |c: &&TwistCorner| matches!(c.reason, Some(TwistRefusal::SharedBoundary { .. }));
-        let bad_corner = r.corners.iter().find(|c| !c.ok && !in_grid(c));
+        let bad_corner = r.corners.iter().find(|c| c.refused());
         if let Some(c) = bad_corner {
             let why = c.reason.map(|r| r.to_string()).unwrap_or_default();
             kept.push((*k, format!("twist weight {:?} kept (Remark 4.5): {why}", c.index)));

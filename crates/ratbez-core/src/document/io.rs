@@ -97,8 +97,8 @@ impl Document {
         starts_an_object(bytes.iter().copied().find(|b| !b.is_ascii_whitespace()))?;
         let doc = match serde_json::from_slice::<Document>(bytes) {
             Ok(doc) => doc,
-            // Tracking the path of every value cost a third of the parse: the path of the field an error is
-            // in is found by parsing again, only when there is an error.
+            // The path of the field an error is in is found by parsing again, only when there is an error
+            // (tracking it for every value and reading a stream together cost a third of the parse).
             Err(_) => {
                 let mut de = serde_json::Deserializer::from_slice(bytes);
                 let doc: Document = serde_path_to_error::deserialize(&mut de).map_err(parse_error)?;

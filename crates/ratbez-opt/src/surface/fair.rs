@@ -4,7 +4,7 @@ use ratbez_core::document::{Patch, Surface, SurfaceCriterionName, SurfaceFairing
 use ratbez_core::patch::{PatchGrid, TensorPatch};
 use ratbez_core::ElementPath;
 
-use super::twist::{twist_weights_in_grid, TwistCorner, TwistRefusal};
+use super::twist::{twist_weights_in_grid, TwistCorner};
 use super::{triangle_stiffness, PlateCriterion, PlateNormalisation};
 use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
@@ -49,15 +49,14 @@ fn fixed3(spec: &SurfaceFairingSpec) -> Vec<[usize; 3]> {
 fn twist_report(t: &TensorPatch, shared: [bool; 4], what: &ElementPath) -> Result<FairingReport> {
     let (corners, weights) = twist_weights_in_grid(t, shared, what)?;
     // A corner kept for its grid neighbour is not free, not a failure of the closed form.
-    let in_grid = |c: &TwistCorner| matches!(c.reason, Some(TwistRefusal::SharedBoundary { .. }));
-    let ok = corners.iter().all(|c| c.ok || in_grid(c));
+    let ok = !corners.iter().any(TwistCorner::refused);
     let solved = corners.iter().filter(|c| c.ok).count();
     let termination = match (ok, solved) {
         (true, 0) => "nothing to fair: every twist weight is next to a boundary shared in the grid (G1 kept)".into(),
         (true, 4) => "closed form (Prop. 4.4)".to_string(),
         (true, k) => format!("closed form (Prop. 4.4) at {k} corners; the others are next to shared boundaries"),
         (false, _) => {
-            let refused = corners.iter().filter(|c| !c.ok && !in_grid(c));
+            let refused = corners.iter().filter(|c| c.refused());
             refused.filter_map(|c| c.reason.map(|r| r.to_string())).collect::<Vec<_>>().join("; ")
         }
     };

@@ -28,6 +28,14 @@ pub struct TwistCorner {
     pub reason: Option<TwistRefusal>,
 }
 
+impl TwistCorner {
+    /// The closed form was refused here: not applied for another reason than a grid's shared boundary
+    /// ([`TwistRefusal::SharedBoundary`] keeps a weight on purpose, which is no failure).
+    pub fn refused(&self) -> bool {
+        !self.ok && !matches!(self.reason, Some(TwistRefusal::SharedBoundary { .. }))
+    }
+}
+
 /// Why the closed form was not applied at a corner (its text is made only when it is shown: formatting it
 /// for every refused corner cost more than the closed form itself).
 #[derive(Debug, Clone, Copy, PartialEq)]
