@@ -21,6 +21,14 @@ pub mod web;
 
 pub use app::EditorApp;
 
+/// mimalloc, not glibc's allocator, for the editor and everything that links it (benches, tests): each
+/// frame egui's tessellator copies the canvas's mesh (~5 MB for 200 combed segments) into a fresh buffer and
+/// frees it. glibc serves that from fresh pages (mmap, or heap trimmed at the free) and the page faults took
+/// 5 of a 12 ms frame; mimalloc keeps the freed pages (measured side by side: 12.0 → 7.0 ms a frame).
+#[cfg(not(target_arch = "wasm32"))]
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 impl eframe::App for EditorApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         // The 3-D view renders its surfaces with the window's wgpu device.

@@ -79,7 +79,7 @@ pub fn plot(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui) {
     for j in &p.joints {
         painter.line_segment([to(*j, lo), to(*j, hi)], stroke(GRID));
     }
-    let line: Vec<Pos2> = p.samples.iter().map(|x| to(x.2, x.3)).collect();
+    let line = envelope(p.samples.iter().map(|x| to(x.2, x.3)));
     painter.add(egui::Shape::line(line, egui::Stroke::new(1.5, egui_colour(CURVE))));
     let label = if p.signed { "κ (signed) against arclength" } else { "|κ| against arclength" };
     let text = format!("{label}: {lo:.4} … {hi:.4}, length {total:.4}");
@@ -96,5 +96,79 @@ pub fn plot(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui) {
     }) {
         painter.line_segment([to(x.2, lo), to(x.2, hi)], stroke(HOT));
         painter.circle_filled(to(x.2, x.3), 3.5, egui_colour(JOINT_G1));
+    }
+}
+
+/// The polyline through `points` (left to right) as drawn on whole pixel columns: in each column its first,
+/// lowest, highest and last point, in their order. Drawn, it covers the same pixels as the full polyline
+/// (every vertical run of a column and the joins to its neighbours are kept) with at most four points a
+/// column: 200 segments of 65 samples are ~13 000 points on ~1 000 columns.
+fn envelope(points: impl IntoIterator<Item = Pos2>) -> Vec<Pos2> {
+    let mut out = Vec::new();
+    // The current column's first, lowest, highest and last points, as (order, point).
+    let mut column: Option<(i64, [(usize, Pos2); 4])> = None;
+    let flush = |out: &mut Vec<Pos2>, mut c: [(usize, Pos2); 4]| {
+        c.sort_by_key(|x| x.0);
+        let mut last = usize::MAX;
+        for (k, p) in c {
+            if k != last {
+                out.push(p);
+                last = k;
+            }
+        }
+    };
+    for (k, p) in points.into_iter().enumerate() {
+        let x = p.x.floor() as i64;
+        match &mut column {
+            Some((cx, c)) if *cx == x => {
+                if p.y < c[1].1.y {
+                    c[1] = (k, p);
+                }
+                if p.y > c[2].1.y {
+                    c[2] = (k, p);
+                }
+                c[3] = (k, p);
+            }
+            _ => {
+                if let Some((_, c)) = column.take() {
+                    flush(&mut out, c);
+                }
+                column = Some((x, [(k, p); 4]));
+            }
+        }
+    }
+    if let Some((_, c)) = column {
+        flush(&mut out, c);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Per pixel column, the envelope's lowest and highest point are the polyline's, its points are some of
+    /// the polyline's in their order, the ends are kept, and a column holds at most four.
+    #[test]
+    fn the_envelope_keeps_each_columns_range_and_the_order() {
+        let points: Vec<Pos2> =
+            (0..5000).map(|i| Pos2::new(i as f32 * 0.073, (i as f32 * 0.37).sin() * 40.0 + (i % 7) as f32)).collect();
+        let e = envelope(points.iter().copied());
+        assert!(e.len() < points.len() / 4, "{} of {}", e.len(), points.len());
+        assert_eq!((e[0], *e.last().unwrap()), (points[0], *points.last().unwrap()));
+        let mut at = 0;
+        for p in &e {
+            at += points[at..].iter().position(|q| q == p).expect("a point of the polyline, in order");
+        }
+        let range = |ps: &[Pos2], x: i64| {
+            ps.iter()
+                .filter(|p| p.x.floor() as i64 == x)
+                .fold((f32::MAX, f32::MIN, 0), |(lo, hi, n), p| (lo.min(p.y), hi.max(p.y), n + 1))
+        };
+        for x in 0..=(points.last().unwrap().x as i64) {
+            let (a, b) = (range(&points, x), range(&e, x));
+            assert_eq!((a.0, a.1), (b.0, b.1), "column {x}");
+            assert!(b.2 <= 4, "column {x} holds {}", b.2);
+        }
     }
 }

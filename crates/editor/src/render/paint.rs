@@ -41,7 +41,9 @@ pub fn paint_with_image(
 
 fn layer(painter: &egui::Painter, prims: &[Prim], buffer: &mut std::sync::Arc<egui::Mesh>, feather: f32) {
     let mesh = std::sync::Arc::make_mut(buffer);
-    mesh.clear();
+    // Not `Mesh::clear`, which frees the vertices (egui 0.37): their memory is what is reused.
+    mesh.vertices.clear();
+    mesh.indices.clear();
     for prim in prims {
         match prim {
             Prim::Polyline { points, width, colour: c } => stroke(mesh, points, *width, colour(*c), feather),
@@ -84,28 +86,30 @@ fn stroke(mesh: &mut egui::Mesh, points: &[[f32; 2]], width: f32, c: egui::Color
     };
     let k = profile.len() as u32;
     let base = mesh.vertices.len() as u32;
+    let n = points.len();
+    mesh.vertices.reserve(n * profile.len());
+    mesh.indices.reserve((n - 1) * 6 * (profile.len() - 1));
     let mut normal = egui::vec2(0.0, 1.0);
-    for i in 0..points.len() {
-        let (a, b) = (pos(points[i.saturating_sub(1)]), pos(points[(i + 1).min(points.len() - 1)]));
+    for i in 0..n {
+        let (a, b) = (pos(points[i.saturating_sub(1)]), pos(points[(i + 1).min(n - 1)]));
         let t = b - a;
-        if t.length_sq() > 0.0 {
-            let t = t.normalized();
+        let l2 = t.length_sq();
+        // Not `Vec2::normalized`, whose `hypot` was a twentieth of a frame of 200 combed segments.
+        if l2 > 0.0 {
+            let t = t / l2.sqrt();
             normal = egui::vec2(-t.y, t.x);
         }
         let p = pos(points[i]);
-        for (off, col) in profile {
-            mesh.vertices.push(egui::epaint::Vertex {
-                pos: p + normal * *off,
-                uv: egui::epaint::WHITE_UV,
-                color: *col,
-            });
-        }
+        mesh.vertices.extend(profile.iter().map(|(off, col)| egui::epaint::Vertex {
+            pos: p + normal * *off,
+            uv: egui::epaint::WHITE_UV,
+            color: *col,
+        }));
     }
-    for i in 0..points.len() as u32 - 1 {
+    for i in 0..n as u32 - 1 {
         let (a, b) = (base + k * i, base + k * (i + 1));
         for j in 0..k - 1 {
-            mesh.add_triangle(a + j, a + j + 1, b + j);
-            mesh.add_triangle(a + j + 1, b + j + 1, b + j);
+            mesh.indices.extend_from_slice(&[a + j, a + j + 1, b + j, a + j + 1, b + j + 1, b + j]);
         }
     }
 }
@@ -116,9 +120,24 @@ fn disc(mesh: &mut egui::Mesh, centre: Pos2, r: f32, c: egui::Color32, feather: 
     let base = mesh.vertices.len() as u32;
     let v = |p: Pos2, color| egui::epaint::Vertex { pos: p, uv: egui::epaint::WHITE_UV, color };
     mesh.vertices.push(v(centre, c));
-    for k in 0..N {
-        let a = std::f32::consts::TAU * k as f32 / N as f32;
-        let d = egui::vec2(a.cos(), a.sin());
+    // cos and sin of k · 30°.
+    const H: f32 = 0.866_025_4;
+    const RIM: [[f32; 2]; N as usize] = [
+        [1.0, 0.0],
+        [H, 0.5],
+        [0.5, H],
+        [0.0, 1.0],
+        [-0.5, H],
+        [-H, 0.5],
+        [-1.0, 0.0],
+        [-H, -0.5],
+        [-0.5, -H],
+        [0.0, -1.0],
+        [0.5, -H],
+        [H, -0.5],
+    ];
+    for [x, y] in RIM {
+        let d = egui::vec2(x, y);
         mesh.vertices.push(v(centre + d * r, c));
         mesh.vertices.push(v(centre + d * (r + feather), egui::Color32::TRANSPARENT));
     }
