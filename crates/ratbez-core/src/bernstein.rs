@@ -1,9 +1,36 @@
 //! Bernstein polynomials B_i^n(t) = C(n,i) t^i (1-t)^(n-i) (thesis (1.26), seed 001 §4.3.2) and binomials.
 
-/// Binomial coefficient C(n, k) as f64 (exact for every n this library meets: n ≤ 60).
+/// The largest n whose binomials are tabulated.
+const TABLE_MAX: usize = 60;
+
+/// C(n, k) for n ≤ 60, from Pascal's triangle in u64 (C(60, 30) < 2⁶³) rounded once to f64, at compile
+/// time: the root isolation and the curvature extrema ask for rows of binomials of degree ~34 many times
+/// a frame, and computing them by exact integer division was a third of a segment's extrema.
+static TABLE: [[f64; TABLE_MAX + 1]; TABLE_MAX + 1] = pascal();
+
+const fn pascal() -> [[f64; TABLE_MAX + 1]; TABLE_MAX + 1] {
+    let mut exact = [[0u64; TABLE_MAX + 1]; TABLE_MAX + 1];
+    let mut out = [[0.0; TABLE_MAX + 1]; TABLE_MAX + 1];
+    let mut n = 0;
+    while n <= TABLE_MAX {
+        let mut k = 0;
+        while k <= n {
+            exact[n][k] = if k == 0 || k == n { 1 } else { exact[n - 1][k - 1] + exact[n - 1][k] };
+            out[n][k] = exact[n][k] as f64;
+            k += 1;
+        }
+        n += 1;
+    }
+    out
+}
+
+/// Binomial coefficient C(n, k) as f64: correctly rounded for n ≤ 60 (every n this library meets).
 pub fn binomial(n: usize, k: usize) -> f64 {
     if k > n {
         return 0.0;
+    }
+    if n <= TABLE_MAX {
+        return TABLE[n][k];
     }
     let k = k.min(n - k);
     let mut c = 1.0;
@@ -106,6 +133,9 @@ pub fn basis_derivatives_fixed(n: usize, t: f64, span: f64, order: usize) -> [[f
 
 /// C(n, 0), …, C(n, n) (exact in u64 up to n = 60, then by the same recurrence in f64).
 pub fn binomial_row(n: usize) -> Vec<f64> {
+    if n <= TABLE_MAX {
+        return TABLE[n][..=n].to_vec();
+    }
     let mut b = Binomials::new(n);
     let mut r = vec![1.0; n + 1];
     for i in (0..n).rev() {
@@ -157,24 +187,21 @@ pub fn bernstein_eval(c: &[f64], t: f64) -> f64 {
     }
 }
 
-/// C(n, n), C(n, n − 1), … C(n, 0) in turn, exactly (integer arithmetic) where they fit in u64.
+/// C(n, n), C(n, n − 1), … C(n, 0) in turn: from the table up to n = 60, else by the recurrence in f64.
 struct Binomials {
     n: usize,
-    exact: u64,
     approx: f64,
 }
 
 impl Binomials {
     fn new(n: usize) -> Self {
-        Binomials { n, exact: 1, approx: 1.0 }
+        Binomials { n, approx: 1.0 }
     }
 
     /// C(n, i) from the previous C(n, i + 1): C(n, i) = C(n, i + 1)(i + 1)/(n − i).
     fn next_down(&mut self, i: usize) -> f64 {
-        // C(60, 30)·31 < 2⁶³: the product before the (exact) division fits.
-        if self.n <= 60 {
-            self.exact = self.exact * (i as u64 + 1) / (self.n - i) as u64;
-            self.exact as f64
+        if self.n <= TABLE_MAX {
+            TABLE[self.n][i]
         } else {
             self.approx = self.approx * (i + 1) as f64 / (self.n - i) as f64;
             self.approx
@@ -366,6 +393,20 @@ mod tests {
         assert_eq!(binomial(8, 0), 1.0);
         assert_eq!(binomial(3, 4), 0.0);
         assert_eq!(binomial(40, 20), 137846528820.0);
+        // OEIS A000984: C(60, 30), beyond 2⁵³, correctly rounded.
+        assert_eq!(binomial(60, 30), 118_264_581_564_861_424u64 as f64);
+        // Every tabulated entry against the multiplicative formula in u128 (exact at each step).
+        for n in 0..=TABLE_MAX {
+            let mut c: u128 = 1;
+            let row = binomial_row(n);
+            for k in 0..=n {
+                assert_eq!(binomial(n, k), c as f64, "C({n}, {k})");
+                assert_eq!(row[k], c as f64, "row {n}, {k}");
+                c = c * (n - k) as u128 / (k + 1) as u128;
+            }
+        }
+        // Past the table, the recurrence in f64.
+        assert!((binomial_row(64)[32] / 1.832_624_140_942_590_5e18 - 1.0).abs() < 1e-12);
     }
 
     #[test]
