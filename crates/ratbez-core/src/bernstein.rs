@@ -150,16 +150,21 @@ pub fn bernstein_product(a: &[f64], b: &[f64]) -> Vec<f64> {
     let p = a.len() - 1;
     let q = b.len() - 1;
     // In the scaled basis C(n,i)B_i^n the product is a plain convolution; one row of binomials each.
-    let (bp, bq, bs) = (binomial_row(p), binomial_row(q), binomial_row(p + q));
-    let sa: Vec<f64> = a.iter().zip(&bp).map(|(x, c)| x * c).collect();
-    let sb: Vec<f64> = b.iter().zip(&bq).map(|(x, c)| x * c).collect();
+    let row = |n: usize| -> std::borrow::Cow<'static, [f64]> {
+        if n <= TABLE_MAX {
+            std::borrow::Cow::Borrowed(&TABLE[n][..=n])
+        } else {
+            std::borrow::Cow::Owned(binomial_row(n))
+        }
+    };
+    let (bp, bq, bs) = (row(p), row(q), row(p + q));
     let mut c = vec![0.0; p + q + 1];
-    for (i, ai) in sa.iter().enumerate() {
-        for (j, bj) in sb.iter().enumerate() {
+    for (i, ai) in a.iter().zip(bp.iter()).map(|(x, c)| x * c).enumerate() {
+        for (j, bj) in b.iter().zip(bq.iter()).map(|(x, c)| x * c).enumerate() {
             c[i + j] += ai * bj;
         }
     }
-    c.iter_mut().zip(&bs).for_each(|(x, b)| *x /= b);
+    c.iter_mut().zip(bs.iter()).for_each(|(x, b)| *x /= b);
     c
 }
 

@@ -27,6 +27,9 @@ pub(super) struct Entry {
     pub(super) offset_bounds: [DVec3; 2],
     /// The sample with the largest offset (kept when a small segment is drawn with few samples).
     pub(super) peak: usize,
+    /// False once the document says the segment changed: the entry is sampled again at its next lookup
+    /// (and keeps what depends only on the control points, the ghost, when they did not move).
+    current: bool,
 }
 
 /// The smallest box holding `points`.
@@ -76,14 +79,21 @@ impl SampleCache {
         };
         let key = (kind, samples, plane.to_array().map(f64::to_bits), ab);
         let trusted = self.trusted && self.revision == Some(session.doc.revision());
-        let fresh = self.get(ci, si).is_some_and(|e| e.key == key && (trusted || e.seg == *seg));
+        let fresh = self.get(ci, si).is_some_and(|e| e.current && e.key == key && (trusted || e.seg == *seg));
         if !fresh {
             let rb = session.geometry().segment(ci, si)?;
             let s = SegmentSamples::new(rb, plane, mode.unwrap_or(OffsetMode::Curvature), samples);
-            let ghost =
+            // The unit-weight ghost depends on the control points only: a re-fair (a G2 drag re-weights a
+            // window of ~9 segments, of which one moved a point) keeps it.
+            let kept = self.entries.get_mut(ci).and_then(|r| r.get_mut(si)).and_then(Option::as_mut).and_then(|e| {
+                (e.key.1 == samples && e.seg.points == seg.points && e.seg.interval == seg.interval)
+                    .then(|| std::mem::take(&mut e.ghost))
+            });
+            let ghost = kept.unwrap_or_else(|| {
                 RationalBezier::with_interval(rb.points().to_vec(), vec![1.0; rb.points().len()], rb.interval())
                     .map(|g| (0..=samples).map(|k| g.eval(k as f64 / samples as f64)).collect())
-                    .unwrap_or_default();
+                    .unwrap_or_default()
+            });
             let ticks = (0..=10)
                 .map(|k| {
                     let d = rb.eval_d3_u(k as f64 / 10.0);
@@ -109,6 +119,7 @@ impl SampleCache {
                 bounds: [a, b],
                 offset_bounds,
                 peak,
+                current: true,
             };
             if self.entries.len() <= ci {
                 self.entries.resize_with(ci + 1, Vec::new);
@@ -144,8 +155,8 @@ impl SampleCache {
         let changed = self.revision.and_then(|r| session.doc.changes_since(r));
         if let Some(ch) = &changed {
             for &(ci, si) in ch {
-                if let Some(e) = self.entries.get_mut(ci).and_then(|r| r.get_mut(si)) {
-                    *e = None;
+                if let Some(Some(e)) = self.entries.get_mut(ci).and_then(|r| r.get_mut(si)) {
+                    e.current = false;
                 }
             }
         }
