@@ -1,5 +1,9 @@
 //! Bernstein polynomials B_i^n(t) = C(n,i) t^i (1-t)^(n-i) (thesis (1.26), seed 001 §4.3.2) and binomials.
 
+mod roots;
+
+pub use roots::bernstein_roots;
+
 /// The largest n whose binomials are tabulated.
 const TABLE_MAX: usize = 60;
 
@@ -193,53 +197,24 @@ pub fn bernstein_eval(c: &[f64], t: f64) -> f64 {
 }
 
 /// C(n, n), C(n, n − 1), … C(n, 0) in turn: from the table up to n = 60, else by the recurrence in f64.
-struct Binomials {
+pub(crate) struct Binomials {
     n: usize,
     approx: f64,
 }
 
 impl Binomials {
-    fn new(n: usize) -> Self {
+    pub(crate) fn new(n: usize) -> Self {
         Binomials { n, approx: 1.0 }
     }
 
     /// C(n, i) from the previous C(n, i + 1): C(n, i) = C(n, i + 1)(i + 1)/(n − i).
-    fn next_down(&mut self, i: usize) -> f64 {
+    pub(crate) fn next_down(&mut self, i: usize) -> f64 {
         if self.n <= TABLE_MAX {
             TABLE[self.n][i]
         } else {
             self.approx = self.approx * (i + 1) as f64 / (self.n - i) as f64;
             self.approx
         }
-    }
-}
-
-/// A Bernstein polynomial prepared for many evaluations: c_i C(n,i) from both ends, for the Horner form
-/// of [`bernstein_eval`].
-struct Prepared {
-    forward: Vec<f64>,
-    backward: Vec<f64>,
-}
-
-impl Prepared {
-    fn new(c: &[f64]) -> Self {
-        let n = c.len() - 1;
-        let mut b = Binomials::new(n);
-        let mut binom = vec![1.0; n + 1];
-        for i in (0..n).rev() {
-            binom[i] = b.next_down(i);
-        }
-        let forward: Vec<f64> = c.iter().zip(&binom).map(|(x, b)| x * b).collect();
-        let backward = forward.iter().rev().copied().collect();
-        Prepared { forward, backward }
-    }
-
-    fn eval(&self, t: f64) -> f64 {
-        let n = self.forward.len() - 1;
-        let (coef, u) = if t <= 0.5 { (&self.forward, t) } else { (&self.backward, 1.0 - t) };
-        let s = u / (1.0 - u);
-        let acc = coef.iter().rev().fold(0.0, |acc, c| acc * s + c);
-        acc * (1.0 - u).powi(n as i32)
     }
 }
 
@@ -251,118 +226,16 @@ pub fn bernstein_split(c: &[f64], t: f64) -> (Vec<f64>, Vec<f64>) {
     let mut right = c.to_vec();
     let mut left = Vec::with_capacity(n + 1);
     left.push(right[0]);
+    let s = 1.0 - t;
     for r in 1..=n {
-        for i in 0..=n - r {
-            right[i] = (1.0 - t) * right[i] + t * right[i + 1];
+        // On a slice of exactly the level's length the bounds checks go and the loop vectorises.
+        let w = &mut right[..=n - r + 1];
+        for i in 0..w.len() - 1 {
+            w[i] = s * w[i] + t * w[i + 1];
         }
         left.push(right[0]);
     }
     (left, right)
-}
-
-/// Roots in [0, 1] of a scalar polynomial given by Bernstein coefficients, in increasing order.
-///
-/// Subdivision with the variation-diminishing property: a Bernstein polynomial has at most as many roots in
-/// its interval as its coefficient sequence has sign changes. No sign change: no root. Exactly one: the
-/// polynomial changes sign once, so a bracketing solve (bisection safeguarded regula falsi) finds it.
-/// Otherwise split in halves. An identically-zero polynomial (all coefficients below `zero_tol`) has no
-/// isolated roots and returns none.
-pub fn bernstein_roots(c: &[f64], zero_tol: f64) -> Vec<f64> {
-    let scale = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let mut roots = Vec::new();
-    if scale <= zero_tol || !scale.is_finite() {
-        return roots;
-    }
-    let c: Vec<f64> = c.iter().map(|x| x / scale).collect();
-    roots_rec(&c, 0.0, 1.0, 0, &mut roots);
-    roots.sort_by(f64::total_cmp);
-    roots.dedup_by(|a, b| (*a - *b).abs() < 1e-10);
-    roots
-}
-
-fn sign_changes(c: &[f64]) -> usize {
-    let mut changes = 0;
-    let mut last = 0.0;
-    for &x in c {
-        if x.abs() < 1e-300 {
-            continue;
-        }
-        if last != 0.0 && (x > 0.0) != (last > 0.0) {
-            changes += 1;
-        }
-        last = x;
-    }
-    changes
-}
-
-fn roots_rec(c: &[f64], lo: f64, hi: f64, depth: usize, out: &mut Vec<f64>) {
-    let n = c.len() - 1;
-    // A root exactly at the left end.
-    if c[0].abs() < 1e-14 {
-        out.push(lo);
-    }
-    let changes = sign_changes(c);
-    if changes == 0 {
-        return;
-    }
-    if changes == 1 && c[0].abs() >= 1e-14 && c[n].abs() >= 1e-14 {
-        out.push(lo + (hi - lo) * bracket_root(c));
-        return;
-    }
-    if depth > 60 || hi - lo < 1e-13 {
-        out.push(0.5 * (lo + hi));
-        return;
-    }
-    let (l, r) = bernstein_split(c, 0.5);
-    let mid = 0.5 * (lo + hi);
-    roots_rec(&l, lo, mid, depth + 1, out);
-    roots_rec(&r, mid, hi, depth + 1, out);
-}
-
-/// The single sign change of a Bernstein polynomial on [0, 1] whose end values have opposite signs: the
-/// Illinois variant of regula falsi (an end kept twice in a row has its value halved, so neither end
-/// stalls), which keeps the bracket and converges superlinearly — a dozen evaluations, not hundreds.
-fn bracket_root(c: &[f64]) -> f64 {
-    let p = Prepared::new(c);
-    let (mut a, mut b) = (0.0, 1.0);
-    let (mut fa, mut fb) = (c[0], c[c.len() - 1]);
-    let mut kept = 0i8;
-    let mut previous = f64::NAN;
-    for _ in 0..200 {
-        let mut m = (a * fb - b * fa) / (fb - fa);
-        if !(m > a && m < b) {
-            m = 0.5 * (a + b);
-        }
-        // Converged when the iterate stops moving (regula falsi keeps one end far away for a while, so
-        // the bracket alone would ask for many more evaluations than the root's precision needs).
-        if (m - previous).abs() <= 1e-14 {
-            return m;
-        }
-        previous = m;
-        let fm = p.eval(m);
-        if fm == 0.0 || b - a < 1e-15 {
-            return m;
-        }
-        if (fm > 0.0) == (fa > 0.0) {
-            a = m;
-            fa = fm;
-            if kept == 1 {
-                fb *= 0.5;
-            }
-            kept = 1;
-        } else {
-            b = m;
-            fb = fm;
-            if kept == -1 {
-                fa *= 0.5;
-            }
-            kept = -1;
-        }
-        if b - a <= 4.0 * f64::EPSILON * m.abs().max(f64::MIN_POSITIVE) {
-            return 0.5 * (a + b);
-        }
-    }
-    0.5 * (a + b)
 }
 
 #[cfg(test)]
@@ -388,6 +261,26 @@ mod tests {
                 let t = k as f64 / 50.0;
                 let (a, b) = (bernstein_eval(&c, t), casteljau(&c, t));
                 assert!((a - b).abs() <= 1e-13 * size, "degree {n} at {t}: {a} vs {b}");
+                // The root isolation's prepared form (second-order Horner), odd and even counts alike.
+                let p = roots::Prepared::new(&c).eval(t);
+                assert!((p - b).abs() <= 1e-13 * size, "prepared, degree {n} at {t}: {p} vs {b}");
+            }
+        }
+    }
+
+    /// The two pieces of a split are the polynomial on [0, t] and on [t, 1].
+    #[test]
+    fn a_split_is_the_polynomial_on_each_side() {
+        for n in [0usize, 1, 2, 5, 17, 34] {
+            let c: Vec<f64> = (0..=n).map(|i| ((i * 7919 + n * 104_729) % 997) as f64 / 498.5 - 1.0).collect();
+            for t in [0.5, 0.3, 0.91] {
+                let (l, r) = bernstein_split(&c, t);
+                for k in 0..=20 {
+                    let u = k as f64 / 20.0;
+                    let (on_l, on_r) = (bernstein_eval(&c, t * u), bernstein_eval(&c, t + (1.0 - t) * u));
+                    assert!((bernstein_eval(&l, u) - on_l).abs() < 1e-12, "degree {n}, t {t}, left at {u}");
+                    assert!((bernstein_eval(&r, u) - on_r).abs() < 1e-12, "degree {n}, t {t}, right at {u}");
+                }
             }
         }
     }
@@ -458,30 +351,5 @@ mod tests {
                 }
             }
         }
-    }
-
-    #[test]
-    fn roots_of_known_polynomial() {
-        // (t - 0.2)(t - 0.5)(t - 0.9) in Bernstein form: sample and convert via the product rule.
-        let f1 = [-0.2, 0.8];
-        let f2 = [-0.5, 0.5];
-        let f3 = [-0.9, 0.1];
-        let c = bernstein_product(&bernstein_product(&f1, &f2), &f3);
-        let r = bernstein_roots(&c, 1e-300);
-        assert_eq!(r.len(), 3, "{r:?}");
-        for (got, want) in r.iter().zip([0.2, 0.5, 0.9]) {
-            assert!((got - want).abs() < 1e-12, "{got} vs {want}");
-        }
-        // Product matches pointwise.
-        for t in [0.0, 0.3, 0.77, 1.0] {
-            let direct = (t - 0.2) * (t - 0.5) * (t - 0.9);
-            assert!((bernstein_eval(&c, t) - direct).abs() < 1e-14);
-        }
-    }
-
-    #[test]
-    fn no_roots_for_positive_polynomial() {
-        assert!(bernstein_roots(&[1.0, -0.1, 1.0], 1e-300).is_empty());
-        assert!(bernstein_roots(&[0.0, 0.0], 1e-300).is_empty());
     }
 }
