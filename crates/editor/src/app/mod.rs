@@ -106,8 +106,8 @@ impl EditorApp {
     /// The scene the active workspace drew in the last frame.
     pub fn scene(&self) -> Option<&crate::render::Scene> {
         match self.mode {
-            Mode::Curves => self.curves.scene.as_ref(),
-            Mode::Surfaces => self.surfaces.scene.as_ref(),
+            Mode::Curves => self.curves.painted.scene(),
+            Mode::Surfaces => self.surfaces.painted.scene(),
         }
     }
 

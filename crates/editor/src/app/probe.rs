@@ -58,7 +58,7 @@ pub fn state(app: &EditorApp) -> Value {
         "surfaceView": {
             "triangles": triangles,
             "gpu": surfaces.gpu.is_some() && !surfaces.view.cpu_surface,
-            "drawn": surfaces.scene.is_some(),
+            "drawn": surfaces.painted.scene().is_some(),
         },
     })
 }

@@ -9,7 +9,7 @@ use ratbez_core::document::{At, CriterionName, FairingSpec};
 use super::scene;
 use super::view::View;
 use super::{Command, CurveAction, CurveWorkspace, PointId, Tool};
-use crate::render::paint::{paint, pos};
+use crate::render::paint::pos;
 use crate::session::{EditorDocument, Session};
 use crate::workspace::Out;
 
@@ -232,13 +232,12 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
 
     let rect_px = [[rect.min.x, rect.min.y], [rect.width(), rect.height()]];
     let drawn = scene::build(s, &view, &ws.display, &ws.marks, &mut ws.cache, rect_px);
-    paint(&painter.with_clip_rect(rect), &drawn, &mut ws.mesh);
+    ws.painted.paint(&painter.with_clip_rect(rect), drawn, None);
     if let Some(r) = ws.cache.colour_range {
         let label = ws.display.offset.map_or("curvature κ", |k| k.label());
         let colour = |v: f64| crate::render::palette::to_rgba(crate::render::palette::colour(v, r, false), 1.0);
         crate::render::legend::legend(ui, rect, r, label, colour);
     }
-    ws.scene = Some(drawn);
     if let Some(p) = hover_pos {
         joint_tooltip(ws, s, ui, &view, p);
         curvature_tooltip(ws, s, ui, p);

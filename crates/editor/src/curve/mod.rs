@@ -28,7 +28,7 @@ use refair::Refaired;
 use scene::{Display, Marks, SampleCache};
 use view::View;
 
-use crate::render::Scene;
+use crate::render::paint::Painted;
 use crate::session::Session;
 use crate::workspace::{Out, Workspace};
 
@@ -124,10 +124,8 @@ pub struct CurveWorkspace {
     pub snap: bool,
     /// The drag in progress.
     pub drag: Option<canvas::DragState>,
-    /// The scene drawn in the last frame (exports write it).
-    pub scene: Option<Scene>,
-    /// The canvas mesh, kept so its memory is reused from frame to frame.
-    pub mesh: [std::sync::Arc<egui::Mesh>; 2],
+    /// The scene drawn in the last frame (exports write it) and its meshes.
+    pub painted: Painted,
     /// The canvas' top-left corner in the last frame.
     pub canvas_min: Option<egui::Pos2>,
     /// The tool of a click.
@@ -154,8 +152,7 @@ impl CurveWorkspace {
             last_refair: LastRefair::default(),
             snap: false,
             drag: None,
-            scene: None,
-            mesh: Default::default(),
+            painted: Painted::default(),
             canvas_min: None,
             tool: Tool::Select,
             pen: pen::Pen::default(),
@@ -248,7 +245,7 @@ impl Workspace for CurveWorkspace {
     }
 
     fn export(&mut self, _session: &Session, path: &Path) -> Result<(), String> {
-        let s = self.scene.as_ref().ok_or("nothing drawn yet to export")?;
+        let s = self.painted.scene().ok_or("nothing drawn yet to export")?;
         crate::render::export::export(s, path)
     }
 

@@ -6,6 +6,34 @@ use egui::Pos2;
 use super::palette::egui_colour as colour;
 use super::{Prim, Scene};
 
+/// A workspace's painted scene: the scene last drawn and the meshes it was painted into, kept from frame to
+/// frame. Their memory is reused, and a frame whose scene equals the last one (an idle repaint, the pointer
+/// over a panel or the plot) adds the same meshes again instead of building them: stroking the 200 combed
+/// segments of the G2 spiral is ~1.3 ms of a 5.6 ms frame.
+#[derive(Debug, Default, Clone)]
+pub struct Painted {
+    scene: Option<Scene>,
+    layers: [std::sync::Arc<egui::Mesh>; 2],
+    /// The feather the layers were built with (it follows the pixels per point).
+    feather: f32,
+}
+
+impl Painted {
+    /// The scene last painted.
+    pub fn scene(&self) -> Option<&Scene> {
+        self.scene.as_ref()
+    }
+
+    /// Paint `scene` (with the 3-D view's GPU image, if any, at [`Scene::image_at`]) and keep it.
+    pub fn paint(&mut self, painter: &egui::Painter, scene: Scene, image: Option<egui::TextureId>) {
+        let feather = 1.0 / painter.ctx().pixels_per_point();
+        let unchanged = self.scene.as_ref() == Some(&scene) && self.feather == feather;
+        paint_layers(painter, &scene, image, &mut self.layers, !unchanged);
+        self.feather = feather;
+        self.scene = Some(scene);
+    }
+}
+
 /// A screen point.
 pub fn pos(p: [f32; 2]) -> Pos2 {
     egui::pos2(p[0], p[1])
@@ -26,20 +54,38 @@ pub fn paint_with_image(
     image: Option<egui::TextureId>,
     buffers: &mut [std::sync::Arc<egui::Mesh>; 2],
 ) {
+    paint_layers(painter, s, image, buffers, true)
+}
+
+/// Paint the background, the layer under the image, the image and the layer over it; the layers' meshes
+/// are built from `s` first when `build`, else added as they are.
+fn paint_layers(
+    painter: &egui::Painter,
+    s: &Scene,
+    image: Option<egui::TextureId>,
+    [under, over]: &mut [std::sync::Arc<egui::Mesh>; 2],
+    build: bool,
+) {
     let rect = egui::Rect::from_min_size(pos(s.min), egui::vec2(s.size[0], s.size[1]));
     painter.rect_filled(rect, 0.0, colour(s.background));
     let feather = 1.0 / painter.ctx().pixels_per_point();
     let split = s.image_at.unwrap_or(s.prims.len()).min(s.prims.len());
-    let [under, over] = buffers;
-    layer(painter, &s.prims[..split], under, feather);
+    if build {
+        layer(&s.prims[..split], under, feather);
+    }
+    painter.add(egui::Shape::Mesh(under.clone()));
     if let Some(id) = image {
         let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
         painter.image(id, rect, uv, egui::Color32::WHITE);
     }
-    layer(painter, &s.prims[split..], over, feather);
+    if build {
+        layer(&s.prims[split..], over, feather);
+    }
+    painter.add(egui::Shape::Mesh(over.clone()));
 }
 
-fn layer(painter: &egui::Painter, prims: &[Prim], buffer: &mut std::sync::Arc<egui::Mesh>, feather: f32) {
+/// Build one layer's mesh from its primitives.
+fn layer(prims: &[Prim], buffer: &mut std::sync::Arc<egui::Mesh>, feather: f32) {
     let mesh = std::sync::Arc::make_mut(buffer);
     // Not `Mesh::clear`, which frees the vertices (egui 0.37): their memory is what is reused.
     mesh.vertices.clear();
@@ -68,7 +114,6 @@ fn layer(painter: &egui::Painter, prims: &[Prim], buffer: &mut std::sync::Arc<eg
             }
         }
     }
-    painter.add(egui::Shape::Mesh(buffer.clone()));
 }
 
 /// A polyline as a strip across it: transparent, opaque, transparent for hairlines (width ≤ 1.5 pixels),

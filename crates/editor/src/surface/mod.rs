@@ -21,6 +21,7 @@ use commands::SurfacePointId;
 use view::SurfaceView;
 use viewport::SurfaceDrag;
 
+use crate::render::paint::Painted;
 use crate::render::Scene;
 use crate::session::Session;
 use crate::workspace::{Out, Workspace};
@@ -83,10 +84,8 @@ pub struct SurfaceWorkspace {
     pub gpu: Option<gpu::GpuView>,
     /// What the mesh on the GPU was made from (document revision, map, range, density).
     pub gpu_key: Option<(u64, mesh::ColourMap, [u64; 2], Option<usize>)>,
-    /// The scene drawn in the last frame (exports write it).
-    pub scene: Option<Scene>,
-    /// The view's mesh buffers, reused from frame to frame.
-    pub mesh: [std::sync::Arc<egui::Mesh>; 2],
+    /// The scene drawn in the last frame (exports write it) and its meshes.
+    pub painted: Painted,
     /// What "Add surface" creates, and how large.
     pub new_surface: (create::NewSurface, f64),
     /// The active surface's name while it is being typed.
@@ -103,8 +102,7 @@ impl Default for SurfaceWorkspace {
             render_state: None,
             gpu: None,
             gpu_key: None,
-            scene: None,
-            mesh: Default::default(),
+            painted: Painted::default(),
             new_surface: (create::NewSurface::Tensor { m: 3, n: 3 }, 2.0),
             name_edit: String::new(),
         }
@@ -129,7 +127,7 @@ impl SurfaceWorkspace {
     /// The scene an export writes: what the view drew, with the surfaces drawn on the CPU when the view
     /// showed them as a GPU image.
     fn export_scene(&mut self, session: &Session) -> Option<Scene> {
-        let s = self.scene.clone()?;
+        let s = self.painted.scene()?.clone();
         match (s.image_at, self.view.camera) {
             (Some(_), Some(cam)) => Some(viewport::build(session, &mut self.view, &cam, [s.min, s.size], true)),
             _ => Some(s),

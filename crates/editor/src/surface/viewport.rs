@@ -173,8 +173,7 @@ pub fn viewport(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui,
         let ppp = ui.ctx().pixels_per_point();
         view.render(&rs, &cam, [(rect.width() * ppp).round() as u32, (rect.height() * ppp).round() as u32])
     });
-    crate::render::paint::paint_with_image(&painter.with_clip_rect(rect), &s, image, &mut ws.mesh);
-    ws.scene = Some(s);
+    ws.painted.paint(&painter.with_clip_rect(rect), s, image);
     if let Some(r) = ws.view.shown_range.filter(|_| ws.view.cache.all().next().is_some()) {
         let map = ws.view.map;
         crate::render::legend::legend(ui, rect, r, map.label(), |v| to_rgba(map_colour(map, v, r), 1.0));
