@@ -138,6 +138,22 @@ fn frame_with_plot(c: &mut Criterion) {
     c.bench_function("frame, 200 quintics with G2, comb 64 samples, curvature plot", |b| {
         b.iter(|| frames.frame(&mut app))
     });
+    // During a drag every frame draws a changed scene and a changed plot: point 2 of segment 100 moved
+    // along its tangent by up to 0.04 (a third of a pixel at this zoom) and the G2 window re-faired.
+    let id = PointId { curve: 0, segment: 100, index: 2 };
+    let base = app.session.doc.point(id).unwrap();
+    let next = app.session.doc.point(PointId { index: 1, ..id }).unwrap();
+    let mut k = 0u64;
+    app.push(CurveAction::BeginDrag);
+    c.bench_function("frame during a G2 drag, 200 quintics, comb 64 samples, curvature plot", |b| {
+        b.iter(|| {
+            k += 1;
+            let f = 0.01 * (k % 8) as f64;
+            let to = [base[0] + f * (base[0] - next[0]), base[1] + f * (base[1] - next[1]), 0.0];
+            app.push(CurveAction::DragPoints(vec![(id, to)]));
+            frames.frame(&mut app)
+        })
+    });
 }
 
 fn frame(c: &mut Criterion) {

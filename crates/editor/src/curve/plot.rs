@@ -24,7 +24,40 @@ pub struct CurvaturePlot {
     pub joints: Vec<f64>,
     /// Whether κ is signed (the curve lies in the view plane).
     pub signed: bool,
+    /// Per segment, what its samples were made from and they: a drag changes a few segments of a long
+    /// curve, and only those are sampled again (the arclengths are then summed anew).
+    segments: Vec<SegmentPlot>,
 }
+
+#[derive(Debug, Clone, PartialEq)]
+struct SegmentPlot {
+    /// The segment's index, its document entry, the view plane's normal and whether κ is signed.
+    made_from: (usize, ratbez_core::document::SegmentDoc, [u64; 3], bool),
+    /// (local t, arclength from the segment's start, κ).
+    samples: Vec<(f64, f64, f64)>,
+}
+
+impl SegmentPlot {
+    fn new(si: usize, seg: &ratbez_core::curve::RationalBezier, key: SegmentKey, signed: bool) -> Self {
+        let plane = ratbez_core::DVec3::from_array(key.1.map(f64::from_bits));
+        let mut arc = 0.0;
+        let mut last = seg.eval(0.0);
+        let samples = (0..=SAMPLES)
+            .map(|j| {
+                let t = j as f64 / SAMPLES as f64;
+                let d = seg.eval_d3(t);
+                arc += d[0].distance(last);
+                last = d[0];
+                let sign = if signed && d[1].cross(d[2]).dot(plane) < 0.0 { -1.0 } else { 1.0 };
+                (t, arc, sign * seg.curvature(t))
+            })
+            .collect();
+        SegmentPlot { made_from: (si, key.0.clone(), key.1, signed), samples }
+    }
+}
+
+/// A segment's document entry and the view plane's normal (bits).
+type SegmentKey<'a> = (&'a ratbez_core::document::SegmentDoc, [u64; 3]);
 
 impl CurvaturePlot {
     /// The plot of curve `ci` for the session's revision, with the view plane's normal `plane` (for the sign).
@@ -33,25 +66,42 @@ impl CurvaturePlot {
         if self.key == key {
             return;
         }
-        *self = CurvaturePlot { key, ..Default::default() };
+        let Some(curve) = s.doc.document().curves.get(ci) else {
+            *self = CurvaturePlot { key, ..Default::default() };
+            return;
+        };
         let segs: Vec<_> = s.geometry().segments(ci).collect();
         // In the view plane when every control point is: then the sign of (X'×X'')·n is the turning sense.
-        self.signed = segs.iter().all(|(_, g)| g.points().iter().all(|p| (p - g.points()[0]).dot(plane).abs() < 1e-12));
-        let mut arc = 0.0;
-        for (k, (si, seg)) in segs.iter().enumerate() {
+        let signed = segs.iter().all(|(_, g)| g.points().iter().all(|p| (p - g.points()[0]).dot(plane).abs() < 1e-12));
+        let bits = plane.to_array().map(f64::to_bits);
+        let mut old = std::mem::take(&mut self.segments).into_iter();
+        self.segments = segs
+            .iter()
+            .map(|(si, seg)| {
+                let doc = &curve.segments[*si];
+                // Segments keep their order, so the old entry for this one is the next that matches or none.
+                match old.next() {
+                    Some(p)
+                        if p.made_from.0 == *si
+                            && p.made_from.1 == *doc
+                            && p.made_from.2 == bits
+                            && p.made_from.3 == signed =>
+                    {
+                        p
+                    }
+                    _ => SegmentPlot::new(*si, seg, (doc, bits), signed),
+                }
+            })
+            .collect();
+        *self = CurvaturePlot { key, signed, segments: std::mem::take(&mut self.segments), ..Default::default() };
+        let mut offset = 0.0;
+        for (k, p) in self.segments.iter().enumerate() {
             if k > 0 {
-                self.joints.push(arc);
+                self.joints.push(offset);
             }
-            let mut last = seg.eval(0.0);
-            for j in 0..=SAMPLES {
-                let t = j as f64 / SAMPLES as f64;
-                let d = seg.eval_d3(t);
-                arc += d[0].distance(last);
-                last = d[0];
-                let kappa = seg.curvature(t);
-                let sign = if self.signed && d[1].cross(d[2]).dot(plane) < 0.0 { -1.0 } else { 1.0 };
-                self.samples.push((*si, t, arc, sign * kappa));
-            }
+            let si = p.made_from.0;
+            self.samples.extend(p.samples.iter().map(|&(t, arc, kappa)| (si, t, offset + arc, kappa)));
+            offset += p.samples.last().map_or(0.0, |x| x.1);
         }
     }
 }
@@ -146,6 +196,30 @@ fn envelope(points: impl IntoIterator<Item = Pos2>) -> Vec<Pos2> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// After a move of one point, the plot kept from before and updated equals one made afresh.
+    #[test]
+    fn an_updated_plot_equals_a_fresh_one() {
+        let mut s = Session::of(crate::app::workloads::quintic_chain(12));
+        let plane = ratbez_core::DVec3::Z;
+        let mut kept = CurvaturePlot::default();
+        kept.update(&s, 0, plane);
+        let id = crate::curve::PointId { curve: 0, segment: 5, index: 2 };
+        let p = s.doc.point(id).unwrap();
+        s.doc.apply(&crate::curve::Command::MovePoints { moves: vec![(id, [p[0], p[1] + 0.2, 0.0])] }).unwrap();
+        s.refresh();
+        kept.update(&s, 0, plane);
+        let mut fresh = CurvaturePlot::default();
+        fresh.update(&s, 0, plane);
+        assert_eq!(kept.samples.len(), 12 * (SAMPLES + 1));
+        assert_eq!((kept.signed, &kept.joints), (fresh.signed, &fresh.joints));
+        assert_eq!(kept.samples, fresh.samples);
+        // And the moved segment's curvature did change.
+        let mut before = CurvaturePlot::default();
+        before.update(&Session::of(crate::app::workloads::quintic_chain(12)), 0, plane);
+        let at = |p: &CurvaturePlot| p.samples.iter().find(|x| x.0 == 5 && x.1 == 0.5).unwrap().3;
+        assert!((at(&kept) - at(&before)).abs() > 1e-3);
+    }
 
     /// Per pixel column, the envelope's lowest and highest point are the polyline's, its points are some of
     /// the polyline's in their order, the ends are kept, and a column holds at most four.
