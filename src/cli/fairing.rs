@@ -151,6 +151,16 @@ fn finite(values: &[f64], quantity: &str, what: &ElementPath) -> Result<(), Fail
     Ok(())
 }
 
+/// Faired weights fit to be written: finite and positive (the solver's exp of log-weights gives nothing else;
+/// checked because the document is written without validating it again).
+fn writable(weights: &[f64], what: &ElementPath) -> Result<(), Failure> {
+    finite(weights, "a faired weight", what)?;
+    match weights.iter().find(|w| **w <= 0.0) {
+        Some(w) => Err(Failure::Error(format!("{what}: a faired weight is {w}, not positive"))),
+        None => Ok(()),
+    }
+}
+
 /// Exit code of `fair` when it ran but some segment did not reach a verified local minimum.
 pub const NOT_CONVERGED: u8 = 2;
 
@@ -170,8 +180,9 @@ pub(crate) fn fair(
     progress.finish();
     let (report, failed) = result?;
     if let Some(out) = out {
-        // Only verified minima were written into `doc`; the others keep the weights they had.
-        doc.validate()?;
+        // Only verified minima were written into `doc`, each checked finite and positive; the others keep
+        // the weights they had. Everything else is as `read_document` validated it, so the document is not
+        // validated a second time (at 10⁵ segments that was ~0.15 s of a ~2.2 s run).
         save_atomic(out, &doc.to_json())?;
     }
     Ok((report, failed))
@@ -198,6 +209,7 @@ fn fair_with(doc: &mut Document, opts: &SolveOptions, progress: &Progress) -> Re
         };
         for (j, r) in reports.iter().enumerate() {
             if r.is_verified_minimum() {
+                writable(&r.weights, &path.segment(j))?;
                 doc.curves[i].segments[j].weights = r.weights.clone();
             } else {
                 failed.push(format!(
@@ -231,6 +243,7 @@ fn fair_with(doc: &mut Document, opts: &SolveOptions, progress: &Progress) -> Re
                 finite(&[c.before, c.after, c.weight], &format!("corner {:?} of the twist report", c.index), &at)?;
             }
             if r.is_verified_minimum() {
+                writable(&r.weights, &at)?;
                 doc.surfaces[i].patches[k].set_weights(&r.weights);
             } else {
                 failed.push(format!("{at} ({})", r.termination));

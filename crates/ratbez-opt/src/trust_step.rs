@@ -17,15 +17,23 @@ pub(crate) fn trust_step<D: Dim + Copy>(
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    let (dim, n) = (g.shape_generic().0, g.len());
     if let Some(ch) = chol {
         let p = -ch.solve(g);
         if p.norm() <= delta {
             return p;
         }
     }
-    // The boundary case (indefinite H, or a Newton step longer than Δ) is rare; it works on a dynamic copy
-    // because nalgebra's eigen-decomposition is not generic over const dimensions.
+    boundary_step(g, h, chol, delta).unwrap_or_else(|| eigen_step(g, h, delta))
+}
+
+/// The boundary step on the eigen-decomposition H = QΛQᵀ, the hard case included: the secular equation in
+/// closed form per eigen-component. It works on a dynamic copy because nalgebra's eigen-decomposition is not
+/// generic over const dimensions.
+fn eigen_step<D: Dim + Copy>(g: &Vector<D>, h: &Matrix<D>, delta: f64) -> Vector<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let (dim, n) = (g.shape_generic().0, g.len());
     let (lam, q) = eigen(DMatrix::from_fn(n, n, |i, j| h[(i, j)]));
     let (lam, q) = (&lam, &q);
     let gq = q.transpose() * DVector::from_fn(n, |i, _| g[i]);
@@ -80,6 +88,82 @@ where
     p
 }
 
+/// The step on the boundary ‖p‖ = Δ, by Moré–Sorensen's iteration on Cholesky factors (Nocedal & Wright,
+/// Algorithm 4.3): p(λ) = −(H + λI)⁻¹g, and Newton's method on the secular equation
+/// φ(λ) = 1/‖p(λ)‖ − 1/Δ = 0, whose step is λ ← λ + (‖p‖/‖q‖)² (‖p‖ − Δ)/Δ with ‖q‖² = pᵀ(H + λI)⁻¹p
+/// (φ'(λ) = ‖q‖²/‖p‖³). φ is concave and increasing for λ > −λ_min, so from the left of the root (‖p‖ > Δ)
+/// the iterates increase monotonically to it; from the right a step may fall below −λ_min, where no factor
+/// exists, and is replaced by bisection of the bracket the signs of φ keep. It starts from λ = 0 when H is
+/// positive definite (`chol`, its Newton step being longer than Δ), else from Gershgorin's bound on −λ_min.
+/// The same step as the eigen-decomposition's, for a few 6 × 6 factorisations instead of an iterative
+/// eigen-solver on a heap copy (that was 9 % of `ratbez fair` on 10⁵ quintics from unit weights, where the
+/// Hessian in log-weights is mostly indefinite). `None` — the caller then uses the eigen path — when it has
+/// not settled in 60 iterations or the bracket closes with ‖p‖ < Δ (the hard case, g ⟂ the lowest
+/// eigenvector, which needs that eigenvector).
+fn boundary_step<D: Dim + Copy>(
+    g: &Vector<D>,
+    h: &Matrix<D>,
+    chol: Option<&Cholesky<f64, D>>,
+    delta: f64,
+) -> Option<Vector<D>>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let (dim, n) = (g.shape_generic().0, g.len());
+    let factor = |l: f64| Cholesky::new(h + Matrix::<D>::identity_generic(dim, dim) * l);
+    let scale = h.amax().max(g.norm() / delta).max(1e-300);
+    // λ ≤ lo: left of the root (or no factor); λ ≥ hi: right of it.
+    let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
+    let (mut lambda, mut ch) = match chol {
+        Some(c) => (0.0, c.clone()),
+        None => {
+            let gershgorin = (0..n)
+                .map(|i| (0..n).filter(|&j| j != i).map(|j| h[(i, j)].abs()).sum::<f64>() - h[(i, i)])
+                .fold(0.0f64, f64::max);
+            let l = gershgorin + 1e-12 * scale;
+            (l, factor(l)?)
+        }
+    };
+    for _ in 0..60 {
+        let p = -ch.solve(g);
+        let norm = p.norm();
+        if (norm - delta).abs() <= 1e-12 * delta {
+            return Some(p);
+        }
+        if norm > delta {
+            lo = lambda;
+        } else {
+            hi = lambda;
+        }
+        if hi - lo <= 1e-14 * scale {
+            return None;
+        }
+        let q2 = p.dot(&ch.solve(&p));
+        let mut next = lambda + norm * norm / q2 * (norm - delta) / delta;
+        loop {
+            if !(next > lo && next < hi) {
+                next = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * lo.max(scale) };
+            }
+            match factor(next) {
+                Some(c) => {
+                    ch = c;
+                    break;
+                }
+                // Below −λ_min: the root is to the right of it.
+                None => {
+                    lo = next;
+                    if hi - lo <= 1e-14 * scale {
+                        return None;
+                    }
+                    next = f64::NAN;
+                }
+            }
+        }
+        lambda = next;
+    }
+    None
+}
+
 /// Eigenvalues and eigenvectors of a symmetric matrix (outside the generic code, whose where-clauses would
 /// otherwise steer nalgebra's type inference).
 fn eigen(m: DMatrix<f64>) -> (DVector<f64>, DMatrix<f64>) {
@@ -90,6 +174,30 @@ fn eigen(m: DMatrix<f64>) -> (DVector<f64>, DMatrix<f64>) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// For positive definite Hessians whose Newton step is too long and for indefinite ones, the Cholesky
+    /// iteration gives the step the eigen-decomposition gives.
+    #[test]
+    fn the_cholesky_boundary_step_is_the_eigen_one() {
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for case in 0..200 {
+            let a = nalgebra::Matrix5::from_fn(|_, _| rnd());
+            // Positive definite (condition numbers up to ~10⁴) for even cases, indefinite for odd ones.
+            let shift = if case % 2 == 0 { 1e-4 + 0.01 * (case % 7) as f64 } else { -0.3 * (case % 5 + 1) as f64 };
+            let h = a * a.transpose() + nalgebra::Matrix5::identity() * shift;
+            let g = nalgebra::Vector5::from_fn(|_, _| rnd());
+            let newton = Cholesky::new(h).map_or(1.0, |c| c.solve(&g).norm());
+            let delta = newton * (0.05 + 0.9 * (rnd() + 0.5));
+            let by_cholesky = boundary_step(&g, &h, Cholesky::new(h).as_ref(), delta).expect("settles");
+            let by_eigen = eigen_step(&g, &h, delta);
+            assert!((by_cholesky.norm() - delta).abs() <= 1e-12 * delta, "case {case}");
+            assert!((by_cholesky - by_eigen).norm() <= 1e-9 * delta, "case {case}: {by_cholesky} vs {by_eigen}");
+        }
+    }
 
     #[test]
     fn trust_step_on_the_boundary_for_indefinite_hessians() {
