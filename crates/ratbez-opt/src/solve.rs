@@ -8,11 +8,10 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{Cholesky, Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
 use ratbez_core::ElementPath;
 
-use crate::criterion::{Criterion, MAX_FREE};
+use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
 use crate::report::{FairingReport, Outcome};
 use crate::trust_step::trust_step;
-use crate::with_dim;
 
 /// Solver settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -319,10 +318,43 @@ pub fn minimise_from<C: Criterion + ?Sized>(
             reason: "start weights must be finite and > 0".into(),
         });
     }
-    if n <= MAX_FREE {
-        with_dim!(n, N => minimise_in(criterion, start, opts, Const::<N>))
+    dispatch(criterion, start, opts, n)
+}
+
+/// The solver on fixed-size vectors for each dimension up to [`crate::criterion::MAX_FREE`] (no allocation
+/// in an iteration).
+#[cfg(not(target_arch = "wasm32"))]
+fn dispatch<C: Criterion + ?Sized>(
+    criterion: &C,
+    start: &[f64],
+    opts: &SolveOptions,
+    n: usize,
+) -> Result<FairingReport> {
+    if n <= crate::criterion::MAX_FREE {
+        crate::with_dim!(n, N => minimise_in(criterion, start, opts, Const::<N>))
     } else {
         minimise_in(criterion, start, opts, Dyn(n))
+    }
+}
+
+/// In the browser, fixed sizes only up to 6 free weights (a segment of degree ≤ 7, what a drag re-fairs)
+/// and dynamic vectors beyond: each specialisation of the solver, for each criterion type, is ~30 kB of
+/// wasm, and the page's size is a goal of its own.
+#[cfg(target_arch = "wasm32")]
+fn dispatch<C: Criterion + ?Sized>(
+    criterion: &C,
+    start: &[f64],
+    opts: &SolveOptions,
+    n: usize,
+) -> Result<FairingReport> {
+    match n {
+        1 => minimise_in(criterion, start, opts, Const::<1>),
+        2 => minimise_in(criterion, start, opts, Const::<2>),
+        3 => minimise_in(criterion, start, opts, Const::<3>),
+        4 => minimise_in(criterion, start, opts, Const::<4>),
+        5 => minimise_in(criterion, start, opts, Const::<5>),
+        6 => minimise_in(criterion, start, opts, Const::<6>),
+        _ => minimise_in(criterion, start, opts, Dyn(n)),
     }
 }
 
@@ -410,6 +442,7 @@ pub fn minimise_with_restart<C: Criterion + ?Sized>(criterion: &C, opts: &SolveO
 mod tests {
     use super::*;
     use nalgebra::{DMatrix, DVector};
+    use crate::criterion::MAX_FREE;
 
     /// A convex quadratic in weights with a known minimum, and a function with a saddle.
     struct Quad {
