@@ -318,44 +318,20 @@ pub fn minimise_from<C: Criterion + ?Sized>(
             reason: "start weights must be finite and > 0".into(),
         });
     }
-    dispatch(criterion, start, opts, n)
-}
-
-/// The solver on fixed-size vectors for each dimension up to [`crate::criterion::MAX_FREE`] (no allocation
-/// in an iteration).
-#[cfg(not(target_arch = "wasm32"))]
-fn dispatch<C: Criterion + ?Sized>(
-    criterion: &C,
-    start: &[f64],
-    opts: &SolveOptions,
-    n: usize,
-) -> Result<FairingReport> {
+    // Fixed-size vectors (no allocation in an iteration) for each dimension up to MAX_FREE; in the browser
+    // only up to 6 free weights (a segment of degree ≤ 7, what a drag re-fairs), as each specialisation of
+    // the solver, for each criterion type, is ~30 kB of wasm and the page's size is a goal of its own.
+    #[cfg(not(target_arch = "wasm32"))]
     if n <= crate::criterion::MAX_FREE {
-        crate::with_dim!(n, N => minimise_in(criterion, start, opts, Const::<N>))
-    } else {
-        minimise_in(criterion, start, opts, Dyn(n))
+        return crate::with_dim!(n, N => minimise_in(criterion, start, opts, Const::<N>));
     }
-}
-
-/// In the browser, fixed sizes only up to 6 free weights (a segment of degree ≤ 7, what a drag re-fairs)
-/// and dynamic vectors beyond: each specialisation of the solver, for each criterion type, is ~30 kB of
-/// wasm, and the page's size is a goal of its own.
-#[cfg(target_arch = "wasm32")]
-fn dispatch<C: Criterion + ?Sized>(
-    criterion: &C,
-    start: &[f64],
-    opts: &SolveOptions,
-    n: usize,
-) -> Result<FairingReport> {
-    match n {
-        1 => minimise_in(criterion, start, opts, Const::<1>),
-        2 => minimise_in(criterion, start, opts, Const::<2>),
-        3 => minimise_in(criterion, start, opts, Const::<3>),
-        4 => minimise_in(criterion, start, opts, Const::<4>),
-        5 => minimise_in(criterion, start, opts, Const::<5>),
-        6 => minimise_in(criterion, start, opts, Const::<6>),
-        _ => minimise_in(criterion, start, opts, Dyn(n)),
+    #[cfg(target_arch = "wasm32")]
+    macro_rules! fixed {
+        ($($k:literal)*) => { $(if n == $k { return minimise_in(criterion, start, opts, Const::<$k>); })* };
     }
+    #[cfg(target_arch = "wasm32")]
+    fixed!(1 2 3 4 5 6);
+    minimise_in(criterion, start, opts, Dyn(n))
 }
 
 fn minimise_in<C: Criterion + ?Sized, D: SolverDim>(
@@ -441,8 +417,8 @@ pub fn minimise_with_restart<C: Criterion + ?Sized>(criterion: &C, opts: &SolveO
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{DMatrix, DVector};
     use crate::criterion::MAX_FREE;
+    use nalgebra::{DMatrix, DVector};
 
     /// A convex quadratic in weights with a known minimum, and a function with a saddle.
     struct Quad {
