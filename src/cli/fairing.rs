@@ -151,14 +151,11 @@ fn finite(values: &[f64], quantity: &str, what: &ElementPath) -> Result<(), Fail
     Ok(())
 }
 
-/// Faired weights fit to be written: finite and positive (the solver's exp of log-weights gives nothing else;
-/// checked because the document is written without validating it again).
+/// Faired weights fit to be written: the reader's own check of an element's weights (finite, positive,
+/// within its ratio), as the document is written without validating it again.
 fn writable(weights: &[f64], what: &ElementPath) -> Result<(), Failure> {
-    finite(weights, "a faired weight", what)?;
-    match weights.iter().find(|w| **w <= 0.0) {
-        Some(w) => Err(Failure::Error(format!("{what}: a faired weight is {w}, not positive"))),
-        None => Ok(()),
-    }
+    ratbez_core::limits::check_values(&[], weights, |_| what.clone(), |k| what.weight(k))?;
+    Ok(())
 }
 
 /// Exit code of `fair` when it ran but some segment did not reach a verified local minimum.
@@ -180,7 +177,7 @@ pub(crate) fn fair(
     progress.finish();
     let (report, failed) = result?;
     if let Some(out) = out {
-        // Only verified minima were written into `doc`, each checked finite and positive; the others keep
+        // Only verified minima were written into `doc`, each checked as the reader checks weights; the others keep
         // the weights they had. Everything else is as `read_document` validated it, so the document is not
         // validated a second time (at 10⁵ segments that was ~0.15 s of a ~2.2 s run).
         save_atomic(out, &doc.to_json())?;
@@ -257,4 +254,24 @@ fn fair_with(doc: &mut Document, opts: &SolveOptions, progress: &Progress) -> Re
         });
     }
     Ok((to_json(&FairReport { curves, surfaces }), failed))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// What `fair` writes passes the checks the reader applies to weights, and a weight it would refuse is
+    /// an error naming the element.
+    #[test]
+    fn faired_weights_are_checked_as_the_reader_checks_them() {
+        let at = ElementPath::element("segment");
+        assert!(writable(&[1.0, 0.7, 1e-250, 1.0], &at).is_ok());
+        for bad in [vec![1.0, 0.0], vec![1.0, -2.0], vec![1.0, f64::NAN], vec![1.0, f64::INFINITY], vec![1e-160, 1e160]]
+        {
+            match writable(&bad, &at) {
+                Err(Failure::Error(m)) => assert!(m.contains("segment") && m.contains("weight"), "{bad:?}: {m}"),
+                other => panic!("{bad:?}: accepted or not an error message: {}", other.is_ok()),
+            }
+        }
+    }
 }
