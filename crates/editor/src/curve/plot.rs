@@ -38,8 +38,13 @@ struct SegmentPlot {
 }
 
 impl SegmentPlot {
-    fn new(si: usize, seg: &ratbez_core::curve::RationalBezier, key: SegmentKey, signed: bool) -> Self {
-        let plane = ratbez_core::DVec3::from_array(key.1.map(f64::from_bits));
+    fn new(
+        si: usize,
+        seg: &ratbez_core::curve::RationalBezier,
+        doc: &ratbez_core::document::SegmentDoc,
+        plane: ratbez_core::DVec3,
+        signed: bool,
+    ) -> Self {
         let mut arc = 0.0;
         let mut last = seg.eval(0.0);
         let samples = (0..=SAMPLES)
@@ -52,12 +57,9 @@ impl SegmentPlot {
                 (t, arc, sign * seg.curvature(t))
             })
             .collect();
-        SegmentPlot { made_from: (si, key.0.clone(), key.1, signed), samples }
+        SegmentPlot { made_from: (si, doc.clone(), plane.to_array().map(f64::to_bits), signed), samples }
     }
 }
-
-/// A segment's document entry and the view plane's normal (bits).
-type SegmentKey<'a> = (&'a ratbez_core::document::SegmentDoc, [u64; 3]);
 
 impl CurvaturePlot {
     /// The plot of curve `ci` for the session's revision, with the view plane's normal `plane` (for the sign).
@@ -75,7 +77,7 @@ impl CurvaturePlot {
         let signed = segs.iter().all(|(_, g)| g.points().iter().all(|p| (p - g.points()[0]).dot(plane).abs() < 1e-12));
         let bits = plane.to_array().map(f64::to_bits);
         let mut old = std::mem::take(&mut self.segments).into_iter();
-        self.segments = segs
+        let segments = segs
             .iter()
             .map(|(si, seg)| {
                 let doc = &curve.segments[*si];
@@ -89,11 +91,11 @@ impl CurvaturePlot {
                     {
                         p
                     }
-                    _ => SegmentPlot::new(*si, seg, (doc, bits), signed),
+                    _ => SegmentPlot::new(*si, seg, doc, plane, signed),
                 }
             })
             .collect();
-        *self = CurvaturePlot { key, signed, segments: std::mem::take(&mut self.segments), ..Default::default() };
+        *self = CurvaturePlot { key, signed, segments, ..Default::default() };
         let mut offset = 0.0;
         for (k, p) in self.segments.iter().enumerate() {
             if k > 0 {

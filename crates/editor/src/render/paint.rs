@@ -43,21 +43,11 @@ pub fn pos(p: [f32; 2]) -> Pos2 {
 /// wide, like egui's own anti-aliasing), reusing `buffer`'s memory from frame to frame: tessellating
 /// ~13 000 comb teeth as separate egui shapes costs ~12 ms a frame.
 pub fn paint(painter: &egui::Painter, s: &Scene, buffers: &mut [std::sync::Arc<egui::Mesh>; 2]) {
-    paint_with_image(painter, s, None, buffers)
+    paint_layers(painter, s, None, buffers, true)
 }
 
-/// [`paint`], with the GPU image of the 3-D view's surfaces between the primitives before
-/// [`Scene::image_at`] and those after it.
-pub fn paint_with_image(
-    painter: &egui::Painter,
-    s: &Scene,
-    image: Option<egui::TextureId>,
-    buffers: &mut [std::sync::Arc<egui::Mesh>; 2],
-) {
-    paint_layers(painter, s, image, buffers, true)
-}
-
-/// Paint the background, the layer under the image, the image and the layer over it; the layers' meshes
+/// Paint the background, the layer under the GPU image of the 3-D view's surfaces (the primitives before
+/// [`Scene::image_at`]), the image and the layer over it; the layers' meshes
 /// are built from `s` first when `build`, else added as they are.
 fn paint_layers(
     painter: &egui::Painter,
