@@ -140,13 +140,15 @@ where
         }
         let q2 = p.dot(&ch.solve(&p));
         let mut next = lambda + norm * norm / q2 * (norm - delta) / delta;
-        loop {
+        let mut factored = None;
+        // Bounded: with a finite H a shift above ‖H‖ factors, and the doublings reach it in a few tries.
+        for _ in 0..200 {
             if !(next > lo && next < hi) {
                 next = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * lo.max(scale) };
             }
             match factor(next) {
                 Some(c) => {
-                    ch = c;
+                    factored = Some(c);
                     break;
                 }
                 // Below −λ_min: the root is to the right of it.
@@ -159,6 +161,7 @@ where
                 }
             }
         }
+        ch = factored?;
         lambda = next;
     }
     None
@@ -197,6 +200,17 @@ mod tests {
             assert!((by_cholesky.norm() - delta).abs() <= 1e-12 * delta, "case {case}");
             assert!((by_cholesky - by_eigen).norm() <= 1e-9 * delta, "case {case}: {by_cholesky} vs {by_eigen}");
         }
+    }
+
+    /// A gradient or Hessian that is not finite ends the iteration (no step from it, no hang).
+    #[test]
+    fn the_boundary_iteration_ends_on_values_that_are_not_finite() {
+        let h = nalgebra::Matrix2::new(2.0, 0.5, 0.5, -1.0);
+        let g = nalgebra::Vector2::new(f64::NAN, 1.0);
+        assert!(boundary_step(&g, &h, None, 0.5).is_none_or(|p| !p.iter().all(|v| v.is_finite())));
+        let h = nalgebra::Matrix2::new(f64::INFINITY, 0.0, 0.0, 1.0);
+        let g = nalgebra::Vector2::new(1.0, 1.0);
+        assert!(boundary_step(&g, &h, None, 0.5).is_none_or(|p| !p.iter().all(|v| v.is_finite())));
     }
 
     #[test]
