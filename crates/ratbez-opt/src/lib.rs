@@ -20,6 +20,7 @@ pub mod basis;
 pub mod criterion;
 pub mod curve;
 pub mod error;
+mod factor;
 pub mod fair;
 pub mod jet;
 pub mod params;

@@ -5,11 +5,12 @@
 
 use argmin::core::{Error, Executor, IterState, Problem, Solver, State, TerminationReason, TerminationStatus, KV};
 use nalgebra::allocator::Allocator;
-use nalgebra::{Cholesky, Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
+use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
 use ratbez_core::ElementPath;
 
 use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
+use crate::factor::Factor;
 use crate::report::{FairingReport, Outcome};
 use crate::trust_step::trust_step;
 
@@ -85,7 +86,7 @@ where
     /// Hessian in weights.
     hw: Matrix<D>,
     /// Cholesky factor of `hy` when it is positive definite (shared by the step and the convergence test).
-    chol: Option<Cholesky<f64, D>>,
+    chol: Option<Factor<D>>,
 }
 
 impl<C: Criterion + ?Sized, D: SolverDim> LogProblem<'_, C, D>
@@ -93,15 +94,14 @@ where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     fn value(&self, y: &Vector<D>) -> f64 {
-        let x = y.map(f64::exp);
-        self.criterion.value(x.as_slice())
+        self.criterion.value(y.map(f64::exp).as_slice())
     }
 
     /// The evaluation at y, written over `p` (a point of a dozen free weights is kilobytes, and moving it
     /// each iteration cost a sixth of the plate solve), and the smallest over largest of all the weights
     /// (free, fixed and eliminated) there.
-    fn evaluate(&self, y: &Vector<D>, p: &mut Point<D>) -> f64 {
-        let w = y.map(f64::exp);
+    /// `w` is exp(y), computed once by the caller for the trial value and this evaluation.
+    fn evaluate(&self, y: &Vector<D>, w: &Vector<D>, p: &mut Point<D>) -> f64 {
         p.y.copy_from(y);
         let mut g = Vector::<D>::zeros_generic(self.dim, Const::<1>);
         // ∇²F is symmetric, so the criterion's row-major layout is nalgebra's column-major one.
@@ -116,7 +116,7 @@ where
             }
             hy_col[j] += p.gy[j];
         }
-        p.chol = Cholesky::new(p.hy.clone());
+        p.chol = Factor::new(&p.hy);
         self.criterion.weight_ratio(w.as_slice())
     }
 
@@ -144,15 +144,20 @@ where
 {
     radius: f64,
     gtol: f64,
+    /// The starting log-weights until `init`, then unused.
+    start: Option<Vector<D>>,
     current: Option<Point<D>>,
     converged: bool,
     degenerate: bool,
     f_start: f64,
 }
 
-type St<D> = IterState<Vector<D>, (), (), (), (), f64>;
+/// argmin's state carries no parameter vector: the iterate lives in the solver's `current` point. With the
+/// vector in it the state of a quintic solve was 712 bytes, moved several times an iteration by `Executor::run`
+/// (11 % of the one-quintic solve in memcpy, perf).
+type St = IterState<(), (), (), (), (), f64>;
 
-impl<C: Criterion + ?Sized, D: SolverDim> Solver<LogProblem<'_, C, D>, St<D>> for TrustNewton<D>
+impl<C: Criterion + ?Sized, D: SolverDim> Solver<LogProblem<'_, C, D>, St> for TrustNewton<D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -163,27 +168,27 @@ where
     fn init(
         &mut self,
         problem: &mut Problem<LogProblem<'_, C, D>>,
-        mut state: St<D>,
-    ) -> std::result::Result<(St<D>, Option<KV>), Error> {
-        let y = state.take_param().ok_or_else(|| Error::msg("no initial weights"))?;
+        state: St,
+    ) -> std::result::Result<(St, Option<KV>), Error> {
+        let y = self.start.take().ok_or_else(|| Error::msg("no initial weights"))?;
         let o = inner(problem)?;
         let mut p = o.blank();
-        o.evaluate(&y, &mut p);
+        o.evaluate(&y, &y.map(f64::exp), &mut p);
         if !p.f.is_finite() {
             return Err(Error::msg("the criterion is not finite at the starting weights"));
         }
         self.f_start = p.f;
         self.converged = self.test(&p);
-        let (y, f) = (p.y.clone(), p.f);
+        let f = p.f;
         self.current = Some(p);
-        Ok((state.param(y).cost(f), None))
+        Ok((state.cost(f), None))
     }
 
     fn next_iter(
         &mut self,
         problem: &mut Problem<LogProblem<'_, C, D>>,
-        state: St<D>,
-    ) -> std::result::Result<(St<D>, Option<KV>), Error> {
+        state: St,
+    ) -> std::result::Result<(St, Option<KV>), Error> {
         let cur = self.current.as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
         let newton = cur.chol.as_ref().map(|ch| -ch.solve(&cur.gy)).filter(|p| p.norm() <= self.radius);
         let interior = newton.is_some();
@@ -193,8 +198,9 @@ where
         };
         let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step)));
         let mut y_new = &cur.y + &step;
+        let mut w_new = y_new.map(f64::exp);
         let o = inner(problem)?;
-        let f_new = o.value(&y_new);
+        let f_new = o.criterion.value(w_new.as_slice());
         // Near the minimum the predicted decrease falls below the rounding level of F, and the measured
         // ratio is noise. A step that does not measurably increase F is then taken as a full one, so
         // Newton's method keeps driving the (exact) gradient down.
@@ -217,22 +223,23 @@ where
             let t = extrapolate(phi, (cur.f, f_new), (2.0 * self.radius / snorm).min(EXTRAPOLATION));
             if t > 1.0 {
                 y_new = &cur.y + &step * t;
+                w_new = y_new.map(f64::exp);
                 self.radius = self.radius.max(t * snorm).min(MAX_RADIUS);
             }
         }
         if ratio > 1e-4 {
             let p = self.current.as_mut().ok_or_else(|| Error::msg("solver not initialised"))?;
-            let ratio = o.evaluate(&y_new, p);
-            let (y, f) = (p.y.clone(), p.f);
+            let ratio = o.evaluate(&y_new, &w_new, p);
+            let f = p.f;
             let p = self.current.as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
             self.converged = self.test(p);
             self.degenerate = ratio < DEGENERATE_RATIO || ratio.is_nan();
-            return Ok((state.param(y).cost(f), None));
+            return Ok((state.cost(f), None));
         }
         Ok((state, None))
     }
 
-    fn terminate(&mut self, _state: &St<D>) -> TerminationStatus {
+    fn terminate(&mut self, _state: &St) -> TerminationStatus {
         if self.degenerate {
             TerminationStatus::Terminated(TerminationReason::SolverExit(
                 "weights drift towards zero (the degenerate minimum of Remark 3.5c)".into(),
@@ -344,18 +351,18 @@ where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     let solver_err = |e: Error| OptError::Solver { what: ElementPath::element("fairing"), reason: e.to_string() };
-    let before = criterion.value(start);
     let y0 = Vector::<D>::from_fn_generic(dim, Const::<1>, |i, _| start[i].ln());
     let solver = TrustNewton::<D> {
         radius: opts.radius,
         gtol: opts.gtol,
+        start: Some(y0),
         current: None,
         converged: false,
         degenerate: false,
         f_start: 0.0,
     };
     let res = Executor::new(LogProblem { criterion, dim }, solver)
-        .configure(|s| s.param(y0).max_iters(opts.max_iters))
+        .configure(|s| s.max_iters(opts.max_iters))
         .timer(false)
         .run()
         .map_err(solver_err)?;
@@ -365,7 +372,7 @@ where
         .solver
         .current
         .ok_or_else(|| OptError::Solver { what: ElementPath::element("fairing"), reason: "no result".into() })?;
-    let positive_definite = Cholesky::new(cur.hw.clone()).is_some();
+    let positive_definite = Factor::new(&cur.hw).is_some();
     let outcome = Outcome::of_iteration(
         res.solver.converged,
         positive_definite,
@@ -374,7 +381,8 @@ where
     );
     Ok(FairingReport {
         outcome,
-        before,
+        // The value at the start, from the first evaluation (the same formula as `value`).
+        before: res.solver.f_start,
         after: cur.f,
         iterations,
         weights: cur.y.iter().map(|v| v.exp()).collect(),

@@ -2,18 +2,15 @@
 //! Hessians of one segment or patch (the derivation: [`docs/derivations/solve.md`](../../../docs/derivations/solve.md)).
 
 use nalgebra::allocator::Allocator;
-use nalgebra::{Cholesky, Const, DMatrix, DVector, DefaultAllocator, Dim, OMatrix, OVector, SymmetricEigen};
+use nalgebra::{Const, DMatrix, DVector, DefaultAllocator, Dim, OMatrix, OVector, SymmetricEigen};
+
+use crate::factor::Factor;
 
 type Vector<D> = OVector<f64, D>;
 type Matrix<D> = OMatrix<f64, D, D>;
 
 /// Exact solution of min g·p + ½pᵀHp subject to ‖p‖ ≤ Δ (small dense H).
-pub(crate) fn trust_step<D: Dim + Copy>(
-    g: &Vector<D>,
-    h: &Matrix<D>,
-    chol: Option<&Cholesky<f64, D>>,
-    delta: f64,
-) -> Vector<D>
+pub(crate) fn trust_step<D: Dim + Copy>(g: &Vector<D>, h: &Matrix<D>, chol: Option<&Factor<D>>, delta: f64) -> Vector<D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -100,17 +97,12 @@ where
 /// Hessian in log-weights is mostly indefinite). `None` — the caller then uses the eigen path — when it has
 /// not settled in 60 iterations or the bracket closes with ‖p‖ < Δ (the hard case, g ⟂ the lowest
 /// eigenvector, which needs that eigenvector).
-fn boundary_step<D: Dim + Copy>(
-    g: &Vector<D>,
-    h: &Matrix<D>,
-    chol: Option<&Cholesky<f64, D>>,
-    delta: f64,
-) -> Option<Vector<D>>
+fn boundary_step<D: Dim + Copy>(g: &Vector<D>, h: &Matrix<D>, chol: Option<&Factor<D>>, delta: f64) -> Option<Vector<D>>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    let (dim, n) = (g.shape_generic().0, g.len());
-    let factor = |l: f64| Cholesky::new(h + Matrix::<D>::identity_generic(dim, dim) * l);
+    let n = g.len();
+    let factor = |l: f64| Factor::shifted(h, l);
     let scale = h.amax().max(g.norm() / delta).max(1e-300);
     // λ ≤ lo: left of the root (or no factor); λ ≥ hi: right of it.
     let (mut lo, mut hi) = (0.0f64, f64::INFINITY);
@@ -193,9 +185,9 @@ mod tests {
             let shift = if case % 2 == 0 { 1e-4 + 0.01 * (case % 7) as f64 } else { -0.3 * (case % 5 + 1) as f64 };
             let h = a * a.transpose() + nalgebra::Matrix5::identity() * shift;
             let g = nalgebra::Vector5::from_fn(|_, _| rnd());
-            let newton = Cholesky::new(h).map_or(1.0, |c| c.solve(&g).norm());
+            let newton = Factor::new(&h).map_or(1.0, |c| c.solve(&g).norm());
             let delta = newton * (0.05 + 0.9 * (rnd() + 0.5));
-            let by_cholesky = boundary_step(&g, &h, Cholesky::new(h).as_ref(), delta).expect("settles");
+            let by_cholesky = boundary_step(&g, &h, Factor::new(&h).as_ref(), delta).expect("settles");
             let by_eigen = eigen_step(&g, &h, delta);
             assert!((by_cholesky.norm() - delta).abs() <= 1e-12 * delta, "case {case}");
             assert!((by_cholesky - by_eigen).norm() <= 1e-9 * delta, "case {case}: {by_cholesky} vs {by_eigen}");
@@ -217,7 +209,7 @@ mod tests {
     fn trust_step_on_the_boundary_for_indefinite_hessians() {
         let g = nalgebra::Vector2::new(1.0, 0.0);
         let h = nalgebra::Matrix2::from_diagonal(&nalgebra::Vector2::new(1.0, -2.0));
-        let p = trust_step(&g, &h, Cholesky::new(h).as_ref(), 0.5);
+        let p = trust_step(&g, &h, Factor::new(&h).as_ref(), 0.5);
         assert!((p.norm() - 0.5).abs() < 1e-9, "{p}");
         let m = |p: &nalgebra::Vector2<f64>| g.dot(p) + 0.5 * p.dot(&(h * p));
         // Better than the Cauchy point.
@@ -233,8 +225,8 @@ mod tests {
         let g = nalgebra::Vector2::new(3.0, -1.0);
         let h = nalgebra::Matrix2::new(2.0, 0.5, 0.5, 0.4);
         let delta = 0.7;
-        assert!(Cholesky::new(h).unwrap().solve(&g).norm() > delta);
-        let p = trust_step(&g, &h, Cholesky::new(h).as_ref(), delta);
+        assert!(Factor::new(&h).unwrap().solve(&g).norm() > delta);
+        let p = trust_step(&g, &h, Factor::new(&h).as_ref(), delta);
         assert!((p.norm() - delta).abs() <= 1e-12 * delta, "{p}");
         let m = |p: &nalgebra::Vector2<f64>| g.dot(p) + 0.5 * p.dot(&(h * p));
         let best = (0..200_000)
