@@ -38,7 +38,7 @@ where
             for k in 0..j {
                 d -= a[k * n + j] * a[k * n + j];
             }
-            if !(d > 0.0) {
+            if d.is_nan() || d <= 0.0 {
                 return None;
             }
             let d = d.sqrt();
