@@ -13,7 +13,8 @@ pub trait Criterion {
     fn value(&self, x: &[f64]) -> f64;
     /// F(x), ∇F(x), ∇²F(x), exact.
     fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>);
-    /// F(x), writing ∇F into `g` and ∇²F (row-major, dim × dim) into `h` (the solver's allocation-free path).
+    /// F(x), writing ∇F into `g` and ∇²F (row-major, dim × dim) into `h`, every entry of both overwritten
+    /// (the solver's allocation-free path).
     fn derivatives_into(&self, x: &[f64], g: &mut [f64], h: &mut [f64]) -> f64 {
         let (f, dg, dh) = self.derivatives(x);
         let n = dg.len();

@@ -38,12 +38,21 @@ const FTINY: f64 = 1e-12;
 /// F → 0 like a power of the weights, |ω ∂F/∂ω| ~ F, so the gradient test could pass there only once F is
 /// ~1e-10·F(start), long after the weight-ratio test has stopped the iteration and said why.
 const START_SHARE: f64 = 1e-3;
+/// When the last step's actual over predicted decrease was within this of 1, the quadratic model is
+/// trusted: the next interior Newton step is evaluated with derivatives at once, which saves the value a
+/// trial point otherwise costs (the warm re-fair's steps after the first, the last steps of any solve);
+/// were it rejected, the evaluation is lost.
+const OPTIMISM: f64 = 0.1;
 /// Relative rounding level of a criterion value.
 const NOISE: f64 = 1e-13;
 /// Largest trust radius in log-weights (a factor e^20 on a weight in one step).
 const MAX_RADIUS: f64 = 20.0;
 /// Actual over predicted decrease above which a Newton step is taken to fall short (see [`extrapolate`]).
-const UNDERSHOOT: f64 = 1.02;
+/// At 1.02 a warm re-fair's first step (ratio ~1.04: the model is good there) walked on in vain for two
+/// values; at 1.1 the 1,000 jittered arches of `tests/evaluations.rs` take 7.98 values a solve instead of
+/// 8.67 for 6.75 evaluations with derivatives instead of 6.73 (at 1.2: 7.30), and the instructions of the
+/// one-quintic solve fall 4.6 %, of the warm re-fair 7.4 % (callgrind).
+const UNDERSHOOT: f64 = 1.1;
 /// The longest extrapolated step, in Newton steps. Going further (up to 8) reached the minimum along the
 /// first direction on the bench's arch, but on jittered arches the Newton model at such points was often
 /// poor enough to cost rejected steps: 7.0 evaluations with derivatives a solve against 6.7 (and 8.9 with
@@ -104,8 +113,8 @@ where
     fn evaluate(&self, y: &Vector<D>, w: &Vector<D>, p: &mut Point<D>) -> f64 {
         p.y.copy_from(y);
         let mut g = Vector::<D>::zeros_generic(self.dim, Const::<1>);
-        // ∇²F is symmetric, so the criterion's row-major layout is nalgebra's column-major one.
-        p.hw.fill(0.0);
+        // ∇²F is symmetric, so the criterion's row-major layout is nalgebra's column-major one; the criterion
+        // overwrites all of it.
         p.f = self.criterion.derivatives_into(w.as_slice(), g.as_mut_slice(), p.hw.as_mut_slice());
         p.gy = w.component_mul(&g);
         let n = self.dim.value();
@@ -146,13 +155,19 @@ where
     gtol: f64,
     /// The starting log-weights until `init`, then unused.
     start: Option<Vector<D>>,
-    current: Option<Point<D>>,
+    /// The current point, `points[cur]`, and a second one that an optimistic step evaluates into (taken
+    /// by flipping `cur`, not by moving a point of some hundred bytes). Boxed: argmin moves the solver
+    /// into its executor and out again, and each move copied both points (callgrind).
+    points: Box<[Option<Point<D>>; 2]>,
+    cur: usize,
+    /// The last step's actual over predicted decrease (NaN before the first).
+    last_ratio: f64,
     converged: bool,
     degenerate: bool,
     f_start: f64,
 }
 
-/// argmin's state carries no parameter vector: the iterate lives in the solver's `current` point. With the
+/// argmin's state carries no parameter vector: the iterate lives in the solver's current point. With the
 /// vector in it the state of a quintic solve was 712 bytes, moved several times an iteration by `Executor::run`
 /// (11 % of the one-quintic solve in memcpy, perf).
 type St = IterState<(), (), (), (), (), f64>;
@@ -180,7 +195,8 @@ where
         self.f_start = p.f;
         self.converged = self.test(&p);
         let f = p.f;
-        self.current = Some(p);
+        self.points[0] = Some(p);
+        self.cur = 0;
         Ok((state.cost(f), None))
     }
 
@@ -189,7 +205,11 @@ where
         problem: &mut Problem<LogProblem<'_, C, D>>,
         state: St,
     ) -> std::result::Result<(St, Option<KV>), Error> {
-        let cur = self.current.as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
+        let o = inner(problem)?;
+        let trusted = (self.last_ratio - 1.0).abs() <= OPTIMISM;
+        let [first, second] = &mut *self.points;
+        let (cur_slot, spare_slot) = if self.cur == 0 { (first, second) } else { (second, first) };
+        let cur = cur_slot.as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
         let newton = cur.chol.as_ref().map(|ch| -ch.solve(&cur.gy)).filter(|p| p.norm() <= self.radius);
         let interior = newton.is_some();
         let step = match newton {
@@ -199,8 +219,14 @@ where
         let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step)));
         let mut y_new = &cur.y + &step;
         let mut w_new = y_new.map(f64::exp);
-        let o = inner(problem)?;
-        let f_new = o.criterion.value(w_new.as_slice());
+        let optimistic = interior && trusted;
+        let (f_new, spare_weights) = if optimistic {
+            let spare = spare_slot.get_or_insert_with(|| o.blank());
+            let weight_ratio = o.evaluate(&y_new, &w_new, spare);
+            (spare.f, weight_ratio)
+        } else {
+            (o.criterion.value(w_new.as_slice()), f64::NAN)
+        };
         // Near the minimum the predicted decrease falls below the rounding level of F, and the measured
         // ratio is noise. A step that does not measurably increase F is then taken as a full one, so
         // Newton's method keeps driving the (exact) gradient down.
@@ -218,20 +244,28 @@ where
         } else if ratio > 0.75 && snorm >= 0.99 * self.radius {
             self.radius = (2.0 * self.radius).min(MAX_RADIUS);
         }
+        self.last_ratio = ratio;
+        let mut moved = false;
         if interior && ratio > UNDERSHOOT && pred > 1e3 * noise {
             let phi = |t: f64| o.value(&(&cur.y + &step * t));
             let t = extrapolate(phi, (cur.f, f_new), (2.0 * self.radius / snorm).min(EXTRAPOLATION));
             if t > 1.0 {
                 y_new = &cur.y + &step * t;
                 w_new = y_new.map(f64::exp);
+                moved = true;
                 self.radius = self.radius.max(t * snorm).min(MAX_RADIUS);
             }
         }
         if ratio > 1e-4 {
-            let p = self.current.as_mut().ok_or_else(|| Error::msg("solver not initialised"))?;
-            let ratio = o.evaluate(&y_new, &w_new, p);
+            let ratio = if optimistic && !moved {
+                self.cur = 1 - self.cur;
+                spare_weights
+            } else {
+                let p = cur_slot.as_mut().ok_or_else(|| Error::msg("solver not initialised"))?;
+                o.evaluate(&y_new, &w_new, p)
+            };
+            let p = self.points[self.cur].as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
             let f = p.f;
-            let p = self.current.as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
             self.converged = self.test(p);
             self.degenerate = ratio < DEGENERATE_RATIO || ratio.is_nan();
             return Ok((state.cost(f), None));
@@ -356,7 +390,9 @@ where
         radius: opts.radius,
         gtol: opts.gtol,
         start: Some(y0),
-        current: None,
+        points: Box::new([None, None]),
+        cur: 0,
+        last_ratio: f64::NAN,
         converged: false,
         degenerate: false,
         f_start: 0.0,
@@ -368,26 +404,22 @@ where
         .map_err(solver_err)?;
     let iterations = res.state.get_iter();
     let reason = res.state.get_termination_reason().map(|r| r.text().to_string()).unwrap_or_default();
-    let cur = res
-        .solver
-        .current
+    let mut solver = res.solver;
+    let cur = solver.points[solver.cur]
+        .take()
         .ok_or_else(|| OptError::Solver { what: ElementPath::element("fairing"), reason: "no result".into() })?;
     let positive_definite = Factor::new(&cur.hw).is_some();
-    let outcome = Outcome::of_iteration(
-        res.solver.converged,
-        positive_definite,
-        res.solver.degenerate,
-        iterations >= opts.max_iters,
-    );
+    let outcome =
+        Outcome::of_iteration(solver.converged, positive_definite, solver.degenerate, iterations >= opts.max_iters);
     Ok(FairingReport {
         outcome,
         // The value at the start, from the first evaluation (the same formula as `value`).
-        before: res.solver.f_start,
+        before: solver.f_start,
         after: cur.f,
         iterations,
         weights: cur.y.iter().map(|v| v.exp()).collect(),
         gradient_norm: cur.gy.amax(),
-        hessian_positive_definite: positive_definite && !res.solver.degenerate,
+        hessian_positive_definite: positive_definite && !solver.degenerate,
         termination: reason,
         normalisation: None,
         corners: Vec::new(),
@@ -423,74 +455,4 @@ pub fn minimise_with_restart<C: Criterion + ?Sized>(criterion: &C, opts: &SolveO
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::criterion::MAX_FREE;
-    use nalgebra::{DMatrix, DVector};
-
-    /// A convex quadratic in weights with a known minimum, and a function with a saddle.
-    struct Quad {
-        target: Vec<f64>,
-        saddle: bool,
-    }
-
-    impl Criterion for Quad {
-        fn dim(&self) -> usize {
-            self.target.len()
-        }
-        fn start(&self) -> Vec<f64> {
-            vec![1.0; self.target.len()]
-        }
-        fn value(&self, x: &[f64]) -> f64 {
-            self.derivatives(x).0
-        }
-        fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
-            let n = x.len();
-            let s = if self.saddle { -1.0 } else { 1.0 };
-            let sign = |i: usize| if i == 0 { s } else { 1.0 };
-            let f = 1.0 + (0..n).map(|i| sign(i) * (x[i] - self.target[i]).powi(2)).sum::<f64>();
-            let g = DVector::from_fn(n, |i, _| 2.0 * sign(i) * (x[i] - self.target[i]));
-            let h = DMatrix::from_fn(n, n, |i, j| if i == j { 2.0 * sign(i) } else { 0.0 });
-            (f, g, h)
-        }
-        fn weights(&self, x: &[f64]) -> Vec<f64> {
-            x.to_vec()
-        }
-    }
-
-    #[test]
-    fn finds_the_minimum_of_a_quadratic() {
-        let q = Quad { target: vec![0.3, 2.0, 5.0], saddle: false };
-        let s = minimise(&q, &SolveOptions::default()).unwrap();
-        assert!(s.converged() && s.local_minimum(), "{s:?}");
-        for (a, b) in s.weights.iter().zip(&q.target) {
-            assert!((a - b).abs() < 1e-8);
-        }
-    }
-
-    #[test]
-    fn more_free_weights_than_the_static_solver_takes() {
-        let q = Quad { target: (0..(MAX_FREE + 4)).map(|i| 0.5 + 0.1 * i as f64).collect(), saddle: false };
-        let s = minimise(&q, &SolveOptions::default()).unwrap();
-        assert!(s.converged() && s.local_minimum(), "{s:?}");
-        for (a, b) in s.weights.iter().zip(&q.target) {
-            assert!((a - b).abs() < 1e-8);
-        }
-    }
-
-    #[test]
-    fn a_saddle_is_not_reported_as_a_minimum() {
-        // Starting on the saddle's stable manifold direction the gradient test can pass at the saddle; the
-        // Hessian test must say so. Start at x0 = target0 exactly.
-        let q = Quad { target: vec![1.0, 2.0], saddle: true };
-        let s = minimise_from(&q, &[1.0, 1.5], &SolveOptions::default()).unwrap();
-        assert!(!s.local_minimum(), "{s:?}");
-    }
-
-    #[test]
-    fn the_budget_is_reported_as_not_converged() {
-        let q = Quad { target: vec![50.0, 0.02], saddle: false };
-        let s = minimise(&q, &SolveOptions { max_iters: 1, ..Default::default() }).unwrap();
-        assert!(!s.converged() && s.iterations == 1, "{s:?}");
-    }
-}
+mod tests;

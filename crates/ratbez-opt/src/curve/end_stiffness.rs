@@ -31,6 +31,8 @@ pub(super) struct EndStiffness {
     pub(super) index: [Option<usize>; 3],
     /// d_i = b_i − b_end, counted from this end (0 where the index does not exist).
     d: [DVec3; 3],
+    /// The Gram matrix d_i · d_j.
+    gram: [[f64; 3]; 3],
     /// N_1, N_2, N_3.
     falling: [f64; 3],
     /// c·α/h⁴ and c·β/h⁶ (c the end's factor a0 or a1).
@@ -38,18 +40,16 @@ pub(super) struct EndStiffness {
     beta: f64,
 }
 
-/// Y'', Y''' at the end with their gradients in (a, b, c) and the second derivatives that are not zero.
-/// w' and Y' depend on a alone and w'' on a and b, so ∂²Y'' has only the (a, a) entry and ∂²Y''' only
-/// (a, a) and (a, b): the (a, c), (b, b), (b, c), (c, c) entries of the formula all contain ∂_bY', ∂_cY',
-/// ∂_bw', ∂_cw', ∂_cw'' or ∂_cY'', which vanish.
-struct EndJets {
-    y2: DVec3,
-    y3: DVec3,
-    g2: [DVec3; 3],
-    g3: [DVec3; 3],
-    h2aa: DVec3,
-    h3aa: DVec3,
-    h3ab: DVec3,
+/// Y'' and Y''' at an end as combinations of d_1, d_2, d_3, with w', w'' and Y' = N_1 a d_1.
+struct Coefficients {
+    w1: f64,
+    w2: f64,
+    /// N_1 a, the coefficient of Y' on d_1.
+    y1: f64,
+    /// Y'' = p_0 d_1 + p_1 d_2.
+    p: [f64; 2],
+    /// Y''' = q_0 d_1 + q_1 d_2 + q_2 d_3.
+    q: [f64; 3],
 }
 
 impl EndStiffness {
@@ -63,6 +63,7 @@ impl EndStiffness {
         let mut e = EndStiffness {
             index,
             d: [DVec3::ZERO; 3],
+            gram: [[0.0; 3]; 3],
             falling: [nf, nf * (nf - 1.0), nf * (nf - 1.0) * (nf - 2.0)],
             alpha: coef * alpha / span.powi(4),
             beta: coef * beta / span.powi(6),
@@ -78,47 +79,42 @@ impl EndStiffness {
         for (d, i) in self.d.iter_mut().zip(self.index) {
             *d = i.map_or(DVec3::ZERO, |i| DVec3::from(points[i]) - end);
         }
+        self.gram = self.d.map(|di| self.d.map(|dj| di.dot(dj)));
     }
 
-    /// Y', Y'', Y''' and w', w'' at the end.
-    fn values(&self, [a, b, c]: [f64; 3]) -> (DVec3, DVec3, DVec3, f64, f64) {
+    /// The coefficients of Y', Y'', Y''' on the d_i and w', w'' at the weights (a, b, c) (module doc).
+    fn coefficients(&self, [a, b, c]: [f64; 3]) -> Coefficients {
         let [n1, n2, n3] = self.falling;
+        let (w1, w2, y1) = (n1 * (a - 1.0), n2 * (b - 2.0 * a + 1.0), n1 * a);
+        let p = [-2.0 * n2 * a - 2.0 * w1 * y1, n2 * b];
+        let q = [3.0 * n3 * a - 3.0 * w2 * y1 - 3.0 * w1 * p[0], -3.0 * n3 * b - 3.0 * w1 * p[1], n3 * c];
+        Coefficients { w1, w2, y1, p, q }
+    }
+
+    /// Y'' and Y''' from their coefficients.
+    fn vectors(&self, k: &Coefficients) -> (DVec3, DVec3) {
         let [d1, d2, d3] = self.d;
-        let (w1, w2) = (n1 * (a - 1.0), n2 * (b - 2.0 * a + 1.0));
-        let y1 = n1 * a * d1;
-        let y2 = n2 * (b * d2 - 2.0 * a * d1) - 2.0 * w1 * y1;
-        let y3 = n3 * (c * d3 - 3.0 * b * d2 + 3.0 * a * d1) - 3.0 * w2 * y1 - 3.0 * w1 * y2;
-        (y1, y2, y3, w1, w2)
+        (d1 * k.p[0] + d2 * k.p[1], d1 * k.q[0] + d2 * k.q[1] + d3 * k.q[2])
     }
 
     /// The density c(α‖X''‖²/h⁴ + β‖X'''‖²/h⁶) at the weights (a, b, c) of this end.
     pub(super) fn value(&self, local: [f64; 3]) -> f64 {
-        let (_, y2, y3, _, _) = self.values(local);
+        let (y2, y3) = self.vectors(&self.coefficients(local));
         self.alpha * y2.length_squared() + if self.beta != 0.0 { self.beta * y3.length_squared() } else { 0.0 }
-    }
-
-    #[inline]
-    fn jets(&self, x: [f64; 3]) -> EndJets {
-        let [n1, n2, n3] = self.falling;
-        let [d1, d2, d3] = self.d;
-        let (y1, y2, y3, w1, w2) = self.values(x);
-        // ∂w' = (N_1, 0, 0), ∂w'' = (−2N_2, N_2, 0), ∂Y' = (N_1 d_1, 0, 0).
-        let dy1a = n1 * d1;
-        let g2 = [-2.0 * n2 * d1 - 2.0 * (n1 * y1 + w1 * dy1a), n2 * d2, DVec3::ZERO];
-        let g3 = [
-            3.0 * n3 * d1 - 3.0 * (-2.0 * n2 * y1 + w2 * dy1a) - 3.0 * (n1 * y2 + w1 * g2[0]),
-            -3.0 * n3 * d2 - 3.0 * (n2 * y1) - 3.0 * (w1 * g2[1]),
-            n3 * d3,
-        ];
-        let h2aa = -4.0 * n1 * dy1a;
-        let h3aa = -3.0 * (2.0 * -2.0 * n2 * dy1a) - 3.0 * (2.0 * n1 * g2[0] + w1 * h2aa);
-        let h3ab = -3.0 * (n2 * dy1a) - 3.0 * (n1 * g2[1]);
-        EndJets { y2, y3, g2, g3, h2aa, h3aa, h3ab }
     }
 
     /// Add the density's value, gradient and Hessian at the weights (a, b, c) into (f, g, h) (h row-major,
     /// dim × dim), where `free[j]` is the free variable of a, b or c (`None` for a fixed weight). Every
     /// weight is its own free variable here: the standard form eliminates nothing.
+    ///
+    /// Every derivative of Y'' and Y''' is a combination of d_1, d_2, d_3 with few terms: ∂_aY'' = s d_1,
+    /// ∂_bY'' = N_2 d_2, ∂_aY''' = t_0 d_1 + t_1 d_2, ∂_bY''' = u_0 d_1 + u_1 d_2, ∂_cY''' = N_3 d_3,
+    /// ∂_aaY'' = e d_1, ∂_aaY''' = k d_1, ∂_abY''' = m (d_1 + d_2) (the product rules of the module doc with
+    /// ∂w' = (N_1, 0, 0), ∂w'' = (−2N_2, N_2, 0), ∂Y' = (N_1 d_1, 0, 0)); no other second derivative is
+    /// non-zero. The dot products of the gradient and Hessian are then a few scalar products with the Gram
+    /// matrix d_i · d_j (set with the points) — except those with Y'' and Y''' themselves, taken from the
+    /// vectors (d_i · Y''), which keeps the gradient exact where Y'' or Y''' nearly cancel (a straight
+    /// polygon, minimum 0). A fifth of the flops of the same sums on 3-vectors.
     pub(super) fn add_derivatives(
         &self,
         local: [f64; 3],
@@ -127,20 +123,38 @@ impl EndStiffness {
         g: &mut [f64],
         h: &mut [f64],
     ) {
-        let e = self.jets(local);
+        let [n1, n2, n3] = self.falling;
+        let [d1, d2, d3] = self.d;
+        let gm = &self.gram;
+        let k = self.coefficients(local);
+        let (y2, y3) = self.vectors(&k);
+        let (r2, r3) = ([y2.dot(d1), y2.dot(d2)], [y3.dot(d1), y3.dot(d2), y3.dot(d3)]);
+        let (w1, w2, y1, p) = (k.w1, k.w2, k.y1, k.p);
+        let s = -2.0 * n2 - 2.0 * (n1 * y1 + w1 * n1);
+        let t = [3.0 * n3 - 3.0 * (-2.0 * n2 * y1 + w2 * n1) - 3.0 * (n1 * p[0] + w1 * s), -3.0 * n1 * p[1]];
+        let u = [-3.0 * n2 * y1, -3.0 * n3 - 3.0 * w1 * n2];
+        let e = -4.0 * n1 * n1;
+        let kaa = 12.0 * n1 * n2 - 3.0 * (2.0 * n1 * s + w1 * e);
+        let m = -3.0 * n1 * n2;
+        // x · y for x = x_0 d_1 + x_1 d_2 and y likewise.
+        let dot12 = |x: [f64; 2], y: [f64; 2]| {
+            x[0] * y[0] * gm[0][0] + (x[0] * y[1] + x[1] * y[0]) * gm[0][1] + x[1] * y[1] * gm[1][1]
+        };
         let (al, be) = (self.alpha, self.beta);
-        *f += al * e.y2.length_squared() + be * e.y3.length_squared();
-        // Half the gradient and Hessian in (a, b, c), written out: ∂_cY'' = 0, and the only second
-        // derivatives are those of EndJets.
-        let [g2a, g2b, _] = e.g2;
-        let [g3a, g3b, g3c] = e.g3;
-        let lg = [al * e.y2.dot(g2a) + be * e.y3.dot(g3a), al * e.y2.dot(g2b) + be * e.y3.dot(g3b), be * e.y3.dot(g3c)];
-        let ab = al * g2a.dot(g2b) + be * (g3a.dot(g3b) + e.y3.dot(e.h3ab));
-        let (ac, bc) = (be * g3a.dot(g3c), be * g3b.dot(g3c));
+        *f += al * y2.length_squared() + be * y3.length_squared();
+        // Half the gradient and Hessian in (a, b, c).
+        let lg = [
+            al * s * r2[0] + be * (t[0] * r3[0] + t[1] * r3[1]),
+            al * n2 * r2[1] + be * (u[0] * r3[0] + u[1] * r3[1]),
+            be * n3 * r3[2],
+        ];
+        let ab = al * s * n2 * gm[0][1] + be * (dot12(t, u) + m * (r3[0] + r3[1]));
+        let ac = be * n3 * (t[0] * gm[0][2] + t[1] * gm[1][2]);
+        let bc = be * n3 * (u[0] * gm[0][2] + u[1] * gm[1][2]);
         let lh = [
-            [al * (g2a.dot(g2a) + e.y2.dot(e.h2aa)) + be * (g3a.dot(g3a) + e.y3.dot(e.h3aa)), ab, ac],
-            [ab, al * g2b.dot(g2b) + be * g3b.dot(g3b), bc],
-            [ac, bc, be * g3c.dot(g3c)],
+            [al * (s * s * gm[0][0] + e * r2[0]) + be * (dot12(t, t) + kaa * r3[0]), ab, ac],
+            [ab, al * n2 * n2 * gm[1][1] + be * dot12(u, u), bc],
+            [ac, bc, be * n3 * n3 * gm[2][2]],
         ];
         let n = g.len();
         for j in 0..3 {

@@ -1,0 +1,71 @@
+//! The solver on small functions with known minima and saddles.
+
+use super::*;
+use crate::criterion::MAX_FREE;
+use nalgebra::{DMatrix, DVector};
+
+/// A convex quadratic in weights with a known minimum, and a function with a saddle.
+struct Quad {
+    target: Vec<f64>,
+    saddle: bool,
+}
+
+impl Criterion for Quad {
+    fn dim(&self) -> usize {
+        self.target.len()
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![1.0; self.target.len()]
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        self.derivatives(x).0
+    }
+    fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
+        let n = x.len();
+        let s = if self.saddle { -1.0 } else { 1.0 };
+        let sign = |i: usize| if i == 0 { s } else { 1.0 };
+        let f = 1.0 + (0..n).map(|i| sign(i) * (x[i] - self.target[i]).powi(2)).sum::<f64>();
+        let g = DVector::from_fn(n, |i, _| 2.0 * sign(i) * (x[i] - self.target[i]));
+        let h = DMatrix::from_fn(n, n, |i, j| if i == j { 2.0 * sign(i) } else { 0.0 });
+        (f, g, h)
+    }
+    fn weights(&self, x: &[f64]) -> Vec<f64> {
+        x.to_vec()
+    }
+}
+
+#[test]
+fn finds_the_minimum_of_a_quadratic() {
+    let q = Quad { target: vec![0.3, 2.0, 5.0], saddle: false };
+    let s = minimise(&q, &SolveOptions::default()).unwrap();
+    assert!(s.converged() && s.local_minimum(), "{s:?}");
+    for (a, b) in s.weights.iter().zip(&q.target) {
+        assert!((a - b).abs() < 1e-8);
+    }
+}
+
+#[test]
+fn more_free_weights_than_the_static_solver_takes() {
+    let q = Quad { target: (0..(MAX_FREE + 4)).map(|i| 0.5 + 0.1 * i as f64).collect(), saddle: false };
+    let s = minimise(&q, &SolveOptions::default()).unwrap();
+    assert!(s.converged() && s.local_minimum(), "{s:?}");
+    for (a, b) in s.weights.iter().zip(&q.target) {
+        assert!((a - b).abs() < 1e-8);
+    }
+}
+
+#[test]
+fn a_saddle_is_not_reported_as_a_minimum() {
+    // Starting on the saddle's stable manifold direction the gradient test can pass at the saddle; the
+    // Hessian test must say so. Start at x0 = target0 exactly.
+    let q = Quad { target: vec![1.0, 2.0], saddle: true };
+    let s = minimise_from(&q, &[1.0, 1.5], &SolveOptions::default()).unwrap();
+    assert!(!s.local_minimum(), "{s:?}");
+}
+
+#[test]
+fn the_budget_is_reported_as_not_converged() {
+    let q = Quad { target: vec![50.0, 0.02], saddle: false };
+    let s = minimise(&q, &SolveOptions { max_iters: 1, ..Default::default() }).unwrap();
+    assert!(!s.converged() && s.iterations == 1, "{s:?}");
+}
