@@ -176,17 +176,22 @@ pub(crate) fn fair(
     let result = fair_with(&mut doc, &opts, &progress);
     progress.finish();
     let (report, failed) = result?;
-    if let Some(out) = out {
-        // Only verified minima were written into `doc`, each checked as the reader checks weights; the others keep
-        // the weights they had. Everything else is as `read_document` validated it, so the document is not
-        // validated a second time (at 10⁵ segments that was ~0.15 s of a ~2.2 s run).
-        save_atomic(out, &doc.to_json())?;
-    }
+    // Only verified minima were written into `doc`, each checked as the reader checks weights; the others keep
+    // the weights they had. Everything else is as `read_document` validated it, so the document is not
+    // validated a second time (at 10⁵ segments that was ~0.15 s of a ~2.2 s run). The report and the document
+    // are written on two threads where the pool has them: each is a serial pass of similar length (at 10⁵
+    // segments ~0.1 s), and one after the other they were a third of the `--jobs 2` run.
+    let (report, saved) = rayon::join(|| to_json(&report), || out.map(|out| save_atomic(out, &doc.to_json())));
+    saved.transpose()?;
     Ok((report, failed))
 }
 
 /// The fairing of every curve and surface of `doc`, writing verified minima into it.
-fn fair_with(doc: &mut Document, opts: &SolveOptions, progress: &Progress) -> Result<(String, Vec<String>), Failure> {
+fn fair_with(
+    doc: &mut Document,
+    opts: &SolveOptions,
+    progress: &Progress,
+) -> Result<(FairReport, Vec<String>), Failure> {
     let mut curves = Vec::new();
     let mut failed = Vec::new();
     for i in 0..doc.curves.len() {
@@ -253,7 +258,7 @@ fn fair_with(doc: &mut Document, opts: &SolveOptions, progress: &Progress) -> Re
             patches,
         });
     }
-    Ok((to_json(&FairReport { curves, surfaces }), failed))
+    Ok((FairReport { curves, surfaces }, failed))
 }
 
 #[cfg(test)]
