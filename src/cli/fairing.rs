@@ -4,7 +4,8 @@ use ratbez_core::ElementPath;
 use std::path::Path;
 
 use ratbez_core::document::{
-    curve_path, read_document, save_atomic, surface_path, Continuity, CriterionName, Document, FairingSpec, Patch,
+    curve_path, read_document_built, save_atomic, surface_path, Built, Continuity, CriterionName, Document,
+    FairingSpec, Patch,
 };
 use ratbez_opt::curve::fair_curve_g2;
 use ratbez_opt::surface::{default_spec, energy_surface, fair_surface};
@@ -69,11 +70,11 @@ struct EnergySegment {
 }
 
 pub(crate) fn energy(file: &Path) -> Result<String, Failure> {
-    let doc = read_document(file)?;
+    let (doc, built) = read_document_built(file)?;
     let mut curves = Vec::new();
-    for i in 0..doc.curves.len() {
+    for (i, composite) in built.curves.iter().enumerate() {
         let spec = spec_of(&doc, i);
-        let values = energy_curve(&doc.composite(i)?, &spec, &curve_path(i, &doc.curves[i]))?;
+        let values = energy_curve(composite, &spec, &curve_path(i, &doc.curves[i]))?;
         curves.push(EnergyCurve {
             name: doc.curves[i].name.clone(),
             criterion: spec.criterion.as_str(),
@@ -82,8 +83,7 @@ pub(crate) fn energy(file: &Path) -> Result<String, Failure> {
         });
     }
     let mut surfaces = Vec::new();
-    for i in 0..doc.surfaces.len() {
-        let s = doc.surface(i)?;
+    for (i, s) in built.surfaces.into_iter().enumerate() {
         let path = surface_path(i, &doc.surfaces[i]);
         let values = energy_surface(&s, doc.surfaces[i].fairing.as_ref(), &path)?;
         for (k, v) in values.iter().enumerate() {
@@ -168,12 +168,12 @@ pub(crate) fn fair(
     max_iters: u64,
     quiet: bool,
 ) -> Result<(String, Vec<String>), Failure> {
-    let mut doc = read_document(file)?;
+    let (mut doc, built) = read_document_built(file)?;
     let opts = SolveOptions { max_iters, ..Default::default() };
     let items = doc.curves.iter().map(|c| c.segments.len()).sum::<usize>()
         + doc.surfaces.iter().map(|s| s.patches.len()).sum::<usize>();
     let progress = Progress::new(items, quiet);
-    let result = fair_with(&mut doc, &opts, &progress);
+    let result = fair_with(&mut doc, built, &opts, &progress);
     progress.finish();
     let (report, failed) = result?;
     // Only verified minima were written into `doc`, each checked as the reader checks weights; the others keep
@@ -187,17 +187,18 @@ pub(crate) fn fair(
 }
 
 /// The fairing of every curve and surface of `doc`, writing verified minima into it.
+/// `built` is what reading `doc` built of it.
 fn fair_with(
     doc: &mut Document,
+    built: Built,
     opts: &SolveOptions,
     progress: &Progress,
 ) -> Result<(FairReport, Vec<String>), Failure> {
     let mut curves = Vec::new();
     let mut failed = Vec::new();
-    for i in 0..doc.curves.len() {
+    for (i, composite) in built.curves.into_iter().enumerate() {
         let spec = spec_of(doc, i);
         let path = curve_path(i, &doc.curves[i]);
-        let composite = doc.composite(i)?;
         let (reports, joints) = if spec.continuity() == Continuity::G2 {
             let r = fair_curve_g2(&composite, &spec, opts, &path)?;
             progress.inc(r.segments.len());
@@ -231,8 +232,7 @@ fn fair_with(
         });
     }
     let mut surfaces = Vec::new();
-    for i in 0..doc.surfaces.len() {
-        let s = doc.surface(i)?;
+    for (i, s) in built.surfaces.into_iter().enumerate() {
         let path = surface_path(i, &doc.surfaces[i]);
         let reports = fair_surface(&s, doc.surfaces[i].fairing.as_ref(), opts, &path)?;
         progress.inc(reports.len());

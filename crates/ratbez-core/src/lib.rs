@@ -27,6 +27,7 @@ pub mod document;
 pub mod error;
 pub mod gauss;
 pub mod limits;
+pub mod parallel;
 pub mod patch;
 pub mod path;
 pub mod poly;

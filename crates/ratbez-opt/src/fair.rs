@@ -203,7 +203,7 @@ fn bending_reports(curve: &CompositeCurve, what: &ElementPath) -> Result<Vec<Fai
 }
 
 /// Segments from which [`fair_curve`] fairs independent segments in parallel.
-pub const PARALLEL_SEGMENTS: usize = 256;
+pub use ratbez_core::parallel::PARALLEL_SEGMENTS;
 
 /// The criterion of `spec` on one segment with its weights; `bending` as its end energies (2.3).
 pub fn energy_segment(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPath) -> Result<f64> {
@@ -224,16 +224,5 @@ pub fn energy_curve(curve: &CompositeCurve, spec: &FairingSpec, what: &ElementPa
     in_order(segs.len(), one)
 }
 
-/// `f(0), …, f(n − 1)` with the first error in index order: on rayon's pool from [`PARALLEL_SEGMENTS`]
-/// items, each alone, so the result never depends on the thread count.
-pub fn in_order<T: Send, E: Send>(
-    n: usize,
-    f: impl Fn(usize) -> std::result::Result<T, E> + Sync + Send,
-) -> std::result::Result<Vec<T>, E> {
-    if n < PARALLEL_SEGMENTS {
-        return (0..n).map(f).collect();
-    }
-    use rayon::prelude::*;
-    let all: Vec<std::result::Result<T, E>> = (0..n).into_par_iter().with_min_len(16).map(f).collect();
-    all.into_iter().collect()
-}
+/// Per-element work in parallel, in document order (it lives in the core, which builds documents with it).
+pub use ratbez_core::parallel::in_order;

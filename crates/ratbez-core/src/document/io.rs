@@ -12,7 +12,7 @@ use std::fs::{File, OpenOptions};
 use std::io::{BufRead, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
 
-use super::Document;
+use super::{Built, Document};
 use crate::error::{CoreError, Result};
 use crate::limits::MAX_DOCUMENT_BYTES;
 
@@ -55,6 +55,15 @@ pub fn read_document(path: &Path) -> Result<Document> {
 
 /// [`read_document`] with another size bound (tests use a small one).
 pub fn read_document_limited(path: &Path, limit: u64) -> Result<Document> {
+    read_built(path, limit).map(|(doc, _)| doc)
+}
+
+/// [`read_document`] with the curves and surfaces its validation built.
+pub fn read_document_built(path: &Path) -> Result<(Document, Built)> {
+    read_built(path, MAX_DOCUMENT_BYTES)
+}
+
+fn read_built(path: &Path, limit: u64) -> Result<(Document, Built)> {
     let file = File::open(path).map_err(|e| os_error(path, e))?;
     let meta = file.metadata().map_err(|e| os_error(path, e))?;
     if meta.is_dir() {
@@ -64,13 +73,18 @@ pub fn read_document_limited(path: &Path, limit: u64) -> Result<Document> {
         return Err(io_error(path, too_large(&format!("the file ({} bytes)", meta.len()), limit)));
     }
     let reader = BufReader::with_capacity(1 << 16, Bounded { inner: file, left: limit, limit });
-    Document::from_reader(reader).map_err(|e| e.in_file(path))
+    Document::from_reader_built(reader).map_err(|e| e.in_file(path))
 }
 
 impl Document {
     /// Parse and validate a document from a reader (read whole; a bounded reader stops it); see
     /// [`Document::from_json`].
-    pub fn from_reader<R: Read>(mut reader: BufReader<R>) -> Result<Document> {
+    pub fn from_reader<R: Read>(reader: BufReader<R>) -> Result<Document> {
+        Document::from_reader_built(reader).map(|(doc, _)| doc)
+    }
+
+    /// [`Document::from_reader`] with the curves and surfaces its validation built.
+    pub fn from_reader_built<R: Read>(mut reader: BufReader<R>) -> Result<(Document, Built)> {
         // What is not a JSON object is refused at its first byte (a device streaming zeros is not read to
         // the bound).
         let first = loop {
@@ -89,11 +103,16 @@ impl Document {
         // times faster than a stream.
         let mut bytes = Vec::new();
         reader.read_to_end(&mut bytes).map_err(|e| CoreError::parse(e.to_string()))?;
-        Document::from_slice(&bytes)
+        Document::from_slice_built(&bytes)
     }
 
     /// Parse and validate a document from its bytes; see [`Document::from_json`].
     pub(super) fn from_slice(bytes: &[u8]) -> Result<Document> {
+        Document::from_slice_built(bytes).map(|(doc, _)| doc)
+    }
+
+    /// [`Document::from_slice`] with the curves and surfaces its validation built.
+    fn from_slice_built(bytes: &[u8]) -> Result<(Document, Built)> {
         starts_an_object(bytes.iter().copied().find(|b| !b.is_ascii_whitespace()))?;
         let doc = match serde_json::from_slice::<Document>(bytes) {
             Ok(doc) => doc,
@@ -109,8 +128,8 @@ impl Document {
                 doc
             }
         };
-        doc.validate()?;
-        Ok(doc)
+        let built = doc.build()?;
+        Ok((doc, built))
     }
 }
 

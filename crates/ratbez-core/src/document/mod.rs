@@ -16,7 +16,7 @@ mod io;
 mod surface;
 
 pub use fairing::{At, Continuity, CriterionName, FairingSpec};
-pub use io::{read_document, read_document_limited, save_atomic, save_atomic_bytes};
+pub use io::{read_document, read_document_built, read_document_limited, save_atomic, save_atomic_bytes};
 pub use surface::{Patch, PatchDoc, Surface, SurfaceCriterionName, SurfaceDoc, SurfaceFairingSpec};
 
 use glam::DVec3;
@@ -92,22 +92,28 @@ impl Document {
 
     /// Check every value; `from_json` calls this.
     pub fn validate(&self) -> Result<()> {
+        self.build().map(drop)
+    }
+
+    /// Check every value, keeping the curves and surfaces built doing so (a batch job then does not build
+    /// them a second time: at 10⁵ segments that was 7 % of `ratbez fair`).
+    pub fn build(&self) -> Result<Built> {
         if self.ratbez != VERSION {
             return Err(CoreError::Invalid {
                 path: ElementPath::default().field("\"ratbez\" (the version field)"),
                 reason: format!("unsupported document version {} (this ratbez reads version {VERSION})", self.ratbez),
             });
         }
-        for (i, s) in self.surfaces.iter().enumerate() {
-            s.to_surface(&surface_path(i, s))?;
-        }
+        let surfaces =
+            self.surfaces.iter().enumerate().map(|(i, s)| s.to_surface(&surface_path(i, s))).collect::<Result<_>>()?;
+        let mut curves = Vec::with_capacity(self.curves.len());
         for (i, c) in self.curves.iter().enumerate() {
-            c.to_composite(&curve_path(i, c))?;
+            curves.push(c.to_composite(&curve_path(i, c))?);
             if let Some(f) = &c.fairing {
                 f.validate(&curve_path(i, c).field("fairing"), c)?;
             }
         }
-        Ok(())
+        Ok(Built { curves, surfaces })
     }
 
     /// Curve `i` as a validated [`CompositeCurve`].
@@ -127,6 +133,15 @@ impl Document {
         })?;
         s.to_surface(&surface_path(i, s))
     }
+}
+
+/// A document's curves and surfaces as [`Document::build`] made them, in document order.
+#[derive(Debug, Clone)]
+pub struct Built {
+    /// `curves[i]` validated.
+    pub curves: Vec<CompositeCurve>,
+    /// `surfaces[i]` validated.
+    pub surfaces: Vec<Surface>,
 }
 
 /// `surfaces[i] "name"`: how errors name a surface (the name quoted with control characters escaped).
@@ -161,12 +176,9 @@ fn interval_field<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result
 impl CurveDoc {
     /// Validate into a composite curve; `path` names the curve in errors.
     pub fn to_composite(&self, path: &ElementPath) -> Result<CompositeCurve> {
-        let segs = self
-            .segments
-            .iter()
-            .enumerate()
-            .map(|(j, s)| s.to_segment(j, &path.segment(j)))
-            .collect::<Result<Vec<_>>>()?;
+        // On rayon's pool for long curves: building the segments was 12 % of `ratbez fair` on 10⁵ of them.
+        let segs =
+            crate::parallel::in_order(self.segments.len(), |j| self.segments[j].to_segment(j, &path.segment(j)))?;
         CompositeCurve::named(segs, self.closed, path)
     }
 }
