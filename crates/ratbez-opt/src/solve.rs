@@ -165,6 +165,8 @@ where
     converged: bool,
     degenerate: bool,
     f_start: f64,
+    /// The criterion's value at the start, for the report.
+    before: f64,
 }
 
 /// argmin's state carries no parameter vector: the iterate lives in the solver's current point. With the
@@ -188,11 +190,13 @@ where
         let y = self.start.take().ok_or_else(|| Error::msg("no initial weights"))?;
         let o = inner(problem)?;
         let mut p = o.blank();
-        o.evaluate(&y, &y.map(f64::exp), &mut p);
+        let weight_ratio = o.evaluate(&y, &y.map(f64::exp), &mut p);
         if !p.f.is_finite() {
             return Err(Error::msg("the criterion is not finite at the starting weights"));
         }
         self.f_start = p.f;
+        // `value` at the start: +∞ where an eliminated weight is not positive there.
+        self.before = if weight_ratio > 0.0 { p.f } else { f64::INFINITY };
         self.converged = self.test(&p);
         let f = p.f;
         self.points[0] = Some(p);
@@ -223,7 +227,9 @@ where
         let (f_new, spare_weights) = if optimistic {
             let spare = spare_slot.get_or_insert_with(|| o.blank());
             let weight_ratio = o.evaluate(&y_new, &w_new, spare);
-            (spare.f, weight_ratio)
+            // As `value` does: +∞ where an eliminated weight is not positive (the derivatives are finite
+            // there, and the step must not be taken).
+            (if weight_ratio > 0.0 { spare.f } else { f64::INFINITY }, weight_ratio)
         } else {
             (o.criterion.value(w_new.as_slice()), f64::NAN)
         };
@@ -396,6 +402,7 @@ where
         converged: false,
         degenerate: false,
         f_start: 0.0,
+        before: f64::NAN,
     };
     let res = Executor::new(LogProblem { criterion, dim }, solver)
         .configure(|s| s.max_iters(opts.max_iters))
@@ -413,8 +420,7 @@ where
         Outcome::of_iteration(solver.converged, positive_definite, solver.degenerate, iterations >= opts.max_iters);
     Ok(FairingReport {
         outcome,
-        // The value at the start, from the first evaluation (the same formula as `value`).
-        before: solver.f_start,
+        before: solver.before,
         after: cur.f,
         iterations,
         weights: cur.y.iter().map(|v| v.exp()).collect(),

@@ -69,3 +69,39 @@ fn the_budget_is_reported_as_not_converged() {
     let s = minimise(&q, &SolveOptions { max_iters: 1, ..Default::default() }).unwrap();
     assert!(!s.converged() && s.iterations == 1, "{s:?}");
 }
+
+/// (ln x − ln 3)², exactly quadratic in log-weights (every step's model is exact, so steps after the first
+/// are optimistic), with an eliminated weight 2 − x that is negative at the unconstrained minimum x = 3:
+/// there `value` is +∞ while the derivatives are finite.
+struct EliminatedGoesNegative;
+
+impl Criterion for EliminatedGoesNegative {
+    fn dim(&self) -> usize {
+        1
+    }
+    fn start(&self) -> Vec<f64> {
+        vec![1.0]
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        if self.weights(x).iter().any(|w| !(*w > 0.0)) {
+            return f64::INFINITY;
+        }
+        self.derivatives(x).0
+    }
+    fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
+        let (r, x) = (x[0].ln() - 3f64.ln(), x[0]);
+        (r * r, DVector::from_element(1, 2.0 * r / x), DMatrix::from_element(1, 1, (2.0 - 2.0 * r) / (x * x)))
+    }
+    fn weights(&self, x: &[f64]) -> Vec<f64> {
+        vec![x[0], 2.0 - x[0]]
+    }
+}
+
+#[test]
+fn a_step_to_a_non_positive_eliminated_weight_is_never_taken() {
+    let c = EliminatedGoesNegative;
+    let s = minimise(&c, &SolveOptions::default()).unwrap();
+    assert!(s.weights[0] > 0.0 && s.weights[0] < 2.0, "{s:?}");
+    assert!(c.value(&s.weights).is_finite(), "{s:?}");
+    assert!(s.after.is_finite() && s.before == c.value(&[1.0]), "{s:?}");
+}
