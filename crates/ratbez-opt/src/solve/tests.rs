@@ -83,7 +83,7 @@ impl Criterion for EliminatedGoesNegative {
         vec![1.0]
     }
     fn value(&self, x: &[f64]) -> f64 {
-        if self.weights(x).iter().any(|w| !(*w > 0.0)) {
+        if self.weights(x).iter().any(|w| w.is_nan() || *w <= 0.0) {
             return f64::INFINITY;
         }
         self.derivatives(x).0
