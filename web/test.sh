@@ -9,4 +9,6 @@ cd "$root"
 python3 -c "import playwright" 2>/dev/null || { echo "web/test.sh: python3 -m pip install playwright" >&2; exit 1; }
 web/build.sh target/web
 cargo build -q --bin ratbez
-python3 web/test_page.py target/web target/debug/ratbez
+# The drag-event workload compiled natively (release), for the page's figure to be compared with.
+cargo build -q --release -p editor --example drag_event_ms
+python3 web/test_page.py target/web target/debug/ratbez target/release/examples/drag_event_ms

@@ -1,7 +1,7 @@
 """The editor's web page in a real headless browser (Debian's Chromium driven by Playwright; WebGL2 on the
 SwiftShader software renderer). Run by `web/test.sh` after `web/build.sh`:
 
-    python3 web/test_page.py DIST RATBEZ_CLI
+    python3 web/test_page.py DIST RATBEZ_CLI [NATIVE_DRAG_EVENT_MS]
 
 - opens the page on the default document, waits for the first frame, takes a screenshot;
 - drags the degree-4 example's inner control point with the mouse and checks that the weights the page
@@ -10,7 +10,8 @@ SwiftShader software renderer). Run by `web/test.sh` after `web/build.sh`:
 - loads a document by `?doc=` (a surface asset: the 3-D view opens and draws it, checked in the pixels) and
   by dropping a file on the page, then saves it (a download) and reads the download back;
 - measures the first frame, the drag's re-fairs and `window.ratbezBench` (the native bench's drag-event
-  workload) with `performance.now()`.
+  workload) with `performance.now()`, and, given the native build of the same timing
+  (`crates/editor/examples/drag_event_ms.rs`), runs it right after the page's runs for the ratio.
 
 Screenshots and `timings.json` are written to target/web-test/. No timing is asserted.
 """
@@ -29,6 +30,8 @@ import zlib
 from playwright.sync_api import sync_playwright
 
 CHROMIUM = "/usr/bin/chromium"
+# The drag-event comparison: runs of this many events, this many runs (in the page and natively).
+EVENTS, RUNS = 400, 12
 ARGS = [
     "--no-sandbox",
     "--enable-unsafe-swiftshader",
@@ -263,6 +266,7 @@ def bad_inputs(browser, base):
 
 def main():
     dist, cli = sys.argv[1], sys.argv[2]
+    native = sys.argv[3] if len(sys.argv) > 3 else None
     out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "target", "web-test")
     os.makedirs(out, exist_ok=True)
     server, base = serve(dist)
@@ -280,10 +284,17 @@ def main():
         page.screenshot(path=os.path.join(out, "default.png"))
         drag_and_check(page, cli, timings)
         page.screenshot(path=os.path.join(out, "dragged.png"))
-        # The best of three runs of 400 events (this machine's timings drift between runs).
-        runs = [page.evaluate("ratbezBench(400)") for _ in range(3)]
+        # Twelve runs of 400 events: V8 runs the wasm on its baseline compiler first and moves the hot
+        # functions to its optimising one during the first few runs; the best run is the optimised code.
+        runs = [page.evaluate(f"ratbezBench({EVENTS})") for _ in range(RUNS)]
         timings["bench_drag_event_ms_runs"] = runs
+        timings["bench_drag_event_ms_first_run"] = runs[0]
         timings["bench_drag_event_ms"] = min(runs)
+        if native:
+            # The same workload compiled natively, timed the same way, right after the page's runs.
+            out_native = subprocess.run([native, str(EVENTS), str(RUNS)], check=True, capture_output=True, text=True)
+            timings["native_drag_event_ms"] = json.loads(out_native.stdout)["best"]
+            timings["page_over_native"] = timings["bench_drag_event_ms"] / timings["native_drag_event_ms"]
         assert not errors, errors
         page.close()
         open_surface_by_url(browser, base, out)

@@ -102,6 +102,21 @@ impl DragEvent {
     }
 }
 
+/// Milliseconds per event of [`DragEvent::new`]`(2)` over `events` events after eight warm-up events: the
+/// figure the native comparison (`examples/drag_event_ms.rs`) and the page (`window.ratbezBench`) both
+/// report, timed by the same code.
+pub fn drag_event_ms(events: u32) -> f64 {
+    let mut w = DragEvent::new(2);
+    for _ in 0..8 {
+        w.event();
+    }
+    let t0 = web_time::Instant::now();
+    for _ in 0..events {
+        w.event();
+    }
+    t0.elapsed().as_secs_f64() * 1e3 / events.max(1) as f64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

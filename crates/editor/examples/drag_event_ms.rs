@@ -1,0 +1,22 @@
+//! The native side of the page's drag-event comparison: `window.ratbezBench` times
+//! [`editor::app::workloads::drag_event_ms`] in the browser, this times it natively, with the same number
+//! of runs, so that `web/test.sh` reports both figures from one run on one machine.
+//!
+//!     cargo run --release -p editor --example drag_event_ms -- [EVENTS] [RUNS]
+//!
+//! prints `{"runs": [ms per event, …], "best": ms}` on stdout.
+
+fn main() {
+    let mut args = std::env::args().skip(1).map(|a| a.parse::<u32>());
+    let (events, runs) = match (args.next().unwrap_or(Ok(400)), args.next().unwrap_or(Ok(12))) {
+        (Ok(e), Ok(r)) if e > 0 && r > 0 => (e, r),
+        _ => {
+            eprintln!("usage: drag_event_ms [EVENTS > 0] [RUNS > 0]");
+            std::process::exit(2);
+        }
+    };
+    let times: Vec<f64> = (0..runs).map(|_| editor::app::workloads::drag_event_ms(events)).collect();
+    let best = times.iter().copied().fold(f64::INFINITY, f64::min);
+    let list: Vec<String> = times.iter().map(|t| format!("{t:.6}")).collect();
+    println!("{{\"runs\": [{}], \"best\": {best:.6}}}", list.join(", "));
+}
