@@ -36,11 +36,11 @@ fi
 if [ -n "$opt" ]; then
     before=$(stat -c %s "$out/ratbez_bg.wasm")
     # The features rustc's wasm32 target enables (wasm-opt refuses what it was not told of).
-    "$opt" -O2 --strip-debug --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+    "$opt" -Oz --strip-debug --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
         --enable-mutable-globals --enable-reference-types --enable-multivalue \
         "$out/ratbez_bg.wasm" -o "$out/ratbez_bg.opt.wasm"
     mv "$out/ratbez_bg.opt.wasm" "$out/ratbez_bg.wasm"
-    echo "wasm-opt -O2: $before -> $(stat -c %s "$out/ratbez_bg.wasm") bytes" >&2
+    echo "wasm-opt -Oz: $before -> $(stat -c %s "$out/ratbez_bg.wasm") bytes" >&2
 else
     echo "no wasm-opt (binaryen) and no npm: the wasm is not optimised further" >&2
 fi

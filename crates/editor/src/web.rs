@@ -14,7 +14,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use wasm_bindgen_futures::JsFuture;
 
-use crate::app::{probe, workloads::DragEvent, EditorApp};
+use crate::app::{probe, workloads, EditorApp};
 use crate::session::{storage, Recent, ShellAction, Status};
 
 /// What the page publishes for tests (only with `?probe=1`).
@@ -69,7 +69,16 @@ async fn run() -> Result<(), JsValue> {
         app.session.status = Status::error(why);
     }
     let runner = eframe::WebRunner::new();
-    runner.start(canvas, eframe::WebOptions::default(), Box::new(move |_cc| Ok(Box::new(app)))).await?;
+    runner
+        .start(
+            canvas,
+            eframe::WebOptions::default(),
+            Box::new(move |cc| {
+                cc.egui_ctx.set_fonts(fonts());
+                Ok(Box::new(app))
+            }),
+        )
+        .await?;
     if let Some(loading) = document.get_element_by_id("loading") {
         loading.remove();
     }
@@ -116,19 +125,25 @@ fn warm_up(app: &EditorApp) {
     }
 }
 
+/// egui's default fonts less its monospace one (Hack): Ubuntu Light for both families, then egui's icons.
+/// The editor writes no monospace text; what egui itself writes so is drawn in Ubuntu Light.
+fn fonts() -> egui::FontDefinitions {
+    use std::sync::Arc;
+    let mut f = egui::FontDefinitions::empty();
+    let icons = egui::FontData::from_static(epaint_default_fonts::EGUI_ICONS)
+        .tweak(egui::FontTweak { scale: 0.90, ..Default::default() });
+    f.font_data
+        .insert("Ubuntu-Light".into(), Arc::new(egui::FontData::from_static(epaint_default_fonts::UBUNTU_LIGHT)));
+    f.font_data.insert("egui-icons".into(), Arc::new(icons));
+    for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
+        f.families.insert(family, vec!["Ubuntu-Light".into(), "egui-icons".into()]);
+    }
+    f
+}
+
 /// `window.ratbezBench(events)`: milliseconds per drag event of the native bench's workload.
 fn install_bench(window: &web_sys::Window) -> Result<(), JsValue> {
-    let bench = Closure::<dyn Fn(u32) -> f64>::new(|events: u32| {
-        let mut w = DragEvent::new(2);
-        for _ in 0..8 {
-            w.event();
-        }
-        let t0 = web_time::Instant::now();
-        for _ in 0..events {
-            w.event();
-        }
-        t0.elapsed().as_secs_f64() * 1e3 / events.max(1) as f64
-    });
+    let bench = Closure::<dyn Fn(u32) -> f64>::new(workloads::drag_event_ms);
     js_sys::Reflect::set(window, &"ratbezBench".into(), &bench.into_js_value())?;
     Ok(())
 }

@@ -312,11 +312,35 @@ fn export_writes_the_drawn_scene_as_svg_and_png() {
             .filter(|p| matches!(p, editor::render::Prim::Polyline { points, .. } if points.len() >= 2))
             .count()
     );
-    let png = tiny_skia::Pixmap::load_png(dir.join("view.png")).unwrap();
+    let file = std::io::BufReader::new(std::fs::File::open(dir.join("view.png")).unwrap());
+    let png = vello_cpu::Pixmap::from_png(file).unwrap();
     assert_eq!((png.width() as f32, png.height() as f32), (scene.size[0].round(), scene.size[1].round()));
     let bg = editor::render::BACKGROUND;
-    let drawn = png.pixels().iter().filter(|p| [p.red(), p.green(), p.blue()] != [bg[0], bg[1], bg[2]]).count();
+    let drawn = png.data().iter().filter(|p| [p.r, p.g, p.b] != [bg[0], bg[1], bg[2]]).count();
     assert!(drawn > 1000, "{drawn}");
+    // The last wide opaque polyline drawn (a curve) is in the picture where the scene puts it: a pixel next
+    // to its middle edge (away from the joint markers at its ends) has its colour.
+    let (points, colour) = scene
+        .prims
+        .iter()
+        .rev()
+        .find_map(|p| match p {
+            editor::render::Prim::Polyline { points, width, colour } if *width >= 1.5 && colour[3] == 255 => {
+                Some((points, *colour))
+            }
+            _ => None,
+        })
+        .expect("the default scene has a wide polyline");
+    let k = points.len() / 2;
+    let mid = [
+        0.5 * (points[k][0] + points[k + 1][0]) - scene.min[0],
+        0.5 * (points[k][1] + points[k + 1][1]) - scene.min[1],
+    ];
+    let near = (-1..=1).flat_map(|dx| (-1..=1).map(move |dy| (dx, dy))).any(|(dx, dy)| {
+        let p = png.sample((mid[0] as i32 + dx) as u16, (mid[1] as i32 + dy) as u16);
+        [p.r, p.g, p.b].iter().zip(&colour).all(|(a, b)| a.abs_diff(*b) <= 8)
+    });
+    assert!(near, "no pixel of colour {colour:?} next to {mid:?}");
     // A file name without .svg / .png is refused with a message.
     h.state_mut().push(ShellAction::Export(dir.join("view.txt")));
     h.run_steps(1);

@@ -372,6 +372,10 @@ pub fn minimise_from<C: Criterion + ?Sized>(
     if n <= crate::criterion::MAX_FREE {
         return crate::with_dim!(n, N => minimise_in(criterion, start, opts, Const::<N>));
     }
+    // One solver for every criterion type in the browser: a virtual call per evaluation costs nothing
+    // next to the evaluation, and each further copy of the solver is ~44 kB of wasm.
+    #[cfg(target_arch = "wasm32")]
+    let criterion: &dyn Criterion = &criterion;
     #[cfg(target_arch = "wasm32")]
     macro_rules! fixed {
         ($($k:literal)*) => { $(if n == $k { return minimise_in(criterion, start, opts, Const::<$k>); })* };

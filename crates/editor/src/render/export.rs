@@ -1,5 +1,5 @@
-//! Export of the canvas scene: SVG (vector, the primitives as paths) and PNG (rasterised with tiny-skia, so
-//! it needs no window or GPU). Both write atomically.
+//! Export of the canvas scene: SVG (vector, the primitives as paths) and PNG (rasterised on the CPU with
+//! vello_cpu, so it needs no window or GPU). Both write atomically.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -67,72 +67,79 @@ pub fn svg(scene: &Scene) -> String {
     s
 }
 
-/// The scene rasterised: width × height pixels, RGBA.
-pub fn raster(scene: &Scene) -> Result<tiny_skia::Pixmap, String> {
-    use tiny_skia::{Color, FillRule, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
-    let (w, h) = (scene.size[0].round().max(1.0) as u32, scene.size[1].round().max(1.0) as u32);
-    let mut pm = Pixmap::new(w, h).ok_or_else(|| format!("cannot make a {w}×{h} image"))?;
-    let c = |c: Rgba| Color::from_rgba8(c[0], c[1], c[2], c[3]);
-    pm.fill(c(scene.background));
-    let [ox, oy] = scene.min;
-    let shift = Transform::from_translate(-ox, -oy);
-    let paint = |col: Rgba| {
-        let mut p = Paint::default();
-        p.set_color(c(col));
-        p.anti_alias = true;
-        p
+/// The scene rasterised: width × height pixels, RGBA (premultiplied), anti-aliased; strokes with the SVG
+/// defaults the vector export relies on (butt caps, miter joins with limit 4), so both exports draw alike.
+/// vello_cpu is egui's own rasteriser, already in every build of the editor.
+pub fn raster(scene: &Scene) -> Result<vello_cpu::Pixmap, String> {
+    use vello_cpu::color::AlphaColor;
+    use vello_cpu::kurbo::{Affine, BezPath, Cap, Circle, Join, Rect, Shape, Stroke};
+    use vello_cpu::{Pixmap, RenderContext, Resources};
+    let side = |v: f32| {
+        let v = v.round();
+        (v.is_finite() && v <= f32::from(u16::MAX)).then(|| v.max(1.0) as u16)
     };
+    let (Some(w), Some(h)) = (side(scene.size[0]), side(scene.size[1])) else {
+        return Err(format!("cannot make a {}×{} image (at most 65535 pixels a side)", scene.size[0], scene.size[1]));
+    };
+    let colour = |c: Rgba| AlphaColor::from_rgba8(c[0], c[1], c[2], c[3]);
+    let mut ctx = RenderContext::new(w, h);
+    ctx.set_paint(colour(scene.background));
+    ctx.fill_rect(&Rect::new(0.0, 0.0, f64::from(w), f64::from(h)));
+    let [ox, oy] = scene.min;
+    ctx.set_transform(Affine::translate((-f64::from(ox), -f64::from(oy))));
+    let at = |q: [f32; 2]| (f64::from(q[0]), f64::from(q[1]));
+    let stroke = |width: f32| Stroke::new(f64::from(width)).with_caps(Cap::Butt).with_join(Join::Miter);
     for prim in &scene.prims {
         match prim {
-            Prim::Polyline { points, width, colour } => {
-                let mut pb = PathBuilder::new();
-                for (k, q) in points.iter().enumerate() {
-                    if k == 0 {
-                        pb.move_to(q[0], q[1]);
-                    } else {
-                        pb.line_to(q[0], q[1]);
-                    }
+            Prim::Polyline { points, width, colour: c } if points.len() >= 2 => {
+                let mut path = BezPath::new();
+                path.move_to(at(points[0]));
+                for q in &points[1..] {
+                    path.line_to(at(*q));
                 }
-                if let Some(path) = pb.finish() {
-                    pm.stroke_path(&path, &paint(*colour), &Stroke { width: *width, ..Stroke::default() }, shift, None);
-                }
+                ctx.set_paint(colour(*c));
+                ctx.set_stroke(stroke(*width));
+                ctx.stroke_path(&path);
             }
-            Prim::Lines { lines, width, colour } => {
-                let mut pb = PathBuilder::new();
+            Prim::Polyline { .. } => {}
+            Prim::Lines { lines, width, colour: c } => {
+                let mut path = BezPath::new();
                 for [a, b] in lines {
-                    pb.move_to(a[0], a[1]);
-                    pb.line_to(b[0], b[1]);
+                    path.move_to(at(*a));
+                    path.line_to(at(*b));
                 }
-                if let Some(path) = pb.finish() {
-                    pm.stroke_path(&path, &paint(*colour), &Stroke { width: *width, ..Stroke::default() }, shift, None);
-                }
+                ctx.set_paint(colour(*c));
+                ctx.set_stroke(stroke(*width));
+                ctx.stroke_path(&path);
             }
-            Prim::Disc { centre, radius, colour } => {
-                if let Some(path) = PathBuilder::from_circle(centre[0], centre[1], *radius) {
-                    pm.fill_path(&path, &paint(*colour), FillRule::Winding, shift, None);
-                }
+            Prim::Disc { centre, radius, colour: c } => {
+                ctx.set_paint(colour(*c));
+                ctx.fill_path(&Circle::new(at(*centre), f64::from(*radius)).to_path(0.05));
             }
             Prim::Triangles { points, colours, indices } => {
                 for t in indices.chunks_exact(3) {
-                    let mut pb = PathBuilder::new();
-                    let q = |i: u32| points[i as usize];
-                    pb.move_to(q(t[0])[0], q(t[0])[1]);
-                    pb.line_to(q(t[1])[0], q(t[1])[1]);
-                    pb.line_to(q(t[2])[0], q(t[2])[1]);
-                    pb.close();
-                    if let Some(path) = pb.finish() {
-                        pm.fill_path(&path, &paint(colours[t[0] as usize]), FillRule::Winding, shift, None);
-                    }
+                    let q = |i: u32| at(points[i as usize]);
+                    let mut path = BezPath::new();
+                    path.move_to(q(t[0]));
+                    path.line_to(q(t[1]));
+                    path.line_to(q(t[2]));
+                    path.close_path();
+                    ctx.set_paint(colour(colours[t[0] as usize]));
+                    ctx.fill_path(&path);
                 }
             }
-            Prim::Square { centre, half, colour } => {
-                if let Some(r) = Rect::from_xywh(centre[0] - half, centre[1] - half, 2.0 * half, 2.0 * half) {
-                    pm.fill_rect(r, &paint(*colour), shift, None);
-                }
+            Prim::Square { centre, half, colour: c } => {
+                let (x, y) = at(*centre);
+                let r = f64::from(*half);
+                ctx.set_paint(colour(*c));
+                ctx.fill_rect(&Rect::new(x - r, y - r, x + r, y + r));
             }
         }
     }
-    Ok(pm)
+    ctx.flush();
+    let mut pixmap = Pixmap::new(w, h);
+    ctx.render(&mut pixmap, &mut Resources::new());
+    Ok(pixmap)
 }
 
 /// Write the scene as SVG or PNG (by the extension, `.svg` or `.png`), atomically.
@@ -140,7 +147,7 @@ pub fn export(scene: &Scene, path: &Path) -> Result<(), String> {
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let bytes = match ext.as_deref() {
         Some("svg") => svg(scene).into_bytes(),
-        Some("png") => raster(scene)?.encode_png().map_err(|e| format!("PNG encoding failed: {e}"))?,
+        Some("png") => raster(scene)?.into_png().map_err(|e| format!("PNG encoding failed: {e}"))?,
         _ => return Err(format!("{}: export writes .svg or .png files", path.display())),
     };
     crate::session::storage::write(path, &bytes)

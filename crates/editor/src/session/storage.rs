@@ -98,7 +98,7 @@ mod imp {
             Some(Ok(bytes)) => Ok(bytes),
             Some(Err(why)) => Err(format!("{}: the browser could not read it: {why}", p.display())),
             None => Err(format!(
-                "{}: not given to this page (open it with File → Open…, drop it on the page or name it in ?doc=)",
+                "{}: not given to this page (open it with File > Open…, drop it on the page or name it in ?doc=)",
                 p.display()
             )),
         }
