@@ -196,7 +196,7 @@ where
 
 /// Serialise a report as pretty JSON with a final newline.
 pub(crate) fn to_json<T: serde::Serialize>(v: &T) -> String {
-    let mut s = serde_json::to_string_pretty(v).expect("reports always serialise");
+    let mut s = ratbez_core::document::json_format::to_string(v).expect("reports always serialise");
     s.push('\n');
     s
 }

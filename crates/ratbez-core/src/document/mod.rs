@@ -13,6 +13,7 @@
 
 mod fairing;
 mod io;
+pub mod json_format;
 mod surface;
 
 pub use fairing::{At, Continuity, CriterionName, FairingSpec};
@@ -85,9 +86,9 @@ impl Document {
         Document::from_slice(text.as_bytes())
     }
 
-    /// Pretty JSON.
+    /// Indented JSON, arrays of numbers on one line ([`json_format`]).
     pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).expect("a document always serialises")
+        json_format::to_string(self).expect("a document always serialises")
     }
 
     /// Check every value; `from_json` calls this.
