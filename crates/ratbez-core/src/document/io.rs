@@ -114,7 +114,8 @@ impl Document {
     /// [`Document::from_slice`] with the curves and surfaces its validation built.
     fn from_slice_built(bytes: &[u8]) -> Result<(Document, Built)> {
         starts_an_object(bytes.iter().copied().find(|b| !b.is_ascii_whitespace()))?;
-        let doc = match serde_json::from_slice::<Document>(bytes) {
+        let parsed = super::parse_parallel::parse(bytes).map_or_else(|| serde_json::from_slice::<Document>(bytes), Ok);
+        let doc = match parsed {
             Ok(doc) => doc,
             // The path of the field an error is in is found by parsing again, only when there is an error
             // (tracking it for every value and reading a stream together cost a third of the parse).

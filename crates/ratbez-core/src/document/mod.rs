@@ -14,6 +14,7 @@
 mod fairing;
 mod io;
 pub mod json_format;
+mod parse_parallel;
 mod surface;
 
 pub use fairing::{At, Continuity, CriterionName, FairingSpec};
