@@ -30,10 +30,24 @@ pub trait Criterion {
     fn weights(&self, x: &[f64]) -> Vec<f64>;
     /// Smallest over largest of all the weights at x (the solver's degeneracy test).
     fn weight_ratio(&self, x: &[f64]) -> f64 {
-        let w = self.weights(x);
-        let (lo, hi) = w.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
-        lo / hi
+        range_ratio((f64::INFINITY, 0.0), &self.weights(x))
     }
+}
+
+/// Smallest over largest of `values` and the (smallest, largest) pair `range`; NaN values are passed over as
+/// `f64::min` and `f64::max` pass them over. Written with comparisons (the solver asks for it at every
+/// evaluation; the NaN-aware `min`/`max` made it 100 instructions for the six weights of a quintic).
+pub(crate) fn range_ratio(range: (f64, f64), values: &[f64]) -> f64 {
+    let (mut lo, mut hi) = range;
+    for &v in values {
+        if v < lo {
+            lo = v;
+        }
+        if v > hi {
+            hi = v;
+        }
+    }
+    lo / hi
 }
 
 /// Most free weights the exact-derivative evaluator handles (jets are monomorphised per count).
@@ -136,5 +150,25 @@ impl<C: Criterion + ?Sized> Criterion for &C {
     }
     fn weight_ratio(&self, x: &[f64]) -> f64 {
         (**self).weight_ratio(x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The comparisons give what the NaN-aware fold they replace gave, NaN and infinite weights included.
+    #[test]
+    fn range_ratio_is_the_min_max_fold() {
+        let fold = |r: (f64, f64), v: &[f64]| {
+            let (lo, hi) = v.iter().fold(r, |(l, h), v| (l.min(*v), h.max(*v)));
+            lo / hi
+        };
+        let cases: [&[f64]; 6] =
+            [&[2.0, 0.5, 4.0], &[1.0], &[], &[f64::NAN, 3.0, 1.5], &[0.0, 1.0], &[f64::INFINITY, 2.0]];
+        for v in cases {
+            for r in [(f64::INFINITY, 0.0), (0.8, 1.2)] {
+                let (a, b) = (super::range_ratio(r, v), fold(r, v));
+                assert!(a == b || (a.is_nan() && b.is_nan()), "{v:?} {r:?}: {a} vs {b}");
+            }
+        }
     }
 }

@@ -398,10 +398,7 @@ impl Criterion for SegmentCriterion {
         if let Some(e) = &self.ends {
             return e.weight_ratio(x);
         }
-        self.with_full(x, |w| {
-            let (lo, hi) = w.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
-            lo / hi
-        })
+        self.with_full(x, |w| crate::criterion::range_ratio((f64::INFINITY, 0.0), w))
     }
     fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
         let n = self.dim();

@@ -372,8 +372,7 @@ impl Criterion for PlateCriterion {
         self.patch_weights(x).concat()
     }
     fn weight_ratio(&self, x: &[f64]) -> f64 {
-        let (lo, hi) = x.iter().fold(self.fixed_range, |(l, h), v| (l.min(*v), h.max(*v)));
-        lo / hi
+        crate::criterion::range_ratio(self.fixed_range, x)
     }
 }
 

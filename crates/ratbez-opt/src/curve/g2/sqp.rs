@@ -299,7 +299,6 @@ pub(super) fn block_mul(layout: &Layout, m: &[DMatrix<f64>], v: &DVector<f64>) -
 pub(super) fn degenerate_segment(layout: &Layout, z: &DVector<f64>) -> Option<usize> {
     (0..layout.free.len()).find(|&s| {
         let w = segment_weights(layout, s, z);
-        let (lo, hi) = w.iter().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(*v), h.max(*v)));
-        lo / hi < 1e-5
+        crate::criterion::range_ratio((f64::INFINITY, 0.0), &w) < 1e-5
     })
 }
