@@ -31,7 +31,7 @@ from playwright.sync_api import sync_playwright
 
 CHROMIUM = "/usr/bin/chromium"
 # The drag-event comparison: runs of this many events, this many runs (in the page and natively).
-EVENTS, RUNS = 400, 12
+EVENTS, RUNS = 400, 20
 ARGS = [
     "--no-sandbox",
     "--enable-unsafe-swiftshader",
@@ -284,7 +284,7 @@ def main():
         page.screenshot(path=os.path.join(out, "default.png"))
         drag_and_check(page, cli, timings)
         page.screenshot(path=os.path.join(out, "dragged.png"))
-        # Twelve runs of 400 events: V8 runs the wasm on its baseline compiler first and moves the hot
+        # Twenty runs of 400 events: V8 runs the wasm on its baseline compiler first and moves the hot
         # functions to its optimising one during the first few runs; the best run is the optimised code.
         runs = [page.evaluate(f"ratbezBench({EVENTS})") for _ in range(RUNS)]
         timings["bench_drag_event_ms_runs"] = runs

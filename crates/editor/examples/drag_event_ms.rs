@@ -8,7 +8,7 @@
 
 fn main() {
     let mut args = std::env::args().skip(1).map(|a| a.parse::<u32>());
-    let (events, runs) = match (args.next().unwrap_or(Ok(400)), args.next().unwrap_or(Ok(12))) {
+    let (events, runs) = match (args.next().unwrap_or(Ok(400)), args.next().unwrap_or(Ok(20))) {
         (Ok(e), Ok(r)) if e > 0 && r > 0 => (e, r),
         _ => {
             eprintln!("usage: drag_event_ms [EVENTS > 0] [RUNS > 0]");
