@@ -68,6 +68,9 @@ fn scan(b: &[u8]) -> Option<Vec<FoundSegments>> {
     let mut stack: Vec<Role> = Vec::with_capacity(16);
     let mut found = Vec::new();
     let mut last_key: (usize, usize) = (0, 0);
+    // In a `segments` array: what came last, `[` (None), an element (Some(true)) or a comma (Some(false));
+    // the separators are checked here because they are cut out of what serde sees.
+    let mut after_element: Option<bool> = None;
     let mut i = 0;
     while i < b.len() {
         match b[i] {
@@ -89,9 +92,14 @@ fn scan(b: &[u8]) -> Option<Vec<FoundSegments>> {
                     (Some(Role::Curves), b'{') => Role::Curve,
                     (Some(Role::Curve), b'[') if key == b"segments" => {
                         found.push(FoundSegments { open: i, close: 0, segments: Vec::new() });
+                        after_element = None;
                         Role::Segments
                     }
                     (Some(Role::Segments), _) => {
+                        if after_element == Some(true) {
+                            return None;
+                        }
+                        after_element = Some(true);
                         found.last_mut()?.segments.push((i, 0));
                         Role::Other
                     }
@@ -104,11 +112,20 @@ fn scan(b: &[u8]) -> Option<Vec<FoundSegments>> {
             b'}' | b']' => {
                 let role = stack.pop()?;
                 if role == Role::Segments {
+                    if after_element == Some(false) {
+                        return None;
+                    }
                     found.last_mut()?.close = i;
                 } else if stack.last() == Some(&Role::Segments) {
                     found.last_mut()?.segments.last_mut()?.1 = i + 1;
                 }
                 last_key = (0, 0);
+            }
+            b',' if stack.last() == Some(&Role::Segments) => {
+                if after_element != Some(true) {
+                    return None;
+                }
+                after_element = Some(false);
             }
             // A scalar element of `segments` (not a segment): the plain parse refuses it.
             c if stack.last() == Some(&Role::Segments) && !c.is_ascii_whitespace() && c != b',' => return None,
@@ -189,14 +206,24 @@ mod tests {
             let e = Document::from_json(&text).unwrap_err().to_string();
             assert!(e.contains("segments[7]"), "{bad}: {e}");
         }
-        for (bad, at) in
-            [(r#"}, "oops", {"weights": [1.0]"#, "segments[8]"), (r#"}, 3, {"weights": [1.0]"#, "segments[8]")]
-        {
+        // Elements that are not segments, and separators serde never sees on this path (cut out with the
+        // segments): a double comma, a missing one, a trailing one.
+        let broken = [
+            (r#"}, "oops", {"weights": [1.0]"#, "segments[8]"),
+            (r#"}, 3, {"weights": [1.0]"#, "segments[8]"),
+            (r#"}, , {"weights": [1.0]"#, "segments"),
+            (r#"} {"weights": [1.0]"#, "segments"),
+        ];
+        for (bad, at) in broken {
             let text = chain(PARALLEL_PARSE_SEGMENTS + 10, bad);
             assert!(pool().install(|| parse(text.as_bytes())).is_none(), "{bad}");
             let e = Document::from_json(&text).unwrap_err().to_string();
             assert!(e.contains(at), "{bad}: {e}");
         }
+        let trailing = big.replacen("]}], \"fairing\"", "]},], \"fairing\"", 1);
+        assert_ne!(trailing, big);
+        assert!(Document::from_json(&trailing).is_err());
+        assert!(pool().install(|| parse(trailing.as_bytes())).is_none());
         let unknown_top = big.replacen(r#""surfaces": []"#, r#""surfaces": [], "layers": []"#, 1);
         assert!(pool().install(|| parse(unknown_top.as_bytes())).is_none());
     }
