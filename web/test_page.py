@@ -1,7 +1,7 @@
 """The editor's web page in a real headless browser (Debian's Chromium driven by Playwright; WebGL2 on the
 SwiftShader software renderer). Run by `web/test.sh` after `web/build.sh`:
 
-    python3 web/test_page.py DIST RATBEZ_CLI [NATIVE_DRAG_EVENT_MS]
+    python3 web/test_page.py DIST RATBEZ_CLI [DRAG_EVENT_MS_BINARY]
 
 - opens the page on the default document, waits for the first frame, takes a screenshot;
 - drags the degree-4 example's inner control point with the mouse and checks that the weights the page

@@ -194,7 +194,7 @@ where
     }
 }
 
-/// Serialise a report as pretty JSON with a final newline.
+/// Serialise a report as indented JSON (arrays of numbers on one line, `json_format`) with a final newline.
 pub(crate) fn to_json<T: serde::Serialize>(v: &T) -> String {
     let mut s = ratbez_core::document::json_format::to_string(v).expect("reports always serialise");
     s.push('\n');
