@@ -22,7 +22,16 @@ if [ "$have" != "$want" ]; then
     cargo install wasm-bindgen-cli --version "$want"
 fi
 
-cargo build --target wasm32-unknown-unknown --profile web -p editor --bin editor
+# Panic messages name their source file: without the build machine's folders (the crate registry's and this
+# checkout's) those names are shorter, and the page does not show where it was built (measured: -28 kB).
+registry=${CARGO_HOME:-$HOME/.cargo}/registry/src
+remap="--remap-path-prefix=$root/="
+for index in "$registry"/*/; do
+    [ -d "$index" ] && remap="$remap --remap-path-prefix=$index="
+done
+# Added to `.cargo/config.toml`'s flags for the target (cargo joins the two lists).
+CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="$remap" \
+    cargo build --target wasm32-unknown-unknown --profile web -p editor --bin editor
 rm -rf "$out"
 mkdir -p "$out/assets"
 wasm-bindgen --target web --no-typescript --out-dir "$out" --out-name ratbez \
@@ -35,8 +44,9 @@ if [ -z "$opt" ] && command -v npm >/dev/null; then
 fi
 if [ -n "$opt" ]; then
     before=$(stat -c %s "$out/ratbez_bg.wasm")
-    # The features rustc's wasm32 target enables (wasm-opt refuses what it was not told of).
-    "$opt" -Oz --strip-debug --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
+    # The features the wasm32 build enables: rustc's defaults and `.cargo/config.toml`'s SIMD (wasm-opt refuses
+    # what it was not told of).
+    "$opt" -Oz --strip-debug --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext \
         --enable-mutable-globals --enable-reference-types --enable-multivalue \
         "$out/ratbez_bg.wasm" -o "$out/ratbez_bg.opt.wasm"
     mv "$out/ratbez_bg.opt.wasm" "$out/ratbez_bg.wasm"

@@ -365,23 +365,16 @@ pub fn minimise_from<C: Criterion + ?Sized>(
             reason: "start weights must be finite and > 0".into(),
         });
     }
-    // Fixed-size vectors (no allocation in an iteration) for each dimension up to MAX_FREE; in the browser
-    // only up to 6 free weights (a segment of degree ≤ 7, what a drag re-fairs), as each specialisation of
-    // the solver, for each criterion type, is ~30 kB of wasm and the page's size is a goal of its own.
+    // Fixed-size vectors (no allocation in an iteration) for each dimension up to MAX_FREE natively. In the
+    // browser one solver, on heap vectors, for every criterion type and dimension: each further copy of the
+    // solver is 7-44 kB of wasm and the page's size is a goal of its own; measured, the page's drag event
+    // (a quintic, four free weights) took 38 µs with it against 40 µs with fixed sizes for 1 … 6 weights.
     #[cfg(not(target_arch = "wasm32"))]
     if n <= crate::criterion::MAX_FREE {
         return crate::with_dim!(n, N => minimise_in(criterion, start, opts, Const::<N>));
     }
-    // One solver for every criterion type in the browser: a virtual call per evaluation costs nothing
-    // next to the evaluation, and each further copy of the solver is ~44 kB of wasm.
     #[cfg(target_arch = "wasm32")]
     let criterion: &dyn Criterion = &criterion;
-    #[cfg(target_arch = "wasm32")]
-    macro_rules! fixed {
-        ($($k:literal)*) => { $(if n == $k { return minimise_in(criterion, start, opts, Const::<$k>); })* };
-    }
-    #[cfg(target_arch = "wasm32")]
-    fixed!(1 2 3 4 5 6);
     minimise_in(criterion, start, opts, Dyn(n))
 }
 

@@ -105,3 +105,29 @@ fn a_step_to_a_non_positive_eliminated_weight_is_never_taken() {
     assert!(c.value(&s.weights).is_finite(), "{s:?}");
     assert!(s.after.is_finite() && s.before == c.value(&[1.0]), "{s:?}");
 }
+
+/// The browser runs every solve on heap vectors through `&dyn Criterion`; natively up to MAX_FREE weights
+/// the solver has fixed-size vectors. Both must take the same steps: same iterations, same weights to
+/// rounding, on a real criterion (the stiffness of a quintic, four free weights).
+#[test]
+fn the_heap_vector_solver_takes_the_fixed_size_solvers_steps() {
+    use crate::curve::SegmentCriterion;
+    use crate::params::{EndFactors, Stiffness};
+    use glam::DVec3;
+    use ratbez_core::curve::RationalBezier;
+    use ratbez_core::ElementPath;
+    let p = [(0.0, 0.0), (0.4, 0.24), (0.55, 0.55), (0.95, 0.45), (1.1, 0.24), (1.5, 0.0)];
+    let points = p.iter().map(|&(x, y)| DVec3::new(x, y, 0.0)).collect();
+    let seg = RationalBezier::polynomial(points).unwrap();
+    let ab = Stiffness { alpha: 1.0, beta: 1.0 };
+    let c = SegmentCriterion::stiffness_at_ends(&seg, ab, EndFactors::EQUAL, &[], &ElementPath::element("q")).unwrap();
+    assert_eq!(c.dim(), 4);
+    let opts = SolveOptions::default();
+    let fixed = minimise_in(&c, &c.start(), &opts, Const::<4>).unwrap();
+    let heap = minimise_in(&c as &dyn Criterion, &c.start(), &opts, Dyn(4)).unwrap();
+    assert!(fixed.converged() && fixed.local_minimum(), "{fixed:?}");
+    assert_eq!((heap.iterations, heap.outcome), (fixed.iterations, fixed.outcome));
+    for (a, b) in heap.weights.iter().zip(&fixed.weights) {
+        assert!((a - b).abs() <= 1e-12 * b.abs(), "{:?} vs {:?}", heap.weights, fixed.weights);
+    }
+}
