@@ -495,6 +495,31 @@ fn analyse_reports_curvature_extrema_of_planar_segments() {
 }
 
 #[test]
+fn a_large_faired_document_is_written_whole_and_the_same_for_every_thread_count() {
+    // 5000 segments: from this many the document is parsed on the pool, written to its file as it is
+    // serialised and freed off the critical path; the report string is sized in advance.
+    let file = scratch("arches-5000.json", &common::fixtures::quintic_arches(5000));
+    let outs: Vec<_> = ["1", "2"]
+        .iter()
+        .map(|jobs| {
+            let out = file.with_file_name(format!("arches-5000-faired-{jobs}.json"));
+            let run = ratbez(&["fair", file.to_str().unwrap(), "-o", out.to_str().unwrap(), "--jobs", jobs]);
+            assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+            (run.stdout, std::fs::read(&out).unwrap())
+        })
+        .collect();
+    assert!(outs[0] == outs[1], "--jobs 2 wrote another report or document");
+    let report: serde_json::Value = serde_json::from_slice(&outs[0].0).unwrap();
+    let doc = ratbez::geom::document::Document::from_json(std::str::from_utf8(&outs[0].1).unwrap()).unwrap();
+    let reported = report["curves"][0]["segments"].as_array().unwrap();
+    assert_eq!((reported.len(), doc.curves[0].segments.len()), (5000, 5000));
+    for (r, s) in reported.iter().zip(&doc.curves[0].segments) {
+        let w: Vec<f64> = r["weights"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        assert_eq!(w, s.weights);
+    }
+}
+
+#[test]
 fn fair_energy_and_eval_give_the_same_report_for_every_thread_count() {
     // 600 segments: above the count from which segments are faired on the thread pool.
     let file = scratch("arches-600.json", &common::fixtures::quintic_arches(600));

@@ -332,6 +332,32 @@ fn messages_say_where_once() {
     assert!(e.contains(r#"curves[0] "a\u{1b}[2J\r\nfake \"ok\"".segments[0].weights[1]"#), "{e}");
 }
 
+#[test]
+fn a_streamed_save_that_fails_leaves_the_target_as_it_was() {
+    use ratbez::geom::document::{save_atomic_with, Document};
+    use std::io::Write;
+    let dir = std::env::temp_dir().join(format!("ratbez-stream-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let t = dir.join("doc.json");
+    std::fs::write(&t, "old").unwrap();
+    let e = save_atomic_with(&t, |w| {
+        w.write_all(b"{ half a document")?;
+        Err(std::io::Error::other("the serialiser gave up"))
+    })
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("doc.json") && e.contains("gave up"), "{e}");
+    assert_eq!(std::fs::read_to_string(&t).unwrap(), "old");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "a temporary file was left behind");
+    // What a document writes to a file as it is serialised is its `to_json`, byte for byte.
+    let doc =
+        Document::from_json(&std::fs::read_to_string(Path::new("assets/fig15-closed-5-4-4-5.json")).unwrap()).unwrap();
+    save_atomic_with(&t, |w| doc.write_json(w)).unwrap();
+    assert_eq!(std::fs::read_to_string(&t).unwrap(), doc.to_json());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[cfg(unix)]
 #[test]
 fn saves_cannot_be_subverted() {

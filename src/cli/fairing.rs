@@ -4,7 +4,7 @@ use ratbez_core::ElementPath;
 use std::path::Path;
 
 use ratbez_core::document::{
-    curve_path, read_document_built, save_atomic, surface_path, Built, Continuity, CriterionName, Document,
+    curve_path, read_document_built, save_atomic_with, surface_path, Built, Continuity, CriterionName, Document,
     FairingSpec, Patch,
 };
 use ratbez_opt::curve::fair_curve_g2;
@@ -13,7 +13,7 @@ use ratbez_opt::{energy_curve, fair_curve_observed, FairingReport, SolveOptions}
 use serde::Serialize;
 
 use super::progress::Progress;
-use super::{to_json, Failure};
+use super::{to_json, to_json_sized, Failure};
 
 /// A curve without a `fairing` object is treated with `stiffness` and its defaults.
 fn spec_of(doc: &Document, i: usize) -> FairingSpec {
@@ -152,10 +152,19 @@ fn finite(values: &[f64], quantity: &str, what: &ElementPath) -> Result<(), Fail
 }
 
 /// Faired weights fit to be written: the reader's own check of an element's weights (finite, positive,
-/// within its ratio), as the document is written without validating it again.
-fn writable(weights: &[f64], what: &ElementPath) -> Result<(), Failure> {
-    ratbez_core::limits::check_values(&[], weights, |_| what.clone(), |k| what.weight(k))?;
+/// within its ratio), as the document is written without validating it again. `what` names the element,
+/// built only for an error (this runs for every segment).
+fn writable(weights: &[f64], what: impl Fn() -> ElementPath) -> Result<(), Failure> {
+    ratbez_core::limits::check_values(&[], weights, |_| what(), |k| what().weight(k))?;
     Ok(())
+}
+
+/// An upper estimate of the size of `fair`'s report of `doc`: per segment or patch ~200 bytes of fields and
+/// a weight in at most 24 (a quintic's report is ~340 bytes). Only a hint (see [`to_json_sized`]).
+fn report_bytes(doc: &Document) -> usize {
+    let segments = doc.curves.iter().flat_map(|c| &c.segments).map(|s| 256 + 24 * s.weights.len());
+    let patches = doc.surfaces.iter().flat_map(|s| &s.patches).map(|p| 512 + 24 * p.weight_count());
+    4096 + segments.sum::<usize>() + patches.sum::<usize>()
 }
 
 /// Exit code of `fair` when it ran but some segment did not reach a verified local minimum.
@@ -173,34 +182,53 @@ pub(crate) fn fair(
     let items = doc.curves.iter().map(|c| c.segments.len()).sum::<usize>()
         + doc.surfaces.iter().map(|s| s.patches.len()).sum::<usize>();
     let progress = Progress::new(items, quiet);
-    let result = fair_with(&mut doc, built, &opts, &progress);
+    let result = fair_with(&mut doc, &built, &opts, &progress);
     progress.finish();
     let (report, failed) = result?;
     // Only verified minima were written into `doc`, each checked as the reader checks weights; the others keep
     // the weights they had. Everything else is as `read_document` validated it, so the document is not
     // validated a second time (at 10⁵ segments that was ~0.15 s of a ~2.2 s run). The report and the document
     // are written on two threads where the pool has them: each is a serial pass of similar length (at 10⁵
-    // segments ~0.1 s), and one after the other they were a third of the `--jobs 2` run.
-    let (report, saved) = rayon::join(|| to_json(&report), || out.map(|out| save_atomic(out, &doc.to_json())));
+    // segments ~0.1 s), and one after the other they were a third of the `--jobs 2` run. The document goes
+    // to its file as it is serialised, the report into a string sized for it.
+    let faired = report;
+    let (report, saved) = rayon::join(
+        || to_json_sized(&faired, report_bytes(&doc)),
+        || out.map(|out| save_atomic_with(out, |w| doc.write_json(w))),
+    );
     saved.transpose()?;
+    discard((doc, built, faired), items >= LARGE);
     Ok((report, failed))
+}
+
+/// Items (segments and patches) from which a run's structures are freed off its critical path.
+const LARGE: usize = 4096;
+
+/// Drop `value`, on a thread of its own when it is `large`: the process exits once the report is printed, and
+/// freeing 10⁵ segments' documents, curves and reports (~10⁶ allocations) took 40-80 ms of `ratbez fair`,
+/// 5-10 % of a `--jobs 2` run, after the work was done. Where the process goes on (tests), the thread frees
+/// them.
+fn discard<T: Send + 'static>(value: T, large: bool) {
+    if large {
+        std::thread::spawn(move || drop(value));
+    }
 }
 
 /// The fairing of every curve and surface of `doc`, writing verified minima into it.
 /// `built` is what reading `doc` built of it.
 fn fair_with(
     doc: &mut Document,
-    built: Built,
+    built: &Built,
     opts: &SolveOptions,
     progress: &Progress,
 ) -> Result<(FairReport, Vec<String>), Failure> {
     let mut curves = Vec::new();
     let mut failed = Vec::new();
-    for (i, composite) in built.curves.into_iter().enumerate() {
+    for (i, composite) in built.curves.iter().enumerate() {
         let spec = spec_of(doc, i);
         let path = curve_path(i, &doc.curves[i]);
         let (reports, joints) = if spec.continuity() == Continuity::G2 {
-            let r = fair_curve_g2(&composite, &spec, opts, &path)?;
+            let r = fair_curve_g2(composite, &spec, opts, &path)?;
             progress.inc(r.segments.len());
             for j in &r.joints {
                 finite(&[j.curvature_before[0], j.curvature_before[1]], "a joint curvature", &path)?;
@@ -208,12 +236,12 @@ fn fair_with(
             }
             (r.segments, r.joints.iter().map(joint_json).collect())
         } else {
-            (fair_curve_observed(&composite, &spec, opts, &path, &|k| progress.inc(k))?, Vec::new())
+            (fair_curve_observed(composite, &spec, opts, &path, &|k| progress.inc(k))?, Vec::new())
         };
         for (j, r) in reports.iter().enumerate() {
             if r.is_verified_minimum() {
-                writable(&r.weights, &path.segment(j))?;
-                doc.curves[i].segments[j].weights = r.weights.clone();
+                writable(&r.weights, || path.segment(j))?;
+                doc.curves[i].segments[j].weights.clone_from(&r.weights);
             } else {
                 failed.push(format!(
                     "{} ({}{})",
@@ -232,9 +260,9 @@ fn fair_with(
         });
     }
     let mut surfaces = Vec::new();
-    for (i, s) in built.surfaces.into_iter().enumerate() {
+    for (i, s) in built.surfaces.iter().enumerate() {
         let path = surface_path(i, &doc.surfaces[i]);
-        let reports = fair_surface(&s, doc.surfaces[i].fairing.as_ref(), opts, &path)?;
+        let reports = fair_surface(s, doc.surfaces[i].fairing.as_ref(), opts, &path)?;
         progress.inc(reports.len());
         let mut patches = Vec::new();
         for (k, (p, r)) in s.patches.iter().zip(&reports).enumerate() {
@@ -245,7 +273,7 @@ fn fair_with(
                 finite(&[c.before, c.after, c.weight], &format!("corner {:?} of the twist report", c.index), &at)?;
             }
             if r.is_verified_minimum() {
-                writable(&r.weights, &at)?;
+                writable(&r.weights, || at.clone())?;
                 doc.surfaces[i].patches[k].set_weights(&r.weights);
             } else {
                 failed.push(format!("{at} ({})", r.termination));
@@ -270,10 +298,10 @@ mod tests {
     #[test]
     fn faired_weights_are_checked_as_the_reader_checks_them() {
         let at = ElementPath::element("segment");
-        assert!(writable(&[1.0, 0.7, 1e-250, 1.0], &at).is_ok());
+        assert!(writable(&[1.0, 0.7, 1e-250, 1.0], || at.clone()).is_ok());
         for bad in [vec![1.0, 0.0], vec![1.0, -2.0], vec![1.0, f64::NAN], vec![1.0, f64::INFINITY], vec![1e-160, 1e160]]
         {
-            match writable(&bad, &at) {
+            match writable(&bad, || at.clone()) {
                 Err(Failure::Error(m)) => assert!(m.contains("segment") && m.contains("weight"), "{bad:?}: {m}"),
                 other => panic!("{bad:?}: accepted or not an error message: {}", other.is_ok()),
             }

@@ -196,9 +196,19 @@ where
 
 /// Serialise a report as indented JSON (arrays of numbers on one line, `json_format`) with a final newline.
 pub(crate) fn to_json<T: serde::Serialize>(v: &T) -> String {
-    let mut s = ratbez_core::document::json_format::to_string(v).expect("reports always serialise");
-    s.push('\n');
-    s
+    to_json_sized(v, 4096)
+}
+
+/// [`to_json`] into a string of capacity `bytes` to begin with. A large report given an upper estimate of
+/// its size is written without the string growing by doubling: each doubling copied what was written into
+/// fresh memory, ~100 MB touched for the 34 MB report of 10⁵ segments. Capacity never written costs no
+/// memory (the pages are never touched).
+pub(crate) fn to_json_sized<T: serde::Serialize>(v: &T, bytes: usize) -> String {
+    let mut out = Vec::with_capacity(bytes);
+    ratbez_core::document::json_format::to_writer(&mut out, v).expect("reports always serialise");
+    out.push(b'\n');
+    // serde_json writes only valid UTF-8 (strings are escaped or copied from `str`).
+    String::from_utf8(out).expect("serde_json writes UTF-8")
 }
 
 /// Most values one of `--at`, `--at-uv`, `--at-bary` takes.
@@ -248,4 +258,20 @@ pub(crate) fn parse_list(text: &str, flag: &str) -> Result<Vec<f64>, Failure> {
                 .ok_or_else(|| Failure::Error(format!("{flag}: '{}' is not a finite number", echo(s))))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The capacity a report is written into changes nothing of what is written.
+    #[test]
+    fn a_sized_report_is_the_report() {
+        let v = serde_json::json!({"segments": [{"weights": [1.0, 0.5, 1.0], "termination": "Solver converged"}]});
+        let plain = to_json(&v);
+        assert!(plain.ends_with("]\n}\n"), "{plain}");
+        for bytes in [0, 3, 1 << 20] {
+            assert_eq!(to_json_sized(&v, bytes), plain);
+        }
+    }
 }

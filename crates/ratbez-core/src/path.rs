@@ -63,9 +63,11 @@ impl ElementPath {
 
     /// This path followed by `step`.
     pub fn then(&self, step: Step) -> Self {
-        let mut p = self.clone();
-        p.steps.push(step);
-        p
+        // One allocation (a clone then a push grew the clone's exact-size buffer: two per segment path).
+        let mut steps = Vec::with_capacity(self.steps.len() + 1);
+        steps.extend(self.steps.iter().cloned());
+        steps.push(step);
+        ElementPath { steps }
     }
 
     /// `.name`.

@@ -9,7 +9,7 @@
 //! directory) and a read-only target are refused, not replaced.
 
 use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufRead, BufReader, BufWriter, Read, Write};
 use std::path::{Path, PathBuf};
 
 use super::{Built, Document};
@@ -73,7 +73,9 @@ fn read_built(path: &Path, limit: u64) -> Result<(Document, Built)> {
         return Err(io_error(path, too_large(&format!("the file ({} bytes)", meta.len()), limit)));
     }
     let reader = BufReader::with_capacity(1 << 16, Bounded { inner: file, left: limit, limit });
-    Document::from_reader_built(reader).map_err(|e| e.in_file(path))
+    // A regular file's size is known: read into a buffer of that size rather than one grown by doubling.
+    let size = if meta.is_file() { meta.len() as usize } else { 0 };
+    Document::read_built(reader, size).map_err(|e| e.in_file(path))
 }
 
 impl Document {
@@ -84,7 +86,12 @@ impl Document {
     }
 
     /// [`Document::from_reader`] with the curves and surfaces its validation built.
-    pub fn from_reader_built<R: Read>(mut reader: BufReader<R>) -> Result<(Document, Built)> {
+    pub fn from_reader_built<R: Read>(reader: BufReader<R>) -> Result<(Document, Built)> {
+        Document::read_built(reader, 0)
+    }
+
+    /// [`Document::from_reader_built`] of a stream of about `size` bytes (0: not known).
+    fn read_built<R: Read>(mut reader: BufReader<R>, size: usize) -> Result<(Document, Built)> {
         // What is not a JSON object is refused at its first byte (a device streaming zeros is not read to
         // the bound).
         let first = loop {
@@ -101,7 +108,7 @@ impl Document {
         starts_an_object(first)?;
         // Then read whole (the bound stops it) and parsed from the bytes: serde_json reads a slice several
         // times faster than a stream.
-        let mut bytes = Vec::new();
+        let mut bytes = Vec::with_capacity(size);
         reader.read_to_end(&mut bytes).map_err(|e| CoreError::parse(e.to_string()))?;
         Document::from_slice_built(&bytes)
     }
@@ -163,6 +170,13 @@ pub fn save_atomic(path: &Path, contents: &str) -> Result<()> {
 
 /// [`save_atomic`] for bytes (images, exports).
 pub fn save_atomic_bytes(path: &Path, contents: &[u8]) -> Result<()> {
+    save_atomic_with(path, |w| w.write_all(contents))
+}
+
+/// [`save_atomic`] of what `write` writes (through a buffer), without the whole text in memory first:
+/// `ratbez fair -o` writes a 34 MB document this way instead of building it as one string, whose growth by
+/// doubling touched ~100 MB of fresh memory. An error of `write` leaves the target as it was.
+pub fn save_atomic_with(path: &Path, write: impl FnOnce(&mut BufWriter<&File>) -> std::io::Result<()>) -> Result<()> {
     let target = resolve_target(path)?;
     let dir = match target.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
@@ -178,13 +192,18 @@ pub fn save_atomic_bytes(path: &Path, contents: &[u8]) -> Result<()> {
             return Err(io_error(&target, "is read-only; refusing to replace it"));
         }
     }
-    let (tmp, mut file) = create_temporary(&dir, &name)?;
+    let (tmp, file) = create_temporary(&dir, &name)?;
     let result = (|| -> std::io::Result<()> {
         if let Some(m) = &existing {
             file.set_permissions(m.permissions())?;
             keep_owner(&tmp, m);
         }
-        file.write_all(contents)?;
+        // A concrete writer, not `dyn Write`: serde_json writes token by token, and through a virtual call
+        // each the document took twice as long to write as the report of the same size.
+        let mut buffered = BufWriter::with_capacity(1 << 18, &file);
+        write(&mut buffered)?;
+        buffered.flush()?;
+        drop(buffered);
         file.sync_all()?;
         // Closed before the rename (on wasm32 a `File` is a stub with nothing to close).
         #[cfg_attr(target_arch = "wasm32", allow(clippy::drop_non_drop))]

@@ -11,9 +11,14 @@ use serde_json::ser::{CompactFormatter, Formatter, Serializer};
 /// `value` as JSON in the layout above.
 pub fn to_string<T: Serialize + ?Sized>(value: &T) -> serde_json::Result<String> {
     let mut out = Vec::with_capacity(4096);
-    value.serialize(&mut Serializer::with_formatter(&mut out, RowsFormatter::default()))?;
+    to_writer(&mut out, value)?;
     // serde_json writes only valid UTF-8 (strings are escaped or copied from `str`).
     Ok(String::from_utf8(out).expect("serde_json writes UTF-8"))
+}
+
+/// `value` as JSON in the layout above, written to `w` as it is serialised.
+pub fn to_writer<W: Write + ?Sized, T: Serialize + ?Sized>(w: &mut W, value: &T) -> serde_json::Result<()> {
+    value.serialize(&mut Serializer::with_formatter(w, RowsFormatter::default()))
 }
 
 /// An array's layout so far: whether one of its elements was an array or an object (then every element

@@ -18,7 +18,9 @@ mod parse_parallel;
 mod surface;
 
 pub use fairing::{At, Continuity, CriterionName, FairingSpec};
-pub use io::{read_document, read_document_built, read_document_limited, save_atomic, save_atomic_bytes};
+pub use io::{
+    read_document, read_document_built, read_document_limited, save_atomic, save_atomic_bytes, save_atomic_with,
+};
 pub use surface::{Patch, PatchDoc, Surface, SurfaceCriterionName, SurfaceDoc, SurfaceFairingSpec};
 
 use glam::DVec3;
@@ -90,6 +92,11 @@ impl Document {
     /// Indented JSON, arrays of numbers on one line ([`json_format`]).
     pub fn to_json(&self) -> String {
         json_format::to_string(self).expect("a document always serialises")
+    }
+
+    /// [`Document::to_json`] written to `w` as it is serialised (a large document is never one string).
+    pub fn write_json(&self, w: &mut (impl std::io::Write + ?Sized)) -> std::io::Result<()> {
+        json_format::to_writer(w, self).map_err(std::io::Error::from)
     }
 
     /// Check every value; `from_json` calls this.

@@ -53,6 +53,17 @@ struct FoundSegments {
     segments: Vec<(usize, usize)>,
 }
 
+/// The bytes that open or close a string or a container.
+const STRUCTURAL: [bool; 256] = {
+    let mut t = [false; 256];
+    t[b'"' as usize] = true;
+    t[b'[' as usize] = true;
+    t[b']' as usize] = true;
+    t[b'{' as usize] = true;
+    t[b'}' as usize] = true;
+    t
+};
+
 /// The `"segments"` arrays of `{"curves": [{…}, …]}`, one per curve in order, or `None` where the layout is
 /// not that of a document (the plain parse then says why) or a curve has none.
 fn scan(b: &[u8]) -> Option<Vec<FoundSegments>> {
@@ -73,6 +84,13 @@ fn scan(b: &[u8]) -> Option<Vec<FoundSegments>> {
     let mut after_element: Option<bool> = None;
     let mut i = 0;
     while i < b.len() {
+        // Within a segment (most of the bytes: numbers, commas, spaces) only strings and brackets matter.
+        if stack.last() == Some(&Role::Other) {
+            i += b[i..].iter().position(|&c| STRUCTURAL[c as usize]).unwrap_or(b.len() - i);
+            if i == b.len() {
+                break;
+            }
+        }
         match b[i] {
             // A string element of `segments` (not a segment): the plain parse refuses it.
             b'"' if stack.last() == Some(&Role::Segments) => return None,

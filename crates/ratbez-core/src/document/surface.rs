@@ -222,6 +222,14 @@ impl PatchDoc {
         }
     }
 
+    /// How many weights the patch has.
+    pub fn weight_count(&self) -> usize {
+        match self {
+            PatchDoc::Tensor { weights, .. } => weights.iter().map(Vec::len).sum(),
+            PatchDoc::Triangle { weights, .. } => weights.len(),
+        }
+    }
+
     /// Replace the weights (tensor: row-major; triangle: document order). Lengths must match.
     pub fn set_weights(&mut self, flat: &[f64]) {
         match self {
