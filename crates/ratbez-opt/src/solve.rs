@@ -88,6 +88,8 @@ where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     y: Vector<D>,
+    /// The weights exp(y) (kept: the result reports them, and exp is 4 % of a warm re-fair).
+    w: Vector<D>,
     f: f64,
     /// Gradient and Hessian in log-weights.
     gy: Vector<D>,
@@ -112,6 +114,7 @@ where
     /// `w` is exp(y), computed once by the caller for the trial value and this evaluation.
     fn evaluate(&self, y: &Vector<D>, w: &Vector<D>, p: &mut Point<D>) -> f64 {
         p.y.copy_from(y);
+        p.w.copy_from(w);
         let mut g = Vector::<D>::zeros_generic(self.dim, Const::<1>);
         // ∇²F is symmetric, so the criterion's row-major layout is nalgebra's column-major one; the criterion
         // overwrites all of it.
@@ -134,7 +137,7 @@ where
         let (d, one) = (self.dim, Const::<1>);
         let zero = Matrix::<D>::zeros_generic(d, d);
         let v = Vector::<D>::zeros_generic(d, one);
-        Point { y: v.clone(), f: 0.0, gy: v, hy: zero.clone(), hw: zero, chol: None }
+        Point { y: v.clone(), w: v.clone(), f: 0.0, gy: v, hy: zero.clone(), hw: zero, chol: None }
     }
 }
 
@@ -420,7 +423,7 @@ where
         before: solver.before,
         after: cur.f,
         iterations,
-        weights: cur.y.iter().map(|v| v.exp()).collect(),
+        weights: cur.w.iter().copied().collect(),
         gradient_norm: cur.gy.amax(),
         hessian_positive_definite: positive_definite && !solver.degenerate,
         termination: reason,
