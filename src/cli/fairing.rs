@@ -210,7 +210,8 @@ const LARGE: usize = 4096;
 /// them.
 fn discard<T: Send + 'static>(value: T, large: bool) {
     if large {
-        std::thread::spawn(move || drop(value));
+        // Where no thread can be started the closure, and `value` with it, is dropped here.
+        let _ = std::thread::Builder::new().name("ratbez-free".into()).spawn(move || drop(value));
     }
 }
 
