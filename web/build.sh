@@ -24,10 +24,12 @@ fi
 
 # Panic messages name their source file: without the build machine's folders (the crate registry's and this
 # checkout's) those names are shorter, and the page does not show where it was built (measured: -28 kB).
+# cargo splits these flags at white space, so a folder with a space in its name is left as it is.
 registry=${CARGO_HOME:-$HOME/.cargo}/registry/src
-remap="--remap-path-prefix=$root/="
-for index in "$registry"/*/; do
-    [ -d "$index" ] && remap="$remap --remap-path-prefix=$index="
+remap=""
+for prefix in "$root/" "$registry"/*/; do
+    case "$prefix" in *[[:space:]]*) continue ;; esac
+    [ -d "$prefix" ] && remap="$remap --remap-path-prefix=$prefix="
 done
 # Added to `.cargo/config.toml`'s flags for the target (cargo joins the two lists).
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="$remap" \
