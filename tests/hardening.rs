@@ -15,6 +15,14 @@ fn scratch(name: &str, contents: &str) -> PathBuf {
     common::scratch_in("hard", name, contents)
 }
 
+/// A new empty folder of this test process under the temporary directory.
+fn empty_dir(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ratbez-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
@@ -336,9 +344,7 @@ fn messages_say_where_once() {
 fn a_streamed_save_that_fails_leaves_the_target_as_it_was() {
     use ratbez::geom::document::{save_atomic_with, Document};
     use std::io::Write;
-    let dir = std::env::temp_dir().join(format!("ratbez-stream-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = empty_dir("stream");
     let t = dir.join("doc.json");
     std::fs::write(&t, "old").unwrap();
     let e = save_atomic_with(&t, |w| {
@@ -362,9 +368,7 @@ fn a_streamed_save_that_fails_leaves_the_target_as_it_was() {
 #[test]
 fn saves_cannot_be_subverted() {
     use std::os::unix::fs::{symlink, PermissionsExt};
-    let dir = std::env::temp_dir().join(format!("ratbez-save-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = empty_dir("save");
     // Permissions of the target are kept.
     let t = dir.join("private.json");
     std::fs::write(&t, "old").unwrap();

@@ -199,16 +199,13 @@ pub(crate) fn to_json<T: serde::Serialize>(v: &T) -> String {
     to_json_sized(v, 4096)
 }
 
-/// [`to_json`] into a string of capacity `bytes` to begin with. A large report given an upper estimate of
-/// its size is written without the string growing by doubling: each doubling copied what was written into
-/// fresh memory, ~100 MB touched for the 34 MB report of 10⁵ segments. Capacity never written costs no
-/// memory (the pages are never touched).
+/// [`to_json`] into a string of capacity `bytes` to begin with (an upper estimate of a large report's size;
+/// see `json_format::to_string_with_capacity`).
 pub(crate) fn to_json_sized<T: serde::Serialize>(v: &T, bytes: usize) -> String {
-    let mut out = Vec::with_capacity(bytes);
-    ratbez_core::document::json_format::to_writer(&mut out, v).expect("reports always serialise");
-    out.push(b'\n');
-    // serde_json writes only valid UTF-8 (strings are escaped or copied from `str`).
-    String::from_utf8(out).expect("serde_json writes UTF-8")
+    let mut s =
+        ratbez_core::document::json_format::to_string_with_capacity(v, bytes).expect("reports always serialise");
+    s.push('\n');
+    s
 }
 
 /// Most values one of `--at`, `--at-uv`, `--at-bary` takes.

@@ -10,7 +10,14 @@ use serde_json::ser::{CompactFormatter, Formatter, Serializer};
 
 /// `value` as JSON in the layout above.
 pub fn to_string<T: Serialize + ?Sized>(value: &T) -> serde_json::Result<String> {
-    let mut out = Vec::with_capacity(4096);
+    to_string_with_capacity(value, 4096)
+}
+
+/// [`to_string`] into a string of capacity `bytes` to begin with: a large value given an upper estimate of
+/// its size is written without the string growing by doubling, each doubling a copy into fresh memory
+/// (~100 MB touched for a 34 MB report). Capacity never written costs no memory (its pages are not touched).
+pub fn to_string_with_capacity<T: Serialize + ?Sized>(value: &T, bytes: usize) -> serde_json::Result<String> {
+    let mut out = Vec::with_capacity(bytes);
     to_writer(&mut out, value)?;
     // serde_json writes only valid UTF-8 (strings are escaped or copied from `str`).
     Ok(String::from_utf8(out).expect("serde_json writes UTF-8"))
