@@ -3,7 +3,7 @@
 //!
 //! The derivation and its checks: [`docs/derivations/solve.md`](../../../docs/derivations/solve.md).
 
-use argmin::core::{Error, Executor, IterState, Problem, Solver, State, TerminationReason, TerminationStatus, KV};
+use argmin::core::{Error, Executor, Problem, Solver, State, TerminationReason, TerminationStatus, KV};
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
 use ratbez_core::ElementPath;
@@ -13,6 +13,7 @@ use crate::error::{OptError, Result};
 use crate::factor::Factor;
 use crate::report::{FairingReport, Outcome};
 use crate::trust_step::trust_step;
+use state::SolveState;
 
 /// Solver settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,9 +41,17 @@ const FTINY: f64 = 1e-12;
 const START_SHARE: f64 = 1e-3;
 /// When the last step's actual over predicted decrease was within this of 1, the quadratic model is
 /// trusted: the next interior Newton step is evaluated with derivatives at once, which saves the value a
-/// trial point otherwise costs (the warm re-fair's steps after the first, the last steps of any solve);
-/// were it rejected, the evaluation is lost.
+/// trial point otherwise costs (the last steps of any solve); were it rejected, the evaluation is lost.
 const OPTIMISM: f64 = 0.1;
+/// A Newton step shorter than this (in log-weights) is trusted as well, the first one of a warm re-fair
+/// among them. At the Newton step s of F(y) = Σ c_k e^{ky} the actual over predicted decrease is
+/// 1 − (F'''/F'') s/3 + O(s²), and |F'''/F''| ≤ p for a polynomial of degree p in the weights with positive
+/// coefficients: p|s|/3 ≤ [`OPTIMISM`] for the stiffness at the ends (p = 6) at |s| ≤ 0.05. (The squares
+/// of the criteria have coefficients of both signs, so this is a guide, not a bound: the warm re-fair's
+/// first step of 0.024 had a ratio of 1.039 against the guide's 1 ± 0.049.) On the 1,000 jittered arches of
+/// `tests/evaluations.rs` this took the values a solve from 5.54 to 4.51 for the same 6.76 evaluations with
+/// derivatives; the warm re-fair now costs no value at all (callgrind: 13,436 → 13,040 instructions).
+const SHORT_STEP: f64 = 0.05;
 /// Relative rounding level of a criterion value.
 const NOISE: f64 = 1e-13;
 /// Largest trust radius in log-weights (a factor e^20 on a weight in one step).
@@ -174,8 +183,8 @@ where
 
 /// argmin's state carries no parameter vector: the iterate lives in the solver's current point. With the
 /// vector in it the state of a quintic solve was 712 bytes, moved several times an iteration by `Executor::run`
-/// (11 % of the one-quintic solve in memcpy, perf).
-type St = IterState<(), (), (), (), (), f64>;
+/// (11 % of the one-quintic solve in memcpy, perf); see [`SolveState`] for what is left of it.
+type St = SolveState;
 
 impl<C: Criterion + ?Sized, D: SolverDim> Solver<LogProblem<'_, C, D>, St> for TrustNewton<D>
 where
@@ -217,8 +226,11 @@ where
         let [first, second] = &mut *self.points;
         let (cur_slot, spare_slot) = if self.cur == 0 { (first, second) } else { (second, first) };
         let cur = cur_slot.as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
-        let newton = cur.chol.as_ref().map(|ch| -ch.solve(&cur.gy)).filter(|p| p.norm() <= self.radius);
+        let newton = cur.chol.as_ref().map(|ch| -ch.solve(&cur.gy));
+        let newton_norm = newton.as_ref().map_or(f64::INFINITY, |p| p.norm());
+        let newton = newton.filter(|_| newton_norm <= self.radius);
         let interior = newton.is_some();
+        let short = interior && newton_norm <= SHORT_STEP;
         let step = match newton {
             Some(p) => p,
             None => trust_step(&cur.gy, &cur.hy, cur.chol.as_ref(), self.radius),
@@ -226,7 +238,7 @@ where
         let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step)));
         let mut y_new = &cur.y + &step;
         let mut w_new = y_new.map(f64::exp);
-        let optimistic = interior && trusted;
+        let optimistic = interior && (trusted || short);
         let (f_new, spare_weights) = if optimistic {
             let spare = spare_slot.get_or_insert_with(|| o.blank());
             let weight_ratio = o.evaluate(&y_new, &w_new, spare);
@@ -460,5 +472,6 @@ pub fn minimise_with_restart<C: Criterion + ?Sized>(criterion: &C, opts: &SolveO
     }
 }
 
+mod state;
 #[cfg(test)]
 mod tests;

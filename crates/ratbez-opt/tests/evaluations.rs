@@ -10,7 +10,7 @@ use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
 use ratbez_opt::criterion::Criterion;
 use ratbez_opt::curve::SegmentCriterion;
-use ratbez_opt::{minimise, EndFactors, SolveOptions, Stiffness};
+use ratbez_opt::{minimise, minimise_from, EndFactors, SolveOptions, Stiffness};
 
 /// A criterion that counts how often it is evaluated.
 struct Counted<'a> {
@@ -46,8 +46,13 @@ impl Criterion for Counted<'_> {
 /// Newton's method in log-weights with step halving, to a gradient of 1e-9 relative: the reference, with the
 /// number of evaluations with derivatives it took.
 fn plain_newton(c: &SegmentCriterion) -> Option<(Vec<f64>, u64)> {
+    plain_newton_from(c, &c.start())
+}
+
+/// [`plain_newton`] from the weights `start`.
+fn plain_newton_from(c: &SegmentCriterion, start: &[f64]) -> Option<(Vec<f64>, u64)> {
     let n = c.dim();
-    let mut y: DVector<f64> = DVector::from_iterator(n, c.start().iter().map(|v| v.ln()));
+    let mut y: DVector<f64> = DVector::from_iterator(n, start.iter().map(|v| v.ln()));
     for k in 1..=200 {
         let x = y.map(f64::exp);
         let (f, g, h) = c.derivatives(x.as_slice());
@@ -58,7 +63,9 @@ fn plain_newton(c: &SegmentCriterion) -> Option<(Vec<f64>, u64)> {
         let hy = DMatrix::from_fn(n, n, |i, j| x[i] * h[(i, j)] * x[j] + if i == j { gy[i] } else { 0.0 });
         let s = -hy.cholesky()?.solve(&gy);
         let mut t = 1.0;
-        while c.value((&y + &s * t).map(f64::exp).as_slice()) > f {
+        // A step that raises F by no more than its rounding is taken: near the minimum the decrease is below
+        // it, and a strict test stalls there (from the warm start of the re-fair test, at a gradient of 2e-5).
+        while c.value((&y + &s * t).map(f64::exp).as_slice()) > f + 1e-13 * f.abs() {
             t *= 0.5;
             if t < 1e-12 {
                 return None;
@@ -149,4 +156,27 @@ fn designer_like_quintics_take_fewer_newton_iterations() {
     // Fewer Newton iterations than plain Newton by at least a fifth (the trust region without the
     // extrapolation took 8.92 on this set, 6.73 with it).
     assert!(ours <= 0.8 * plain, "{ours} vs plain Newton {plain}");
+}
+
+/// The editor's re-fair: the arch faired, one inner point moved by about 1 % of its size, solved again from
+/// the last weights. Every Newton step is short, so each is evaluated with derivatives at once and no trial
+/// costs a value of its own; the minimum is plain Newton's from the same start.
+#[test]
+fn a_warm_re_fair_after_a_small_move_takes_no_trial_values() {
+    let faired = minimise(&stiffness_at_ends(arch()), &SolveOptions::default()).unwrap();
+    assert!(faired.is_verified_minimum(), "{faired:?}");
+    let mut moved = arch();
+    moved[2] += DVec3::new(0.05, 0.08, 0.0);
+    let c = stiffness_at_ends(moved);
+    let counted = Counted { inner: &c, values: Cell::new(0), derivatives: Cell::new(0) };
+    let budget = SolveOptions { max_iters: 8, ..Default::default() };
+    let r = minimise_from(&counted, &faired.weights, &budget).unwrap();
+    assert!(r.is_verified_minimum(), "{r:?}");
+    let (d, v) = (counted.derivatives.get(), counted.values.get());
+    assert_eq!(v, 0, "{d} evaluations with derivatives, {v} values");
+    assert_eq!(d, r.iterations + 1, "one evaluation with derivatives a step, and the start's");
+    let reference = plain_newton_from(&c, &faired.weights).expect("plain Newton converges from the old weights");
+    for (a, b) in r.weights.iter().zip(&reference.0) {
+        assert!((a - b).abs() <= 1e-8 * b, "solver {:?} vs plain Newton {:?}", r.weights, reference.0);
+    }
 }

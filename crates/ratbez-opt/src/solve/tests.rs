@@ -68,6 +68,7 @@ fn the_budget_is_reported_as_not_converged() {
     let q = Quad { target: vec![50.0, 0.02], saddle: false };
     let s = minimise(&q, &SolveOptions { max_iters: 1, ..Default::default() }).unwrap();
     assert!(!s.converged() && s.iterations == 1, "{s:?}");
+    assert_eq!(s.termination, "Maximum number of iterations reached", "{s:?}");
 }
 
 /// (ln x − ln 3)², exactly quadratic in log-weights (every step's model is exact, so steps after the first
