@@ -2,6 +2,8 @@
 //!
 //! The derivation and its checks: [`docs/derivations/segment.md`](../../../../docs/derivations/segment.md).
 
+use std::sync::OnceLock;
+
 use glam::{DVec3, DVec4};
 
 use super::ParamCurve;
@@ -17,14 +19,26 @@ const STACK: usize = 16;
 pub const CACHE_MAX_DEGREE: usize = 10;
 
 /// A rational Bézier segment on a parameter interval [u0, u1].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct RationalBezier {
     points: Vec<DVec3>,
     weights: Vec<f64>,
-    homog: Vec<DVec4>,
-    /// Centred power coefficients c_0 … c_n of P in x = 2t − 1 (empty above CACHE_MAX_DEGREE).
-    power: Vec<DVec4>,
+    /// The homogeneous control points, computed at the first use (as `power`).
+    homog: OnceLock<Vec<DVec4>>,
+    /// Centred power coefficients c_0 … c_n of P in x = 2t − 1 (empty above CACHE_MAX_DEGREE or where they
+    /// would not be accurate), computed at the first evaluation inside the segment: a segment that is only
+    /// validated and faired (`ratbez fair`) never needs them (nor the homogeneous points): at 10⁵ quintics
+    /// the two were 38 MB of memory touched once, besides the time to compute them.
+    power: OnceLock<Vec<DVec4>>,
     interval: [f64; 2],
+}
+
+/// Equal segments have equal control points, weights and interval; the rest is derived from them (the
+/// power cache may be computed in one and not yet in the other).
+impl PartialEq for RationalBezier {
+    fn eq(&self, other: &Self) -> bool {
+        self.points == other.points && self.weights == other.weights && self.interval == other.interval
+    }
 }
 
 impl RationalBezier {
@@ -48,13 +62,7 @@ impl RationalBezier {
     /// Like [`RationalBezier::with_interval`] but names the element in errors (e.g. `curves[0].segments[2]`).
     pub fn named(points: Vec<DVec3>, weights: Vec<f64>, interval: [f64; 2], what: &ElementPath) -> Result<Self> {
         validate(&points, &weights, interval, what)?;
-        let homog = limits::homogeneous(&points, &weights);
-        let mut s = RationalBezier { points, weights, homog, power: Vec::new(), interval };
-        s.power = s.power_cache();
-        if !s.power_cache_is_accurate() {
-            s.power.clear();
-        }
-        Ok(s)
+        Ok(RationalBezier { points, weights, homog: OnceLock::new(), power: OnceLock::new(), interval })
     }
 
     /// Degree n (number of control points − 1).
@@ -72,7 +80,7 @@ impl RationalBezier {
     /// Homogeneous control points (cω_i b_i, cω_i), c = [`limits::weight_scale`] (1 unless the weights are
     /// extreme; any c > 0 gives the same curve).
     pub fn homogeneous(&self) -> &[DVec4] {
-        &self.homog
+        self.homog.get_or_init(|| limits::homogeneous(&self.points, &self.weights))
     }
     /// Parameter interval [u0, u1].
     pub fn interval(&self) -> [f64; 2] {
@@ -107,10 +115,10 @@ impl RationalBezier {
         let mut stack = [DVec4::ZERO; STACK + 1];
         let mut heap;
         let buf: &mut [DVec4] = if n <= STACK {
-            stack[..=n].copy_from_slice(&self.homog);
+            stack[..=n].copy_from_slice(self.homogeneous());
             &mut stack[..=n]
         } else {
-            heap = self.homog.clone();
+            heap = self.homogeneous().to_vec();
             &mut heap
         };
         // Reduce to level n − k: k + 1 points remain.
@@ -146,6 +154,19 @@ impl RationalBezier {
         }
     }
 
+    /// The power cache (empty where evaluation takes the de Casteljau path), computed at the first call.
+    #[inline]
+    fn power(&self) -> &[DVec4] {
+        self.power.get_or_init(|| {
+            let c = self.power_cache();
+            if self.power_cache_is_accurate(&c) {
+                c
+            } else {
+                Vec::new()
+            }
+        })
+    }
+
     /// c_k = P^(k)(½) / (k! 2^k): the Taylor coefficients of P in x = 2t − 1.
     fn power_cache(&self) -> Vec<DVec4> {
         let n = self.degree();
@@ -172,15 +193,15 @@ impl RationalBezier {
     /// that bound, relative to w for the weight and to the coordinate scale for the point, is below 1e-11;
     /// otherwise (weights far apart, as in [1e-12, 1, 1e-12]) evaluation takes the de Casteljau path,
     /// whose steps are convex combinations of the positive homogeneous weights and so stay accurate.
-    fn power_cache_is_accurate(&self) -> bool {
-        if self.power.is_empty() {
+    fn power_cache_is_accurate(&self, power: &[DVec4]) -> bool {
+        if power.is_empty() {
             return true;
         }
         let eps = f64::EPSILON * 4.0 * (self.degree() + 1) as f64;
-        let (lo, hi) = self.homog.iter().fold((f64::INFINITY, 0.0f64), |(l, h), q| (l.min(q.w), h.max(q.w)));
-        let sum_w: f64 = self.power.iter().map(|c| c.w.abs()).sum();
-        let sum_p: f64 = self.power.iter().map(|c| c.truncate().abs().max_element()).sum();
-        let max_p = self.homog.iter().fold(0.0f64, |m, q| m.max(q.truncate().abs().max_element()));
+        let (lo, hi) = self.homogeneous().iter().fold((f64::INFINITY, 0.0f64), |(l, h), q| (l.min(q.w), h.max(q.w)));
+        let sum_w: f64 = power.iter().map(|c| c.w.abs()).sum();
+        let sum_p: f64 = power.iter().map(|c| c.truncate().abs().max_element()).sum();
+        let max_p = self.homogeneous().iter().fold(0.0f64, |m, q| m.max(q.truncate().abs().max_element()));
         let scale = self.points.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element()));
         let weight_ok = eps * (sum_w + hi) / lo <= 1e-11;
         let point_ok = scale == 0.0 || eps * (sum_p + max_p) / lo <= 1e-11 * scale;
@@ -204,10 +225,12 @@ impl RationalBezier {
     #[inline]
     pub fn eval_d3(&self, t: f64) -> [DVec3; 4] {
         // t(1 − t) = 0 exactly at the two ends of [0, 1] only: one product instead of two compares here.
-        if !self.power.is_empty() && t * (1.0 - t) != 0.0 {
+        // The ends come first: there the cache is not needed, and is not computed.
+        let power = if t * (1.0 - t) != 0.0 { self.power() } else { &[] };
+        if !power.is_empty() {
             let x = 2.0 * t - 1.0;
             let (mut p0, mut p1, mut p2, mut p3) = (DVec4::ZERO, DVec4::ZERO, DVec4::ZERO, DVec4::ZERO);
-            for c in self.power.iter().rev() {
+            for c in power.iter().rev() {
                 p3 = p3 * x + p2;
                 p2 = p2 * x + p1;
                 p1 = p1 * x + p0;
@@ -236,7 +259,7 @@ impl RationalBezier {
             return project3(&h);
         }
         let mut b = [DVec4::ZERO; STACK + 1];
-        b[..=n].copy_from_slice(&self.homog);
+        b[..=n].copy_from_slice(self.homogeneous());
         for r in 1..=n - 3 {
             for i in 0..=n - r {
                 b[i] = b[i].lerp(b[i + 1], t);
@@ -299,9 +322,10 @@ impl ParamCurve for RationalBezier {
         if let Some(p) = self.end_point(t) {
             return p;
         }
-        if !self.power.is_empty() {
+        let power = self.power();
+        if !power.is_empty() {
             let x = 2.0 * t - 1.0;
-            let p = self.power.iter().rev().fold(DVec4::ZERO, |acc, c| acc * x + *c);
+            let p = power.iter().rev().fold(DVec4::ZERO, |acc, c| acc * x + *c);
             return p.truncate() / p.w;
         }
         let mut h = [DVec4::ZERO; 1];
@@ -354,4 +378,30 @@ fn validate(points: &[DVec3], weights: &[f64], interval: [f64; 2], what: &Elemen
     limits::check_values(points, weights, |k| what.point(k), |k| what.weight(k))?;
     limits::check_interval(interval, &ElementPath::default())
         .or_else(|_| limits::check_interval(interval, &what.field("interval")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The caches are derived data: validation and the ends do not compute the power cache, the first
+    /// evaluation inside does, and a segment equals its copy whether or not its caches are computed.
+    #[test]
+    fn the_power_cache_waits_for_the_first_evaluation_inside() {
+        let p = [(-4.0, 1.0), (-4.0, 3.0), (-1.5, 4.0), (1.5, 4.0), (4.0, 3.0), (4.0, 1.0)];
+        let points: Vec<DVec3> = p.iter().map(|&(x, y)| DVec3::new(x, y, 0.5 * x)).collect();
+        let s = RationalBezier::new(points.clone(), vec![1.0, 0.7, 0.6, 0.6, 0.7, 1.0]).unwrap();
+        let copy = s.clone();
+        assert!(s.power.get().is_none() && s.homog.get().is_none());
+        assert_eq!(s.eval_d3(0.0)[0], points[0]);
+        assert!(s.power.get().is_none());
+        let d = s.eval_d3(0.37);
+        assert!(s.power.get().is_some_and(|c| c.len() == 6));
+        assert_eq!(s, copy);
+        assert!(copy.power.get().is_none());
+        let reference = copy.eval_d3_casteljau(0.37);
+        for (a, b) in d.iter().zip(&reference) {
+            assert!((*a - *b).length() <= 1e-12 * b.length().max(1.0), "{a} vs {b}");
+        }
+    }
 }
