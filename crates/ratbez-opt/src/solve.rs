@@ -159,18 +159,20 @@ fn inner<O>(problem: &Problem<O>) -> std::result::Result<&O, Error> {
 }
 
 /// The trust-region Newton solver (see the module documentation).
-struct TrustNewton<D: Dim>
+struct TrustNewton<'p, D: Dim>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     radius: f64,
     gtol: f64,
-    /// The starting log-weights until `init`, then unused.
-    start: Option<Vector<D>>,
+    /// The starting log-weights and the weights themselves until `init`, then unused. The start is
+    /// evaluated at the caller's weights, not at exp(ln ω), which may differ from them in the last bit.
+    start: Option<(Vector<D>, Vector<D>)>,
     /// The current point, `points[cur]`, and a second one that an optimistic step evaluates into (taken
-    /// by flipping `cur`, not by moving a point of some hundred bytes). Boxed: argmin moves the solver
-    /// into its executor and out again, and each move copied both points (callgrind).
-    points: Box<[Option<Point<D>>; 2]>,
+    /// by flipping `cur`, not by moving a point of some hundred bytes). Borrowed from the caller's stack:
+    /// argmin moves the solver into its executor and out again, and each move copied both points
+    /// (callgrind); a box cost an allocation a solve.
+    points: &'p mut [Option<Point<D>>; 2],
     cur: usize,
     /// The last step's actual over predicted decrease (NaN before the first).
     last_ratio: f64,
@@ -186,7 +188,7 @@ where
 /// (11 % of the one-quintic solve in memcpy, perf); see [`SolveState`] for what is left of it.
 type St = SolveState;
 
-impl<C: Criterion + ?Sized, D: SolverDim> Solver<LogProblem<'_, C, D>, St> for TrustNewton<D>
+impl<C: Criterion + ?Sized, D: SolverDim> Solver<LogProblem<'_, C, D>, St> for TrustNewton<'_, D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -199,10 +201,10 @@ where
         problem: &mut Problem<LogProblem<'_, C, D>>,
         state: St,
     ) -> std::result::Result<(St, Option<KV>), Error> {
-        let y = self.start.take().ok_or_else(|| Error::msg("no initial weights"))?;
+        let (y, w) = self.start.take().ok_or_else(|| Error::msg("no initial weights"))?;
         let o = inner(problem)?;
         let mut p = o.blank();
-        let weight_ratio = o.evaluate(&y, &y.map(f64::exp), &mut p);
+        let weight_ratio = o.evaluate(&y, &w, &mut p);
         if !p.f.is_finite() {
             return Err(Error::msg("the criterion is not finite at the starting weights"));
         }
@@ -309,7 +311,7 @@ where
     }
 }
 
-impl<D: Dim> TrustNewton<D>
+impl<D: Dim> TrustNewton<'_, D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -403,12 +405,14 @@ where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     let solver_err = |e: Error| OptError::Solver { what: ElementPath::element("fairing"), reason: e.to_string() };
-    let y0 = Vector::<D>::from_fn_generic(dim, Const::<1>, |i, _| start[i].ln());
+    let w0 = Vector::<D>::from_fn_generic(dim, Const::<1>, |i, _| start[i]);
+    let y0 = w0.map(f64::ln);
+    let mut points = [None, None];
     let solver = TrustNewton::<D> {
         radius: opts.radius,
         gtol: opts.gtol,
-        start: Some(y0),
-        points: Box::new([None, None]),
+        start: Some((y0, w0)),
+        points: &mut points,
         cur: 0,
         last_ratio: f64::NAN,
         converged: false,
@@ -423,7 +427,7 @@ where
         .map_err(solver_err)?;
     let iterations = res.state.get_iter();
     let reason = res.state.get_termination_reason().map(|r| r.text().to_string()).unwrap_or_default();
-    let mut solver = res.solver;
+    let solver = res.solver;
     let cur = solver.points[solver.cur]
         .take()
         .ok_or_else(|| OptError::Solver { what: ElementPath::element("fairing"), reason: "no result".into() })?;
