@@ -1,6 +1,7 @@
 //! The one report every fairing returns: curves, segments, patches, grids and the solver itself.
 
 use crate::surface::TwistCorner;
+use std::borrow::Cow;
 
 /// How a fairing ended. Only the first three leave the element at a minimum that can be written back.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -58,7 +59,7 @@ pub struct FairingReport {
     /// ∇²F (in log-weights) is positive definite at the result.
     pub hessian_positive_definite: bool,
     /// Why it stopped, in words (`closed form (Prop. 2.5)`, `nothing to fair: …`, the solver's reason).
-    pub termination: String,
+    pub termination: Cow<'static, str>,
     /// Plate criteria and triangles: how the weights were normalised, in words.
     pub normalisation: Option<String>,
     /// `twist`: the report of each corner.
@@ -77,7 +78,7 @@ impl FairingReport {
             weights,
             gradient_norm: 0.0,
             hessian_positive_definite: holds,
-            termination: termination.to_string(),
+            termination: termination.to_string().into(),
             normalisation: None,
             corners: Vec::new(),
         }

@@ -3,6 +3,8 @@
 //!
 //! The derivation and its checks: [`docs/derivations/solve.md`](../../../docs/derivations/solve.md).
 
+use std::borrow::Cow;
+
 use argmin::core::{Error, Executor, Problem, Solver, State, TerminationReason, TerminationStatus, KV};
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
@@ -96,8 +98,8 @@ struct Point<D: Dim>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    y: Vector<D>,
-    /// The weights exp(y) (kept: the result reports them, and exp is 4 % of a warm re-fair).
+    /// The weights. The iteration is in the log-weights y = ln w, but a step s is taken as w ⊙ exp(s): y
+    /// itself is never needed, and the logarithms of the start were 1.6 % of a warm re-fair (callgrind).
     w: Vector<D>,
     f: f64,
     /// Gradient and Hessian in log-weights.
@@ -113,16 +115,15 @@ impl<C: Criterion + ?Sized, D: SolverDim> LogProblem<'_, C, D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    fn value(&self, y: &Vector<D>) -> f64 {
-        self.criterion.value(y.map(f64::exp).as_slice())
+    /// F at the weights w ⊙ exp(t s): at the log-weights ln w + t s, without the logarithms.
+    fn value_along(&self, w: &Vector<D>, s: &Vector<D>, t: f64) -> f64 {
+        self.criterion.value(w.zip_map(s, |w, s| w * (t * s).exp()).as_slice())
     }
 
-    /// The evaluation at y, written over `p` (a point of a dozen free weights is kilobytes, and moving it
-    /// each iteration cost a sixth of the plate solve), and the smallest over largest of all the weights
-    /// (free, fixed and eliminated) there.
-    /// `w` is exp(y), computed once by the caller for the trial value and this evaluation.
-    fn evaluate(&self, y: &Vector<D>, w: &Vector<D>, p: &mut Point<D>) -> f64 {
-        p.y.copy_from(y);
+    /// The evaluation at the weights w (log-weights ln w), written over `p` (a point of a dozen free weights
+    /// is kilobytes, and moving it each iteration cost a sixth of the plate solve), and the smallest over
+    /// largest of all the weights (free, fixed and eliminated) there.
+    fn evaluate(&self, w: &Vector<D>, p: &mut Point<D>) -> f64 {
         p.w.copy_from(w);
         let mut g = Vector::<D>::zeros_generic(self.dim, Const::<1>);
         // ∇²F is symmetric, so the criterion's row-major layout is nalgebra's column-major one; the criterion
@@ -146,7 +147,7 @@ where
         let (d, one) = (self.dim, Const::<1>);
         let zero = Matrix::<D>::zeros_generic(d, d);
         let v = Vector::<D>::zeros_generic(d, one);
-        Point { y: v.clone(), w: v.clone(), f: 0.0, gy: v, hy: zero.clone(), hw: zero, chol: None }
+        Point { w: v.clone(), f: 0.0, gy: v, hy: zero.clone(), hw: zero, chol: None }
     }
 }
 
@@ -165,9 +166,8 @@ where
 {
     radius: f64,
     gtol: f64,
-    /// The starting log-weights and the weights themselves until `init`, then unused. The start is
-    /// evaluated at the caller's weights, not at exp(ln ω), which may differ from them in the last bit.
-    start: Option<(Vector<D>, Vector<D>)>,
+    /// The starting weights until `init`, then unused.
+    start: Option<Vector<D>>,
     /// The current point, `points[cur]`, and a second one that an optimistic step evaluates into (taken
     /// by flipping `cur`, not by moving a point of some hundred bytes). Borrowed from the caller's stack:
     /// argmin moves the solver into its executor and out again, and each move copied both points
@@ -201,10 +201,10 @@ where
         problem: &mut Problem<LogProblem<'_, C, D>>,
         state: St,
     ) -> std::result::Result<(St, Option<KV>), Error> {
-        let (y, w) = self.start.take().ok_or_else(|| Error::msg("no initial weights"))?;
+        let w = self.start.take().ok_or_else(|| Error::msg("no initial weights"))?;
         let o = inner(problem)?;
         let mut p = o.blank();
-        let weight_ratio = o.evaluate(&y, &w, &mut p);
+        let weight_ratio = o.evaluate(&w, &mut p);
         if !p.f.is_finite() {
             return Err(Error::msg("the criterion is not finite at the starting weights"));
         }
@@ -238,12 +238,11 @@ where
             None => trust_step(&cur.gy, &cur.hy, cur.chol.as_ref(), self.radius),
         };
         let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step)));
-        let mut y_new = &cur.y + &step;
-        let mut w_new = y_new.map(f64::exp);
+        let mut w_new = cur.w.zip_map(&step, |w, s| w * s.exp());
         let optimistic = interior && (trusted || short);
         let (f_new, spare_weights) = if optimistic {
             let spare = spare_slot.get_or_insert_with(|| o.blank());
-            let weight_ratio = o.evaluate(&y_new, &w_new, spare);
+            let weight_ratio = o.evaluate(&w_new, spare);
             // As `value` does: +∞ where an eliminated weight is not positive (the derivatives are finite
             // there, and the step must not be taken).
             (if weight_ratio > 0.0 { spare.f } else { f64::INFINITY }, weight_ratio)
@@ -270,11 +269,10 @@ where
         self.last_ratio = ratio;
         let mut moved = false;
         if interior && ratio > UNDERSHOOT && pred > 1e3 * noise {
-            let phi = |t: f64| o.value(&(&cur.y + &step * t));
+            let phi = |t: f64| o.value_along(&cur.w, &step, t);
             let t = extrapolate(phi, (cur.f, f_new), (2.0 * self.radius / snorm).min(EXTRAPOLATION));
             if t > 1.0 {
-                y_new = &cur.y + &step * t;
-                w_new = y_new.map(f64::exp);
+                w_new = cur.w.zip_map(&step, |w, s| w * (t * s).exp());
                 moved = true;
                 self.radius = self.radius.max(t * snorm).min(MAX_RADIUS);
             }
@@ -285,7 +283,7 @@ where
                 spare_weights
             } else {
                 let p = cur_slot.as_mut().ok_or_else(|| Error::msg("solver not initialised"))?;
-                o.evaluate(&y_new, &w_new, p)
+                o.evaluate(&w_new, p)
             };
             let p = self.points[self.cur].as_ref().ok_or_else(|| Error::msg("solver not initialised"))?;
             let f = p.f;
@@ -406,12 +404,11 @@ where
 {
     let solver_err = |e: Error| OptError::Solver { what: ElementPath::element("fairing"), reason: e.to_string() };
     let w0 = Vector::<D>::from_fn_generic(dim, Const::<1>, |i, _| start[i]);
-    let y0 = w0.map(f64::ln);
     let mut points = [None, None];
     let solver = TrustNewton::<D> {
         radius: opts.radius,
         gtol: opts.gtol,
-        start: Some((y0, w0)),
+        start: Some(w0),
         points: &mut points,
         cur: 0,
         last_ratio: f64::NAN,
@@ -426,7 +423,14 @@ where
         .run()
         .map_err(solver_err)?;
     let iterations = res.state.get_iter();
-    let reason = res.state.get_termination_reason().map(|r| r.text().to_string()).unwrap_or_default();
+    // argmin's own reasons are static texts: borrowing them saves the allocation (and its free) that was
+    // 1.5 % of a warm re-fair (callgrind).
+    let reason: Cow<'static, str> = match res.state.get_termination_reason() {
+        Some(TerminationReason::SolverConverged) => "Solver converged".into(),
+        Some(TerminationReason::MaxItersReached) => "Maximum number of iterations reached".into(),
+        Some(r) => r.text().to_string().into(),
+        None => "".into(),
+    };
     let solver = res.solver;
     let cur = solver.points[solver.cur]
         .take()
@@ -468,7 +472,8 @@ pub fn minimise_with_restart<C: Criterion + ?Sized>(criterion: &C, opts: &SolveO
             termination: format!(
                 "{} (restarted from unit weights: the document's weights drifted towards zero)",
                 second.termination
-            ),
+            )
+            .into(),
             ..second
         })
     } else {

@@ -156,7 +156,7 @@ fn solve(
             weights: w.clone(),
             gradient_norm: outcome.gradient_norm,
             hessian_positive_definite: outcome.local_minimum || own == Outcome::NothingToFair,
-            termination: termination.clone(),
+            termination: termination.clone().into(),
             normalisation: None,
             corners: Vec::new(),
         });
