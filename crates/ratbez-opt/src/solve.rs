@@ -237,7 +237,10 @@ where
             Some(p) => p,
             None => trust_step(&cur.gy, &cur.hy, cur.chol.as_ref(), self.radius),
         };
-        let pred = -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step)));
+        // The model's decrease −(g·s + ½sᵀHs); at the Newton step Hs = −g it is −½g·s, without the product
+        // Hs (and without its cancellation).
+        let pred =
+            if interior { -0.5 * cur.gy.dot(&step) } else { -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step))) };
         let mut w_new = cur.w.zip_map(&step, |w, s| w * s.exp());
         let optimistic = interior && (trusted || short);
         let (f_new, spare_weights) = if optimistic {
