@@ -426,14 +426,7 @@ where
         .run()
         .map_err(solver_err)?;
     let iterations = res.state.get_iter();
-    // argmin's own reasons are static texts: borrowing them saves the allocation (and its free) that was
-    // 1.5 % of a warm re-fair (callgrind).
-    let reason: Cow<'static, str> = match res.state.get_termination_reason() {
-        Some(TerminationReason::SolverConverged) => "Solver converged".into(),
-        Some(TerminationReason::MaxItersReached) => "Maximum number of iterations reached".into(),
-        Some(r) => r.text().to_string().into(),
-        None => "".into(),
-    };
+    let reason = reason_text(res.state.get_termination_reason());
     let solver = res.solver;
     let cur = solver.points[solver.cur]
         .take()
@@ -453,6 +446,18 @@ where
         normalisation: None,
         corners: Vec::new(),
     })
+}
+
+/// The report's text of argmin's termination reason. The two a solve ends with almost always are borrowed
+/// as static texts (the same as `TerminationReason::text`, which a test checks): a new string for them was
+/// an allocation and a free a solve, 1.4 % of a warm re-fair (callgrind).
+fn reason_text(reason: Option<&TerminationReason>) -> Cow<'static, str> {
+    match reason {
+        Some(TerminationReason::SolverConverged) => "Solver converged".into(),
+        Some(TerminationReason::MaxItersReached) => "Maximum number of iterations reached".into(),
+        Some(r) => r.text().to_string().into(),
+        None => "".into(),
+    }
 }
 
 /// [`minimise`], and when the iteration from the criterion's start collapses towards zero weights

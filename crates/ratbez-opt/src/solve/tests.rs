@@ -132,3 +132,14 @@ fn the_heap_vector_solver_takes_the_fixed_size_solvers_steps() {
         assert!((a - b).abs() <= 1e-12 * b.abs(), "{:?} vs {:?}", heap.weights, fixed.weights);
     }
 }
+
+/// The borrowed reason texts are argmin's own, and the others pass through.
+#[test]
+fn reason_texts_are_argmins() {
+    for r in [TerminationReason::SolverConverged, TerminationReason::MaxItersReached, TerminationReason::Timeout] {
+        assert_eq!(reason_text(Some(&r)), r.text());
+    }
+    let exit = TerminationReason::SolverExit("trust region collapsed".into());
+    assert_eq!(reason_text(Some(&exit)), "trust region collapsed");
+    assert_eq!(reason_text(None), "");
+}
