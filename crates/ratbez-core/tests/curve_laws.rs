@@ -129,6 +129,20 @@ fn standard_form_keeps_points() {
 }
 
 #[test]
+fn standard_form_of_equal_end_weights_only_divides() {
+    // ω_0 = ω_n: ρ = (ω_0/ω_n)^(1/n) = 1 and c = 1/ω_0, so ω̃_i = ω_i/ω_0 — exact in binary for these.
+    let p = vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z];
+    let c = RationalBezier::new(p.clone(), vec![2.0, 3.0, 5.0, 2.0]).unwrap();
+    let (s, r) = c.standard_form().unwrap();
+    assert_eq!(s.weights(), &[1.0, 1.5, 2.5, 1.0]);
+    assert_eq!((r.rho, r.scale), (1.0, 0.5));
+    // Weights already in standard form come back bit for bit (through logarithms some moved by an ulp).
+    let w = vec![1.0, 0.1, 1.0 / 3.0, 1.0];
+    let (s, _) = RationalBezier::new(p, w.clone()).unwrap().standard_form().unwrap();
+    assert_eq!(s.weights(), &w[..]);
+}
+
+#[test]
 fn two_point_form_keeps_points() {
     let mut rng = Rng::new(8);
     for n in 1..=8 {

@@ -58,24 +58,25 @@ impl RationalBezier {
 
     /// The weights of [`RationalBezier::standard_form`] (ends exactly 1) without building the segment,
     /// computed in logarithms (ω̃_i = exp(ln ω_i + i ln ρ − ln ω_0)) so that extreme but valid weights do not
-    /// overflow on the way; an error if the result itself is not representable.
+    /// overflow on the way; an error if the result itself is not representable. Where ω_0 = ω_n already
+    /// (a faired segment, unit weights), ρ = 1 and ω̃_i = ω_i/ω_0: one exact division, which leaves weights
+    /// already in standard form untouched (the logarithms would move some by an ulp) and costs no ln and exp
+    /// (a tenth of a fairing solve's setup).
     pub fn standard_weights(&self) -> Result<(Vec<f64>, Reparametrisation)> {
         let w = self.weights();
         let n = self.degree();
+        if w[0] == w[n] {
+            let mut wt: Vec<f64> = w.iter().map(|wi| wi / w[0]).collect();
+            (wt[0], wt[n]) = (1.0, 1.0);
+            return checked_standard(wt, Reparametrisation { rho: 1.0, scale: 1.0 / w[0] });
+        }
         let ln_rho = (w[0].ln() - w[n].ln()) / n as f64;
         let ln_w0 = w[0].ln();
         let mut wt: Vec<f64> =
             w.iter().enumerate().map(|(i, wi)| (wi.ln() + i as f64 * ln_rho - ln_w0).exp()).collect();
         wt[0] = 1.0;
         wt[n] = 1.0;
-        if let Some(index) = wt.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
-            return Err(CoreError::Degenerate {
-                what: crate::ElementPath::element("segment").weight(index),
-                reason: "standard form: the weights are too extreme to normalise to end weights 1 in floating point"
-                    .into(),
-            });
-        }
-        Ok((wt, Reparametrisation { rho: ln_rho.exp(), scale: 1.0 / w[0] }))
+        checked_standard(wt, Reparametrisation { rho: ln_rho.exp(), scale: 1.0 / w[0] })
     }
 
     /// The two-point form (thesis Prop. 3.6): the same points with weight function w̃(a) = w̃(b) = 1, for
@@ -159,4 +160,15 @@ fn log_sum_exp_mean(l: &[f64], s: f64) -> (f64, f64) {
         mean += i as f64 * e;
     }
     (m + sum.ln(), mean / sum)
+}
+
+/// The standard weights `wt` with `r`, or an error naming the first weight that is not representable.
+fn checked_standard(wt: Vec<f64>, r: Reparametrisation) -> Result<(Vec<f64>, Reparametrisation)> {
+    if let Some(index) = wt.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+        return Err(CoreError::Degenerate {
+            what: crate::ElementPath::element("segment").weight(index),
+            reason: "standard form: the weights are too extreme to normalise to end weights 1 in floating point".into(),
+        });
+    }
+    Ok((wt, r))
 }
