@@ -106,8 +106,12 @@ fn fair_segment_at(
         return Ok(FairingReport::exact(Outcome::NothingToFair, value, value, weights, why));
     }
     let mut c = segment_criterion(seg, spec, what)?;
-    check_finite(&[c.value(&c.start())], "the criterion at the document's weights", what)?;
-    let mut s = crate::solve::minimise_with_restart(&c, opts)?;
+    let mut s = crate::solve::minimise_with_restart(&c, opts).or_else(|e| {
+        // The solver refuses a start where the criterion is not finite; say so in the document's terms. (Only
+        // here: a value taken before every solve was 3 % of one.)
+        check_finite(&[c.value(&c.start())], "the criterion at the document's weights", what)?;
+        Err(e)
+    })?;
     let before = s.before;
     let mut iterations = s.iterations;
     // Integral criteria: the quadrature was sized at the start; re-check it at the result.

@@ -115,11 +115,6 @@ impl<C: Criterion + ?Sized, D: SolverDim> LogProblem<'_, C, D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    /// F at the weights w ⊙ exp(t s): at the log-weights ln w + t s, without the logarithms.
-    fn value_along(&self, w: &Vector<D>, s: &Vector<D>, t: f64) -> f64 {
-        self.criterion.value(w.zip_map(s, |w, s| w * (t * s).exp()).as_slice())
-    }
-
     /// The evaluation at the weights w (log-weights ln w), written over `p` (a point of a dozen free weights
     /// is kilobytes, and moving it each iteration cost a sixth of the plate solve), and the smallest over
     /// largest of all the weights (free, fixed and eliminated) there.
@@ -241,7 +236,8 @@ where
         // Hs (and without its cancellation).
         let pred =
             if interior { -0.5 * cur.gy.dot(&step) } else { -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step))) };
-        let mut w_new = cur.w.zip_map(&step, |w, s| w * s.exp());
+        let growth = step.map(f64::exp);
+        let mut w_new = cur.w.component_mul(&growth);
         let optimistic = interior && (trusted || short);
         let (f_new, spare_weights) = if optimistic {
             let spare = spare_slot.get_or_insert_with(|| o.blank());
@@ -272,10 +268,19 @@ where
         self.last_ratio = ratio;
         let mut moved = false;
         if interior && ratio > UNDERSHOOT && pred > 1e3 * noise {
-            let phi = |t: f64| o.value_along(&cur.w, &step, t);
+            // At t = 2, the walk's usual end, the weights are w ⊙ exp(s)², without a second exp per weight
+            // (it differs from exp(2s) by rounding only).
+            let along = |t: f64| {
+                if t == 2.0 {
+                    w_new.component_mul(&growth)
+                } else {
+                    cur.w.zip_map(&step, |w, s| w * (t * s).exp())
+                }
+            };
+            let phi = |t: f64| o.criterion.value(along(t).as_slice());
             let t = extrapolate(phi, (cur.f, f_new), (2.0 * self.radius / snorm).min(EXTRAPOLATION));
             if t > 1.0 {
-                w_new = cur.w.zip_map(&step, |w, s| w * (t * s).exp());
+                w_new = along(t);
                 moved = true;
                 self.radius = self.radius.max(t * snorm).min(MAX_RADIUS);
             }
