@@ -236,8 +236,8 @@ where
         // Hs (and without its cancellation).
         let pred =
             if interior { -0.5 * cur.gy.dot(&step) } else { -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step))) };
-        let growth = step.map(f64::exp);
-        let mut w_new = cur.w.component_mul(&growth);
+        let exp_s = step.map(growth::exp_step);
+        let mut w_new = cur.w.component_mul(&exp_s);
         let optimistic = interior && (trusted || short);
         let (f_new, spare_weights) = if optimistic {
             let spare = spare_slot.get_or_insert_with(|| o.blank());
@@ -272,9 +272,9 @@ where
             // (it differs from exp(2s) by rounding only).
             let along = |t: f64| {
                 if t == 2.0 {
-                    w_new.component_mul(&growth)
+                    w_new.component_mul(&exp_s)
                 } else {
-                    cur.w.zip_map(&step, |w, s| w * (t * s).exp())
+                    cur.w.zip_map(&step, |w, s| w * growth::exp_step(t * s))
                 }
             };
             let phi = |t: f64| o.criterion.value(along(t).as_slice());
@@ -494,6 +494,7 @@ pub fn minimise_with_restart<C: Criterion + ?Sized>(criterion: &C, opts: &SolveO
     }
 }
 
+mod growth;
 mod state;
 #[cfg(test)]
 mod tests;
