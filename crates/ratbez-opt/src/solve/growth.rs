@@ -3,7 +3,7 @@
 //! Near a minimum the steps are small (a warm re-fair's last three are 4e-3, 6e-5 and 1e-8), and there the
 //! Taylor polynomial of degree 6 is exact to the last bit that matters: for |s| ≤ 2⁻⁶ its remainder is at most
 //! |s|⁷/7! · e^|s| ≤ 2⁻⁴²/5040 · 1.016 < 4.6e-17, below half an ulp of exp(s) ≥ e^(−1/64) > 0.98 (2⁻⁵⁴ ≈
-//! 5.6e-17), and Horner's rule adds at most about an ulp of rounding. It costs a third of libm's `exp`, which was
+//! 5.6e-17), and the evaluation adds at most about an ulp of rounding. It costs a third of libm's `exp`, which was
 //! 7 % of a warm re-fair (callgrind); larger steps take `exp` itself.
 
 /// The largest |s| the polynomial is used for.
@@ -12,7 +12,9 @@ const TAYLOR_LIMIT: f64 = 1.0 / 64.0;
 /// exp(s), within 2 ulp (the polynomial) or libm's accuracy (|s| > 2⁻⁶, NaN, ±∞).
 pub(super) fn exp_step(s: f64) -> f64 {
     if s.abs() <= TAYLOR_LIMIT {
-        1.0 + s * (1.0 + s * (0.5 + s * (1.0 / 6.0 + s * (1.0 / 24.0 + s * (1.0 / 120.0 + s * (1.0 / 720.0))))))
+        // Estrin's scheme in s²: a dependency chain of 7 operations instead of Horner's 12.
+        let s2 = s * s;
+        (1.0 + s) + s2 * ((0.5 + s * (1.0 / 6.0)) + s2 * ((1.0 / 24.0 + s * (1.0 / 120.0)) + s2 * (1.0 / 720.0)))
     } else {
         s.exp()
     }
