@@ -20,10 +20,28 @@ struct Acc<'a> {
     h: &'a mut [f64],
 }
 
+/// ∂ω_i/∂x_j from the table of [`SegmentCriterion::weight_jacobian`], or without one (no elimination) 1 where
+/// x_j is ω_i itself and 0 elsewhere.
+fn jacobian_entry(table: &[f64], free: &[usize], i: usize, j: usize) -> f64 {
+    if table.is_empty() {
+        if free[j] == i {
+            1.0
+        } else {
+            0.0
+        }
+    } else {
+        table[i * free.len() + j]
+    }
+}
+
 impl SegmentCriterion {
     /// ∂ω_i/∂x_j for every weight i and free variable j, row-major (the weights are affine in the free
-    /// variables).
+    /// variables); empty without an elimination, where it is 0/1 ([`jacobian_entry`]) and the table's
+    /// allocation and filling were a seventh of building a criterion (callgrind).
     pub(super) fn weight_jacobian(&self) -> Vec<f64> {
+        if self.elim.is_none() {
+            return Vec::new();
+        }
         let n = self.base.len();
         let m = self.free.len();
         let mut a = vec![0.0; n * m];
@@ -43,13 +61,13 @@ impl SegmentCriterion {
 
     /// ∂ω_i/∂x_j.
     pub(super) fn jac(&self, i: usize, j: usize) -> f64 {
-        self.jac[i * self.free.len() + j]
+        jacobian_entry(&self.jac, &self.free, i, j)
     }
 
     /// Precompute the constant derivatives of P_k and w_k at every node.
     pub(super) fn link(&mut self) {
         let m = self.free.len();
-        let a = |i: usize, j: usize| self.jac[i * m + j];
+        let a = |i: usize, j: usize| jacobian_entry(&self.jac, &self.free, i, j);
         let points = &self.points;
         for node in &mut self.nodes {
             for k in 0..4 {

@@ -66,7 +66,7 @@ pub struct SegmentCriterion {
     pub(super) free: Vec<usize>,
     pub(super) elim: Option<Elimination>,
     pub(super) panels: usize,
-    /// ∂ω_i/∂x_j, row-major (constant: weights are affine in the free ones).
+    /// ∂ω_i/∂x_j, row-major (constant: weights are affine in the free ones); empty without an elimination.
     pub(super) jac: Vec<f64>,
     /// (3.5) in closed form at the two ends, for the stiffness at the ends (the solver's fast path).
     pub(super) ends: Option<Box<EndForm>>,
