@@ -38,6 +38,19 @@ pub fn check_values(
     at: impl Fn(usize) -> ElementPath,
     weight_at: impl Fn(usize) -> ElementPath,
 ) -> Result<()> {
+    if within_limits(points, weights) {
+        return Ok(());
+    }
+    located_check(points, weights, at, weight_at)
+}
+
+/// [`check_values`] element by element, naming the first point or weight out of bounds.
+fn located_check(
+    points: &[DVec3],
+    weights: &[f64],
+    at: impl Fn(usize) -> ElementPath,
+    weight_at: impl Fn(usize) -> ElementPath,
+) -> Result<()> {
     for (k, p) in points.iter().enumerate() {
         if !p.is_finite() {
             return Err(CoreError::NonFinitePoint { what: at(k) });
@@ -73,6 +86,28 @@ pub fn check_values(
         });
     }
     Ok(())
+}
+
+/// Every bound of [`check_values`] at once, by plain comparisons (NaN fails each): the common case, checked on
+/// every edit and for every element read, in a third of the instructions of the located checks.
+fn within_limits(points: &[DVec3], weights: &[f64]) -> bool {
+    let inside = |v: f64| v.abs() <= MAX_COORDINATE;
+    if !points.iter().all(|p| inside(p.x) && inside(p.y) && inside(p.z)) {
+        return false;
+    }
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for &w in weights {
+        if !(w > 0.0 && w <= f64::MAX) {
+            return false;
+        }
+        if w < lo {
+            lo = w;
+        }
+        if w > hi {
+            hi = w;
+        }
+    }
+    hi / lo <= MAX_WEIGHT_RATIO
 }
 
 /// Check a parameter interval [u0, u1].
@@ -154,6 +189,39 @@ mod tests {
             assert_eq!(scaled / s, hi, "a power of two scales exactly");
         }
         assert_eq!(weight_scale(&[1.0, 3.0, 1e-10]), 1.0);
+    }
+
+    /// The one-pass test passes exactly what the located checks pass, at and around every bound.
+    #[test]
+    fn the_fast_test_agrees_with_the_located_checks() {
+        let m = MAX_COORDINATE;
+        let coords = [0.0, -0.0, 1.0, m, -m, m * (1.0 + f64::EPSILON), -m * 1.1, f64::INFINITY, f64::NAN, 1e-320];
+        let weights: [&[f64]; 10] = [
+            &[1.0, 2.0, 1.0],
+            &[1.0, 1e300, 1.0],
+            &[1.0, 1e300 * (1.0 + f64::EPSILON), 1.0],
+            &[1e-300, 1.0],
+            &[1e-160, 1e150],
+            &[1.0, 0.0, 1.0],
+            &[1.0, -1.0],
+            &[1.0, f64::NAN],
+            &[1.0, f64::INFINITY],
+            &[f64::MIN_POSITIVE, 5e-324],
+        ];
+        let mut cases = 0;
+        for &c in &coords {
+            for w in weights {
+                let points = vec![DVec3::new(1.0, c, 0.5); w.len()];
+                let located = located_check(&points, w, |_| ElementPath::default(), |_| ElementPath::default());
+                assert_eq!(within_limits(&points, w), located.is_ok(), "{c} {w:?}");
+                cases += 1;
+            }
+        }
+        assert_eq!(cases, 100);
+        assert!(
+            within_limits(&[], &[])
+                && located_check(&[], &[], |_| ElementPath::default(), |_| ElementPath::default()).is_ok()
+        );
     }
 
     #[test]
