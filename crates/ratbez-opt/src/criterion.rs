@@ -9,6 +9,11 @@ pub trait Criterion {
     fn dim(&self) -> usize;
     /// The free weights at the start (the document's weights in the criterion's normal form).
     fn start(&self) -> Vec<f64>;
+    /// [`Criterion::start`] written into `out` (length [`Criterion::dim`]), for callers that keep it on the
+    /// stack.
+    fn start_into(&self, out: &mut [f64]) {
+        out.copy_from_slice(&self.start());
+    }
     /// F(x); +∞ where x gives a non-positive weight (an eliminated weight can become one).
     fn value(&self, x: &[f64]) -> f64;
     /// F(x), ∇F(x), ∇²F(x), exact.
@@ -135,6 +140,9 @@ impl<C: Criterion + ?Sized> Criterion for &C {
     }
     fn start(&self) -> Vec<f64> {
         (**self).start()
+    }
+    fn start_into(&self, out: &mut [f64]) {
+        (**self).start_into(out)
     }
     fn value(&self, x: &[f64]) -> f64 {
         (**self).value(x)

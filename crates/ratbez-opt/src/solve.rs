@@ -369,6 +369,13 @@ fn extrapolate(mut phi: impl FnMut(f64) -> f64, (f0, f1): (f64, f64), t_max: f64
 
 /// Minimise `criterion` from its own start.
 pub fn minimise<C: Criterion + ?Sized>(criterion: &C, opts: &SolveOptions) -> Result<FairingReport> {
+    let n = criterion.dim();
+    if n <= crate::criterion::MAX_FREE {
+        // On the stack: the start's vector was an allocation a segment for `ratbez fair`.
+        let mut start = [0.0; crate::criterion::MAX_FREE];
+        criterion.start_into(&mut start[..n]);
+        return minimise_from(criterion, &start[..n], opts);
+    }
     minimise_from(criterion, &criterion.start(), opts)
 }
 

@@ -207,6 +207,11 @@ fn fixed_weights_stay() {
     let w0 = c.weights(&c.start());
     assert_eq!((w[2], w[4]), (w0[2], w0[4]));
     assert!(s.converged());
+    // The start the solver takes on the stack is the criterion's start.
+    let mut on_stack = [0.0; 3];
+    c.start_into(&mut on_stack);
+    assert_eq!(on_stack.to_vec(), c.start());
+    assert_eq!(c.start(), [1, 3, 5].map(|i| seg.standard_weights().unwrap().0[i]));
 }
 
 #[test]

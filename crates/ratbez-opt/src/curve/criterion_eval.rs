@@ -401,6 +401,11 @@ impl Criterion for SegmentCriterion {
     fn start(&self) -> Vec<f64> {
         self.free.iter().map(|&i| self.base[i]).collect()
     }
+    fn start_into(&self, out: &mut [f64]) {
+        for (o, &i) in out.iter_mut().zip(&self.free) {
+            *o = self.base[i];
+        }
+    }
     fn value(&self, x: &[f64]) -> f64 {
         if let Some(e) = &self.ends {
             return e.value(x);
