@@ -277,7 +277,7 @@ fn fair_reports_the_thesis_numbers() {
 fn fair_without_a_minimum_exits_2_and_keeps_the_weights() {
     let doc = r#"{ "ratbez": 1, "curves": [ { "name": "bulge", "segments": [
         { "points": [[-4,-1],[-4,-0.6],[-5.2,-0.8],[-5.2,0.8],[-4,0.6],[-4,1]], "weights": [1,1,1,1,1,1] } ],
-        "fairing": { "criterion": "stiffness" } } ] }"#;
+        "fairing": { "criterion": "stiffness", "weight_bounds": "none" } } ] }"#;
     let p = scratch("bulge.json", doc);
     let out = p.with_file_name("bulge-out.json");
     let f = ratbez(&["fair", p.to_str().unwrap(), "-o", out.to_str().unwrap()]);
@@ -285,23 +285,90 @@ fn fair_without_a_minimum_exits_2_and_keeps_the_weights() {
     let err = String::from_utf8_lossy(&f.stderr);
     assert!(err.contains("curves[0] \"bulge\".segments[0]") && err.contains("Remark 3.5c"), "{err}");
     let v = json(&f);
-    assert_eq!(v["curves"][0]["segments"][0]["converged"], false);
+    let s = &v["curves"][0]["segments"][0];
+    assert_eq!(
+        (&s["converged"], &s["local_minimum"], &s["outcome"]),
+        (&false.into(), &false.into(), &"degenerate_drift".into())
+    );
+    // The report says what was written: the document's weights, and their value as `after`.
     let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     assert_eq!(written["curves"][0]["segments"][0]["weights"], serde_json::json!([1.0, 1.0, 1.0, 1.0, 1.0, 1.0]));
+    assert_eq!(s["weights"], written["curves"][0]["segments"][0]["weights"]);
+    assert_eq!(s["after"], s["before"]);
+}
+
+#[test]
+fn the_default_bounds_give_the_degenerate_valley_a_bounded_minimum() {
+    let doc = r#"{ "ratbez": 1, "curves": [ { "name": "bulge", "segments": [
+        { "points": [[-4,-1],[-4,-0.6],[-5.2,-0.8],[-5.2,0.8],[-4,0.6],[-4,1]], "weights": [1,1,1,1,1,1] } ],
+        "fairing": { "criterion": "stiffness" } } ] }"#;
+    let p = scratch("bulge-bounded.json", doc);
+    let out = p.with_file_name("bulge-bounded-out.json");
+    let f = ratbez(&["fair", p.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(f.status.code(), Some(0), "{}", String::from_utf8_lossy(&f.stderr));
+    let v = json(&f);
+    let s = &v["curves"][0]["segments"][0];
+    assert_eq!(s["outcome"], "bounded_minimum");
+    assert!(s["converged"] == true && s["local_minimum"] == true);
+    let held = s["active_bounds"].as_array().unwrap();
+    assert!(
+        held.iter().any(|b| b["bound"] == "lower" && b["value"] == 0.1 && b["multiplier"].as_f64().unwrap() > 0.0),
+        "{held:?}"
+    );
+    let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(s["weights"], written["curves"][0]["segments"][0]["weights"]);
+    let e = json(&ratbez(&["energy", out.to_str().unwrap()]));
+    let (after, now) = (s["after"].as_f64().unwrap(), e["curves"][0]["segments"][0]["value"].as_f64().unwrap());
+    assert!((after - now).abs() <= 1e-12 * after, "{after} vs {now}");
+}
+
+/// One element the criterion does not apply to is left as it is with its reason; the rest is faired, and
+/// `energy` gives the values it has.
+#[test]
+fn bending_leaves_what_it_does_not_apply_to_and_fairs_the_rest() {
+    let doc = r#"{ "ratbez": 1, "curves": [ { "name": "mixed", "segments": [
+        { "points": [[0,0],[1,1],[2,1],[3,0]], "weights": [1,1,1,1] },
+        { "points": [[3,0],[4,0]], "weights": [1,1] },
+        { "points": [[4,0],[5,0],[6,0],[7,1]], "weights": [1,2,1,1] },
+        { "points": [[7,1],[8,2],[9,2],[10,1],[11,1]], "weights": [1,1,1,1,1] },
+        { "points": [[11,1],[12,2],[13,1],[14,3]], "weights": [1,1,1,1] } ],
+        "fairing": { "criterion": "bending" } } ] }"#;
+    let p = scratch("bending-mixed.json", doc);
+    let out = p.with_file_name("bending-mixed-out.json");
+    let f = ratbez(&["fair", p.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(f.status.code(), Some(0), "{}", String::from_utf8_lossy(&f.stderr));
+    let v = json(&f);
+    let segs = v["curves"][0]["segments"].as_array().unwrap();
+    let outcomes: Vec<&str> = segs.iter().map(|s| s["outcome"].as_str().unwrap()).collect();
+    assert_eq!(outcomes, ["closed_form", "nothing_to_fair", "nothing_to_fair", "nothing_to_fair", "closed_form"]);
+    assert!(segs[1]["termination"].as_str().unwrap().contains("degree 1"), "{:?}", segs[1]);
+    assert!(segs[2]["termination"].as_str().unwrap().contains("collinear"), "{:?}", segs[2]);
+    assert!(segs[3]["termination"].as_str().unwrap().contains("degree 4"), "{:?}", segs[3]);
+    let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    for (k, s) in segs.iter().enumerate() {
+        assert_eq!(s["weights"], written["curves"][0]["segments"][k]["weights"], "segment {k}");
+    }
+    // The left segments keep their weights exactly.
+    assert_eq!(written["curves"][0]["segments"][2]["weights"], serde_json::json!([1.0, 2.0, 1.0, 1.0]));
+    let e = json(&ratbez(&["energy", p.to_str().unwrap()]));
+    let values = e["curves"][0]["segments"].as_array().unwrap();
+    // A line and a collinear end have κ = 0 there: values exist; the quartic's by Prop. 2.3.
+    assert!(values.iter().all(|v| v["value"].as_f64().is_some()), "{values:?}");
+    assert_eq!(values[1]["value"], 0.0);
 }
 
 #[test]
 fn energy_and_fair_fail_cleanly_on_bad_input() {
     let cases = [
         (
-            "bending-quartic.json",
-            r#"{ "ratbez": 1, "curves": [ { "name": "q", "segments": [ { "points": [[0,0],[1,1],[2,1],[3,0],[4,1]], "weights": [1,1,1,1,1] } ], "fairing": { "criterion": "bending" } } ] }"#,
-            "needs cubic segments",
+            "bounds-inverted.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "q", "segments": [ { "points": [[0,0],[1,1],[2,1],[3,0]], "weights": [1,1,1,1] } ], "fairing": { "criterion": "stiffness", "weight_bounds": [2, 1] } } ] }"#,
+            "curves[0] \"q\".fairing.weight_bounds: the upper bound must be finite and ≥ the lower bound 2",
         ),
         (
-            "bending-collinear.json",
-            r#"{ "ratbez": 1, "curves": [ { "name": "l", "segments": [ { "points": [[0,0],[1,0],[2,0],[3,1]], "weights": [1,1,1,1] } ], "fairing": { "criterion": "bending" } } ] }"#,
-            "curves[0] \"l\".segments[0]: the first three control points at the start are collinear",
+            "no-alpha-beta.json",
+            r#"{ "ratbez": 1, "curves": [ { "name": "q", "segments": [ { "points": [[0,0],[1,1],[2,1],[3,0]], "weights": [1,1,1,1] } ], "fairing": { "criterion": "stiffness", "alpha": 0, "beta": 0 } } ] }"#,
+            "α + β must be > 0",
         ),
     ];
     for cmd in ["energy", "fair"] {

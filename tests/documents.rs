@@ -3,7 +3,9 @@
 use std::path::Path;
 
 use ratbez::geom::curve::{JointTolerances, ParamCurve};
-use ratbez::geom::document::{read_document, save_atomic, At, CriterionName, Document};
+use ratbez::geom::document::{
+    read_document, save_atomic, At, CriterionName, Document, FairingSpec, DEFAULT_WEIGHT_BOUNDS,
+};
 
 fn asset(name: &str) -> Document {
     read_document(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets").join(name)).unwrap()
@@ -52,6 +54,15 @@ fn defaults_and_two_dimensional_points() {
 fn fairing_object() {
     let doc = asset("fig17-cubic-3-3-3.json");
     let f = doc.curves[1].fairing.as_ref().unwrap();
+    // Without `weight_bounds` the default applies; "none" leaves only ω > 0, and both write back as read.
+    assert_eq!(f.weight_bounds(), Some(DEFAULT_WEIGHT_BOUNDS));
+    for (text, bounds) in [(r#""none""#, None), ("[0.25, 4]", Some((0.25, 4.0)))] {
+        let json = format!(r#"{{ "criterion": "stiffness", "weight_bounds": {text} }}"#);
+        let spec: FairingSpec = serde_json::from_str(&json).unwrap();
+        assert_eq!(spec.weight_bounds(), bounds);
+        let again: FairingSpec = serde_json::from_str(&serde_json::to_string(&spec).unwrap()).unwrap();
+        assert_eq!(again, spec);
+    }
     assert_eq!(f.criterion, CriterionName::Stiffness);
     assert_eq!(f.at(), At::Params(0.2, 0.8));
     assert_eq!(doc.curves[0].fairing.as_ref().unwrap().at(), At::Ends);
@@ -61,7 +72,15 @@ fn fairing_object() {
         (r#"{ "criterion": "stiffness", "at": "middle" }"#, "\"ends\" or a pair"),
         (r#"{ "criterion": "stiffness", "alpha": -1 }"#, "alpha: must be finite and ≥ 0"),
         (r#"{ "criterion": "stiffness", "fixed": [7] }"#, "weight index 7"),
-        (r#"{ "criterion": "bending" }"#, "needs cubic segments"),
+        (r#"{ "criterion": "stiffness", "weight_bounds": [0, 1] }"#, "lower bound must be finite and > 0"),
+        (r#"{ "criterion": "stiffness", "weight_bounds": [2, 1] }"#, "upper bound must be finite and ≥"),
+        (r#"{ "criterion": "stiffness", "weight_bounds": "tight" }"#, "\"none\" or a pair [lo, hi]"),
+        (r#"{ "criterion": "stiffness", "weight_bounds": [0.1, 1, 2] }"#, "invalid length 3"),
+        (
+            r#"{ "criterion": "bending", "weight_bounds": [0.1, 10] }"#,
+            "weight_bounds: criterion \"bending\" is a closed form",
+        ),
+        (r#"{ "criterion": "stiffness", "continuity": "G2", "weight_bounds": [0.1, 10] }"#, "no weight bounds"),
         (r#"{ "criterion": "bending-integral", "alpha": 1 }"#, "has no α, β"),
         (r#"{ "criterion": "stiffness", "gamma": 1 }"#, "unknown field `gamma`"),
     ];

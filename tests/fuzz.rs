@@ -114,9 +114,25 @@ fn check_document(text: &str) {
                 })
             )
         });
-        for (c, ec) in v["curves"].as_array().unwrap().iter().zip(ev["curves"].as_array().unwrap()) {
-            for (s, es) in c["segments"].as_array().unwrap().iter().zip(ec["segments"].as_array().unwrap()) {
-                if s["converged"] == true && s["local_minimum"] == true {
+        let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&output).unwrap()).unwrap();
+        for (i, (c, ec)) in v["curves"].as_array().unwrap().iter().zip(ev["curves"].as_array().unwrap()).enumerate() {
+            for (j, (s, es)) in
+                c["segments"].as_array().unwrap().iter().zip(ec["segments"].as_array().unwrap()).enumerate()
+            {
+                // One truth: the reported weights are the written ones, and the flags agree with the outcome.
+                assert_eq!(s["weights"], written["curves"][i]["segments"][j]["weights"], "{text}");
+                let verified = ["verified_minimum", "bounded_minimum", "closed_form", "nothing_to_fair"]
+                    .contains(&s["outcome"].as_str().unwrap());
+                assert_eq!(s["local_minimum"] == true, verified, "{s}");
+                assert!(s["local_minimum"] != true || s["converged"] == true, "{s}");
+                if !verified {
+                    assert_eq!(s["after"], s["before"], "kept weights report their value: {s}");
+                }
+                if es.get("value").is_none() {
+                    assert_eq!(s["outcome"], "nothing_to_fair", "no value, yet faired: {s}\n{text}");
+                    continue;
+                }
+                if verified {
                     let (after, now) = (s["after"].as_f64().unwrap(), es["value"].as_f64().unwrap());
                     // A minimum far below the start is a residual of terms of the start's size cancelling:
                     // each of its r_k carries a rounding error of ~ε·√before, so the value is known only to
@@ -124,6 +140,18 @@ fn check_document(text: &str) {
                     let noise = 1e-13 * (after.abs() * s["before"].as_f64().unwrap().abs()).sqrt();
                     let tol = 1e-8 * after.abs().max(1e-300) + noise + 1e-300;
                     assert!((after - now).abs() <= tol, "{after} vs {now}\n{text}");
+                }
+            }
+        }
+        let surfaces = v.get("surfaces").and_then(|s| s.as_array()).cloned().unwrap_or_default();
+        for (i, su) in surfaces.iter().enumerate() {
+            for (k, p) in su["patches"].as_array().unwrap().iter().enumerate() {
+                assert_eq!(p["weights"], written["surfaces"][i]["patches"][k]["weights"], "{text}");
+                let verified = ["verified_minimum", "bounded_minimum", "closed_form", "nothing_to_fair"]
+                    .contains(&p["outcome"].as_str().unwrap());
+                assert_eq!(p["local_minimum"] == true, verified, "{p}");
+                if !verified {
+                    assert_eq!(p["after"], p["before"], "kept weights report their value: {p}");
                 }
             }
         }

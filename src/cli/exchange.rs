@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use ratbez_core::document::{read_document, save_atomic, save_atomic_bytes};
+use ratbez_core::document::{read_document, save_atomic, save_atomic_bytes, FairingSpec, SurfaceFairingSpec};
 use ratbez_core::limits::MAX_DOCUMENT_BYTES;
 use ratbez_exchange::{export_with, import, ExportOptions, Format};
 use serde::Serialize;
@@ -27,7 +27,17 @@ struct ImportSummary {
     segments: usize,
     surfaces: usize,
     patches: usize,
+    /// The `fairing` every imported curve and surface was given (the user changes it in the document).
+    fairing: FairingSet,
     skipped: Vec<SkippedEntry>,
+}
+
+#[derive(Serialize)]
+struct FairingSet {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    curves: Option<FairingSpec>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    surfaces: Option<SurfaceFairingSpec>,
 }
 
 #[derive(Serialize)]
@@ -67,6 +77,7 @@ pub fn run_import(input: &Path, output: &Path) -> Result<Output, Failure> {
         segments: report.segments,
         surfaces: report.surfaces,
         patches: report.patches,
+        fairing: FairingSet { curves: report.curve_fairing, surfaces: report.surface_fairing },
         skipped: report.skipped.into_iter().map(|s| SkippedEntry { entity: s.entity, reason: s.reason }).collect(),
     };
     Ok(Output { stdout: to_json(&summary), warnings })

@@ -8,8 +8,8 @@ use ratbez_core::document::{
     FairingSpec, Patch,
 };
 use ratbez_opt::curve::fair_curve_g2;
-use ratbez_opt::surface::{default_spec, energy_surface, fair_surface};
-use ratbez_opt::{energy_curve, fair_curve_observed, FairingReport, SolveOptions};
+use ratbez_opt::surface::{default_spec, energy_surface_each, fair_surface};
+use ratbez_opt::{energy_curve_each, fair_curve_observed, FairingReport, Outcome, SolveOptions};
 use serde::Serialize;
 
 use super::progress::Progress;
@@ -64,9 +64,27 @@ struct EnergyCurve {
     total: f64,
 }
 
+/// An element's value, or why the criterion does not apply to it.
 #[derive(Serialize)]
 struct EnergySegment {
-    value: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    value: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reason: Option<String>,
+}
+
+impl EnergySegment {
+    fn of(v: Result<f64, String>) -> Self {
+        match v {
+            Ok(value) => EnergySegment { value: Some(value), reason: None },
+            Err(reason) => EnergySegment { value: None, reason: Some(format!("nothing to fair: {reason}")) },
+        }
+    }
+}
+
+/// The sum of the values that exist.
+fn total(values: &[Result<f64, String>]) -> f64 {
+    values.iter().filter_map(|v| v.as_ref().ok()).sum()
 }
 
 pub(crate) fn energy(file: &Path) -> Result<String, Failure> {
@@ -74,26 +92,28 @@ pub(crate) fn energy(file: &Path) -> Result<String, Failure> {
     let mut curves = Vec::new();
     for (i, composite) in built.curves.iter().enumerate() {
         let spec = spec_of(&doc, i);
-        let values = energy_curve(composite, &spec, &curve_path(i, &doc.curves[i]))?;
+        let values = energy_curve_each(composite, &spec, &curve_path(i, &doc.curves[i]))?;
         curves.push(EnergyCurve {
             name: doc.curves[i].name.clone(),
             criterion: spec.criterion.as_str(),
-            total: values.iter().sum(),
-            segments: values.into_iter().map(|value| EnergySegment { value }).collect(),
+            total: total(&values),
+            segments: values.into_iter().map(EnergySegment::of).collect(),
         });
     }
     let mut surfaces = Vec::new();
     for (i, s) in built.surfaces.into_iter().enumerate() {
         let path = surface_path(i, &doc.surfaces[i]);
-        let values = energy_surface(&s, doc.surfaces[i].fairing.as_ref(), &path)?;
+        let values = energy_surface_each(&s, doc.surfaces[i].fairing.as_ref(), &path)?;
         for (k, v) in values.iter().enumerate() {
-            finite(&[*v], "the criterion", &path.patch(k))?;
+            if let Ok(v) = v {
+                finite(&[*v], "the criterion", &path.patch(k))?;
+            }
         }
         surfaces.push(EnergySurface {
             name: doc.surfaces[i].name.clone(),
             criterion: surface_criteria(&doc, i, &s.patches),
-            total: values.iter().sum(),
-            patches: values.into_iter().map(|value| EnergySegment { value }).collect(),
+            total: total(&values),
+            patches: values.into_iter().map(EnergySegment::of).collect(),
         });
     }
     Ok(to_json(&EnergyReport { curves, surfaces }))
@@ -239,20 +259,19 @@ fn fair_with(
         } else {
             (fair_curve_observed(composite, &spec, opts, &path, &|k| progress.inc(k))?, Vec::new())
         };
-        for (j, r) in reports.iter().enumerate() {
+        let mut segments = Vec::with_capacity(reports.len());
+        for (j, r) in reports.into_iter().enumerate() {
+            // One truth: the report's weights and `after` are what is written (a G2 solve's unverified iterate
+            // is not).
+            let r = r.written_or_kept(&doc.curves[i].segments[j].weights);
             if r.is_verified_minimum() {
                 writable(&r.weights, || path.segment(j))?;
                 doc.curves[i].segments[j].weights.clone_from(&r.weights);
             } else {
-                failed.push(format!(
-                    "{} ({}{})",
-                    path.segment(j),
-                    r.termination,
-                    if r.local_minimum() { "" } else { ", Hessian not positive definite" }
-                ));
+                failed.push(format!("{} ({}: {})", path.segment(j), r.outcome.as_str(), r.termination));
             }
+            segments.push(r);
         }
-        let segments = reports;
         curves.push(FairCurve {
             name: doc.curves[i].name.clone(),
             criterion: spec.criterion.as_str(),
@@ -266,9 +285,18 @@ fn fair_with(
         let reports = fair_surface(s, doc.surfaces[i].fairing.as_ref(), opts, &path)?;
         progress.inc(reports.len());
         let mut patches = Vec::new();
-        for (k, (p, r)) in s.patches.iter().zip(&reports).enumerate() {
+        for (k, (p, r)) in s.patches.iter().zip(reports).enumerate() {
             let at = path.patch(k);
-            finite(&[r.before, r.after], "the criterion", &at)?;
+            // One truth, as for curves (a twist corner that had no closed form leaves its patch as it was).
+            let own = match p {
+                Patch::Tensor(t) => t.weights(),
+                Patch::Triangle(t) => t.weights(),
+            };
+            let r = &r.written_or_kept(own);
+            // An element left alone may have no value (the report then prints none).
+            if r.outcome != Outcome::NothingToFair {
+                finite(&[r.before, r.after], "the criterion", &at)?;
+            }
             finite(&r.weights, "a faired weight", &at)?;
             for c in &r.corners {
                 finite(&[c.before, c.after, c.weight], &format!("corner {:?} of the twist report", c.index), &at)?;
@@ -277,7 +305,7 @@ fn fair_with(
                 writable(&r.weights, || at.clone())?;
                 doc.surfaces[i].patches[k].set_weights(&r.weights);
             } else {
-                failed.push(format!("{at} ({})", r.termination));
+                failed.push(format!("{at} ({}: {})", r.outcome.as_str(), r.termination));
             }
             patches.push(patch_json(p, r));
         }

@@ -221,14 +221,18 @@ fn appended_segments_continue_with_g1_and_closing_adds_a_closing_segment() {
 }
 
 #[test]
-fn edits_that_break_the_criterion_are_refused() {
-    // "bending" needs cubics: elevating a segment of a bending curve is refused, the document unchanged.
+fn an_edit_the_criterion_does_not_apply_to_leaves_that_segment_alone() {
+    // "bending" has its closed form for cubics: a segment of a bending curve elevated to degree 4 is left as
+    // it is with its reason, and the other segments are faired as before.
     let mut ed = EditorDocument::new(asset("fig12-cubic-four-segments.json"));
-    let before = ed.document().clone();
-    let e = ed.apply(&Command::ElevateDegree { curve: 0, segment: 0 }).unwrap_err();
-    assert!(e.contains("cubic"), "{e}");
-    assert_eq!(ed.document(), &before);
-    assert!(!ed.can_undo());
+    ed.apply(&Command::ElevateDegree { curve: 0, segment: 0 }).unwrap();
+    assert_eq!(ed.document().curves[0].segments[0].points.len(), 5);
+    let weights = ed.document().curves[0].segments[0].weights.clone();
+    let r = editor::curve::refair::refair_all(&mut ed, 0).unwrap();
+    assert_eq!(r[0].report.outcome, ratbez_opt::Outcome::NothingToFair);
+    assert!(r[0].report.termination.contains("degree 4"), "{:?}", r[0].report);
+    assert_eq!(ed.document().curves[0].segments[0].weights, weights);
+    assert!(r[1..].iter().all(|s| s.report.outcome == ratbez_opt::Outcome::ClosedForm), "{r:?}");
 }
 
 /// Issue 14: an outline of lines and cubics (as every glyph and CAD profile is) fairs its cubics, leaves its

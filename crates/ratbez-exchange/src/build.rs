@@ -1,7 +1,10 @@
 //! What an import found, assembled into a ratbez document, and the summary the CLI prints.
 
 use ratbez_core::curve::RationalBezier;
-use ratbez_core::document::{CurveDoc, Document, PatchDoc, SegmentDoc, SurfaceDoc, VERSION};
+use ratbez_core::document::{
+    CriterionName, CurveDoc, Document, FairingSpec, PatchDoc, SegmentDoc, SurfaceCriterionName, SurfaceDoc,
+    SurfaceFairingSpec, WeightBoundsSetting, DEFAULT_WEIGHT_BOUNDS, VERSION,
+};
 use ratbez_core::patch::TensorPatch;
 
 use crate::error::Result;
@@ -35,6 +38,32 @@ pub struct ImportReport {
     pub patches: usize,
     /// Entities not imported.
     pub skipped: Vec<Skipped>,
+    /// The `fairing` given to every imported curve ([`imported_curve_fairing`]).
+    pub curve_fairing: Option<FairingSpec>,
+    /// The `fairing` given to every imported surface ([`imported_surface_fairing`]).
+    pub surface_fairing: Option<SurfaceFairingSpec>,
+}
+
+/// The fairing an imported curve gets: `stiffness-integral` (α = 0.8, β = 0.2) within the default weight
+/// bounds, written out so the document says what applies. Measured on real files (docs/fairing.md,
+/// "Defaults"): every segment of theirs reached an interior verified minimum under it, where the stiffness at
+/// the ends drifted towards zero weights on 5 % of them (Remark 3.5c) and needed its bounds.
+pub fn imported_curve_fairing() -> FairingSpec {
+    let (lo, hi) = DEFAULT_WEIGHT_BOUNDS;
+    FairingSpec {
+        weight_bounds: Some(WeightBoundsSetting::Range(lo, hi)),
+        ..FairingSpec::new(CriterionName::StiffnessIntegral)
+    }
+}
+
+/// The fairing an imported surface gets: the plate criterion at the corners (jointly for a grid) with the
+/// default bounds written out.
+pub fn imported_surface_fairing() -> SurfaceFairingSpec {
+    let (lo, hi) = DEFAULT_WEIGHT_BOUNDS;
+    SurfaceFairingSpec {
+        weight_bounds: Some(WeightBoundsSetting::Range(lo, hi)),
+        ..SurfaceFairingSpec::new(SurfaceCriterionName::Plate)
+    }
 }
 
 /// A document under construction.
@@ -69,7 +98,9 @@ impl Builder {
         self.report.curves += 1;
         self.report.segments += segments.len();
         let segments = segments.iter().map(segment_doc).collect();
-        self.doc().curves.push(CurveDoc { name, closed, segments, fairing: None });
+        let fairing = imported_curve_fairing();
+        self.report.curve_fairing.get_or_insert_with(|| fairing.clone());
+        self.doc().curves.push(CurveDoc { name, closed, segments, fairing: Some(fairing) });
     }
 
     /// Add a surface: a grid of patches (one patch: no grid).
@@ -78,7 +109,9 @@ impl Builder {
         self.report.patches += layout.patches.len();
         let grid = (layout.patches.len() > 1).then_some([layout.rows, layout.cols]);
         let patches = layout.patches.iter().map(tensor_doc).collect();
-        self.doc().surfaces.push(SurfaceDoc { name, patches, grid, fairing: None });
+        let fairing = imported_surface_fairing();
+        self.report.surface_fairing.get_or_insert_with(|| fairing.clone());
+        self.doc().surfaces.push(SurfaceDoc { name, patches, grid, fairing: Some(fairing) });
     }
 
     /// The document, validated as a whole (every reader's result passes the document's own checks).

@@ -20,7 +20,7 @@ pub mod svg;
 
 use std::path::Path;
 
-pub use build::{ImportReport, Skipped};
+pub use build::{imported_curve_fairing, imported_surface_fairing, ImportReport, Skipped};
 pub use error::{ExchangeError, Result};
 pub use export::{curve_nurbs, surface_nurbs};
 use ratbez_core::document::Document;

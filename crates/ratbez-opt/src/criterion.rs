@@ -37,6 +37,10 @@ pub trait Criterion {
     fn weight_ratio(&self, x: &[f64]) -> f64 {
         range_ratio((f64::INFINITY, 0.0), &self.weights(x))
     }
+    /// For each free weight, its index among [`Criterion::weights`] (how a report names a weight on a bound).
+    fn free_weight_indices(&self) -> Vec<usize> {
+        (0..self.dim()).collect()
+    }
 }
 
 /// Smallest over largest of `values` and the (smallest, largest) pair `range`; NaN values are passed over as
@@ -158,6 +162,9 @@ impl<C: Criterion + ?Sized> Criterion for &C {
     }
     fn weight_ratio(&self, x: &[f64]) -> f64 {
         (**self).weight_ratio(x)
+    }
+    fn free_weight_indices(&self) -> Vec<usize> {
+        (**self).free_weight_indices()
     }
 }
 

@@ -141,6 +141,17 @@ pub enum OptError {
 }
 
 impl OptError {
+    /// Why the criterion does not apply to the element, when that is what this error says: its degree is too
+    /// low, its control polygon is degenerate for the criterion, or it has more free weights than the solver
+    /// takes. Such an element is left as it is and reported, and the rest of the document is faired.
+    pub fn not_applicable(&self) -> Option<&str> {
+        match self {
+            OptError::DegreeTooLow { reason, .. } | OptError::DegeneratePolygon { reason, .. } => Some(reason),
+            OptError::TooManyFreeWeights { .. } => Some("it has more free weights than the solver takes"),
+            _ => None,
+        }
+    }
+
     /// The same error placed under `outer` (for errors raised below the level that knows where the
     /// element is): the solver's `fairing` and a constructor's `segment` stand for the element itself.
     pub fn located(self, outer: &ElementPath) -> OptError {

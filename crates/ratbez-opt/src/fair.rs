@@ -5,17 +5,20 @@ use ratbez_core::document::{At, CriterionName, FairingSpec};
 use ratbez_core::ElementPath;
 
 use crate::criterion::Criterion;
-use crate::curve::{bending_energy_at_ends, fair_bending, SegmentCriterion};
+use crate::curve::{bending_energy_sum, fair_bending_each, SegmentCriterion};
 use crate::error::{check_finite, OptError, Result};
 use crate::params::{EndFactors, Stiffness, TwoParameters};
 use crate::report::{FairingReport, Outcome};
-use crate::solve::SolveOptions;
+use crate::solve::{SolveOptions, WeightBounds};
 
 /// Why a segment has no weight to fair under `spec`, if it has none.
 fn nothing_to_fair(seg: &RationalBezier, spec: &FairingSpec) -> Option<&'static str> {
     let n = seg.degree();
     if n < 2 {
         return Some("nothing to fair: a line (degree 1) has no weight to move");
+    }
+    if is_a_point(seg) {
+        return Some("nothing to fair: every control point is the same point, which every weight leaves as it is");
     }
     let fixed = spec.fixed();
     let movable = match (spec.criterion, spec.at()) {
@@ -30,6 +33,13 @@ fn nothing_to_fair(seg: &RationalBezier, spec: &FairingSpec) -> Option<&'static 
         return Some("nothing to fair: the control points are collinear, so κ = 0 for every weight");
     }
     None
+}
+
+/// Every control point is the first one (a segment collapsed to a point, as CAD files hold for degenerate
+/// edges): every criterion is 0 for every weight, and its Hessian too, so no weight has a minimum to find.
+fn is_a_point(seg: &RationalBezier) -> bool {
+    let p = seg.points();
+    p.iter().all(|q| *q == p[0])
 }
 
 /// The criterion of `spec` on one segment at its weights (after the criterion's normalisation). It does
@@ -105,7 +115,11 @@ fn fair_segment_at(
         };
         return Ok(FairingReport::exact(Outcome::NothingToFair, value, value, weights, why));
     }
-    let mut c = segment_criterion(seg, spec, what)?;
+    let mut c = match segment_criterion(seg, spec, what) {
+        Err(e) if e.not_applicable().is_some() => return Ok(left_alone(seg.weights().to_vec(), f64::NAN, &e)),
+        c => c?,
+    };
+    let opts = &with_bounds(opts, spec.weight_bounds(), what)?;
     let mut s = crate::solve::minimise_with_restart(&c, opts).or_else(|e| {
         // The solver refuses a start where the criterion is not finite; say so in the document's terms. (Only
         // here: a value taken before every solve was 3 % of one.)
@@ -126,7 +140,27 @@ fn fair_segment_at(
     let weights = c.weights(&s.weights);
     check_finite(&[before, s.after], "the criterion", what)?;
     check_finite(&weights, "a faired weight", what)?;
-    Ok(FairingReport { before, iterations, weights, ..s })
+    Ok(FairingReport { before, iterations, weights, ..s }.written_or_kept(seg.weights()))
+}
+
+/// `opts` with the spec's weight bounds (lo, hi), or without bounds for `None`.
+pub(crate) fn with_bounds(opts: &SolveOptions, bounds: Option<(f64, f64)>, what: &ElementPath) -> Result<SolveOptions> {
+    let bounds = match bounds {
+        None => None,
+        Some((lo, hi)) => Some(
+            WeightBounds::try_new(lo, hi)
+                .map_err(|reason| OptError::BadSettings { what: what.field("weight_bounds"), reason })?,
+        ),
+    };
+    Ok(SolveOptions { bounds, ..*opts })
+}
+
+/// The report of an element the criterion does not apply to (`why`, an error whose
+/// [`OptError::not_applicable`] says so): left exactly as it is, with its value where it has one (NaN, and
+/// no value printed, where it has none).
+pub(crate) fn left_alone(weights: Vec<f64>, value: f64, why: &OptError) -> FairingReport {
+    let reason = why.not_applicable().unwrap_or("the criterion does not apply");
+    FairingReport::exact(Outcome::NothingToFair, value, value, weights, &format!("nothing to fair: {reason}"))
 }
 
 /// Re-fair a segment whose control points moved, warm-started from `previous_weights` (the last result,
@@ -184,13 +218,21 @@ pub fn fair_curve_observed(
     in_order(segs.len(), one)
 }
 
-/// `bending`'s closed form per segment as reports.
+/// `bending`'s closed form per segment as reports; a segment it does not apply to is left as it is.
 fn bending_reports(curve: &CompositeCurve, what: &ElementPath) -> Result<Vec<FairingReport>> {
-    fair_bending(curve, what)?
+    fair_bending_each(curve, what)
         .into_iter()
         .enumerate()
         .map(|(i, b)| {
             let at = what.segment(i);
+            let seg = &curve.segments()[i];
+            let b = match b {
+                Err(e) if e.not_applicable().is_some() => {
+                    let value = bending_energy_sum(seg, &at).unwrap_or(f64::NAN);
+                    return Ok(left_alone(seg.weights().to_vec(), value, &e));
+                }
+                b => b?,
+            };
             check_finite(&[b.before], "the bending energy at the document's weights", &at)?;
             check_finite(&[b.after], "the faired bending energy", &at)?;
             check_finite(&b.weights, "a chain weight", &at)?;
@@ -209,10 +251,11 @@ fn bending_reports(curve: &CompositeCurve, what: &ElementPath) -> Result<Vec<Fai
 /// Segments from which [`fair_curve`] fairs independent segments in parallel.
 pub use ratbez_core::parallel::PARALLEL_SEGMENTS;
 
-/// The criterion of `spec` on one segment with its weights; `bending` as its end energies (2.3).
+/// The criterion of `spec` on one segment with its weights; `bending` as its end energies (2.3) (0 for a
+/// line and at a collinear end). An error where the criterion does not apply ([`OptError::not_applicable`]).
 pub fn energy_segment(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPath) -> Result<f64> {
     if spec.criterion == CriterionName::Bending {
-        let e: f64 = bending_energy_at_ends(seg, what)?.iter().sum();
+        let e = bending_energy_sum(seg, what)?;
         check_finite(&[e], "the bending energy", what)?;
         Ok(e)
     } else {
@@ -221,10 +264,28 @@ pub fn energy_segment(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPa
 }
 
 /// The criterion of `spec` on each segment with its current weights (after the criterion's normalisation).
-/// Long curves on rayon's pool, as [`fair_curve`] does it.
+/// Long curves on rayon's pool, as [`fair_curve`] does it. The first segment the criterion does not apply
+/// to is the error; [`energy_curve_each`] gives the others' values.
 pub fn energy_curve(curve: &CompositeCurve, spec: &FairingSpec, what: &ElementPath) -> Result<Vec<f64>> {
+    energy_curve_each(curve, spec, what)?
+        .into_iter()
+        .enumerate()
+        .map(|(i, v)| v.map_err(|reason| OptError::BadSettings { what: what.segment(i), reason }))
+        .collect()
+}
+
+/// The criterion of `spec` on each segment: its value, or why the criterion does not apply to it (as
+/// [`fair_curve`] leaves it alone); other errors (values that are not finite) are the error.
+pub fn energy_curve_each(
+    curve: &CompositeCurve,
+    spec: &FairingSpec,
+    what: &ElementPath,
+) -> Result<Vec<std::result::Result<f64, String>>> {
     let segs = curve.segments();
-    let one = |i: usize| energy_segment(&segs[i], spec, &what.segment(i));
+    let one = |i: usize| match energy_segment(&segs[i], spec, &what.segment(i)) {
+        Err(e) if e.not_applicable().is_some() => Ok(Err(e.not_applicable().unwrap_or_default().to_string())),
+        v => v.map(Ok),
+    };
     in_order(segs.len(), one)
 }
 

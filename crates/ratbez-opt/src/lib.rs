@@ -17,6 +17,7 @@
 #![warn(missing_docs)]
 
 pub mod basis;
+pub mod bounds;
 pub mod criterion;
 pub mod curve;
 pub mod error;
@@ -30,7 +31,9 @@ pub mod surface;
 mod trust_step;
 
 pub use error::{OptError, Result};
-pub use fair::{energy_curve, energy_segment, fair_curve, fair_curve_observed, fair_segment, refair_segment};
+pub use fair::{
+    energy_curve, energy_curve_each, energy_segment, fair_curve, fair_curve_observed, fair_segment, refair_segment,
+};
 pub use params::{EndFactors, Stiffness, TwoParameters};
-pub use report::{FairingReport, Outcome};
-pub use solve::{minimise, minimise_from, SolveOptions};
+pub use report::{ActiveBound, FairingReport, Outcome};
+pub use solve::{minimise, minimise_from, Side, SolveOptions, WeightBounds};

@@ -1,13 +1,20 @@
 //! The one report every fairing returns: curves, segments, patches, grids and the solver itself.
 
+use crate::bounds::Side;
 use crate::surface::TwistCorner;
 use std::borrow::Cow;
 
-/// How a fairing ended. Only the first three leave the element at a minimum that can be written back.
+/// How a fairing ended. Only the first four leave the element at a minimum that can be written back; the
+/// report's `converged` and `local_minimum` are derived from it, so they cannot contradict each other.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Outcome {
     /// The gradient test passed and ∇²F is positive definite at the result: a verified local minimum.
     VerifiedMinimum,
+    /// A verified local minimum of the criterion within its weight bounds, with at least one weight on a
+    /// bound: the projected gradient vanishes, every held bound's multiplier has the sign that holds it, and
+    /// ∇²F on the other weights is positive definite (the KKT conditions;
+    /// `docs/derivations/bounds.md`). [`FairingReport::active_bounds`] names the weights on a bound.
+    BoundedMinimum,
     /// An exact closed form (bending, Prop. 2.5; twist, Prop. 4.4): the minimum by derivation, no iteration.
     ClosedForm,
     /// No weight could move (a line, every weight fixed, `bending-integral` on collinear points): the
@@ -27,6 +34,21 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// The name `ratbez fair` prints (snake case).
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Outcome::VerifiedMinimum => "verified_minimum",
+            Outcome::BoundedMinimum => "bounded_minimum",
+            Outcome::ClosedForm => "closed_form",
+            Outcome::NothingToFair => "nothing_to_fair",
+            Outcome::Saddle => "saddle",
+            Outcome::IterationBudget => "iteration_budget",
+            Outcome::DegenerateDrift => "degenerate_drift",
+            Outcome::Stalled => "stalled",
+            Outcome::NoClosedForm => "no_closed_form",
+        }
+    }
+
     /// The outcome of an iteration: whether its test passed, whether ∇²F is positive definite at the
     /// result, whether the weights collapsed, and whether the budget was used up.
     pub fn of_iteration(gradient_test: bool, positive_definite: bool, degenerate: bool, budget_spent: bool) -> Self {
@@ -40,11 +62,28 @@ impl Outcome {
     }
 }
 
+/// A weight on one of its bounds at the result of a bounded fairing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActiveBound {
+    /// The weight's index among the element's weights (row-major for a tensor patch, the document's order
+    /// for a triangle).
+    pub index: usize,
+    /// Which bound.
+    pub side: Side,
+    /// The bound's value (the weight's, in the criterion's normal form).
+    pub bound: f64,
+    /// ∂F/∂ω at the result: the bound's multiplier, ≥ 0 at a lower bound and ≤ 0 at an upper one (0 when
+    /// the weight rests on the bound without being held by it).
+    pub multiplier: f64,
+}
+
 /// What a fairing did, for one element (a segment, a patch) or for the solver's free weights.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FairingReport {
     /// How it ended.
     pub outcome: Outcome,
+    /// The weights on a bound at the result (empty without bounds).
+    pub active_bounds: Vec<ActiveBound>,
     /// The criterion at the start and at the result.
     pub before: f64,
     /// The criterion at the result.
@@ -72,6 +111,7 @@ impl FairingReport {
         let holds = matches!(outcome, Outcome::ClosedForm | Outcome::NothingToFair);
         FairingReport {
             outcome,
+            active_bounds: Vec::new(),
             before,
             after,
             iterations: 0,
@@ -84,22 +124,41 @@ impl FairingReport {
         }
     }
 
-    /// A verified minimum, a closed form, or nothing to fair: the weights may be written back.
+    /// A verified (possibly bounded) minimum, a closed form, or nothing to fair: the weights may be written
+    /// back.
     pub fn is_verified_minimum(&self) -> bool {
-        matches!(self.outcome, Outcome::VerifiedMinimum | Outcome::ClosedForm | Outcome::NothingToFair)
+        matches!(
+            self.outcome,
+            Outcome::VerifiedMinimum | Outcome::BoundedMinimum | Outcome::ClosedForm | Outcome::NothingToFair
+        )
     }
 
     /// The stopping test was met (a minimum or a saddle; closed forms and nothing-to-fair trivially).
     pub fn converged(&self) -> bool {
-        matches!(
-            self.outcome,
-            Outcome::VerifiedMinimum | Outcome::ClosedForm | Outcome::NothingToFair | Outcome::Saddle
-        )
+        self.is_verified_minimum() || self.outcome == Outcome::Saddle
     }
 
-    /// ∇²F is positive definite at the result (and the weights did not collapse).
+    /// The result is a verified local minimum (the same as [`Self::is_verified_minimum`]: a positive definite
+    /// Hessian at a point where the gradient test failed is no minimum).
     pub fn local_minimum(&self) -> bool {
-        self.hessian_positive_definite && self.outcome != Outcome::DegenerateDrift
+        self.is_verified_minimum()
+    }
+
+    /// This report where it is a verified minimum (its weights are written), else [`Self::kept`] with the
+    /// element's own `weights`.
+    pub fn written_or_kept(self, weights: &[f64]) -> Self {
+        if self.is_verified_minimum() {
+            self
+        } else {
+            self.kept(weights.to_vec())
+        }
+    }
+
+    /// The report of an element whose weights are kept as they were (`weights`, the document's own), with
+    /// `before` as their value: what a solve that reached no verified minimum leaves, so that the report says
+    /// what is written. The outcome, the iterations and the reason stay the solve's.
+    pub fn kept(self, weights: Vec<f64>) -> Self {
+        FairingReport { after: self.before, weights, active_bounds: Vec::new(), ..self }
     }
 
     /// The element had no weight to move.
@@ -116,10 +175,18 @@ impl serde::Serialize for FairingReport {
         use serde::ser::SerializeStruct;
         let optional = usize::from(self.nothing_to_fair())
             + usize::from(self.normalisation.is_some())
-            + usize::from(!self.corners.is_empty());
-        let mut st = s.serialize_struct("FairingReport", 7 + optional)?;
-        st.serialize_field("before", &self.before)?;
-        st.serialize_field("after", &self.after)?;
+            + usize::from(!self.corners.is_empty())
+            + usize::from(!self.active_bounds.is_empty());
+        let mut st = s.serialize_struct("FairingReport", 8 + optional)?;
+        st.serialize_field("outcome", self.outcome.as_str())?;
+        // An element left alone where its criterion has no value (a bending end whose points coincide)
+        // prints none; every other report's values are finite (the CLI checks).
+        if self.before.is_finite() || !self.nothing_to_fair() {
+            st.serialize_field("before", &self.before)?;
+        }
+        if self.after.is_finite() || !self.nothing_to_fair() {
+            st.serialize_field("after", &self.after)?;
+        }
         st.serialize_field("iterations", &self.iterations)?;
         st.serialize_field("converged", &self.converged())?;
         st.serialize_field("local_minimum", &self.local_minimum())?;
@@ -128,12 +195,29 @@ impl serde::Serialize for FairingReport {
         if self.nothing_to_fair() {
             st.serialize_field("nothing_to_fair", &true)?;
         }
+        if !self.active_bounds.is_empty() {
+            st.serialize_field("active_bounds", &self.active_bounds)?;
+        }
         if let Some(n) = &self.normalisation {
             st.serialize_field("normalisation", n)?;
         }
         if !self.corners.is_empty() {
             st.serialize_field("corners", &self.corners)?;
         }
+        st.end()
+    }
+}
+
+/// A weight on its bound as `ratbez fair` prints it.
+#[cfg(feature = "serde")]
+impl serde::Serialize for ActiveBound {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut st = s.serialize_struct("ActiveBound", 4)?;
+        st.serialize_field("index", &self.index)?;
+        st.serialize_field("bound", if self.side == Side::Lower { "lower" } else { "upper" })?;
+        st.serialize_field("value", &self.bound)?;
+        st.serialize_field("multiplier", &self.multiplier)?;
         st.end()
     }
 }
@@ -179,6 +263,6 @@ mod tests {
             hessian_positive_definite: true,
             ..r(Outcome::ClosedForm)
         };
-        assert!(!budget.converged() && budget.local_minimum() && !budget.is_verified_minimum());
+        assert!(!budget.converged() && !budget.local_minimum() && !budget.is_verified_minimum());
     }
 }

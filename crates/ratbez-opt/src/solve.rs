@@ -10,12 +10,14 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
 use ratbez_core::ElementPath;
 
+pub use crate::bounds::{Side, WeightBounds};
 use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
 use crate::factor::Factor;
 use crate::report::{FairingReport, Outcome};
 use crate::trust_step::trust_step;
 use extrapolate::extrapolate;
+pub use restart::minimise_with_restart;
 use state::SolveState;
 
 /// Solver settings.
@@ -27,11 +29,13 @@ pub struct SolveOptions {
     pub gtol: f64,
     /// Initial trust radius in log-weights.
     pub radius: f64,
+    /// Bounds on every free weight (`None`: only ω > 0). A start outside them is moved onto them.
+    pub bounds: Option<WeightBounds>,
 }
 
 impl Default for SolveOptions {
     fn default() -> Self {
-        SolveOptions { max_iters: 100, gtol: 1e-10, radius: 1.0 }
+        SolveOptions { max_iters: 100, gtol: 1e-10, radius: 1.0, bounds: None }
     }
 }
 
@@ -162,6 +166,7 @@ where
 {
     radius: f64,
     gtol: f64,
+    bounds: Option<WeightBounds>,
     /// The starting weights until `init`, then unused.
     start: Option<Vector<D>>,
     /// The current point, `points[cur]`, and a second one that an optimistic step evaluates into (taken
@@ -227,18 +232,29 @@ where
         let newton = cur.chol.as_ref().map(|ch| -ch.solve(&cur.gy));
         let newton_norm = newton.as_ref().map_or(f64::INFINITY, |p| p.norm());
         let newton = newton.filter(|_| newton_norm <= self.radius);
-        let interior = newton.is_some();
+        let mut interior = newton.is_some();
         let short = interior && newton_norm <= SHORT_STEP;
-        let step = match newton {
+        let mut step = match newton {
             Some(p) => p,
             None => trust_step(&cur.gy, &cur.hy, cur.chol.as_ref(), self.radius),
         };
         // The model's decrease −(g·s + ½sᵀHs); at the Newton step Hs = −g it is −½g·s, without the product
         // Hs (and without its cancellation).
-        let pred =
+        let mut pred =
             if interior { -0.5 * cur.gy.dot(&step) } else { -(cur.gy.dot(&step) + 0.5 * step.dot(&(&cur.hy * &step))) };
         let exp_s = step.map(growth::exp_step);
         let mut w_new = cur.w.component_mul(&exp_s);
+        // With bounds, the step above stands while no bound holds a weight and it stays in the box (then the
+        // iteration is the unbounded one); otherwise the bounded step replaces it (see `bounds::bounded_step`).
+        let mut clipped = false;
+        if let Some(b) = self.bounds {
+            let held = cur.w.iter().zip(cur.gy.iter()).any(|(w, g)| b.binding(*w, *g));
+            if held || w_new.iter().any(|v| !(*v >= b.lo && *v <= b.hi)) {
+                (step, pred) = bounds::bounded_step(&cur.w, &cur.gy, &cur.hy, b, self.radius);
+                w_new = bounds::apply(&cur.w, &step, b);
+                (interior, clipped) = (false, true);
+            }
+        }
         let optimistic = interior && (trusted || short);
         let (f_new, spare_weights) = if optimistic {
             let spare = spare_slot.get_or_insert_with(|| o.blank());
@@ -268,7 +284,7 @@ where
         }
         self.last_ratio = ratio;
         let mut moved = false;
-        if interior && ratio > UNDERSHOOT && pred > 1e3 * noise {
+        if interior && !clipped && ratio > UNDERSHOOT && pred > 1e3 * noise {
             // At t = 2, the walk's usual end, the weights are w ⊙ exp(s)², without a second exp per weight
             // (it differs from exp(2s) by rounding only).
             let along = |t: f64| {
@@ -279,7 +295,11 @@ where
                 }
             };
             let phi = |t: f64| o.criterion.value(along(t).as_slice());
-            let t = extrapolate(phi, (cur.f, f_new), (2.0 * self.radius / snorm).min(EXTRAPOLATION));
+            let mut t_max = (2.0 * self.radius / snorm).min(EXTRAPOLATION);
+            if let Some(b) = self.bounds {
+                t_max = bounds::feasible_length(&cur.w, &step, b, t_max);
+            }
+            let t = extrapolate(phi, (cur.f, f_new), t_max);
             if t > 1.0 {
                 w_new = along(t);
                 moved = true;
@@ -325,12 +345,22 @@ where
     /// Converged: the relative gradient test, or — for minima whose value is 0 up to rounding, where no
     /// relative test can pass — a positive definite Hessian whose Newton step changes no weight by more than
     /// 10⁻¹² relative (the iterate is where Newton's method would put it, to machine precision).
+    /// With bounds the gradient is the projected one (0 where a bound holds a weight: its multiplier has
+    /// the right sign) and the Newton step is the one on the weights no bound holds — the first-order KKT
+    /// conditions; the second-order one is checked on the result (`reduced_positive_definite`).
     fn test(&self, p: &Point<D>) -> bool {
-        let g = p.gy.amax();
+        let held = self.bounds.filter(|b| p.w.iter().zip(p.gy.iter()).any(|(w, g)| b.binding(*w, *g)));
+        let g = match held {
+            None => p.gy.amax(),
+            Some(b) => p.w.iter().zip(p.gy.iter()).map(|(w, g)| b.projected(*w, *g).abs()).fold(0.0, f64::max),
+        };
         if g <= self.gtol * p.f.abs().max(START_SHARE * self.f_start.abs()).max(FTINY) {
             return true;
         }
         if g <= 1e-6 * (p.f.abs() + self.f_start.abs()).max(p.hy.diagonal().amax()) {
+            if let Some(b) = held {
+                return bounds::reduced_newton_amax(&p.w, &p.gy, &p.hy, b).is_some_and(|s| s <= 1e-12);
+            }
             if let Some(ch) = &p.chol {
                 return ch.solve(&p.gy).amax() <= 1e-12;
             }
@@ -390,11 +420,14 @@ where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     let solver_err = |e: Error| OptError::Solver { what: ElementPath::element("fairing"), reason: e.to_string() };
-    let w0 = Vector::<D>::from_fn_generic(dim, Const::<1>, |i, _| start[i]);
+    let bounds = opts.bounds;
+    let w0 = Vector::<D>::from_fn_generic(dim, Const::<1>, |i, _| bounds.map_or(start[i], |b| b.clamp(start[i])));
+    let moved_start = w0.iter().zip(start).any(|(a, b)| a != b);
     let mut points = [None, None];
     let solver = TrustNewton::<D> {
         radius: opts.radius,
         gtol: opts.gtol,
+        bounds,
         start: Some(w0),
         points: &mut points,
         cur: 0,
@@ -415,12 +448,23 @@ where
     let cur = solver.points[solver.cur]
         .take()
         .ok_or_else(|| OptError::Solver { what: ElementPath::element("fairing"), reason: "no result".into() })?;
-    let positive_definite = Factor::new(&cur.hw).is_some();
-    let outcome =
+    let active_bounds =
+        bounds.map_or_else(Vec::new, |b| bounds::active_bounds(&cur.w, &cur.gy, b, || criterion.free_weight_indices()));
+    let positive_definite = match bounds {
+        Some(b) if !active_bounds.is_empty() => bounds::reduced_positive_definite(&cur.w, &cur.gy, &cur.hw, b),
+        _ => Factor::new(&cur.hw).is_some(),
+    };
+    let mut outcome =
         Outcome::of_iteration(solver.converged, positive_definite, solver.degenerate, iterations >= opts.max_iters);
+    if outcome == Outcome::VerifiedMinimum && !active_bounds.is_empty() {
+        outcome = Outcome::BoundedMinimum;
+    }
+    // `before` is the criterion at the caller's start, also where the bounds moved it.
+    let before = if moved_start { criterion.value(start) } else { solver.before };
     Ok(FairingReport {
         outcome,
-        before: solver.before,
+        active_bounds,
+        before,
         after: cur.f,
         iterations,
         weights: cur.w.iter().copied().collect(),
@@ -444,37 +488,10 @@ fn reason_text(reason: Option<&TerminationReason>) -> Cow<'static, str> {
     }
 }
 
-/// [`minimise`], and when the iteration from the criterion's start collapses towards zero weights
-/// (Remark 3.5c), once more from unit free weights (the polynomial-like start); the second result is taken
-/// only if it is a verified local minimum, and its `termination` says that it came from the restart.
-pub fn minimise_with_restart<C: Criterion + ?Sized>(criterion: &C, opts: &SolveOptions) -> Result<FairingReport> {
-    let first = minimise(criterion, opts)?;
-    if first.outcome != Outcome::DegenerateDrift {
-        return Ok(first);
-    }
-    let ones = vec![1.0; criterion.dim()];
-    if criterion.start() == ones || criterion.value(&ones).is_infinite() {
-        return Ok(first);
-    }
-    let second = minimise_from(criterion, &ones, opts)?;
-    if second.is_verified_minimum() {
-        Ok(FairingReport {
-            before: first.before,
-            iterations: first.iterations + second.iterations,
-            termination: format!(
-                "{} (restarted from unit weights: the document's weights drifted towards zero)",
-                second.termination
-            )
-            .into(),
-            ..second
-        })
-    } else {
-        Ok(first)
-    }
-}
-
+mod bounds;
 mod extrapolate;
 mod growth;
+mod restart;
 mod state;
 #[cfg(test)]
 mod tests;

@@ -330,8 +330,8 @@ fn a_grid_without_criterion_is_faired_jointly() {
     // Plate on each patch alone (what a grid without criterion got before) moves each side's boundary
     // weights on its own: the shared boundary curves part.
     let alone = grid.patches().iter().map(|t| {
-        let p = ratbez_core::document::Patch::Tensor(t.clone());
-        fair_patch(&p, None, [false; 4], &SolveOptions::default(), &what).unwrap().weights
+        let c = PlateCriterion::corners(t, &[], &what).unwrap();
+        c.weights(&minimise(&c, &SolveOptions::default()).unwrap().weights)
     });
     let cracked = regrid(&grid, alone).boundary_report(16, 1e-6);
     assert!(cracked.iter().any(|b| !b.g0 && b.position_gap > 1e-3), "{cracked:?}");

@@ -1,7 +1,7 @@
 //! The numbers of the thesis' worked examples, recomputed from their set-ups.
 
 use ratbez_core::curve::RationalBezier;
-use ratbez_core::document::{At, CriterionName, FairingSpec};
+use ratbez_core::document::{At, CriterionName, FairingSpec, WeightBoundsSetting, DEFAULT_WEIGHT_BOUNDS};
 use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
 use ratbez_opt::criterion::Criterion;
@@ -97,11 +97,20 @@ fn remark_3_5c_the_degenerate_valley_is_reported_not_claimed() {
     // second and third derivatives vanish at both ends (derivation in the criterion's docs).
     let p = [(-4.0, -1.0), (-4.0, -0.6), (-5.2, -0.8), (-5.2, 0.8), (-4.0, 0.6), (-4.0, 1.0)];
     let seg = RationalBezier::polynomial(p.iter().map(|&(x, y)| DVec3::new(x, y, 0.0)).collect()).unwrap();
-    let r = fair_segment(&seg, &stiffness(), &SolveOptions::default(), &ElementPath::element("bulge")).unwrap();
+    let unbounded = FairingSpec { weight_bounds: Some(WeightBoundsSetting::Unbounded), ..stiffness() };
+    let what = ElementPath::element("bulge");
+    let r = fair_segment(&seg, &unbounded, &SolveOptions::default(), &what).unwrap();
     assert!(!r.converged() && !r.local_minimum(), "{r:?}");
+    assert_eq!(r.outcome, ratbez_opt::Outcome::DegenerateDrift);
     assert!(r.termination.contains("Remark 3.5c"), "{r:?}");
-    assert!(r.weights.iter().all(|w| *w > 0.0));
-    assert!((r.weights[1] - 0.2).abs() < 1e-3 && r.weights[2] < 1e-4, "{:?}", r.weights);
+    // The document's weights are kept, and the report says so: `after` is their value.
+    assert_eq!(r.weights, seg.weights());
+    assert_eq!(r.after, r.before);
+    // With the default bounds the same valley has a constrained minimum, on the lower bound.
+    let r = fair_segment(&seg, &stiffness(), &SolveOptions::default(), &what).unwrap();
+    assert_eq!(r.outcome, ratbez_opt::Outcome::BoundedMinimum, "{r:?}");
+    assert!(r.after < r.before && r.active_bounds.iter().all(|b| b.multiplier >= 0.0), "{r:?}");
+    assert!(r.active_bounds.iter().any(|b| b.index == 2 && b.bound == DEFAULT_WEIGHT_BOUNDS.0), "{r:?}");
 }
 
 #[test]

@@ -90,6 +90,80 @@ pub enum Continuity {
     G2,
 }
 
+/// The bounds a spec without `weight_bounds` gets: [`DEFAULT_WEIGHT_BOUNDS`].0 ≤ ω ≤ `.1` on every free
+/// weight, in the criterion's normal form (docs/fairing.md says how they were chosen).
+pub const DEFAULT_WEIGHT_BOUNDS: (f64, f64) = (0.1, 10.0);
+
+/// `weight_bounds`: `[lo, hi]` on every free weight (in the criterion's normal form), or `"none"` for only
+/// ω > 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WeightBoundsSetting {
+    /// lo ≤ ω ≤ hi.
+    Range(f64, f64),
+    /// No bounds but ω > 0 (the degenerate infimum of Remark 3.5c can then be approached).
+    Unbounded,
+}
+
+impl WeightBoundsSetting {
+    /// The bounds as (lo, hi), `None` when unbounded.
+    pub fn range(&self) -> Option<(f64, f64)> {
+        match *self {
+            WeightBoundsSetting::Range(lo, hi) => Some((lo, hi)),
+            WeightBoundsSetting::Unbounded => None,
+        }
+    }
+
+    /// Why these are not bounds, if they are not: 0 < lo ≤ hi < ∞.
+    pub fn check(&self) -> std::result::Result<(), String> {
+        match *self {
+            WeightBoundsSetting::Range(lo, _) if !(lo > 0.0 && lo.is_finite()) => {
+                Err(format!("the lower bound must be finite and > 0, got {lo}"))
+            }
+            WeightBoundsSetting::Range(lo, hi) if !(hi.is_finite() && hi >= lo) => {
+                Err(format!("the upper bound must be finite and ≥ the lower bound {lo}, got {hi}"))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+impl Serialize for WeightBoundsSetting {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            WeightBoundsSetting::Range(lo, hi) => [*lo, *hi].serialize(s),
+            WeightBoundsSetting::Unbounded => s.serialize_str("none"),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for WeightBoundsSetting {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = WeightBoundsSetting;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("\"none\" or a pair [lo, hi] with 0 < lo ≤ hi")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<WeightBoundsSetting, E> {
+                if v == "none" {
+                    Ok(WeightBoundsSetting::Unbounded)
+                } else {
+                    Err(E::invalid_value(de::Unexpected::Str(v), &self))
+                }
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<WeightBoundsSetting, A::Error> {
+                let lo: f64 = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(0, &self))?;
+                let hi: f64 = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(1, &self))?;
+                if seq.next_element::<f64>()?.is_some() {
+                    return Err(de::Error::invalid_length(3, &self));
+                }
+                Ok(WeightBoundsSetting::Range(lo, hi))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
 /// The `fairing` object. Absent fields take the defaults of the criterion.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -117,12 +191,31 @@ pub struct FairingSpec {
     /// `"G1"` (default) or `"G2"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub continuity: Option<Continuity>,
+    /// Bounds on the free weights (default [`DEFAULT_WEIGHT_BOUNDS`]; not used by `bending`, a closed form,
+    /// nor by the joint solve of `continuity: "G2"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weight_bounds: Option<WeightBoundsSetting>,
 }
 
 impl FairingSpec {
     /// A spec with only the criterion set.
     pub fn new(criterion: CriterionName) -> Self {
-        FairingSpec { criterion, alpha: None, beta: None, a0: None, a1: None, at: None, fixed: None, continuity: None }
+        FairingSpec {
+            criterion,
+            alpha: None,
+            beta: None,
+            a0: None,
+            a1: None,
+            at: None,
+            fixed: None,
+            continuity: None,
+            weight_bounds: None,
+        }
+    }
+    /// The bounds on the free weights as (lo, hi): the spec's, [`DEFAULT_WEIGHT_BOUNDS`] when it has none,
+    /// `None` for `"none"`.
+    pub fn weight_bounds(&self) -> Option<(f64, f64)> {
+        self.weight_bounds.map_or(Some(DEFAULT_WEIGHT_BOUNDS), |b| b.range())
     }
     /// α (default 0.8).
     pub fn alpha(&self) -> f64 {
@@ -198,18 +291,17 @@ impl FairingSpec {
                     .into(),
             ));
         }
-        if self.criterion == CriterionName::Bending {
-            if self.fixed.is_some() {
-                return Err(bad("fixed", "criterion \"bending\" has a closed form with no fixed weights".into()));
+        // A segment `bending` does not apply to (not a cubic) is left as it is and reported, not refused.
+        if self.criterion == CriterionName::Bending && self.fixed.is_some() {
+            return Err(bad("fixed", "criterion \"bending\" has a closed form with no fixed weights".into()));
+        }
+        if let Some(b) = &self.weight_bounds {
+            b.check().map_err(|reason| bad("weight_bounds", reason))?;
+            if b.range().is_some() && self.criterion == CriterionName::Bending {
+                return Err(bad("weight_bounds", "criterion \"bending\" is a closed form with no bounds".into()));
             }
-            if let Some((j, s)) = curve.segments.iter().enumerate().find(|(_, s)| s.points.len() != 4) {
-                return Err(CoreError::Invalid {
-                    path: path.field("criterion"),
-                    reason: format!(
-                        "\"bending\" needs cubic segments; segment {j} has degree {}",
-                        s.points.len().saturating_sub(1)
-                    ),
-                });
+            if b.range().is_some() && self.continuity() == Continuity::G2 {
+                return Err(bad("weight_bounds", "the joint solve of continuity \"G2\" has no weight bounds".into()));
             }
         }
         for &k in self.fixed() {

@@ -17,7 +17,7 @@ pub mod json_format;
 mod parse_parallel;
 mod surface;
 
-pub use fairing::{At, Continuity, CriterionName, FairingSpec};
+pub use fairing::{At, Continuity, CriterionName, FairingSpec, WeightBoundsSetting, DEFAULT_WEIGHT_BOUNDS};
 pub use io::{
     read_document, read_document_built, read_document_limited, save_atomic, save_atomic_bytes, save_atomic_with,
 };

@@ -118,12 +118,21 @@ pub struct SurfaceFairingSpec {
     /// Weights held: [i, j] for tensor patches, [i, j, k] for triangles.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fixed: Option<Vec<Vec<usize>>>,
+    /// Bounds on the free weights (default [`super::fairing::DEFAULT_WEIGHT_BOUNDS`]; not used by `twist`, a
+    /// closed form).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weight_bounds: Option<super::fairing::WeightBoundsSetting>,
 }
 
 impl SurfaceFairingSpec {
     /// The criterion with its defaults.
     pub fn new(criterion: SurfaceCriterionName) -> Self {
-        SurfaceFairingSpec { criterion, alpha: None, beta: None, at: None, fixed: None }
+        SurfaceFairingSpec { criterion, alpha: None, beta: None, at: None, fixed: None, weight_bounds: None }
+    }
+    /// The bounds on the free weights as (lo, hi): the spec's, the default when it has none, `None` for
+    /// `"none"`.
+    pub fn weight_bounds(&self) -> Option<(f64, f64)> {
+        self.weight_bounds.map_or(Some(super::fairing::DEFAULT_WEIGHT_BOUNDS), |b| b.range())
     }
     /// α, or its default.
     pub fn alpha(&self) -> f64 {
@@ -272,6 +281,12 @@ impl SurfaceFairingSpec {
             let on_boundary = *u == 0.0 || *u == 1.0 || *v == 0.0 || *v == 1.0;
             if !((0.0..=1.0).contains(u) && (0.0..=1.0).contains(v) && on_boundary) {
                 return Err(bad(path.entry("at", k), format!("[{u}, {v}] is not a boundary point of [0, 1]²")));
+            }
+        }
+        if let Some(b) = &self.weight_bounds {
+            b.check().map_err(|reason| bad(f("weight_bounds"), reason))?;
+            if b.range().is_some() && self.criterion == SurfaceCriterionName::Twist {
+                return Err(bad(f("weight_bounds"), "\"twist\" is a closed form with no bounds".into()));
             }
         }
         if self.criterion == SurfaceCriterionName::Twist && self.fixed.is_some() {

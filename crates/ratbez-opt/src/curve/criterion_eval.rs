@@ -458,4 +458,7 @@ impl Criterion for SegmentCriterion {
     fn weights(&self, x: &[f64]) -> Vec<f64> {
         self.full(x)
     }
+    fn free_weight_indices(&self) -> Vec<usize> {
+        self.free.clone()
+    }
 }

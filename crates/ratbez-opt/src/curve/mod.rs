@@ -8,7 +8,7 @@ mod g2;
 mod segment_criterion;
 mod vector_jet;
 
-pub use bending::{bending_energy_at_ends, fair_bending, BendingSegment};
+pub use bending::{bending_energy_at_ends, bending_energy_sum, fair_bending, fair_bending_each, BendingSegment};
 pub use g2::{
     fair_curve_g2, g2_reachability, make_g2, refair_curve_g2, refair_curve_g2_within, refair_segments_g2_within,
     G2Report, G2Window, JointReport, WINDOW_TOLERANCE,

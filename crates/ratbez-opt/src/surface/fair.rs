@@ -8,7 +8,7 @@ use super::twist::{twist_weights_in_grid, TwistCorner};
 use super::{triangle_stiffness, PlateCriterion, PlateNormalisation};
 use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
-use crate::fair::in_order;
+use crate::fair::{in_order, left_alone, with_bounds};
 use crate::params::Stiffness;
 use crate::report::{FairingReport, Outcome};
 use crate::solve::{minimise, SolveOptions};
@@ -70,10 +70,18 @@ fn twist_report(t: &TensorPatch, shared: [bool; 4], what: &ElementPath) -> Resul
     Ok(FairingReport { corners, ..FairingReport::exact(outcome, before, after, weights, &termination) })
 }
 
-fn solved(c: &dyn Criterion, opts: &SolveOptions, normalisation: String) -> Result<FairingReport> {
+fn solved(c: &dyn Criterion, opts: &SolveOptions, normalisation: String, own: &[f64]) -> Result<FairingReport> {
     let s = crate::solve::minimise_with_restart(c, opts)?;
     let free = s.weights.clone();
-    Ok(FairingReport { weights: c.weights(&free), normalisation: Some(normalisation), ..s })
+    Ok(FairingReport { weights: c.weights(&free), normalisation: Some(normalisation), ..s }.written_or_kept(own))
+}
+
+/// The weights of a patch as the document lists them (row-major for a tensor patch).
+fn own_weights(p: &Patch) -> &[f64] {
+    match p {
+        Patch::Tensor(t) => t.weights(),
+        Patch::Triangle(t) => t.weights(),
+    }
 }
 
 /// How one patch is faired under `spec`: the one dispatch of [`fair_surface`] and [`energy_surface`].
@@ -153,14 +161,23 @@ pub fn fair_patch(
     what: &ElementPath,
 ) -> Result<FairingReport> {
     let own = spec.cloned().unwrap_or_else(|| default_spec(p));
-    match patch_method(p, &own, true, what)? {
+    let alone = |e: &OptError| left_alone(own_weights(p).to_vec(), f64::NAN, e);
+    let method = match patch_method(p, &own, true, what) {
+        Err(e) if e.not_applicable().is_some() => return Ok(alone(&e)),
+        m => m.map_err(|e| e.located(what))?,
+    };
+    match method {
         PatchMethod::Twist(t) => twist_report(t, shared, what),
         PatchMethod::Solve(..) if shared.contains(&true) => Err(OptError::BadSettings {
             what: what.clone(),
             reason: format!("criterion \"{}\" fairs the patches of a grid jointly", own.criterion.as_str()),
         }),
-        PatchMethod::Solve(c, normalisation) => solved(&*c, opts, normalisation),
+        PatchMethod::Solve(c, normalisation) => {
+            let opts = with_bounds(opts, own.weight_bounds(), what)?;
+            solved(&*c, &opts, normalisation, own_weights(p))
+        }
     }
+    .or_else(|e| if e.not_applicable().is_some() { Ok(alone(&e)) } else { Err(e) })
     .map_err(|e| e.located(what))
 }
 
@@ -229,18 +246,44 @@ pub fn fair_surface(
         c => c?,
     };
     let before = c.patch_values(&c.start());
-    let s = minimise(&c, opts).map_err(|e| e.located(&what.field("grid")))?;
+    let opts = with_bounds(opts, spec.weight_bounds(), what)?;
+    let s = minimise(&c, &opts).map_err(|e| e.located(&what.field("grid")))?;
     let after = c.patch_values(&s.weights);
     let weights = c.patch_weights(&s.weights);
     Ok((0..grid.patches().len())
-        .map(|k| FairingReport {
-            before: before[k],
-            after: after[k],
-            weights: weights[k].clone(),
-            normalisation: Some(describe(c.normalisation())),
-            ..s.clone()
+        .map(|k| {
+            // The joint solve's bounds, each named in its own patch.
+            let active_bounds = s
+                .active_bounds
+                .iter()
+                .filter_map(|b| {
+                    let (patch, index) = grid_index(&c, b.index);
+                    (patch == k).then_some(crate::report::ActiveBound { index, ..*b })
+                })
+                .collect();
+            FairingReport {
+                before: before[k],
+                after: after[k],
+                weights: weights[k].clone(),
+                normalisation: Some(describe(c.normalisation())),
+                active_bounds,
+                ..s.clone()
+            }
+            .written_or_kept(grid.patches()[k].weights())
         })
         .collect())
+}
+
+/// The (patch, index in the patch) of the grid criterion's flat weight index.
+fn grid_index(c: &PlateCriterion, flat: usize) -> (usize, usize) {
+    let mut rest = flat;
+    for (k, len) in c.patch_lengths().into_iter().enumerate() {
+        if rest < len {
+            return (k, rest);
+        }
+        rest -= len;
+    }
+    (usize::MAX, rest)
 }
 
 /// Σ ‖Xuu‖² + 2‖Xuv‖² + ‖Xvv‖² at local points, from the geometry crate.
@@ -258,6 +301,20 @@ fn plate_sum(t: &TensorPatch, at: &[[f64; 2]]) -> f64 {
 pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what: &ElementPath) -> Result<Vec<f64>> {
     let jointly = faired_jointly(surface.grid.is_some(), spec);
     each_patch(surface, spec, what, |p, own, what| energy_patch(p, own, jointly, what))
+}
+
+/// The criterion on each patch: its value, or why the criterion does not apply to the patch (as
+/// [`fair_surface`] leaves it alone); other errors are the error.
+pub fn energy_surface_each(
+    surface: &Surface,
+    spec: Option<&SurfaceFairingSpec>,
+    what: &ElementPath,
+) -> Result<Vec<std::result::Result<f64, String>>> {
+    let jointly = faired_jointly(surface.grid.is_some(), spec);
+    each_patch(surface, spec, what, |p, own, what| match energy_patch(p, own, jointly, what) {
+        Err(e) if e.not_applicable().is_some() => Ok(Err(e.not_applicable().unwrap_or_default().to_string())),
+        v => v.map(Ok),
+    })
 }
 
 /// The criterion `spec` on one patch with its weights; `grid_plate`: the patch belongs to a grid

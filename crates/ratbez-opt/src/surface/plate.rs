@@ -191,6 +191,11 @@ impl PlateCriterion {
     pub fn normalisation(&self) -> PlateNormalisation {
         self.normalisation
     }
+    /// The number of weights of each patch.
+    pub fn patch_lengths(&self) -> Vec<usize> {
+        self.patches.iter().map(|p| p.base.len()).collect()
+    }
+
     /// (patch, row-major index) of each free weight.
     pub fn free_weights(&self) -> &[(usize, usize)] {
         &self.free
@@ -373,6 +378,11 @@ impl Criterion for PlateCriterion {
     }
     fn weight_ratio(&self, x: &[f64]) -> f64 {
         crate::criterion::range_ratio(self.fixed_range, x)
+    }
+    fn free_weight_indices(&self) -> Vec<usize> {
+        let offsets: Vec<usize> =
+            self.patches.iter().scan(0, |acc, p| Some(std::mem::replace(acc, *acc + p.base.len()))).collect();
+        self.free.iter().map(|&(k, i)| offsets[k] + i).collect()
     }
 }
 

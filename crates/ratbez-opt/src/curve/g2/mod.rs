@@ -150,6 +150,7 @@ fn solve(
         let own = if layout.criteria[s].is_none() { Outcome::NothingToFair } else { outcome.outcome(opts) };
         reports.push(FairingReport {
             outcome: own,
+            active_bounds: Vec::new(),
             before: before[s],
             after,
             iterations: outcome.iterations,
