@@ -3,7 +3,7 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use ratbez_core::curve::{CompositeCurve, RationalBezier};
-use ratbez_core::document::{Continuity, CriterionName, FairingSpec};
+use ratbez_core::document::{Continuity, CriterionName, FairingSpec, WeightBoundsSetting};
 use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
 use ratbez_opt::criterion::Criterion as _;
@@ -53,6 +53,20 @@ fn benches(c: &mut Criterion) {
 
     c.bench_function("stiffness_ends_quintic_from_unit_weights", |b| {
         b.iter(|| fair_segment(black_box(&quintic), &spec, &opts, &ElementPath::element("s")).unwrap())
+    });
+    // The same solve without bounds: the default bounds [0.1, 10] are inactive on this arch, so the two
+    // differ only by the bounds' checks (the goal: at most 1.3× the unbounded solve).
+    let unbounded = FairingSpec { weight_bounds: Some(WeightBoundsSetting::Unbounded), ..spec.clone() };
+    c.bench_function("stiffness_ends_quintic_from_unit_weights_unbounded", |b| {
+        b.iter(|| fair_segment(black_box(&quintic), &unbounded, &opts, &ElementPath::element("s")).unwrap())
+    });
+    let integral = FairingSpec::new(CriterionName::StiffnessIntegral);
+    let integral_unbounded = FairingSpec { weight_bounds: Some(WeightBoundsSetting::Unbounded), ..integral.clone() };
+    c.bench_function("stiffness_integral_quintic_from_unit_weights", |b| {
+        b.iter(|| fair_segment(black_box(&quintic), &integral, &opts, &ElementPath::element("s")).unwrap())
+    });
+    c.bench_function("stiffness_integral_quintic_from_unit_weights_unbounded", |b| {
+        b.iter(|| fair_segment(black_box(&quintic), &integral_unbounded, &opts, &ElementPath::element("s")).unwrap())
     });
 
     let crit = SegmentCriterion::stiffness_at_ends(
