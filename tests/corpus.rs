@@ -15,7 +15,9 @@ fn corpus() -> Vec<PathBuf> {
     let mut files: Vec<PathBuf> = [root.clone(), root.join("real")]
         .iter()
         .flat_map(|d| std::fs::read_dir(d).unwrap().map(|e| e.unwrap().path()))
-        .filter(|p| p.extension().is_some_and(|e| ["step", "stp", "igs", "iges", "dxf", "svg"].contains(&&*e.to_string_lossy())))
+        .filter(|p| {
+            p.extension().is_some_and(|e| ["step", "stp", "igs", "iges", "dxf", "svg"].contains(&&*e.to_string_lossy()))
+        })
         .collect();
     files.sort();
     assert!(files.len() >= 9, "{files:?}");

@@ -177,7 +177,7 @@ fn frame(c: &mut Criterion) {
                 &app.session,
                 &view,
                 &app.curves.display,
-                &app.curves.marks,
+                (&app.curves.marks, &app.curves.outcomes),
                 &mut app.curves.cache,
                 [[0.0, 0.0], [rect.width(), rect.height()]],
             )

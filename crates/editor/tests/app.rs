@@ -493,3 +493,114 @@ fn ctrl_shift_s_asks_where_to_save_and_ctrl_s_saves() {
     assert!(matches!(h.state().dialog, Some(Dialog::SaveAs { .. })), "{:?}", h.state().dialog);
     assert!(h.state().session.path.is_none(), "nothing saved yet");
 }
+
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures").join(name)
+}
+
+/// What the library (and so `ratbez fair`) reaches on each segment of curve `c`, with the weights it writes.
+fn library_outcomes(doc: &Document, c: usize) -> Vec<ratbez_opt::Outcome> {
+    let spec = doc.curves[c].fairing.clone().unwrap();
+    let reports =
+        ratbez_opt::fair_curve(&doc.composite(c).unwrap(), &spec, &SolveOptions::default(), &ElementPath::element("c"))
+            .unwrap();
+    reports.iter().map(|r| r.outcome).collect()
+}
+
+/// A real DXF imported in the editor and faired with the import's defaults: each segment reaches what
+/// `ratbez fair` reaches, and the panel says why the segments collapsed to a point were left alone.
+#[test]
+fn an_imported_real_file_fairs_as_the_cli_does_and_the_panel_says_why_a_segment_was_left() {
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    assert!(h.state_mut().session.import(&fixture("real/ezdxf-no_layouts.dxf")));
+    h.run_steps(2);
+    let imported = h.state().session.doc.document().clone();
+    assert_eq!(imported.curves[0].fairing.as_ref().unwrap().criterion, CriterionName::StiffnessIntegral);
+    let expected = library_outcomes(&imported, 0);
+    h.get_by_label("Fair all segments now").click();
+    h.run_steps(3);
+    let app = h.state();
+    let doc = app.session.doc.document();
+    for (s, want) in expected.iter().enumerate() {
+        let got = app.curves.outcomes.of(doc, 0, s).map(|r| r.outcome);
+        assert_eq!(got, Some(*want), "segment {s}");
+    }
+    assert!(expected.contains(&ratbez_opt::Outcome::NothingToFair));
+    // The point segments keep their weights; the panel's row says why.
+    assert_eq!(doc.curves[0].segments[6].weights, imported.curves[0].segments[6].weights);
+    assert!(!h.query_all_by_label_contains("every control point is the same point").collect::<Vec<_>>().is_empty());
+}
+
+/// Under the stiffness at the ends a real IGES curve's segments end on the default lower bound: the editor
+/// reaches the library's bounded minima, marks the weights in the weights panel and rings the points on the
+/// canvas.
+#[test]
+fn weights_on_their_bound_are_marked_in_the_panel_and_on_the_canvas() {
+    let mut h = harness(EditorApp::new(None, Recent::default()));
+    h.run_steps(2);
+    assert!(h.state_mut().session.import(&fixture("occt-shapes.igs")));
+    // The view fitted to the imported curves (as F does), so that every point is on the canvas.
+    h.state_mut().curves.view = None;
+    h.run_steps(2);
+    h.state_mut().curves.active_curve = 2;
+    h.run_steps(2);
+    h.get_by_label("criterion").click();
+    h.run_steps(2);
+    h.get_by_label("stiffness").click();
+    h.run_steps(3);
+    let app = h.state();
+    let doc = app.session.doc.document().clone();
+    assert_eq!(doc.curves[2].fairing.as_ref().unwrap().criterion, CriterionName::Stiffness);
+    let before = {
+        let mut d = doc.clone();
+        // The library from the imported weights: the editor faired from them.
+        d.curves[2].segments =
+            Document::from_json(&std::fs::read_to_string(scratch_import("occt-shapes.igs")).unwrap()).unwrap().curves
+                [2]
+            .segments
+            .clone();
+        d
+    };
+    let expected = library_outcomes(&before, 2);
+    assert!(expected.iter().all(|o| *o == ratbez_opt::Outcome::BoundedMinimum), "{expected:?}");
+    for (s, want) in expected.iter().enumerate() {
+        assert_eq!(app.curves.outcomes.of(&doc, 2, s).map(|r| r.outcome), Some(*want), "segment {s}");
+    }
+    assert!(!h.query_all_by_label_contains("at its lower bound 0.1").collect::<Vec<_>>().is_empty());
+    assert!(!h.query_all_by_label_contains("0.10000 lo").collect::<Vec<_>>().is_empty());
+    let scene = app.curves.painted.scene().expect("a painted scene");
+    let rings = scene
+        .prims
+        .iter()
+        .filter(|p| matches!(p, editor::render::Prim::Polyline { colour, .. } if *colour == editor::render::palette::AT_BOUND))
+        .count();
+    // Every weight on its bound whose point lies on the canvas has its ring.
+    let on_canvas = |q: [f64; 2]| {
+        let (lo, size) = (scene.min, scene.size);
+        (0..2).all(|k| q[k] as f32 >= lo[k] && q[k] as f32 <= lo[k] + size[k])
+    };
+    let visible = (0..expected.len())
+        .flat_map(|s| app.curves.outcomes.of(&doc, 2, s).unwrap().active_bounds.iter().map(move |b| (s, b.index)))
+        .filter(|&(s, index)| {
+            on_canvas(
+                app.curves
+                    .view
+                    .unwrap()
+                    .to_screen(app.session.doc.point(PointId { curve: 2, segment: s, index }).unwrap()),
+            )
+        })
+        .count();
+    assert!(visible >= 4, "{visible} weights on their bound on the canvas");
+    assert_eq!(rings, visible);
+}
+
+/// The document `ratbez import` writes for a fixture (the editor's import is the same library call).
+fn scratch_import(name: &str) -> PathBuf {
+    let bytes = std::fs::read(fixture(name)).unwrap();
+    let format = ratbez_exchange::Format::from_path(&fixture(name)).unwrap();
+    let (doc, _) = ratbez_exchange::import(&bytes, format).unwrap();
+    let p = scratch("import").join(format!("{name}.json"));
+    std::fs::write(&p, doc.to_json()).unwrap();
+    p
+}

@@ -15,7 +15,8 @@ const CANVAS: [[f32; 2]; 2] = [[0.0, 0.0], [1600.0, 900.0]];
 
 fn scene_of(session: &Session, view: &View, marks: &Marks) -> Vec<Prim> {
     let display = Display { samples: 64, ..Display::default() };
-    build(session, view, &display, marks, &mut SampleCache::default(), CANVAS).prims
+    let outcomes = editor::curve::outcomes::Outcomes::default();
+    build(session, view, &display, (marks, &outcomes), &mut SampleCache::default(), CANVAS).prims
 }
 
 /// The view of the chain's model x from `x0` to `x1` (the chain runs along x, 1.5 units a segment).

@@ -21,10 +21,12 @@ fn main() {
     let mut moved = arch;
     moved[2] += DVec3::new(0.05, 0.08, 0.0);
     let seg = RationalBezier::new(moved.clone(), faired.weights.clone()).expect("a segment");
-    let mut crit = SegmentCriterion::stiffness_at_ends(&seg, Stiffness { alpha: 0.8, beta: 0.2 }, EndFactors::EQUAL, &[], &what)
-        .expect("a criterion");
+    let mut crit =
+        SegmentCriterion::stiffness_at_ends(&seg, Stiffness { alpha: 0.8, beta: 0.2 }, EndFactors::EQUAL, &[], &what)
+            .expect("a criterion");
     let x_prev = crit.start();
-    let bounds = std::env::args().nth(1).is_some_and(|a| a == "bounded").then(|| WeightBounds::try_new(0.1, 10.0).unwrap());
+    let bounds =
+        std::env::args().nth(1).is_some_and(|a| a == "bounded").then(|| WeightBounds::try_new(0.1, 10.0).unwrap());
     let budget = SolveOptions { max_iters: 8, bounds, ..Default::default() };
     let mut total = 0.0;
     for _ in 0..1000 {

@@ -163,7 +163,7 @@ fn report(ws: &mut CurveWorkspace, s: &mut Session, r: Vec<Refaired>, time: Dura
         .iter()
         .filter(|x| !x.ok() && !x.interim)
         .map(|x| {
-            let why = if !x.report.converged() { "not converged" } else { "not a local minimum (saddle)" };
+            let why = x.report.outcome.as_str().replace('_', " ");
             format!("segment {}: {why} after {} iterations ({})", x.segment, x.report.iterations, x.report.termination)
         })
         .collect();
@@ -179,6 +179,7 @@ fn report(ws: &mut CurveWorkspace, s: &mut Session, r: Vec<Refaired>, time: Dura
     } else {
         Status::warn(format!("weights kept where the solver failed — {}", bad.join("; ")))
     };
+    ws.outcomes.record(s.doc.document(), &r);
     ws.last_refair = LastRefair { segments: r, time, count: ws.last_refair.count + 1 };
 }
 

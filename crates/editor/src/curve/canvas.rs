@@ -231,7 +231,7 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
     ws.view = Some(view);
 
     let rect_px = [[rect.min.x, rect.min.y], [rect.width(), rect.height()]];
-    let drawn = scene::build(s, &view, &ws.display, &ws.marks, &mut ws.cache, rect_px);
+    let drawn = scene::build(s, &view, &ws.display, (&ws.marks, &ws.outcomes), &mut ws.cache, rect_px);
     ws.painted.paint(&painter.with_clip_rect(rect), drawn, None);
     if let Some(r) = ws.cache.colour_range {
         let label = ws.display.offset.map_or("curvature κ", |k| k.label());

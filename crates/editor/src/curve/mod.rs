@@ -6,6 +6,7 @@ pub mod canvas;
 pub mod commands;
 pub mod display;
 mod lod;
+pub mod outcomes;
 pub mod overlay;
 pub mod panel;
 pub mod pen;
@@ -120,6 +121,8 @@ pub struct CurveWorkspace {
     pub active_curve: usize,
     /// The last re-fair.
     pub last_refair: LastRefair,
+    /// What the last fair of each segment reached (the panel's reasons, the canvas' bound rings).
+    pub outcomes: outcomes::Outcomes,
     /// Snap dragged points to the grid.
     pub snap: bool,
     /// The drag in progress.
@@ -150,6 +153,7 @@ impl CurveWorkspace {
             readout: Default::default(),
             active_curve: 0,
             last_refair: LastRefair::default(),
+            outcomes: Default::default(),
             snap: false,
             drag: None,
             painted: Painted::default(),

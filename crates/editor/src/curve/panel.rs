@@ -2,7 +2,7 @@
 //! read-outs and the display settings. It reads the session and emits [`CurveAction`]s; only its own
 //! display settings change here.
 
-use ratbez_core::document::{At, Continuity, CriterionName, FairingSpec};
+use ratbez_core::document::{At, Continuity, CriterionName, FairingSpec, WeightBoundsSetting, DEFAULT_WEIGHT_BOUNDS};
 
 use super::pen::PenAction;
 use super::scene::OffsetKind;
@@ -111,6 +111,13 @@ fn fairing_section(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out:
             chosen = Some(Some(FairingSpec { continuity, ..spec }));
         }
     }
+    if let Some(spec) =
+        current.clone().filter(|s| s.criterion != CriterionName::Bending && s.continuity() != Continuity::G2)
+    {
+        if let Some(bounds) = bounds_row(ui, spec.weight_bounds()) {
+            chosen = Some(Some(FairingSpec { weight_bounds: Some(bounds), ..spec }));
+        }
+    }
     if current.is_some() && ui.button("Fair all segments now").clicked() {
         chosen = Some(current.clone());
     }
@@ -174,14 +181,64 @@ fn weights_section(ws: &CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mu
                             }
                         });
                     } else {
-                        let text: Vec<String> = s.weights.iter().map(|w| format!("{w:.5}")).collect();
-                        ui.add(egui::Label::new(text.join("  ")).wrap_mode(egui::TextWrapMode::Extend));
+                        weights_row(ws, s, ui, (curve, si));
                     }
                     ui.end_row();
                 }
             });
         },
     );
+}
+
+/// The weight bounds: on or off, and lo ≤ hi when on; the new setting when it changed.
+fn bounds_row(ui: &mut egui::Ui, current: Option<(f64, f64)>) -> Option<WeightBoundsSetting> {
+    let mut changed = None;
+    ui.horizontal(|ui| {
+        let mut on = current.is_some();
+        if ui
+            .checkbox(&mut on, "weight bounds")
+            .on_hover_text("keep every free weight in [lo, hi] (normal form)")
+            .changed()
+        {
+            let (lo, hi) = DEFAULT_WEIGHT_BOUNDS;
+            changed = Some(if on { WeightBoundsSetting::Range(lo, hi) } else { WeightBoundsSetting::Unbounded });
+        }
+        if let Some((mut lo, mut hi)) = current {
+            let rl = ui.add(egui::DragValue::new(&mut lo).speed(0.01).range(1e-4..=1.0).prefix("lo "));
+            let rh = ui.add(egui::DragValue::new(&mut hi).speed(0.1).range(1.0..=1e4).prefix("hi "));
+            if (rl.changed() || rh.changed()) && lo <= hi {
+                changed = Some(WeightBoundsSetting::Range(lo, hi));
+            }
+        }
+    });
+    changed
+}
+
+/// One segment's weights (fairing on): a weight on its bound marked "lo" or "hi" in the colour of
+/// the canvas' ring, and what the last fair says of the segment where it is worth saying (why it was left
+/// alone, which weights rest on a bound, why the weights were kept).
+fn weights_row(ws: &CurveWorkspace, seg: &ratbez_core::document::SegmentDoc, ui: &mut egui::Ui, at: (usize, usize)) {
+    let report = ws.outcomes.of_weights(at, &seg.weights);
+    ui.horizontal(|ui| {
+        for (k, w) in seg.weights.iter().enumerate() {
+            let side = report.and_then(|r| r.active_bounds.iter().find(|b| b.index == k)).map(|b| b.side);
+            match side {
+                None => ui.add(egui::Label::new(format!("{w:.5}")).wrap_mode(egui::TextWrapMode::Extend)),
+                Some(side) => {
+                    let at = if side == ratbez_opt::Side::Lower { "lo" } else { "hi" };
+                    let [r, g, b, _] = crate::render::palette::AT_BOUND;
+                    let text = egui::RichText::new(format!("{w:.5} {at}")).color(egui::Color32::from_rgb(r, g, b));
+                    ui.add(egui::Label::new(text).wrap_mode(egui::TextWrapMode::Extend))
+                        .on_hover_text("on its bound (fairing.weight_bounds)")
+                }
+            };
+        }
+        if let (Some(tag), Some(why)) =
+            (report.and_then(super::outcomes::Outcomes::tag), report.and_then(super::outcomes::Outcomes::describe))
+        {
+            ui.add(egui::Label::new(egui::RichText::new(tag).weak())).on_hover_text(why);
+        }
+    });
 }
 
 fn readout_section(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui) {
@@ -204,6 +261,14 @@ fn readout_section(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui) {
             last.time.as_secs_f64() * 1e6,
             if bad > 0 { format!(", {bad} without a verified minimum") } else { String::new() }
         ));
+    }
+    // Why segments were left alone, rest on their bounds or kept their weights (the whole text, wrapped).
+    let notes = ws.outcomes.notes(s.doc.document(), curve);
+    for (k, why) in notes.iter().take(6) {
+        ui.label(egui::RichText::new(format!("segment {k}: {why}")).weak());
+    }
+    if notes.len() > 6 {
+        ui.label(egui::RichText::new(format!("… and {} more segments", notes.len() - 6)).weak());
     }
 }
 

@@ -8,11 +8,13 @@ use ratbez_core::document::{At, CriterionName, Document};
 use ratbez_core::DVec3;
 
 use super::lod::{self, Detail, Run};
+use super::outcomes::Outcomes;
 use super::view::{grid_step, View};
 use super::PointId;
 use crate::render::palette::*;
 use crate::render::{Prim, Scene};
 use crate::session::Session;
+use ratbez_opt::Side;
 
 pub use super::display::{Display, Marks, OffsetKind};
 
@@ -97,7 +99,7 @@ pub fn build(
     session: &Session,
     view: &View,
     display: &Display,
-    marks: &Marks,
+    (marks, outcomes): (&Marks, &Outcomes),
     cache: &mut SampleCache,
     [min, size]: [[f32; 2]; 2],
 ) -> Scene {
@@ -256,7 +258,9 @@ pub fn build(
                     Detail::Reduced => k == 0 || k == last,
                     Detail::Minimal | Detail::Hidden => false,
                 };
-                if !(shown || marked) {
+                // A weight on its bound is shown at every level of detail of a segment on the canvas.
+                let bound = if d == Detail::Hidden { None } else { outcomes.bound_of(doc, id) };
+                if !(shown || marked || bound.is_some()) {
                     continue;
                 }
                 let q = to(*p);
@@ -268,6 +272,9 @@ pub fn build(
                     (4.0, POINT)
                 };
                 prims.push(Prim::Disc { centre: q, radius, colour });
+                if let Some(side) = bound {
+                    prims.push(bound_ring(q, side));
+                }
                 if handles {
                     prims.push(Prim::Square { centre: weight_handle(q), half: 3.0, colour: HANDLE });
                 }
@@ -290,6 +297,19 @@ pub fn build(
         prims.push(Prim::Polyline { points: pts, width: 1.0, colour: SELECTED });
     }
     Scene { image_at: None, min, size, background: BACKGROUND, prims }
+}
+
+/// The ring around a control point whose weight rests on its bound after fairing: a circle of 9 px, open at the
+/// top for the lower bound and at the bottom for the upper one (the gap points the way the weight would go).
+fn bound_ring(q: [f32; 2], side: Side) -> Prim {
+    let gap = if side == Side::Lower { -std::f32::consts::FRAC_PI_2 } else { std::f32::consts::FRAC_PI_2 };
+    let points = (0..=20)
+        .map(|k| {
+            let a = gap + 0.35 + (std::f32::consts::TAU - 0.7) * k as f32 / 20.0;
+            [q[0] + 9.0 * a.cos(), q[1] + 9.0 * a.sin()]
+        })
+        .collect();
+    Prim::Polyline { points, width: 2.0, colour: AT_BOUND }
 }
 
 /// One sample for the density colours: |f| there, |f| on the interval after it, that interval and the

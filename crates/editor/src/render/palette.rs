@@ -35,6 +35,8 @@ pub const EXTREMUM: Rgba = [255, 240, 120, 255];
 pub const OSCULATING: Rgba = [200, 200, 120, 255];
 /// Weight handles (fairing off).
 pub const HANDLE: Rgba = [120, 230, 140, 255];
+/// The ring around a control point whose faired weight rests on its bound.
+pub const AT_BOUND: Rgba = [255, 140, 40, 255];
 /// Alternating segment colours (per-segment colouring of curve and teeth).
 pub const SEGMENTS: [Rgba; 4] =
     [[240, 240, 240, 255], [255, 190, 120, 255], [150, 230, 170, 255], [220, 160, 255, 255]];

@@ -28,12 +28,26 @@ impl Session {
             Ok((doc, report)) => {
                 self.replace_with(doc, None);
                 self.untitled = Some(format!("{} (imported, not saved as a document yet)", p.display()));
+                let set = |name: Option<&str>, bounds: Option<(f64, f64)>| {
+                    let within = bounds.map_or(String::new(), |(lo, hi)| format!(" within [{lo}, {hi}]"));
+                    name.map(|n| format!("{n}{within}"))
+                };
+                let curves =
+                    report.curve_fairing.as_ref().and_then(|f| set(Some(f.criterion.as_str()), f.weight_bounds()));
+                let surfaces =
+                    report.surface_fairing.as_ref().and_then(|f| set(Some(f.criterion.as_str()), f.weight_bounds()));
+                let fairing: Vec<String> =
+                    [curves.map(|c| format!("{c} on every curve")), surfaces.map(|c| format!("{c} on every surface"))]
+                        .into_iter()
+                        .flatten()
+                        .collect();
                 let mut msg = format!(
-                    "imported {} ({}): {} curves, {} surfaces; turn on a criterion to fair",
+                    "imported {} ({}): {} curves, {} surfaces; fairing set: {} (\"Fair all segments now\" fairs a curve)",
                     p.display(),
                     report.format,
                     report.curves,
-                    report.surfaces
+                    report.surfaces,
+                    if fairing.is_empty() { "none".to_string() } else { fairing.join(", ") }
                 );
                 if !report.skipped.is_empty() {
                     let names: Vec<String> =

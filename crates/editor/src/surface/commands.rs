@@ -166,6 +166,8 @@ pub struct SurfaceRefair {
     pub time: Duration,
     /// Patches whose weights were kept, with the reason.
     pub kept: Vec<(usize, String)>,
+    /// Patches with a verified result worth a word: left alone (why), or with weights on their bounds.
+    pub notes: Vec<(usize, String)>,
 }
 
 /// Re-fair surface `i` and take the weights of every patch that reached its optimum.
@@ -197,7 +199,7 @@ pub fn refair_surface_patches(
         PatchDoc::Triangle { degree, .. } => (*degree, *degree),
     });
     if patches.is_some() && jointly && grid_has_nothing_to_fair(degrees, spec) {
-        return Ok(SurfaceRefair { reports: Vec::new(), time: t0.elapsed(), kept: Vec::new() });
+        return Ok(SurfaceRefair { reports: Vec::new(), time: t0.elapsed(), kept: Vec::new(), notes: Vec::new() });
     }
     let reports: Vec<(usize, FairingReport)> = match patches.filter(|_| !jointly) {
         // Each patch on its own: only the touched ones are read (validated) and faired.
@@ -219,6 +221,11 @@ pub fn refair_surface_patches(
     };
     let mut kept = Vec::new();
     let mut taken = Vec::new();
+    let notes = reports
+        .iter()
+        .filter(|(_, r)| r.is_verified_minimum())
+        .filter_map(|(k, r)| crate::curve::outcomes::Outcomes::describe(r).map(|why| (*k, why)))
+        .collect();
     for (k, r) in &reports {
         // A corner next to a boundary shared in a grid is kept on purpose (G1), not refused.
         let bad_corner = r.corners.iter().find(|c| c.refused());
@@ -234,7 +241,7 @@ pub fn refair_surface_patches(
                 taken.push((*k, r.weights.clone()));
             }
         } else {
-            kept.push((*k, format!("weights kept: not a verified minimum ({})", r.termination)));
+            kept.push((*k, format!("weights kept: {} ({})", r.outcome.as_str().replace('_', " "), r.termination)));
         }
     }
     // One command: the surface is validated once, not once a patch (a 20 × 20 grid re-fair took 2 s).
@@ -242,5 +249,5 @@ pub fn refair_surface_patches(
         ed.apply_surface(&SurfaceCommand::SetPatchWeights { surface: i, weights: taken })?;
     }
     let reports = reports.into_iter().map(|(_, r)| r).collect();
-    Ok(SurfaceRefair { reports, time: t0.elapsed(), kept })
+    Ok(SurfaceRefair { reports, time: t0.elapsed(), kept, notes })
 }

@@ -188,6 +188,12 @@ fn readouts(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui, i: 
     for (p, why) in &ws.view.last.kept {
         warning_label(ui, format!("patch {p}: {why}"));
     }
+    for (p, why) in ws.view.last.notes.iter().take(20) {
+        ui.label(egui::RichText::new(format!("patch {p}: {why}")).weak());
+    }
+    if ws.view.last.notes.len() > 20 {
+        ui.label(egui::RichText::new(format!("… and {} more patches alike", ws.view.last.notes.len() - 20)).weak());
+    }
     if !ws.view.last.reports.is_empty() {
         ui.label(format!("last re-fair: {:.1} µs", ws.view.last.time.as_secs_f64() * 1e6));
     }
