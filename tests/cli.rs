@@ -630,3 +630,64 @@ fn fair_energy_and_eval_give_the_same_report_for_every_thread_count() {
         assert!(energy("1") == energy("2"), "{criterion:?}: energy differs between thread counts");
     }
 }
+
+/// A bilinear patch (as `import` makes of a planar face) and a triangle too small for (6.1) are left as they
+/// are with their reasons; the bicubic patch beside them and the curve are faired, and `energy` gives the
+/// values that exist.
+#[test]
+fn patches_the_criterion_does_not_apply_to_do_not_sink_the_document() {
+    let doc = r#"{ "ratbez": 1,
+      "curves": [ { "name": "c", "segments": [ { "points": [[0,0],[1,2],[3,2],[4,0]], "weights": [1,1,1,1] } ] } ],
+      "surfaces": [
+        { "name": "planar", "patches": [ { "type": "tensor", "points": [[[0,0,0],[0,1,0]],[[1,0,0],[1,1,0]]], "weights": [[1,2],[1,1]] } ] },
+        { "name": "bump", "patches": [ { "type": "tensor",
+            "points": [[[0,0,0],[0,1,0],[0,2,0],[0,3,0]],[[1,0,0],[1,1,2],[1,2,2],[1,3,0]],[[2,0,0],[2,1,2],[2,2,2],[2,3,0]],[[3,0,0],[3,1,0],[3,2,0],[3,3,0]]],
+            "weights": [[1,1,1,1],[1,2,2,1],[1,2,2,1],[1,1,1,1]] } ] },
+        { "name": "flat triangle", "patches": [ { "type": "triangle", "degree": 1, "points": [[0,0,0],[1,0,0],[0,1,0]], "weights": [1,1,1] } ] } ] }"#;
+    let p = scratch("mixed-patches.json", doc);
+    let out = p.with_file_name("mixed-patches-out.json");
+    let f = ratbez(&["fair", p.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(f.status.code(), Some(0), "{}", String::from_utf8_lossy(&f.stderr));
+    let v = json(&f);
+    assert!(
+        ["verified_minimum", "bounded_minimum"].contains(&v["curves"][0]["segments"][0]["outcome"].as_str().unwrap())
+    );
+    let planar = &v["surfaces"][0]["patches"][0];
+    assert_eq!(planar["outcome"], "nothing_to_fair", "{planar}");
+    assert!(planar["termination"].as_str().unwrap().contains("degree (1, 1)"), "{planar}");
+    assert!(
+        ["verified_minimum", "bounded_minimum"].contains(&v["surfaces"][1]["patches"][0]["outcome"].as_str().unwrap())
+    );
+    let triangle = &v["surfaces"][2]["patches"][0];
+    assert_eq!(triangle["outcome"], "nothing_to_fair", "{triangle}");
+    let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(written["surfaces"][0]["patches"][0]["weights"], serde_json::json!([[1.0, 2.0], [1.0, 1.0]]));
+    let e = json(&ratbez(&["energy", p.to_str().unwrap()]));
+    assert!(e["surfaces"][0]["patches"][0]["value"].is_null());
+    assert!(e["surfaces"][0]["patches"][0]["reason"].as_str().unwrap().contains("degree (1, 1)"));
+    assert!(e["surfaces"][1]["patches"][0]["value"].as_f64().unwrap() > 0.0);
+}
+
+/// `import` gives every curve and surface a fairing and says which; a user's own fairing stays.
+#[test]
+fn import_sets_and_reports_the_fairing() {
+    let igs = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/occt-shapes.igs");
+    let out = scratch("imported.json", "");
+    let r = ratbez(&["import", igs.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(r.status.code(), Some(0));
+    let v = json(&r);
+    let want = serde_json::json!({ "criterion": "stiffness-integral", "weight_bounds": [0.1, 10.0] });
+    assert_eq!(v["fairing"]["curves"], want);
+    assert_eq!(v["fairing"]["surfaces"], serde_json::json!({ "criterion": "plate", "weight_bounds": [0.1, 10.0] }));
+    let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    for c in doc["curves"].as_array().unwrap() {
+        assert_eq!(c["fairing"], want);
+    }
+    // Changed by the user, the fairing is what `fair` uses.
+    let mut edited = doc.clone();
+    edited["curves"][0]["fairing"] = serde_json::json!({ "criterion": "bending-integral" });
+    let p = scratch("imported-edited.json", &edited.to_string());
+    let f = json(&ratbez(&["fair", p.to_str().unwrap()]));
+    assert_eq!(f["curves"][0]["criterion"], "bending-integral");
+    assert_eq!(f["curves"][1]["criterion"], "stiffness-integral");
+}

@@ -54,29 +54,38 @@ impl Serialize for At {
 
 impl<'de> Deserialize<'de> for At {
     fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        struct V;
-        impl<'de> Visitor<'de> for V {
-            type Value = At;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("\"ends\" or a pair [a, b] with 0 < a < b < 1")
-            }
-            fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<At, E> {
-                if v == "ends" {
-                    Ok(At::Ends)
-                } else {
-                    Err(E::invalid_value(de::Unexpected::Str(v), &self))
-                }
-            }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<At, A::Error> {
-                let a: f64 = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(0, &self))?;
-                let b: f64 = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(1, &self))?;
-                if seq.next_element::<f64>()?.is_some() {
-                    return Err(de::Error::invalid_length(3, &self));
-                }
-                Ok(At::Params(a, b))
-            }
+        let expecting = "\"ends\" or a pair [a, b] with 0 < a < b < 1";
+        d.deserialize_any(WordOrPair { word: "ends", expecting, of_word: At::Ends, of_pair: At::Params })
+    }
+}
+
+/// A visitor of a setting written either as one word or as a pair of numbers (`at`, `weight_bounds`).
+struct WordOrPair<T> {
+    word: &'static str,
+    expecting: &'static str,
+    of_word: T,
+    of_pair: fn(f64, f64) -> T,
+}
+
+impl<'de, T> Visitor<'de> for WordOrPair<T> {
+    type Value = T;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(self.expecting)
+    }
+    fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<T, E> {
+        if v == self.word {
+            Ok(self.of_word)
+        } else {
+            Err(E::invalid_value(de::Unexpected::Str(v), &self))
         }
-        d.deserialize_any(V)
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<T, A::Error> {
+        let a: f64 = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(0, &self))?;
+        let b: f64 = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(1, &self))?;
+        if seq.next_element::<f64>()?.is_some() {
+            return Err(de::Error::invalid_length(3, &self));
+        }
+        Ok((self.of_pair)(a, b))
     }
 }
 
@@ -138,29 +147,9 @@ impl Serialize for WeightBoundsSetting {
 
 impl<'de> Deserialize<'de> for WeightBoundsSetting {
     fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        struct V;
-        impl<'de> Visitor<'de> for V {
-            type Value = WeightBoundsSetting;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("\"none\" or a pair [lo, hi] with 0 < lo ≤ hi")
-            }
-            fn visit_str<E: de::Error>(self, v: &str) -> std::result::Result<WeightBoundsSetting, E> {
-                if v == "none" {
-                    Ok(WeightBoundsSetting::Unbounded)
-                } else {
-                    Err(E::invalid_value(de::Unexpected::Str(v), &self))
-                }
-            }
-            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<WeightBoundsSetting, A::Error> {
-                let lo: f64 = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(0, &self))?;
-                let hi: f64 = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(1, &self))?;
-                if seq.next_element::<f64>()?.is_some() {
-                    return Err(de::Error::invalid_length(3, &self));
-                }
-                Ok(WeightBoundsSetting::Range(lo, hi))
-            }
-        }
-        d.deserialize_any(V)
+        let expecting = "\"none\" or a pair [lo, hi] with 0 < lo ≤ hi";
+        let (of_word, of_pair) = (WeightBoundsSetting::Unbounded, WeightBoundsSetting::Range);
+        d.deserialize_any(WordOrPair { word: "none", expecting, of_word, of_pair })
     }
 }
 
