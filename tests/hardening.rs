@@ -467,3 +467,28 @@ fn analyse_at_a_degenerate_joint_says_undefined() {
     assert!(j["curvature"][0].is_null() && j["curvature_jump"].is_null(), "{j}");
     assert!(j["curvature"][1].as_f64().unwrap() > 0.0 && j["position_gap"] == 0.0);
 }
+
+/// Bounds at the edges of what they accept: a box of one point (every weight fixed on it, whichever way the
+/// gradient pushes), a box wider than the degeneracy test, a box far from the start. No panic, no claim the
+/// solver did not reach, and the report is what was written.
+#[test]
+fn extreme_weight_bounds_are_solved_or_reported_honestly() {
+    let bulge = "[[-4,-1],[-4,-0.6],[-5.2,-0.8],[-5.2,0.8],[-4,0.6],[-4,1]]";
+    for (bounds, outcome) in [
+        ("[1, 1]", "bounded_minimum"),
+        ("[5, 5]", "bounded_minimum"),
+        ("[1e-300, 1e300]", "degenerate_drift"),
+        ("[20, 30]", "bounded_minimum"),
+    ] {
+        let fairing = format!(r#"{{ "criterion": "stiffness", "weight_bounds": {bounds} }}"#);
+        let p = scratch("bounds.json", &faired_doc(bulge, "[1,1,1,1,1,1]", "", &fairing));
+        let out = p.with_file_name("bounds-out.json");
+        let o = ratbez(&["fair", p.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        assert!(!stderr(&o).contains("panicked"), "{bounds}: {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let s = &v["curves"][0]["segments"][0];
+        assert_eq!(s["outcome"], outcome, "{bounds}: {s}");
+        let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert_eq!(s["weights"], written["curves"][0]["segments"][0]["weights"], "{bounds}");
+    }
+}

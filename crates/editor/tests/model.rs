@@ -380,3 +380,50 @@ fn a_fast_g2_drag_keeps_every_joint_g2_at_every_frame_and_finishes_at_the_releas
     ed.end_group();
     assert!(r.iter().all(|x| x.ok() && !x.interim), "the release reaches the minimum: {r:?}");
 }
+
+/// Every file of the real-file corpus (`tests/fixtures/`, `tests/fixtures/real/`), imported and faired in the
+/// editor with the import's defaults: each segment and patch reaches the outcome the library — and so
+/// `ratbez fair` — reaches, and keeps or takes the weights it reports.
+#[test]
+fn the_editor_fairs_every_real_file_as_the_library_does() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures");
+    let mut files: Vec<std::path::PathBuf> = [root.clone(), root.join("real")]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(d).unwrap().map(|e| e.unwrap().path()))
+        .filter(|p| ratbez_exchange::Format::from_path(p).is_ok())
+        .collect();
+    files.sort();
+    assert!(files.len() >= 9);
+    let opts = SolveOptions::default();
+    for file in files {
+        let format = ratbez_exchange::Format::from_path(&file).unwrap();
+        let (doc, _) = ratbez_exchange::import(&std::fs::read(&file).unwrap(), format).unwrap();
+        let mut ed = EditorDocument::new(doc.clone());
+        for c in 0..doc.curves.len() {
+            let spec = doc.curves[c].fairing.clone().unwrap();
+            let what = ElementPath::element("c");
+            let want = ratbez_opt::fair_curve(&doc.composite(c).unwrap(), &spec, &opts, &what).unwrap();
+            let got = editor::curve::refair::refair_all(&mut ed, c).unwrap();
+            for (s, (g, w)) in got.iter().zip(&want).enumerate() {
+                let at = format!("{} curve {c} segment {s}", file.display());
+                assert_eq!(g.report.outcome, w.outcome, "{at}");
+                assert_eq!(ed.document().curves[c].segments[s].weights, w.weights, "{at}");
+            }
+        }
+        for i in 0..doc.surfaces.len() {
+            let surface = doc.surface(i).unwrap();
+            let want = ratbez_opt::surface::fair_surface(
+                &surface,
+                doc.surfaces[i].fairing.as_ref(),
+                &opts,
+                &ElementPath::element("s"),
+            )
+            .unwrap();
+            let got =
+                editor::surface::commands::refair_surface(&mut ed, i, editor::curve::refair::FULL_BUDGET).unwrap();
+            for (k, (g, w)) in got.reports.iter().zip(&want).enumerate() {
+                assert_eq!(g.outcome, w.outcome, "{} surface {i} patch {k}", file.display());
+            }
+        }
+    }
+}

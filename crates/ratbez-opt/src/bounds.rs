@@ -44,10 +44,17 @@ impl WeightBounds {
 
     /// The bound holds ω: ω at it and the descent direction −∂F/∂y pointing out of the box.
     pub(crate) fn binding(&self, w: f64, gy: f64) -> bool {
-        match self.side(w) {
-            Side::Lower => gy > 0.0,
-            Side::Upper => gy < 0.0,
-            Side::Inside => false,
+        // Both tests, not `side`: with lo = hi a weight is on both bounds at once.
+        (w <= self.lo && gy > 0.0) || (w >= self.hi && gy < 0.0)
+    }
+
+    /// The bound a weight at a bound rests on, given its gradient: the upper one where it is there and held
+    /// by it (which with lo = hi is where the gradient pushes up), else the one it is at.
+    pub(crate) fn resting_side(&self, w: f64, gy: f64) -> Side {
+        if w >= self.hi && (gy < 0.0 || w > self.lo) {
+            Side::Upper
+        } else {
+            self.side(w)
         }
     }
 

@@ -84,8 +84,9 @@ where
         step = held_step(gy, hy, &held, radius);
         let model_gradient = gy + hy * &step;
         // The held weight whose multiplier most strongly says "move inward".
+        // A weight with lo = hi is fixed, never released.
         let release = (0..n)
-            .filter(|&i| held[i])
+            .filter(|&i| held[i] && b.lo < b.hi)
             .map(|i| (i, if b.side(w[i]) == Side::Lower { -model_gradient[i] } else { model_gradient[i] }))
             .filter(|(_, pull)| *pull > 0.0)
             .max_by(|a, c| a.1.total_cmp(&c.1));
@@ -108,6 +109,10 @@ where
     }
     let d = Vector::<D>::from_fn_generic(dim, Const::<1>, |i, _| -b.projected(w[i], gy[i]));
     let dd = d.norm_squared();
+    if !(dd > 0.0 && dd.is_finite()) {
+        // Every weight held (or a gradient that is not finite): no step.
+        return (d.map(|_| 0.0), 0.0);
+    }
     let curvature = d.dot(&(hy * &d));
     let mut t = radius / dd.sqrt();
     if curvature > 0.0 {
@@ -156,7 +161,7 @@ where
     let indices = indices();
     at.into_iter()
         .map(|j| {
-            let side = b.side(w[j]);
+            let side = b.resting_side(w[j], gy[j]);
             let bound = if side == Side::Lower { b.lo } else { b.hi };
             ActiveBound { index: indices[j], side, bound, multiplier: gy[j] / w[j] }
         })
