@@ -301,7 +301,11 @@ where
             }
             let t = extrapolate(phi, (cur.f, f_new), t_max);
             if t > 1.0 {
+                // Within bounds, a walk to the box's edge may round an ulp past it.
                 w_new = along(t);
+                if let Some(b) = self.bounds {
+                    w_new.apply(|w| *w = b.clamp(*w));
+                }
                 moved = true;
                 self.radius = self.radius.max(t * snorm).min(MAX_RADIUS);
             }
@@ -345,9 +349,8 @@ where
     /// Converged: the relative gradient test, or — for minima whose value is 0 up to rounding, where no
     /// relative test can pass — a positive definite Hessian whose Newton step changes no weight by more than
     /// 10⁻¹² relative (the iterate is where Newton's method would put it, to machine precision).
-    /// With bounds the gradient is the projected one (0 where a bound holds a weight: its multiplier has
-    /// the right sign) and the Newton step is the one on the weights no bound holds — the first-order KKT
-    /// conditions; the second-order one is checked on the result (`reduced_positive_definite`).
+    /// With bounds: the projected gradient and the Newton step on the weights no bound holds (first-order
+    /// KKT conditions; the second-order one is checked on the result, `reduced_positive_definite`).
     fn test(&self, p: &Point<D>) -> bool {
         let held = self.bounds.filter(|b| p.w.iter().zip(p.gy.iter()).any(|(w, g)| b.binding(*w, *g)));
         let g = match held {
