@@ -227,15 +227,25 @@ impl SegmentCriterion {
         if self.panels == 0 {
             return 0.0;
         }
-        let v = self.value(x);
-        let vf = self.with_panels(2 * self.panels).value(x);
+        self.error_against(&self.with_panels(2 * self.panels), x)
+    }
+
+    /// The relative difference of this rule and `finer` at free weights x.
+    fn error_against(&self, finer: &Self, x: &[f64]) -> f64 {
+        let (v, vf) = (self.value(x), finer.value(x));
         (vf - v).abs() / vf.abs().max(1e-300)
     }
 
-    /// Refine the quadrature until it is accurate to 1e-11 relative at free weights x.
+    /// Refine the quadrature until it is accurate to 1e-11 relative at free weights x. The rule with twice
+    /// the panels that measured the error becomes the criterion (building it again was a third of a
+    /// `stiffness-integral` solve, in `link` and the allocator).
     pub fn refine_quadrature(&mut self, x: &[f64]) {
-        while self.panels > 0 && self.panels < 512 && self.quadrature_error(x) > 1e-11 {
-            *self = self.with_panels(2 * self.panels);
+        while self.panels > 0 && self.panels < 512 {
+            let finer = self.with_panels(2 * self.panels);
+            if self.error_against(&finer, x) <= 1e-11 {
+                break;
+            }
+            *self = finer;
         }
     }
 
