@@ -215,3 +215,63 @@ fn inactive_bounds_change_nothing() {
         }
     }
 }
+
+/// The plate criterion at the corners of single patches (bumpy nets of degrees 2 to 4 with random weights)
+/// within tight bounds: every verified result satisfies the KKT conditions by differences of the criterion's
+/// value, as for segments.
+#[test]
+fn bounded_plate_results_satisfy_kkt_by_finite_differences() {
+    use ratbez_core::patch::TensorPatch;
+    use ratbez_opt::surface::PlateCriterion;
+    let mut rng = Rng::new(11);
+    let (mut verified, mut with_bounds) = (0, 0);
+    for case in 0..24 {
+        let (m, n) = [(2, 2), (3, 3), (3, 2), (4, 4)][case % 4];
+        let pts: Vec<Vec<DVec3>> = (0..=m)
+            .map(|i| {
+                (0..=n)
+                    .map(|j| {
+                        let z = 1.5
+                            * (i as f64 / m as f64 * std::f64::consts::PI).sin()
+                            * (j as f64 / n as f64 * 3.0).sin();
+                        DVec3::new(i as f64, j as f64, z + rng.range(-0.3, 0.3))
+                    })
+                    .collect()
+            })
+            .collect();
+        let weights: Vec<Vec<f64>> = (0..=m).map(|_| (0..=n).map(|_| rng.range(0.5, 2.0)).collect()).collect();
+        let patch = TensorPatch::new(pts, weights).unwrap();
+        let c = PlateCriterion::corners(&patch, &[], &ElementPath::element("p")).unwrap();
+        let b = ratbez_opt::WeightBounds::try_new(0.6, 1.6).unwrap();
+        let r = ratbez_opt::minimise(&c, &SolveOptions { bounds: Some(b), ..Default::default() }).unwrap();
+        if !r.is_verified_minimum() {
+            continue;
+        }
+        verified += 1;
+        with_bounds += usize::from(!r.active_bounds.is_empty());
+        let indices = c.free_weight_indices();
+        let f0 = c.value(&r.weights);
+        let scale = f0.abs().max(1e-300);
+        for (j, &w) in r.weights.iter().enumerate() {
+            assert!((0.6..=1.6).contains(&w), "case {case}: ω {w} outside the box");
+            let h = 1e-5 * w;
+            let at = |d: f64| {
+                let mut x = r.weights.clone();
+                x[j] = w + d;
+                c.value(&x)
+            };
+            match r.active_bounds.iter().find(|a| a.index == indices[j]) {
+                None => {
+                    let d = (at(h) - at(-h)) / (2.0 * h);
+                    assert!((d * w).abs() <= 1e-5 * scale, "case {case}: free ω{j}: ω ∂F/∂ω = {}", d * w);
+                }
+                Some(a) => {
+                    let inward = if a.side == Side::Lower { h } else { -h };
+                    assert!(at(inward) >= f0 - 1e-9 * scale, "case {case}: ω{j} on its bound can move inward");
+                }
+            }
+        }
+    }
+    assert!(verified >= 18, "only {verified} of 24 verified");
+    assert!(with_bounds >= 4, "only {with_bounds} with a bound active");
+}
