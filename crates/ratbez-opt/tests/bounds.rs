@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{nelder_mead, Polygons, Rng};
+use common::{nelder_mead, Nets, Polygons, Rng};
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{CriterionName, FairingSpec, WeightBoundsSetting};
 use ratbez_core::DVec3;
@@ -221,26 +221,14 @@ fn inactive_bounds_change_nothing() {
 /// value, as for segments.
 #[test]
 fn bounded_plate_results_satisfy_kkt_by_finite_differences() {
-    use ratbez_core::patch::TensorPatch;
     use ratbez_opt::surface::PlateCriterion;
     let mut rng = Rng::new(11);
     let (mut verified, mut with_bounds) = (0, 0);
     for case in 0..24 {
         let (m, n) = [(2, 2), (3, 3), (3, 2), (4, 4)][case % 4];
-        let pts: Vec<Vec<DVec3>> = (0..=m)
-            .map(|i| {
-                (0..=n)
-                    .map(|j| {
-                        let z = 1.5
-                            * (i as f64 / m as f64 * std::f64::consts::PI).sin()
-                            * (j as f64 / n as f64 * 3.0).sin();
-                        DVec3::new(i as f64, j as f64, z + rng.range(-0.3, 0.3))
-                    })
-                    .collect()
-            })
-            .collect();
-        let weights: Vec<Vec<f64>> = (0..=m).map(|_| (0..=n).map(|_| rng.range(0.5, 2.0)).collect()).collect();
-        let patch = TensorPatch::new(pts, weights).unwrap();
+        let net = rng.bumpy(m, n);
+        let weights: Vec<f64> = (0..(m + 1) * (n + 1)).map(|_| rng.range(0.5, 2.0)).collect();
+        let patch = net.with_weights(weights).unwrap();
         let c = PlateCriterion::corners(&patch, &[], &ElementPath::element("p")).unwrap();
         let b = ratbez_opt::WeightBounds::try_new(0.6, 1.6).unwrap();
         let r = ratbez_opt::minimise(&c, &SolveOptions { bounds: Some(b), ..Default::default() }).unwrap();

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{nelder_mead, Rng};
+use common::{nelder_mead, Nets, Rng};
 use ratbez_core::document::{read_document, SurfaceCriterionName, SurfaceFairingSpec};
 use ratbez_core::patch::{shared_sides, tri_index, PatchGrid, TensorPatch, TrianglePatch};
 use ratbez_core::DVec3;
@@ -47,19 +47,7 @@ fn skew() -> TensorPatch {
 }
 
 fn bumpy(rng: &mut Rng, m: usize, n: usize) -> TensorPatch {
-    let pts = (0..=m)
-        .map(|i| {
-            (0..=n)
-                .map(|j| {
-                    let z = 1.5
-                        * ((i as f64 / m as f64) * std::f64::consts::PI).sin()
-                        * ((j as f64 / n as f64) * std::f64::consts::PI).sin();
-                    DVec3::new(i as f64, j as f64, z + rng.range(-0.3, 0.3))
-                })
-                .collect()
-        })
-        .collect();
-    TensorPatch::new(pts, vec![vec![1.0; n + 1]; m + 1]).unwrap()
+    rng.bumpy(m, n)
 }
 
 /// Central-difference checks of a criterion's exact gradient and Hessian.

@@ -37,6 +37,30 @@ impl Polygons for Rng {
     }
 }
 
+/// Nets for the surface tests.
+pub trait Nets {
+    fn bumpy(&mut self, m: usize, n: usize) -> ratbez_core::patch::TensorPatch;
+}
+
+impl Nets for Rng {
+    /// A bump over the unit grid with noise in z, unit weights.
+    fn bumpy(&mut self, m: usize, n: usize) -> ratbez_core::patch::TensorPatch {
+        let pts = (0..=m)
+            .map(|i| {
+                (0..=n)
+                    .map(|j| {
+                        let z = 1.5
+                            * ((i as f64 / m as f64) * std::f64::consts::PI).sin()
+                            * ((j as f64 / n as f64) * std::f64::consts::PI).sin();
+                        DVec3::new(i as f64, j as f64, z + self.range(-0.3, 0.3))
+                    })
+                    .collect()
+            })
+            .collect();
+        ratbez_core::patch::TensorPatch::new(pts, vec![vec![1.0; n + 1]; m + 1]).unwrap()
+    }
+}
+
 /// Nelder–Mead on f, from x0 with initial simplex size `step`; returns (x, f(x)).
 pub fn nelder_mead(f: &dyn Fn(&[f64]) -> f64, x0: &[f64], step: f64, iters: usize) -> (Vec<f64>, f64) {
     let n = x0.len();
