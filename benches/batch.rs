@@ -4,7 +4,7 @@
 //! not stored.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use ratbez::fair::{fair_curve, SolveOptions};
+use ratbez::fair::{fair_curve_with, SolveOptions};
 
 #[path = "../tests/common/fixtures.rs"]
 mod fixtures;
@@ -21,9 +21,9 @@ fn batch(c: &mut Criterion) {
         let curve = doc.composite(0).unwrap();
         let what = curve_path(0, &doc.curves[0]);
         c.bench_function(&format!("batch {n} quintics: solve"), |b| {
-            b.iter(|| fair_curve(black_box(&curve), &spec, &opts, &what).unwrap())
+            b.iter(|| fair_curve_with(black_box(&curve), &spec, &opts, &what).unwrap())
         });
-        let reports = fair_curve(&curve, &spec, &opts, &what).unwrap();
+        let reports = fair_curve_with(&curve, &spec, &opts, &what).unwrap();
         let mut faired = doc.clone();
         for (s, r) in faired.curves[0].segments.iter_mut().zip(&reports) {
             s.weights = r.weights.clone();

@@ -1,31 +1,40 @@
 //! # ratbez
 //!
-//! Variational design of rational Bézier curves and surfaces (after G.-P. Bonneau, 1993): the designer
-//! places the control points, ratbez chooses the weights that make the shape fairest.
-//!
-//! This facade re-exports the geometry crate as [`geom`] and the fairing crate as [`fair`].
+//! Variational design of rational Bézier curves and surfaces (Bonneau 1993): the designer places the control
+//! points, ratbez chooses the weights that make the shape fairest.
 //!
 //! ```
-//! use ratbez::geom::curve::{ParamCurve, RationalBezier};
-//! use ratbez::geom::DVec3;
+//! use ratbez::prelude::*;
 //!
-//! let c = RationalBezier::new(
-//!     vec![DVec3::ZERO, DVec3::new(1.0, 2.0, 0.0), DVec3::new(3.0, 2.0, 0.0), DVec3::new(4.0, 0.0, 0.0)],
-//!     vec![1.0, 1.0, 1.0, 20.0],
-//! )
-//! .unwrap();
-//! // Prop. 3.2: the same points with end weights 1 (thesis Fig. 13: weights 1, 0.37, 0.14, 1).
-//! let (s, _) = c.standard_form().unwrap();
-//! assert!((s.weights()[1] - 0.368).abs() < 1e-3 && (s.weights()[2] - 0.136).abs() < 1e-3);
+//! let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
+//! let segment = RationalBezier::new(vec![p(0.0, 0.0), p(1.0, 2.0), p(3.0, 2.0), p(4.0, 0.0)], vec![1.0, 3.0, 0.2, 1.0])?;
+//! let (faired, report) = fair_segment(&segment, Criterion::stiffness())?;
+//! assert!(report.is_verified_minimum() && report.after < report.before);
+//! assert_eq!(faired.points(), segment.points()); // the points stay, the weights move
+//! # Ok::<(), OptError>(())
 //! ```
+//!
+//! The facade re-exports the three library crates: [`geom`] (`ratbez-core`: curves, patches, their
+//! differential geometry, the document), [`fair`] (`ratbez-opt`: criteria, the solver, fairing of segments,
+//! curves, patches and documents) and [`exchange`] (`ratbez-exchange`: STEP, IGES, DXF, SVG); [`prelude`]
+//! has the common types. With the default `cli` feature the package also builds the `ratbez` command line;
+//! `default-features = false` leaves out its dependencies.
 
 pub use ratbez_core as geom;
-
-/// The `ratbez` command line, as a library so tests can drive it in-process.
-#[doc(hidden)]
-pub mod cli;
 pub use ratbez_exchange as exchange;
 pub use ratbez_opt as fair;
+
+/// The common types: `use ratbez::prelude::*;` to build curves, patches and documents, fair them and read
+/// or write CAD files.
+pub mod prelude {
+    pub use ratbez_exchange::{export, import, Format};
+    pub use ratbez_opt::prelude::*;
+}
+
+/// The `ratbez` command line, as a library so tests can drive it in-process (feature `cli`).
+#[cfg(feature = "cli")]
+#[doc(hidden)]
+pub mod cli;
 
 /// The README's examples run as doc-tests.
 #[doc = include_str!("../README.md")]

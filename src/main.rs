@@ -5,9 +5,8 @@ use std::process::ExitCode;
 
 use ratbez::cli;
 
-/// mimalloc: with two threads glibc's allocator put 0.1-0.3 s of system time into `ratbez fair` on 10⁵
-/// segments (its per-thread arenas), mimalloc 0.06 s; the `--jobs 2` run 0.69-0.78 s against 0.76-1.03 s
-/// (six interleaved runs each).
+/// mimalloc: with two threads glibc's per-thread arenas spend much of a large `ratbez fair` in system time
+/// (docs/performance.md).
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 

@@ -1,13 +1,18 @@
-//! The shape of the code, checked: no import cycle between the modules of any crate, no source file over
-//! 500 lines, no function that takes an element's location as a string (`what: &str`), and nothing in the
-//! editor that fails only in the browser.
+//! The shape of the code, checked: no import cycle between the modules of any crate, no function over
+//! 100 lines outside tests, no function that takes an element's location as a string (`what: &str`), and
+//! nothing in the editor that fails only in the browser.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-const CRATES: [&str; 5] =
-    ["src", "crates/ratbez-core/src", "crates/ratbez-opt/src", "crates/ratbez-exchange/src", "crates/editor/src"];
-const MAX_LINES: usize = 500;
+const CRATES: [&str; 5] = [
+    "src",
+    "crates/ratbez-core/src",
+    "crates/ratbez-opt/src",
+    "crates/ratbez-exchange/src",
+    "crates/ratbez-editor/src",
+];
+const MAX_FUNCTION_LINES: usize = 100;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -190,20 +195,115 @@ fn the_cycle_check_sees_a_cycle() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The functions of a source file outside its tests, as (name, first line, length in lines): from the line
+/// of `fn` to the line of the brace that closes its body. Braces in strings, characters and comments are
+/// skipped; a `#[cfg(test)]` item (the tests module) is left out, as is everything after it.
+fn functions(text: &str) -> Vec<(String, usize, usize)> {
+    let mut out = Vec::new();
+    let lines: Vec<&str> = text.lines().collect();
+    let end = lines.iter().position(|l| l.trim_start().starts_with("#[cfg(test)]")).unwrap_or(lines.len());
+    let code: Vec<String> = lines[..end].iter().map(|l| without_literals(l)).collect();
+    for (i, line) in code.iter().enumerate() {
+        let Some(name) = fn_name(line) else { continue };
+        let (mut depth, mut opened) = (0i64, false);
+        for (j, l) in code.iter().enumerate().skip(i) {
+            for c in l.chars() {
+                match c {
+                    '{' => (depth, opened) = (depth + 1, true),
+                    '}' => depth -= 1,
+                    ';' if !opened && depth == 0 => break,
+                    _ => {}
+                }
+            }
+            if !opened && l.contains(';') && depth == 0 {
+                break; // a declaration without a body (a trait method)
+            }
+            if opened && depth == 0 {
+                out.push((name.clone(), i + 1, j - i + 1));
+                break;
+            }
+        }
+    }
+    out
+}
+
+/// The name of the function a line declares, if it declares one.
+fn fn_name(line: &str) -> Option<String> {
+    let t = line.trim_start();
+    let rest = t.split_once("fn ").filter(|(before, _)| {
+        before.split_whitespace().all(|w| {
+            matches!(w, "pub" | "pub(crate)" | "pub(super)" | "const" | "async" | "unsafe" | "extern" | "\"C\"")
+        })
+    })?;
+    let name: String = rest.1.chars().take_while(|c| is_ident(*c)).collect();
+    (!name.is_empty()).then_some(name)
+}
+
+/// A line without its comment, string and character literals (their braces are not the code's).
+fn without_literals(line: &str) -> String {
+    let mut out = String::new();
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '/' if chars.peek() == Some(&'/') => break,
+            '"' => {
+                while let Some(d) = chars.next() {
+                    match d {
+                        '\\' => {
+                            chars.next();
+                        }
+                        '"' => break,
+                        _ => {}
+                    }
+                }
+            }
+            '\'' if chars.peek() == Some(&'\\') => {
+                // An escaped character literal ('\'', '\n', '\u{7b}'): up to its closing quote.
+                chars.next();
+                chars.next();
+                for d in chars.by_ref() {
+                    if d == '\'' {
+                        break;
+                    }
+                }
+            }
+            '\'' if chars.clone().nth(1) == Some('\'') => {
+                // A character literal ('{'); otherwise it is a lifetime ('a) and the line goes on.
+                chars.next();
+                chars.next();
+            }
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
 #[test]
-fn no_source_file_is_longer_than_500_lines() {
+fn no_function_is_longer_than_100_lines() {
     let mut long = Vec::new();
     for c in CRATES {
         let mut files = Vec::new();
         rust_files(&root().join(c), &mut files);
         for f in files {
-            let n = std::fs::read_to_string(&f).unwrap().lines().count();
-            if n > MAX_LINES {
-                long.push(format!("{} ({n} lines)", f.strip_prefix(root()).unwrap().display()));
+            if f.file_name().is_some_and(|n| n == "tests.rs") {
+                continue;
+            }
+            for (name, line, n) in functions(&std::fs::read_to_string(&f).unwrap()) {
+                if n > MAX_FUNCTION_LINES {
+                    long.push(format!("{}:{line} {name} ({n} lines)", f.strip_prefix(root()).unwrap().display()));
+                }
             }
         }
     }
-    assert!(long.is_empty(), "over {MAX_LINES} lines: {}", long.join(", "));
+    assert!(long.is_empty(), "functions over {MAX_FUNCTION_LINES} lines: {}", long.join(", "));
+}
+
+#[test]
+fn the_function_length_check_measures_functions() {
+    let text = "fn short() {\n    let s = \"}}\";\n}\n\npub(crate) fn three(x: u8)\n    -> u8 {\n    let c = '{'; let q = '\\'';\n    x\n}\ntrait T {\n    fn decl(&self);\n    fn body(&self) { }\n}\n#[cfg(test)]\nmod tests {\n    fn hidden() {}\n}\n";
+    let found = functions(text);
+    let names: Vec<(&str, usize, usize)> = found.iter().map(|(n, a, b)| (n.as_str(), *a, *b)).collect();
+    assert_eq!(names, [("short", 1, 3), ("three", 5, 5), ("body", 12, 1)]);
 }
 
 #[test]
@@ -225,7 +325,7 @@ fn the_editor_uses_nothing_that_panics_in_the_browser() {
     // On wasm32-unknown-unknown `std::time::Instant::now()` and `SystemTime::now()` panic and threads cannot
     // be spawned; the page runs the editor's code as it is, so only the desktop's own file dialogs
     // (`app/native.rs`, not compiled for the web) may use them. `web_time::Instant` is std's on the desktop.
-    let src = root().join("crates/editor/src");
+    let src = root().join("crates/ratbez-editor/src");
     let mut files = Vec::new();
     rust_files(&src, &mut files);
     for f in files.iter().filter(|f| !f.ends_with("app/native.rs")) {

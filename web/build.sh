@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Build the editor as a web page into target/web (or the folder given): the wasm32 build of the `editor`
+# Build the editor as a web page into target/web (or the folder given): the wasm32 build of the `ratbez-editor`
 # binary (profile `web`: release with fat LTO), `wasm-bindgen --target web`, `wasm-opt` (binaryen: the one on
 # the PATH, else npm's `binaryen` package installed under target/web-tools; skipped without npm), the page
 # and the example documents (for `?doc=assets/….json`). Serve the folder with any static server, e.g.
@@ -23,7 +23,7 @@ if [ "$have" != "$want" ]; then
 fi
 
 # Panic messages name their source file: without the build machine's folders (the crate registry's and this
-# checkout's) those names are shorter, and the page does not show where it was built (measured: -28 kB).
+# checkout's) those names are shorter, and the page does not show where it was built.
 # cargo splits these flags at white space, so a folder with a space in its name is left as it is.
 registry=${CARGO_HOME:-$HOME/.cargo}/registry/src
 remap=""
@@ -33,11 +33,11 @@ for prefix in "$root/" "$registry"/*/; do
 done
 # Added to `.cargo/config.toml`'s flags for the target (cargo joins the two lists).
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUSTFLAGS="$remap" \
-    cargo build --target wasm32-unknown-unknown --profile web -p editor --bin editor
+    cargo build --target wasm32-unknown-unknown --profile web -p ratbez-editor --bin ratbez-editor
 rm -rf "$out"
 mkdir -p "$out/assets"
 wasm-bindgen --target web --no-typescript --out-dir "$out" --out-name ratbez \
-    target/wasm32-unknown-unknown/web/editor.wasm
+    target/wasm32-unknown-unknown/web/ratbez-editor.wasm
 opt=$(command -v wasm-opt || true)
 tools=$root/target/web-tools
 if [ -z "$opt" ] && command -v npm >/dev/null; then

@@ -10,5 +10,5 @@ python3 -c "import playwright" 2>/dev/null || { echo "web/test.sh: python3 -m pi
 web/build.sh target/web
 cargo build -q --bin ratbez
 # The drag-event workload compiled natively (release), for the page's figure to be compared with.
-cargo build -q --release -p editor --example drag_event_ms
+cargo build -q --release -p ratbez-editor --example drag_event_ms
 python3 web/test_page.py target/web target/debug/ratbez target/release/examples/drag_event_ms

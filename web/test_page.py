@@ -11,7 +11,7 @@ SwiftShader software renderer). Run by `web/test.sh` after `web/build.sh`:
   by dropping a file on the page, then saves it (a download) and reads the download back;
 - measures the first frame, the drag's re-fairs and `window.ratbezBench` (the native bench's drag-event
   workload) with `performance.now()`, and, given the native build of the same timing
-  (`crates/editor/examples/drag_event_ms.rs`), runs it right after the page's runs for the ratio.
+  (`crates/ratbez-editor/examples/drag_event_ms.rs`), runs it right after the page's runs for the ratio.
 
 Screenshots and `timings.json` are written to target/web-test/. No timing is asserted.
 """

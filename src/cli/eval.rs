@@ -196,7 +196,7 @@ pub(crate) fn run(
         let c = doc.composite(i)?;
         let path = curve_path(i, &doc.curves[i]);
         // Long curves on the thread pool (`--jobs`), in order: the output is the same for every count.
-        let segments = ratbez_opt::fair::in_order(c.segments().len(), |j| {
+        let segments = ratbez_core::parallel::in_order(c.segments().len(), |j| {
             let (s, what) = (&c.segments()[j], path.segment(j));
             Ok::<_, Failure>(SegmentReport {
                 samples: ts.iter().map(|&t| sample(s, t, &what)).collect::<Result<_, Failure>>()?,

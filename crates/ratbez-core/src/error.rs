@@ -12,6 +12,7 @@ use crate::path::ElementPath;
 /// editor) can show the user exactly which point, weight or segment to fix. The same failure is the same
 /// variant for curves, tensor patches and triangles.
 #[derive(Debug, Clone, Error)]
+#[non_exhaustive]
 pub enum CoreError {
     /// Too few control points for the element (a curve needs degree ≥ 1).
     ///

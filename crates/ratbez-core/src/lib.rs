@@ -27,12 +27,17 @@ pub mod document;
 pub mod error;
 pub mod gauss;
 pub mod limits;
+/// The workspace's per-element parallel loop, shared by its crates; not part of the API.
+#[doc(hidden)]
 pub mod parallel;
 pub mod patch;
 pub mod path;
 pub mod poly;
+/// Test support for the workspace's tests (feature `testing`); not part of the API.
+#[cfg(any(test, feature = "testing"))]
+#[doc(hidden)]
 pub mod testing;
 
 pub use error::{CoreError, Result};
 pub use glam::{DVec3, DVec4};
-pub use path::{ElementPath, Step};
+pub use path::{ElementPath, PathStep};

@@ -89,8 +89,7 @@ fn located_check(
 }
 
 /// Every bound of [`check_values`] at once, by plain comparisons (NaN fails each): the common case, checked on
-/// every edit and for every element read, in under half the instructions of the located checks (a quintic: 472
-/// → 217, callgrind).
+/// every edit and for every element read, in under half the instructions of the located checks.
 fn within_limits(points: &[DVec3], weights: &[f64]) -> bool {
     let inside = |v: f64| v.abs() <= MAX_COORDINATE;
     if !points.iter().all(|p| inside(p.x) && inside(p.y) && inside(p.z)) {

@@ -8,7 +8,7 @@ use std::fmt;
 
 /// One step of an [`ElementPath`].
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
-pub enum Step {
+pub enum PathStep {
     /// An element with no place in a document (made by a plain constructor): shown as its kind —
     /// `segment`, `curve`, `patch`, `triangle`, `grid`, `fairing`.
     Element(&'static str),
@@ -42,27 +42,27 @@ pub enum Step {
 /// ```
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Default)]
 pub struct ElementPath {
-    steps: Vec<Step>,
+    steps: Vec<PathStep>,
 }
 
 impl ElementPath {
     /// An element outside any document, shown as `kind` (`segment`, `patch`, …).
     pub fn element(kind: &'static str) -> Self {
-        ElementPath { steps: vec![Step::Element(kind)] }
+        ElementPath { steps: vec![PathStep::Element(kind)] }
     }
 
     /// `curves[index] "name"`.
     pub fn curve(index: usize, name: &str) -> Self {
-        ElementPath { steps: vec![Step::Curve { index, name: name.to_string() }] }
+        ElementPath { steps: vec![PathStep::Curve { index, name: name.to_string() }] }
     }
 
     /// `surfaces[index] "name"`.
     pub fn surface(index: usize, name: &str) -> Self {
-        ElementPath { steps: vec![Step::Surface { index, name: name.to_string() }] }
+        ElementPath { steps: vec![PathStep::Surface { index, name: name.to_string() }] }
     }
 
     /// This path followed by `step`.
-    pub fn then(&self, step: Step) -> Self {
+    pub fn then(&self, step: PathStep) -> Self {
         // One allocation (a clone then a push grew the clone's exact-size buffer: two per segment path).
         let mut steps = Vec::with_capacity(self.steps.len() + 1);
         steps.extend(self.steps.iter().cloned());
@@ -72,12 +72,12 @@ impl ElementPath {
 
     /// `.name`.
     pub fn field(&self, name: &'static str) -> Self {
-        self.then(Step::Field(name))
+        self.then(PathStep::Field(name))
     }
 
     /// `[k]`.
     pub fn index(&self, k: usize) -> Self {
-        self.then(Step::Index(k))
+        self.then(PathStep::Index(k))
     }
 
     /// `.name[k]`.
@@ -106,7 +106,7 @@ impl ElementPath {
     }
 
     /// The steps, outermost first.
-    pub fn steps(&self) -> &[Step] {
+    pub fn steps(&self) -> &[PathStep] {
         &self.steps
     }
 
@@ -123,7 +123,7 @@ impl ElementPath {
             return self;
         }
         let rest = match self.steps.first() {
-            Some(Step::Element(_)) => &self.steps[1..],
+            Some(PathStep::Element(_)) => &self.steps[1..],
             _ => &self.steps[..],
         };
         let mut steps = outer.steps.clone();
@@ -136,12 +136,12 @@ impl fmt::Display for ElementPath {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         for (i, step) in self.steps.iter().enumerate() {
             match step {
-                Step::Element(kind) => write!(f, "{}{kind}", if i == 0 { "" } else { "." })?,
+                PathStep::Element(kind) => write!(f, "{}{kind}", if i == 0 { "" } else { "." })?,
                 // `{:?}` escapes quotes and control characters, so a name cannot fake terminal output.
-                Step::Curve { index, name } => write!(f, "curves[{index}] {name:?}")?,
-                Step::Surface { index, name } => write!(f, "surfaces[{index}] {name:?}")?,
-                Step::Field(name) => write!(f, "{}{name}", if i == 0 { "" } else { "." })?,
-                Step::Index(k) => write!(f, "[{k}]")?,
+                PathStep::Curve { index, name } => write!(f, "curves[{index}] {name:?}")?,
+                PathStep::Surface { index, name } => write!(f, "surfaces[{index}] {name:?}")?,
+                PathStep::Field(name) => write!(f, "{}{name}", if i == 0 { "" } else { "." })?,
+                PathStep::Index(k) => write!(f, "[{k}]")?,
             }
         }
         Ok(())

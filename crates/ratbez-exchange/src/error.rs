@@ -4,6 +4,7 @@ use ratbez_core::CoreError;
 
 /// Everything an import or export can refuse, each naming the file line or entity it is about.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ExchangeError {
     /// The file name's extension is not one of the formats.
     #[error("{path}: unknown file format (expected .step/.stp, .igs/.iges, .dxf or .svg)")]

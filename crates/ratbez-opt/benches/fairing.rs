@@ -6,9 +6,9 @@ use ratbez_core::curve::{CompositeCurve, RationalBezier};
 use ratbez_core::document::{Continuity, CriterionName, FairingSpec, WeightBoundsSetting};
 use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
-use ratbez_opt::criterion::Criterion as _;
 use ratbez_opt::curve::{fair_bending, fair_curve_g2, make_g2, refair_curve_g2, SegmentCriterion};
-use ratbez_opt::{fair_curve, fair_segment, refair_segment, SolveOptions};
+use ratbez_opt::objective::Objective as _;
+use ratbez_opt::{fair_curve_with, fair_segment_with, refair_segment, SolveOptions};
 use ratbez_opt::{EndFactors, Stiffness};
 
 /// A quintic arch (the top segment of the Fig. 15 set-up), mirrored for odd k, shifted by 8k.
@@ -52,21 +52,23 @@ fn benches(c: &mut Criterion) {
     let quintic = RationalBezier::polynomial(arch(0)).unwrap();
 
     c.bench_function("stiffness_ends_quintic_from_unit_weights", |b| {
-        b.iter(|| fair_segment(black_box(&quintic), &spec, &opts, &ElementPath::element("s")).unwrap())
+        b.iter(|| fair_segment_with(black_box(&quintic), &spec, &opts, &ElementPath::element("s")).unwrap())
     });
     // The same solve without bounds: the default bounds [0.1, 10] are inactive on this arch, so the two
     // differ only by the bounds' checks (the goal: at most 1.3× the unbounded solve).
     let unbounded = FairingSpec { weight_bounds: Some(WeightBoundsSetting::Unbounded), ..spec.clone() };
     c.bench_function("stiffness_ends_quintic_from_unit_weights_unbounded", |b| {
-        b.iter(|| fair_segment(black_box(&quintic), &unbounded, &opts, &ElementPath::element("s")).unwrap())
+        b.iter(|| fair_segment_with(black_box(&quintic), &unbounded, &opts, &ElementPath::element("s")).unwrap())
     });
     let integral = FairingSpec::new(CriterionName::StiffnessIntegral);
     let integral_unbounded = FairingSpec { weight_bounds: Some(WeightBoundsSetting::Unbounded), ..integral.clone() };
     c.bench_function("stiffness_integral_quintic_from_unit_weights", |b| {
-        b.iter(|| fair_segment(black_box(&quintic), &integral, &opts, &ElementPath::element("s")).unwrap())
+        b.iter(|| fair_segment_with(black_box(&quintic), &integral, &opts, &ElementPath::element("s")).unwrap())
     });
     c.bench_function("stiffness_integral_quintic_from_unit_weights_unbounded", |b| {
-        b.iter(|| fair_segment(black_box(&quintic), &integral_unbounded, &opts, &ElementPath::element("s")).unwrap())
+        b.iter(|| {
+            fair_segment_with(black_box(&quintic), &integral_unbounded, &opts, &ElementPath::element("s")).unwrap()
+        })
     });
 
     let crit = SegmentCriterion::stiffness_at_ends(
@@ -85,7 +87,7 @@ fn benches(c: &mut Criterion) {
         .collect();
     let curve = CompositeCurve::new(segs, false).unwrap();
     c.bench_function("stiffness_ends_1000_quintics", |b| {
-        b.iter(|| fair_curve(black_box(&curve), &spec, &opts, &ElementPath::element("c")).unwrap())
+        b.iter(|| fair_curve_with(black_box(&curve), &spec, &opts, &ElementPath::element("c")).unwrap())
     });
 
     let cubics: Vec<RationalBezier> = (0..1000)
@@ -97,7 +99,7 @@ fn benches(c: &mut Criterion) {
     });
 
     // Warm start: the faired weights of the quintic, then its b2 moved by 1 % of the arch's size.
-    let faired = fair_segment(&quintic, &spec, &opts, &ElementPath::element("s")).unwrap();
+    let faired = fair_segment_with(&quintic, &spec, &opts, &ElementPath::element("s")).unwrap();
     let mut moved = arch(0);
     moved[2] += DVec3::new(0.05, 0.08, 0.0);
     c.bench_function("stiffness_ends_quintic_warm_refair_after_small_move", |b| {

@@ -5,9 +5,9 @@
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{CriterionName, FairingSpec};
 use ratbez_core::{DVec3, ElementPath};
-use ratbez_opt::criterion::Criterion;
 use ratbez_opt::curve::SegmentCriterion;
-use ratbez_opt::{fair_segment, minimise_from, EndFactors, SolveOptions, Stiffness, WeightBounds};
+use ratbez_opt::objective::Objective;
+use ratbez_opt::{fair_segment_with, minimise_from, EndFactors, SolveOptions, Stiffness, WeightBounds};
 
 fn main() {
     let arch: Vec<DVec3> = [(-4.0, 1.0), (-4.0, 3.0), (-1.5, 4.0), (1.5, 4.0), (4.0, 3.0), (4.0, 1.0)]
@@ -17,7 +17,7 @@ fn main() {
     let what = ElementPath::element("s");
     let quintic = RationalBezier::polynomial(arch.clone()).expect("a quintic");
     let spec = FairingSpec::new(CriterionName::Stiffness);
-    let faired = fair_segment(&quintic, &spec, &SolveOptions::default(), &what).expect("faired");
+    let faired = fair_segment_with(&quintic, &spec, &SolveOptions::default(), &what).expect("faired");
     let mut moved = arch;
     moved[2] += DVec3::new(0.05, 0.08, 0.0);
     let seg = RationalBezier::new(moved.clone(), faired.weights.clone()).expect("a segment");

@@ -7,6 +7,7 @@ use thiserror::Error;
 /// Everything that can stop a fairing before it produces a result. A solve that runs but does not converge
 /// is *not* an error: it returns a report with `converged: false`.
 #[derive(Debug, Clone, Error)]
+#[non_exhaustive]
 pub enum OptError {
     /// The geometry or the document was rejected by `ratbez-core`.
     ///
@@ -66,7 +67,7 @@ pub enum OptError {
         /// The element.
         what: ElementPath,
     },
-    /// More free weights than the exact-derivative evaluator supports ([`crate::criterion::MAX_FREE`]).
+    /// More free weights than the exact-derivative evaluator supports ([`crate::objective::MAX_FREE`]).
     ///
     /// ```
     /// # use ratbez_core::{curve::RationalBezier, DVec3, ElementPath};
@@ -125,10 +126,10 @@ pub enum OptError {
     ///
     /// ```
     /// # use ratbez_core::{curve::RationalBezier, DVec3, ElementPath, document::{CriterionName, FairingSpec}};
-    /// # use ratbez_opt::{energy_segment, OptError};
+    /// # use ratbez_opt::{energy_segment_with, OptError};
     /// let pts = vec![DVec3::ZERO, DVec3::new(5e99, 1e99, 0.0), DVec3::new(1e99, 0.0, 0.0)];
     /// let seg = RationalBezier::new(pts, vec![1.0, 1e150, 1.0]).unwrap();
-    /// let e = energy_segment(&seg, &FairingSpec::new(CriterionName::Stiffness), &ElementPath::element("segment"));
+    /// let e = energy_segment_with(&seg, &FairingSpec::new(CriterionName::Stiffness), &ElementPath::element("segment"));
     /// assert!(matches!(e, Err(OptError::NotFinite { .. })));
     /// ```
     #[error("{what}: {reason}")]

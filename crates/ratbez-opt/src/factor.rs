@@ -1,7 +1,7 @@
 //! The Cholesky factor H = LLᵀ of the solver's small symmetric matrices, written as plain loops over the
 //! column-major storage. For a static dimension the loops have constant bounds and unroll; nalgebra's
-//! generic `Cholesky::new`, built from column views, was 11 % of the one-quintic solve and its triangular
-//! solves another 5 % (perf), several times this code's cost at 4 × 4.
+//! generic `Cholesky::new`, built from column views, and its triangular solves cost several times as much
+//! at these sizes.
 
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector};

@@ -4,9 +4,9 @@ use ratbez_core::curve::{CompositeCurve, RationalBezier};
 use ratbez_core::document::{At, CriterionName, FairingSpec};
 use ratbez_core::ElementPath;
 
-use crate::criterion::Criterion;
 use crate::curve::{bending_energy_sum, fair_bending_each, SegmentCriterion};
 use crate::error::{check_finite, OptError, Result};
+use crate::objective::Objective;
 use crate::params::{EndFactors, Stiffness, TwoParameters};
 use crate::report::{FairingReport, Outcome};
 use crate::solve::{SolveOptions, WeightBounds};
@@ -86,7 +86,7 @@ pub fn segment_criterion(seg: &RationalBezier, spec: &FairingSpec, what: &Elemen
 }
 
 /// Fair one segment from its current weights (a warm start when they are the previous result).
-pub fn fair_segment(
+pub fn fair_segment_with(
     seg: &RationalBezier,
     spec: &FairingSpec,
     opts: &SolveOptions,
@@ -103,7 +103,7 @@ fn fair_segment_at(
 ) -> Result<FairingReport> {
     if spec.criterion == CriterionName::Bending {
         let c = CompositeCurve::named(vec![seg.clone()], false, what)?;
-        return Ok(fair_curve(&c, spec, opts, what)?.remove(0));
+        return Ok(fair_curve_with(&c, spec, opts, what)?.remove(0));
     }
     if let Some(why) = nothing_to_fair(seg, spec) {
         let value = segment_value(seg, spec, what)?;
@@ -121,8 +121,8 @@ fn fair_segment_at(
     };
     let opts = &with_bounds(opts, spec.weight_bounds(), what)?;
     let mut s = crate::solve::minimise_with_restart(&c, opts).or_else(|e| {
-        // The solver refuses a start where the criterion is not finite; say so in the document's terms. (Only
-        // here: a value taken before every solve was 3 % of one.)
+        // The solver refuses a start where the criterion is not finite; say so in the document's terms (only
+        // here, so that a solve that starts well takes no extra value).
         check_finite(&[c.value(&c.start())], "the criterion at the document's weights", what)?;
         Err(e)
     })?;
@@ -174,12 +174,12 @@ pub fn refair_segment(
     what: &ElementPath,
 ) -> Result<FairingReport> {
     let seg = RationalBezier::named(points, previous_weights, interval, what)?;
-    fair_segment(&seg, spec, &SolveOptions { max_iters: budget, ..Default::default() }, what)
+    fair_segment_with(&seg, spec, &SolveOptions { max_iters: budget, ..Default::default() }, what)
 }
 
 /// Fair every segment of a curve: independently, `bending` by its closed form with chain weights, and
 /// jointly with `continuity: "G2"` ([`crate::curve::fair_curve_g2`], whose joint report this drops).
-pub fn fair_curve(
+pub fn fair_curve_with(
     curve: &CompositeCurve,
     spec: &FairingSpec,
     opts: &SolveOptions,
@@ -188,7 +188,7 @@ pub fn fair_curve(
     fair_curve_observed(curve, spec, opts, what, &|_| {})
 }
 
-/// [`fair_curve`], calling `done(k)` as each k more segments are faired (from the pool's threads: a
+/// [`fair_curve_with`], calling `done(k)` as each k more segments are faired (from the pool's threads: a
 /// progress count, in no particular order).
 pub fn fair_curve_observed(
     curve: &CompositeCurve,
@@ -209,7 +209,7 @@ pub fn fair_curve_observed(
     }
     let segs = curve.segments();
     let one = |i: usize| {
-        let r = fair_segment(&segs[i], spec, opts, &what.segment(i));
+        let r = fair_segment_with(&segs[i], spec, opts, &what.segment(i));
         done(1);
         r
     };
@@ -248,12 +248,9 @@ fn bending_reports(curve: &CompositeCurve, what: &ElementPath) -> Result<Vec<Fai
         .collect()
 }
 
-/// Segments from which [`fair_curve`] fairs independent segments in parallel.
-pub use ratbez_core::parallel::PARALLEL_SEGMENTS;
-
 /// The criterion of `spec` on one segment with its weights; `bending` as its end energies (2.3) (0 for a
 /// line and at a collinear end). An error where the criterion does not apply ([`OptError::not_applicable`]).
-pub fn energy_segment(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPath) -> Result<f64> {
+pub fn energy_segment_with(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPath) -> Result<f64> {
     if spec.criterion == CriterionName::Bending {
         let e = bending_energy_sum(seg, what)?;
         check_finite(&[e], "the bending energy", what)?;
@@ -264,9 +261,9 @@ pub fn energy_segment(seg: &RationalBezier, spec: &FairingSpec, what: &ElementPa
 }
 
 /// The criterion of `spec` on each segment with its current weights (after the criterion's normalisation).
-/// Long curves on rayon's pool, as [`fair_curve`] does it. The first segment the criterion does not apply
+/// Long curves on rayon's pool, as [`fair_curve_with`] does it. The first segment the criterion does not apply
 /// to is the error; [`energy_curve_each`] gives the others' values.
-pub fn energy_curve(curve: &CompositeCurve, spec: &FairingSpec, what: &ElementPath) -> Result<Vec<f64>> {
+pub fn energy_curve_with(curve: &CompositeCurve, spec: &FairingSpec, what: &ElementPath) -> Result<Vec<f64>> {
     energy_curve_each(curve, spec, what)?
         .into_iter()
         .enumerate()
@@ -275,14 +272,14 @@ pub fn energy_curve(curve: &CompositeCurve, spec: &FairingSpec, what: &ElementPa
 }
 
 /// The criterion of `spec` on each segment: its value, or why the criterion does not apply to it (as
-/// [`fair_curve`] leaves it alone); other errors (values that are not finite) are the error.
+/// [`fair_curve_with`] leaves it alone); other errors (values that are not finite) are the error.
 pub fn energy_curve_each(
     curve: &CompositeCurve,
     spec: &FairingSpec,
     what: &ElementPath,
 ) -> Result<Vec<std::result::Result<f64, String>>> {
     let segs = curve.segments();
-    let one = |i: usize| match energy_segment(&segs[i], spec, &what.segment(i)) {
+    let one = |i: usize| match energy_segment_with(&segs[i], spec, &what.segment(i)) {
         Err(e) if e.not_applicable().is_some() => Ok(Err(e.not_applicable().unwrap_or_default().to_string())),
         v => v.map(Ok),
     };
@@ -290,4 +287,4 @@ pub fn energy_curve_each(
 }
 
 /// Per-element work in parallel, in document order (it lives in the core, which builds documents with it).
-pub use ratbez_core::parallel::in_order;
+pub(crate) use ratbez_core::parallel::in_order;

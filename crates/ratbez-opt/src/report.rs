@@ -7,6 +7,7 @@ use std::borrow::Cow;
 /// How a fairing ended. Only the first four leave the element at a minimum that can be written back; the
 /// report's `converged` and `local_minimum` are derived from it, so they cannot contradict each other.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
 pub enum Outcome {
     /// The gradient test passed and ∇²F is positive definite at the result: a verified local minimum.
     VerifiedMinimum,
@@ -49,17 +50,29 @@ impl Outcome {
         }
     }
 
-    /// The outcome of an iteration: whether its test passed, whether ∇²F is positive definite at the
-    /// result, whether the weights collapsed, and whether the budget was used up.
-    pub fn of_iteration(gradient_test: bool, positive_definite: bool, degenerate: bool, budget_spent: bool) -> Self {
-        match (degenerate, gradient_test, positive_definite) {
+    /// The outcome of an iteration from how it ended.
+    pub fn of_iteration(end: IterationEnd) -> Self {
+        match (end.degenerate, end.gradient_test, end.positive_definite) {
             (true, _, _) => Outcome::DegenerateDrift,
             (false, true, true) => Outcome::VerifiedMinimum,
             (false, true, false) => Outcome::Saddle,
-            (false, false, _) if budget_spent => Outcome::IterationBudget,
+            (false, false, _) if end.budget_spent => Outcome::IterationBudget,
             (false, false, _) => Outcome::Stalled,
         }
     }
+}
+
+/// How an iterative solve ended, as [`Outcome::of_iteration`] reads it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct IterationEnd {
+    /// Whether its convergence test (on the gradient and the step) passed.
+    pub gradient_test: bool,
+    /// Whether ∇²F is positive definite at the result (on the weights no bound holds).
+    pub positive_definite: bool,
+    /// Whether the weights collapsed towards a degenerate limit (Remark 3.5c).
+    pub degenerate: bool,
+    /// Whether the iteration budget was used up.
+    pub budget_spent: bool,
 }
 
 /// A weight on one of its bounds at the result of a bounded fairing.
@@ -244,11 +257,51 @@ mod tests {
 
     #[test]
     fn outcomes_of_an_iteration() {
-        assert_eq!(Outcome::of_iteration(true, true, false, false), Outcome::VerifiedMinimum);
-        assert_eq!(Outcome::of_iteration(true, false, false, false), Outcome::Saddle);
-        assert_eq!(Outcome::of_iteration(false, true, false, true), Outcome::IterationBudget);
-        assert_eq!(Outcome::of_iteration(false, true, false, false), Outcome::Stalled);
-        assert_eq!(Outcome::of_iteration(true, true, true, false), Outcome::DegenerateDrift);
+        assert_eq!(
+            Outcome::of_iteration(IterationEnd {
+                gradient_test: true,
+                positive_definite: true,
+                degenerate: false,
+                budget_spent: false
+            }),
+            Outcome::VerifiedMinimum
+        );
+        assert_eq!(
+            Outcome::of_iteration(IterationEnd {
+                gradient_test: true,
+                positive_definite: false,
+                degenerate: false,
+                budget_spent: false
+            }),
+            Outcome::Saddle
+        );
+        assert_eq!(
+            Outcome::of_iteration(IterationEnd {
+                gradient_test: false,
+                positive_definite: true,
+                degenerate: false,
+                budget_spent: true
+            }),
+            Outcome::IterationBudget
+        );
+        assert_eq!(
+            Outcome::of_iteration(IterationEnd {
+                gradient_test: false,
+                positive_definite: true,
+                degenerate: false,
+                budget_spent: false
+            }),
+            Outcome::Stalled
+        );
+        assert_eq!(
+            Outcome::of_iteration(IterationEnd {
+                gradient_test: true,
+                positive_definite: true,
+                degenerate: true,
+                budget_spent: false
+            }),
+            Outcome::DegenerateDrift
+        );
     }
 
     #[test]

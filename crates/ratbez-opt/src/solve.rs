@@ -11,10 +11,10 @@ use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
 use ratbez_core::ElementPath;
 
 pub use crate::bounds::{Side, WeightBounds};
-use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
 use crate::factor::Factor;
-use crate::report::{FairingReport, Outcome};
+use crate::objective::Objective;
+use crate::report::{FairingReport, IterationEnd, Outcome};
 use crate::trust_step::trust_step;
 use extrapolate::extrapolate;
 pub use restart::minimise_with_restart;
@@ -55,19 +55,17 @@ const OPTIMISM: f64 = 0.1;
 /// 1 − (F'''/F'') s/3 + O(s²), and |F'''/F''| ≤ p for a polynomial of degree p in the weights with positive
 /// coefficients: p|s|/3 ≤ [`OPTIMISM`] for the stiffness at the ends (p = 6) at |s| ≤ 0.05. (The squares
 /// of the criteria have coefficients of both signs, so this is a guide, not a bound: the warm re-fair's
-/// first step of 0.024 had a ratio of 1.039 against the guide's 1 ± 0.049.) On the 1,000 jittered arches of
-/// `tests/evaluations.rs` this took the values a solve from 5.54 to 4.51 for the same 6.76 evaluations with
-/// derivatives; the warm re-fair now costs no value at all (callgrind: 13,436 → 13,040 instructions).
+/// first step has a ratio near 1.04 against the guide's 1 ± 0.05.) Evaluating such a step with derivatives at
+/// once saves the value that would otherwise precede them (`tests/evaluations.rs` counts both).
 const SHORT_STEP: f64 = 0.05;
 /// Relative rounding level of a criterion value.
 const NOISE: f64 = 1e-13;
 /// Largest trust radius in log-weights (a factor e^20 on a weight in one step).
 const MAX_RADIUS: f64 = 20.0;
 /// Actual over predicted decrease above which a Newton step is taken to fall short (see [`extrapolate`]).
-/// At 1.02 a warm re-fair's first step (ratio ~1.04: the model is good there) walked on in vain for two
-/// values; at 1.1 the 1,000 jittered arches of `tests/evaluations.rs` take 7.98 values a solve instead of
-/// 8.67 for 6.75 evaluations with derivatives instead of 6.73 (at 1.2: 7.30), and the instructions of the
-/// one-quintic solve fall 4.6 %, of the warm re-fair 7.4 % (callgrind).
+/// Just above 1 a good first step (ratio ~1.04: the model is good there) would walk on in vain; 1.1 is where
+/// the jittered arches of `tests/evaluations.rs` need the fewest values for the same evaluations with
+/// derivatives.
 const UNDERSHOOT: f64 = 1.1;
 /// The longest extrapolated step, in Newton steps. Going further (up to 8) reached the minimum along the
 /// first direction on the bench's arch, but on jittered arches the Newton model at such points was often
@@ -92,7 +90,7 @@ where
 impl<D: Dim + Copy> SolverDim for D where DefaultAllocator: Allocator<D> + Allocator<D, D> {}
 
 /// argmin problem: the criterion seen in log-weights.
-struct LogProblem<'a, C: Criterion + ?Sized, D> {
+struct LogProblem<'a, C: Objective + ?Sized, D> {
     criterion: &'a C,
     dim: D,
 }
@@ -104,7 +102,7 @@ where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
     /// The weights. The iteration is in the log-weights y = ln w, but a step s is taken as w ⊙ exp(s): y
-    /// itself is never needed, and the logarithms of the start were 1.6 % of a warm re-fair (callgrind).
+    /// itself is never needed, so the start's logarithms are not taken.
     w: Vector<D>,
     f: f64,
     /// Gradient and Hessian in log-weights.
@@ -116,7 +114,7 @@ where
     chol: Option<Factor<D>>,
 }
 
-impl<C: Criterion + ?Sized, D: SolverDim> LogProblem<'_, C, D>
+impl<C: Objective + ?Sized, D: SolverDim> LogProblem<'_, C, D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -152,9 +150,9 @@ where
 }
 
 /// The problem inside argmin's wrapper. The solver calls it directly instead of through
-/// `Problem::problem`, whose evaluation counter (a SipHash map keyed by name) cost 4,200 of the 46,800
-/// instructions of the one-quintic solve, more than a Newton iteration (callgrind). Nothing read the
-/// counts; `tests/evaluations.rs` counts evaluations with a counting criterion instead.
+/// `Problem::problem`, whose evaluation counter (a SipHash map keyed by name) cost more than a Newton
+/// iteration. Nothing read the counts; `tests/evaluations.rs` counts evaluations with a counting criterion
+/// instead.
 fn inner<O>(problem: &Problem<O>) -> std::result::Result<&O, Error> {
     problem.problem.as_ref().ok_or_else(|| Error::msg("the problem was taken"))
 }
@@ -171,8 +169,8 @@ where
     start: Option<Vector<D>>,
     /// The current point, `points[cur]`, and a second one that an optimistic step evaluates into (taken
     /// by flipping `cur`, not by moving a point of some hundred bytes). Borrowed from the caller's stack:
-    /// argmin moves the solver into its executor and out again, and each move copied both points
-    /// (callgrind); a box cost an allocation a solve.
+    /// argmin moves the solver into its executor and out again, and each move would copy both points; a box
+    /// would cost an allocation a solve.
     points: &'p mut [Option<Point<D>>; 2],
     cur: usize,
     /// The last step's actual over predicted decrease (NaN before the first).
@@ -185,11 +183,11 @@ where
 }
 
 /// argmin's state carries no parameter vector: the iterate lives in the solver's current point. With the
-/// vector in it the state of a quintic solve was 712 bytes, moved several times an iteration by `Executor::run`
-/// (11 % of the one-quintic solve in memcpy, perf); see [`SolveState`] for what is left of it.
+/// vector in it the state would be several hundred bytes, moved several times an iteration by
+/// `Executor::run`; see [`SolveState`] for what is left of it.
 type St = SolveState;
 
-impl<C: Criterion + ?Sized, D: SolverDim> Solver<LogProblem<'_, C, D>, St> for TrustNewton<'_, D>
+impl<C: Objective + ?Sized, D: SolverDim> Solver<LogProblem<'_, C, D>, St> for TrustNewton<'_, D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -373,11 +371,11 @@ where
 }
 
 /// Minimise `criterion` from its own start.
-pub fn minimise<C: Criterion + ?Sized>(criterion: &C, opts: &SolveOptions) -> Result<FairingReport> {
+pub fn minimise<C: Objective + ?Sized>(criterion: &C, opts: &SolveOptions) -> Result<FairingReport> {
     let n = criterion.dim();
-    if n <= crate::criterion::MAX_FREE {
+    if n <= crate::objective::MAX_FREE {
         // On the stack: the start's vector was an allocation a segment for `ratbez fair`.
-        let mut start = [0.0; crate::criterion::MAX_FREE];
+        let mut start = [0.0; crate::objective::MAX_FREE];
         criterion.start_into(&mut start[..n]);
         return minimise_from(criterion, &start[..n], opts);
     }
@@ -385,7 +383,7 @@ pub fn minimise<C: Criterion + ?Sized>(criterion: &C, opts: &SolveOptions) -> Re
 }
 
 /// Minimise `criterion` from the free weights `start` (a warm start).
-pub fn minimise_from<C: Criterion + ?Sized>(
+pub fn minimise_from<C: Objective + ?Sized>(
     criterion: &C,
     start: &[f64],
     opts: &SolveOptions,
@@ -402,18 +400,18 @@ pub fn minimise_from<C: Criterion + ?Sized>(
     }
     // Fixed-size vectors (no allocation in an iteration) for each dimension up to MAX_FREE natively. In the
     // browser one solver, on heap vectors, for every criterion type and dimension: each further copy of the
-    // solver is 7-44 kB of wasm and the page's size is a goal of its own; measured, the page's drag event
-    // (a quintic, four free weights) took 38 µs with it against 40 µs with fixed sizes for 1 … 6 weights.
+    // solver adds tens of kB of wasm and the page's size is a goal of its own, while the page's drag event is
+    // no slower on heap vectors (docs/performance.md).
     #[cfg(not(target_arch = "wasm32"))]
-    if n <= crate::criterion::MAX_FREE {
+    if n <= crate::objective::MAX_FREE {
         return crate::with_dim!(n, N => minimise_in(criterion, start, opts, Const::<N>));
     }
     #[cfg(target_arch = "wasm32")]
-    let criterion: &dyn Criterion = &criterion;
+    let criterion: &dyn Objective = &criterion;
     minimise_in(criterion, start, opts, Dyn(n))
 }
 
-fn minimise_in<C: Criterion + ?Sized, D: SolverDim>(
+fn minimise_in<C: Objective + ?Sized, D: SolverDim>(
     criterion: &C,
     start: &[f64],
     opts: &SolveOptions,
@@ -457,8 +455,12 @@ where
         Some(b) if !active_bounds.is_empty() => bounds::reduced_positive_definite(&cur.w, &cur.gy, &cur.hw, b),
         _ => Factor::new(&cur.hw).is_some(),
     };
-    let mut outcome =
-        Outcome::of_iteration(solver.converged, positive_definite, solver.degenerate, iterations >= opts.max_iters);
+    let mut outcome = Outcome::of_iteration(IterationEnd {
+        gradient_test: solver.converged,
+        positive_definite,
+        degenerate: solver.degenerate,
+        budget_spent: iterations >= opts.max_iters,
+    });
     if outcome == Outcome::VerifiedMinimum && !active_bounds.is_empty() {
         outcome = Outcome::BoundedMinimum;
     }
@@ -480,8 +482,8 @@ where
 }
 
 /// The report's text of argmin's termination reason. The two a solve ends with almost always are borrowed
-/// as static texts (the same as `TerminationReason::text`, which a test checks): a new string for them was
-/// an allocation and a free a solve, 1.4 % of a warm re-fair (callgrind).
+/// as static texts (the same as `TerminationReason::text`, which a test checks), so a solve allocates no
+/// string for them.
 fn reason_text(reason: Option<&TerminationReason>) -> Cow<'static, str> {
     match reason {
         Some(TerminationReason::SolverConverged) => "Solver converged".into(),

@@ -93,8 +93,8 @@ where
 /// exists, and is replaced by bisection of the bracket the signs of φ keep. It starts from λ = 0 when H is
 /// positive definite (`chol`, its Newton step being longer than Δ), else from Gershgorin's bound on −λ_min.
 /// The same step as the eigen-decomposition's, for a few 6 × 6 factorisations instead of an iterative
-/// eigen-solver on a heap copy (that was 9 % of `ratbez fair` on 10⁵ quintics from unit weights, where the
-/// Hessian in log-weights is mostly indefinite). `None` — the caller then uses the eigen path — when it has
+/// eigen-solver on a heap copy (a visible part of `ratbez fair` from unit weights, where the Hessian in
+/// log-weights is mostly indefinite). `None` — the caller then uses the eigen path — when it has
 /// not settled in 60 iterations or the bracket closes with ‖p‖ < Δ (the hard case, g ⟂ the lowest
 /// eigenvector, which needs that eigenvector).
 fn boundary_step<D: Dim + Copy>(g: &Vector<D>, h: &Matrix<D>, chol: Option<&Factor<D>>, delta: f64) -> Option<Vector<D>>

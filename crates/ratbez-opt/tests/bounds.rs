@@ -9,9 +9,9 @@ use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{CriterionName, FairingSpec, WeightBoundsSetting};
 use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
-use ratbez_opt::criterion::Criterion;
-use ratbez_opt::fair::segment_criterion;
-use ratbez_opt::{fair_segment, Outcome, Side, SolveOptions};
+use ratbez_opt::objective::Objective;
+use ratbez_opt::segment_criterion;
+use ratbez_opt::{fair_segment_with, Outcome, Side, SolveOptions};
 
 /// The quintic bulge of Remark 3.5c: from unit weights the stiffness at the ends falls towards ω2, ω3 → 0.
 fn bulge() -> RationalBezier {
@@ -43,7 +43,7 @@ fn two_free_weights_agree_with_a_brute_force_grid() {
     for (held, lo, hi) in [(1.0, 0.1, 10.0), (0.2, 0.1, 10.0), (0.2, 0.3, 3.0), (0.2, 0.05, 20.0)] {
         let seg = RationalBezier::new(bulge().points().to_vec(), vec![1.0, held, 1.0, 1.0, held, 1.0]).unwrap();
         let spec = bounded(lo, hi, Some(vec![1, 4]));
-        let r = fair_segment(&seg, &spec, &SolveOptions::default(), &ElementPath::element("bulge")).unwrap();
+        let r = fair_segment_with(&seg, &spec, &SolveOptions::default(), &ElementPath::element("bulge")).unwrap();
         assert!(r.is_verified_minimum(), "[{lo}, {hi}]: {r:?}");
         let f = |a: f64, b: f64| value_at(&seg, &spec, &[1.0, held, a, b, held, 1.0]);
         let (mut best, mut at) = (f64::INFINITY, (0.0, 0.0));
@@ -101,7 +101,7 @@ fn four_free_weights_agree_with_a_penalised_nelder_mead() {
     let spec = bounded(lo, hi, None);
     let (mut bounded_seen, mut verified, mut same) = (0, 0, 0);
     for (k, seg) in cases.iter().enumerate() {
-        let r = fair_segment(seg, &spec, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
+        let r = fair_segment_with(seg, &spec, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
         if !r.is_verified_minimum() {
             continue;
         }
@@ -152,7 +152,7 @@ fn verified_bounded_results_satisfy_kkt_by_finite_differences() {
         let seg = if case % 2 == 0 { rng.arch(n) } else { rng.wiggly(n) };
         let (lo, hi) = [(0.1, 10.0), (0.5, 2.0), (0.3, 3.0)][case % 3];
         let spec = bounded(lo, hi, None);
-        let r = fair_segment(&seg, &spec, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
+        let r = fair_segment_with(&seg, &spec, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
         if !r.is_verified_minimum() {
             continue;
         }
@@ -202,12 +202,13 @@ fn inactive_bounds_change_nothing() {
             weight_bounds: Some(WeightBoundsSetting::Unbounded),
             ..FairingSpec::new(CriterionName::Stiffness)
         };
-        let a = fair_segment(&seg, &free, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
+        let a = fair_segment_with(&seg, &free, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
         if !a.is_verified_minimum() || a.weights.iter().any(|w| !(0.1..=10.0).contains(w)) {
             continue;
         }
-        let b = fair_segment(&seg, &bounded(0.01, 100.0, None), &SolveOptions::default(), &ElementPath::element("s"))
-            .unwrap();
+        let b =
+            fair_segment_with(&seg, &bounded(0.01, 100.0, None), &SolveOptions::default(), &ElementPath::element("s"))
+                .unwrap();
         assert_eq!(a.outcome, b.outcome);
         assert!(b.active_bounds.is_empty());
         for (x, y) in a.weights.iter().zip(&b.weights) {

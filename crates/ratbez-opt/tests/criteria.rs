@@ -8,8 +8,8 @@ use common::{nelder_mead, Polygons, Rng};
 use ratbez_core::curve::{ParamCurve, RationalBezier};
 use ratbez_core::gauss::integrate_adaptive;
 use ratbez_core::ElementPath;
-use ratbez_opt::criterion::Criterion;
 use ratbez_opt::curve::SegmentCriterion;
+use ratbez_opt::objective::Objective;
 use ratbez_opt::{minimise, SolveOptions};
 use ratbez_opt::{EndFactors, Stiffness, TwoParameters};
 

@@ -8,8 +8,8 @@ use nalgebra::{DMatrix, DVector};
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
-use ratbez_opt::criterion::Criterion;
 use ratbez_opt::curve::SegmentCriterion;
+use ratbez_opt::objective::Objective;
 use ratbez_opt::{minimise, minimise_from, EndFactors, SolveOptions, Stiffness};
 
 /// A criterion that counts how often it is evaluated.
@@ -19,7 +19,7 @@ struct Counted<'a> {
     derivatives: Cell<u64>,
 }
 
-impl Criterion for Counted<'_> {
+impl Objective for Counted<'_> {
     fn dim(&self) -> usize {
         self.inner.dim()
     }

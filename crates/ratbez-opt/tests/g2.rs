@@ -10,7 +10,7 @@ use ratbez_core::document::{At, Continuity, CriterionName, Document, FairingSpec
 use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
 use ratbez_opt::curve::{fair_curve_g2, make_g2};
-use ratbez_opt::{energy_segment, SolveOptions};
+use ratbez_opt::{energy_segment_with, SolveOptions};
 
 /// A convex oval of four cubics with G1 but not G2 joints (handle lengths differ on the two sides).
 const OVAL: [[[f64; 2]; 4]; 4] = [
@@ -71,7 +71,8 @@ fn penalty(c: &CompositeCurve, spec: &FairingSpec, rho: f64, z: &[f64]) -> f64 {
     let n = c.segments().len();
     let segs: Vec<RationalBezier> =
         (0..n).map(|s| with_weights(&c.segments()[s], &[1.0, z[2 * s].exp(), z[2 * s + 1].exp(), 1.0])).collect();
-    let f: f64 = segs.iter().map(|s| energy_segment(s, spec, &ElementPath::default()).unwrap_or(f64::INFINITY)).sum();
+    let f: f64 =
+        segs.iter().map(|s| energy_segment_with(s, spec, &ElementPath::default()).unwrap_or(f64::INFINITY)).sum();
     let joints = if c.is_closed() { n } else { n - 1 };
     let v: f64 = (0..joints)
         .map(|j| {
@@ -111,7 +112,7 @@ fn assert_matches_penalty(spec: FairingSpec) {
     // And G2 costs something: the G1 optimum (independent solves) is lower.
     let f_g1: f64 = (0..4)
         .map(|s| {
-            ratbez_opt::fair_segment(&c.segments()[s], &spec, &SolveOptions::default(), &ElementPath::default())
+            ratbez_opt::fair_segment_with(&c.segments()[s], &spec, &SolveOptions::default(), &ElementPath::default())
                 .unwrap()
                 .after
         })

@@ -8,9 +8,9 @@ use ratbez_core::document::{read_document, SurfaceCriterionName, SurfaceFairingS
 use ratbez_core::patch::{shared_sides, tri_index, PatchGrid, TensorPatch, TrianglePatch};
 use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
-use ratbez_opt::criterion::Criterion;
+use ratbez_opt::objective::Objective;
 use ratbez_opt::surface::{
-    energy_surface, fair_patch, fair_surface, faired_jointly, triangle_stiffness, twist_weights, PlateCriterion,
+    energy_surface, fair_patch, fair_surface, faired_as, triangle_stiffness, twist_weights, FairedAs, PlateCriterion,
     PlateNormalisation, TwistRefusal, TRIANGLE_DIRECTIONS,
 };
 use ratbez_opt::Stiffness;
@@ -51,7 +51,7 @@ fn bumpy(rng: &mut Rng, m: usize, n: usize) -> TensorPatch {
 }
 
 /// Central-difference checks of a criterion's exact gradient and Hessian.
-fn check_derivatives(c: &dyn Criterion, x: &[f64], label: &str) {
+fn check_derivatives(c: &dyn Objective, x: &[f64], label: &str) {
     let (f, g, h) = c.derivatives(x);
     assert!((f - c.value(x)).abs() <= 1e-12 * f.abs().max(1.0), "{label}");
     let scale = f.abs().max(1.0);
@@ -314,7 +314,7 @@ fn a_grid_without_criterion_is_faired_jointly() {
     let surface = fig20();
     let grid = surface.grid.clone().unwrap();
     let what = ElementPath::element("fig20");
-    assert!(faired_jointly(true, None) && !faired_jointly(false, None));
+    assert!(faired_as(true, None) == FairedAs::Grid && faired_as(false, None) == FairedAs::Alone);
     // Plate on each patch alone (what a grid without criterion got before) moves each side's boundary
     // weights on its own: the shared boundary curves part.
     let alone = grid.patches().iter().map(|t| {

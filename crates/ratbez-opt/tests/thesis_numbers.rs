@@ -4,9 +4,9 @@ use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{At, CriterionName, FairingSpec, WeightBoundsSetting, DEFAULT_WEIGHT_BOUNDS};
 use ratbez_core::DVec3;
 use ratbez_core::ElementPath;
-use ratbez_opt::criterion::Criterion;
 use ratbez_opt::curve::SegmentCriterion;
-use ratbez_opt::{fair_segment, SolveOptions};
+use ratbez_opt::objective::Objective;
+use ratbez_opt::{fair_segment_with, SolveOptions};
 use ratbez_opt::{EndFactors, Stiffness};
 
 fn degree4() -> RationalBezier {
@@ -25,7 +25,8 @@ fn stiffness() -> FairingSpec {
 
 #[test]
 fn degree_four_example() {
-    let r = fair_segment(&degree4(), &stiffness(), &SolveOptions::default(), &ElementPath::element("fig14")).unwrap();
+    let r =
+        fair_segment_with(&degree4(), &stiffness(), &SolveOptions::default(), &ElementPath::element("fig14")).unwrap();
     assert!((r.before - 695.808).abs() < 1e-9, "{}", r.before);
     assert!((r.after - 53.2738).abs() < 5e-5, "{}", r.after);
     let want = [1.0, 0.72756, 0.65027, 0.71681, 1.0];
@@ -38,7 +39,7 @@ fn degree_four_example() {
 #[test]
 fn degree_four_example_with_fixed_weights() {
     let spec = FairingSpec { fixed: Some(vec![1, 3]), ..stiffness() };
-    let r = fair_segment(&degree4(), &spec, &SolveOptions::default(), &ElementPath::element("fig14")).unwrap();
+    let r = fair_segment_with(&degree4(), &spec, &SolveOptions::default(), &ElementPath::element("fig14")).unwrap();
     assert!((r.weights[2] - 1.08365).abs() < 5e-6, "{:?}", r.weights);
     assert_eq!((r.weights[1], r.weights[3]), (1.0, 1.0));
     assert!((r.after - 510.397).abs() < 5e-4, "{}", r.after);
@@ -47,7 +48,8 @@ fn degree_four_example_with_fixed_weights() {
 
 #[test]
 fn cubic_example_3_3_3() {
-    let r = fair_segment(&cubic333(), &stiffness(), &SolveOptions::default(), &ElementPath::element("fig17")).unwrap();
+    let r =
+        fair_segment_with(&cubic333(), &stiffness(), &SolveOptions::default(), &ElementPath::element("fig17")).unwrap();
     assert!((r.before - 2332.8).abs() < 1e-9, "{}", r.before);
     assert!((r.after - 415.898).abs() < 5e-4, "{}", r.after);
     assert!(r.converged() && r.local_minimum(), "{r:?}");
@@ -85,7 +87,7 @@ fn cubic_example_printed_polynomials() {
 #[test]
 fn two_parameter_example_runs() {
     let spec = FairingSpec { at: Some(At::Params(0.2, 0.8)), ..stiffness() };
-    let r = fair_segment(&cubic333(), &spec, &SolveOptions::default(), &ElementPath::element("fig17")).unwrap();
+    let r = fair_segment_with(&cubic333(), &spec, &SolveOptions::default(), &ElementPath::element("fig17")).unwrap();
     eprintln!("two-point: {r:?}");
     assert!(r.converged() && r.local_minimum(), "{r:?}");
     assert!(r.after < r.before);
@@ -99,7 +101,7 @@ fn remark_3_5c_the_degenerate_valley_is_reported_not_claimed() {
     let seg = RationalBezier::polynomial(p.iter().map(|&(x, y)| DVec3::new(x, y, 0.0)).collect()).unwrap();
     let unbounded = FairingSpec { weight_bounds: Some(WeightBoundsSetting::Unbounded), ..stiffness() };
     let what = ElementPath::element("bulge");
-    let r = fair_segment(&seg, &unbounded, &SolveOptions::default(), &what).unwrap();
+    let r = fair_segment_with(&seg, &unbounded, &SolveOptions::default(), &what).unwrap();
     assert!(!r.converged() && !r.local_minimum(), "{r:?}");
     assert_eq!(r.outcome, ratbez_opt::Outcome::DegenerateDrift);
     assert!(r.termination.contains("Remark 3.5c"), "{r:?}");
@@ -107,7 +109,7 @@ fn remark_3_5c_the_degenerate_valley_is_reported_not_claimed() {
     assert_eq!(r.weights, seg.weights());
     assert_eq!(r.after, r.before);
     // With the default bounds the same valley has a constrained minimum, on the lower bound.
-    let r = fair_segment(&seg, &stiffness(), &SolveOptions::default(), &what).unwrap();
+    let r = fair_segment_with(&seg, &stiffness(), &SolveOptions::default(), &what).unwrap();
     assert_eq!(r.outcome, ratbez_opt::Outcome::BoundedMinimum, "{r:?}");
     assert!(r.after < r.before && r.active_bounds.iter().all(|b| b.multiplier >= 0.0), "{r:?}");
     assert!(r.active_bounds.iter().any(|b| b.index == 2 && b.bound == DEFAULT_WEIGHT_BOUNDS.0), "{r:?}");
@@ -118,7 +120,7 @@ fn warm_started_refair_after_a_small_move() {
     // Fair, move b2 a little, re-fair from the previous weights with a small budget: the result is the cold
     // solve's result for the new polygon, reached in fewer iterations.
     let spec = stiffness();
-    let first = fair_segment(&degree4(), &spec, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
+    let first = fair_segment_with(&degree4(), &spec, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
     let mut moved = degree4().points().to_vec();
     moved[2] += DVec3::new(0.0, 0.05, 0.03);
     let warm = ratbez_opt::refair_segment(
@@ -130,7 +132,7 @@ fn warm_started_refair_after_a_small_move() {
         &ElementPath::element("s"),
     )
     .unwrap();
-    let cold = fair_segment(
+    let cold = fair_segment_with(
         &RationalBezier::polynomial(moved).unwrap(),
         &spec,
         &SolveOptions::default(),
@@ -154,7 +156,7 @@ fn warm_started_refair_after_a_small_move() {
 fn a_kept_criterion_follows_moved_points() {
     // set_points + a warm solve equals building the criterion anew for the moved polygon.
     let spec = stiffness();
-    let first = fair_segment(&degree4(), &spec, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
+    let first = fair_segment_with(&degree4(), &spec, &SolveOptions::default(), &ElementPath::element("s")).unwrap();
     let seg = RationalBezier::new(degree4().points().to_vec(), first.weights.clone()).unwrap();
     let mut c = SegmentCriterion::stiffness_at_ends(
         &seg,

@@ -1,4 +1,4 @@
-//! Bernstein polynomials B_i^n(t) = C(n,i) t^i (1-t)^(n-i) (thesis (1.26), seed 001 §4.3.2) and binomials.
+//! Bernstein polynomials B_i^n(t) = C(n,i) t^i (1-t)^(n-i) (thesis (1.26), MIT 13.472, lecture 4, §4.3.2) and binomials.
 
 mod roots;
 

@@ -67,8 +67,7 @@ fn roots_rec(c: &[f64], lo: f64, hi: f64, depth: usize, out: &mut Vec<f64>) {
 /// Two safeguards, both keeping the bracket: a bracket that has not halved in three evaluations is
 /// bisected (regula falsi creeps from an end where the polynomial bends hard), and an iterate whose value
 /// is within the evaluation's rounding error, 2nε·max|c|, is the root as far as f64 can tell (the last
-/// halvings of the bracket below it only chased rounding). Measured on the curvature extrema of the G2
-/// spiral's quintics (degree 34): 41 → 32 evaluations a segment (three roots).
+/// halvings of the bracket below it would only chase rounding).
 fn bracket_root(c: &[f64]) -> f64 {
     let n = c.len() - 1;
     let p = Prepared::new(c);

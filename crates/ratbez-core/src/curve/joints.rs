@@ -1,10 +1,10 @@
-//! The continuity report at a junction of two segments (seed 001 §4.4.3-4.4.4).
+//! The continuity report at a junction of two segments (MIT 13.472, lecture 4, §4.4.3-4.4.4).
 //!
 //! With A the left segment at its end and B the right one at its start, derivatives with respect to the
 //! global parameter u (so that the knot spacing h_i enters exactly as in (4.6) and (4.7)):
 //! - G0: A(1) = B(0);
 //! - G1: G0 and the unit tangents agree (A' = λB' with λ > 0);
-//! - G2: G1 and the curvature vectors κN agree. This is the seed's B'' = (α2/α1)² A'' + μ A': projecting
+//! - G2: G1 and the curvature vectors κN agree. This is MIT 13.472's B'' = (α2/α1)² A'' + μ A': projecting
 //!   out the tangent, (X'×X'')×X'/‖X'‖⁴ = κN is the same for both sides exactly when that relation holds;
 //! - C1: A'(u_i) = B'(u_i); C2: C1 and A''(u_i) = B''(u_i). For polynomial segments of degree n these are
 //!   (4.6) and (4.7) in terms of the control points.

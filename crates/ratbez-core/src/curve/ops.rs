@@ -1,5 +1,5 @@
 //! Operations on a [`RationalBezier`]: subdivision, degree elevation, reversal, bounding boxes, arclength.
-//! All work on the homogeneous control points, where they are the polynomial algorithms of seed 001 §4.3.
+//! All work on the homogeneous control points, where they are the polynomial algorithms of MIT 13.472, lecture 4, §4.3.
 
 use glam::{DVec3, DVec4};
 
@@ -49,7 +49,7 @@ fn from_homog(h: &[DVec4], interval: [f64; 2], unscale: f64) -> Result<RationalB
 }
 
 impl RationalBezier {
-    /// Split at local parameter t in (0, 1) by de Casteljau (seed 001 (4.5)): the left piece covers
+    /// Split at local parameter t in (0, 1) by de Casteljau (MIT 13.472, lecture 4, (4.5)): the left piece covers
     /// [u0, u(t)], the right one [u(t), u1]; together they trace the same points.
     pub fn subdivide(&self, t: f64) -> Result<(RationalBezier, RationalBezier)> {
         if !(t > 0.0 && t < 1.0) {
@@ -79,7 +79,7 @@ impl RationalBezier {
         Ok((from_homog(&left, [u0, um], k)?, from_homog(&right, [um, u1], k)?))
     }
 
-    /// The same curve as a segment of degree n + 1 (seed 001 (4.8) on homogeneous points):
+    /// The same curve as a segment of degree n + 1 (MIT 13.472, lecture 4, (4.8) on homogeneous points):
     /// P̄_i = i/(n+1) P_{i−1} + (1 − i/(n+1)) P_i.
     /// Fails only above [`crate::limits::MAX_CURVE_DEGREE`].
     pub fn elevate(&self) -> Result<RationalBezier> {

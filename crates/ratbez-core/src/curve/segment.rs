@@ -27,8 +27,8 @@ pub struct RationalBezier {
     homog: OnceLock<Vec<DVec4>>,
     /// Centred power coefficients c_0 … c_n of P in x = 2t − 1 (empty above CACHE_MAX_DEGREE or where they
     /// would not be accurate), computed at the first evaluation inside the segment: a segment that is only
-    /// validated and faired (`ratbez fair`) never needs them (nor the homogeneous points): at 10⁵ quintics
-    /// the two were 38 MB of memory touched once, besides the time to compute them.
+    /// validated and faired (`ratbez fair`) never needs them (nor the homogeneous points), and on a large
+    /// document they would be much of the memory touched.
     power: OnceLock<Vec<DVec4>>,
     interval: [f64; 2],
 }

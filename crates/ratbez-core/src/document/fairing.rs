@@ -237,6 +237,19 @@ impl FairingSpec {
 
     /// Check the values against the criterion and the curve they apply to.
     pub fn validate(&self, path: &ElementPath, curve: &CurveDoc) -> Result<()> {
+        self.check(path)?;
+        let bad = |field: &'static str, reason: String| CoreError::Invalid { path: path.field(field), reason };
+        for &k in self.fixed() {
+            if let Some((j, _)) = curve.segments.iter().enumerate().find(|(_, s)| k >= s.points.len()) {
+                return Err(bad("fixed", format!("weight index {k} does not exist in segment {j}")));
+            }
+        }
+        Ok(())
+    }
+
+    /// Check the values against the criterion (everything [`FairingSpec::validate`] checks but the fixed
+    /// indices, which need the curve).
+    pub fn check(&self, path: &ElementPath) -> Result<()> {
         let bad = |field: &'static str, reason: String| CoreError::Invalid { path: path.field(field), reason };
         let name = self.criterion.as_str();
         for (field, v) in [("alpha", self.alpha), ("beta", self.beta), ("a0", self.a0), ("a1", self.a1)] {
@@ -291,11 +304,6 @@ impl FairingSpec {
             }
             if b.range().is_some() && self.continuity() == Continuity::G2 {
                 return Err(bad("weight_bounds", "the joint solve of continuity \"G2\" has no weight bounds".into()));
-            }
-        }
-        for &k in self.fixed() {
-            if let Some((j, _)) = curve.segments.iter().enumerate().find(|(_, s)| k >= s.points.len()) {
-                return Err(bad("fixed", format!("weight index {k} does not exist in segment {j}")));
             }
         }
         Ok(())

@@ -174,8 +174,9 @@ pub fn save_atomic_bytes(path: &Path, contents: &[u8]) -> Result<()> {
 }
 
 /// [`save_atomic`] of what `write` writes (through a buffer), without the whole text in memory first:
-/// `ratbez fair -o` writes a 34 MB document this way instead of building it as one string, whose growth by
-/// doubling touched ~100 MB of fresh memory. An error of `write` leaves the target as it was.
+/// `ratbez fair -o` writes large documents this way instead of building them as one string, whose growth by
+/// doubling would touch several times the document's size of fresh memory. An error of `write` leaves the
+/// target as it was.
 pub fn save_atomic_with(path: &Path, write: impl FnOnce(&mut BufWriter<&File>) -> std::io::Result<()>) -> Result<()> {
     let target = resolve_target(path)?;
     let dir = match target.parent() {

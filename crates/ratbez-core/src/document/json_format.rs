@@ -1,7 +1,7 @@
 //! The layout ratbez writes JSON in: indented like `serde_json::to_string_pretty` (two spaces), except that an
 //! array of numbers, strings, booleans or nulls stays on one line (`"weights": [1.0, 0.8, 1.0]`, a point as
-//! `[0.0, 1.5, 2.0]`). The document of 10⁵ quintics `ratbez fair` writes is 34 MB so instead of 68 MB,
-//! reads as rows of points, and is serialised in about half the time.
+//! `[0.0, 1.5, 2.0]`). A faired document is then half the size of its pretty-printed form, reads as rows of
+//! points, and is serialised in about half the time.
 
 use std::io::{self, Write};
 
@@ -14,8 +14,8 @@ pub fn to_string<T: Serialize + ?Sized>(value: &T) -> serde_json::Result<String>
 }
 
 /// [`to_string`] into a string of capacity `bytes` to begin with: a large value given an upper estimate of
-/// its size is written without the string growing by doubling, each doubling a copy into fresh memory
-/// (~100 MB touched for a 34 MB report). Capacity never written costs no memory (its pages are not touched).
+/// its size is written without the string growing by doubling, each doubling a copy into fresh memory.
+/// Capacity never written costs no memory (its pages are not touched).
 pub fn to_string_with_capacity<T: Serialize + ?Sized>(value: &T, bytes: usize) -> serde_json::Result<String> {
     let mut out = Vec::with_capacity(bytes);
     to_writer(&mut out, value)?;

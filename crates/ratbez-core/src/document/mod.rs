@@ -11,12 +11,14 @@
 //! Unknown fields anywhere are errors naming the field. The model keeps exactly what the file said (2-D
 //! points stay 2-D, absent intervals stay absent) so that open → save writes the same document back.
 
+mod criterion;
 mod fairing;
 mod io;
 pub mod json_format;
 mod parse_parallel;
 mod surface;
 
+pub use criterion::{Criterion, Fairing};
 pub use fairing::{At, Continuity, CriterionName, FairingSpec, WeightBoundsSetting, DEFAULT_WEIGHT_BOUNDS};
 pub use io::{
     read_document, read_document_built, read_document_limited, save_atomic, save_atomic_bytes, save_atomic_with,
@@ -105,7 +107,7 @@ impl Document {
     }
 
     /// Check every value, keeping the curves and surfaces built doing so (a batch job then does not build
-    /// them a second time: at 10⁵ segments that was 7 % of `ratbez fair`).
+    /// them a second time).
     pub fn build(&self) -> Result<Built> {
         if self.ratbez != VERSION {
             return Err(CoreError::Invalid {
@@ -185,7 +187,7 @@ fn interval_field<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result
 impl CurveDoc {
     /// Validate into a composite curve; `path` names the curve in errors.
     pub fn to_composite(&self, path: &ElementPath) -> Result<CompositeCurve> {
-        // On rayon's pool for long curves: building the segments was 12 % of `ratbez fair` on 10⁵ of them.
+        // On rayon's pool for long curves: building the segments is a large part of reading them.
         let segs =
             crate::parallel::in_order(self.segments.len(), |j| self.segments[j].to_segment(j, &path.segment(j)))?;
         CompositeCurve::named(segs, self.closed, path)

@@ -4,10 +4,9 @@
 //! the plain parse gives; anything this path does not take — any error at all, a layout it does not
 //! recognise — is left to the plain parse, whose message names the element.
 //!
-//! Measured at 10⁵ quintics (14 MB, 2 threads): the plain parse takes 110–150 ms, the segments alone 100 ms;
-//! `ratbez fair`'s read (parse and build) 176–226 ms this way against 217–315 ms (four runs each,
-//! interleaved). Keeping the segments as `serde_json::value::RawValue` instead of scanning took 71 ms by
-//! itself (it checks every number), which left nothing to gain.
+//! The segments are most of a large document's parse, so they are what goes on the pool. Keeping them as
+//! `serde_json::value::RawValue` instead of scanning would check every number once more, which costs about
+//! what the pool saves.
 
 use super::{Document, SegmentDoc};
 

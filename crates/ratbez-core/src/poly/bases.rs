@@ -1,4 +1,4 @@
-//! Monomial (Ferguson), Hermite–Coons and Bézier forms (seed 001 §4.3.1-4.3.4, "Basis conversion").
+//! Monomial (Ferguson), Hermite–Coons and Bézier forms (MIT 13.472, lecture 4, §4.3.1-4.3.4, "Basis conversion").
 //!
 //! Bernstein to monomial: expanding B_i^n(t) = C(n,i) t^i (1−t)^(n−i) binomially gives
 //! a_j = C(n,j) Σ_{i≤j} (−1)^(j−i) C(j,i) b_i = C(n,j) Δ^j b_0, and conversely t^j = Σ_{i≥j} C(i,j)/C(n,j) B_i^n,
@@ -54,7 +54,7 @@ pub fn monomial_to_bezier(a: &[DVec3]) -> Vec<DVec3> {
     (0..=n).map(|i| (0..=i).fold(DVec3::ZERO, |acc, j| acc + binomial(i, j) / binomial(n, j) * a[j])).collect()
 }
 
-/// The matrix M_B of seed 001 for degree n: rows are powers u^n … u^0 (the seed's order), columns b_0 … b_n,
+/// The matrix M_B of MIT 13.472, lecture 4, for degree n: rows are powers u^n … u^0 (the notes' order), columns b_0 … b_n,
 /// so that R(u) = [u^n … 1] M_B [b_0 … b_n]^T. For n = 3 it is
 /// `[[−1,3,−3,1],[3,−6,3,0],[−3,3,0,0],[1,0,0,0]]`.
 pub fn bezier_matrix(n: usize) -> Vec<Vec<f64>> {
@@ -75,11 +75,11 @@ pub fn bezier_matrix(n: usize) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// M_H of seed 001 §4.3.3: R(u) = [u³ u² u 1] M_H [R(0) R(1) Ṙ(0) Ṙ(1)]^T.
+/// M_H of MIT 13.472, lecture 4, §4.3.3: R(u) = [u³ u² u 1] M_H [R(0) R(1) Ṙ(0) Ṙ(1)]^T.
 pub const HERMITE_MATRIX: [[f64; 4]; 4] =
     [[2.0, -2.0, 1.0, 1.0], [-3.0, 3.0, -2.0, -1.0], [0.0, 0.0, 1.0, 0.0], [1.0, 0.0, 0.0, 0.0]];
 
-/// A Hermite–Coons cubic (seed 001 (4.4)): end points and end tangents.
+/// A Hermite–Coons cubic (MIT 13.472, lecture 4, (4.4)): end points and end tangents.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HermiteCubic {
     /// The point at t = 0.
@@ -155,7 +155,7 @@ mod tests {
             assert!((h.eval(u) - m.eval(u)).length() < 1e-13);
             assert!((h.to_monomial().eval(u) - m.eval(u)).length() < 1e-13);
         }
-        // M_B for n = 3 as printed in seed 001.
+        // M_B for n = 3 as printed in MIT 13.472, lecture 4.
         let mb = bezier_matrix(3);
         assert_eq!(
             mb,

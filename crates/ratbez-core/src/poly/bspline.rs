@@ -1,4 +1,4 @@
-//! Uniform cubic B-splines (seed 001 §5) and their Bézier segments.
+//! Uniform cubic B-splines (MIT 13.472, lecture 5) and their Bézier segments.
 //!
 //! Span i uses V_i … V_{i+3} with R_i(u) = (1/6)[1 u u² u³] M [V_i … V_{i+3}]^T,
 //! M = [[1,4,1,0],[−3,0,3,0],[3,−6,3,0],[−1,3,−3,1]]. Converting that cubic to Bézier form gives
@@ -34,7 +34,7 @@ impl UniformCubicBSpline {
     }
 
     /// The spline through the end vertices, with the imaginary vertices V_{−1} = 2V_0 − V_1 and
-    /// V_{m+1} = 2V_m − V_{m−1} added (seed 001: R_{−1}(0) = V_0, R'_{−1}(0) = V_1 − V_0). Needs ≥ 2 vertices.
+    /// V_{m+1} = 2V_m − V_{m−1} added (MIT 13.472, lecture 5: R_{−1}(0) = V_0, R'_{−1}(0) = V_1 − V_0). Needs ≥ 2 vertices.
     pub fn with_imaginary_end_vertices(vertices: &[DVec3]) -> Result<Self> {
         if vertices.len() < 2 {
             return Err(CoreError::DegreeTooLow {

@@ -1,4 +1,4 @@
-//! Lagrange interpolation (seed 001 §4.5): the polynomial of degree N − 1 through N points. Evaluated by the
+//! Lagrange interpolation (MIT 13.472, lecture 4, §4.5): the polynomial of degree N − 1 through N points. Evaluated by the
 //! barycentric formula, which is stable; kept to show its oscillation against the natural spline.
 
 use glam::DVec3;

@@ -1,4 +1,4 @@
-//! The polynomial toolkit of seed 001 (MIT 13.472, lectures 4-5): monomial (Ferguson), Hermite–Coons and
+//! The polynomial toolkit of MIT 13.472 (lectures 4–5): monomial (Ferguson), Hermite–Coons and
 //! Bézier forms and their conversions, uniform cubic B-splines, the natural interpolating cubic spline and
 //! Lagrange interpolation.
 

@@ -1,4 +1,4 @@
-//! The natural interpolating cubic spline (seed 001 §5, "cardinal or interpolatory splines").
+//! The natural interpolating cubic spline (MIT 13.472, lecture 5, "cardinal or interpolatory splines").
 //!
 //! Data R_0 … R_{N−1} at uniform parameters; unknown B-spline vertices V_0 … V_{N+1} with
 //! V_i + 4V_{i+1} + V_{i+2} = 6R_i (interpolation, i = 0 … N−1) and the natural end conditions

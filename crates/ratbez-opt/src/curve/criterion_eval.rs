@@ -1,6 +1,6 @@
 //! Evaluation of a [`SegmentCriterion`]: weights from the free ones, the constant gradient tables of every
 //! node, the density by the recurrence (3.2) on numbers, on scalar jets, or on the vector jets of the fast
-//! path, and the [`Criterion`] implementation (see `segment_criterion` for the mathematics).
+//! path, and the [`Objective`] implementation (see `segment_criterion` for the mathematics).
 
 use glam::DVec3;
 use nalgebra::{DMatrix, DVector};
@@ -8,9 +8,9 @@ use ratbez_core::ElementPath;
 
 use super::segment_criterion::{Density, Node, SegmentCriterion};
 use super::vector_jet::{stiffness_at_node, NodeData};
-use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
 use crate::jet::{Jet, Real, V3};
+use crate::objective::Objective;
 use crate::with_dim;
 
 /// Where the derivative kernels accumulate: value, gradient, row-major Hessian.
@@ -36,8 +36,8 @@ fn jacobian_entry(table: &[f64], free: &[usize], i: usize, j: usize) -> f64 {
 
 impl SegmentCriterion {
     /// ∂ω_i/∂x_j for every weight i and free variable j, row-major (the weights are affine in the free
-    /// variables); empty without an elimination, where it is 0/1 ([`jacobian_entry`]) and the table's
-    /// allocation and filling were a seventh of building a criterion (callgrind).
+    /// variables); empty without an elimination, where it is 0/1 ([`jacobian_entry`]) and a table would be
+    /// an allocation for nothing.
     pub(super) fn weight_jacobian(&self) -> Vec<f64> {
         if self.elim.is_none() {
             return Vec::new();
@@ -377,10 +377,10 @@ impl SegmentCriterion {
     }
 
     /// F, ∇F, ∇²F by running the generic evaluator on jets seeded with the free weights (the slow,
-    /// straightforward path; tests compare it with [`Criterion::derivatives`]).
-    /// Beyond `MAX_FREE` free weights it falls back to [`Criterion::derivatives`].
+    /// straightforward path; tests compare it with [`Objective::derivatives`]).
+    /// Beyond `MAX_FREE` free weights it falls back to [`Objective::derivatives`].
     pub fn derivatives_generic(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
-        if self.dim() > crate::criterion::MAX_FREE {
+        if self.dim() > crate::objective::MAX_FREE {
             return self.derivatives(x);
         }
         if let Some(c) = self.with_generic_nodes() {
@@ -394,7 +394,7 @@ impl SegmentCriterion {
     }
 }
 
-impl Criterion for SegmentCriterion {
+impl Objective for SegmentCriterion {
     fn dim(&self) -> usize {
         self.free.len()
     }
@@ -421,7 +421,7 @@ impl Criterion for SegmentCriterion {
         if let Some(e) = &self.ends {
             return e.weight_ratio(x);
         }
-        self.with_full(x, |w| crate::criterion::range_ratio((f64::INFINITY, 0.0), w))
+        self.with_full(x, |w| crate::objective::range_ratio((f64::INFINITY, 0.0), w))
     }
     fn derivatives(&self, x: &[f64]) -> (f64, DVector<f64>, DMatrix<f64>) {
         let n = self.dim();

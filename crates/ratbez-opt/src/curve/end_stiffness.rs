@@ -203,7 +203,7 @@ impl EndForm {
 
     /// Smallest over largest of all the weights at the free weights x.
     pub(super) fn weight_ratio(&self, x: &[f64]) -> f64 {
-        crate::criterion::range_ratio(self.fixed_range, x)
+        crate::objective::range_ratio(self.fixed_range, x)
     }
 
     fn local(&self, end: usize, x: &[f64]) -> [f64; 3] {

@@ -11,6 +11,6 @@ mod vector_jet;
 pub use bending::{bending_energy_at_ends, bending_energy_sum, fair_bending, fair_bending_each, BendingSegment};
 pub use g2::{
     fair_curve_g2, g2_reachability, make_g2, refair_curve_g2, refair_curve_g2_within, refair_segments_g2_within,
-    G2Report, G2Window, JointReport, WINDOW_TOLERANCE,
+    CurveReport, G2Window, JointReport, WINDOW_TOLERANCE,
 };
 pub use segment_criterion::{Density, SegmentCriterion};

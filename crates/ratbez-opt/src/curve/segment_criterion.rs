@@ -11,8 +11,8 @@ use ratbez_core::ElementPath;
 
 use super::end_stiffness::{EndForm, EndStiffness};
 use crate::basis::basis_derivatives;
-use crate::criterion::{Criterion, MAX_FREE};
 use crate::error::{OptError, Result};
+use crate::objective::{Objective, MAX_FREE};
 use crate::params::{EndFactors, Stiffness, TwoParameters};
 
 /// What is evaluated at each node.
@@ -237,8 +237,8 @@ impl SegmentCriterion {
     }
 
     /// Refine the quadrature until it is accurate to 1e-11 relative at free weights x. The rule with twice
-    /// the panels that measured the error becomes the criterion (building it again was a third of a
-    /// `stiffness-integral` solve, in `link` and the allocator).
+    /// the panels that measured the error becomes the criterion (building it a second time would cost as
+    /// much as a large part of the solve).
     pub fn refine_quadrature(&mut self, x: &[f64]) {
         while self.panels > 0 && self.panels < 512 {
             let finer = self.with_panels(2 * self.panels);

@@ -3,9 +3,8 @@
 //! Near a minimum the steps are small (a warm re-fair's last three are 4e-3, 6e-5 and 1e-8), and there the
 //! Taylor polynomial of degree 6 is exact to the last bit that matters: for |s| ≤ 2⁻⁶ its remainder is at most
 //! |s|⁷/7! · e^|s| ≤ 2⁻⁴²/5040 · 1.016 < 4.6e-17, below half an ulp of exp(s) ≥ e^(−1/64) > 0.98 (2⁻⁵⁴ ≈
-//! 5.6e-17), and the evaluation adds at most about an ulp of rounding. It takes about half the time of libm's `exp`
-//! (2.3–3.2 against 6.1 ns in a loop of independent calls), which was 7 % of a warm re-fair's instructions
-//! (callgrind); larger steps take `exp` itself.
+//! 5.6e-17), and the evaluation adds at most about an ulp of rounding. It takes about half the time of libm's
+//! `exp`, which is called at every step; larger steps take `exp` itself.
 
 /// The largest |s| the polynomial is used for.
 const TAYLOR_LIMIT: f64 = 1.0 / 64.0;

@@ -1,10 +1,9 @@
 //! The solver's argmin state: the iteration count, its budget, the cost and the termination status.
 //!
 //! argmin's `IterState` keeps a parameter vector, a gradient, Hessians, Jacobians and residuals with their
-//! previous values, a map of evaluation counts and a clock: 168 bytes even with every one of them `()`,
-//! which `Executor::run` moves about 22 times in a warm re-fair (callgrind: 1,190 of its 14,402
-//! instructions in `memcpy`, and a randomly seeded map built each solve). The trust-region solver keeps its
-//! iterate, gradient and Hessian itself, so it needs none of them: this state is the part of `IterState`
+//! previous values, a map of evaluation counts and a clock, large even with every one of them `()`, which
+//! `Executor::run` moves many times a solve (and a randomly seeded map built each solve). The trust-region
+//! solver keeps its iterate, gradient and Hessian itself, so it needs none of them: this state is the part of `IterState`
 //! that argmin's executor and `terminate_internal` read, and it obeys the same rules.
 
 use std::collections::HashMap;

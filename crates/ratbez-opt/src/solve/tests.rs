@@ -1,7 +1,7 @@
 //! The solver on small functions with known minima and saddles.
 
 use super::*;
-use crate::criterion::MAX_FREE;
+use crate::objective::MAX_FREE;
 use nalgebra::{DMatrix, DVector};
 
 /// A convex quadratic in weights with a known minimum, and a function with a saddle.
@@ -10,7 +10,7 @@ struct Quad {
     saddle: bool,
 }
 
-impl Criterion for Quad {
+impl Objective for Quad {
     fn dim(&self) -> usize {
         self.target.len()
     }
@@ -76,7 +76,7 @@ fn the_budget_is_reported_as_not_converged() {
 /// there `value` is +∞ while the derivatives are finite.
 struct EliminatedGoesNegative;
 
-impl Criterion for EliminatedGoesNegative {
+impl Objective for EliminatedGoesNegative {
     fn dim(&self) -> usize {
         1
     }
@@ -107,7 +107,7 @@ fn a_step_to_a_non_positive_eliminated_weight_is_never_taken() {
     assert!(s.after.is_finite() && s.before == c.value(&[1.0]), "{s:?}");
 }
 
-/// The browser runs every solve on heap vectors through `&dyn Criterion`; natively up to MAX_FREE weights
+/// The browser runs every solve on heap vectors through `&dyn Objective`; natively up to MAX_FREE weights
 /// the solver has fixed-size vectors. Both must take the same steps: same iterations, same weights to
 /// rounding, on a real criterion (the stiffness of a quintic, four free weights).
 #[test]
@@ -125,7 +125,7 @@ fn the_heap_vector_solver_takes_the_fixed_size_solvers_steps() {
     assert_eq!(c.dim(), 4);
     let opts = SolveOptions::default();
     let fixed = minimise_in(&c, &c.start(), &opts, Const::<4>).unwrap();
-    let heap = minimise_in(&c as &dyn Criterion, &c.start(), &opts, Dyn(4)).unwrap();
+    let heap = minimise_in(&c as &dyn Objective, &c.start(), &opts, Dyn(4)).unwrap();
     assert!(fixed.converged() && fixed.local_minimum(), "{fixed:?}");
     assert_eq!((heap.iterations, heap.outcome), (fixed.iterations, fixed.outcome));
     for (a, b) in heap.weights.iter().zip(&fixed.weights) {

@@ -6,9 +6,9 @@ use ratbez_core::ElementPath;
 
 use super::twist::{twist_weights_in_grid, TwistCorner};
 use super::{triangle_stiffness, PlateCriterion, PlateNormalisation};
-use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
 use crate::fair::{in_order, left_alone, with_bounds};
+use crate::objective::Objective;
 use crate::params::Stiffness;
 use crate::report::{FairingReport, Outcome};
 use crate::solve::{minimise, SolveOptions};
@@ -70,7 +70,7 @@ fn twist_report(t: &TensorPatch, shared: [bool; 4], what: &ElementPath) -> Resul
     Ok(FairingReport { corners, ..FairingReport::exact(outcome, before, after, weights, &termination) })
 }
 
-fn solved(c: &dyn Criterion, opts: &SolveOptions, normalisation: String, own: &[f64]) -> Result<FairingReport> {
+fn solved(c: &dyn Objective, opts: &SolveOptions, normalisation: String, own: &[f64]) -> Result<FairingReport> {
     let s = crate::solve::minimise_with_restart(c, opts)?;
     let free = s.weights.clone();
     Ok(FairingReport { weights: c.weights(&free), normalisation: Some(normalisation), ..s }.written_or_kept(own))
@@ -89,7 +89,7 @@ enum PatchMethod<'a> {
     /// Prop. 4.4's closed form at the corners.
     Twist(&'a TensorPatch),
     /// An iterative criterion, and how it normalised the weights (in words).
-    Solve(Box<dyn Criterion>, String),
+    Solve(Box<dyn Objective>, String),
 }
 
 /// The method for patch `p`; `with_fixed` applies the spec's fixed weights (the energy needs none).
@@ -139,17 +139,31 @@ fn each_patch<T: Send>(
     })
 }
 
-/// Whether the patches of a surface are faired jointly: a grid under `plate` or `plate-boundary`, or
+/// How the patches of a surface are faired: jointly for a grid under `plate` or `plate-boundary`, or
 /// under no criterion (plate is then the default, and a grid must be faired jointly: plate on each patch
 /// alone moves the boundary weights of each side on its own, which opens cracks). Moving one patch then
 /// changes every patch's optimum; otherwise each patch is faired on its own.
-pub fn faired_jointly(grid: bool, spec: Option<&SurfaceFairingSpec>) -> bool {
-    grid && spec
-        .is_none_or(|s| matches!(s.criterion, SurfaceCriterionName::Plate | SurfaceCriterionName::PlateBoundary))
+pub fn faired_as(grid: bool, spec: Option<&SurfaceFairingSpec>) -> FairedAs {
+    let joint =
+        spec.is_none_or(|s| matches!(s.criterion, SurfaceCriterionName::Plate | SurfaceCriterionName::PlateBoundary));
+    if grid && joint {
+        FairedAs::Grid
+    } else {
+        FairedAs::Alone
+    }
+}
+
+/// Whether a patch is faired on its own or with the rest of its grid ([`faired_as`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FairedAs {
+    /// On its own (its sides shared with a grid held).
+    Alone,
+    /// Jointly with every patch of its grid, whose plate value is the grid's sum, not normalised per patch.
+    Grid,
 }
 
 /// Fair one patch on its own under `spec` (its kind's default when `None`): what [`fair_surface`] does for
-/// each patch of a surface that is not [`faired_jointly`], and what an editor re-fairs after a point of
+/// each patch of a surface that is not [`faired_as`] jointly, and what an editor re-fairs after a point of
 /// the patch moved. `shared`: the sides of the patch its grid shares with other patches
 /// ([`ratbez_core::patch::shared_sides`]; all `false` outside a grid), whose weights and neighbouring
 /// rows stay as they are.
@@ -184,7 +198,7 @@ pub fn fair_patch(
 /// The corners of the unit square, in local parameters.
 const CORNERS: [[f64; 2]; 4] = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
 
-/// Whether a grid [`faired_jointly`] under `spec` has no weight that may move, from its patches' degrees
+/// Whether a grid [`faired_as`] jointly under `spec` has no weight that may move, from its patches' degrees
 /// alone (so a caller can skip validating and fairing it): the joint plate frees the inner weights,
 /// i in 2..=m−2 and j in 2..=n−2 (see [`PlateCriterion::grid`]), and a corner's (5.2) reaches only
 /// i + j ≤ 2, so `plate` (the default) never has one and `plate-boundary` has one from degree 4.
@@ -220,7 +234,7 @@ fn grid_unchanged(grid: &PatchGrid, at: Option<&[[f64; 2]]>) -> Vec<FairingRepor
         .collect()
 }
 
-/// Fair every patch of a surface (jointly for a grid, see [`faired_jointly`]).
+/// Fair every patch of a surface (jointly for a grid, see [`faired_as`] jointly).
 pub fn fair_surface(
     surface: &Surface,
     spec: Option<&SurfaceFairingSpec>,
@@ -232,7 +246,7 @@ pub fn fair_surface(
         let patches = &surface.patches;
         return in_order(patches.len(), |k| fair_patch(&patches[k], spec, [false; 4], opts, &what.patch(k)));
     };
-    if !faired_jointly(true, spec) {
+    if faired_as(true, spec) == FairedAs::Alone {
         let patches = &surface.patches;
         return in_order(patches.len(), |k| fair_patch(&patches[k], spec, grid.shared_sides(k), opts, &what.patch(k)));
     }
@@ -299,8 +313,8 @@ fn plate_sum(t: &TensorPatch, at: &[[f64; 2]]) -> f64 {
 /// The criterion on each patch with the document's weights (after the criterion's normalisation; a grid
 /// faired jointly is not normalised).
 pub fn energy_surface(surface: &Surface, spec: Option<&SurfaceFairingSpec>, what: &ElementPath) -> Result<Vec<f64>> {
-    let jointly = faired_jointly(surface.grid.is_some(), spec);
-    each_patch(surface, spec, what, |p, own, what| energy_patch(p, own, jointly, what))
+    let faired = faired_as(surface.grid.is_some(), spec);
+    each_patch(surface, spec, what, |p, own, what| energy_patch(p, own, faired, what))
 }
 
 /// The criterion on each patch: its value, or why the criterion does not apply to the patch (as
@@ -310,18 +324,18 @@ pub fn energy_surface_each(
     spec: Option<&SurfaceFairingSpec>,
     what: &ElementPath,
 ) -> Result<Vec<std::result::Result<f64, String>>> {
-    let jointly = faired_jointly(surface.grid.is_some(), spec);
-    each_patch(surface, spec, what, |p, own, what| match energy_patch(p, own, jointly, what) {
+    let faired = faired_as(surface.grid.is_some(), spec);
+    each_patch(surface, spec, what, |p, own, what| match energy_patch(p, own, faired, what) {
         Err(e) if e.not_applicable().is_some() => Ok(Err(e.not_applicable().unwrap_or_default().to_string())),
         v => v.map(Ok),
     })
 }
 
-/// The criterion `spec` on one patch with its weights; `grid_plate`: the patch belongs to a grid
-/// [`faired_jointly`], whose plate value is not normalised. A
+/// The criterion `spec` on one patch with its weights, as the patch is `faired` ([`faired_as`]: a grid's
+/// plate value is not normalised). A
 /// read-out can keep this per patch and recompute only the patches that changed.
-pub fn energy_patch(p: &Patch, spec: &SurfaceFairingSpec, grid_plate: bool, what: &ElementPath) -> Result<f64> {
-    if let (true, Patch::Tensor(t)) = (grid_plate, p) {
+pub fn energy_patch(p: &Patch, spec: &SurfaceFairingSpec, faired: FairedAs, what: &ElementPath) -> Result<f64> {
+    if let (FairedAs::Grid, Patch::Tensor(t)) = (faired, p) {
         match spec.criterion {
             SurfaceCriterionName::Plate => return Ok(plate_sum(t, &CORNERS)),
             SurfaceCriterionName::PlateBoundary => return Ok(plate_sum(t, &spec.at())),

@@ -10,8 +10,8 @@ mod triangle;
 mod twist;
 
 pub use fair::{
-    default_spec, energy_patch, energy_surface, energy_surface_each, fair_patch, fair_surface, faired_jointly,
-    grid_has_nothing_to_fair,
+    default_spec, energy_patch, energy_surface, energy_surface_each, fair_patch, fair_surface, faired_as,
+    grid_has_nothing_to_fair, FairedAs,
 };
 pub use plate::{PlateCriterion, PlateNormalisation};
 pub use triangle::{triangle_stiffness, TRIANGLE_DIRECTIONS};

@@ -8,9 +8,9 @@ use ratbez_core::ElementPath;
 
 use super::corner_plate::CornerForms;
 use super::plate_nodes::{assign_locals, fixed_range, stencil_nodes, PatchData, PlateNode};
-use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
 use crate::jet::{Jet, Real, V3};
+use crate::objective::Objective;
 use crate::with_dim;
 
 /// How the weights were normalised before the solve.
@@ -332,7 +332,7 @@ fn check_degree(m: usize, n: usize, what: &ElementPath) -> Result<()> {
     Ok(())
 }
 
-impl Criterion for PlateCriterion {
+impl Objective for PlateCriterion {
     fn dim(&self) -> usize {
         self.free.len()
     }
@@ -377,7 +377,7 @@ impl Criterion for PlateCriterion {
         self.patch_weights(x).concat()
     }
     fn weight_ratio(&self, x: &[f64]) -> f64 {
-        crate::criterion::range_ratio(self.fixed_range, x)
+        crate::objective::range_ratio(self.fixed_range, x)
     }
     fn free_weight_indices(&self) -> Vec<usize> {
         let offsets: Vec<usize> =

@@ -5,8 +5,8 @@ use ratbez_core::bernstein::basis_derivatives;
 use ratbez_core::patch::TensorPatch;
 use ratbez_core::ElementPath;
 
-use crate::criterion::MAX_FREE;
 use crate::error::{OptError, Result};
+use crate::objective::MAX_FREE;
 
 /// One patch: its degree, domain, points (relative to its first) and weights in normal form.
 #[derive(Debug, Clone)]

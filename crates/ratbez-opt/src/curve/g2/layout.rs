@@ -6,9 +6,9 @@ use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::FairingSpec;
 use ratbez_core::ElementPath;
 
-use crate::criterion::Criterion;
 use crate::error::{OptError, Result};
 use crate::fair::segment_criterion;
+use crate::objective::Objective;
 
 /// One linear constraint Σ coef·z = rhs over the global variable vector (a joint's condition linearised).
 #[derive(Debug, Clone)]

@@ -13,8 +13,8 @@ use ratbez_core::curve::{CompositeCurve, ParamCurve, RationalBezier};
 use ratbez_core::document::{CriterionName, FairingSpec};
 use ratbez_core::ElementPath;
 
-use crate::criterion::Criterion;
 use crate::error::{check_finite, OptError, Result};
+use crate::objective::Objective;
 use crate::report::{FairingReport, Outcome};
 use crate::solve::SolveOptions;
 use banded::project;
@@ -39,9 +39,9 @@ pub struct JointReport {
     pub curvature_after: [f64; 2],
 }
 
-/// A G2 fairing: per segment as [`crate::fair_curve`] reports it, and per joint.
+/// A G2 fairing: per segment as [`crate::fair_curve_with`] reports it, and per joint.
 #[derive(Debug, Clone, PartialEq)]
-pub struct G2Report {
+pub struct CurveReport {
     /// Per segment.
     pub segments: Vec<FairingReport>,
     /// Per joint.
@@ -54,7 +54,7 @@ pub fn fair_curve_g2(
     spec: &FairingSpec,
     opts: &SolveOptions,
     what: &ElementPath,
-) -> Result<G2Report> {
+) -> Result<CurveReport> {
     let n = curve.segments().len();
     let global: Vec<usize> = (0..n).collect();
     Ok(solve(curve, &global, spec, opts, what, vec![Hold::Free; n], Start::Auto)?.report)
@@ -71,7 +71,7 @@ enum Start {
 
 /// A solve's report and the largest change of any log-weight per segment.
 struct Solved {
-    report: G2Report,
+    report: CurveReport,
     moved: Vec<f64>,
 }
 
@@ -172,7 +172,7 @@ fn solve(
     for j in joints.iter_mut() {
         j.index = global[j.index];
     }
-    Ok(Solved { report: G2Report { segments: reports, joints }, moved })
+    Ok(Solved { report: CurveReport { segments: reports, joints }, moved })
 }
 
 /// Each joint's curvatures on both sides with the new weights, from the evaluated segments.
@@ -214,7 +214,7 @@ fn own_optimum(layout: &Layout, s: usize, opts: &SolveOptions) -> Option<Vec<f64
 }
 
 /// z with each segment's free weights replaced by its own verified minimum (the segment's solve from its
-/// normal-form weights, as `fair_segment` does it).
+/// normal-form weights, as `fair_segment_with` does it).
 fn independent_optima(layout: &Layout, z_doc: &DVector<f64>, opts: &SolveOptions) -> DVector<f64> {
     let mut z = z_doc.clone();
     // Neighbouring segments of a designed curve are alike, so the last optimum is often a far better start

@@ -6,8 +6,8 @@ use nalgebra::{DMatrix, DVector};
 use super::banded::{reduced_hessian_pd, schur, solve_banded, Sym};
 use super::condition::{linearise, values, Condition, Linearised};
 use super::layout::{a_mul, at_mul, segment_value, segment_weights, segment_x, Layout, Row};
-use crate::criterion::Criterion;
-use crate::report::Outcome;
+use crate::objective::Objective;
+use crate::report::{IterationEnd, Outcome};
 use crate::solve::SolveOptions;
 
 pub(super) struct SqpOutcome {
@@ -24,7 +24,12 @@ impl SqpOutcome {
     /// The report's outcome: the iteration's test, ∇² on the constraint surface, a collapse, the budget.
     pub(super) fn outcome(&self, opts: &SolveOptions) -> Outcome {
         let budget_spent = self.iterations >= opts.max_iters && !self.converged;
-        Outcome::of_iteration(self.converged, self.local_minimum, self.degenerate.is_some(), budget_spent)
+        Outcome::of_iteration(IterationEnd {
+            gradient_test: self.converged,
+            positive_definite: self.local_minimum,
+            degenerate: self.degenerate.is_some(),
+            budget_spent,
+        })
     }
 }
 
@@ -299,6 +304,6 @@ pub(super) fn block_mul(layout: &Layout, m: &[DMatrix<f64>], v: &DVector<f64>) -
 pub(super) fn degenerate_segment(layout: &Layout, z: &DVector<f64>) -> Option<usize> {
     (0..layout.free.len()).find(|&s| {
         let w = segment_weights(layout, s, z);
-        crate::criterion::range_ratio((f64::INFINITY, 0.0), &w) < 1e-5
+        crate::objective::range_ratio((f64::INFINITY, 0.0), &w) < 1e-5
     })
 }

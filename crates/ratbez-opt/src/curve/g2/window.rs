@@ -15,7 +15,7 @@ use ratbez_core::document::FairingSpec;
 use ratbez_core::ElementPath;
 
 use super::layout::Hold;
-use super::{solve, G2Report, Start};
+use super::{solve, CurveReport, Start};
 use crate::error::{OptError, Result};
 use crate::solve::SolveOptions;
 
@@ -37,7 +37,7 @@ pub struct G2Window {
     /// The first re-solved segment.
     pub first: usize,
     /// Per re-solved segment and joint, as [`super::fair_curve_g2`] reports them.
-    pub report: G2Report,
+    pub report: CurveReport,
     /// Segments re-solved on each side of the edited ones (the whole curve when it reached its size).
     pub half_width: usize,
 }
@@ -83,7 +83,11 @@ pub fn refair_segments_g2_within(
 ) -> Result<G2Window> {
     let n = segs.len();
     let (Some(&lo), Some(&hi)) = (edited.iter().min(), edited.iter().max()) else {
-        return Ok(G2Window { first: 0, report: G2Report { segments: Vec::new(), joints: Vec::new() }, half_width: 0 });
+        return Ok(G2Window {
+            first: 0,
+            report: CurveReport { segments: Vec::new(), joints: Vec::new() },
+            half_width: 0,
+        });
     };
     if !(tolerance > 0.0 && tolerance.is_finite()) {
         return Err(OptError::BadSettings {
