@@ -10,10 +10,11 @@ use ratbez_opt::prelude::*;
 
 fn main() -> Result<(), OptError> {
     // Corners at height 0, the rest of the boundary at 1.5, the four inner points at 1.
-    let height = |i: usize, j: usize| match ((i % 3 == 0) as u8) + ((j % 3 == 0) as u8) {
-        2 => 0.0,
-        1 => 1.5,
-        _ => 1.0,
+    let on_boundary = |k: usize| k == 0 || k == 3;
+    let height = |i: usize, j: usize| match (on_boundary(i), on_boundary(j)) {
+        (true, true) => 0.0,
+        (true, false) | (false, true) => 1.5,
+        (false, false) => 1.0,
     };
     let points: Vec<Vec<DVec3>> =
         (0..4).map(|i| (0..4).map(|j| DVec3::new(i as f64, j as f64, height(i, j))).collect()).collect();

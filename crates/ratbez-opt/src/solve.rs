@@ -118,8 +118,32 @@ impl<C: Objective + ?Sized, D: SolverDim> LogProblem<'_, C, D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
+    /// The walk on along a Newton step `step` from `w` that fell short ([`extrapolate`]): the weights at the
+    /// length t > 1 it reaches within `t_max`, and t; `None` where the step itself is best. `w_new` and
+    /// `exp_s` are the step's end w ⊙ exp(s) and exp(s); (f, f_new) the values at its two ends.
+    fn walk_on(
+        &self,
+        w: &Vector<D>,
+        step: &Vector<D>,
+        (w_new, exp_s): (&Vector<D>, &Vector<D>),
+        values: (f64, f64),
+        t_max: f64,
+    ) -> Option<(Vector<D>, f64)> {
+        // At t = 2, the walk's usual end, the weights are w ⊙ exp(s)², without a second exp per weight
+        // (it differs from exp(2s) by rounding only).
+        let along = |t: f64| {
+            if t == 2.0 {
+                w_new.component_mul(exp_s)
+            } else {
+                w.zip_map(step, |w, s| w * growth::exp_step(t * s))
+            }
+        };
+        let t = extrapolate(|t: f64| self.criterion.value(along(t).as_slice()), values, t_max);
+        (t > 1.0).then(|| (along(t), t))
+    }
+
     /// The evaluation at the weights w (log-weights ln w), written over `p` (a point of a dozen free weights
-    /// is kilobytes, and moving it each iteration cost a sixth of the plate solve), and the smallest over
+    /// is kilobytes, and moving it each iteration would cost much of a solve), and the smallest over
     /// largest of all the weights (free, fixed and eliminated) there.
     fn evaluate(&self, w: &Vector<D>, p: &mut Point<D>) -> f64 {
         p.w.copy_from(w);
@@ -146,6 +170,20 @@ where
         let zero = Matrix::<D>::zeros_generic(d, d);
         let v = Vector::<D>::zeros_generic(d, one);
         Point { w: v.clone(), f: 0.0, gy: v, hy: zero.clone(), hw: zero, chol: None }
+    }
+}
+
+/// Actual over predicted decrease of a step from F = `f` to `f_new` that the model predicted to decrease F
+/// by `pred`. Near the minimum the predicted decrease falls below the rounding level of F (`noise`), and the
+/// measured ratio is noise: a step that does not measurably increase F then counts as a full one, so
+/// Newton's method keeps driving the (exact) gradient down.
+fn measured_ratio(f: f64, f_new: f64, pred: f64, noise: f64) -> f64 {
+    if !f_new.is_finite() || pred <= 0.0 {
+        -1.0
+    } else if pred <= noise && f_new - f <= noise {
+        1.0
+    } else {
+        (f - f_new) / pred
     }
 }
 
@@ -263,17 +301,8 @@ where
         } else {
             (o.criterion.value(w_new.as_slice()), f64::NAN)
         };
-        // Near the minimum the predicted decrease falls below the rounding level of F, and the measured
-        // ratio is noise. A step that does not measurably increase F is then taken as a full one, so
-        // Newton's method keeps driving the (exact) gradient down.
         let noise = NOISE * cur.f.abs().max(FTINY);
-        let ratio = if !f_new.is_finite() || pred <= 0.0 {
-            -1.0
-        } else if pred <= noise && f_new - cur.f <= noise {
-            1.0
-        } else {
-            (cur.f - f_new) / pred
-        };
+        let ratio = measured_ratio(cur.f, f_new, pred, noise);
         let snorm = step.norm();
         if ratio < 0.25 {
             self.radius = 0.25 * snorm.min(self.radius);
@@ -283,24 +312,13 @@ where
         self.last_ratio = ratio;
         let mut moved = false;
         if interior && !clipped && ratio > UNDERSHOOT && pred > 1e3 * noise {
-            // At t = 2, the walk's usual end, the weights are w ⊙ exp(s)², without a second exp per weight
-            // (it differs from exp(2s) by rounding only).
-            let along = |t: f64| {
-                if t == 2.0 {
-                    w_new.component_mul(&exp_s)
-                } else {
-                    cur.w.zip_map(&step, |w, s| w * growth::exp_step(t * s))
-                }
-            };
-            let phi = |t: f64| o.criterion.value(along(t).as_slice());
             let mut t_max = (2.0 * self.radius / snorm).min(EXTRAPOLATION);
             if let Some(b) = self.bounds {
                 t_max = bounds::feasible_length(&cur.w, &step, b, t_max);
             }
-            let t = extrapolate(phi, (cur.f, f_new), t_max);
-            if t > 1.0 {
+            if let Some((w, t)) = o.walk_on(&cur.w, &step, (&w_new, &exp_s), (cur.f, f_new), t_max) {
                 // Within bounds, a walk to the box's edge may round an ulp past it.
-                w_new = along(t);
+                w_new = w;
                 if let Some(b) = self.bounds {
                     w_new.apply(|w| *w = b.clamp(*w));
                 }

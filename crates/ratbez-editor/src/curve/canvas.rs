@@ -146,85 +146,14 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
     }
     if response.dragged() {
         if let Some(p) = response.interact_pointer_pos() {
-            match ws.drag.clone() {
-                Some(DragState::Points { ids, press, starts }) => {
-                    let now = view.to_model([p.x as f64, p.y as f64], press);
-                    let grabbed = [0, 1, 2].map(|k| starts[0][k] + now[k] - press[k]);
-                    let to = view.snapped(ws.snap, grabbed);
-                    let d = [0, 1, 2].map(|k| to[k] - starts[0][k]);
-                    let moves: Vec<(PointId, [f64; 3])> =
-                        ids.iter().zip(&starts).map(|(id, s)| (*id, [s[0] + d[0], s[1] + d[1], s[2] + d[2]])).collect();
-                    let mut curves: Vec<usize> = ids.iter().map(|i| i.curve).collect();
-                    curves.dedup();
-                    for c in curves {
-                        out.push(CurveAction::DragPoints(moves.iter().filter(|m| m.0.curve == c).cloned().collect()));
-                    }
-                }
-                Some(DragState::Weight { id, start, press_y }) => {
-                    let w = start * (-(p.y - press_y) as f64 / 60.0).exp();
-                    out.push(CurveAction::DragWeight(id, w));
-                }
-                Some(DragState::Marker { curve, segment, which }) => {
-                    if let Some(t) = nearest_parameter(s, &view, curve, segment, p) {
-                        if let Some(spec) = moved_marker(s, curve, which, t) {
-                            out.push(CurveAction::SetCriterion { curve, spec: Some(spec) });
-                        }
-                    }
-                }
-                Some(DragState::Pan) => {
-                    let d = response.drag_delta();
-                    view.pan([d.x as f64, d.y as f64]);
-                }
-                Some(DragState::Band { start }) => ws.marks.rubber_band = Some([[start.x, start.y], [p.x, p.y]]),
-                None => {}
-            }
+            drag_moved(ws, s, &mut view, (p, response.drag_delta()), out);
         }
     }
     if response.drag_stopped() {
-        match ws.drag.clone() {
-            Some(DragState::Band { .. }) => {
-                if let Some([a, b]) = ws.marks.rubber_band.take() {
-                    let r = egui::Rect::from_two_pos(pos(a), pos(b));
-                    if !shift {
-                        ws.marks.selection.clear();
-                    }
-                    let inside: Vec<PointId> = s
-                        .doc
-                        .point_ids()
-                        .filter(|id| s.doc.point(*id).is_some_and(|q| r.contains(screen(&view, q))))
-                        .collect();
-                    ws.marks.selection.extend(inside);
-                }
-                ws.drag = None;
-            }
-            Some(DragState::Pan) | None => ws.drag = None,
-            Some(_) => out.push(CurveAction::EndDrag),
-        }
+        drag_stopped(ws, s, &view, shift, out);
     }
     if response.clicked() && !pen {
-        match hover_pos.and_then(|p| nearest_point(&s.doc, &view, p, PICK)) {
-            Some(id) => {
-                ws.marks.curve = None;
-                ws.active_curve = id.curve;
-                if shift {
-                    if !ws.marks.selection.remove(&id) {
-                        ws.marks.selection.insert(id);
-                    }
-                } else {
-                    ws.marks.selection = [id].into();
-                }
-            }
-            None => {
-                if !shift {
-                    ws.marks.selection.clear();
-                }
-                // A click on a curve (not a point) selects it whole.
-                ws.marks.curve = hover_pos.and_then(|p| super::select::curve_at(s, &ws.cache, &view, p, PICK));
-                if let Some(c) = ws.marks.curve {
-                    ws.active_curve = c;
-                }
-            }
-        }
+        clicked(ws, s, &view, hover_pos, shift);
     }
     let target = ws.marks.hover.or_else(|| ws.marks.selection.iter().next().copied());
     response.context_menu(|ui| context_menu(s, ui, target, out));
@@ -241,6 +170,100 @@ pub fn canvas(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out: &mut
     if let Some(p) = hover_pos {
         joint_tooltip(ws, s, ui, &view, p);
         curvature_tooltip(ws, s, ui, p);
+    }
+}
+
+/// A drag moved to `p` (by `delta` since the last frame): the dragged points, weight or marker follow it,
+/// or the view pans, or the selection band grows.
+fn drag_moved(
+    ws: &mut CurveWorkspace,
+    s: &Session,
+    view: &mut View,
+    (p, delta): (egui::Pos2, egui::Vec2),
+    out: &mut Out<CurveAction>,
+) {
+    match ws.drag.clone() {
+        Some(DragState::Points { ids, press, starts }) => {
+            let now = view.to_model([p.x as f64, p.y as f64], press);
+            let grabbed = [0, 1, 2].map(|k| starts[0][k] + now[k] - press[k]);
+            let to = view.snapped(ws.snap, grabbed);
+            let d = [0, 1, 2].map(|k| to[k] - starts[0][k]);
+            let moves: Vec<(PointId, [f64; 3])> =
+                ids.iter().zip(&starts).map(|(id, s)| (*id, [s[0] + d[0], s[1] + d[1], s[2] + d[2]])).collect();
+            let mut curves: Vec<usize> = ids.iter().map(|i| i.curve).collect();
+            curves.dedup();
+            for c in curves {
+                out.push(CurveAction::DragPoints(moves.iter().filter(|m| m.0.curve == c).cloned().collect()));
+            }
+        }
+        Some(DragState::Weight { id, start, press_y }) => {
+            let w = start * (-(p.y - press_y) as f64 / 60.0).exp();
+            out.push(CurveAction::DragWeight(id, w));
+        }
+        Some(DragState::Marker { curve, segment, which }) => {
+            if let Some(t) = nearest_parameter(s, view, curve, segment, p) {
+                if let Some(spec) = moved_marker(s, curve, which, t) {
+                    out.push(CurveAction::SetCriterion { curve, spec: Some(spec) });
+                }
+            }
+        }
+        Some(DragState::Pan) => {
+            let d = delta;
+            view.pan([d.x as f64, d.y as f64]);
+        }
+        Some(DragState::Band { start }) => ws.marks.rubber_band = Some([[start.x, start.y], [p.x, p.y]]),
+        None => {}
+    }
+}
+
+/// A drag ended: a band selects the points inside it (adding to the selection with Shift), a drag of the
+/// document ends its undo step.
+fn drag_stopped(ws: &mut CurveWorkspace, s: &Session, view: &View, shift: bool, out: &mut Out<CurveAction>) {
+    match ws.drag.clone() {
+        Some(DragState::Band { .. }) => {
+            if let Some([a, b]) = ws.marks.rubber_band.take() {
+                let r = egui::Rect::from_two_pos(pos(a), pos(b));
+                if !shift {
+                    ws.marks.selection.clear();
+                }
+                let inside: Vec<PointId> = s
+                    .doc
+                    .point_ids()
+                    .filter(|id| s.doc.point(*id).is_some_and(|q| r.contains(screen(view, q))))
+                    .collect();
+                ws.marks.selection.extend(inside);
+            }
+            ws.drag = None;
+        }
+        Some(DragState::Pan) | None => ws.drag = None,
+        Some(_) => out.push(CurveAction::EndDrag),
+    }
+}
+
+/// A click: on a point it selects the point (toggles it with Shift), on a curve the whole curve.
+fn clicked(ws: &mut CurveWorkspace, s: &Session, view: &View, hover_pos: Option<egui::Pos2>, shift: bool) {
+    match hover_pos.and_then(|p| nearest_point(&s.doc, view, p, PICK)) {
+        Some(id) => {
+            ws.marks.curve = None;
+            ws.active_curve = id.curve;
+            if shift {
+                if !ws.marks.selection.remove(&id) {
+                    ws.marks.selection.insert(id);
+                }
+            } else {
+                ws.marks.selection = [id].into();
+            }
+        }
+        None => {
+            if !shift {
+                ws.marks.selection.clear();
+            }
+            // A click on a curve (not a point) selects it whole.
+            ws.marks.curve = hover_pos.and_then(|p| super::select::curve_at(s, &ws.cache, view, p, PICK));
+            if let Some(c) = ws.marks.curve {
+                ws.active_curve = c;
+            }
+        }
     }
 }
 

@@ -89,73 +89,17 @@ pub fn viewport(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui,
     ws.view.hover = hover_pos.and_then(|p| pick(session, &cam, p, 9.0));
     if response.drag_started_by(egui::PointerButton::Primary) {
         let at = ui.input(|i| i.pointer.press_origin()).or(response.interact_pointer_pos());
-        if let Some(id) = at.and_then(|p| pick(session, &cam, p, 9.0)) {
-            let start = patch_points(&session.doc.document().surfaces[id.surface].patches[id.patch])[id.index];
-            let p = at.unwrap_or_default();
-            let press = cam.unproject_in_plane([p.x as f64, p.y as f64], start);
-            ws.drag = Some(SurfaceDrag { id, start, press });
-            ws.view.selected = Some(id);
-            ws.view.active = id.surface;
-            out.push(SurfaceAction::BeginDrag);
-        } else if let Some(p) = at {
-            // A drag on the selected surface (not a point) moves all of it, in the view plane.
-            let surfaces = session.doc.document().surfaces.len();
-            let under = super::select::surface_at(&ws.view.cache, surfaces, &cam, p);
-            if let Some(i) = ws.view.selected_surface.filter(|i| under == Some(*i)) {
-                let reference = surfaces_box(session.doc.document()).map_or(DVec3::ZERO, |(lo, hi)| 0.5 * (lo + hi));
-                let press = cam.unproject_in_plane([p.x as f64, p.y as f64], reference);
-                ws.whole_drag = Some((i, press, DVec3::ZERO));
-                out.push(SurfaceAction::BeginDrag);
-            }
-        }
+        drag_started(ws, session, &cam, at, out);
     }
     if response.dragged() {
-        let d = response.drag_delta();
-        match (ws.drag, response.interact_pointer_pos()) {
-            (None, Some(p)) if ws.whole_drag.is_some() => {
-                let (i, press, applied) = ws.whole_drag.expect("a whole-surface drag");
-                let now = cam.unproject_in_plane([p.x as f64, p.y as f64], press);
-                let by = now - press - applied;
-                ws.whole_drag = Some((i, press, applied + by));
-                out.push(SurfaceAction::Translate { surface: i, by: by.to_array() });
-            }
-            (Some(drag), Some(p)) => {
-                let now = cam.unproject_in_plane([p.x as f64, p.y as f64], drag.start);
-                let mut delta = now - drag.press;
-                if ui.input(|i| i.modifiers.alt) {
-                    let axis = [DVec3::X, DVec3::Y, DVec3::Z]
-                        .into_iter()
-                        .max_by(|a, b| delta.dot(*a).abs().total_cmp(&delta.dot(*b).abs()))
-                        .unwrap_or(DVec3::X);
-                    delta = axis * delta.dot(axis);
-                }
-                out.push(SurfaceAction::DragPoint(drag.id, (drag.start + delta).to_array()));
-            }
-            _ if response.dragged_by(egui::PointerButton::Primary) => cam.orbit([d.x as f64, d.y as f64]),
-            _ => cam.pan([d.x as f64, d.y as f64]),
-        }
+        let alt = ui.input(|i| i.modifiers.alt);
+        drag_moved(ws, &mut cam, &response, alt, out);
     }
     if response.drag_stopped() && (ws.drag.is_some() || ws.whole_drag.is_some()) {
         out.push(SurfaceAction::EndDrag);
     }
     if response.clicked() {
-        let surfaces = session.doc.document().surfaces.len();
-        let at = response.interact_pointer_pos();
-        match at.and_then(|p| pick(session, &cam, p, 9.0)) {
-            Some(id) => {
-                ws.view.selected = Some(id);
-                ws.view.selected_surface = None;
-                ws.view.active = id.surface;
-            }
-            None => {
-                ws.view.selected = None;
-                ws.view.selected_surface =
-                    at.and_then(|p| super::select::surface_at(&ws.view.cache, surfaces, &cam, p));
-                if let Some(i) = ws.view.selected_surface {
-                    ws.view.active = i;
-                }
-            }
-        }
+        clicked(ws, session, &cam, response.interact_pointer_pos());
     }
     ws.view.camera = Some(cam);
     let gpu = ws.render_state.clone().filter(|_| !ws.view.cpu_surface);
@@ -177,6 +121,89 @@ pub fn viewport(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui::Ui,
     if let Some(r) = ws.view.shown_range.filter(|_| ws.view.cache.all().next().is_some()) {
         let map = ws.view.map;
         crate::render::legend::legend(ui, rect, r, map.label(), |v| to_rgba(map_colour(map, v, r), 1.0));
+    }
+}
+
+/// A primary drag began at `at`: on a point it drags the point, on the selected surface the whole surface.
+fn drag_started(
+    ws: &mut SurfaceWorkspace,
+    session: &Session,
+    cam: &Camera,
+    at: Option<egui::Pos2>,
+    out: &mut Out<SurfaceAction>,
+) {
+    if let Some(id) = at.and_then(|p| pick(session, cam, p, 9.0)) {
+        let start = patch_points(&session.doc.document().surfaces[id.surface].patches[id.patch])[id.index];
+        let p = at.unwrap_or_default();
+        let press = cam.unproject_in_plane([p.x as f64, p.y as f64], start);
+        ws.drag = Some(SurfaceDrag { id, start, press });
+        ws.view.selected = Some(id);
+        ws.view.active = id.surface;
+        out.push(SurfaceAction::BeginDrag);
+    } else if let Some(p) = at {
+        // A drag on the selected surface (not a point) moves all of it, in the view plane.
+        let surfaces = session.doc.document().surfaces.len();
+        let under = super::select::surface_at(&ws.view.cache, surfaces, cam, p);
+        if let Some(i) = ws.view.selected_surface.filter(|i| under == Some(*i)) {
+            let reference = surfaces_box(session.doc.document()).map_or(DVec3::ZERO, |(lo, hi)| 0.5 * (lo + hi));
+            let press = cam.unproject_in_plane([p.x as f64, p.y as f64], reference);
+            ws.whole_drag = Some((i, press, DVec3::ZERO));
+            out.push(SurfaceAction::BeginDrag);
+        }
+    }
+}
+
+/// A drag moved: the dragged point (along the nearest world axis with `alt`) or surface follows it, or the
+/// camera orbits (primary button) or pans.
+fn drag_moved(
+    ws: &mut SurfaceWorkspace,
+    cam: &mut Camera,
+    response: &egui::Response,
+    alt: bool,
+    out: &mut Out<SurfaceAction>,
+) {
+    let d = response.drag_delta();
+    match (ws.drag, response.interact_pointer_pos()) {
+        (None, Some(p)) if ws.whole_drag.is_some() => {
+            let (i, press, applied) = ws.whole_drag.expect("a whole-surface drag");
+            let now = cam.unproject_in_plane([p.x as f64, p.y as f64], press);
+            let by = now - press - applied;
+            ws.whole_drag = Some((i, press, applied + by));
+            out.push(SurfaceAction::Translate { surface: i, by: by.to_array() });
+        }
+        (Some(drag), Some(p)) => {
+            let now = cam.unproject_in_plane([p.x as f64, p.y as f64], drag.start);
+            let mut delta = now - drag.press;
+            if alt {
+                let axis = [DVec3::X, DVec3::Y, DVec3::Z]
+                    .into_iter()
+                    .max_by(|a, b| delta.dot(*a).abs().total_cmp(&delta.dot(*b).abs()))
+                    .unwrap_or(DVec3::X);
+                delta = axis * delta.dot(axis);
+            }
+            out.push(SurfaceAction::DragPoint(drag.id, (drag.start + delta).to_array()));
+        }
+        _ if response.dragged_by(egui::PointerButton::Primary) => cam.orbit([d.x as f64, d.y as f64]),
+        _ => cam.pan([d.x as f64, d.y as f64]),
+    }
+}
+
+/// A click at `at`: on a point it selects the point, elsewhere the surface under it (or nothing).
+fn clicked(ws: &mut SurfaceWorkspace, session: &Session, cam: &Camera, at: Option<egui::Pos2>) {
+    let surfaces = session.doc.document().surfaces.len();
+    match at.and_then(|p| pick(session, cam, p, 9.0)) {
+        Some(id) => {
+            ws.view.selected = Some(id);
+            ws.view.selected_surface = None;
+            ws.view.active = id.surface;
+        }
+        None => {
+            ws.view.selected = None;
+            ws.view.selected_surface = at.and_then(|p| super::select::surface_at(&ws.view.cache, surfaces, cam, p));
+            if let Some(i) = ws.view.selected_surface {
+                ws.view.active = i;
+            }
+        }
     }
 }
 

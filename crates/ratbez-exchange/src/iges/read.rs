@@ -96,34 +96,7 @@ impl Reader<'_> {
         }
         let what = label(e);
         match e.kind {
-            126 => {
-                let (k, m) = (int(e, 0)?, int(e, 1)?);
-                let n = k + 1;
-                need(e, 6 + (n + m + 1) + 4 * n + 2)?;
-                let at = 6;
-                let knots: Vec<f64> = (0..n + m + 1).map(|i| num(e, at + i)).collect::<Result<_>>()?;
-                let w0 = at + n + m + 1;
-                let weights: Vec<f64> = (0..n).map(|i| num(e, w0 + i)).collect::<Result<_>>()?;
-                let p0 = w0 + n;
-                let poles = (0..n)
-                    .map(|i| {
-                        self.place(e, DVec3::new(num(e, p0 + 3 * i)?, num(e, p0 + 3 * i + 1)?, num(e, p0 + 3 * i + 2)?))
-                    })
-                    .collect::<Result<Vec<_>>>()?;
-                let (v0, v1) = (num(e, p0 + 3 * n)?, num(e, p0 + 3 * n + 1)?);
-                let c = NurbsCurve { degree: m, knots, poles, weights };
-                let segs = c.to_segments(&what)?;
-                let [a, b] = c.domain();
-                if v1 <= v0 {
-                    return Err(err(e, format!("start parameter {v0} is not below the end parameter {v1}")));
-                }
-                if v0 > a + 1e-12 * (b - a) || v1 < b - 1e-12 * (b - a) {
-                    return cut(&segs, v0, v1).ok_or_else(|| {
-                        err(e, format!("the parameter range [{v0}, {v1}] leaves nothing of the curve"))
-                    });
-                }
-                Ok(segs)
-            }
+            126 => self.bspline_curve(e),
             110 => {
                 let v: Vec<f64> = (0..6).map(|k| num(e, k)).collect::<Result<_>>()?;
                 let (a, b) =
@@ -143,95 +116,121 @@ impl Reader<'_> {
                     a1,
                 )
             }
-            104 => {
-                let v: Vec<f64> = (0..11).map(|k| num(e, k)).collect::<Result<_>>()?;
-                let [a, b, c, d, ee, f, zt, x1, y1, x2, y2] =
-                    [v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]];
-                // The standard-position ellipse A x² + C y² + F = 0 (form 1), as IGES writes it: its arc runs
-                // counter-clockwise and may exceed half a turn. Any other conic arc (parabola, hyperbola, a
-                // general ellipse) is one rational quadratic between its end points.
-                let standard = e.form == 1
-                    && b.abs() <= 1e-12 * (a.abs() + c.abs())
-                    && d == 0.0
-                    && ee == 0.0
-                    && a * f < 0.0
-                    && c * f < 0.0;
-                if !standard {
-                    let (m, t) = self.transform(e, 0)?;
-                    let arc = conic_arc(
-                        [a, b, c, d, ee, f],
-                        glam::DVec2::new(x1, y1),
-                        glam::DVec2::new(x2, y2),
-                        zt,
-                        &label(e),
-                    )?;
-                    return Ok(vec![moved(&arc, m, t, self.scale, &label(e))?]);
-                }
-                let (ra, rb) = ((-f / a).sqrt(), (-f / c).sqrt());
-                let t0 = (y1 / rb).atan2(x1 / ra);
-                let t1 = ccw_end(t0, (y2 / rb).atan2(x2 / ra));
-                self.conic(
-                    e,
-                    Ellipse { center: DVec3::new(0.0, 0.0, zt), x: DVec3::X, y: DVec3::Y, a: ra, b: rb },
-                    t0,
-                    t1,
-                )
-            }
-            102 => {
-                let n = int(e, 0)?;
-                let mut parts = Vec::new();
-                for k in 0..n {
-                    let member = self.entry(int(e, 1 + k)?, e)?;
-                    let segs = self.curve(member, depth + 1)?;
-                    parts.push(segs);
-                }
-                // A composite's members are placed by their own matrices and then by the composite's.
-                let segs = chain(parts).ok_or_else(|| err(e, "a composite curve of no curves"))?;
-                let (m, t) = self.transform(e, 0)?;
-                if e.transform == 0 {
-                    return Ok(segs);
-                }
-                // The members are in millimetres already: scale only the translation.
-                segs.iter().map(|s| moved(s, m, t * self.scale, 1.0, &what)).collect()
-            }
-            106 if matches!(e.form, 1 | 2 | 11 | 12 | 63) => {
-                let (ip, n) = (int(e, 0)?, int(e, 1)?);
-                let pts: Vec<DVec3> = match ip {
-                    1 => {
-                        let zt = num(e, 2)?;
-                        (0..n)
-                            .map(|i| self.place(e, DVec3::new(num(e, 3 + 2 * i)?, num(e, 4 + 2 * i)?, zt)))
-                            .collect::<Result<_>>()?
-                    }
-                    2 | 3 => {
-                        let stride = if ip == 2 { 3 } else { 6 };
-                        (0..n)
-                            .map(|i| {
-                                self.place(
-                                    e,
-                                    DVec3::new(
-                                        num(e, 2 + stride * i)?,
-                                        num(e, 3 + stride * i)?,
-                                        num(e, 4 + stride * i)?,
-                                    ),
-                                )
-                            })
-                            .collect::<Result<_>>()?
-                    }
-                    _ => return Err(err(e, format!("copious data with IP = {ip} (1, 2 or 3 expected)"))),
-                };
-                let mut pts = pts;
-                pts.dedup();
-                if e.form == 63 && pts.first() != pts.last() {
-                    pts.push(pts[0]);
-                }
-                if pts.len() < 2 {
-                    return Err(err(e, "a polyline of fewer than 2 distinct points"));
-                }
-                (0..pts.len() - 1).map(|i| line(pts[i], pts[i + 1], [i as f64, i as f64 + 1.0], &what)).collect()
-            }
+            104 => self.conic_entity(e),
+            102 => self.composite(e, depth),
+            106 if matches!(e.form, 1 | 2 | 11 | 12 | 63) => self.copious(e),
             _ => Err(err(e, "not a curve entity ratbez reads")),
         }
+    }
+
+    /// A rational B-spline curve (126), cut to its parameter range where that is inside the knots'.
+    fn bspline_curve(&self, e: &Entry) -> Result<Vec<RationalBezier>> {
+        let what = label(e);
+        let (k, m) = (int(e, 0)?, int(e, 1)?);
+        let n = k + 1;
+        need(e, 6 + (n + m + 1) + 4 * n + 2)?;
+        let at = 6;
+        let knots: Vec<f64> = (0..n + m + 1).map(|i| num(e, at + i)).collect::<Result<_>>()?;
+        let w0 = at + n + m + 1;
+        let weights: Vec<f64> = (0..n).map(|i| num(e, w0 + i)).collect::<Result<_>>()?;
+        let p0 = w0 + n;
+        let poles = (0..n)
+            .map(|i| self.place(e, DVec3::new(num(e, p0 + 3 * i)?, num(e, p0 + 3 * i + 1)?, num(e, p0 + 3 * i + 2)?)))
+            .collect::<Result<Vec<_>>>()?;
+        let (v0, v1) = (num(e, p0 + 3 * n)?, num(e, p0 + 3 * n + 1)?);
+        let c = NurbsCurve { degree: m, knots, poles, weights };
+        let segs = c.to_segments(&what)?;
+        let [a, b] = c.domain();
+        if v1 <= v0 {
+            return Err(err(e, format!("start parameter {v0} is not below the end parameter {v1}")));
+        }
+        if v0 > a + 1e-12 * (b - a) || v1 < b - 1e-12 * (b - a) {
+            return cut(&segs, v0, v1)
+                .ok_or_else(|| err(e, format!("the parameter range [{v0}, {v1}] leaves nothing of the curve")));
+        }
+        Ok(segs)
+    }
+
+    /// A conic arc (104): a standard-position ellipse by its angles, any other conic as one rational
+    /// quadratic between its end points.
+    fn conic_entity(&self, e: &Entry) -> Result<Vec<RationalBezier>> {
+        let v: Vec<f64> = (0..11).map(|k| num(e, k)).collect::<Result<_>>()?;
+        let [a, b, c, d, ee, f, zt, x1, y1, x2, y2] =
+            [v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], v[10]];
+        // The standard-position ellipse A x² + C y² + F = 0 (form 1), as IGES writes it: its arc runs
+        // counter-clockwise and may exceed half a turn. Any other conic arc (parabola, hyperbola, a
+        // general ellipse) is one rational quadratic between its end points.
+        let standard = e.form == 1
+            && b.abs() <= 1e-12 * (a.abs() + c.abs())
+            && d == 0.0
+            && ee == 0.0
+            && a * f < 0.0
+            && c * f < 0.0;
+        if !standard {
+            let (m, t) = self.transform(e, 0)?;
+            let arc =
+                conic_arc([a, b, c, d, ee, f], glam::DVec2::new(x1, y1), glam::DVec2::new(x2, y2), zt, &label(e))?;
+            return Ok(vec![moved(&arc, m, t, self.scale, &label(e))?]);
+        }
+        let (ra, rb) = ((-f / a).sqrt(), (-f / c).sqrt());
+        let t0 = (y1 / rb).atan2(x1 / ra);
+        let t1 = ccw_end(t0, (y2 / rb).atan2(x2 / ra));
+        self.conic(e, Ellipse { center: DVec3::new(0.0, 0.0, zt), x: DVec3::X, y: DVec3::Y, a: ra, b: rb }, t0, t1)
+    }
+
+    /// A composite curve (102): its members joined, placed by their own matrices and then by its own.
+    fn composite(&self, e: &Entry, depth: usize) -> Result<Vec<RationalBezier>> {
+        let what = label(e);
+        let n = int(e, 0)?;
+        let mut parts = Vec::new();
+        for k in 0..n {
+            let member = self.entry(int(e, 1 + k)?, e)?;
+            let segs = self.curve(member, depth + 1)?;
+            parts.push(segs);
+        }
+        // A composite's members are placed by their own matrices and then by the composite's.
+        let segs = chain(parts).ok_or_else(|| err(e, "a composite curve of no curves"))?;
+        let (m, t) = self.transform(e, 0)?;
+        if e.transform == 0 {
+            return Ok(segs);
+        }
+        // The members are in millimetres already: scale only the translation.
+        segs.iter().map(|s| moved(s, m, t * self.scale, 1.0, &what)).collect()
+    }
+
+    /// Copious data (106) of the polyline forms: the lines between its distinct points.
+    fn copious(&self, e: &Entry) -> Result<Vec<RationalBezier>> {
+        let what = label(e);
+        let (ip, n) = (int(e, 0)?, int(e, 1)?);
+        let pts: Vec<DVec3> = match ip {
+            1 => {
+                let zt = num(e, 2)?;
+                (0..n)
+                    .map(|i| self.place(e, DVec3::new(num(e, 3 + 2 * i)?, num(e, 4 + 2 * i)?, zt)))
+                    .collect::<Result<_>>()?
+            }
+            2 | 3 => {
+                let stride = if ip == 2 { 3 } else { 6 };
+                (0..n)
+                    .map(|i| {
+                        self.place(
+                            e,
+                            DVec3::new(num(e, 2 + stride * i)?, num(e, 3 + stride * i)?, num(e, 4 + stride * i)?),
+                        )
+                    })
+                    .collect::<Result<_>>()?
+            }
+            _ => return Err(err(e, format!("copious data with IP = {ip} (1, 2 or 3 expected)"))),
+        };
+        let mut pts = pts;
+        pts.dedup();
+        if e.form == 63 && pts.first() != pts.last() {
+            pts.push(pts[0]);
+        }
+        if pts.len() < 2 {
+            return Err(err(e, "a polyline of fewer than 2 distinct points"));
+        }
+        (0..pts.len() - 1).map(|i| line(pts[i], pts[i + 1], [i as f64, i as f64 + 1.0], &what)).collect()
     }
 
     /// A conic arc of the definition plane, then placed.

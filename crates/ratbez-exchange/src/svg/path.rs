@@ -182,6 +182,38 @@ fn fix_end(segs: &mut [RationalBezier], last: bool, p: DVec3) {
     }
 }
 
+/// The next command letter, or the previous command again where numbers follow it (a moveto's repeated
+/// pairs are linetos); `None` at the end of the data.
+fn next_command(t: &mut Tokens, previous: Option<u8>) -> Result<Option<u8>> {
+    if let Some(c) = t.command() {
+        return Ok(Some(c));
+    }
+    if t.at_number() {
+        return match previous {
+            Some(b'M') => Ok(Some(b'L')),
+            Some(b'm') => Ok(Some(b'l')),
+            // Z takes no numbers: repeating it would consume nothing.
+            Some(b'Z' | b'z') => Err(bad(format!("a number after Z at character {}", t.i))),
+            Some(c) => Ok(Some(c)),
+            None => Err(bad("path data must start with a moveto (M or m)".into())),
+        };
+    }
+    t.skip();
+    if t.i < t.s.len() {
+        return Err(bad(format!("unexpected character '{}' at {}", (t.s[t.i] as char).escape_debug(), t.i)));
+    }
+    Ok(None)
+}
+
+/// The first control point of a smooth curveto (S after C or S, T after Q or T): the reflection of the last
+/// control point of a curve of the same `kind` about the current point, else the current point.
+fn reflected(last_ctrl: Option<(u8, DVec2)>, kind: u8, pos: DVec2) -> DVec2 {
+    match last_ctrl {
+        Some((k, q)) if k == kind => pos * 2.0 - q,
+        _ => pos,
+    }
+}
+
 /// Parse path data into subpaths.
 pub fn parse_path(d: &str) -> Result<Vec<Subpath>> {
     let mut t = Tokens { s: d.as_bytes(), i: 0 };
@@ -196,30 +228,7 @@ pub fn parse_path(d: &str) -> Result<Vec<Subpath>> {
             out.push(Subpath { segments: segs, closed });
         }
     };
-    loop {
-        let c = match t.command() {
-            Some(c) => c,
-            None if t.at_number() => match cmd {
-                // Repeated parameters repeat the command (a moveto's become linetos).
-                Some(b'M') => b'L',
-                Some(b'm') => b'l',
-                // Z takes no numbers: repeating it would consume nothing.
-                Some(b'Z' | b'z') => return Err(bad(format!("a number after Z at character {}", t.i))),
-                Some(c) => c,
-                None => return Err(bad("path data must start with a moveto (M or m)".into())),
-            },
-            None => {
-                t.skip();
-                if t.i < t.s.len() {
-                    return Err(bad(format!(
-                        "unexpected character '{}' at {}",
-                        (t.s[t.i] as char).escape_debug(),
-                        t.i
-                    )));
-                }
-                break;
-            }
-        };
+    while let Some(c) = next_command(&mut t, cmd)? {
         if cmd.is_none() && !matches!(c, b'M' | b'm') {
             return Err(bad("path data must start with a moveto (M or m)".into()));
         }
@@ -247,28 +256,14 @@ pub fn parse_path(d: &str) -> Result<Vec<Subpath>> {
                 pos = p;
             }
             b'C' | b'S' => {
-                let c1 = if c.eq_ignore_ascii_case(&b'C') {
-                    pt(&mut t)?
-                } else {
-                    match last_ctrl {
-                        Some((b'C', q)) => pos * 2.0 - q,
-                        _ => pos,
-                    }
-                };
+                let c1 = if c.eq_ignore_ascii_case(&b'C') { pt(&mut t)? } else { reflected(last_ctrl, b'C', pos) };
                 let (c2, p) = (pt(&mut t)?, pt(&mut t)?);
                 cur.push(poly(&[pos, c1, c2, p], k)?);
                 ctrl = Some((b'C', c2));
                 pos = p;
             }
             b'Q' | b'T' => {
-                let c1 = if c.eq_ignore_ascii_case(&b'Q') {
-                    pt(&mut t)?
-                } else {
-                    match last_ctrl {
-                        Some((b'Q', q)) => pos * 2.0 - q,
-                        _ => pos,
-                    }
-                };
+                let c1 = if c.eq_ignore_ascii_case(&b'Q') { pt(&mut t)? } else { reflected(last_ctrl, b'Q', pos) };
                 let p = pt(&mut t)?;
                 cur.push(poly(&[pos, c1, p], k)?);
                 ctrl = Some((b'Q', c1));

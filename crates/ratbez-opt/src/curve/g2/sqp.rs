@@ -183,20 +183,7 @@ pub(super) fn newton(
             out.termination = "gradient tolerance on the constraint surface".into();
             return out;
         }
-        // Newton–KKT step p = −M(g + Aᵀμ) with A p = r, i.e. (A M Aᵀ)μ = −A M g − r, M = H⁻¹: a block may be
-        // indefinite while H on the constraint surface is positive definite, so the exact step is tried
-        // first; where it lacks positive curvature along the surface, every block is shifted instead.
-        let reduced_pd = all_pd || reduced_hessian_pd(layout, rows, &blocks);
-        let exact = if all_pd {
-            // Every block positive definite: `inv` holds the exact inverses (no shift applied).
-            kkt_step(layout, rows, &inv, &g, &r)
-        } else if reduced_pd {
-            exact_inverse(&blocks).and_then(|m| kkt_step(layout, rows, &m, &g, &r))
-        } else {
-            None
-        };
-        let curvature_ok = |(p, _): &(DVector<f64>, DVector<f64>)| quad(layout, &blocks, p) > 0.0;
-        let Some((p, mu)) = exact.filter(curvature_ok).or_else(|| kkt_step(layout, rows, &inv, &g, &r)) else {
+        let Some((p, mu)) = newton_kkt_step(layout, rows, &blocks, (&inv, all_pd), &g, &r) else {
             out.termination = "the joint constraints are dependent (no multiplier solves the KKT system)".into();
             return out;
         };
@@ -212,25 +199,7 @@ pub(super) fn newton(
             return out;
         }
         let here = at_z.0 + nu * at_z.1;
-        // Near the solution the predicted decrease is below the merit's rounding level and Armijo's test
-        // measures noise: there a step that does not measurably raise the merit is taken whole, as the
-        // segment solver does, so Newton's method keeps driving the exact gradient down.
-        let noise = 1e-13 * here.abs().max(1e-300);
-        let unmeasurable = -slope <= noise;
-        let mut alpha = 1.0;
-        let mut accepted = None;
-        for _ in 0..40 {
-            let trial = &*z + &p * alpha;
-            let (tf, tc) = parts(&trial);
-            let m = tf + nu * tc;
-            let armijo = m <= here + 1e-4 * alpha * slope || (unmeasurable && m <= here + noise);
-            if m.is_finite() && armijo {
-                accepted = Some((trial, (tf, tc)));
-                break;
-            }
-            alpha *= 0.5;
-        }
-        let Some((next, next_parts)) = accepted else {
+        let Some((next, next_parts)) = line_search(z, &p, (here, slope), nu, &parts) else {
             out.termination = "the line search found no decrease".into();
             return out;
         };
@@ -253,6 +222,58 @@ pub(super) fn newton(
     }
     out.termination = "iteration budget reached".into();
     out
+}
+
+/// The Newton–KKT step p = −M(g + Aᵀμ) with A p = r, i.e. (A M Aᵀ)μ = −A M g − r, M = H⁻¹, and its
+/// multipliers. A block may be indefinite while H on the constraint surface is positive definite, so the
+/// exact step is tried first; where it lacks positive curvature along the surface, every block is shifted
+/// instead (`inv`, with whether it needed no shift).
+fn newton_kkt_step(
+    layout: &Layout,
+    rows: &[Row],
+    blocks: &[DMatrix<f64>],
+    (inv, all_pd): (&[DMatrix<f64>], bool),
+    g: &DVector<f64>,
+    r: &DVector<f64>,
+) -> Option<(DVector<f64>, DVector<f64>)> {
+    let exact = if all_pd {
+        // Every block positive definite: `inv` holds the exact inverses (no shift applied).
+        kkt_step(layout, rows, inv, g, r)
+    } else if reduced_hessian_pd(layout, rows, blocks) {
+        exact_inverse(blocks).and_then(|m| kkt_step(layout, rows, &m, g, r))
+    } else {
+        None
+    };
+    let curvature_ok = |(p, _): &(DVector<f64>, DVector<f64>)| quad(layout, blocks, p) > 0.0;
+    exact.filter(curvature_ok).or_else(|| kkt_step(layout, rows, inv, g, r))
+}
+
+/// Armijo's backtracking on the merit Σ F_s + ν‖c‖₁ along `p` from `z`, whose merit and slope along `p` are
+/// `here` and `slope`: the accepted point with its merit's two parts. Near the solution the predicted
+/// decrease is below the merit's rounding level and Armijo's test measures noise: there a step that does not
+/// measurably raise the merit is taken whole, as the segment solver does, so Newton's method keeps driving
+/// the exact gradient down.
+fn line_search(
+    z: &DVector<f64>,
+    p: &DVector<f64>,
+    (here, slope): (f64, f64),
+    nu: f64,
+    parts: &dyn Fn(&DVector<f64>) -> (f64, f64),
+) -> Option<(DVector<f64>, (f64, f64))> {
+    let noise = 1e-13 * here.abs().max(1e-300);
+    let unmeasurable = -slope <= noise;
+    let mut alpha = 1.0;
+    for _ in 0..40 {
+        let trial = z + p * alpha;
+        let (tf, tc) = parts(&trial);
+        let m = tf + nu * tc;
+        let armijo = m <= here + 1e-4 * alpha * slope || (unmeasurable && m <= here + noise);
+        if m.is_finite() && armijo {
+            return Some((trial, (tf, tc)));
+        }
+        alpha *= 0.5;
+    }
+    None
 }
 
 /// The KKT step for the block inverse `m` and the constraint residual `r` (A p = r), with its multipliers.

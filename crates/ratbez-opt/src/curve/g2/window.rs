@@ -69,6 +69,46 @@ pub fn refair_curve_g2_within(
     refair_segments_g2_within(&segs, curve.is_closed(), spec, edited, opts, what, tolerance)
 }
 
+/// The window's settings are usable: a finite tolerance > 0 and the last edited segment `hi` one of the
+/// curve's `n`.
+fn check_window(tolerance: f64, hi: usize, n: usize, what: &ElementPath) -> Result<()> {
+    if !(tolerance > 0.0 && tolerance.is_finite()) {
+        return Err(OptError::BadSettings {
+            what: what.clone(),
+            reason: format!("the window tolerance must be finite and > 0, got {tolerance}"),
+        });
+    }
+    if hi >= n {
+        return Err(OptError::BadSettings {
+            what: what.segment(hi),
+            reason: format!("edited segment {hi} does not exist (the curve has {n})"),
+        });
+    }
+    Ok(())
+}
+
+/// The segments `global` of the curve as one open curve, each with its `seed` weights where it has them:
+/// the intervals laid end to end from the first one (a window over a closed curve's seam wraps), each of
+/// its own length (the criteria depend on the length, not on where the interval starts).
+fn window_curve(segs: &[&RationalBezier], global: &[usize], seed: &[Option<Vec<f64>>]) -> Result<CompositeCurve> {
+    let mut t = segs[global[0]].interval()[0];
+    let mut parts = Vec::with_capacity(global.len());
+    for &s in global {
+        let [u0, u1] = segs[s].interval();
+        parts.push(match (&seed[s], u0 == t) {
+            (None, true) => segs[s].clone(),
+            (weights, _) => RationalBezier::with_interval(
+                segs[s].points().to_vec(),
+                weights.clone().unwrap_or_else(|| segs[s].weights().to_vec()),
+                [t, t + u1 - u0],
+            )
+            .map_err(OptError::from)?,
+        });
+        t += u1 - u0;
+    }
+    CompositeCurve::new(parts, false).map_err(OptError::from)
+}
+
 /// [`refair_curve_g2_within`] on the segments of a curve given by reference (consecutive, as a
 /// [`CompositeCurve`] holds them; the window's own junctions are checked): an editor that keeps its
 /// validated segments need not copy the whole curve for a window of a few.
@@ -89,18 +129,7 @@ pub fn refair_segments_g2_within(
             half_width: 0,
         });
     };
-    if !(tolerance > 0.0 && tolerance.is_finite()) {
-        return Err(OptError::BadSettings {
-            what: what.clone(),
-            reason: format!("the window tolerance must be finite and > 0, got {tolerance}"),
-        });
-    }
-    if hi >= n {
-        return Err(OptError::BadSettings {
-            what: what.segment(hi),
-            reason: format!("edited segment {hi} does not exist (the curve has {n})"),
-        });
-    }
+    check_window(tolerance, hi, n, what)?;
     let mut w = first_half_width(tolerance);
     // A wider window starts from the narrower one's solution where it has one (those segments are
     // nearly where they end up: the re-solve then takes a step or two, not the whole path again).
@@ -129,24 +158,7 @@ pub fn refair_segments_g2_within(
         let from = first - left as isize;
         let to = last + right as isize;
         let global: Vec<usize> = (from..=to).map(|i| i.rem_euclid(n as isize) as usize).collect();
-        // Intervals laid end to end from the first one (a window over a closed curve's seam wraps), each
-        // of its own length: the criteria depend on the length, not on where the interval starts.
-        let mut t = segs[global[0]].interval()[0];
-        let mut parts = Vec::with_capacity(global.len());
-        for &s in &global {
-            let [u0, u1] = segs[s].interval();
-            parts.push(match (&seed[s], u0 == t) {
-                (None, true) => segs[s].clone(),
-                (weights, _) => RationalBezier::with_interval(
-                    segs[s].points().to_vec(),
-                    weights.clone().unwrap_or_else(|| segs[s].weights().to_vec()),
-                    [t, t + u1 - u0],
-                )
-                .map_err(OptError::from)?,
-            });
-            t += u1 - u0;
-        }
-        let sub = CompositeCurve::new(parts, false).map_err(OptError::from)?;
+        let sub = window_curve(segs, &global, &seed)?;
         let mut held = vec![Hold::Free; global.len()];
         if left {
             held[0] = Hold::Current;
