@@ -608,3 +608,35 @@ fn scratch_import(name: &str) -> PathBuf {
     std::fs::write(&p, doc.to_json()).unwrap();
     p
 }
+
+/// Edit → "Fair every curve and surface" writes what the library's document fairing (and `ratbez fair`)
+/// gives, as one undo step: the thesis' degree-4 example reaches its Fig. 14 weights from any start.
+#[test]
+fn fair_everything_is_the_library_document_fairing_in_one_undo_step() {
+    use ratbez_opt::document::DocumentFairing;
+    let mut doc = read_document(&asset("fig14-degree4.json")).unwrap();
+    doc.curves[0].segments[0].weights = vec![1.0, 3.0, 0.2, 2.0, 1.0];
+    doc.surfaces = read_document(&asset("fig20-biquintic-2x2.json")).unwrap().surfaces;
+    let file = scratch("fair-all").join("both.json");
+    std::fs::write(&file, doc.to_json()).unwrap();
+    let mut h = harness(EditorApp::new(Some(file), Recent::default()));
+    h.run_steps(2);
+    let before = h.state().session.doc.document().clone();
+    h.state_mut().push(ShellAction::FairAll);
+    h.run_steps(2);
+    let after = h.state().session.doc.document().clone();
+    let w = &after.curves[0].segments[0].weights;
+    assert_near!(w.as_slice(), [1.0, 0.72756, 0.65027, 0.71681, 1.0].as_slice(), 1e-5);
+    let (library, report) = before.fair(&SolveOptions::default()).unwrap();
+    assert_eq!(after, library);
+    assert!(report.all_verified());
+    assert_ne!(after.surfaces, before.surfaces, "the surfaces were faired too");
+    assert!(
+        h.state().session.status.text.starts_with("faired 5 segments and patches"),
+        "{}",
+        h.state().session.status.text
+    );
+    h.state_mut().push(ShellAction::Undo);
+    h.run_steps(2);
+    assert_eq!(h.state().session.doc.document(), &before);
+}

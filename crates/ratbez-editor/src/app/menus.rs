@@ -141,6 +141,9 @@ fn edit_menu(app: &mut EditorApp, ui: &mut egui::Ui) {
             app.push(action);
         }
     }
+    if ui.button("Fair every curve and surface").clicked() {
+        app.push(ShellAction::FairAll);
+    }
     if item(ui, "Delete selected points", &[keys::DELETE]).clicked() {
         app.push(CurveAction::DeleteSelection);
     }

@@ -194,6 +194,12 @@ impl EditorApp {
                 self.curves.fit();
                 self.surfaces.fit();
             }
+            ShellAction::FairAll => {
+                s.status = fair_everything(s);
+                s.refresh();
+                self.curves.after_history(&self.session);
+                self.surfaces.after_history(&self.session);
+            }
             ShellAction::Open(p) => self.guard(Pending::Open(p), ctx),
             ShellAction::Import(p) => self.guard(Pending::Import(p), ctx),
             ShellAction::ExportCad(p) => {
@@ -350,4 +356,27 @@ where
         Emitted::Own(a) => a.into(),
         Emitted::Shell(a) => Action::Shell(a),
     }));
+}
+
+/// Fair the whole document as the library and `ratbez fair` do it ([`DocumentFairing::fair`]), as one undo
+/// step; the status says how many elements were faired and names those that kept their weights.
+fn fair_everything(s: &mut Session) -> Status {
+    use ratbez_opt::document::DocumentFairing;
+    let (faired, report) = match s.doc.document().fair(&ratbez_opt::SolveOptions::default()) {
+        Ok(r) => r,
+        Err(e) => return Status::error(format!("not faired: {e}")),
+    };
+    let elements = report.curves.iter().map(|c| c.segments.len()).sum::<usize>()
+        + report.surfaces.iter().map(|s| s.patches.len()).sum::<usize>();
+    let kept: Vec<String> = report.kept().map(|(at, r)| format!("{at} ({})", r.outcome.as_str())).collect();
+    if let Err(e) = s.doc.replace(faired) {
+        return Status::error(format!("not faired: {e}"));
+    }
+    match kept.len() {
+        0 => Status::info(format!("faired {elements} segments and patches")),
+        n => Status::warn(format!(
+            "faired {elements} segments and patches; {n} kept their weights (no verified minimum): {}",
+            kept.join(", ")
+        )),
+    }
 }

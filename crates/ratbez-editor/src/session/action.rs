@@ -44,6 +44,8 @@ pub enum ShellAction {
     Redo,
     /// Zoom the active view to fit.
     Fit,
+    /// Fair every curve and surface of the document by its own settings (one undo step).
+    FairAll,
     /// Open a file (asks first when there are unsaved changes).
     Open(PathBuf),
     /// A new, empty document (asks first when there are unsaved changes).
