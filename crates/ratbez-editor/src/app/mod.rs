@@ -358,8 +358,9 @@ where
     }));
 }
 
-/// Fair the whole document as the library and `ratbez fair` do it ([`DocumentFairing::fair`]), as one undo
-/// step; the status says how many elements were faired and names those that kept their weights.
+/// Fair the whole document as the library and `ratbez fair` do it
+/// ([`ratbez_opt::document::DocumentFairing::fair`]), as one undo step; the status says how many elements
+/// were faired and names those that kept their weights.
 fn fair_everything(s: &mut Session) -> Status {
     use ratbez_opt::document::DocumentFairing;
     let (faired, report) = match s.doc.document().fair(&ratbez_opt::SolveOptions::default()) {
