@@ -115,3 +115,38 @@ fn hostile_iges_dxf_and_svg_files_fail_cleanly() {
     );
     expect_failure("not-xml.svg", b"<svg><g></svg>", &["SVG line 1"]);
 }
+
+/// `import` names the length unit, and for a STEP file with contexts in different units each context's.
+#[test]
+fn the_import_summary_names_each_contexts_unit() {
+    let inch = std::fs::read(format!("{}/tests/fixtures/occt-units-in.step", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let file = scratch("inch.step", &inch);
+    let out_json = scratch("inch.json", b"");
+    let out = ratbez(&["import", file.to_str().unwrap(), "-o", out_json.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary = json(&out.stdout);
+    assert_eq!((summary["unit"].as_str(), summary["scale"].as_f64()), (Some("inch"), Some(25.4)));
+    // OpenCASCADE writes a context per shape, all in inches: no list.
+    assert!(summary.get("contexts").is_none(), "{summary}");
+    // A second context in centimetres with a curve of its own.
+    let extra = "#9001=(LENGTH_UNIT()NAMED_UNIT(*)SI_UNIT(.CENTI.,.METRE.));\n\
+        #9002=(NAMED_UNIT(*)PLANE_ANGLE_UNIT()SI_UNIT($,.RADIAN.));\n\
+        #9003=(GEOMETRIC_REPRESENTATION_CONTEXT(3)GLOBAL_UNIT_ASSIGNED_CONTEXT((#9001,#9002))REPRESENTATION_CONTEXT('cm','3D'));\n\
+        #9004=CARTESIAN_POINT('',(0.,0.,0.));\n#9005=CARTESIAN_POINT('',(1.,0.,0.));\n\
+        #9006=B_SPLINE_CURVE_WITH_KNOTS('cm',1,(#9004,#9005),.UNSPECIFIED.,.F.,.F.,(2,2),(0.,1.),.UNSPECIFIED.);\n\
+        #9007=GEOMETRIC_CURVE_SET('',(#9006));\n\
+        #9008=GEOMETRICALLY_BOUNDED_WIREFRAME_SHAPE_REPRESENTATION('',(#9007),#9003);\nENDSEC;";
+    let two = String::from_utf8(inch).unwrap().replacen("ENDSEC;\nEND-ISO", &format!("{extra}\nEND-ISO"), 1);
+    let file = scratch("two.step", two.as_bytes());
+    let out = ratbez(&["import", file.to_str().unwrap(), "-o", out_json.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary = json(&out.stdout);
+    let units: Vec<(String, f64)> = summary["contexts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| (c["unit"].as_str().unwrap().to_string(), c["scale"].as_f64().unwrap()))
+        .collect();
+    assert!(units.len() >= 2 && units.iter().any(|u| u == &("centimetre".to_string(), 10.0)), "{units:?}");
+    assert!(units.iter().any(|u| u == &("inch".to_string(), 25.4)), "{units:?}");
+}

@@ -23,6 +23,9 @@ struct ImportSummary {
     /// The file's length unit; coordinates were multiplied by `scale` into millimetres.
     unit: String,
     scale: f64,
+    /// STEP: every representation context's length unit, where the contexts are not all in one unit.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    contexts: Vec<ContextEntry>,
     curves: usize,
     segments: usize,
     surfaces: usize,
@@ -30,6 +33,13 @@ struct ImportSummary {
     /// The `fairing` every imported curve and surface was given (the user changes it in the document).
     fairing: FairingSet,
     skipped: Vec<SkippedEntry>,
+}
+
+#[derive(Serialize)]
+struct ContextEntry {
+    context: String,
+    unit: String,
+    scale: f64,
 }
 
 #[derive(Serialize)]
@@ -67,12 +77,22 @@ pub fn run_import(input: &Path, output: &Path) -> Result<Output, Failure> {
     let (doc, report) = import(&bytes, format).map_err(|e| Failure::Error(format!("{name}: {e}")))?;
     save_atomic(output, &doc.to_json())?;
     let warnings = report.skipped.iter().map(|s| format!("{name}: skipped {}: {}", s.entity, s.reason)).collect();
+    let mixed = report.contexts.iter().any(|c| (&c.unit, c.scale) != (&report.unit, report.scale));
     let summary = ImportSummary {
         input: name,
         format: format.name(),
         output: output.display().to_string(),
         unit: report.unit,
         scale: report.scale,
+        contexts: if mixed {
+            report
+                .contexts
+                .into_iter()
+                .map(|c| ContextEntry { context: c.context, unit: c.unit, scale: c.scale })
+                .collect()
+        } else {
+            Vec::new()
+        },
         curves: report.curves,
         segments: report.segments,
         surfaces: report.surfaces,

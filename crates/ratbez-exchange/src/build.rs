@@ -19,6 +19,17 @@ pub struct Skipped {
     pub reason: String,
 }
 
+/// The length unit of one part of a file: a STEP representation context (each has its own).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContextUnit {
+    /// The context as the file names it (`#12 REPRESENTATION_CONTEXT '3D'`).
+    pub context: String,
+    /// The length unit, in words.
+    pub unit: String,
+    /// Millimetres per unit (applied to the coordinates in that context).
+    pub scale: f64,
+}
+
 /// What an import read.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ImportReport {
@@ -26,8 +37,11 @@ pub struct ImportReport {
     pub format: &'static str,
     /// The file's length unit, in words.
     pub unit: String,
-    /// Millimetres per file unit (applied to every coordinate).
+    /// Millimetres per file unit (applied to every coordinate; in a STEP file with several contexts, the
+    /// first context's, and `contexts` has each).
     pub scale: f64,
+    /// STEP: the length unit of every representation context that assigns units, in file order.
+    pub contexts: Vec<ContextUnit>,
     /// Curves made.
     pub curves: usize,
     /// Their segments.

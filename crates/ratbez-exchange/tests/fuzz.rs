@@ -19,7 +19,7 @@ fn corpus(format: Format) -> Vec<Vec<u8>> {
         }
     }
     let fixtures: &[&str] = match format {
-        Format::Step => &["occt-shapes.step", "occt-box.step"],
+        Format::Step => &["occt-shapes.step", "occt-box.step", "occt-units-in.step"],
         Format::Iges => &["occt-shapes.igs"],
         Format::Dxf => &["ezdxf-curves.dxf"],
         Format::Svg => &["inkscape-style.svg"],

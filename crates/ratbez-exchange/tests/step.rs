@@ -88,6 +88,69 @@ fn files_written_by_opencascade_read_as_opencascade_evaluates_them() {
     common::occt::check(&doc, &reference, &[0.0, 1.5, 2.0], "occt-shapes.step");
 }
 
+/// Files OpenCASCADE wrote in inches, feet, centimetres and metres (`write.step.unit`) read as OpenCASCADE
+/// reads them back, in millimetres (tests/fixtures/make_occt_unit_fixtures.py wrote both).
+#[test]
+fn step_files_in_other_length_units_read_in_millimetres_as_opencascade_reads_them() {
+    for (file, unit, scale) in [
+        ("occt-units-in.step", "inch", 25.4),
+        ("occt-units-ft.step", "foot", 304.8),
+        ("occt-units-cm.step", "centimetre", 10.0),
+        ("occt-units-m.step", "metre", 1000.0),
+    ] {
+        let (bytes, reference) = common::occt::fixture_in("occt-units-reference.json", file);
+        let (doc, report) = import(&bytes, Format::Step).unwrap();
+        assert_eq!((report.unit.as_str(), report.scale), (unit, scale), "{file}");
+        assert!(report.contexts.iter().all(|c| c.scale == scale), "{file}: {:?}", report.contexts);
+        common::occt::check(&doc, &reference, &[0.0, 1.5, 2.0], file);
+    }
+}
+
+/// The unit chain real exporters write: the millimetre defined first, an inch on it, and the context
+/// assigning the inch. The unit is the context's, not the first length unit in the file; a second context
+/// in centimetres gives its own items their own unit.
+#[test]
+fn each_representation_context_gives_its_items_its_own_length_unit() {
+    let file = "ISO-10303-21;
+HEADER; FILE_DESCRIPTION((''),'2;1'); FILE_NAME('u.stp','',(''),(''),'','',''); FILE_SCHEMA(('AUTOMOTIVE_DESIGN'));
+ENDSEC;
+DATA;
+#1=(LENGTH_UNIT()NAMED_UNIT(*)SI_UNIT(.MILLI.,.METRE.));
+#2=LENGTH_MEASURE_WITH_UNIT(LENGTH_MEASURE(25.4),#1);
+#3=DIMENSIONAL_EXPONENTS(1.,0.,0.,0.,0.,0.,0.);
+#4=(CONVERSION_BASED_UNIT('INCH',#2)LENGTH_UNIT()NAMED_UNIT(#3));
+#5=(NAMED_UNIT(*)PLANE_ANGLE_UNIT()SI_UNIT($,.RADIAN.));
+#6=(GEOMETRIC_REPRESENTATION_CONTEXT(3)GLOBAL_UNIT_ASSIGNED_CONTEXT((#4,#5))REPRESENTATION_CONTEXT('in','3D'));
+#7=(LENGTH_UNIT()NAMED_UNIT(*)SI_UNIT(.CENTI.,.METRE.));
+#8=(GEOMETRIC_REPRESENTATION_CONTEXT(3)GLOBAL_UNIT_ASSIGNED_CONTEXT((#7,#5))REPRESENTATION_CONTEXT('cm','3D'));
+#10=CARTESIAN_POINT('',(0.,0.,0.));
+#11=CARTESIAN_POINT('',(1.,2.,0.));
+#12=CARTESIAN_POINT('',(3.,0.,0.));
+#13=B_SPLINE_CURVE_WITH_KNOTS('inches',2,(#10,#11,#12),.UNSPECIFIED.,.F.,.F.,(3,3),(0.,1.),.UNSPECIFIED.);
+#14=GEOMETRIC_CURVE_SET('',(#13));
+#15=GEOMETRICALLY_BOUNDED_WIREFRAME_SHAPE_REPRESENTATION('',(#14),#6);
+#20=CARTESIAN_POINT('',(0.,0.,1.));
+#21=CARTESIAN_POINT('',(1.,1.,1.));
+#22=CARTESIAN_POINT('',(2.,0.,1.));
+#23=B_SPLINE_CURVE_WITH_KNOTS('centimetres',2,(#20,#21,#22),.UNSPECIFIED.,.F.,.F.,(3,3),(0.,1.),.UNSPECIFIED.);
+#24=GEOMETRIC_CURVE_SET('',(#23));
+#25=GEOMETRICALLY_BOUNDED_WIREFRAME_SHAPE_REPRESENTATION('',(#24),#8);
+ENDSEC;
+END-ISO-10303-21;
+";
+    let (doc, report) = import(file.as_bytes(), Format::Step).unwrap();
+    assert_eq!((report.unit.as_str(), report.scale), ("inch", 25.4));
+    let contexts: Vec<(&str, f64)> = report.contexts.iter().map(|c| (c.unit.as_str(), c.scale)).collect();
+    assert_eq!(contexts, [("inch", 25.4), ("centimetre", 10.0)]);
+    let end = |name: &str| {
+        let c = doc.curves.iter().find(|c| c.name == name).unwrap();
+        c.segments.last().unwrap().points.last().unwrap().clone()
+    };
+    let (inches, centimetres) = (end("inches"), end("centimetres"));
+    assert_near!(inches.as_slice(), [3.0 * 25.4, 0.0, 0.0].as_slice(), 1e-12);
+    assert_near!(centimetres.as_slice(), [20.0, 0.0, 10.0].as_slice(), 1e-12);
+}
+
 #[test]
 fn every_asset_survives_an_iges_round_trip() {
     // Names (ASCII here) travel in Name properties (406 form 15); the label keeps 8 characters.

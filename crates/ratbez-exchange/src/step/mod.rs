@@ -5,6 +5,7 @@ mod entities;
 mod faces;
 pub mod part21;
 mod read;
+mod units;
 mod write;
 
 pub use read::read_step;

@@ -4,7 +4,7 @@
 //! a shape representation or referred to by nothing (loose wireframe geometry); the surface of every face
 //! (ADVANCED_FACE, FACE_SURFACE) and every loose B-spline surface. Edges' curves are the boundaries of
 //! their faces and are not imported again. Coordinates are converted to millimetres by the length unit of
-//! the file's GLOBAL_UNIT_ASSIGNED_CONTEXT (SI prefixes, CONVERSION_BASED_UNIT such as INCH); angles to
+//! their representation's context (`units`: SI prefixes, CONVERSION_BASED_UNIT such as INCH); angles to
 //! radians by its plane angle unit.
 
 use std::collections::HashSet;
@@ -14,7 +14,8 @@ use glam::DVec3;
 use super::curves::{CURVE_ENTITIES, UNSUPPORTED_CURVES};
 use super::entities::{Entity, Model};
 use super::part21::{parse, Exchange, IdHasher, Value};
-use crate::build::{Builder, ImportReport};
+use super::units::FileUnits;
+use crate::build::{Builder, ContextUnit, ImportReport};
 use crate::error::Result;
 use crate::nurbs::{NurbsSurface, PatchLayout};
 use ratbez_core::document::Document;
@@ -36,11 +37,18 @@ const ANALYTIC_SURFACES: &[&str] = &[
 pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     let ex = parse(bytes)?;
     let mut b = Builder::new("STEP");
-    let (length, unit) = length_unit(&ex);
-    let angle = angle_unit(&ex);
-    b.report.unit = unit;
-    b.report.scale = length;
-    let m = Model { ex: &ex, length, angle };
+    let units = FileUnits::read(&ex);
+    let first = &units.contexts[0];
+    (b.report.unit, b.report.scale) = (first.length_name.clone(), first.length);
+    b.report.contexts = units
+        .contexts
+        .iter()
+        .filter(|c| !c.context.is_empty())
+        .map(|c| ContextUnit { context: c.context.clone(), unit: c.length_name.clone(), scale: c.length })
+        .collect();
+    // Each element's coordinates in the units of its representation's context.
+    let model = |id: u64| Model { ex: &ex, length: units.of(id).length, angle: units.of(id).angle };
+    let m = model(0);
     let refs = referenced(&ex);
     let mut curves: Vec<u64> = Vec::new();
     let mut surfaces: Vec<u64> = Vec::new();
@@ -87,16 +95,19 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
             b.skip(e.label(), "an unbounded line (only a trimmed line has ends)");
             continue;
         }
+        let m = model(id);
         let segs = m.curve(&e)?;
         b.curve(name_of(&m, &e, "curve"), segs);
     }
     for id in surfaces {
         let e = Entity { id, inst: &ex.instances[&id] };
+        let m = model(id);
         let layout = m.surface(&e)?;
         b.surface(name_of(&m, &e, "surface"), layout);
     }
     for id in planar {
         let e = Entity { id, inst: &ex.instances[&id] };
+        let m = model(id);
         match m.planar_face(&e)? {
             Ok(patch) => b.surface(name_of(&m, &e, "face"), PatchLayout { rows: 1, cols: 1, patches: vec![patch] }),
             Err(why) => b.skip(e.label(), why),
@@ -199,69 +210,4 @@ fn referenced(ex: &Exchange) -> HashSet<u64, std::hash::BuildHasherDefault<IdHas
         }
     }
     out
-}
-
-/// Millimetres per length unit and the unit's name (millimetre when the file names none).
-fn length_unit(ex: &Exchange) -> (f64, String) {
-    for id in &ex.order {
-        let inst = &ex.instances[id];
-        let e = Entity { id: *id, inst };
-        if e.is("LENGTH_UNIT") {
-            if let Some(f) = unit_factor(ex, &e) {
-                return f;
-            }
-        }
-    }
-    (1.0, "millimetre".into())
-}
-
-fn unit_factor(ex: &Exchange, e: &Entity) -> Option<(f64, String)> {
-    if e.is("SI_UNIT") {
-        let prefix = match e.part("SI_UNIT").ok()?.first() {
-            Some(Value::Enum(p)) => p.clone(),
-            _ => String::new(),
-        };
-        let f = match prefix.as_str() {
-            "" => 1000.0,
-            "MILLI" => 1.0,
-            "CENTI" => 10.0,
-            "DECI" => 100.0,
-            "MICRO" => 1e-3,
-            "NANO" => 1e-6,
-            "KILO" => 1e6,
-            _ => return None,
-        };
-        return Some((f, format!("{}metre", prefix.to_lowercase())));
-    }
-    if e.is("CONVERSION_BASED_UNIT") {
-        let name = match e.part("CONVERSION_BASED_UNIT").ok()?.first() {
-            Some(Value::Str(s)) => s.clone(),
-            _ => String::new(),
-        };
-        let r = e.reference("CONVERSION_BASED_UNIT", 1).ok()?;
-        let m = Entity { id: r, inst: ex.instances.get(&r)? };
-        let value = m.number(m.name(), 0).ok()?;
-        let base = m.reference(m.name(), 1).ok()?;
-        let (f, _) = unit_factor(ex, &Entity { id: base, inst: ex.instances.get(&base)? })?;
-        return Some((value * f, name.to_lowercase()));
-    }
-    None
-}
-
-/// Radians per plane angle unit (1 unless the file declares degrees).
-fn angle_unit(ex: &Exchange) -> f64 {
-    for id in &ex.order {
-        let e = Entity { id: *id, inst: &ex.instances[id] };
-        if e.is("PLANE_ANGLE_UNIT") && e.is("CONVERSION_BASED_UNIT") {
-            if let Ok(r) = e.reference("CONVERSION_BASED_UNIT", 1) {
-                if let Some(inst) = ex.instances.get(&r) {
-                    let m = Entity { id: r, inst };
-                    if let Ok(v) = m.number(m.name(), 0) {
-                        return v;
-                    }
-                }
-            }
-        }
-    }
-    1.0
 }

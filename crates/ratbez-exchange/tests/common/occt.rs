@@ -9,9 +9,14 @@ const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixture
 
 /// The fixture's bytes and its reference entry.
 pub fn fixture(name: &str) -> (Vec<u8>, Value) {
+    fixture_in("occt-reference.json", name)
+}
+
+/// A fixture file and OpenCASCADE's evaluation of it from the reference file `references`.
+pub fn fixture_in(references: &str, name: &str) -> (Vec<u8>, Value) {
     let bytes = std::fs::read(format!("{FIXTURES}/{name}")).unwrap();
     let all: Value =
-        serde_json::from_str(&std::fs::read_to_string(format!("{FIXTURES}/occt-reference.json")).unwrap()).unwrap();
+        serde_json::from_str(&std::fs::read_to_string(format!("{FIXTURES}/{references}")).unwrap()).unwrap();
     (bytes, all[name].clone())
 }
 
