@@ -64,6 +64,24 @@ fn expect_failure(name: &str, contents: &[u8], needles: &[&str]) {
     assert_eq!(std::fs::read(&out_json).unwrap(), b"untouched", "{name}: nothing written");
 }
 
+/// An import that reads the file but skips an entity: exit 0, the entity and the reason named in the summary's
+/// `skipped` and on stderr, the document written.
+fn expect_skipped(name: &str, contents: &[u8], needles: &[&str]) -> serde_json::Value {
+    let file = scratch(name, contents);
+    let out_json = scratch(&format!("{name}.json"), b"untouched");
+    let out = ratbez(&["import", file.to_str().unwrap(), "-o", out_json.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{name}: read with the entity skipped, got {:?}: {stderr}", out.status);
+    let summary = json(&out.stdout);
+    let skipped = summary["skipped"].to_string();
+    for n in needles {
+        assert!(stderr.contains(n), "{name}: stderr names {n:?}: {stderr}");
+        assert!(skipped.contains(n), "{name}: the skipped list names {n:?}: {skipped}");
+    }
+    assert_ne!(std::fs::read(&out_json).unwrap(), b"untouched", "{name}: the document is written");
+    summary
+}
+
 fn step_of(asset: &str) -> String {
     let file = scratch(&format!("{asset}.step"), b"");
     let a = assets().into_iter().find(|p| p.file_name().unwrap() == asset).unwrap();
@@ -71,8 +89,10 @@ fn step_of(asset: &str) -> String {
     std::fs::read_to_string(file).unwrap()
 }
 
+/// A file that is not STEP at all fails naming the line; an entity that cannot be read is skipped naming
+/// itself and why, and the rest of the file is read (as OpenCASCADE reads such files).
 #[test]
-fn hostile_step_files_fail_with_the_entity_or_line() {
+fn hostile_step_files_fail_or_skip_with_the_entity_or_line() {
     let good = step_of("fig12-cubic-four-segments.json");
     expect_failure("truncated.step", &good.as_bytes()[..good.len() / 2], &["STEP line"]);
     expect_failure("binary.step", b"ISO-10303-21;\0\x01\x02\xff", &["binary"]);
@@ -82,17 +102,18 @@ fn hostile_step_files_fail_with_the_entity_or_line() {
     for (w, name) in [("-1.0", "negative"), ("0.0", "zero")] {
         let bad = rational.replacen("RATIONAL_B_SPLINE_CURVE((1.0,", &format!("RATIONAL_B_SPLINE_CURVE(({w},"), 1);
         assert_ne!(bad, rational, "the fixture has the weight list");
-        expect_failure(&format!("{name}-weight.step"), bad.as_bytes(), &["B_SPLINE_CURVE", "weight 0 is"]);
+        expect_skipped(&format!("{name}-weight.step"), bad.as_bytes(), &["B_SPLINE_CURVE", "weight 0 is"]);
     }
     // Knots that decrease: the interior knot 1 written as 5.
     let dec = good.replacen("(0.0,1.0,2.0,3.0,4.0)", "(0.0,5.0,2.0,3.0,4.0)", 1);
     assert_ne!(dec, good, "the fixture has the knot list");
-    expect_failure("decreasing-knots.step", dec.as_bytes(), &["B_SPLINE_CURVE", "knots decrease"]);
+    let summary = expect_skipped("decreasing-knots.step", dec.as_bytes(), &["B_SPLINE_CURVE", "knots decrease"]);
+    assert_eq!(summary["curves"], 0, "the one curve was skipped");
     // A reference to an instance that does not exist.
     let at = good.find("GEOMETRIC_CURVE_SET('curves',(#").unwrap() + "GEOMETRIC_CURVE_SET('curves',(".len();
     let end = at + good[at..].find([',', ')']).unwrap();
     let bad = format!("{}#99999{}", &good[..at], &good[end..]);
-    expect_failure("dangling.step", bad.as_bytes(), &["#99999"]);
+    expect_skipped("dangling.step", bad.as_bytes(), &["#99999"]);
     expect_failure("unknown.xyz", b"whatever", &["unknown file format"]);
 }
 
@@ -108,7 +129,7 @@ fn hostile_iges_dxf_and_svg_files_fail_cleanly() {
     let short: String = text.lines().map(|l| &l[..40]).collect::<Vec<_>>().join("\n");
     expect_failure("short-records.igs", short.as_bytes(), &["IGES line 1", "columns"]);
     expect_failure("garbage.dxf", b"  0\nSECTION\n  2\nENTITIES\n  0\nLINE\n 10\nnot a number\n", &["DXF"]);
-    expect_failure(
+    expect_skipped(
         "broken.svg",
         b"<svg xmlns='http://www.w3.org/2000/svg'><path d='M 0 0 L'/></svg>",
         &["SVG", "path"],

@@ -151,6 +151,40 @@ END-ISO-10303-21;
     assert_near!(centimetres.as_slice(), [20.0, 0.0, 10.0].as_slice(), 1e-12);
 }
 
+/// A composite curve with a segment on an unbounded LINE (as an ST-Developer file has one) between two
+/// B-splines: the segment is the line between its neighbours' ends, and the file is read, not refused.
+/// The fixture is occt-shapes.step with the composite added to its curve set; OpenCASCADE reads the
+/// neighbours' ends as (2, 0, 0) and (5, 0, 0) (and the line as an edge of range ±2·10¹⁰⁰).
+#[test]
+fn a_composite_segment_on_an_unbounded_line_spans_its_neighbours_ends() {
+    let bytes =
+        std::fs::read(format!("{}/../../tests/fixtures/occt-composite-on-line.step", env!("CARGO_MANIFEST_DIR")))
+            .unwrap();
+    let (doc, report) = import(&bytes, Format::Step).unwrap();
+    assert!(report.skipped.is_empty(), "{:?}", report.skipped);
+    let c = doc.curves.iter().find(|c| c.name == "bridged").expect("the composite is read");
+    let ends: Vec<[Vec<f64>; 2]> =
+        c.segments.iter().map(|s| [s.points[0].clone(), s.points.last().unwrap().clone()]).collect();
+    assert_eq!(ends.len(), 3, "{ends:?}");
+    assert_eq!(ends[0][1], [2.0, 0.0, 0.0]);
+    assert_eq!(ends[1], [vec![2.0, 0.0, 0.0], vec![5.0, 0.0, 0.0]]);
+    assert_eq!(c.segments[1].points.len(), 2, "the bridge is a line");
+    assert_eq!(ends[2][0], [5.0, 0.0, 0.0]);
+}
+
+/// An IGES 126 whose start and end parameters are both 0 (as a Solid Edge file writes them): OpenCASCADE
+/// takes the knots' range, [0, 1] for the fixture's B-spline, and so does ratbez: the file reads as
+/// occt-shapes.igs, whose 126 it is with V0 = 0, V1 = 1 changed to 0, 0.
+#[test]
+fn an_iges_bspline_with_equal_start_and_end_parameters_is_its_whole_knot_range() {
+    let dir = format!("{}/../../tests/fixtures", env!("CARGO_MANIFEST_DIR"));
+    let read = |f: &str| import(&std::fs::read(format!("{dir}/{f}")).unwrap(), Format::Iges).unwrap();
+    let (doc, report) = read("occt-v0-equals-v1.igs");
+    let (original, _) = read("occt-shapes.igs");
+    assert!(report.skipped.iter().all(|s| !s.entity.contains("126")), "{:?}", report.skipped);
+    assert_eq!(doc.curves, original.curves);
+}
+
 #[test]
 fn every_asset_survives_an_iges_round_trip() {
     // Names (ASCII here) travel in Name properties (406 form 15); the label keeps 8 characters.
@@ -240,7 +274,9 @@ fn iges_parabolas_and_hyperbolas_are_exact_rational_quadratics() {
             assert_near!(conic(p.x, p.y), 0.0, 1e-12, "form {form} at t = {}", i as f64 / 20.0);
         }
     }
-    // Points on two branches of the hyperbola are no arc: an error naming the entity.
-    let e = import(&iges_104(2, "0.,1.,0.,0.,0.,-1.,0.,-1.,-1.,1.,1."), Format::Iges).unwrap_err().to_string();
-    assert!(e.contains("IGES entity 104"), "{e}");
+    // Points on two branches of the hyperbola are no arc: the entity is skipped, named with the reason.
+    let (doc, report) = import(&iges_104(2, "0.,1.,0.,0.,0.,-1.,0.,-1.,-1.,1.,1."), Format::Iges).unwrap();
+    assert!(doc.curves.is_empty());
+    let skipped: Vec<String> = report.skipped.iter().map(|s| format!("{}: {}", s.entity, s.reason)).collect();
+    assert!(skipped.len() == 1 && skipped[0].contains("IGES entity 104"), "{skipped:?}");
 }

@@ -212,7 +212,7 @@ fn the_approximation_bound_holds_on_random_rational_segments() {
 }
 
 #[test]
-fn bad_path_data_is_an_error_naming_the_place() {
+fn bad_path_data_skips_the_path_naming_the_place_and_keeps_the_rest() {
     for (d, needle) in [
         ("M 0 0 L 1 1 Z 5", "after Z"),
         ("L 1 1", "moveto"),
@@ -220,8 +220,19 @@ fn bad_path_data_is_an_error_naming_the_place() {
         ("M 0 0 A 1 1 0 2 0 1 1", "arc flag"),
         ("M0 0 Q", "number"),
     ] {
-        let svg = format!("<svg xmlns='http://www.w3.org/2000/svg'><path d='{d}'/></svg>");
-        let e = import(svg.as_bytes(), Format::Svg).unwrap_err().to_string();
-        assert!(e.contains(needle) && e.contains("<path>"), "{d}: {e}");
+        let svg = format!("<svg xmlns='http://www.w3.org/2000/svg'><path d='{d}'/><path d='M 0 0 L 1 1'/></svg>");
+        let (doc, report) = import(svg.as_bytes(), Format::Svg).unwrap();
+        assert_eq!(doc.curves.len(), 1, "{d}: the good path is read");
+        let skipped: Vec<String> = report.skipped.iter().map(|s| format!("{}: {}", s.entity, s.reason)).collect();
+        assert!(skipped.len() == 1 && skipped[0].contains(needle) && skipped[0].contains("<path>"), "{d}: {skipped:?}");
     }
+    // A transform that cannot be read leaves out its element and everything inside it, named.
+    let svg = "<svg xmlns='http://www.w3.org/2000/svg'><g transform='rotate(x)'><path d='M 0 0 L 1 1'/></g></svg>";
+    let (doc, report) = import(svg.as_bytes(), Format::Svg).unwrap();
+    assert!(doc.curves.is_empty());
+    assert!(
+        report.skipped[0].entity.contains("<g>") && report.skipped[0].reason.contains("transform"),
+        "{:?}",
+        report.skipped
+    );
 }

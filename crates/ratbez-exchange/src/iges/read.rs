@@ -141,8 +141,13 @@ impl Reader<'_> {
         let c = NurbsCurve { degree: m, knots, poles, weights };
         let segs = c.to_segments(&what)?;
         let [a, b] = c.domain();
-        if v1 <= v0 {
-            return Err(err(e, format!("start parameter {v0} is not below the end parameter {v1}")));
+        // V0 = V1 (a Solid Edge file writes 0, 0) says nothing of the range: OpenCASCADE then takes the
+        // knots' range, and so does this reader.
+        if v1 == v0 {
+            return Ok(segs);
+        }
+        if v1 < v0 {
+            return Err(err(e, format!("start parameter {v0} is above the end parameter {v1}")));
         }
         if v0 > a + 1e-12 * (b - a) || v1 < b - 1e-12 * (b - a) {
             return cut(&segs, v0, v1)
@@ -308,24 +313,27 @@ pub fn read_iges(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     // What other entities consume: a composite's members, a trimmed surface's surface and boundaries.
     let mut part_of: HashSet<usize> = HashSet::new();
     for e in &file.entries {
-        let ptrs: Vec<usize> = match e.kind {
-            102 => (0..int(e, 0)?).map(|k| int(e, 1 + k)).collect::<Result<_>>()?,
-            142 => vec![int(e, 1)?, int(e, 2)?, int(e, 3)?],
-            144 => {
-                let n2 = int(e, 2)?;
-                [int(e, 0)?, int(e, 3)?].into_iter().chain((0..n2).map(|k| int(e, 4 + k).unwrap_or(0))).collect()
-            }
-            _ => Vec::new(),
+        // An entity whose pointers cannot be read is reported when it is read itself.
+        let ptrs = || -> Result<Vec<usize>> {
+            Ok(match e.kind {
+                102 => (0..int(e, 0)?).map(|k| int(e, 1 + k)).collect::<Result<_>>()?,
+                142 => vec![int(e, 1)?, int(e, 2)?, int(e, 3)?],
+                144 => {
+                    let n2 = int(e, 2)?;
+                    [int(e, 0)?, int(e, 3)?].into_iter().chain((0..n2).map(|k| int(e, 4 + k).unwrap_or(0))).collect()
+                }
+                _ => Vec::new(),
+            })
         };
-        part_of.extend(ptrs);
+        part_of.extend(ptrs().unwrap_or_default());
     }
     // Members of members (a 142's model-space 102 and its curves).
     let mut stack: Vec<usize> = part_of.iter().copied().collect();
     while let Some(de) = stack.pop() {
         if let Some(e) = file.at(de) {
             if e.kind == 102 {
-                for k in 0..int(e, 0)? {
-                    let m = int(e, 1 + k)?;
+                for k in 0..int(e, 0).unwrap_or(0) {
+                    let Ok(m) = int(e, 1 + k) else { continue };
                     if part_of.insert(m) {
                         stack.push(m);
                     }
@@ -351,35 +359,42 @@ pub fn read_iges(bytes: &[u8]) -> Result<(Document, ImportReport)> {
                     b.skip(label(e), "a line of zero length");
                     continue;
                 }
-                let segs = r.curve(e, 0)?;
-                b.curve(name, segs);
+                match r.curve(e, 0) {
+                    Ok(segs) => b.curve(name, segs),
+                    Err(why) => b.skip(label(e), format!("not read: {why}")),
+                }
             }
-            128 if !part_of.contains(&e.de) => {
-                let layout = r.surface(e)?;
-                b.surface(name, layout);
-            }
+            128 if !part_of.contains(&e.de) => match r.surface(e) {
+                Ok(layout) => b.surface(name, layout),
+                Err(why) => b.skip(label(e), format!("not read: {why}")),
+            },
             144 => {
-                let s = r.entry(int(e, 0)?, e)?;
-                if s.kind != 128 {
-                    b.skip(label(e), format!("a trimmed surface on entity {} (only 128 surfaces are read)", s.kind));
-                    continue;
+                if let Err(why) = trimmed_surface(&r, &mut b, e, name) {
+                    b.skip(label(e), format!("not read: {why}"));
                 }
-                if int(e, 2)? > 0 {
-                    b.skip(
-                        label(e),
-                        format!("{} inner boundaries (holes) not applied: ratbez patches are untrimmed", int(e, 2)?),
-                    );
-                }
-                let layout = r.surface(s)?;
-                let name =
-                    full_name(&file, s).or_else(|| (!s.label.is_empty()).then(|| s.label.clone())).unwrap_or(name);
-                b.surface(name, layout);
             }
             k if STRUCTURE.contains(&k) || part_of.contains(&e.de) => {}
             _ => b.skip(label(e), "an entity type ratbez does not read"),
         }
     }
     b.finish()
+}
+
+/// A trimmed surface (144): its 128 surface, untrimmed, with its holes named as not applied.
+fn trimmed_surface(r: &Reader, b: &mut Builder, e: &Entry, name: String) -> Result<()> {
+    let s = r.entry(int(e, 0)?, e)?;
+    if s.kind != 128 {
+        b.skip(label(e), format!("a trimmed surface on entity {} (only 128 surfaces are read)", s.kind));
+        return Ok(());
+    }
+    let holes = int(e, 2)?;
+    let layout = r.surface(s)?;
+    if holes > 0 {
+        b.skip(label(e), format!("{holes} inner boundaries (holes) not applied: ratbez patches are untrimmed"));
+    }
+    let name = full_name(r.file, s).or_else(|| (!s.label.is_empty()).then(|| s.label.clone())).unwrap_or(name);
+    b.surface(name, layout);
+    Ok(())
 }
 
 /// The parameters an entity of this kind has before its optional back pointers (126 and 128 only).

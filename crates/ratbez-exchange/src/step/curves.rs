@@ -55,27 +55,59 @@ impl Model<'_> {
                 (0..pts.len() - 1).map(|i| line(pts[i], pts[i + 1], [i as f64, i as f64 + 1.0], &e.label())).collect()
             }
             "TRIMMED_CURVE" => self.trimmed(e),
-            "COMPOSITE_CURVE" => {
-                let mut parts = Vec::new();
-                for r in e.references("COMPOSITE_CURVE", 1)? {
-                    let seg = self.get(r, e)?;
-                    let name = seg.name();
-                    if name != "COMPOSITE_CURVE_SEGMENT" && name != "REPARAMETRISED_COMPOSITE_CURVE_SEGMENT" {
-                        return Err(e.err(format!("#{r} should be a COMPOSITE_CURVE_SEGMENT, found {name}")));
-                    }
-                    let same = seg.boolean(name, 1)?;
-                    let parent = self.get(seg.reference(name, 2)?, &seg)?;
-                    let s = self.curve(&parent)?;
-                    parts.push(if same { s } else { reversed(&s) });
-                }
-                chain(parts).ok_or_else(|| e.err("a composite curve of no segments"))
-            }
+            "COMPOSITE_CURVE" => self.composite(e),
             "SURFACE_CURVE" | "SEAM_CURVE" => {
                 let c = self.get(e.reference(e.name(), 1)?, e)?;
                 self.curve(&c)
             }
             other => Err(e.err(format!("{other} is not a curve ratbez reads"))),
         }
+    }
+
+    /// A composite curve: its segments in order, each reversed where its sense is false. A segment on an
+    /// unbounded LINE is the line's piece between the neighbouring segments' ends, as OpenCASCADE bounds it.
+    fn composite(&self, e: &Entity) -> Result<Vec<RationalBezier>> {
+        let mut parts: Vec<Option<Vec<RationalBezier>>> = Vec::new();
+        for r in e.references("COMPOSITE_CURVE", 1)? {
+            let seg = self.get(r, e)?;
+            let name = seg.name();
+            if name != "COMPOSITE_CURVE_SEGMENT" && name != "REPARAMETRISED_COMPOSITE_CURVE_SEGMENT" {
+                return Err(e.err(format!("#{r} should be a COMPOSITE_CURVE_SEGMENT, found {name}")));
+            }
+            let same = seg.boolean(name, 1)?;
+            let parent = self.get(seg.reference(name, 2)?, &seg)?;
+            if parent.name() == "LINE" {
+                parts.push(None);
+                continue;
+            }
+            let s = self.curve(&parent)?;
+            parts.push(Some(if same { s } else { reversed(&s) }));
+        }
+        let n = parts.len();
+        let end_of = |k: usize, last: bool| -> Option<DVec3> {
+            let segs = parts.get(k)?.as_ref()?;
+            let s = if last { segs.last()? } else { segs.first()? };
+            Some(if last { s.points()[s.degree()] } else { s.points()[0] })
+        };
+        let mut filled = Vec::with_capacity(n);
+        for k in 0..n {
+            match &parts[k] {
+                Some(s) => filled.push(s.clone()),
+                None => {
+                    let (a, b) = match (k.checked_sub(1).and_then(|p| end_of(p, true)), end_of(k + 1, false)) {
+                        (Some(a), Some(b)) if a != b => (a, b),
+                        _ => {
+                            return Err(e.err(
+                                "a segment on an unbounded LINE without two distinct neighbouring segment ends to \
+                                 bound it",
+                            ))
+                        }
+                    };
+                    filled.push(vec![line(a, b, [0.0, a.distance(b)], &e.label())?]);
+                }
+            }
+        }
+        chain(filled).ok_or_else(|| e.err("a composite curve of no segments"))
     }
 
     /// A B-spline curve entity, simple or complex (with RATIONAL_B_SPLINE_CURVE), Bézier or uniform.

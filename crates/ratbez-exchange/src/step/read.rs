@@ -1,5 +1,9 @@
 //! STEP import: which instances become curves and surfaces, the file's units, B-spline surfaces.
 //!
+//! An entity that cannot be read (a dangling reference, a weight ≤ 0, knots that decrease) is skipped with
+//! its id, type, line and reason, and the rest of the file is read; only a file that is not STEP at all is an
+//! error (`part21`).
+//!
 //! Imported: the curves of every GEOMETRIC_CURVE_SET / GEOMETRIC_SET and every curve listed as an item of
 //! a shape representation or referred to by nothing (loose wireframe geometry); the surface of every face
 //! (ADVANCED_FACE, FACE_SURFACE) and every loose B-spline surface. Edges' curves are the boundaries of
@@ -60,12 +64,18 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
         let members = match name {
             "GEOMETRIC_CURVE_SET" | "GEOMETRIC_SET" => e.references(name, 1).unwrap_or_default(),
             "ADVANCED_FACE" | "FACE_SURFACE" => {
-                let s = e.reference(name, 2)?;
-                if m.get(s, &e)?.name() == "PLANE" {
-                    planar.push(id);
-                    continue;
+                let surface = e.reference(name, 2).and_then(|s| m.get(s, &e).map(|g| (s, g.name() == "PLANE")));
+                match surface {
+                    Ok((_, true)) => {
+                        planar.push(id);
+                        continue;
+                    }
+                    Ok((s, false)) => vec![s],
+                    Err(err) => {
+                        b.skip(e.label(), reason_of(err));
+                        continue;
+                    }
                 }
-                vec![s]
             }
             n if n.ends_with("REPRESENTATION") && n != "DEFINITIONAL_REPRESENTATION" => {
                 e.references(name, 1).unwrap_or_default()
@@ -74,7 +84,13 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
             _ => Vec::new(),
         };
         for r in members {
-            let c = m.get(r, &e)?;
+            let c = match m.get(r, &e) {
+                Ok(c) => c,
+                Err(err) => {
+                    b.skip(e.label(), reason_of(err));
+                    continue;
+                }
+            };
             if !seen.insert(r) {
                 continue;
             }
@@ -96,27 +112,38 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
             continue;
         }
         let m = model(id);
-        let segs = m.curve(&e)?;
-        b.curve(name_of(&m, &e, "curve"), segs);
+        match m.curve(&e) {
+            Ok(segs) => b.curve(name_of(&m, &e, "curve"), segs),
+            Err(err) => b.skip(e.label(), reason_of(err)),
+        }
     }
     for id in surfaces {
         let e = Entity { id, inst: &ex.instances[&id] };
         let m = model(id);
-        let layout = m.surface(&e)?;
-        b.surface(name_of(&m, &e, "surface"), layout);
+        match m.surface(&e) {
+            Ok(layout) => b.surface(name_of(&m, &e, "surface"), layout),
+            Err(err) => b.skip(e.label(), reason_of(err)),
+        }
     }
     for id in planar {
         let e = Entity { id, inst: &ex.instances[&id] };
         let m = model(id);
-        match m.planar_face(&e)? {
-            Ok(patch) => b.surface(name_of(&m, &e, "face"), PatchLayout { rows: 1, cols: 1, patches: vec![patch] }),
-            Err(why) => b.skip(e.label(), why),
+        match m.planar_face(&e) {
+            Ok(Ok(patch)) => b.surface(name_of(&m, &e, "face"), PatchLayout { rows: 1, cols: 1, patches: vec![patch] }),
+            Ok(Err(why)) => b.skip(e.label(), why),
+            Err(err) => b.skip(e.label(), reason_of(err)),
         }
     }
     // The parse tree is no longer needed: free it before the document is validated (peak memory).
     drop(refs);
     drop(ex);
     b.finish()
+}
+
+/// Why an entity could not be read, as the skipped list says it: the error's message, which names the
+/// entity at fault and its line (a curve's own entity, or one it refers to).
+fn reason_of(err: crate::error::ExchangeError) -> String {
+    format!("not read: {err}")
 }
 
 /// The entity's name, else its basis's (a trimmed curve of a named curve), else `kind #id`.

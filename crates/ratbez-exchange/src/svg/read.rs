@@ -153,35 +153,43 @@ fn walk(
     let tag = node.tag_name().name();
     let line = tree.text_pos_at(node.range().start).row as usize;
     let what = format!("SVG <{tag}> at line {line}");
-    let m = match node.attribute("transform") {
-        Some(t) => parent * parse_transform(t).map_err(|e| ExchangeError::entity(&what, e.to_string()))?,
+    let m = match node.attribute("transform").map(parse_transform) {
+        Some(Ok(t)) => parent * t,
+        Some(Err(e)) => {
+            // Where its transform cannot be read, nothing inside the element can be placed.
+            b.skip(what, format!("not read, nor anything inside it: its transform: {e}"));
+            return Ok(());
+        }
         None => parent,
     };
     if matches!(tag, "defs" | "clipPath" | "mask" | "symbol" | "marker" | "pattern") {
         return Ok(());
     }
-    match shape_path(&node, &what)? {
-        Some(d) => {
-            let subpaths = parse_path(&d).map_err(|e| ExchangeError::entity(&what, e.to_string()))?;
-            // The name: a <title> child (ratbez writes the full name there), else the id.
-            let title =
-                node.children().find(|c| c.tag_name().name() == "title").and_then(|t| t.text()).map(str::to_string);
-            let base = title.or_else(|| node.attribute("id").map(str::to_string));
-            for (k, sp) in subpaths.into_iter().enumerate() {
-                *count += 1;
-                let name = match (&base, k) {
-                    (Some(id), 0) => id.clone(),
-                    (Some(id), k) => format!("{id} {}", k + 1),
-                    (None, _) => format!("{tag} {count}"),
-                };
-                let segs = sp.segments.iter().map(|s| moved(s, m, &what)).collect::<Result<Vec<_>>>()?;
-                b.curve(name, segs);
+    match shape_path(&node, &what) {
+        Ok(Some(d)) => match shape_curves(&d, m, &what) {
+            Ok(curves) => {
+                // The name: a <title> child (ratbez writes the full name there), else the id.
+                let title =
+                    node.children().find(|c| c.tag_name().name() == "title").and_then(|t| t.text()).map(str::to_string);
+                let base = title.or_else(|| node.attribute("id").map(str::to_string));
+                for (k, segs) in curves.into_iter().enumerate() {
+                    *count += 1;
+                    let name = match (&base, k) {
+                        (Some(id), 0) => id.clone(),
+                        (Some(id), k) => format!("{id} {}", k + 1),
+                        (None, _) => format!("{tag} {count}"),
+                    };
+                    b.curve(name, segs);
+                }
             }
-        }
-        None if node.is_element()
-            && !SILENT.contains(&tag)
-            && node.children().all(|c| !c.is_element())
-            && !tag.is_empty() =>
+            Err(e) => b.skip(what.clone(), format!("not read: {e}")),
+        },
+        Err(e) => b.skip(what.clone(), format!("not read: {e}")),
+        Ok(None)
+            if node.is_element()
+                && !SILENT.contains(&tag)
+                && node.children().all(|c| !c.is_element())
+                && !tag.is_empty() =>
         {
             if !matches!(tag, "circle" | "ellipse" | "rect" | "polyline" | "polygon") {
                 b.skip(what.clone(), "not a path or basic shape (text, images and the like have no curves)");
@@ -189,12 +197,19 @@ fn walk(
                 b.skip(what.clone(), "an empty shape (zero size or no points)");
             }
         }
-        None => {}
+        Ok(None) => {}
     }
     for c in node.children().filter(|c| c.is_element()) {
         walk(tree, c, m, b, count)?;
     }
     Ok(())
+}
+
+/// The curves of a shape's path data `d`, one per subpath, placed by `m`; an error (bad path data, a
+/// placement out of range) names the element.
+fn shape_curves(d: &str, m: glam::DAffine2, what: &str) -> Result<Vec<Vec<RationalBezier>>> {
+    let subpaths = parse_path(d).map_err(|e| ExchangeError::entity(what, e.to_string()))?;
+    subpaths.iter().map(|sp| sp.segments.iter().map(|s| moved(s, m, what)).collect::<Result<Vec<_>>>()).collect()
 }
 
 /// A segment through the affine map `m` (control points; weights unchanged).
