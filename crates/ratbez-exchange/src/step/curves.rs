@@ -90,8 +90,8 @@ impl Model<'_> {
             Some(if last { s.points()[s.degree()] } else { s.points()[0] })
         };
         let mut filled = Vec::with_capacity(n);
-        for k in 0..n {
-            match &parts[k] {
+        for (k, part) in parts.iter().enumerate() {
+            match part {
                 Some(s) => filled.push(s.clone()),
                 None => {
                     let (a, b) = match (k.checked_sub(1).and_then(|p| end_of(p, true)), end_of(k + 1, false)) {

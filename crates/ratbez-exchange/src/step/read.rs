@@ -42,14 +42,7 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     let ex = parse(bytes)?;
     let mut b = Builder::new("STEP");
     let units = FileUnits::read(&ex);
-    let first = &units.contexts[0];
-    (b.report.unit, b.report.scale) = (first.length_name.clone(), first.length);
-    b.report.contexts = units
-        .contexts
-        .iter()
-        .filter(|c| !c.context.is_empty())
-        .map(|c| ContextUnit { context: c.context.clone(), unit: c.length_name.clone(), scale: c.length })
-        .collect();
+    report_units(&mut b.report, &units);
     // Each element's coordinates in the units of its representation's context.
     let model = |id: u64| Model { ex: &ex, length: units.of(id).length, angle: units.of(id).angle };
     let m = model(0);
@@ -138,6 +131,18 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     drop(refs);
     drop(ex);
     b.finish()
+}
+
+/// The file's units in the report: the first context's as the file's, and every context's.
+fn report_units(report: &mut ImportReport, units: &FileUnits) {
+    let first = &units.contexts[0];
+    (report.unit, report.scale) = (first.length_name.clone(), first.length);
+    report.contexts = units
+        .contexts
+        .iter()
+        .filter(|c| !c.context.is_empty())
+        .map(|c| ContextUnit { context: c.context.clone(), unit: c.length_name.clone(), scale: c.length })
+        .collect();
 }
 
 /// Why an entity could not be read, as the skipped list says it: the error's message, which names the
