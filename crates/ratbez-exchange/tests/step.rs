@@ -236,14 +236,20 @@ fn planar_faces_with_straight_edges_are_bilinear_patches_and_the_rest_is_named()
 
 /// A one-entity IGES file (fixed columns) holding entity 104 (form `form`) with `params`.
 fn iges_104(form: u32, params: &str) -> Vec<u8> {
+    iges_one(104, form, params)
+}
+
+/// A hand-written IGES file of one entity of type `kind` and `form` with the parameters `params`.
+fn iges_one(kind: u32, form: u32, params: &str) -> Vec<u8> {
     let line = |body: &str, letter: char, n: usize| format!("{body:<72}{letter}{n:>7}\n");
     let mut out = line("hand-written conic", 'S', 1);
     out += &line("1H,,1H;,4Htest,8Htest.igs,4Htest,4Htest,32,308,15,308,15,", 'G', 1);
     out += &line("4Htest,1.,2,2HMM,1,0.01,15H20261215.000000,1.E-07,0.,0H,0H,11,0;", 'G', 2);
     let f = |v: &str| format!("{v:>8}");
-    out += &line(&["104", "1", "0", "0", "0", "0", "0", "0", "00000000"].map(f).concat(), 'D', 1);
-    out += &line(&["104", "0", "0", "1", &form.to_string(), "", "", "CONIC", "0"].map(f).concat(), 'D', 2);
-    out += &line(&format!("{:<64}{:>8}", format!("104,{params};"), 1), 'P', 1);
+    let k = kind.to_string();
+    out += &line(&[k.as_str(), "1", "0", "0", "0", "0", "0", "0", "00000000"].map(f).concat(), 'D', 1);
+    out += &line(&[k.as_str(), "0", "0", "1", &form.to_string(), "", "", "ENTITY", "0"].map(f).concat(), 'D', 2);
+    out += &line(&format!("{:<64}{:>8}", format!("{kind},{params};"), 1), 'P', 1);
     out += &line(&format!("S{:>7}G{:>7}D{:>7}P{:>7}", 1, 2, 2, 1), 'T', 1);
     out.into_bytes()
 }
@@ -279,4 +285,18 @@ fn iges_parabolas_and_hyperbolas_are_exact_rational_quadratics() {
     assert!(doc.curves.is_empty());
     let skipped: Vec<String> = report.skipped.iter().map(|s| format!("{}: {}", s.entity, s.reason)).collect();
     assert!(skipped.len() == 1 && skipped[0].contains("IGES entity 104"), "{skipped:?}");
+}
+
+/// IGES 106 (copious data) forms 1–3 are sets of separate points, named in `skipped`; forms 11–13 and 63 are
+/// polylines, read as lines between their points.
+#[test]
+fn iges_point_sets_are_skipped_and_polylines_read() {
+    let triples = "2,3,0.,0.,0.,1.,0.,0.,1.,1.,0.";
+    let (doc, report) = import(&iges_one(106, 2, triples), Format::Iges).unwrap();
+    assert!(doc.curves.is_empty());
+    assert!(report.skipped.len() == 1 && report.skipped[0].reason.contains("separate points"), "{:?}", report.skipped);
+    let (doc, report) = import(&iges_one(106, 12, triples), Format::Iges).unwrap();
+    assert!(report.skipped.is_empty(), "{:?}", report.skipped);
+    let ends: Vec<Vec<f64>> = doc.curves[0].segments.iter().map(|s| s.points[1].clone()).collect();
+    assert_eq!(ends, [vec![1.0, 0.0, 0.0], vec![1.0, 1.0, 0.0]]);
 }

@@ -236,3 +236,44 @@ fn bad_path_data_skips_the_path_naming_the_place_and_keeps_the_rest() {
         report.skipped
     );
 }
+
+/// `<use>` draws what it refers to where it stands (moved by its x, y and its transform), a `<symbol>`'s
+/// children too; Inkscape's and RDF metadata draw nothing and are not reported; an SVG font's glyphs are
+/// curves named by their unicode and glyph name, laid out by their advances.
+#[test]
+fn uses_symbols_fonts_and_metadata_read_as_a_browser_draws_them() {
+    let svg = r##"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink"
+     xmlns:sodipodi="http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd"
+     xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#">
+  <metadata><rdf:RDF><rdf:Description about="x"/></rdf:RDF></metadata>
+  <sodipodi:namedview pagecolor="#ffffff"/>
+  <defs>
+    <path id="dash" d="M 0 0 L 1 0"/>
+    <symbol id="tick"><path d="M 0 0 L 0 2"/></symbol>
+    <font horiz-adv-x="10">
+      <glyph unicode="l" glyph-name="ell" d="M 1 0 L 1 7"/>
+      <glyph unicode=" " glyph-name="space"/>
+      <glyph unicode="v" glyph-name="vee" horiz-adv-x="6" d="M 0 5 L 3 0 L 6 5"/>
+    </font>
+  </defs>
+  <use xlink:href="#dash" x="5" y="1"/>
+  <use href="#tick" transform="translate(2 0)"/>
+  <use href="#nowhere"/>
+</svg>"##;
+    let (doc, report) = import(svg.as_bytes(), Format::Svg).unwrap();
+    let names: Vec<&str> = doc.curves.iter().map(|c| c.name.as_str()).collect();
+    // The glyphs (in <defs>) come first, then the two uses; the space draws nothing.
+    assert_eq!(names.len(), 4, "{names:?}");
+    assert_eq!(names[..3], ["glyph \"l\" ell", "glyph \"v\" vee", "dash"]);
+    let first = |name: &str| doc.curves.iter().find(|c| c.name == name).unwrap().segments[0].points.clone();
+    // Glyphs in the font's coordinates (y up), the second after the first's and the space's advances.
+    assert_eq!(first("glyph \"l\" ell"), [vec![1.0, 0.0, 0.0], vec![1.0, 7.0, 0.0]]);
+    assert_eq!(first("glyph \"v\" vee")[0], [20.0, 5.0, 0.0]);
+    // The used path at x = 5, y = 1 (y flipped as every SVG drawing is).
+    assert_eq!(first("dash"), [vec![5.0, -1.0, 0.0], vec![6.0, -1.0, 0.0]]);
+    // The symbol's path moved by the use's transform.
+    let tick = &doc.curves[3].segments[0].points;
+    assert_eq!(tick, &[vec![2.0, 0.0, 0.0], vec![2.0, -2.0, 0.0]]);
+    let skipped: Vec<String> = report.skipped.iter().map(|s| format!("{}: {}", s.entity, s.reason)).collect();
+    assert!(skipped.len() == 1 && skipped[0].contains("#nowhere"), "{skipped:?}");
+}

@@ -118,7 +118,7 @@ impl Reader<'_> {
             }
             104 => self.conic_entity(e),
             102 => self.composite(e, depth),
-            106 if matches!(e.form, 1 | 2 | 11 | 12 | 63) => self.copious(e),
+            106 if matches!(e.form, 11 | 12 | 13 | 63) => self.copious(e),
             _ => Err(err(e, "not a curve entity ratbez reads")),
         }
     }
@@ -351,8 +351,12 @@ pub fn read_iges(bytes: &[u8]) -> Result<(Document, ImportReport)> {
         });
         match e.kind {
             126 | 110 | 100 | 104 | 102 | 106 if !part_of.contains(&e.de) => {
-                if e.kind == 106 && !matches!(e.form, 1 | 2 | 11 | 12 | 63) {
-                    b.skip(label(e), "copious data of another form than points (1, 2, 11, 12, 63)");
+                if e.kind == 106 && matches!(e.form, 1..=3) {
+                    b.skip(label(e), format!("copious data form {}: a set of separate points, not a curve", e.form));
+                    continue;
+                }
+                if e.kind == 106 && !matches!(e.form, 11 | 12 | 13 | 63) {
+                    b.skip(label(e), "copious data of another form than a polyline (11, 12, 13, 63)");
                     continue;
                 }
                 if e.kind == 110 && (0..3).all(|k| num(e, k).ok() == num(e, k + 3).ok()) {

@@ -137,20 +137,35 @@ pub fn read_svg(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     }
     let mut b = Builder::new("SVG");
     b.report.unit = "SVG user unit".into();
-    let mut count = 0usize;
     let flip = DAffine2::from_scale(DVec2::new(1.0, -1.0));
-    walk(&tree, tree.root_element(), flip, &mut b, &mut count)?;
+    walk(&tree, tree.root_element(), flip, &mut b, &mut Walk { count: 0, uses: 0 })?;
     b.finish()
 }
+
+/// The SVG namespace; elements of any other (Inkscape's `sodipodi:namedview`, RDF metadata) draw nothing.
+const SVG_NS: &str = "http://www.w3.org/2000/svg";
+
+/// What the walk over the tree carries: the shapes counted so far (for names) and how many `<use>`
+/// references it is inside (a reference cycle stops at [`MAX_USE_DEPTH`]).
+struct Walk {
+    count: usize,
+    uses: usize,
+}
+
+/// `<use>` references followed inside one another at most.
+const MAX_USE_DEPTH: usize = 16;
 
 fn walk(
     tree: &roxmltree::Document,
     node: roxmltree::Node,
     parent: DAffine2,
     b: &mut Builder,
-    count: &mut usize,
+    w: &mut Walk,
 ) -> Result<()> {
     let tag = node.tag_name().name();
+    if node.tag_name().namespace().is_some_and(|ns| ns != SVG_NS) || tag == "metadata" {
+        return Ok(());
+    }
     let line = tree.text_pos_at(node.range().start).row as usize;
     let what = format!("SVG <{tag}> at line {line}");
     let m = match node.attribute("transform").map(parse_transform) {
@@ -162,7 +177,19 @@ fn walk(
         }
         None => parent,
     };
+    if tag == "use" {
+        use_element(tree, node, m, b, w, &what);
+        return Ok(());
+    }
     if matches!(tag, "defs" | "clipPath" | "mask" | "symbol" | "marker" | "pattern") {
+        // Not drawn where they stand; a font's glyphs are read as curves wherever it is.
+        for font in node.descendants().filter(|n| n.tag_name().name() == "font") {
+            font_glyphs(tree, font, b);
+        }
+        return Ok(());
+    }
+    if tag == "font" {
+        font_glyphs(tree, node, b);
         return Ok(());
     }
     match shape_path(&node, &what) {
@@ -173,11 +200,11 @@ fn walk(
                     node.children().find(|c| c.tag_name().name() == "title").and_then(|t| t.text()).map(str::to_string);
                 let base = title.or_else(|| node.attribute("id").map(str::to_string));
                 for (k, segs) in curves.into_iter().enumerate() {
-                    *count += 1;
+                    w.count += 1;
                     let name = match (&base, k) {
                         (Some(id), 0) => id.clone(),
                         (Some(id), k) => format!("{id} {}", k + 1),
-                        (None, _) => format!("{tag} {count}"),
+                        (None, _) => format!("{tag} {}", w.count),
                     };
                     b.curve(name, segs);
                 }
@@ -200,9 +227,79 @@ fn walk(
         Ok(None) => {}
     }
     for c in node.children().filter(|c| c.is_element()) {
-        walk(tree, c, m, b, count)?;
+        walk(tree, c, m, b, w)?;
     }
     Ok(())
+}
+
+/// A `<use>`: the element it refers to (`href` or `xlink:href`, `#id`) drawn where it stands, moved by the
+/// use's `x`, `y` and placed by `m`; a `<symbol>`'s children likewise. What cannot be drawn is named.
+fn use_element(
+    tree: &roxmltree::Document,
+    node: roxmltree::Node,
+    m: DAffine2,
+    b: &mut Builder,
+    w: &mut Walk,
+    what: &str,
+) {
+    let href = node.attribute(("http://www.w3.org/1999/xlink", "href")).or_else(|| node.attribute("href"));
+    let Some(id) = href.and_then(|h| h.strip_prefix('#')) else {
+        return b.skip(what, "a <use> without a reference to an element of this file (#id)");
+    };
+    let Some(target) = tree.descendants().find(|n| n.attribute("id") == Some(id)) else {
+        return b.skip(what, format!("refers to #{id}, which is not in the file"));
+    };
+    if w.uses >= MAX_USE_DEPTH {
+        return b.skip(what, format!("<use> references nested deeper than {MAX_USE_DEPTH} (a cycle?)"));
+    }
+    let offset = |a: &str| node.attribute(a).and_then(|v| v.trim().parse::<f64>().ok()).unwrap_or(0.0);
+    let m = m * DAffine2::from_translation(DVec2::new(offset("x"), offset("y")));
+    w.uses += 1;
+    let drawn = if target.tag_name().name() == "symbol" {
+        if target.attribute("viewBox").is_some() {
+            b.skip(what, format!("refers to <symbol id=\"{id}\"> with a viewBox, whose scaling ratbez does not apply"));
+            Ok(())
+        } else {
+            target.children().filter(|c| c.is_element()).try_for_each(|c| walk(tree, c, m, b, w))
+        }
+    } else {
+        walk(tree, target, m, b, w)
+    };
+    w.uses -= 1;
+    if let Err(e) = drawn {
+        b.skip(what, format!("not read: {e}"));
+    }
+}
+
+/// The glyphs of an SVG font (`<glyph d=…>`, `<missing-glyph>`) as curves in a row along x, each advanced by
+/// its `horiz-adv-x` (the font's by default), in the font's own coordinates (y up, as glyphs are drawn);
+/// one curve per contour, named by the glyph's unicode and name.
+fn font_glyphs(tree: &roxmltree::Document, font: roxmltree::Node, b: &mut Builder) {
+    let number = |n: &roxmltree::Node, a: &str| n.attribute(a).and_then(|v| v.trim().parse::<f64>().ok());
+    let default_advance = number(&font, "horiz-adv-x").unwrap_or(0.0);
+    let mut x = 0.0;
+    for glyph in font.children().filter(|c| matches!(c.tag_name().name(), "glyph" | "missing-glyph")) {
+        let unicode = glyph.attribute("unicode").unwrap_or("");
+        let name = match (glyph.tag_name().name(), glyph.attribute("glyph-name")) {
+            ("missing-glyph", _) => "missing-glyph".to_string(),
+            (_, Some(n)) => format!("glyph {unicode:?} {n}"),
+            (_, None) => format!("glyph {unicode:?}"),
+        };
+        let line = tree.text_pos_at(glyph.range().start).row as usize;
+        let what = format!("SVG <{}> {name} at line {line}", glyph.tag_name().name());
+        let place = DAffine2::from_translation(DVec2::new(x, 0.0));
+        x += number(&glyph, "horiz-adv-x").unwrap_or(default_advance);
+        let Some(d) = glyph.attribute("d").filter(|d| !d.trim().is_empty()) else { continue };
+        match shape_curves(d, place, &what) {
+            Ok(curves) => {
+                let many = curves.len() > 1;
+                for (k, segs) in curves.into_iter().enumerate() {
+                    b.curve(if many { format!("{name} {}", k + 1) } else { name.clone() }, segs);
+                }
+            }
+            Err(e) => b.skip(what, format!("not read: {e}")),
+        }
+    }
 }
 
 /// The curves of a shape's path data `d`, one per subpath, placed by `m`; an error (bad path data, a
