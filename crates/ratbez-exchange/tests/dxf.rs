@@ -138,3 +138,89 @@ fn degenerate_entities_are_skipped_by_name_and_the_rest_is_read() {
     let reasons: Vec<&str> = report.skipped.iter().map(|s| s.reason.as_str()).collect();
     assert_eq!(reasons, ["a line of zero length", "a circle of radius ≤ 0"], "{:?}", report.skipped);
 }
+
+/// INSERT and MINSERT are expanded as ezdxf expands them (`multi_insert`, `virtual_entities`): block base
+/// point, scale (an arc under unequal scales becomes an elliptic arc), rotation, array cells, a tilted
+/// extrusion direction and a nested INSERT; each curve on its INSERT's layer (the block's entities are on
+/// layer 0). tests/fixtures/make_ezdxf_insert_fixture.py wrote the file and ezdxf's expansion of it.
+#[test]
+fn inserts_expand_as_ezdxf_expands_them() {
+    let bytes = std::fs::read(format!("{FIXTURES}/ezdxf-insert.dxf")).unwrap();
+    let reference: Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{FIXTURES}/ezdxf-insert-reference.json")).unwrap())
+            .unwrap();
+    let (doc, report) = import(&bytes, Format::Dxf).unwrap();
+    assert!(report.skipped.is_empty(), "{:?}", report.skipped);
+    let point = |v: &Value| DVec3::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap(), v[2].as_f64().unwrap());
+    let mut total = 0;
+    for insert in reference.as_array().unwrap() {
+        let layer = insert["layer"].as_str().unwrap();
+        let mut ours: Vec<CompositeCurve> = (0..doc.curves.len())
+            .filter(|&i| doc.curves[i].name == layer || doc.curves[i].name.starts_with(&format!("{layer} ")))
+            .map(|i| doc.composite(i).unwrap())
+            .collect();
+        let expected = insert["curves"].as_array().unwrap();
+        assert_eq!(ours.len(), expected.len(), "{layer}: curves");
+        for r in expected {
+            let p = r["points"].as_array().unwrap();
+            let (start, mid, end) = (point(&p[0]), point(&p[1]), point(&p[2]));
+            let ends = |c: &CompositeCurve| {
+                let (first, last) = (&c.segments()[0], c.segments().last().unwrap());
+                (first.points()[0], last.points()[last.degree()])
+            };
+            let k = ours
+                .iter()
+                .position(|c| {
+                    let (a, b) = ends(c);
+                    a.distance(start) < 1e-9 && b.distance(end) < 1e-9
+                })
+                .unwrap_or_else(|| panic!("{layer}: no curve from {start} to {end}"));
+            let c = ours.remove(k);
+            assert!(distance_to_curve(&c, mid) < 1e-9, "{layer}: ezdxf's middle point {mid} is on the curve");
+            total += 1;
+        }
+    }
+    assert_eq!(total, doc.curves.len());
+}
+
+/// Every entity of a real file is read or named in `skipped` with its type, those the `dxf` crate does not
+/// load included: the counts per type are ezdxf's (its modelspace of each file), and POLYLINE counts once
+/// per polyline read or skipped.
+#[test]
+fn every_entity_type_of_a_real_file_is_read_or_named_with_its_count() {
+    let cases: [(&str, &[(&str, usize)]); 2] = [
+        (
+            "ezdxf-uncommon.dxf",
+            &[
+                ("MTEXT", 19),
+                ("DIMENSION", 13),
+                ("LARGE_RADIAL_DIMENSION", 2),
+                ("ARC_DIMENSION", 1),
+                ("MULTILEADER", 2),
+                ("RAY", 3),
+                ("POINT", 6),
+                ("MESH", 1),
+                ("SOLID", 1),
+                ("XLINE", 2),
+                ("3DSOLID", 1),
+            ],
+        ),
+        ("ezdxf-hatches_2.dxf", &[("HATCH", 2), ("MTEXT", 2)]),
+    ];
+    for (file, not_curves) in cases {
+        let bytes = std::fs::read(format!("{FIXTURES}/real/{file}")).unwrap();
+        let (_, report) = import(&bytes, Format::Dxf).unwrap();
+        let mut counts = std::collections::HashMap::<String, usize>::new();
+        for s in &report.skipped {
+            let rest = s.entity.strip_prefix("DXF ").unwrap_or(&s.entity);
+            let (kind, n) = match rest.split_once(" × ") {
+                Some((k, n)) => (k.to_string(), n.parse::<usize>().unwrap()),
+                None => (rest.split(" (").next().unwrap().to_string(), 1),
+            };
+            *counts.entry(kind).or_insert(0) += n;
+        }
+        for (kind, n) in not_curves {
+            assert_eq!(counts.get(*kind).copied().unwrap_or(0), *n, "{file}: {kind} in {:?}", report.skipped);
+        }
+    }
+}

@@ -10,7 +10,7 @@ use std::f64::consts::TAU;
 use dxf::entities::{Entity, EntityType};
 use dxf::enums::Units;
 use dxf::{Drawing, Point, Vector};
-use glam::DVec3;
+use glam::{DAffine3, DVec3};
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::Document;
 
@@ -56,19 +56,86 @@ fn unit(u: Units) -> (f64, &'static str) {
     }
 }
 
+/// The DXF type names of the `dxf` crate's entity kinds (its EntitiesSpec), for messages and the count of
+/// what it read.
+const TYPE_NAMES: &[(&str, &str)] = &[
+    ("Face3D", "3DFACE"),
+    ("Solid3D", "3DSOLID"),
+    ("ProxyEntity", "ACAD_PROXY_ENTITY"),
+    ("AttributeDefinition", "ATTDEF"),
+    ("Attribute", "ATTRIB"),
+    ("DimensionBase", "DIMENSION"),
+    ("RotatedDimension", "DIMENSION"),
+    ("RadialDimension", "DIMENSION"),
+    ("DiameterDimension", "DIMENSION"),
+    ("AngularThreePointDimension", "DIMENSION"),
+    ("OrdinateDimension", "DIMENSION"),
+    ("ModelPoint", "POINT"),
+];
+
+/// The entity's DXF type name (`LWPOLYLINE`, `INSERT`, `DIMENSION`).
+fn type_name(e: &Entity) -> String {
+    let debug = format!("{:?}", e.specific);
+    let variant = debug.split(['(', ' ', '{']).next().unwrap_or("");
+    TYPE_NAMES.iter().find(|(v, _)| *v == variant).map_or_else(|| variant.to_uppercase(), |(_, n)| n.to_string())
+}
+
+/// The entity's DXF type name, without formatting the curve entities ratbez reads.
+fn kind(e: &Entity) -> String {
+    match &e.specific {
+        EntityType::Spline(_) => "SPLINE".to_string(),
+        EntityType::Line(_) => "LINE".to_string(),
+        EntityType::Arc(_) => "ARC".to_string(),
+        EntityType::Circle(_) => "CIRCLE".to_string(),
+        EntityType::Ellipse(_) => "ELLIPSE".to_string(),
+        EntityType::LwPolyline(_) => "LWPOLYLINE".to_string(),
+        EntityType::Polyline(_) => "POLYLINE".to_string(),
+        EntityType::Insert(_) => "INSERT".to_string(),
+        _ => type_name(e),
+    }
+}
+
 /// The entity as DXF names it, with its handle.
 fn label(e: &Entity) -> String {
-    let kind = match &e.specific {
-        EntityType::Spline(_) => "SPLINE",
-        EntityType::Line(_) => "LINE",
-        EntityType::Arc(_) => "ARC",
-        EntityType::Circle(_) => "CIRCLE",
-        EntityType::Ellipse(_) => "ELLIPSE",
-        EntityType::LwPolyline(_) => "LWPOLYLINE",
-        EntityType::Polyline(_) => "POLYLINE",
-        _ => "entity",
-    };
-    format!("DXF {kind} (handle {:X})", e.common.handle.0)
+    format!("DXF {} (handle {:X})", kind(e), e.common.handle.0)
+}
+
+/// The entities of the ENTITIES section of a text DXF by type, counted from the text itself: the types the
+/// `dxf` crate leaves out when it loads a file (HATCH, MESH, ACAD_TABLE, MULTILEADER, VIEWPORT, …) are there
+/// too. Sub-entities (a polyline's VERTEX, an insert's ATTRIB, SEQEND) are not counted.
+fn entity_types_in_text(text: &str) -> HashMap<String, usize> {
+    let mut counts = HashMap::new();
+    let mut lines = text.lines().map(str::trim);
+    let mut in_entities = false;
+    while let (Some(code), Some(value)) = (lines.next(), lines.next()) {
+        match (code, value) {
+            ("2", "ENTITIES") => in_entities = true,
+            ("0", "ENDSEC") if in_entities => break,
+            ("0", kind) if in_entities && !matches!(kind, "VERTEX" | "ATTRIB" | "SEQEND") => {
+                *counts.entry(kind.to_string()).or_insert(0) += 1;
+            }
+            _ => {}
+        }
+    }
+    counts
+}
+
+/// Entities of the text that the loaded drawing does not hold, named in `skipped` by type and count.
+fn skip_unloaded(text: &str, drawing: &Drawing, b: &mut Builder) {
+    let mut loaded: HashMap<String, usize> = HashMap::new();
+    for e in drawing.entities() {
+        *loaded.entry(kind(e)).or_insert(0) += 1;
+    }
+    let mut missing: Vec<(String, usize)> = entity_types_in_text(text)
+        .into_iter()
+        .filter_map(|(kind, n)| {
+            n.checked_sub(loaded.get(&kind).copied().unwrap_or(0)).filter(|m| *m > 0).map(|m| (kind, m))
+        })
+        .collect();
+    missing.sort();
+    for (kind, n) in missing {
+        b.skip(format!("DXF {kind} × {n}"), "an entity type the DXF reader does not load (no curves read from it)");
+    }
 }
 
 /// Why an entity gives no curve.
@@ -227,6 +294,75 @@ fn reduced_header(text: &str) -> String {
     out.join("\n")
 }
 
+/// An entity of the drawing, or of a block where an INSERT places it, with the map into the drawing and the
+/// layer its curve goes on.
+struct Placed<'a> {
+    entity: &'a Entity,
+    map: DAffine3,
+    layer: String,
+}
+
+/// INSERTs inside blocks followed at most.
+const MAX_INSERT_DEPTH: usize = 16;
+
+/// `e` placed by `map`, or for an INSERT (and MINSERT) the entities of its block, each placed in every cell
+/// of its array, nested INSERTs too. An entity on layer "0" inside a block takes the INSERT's layer
+/// (`inherited`), as CAD programs draw it.
+fn place<'a>(
+    e: &'a Entity,
+    map: DAffine3,
+    inherited: Option<&str>,
+    blocks: &HashMap<&str, &'a dxf::Block>,
+    depth: usize,
+    out: &mut Vec<Placed<'a>>,
+    b: &mut Builder,
+) {
+    let own = e.common.layer.as_str();
+    let layer = match inherited {
+        Some(l) if own == "0" => l.to_string(),
+        _ => own.to_string(),
+    };
+    let EntityType::Insert(ins) = &e.specific else {
+        out.push(Placed { entity: e, map, layer });
+        return;
+    };
+    let Some(block) = blocks.get(ins.name.as_str()) else {
+        return b.skip(label(e), format!("refers to block {:?}, which the file does not define", ins.name));
+    };
+    if depth >= MAX_INSERT_DEPTH {
+        return b.skip(label(e), format!("INSERTs nested deeper than {MAX_INSERT_DEPTH} (a cycle?)"));
+    }
+    let Some(cells) = insert_maps(ins, p3(&block.base_point)) else {
+        return b.skip(label(e), "an INSERT whose extrusion direction is zero");
+    };
+    for cell in cells {
+        for inner in &block.entities {
+            place(inner, map * cell, Some(&layer), blocks, depth + 1, out, b);
+        }
+    }
+}
+
+/// The maps of an INSERT's block into its parent, one per cell of a MINSERT array (one for a plain INSERT):
+/// the block's base point to the origin, the scale factors, the cell's offset along the rotated columns and
+/// rows, the rotation (degrees) about the extrusion direction, the insertion point, all in the INSERT's
+/// object coordinate system.
+fn insert_maps(ins: &dxf::entities::Insert, base: DVec3) -> Option<Vec<DAffine3>> {
+    let (ax, ay, az) = ocs(v3(&ins.extrusion_direction))?;
+    let to_wcs = DAffine3::from_mat3(glam::DMat3::from_cols(ax, ay, az));
+    let rotation = DAffine3::from_rotation_z(ins.rotation.to_radians());
+    let scale = DAffine3::from_scale(DVec3::new(ins.x_scale_factor, ins.y_scale_factor, ins.z_scale_factor));
+    let at = to_wcs * DAffine3::from_translation(p3(&ins.location)) * rotation;
+    let (columns, rows) = (ins.column_count.max(1), ins.row_count.max(1));
+    let mut cells = Vec::with_capacity(columns as usize * rows as usize);
+    for r in 0..rows {
+        for c in 0..columns {
+            let offset = DVec3::new(c as f64 * ins.column_spacing, r as f64 * ins.row_spacing, 0.0);
+            cells.push(at * DAffine3::from_translation(offset) * scale * DAffine3::from_translation(-base));
+        }
+    }
+    Some(cells)
+}
+
 /// Read a DXF file (ASCII or binary) into a document.
 pub fn read_dxf(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     let reduced;
@@ -246,28 +382,42 @@ pub fn read_dxf(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     let mut b = Builder::new("DXF");
     b.report.unit = unit_name.into();
     b.report.scale = scale;
-    let mut per_layer: HashMap<String, usize> = HashMap::new();
+    if let Ok(text) = std::str::from_utf8(input) {
+        skip_unloaded(text, &drawing, &mut b);
+    }
+    let blocks: HashMap<&str, &dxf::Block> = drawing.blocks().map(|k| (k.name.as_str(), k)).collect();
+    let mut placed = Vec::new();
     for e in drawing.entities() {
+        place(e, DAffine3::IDENTITY, None, &blocks, 0, &mut placed, &mut b);
+    }
+    let mut per_layer: HashMap<String, usize> = HashMap::new();
+    for Placed { entity: e, map, layer } in placed {
         match curve(e) {
-            Err(NoCurve::NotACurve) => {
-                b.skip(label(e), "not a curve ratbez reads (SPLINE, LINE, ARC, CIRCLE, ELLIPSE, LWPOLYLINE, POLYLINE)")
-            }
+            Err(NoCurve::NotACurve) => b.skip(
+                label(e),
+                "not a curve ratbez reads (SPLINE, LINE, ARC, CIRCLE, ELLIPSE, LWPOLYLINE, POLYLINE; INSERT is expanded)",
+            ),
             Err(NoCurve::Unsupported(why)) => b.skip(label(e), why),
             Ok(segs) => {
-                let segs: Vec<RationalBezier> = segs?
-                    .iter()
-                    .map(|s| {
-                        RationalBezier::with_interval(
-                            s.points().iter().map(|p| *p * scale).collect(),
-                            s.weights().to_vec(),
-                            s.interval(),
-                        )
-                    })
-                    .collect::<std::result::Result<_, _>>()
-                    .map_err(|err| ExchangeError::entity(label(e), err.to_string()))?;
-                let k = per_layer.entry(e.common.layer.clone()).or_insert(0);
+                let scaled = segs.and_then(|segs| {
+                    segs.iter()
+                        .map(|s| {
+                            let points = s.points().iter().map(|p| map.transform_point3(*p) * scale).collect();
+                            RationalBezier::with_interval(points, s.weights().to_vec(), s.interval())
+                                .map_err(|err| ExchangeError::entity(label(e), err.to_string()))
+                        })
+                        .collect::<Result<Vec<RationalBezier>>>()
+                });
+                let segs = match scaled {
+                    Ok(segs) => segs,
+                    Err(err) => {
+                        b.skip(label(e), format!("not read: {err}"));
+                        continue;
+                    }
+                };
+                let k = per_layer.entry(layer.clone()).or_insert(0);
                 *k += 1;
-                let name = if *k == 1 { e.common.layer.clone() } else { format!("{} {}", e.common.layer, k) };
+                let name = if *k == 1 { layer } else { format!("{layer} {k}") };
                 b.curve(name, segs);
             }
         }
