@@ -171,3 +171,32 @@ fn the_import_summary_names_each_contexts_unit() {
     assert!(units.len() >= 2 && units.iter().any(|u| u == &("centimetre".to_string(), 10.0)), "{units:?}");
     assert!(units.iter().any(|u| u == &("inch".to_string(), 25.4)), "{units:?}");
 }
+
+/// `eval` reports a reversed face's outward normal (OpenCASCADE's, tests/fixtures/occt-orientation-reference.json)
+/// and the mean curvature of that side.
+#[test]
+fn eval_gives_a_reversed_faces_outward_normal() {
+    let fixtures = format!("{}/tests/fixtures", env!("CARGO_MANIFEST_DIR"));
+    let doc = scratch("orientation.json", b"");
+    let out = ratbez(&["import", &format!("{fixtures}/occt-orientation.step"), "-o", doc.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // (u, v) = (0.2, 0.3) of the file is (0.2, 0.2) on the first patch of each surface.
+    let out = ratbez(&["eval", doc.to_str().unwrap(), "--at", "0.5", "--at-uv", "0.2:0.2"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report = json(&out.stdout);
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{fixtures}/occt-orientation-reference.json")).unwrap())
+            .unwrap();
+    let sample = |i: usize| report["surfaces"][i]["patches"][0]["samples"][0].clone();
+    for i in 0..2 {
+        let (ours, occt) = (&sample(i)["normal"], &reference["faces"][i]["samples"][0]["normal"]);
+        for k in 0..3 {
+            assert!(
+                (ours[k].as_f64().unwrap() - occt[k].as_f64().unwrap()).abs() < 1e-9,
+                "face {i}: {ours} against {occt}"
+            );
+        }
+    }
+    assert_eq!(sample(0)["mean"].as_f64().unwrap(), -sample(1)["mean"].as_f64().unwrap());
+    assert_eq!(sample(0)["gaussian"], sample(1)["gaussian"]);
+}

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::{parse_list, parse_tuples, to_json, Failure, Output};
 use ratbez_core::document::Patch;
-use ratbez_core::patch::{TensorPatch, TrianglePatch};
+use ratbez_core::patch::{SurfaceGeometry, TensorPatch, TrianglePatch};
 
 #[derive(Serialize)]
 struct Report {
@@ -34,9 +34,28 @@ fn opt(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
-fn tensor_sample(p: &TensorPatch, u: f64, v: f64, what: &ElementPath) -> Result<serde_json::Value, Failure> {
+/// The differential geometry of a patch as its surface's outward side sees it: a reversed surface's normal
+/// is −(Xu × Xv)/‖Xu × Xv‖, so its second fundamental form and mean curvature change sign and its principal
+/// curvatures are −k2 ≥ −k1 (with their directions); the Gaussian curvature stays.
+fn oriented(mut g: SurfaceGeometry, reversed: bool) -> SurfaceGeometry {
+    if reversed {
+        g.normal = -g.normal;
+        (g.h11, g.h12, g.h22) = (-g.h11, -g.h12, -g.h22);
+        g.mean = -g.mean;
+        (g.k1, g.k2) = (-g.k2, -g.k1);
+        (g.dir1, g.dir2) = (g.dir2, g.dir1);
+    }
+    g
+}
+
+fn tensor_sample(
+    p: &TensorPatch,
+    (u, v): (f64, f64),
+    reversed: bool,
+    what: &ElementPath,
+) -> Result<serde_json::Value, Failure> {
     let d = p.partials(u, v);
-    let g = p.geometry(u, v);
+    let g = oriented(p.geometry(u, v), reversed);
     finite_vectors(
         &[
             ("the point", d.point().to_array()),
@@ -57,8 +76,13 @@ fn tensor_sample(p: &TensorPatch, u: f64, v: f64, what: &ElementPath) -> Result<
     }))
 }
 
-fn triangle_sample(p: &TrianglePatch, x: [f64; 3], what: &ElementPath) -> Result<serde_json::Value, Failure> {
-    let g = p.geometry(x);
+fn triangle_sample(
+    p: &TrianglePatch,
+    x: [f64; 3],
+    reversed: bool,
+    what: &ElementPath,
+) -> Result<serde_json::Value, Failure> {
+    let g = oriented(p.geometry(x), reversed);
     let at = format!("(u, v, w) = ({}, {}, {})", show(x[0]), show(x[1]), show(x[2]));
     finite_vectors(&[("the point", g.point.to_array())], &at, what)?;
     Ok(serde_json::json!({
@@ -208,6 +232,7 @@ pub(crate) fn run(
     for i in 0..doc.surfaces.len() {
         let s = doc.surface(i)?;
         let path = surface_path(i, &doc.surfaces[i]);
+        let reversed = doc.surfaces[i].reversed;
         let patches = s
             .patches
             .iter()
@@ -218,11 +243,11 @@ pub(crate) fn run(
                     samples: match p {
                         Patch::Tensor(t) => uvs
                             .iter()
-                            .map(|uv| tensor_sample(t, uv[0], uv[1], &what))
+                            .map(|uv| tensor_sample(t, (uv[0], uv[1]), reversed, &what))
                             .collect::<Result<_, Failure>>()?,
                         Patch::Triangle(t) => barys
                             .iter()
-                            .map(|b| triangle_sample(t, [b[0], b[1], b[2]], &what))
+                            .map(|b| triangle_sample(t, [b[0], b[1], b[2]], reversed, &what))
                             .collect::<Result<_, Failure>>()?,
                     },
                 })

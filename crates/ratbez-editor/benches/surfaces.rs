@@ -43,7 +43,13 @@ fn grid_of(n: usize) -> Document {
             patches.push(PatchDoc::Tensor { points, weights: vec![vec![1.0; 4]; 4] });
         }
     }
-    let s = SurfaceDoc { name: format!("{n}×{n} bicubic grid"), patches, grid: Some([n, n]), fairing: None };
+    let s = SurfaceDoc {
+        name: format!("{n}×{n} bicubic grid"),
+        patches,
+        grid: Some([n, n]),
+        fairing: None,
+        reversed: false,
+    };
     let doc = Document { ratbez: 1, curves: vec![], surfaces: vec![s] };
     doc.validate().expect("the benchmark grid is valid");
     doc

@@ -333,7 +333,7 @@ fn bicubic_grid(rows: usize, cols: usize, fairing: Option<SurfaceFairingSpec>) -
             patches.push(PatchDoc::Tensor { points, weights: vec![vec![1.0; 4]; 4] });
         }
     }
-    let s = SurfaceDoc { name: "grid".into(), patches, grid: Some([rows, cols]), fairing };
+    let s = SurfaceDoc { name: "grid".into(), patches, grid: Some([rows, cols]), fairing, reversed: false };
     Document { ratbez: 1, curves: vec![], surfaces: vec![s] }
 }
 
@@ -405,4 +405,34 @@ fn a_grid_without_criterion_keeps_its_shared_boundaries_through_a_drag() {
     assert_eq!(s.doc.document(), &before);
     let grid = before.surface(0).unwrap().grid.unwrap();
     assert!(grid.boundary_report(16, 1e-6).iter().all(|b| b.g0));
+}
+
+/// A reversed face (STEP `same_sense` false) is drawn with its outward normals: the 3-D view's vertex
+/// normals of the OpenCASCADE fixture's two faces are OpenCASCADE's outward normals, and toggling the flag
+/// re-tessellates the surface.
+#[test]
+fn a_reversed_face_is_drawn_with_opencascades_outward_normals() {
+    let fixtures = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures");
+    let bytes = std::fs::read(format!("{fixtures}/occt-orientation.step")).unwrap();
+    let (doc, _) = ratbez_exchange::import(&bytes, ratbez_exchange::Format::Step).unwrap();
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{fixtures}/occt-orientation-reference.json")).unwrap())
+            .unwrap();
+    let mut cache = MeshCache::default();
+    let session = Session::of(doc.clone());
+    for (i, face) in reference["faces"].as_array().unwrap().iter().enumerate() {
+        assert_eq!(doc.surfaces[i].reversed, face["reversed"].as_bool().unwrap());
+        // 10 samples a side: the reference's (u, v) = (0.2, 0.3) is the vertex (0.2, 0.2) of the first patch
+        // (v on [0, 1.5]).
+        let meshes = cache.update(&session, i, Some(10)).unwrap().to_vec();
+        let m = &meshes[0];
+        let k = m.params.iter().position(|p| (p[0] - 0.2).abs() < 1e-12 && (p[1] - 0.2).abs() < 1e-12).unwrap();
+        let n = &face["samples"][0]["normal"];
+        let occt = ratbez_core::DVec3::new(n[0].as_f64().unwrap(), n[1].as_f64().unwrap(), n[2].as_f64().unwrap());
+        assert!(m.normals[k].distance(occt) < 1e-9, "face {i}: {} against {occt}", m.normals[k]);
+    }
+    let mut flipped = doc;
+    flipped.surfaces[1].reversed = false;
+    cache.update(&Session::of(flipped), 1, Some(10)).unwrap();
+    assert_eq!(cache.retessellated, 2, "both patches of the surface are tessellated again");
 }

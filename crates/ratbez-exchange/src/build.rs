@@ -119,13 +119,18 @@ impl Builder {
 
     /// Add a surface: a grid of patches (one patch: no grid).
     pub fn surface(&mut self, name: String, layout: PatchLayout) {
+        self.oriented_surface(name, layout, false);
+    }
+
+    /// Add a surface whose outward side is against its parametrisation where `reversed`.
+    pub fn oriented_surface(&mut self, name: String, layout: PatchLayout, reversed: bool) {
         self.report.surfaces += 1;
         self.report.patches += layout.patches.len();
         let grid = (layout.patches.len() > 1).then_some([layout.rows, layout.cols]);
         let patches = layout.patches.iter().map(tensor_doc).collect();
         let fairing = imported_surface_fairing();
         self.report.surface_fairing.get_or_insert_with(|| fairing.clone());
-        self.doc().surfaces.push(SurfaceDoc { name, patches, grid, fairing: Some(fairing) });
+        self.doc().surfaces.push(SurfaceDoc { name, patches, grid, fairing: Some(fairing), reversed });
     }
 
     /// The document, validated as a whole (every reader's result passes the document's own checks).

@@ -185,6 +185,43 @@ fn an_iges_bspline_with_equal_start_and_end_parameters_is_its_whole_knot_range()
     assert_eq!(doc.curves, original.curves);
 }
 
+/// A face whose sense is not its surface's (STEP `same_sense` .F.) comes in `reversed`, its outward normal
+/// −(Xu × Xv) as OpenCASCADE's is, and goes out reversed again (tests/fixtures/make_occt_orientation_fixture.py
+/// wrote the file and OpenCASCADE's outward normals).
+#[test]
+fn face_orientation_is_read_as_opencascade_reads_it_and_written_back() {
+    use ratbez_core::document::Patch;
+    let dir = format!("{}/../../tests/fixtures", env!("CARGO_MANIFEST_DIR"));
+    let bytes = std::fs::read(format!("{dir}/occt-orientation.step")).unwrap();
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{dir}/occt-orientation-reference.json")).unwrap())
+            .unwrap();
+    let (doc, _) = import(&bytes, Format::Step).unwrap();
+    let faces = reference["faces"].as_array().unwrap();
+    assert_eq!(doc.surfaces.len(), faces.len());
+    let v3 = |v: &serde_json::Value| {
+        glam::DVec3::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap(), v[2].as_f64().unwrap())
+    };
+    for (i, f) in faces.iter().enumerate() {
+        assert_eq!(doc.surfaces[i].reversed, f["reversed"].as_bool().unwrap(), "face {i}");
+        let surface = doc.surface(i).unwrap();
+        for sample in f["samples"].as_array().unwrap() {
+            let (u, v) = (sample["u"].as_f64().unwrap(), sample["v"].as_f64().unwrap());
+            // The fixture's surface: one span in u on [0, 1], two in v, [0, 1.5] and [1.5, 2] (grid rows).
+            let (row, local_v) = if v <= 1.5 { (0, v / 1.5) } else { (1, (v - 1.5) / 0.5) };
+            let Patch::Tensor(t) = &surface.patches[row] else { panic!("a tensor patch") };
+            let g = t.geometry(u, local_v);
+            let normal = if doc.surfaces[i].reversed { -g.normal } else { g.normal };
+            assert!(g.point.distance(v3(&sample["point"])) < 1e-9, "face {i} at ({u}, {v})");
+            assert!(normal.distance(v3(&sample["normal"])) < 1e-9, "face {i} at ({u}, {v}): {normal}");
+        }
+    }
+    let written = String::from_utf8(export(&doc, Format::Step, "o.step").unwrap().bytes).unwrap();
+    let (back, _) = import(written.as_bytes(), Format::Step).unwrap();
+    let flags: Vec<bool> = back.surfaces.iter().map(|s| s.reversed).collect();
+    assert_eq!(flags, [false, true]);
+}
+
 #[test]
 fn every_asset_survives_an_iges_round_trip() {
     // Names (ASCII here) travel in Name properties (406 form 15); the label keeps 8 characters.

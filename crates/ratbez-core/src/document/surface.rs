@@ -32,6 +32,10 @@ pub struct SurfaceDoc {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     /// The criterion the surface is faired with; none: each patch's default.
     pub fairing: Option<SurfaceFairingSpec>,
+    /// Whether the surface's outward side is against its parametrisation: its normal is −(Xu × Xv)/‖Xu × Xv‖
+    /// (a CAD face whose orientation is opposite to its surface's, STEP `same_sense` false).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub reversed: bool,
 }
 
 /// A patch as written in the document.

@@ -87,6 +87,18 @@ impl PatchMesh {
     pub fn value(&self, k: usize, map: ColourMap) -> f64 {
         self.values[k][map.index()]
     }
+
+    /// The mesh of a surface whose outward side is against its parametrisation (`reversed` in the
+    /// document): normals −(Xu × Xv)/‖Xu × Xv‖, so the offsets, hairs and zebra stripes are on the outward
+    /// side, the mean curvature changes sign (the Gaussian one and the energies stay).
+    pub fn reversed(mut self) -> Self {
+        for (n, v) in self.normals.iter_mut().zip(&mut self.values) {
+            *n = -*n;
+            v[ColourMap::Mean.index()] = -v[ColourMap::Mean.index()];
+            v[ColourMap::Zebra.index()] = zebra(*n);
+        }
+        self
+    }
 }
 
 /// The criterion density at a point: the plate integrand ‖Xuu‖² + 2‖Xuv‖² + ‖Xvv‖² (the summand of the

@@ -70,7 +70,7 @@ impl Default for SurfaceView {
     }
 }
 
-type Key = (PatchDoc, Option<SurfaceFairingSpec>, usize);
+type Key = (PatchDoc, Option<SurfaceFairingSpec>, usize, bool);
 
 /// Meshes per surface and patch, with what they were made from.
 #[derive(Debug, Clone, Default)]
@@ -112,7 +112,9 @@ impl MeshCache {
                 Patch::Tensor(t) => grid_n.or(samples).unwrap_or_else(|| tensor_samples(t)),
                 Patch::Triangle(_) => samples.unwrap_or(24),
             };
-            let fresh = keys[k].as_ref().is_some_and(|(d, f, m)| d == pd && *f == sd.fairing && *m == n);
+            let fresh = keys[k]
+                .as_ref()
+                .is_some_and(|(d, f, m, r)| d == pd && *f == sd.fairing && *m == n && *r == sd.reversed);
             if fresh && k < meshes.len() {
                 continue;
             }
@@ -121,8 +123,9 @@ impl MeshCache {
                 Patch::Tensor(t) => tensor_mesh(t, n, &spec),
                 Patch::Triangle(t) => triangle_mesh(t, n, &spec),
             };
+            let m = if sd.reversed { m.reversed() } else { m };
             self.retessellated += 1;
-            keys[k] = Some((pd.clone(), sd.fairing.clone(), n));
+            keys[k] = Some((pd.clone(), sd.fairing.clone(), n, sd.reversed));
             if k < meshes.len() {
                 meshes[k] = m;
             } else {

@@ -47,57 +47,7 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     let model = |id: u64| Model { ex: &ex, length: units.of(id).length, angle: units.of(id).angle };
     let m = model(0);
     let refs = referenced(&ex);
-    let mut curves: Vec<u64> = Vec::new();
-    let mut surfaces: Vec<u64> = Vec::new();
-    let mut planar: Vec<u64> = Vec::new();
-    let mut seen: HashSet<u64, std::hash::BuildHasherDefault<IdHasher>> = HashSet::default();
-    for &id in &ex.order {
-        let e = Entity { id, inst: &ex.instances[&id] };
-        let name = e.name();
-        let members = match name {
-            "GEOMETRIC_CURVE_SET" | "GEOMETRIC_SET" => e.references(name, 1).unwrap_or_default(),
-            "ADVANCED_FACE" | "FACE_SURFACE" => {
-                let surface = e.reference(name, 2).and_then(|s| m.get(s, &e).map(|g| (s, g.name() == "PLANE")));
-                match surface {
-                    Ok((_, true)) => {
-                        planar.push(id);
-                        continue;
-                    }
-                    Ok((s, false)) => vec![s],
-                    Err(err) => {
-                        b.skip(e.label(), reason_of(err));
-                        continue;
-                    }
-                }
-            }
-            n if n.ends_with("REPRESENTATION") && n != "DEFINITIONAL_REPRESENTATION" => {
-                e.references(name, 1).unwrap_or_default()
-            }
-            _ if !refs.contains(&id) => vec![id],
-            _ => Vec::new(),
-        };
-        for r in members {
-            let c = match m.get(r, &e) {
-                Ok(c) => c,
-                Err(err) => {
-                    b.skip(e.label(), reason_of(err));
-                    continue;
-                }
-            };
-            if !seen.insert(r) {
-                continue;
-            }
-            if CURVE_ENTITIES.iter().any(|n| c.is(n)) {
-                curves.push(r);
-            } else if SURFACE_ENTITIES.iter().any(|n| c.is(n)) {
-                surfaces.push(r);
-            } else if UNSUPPORTED_CURVES.contains(&c.name()) {
-                b.skip(c.label(), "no exact rational Bézier form in ratbez (B-spline, Bézier, line, conic, trimmed, composite and polyline curves are read)");
-            } else if ANALYTIC_SURFACES.contains(&c.name()) {
-                b.skip(c.label(), "an analytic surface bounded by its face: not read (B-spline and Bézier surfaces and planar faces with three or four straight edges are)");
-            }
-        }
-    }
+    let Roots { curves, surfaces, planar, reversed } = roots(&ex, &m, &refs, &mut b);
     for id in curves {
         let e = Entity { id, inst: &ex.instances[&id] };
         if e.name() == "LINE" {
@@ -114,7 +64,7 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
         let e = Entity { id, inst: &ex.instances[&id] };
         let m = model(id);
         match m.surface(&e) {
-            Ok(layout) => b.surface(name_of(&m, &e, "surface"), layout),
+            Ok(layout) => b.oriented_surface(name_of(&m, &e, "surface"), layout, reversed.contains(&id)),
             Err(err) => b.skip(e.label(), reason_of(err)),
         }
     }
@@ -131,6 +81,79 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     drop(refs);
     drop(ex);
     b.finish()
+}
+
+/// Sets of instance ids.
+type IdSet = HashSet<u64, std::hash::BuildHasherDefault<IdHasher>>;
+
+/// What a file's top-level structure holds to import: curves, B-spline surfaces (with the ones whose faces
+/// are reversed), planar faces.
+struct Roots {
+    curves: Vec<u64>,
+    surfaces: Vec<u64>,
+    planar: Vec<u64>,
+    reversed: IdSet,
+}
+
+/// The elements to import: the members of curve sets and shape representations, the surfaces of faces, and
+/// instances referred to by nothing; what cannot be read is skipped with its reason.
+fn roots(ex: &Exchange, m: &Model, refs: &IdSet, b: &mut Builder) -> Roots {
+    let mut r = Roots { curves: Vec::new(), surfaces: Vec::new(), planar: Vec::new(), reversed: IdSet::default() };
+    let mut seen = IdSet::default();
+    for &id in &ex.order {
+        let e = Entity { id, inst: &ex.instances[&id] };
+        let name = e.name();
+        let members = match name {
+            "GEOMETRIC_CURVE_SET" | "GEOMETRIC_SET" => e.references(name, 1).unwrap_or_default(),
+            "ADVANCED_FACE" | "FACE_SURFACE" => {
+                let surface = e.reference(name, 2).and_then(|s| m.get(s, &e).map(|g| (s, g.name() == "PLANE")));
+                match surface {
+                    Ok((_, true)) => {
+                        r.planar.push(id);
+                        continue;
+                    }
+                    Ok((s, false)) => {
+                        // same_sense false: the face's outward side is against its surface's normal.
+                        if matches!(e.boolean(name, 3), Ok(false)) {
+                            r.reversed.insert(s);
+                        }
+                        vec![s]
+                    }
+                    Err(err) => {
+                        b.skip(e.label(), reason_of(err));
+                        continue;
+                    }
+                }
+            }
+            n if n.ends_with("REPRESENTATION") && n != "DEFINITIONAL_REPRESENTATION" => {
+                e.references(name, 1).unwrap_or_default()
+            }
+            _ if !refs.contains(&id) => vec![id],
+            _ => Vec::new(),
+        };
+        for member in members {
+            let c = match m.get(member, &e) {
+                Ok(c) => c,
+                Err(err) => {
+                    b.skip(e.label(), reason_of(err));
+                    continue;
+                }
+            };
+            if !seen.insert(member) {
+                continue;
+            }
+            if CURVE_ENTITIES.iter().any(|n| c.is(n)) {
+                r.curves.push(member);
+            } else if SURFACE_ENTITIES.iter().any(|n| c.is(n)) {
+                r.surfaces.push(member);
+            } else if UNSUPPORTED_CURVES.contains(&c.name()) {
+                b.skip(c.label(), "no exact rational Bézier form in ratbez (B-spline, Bézier, line, conic, trimmed, composite and polyline curves are read)");
+            } else if ANALYTIC_SURFACES.contains(&c.name()) {
+                b.skip(c.label(), "an analytic surface bounded by its face: not read (B-spline and Bézier surfaces and planar faces with three or four straight edges are)");
+            }
+        }
+    }
+    r
 }
 
 /// The file's units in the report: the first context's as the file's, and every context's.

@@ -142,7 +142,7 @@ impl Writer {
 
     /// A face on `s` bounded by its four boundary curves (a collapsed boundary — a triangle's — is left out
     /// of the loop): u from 0 to 1 at v = 0, v at u = 1, then back along v = 1 and u = 0.
-    fn face(&mut self, name: &str, s: &NurbsSurface) -> u64 {
+    fn face(&mut self, name: &str, s: &NurbsSurface, reversed: bool) -> u64 {
         let surf = self.surface(name, s);
         let (nu, nv) = (s.poles.len(), s.poles[0].len());
         let boundary = |side: usize| -> NurbsCurve {
@@ -190,8 +190,11 @@ impl Writer {
             edges.push(self.add(format!("ORIENTED_EDGE('',*,*,#{edge},{along})")));
         }
         let lp = self.add(format!("EDGE_LOOP('',{})", list(&edges, |e| format!("#{e}"))));
-        let bound = self.add(format!("FACE_OUTER_BOUND('',#{lp},.T.)"));
-        self.add(format!("ADVANCED_FACE({},(#{bound}),#{surf},.T.)", encode_string(name)))
+        // A reversed face (its outward normal −(Xu × Xv)) runs its loop the other way round and says that its
+        // sense is not its surface's.
+        let sense = if reversed { ".F." } else { ".T." };
+        let bound = self.add(format!("FACE_OUTER_BOUND('',#{lp},{sense})"));
+        self.add(format!("ADVANCED_FACE({},(#{bound}),#{surf},{sense})", encode_string(name)))
     }
 }
 
@@ -245,7 +248,7 @@ pub fn write_step(doc: &Document, file_name: &str) -> Result<String> {
         let mut faces = Vec::new();
         for (k, n) in surface_nurbs(&surface, &s.name)?.iter().enumerate() {
             let label = if n.1 { s.name.clone() } else { format!("{} patch {k}", s.name) };
-            faces.push(w.face(&label, &n.0));
+            faces.push(w.face(&label, &n.0, s.reversed));
         }
         shells.push(w.add(format!("OPEN_SHELL({},{})", encode_string(&s.name), list(&faces, |f| format!("#{f}")))));
     }
