@@ -105,15 +105,22 @@ fn check_document(text: &str) {
         no_stray_null(&v, "", text);
         // What `-o` wrote re-reads, and each taken segment's criterion there is the reported `after`.
         let e = call(&["energy", o]);
-        let ev = report(&e).unwrap_or_else(|| {
-            panic!(
-                "fair -o output does not re-read: {:?}",
-                e.err().map(|f| match f {
-                    Failure::Error(m) => m,
-                    _ => String::new(),
-                })
-            )
-        });
+        let message = |r: Result<ratbez::cli::Output, Failure>, file: &str| match r {
+            Err(Failure::Error(m)) => Some(m.replacen(file, "FILE", 1)),
+            _ => None,
+        };
+        let Some(ev) = report(&e) else {
+            // A value not representable in f64 (an element's energy that overflows) is refused by `energy`
+            // of the document as given too, and `fair` left that element as it was: the output then fails
+            // exactly as its input does.
+            let (after, before) = (message(e, o), message(call(&["energy", i]), i));
+            assert!(
+                after.is_some() && after == before,
+                "fair -o output does not re-read: {after:?} (input: {before:?})"
+            );
+            let _ = (std::fs::remove_file(&input), std::fs::remove_file(&output));
+            return;
+        };
         let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&output).unwrap()).unwrap();
         for (i, (c, ec)) in v["curves"].as_array().unwrap().iter().zip(ev["curves"].as_array().unwrap()).enumerate() {
             for (j, (s, es)) in
@@ -339,4 +346,16 @@ proptest! {
     fn generated_documents_satisfy_the_invariants(text in generated()) {
         check_document(&text);
     }
+}
+
+/// Found by the fuzzer: a bending segment whose energy at one end overflows f64 (x = 1.2·10¹⁹, a weight
+/// 1e-300) and whose other end is collinear. `fair` leaves it alone, and `energy` refuses the output as it
+/// refuses the input, naming the segment.
+#[test]
+fn an_element_whose_energy_overflows_is_left_alone_and_refused_alike() {
+    check_document(
+        r#"{ "ratbez": 1, "curves": [ { "name": "c", "closed": false, "segments": [
+            { "points": [[0, 0], [0.5, 2], [3, 2.5], [12297829382473034411, 0]], "weights": [1, 1e-300, 1, 1] } ],
+            "fairing": { "criterion": "bending" } } ] }"#,
+    );
 }
