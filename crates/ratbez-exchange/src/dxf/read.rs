@@ -56,42 +56,59 @@ fn unit(u: Units) -> (f64, &'static str) {
     }
 }
 
-/// The DXF type names of the `dxf` crate's entity kinds (its EntitiesSpec), for messages and the count of
-/// what it read.
-const TYPE_NAMES: &[(&str, &str)] = &[
-    ("Face3D", "3DFACE"),
-    ("Solid3D", "3DSOLID"),
-    ("ProxyEntity", "ACAD_PROXY_ENTITY"),
-    ("AttributeDefinition", "ATTDEF"),
-    ("Attribute", "ATTRIB"),
-    ("DimensionBase", "DIMENSION"),
-    ("RotatedDimension", "DIMENSION"),
-    ("RadialDimension", "DIMENSION"),
-    ("DiameterDimension", "DIMENSION"),
-    ("AngularThreePointDimension", "DIMENSION"),
-    ("OrdinateDimension", "DIMENSION"),
-    ("ModelPoint", "POINT"),
-];
-
-/// The entity's DXF type name (`LWPOLYLINE`, `INSERT`, `DIMENSION`).
-fn type_name(e: &Entity) -> String {
-    let debug = format!("{:?}", e.specific);
-    let variant = debug.split(['(', ' ', '{']).next().unwrap_or("");
-    TYPE_NAMES.iter().find(|(v, _)| *v == variant).map_or_else(|| variant.to_uppercase(), |(_, n)| n.to_string())
-}
-
-/// The entity's DXF type name, without formatting the curve entities ratbez reads.
-fn kind(e: &Entity) -> String {
+/// The entity's DXF type name (`LWPOLYLINE`, `INSERT`, `DIMENSION`), as the `dxf` crate's entity kinds
+/// map to them (its EntitiesSpec). A match rather than the kind's `Debug` name: that would build every entity
+/// type's `Debug` into the web page.
+fn kind(e: &Entity) -> &'static str {
+    // Every kind of this version is listed; the last arm is for the kinds a later `dxf` may add.
+    #[allow(unreachable_patterns)]
     match &e.specific {
-        EntityType::Spline(_) => "SPLINE".to_string(),
-        EntityType::Line(_) => "LINE".to_string(),
-        EntityType::Arc(_) => "ARC".to_string(),
-        EntityType::Circle(_) => "CIRCLE".to_string(),
-        EntityType::Ellipse(_) => "ELLIPSE".to_string(),
-        EntityType::LwPolyline(_) => "LWPOLYLINE".to_string(),
-        EntityType::Polyline(_) => "POLYLINE".to_string(),
-        EntityType::Insert(_) => "INSERT".to_string(),
-        _ => type_name(e),
+        EntityType::Face3D(_) => "3DFACE",
+        EntityType::Solid3D(_) => "3DSOLID",
+        EntityType::ProxyEntity(_) => "ACAD_PROXY_ENTITY",
+        EntityType::Arc(_) => "ARC",
+        EntityType::ArcAlignedText(_) => "ARCALIGNEDTEXT",
+        EntityType::AttributeDefinition(_) => "ATTDEF",
+        EntityType::Attribute(_) => "ATTRIB",
+        EntityType::Body(_) => "BODY",
+        EntityType::Circle(_) => "CIRCLE",
+        EntityType::RotatedDimension(_) => "DIMENSION",
+        EntityType::RadialDimension(_) => "DIMENSION",
+        EntityType::DiameterDimension(_) => "DIMENSION",
+        EntityType::AngularThreePointDimension(_) => "DIMENSION",
+        EntityType::OrdinateDimension(_) => "DIMENSION",
+        EntityType::Ellipse(_) => "ELLIPSE",
+        EntityType::Helix(_) => "HELIX",
+        EntityType::Image(_) => "IMAGE",
+        EntityType::Insert(_) => "INSERT",
+        EntityType::Leader(_) => "LEADER",
+        EntityType::Light(_) => "LIGHT",
+        EntityType::Line(_) => "LINE",
+        EntityType::LwPolyline(_) => "LWPOLYLINE",
+        EntityType::MLine(_) => "MLINE",
+        EntityType::MText(_) => "MTEXT",
+        EntityType::OleFrame(_) => "OLEFRAME",
+        EntityType::Ole2Frame(_) => "OLE2FRAME",
+        EntityType::ModelPoint(_) => "POINT",
+        EntityType::Polyline(_) => "POLYLINE",
+        EntityType::Ray(_) => "RAY",
+        EntityType::Region(_) => "REGION",
+        EntityType::RText(_) => "RTEXT",
+        EntityType::Section(_) => "SECTION",
+        EntityType::Seqend(_) => "SEQEND",
+        EntityType::Shape(_) => "SHAPE",
+        EntityType::Solid(_) => "SOLID",
+        EntityType::Spline(_) => "SPLINE",
+        EntityType::Text(_) => "TEXT",
+        EntityType::Tolerance(_) => "TOLERANCE",
+        EntityType::Trace(_) => "TRACE",
+        EntityType::DgnUnderlay(_) => "DGNUNDERLAY",
+        EntityType::DwfUnderlay(_) => "DWFUNDERLAY",
+        EntityType::PdfUnderlay(_) => "PDFUNDERLAY",
+        EntityType::Vertex(_) => "VERTEX",
+        EntityType::Wipeout(_) => "WIPEOUT",
+        EntityType::XLine(_) => "XLINE",
+        _ => "entity",
     }
 }
 
@@ -124,7 +141,7 @@ fn entity_types_in_text(text: &str) -> HashMap<String, usize> {
 fn skip_unloaded(text: &str, drawing: &Drawing, b: &mut Builder) {
     let mut loaded: HashMap<String, usize> = HashMap::new();
     for e in drawing.entities() {
-        *loaded.entry(kind(e)).or_insert(0) += 1;
+        *loaded.entry(kind(e).to_string()).or_insert(0) += 1;
     }
     let mut missing: Vec<(String, usize)> = entity_types_in_text(text)
         .into_iter()
