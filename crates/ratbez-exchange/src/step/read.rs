@@ -18,7 +18,7 @@ use glam::DVec3;
 use super::curves::{CURVE_ENTITIES, UNSUPPORTED_CURVES};
 use super::entities::{Entity, Model};
 use super::part21::{parse, Exchange, IdHasher, Value};
-use super::units::FileUnits;
+use super::units::{push_refs, FileUnits};
 use crate::build::{Builder, ContextUnit, ImportReport};
 use crate::error::Result;
 use crate::nurbs::{NurbsSurface, PatchLayout};
@@ -247,21 +247,13 @@ impl Model<'_> {
 }
 
 /// The instances some other instance refers to.
-fn referenced(ex: &Exchange) -> HashSet<u64, std::hash::BuildHasherDefault<IdHasher>> {
-    fn walk(v: &Value, out: &mut HashSet<u64, std::hash::BuildHasherDefault<IdHasher>>) {
-        match v {
-            Value::Ref(r) => {
-                out.insert(*r);
-            }
-            Value::List(l) => l.iter().for_each(|x| walk(x, out)),
-            Value::Typed(t) => t.1.iter().for_each(|x| walk(x, out)),
-            _ => {}
-        }
-    }
-    let mut out = HashSet::default();
+fn referenced(ex: &Exchange) -> IdSet {
+    let mut out = IdSet::default();
+    let mut refs = Vec::new();
     for inst in ex.instances.values() {
         for (_, params) in &inst.parts {
-            params.iter().for_each(|v| walk(v, &mut out));
+            params.iter().for_each(|v| push_refs(v, &mut refs));
+            out.extend(refs.drain(..));
         }
     }
     out

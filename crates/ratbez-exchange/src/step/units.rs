@@ -95,7 +95,7 @@ fn context_units(ex: &Exchange, e: &Entity) -> Option<ContextUnits> {
 
 /// Millimetres per length unit `e` and its name: an SI metre with its prefix, or a conversion-based unit
 /// (a LENGTH_MEASURE_WITH_UNIT of another length unit, to any depth below 8).
-pub(super) fn length_factor(ex: &Exchange, e: &Entity, depth: usize) -> Option<(f64, String)> {
+fn length_factor(ex: &Exchange, e: &Entity, depth: usize) -> Option<(f64, String)> {
     if e.is("SI_UNIT") {
         let prefix = match e.part("SI_UNIT").ok()?.first() {
             Some(Value::Enum(p)) => p.clone(),
@@ -178,7 +178,8 @@ fn assign(ex: &Exchange, contexts: &IdMap<usize>) -> IdMap<usize> {
     out
 }
 
-fn push_refs(v: &Value, out: &mut Vec<u64>) {
+/// Every instance `v` refers to, at any depth of its lists and typed values, onto `out`.
+pub(super) fn push_refs(v: &Value, out: &mut Vec<u64>) {
     match v {
         Value::Ref(r) => out.push(*r),
         Value::List(l) => l.iter().for_each(|x| push_refs(x, out)),
