@@ -22,6 +22,7 @@
 #![warn(missing_docs)]
 
 pub mod bernstein;
+pub mod bspline;
 pub mod curve;
 pub mod document;
 pub mod error;
