@@ -114,7 +114,7 @@ impl Builder {
         let segments = segments.iter().map(segment_doc).collect();
         let fairing = imported_curve_fairing();
         self.report.curve_fairing.get_or_insert_with(|| fairing.clone());
-        self.doc().curves.push(CurveDoc { name, closed, segments, fairing: Some(fairing) });
+        self.doc().curves.push(CurveDoc { name, closed, segments, bspline: None, fairing: Some(fairing) });
     }
 
     /// Add a surface: a grid of patches (one patch: no grid).

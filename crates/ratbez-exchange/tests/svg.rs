@@ -120,7 +120,13 @@ fn mixed() -> Document {
     ];
     Document {
         ratbez: 1,
-        curves: vec![CurveDoc { name: "mixed <&> \"kinds\"".into(), closed: false, segments: segs, fairing: None }],
+        curves: vec![CurveDoc {
+            name: "mixed <&> \"kinds\"".into(),
+            closed: false,
+            segments: segs,
+            bspline: None,
+            fairing: None,
+        }],
         surfaces: Vec::new(),
     }
 }

@@ -39,6 +39,7 @@
 
 pub mod basis;
 pub mod bounds;
+pub mod bspline;
 pub mod curve;
 pub mod document;
 pub mod error;

@@ -239,6 +239,22 @@ impl FairingSpec {
     pub fn validate(&self, path: &ElementPath, curve: &CurveDoc) -> Result<()> {
         self.check(path)?;
         let bad = |field: &'static str, reason: String| CoreError::Invalid { path: path.field(field), reason };
+        if let Some(b) = &curve.bspline {
+            if let Some(&k) = self.fixed().iter().find(|&&k| k >= b.points.len()) {
+                return Err(bad(
+                    "fixed",
+                    format!("weight index {k} does not exist in the B-spline's {} weights", b.points.len()),
+                ));
+            }
+            if self.continuity() == Continuity::G2 {
+                return Err(bad(
+                    "continuity",
+                    "a B-spline keeps the continuity C^(p−k) of its knots whatever its weights; \"G2\" applies to \
+                     curves of segments"
+                        .into(),
+                ));
+            }
+        }
         for &k in self.fixed() {
             if let Some((j, _)) = curve.segments.iter().enumerate().find(|(_, s)| k >= s.points.len()) {
                 return Err(bad("fixed", format!("weight index {k} does not exist in segment {j}")));

@@ -8,6 +8,9 @@
 //!                 "fairing": { "criterion": "stiffness", "alpha": 0.8, "beta": 0.2 } } ],
 //!   "surfaces": [ ] }
 //! ```
+//! A curve holds either `segments` or one `bspline` (a rational B-spline kept as such, with its own knots:
+//! `{ "degree": 3, "knots": [0,0,0,0,0.5,1,1,1,1], "points": [...], "weights": [...] }`); everything that
+//! reads a curve as a composite sees a B-spline's exact Bézier segments.
 //! Unknown fields anywhere are errors naming the field. The model keeps exactly what the file said (2-D
 //! points stay 2-D, absent intervals stay absent) so that open → save writes the same document back.
 
@@ -28,6 +31,7 @@ pub use surface::{Patch, PatchDoc, Surface, SurfaceCriterionName, SurfaceDoc, Su
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use crate::bspline::BSplineCurve;
 use crate::curve::{CompositeCurve, RationalBezier};
 use crate::error::{CoreError, Result};
 use crate::path::ElementPath;
@@ -58,8 +62,12 @@ pub struct CurveDoc {
     #[serde(default)]
     /// The last segment ends where the first starts.
     pub closed: bool,
-    /// The segments, each starting where the previous ends.
+    /// The segments, each starting where the previous ends (none for a B-spline curve).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub segments: Vec<SegmentDoc>,
+    /// The curve as one rational B-spline, instead of segments.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bspline: Option<BSplineDoc>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     /// The criterion the curve is faired with, if any.
     pub fairing: Option<FairingSpec>,
@@ -76,6 +84,35 @@ pub struct SegmentDoc {
     /// Parameter interval; default [i, i+1] for segment i.
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "interval_field")]
     pub interval: Option<[f64; 2]>,
+}
+
+/// A rational B-spline curve: `points.len() + degree + 1` knots, one weight per point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BSplineDoc {
+    /// The degree p ≥ 1.
+    pub degree: usize,
+    /// The knot vector, non-decreasing, multiplicities written out.
+    pub knots: Vec<f64>,
+    /// Control points, `[x, y]` or `[x, y, z]`.
+    pub points: Vec<Vec<f64>>,
+    /// One weight per point, finite and > 0.
+    pub weights: Vec<f64>,
+}
+
+impl BSplineDoc {
+    /// Validate into a [`BSplineCurve`]; `path` names it in errors (`curves[0] "c".bspline`).
+    pub fn to_curve(&self, path: &ElementPath) -> Result<BSplineCurve> {
+        let points =
+            self.points.iter().enumerate().map(|(k, p)| point3_at(p, || path.point(k))).collect::<Result<Vec<_>>>()?;
+        BSplineCurve::named(self.degree, self.knots.clone(), points, self.weights.clone(), path)
+    }
+
+    /// The document form of `curve`, its points written `[x, y]` where `planar` (z = 0 throughout).
+    pub fn from_curve(curve: &BSplineCurve, planar: bool) -> BSplineDoc {
+        let points = curve.points().iter().map(|q| if planar { vec![q.x, q.y] } else { vec![q.x, q.y, q.z] }).collect();
+        BSplineDoc { degree: curve.degree(), knots: curve.knots().to_vec(), points, weights: curve.weights().to_vec() }
+    }
 }
 
 impl Document {
@@ -185,8 +222,24 @@ fn interval_field<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result
 }
 
 impl CurveDoc {
-    /// Validate into a composite curve; `path` names the curve in errors.
+    /// The curve's B-spline, validated, or `None` for a curve of segments; `path` names the curve.
+    pub fn to_bspline(&self, path: &ElementPath) -> Result<Option<BSplineCurve>> {
+        let Some(b) = &self.bspline else { return Ok(None) };
+        if !self.segments.is_empty() {
+            return Err(CoreError::Invalid {
+                path: path.clone(),
+                reason: "a curve has either \"segments\" or a \"bspline\", not both".into(),
+            });
+        }
+        b.to_curve(&path.field("bspline")).map(Some)
+    }
+
+    /// Validate into a composite curve (a B-spline's exact Bézier segments); `path` names the curve in
+    /// errors.
     pub fn to_composite(&self, path: &ElementPath) -> Result<CompositeCurve> {
+        if let Some(b) = self.to_bspline(path)? {
+            return CompositeCurve::named(b.to_segments()?, self.closed, path);
+        }
         // On rayon's pool for long curves: building the segments is a large part of reading them.
         let segs =
             crate::parallel::in_order(self.segments.len(), |j| self.segments[j].to_segment(j, &path.segment(j)))?;

@@ -38,6 +38,7 @@ pub fn quintic_chain(n: usize) -> Document {
         name: format!("{n} quintics"),
         closed: false,
         segments,
+        bspline: None,
         fairing: Some(FairingSpec::new(CriterionName::Stiffness)),
     };
     let doc = Document { ratbez: 1, curves: vec![curve], surfaces: vec![] };

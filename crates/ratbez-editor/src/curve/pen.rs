@@ -178,7 +178,13 @@ fn commit(ws: &mut CurveWorkspace, s: &mut Session, budget: u64) -> Option<usize
                 points: points.iter().map(coords).collect(),
                 interval: None,
             };
-            s.doc.add(CurveDoc { name, closed: false, segments: vec![segment], fairing: Some(default_spec()) })
+            s.doc.add(CurveDoc {
+                name,
+                closed: false,
+                segments: vec![segment],
+                bspline: None,
+                fairing: Some(default_spec()),
+            })
         }
     };
     let committed = match result {

@@ -1,0 +1,205 @@
+//! [`BSplineCriterion`]: a criterion summed over the spans of a B-spline, as an exact function of all its
+//! weights with a banded Hessian ([derivation](../../../../docs/derivations/bspline.md)).
+//!
+//! Every criterion is Σ_nodes c · density(X at the node), each node inside one span k, where
+//! X^(d) = (A^(d) − Σ_{i=1}^{d} C(d,i) w^(i) X^(d−i)) / w with A^(d) = Σ_j N^(d)_{k−p+j}(u) ω_{k−p+j} P_{k−p+j}
+//! and w^(d) = Σ_j N^(d)_{k−p+j}(u) ω_{k−p+j}, linear in the p + 1 weights of the span. On jets seeded
+//! with those p + 1 weights the density gives its exact gradient and Hessian, which land in the rows and
+//! columns k − p … k: the Hessian of the sum has half-bandwidth p.
+
+use ratbez_core::bspline::{basis_derivatives, BSplineCurve};
+use ratbez_core::gauss;
+use ratbez_core::DVec3;
+
+use super::band::BandMatrix;
+use crate::jet::{Jet, Real, V3};
+use crate::with_dim;
+
+/// Gauss–Legendre points per panel, as for segments.
+const GL_POINTS: usize = 8;
+
+/// What is evaluated at each node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Integrand {
+    /// α‖X''‖² + β‖X'''‖².
+    Stiffness {
+        /// α.
+        alpha: f64,
+        /// β.
+        beta: f64,
+    },
+    /// κ²‖X'‖ = ‖X'×X''‖²/‖X'‖⁵ (so the quadrature sum is ∫ κ² ds).
+    Bending,
+}
+
+/// Where the nodes are.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Nodes {
+    /// Composite Gauss–Legendre over every span, `panels` panels a span: the integral criteria.
+    Integral {
+        /// Panels per span.
+        panels: usize,
+    },
+    /// At the local parameters s0, s1 of every span (0 and 1: both sides of every knot), with the
+    /// coefficients a0, a1: the stiffness criterion.
+    Points {
+        /// Local parameters in [0, 1].
+        at: [f64; 2],
+        /// Their coefficients.
+        coef: [f64; 2],
+    },
+}
+
+/// A criterion on a B-spline's weights (see the module documentation).
+#[derive(Debug, Clone)]
+pub struct BSplineCriterion {
+    pub(super) degree: usize,
+    pub(super) points: Vec<DVec3>,
+    pub(super) integrand: Integrand,
+    pub(super) nodes: Nodes,
+    /// Per node: the index of its first weight (k − p) and its coefficient.
+    first: Vec<usize>,
+    coef: Vec<f64>,
+    /// Per node: N^(d)_j for d = 0 … 3, j = 0 … p, row-major.
+    table: Vec<f64>,
+}
+
+impl BSplineCriterion {
+    /// The criterion on `curve`'s spans (its knots and points; the weights are the variables).
+    pub fn new(curve: &BSplineCurve, integrand: Integrand, nodes: Nodes) -> Self {
+        let p = curve.degree();
+        let mut c = BSplineCriterion {
+            degree: p,
+            points: curve.points().to_vec(),
+            integrand,
+            nodes,
+            first: Vec::new(),
+            coef: Vec::new(),
+            table: Vec::new(),
+        };
+        for (k, [a, b]) in curve.spans() {
+            for (u, coef) in node_params(nodes, a, b) {
+                c.first.push(k - p);
+                c.coef.push(coef);
+                c.table.extend(basis_derivatives(curve.knots(), k, u, p, 3));
+            }
+        }
+        c
+    }
+
+    /// The same criterion with `panels` panels a span (integral criteria; point criteria are returned as
+    /// they are).
+    pub fn with_panels(&self, curve: &BSplineCurve, panels: usize) -> Self {
+        match self.nodes {
+            Nodes::Integral { .. } => Self::new(curve, self.integrand, Nodes::Integral { panels }),
+            Nodes::Points { .. } => self.clone(),
+        }
+    }
+
+    /// The number of weights (poles).
+    pub fn dim(&self) -> usize {
+        self.points.len()
+    }
+
+    /// The highest derivative the density needs.
+    fn top(&self) -> usize {
+        match self.integrand {
+            Integrand::Stiffness { beta, .. } if beta != 0.0 => 3,
+            _ => 2,
+        }
+    }
+
+    /// F at the weights ω (all of them).
+    pub fn value(&self, w: &[f64]) -> f64 {
+        let w1 = self.degree + 1;
+        let mut f = 0.0;
+        for (i, (&first, &c)) in self.first.iter().zip(&self.coef).enumerate() {
+            let t = &self.table[i * 4 * w1..(i + 1) * 4 * w1];
+            f += c * self.density(first, t, &w[first..first + w1]);
+        }
+        f
+    }
+
+    /// F, ∇F (all weights) and ∇²F (banded, half-bandwidth p) at ω, exact.
+    pub fn derivatives(&self, w: &[f64]) -> (f64, Vec<f64>, BandMatrix) {
+        let p = self.degree;
+        let (mut f, mut g, mut h) = (0.0, vec![0.0; w.len()], BandMatrix::zeros(w.len(), p));
+        with_dim!(p + 1, N => self.accumulate::<N>(w, &mut f, &mut g, &mut h));
+        (f, g, h)
+    }
+
+    fn accumulate<const N: usize>(&self, w: &[f64], f: &mut f64, g: &mut [f64], h: &mut BandMatrix) {
+        for (i, (&first, &c)) in self.first.iter().zip(&self.coef).enumerate() {
+            let t = &self.table[i * 4 * N..(i + 1) * 4 * N];
+            let local: [Jet<N>; N] = std::array::from_fn(|j| Jet::var(w[first + j], j));
+            let d = self.density(first, t, &local);
+            *f += c * d.v;
+            for a in 0..N {
+                g[first + a] += c * d.g[a];
+                for b in a..N {
+                    h.add(first + b, first + a, c * d.h[a][b]);
+                }
+            }
+        }
+    }
+
+    /// The density at a node of the span whose weights start at `first`, with basis table `t`.
+    fn density<T: Real>(&self, first: usize, t: &[f64], w: &[T]) -> T {
+        let w1 = self.degree + 1;
+        let top = self.top();
+        let mut a = [V3::<T>::zero(); 4];
+        let mut wk = [T::cst(0.0); 4];
+        for d in 0..=top {
+            for j in 0..w1 {
+                let n = t[d * w1 + j];
+                if n != 0.0 {
+                    let nw = w[j] * n;
+                    wk[d] = wk[d] + nw;
+                    a[d] = a[d].plus(V3::from_point(self.points[first + j].to_array(), nw));
+                }
+            }
+        }
+        let inv = T::cst(1.0) / wk[0];
+        let x0 = a[0].scale(inv);
+        let x1 = a[1].minus(x0.scale(wk[1])).scale(inv);
+        let x2 = a[2].minus(x1.scale(wk[1] * 2.0)).minus(x0.scale(wk[2])).scale(inv);
+        match self.integrand {
+            Integrand::Stiffness { alpha, beta } => {
+                let mut v = x2.norm2() * alpha;
+                if top == 3 {
+                    let x3 = a[3]
+                        .minus(x2.scale(wk[1] * 3.0))
+                        .minus(x1.scale(wk[2] * 3.0))
+                        .minus(x0.scale(wk[3]))
+                        .scale(inv);
+                    v = v + x3.norm2() * beta;
+                }
+                v
+            }
+            Integrand::Bending => {
+                let c = x1.cross(x2).norm2();
+                let s2 = x1.norm2();
+                c / (s2 * s2 * s2.sqrt())
+            }
+        }
+    }
+}
+
+/// The nodes of span [a, b] with their coefficients.
+fn node_params(nodes: Nodes, a: f64, b: f64) -> Vec<(f64, f64)> {
+    match nodes {
+        Nodes::Integral { panels } => {
+            let (x, wts) = gauss::rule(GL_POINTS);
+            let h = (b - a) / panels as f64;
+            let mut out = Vec::with_capacity(panels * GL_POINTS);
+            for q in 0..panels {
+                let c = a + (q as f64 + 0.5) * h;
+                out.extend(x.iter().zip(wts).map(|(xi, wi)| (c + 0.5 * h * xi, wi * 0.5 * h)));
+            }
+            out
+        }
+        Nodes::Points { at, coef } => {
+            at.iter().zip(coef).filter(|(_, c)| *c != 0.0).map(|(s, c)| (a + s * (b - a), c)).collect()
+        }
+    }
+}

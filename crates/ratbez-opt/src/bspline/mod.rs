@@ -1,0 +1,194 @@
+//! Fairing a rational B-spline's own weights: the knots and the control points stay, so the continuity
+//! C^(p−k) at every knot of multiplicity k holds by construction (positive weights), and the criteria are
+//! those of the segments summed over the spans ([derivation](../../../../docs/derivations/bspline.md)).
+//!
+//! ```
+//! use ratbez_core::{bspline::BSplineCurve, DVec3};
+//! use ratbez_opt::bspline::fair_bspline;
+//! use ratbez_core::document::{CriterionName, FairingSpec};
+//!
+//! let points: Vec<DVec3> = (0..8).map(|i| DVec3::new(i as f64, (i as f64 * 1.3).sin(), 0.0)).collect();
+//! let curve = BSplineCurve::clamped_uniform(3, points, vec![1.0; 8])?;
+//! let spec = FairingSpec::new(CriterionName::StiffnessIntegral);
+//! let (faired, report) = fair_bspline(&curve, &spec, &Default::default(), &ratbez_core::ElementPath::element("B-spline"))?;
+//! assert!(report.is_verified_minimum() && report.after < report.before);
+//! assert_eq!(faired.knots(), curve.knots());
+//! # Ok::<(), ratbez_opt::OptError>(())
+//! ```
+
+pub mod band;
+mod criterion;
+mod newton;
+
+pub use criterion::{BSplineCriterion, Integrand, Nodes};
+
+use ratbez_core::bspline::BSplineCurve;
+use ratbez_core::curve::collinear;
+use ratbez_core::document::{At, CriterionName, FairingSpec};
+use ratbez_core::ElementPath;
+
+use crate::error::{check_finite, OptError, Result};
+use crate::fair::{energy_segment_with, fair_segment_with, with_bounds};
+use crate::report::{FairingReport, Outcome};
+use crate::solve::SolveOptions;
+
+/// Largest degree faired (the exact derivatives run on jets over the p + 1 weights of a span).
+pub const MAX_FAIRED_DEGREE: usize = crate::objective::MAX_FREE - 1;
+
+/// The weights of `curve` in the criterion's normal form: scaled so ω_0 = 1 (the only change of weights
+/// that leaves a B-spline on fixed knots, and its parametrisation, as they are), and which of them are
+/// free: all but ω_0 and, for a clamped curve, ω_{n−1} (its end weights, as the segments' standard form
+/// fixes them), and the spec's `fixed` indices.
+pub fn normal_form(curve: &BSplineCurve, fixed: &[usize]) -> (Vec<f64>, Vec<usize>) {
+    let w0 = curve.weights()[0];
+    let weights: Vec<f64> = curve.weights().iter().map(|w| w / w0).collect();
+    let n = weights.len();
+    let last_fixed = curve.is_clamped();
+    let end = |i: usize| last_fixed && i == n - 1;
+    let free = (1..n).filter(|&i| !(end(i) || fixed.contains(&i))).collect();
+    (weights, free)
+}
+
+/// The criterion of `spec` on `curve`, sized at its weights (integral criteria: panels doubled until the
+/// rule agrees with one of twice as many to 1e-11 relative; [`fair_bspline`] checks the rule again at the
+/// result, where it matters, and re-solves on a finer one if it has to).
+pub fn bspline_criterion(curve: &BSplineCurve, spec: &FairingSpec, what: &ElementPath) -> Result<BSplineCriterion> {
+    if curve.degree() > MAX_FAIRED_DEGREE {
+        return Err(OptError::BadSettings {
+            what: what.clone(),
+            reason: format!(
+                "degree {} is above {MAX_FAIRED_DEGREE}, the largest B-spline degree faired",
+                curve.degree()
+            ),
+        });
+    }
+    let stiffness = Integrand::Stiffness { alpha: spec.alpha(), beta: spec.beta() };
+    let (integrand, nodes) = match spec.criterion {
+        CriterionName::StiffnessIntegral => (stiffness, Nodes::Integral { panels: 1 }),
+        CriterionName::BendingIntegral => (Integrand::Bending, Nodes::Integral { panels: 1 }),
+        CriterionName::Stiffness => {
+            let at = match spec.at() {
+                At::Ends => [0.0, 1.0],
+                At::Params(a, b) => [a, b],
+            };
+            (stiffness, Nodes::Points { at, coef: [spec.a0(), spec.a1()] })
+        }
+        CriterionName::Bending => {
+            return Err(OptError::BadSettings {
+                what: what.field("fairing").field("criterion"),
+                reason: "\"bending\" is the closed form of chains of cubic segments (Prop. 2.5); fair a B-spline \
+                         with \"bending-integral\""
+                    .into(),
+            })
+        }
+    };
+    let mut c = BSplineCriterion::new(curve, integrand, nodes);
+    refine(&mut c, curve, &normal_form(curve, spec.fixed()).0);
+    Ok(c)
+}
+
+/// Panels doubled until the rule agrees with one of twice as many to 1e-11 relative at `w` (up to 64).
+fn refine(c: &mut BSplineCriterion, curve: &BSplineCurve, w: &[f64]) {
+    while let Nodes::Integral { panels } = c.nodes {
+        if panels >= 64 {
+            break;
+        }
+        let finer = c.with_panels(curve, 2 * panels);
+        let (v, vf) = (c.value(w), finer.value(w));
+        if (vf - v).abs() <= 1e-11 * vf.abs().max(1e-300) {
+            break;
+        }
+        *c = finer;
+    }
+}
+
+/// Fair the weights of `curve` by `spec`: the faired curve (the input where no verified minimum was
+/// reached) and the report, whose weights are every weight in normal form. A clamped single span is a
+/// Bézier segment and is faired exactly as one.
+pub fn fair_bspline(
+    curve: &BSplineCurve,
+    spec: &FairingSpec,
+    opts: &SolveOptions,
+    what: &ElementPath,
+) -> Result<(BSplineCurve, FairingReport)> {
+    if let Some(seg) = single_segment(curve)? {
+        let r = fair_segment_with(&seg, spec, opts, what)?;
+        let faired = if r.is_verified_minimum() { curve.with_weights(r.weights.clone())? } else { curve.clone() };
+        return Ok((faired, r));
+    }
+    let opts = with_bounds(opts, spec.weight_bounds(), what)?;
+    let (weights, free) = normal_form(curve, spec.fixed());
+    if let Some(why) = nothing_to_fair(curve, spec, &free) {
+        let value = if why.contains("collinear") { 0.0 } else { bspline_criterion(curve, spec, what)?.value(&weights) };
+        return Ok((curve.clone(), FairingReport::exact(Outcome::NothingToFair, value, value, weights, why)));
+    }
+    let mut c = bspline_criterion(curve, spec, what)?;
+    check_finite(&[c.value(&weights)], "the criterion at the document's weights", what)?;
+    let problem = newton::Problem { criterion: &c, weights: weights.clone(), free: free.clone(), bounds: opts.bounds };
+    let mut r = problem.solve(&opts);
+    let before = r.before;
+    // The quadrature was sized at the start; re-check it at the result and re-solve on a finer rule.
+    for _ in 0..3 {
+        let fine = c.clone();
+        refine(&mut c, curve, &r.weights);
+        if c.value(&r.weights) == fine.value(&r.weights) {
+            break;
+        }
+        let iterations = r.iterations;
+        let problem =
+            newton::Problem { criterion: &c, weights: r.weights.clone(), free: free.clone(), bounds: opts.bounds };
+        r = problem.solve(&opts);
+        r.iterations += iterations;
+    }
+    r.before = before;
+    r.normalisation = Some(normalisation(curve));
+    check_finite(&[r.before, r.after], "the criterion", what)?;
+    check_finite(&r.weights, "a faired weight", what)?;
+    let r = r.written_or_kept(&weights);
+    let faired = if r.is_verified_minimum() { curve.with_weights(r.weights.clone())? } else { curve.clone() };
+    Ok((faired, r))
+}
+
+/// The criterion of `spec` on `curve` with its current weights (in normal form).
+pub fn energy_bspline(curve: &BSplineCurve, spec: &FairingSpec, what: &ElementPath) -> Result<f64> {
+    if let Some(seg) = single_segment(curve)? {
+        return energy_segment_with(&seg, spec, what);
+    }
+    let (weights, _) = normal_form(curve, spec.fixed());
+    if spec.criterion == CriterionName::BendingIntegral && collinear(curve.points(), 1e-12) {
+        return Ok(0.0);
+    }
+    let v = bspline_criterion(curve, spec, what)?.value(&weights);
+    check_finite(&[v], "the criterion", what)?;
+    Ok(v)
+}
+
+/// A clamped B-spline of one span is its Bézier segment (same points and weights).
+fn single_segment(curve: &BSplineCurve) -> Result<Option<ratbez_core::curve::RationalBezier>> {
+    if curve.is_clamped() && curve.spans().count() == 1 {
+        return Ok(Some(curve.to_segments()?.remove(0)));
+    }
+    Ok(None)
+}
+
+/// Why no weight can move, if none can.
+fn nothing_to_fair(curve: &BSplineCurve, spec: &FairingSpec, free: &[usize]) -> Option<&'static str> {
+    if curve.degree() < 2 {
+        return Some("nothing to fair: a B-spline of degree 1 is a polyline whatever its weights");
+    }
+    if free.is_empty() {
+        return Some("nothing to fair: every weight is fixed");
+    }
+    if spec.criterion == CriterionName::BendingIntegral && collinear(curve.points(), 1e-12) {
+        return Some("nothing to fair: the control points are collinear (κ = 0 for every choice of weights)");
+    }
+    None
+}
+
+fn normalisation(curve: &BSplineCurve) -> String {
+    if curve.is_clamped() {
+        "weights scaled so the first is 1; the end weights are fixed".into()
+    } else {
+        "weights scaled so the first is 1 (fixed)".into()
+    }
+}

@@ -1,0 +1,223 @@
+//! Fairing a B-spline's own weights, against numbers from outside the code under test: the criterion's
+//! gradient and banded Hessian against central differences of its value, its value against an adaptive
+//! integration of the core's evaluation, the optimum against Nelder–Mead on that independent functional,
+//! a single span against the segment criterion, and the faired curve's continuity at every knot.
+#![allow(clippy::needless_range_loop)]
+
+mod common;
+
+use common::nelder_mead;
+use ratbez_core::bspline::BSplineCurve;
+use ratbez_core::curve::RationalBezier;
+use ratbez_core::document::{At, CriterionName, FairingSpec, WeightBoundsSetting};
+use ratbez_core::gauss::{integrate, integrate_adaptive};
+use ratbez_core::{DVec3, ElementPath};
+use ratbez_opt::bspline::{bspline_criterion, energy_bspline, fair_bspline, BSplineCriterion, Integrand, Nodes};
+use ratbez_opt::{energy_segment_with, Outcome, SolveOptions};
+
+fn what() -> ElementPath {
+    ElementPath::element("B-spline")
+}
+
+/// A wavy space curve of degree p with `spans` non-uniform spans (a double knot in the middle where
+/// asked), unit weights.
+fn wavy(p: usize, spans: usize, double: bool) -> BSplineCurve {
+    let mut knots = vec![0.0; p + 1];
+    for i in 1..spans {
+        let u = i as f64 + 0.3 * (i as f64 * 2.1).sin();
+        knots.push(u);
+        if double && i == spans / 2 && p >= 2 {
+            knots.push(u);
+        }
+    }
+    knots.extend(std::iter::repeat_n(spans as f64, p + 1));
+    let n = knots.len() - p - 1;
+    let points = (0..n)
+        .map(|i| DVec3::new(i as f64 * 1.1, (i as f64 * 1.7).sin() * 1.5, 0.3 * (i as f64 * 0.9).cos()))
+        .collect();
+    BSplineCurve::polynomial(p, knots, points).unwrap()
+}
+
+/// ∫ α‖X''‖² + β‖X'''‖² du over the spans on the core's evaluation: adaptive Gauss–Legendre where
+/// `adaptive`, else the 16-point rule on two panels a span (converged to rounding for these curves, and
+/// cheap enough for Nelder–Mead).
+fn integral_of(c: &BSplineCurve, alpha: f64, beta: f64, adaptive: bool) -> f64 {
+    c.spans()
+        .map(|(k, [a, b])| {
+            let mut f = |u: f64| {
+                let d = c.derivatives_in_span(k, u, 3);
+                alpha * d[2].length_squared() + beta * d[3].length_squared()
+            };
+            if adaptive {
+                return integrate_adaptive(f, a, b, 1e-13, 1e-300).0;
+            }
+            let h = (b - a) / 2.0;
+            (0..2).map(|q| integrate(&mut f, a + q as f64 * h, a + (q + 1) as f64 * h, 16)).sum()
+        })
+        .sum()
+}
+
+fn stiffness_integral(c: &BSplineCurve, alpha: f64, beta: f64) -> f64 {
+    integral_of(c, alpha, beta, true)
+}
+
+#[test]
+fn gradient_and_banded_hessian_match_central_differences() {
+    let c = wavy(3, 6, true);
+    let criteria = [
+        BSplineCriterion::new(&c, Integrand::Stiffness { alpha: 0.8, beta: 0.2 }, Nodes::Integral { panels: 2 }),
+        BSplineCriterion::new(&c, Integrand::Bending, Nodes::Integral { panels: 2 }),
+        BSplineCriterion::new(
+            &c,
+            Integrand::Stiffness { alpha: 1.0, beta: 0.5 },
+            Nodes::Points { at: [0.0, 1.0], coef: [0.5, 0.5] },
+        ),
+    ];
+    let w: Vec<f64> = (0..c.points().len()).map(|i| 1.0 + 0.3 * (i as f64 * 0.7).sin()).collect();
+    for crit in &criteria {
+        let (f, g, h) = crit.derivatives(&w);
+        assert!((f - crit.value(&w)).abs() <= 1e-12 * f.abs());
+        let e = 1e-5;
+        for i in 0..w.len() {
+            let (mut wp, mut wm) = (w.clone(), w.clone());
+            wp[i] += e;
+            wm[i] -= e;
+            let fd = (crit.value(&wp) - crit.value(&wm)) / (2.0 * e);
+            assert!((fd - g[i]).abs() < 1e-6 * (1.0 + g[i].abs()), "∂F/∂ω{i}: {fd} vs {}", g[i]);
+            let (_, gp, _) = crit.derivatives(&wp);
+            let (_, gm, _) = crit.derivatives(&wm);
+            for j in 0..w.len() {
+                let fd = (gp[j] - gm[j]) / (2.0 * e);
+                let tol = 1e-5 * (1.0 + h.get(i, j).abs());
+                assert!((fd - h.get(i, j)).abs() < tol, "∂²F/∂ω{i}∂ω{j}: {fd} vs {}", h.get(i, j));
+                if i.abs_diff(j) > 3 {
+                    assert_eq!(h.get(i, j), 0.0);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_integral_agrees_with_adaptive_integration_of_the_evaluated_curve() {
+    let c = wavy(3, 7, true);
+    let w: Vec<f64> = (0..c.points().len()).map(|i| 1.0 + 0.5 * (i as f64 * 1.3).cos()).collect();
+    let c = c.with_weights(w).unwrap();
+    let spec = FairingSpec::new(CriterionName::StiffnessIntegral);
+    let ours = energy_bspline(&c, &spec, &what()).unwrap();
+    let theirs = stiffness_integral(&c, 0.8, 0.2);
+    assert!((ours - theirs).abs() < 1e-10 * theirs, "{ours} vs {theirs}");
+}
+
+/// On one clamped span the B-spline criterion and the segment criterion are two implementations of the
+/// same integral (end weights 1, so the segment's standard form changes nothing).
+#[test]
+fn one_span_is_the_segment_criterion() {
+    let pts: Vec<DVec3> = [(0.0, 0.0), (1.0, 2.0), (2.5, 2.2), (4.0, 0.5), (5.0, 1.0)]
+        .iter()
+        .map(|&(x, y)| DVec3::new(x, y, 0.1 * x))
+        .collect();
+    let w = vec![1.0, 1.4, 0.7, 1.2, 1.0];
+    let seg = RationalBezier::new(pts.clone(), w.clone()).unwrap();
+    let c = BSplineCurve::new(4, vec![0.0; 5].into_iter().chain(vec![1.0; 5]).collect(), pts, w.clone()).unwrap();
+    for name in [CriterionName::StiffnessIntegral, CriterionName::BendingIntegral] {
+        let spec = FairingSpec::new(name);
+        let crit = bspline_criterion(&c, &spec, &what()).unwrap();
+        let seg_value = energy_segment_with(&seg, &spec, &what()).unwrap();
+        assert!((crit.value(&w) - seg_value).abs() < 1e-10 * seg_value, "{name:?}: {} vs {seg_value}", crit.value(&w));
+        let (faired, r) = fair_bspline(&c, &spec, &SolveOptions::default(), &what()).unwrap();
+        let s = ratbez_opt::fair_segment_with(&seg, &spec, &SolveOptions::default(), &what()).unwrap();
+        assert_eq!(r.weights, s.weights, "a single span is faired as its segment");
+        assert_eq!(faired.weights(), &s.weights[..]);
+    }
+}
+
+/// The faired weights are a minimum of the independent functional: Nelder–Mead on the adaptive integral
+/// of the evaluated curve, over the free log-weights, finds nothing lower, and started at the solver's
+/// result it stays there.
+#[test]
+fn the_optimum_agrees_with_nelder_mead_on_the_evaluated_curve() {
+    let c = wavy(3, 4, false);
+    let spec = FairingSpec {
+        weight_bounds: Some(WeightBoundsSetting::Unbounded),
+        ..FairingSpec::new(CriterionName::StiffnessIntegral)
+    };
+    let (faired, r) = fair_bspline(&c, &spec, &SolveOptions::default(), &what()).unwrap();
+    assert_eq!(r.outcome, Outcome::VerifiedMinimum, "{}", r.termination);
+    let n = c.points().len();
+    let f = |y: &[f64]| {
+        let mut w = vec![1.0; n];
+        for (k, v) in y.iter().enumerate() {
+            w[k + 1] = v.exp();
+        }
+        integral_of(&c.with_weights(w).unwrap(), 0.8, 0.2, false)
+    };
+    let (_, best) = nelder_mead(&f, &vec![0.0; n - 2], 0.3, 1000);
+    assert!(best >= r.after * (1.0 - 1e-7), "Nelder–Mead {best} below the solver's {}", r.after);
+    assert!((best - r.after).abs() < 1e-5 * r.after, "Nelder–Mead {best} vs {}", r.after);
+    let y: Vec<f64> = faired.weights()[1..n - 1].iter().map(|w| w.ln()).collect();
+    let (_, near) = nelder_mead(&f, &y, 0.01, 300);
+    assert!(near >= r.after * (1.0 - 1e-9), "{near} vs {}", r.after);
+    assert!((f(&y) - r.after).abs() < 1e-9 * r.after, "the report's value is the functional's");
+}
+
+/// Fairing moves only weights: the knots, the points and the continuity C^(p−k) at every knot stay (one-
+/// sided derivatives agree to 1e-9 relative up to order p − k).
+#[test]
+fn a_faired_b_spline_keeps_its_continuity_at_every_knot() {
+    for (p, double) in [(3, false), (3, true), (4, true), (5, false)] {
+        let c = wavy(p, 9, double);
+        for name in [CriterionName::StiffnessIntegral, CriterionName::BendingIntegral, CriterionName::Stiffness] {
+            let spec = FairingSpec::new(name);
+            let (faired, r) = fair_bspline(&c, &spec, &SolveOptions::default(), &what()).unwrap();
+            assert!(r.is_verified_minimum(), "p={p} {name:?}: {:?} {}", r.outcome, r.termination);
+            assert!(r.after < r.before, "p={p} {name:?}: {} → {}", r.before, r.after);
+            assert_eq!((faired.knots(), faired.points()), (c.knots(), c.points()));
+            for k in faired.interior_continuity() {
+                let left = faired.find_span(k.knot - 1e-9);
+                let right = faired.find_span(k.knot);
+                let (l, rr) = (
+                    faired.derivatives_in_span(left, k.knot, k.order),
+                    faired.derivatives_in_span(right, k.knot, k.order),
+                );
+                for d in 0..=k.order {
+                    assert!((l[d] - rr[d]).length() <= 1e-9 * (1.0 + l[d].length()), "p={p} knot {} order {d}", k.knot);
+                }
+            }
+        }
+    }
+}
+
+/// With tight bounds the minimum rests on them: the bounded minimum's multipliers hold each weight.
+#[test]
+fn bounds_hold_and_are_reported() {
+    let c = wavy(3, 6, false);
+    let spec = FairingSpec {
+        weight_bounds: Some(WeightBoundsSetting::Range(0.9, 1.1)),
+        ..FairingSpec::new(CriterionName::StiffnessIntegral)
+    };
+    let (faired, r) = fair_bspline(&c, &spec, &SolveOptions::default(), &what()).unwrap();
+    assert_eq!(r.outcome, Outcome::BoundedMinimum, "{}", r.termination);
+    assert!(faired.weights().iter().all(|w| (0.9 - 1e-15..=1.1 + 1e-15).contains(w)));
+    for b in &r.active_bounds {
+        let held = if b.bound == 0.9 { b.multiplier >= 0.0 } else { b.multiplier <= 0.0 };
+        assert!(held, "{b:?}");
+    }
+    let free = FairingSpec { weight_bounds: Some(WeightBoundsSetting::Unbounded), ..spec.clone() };
+    let (_, unbounded) = fair_bspline(&c, &free, &SolveOptions::default(), &what()).unwrap();
+    assert!(unbounded.after <= r.after);
+}
+
+#[test]
+fn unsupported_settings_are_refused_with_a_reason() {
+    let c = wavy(3, 5, false);
+    let e = fair_bspline(&c, &FairingSpec::new(CriterionName::Bending), &SolveOptions::default(), &what()).unwrap_err();
+    assert!(e.to_string().contains("bending-integral"), "{e}");
+    let two = FairingSpec { at: Some(At::Params(0.25, 0.75)), ..FairingSpec::new(CriterionName::Stiffness) };
+    assert!(fair_bspline(&c, &two, &SolveOptions::default(), &what()).unwrap().1.is_verified_minimum());
+    let line = BSplineCurve::clamped_uniform(3, (0..6).map(|i| DVec3::X * i as f64).collect(), vec![1.0; 6]).unwrap();
+    let (_, r) =
+        fair_bspline(&line, &FairingSpec::new(CriterionName::BendingIntegral), &SolveOptions::default(), &what())
+            .unwrap();
+    assert_eq!(r.outcome, Outcome::NothingToFair);
+}
