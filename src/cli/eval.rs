@@ -186,7 +186,9 @@ pub(crate) fn run(
         )));
     }
     let doc = read_document(file)?;
-    let segments: usize = doc.curves.iter().map(|c| c.segments.len()).sum();
+    // A B-spline curve is evaluated span by span (its exact Bézier segments), at the same local parameters.
+    let segments: usize =
+        doc.curves.iter().map(|c| c.bspline.as_ref().map_or(c.segments.len(), |b| b.span_count())).sum();
     let patches = |tensor: bool| {
         doc.surfaces.iter().flat_map(|s| &s.patches).filter(|p| matches!(p, PatchDoc::Tensor { .. }) == tensor).count()
     };

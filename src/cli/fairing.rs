@@ -23,7 +23,11 @@ struct EnergyReport {
 struct EnergyElement {
     name: String,
     criterion: &'static str,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     segments: Vec<EnergySegment>,
+    /// A B-spline curve's one value.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bspline: Option<EnergySegment>,
     total: f64,
 }
 
@@ -61,11 +65,11 @@ fn total(values: &[Result<f64, String>]) -> f64 {
 pub(crate) fn energy(file: &Path) -> Result<String, Failure> {
     let (doc, built) = read_document_built(file)?;
     let energy = energy_document(&doc, &built)?;
-    let curves = energy.curves.into_iter().map(|c| EnergyElement {
-        name: c.name,
-        criterion: c.criterion.as_str(),
-        total: total(&c.values),
-        segments: c.values.into_iter().map(EnergySegment::of).collect(),
+    let curves = energy.curves.into_iter().map(|c| {
+        let (total, bspline) = (total(&c.values), c.bspline);
+        let mut values: Vec<EnergySegment> = c.values.into_iter().map(EnergySegment::of).collect();
+        let own = if bspline { values.pop() } else { None };
+        EnergyElement { name: c.name, criterion: c.criterion.as_str(), total, segments: values, bspline: own }
     });
     let surfaces = energy.surfaces.into_iter().map(|s| EnergySurface {
         name: s.name,
@@ -87,7 +91,11 @@ struct FairReport<'a> {
 struct FairCurve<'a> {
     name: &'a str,
     criterion: &'static str,
+    #[serde(skip_serializing_if = "<[FairingReport]>::is_empty")]
     segments: &'a [FairingReport],
+    /// A B-spline curve's report (all its weights).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bspline: Option<&'a FairingReport>,
     /// With `continuity: "G2"`: per joint, reachable or why not, curvatures on both sides before and after.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     joints: Vec<serde_json::Value>,
@@ -126,6 +134,7 @@ fn printed<'a>(report: &'a DocumentReport, built: &[Surface]) -> FairReport<'a> 
         name: &c.name,
         criterion: c.criterion.as_str(),
         segments: &c.segments,
+        bspline: c.bspline.as_ref(),
         joints: c.joints.iter().map(joint_json).collect(),
     });
     let surfaces = report.surfaces.iter().zip(built).map(|(s, built)| FairSurface {
@@ -140,6 +149,8 @@ fn printed<'a>(report: &'a DocumentReport, built: &[Surface]) -> FairReport<'a> 
 /// a weight in at most 24 (a quintic's report is ~340 bytes). Only a hint (see [`to_json_sized`]).
 fn report_bytes(doc: &Document) -> usize {
     let segments = doc.curves.iter().flat_map(|c| &c.segments).map(|s| 256 + 24 * s.weights.len());
+    let bsplines = doc.curves.iter().flat_map(|c| &c.bspline).map(|b| 256 + 24 * b.weights.len());
+    let segments = segments.chain(bsplines);
     let patches = doc.surfaces.iter().flat_map(|s| &s.patches).map(|p| 512 + 24 * p.weight_count());
     4096 + segments.sum::<usize>() + patches.sum::<usize>()
 }
@@ -156,7 +167,7 @@ pub(crate) fn fair(
 ) -> Result<(String, Vec<String>), Failure> {
     let (mut doc, built) = read_document_built(file)?;
     let opts = SolveOptions { max_iters, ..Default::default() };
-    let items = doc.curves.iter().map(|c| c.segments.len()).sum::<usize>()
+    let items = doc.curves.iter().map(|c| c.segments.len() + usize::from(c.bspline.is_some())).sum::<usize>()
         + doc.surfaces.iter().map(|s| s.patches.len()).sum::<usize>();
     let progress = Progress::new(items, quiet);
     let result = fair_document(&mut doc, &built, &opts, &|k| progress.inc(k));

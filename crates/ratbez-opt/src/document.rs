@@ -18,6 +18,7 @@ use ratbez_core::document::{
 };
 use ratbez_core::ElementPath;
 
+use crate::bspline::{energy_bspline, fair_bspline};
 use crate::curve::{fair_curve_g2, JointReport};
 use crate::error::{check_finite, Result};
 use crate::fair::{energy_curve_each, fair_curve_observed};
@@ -54,10 +55,12 @@ pub struct CurveFairing {
     pub name: String,
     /// The criterion it was faired by.
     pub criterion: CriterionName,
-    /// Per segment: the weights written (or kept) and the values of the criterion.
+    /// Per segment: the weights written (or kept) and the values of the criterion (none for a B-spline).
     pub segments: Vec<FairingReport>,
     /// Per joint, with `continuity: "G2"`; empty otherwise.
     pub joints: Vec<JointReport>,
+    /// A B-spline curve's report: its own weights, all of them, faired together.
+    pub bspline: Option<FairingReport>,
 }
 
 /// What fairing did to one surface.
@@ -77,8 +80,10 @@ impl DocumentReport {
     /// Every element that did not reach a verified minimum (and kept its weights), with its report; an
     /// element left alone because the criterion does not apply to it is not one of them.
     pub fn kept(&self) -> impl Iterator<Item = (ElementPath, &FairingReport)> {
-        let curves =
-            self.curves.iter().flat_map(|c| c.segments.iter().enumerate().map(|(j, r)| (c.path.segment(j), r)));
+        let curves = self.curves.iter().flat_map(|c| {
+            let own = c.bspline.iter().map(|r| (c.path.field("bspline"), r));
+            c.segments.iter().enumerate().map(|(j, r)| (c.path.segment(j), r)).chain(own)
+        });
         let surfaces =
             self.surfaces.iter().flat_map(|s| s.patches.iter().enumerate().map(|(k, r)| (s.path.patch(k), r)));
         curves.chain(surfaces).filter(|(_, r)| !r.is_verified_minimum())
@@ -106,8 +111,10 @@ pub struct CurveEnergy {
     pub name: String,
     /// Its criterion.
     pub criterion: CriterionName,
-    /// Per segment.
+    /// Per segment (one value for a B-spline curve).
     pub values: Vec<std::result::Result<f64, String>>,
+    /// Whether the curve is a B-spline (its one value is the whole curve's).
+    pub bspline: bool,
 }
 
 /// The criterion on one surface's patches: per patch its value, or why there is none.
@@ -147,8 +154,14 @@ pub fn energy_document(doc: &Document, built: &Built) -> Result<DocumentEnergy> 
     let mut curves = Vec::new();
     for (i, composite) in built.curves.iter().enumerate() {
         let spec = curve_spec(doc, i);
-        let values = energy_curve_each(composite, &spec, &curve_path(i, &doc.curves[i]))?;
-        curves.push(CurveEnergy { name: doc.curves[i].name.clone(), criterion: spec.criterion, values });
+        let path = curve_path(i, &doc.curves[i]);
+        let bspline = doc.curves[i].to_bspline(&path)?;
+        let values = match &bspline {
+            Some(b) => vec![Ok(energy_bspline(b, &spec, &path.field("bspline"))?)],
+            None => energy_curve_each(composite, &spec, &path)?,
+        };
+        let bspline = bspline.is_some();
+        curves.push(CurveEnergy { name: doc.curves[i].name.clone(), criterion: spec.criterion, values, bspline });
     }
     let mut surfaces = Vec::new();
     for (i, s) in built.surfaces.iter().enumerate() {
@@ -204,6 +217,26 @@ fn fair_document_curve(
 ) -> Result<CurveFairing> {
     let spec = curve_spec(doc, i);
     let path = curve_path(i, &doc.curves[i]);
+    if let Some(b) = doc.curves[i].to_bspline(&path)? {
+        let at = path.field("bspline");
+        let (_, r) = fair_bspline(&b, &spec, opts, &at)?;
+        done(1);
+        if r.is_verified_minimum() {
+            writable(&r.weights, || at.clone())?;
+            if let Some(own) = &mut doc.curves[i].bspline {
+                own.weights.clone_from(&r.weights);
+            }
+        }
+        let name = doc.curves[i].name.clone();
+        return Ok(CurveFairing {
+            name,
+            criterion: spec.criterion,
+            segments: Vec::new(),
+            joints: Vec::new(),
+            bspline: Some(r),
+            path,
+        });
+    }
     let (reports, joints) = if spec.continuity() == Continuity::G2 {
         let r = fair_curve_g2(composite, &spec, opts, &path)?;
         done(r.segments.len());
@@ -226,7 +259,14 @@ fn fair_document_curve(
         }
         segments.push(r);
     }
-    Ok(CurveFairing { name: doc.curves[i].name.clone(), criterion: spec.criterion, segments, joints, path })
+    Ok(CurveFairing {
+        name: doc.curves[i].name.clone(),
+        criterion: spec.criterion,
+        segments,
+        joints,
+        bspline: None,
+        path,
+    })
 }
 
 fn fair_document_surface(

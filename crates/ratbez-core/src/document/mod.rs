@@ -108,6 +108,15 @@ impl BSplineDoc {
         BSplineCurve::named(self.degree, self.knots.clone(), points, self.weights.clone(), path)
     }
 
+    /// The number of non-empty knot spans of the domain (its Bézier segments), before validation.
+    pub fn span_count(&self) -> usize {
+        let (p, n) = (self.degree, self.points.len());
+        match self.knots.get(p..=n) {
+            Some(k) => k.windows(2).filter(|w| w[1] > w[0]).count(),
+            None => 0,
+        }
+    }
+
     /// The document form of `curve`, its points written `[x, y]` where `planar` (z = 0 throughout).
     pub fn from_curve(curve: &BSplineCurve, planar: bool) -> BSplineDoc {
         let points = curve.points().iter().map(|q| if planar { vec![q.x, q.y] } else { vec![q.x, q.y, q.z] }).collect();
