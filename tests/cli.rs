@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 mod common;
-use common::{assets, ratbez};
+use common::{assets, elements, ratbez};
 
 const COMMANDS: &[&str] = &["eval", "energy", "fair", "analyse"];
 
@@ -27,7 +27,11 @@ fn eval_every_asset() {
         ]);
         assert!(out.status.success(), "{}: {}", a.display(), String::from_utf8_lossy(&out.stderr));
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        let doc: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&a).unwrap()).unwrap();
+        // A B-spline curve is evaluated span by span: its exact Bézier segments (checked against
+        // OpenCASCADE in ratbez-core's tests) are what the samples belong to.
+        let mut parsed = ratbez_core::document::Document::from_json(&std::fs::read_to_string(&a).unwrap()).unwrap();
+        parsed.split_bsplines().unwrap();
+        let doc: serde_json::Value = serde_json::from_str(&parsed.to_json()).unwrap();
         let curves = v["curves"].as_array().unwrap();
         assert_eq!(curves.len(), doc["curves"].as_array().unwrap().len());
         for (c, dc) in curves.iter().zip(doc["curves"].as_array().unwrap()) {
@@ -210,7 +214,7 @@ fn energy_and_fair_on_every_asset() {
         let fv = json(&f);
         for (ec, fc) in ev["curves"].as_array().unwrap().iter().zip(fv["curves"].as_array().unwrap()) {
             let mut total = 0.0;
-            for (es, fs) in ec["segments"].as_array().unwrap().iter().zip(fc["segments"].as_array().unwrap()) {
+            for (es, fs) in elements(ec).iter().zip(&elements(fc)) {
                 // `energy` on the document is `fair`'s "before"; fairing never increases it.
                 let (v, before, after) =
                     (es["value"].as_f64().unwrap(), fs["before"].as_f64().unwrap(), fs["after"].as_f64().unwrap());
@@ -251,7 +255,7 @@ fn energy_and_fair_on_every_asset() {
             }
         }
         for (ec, fc) in e2["curves"].as_array().unwrap().iter().zip(fv["curves"].as_array().unwrap()) {
-            for (es, fs) in ec["segments"].as_array().unwrap().iter().zip(fc["segments"].as_array().unwrap()) {
+            for (es, fs) in elements(ec).iter().zip(&elements(fc)) {
                 let (v, after) = (es["value"].as_f64().unwrap(), fs["after"].as_f64().unwrap());
                 assert!((v - after).abs() <= 1e-9 * after.abs().max(1e-12), "{a}: {v} vs {after}");
             }

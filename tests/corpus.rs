@@ -6,7 +6,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::ratbez;
+use common::{elements, ratbez};
 use serde_json::Value;
 
 /// The real and the OpenCASCADE/ezdxf-written files of `tests/fixtures/`.
@@ -76,10 +76,10 @@ fn real_files_are_faired_with_the_defaults_and_the_report_is_what_was_written() 
         let (mut fairable, mut ok) = (0usize, 0usize);
         let value = |e: &Value| e.get("value").and_then(Value::as_f64);
         for (i, c) in report["curves"].as_array().unwrap().iter().enumerate() {
-            for (j, s) in c["segments"].as_array().unwrap().iter().enumerate() {
+            for (j, s) in elements(c).iter().enumerate() {
                 let at = format!("{name} curve {i} segment {j}");
-                let w = &written["curves"][i]["segments"][j]["weights"];
-                let verified = check_element(s, w, value(&energy["curves"][i]["segments"][j]), &at);
+                let w = &elements(&written["curves"][i])[j]["weights"];
+                let verified = check_element(s, w, value(&elements(&energy["curves"][i])[j]), &at);
                 fairable += usize::from(s["outcome"] != "nothing_to_fair");
                 ok += usize::from(verified);
             }

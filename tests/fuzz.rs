@@ -123,11 +123,9 @@ fn check_document(text: &str) {
         };
         let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&output).unwrap()).unwrap();
         for (i, (c, ec)) in v["curves"].as_array().unwrap().iter().zip(ev["curves"].as_array().unwrap()).enumerate() {
-            for (j, (s, es)) in
-                c["segments"].as_array().unwrap().iter().zip(ec["segments"].as_array().unwrap()).enumerate()
-            {
+            for (j, (s, es)) in common::elements(c).iter().zip(&common::elements(ec)).enumerate() {
                 // One truth: the reported weights are the written ones, and the flags agree with the outcome.
-                assert_eq!(s["weights"], written["curves"][i]["segments"][j]["weights"], "{text}");
+                assert_eq!(s["weights"], common::elements(&written["curves"][i])[j]["weights"], "{text}");
                 let verified = ["verified_minimum", "bounded_minimum", "closed_form", "nothing_to_fair"]
                     .contains(&s["outcome"].as_str().unwrap());
                 assert_eq!(s["local_minimum"] == true, verified, "{s}");

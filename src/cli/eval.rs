@@ -186,9 +186,7 @@ pub(crate) fn run(
         )));
     }
     let doc = read_document(file)?;
-    // A B-spline curve is evaluated span by span (its exact Bézier segments), at the same local parameters.
-    let segments: usize =
-        doc.curves.iter().map(|c| c.bspline.as_ref().map_or(c.segments.len(), |b| b.span_count())).sum();
+    let segments = segment_count(&doc);
     let patches = |tensor: bool| {
         doc.surfaces.iter().flat_map(|s| &s.patches).filter(|p| matches!(p, PatchDoc::Tensor { .. }) == tensor).count()
     };
@@ -258,4 +256,10 @@ pub(crate) fn run(
         surfaces.push(SurfaceReport { name: doc.surfaces[i].name.clone(), patches });
     }
     Ok(Output { stdout: to_json(&Report { curves, surfaces }), warnings })
+}
+
+/// The curve segments of `doc`: a B-spline curve is evaluated span by span (its exact Bézier segments), at
+/// the same local parameters.
+fn segment_count(doc: &ratbez_core::document::Document) -> usize {
+    doc.curves.iter().map(|c| c.bspline.as_ref().map_or(c.segments.len(), |b| b.span_count())).sum()
 }

@@ -27,6 +27,8 @@ struct ImportSummary {
     #[serde(skip_serializing_if = "Vec::is_empty")]
     contexts: Vec<ContextEntry>,
     curves: usize,
+    /// How many curves are B-splines kept as such (with their own knots and poles).
+    bsplines: usize,
     segments: usize,
     surfaces: usize,
     patches: usize,
@@ -62,8 +64,8 @@ struct ExportSummary {
     skipped: Vec<String>,
 }
 
-/// `ratbez import IN -o OUT.json`.
-pub fn run_import(input: &Path, output: &Path) -> Result<Output, Failure> {
+/// `ratbez import IN -o OUT.json [--split]`.
+pub fn run_import(input: &Path, output: &Path, split: bool) -> Result<Output, Failure> {
     let format = Format::from_path(input)?;
     let name = input.display().to_string();
     let size = std::fs::metadata(input).map_err(|e| Failure::Error(format!("{name}: {e}")))?.len();
@@ -74,7 +76,13 @@ pub fn run_import(input: &Path, output: &Path) -> Result<Output, Failure> {
         )));
     }
     let bytes = std::fs::read(input).map_err(|e| Failure::Error(format!("{name}: {e}")))?;
-    let (doc, report) = import(&bytes, format).map_err(|e| Failure::Error(format!("{name}: {e}")))?;
+    let (mut doc, report) = import(&bytes, format).map_err(|e| Failure::Error(format!("{name}: {e}")))?;
+    let bsplines = if split {
+        doc.split_bsplines()?;
+        0
+    } else {
+        report.bsplines
+    };
     save_atomic(output, &doc.to_json())?;
     let warnings = report.skipped.iter().map(|s| format!("{name}: skipped {}: {}", s.entity, s.reason)).collect();
     let mixed = report.contexts.iter().any(|c| (&c.unit, c.scale) != (&report.unit, report.scale));
@@ -94,6 +102,7 @@ pub fn run_import(input: &Path, output: &Path) -> Result<Output, Failure> {
             Vec::new()
         },
         curves: report.curves,
+        bsplines,
         segments: report.segments,
         surfaces: report.surfaces,
         patches: report.patches,

@@ -95,14 +95,18 @@ enum Command {
         quiet: bool,
     },
     /// Read a CAD file (format from the extension: .step/.stp, .igs/.iges, .dxf, .svg) into a ratbez
-    /// document: B-splines split exactly into rational Bézier segments and patches, lengths in
-    /// millimetres. Prints what was read and what was skipped (and why) as JSON.
+    /// document: B-spline curves kept as B-splines (their knots and poles; `--split` for Bézier segments),
+    /// surfaces split exactly into rational Bézier patches, lengths in millimetres. Prints what was read and what was skipped (and why) as JSON.
     Import {
         /// The CAD file.
         file: PathBuf,
         /// The document to write (JSON, atomically).
         #[arg(short = 'o', long = "output", value_name = "OUT.json")]
         output: PathBuf,
+        /// Write every B-spline curve as its Bézier segments (by default a B-spline stays one, with its
+        /// own knots and poles).
+        #[arg(long)]
+        split: bool,
     },
     /// Write a document as a CAD file (format from the output's extension): each curve as one rational
     /// B-spline, each surface as B-spline surfaces (faces in STEP).
@@ -178,7 +182,7 @@ where
             eval::run(&file, at.as_deref(), at_uv.as_deref(), at_bary.as_deref()).map_err(in_file(&file))
         }
         Command::Energy { file } => fairing::energy(&file).map(Output::from).map_err(in_file(&file)),
-        Command::Import { file, output } => exchange::run_import(&file, &output),
+        Command::Import { file, output, split } => exchange::run_import(&file, &output, split),
         Command::Export { file, output, tolerance } => {
             exchange::run_export(&file, &output, tolerance).map_err(in_file(&file))
         }

@@ -32,3 +32,12 @@ pub fn assets() -> Vec<PathBuf> {
     assert!(v.len() >= 6);
     v
 }
+
+/// A curve's elements as `energy` and `fair` print them (and as a document holds them): its `segments`, or
+/// its one `bspline` entry.
+pub fn elements(c: &serde_json::Value) -> Vec<serde_json::Value> {
+    match c.get("bspline") {
+        Some(b) => vec![b.clone()],
+        None => c["segments"].as_array().cloned().unwrap_or_default(),
+    }
+}

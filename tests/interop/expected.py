@@ -31,7 +31,23 @@ def elevate(h):
     return out
 
 
+def intervals(curve):
+    """The parameter interval of each segment ratbez evaluates: a segment's own, or a B-spline's non-empty
+    knot spans (its Bézier segments)."""
+    if "bspline" in curve:
+        b = curve["bspline"]
+        p, n = b["degree"], len(b["points"])
+        k = b["knots"]
+        return [[k[i], k[i + 1]] for i in range(p, n) if k[i + 1] > k[i]]
+    return [s.get("interval", [i, i + 1]) for i, s in enumerate(curve["segments"])]
+
+
 def expected_bspline(curve):
+    """A `bspline` curve is written as it is: its own degree, poles, weights and knots."""
+    if "bspline" in curve:
+        b = curve["bspline"]
+        poles = [list(q) + [0.0] * (3 - len(q)) for q in b["points"]]
+        return b["degree"], poles, list(b["weights"]), list(b["knots"])
     segs = curve["segments"]
     p = max(len(s["points"]) - 1 for s in segs)
     poles, weights, knots = [], [], []

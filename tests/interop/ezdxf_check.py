@@ -12,7 +12,7 @@ import sys
 
 import ezdxf
 
-from expected import checks, expected_bspline
+from expected import checks, expected_bspline, intervals
 
 TOL = 1e-11
 
@@ -51,8 +51,7 @@ def main():
         w = list(sp.weights) if len(sp.weights) else [1.0] * len(poles)
         near([x / w[0] for x in w], [x / weights[0] for x in weights], 1, f"{what} weights")
         near(list(sp.knots), knots, max(abs(k) for k in knots), f"{what} knots")
-        for si, (seg, sev) in enumerate(zip(curve["segments"], ev["curves"][ci]["segments"])):
-            iv = seg.get("interval", [si, si + 1])
+        for si, (iv, sev) in enumerate(zip(intervals(curve), ev["curves"][ci]["segments"])):
             for smp in sev["samples"]:
                 t = smp["t"]
                 # Inside the span, where both sides of a C0 knot are not in question.

@@ -12,7 +12,7 @@ Exit 1 with the first disagreement."""
 import json
 import sys
 
-from expected import checks, expected_bspline
+from expected import checks, expected_bspline, intervals
 
 from OCP.BRep import BRep_Tool
 from OCP.GeomAdaptor import GeomAdaptor_Curve
@@ -90,13 +90,13 @@ def main():
             near([g.X(), g.Y(), g.Z()], q, size, f"{what} pole {i}")
             near([bs.Weight(i + 1) / bs.Weight(1)], [w / weights[0]], 1, f"{what} weight {i}")
         near(occ_knots(bs), knots, max(abs(k) for k in knots), f"{what} knots")
-        for si, (seg, sev) in enumerate(zip(curve["segments"], ev["curves"][ci]["segments"])):
-            iv = seg.get("interval", [si, si + 1])
+        k0 = bs.FirstUKnotIndex()
+        for si, (iv, sev) in enumerate(zip(intervals(curve), ev["curves"][ci]["segments"])):
             for smp in sev["samples"]:
                 u = iv[0] + smp["t"] * (iv[1] - iv[0])
                 pnt, d1 = gp_Pnt(), gp_Vec()
                 # On the segment's own span: at a C0 knot the two sides' derivatives differ.
-                bs.LocalD1(u, si + 1, si + 2, pnt, d1)
+                bs.LocalD1(u, k0 + si, k0 + si + 1, pnt, d1)
                 near([pnt.X(), pnt.Y(), pnt.Z()], smp["point"], size, f"{what} segment {si} point at u = {u}")
                 near([d1.X(), d1.Y(), d1.Z()], smp["d1"], size / (iv[1] - iv[0]), f"{what} segment {si} X' at u = {u}")
     surfaces = doc.get("surfaces", [])

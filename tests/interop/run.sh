@@ -26,4 +26,12 @@ for doc in assets/*.json; do
     "$bin" export "$doc" -o "$out/$name.dxf" > /dev/null 2>&1
     python3 tests/interop/ezdxf_check.py "$doc" "$out/$name.dxf" "$out/$name.eval.json"
 done
+# Real files' B-splines through import → fair → export: the same knots and poles, C^(p−k) at every knot.
+for file in tests/fixtures/occt-shapes.step tests/fixtures/occt-shapes.igs tests/fixtures/ezdxf-curves.dxf tests/fixtures/real/*.dxf; do
+    name=$(basename "$file")
+    scale=$("$bin" import "$file" -o "$out/$name.json" 2>/dev/null | python3 -c "import json, sys; print(json.load(sys.stdin)['scale'])")
+    "$bin" fair "$out/$name.json" -o "$out/$name.faired.json" > /dev/null
+    "$bin" export "$out/$name.faired.json" -o "$out/faired-$name" > /dev/null 2>&1
+    python3 tests/interop/bspline_round_trip.py "$file" "$out/faired-$name" "$scale"
+done
 echo "interop: done in $(( $(date +%s) - start )) s"

@@ -603,7 +603,9 @@ fn weights_on_their_bound_are_marked_in_the_panel_and_on_the_canvas() {
 fn scratch_import(name: &str) -> PathBuf {
     let bytes = std::fs::read(fixture(name)).unwrap();
     let format = ratbez_exchange::Format::from_path(&fixture(name)).unwrap();
-    let (doc, _) = ratbez_exchange::import(&bytes, format).unwrap();
+    let (mut doc, _) = ratbez_exchange::import(&bytes, format).unwrap();
+    // As the editor edits it: B-spline curves as their Bézier segments.
+    doc.split_bsplines().unwrap();
     let p = scratch("import").join(format!("{name}.json"));
     std::fs::write(&p, doc.to_json()).unwrap();
     p

@@ -24,7 +24,14 @@ fn an_imported_file_opens_unsaved_and_ready_to_fair_and_exports_back() {
     let ctx = egui::Context::default();
     let mut app = EditorApp::new(None, Recent::default());
     app.act(ShellAction::Import(fixture("occt-shapes.step")).into(), &ctx);
-    assert_eq!(app.session.status.level, Level::Info, "{:?}", app.session.status);
+    // Its B-spline curve is edited as its Bézier segments, and the status says so.
+    assert_eq!(app.session.status.level, Level::Warning, "{:?}", app.session.status);
+    assert!(app
+        .session
+        .status
+        .text
+        .contains("1 B-spline curve (\"curve #50\") shown and edited as its exact Bézier segments"));
+    assert!(app.session.doc.document().curves.iter().all(|c| c.bspline.is_none()));
     let doc = app.session.doc.document().clone();
     assert_eq!((doc.curves.len(), doc.surfaces.len()), (4, 1));
     assert!(app.session.path.is_none(), "Save asks where: the JSON is a new file");
@@ -76,7 +83,8 @@ fn a_bad_file_is_a_visible_message_and_the_document_stays() {
 #[test]
 fn a_cad_file_on_the_command_line_or_through_open_is_imported() {
     let app = EditorApp::new(Some(fixture("ezdxf-curves.dxf")), Recent::default());
-    assert_eq!(app.session.status.level, Level::Info, "{:?}", app.session.status);
+    assert_eq!(app.session.status.level, Level::Warning, "{:?}", app.session.status);
+    assert!(app.session.status.text.contains("2 B-spline curves"), "{:?}", app.session.status);
     assert_eq!(app.session.doc.document().curves.len(), 9);
     assert!(app.session.path.is_none());
     let mut app = EditorApp::new(None, Recent::default());

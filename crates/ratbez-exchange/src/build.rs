@@ -1,14 +1,15 @@
 //! What an import found, assembled into a ratbez document, and the summary the CLI prints.
 
+use ratbez_core::bspline::BSplineCurve;
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{
-    CriterionName, CurveDoc, Document, FairingSpec, PatchDoc, SegmentDoc, SurfaceCriterionName, SurfaceDoc,
+    BSplineDoc, CriterionName, CurveDoc, Document, FairingSpec, PatchDoc, SegmentDoc, SurfaceCriterionName, SurfaceDoc,
     SurfaceFairingSpec, WeightBoundsSetting, DEFAULT_WEIGHT_BOUNDS, VERSION,
 };
 use ratbez_core::patch::TensorPatch;
 
 use crate::error::Result;
-use crate::nurbs::PatchLayout;
+use crate::nurbs::{NurbsCurve, PatchLayout};
 
 /// An entity that was not imported, and why.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,8 +45,10 @@ pub struct ImportReport {
     pub contexts: Vec<ContextUnit>,
     /// Curves made.
     pub curves: usize,
-    /// Their segments.
+    /// Their segments (a B-spline's: its non-empty knot spans).
     pub segments: usize,
+    /// How many of the curves are B-splines kept as such.
+    pub bsplines: usize,
     /// Surfaces made.
     pub surfaces: usize,
     /// Their patches.
@@ -115,6 +118,30 @@ impl Builder {
         let fairing = imported_curve_fairing();
         self.report.curve_fairing.get_or_insert_with(|| fairing.clone());
         self.doc().curves.push(CurveDoc { name, closed, segments, bspline: None, fairing: Some(fairing) });
+    }
+
+    /// Add a B-spline curve as it is (its own knots, poles and weights: export writes it back the same), or
+    /// as its Bézier segments where ratbez's B-spline refuses it (an interior knot of multiplicity p + 1,
+    /// which breaks the curve apart); `what` names the entity in errors.
+    pub fn nurbs_curve(&mut self, name: String, c: &NurbsCurve, what: &str) -> Result<()> {
+        let b = match BSplineCurve::new(c.degree, c.knots.clone(), c.poles.clone(), c.weights.clone()) {
+            Ok(b) => b,
+            Err(_) => {
+                let segs = c.to_segments(what)?;
+                self.curve(name, segs);
+                return Ok(());
+            }
+        };
+        let segs = b.to_segments().map_err(|e| crate::error::ExchangeError::entity(what, e.to_string()))?;
+        self.report.curves += 1;
+        self.report.bsplines += 1;
+        self.report.segments += segs.len();
+        let fairing = imported_curve_fairing();
+        self.report.curve_fairing.get_or_insert_with(|| fairing.clone());
+        let bspline = Some(BSplineDoc::from_curve(&b, false));
+        let closed = closes(&segs);
+        self.doc().curves.push(CurveDoc { name, closed, segments: Vec::new(), bspline, fairing: Some(fairing) });
+        Ok(())
     }
 
     /// Add a surface: a grid of patches (one patch: no grid).

@@ -5,8 +5,18 @@ use ratbez_core::document::{Document, Patch, Surface};
 use crate::error::{ExchangeError, Result};
 use crate::nurbs::{triangle_as_tensor, NurbsCurve, NurbsSurface, PatchLayout};
 
-/// Curve `i` of `doc` as one rational B-spline (see [`NurbsCurve::from_segments`]).
+/// Curve `i` of `doc` as one rational B-spline: a `bspline` curve as it is (the same knots and poles it
+/// was read with), segments joined by [`NurbsCurve::from_segments`].
 pub fn curve_nurbs(doc: &Document, i: usize) -> Result<NurbsCurve> {
+    let path = ratbez_core::document::curve_path(i, &doc.curves[i]);
+    if let Some(b) = doc.curves[i].to_bspline(&path)? {
+        return Ok(NurbsCurve {
+            degree: b.degree(),
+            knots: b.knots().to_vec(),
+            poles: b.points().to_vec(),
+            weights: b.weights().to_vec(),
+        });
+    }
     let c = doc.composite(i)?;
     NurbsCurve::from_segments(c.segments()).map_err(|e| match e {
         ExchangeError::Export { reason, .. } => {

@@ -144,7 +144,7 @@ END-ISO-10303-21;
     assert_eq!(contexts, [("inch", 25.4), ("centimetre", 10.0)]);
     let end = |name: &str| {
         let c = doc.curves.iter().find(|c| c.name == name).unwrap();
-        c.segments.last().unwrap().points.last().unwrap().clone()
+        c.bspline.as_ref().expect("a B-spline stays one").points.last().unwrap().clone()
     };
     let (inches, centimetres) = (end("inches"), end("centimetres"));
     assert_near!(inches.as_slice(), [3.0 * 25.4, 0.0, 0.0].as_slice(), 1e-12);

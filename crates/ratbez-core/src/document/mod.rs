@@ -182,6 +182,30 @@ impl Document {
         c.to_composite(&curve_path(i, c))
     }
 
+    /// Every `bspline` curve replaced by its exact Bézier segments (each on its knot span), for tools that
+    /// want segments only; returns how many curves were split. Nothing else changes.
+    pub fn split_bsplines(&mut self) -> Result<usize> {
+        let mut split = 0;
+        for i in 0..self.curves.len() {
+            let path = curve_path(i, &self.curves[i]);
+            let Some(b) = self.curves[i].to_bspline(&path)? else { continue };
+            let planar = self.curves[i].bspline.as_ref().is_some_and(|d| d.points.iter().all(|p| p.len() == 2));
+            let coords = |q: DVec3| if planar { vec![q.x, q.y] } else { q.to_array().to_vec() };
+            let segments = b.to_segments()?;
+            self.curves[i].segments = segments
+                .iter()
+                .map(|s| SegmentDoc {
+                    points: s.points().iter().map(|&q| coords(q)).collect(),
+                    weights: s.weights().to_vec(),
+                    interval: Some(s.interval()),
+                })
+                .collect();
+            self.curves[i].bspline = None;
+            split += 1;
+        }
+        Ok(split)
+    }
+
     /// Surface `i`, validated.
     pub fn surface(&self, i: usize) -> Result<Surface> {
         let s = self.surfaces.get(i).ok_or_else(|| CoreError::NoSuchElement {

@@ -49,12 +49,16 @@ impl Session {
                     report.surfaces,
                     if fairing.is_empty() { "none".to_string() } else { fairing.join(", ") }
                 );
+                if let Some(n) = self.bspline_note.take() {
+                    msg += &format!("; {n}");
+                }
                 if !report.skipped.is_empty() {
                     let names: Vec<String> =
                         report.skipped.iter().map(|s| format!("{} ({})", s.entity, s.reason)).collect();
                     msg += &format!("; skipped {}: {}", names.len(), names.join("; "));
                 }
-                self.status = if report.skipped.is_empty() { Status::info(msg) } else { Status::warn(msg) };
+                let warn = !report.skipped.is_empty() || report.bsplines > 0;
+                self.status = if warn { Status::warn(msg) } else { Status::info(msg) };
                 true
             }
             Err(e) => {

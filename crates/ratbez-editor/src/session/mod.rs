@@ -81,11 +81,40 @@ pub struct Session {
     /// What the title says of a document that has no file yet (an import names its source).
     pub untitled: Option<String>,
     geometry: Geometry,
+    /// Set when the last document replaced had B-spline curves, which the editor edits as their Bézier
+    /// segments: what the status must say once the caller has said what it did.
+    pub bspline_note: Option<String>,
+}
+
+/// `doc` as the editor edits it: every `bspline` curve as its exact Bézier segments (the editor edits
+/// segments; `ratbez fair` and the exchange formats keep B-splines), with the note that says so, or the
+/// document unchanged where it has none or they cannot be split (validation then reports them).
+fn editable(mut doc: Document) -> (Document, Option<String>) {
+    let names: Vec<String> =
+        doc.curves.iter().filter(|c| c.bspline.is_some()).map(|c| format!("{:?}", c.name)).collect();
+    if names.is_empty() {
+        return (doc, None);
+    }
+    match doc.split_bsplines() {
+        Ok(n) => (
+            doc,
+            Some(format!(
+                "{n} B-spline curve{} ({}) shown and edited as {} exact Bézier segments: saving writes segments \
+                 (the command line keeps B-splines: ratbez fair)",
+                if n == 1 { "" } else { "s" },
+                names.join(", "),
+                if n == 1 { "its" } else { "their" }
+            )),
+        ),
+        Err(_) => (doc, None),
+    }
 }
 
 impl Session {
     /// A session on `doc`.
     pub fn new(doc: Document, path: Option<PathBuf>, status: Status, recent: Recent) -> Self {
+        let (doc, note) = editable(doc);
+        let status = note.map_or(status, Status::warn);
         let mut s = Session {
             doc: EditorDocument::new(doc),
             path,
@@ -93,6 +122,7 @@ impl Session {
             recent,
             untitled: None,
             geometry: Geometry::default(),
+            bspline_note: None,
         };
         s.refresh();
         s
@@ -172,7 +202,10 @@ impl Session {
             Ok(d) => {
                 self.replace_with(d, Some(storage::canonical(p)));
                 self.recent.add(p);
-                self.status = Status::info(format!("opened {}", p.display()));
+                self.status = match self.bspline_note.take() {
+                    Some(n) => Status::warn(format!("opened {}: {n}", p.display())),
+                    None => Status::info(format!("opened {}", p.display())),
+                };
                 true
             }
             Err(e) => {
@@ -184,10 +217,14 @@ impl Session {
 
     /// A fresh history on `doc`.
     pub fn replace_with(&mut self, doc: Document, path: Option<PathBuf>) {
+        let (doc, note) = editable(doc);
         self.doc = EditorDocument::new(doc);
         self.path = path;
         self.untitled = None;
         self.refresh();
+        if let Some(n) = note {
+            self.bspline_note = Some(n);
+        }
     }
 
     /// Save atomically to `p`; true on success (the status says what happened).

@@ -163,6 +163,21 @@ enum NoCurve {
     Unsupported(&'static str),
 }
 
+/// A SPLINE given by control points as its B-spline, unscaled (`None` for any other entity).
+fn spline_nurbs(e: &Entity) -> Option<NurbsCurve> {
+    let EntityType::Spline(s) = &e.specific else { return None };
+    if s.control_points.is_empty() {
+        return None;
+    }
+    let n = s.control_points.len();
+    Some(NurbsCurve {
+        degree: s.degree_of_curve.max(0) as usize,
+        knots: s.knot_values.clone(),
+        poles: s.control_points.iter().map(p3).collect(),
+        weights: if s.weight_values.is_empty() { vec![1.0; n] } else { s.weight_values.clone() },
+    })
+}
+
 /// The segments of one curve entity, unscaled.
 fn curve(e: &Entity) -> std::result::Result<Result<Vec<RationalBezier>>, NoCurve> {
     let what = label(e);
@@ -172,15 +187,7 @@ fn curve(e: &Entity) -> std::result::Result<Result<Vec<RationalBezier>>, NoCurve
             if s.control_points.is_empty() {
                 return Err(NoCurve::Unsupported("a SPLINE given by fit points only: its curve depends on the fitting method (ratbez reads control points)"));
             }
-            let n = s.control_points.len();
-            let weights = if s.weight_values.is_empty() { vec![1.0; n] } else { s.weight_values.clone() };
-            let c = NurbsCurve {
-                degree: s.degree_of_curve.max(0) as usize,
-                knots: s.knot_values.clone(),
-                poles: s.control_points.iter().map(p3).collect(),
-                weights,
-            };
-            c.to_segments(&what)
+            spline_nurbs(e).expect("a SPLINE with control points").to_segments(&what)
         }
         // Degenerate entities (stray points drawn as lines or circles) are skipped by name, not fatal.
         EntityType::Line(l) if l.p1 == l.p2 => return Err(NoCurve::Unsupported("a line of zero length")),
@@ -409,6 +416,17 @@ pub fn read_dxf(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     }
     let mut per_layer: HashMap<String, usize> = HashMap::new();
     for Placed { entity: e, map, layer } in placed {
+        // A SPLINE stays one B-spline, its poles placed (an affine map moves a B-spline by its poles).
+        if let Some(mut c) = spline_nurbs(e) {
+            c.poles.iter_mut().for_each(|p| *p = map.transform_point3(*p) * scale);
+            let k = per_layer.entry(layer.clone()).or_insert(0);
+            *k += 1;
+            let name = if *k == 1 { layer } else { format!("{layer} {k}") };
+            if let Err(err) = b.nurbs_curve(name, &c, &label(e)) {
+                b.skip(label(e), format!("not read: {err}"));
+            }
+            continue;
+        }
         match curve(e) {
             Err(NoCurve::NotACurve) => b.skip(
                 label(e),

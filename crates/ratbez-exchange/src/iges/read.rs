@@ -123,9 +123,8 @@ impl Reader<'_> {
         }
     }
 
-    /// A rational B-spline curve (126), cut to its parameter range where that is inside the knots'.
-    fn bspline_curve(&self, e: &Entry) -> Result<Vec<RationalBezier>> {
-        let what = label(e);
+    /// A rational B-spline curve (126) as its poles, weights and knots, with the parameter range [V0, V1].
+    fn nurbs_126(&self, e: &Entry) -> Result<(NurbsCurve, [f64; 2])> {
         let (k, m) = (int(e, 0)?, int(e, 1)?);
         let n = k + 1;
         need(e, 6 + (n + m + 1) + 4 * n + 2)?;
@@ -137,8 +136,24 @@ impl Reader<'_> {
         let poles = (0..n)
             .map(|i| self.place(e, DVec3::new(num(e, p0 + 3 * i)?, num(e, p0 + 3 * i + 1)?, num(e, p0 + 3 * i + 2)?)))
             .collect::<Result<Vec<_>>>()?;
-        let (v0, v1) = (num(e, p0 + 3 * n)?, num(e, p0 + 3 * n + 1)?);
-        let c = NurbsCurve { degree: m, knots, poles, weights };
+        let range = [num(e, p0 + 3 * n)?, num(e, p0 + 3 * n + 1)?];
+        Ok((NurbsCurve { degree: m, knots, poles, weights }, range))
+    }
+
+    /// A 126 whose parameter range is its knots' (or says nothing: V0 = V1), as the B-spline it is;
+    /// `None` for one cut to a smaller range (read as its segments).
+    fn whole_bspline(&self, e: &Entry) -> Result<Option<NurbsCurve>> {
+        let (c, [v0, v1]) = self.nurbs_126(e)?;
+        c.validate(&label(e))?;
+        let [a, b] = c.domain();
+        let whole = v0 == v1 || (v0 <= a + 1e-12 * (b - a) && v1 >= b - 1e-12 * (b - a));
+        Ok(whole.then_some(c))
+    }
+
+    /// A rational B-spline curve (126), cut to its parameter range where that is inside the knots'.
+    fn bspline_curve(&self, e: &Entry) -> Result<Vec<RationalBezier>> {
+        let what = label(e);
+        let (c, [v0, v1]) = self.nurbs_126(e)?;
         let segs = c.to_segments(&what)?;
         let [a, b] = c.domain();
         // V0 = V1 (a Solid Edge file writes 0, 0) says nothing of the range: OpenCASCADE then takes the
@@ -363,9 +378,14 @@ pub fn read_iges(bytes: &[u8]) -> Result<(Document, ImportReport)> {
                     b.skip(label(e), "a line of zero length");
                     continue;
                 }
-                match r.curve(e, 0) {
-                    Ok(segs) => b.curve(name, segs),
-                    Err(why) => b.skip(label(e), format!("not read: {why}")),
+                // A whole B-spline stays one (its knots and poles kept for export).
+                let whole = if e.kind == 126 { r.whole_bspline(e) } else { Ok(None) };
+                let kept = whole.and_then(|c| match c {
+                    Some(c) => b.nurbs_curve(name, &c, &label(e)),
+                    None => r.curve(e, 0).map(|segs| b.curve(name, segs)),
+                });
+                if let Err(why) = kept {
+                    b.skip(label(e), format!("not read: {why}"));
                 }
             }
             128 if !part_of.contains(&e.de) => match r.surface(e) {

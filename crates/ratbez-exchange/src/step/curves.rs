@@ -31,14 +31,37 @@ pub const CURVE_ENTITIES: &[&str] = &[
 pub const UNSUPPORTED_CURVES: &[&str] =
     &["OFFSET_CURVE_3D", "OFFSET_CURVE_2D", "HYPERBOLA", "PARABOLA", "CLOTHOID", "PCURVE"];
 
+/// The STEP entities that are one B-spline curve.
+const BSPLINE_CURVES: [&str; 5] =
+    ["B_SPLINE_CURVE", "B_SPLINE_CURVE_WITH_KNOTS", "BEZIER_CURVE", "UNIFORM_CURVE", "QUASI_UNIFORM_CURVE"];
+
 impl Model<'_> {
+    /// Curve entity `e` as the B-spline it is, or `None` when it is not one: a B-spline entity, or a
+    /// TRIMMED_CURVE of one over its whole domain in its own sense (as OpenCASCADE writes every B-spline).
+    pub fn bspline_entity(&self, e: &Entity) -> Option<Result<NurbsCurve>> {
+        if BSPLINE_CURVES.iter().any(|n| e.is(n)) {
+            return Some(self.bspline(e));
+        }
+        if e.name() != "TRIMMED_CURVE" {
+            return None;
+        }
+        let basis = self.get(e.reference("TRIMMED_CURVE", 1).ok()?, e).ok()?;
+        if !BSPLINE_CURVES.iter().any(|n| basis.is(n)) || !e.boolean("TRIMMED_CURVE", 4).ok()? {
+            return None;
+        }
+        let t1 = self.trim(e, &basis, e.list("TRIMMED_CURVE", 2).ok()?).ok()?;
+        let t2 = self.trim(e, &basis, e.list("TRIMMED_CURVE", 3).ok()?).ok()?;
+        let c = self.bspline(&basis).ok()?;
+        c.validate(&e.label()).ok()?;
+        let [a, b] = c.domain();
+        let tol = 1e-12 * (b - a);
+        ((t1 - a).abs() <= tol && (t2 - b).abs() <= tol).then_some(Ok(c))
+    }
+
     /// The segments of curve entity `e` (their intervals the entity's parameter).
     pub fn curve(&self, e: &Entity) -> Result<Vec<RationalBezier>> {
-        if ["B_SPLINE_CURVE", "B_SPLINE_CURVE_WITH_KNOTS", "BEZIER_CURVE", "UNIFORM_CURVE", "QUASI_UNIFORM_CURVE"]
-            .iter()
-            .any(|n| e.is(n))
-        {
-            return self.bspline(e)?.to_segments(&e.label());
+        if let Some(c) = self.bspline_entity(e) {
+            return c?.to_segments(&e.label());
         }
         match e.name() {
             "LINE" => Err(e.err("an unbounded LINE (only a TRIMMED_CURVE of a line has an end)")),

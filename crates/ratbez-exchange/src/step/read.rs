@@ -55,9 +55,13 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
             continue;
         }
         let m = model(id);
-        match m.curve(&e) {
-            Ok(segs) => b.curve(name_of(&m, &e, "curve"), segs),
-            Err(err) => b.skip(e.label(), reason_of(err)),
+        // A B-spline stays one (its knots and poles kept for export); every other curve is segments.
+        let kept = match m.bspline_entity(&e) {
+            Some(nurbs) => nurbs.and_then(|c| b.nurbs_curve(name_of(&m, &e, "curve"), &c, &e.label())),
+            None => m.curve(&e).map(|segs| b.curve(name_of(&m, &e, "curve"), segs)),
+        };
+        if let Err(err) = kept {
+            b.skip(e.label(), reason_of(err));
         }
     }
     for id in surfaces {
