@@ -3,9 +3,9 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use ratbez_core::bspline::BSplineCurve;
-use ratbez_core::document::{CriterionName, FairingSpec};
+use ratbez_core::document::{CriterionName, FairingSpec, WeightBoundsSetting};
 use ratbez_core::{DVec3, ElementPath};
-use ratbez_opt::bspline::fair_bspline;
+use ratbez_opt::bspline::{bspline_criterion, fair_bspline};
 use ratbez_opt::SolveOptions;
 
 /// A clamped uniform cubic through 1,000 poles on a wave with a slowly varying amplitude and pitch.
@@ -21,13 +21,24 @@ pub fn wave(n: usize) -> BSplineCurve {
 
 fn bench(c: &mut Criterion) {
     let curve = wave(1000);
-    let spec = FairingSpec::new(CriterionName::StiffnessIntegral);
     let what = ElementPath::element("B-spline");
-    let (_, r) = fair_bspline(&curve, &spec, &SolveOptions::default(), &what).unwrap();
-    assert!(r.is_verified_minimum(), "{:?}: {}", r.outcome, r.termination);
-    eprintln!("1,000-pole cubic: {} → {} in {} iterations ({:?})", r.before, r.after, r.iterations, r.outcome);
-    c.bench_function("bspline/fair 1000-pole cubic stiffness-integral", |b| {
-        b.iter(|| fair_bspline(black_box(&curve), &spec, &SolveOptions::default(), &what).unwrap())
+    let bounded = FairingSpec::new(CriterionName::StiffnessIntegral);
+    let unbounded = FairingSpec { weight_bounds: Some(WeightBoundsSetting::Unbounded), ..bounded.clone() };
+    for (name, spec) in [("default bounds", &bounded), ("unbounded", &unbounded)] {
+        let (_, r) = fair_bspline(&curve, spec, &SolveOptions::default(), &what).unwrap();
+        assert!(r.is_verified_minimum(), "{:?}: {}", r.outcome, r.termination);
+        eprintln!(
+            "1,000-pole cubic, {name}: {} → {} in {} iterations ({:?})",
+            r.before, r.after, r.iterations, r.outcome
+        );
+        c.bench_function(&format!("bspline/fair 1000-pole cubic stiffness-integral, {name}"), |b| {
+            b.iter(|| fair_bspline(black_box(&curve), spec, &SolveOptions::default(), &what).unwrap())
+        });
+    }
+    let crit = bspline_criterion(&curve, &bounded, &what).unwrap();
+    let w = vec![1.0; curve.points().len()];
+    c.bench_function("bspline/derivatives 1000-pole cubic stiffness-integral", |b| {
+        b.iter(|| crit.derivatives(black_box(&w)))
     });
 }
 

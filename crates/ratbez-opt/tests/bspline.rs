@@ -65,8 +65,8 @@ fn stiffness_integral(c: &BSplineCurve, alpha: f64, beta: f64) -> f64 {
 fn gradient_and_banded_hessian_match_central_differences() {
     let c = wavy(3, 6, true);
     let criteria = [
-        BSplineCriterion::new(&c, Integrand::Stiffness { alpha: 0.8, beta: 0.2 }, Nodes::Integral { panels: 2 }),
-        BSplineCriterion::new(&c, Integrand::Bending, Nodes::Integral { panels: 2 }),
+        BSplineCriterion::new(&c, Integrand::Stiffness { alpha: 0.8, beta: 0.2 }, Nodes::Integral { points: 16 }),
+        BSplineCriterion::new(&c, Integrand::Bending, Nodes::Integral { points: 16 }),
         BSplineCriterion::new(
             &c,
             Integrand::Stiffness { alpha: 1.0, beta: 0.5 },
@@ -92,6 +92,32 @@ fn gradient_and_banded_hessian_match_central_differences() {
                 assert!((fd - h.get(i, j)).abs() < tol, "∂²F/∂ω{i}∂ω{j}: {fd} vs {}", h.get(i, j));
                 if i.abs_diff(j) > 3 {
                     assert_eq!(h.get(i, j), 0.0);
+                }
+            }
+        }
+    }
+}
+
+/// The written-out stiffness derivatives (and the chunked sums) give the jets' numbers, over several chunks.
+#[test]
+fn written_out_derivatives_are_the_jets() {
+    for (p, spans) in [(3, 300), (2, 7), (5, 40)] {
+        let c = wavy(p, spans, true);
+        let w: Vec<f64> = (0..c.points().len()).map(|i| 1.0 + 0.4 * (i as f64 * 0.37).sin()).collect();
+        for beta in [0.2, 0.0] {
+            let crit =
+                BSplineCriterion::new(&c, Integrand::Stiffness { alpha: 0.8, beta }, Nodes::Integral { points: 8 });
+            let (f, g, h) = crit.derivatives(&w);
+            let (fj, gj, hj) = crit.derivatives_by_jets(&w);
+            assert!((f - fj).abs() <= 1e-12 * fj.abs(), "p={p}: {f} vs {fj}");
+            let gs = gj.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for i in 0..w.len() {
+                assert!((g[i] - gj[i]).abs() <= 1e-11 * gs, "p={p} ∂F/∂ω{i}");
+                for j in i.saturating_sub(p)..=i {
+                    assert!(
+                        (h.get(i, j) - hj.get(i, j)).abs() <= 1e-10 * (1.0 + hj.get(i, j).abs()),
+                        "p={p} ({i}, {j})"
+                    );
                 }
             }
         }

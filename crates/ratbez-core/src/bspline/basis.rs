@@ -10,11 +10,23 @@
 /// N_{i+1,r−1}; the derivatives come from N'_{i,r} = r [N_{i,r−1}/(U_{i+r} − U_i) − N_{i+1,r−1}/(U_{i+r+1} − U_{i+1})]
 /// applied d times to the table's lower-degree functions.
 pub fn basis_derivatives(knots: &[f64], k: usize, u: f64, p: usize, order: usize) -> Vec<f64> {
+    let mut ders = vec![0.0; (order + 1) * (p + 1)];
+    basis_derivatives_into(knots, k, u, p, &mut ders, &mut Vec::new());
+    ders
+}
+
+/// [`basis_derivatives`] written into `ders` ((order + 1) × (p + 1), every entry overwritten), with
+/// `scratch` as working memory (reused across calls, it makes a table of many nodes allocation-free).
+pub fn basis_derivatives_into(knots: &[f64], k: usize, u: f64, p: usize, ders: &mut [f64], scratch: &mut Vec<f64>) {
     // ndu[j][r] (j = row): upper triangle the basis functions of degree j, lower triangle the knot
-    // differences (right[r+1] + left[j−r]).
+    // differences (right[r+1] + left[j−r]); then left, right and the two rows of the derivative recursion.
     let w = p + 1;
-    let mut ndu = vec![0.0; w * w];
-    let (mut left, mut right) = (vec![0.0; w], vec![0.0; w]);
+    let order = ders.len() / w - 1;
+    scratch.clear();
+    scratch.resize(w * w + 4 * w, 0.0);
+    let (ndu, rest) = scratch.split_at_mut(w * w);
+    let (left, rest) = rest.split_at_mut(w);
+    let (right, rows) = rest.split_at_mut(w);
     ndu[0] = 1.0;
     for j in 1..=p {
         left[j] = u - knots[k + 1 - j];
@@ -28,12 +40,12 @@ pub fn basis_derivatives(knots: &[f64], k: usize, u: f64, p: usize, order: usize
         }
         ndu[j * w + j] = saved;
     }
-    let mut ders = vec![0.0; (order + 1) * w];
+    ders.fill(0.0);
     for j in 0..=p {
         ders[j] = ndu[j * w + p];
     }
     for r in 0..=p {
-        derivative_column(&ndu, p, r, order.min(p), &mut ders);
+        derivative_column(ndu, p, r, order.min(p), ders, rows);
     }
     // Multiply by p!/(p−d)!.
     let mut f = p as f64;
@@ -43,35 +55,35 @@ pub fn basis_derivatives(knots: &[f64], k: usize, u: f64, p: usize, order: usize
         }
         f *= p.saturating_sub(d) as f64;
     }
-    ders
 }
 
-/// The derivatives 1 … `top` of basis function r (column r of `ders`), before the factor p!/(p−d)!.
-fn derivative_column(ndu: &[f64], p: usize, r: usize, top: usize, ders: &mut [f64]) {
+/// The derivatives 1 … `top` of basis function r (column r of `ders`), before the factor p!/(p−d)!;
+/// `rows` holds the recursion's two rows (2 (p + 1) numbers).
+fn derivative_column(ndu: &[f64], p: usize, r: usize, top: usize, ders: &mut [f64], rows: &mut [f64]) {
     let w = p + 1;
     let (ri, pi) = (r as isize, p as isize);
     let at = |row: isize, col: isize| ndu[row as usize * w + col as usize];
-    let mut a = [vec![0.0; w], vec![0.0; w]];
-    let (mut s1, mut s2) = (0, 1);
-    a[0][0] = 1.0;
+    rows.fill(0.0);
+    let (mut s1, mut s2) = (0, w);
+    rows[0] = 1.0;
     for k in 1..=top {
         let ki = k as isize;
         let (rk, pk) = (ri - ki, pi - ki);
         let mut d = 0.0;
         if ri >= ki {
-            a[s2][0] = a[s1][0] / at(pk + 1, rk);
-            d = a[s2][0] * at(rk, pk);
+            rows[s2] = rows[s1] / at(pk + 1, rk);
+            d = rows[s2] * at(rk, pk);
         }
         let j1: isize = if rk >= -1 { 1 } else { -rk };
         let j2: isize = if ri - 1 <= pk { ki - 1 } else { pi - ri };
         for j in j1..=j2 {
             let j = j as usize;
-            a[s2][j] = (a[s1][j] - a[s1][j - 1]) / at(pk + 1, rk + j as isize);
-            d += a[s2][j] * at(rk + j as isize, pk);
+            rows[s2 + j] = (rows[s1 + j] - rows[s1 + j - 1]) / at(pk + 1, rk + j as isize);
+            d += rows[s2 + j] * at(rk + j as isize, pk);
         }
         if ri <= pk {
-            a[s2][k] = -a[s1][k - 1] / at(pk + 1, ri);
-            d += a[s2][k] * at(ri, pk);
+            rows[s2 + k] = -rows[s1 + k - 1] / at(pk + 1, ri);
+            d += rows[s2 + k] * at(ri, pk);
         }
         ders[k * w + r] = d;
         std::mem::swap(&mut s1, &mut s2);

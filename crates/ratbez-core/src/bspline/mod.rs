@@ -12,7 +12,7 @@ mod basis;
 mod convert;
 mod knots;
 
-pub use basis::basis_derivatives;
+pub use basis::{basis_derivatives, basis_derivatives_into};
 pub use knots::Continuity;
 
 use glam::{DVec3, DVec4};

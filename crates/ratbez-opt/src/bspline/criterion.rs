@@ -7,7 +7,7 @@
 //! with those p + 1 weights the density gives its exact gradient and Hessian, which land in the rows and
 //! columns k − p … k: the Hessian of the sum has half-bandwidth p.
 
-use ratbez_core::bspline::{basis_derivatives, BSplineCurve};
+use ratbez_core::bspline::{basis_derivatives_into, BSplineCurve};
 use ratbez_core::gauss;
 use ratbez_core::DVec3;
 
@@ -15,8 +15,16 @@ use super::band::BandMatrix;
 use crate::jet::{Jet, Real, V3};
 use crate::with_dim;
 
-/// Gauss–Legendre points per panel, as for segments.
-const GL_POINTS: usize = 8;
+/// Nodes summed by one task of the derivative evaluation.
+const CHUNK: usize = 1024;
+
+/// One chunk's sums over the weights lo … lo + g.len() − 1.
+struct Part {
+    lo: usize,
+    f: f64,
+    g: Vec<f64>,
+    h: BandMatrix,
+}
 
 /// What is evaluated at each node.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,10 +43,10 @@ pub enum Integrand {
 /// Where the nodes are.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Nodes {
-    /// Composite Gauss–Legendre over every span, `panels` panels a span: the integral criteria.
+    /// Gauss–Legendre on every span with `points` nodes: the integral criteria.
     Integral {
-        /// Panels per span.
-        panels: usize,
+        /// Nodes per span.
+        points: usize,
     },
     /// At the local parameters s0, s1 of every span (0 and 1: both sides of every knot), with the
     /// coefficients a0, a1: the stiffness criterion.
@@ -77,21 +85,25 @@ impl BSplineCriterion {
             coef: Vec::new(),
             table: Vec::new(),
         };
+        let mut scratch = Vec::new();
+        let row = 4 * (p + 1);
         for (k, [a, b]) in curve.spans() {
             for (u, coef) in node_params(nodes, a, b) {
                 c.first.push(k - p);
                 c.coef.push(coef);
-                c.table.extend(basis_derivatives(curve.knots(), k, u, p, 3));
+                let at = c.table.len();
+                c.table.resize(at + row, 0.0);
+                basis_derivatives_into(curve.knots(), k, u, p, &mut c.table[at..], &mut scratch);
             }
         }
         c
     }
 
-    /// The same criterion with `panels` panels a span (integral criteria; point criteria are returned as
+    /// The same criterion with `points` nodes a span (integral criteria; point criteria are returned as
     /// they are).
-    pub fn with_panels(&self, curve: &BSplineCurve, panels: usize) -> Self {
+    pub fn with_points(&self, curve: &BSplineCurve, points: usize) -> Self {
         match self.nodes {
-            Nodes::Integral { .. } => Self::new(curve, self.integrand, Nodes::Integral { panels }),
+            Nodes::Integral { .. } => Self::new(curve, self.integrand, Nodes::Integral { points }),
             Nodes::Points { .. } => self.clone(),
         }
     }
@@ -128,19 +140,87 @@ impl BSplineCriterion {
         (f, g, h)
     }
 
+    /// The sums over the nodes, chunk by chunk on rayon's pool: each chunk of [`CHUNK`] nodes sums into
+    /// its own band over the weights it touches, and the chunks are added in order, so the result does
+    /// not depend on the number of threads.
     fn accumulate<const N: usize>(&self, w: &[f64], f: &mut f64, g: &mut [f64], h: &mut BandMatrix) {
-        for (i, (&first, &c)) in self.first.iter().zip(&self.coef).enumerate() {
-            let t = &self.table[i * 4 * N..(i + 1) * 4 * N];
-            let local: [Jet<N>; N] = std::array::from_fn(|j| Jet::var(w[first + j], j));
-            let d = self.density(first, t, &local);
-            *f += c * d.v;
-            for a in 0..N {
-                g[first + a] += c * d.g[a];
-                for b in a..N {
-                    h.add(first + b, first + a, c * d.h[a][b]);
+        use rayon::prelude::*;
+        let chunks = self.first.len().div_ceil(CHUNK);
+        let parts: Vec<Part> = (0..chunks).into_par_iter().map(|k| self.chunk::<N>(w, k)).collect();
+        for part in parts {
+            *f += part.f;
+            for (a, v) in part.g.iter().enumerate() {
+                g[part.lo + a] += v;
+            }
+            for a in 0..part.g.len() {
+                for b in a.saturating_sub(N - 1)..=a {
+                    h.add(part.lo + a, part.lo + b, part.h.get(a, b));
                 }
             }
         }
+    }
+
+    /// Chunk k's sums over the weights it touches.
+    fn chunk<const N: usize>(&self, w: &[f64], k: usize) -> Part {
+        let range = k * CHUNK..((k + 1) * CHUNK).min(self.first.len());
+        let lo = self.first[range.start];
+        let hi = self.first[range.end - 1] + N;
+        let mut part = Part { lo, f: 0.0, g: vec![0.0; hi - lo], h: BandMatrix::zeros(hi - lo, N - 1) };
+        for i in range {
+            let (first, c) = (self.first[i], self.coef[i]);
+            let t = &self.table[i * 4 * N..(i + 1) * 4 * N];
+            let (v, dg, dh) = self.node_derivatives::<N>(first, t, &w[first..first + N]);
+            part.f += c * v;
+            let at = first - lo;
+            for a in 0..N {
+                part.g[at + a] += c * dg[a];
+                for b in a..N {
+                    part.h.add(at + b, at + a, c * dh[a][b]);
+                }
+            }
+        }
+        part
+    }
+
+    /// The density at one node with its gradient and upper Hessian in the span's N weights: the written-out
+    /// derivatives for the stiffness, jets for the bending.
+    fn node_derivatives<const N: usize>(&self, first: usize, t: &[f64], w: &[f64]) -> (f64, [f64; N], [[f64; N]; N]) {
+        match self.integrand {
+            Integrand::Stiffness { alpha, beta } => super::stiffness_kernel::stiffness_node::<N>(
+                t,
+                &self.points[first..first + N],
+                w,
+                [alpha, beta],
+                self.top(),
+            ),
+            Integrand::Bending => {
+                let local: [Jet<N>; N] = std::array::from_fn(|j| Jet::var(w[j], j));
+                let d = self.density(first, t, &local);
+                (d.v, d.g, d.h)
+            }
+        }
+    }
+
+    /// F, ∇F and ∇²F by jets for every integrand (the reference the written-out derivatives are tested
+    /// against).
+    pub fn derivatives_by_jets(&self, w: &[f64]) -> (f64, Vec<f64>, BandMatrix) {
+        let p = self.degree;
+        let (mut f, mut g, mut h) = (0.0, vec![0.0; w.len()], BandMatrix::zeros(w.len(), p));
+        with_dim!(p + 1, N => {
+            for (i, (&first, &c)) in self.first.iter().zip(&self.coef).enumerate() {
+                let t = &self.table[i * 4 * N..(i + 1) * 4 * N];
+                let local: [Jet<N>; N] = std::array::from_fn(|j| Jet::var(w[first + j], j));
+                let d = self.density(first, t, &local);
+                f += c * d.v;
+                for a in 0..N {
+                    g[first + a] += c * d.g[a];
+                    for b in a..N {
+                        h.add(first + b, first + a, c * d.h[a][b]);
+                    }
+                }
+            }
+        });
+        (f, g, h)
     }
 
     /// The density at a node of the span whose weights start at `first`, with basis table `t`.
@@ -188,15 +268,10 @@ impl BSplineCriterion {
 /// The nodes of span [a, b] with their coefficients.
 fn node_params(nodes: Nodes, a: f64, b: f64) -> Vec<(f64, f64)> {
     match nodes {
-        Nodes::Integral { panels } => {
-            let (x, wts) = gauss::rule(GL_POINTS);
-            let h = (b - a) / panels as f64;
-            let mut out = Vec::with_capacity(panels * GL_POINTS);
-            for q in 0..panels {
-                let c = a + (q as f64 + 0.5) * h;
-                out.extend(x.iter().zip(wts).map(|(xi, wi)| (c + 0.5 * h * xi, wi * 0.5 * h)));
-            }
-            out
+        Nodes::Integral { points } => {
+            let (x, wts) = gauss::rule(points);
+            let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+            x.iter().zip(wts).map(|(xi, wi)| (c + h * xi, wi * h)).collect()
         }
         Nodes::Points { at, coef } => {
             at.iter().zip(coef).filter(|(_, c)| *c != 0.0).map(|(s, c)| (a + s * (b - a), c)).collect()

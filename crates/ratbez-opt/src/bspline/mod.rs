@@ -19,6 +19,7 @@
 pub mod band;
 mod criterion;
 mod newton;
+mod stiffness_kernel;
 
 pub use criterion::{BSplineCriterion, Integrand, Nodes};
 
@@ -49,9 +50,9 @@ pub fn normal_form(curve: &BSplineCurve, fixed: &[usize]) -> (Vec<f64>, Vec<usiz
     (weights, free)
 }
 
-/// The criterion of `spec` on `curve`, sized at its weights (integral criteria: panels doubled until the
-/// rule agrees with one of twice as many to 1e-11 relative; [`fair_bspline`] checks the rule again at the
-/// result, where it matters, and re-solves on a finer one if it has to).
+/// The criterion of `spec` on `curve`, sized at its weights (integral criteria: the Gauss–Legendre rule of
+/// every span grown until it agrees with the next larger one to 1e-11 relative; [`fair_bspline`] checks
+/// the rule again at the result, where it matters, and re-solves on a finer one if it has to).
 pub fn bspline_criterion(curve: &BSplineCurve, spec: &FairingSpec, what: &ElementPath) -> Result<BSplineCriterion> {
     if curve.degree() > MAX_FAIRED_DEGREE {
         return Err(OptError::BadSettings {
@@ -64,8 +65,8 @@ pub fn bspline_criterion(curve: &BSplineCurve, spec: &FairingSpec, what: &Elemen
     }
     let stiffness = Integrand::Stiffness { alpha: spec.alpha(), beta: spec.beta() };
     let (integrand, nodes) = match spec.criterion {
-        CriterionName::StiffnessIntegral => (stiffness, Nodes::Integral { panels: 1 }),
-        CriterionName::BendingIntegral => (Integrand::Bending, Nodes::Integral { panels: 1 }),
+        CriterionName::StiffnessIntegral => (stiffness, Nodes::Integral { points: RULES[0] }),
+        CriterionName::BendingIntegral => (Integrand::Bending, Nodes::Integral { points: RULES[0] }),
         CriterionName::Stiffness => {
             let at = match spec.at() {
                 At::Ends => [0.0, 1.0],
@@ -87,19 +88,25 @@ pub fn bspline_criterion(curve: &BSplineCurve, spec: &FairingSpec, what: &Elemen
     Ok(c)
 }
 
-/// Panels doubled until the rule agrees with one of twice as many to 1e-11 relative at `w` (up to 64).
-fn refine(c: &mut BSplineCriterion, curve: &BSplineCurve, w: &[f64]) {
-    while let Nodes::Integral { panels } = c.nodes {
-        if panels >= 64 {
-            break;
-        }
-        let finer = c.with_panels(curve, 2 * panels);
+/// The Gauss–Legendre rules tried on every span, in order: a span's integrand is analytic (ω > 0), so the
+/// error of a rule falls geometrically with its points and the next rule's value measures it.
+const RULES: [usize; 7] = [8, 12, 16, 24, 32, 48, 64];
+
+/// The rule grown until it agrees with the next one to 1e-11 relative at `w` (64 points at most): returns
+/// whether it grew.
+fn refine(c: &mut BSplineCriterion, curve: &BSplineCurve, w: &[f64]) -> bool {
+    let mut grew = false;
+    while let Nodes::Integral { points } = c.nodes {
+        let Some(&next) = RULES.iter().find(|&&m| m > points) else { break };
+        let finer = c.with_points(curve, next);
         let (v, vf) = (c.value(w), finer.value(w));
         if (vf - v).abs() <= 1e-11 * vf.abs().max(1e-300) {
             break;
         }
         *c = finer;
+        grew = true;
     }
+    grew
 }
 
 /// Fair the weights of `curve` by `spec`: the faired curve (the input where no verified minimum was
@@ -129,9 +136,7 @@ pub fn fair_bspline(
     let before = r.before;
     // The quadrature was sized at the start; re-check it at the result and re-solve on a finer rule.
     for _ in 0..3 {
-        let fine = c.clone();
-        refine(&mut c, curve, &r.weights);
-        if c.value(&r.weights) == fine.value(&r.weights) {
+        if !refine(&mut c, curve, &r.weights) {
             break;
         }
         let iterations = r.iterations;

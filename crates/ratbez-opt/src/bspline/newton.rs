@@ -51,6 +51,7 @@ impl Problem<'_> {
     /// Minimise from `self.weights` (the free ones moved into the bounds first).
     pub fn solve(mut self, opts: &SolveOptions) -> FairingReport {
         let before = self.criterion.value(&self.weights);
+        let mut iterations = 0;
         if let Some(b) = self.bounds {
             for &i in &self.free {
                 self.weights[i] = b.clamp(self.weights[i]);
@@ -58,7 +59,6 @@ impl Problem<'_> {
         }
         let mut it = self.iterate();
         let mut end = IterationEnd::default();
-        let mut iterations = 0;
         let scale = |f: f64| f.abs().max(START_SHARE * before.abs()).max(FTINY);
         let reason: Cow<'static, str> = loop {
             if !it.f.is_finite() {
