@@ -86,10 +86,10 @@ fn real_files_are_faired_with_the_defaults_and_the_report_is_what_was_written() 
         }
         let surfaces = report.get("surfaces").and_then(Value::as_array).cloned().unwrap_or_default();
         for (i, su) in surfaces.iter().enumerate() {
-            for (k, p) in su["patches"].as_array().unwrap().iter().enumerate() {
+            for (k, p) in elements(su).iter().enumerate() {
                 let at = format!("{name} surface {i} patch {k}");
-                let w = &written["surfaces"][i]["patches"][k]["weights"];
-                let verified = check_element(p, w, value(&energy["surfaces"][i]["patches"][k]), &at);
+                let w = &elements(&written["surfaces"][i])[k]["weights"];
+                let verified = check_element(p, w, value(&elements(&energy["surfaces"][i])[k]), &at);
                 fairable += usize::from(p["outcome"] != "nothing_to_fair");
                 ok += usize::from(verified);
             }

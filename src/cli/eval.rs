@@ -188,7 +188,15 @@ pub(crate) fn run(
     let doc = read_document(file)?;
     let segments = segment_count(&doc);
     let patches = |tensor: bool| {
-        doc.surfaces.iter().flat_map(|s| &s.patches).filter(|p| matches!(p, PatchDoc::Tensor { .. }) == tensor).count()
+        let listed = doc
+            .surfaces
+            .iter()
+            .flat_map(|s| &s.patches)
+            .filter(|p| matches!(p, PatchDoc::Tensor { .. }) == tensor)
+            .count();
+        // A B-spline surface is evaluated patch by patch (its exact Bézier patches).
+        listed
+            + if tensor { doc.surfaces.iter().filter_map(|s| s.bspline.as_ref()).map(net_patch_count).sum() } else { 0 }
     };
     let (tensors, triangles) = (patches(true), patches(false));
     let file_name = file.display();
@@ -262,4 +270,12 @@ pub(crate) fn run(
 /// the same local parameters.
 fn segment_count(doc: &ratbez_core::document::Document) -> usize {
     doc.curves.iter().map(|c| c.bspline.as_ref().map_or(c.segments.len(), |b| b.span_count())).sum()
+}
+
+/// The Bézier patches of a B-spline surface: the non-empty span pairs, before validation.
+fn net_patch_count(b: &ratbez_core::document::BSplineSurfaceDoc) -> usize {
+    let spans =
+        |p: usize, n: usize, k: &[f64]| k.get(p..=n).map_or(0, |k| k.windows(2).filter(|w| w[1] > w[0]).count());
+    let (nu, nv) = (b.points.len(), b.points.first().map_or(0, Vec::len));
+    spans(b.degree[0], nu, &b.knots_u) * spans(b.degree[1], nv, &b.knots_v)
 }

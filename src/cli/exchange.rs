@@ -31,6 +31,8 @@ struct ImportSummary {
     bsplines: usize,
     segments: usize,
     surfaces: usize,
+    /// How many surfaces are B-spline surfaces kept as such (with their own knots and net).
+    bspline_surfaces: usize,
     patches: usize,
     /// The `fairing` every imported curve and surface was given (the user changes it in the document).
     fairing: FairingSet,
@@ -77,11 +79,11 @@ pub fn run_import(input: &Path, output: &Path, split: bool) -> Result<Output, Fa
     }
     let bytes = std::fs::read(input).map_err(|e| Failure::Error(format!("{name}: {e}")))?;
     let (mut doc, report) = import(&bytes, format).map_err(|e| Failure::Error(format!("{name}: {e}")))?;
-    let bsplines = if split {
+    let (bsplines, bspline_surfaces) = if split {
         doc.split_bsplines()?;
-        0
+        (0, 0)
     } else {
-        report.bsplines
+        (report.bsplines, report.bspline_surfaces)
     };
     save_atomic(output, &doc.to_json())?;
     let warnings = report.skipped.iter().map(|s| format!("{name}: skipped {}: {}", s.entity, s.reason)).collect();
@@ -105,6 +107,7 @@ pub fn run_import(input: &Path, output: &Path, split: bool) -> Result<Output, Fa
         bsplines,
         segments: report.segments,
         surfaces: report.surfaces,
+        bspline_surfaces,
         patches: report.patches,
         fairing: FairingSet { curves: report.curve_fairing, surfaces: report.surface_fairing },
         skipped: report.skipped.into_iter().map(|s| SkippedEntry { entity: s.entity, reason: s.reason }).collect(),

@@ -35,7 +35,11 @@ struct EnergyElement {
 struct EnergySurface {
     name: String,
     criterion: Vec<&'static str>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     patches: Vec<EnergySegment>,
+    /// A B-spline surface's one value.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bspline: Option<EnergySegment>,
     total: f64,
 }
 
@@ -71,11 +75,11 @@ pub(crate) fn energy(file: &Path) -> Result<String, Failure> {
         let own = if bspline { values.pop() } else { None };
         EnergyElement { name: c.name, criterion: c.criterion.as_str(), total, segments: values, bspline: own }
     });
-    let surfaces = energy.surfaces.into_iter().map(|s| EnergySurface {
-        name: s.name,
-        criterion: s.criteria.iter().map(|c| c.as_str()).collect(),
-        total: total(&s.values),
-        patches: s.values.into_iter().map(EnergySegment::of).collect(),
+    let surfaces = energy.surfaces.into_iter().map(|s| {
+        let (total, criterion) = (total(&s.values), s.criteria.iter().map(|c| c.as_str()).collect());
+        let mut values: Vec<EnergySegment> = s.values.into_iter().map(EnergySegment::of).collect();
+        let own = if s.bspline { values.pop() } else { None };
+        EnergySurface { name: s.name, criterion, total, patches: values, bspline: own }
     });
     Ok(to_json(&EnergyReport { curves: curves.collect(), surfaces: surfaces.collect() }))
 }
@@ -105,7 +109,11 @@ struct FairCurve<'a> {
 struct FairSurface<'a> {
     name: &'a str,
     criterion: Vec<&'static str>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     patches: Vec<serde_json::Value>,
+    /// A B-spline surface's report, its weights in rows as the document writes them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    bspline: Option<serde_json::Value>,
 }
 
 fn joint_json(j: &JointReport) -> serde_json::Value {
@@ -128,8 +136,16 @@ fn patch_json(p: &Patch, r: &FairingReport) -> serde_json::Value {
     v
 }
 
-/// The JSON form of `report`; `built` are the document's surfaces, for the shape of their weights.
-fn printed<'a>(report: &'a DocumentReport, built: &[Surface]) -> FairReport<'a> {
+/// A B-spline surface's report with its weights in rows of the net's `nv` columns.
+fn net_json(r: &FairingReport, nv: usize) -> serde_json::Value {
+    let mut v = serde_json::json!(r);
+    v["weights"] = serde_json::json!(r.weights.chunks(nv.max(1)).collect::<Vec<_>>());
+    v
+}
+
+/// The JSON form of `report`; `built` are the document's surfaces and `doc` the document, for the shape of
+/// their weights.
+fn printed<'a>(report: &'a DocumentReport, built: &[Surface], doc: &Document) -> FairReport<'a> {
     let curves = report.curves.iter().map(|c| FairCurve {
         name: &c.name,
         criterion: c.criterion.as_str(),
@@ -137,10 +153,12 @@ fn printed<'a>(report: &'a DocumentReport, built: &[Surface]) -> FairReport<'a> 
         bspline: c.bspline.as_ref(),
         joints: c.joints.iter().map(joint_json).collect(),
     });
-    let surfaces = report.surfaces.iter().zip(built).map(|(s, built)| FairSurface {
+    let columns = |i: usize| doc.surfaces[i].bspline.as_ref().map_or(1, |b| b.points.first().map_or(1, Vec::len));
+    let surfaces = report.surfaces.iter().zip(built).enumerate().map(|(i, (s, built))| FairSurface {
         name: &s.name,
         criterion: s.criteria.iter().map(|c| c.as_str()).collect(),
         patches: built.patches.iter().zip(&s.patches).map(|(p, r)| patch_json(p, r)).collect(),
+        bspline: s.bspline.as_ref().map(|r| net_json(r, columns(i))),
     });
     FairReport { curves: curves.collect(), surfaces: surfaces.collect() }
 }
@@ -152,6 +170,9 @@ fn report_bytes(doc: &Document) -> usize {
     let bsplines = doc.curves.iter().flat_map(|c| &c.bspline).map(|b| 256 + 24 * b.weights.len());
     let segments = segments.chain(bsplines);
     let patches = doc.surfaces.iter().flat_map(|s| &s.patches).map(|p| 512 + 24 * p.weight_count());
+    let nets =
+        doc.surfaces.iter().flat_map(|s| &s.bspline).map(|b| 512 + 24 * b.weights.iter().map(Vec::len).sum::<usize>());
+    let patches = patches.chain(nets);
     4096 + segments.sum::<usize>() + patches.sum::<usize>()
 }
 
@@ -168,7 +189,7 @@ pub(crate) fn fair(
     let (mut doc, built) = read_document_built(file)?;
     let opts = SolveOptions { max_iters, ..Default::default() };
     let items = doc.curves.iter().map(|c| c.segments.len() + usize::from(c.bspline.is_some())).sum::<usize>()
-        + doc.surfaces.iter().map(|s| s.patches.len()).sum::<usize>();
+        + doc.surfaces.iter().map(|s| s.patches.len() + usize::from(s.bspline.is_some())).sum::<usize>();
     let progress = Progress::new(items, quiet);
     let result = fair_document(&mut doc, &built, &opts, &|k| progress.inc(k));
     progress.finish();
@@ -180,7 +201,7 @@ pub(crate) fn fair(
     // them: each is a serial pass of similar length. The document goes to its file as it is serialised, the
     // report into a string sized for it.
     let (report, saved) = rayon::join(
-        || to_json_sized(&printed(&faired, &built.surfaces), report_bytes(&doc)),
+        || to_json_sized(&printed(&faired, &built.surfaces, &doc), report_bytes(&doc)),
         || out.map(|out| save_atomic_with(out, |w| doc.write_json(w))),
     );
     saved.transpose()?;

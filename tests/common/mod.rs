@@ -33,11 +33,11 @@ pub fn assets() -> Vec<PathBuf> {
     v
 }
 
-/// A curve's elements as `energy` and `fair` print them (and as a document holds them): its `segments`, or
-/// its one `bspline` entry.
+/// A curve's or surface's elements as `energy` and `fair` print them (and as a document holds them): its
+/// `segments` or `patches`, or its one `bspline` entry.
 pub fn elements(c: &serde_json::Value) -> Vec<serde_json::Value> {
     match c.get("bspline") {
         Some(b) => vec![b.clone()],
-        None => c["segments"].as_array().cloned().unwrap_or_default(),
+        None => c.get("segments").or_else(|| c.get("patches")).and_then(|v| v.as_array()).cloned().unwrap_or_default(),
     }
 }

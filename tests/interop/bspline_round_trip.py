@@ -48,6 +48,17 @@ def occt_curves(path):
             on_faces.add(e2.Current().__hash__())
             e2.Next()
         fx.Next()
+    surfaces = []
+    from OCP.GeomAdaptor import GeomAdaptor_Surface
+    from OCP.GeomAbs import GeomAbs_BSplineSurface
+
+    fx = TopExp_Explorer(shape, TopAbs_FACE)
+    while fx.More():
+        a = GeomAdaptor_Surface(BRep_Tool.Surface_s(TopoDS.Face(fx.Current())))
+        if a.GetType() == GeomAbs_BSplineSurface:
+            surfaces.append(a.BSpline())
+        fx.Next()
+    occt_curves.surfaces = surfaces
     out = []
     ex = TopExp_Explorer(shape, TopAbs_EDGE)
     while ex.More():
@@ -57,6 +68,15 @@ def occt_curves(path):
                 out.append(a.BSpline())
         ex.Next()
     return out
+
+
+def surface_form(s):
+    """(degrees, flat knots u, flat knots v, poles row-major) of an OpenCASCADE B-spline surface."""
+    flat = lambda n, k, m: [k(i) for i in range(1, n + 1) for _ in range(m(i))]
+    ku = flat(s.NbUKnots(), s.UKnot, s.UMultiplicity)
+    kv = flat(s.NbVKnots(), s.VKnot, s.VMultiplicity)
+    poles = [[s.Pole(i, j).X(), s.Pole(i, j).Y(), s.Pole(i, j).Z()] for i in range(1, s.NbUPoles() + 1) for j in range(1, s.NbVPoles() + 1)]
+    return (s.UDegree(), s.VDegree(), s.NbUPoles(), s.NbVPoles()), ku + [None] + kv, poles
 
 
 def occt_form(bs):
@@ -123,14 +143,23 @@ def main():
         poles = sum(len(a[i][2]) for i, _ in pairs)
         print(f"bspline_round_trip: {faired}: {len(a)} splines, {poles} poles, the same knots and poles")
         return
-    a, b = occt_curves(original), occt_curves(faired)
+    a = occt_curves(original)
+    sa = occt_curves.surfaces
+    b = occt_curves(faired)
+    sb = occt_curves.surfaces
     fa, fb = [occt_form(c) for c in a], [occt_form(c) for c in b]
     flat = lambda f: (f[0], [k for k, m in zip(f[1], f[2]) for _ in range(m)], f[3])
     pairs = match([flat(f) for f in fa], [flat(f) for f in fb], scale, faired)
     knots = sum(occt_continuity(b[j], f"{faired}: curve {j}") for _, j in pairs)
     poles = sum(len(fa[i][3]) for i, _ in pairs)
+    # Surfaces: the same degrees, knot vectors and net (matched by their first pole).
+    ua = [surface_form(x) for x in sa]
+    ub = [surface_form(x) for x in sb]
+    nets = sum(len(u[2]) for u in ua)
+    spairs = match([(u[0], [k for k in u[1] if k is not None], u[2]) for u in ua],
+                   [(u[0], [k for k in u[1] if k is not None], u[2]) for u in ub], scale, faired)
     print(f"bspline_round_trip: {faired}: {len(a)} B-spline curves, {poles} poles, the same knots and poles; "
-          f"C^(p-k) at all {knots} interior knots")
+          f"C^(p-k) at all {knots} interior knots; {len(spairs)} B-spline surfaces, {nets} poles, the same knots and net")
 
 
 main()

@@ -301,3 +301,61 @@ fn a_quadratic_nurbs_circle_has_constant_curvature() {
     let b = c.bounding_box().unwrap();
     assert!((b.min - DVec3::new(-r, -r, 0.0)).length() < 1e-12 && (b.max - DVec3::new(r, r, 0.0)).length() < 1e-12);
 }
+
+/// OpenCASCADE's `Geom_BSplineSurface::D2` on 10 random rational B-spline surfaces (degrees 1–4, clamped
+/// and not, interior knots of multiplicity up to the degree), on a 6 × 5 grid of each domain: the point
+/// and the five partials agree to 1e-12 relative; the exact patches give the same point inside their
+/// spans (tests/fixtures/make_occt_bspline_fixture.py).
+#[test]
+fn surface_evaluation_matches_opencascade() {
+    use ratbez_core::bspline::BSplineSurface;
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/fixtures/occt-bspline-surface-reference.json"
+    ))
+    .unwrap();
+    let fixture: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let v3 = |v: &serde_json::Value| DVec3::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap(), v[2].as_f64().unwrap());
+    let nums = |v: &serde_json::Value| v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect::<Vec<f64>>();
+    let mut compared = 0;
+    for s in fixture["surfaces"].as_array().unwrap() {
+        let degree = [s["degree"][0].as_u64().unwrap() as usize, s["degree"][1].as_u64().unwrap() as usize];
+        let points =
+            s["points"].as_array().unwrap().iter().map(|r| r.as_array().unwrap().iter().map(v3).collect()).collect();
+        let weights = s["weights"].as_array().unwrap().iter().map(nums).collect();
+        let what = ratbez_core::ElementPath::element("surface");
+        let surface =
+            BSplineSurface::named(degree, [nums(&s["knots_u"]), nums(&s["knots_v"])], points, weights, &what).unwrap();
+        assert_eq!(
+            surface.domain().to_vec(),
+            [nums(&s["domain"][0]), nums(&s["domain"][1])].iter().map(|d| [d[0], d[1]]).collect::<Vec<_>>()
+        );
+        let (rows, cols, patches) = surface.to_patches().unwrap();
+        let (us, vs) = (surface.spans(0), surface.spans(1));
+        assert_eq!((rows, cols), (vs.len(), us.len()));
+        for e in s["evaluations"].as_array().unwrap() {
+            let (u, v) = (e["u"].as_f64().unwrap(), e["v"].as_f64().unwrap());
+            let ours = surface.partials(u, v);
+            let d: Vec<DVec3> = e["d"].as_array().unwrap().iter().map(v3).collect();
+            // OpenCASCADE's order: S, Su, Sv, Suu, Svv, Suv.
+            let theirs = [d[0], d[1], d[2], d[3], d[5], d[4]];
+            for k in 0..6 {
+                let tol = 1e-12 * (1.0 + theirs[k].length());
+                assert!(
+                    (ours[k] - theirs[k]).length() < tol,
+                    "{degree:?} ({u}, {v}) partial {k}: {} vs OCCT {}",
+                    ours[k],
+                    theirs[k]
+                );
+                compared += 1;
+            }
+            // The span holding the parameter (the last one for the domain's end and what rounds past it).
+            let c = us.iter().position(|(_, [_, b])| u < *b).unwrap_or(us.len() - 1);
+            let r = vs.iter().position(|(_, [_, b])| v < *b).unwrap_or(vs.len() - 1);
+            let ([a, b], [c0, c1]) = (us[c].1, vs[r].1);
+            let at = patches[r * cols + c].eval((u - a) / (b - a), (v - c0) / (c1 - c0));
+            assert!((at - theirs[0]).length() < 1e-12 * (1.0 + at.length()), "patch ({r}, {c}) at ({u}, {v})");
+        }
+    }
+    assert!(compared > 1500, "{compared}");
+}

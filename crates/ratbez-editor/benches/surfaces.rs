@@ -46,6 +46,7 @@ fn grid_of(n: usize) -> Document {
     let s = SurfaceDoc {
         name: format!("{n}×{n} bicubic grid"),
         patches,
+        bspline: None,
         grid: Some([n, n]),
         fairing: None,
         reversed: false,

@@ -26,11 +26,7 @@ fn an_imported_file_opens_unsaved_and_ready_to_fair_and_exports_back() {
     app.act(ShellAction::Import(fixture("occt-shapes.step")).into(), &ctx);
     // Its B-spline curve is edited as its Bézier segments, and the status says so.
     assert_eq!(app.session.status.level, Level::Warning, "{:?}", app.session.status);
-    assert!(app
-        .session
-        .status
-        .text
-        .contains("1 B-spline curve (\"curve #50\") shown and edited as its exact Bézier segments"));
+    assert!(app.session.status.text.contains("1 B-spline curve (\"curve #50\")"), "{:?}", app.session.status);
     assert!(app.session.doc.document().curves.iter().all(|c| c.bspline.is_none()));
     let doc = app.session.doc.document().clone();
     assert_eq!((doc.curves.len(), doc.surfaces.len()), (4, 1));

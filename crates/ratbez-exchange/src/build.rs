@@ -1,15 +1,15 @@
 //! What an import found, assembled into a ratbez document, and the summary the CLI prints.
 
-use ratbez_core::bspline::BSplineCurve;
+use ratbez_core::bspline::{BSplineCurve, BSplineSurface};
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{
-    BSplineDoc, CriterionName, CurveDoc, Document, FairingSpec, PatchDoc, SegmentDoc, SurfaceCriterionName, SurfaceDoc,
-    SurfaceFairingSpec, WeightBoundsSetting, DEFAULT_WEIGHT_BOUNDS, VERSION,
+    BSplineDoc, BSplineSurfaceDoc, CriterionName, CurveDoc, Document, FairingSpec, PatchDoc, SegmentDoc,
+    SurfaceCriterionName, SurfaceDoc, SurfaceFairingSpec, WeightBoundsSetting, DEFAULT_WEIGHT_BOUNDS, VERSION,
 };
 use ratbez_core::patch::TensorPatch;
 
 use crate::error::Result;
-use crate::nurbs::{NurbsCurve, PatchLayout};
+use crate::nurbs::{NurbsCurve, NurbsSurface, PatchLayout};
 
 /// An entity that was not imported, and why.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,6 +49,8 @@ pub struct ImportReport {
     pub segments: usize,
     /// How many of the curves are B-splines kept as such.
     pub bsplines: usize,
+    /// How many of the surfaces are B-spline surfaces kept as such.
+    pub bspline_surfaces: usize,
     /// Surfaces made.
     pub surfaces: usize,
     /// Their patches.
@@ -144,6 +146,37 @@ impl Builder {
         Ok(())
     }
 
+    /// Add a B-spline surface as it is (its knots, net and weights: export writes it back the same), or as
+    /// its exact patches where ratbez's B-spline surface refuses it; `what` names the entity in errors.
+    pub fn nurbs_surface(&mut self, name: String, n: &NurbsSurface, reversed: bool, what: &str) -> Result<()> {
+        n.validate(what)?;
+        let path = ratbez_core::ElementPath::element("B-spline surface");
+        let b = match BSplineSurface::named(
+            n.degree,
+            [n.knots_u.clone(), n.knots_v.clone()],
+            n.poles.clone(),
+            n.weights.clone(),
+            &path,
+        ) {
+            Ok(b) => b,
+            Err(_) => {
+                let layout = n.to_patches(what)?;
+                self.oriented_surface(name, layout, reversed);
+                return Ok(());
+            }
+        };
+        let (rows, cols, _) = b.to_patches().map_err(|e| crate::error::ExchangeError::entity(what, e.to_string()))?;
+        self.report.surfaces += 1;
+        self.report.bspline_surfaces += 1;
+        self.report.patches += rows * cols;
+        let fairing = imported_surface_fairing();
+        self.report.surface_fairing.get_or_insert_with(|| fairing.clone());
+        let bspline = Some(BSplineSurfaceDoc::from_surface(&b));
+        let doc = SurfaceDoc { name, patches: Vec::new(), bspline, grid: None, fairing: Some(fairing), reversed };
+        self.doc().surfaces.push(doc);
+        Ok(())
+    }
+
     /// Add a surface: a grid of patches (one patch: no grid).
     pub fn surface(&mut self, name: String, layout: PatchLayout) {
         self.oriented_surface(name, layout, false);
@@ -157,7 +190,7 @@ impl Builder {
         let patches = layout.patches.iter().map(tensor_doc).collect();
         let fairing = imported_surface_fairing();
         self.report.surface_fairing.get_or_insert_with(|| fairing.clone());
-        self.doc().surfaces.push(SurfaceDoc { name, patches, grid, fairing: Some(fairing), reversed });
+        self.doc().surfaces.push(SurfaceDoc { name, patches, bspline: None, grid, fairing: Some(fairing), reversed });
     }
 
     /// The document, validated as a whole (every reader's result passes the document's own checks).

@@ -26,6 +26,25 @@ pub fn curve_nurbs(doc: &Document, i: usize) -> Result<NurbsCurve> {
     })
 }
 
+/// Surface `i` of `doc` as B-spline surfaces: a `bspline` surface as it is (the knots and net it was read
+/// with), otherwise as [`surface_nurbs`] writes its patches.
+pub fn document_surface_nurbs(doc: &Document, i: usize) -> Result<Vec<(NurbsSurface, bool)>> {
+    let s = &doc.surfaces[i];
+    if let Some(b) = s.to_bspline(&ratbez_core::document::surface_path(i, s))? {
+        let nv = b.counts()[1];
+        let rows = |v: &[glam::DVec3]| v.chunks(nv).map(<[glam::DVec3]>::to_vec).collect();
+        let n = NurbsSurface {
+            degree: b.degree(),
+            knots_u: b.knots()[0].clone(),
+            knots_v: b.knots()[1].clone(),
+            poles: rows(b.points()),
+            weights: b.weights().chunks(nv).map(<[f64]>::to_vec).collect(),
+        };
+        return Ok(vec![(n, true)]);
+    }
+    surface_nurbs(&doc.surface(i)?, &s.name)
+}
+
 /// A surface as B-spline surfaces: a grid whose degrees and shared weights agree as one surface (the flag
 /// is true), otherwise one surface per patch; a triangular patch as its exact degenerate tensor patch.
 pub fn surface_nurbs(s: &Surface, name: &str) -> Result<Vec<(NurbsSurface, bool)>> {

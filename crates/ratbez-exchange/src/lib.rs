@@ -22,7 +22,7 @@ use std::path::Path;
 
 pub use build::{imported_curve_fairing, imported_surface_fairing, ImportReport, Skipped};
 pub use error::{ExchangeError, Result};
-pub use export::{curve_nurbs, surface_nurbs};
+pub use export::{curve_nurbs, document_surface_nurbs, surface_nurbs};
 use ratbez_core::document::Document;
 
 /// The interchange formats.

@@ -18,7 +18,7 @@ use ratbez_core::document::{
 };
 use ratbez_core::ElementPath;
 
-use crate::bspline::{energy_bspline, fair_bspline};
+use crate::bspline::{energy_bspline, energy_bspline_surface, fair_bspline, fair_bspline_surface};
 use crate::curve::{fair_curve_g2, JointReport};
 use crate::error::{check_finite, Result};
 use crate::fair::{energy_curve_each, fair_curve_observed};
@@ -72,8 +72,10 @@ pub struct SurfaceFairing {
     pub name: String,
     /// The criterion of each patch.
     pub criteria: Vec<SurfaceCriterionName>,
-    /// Per patch, its weights flat (row by row for tensor patches).
+    /// Per patch, its weights flat (row by row for tensor patches); none for a B-spline surface.
     pub patches: Vec<FairingReport>,
+    /// A B-spline surface's report: its own weights (row-major), faired together.
+    pub bspline: Option<FairingReport>,
 }
 
 impl DocumentReport {
@@ -84,8 +86,10 @@ impl DocumentReport {
             let own = c.bspline.iter().map(|r| (c.path.field("bspline"), r));
             c.segments.iter().enumerate().map(|(j, r)| (c.path.segment(j), r)).chain(own)
         });
-        let surfaces =
-            self.surfaces.iter().flat_map(|s| s.patches.iter().enumerate().map(|(k, r)| (s.path.patch(k), r)));
+        let surfaces = self.surfaces.iter().flat_map(|s| {
+            let own = s.bspline.iter().map(|r| (s.path.field("bspline"), r));
+            s.patches.iter().enumerate().map(|(k, r)| (s.path.patch(k), r)).chain(own)
+        });
         curves.chain(surfaces).filter(|(_, r)| !r.is_verified_minimum())
     }
 
@@ -124,8 +128,10 @@ pub struct SurfaceEnergy {
     pub name: String,
     /// The criterion of each patch.
     pub criteria: Vec<SurfaceCriterionName>,
-    /// Per patch.
+    /// Per patch (one value for a B-spline surface).
     pub values: Vec<std::result::Result<f64, String>>,
+    /// Whether the surface is a B-spline surface (its one value is the whole surface's).
+    pub bspline: bool,
 }
 
 /// Fairing and energy on a whole [`Document`].
@@ -166,6 +172,15 @@ pub fn energy_document(doc: &Document, built: &Built) -> Result<DocumentEnergy> 
     let mut surfaces = Vec::new();
     for (i, s) in built.surfaces.iter().enumerate() {
         let path = surface_path(i, &doc.surfaces[i]);
+        if let Some(b) = doc.surfaces[i].to_bspline(&path)? {
+            let value = match energy_bspline_surface(&b, &path.field("bspline")) {
+                Err(e) if e.not_applicable().is_some() => Err(e.not_applicable().unwrap_or_default().to_string()),
+                v => Ok(v?),
+            };
+            let (name, criteria) = (doc.surfaces[i].name.clone(), vec![SurfaceCriterionName::Plate]);
+            surfaces.push(SurfaceEnergy { name, criteria, values: vec![value], bspline: true });
+            continue;
+        }
         let values = energy_surface_each(s, doc.surfaces[i].fairing.as_ref(), &path)?;
         for (k, v) in values.iter().enumerate() {
             if let Ok(v) = v {
@@ -176,6 +191,7 @@ pub fn energy_document(doc: &Document, built: &Built) -> Result<DocumentEnergy> 
             name: doc.surfaces[i].name.clone(),
             criteria: surface_criteria(doc, i, &s.patches),
             values,
+            bspline: false,
         });
     }
     Ok(DocumentEnergy { curves, surfaces })
@@ -277,6 +293,20 @@ fn fair_document_surface(
     done: &(dyn Fn(usize) + Sync),
 ) -> Result<SurfaceFairing> {
     let path = surface_path(i, &doc.surfaces[i]);
+    if let Some(b) = doc.surfaces[i].to_bspline(&path)? {
+        let at = path.field("bspline");
+        let (_, r) = fair_bspline_surface(&b, doc.surfaces[i].fairing.as_ref(), opts, &at)?;
+        done(1);
+        if r.is_verified_minimum() {
+            writable(&r.weights, || at.clone())?;
+            if let Some(own) = &mut doc.surfaces[i].bspline {
+                let nv = b.counts()[1];
+                own.weights = r.weights.chunks(nv).map(<[f64]>::to_vec).collect();
+            }
+        }
+        let (name, criteria) = (doc.surfaces[i].name.clone(), vec![SurfaceCriterionName::Plate]);
+        return Ok(SurfaceFairing { name, criteria, patches: Vec::new(), bspline: Some(r), path });
+    }
     let reports = fair_surface(s, doc.surfaces[i].fairing.as_ref(), opts, &path)?;
     done(reports.len());
     let mut patches = Vec::with_capacity(reports.len());
@@ -304,7 +334,7 @@ fn fair_document_surface(
         patches.push(r);
     }
     let criteria = surface_criteria(doc, i, &s.patches);
-    Ok(SurfaceFairing { name: doc.surfaces[i].name.clone(), criteria, patches, path })
+    Ok(SurfaceFairing { name: doc.surfaces[i].name.clone(), criteria, patches, bspline: None, path })
 }
 
 #[cfg(test)]

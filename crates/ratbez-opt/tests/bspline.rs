@@ -247,3 +247,143 @@ fn unsupported_settings_are_refused_with_a_reason() {
             .unwrap();
     assert_eq!(r.outcome, Outcome::NothingToFair);
 }
+
+mod surfaces {
+    use super::*;
+    use ratbez_core::bspline::BSplineSurface;
+    use ratbez_core::document::SurfaceFairingSpec;
+    use ratbez_core::patch::TensorPatch;
+    use ratbez_opt::bspline::{fair_bspline_surface, BSplineSurfaceCriterion, Banded};
+    use ratbez_opt::objective::Objective;
+    use ratbez_opt::surface::PlateCriterion;
+
+    /// A wavy clamped surface of degrees (p, q) on `su` × `sv` uniform spans, unit weights.
+    pub fn wavy_surface(p: usize, q: usize, su: usize, sv: usize) -> BSplineSurface {
+        let knots = |d: usize, s: usize| {
+            let mut k = vec![0.0; d + 1];
+            k.extend((1..s).map(|i| i as f64));
+            k.extend(std::iter::repeat_n(s as f64, d + 1));
+            k
+        };
+        let (nu, nv) = (su + p, sv + q);
+        let points = (0..nu)
+            .map(|i| {
+                (0..nv)
+                    .map(|j| {
+                        let (x, y) = (i as f64, j as f64);
+                        DVec3::new(x + 0.2 * (y * 1.3).sin(), y, 0.6 * (x * 1.1).sin() * (y * 0.7).cos())
+                    })
+                    .collect()
+            })
+            .collect();
+        BSplineSurface::named([p, q], [knots(p, su), knots(q, sv)], points, vec![vec![1.0; nv]; nu], &what()).unwrap()
+    }
+
+    /// Σ over the corners of every span of ‖Suu‖² + 2‖Suv‖² + ‖Svv‖², from the core's evaluation.
+    fn plate_at_knot_grid(s: &BSplineSurface) -> f64 {
+        let mut f = 0.0;
+        for (ku, [u0, u1]) in s.spans(0) {
+            for (kv, [v0, v1]) in s.spans(1) {
+                for (u, v) in [(u0, v0), (u1, v0), (u0, v1), (u1, v1)] {
+                    let d = s.partials_in_span([ku, kv], u, v);
+                    f += d[3].length_squared() + 2.0 * d[4].length_squared() + d[5].length_squared();
+                }
+            }
+        }
+        f
+    }
+
+    #[test]
+    fn surface_plate_derivatives_match_central_differences_and_are_banded() {
+        for (p, q, su, sv) in [(2, 3, 3, 2), (5, 3, 2, 1)] {
+            check_surface_derivatives(&wavy_surface(p, q, su, sv));
+        }
+    }
+
+    fn check_surface_derivatives(s: &BSplineSurface) {
+        let [p, q] = s.degree();
+        let c = BSplineSurfaceCriterion::new(s);
+        let w: Vec<f64> = (0..s.weights().len()).map(|i| 1.0 + 0.3 * (i as f64 * 0.61).sin()).collect();
+        let (f, g, h) = c.derivatives(&w);
+        let at = s.with_weights(&w).unwrap();
+        assert!((f - plate_at_knot_grid(&at)).abs() < 1e-10 * f, "the value is the evaluated surface's");
+        let e = 1e-6;
+        let nv = s.counts()[1];
+        for i in 0..w.len() {
+            let (mut wp, mut wm) = (w.clone(), w.clone());
+            wp[i] += e;
+            wm[i] -= e;
+            let fd = (c.value(&wp) - c.value(&wm)) / (2.0 * e);
+            assert!((fd - g[i]).abs() < 1e-6 * (1.0 + g[i].abs()), "∂F/∂ω{i}: {fd} vs {}", g[i]);
+            let (gp, gm) = (c.derivatives(&wp).1, c.derivatives(&wm).1);
+            for j in 0..w.len() {
+                let fd = (gp[j] - gm[j]) / (2.0 * e);
+                assert!((fd - h.get(i, j)).abs() < 1e-5 * (1.0 + h.get(i, j).abs()), "({i}, {j})");
+                if i.abs_diff(j) > p * nv + q {
+                    assert_eq!(h.get(i, j), 0.0);
+                }
+            }
+        }
+    }
+
+    /// One clamped bicubic span is a patch: the knot-grid plate is the patches' corner plate (5.2),
+    /// evaluated by the independent patch criterion.
+    #[test]
+    fn one_span_is_the_patch_corner_plate() {
+        let s = wavy_surface(3, 3, 1, 1);
+        let w: Vec<f64> =
+            (0..16).map(|k| if [0, 3, 12, 15].contains(&k) { 1.0 } else { 1.0 + 0.2 * k as f64 / 16.0 }).collect();
+        let s = s.with_weights(&w).unwrap();
+        let (_, _, patches) = s.to_patches().unwrap();
+        let patch: &TensorPatch = &patches[0];
+        let plate = PlateCriterion::corners(patch, &[], &what()).unwrap();
+        let theirs = plate.value(&plate.start());
+        let ours = BSplineSurfaceCriterion::new(&s).value(&w);
+        assert!((ours - theirs).abs() < 1e-10 * theirs, "{ours} vs {theirs}");
+    }
+
+    /// Fairing keeps the net, the knots and the continuity: the faired bicubic's second partials agree
+    /// across its interior knots (C2), and Nelder–Mead on the independent functional finds nothing lower.
+    #[test]
+    fn a_faired_surface_keeps_its_knots_and_is_a_minimum() {
+        let s = wavy_surface(2, 2, 2, 1);
+        let (faired, r) = fair_bspline_surface(&s, None, &SolveOptions::default(), &what()).unwrap();
+        assert!(
+            r.is_verified_minimum() && r.after < r.before,
+            "{:?} {}: {} → {}",
+            r.outcome,
+            r.termination,
+            r.before,
+            r.after
+        );
+        assert_eq!((faired.knots(), faired.points()), (s.knots(), s.points()));
+        let f = |y: &[f64]| {
+            let mut w = faired.weights().to_vec();
+            let mut k = 0;
+            for (i, wi) in w.iter_mut().enumerate() {
+                if ![0, 2, 9, 11].contains(&i) {
+                    *wi = y[k].exp();
+                    k += 1;
+                }
+            }
+            plate_at_knot_grid(&s.with_weights(&w).unwrap())
+        };
+        let y: Vec<f64> = (0..12).filter(|i| ![0, 2, 9, 11].contains(i)).map(|i| faired.weights()[i].ln()).collect();
+        assert!((f(&y) - r.after).abs() < 1e-9 * r.after);
+        let (_, near) = nelder_mead(&f, &y, 0.05, 1500);
+        assert!(near >= r.after * (1.0 - 1e-8), "Nelder–Mead {near} below {}", r.after);
+        let c2 = wavy_surface(3, 3, 3, 3);
+        let spec = SurfaceFairingSpec::new(ratbez_core::document::SurfaceCriterionName::Plate);
+        let (faired, r) = fair_bspline_surface(&c2, Some(&spec), &SolveOptions::default(), &what()).unwrap();
+        assert!(r.is_verified_minimum(), "{:?} {}", r.outcome, r.termination);
+        for (u, v) in [(1.0, 0.5), (2.0, 1.3), (0.4, 2.0)] {
+            // The span on the left of (or holding) each parameter: [k − 1, k] is span 3 + k − 1.
+            let left_of = |x: f64| 3 + x.ceil() as usize - 1;
+            let left = faired.partials_in_span([left_of(u), left_of(v)], u, v);
+            let right = faired.partials(u, v);
+            for k in 0..6 {
+                assert!((left[k] - right[k]).length() < 1e-9 * (1.0 + right[k].length()), "({u}, {v}) partial {k}");
+            }
+        }
+    }
+}

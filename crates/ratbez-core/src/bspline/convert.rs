@@ -34,18 +34,7 @@ impl BSplineCurve {
 
     /// The homogeneous blossom of span k at the p arguments `arg(0)`, …, `arg(p − 1)`.
     fn blossom(&self, k: usize, arg: impl Fn(usize) -> f64) -> DVec4 {
-        let p = self.degree;
-        let mut d = self.homog[k - p..=k].to_vec();
-        let t = &self.knots;
-        for r in 1..=p {
-            let x = arg(r - 1);
-            for j in (r..=p).rev() {
-                let (lo, hi) = (t[k - p + j], t[k + 1 + j - r]);
-                let alpha = (x - lo) / (hi - lo);
-                d[j] = d[j - 1] * (1.0 - alpha) + d[j] * alpha;
-            }
-        }
-        d[p]
+        blossom(&self.homog, &self.knots, self.degree, k, arg)
     }
 
     /// One B-spline through `segments` (consecutive: each starts where the previous ends), exactly, with C0
@@ -140,6 +129,34 @@ impl BSplineCurve {
     pub fn arclength(&self, rel: f64) -> Result<(f64, f64)> {
         Ok(self.to_segments()?.iter().map(|s| s.arclength(rel)).fold((0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1)))
     }
+}
+
+/// The homogeneous blossom of span k of the degree-p spline with homogeneous poles `hom` and `knots`, at
+/// the p arguments `arg(0)`, …, `arg(p − 1)` (de Boor's recursion, one argument a level).
+fn blossom(hom: &[DVec4], t: &[f64], p: usize, k: usize, arg: impl Fn(usize) -> f64) -> DVec4 {
+    let mut d = hom[k - p..=k].to_vec();
+    for r in 1..=p {
+        let x = arg(r - 1);
+        for j in (r..=p).rev() {
+            let (lo, hi) = (t[k - p + j], t[k + 1 + j - r]);
+            let alpha = (x - lo) / (hi - lo);
+            d[j] = d[j - 1] * (1.0 - alpha) + d[j] * alpha;
+        }
+    }
+    d[p]
+}
+
+/// The Bézier form of every non-empty span of the degree-p spline with homogeneous poles `hom` (a curve's
+/// or a surface's column or row) and a valid knot vector: (span, p + 1 homogeneous Bézier points
+/// b_i = f(a^{p−i}, b^i)).
+pub fn homogeneous_bezier_spans(hom: &[DVec4], knots: &[f64], p: usize) -> Vec<([f64; 2], Vec<DVec4>)> {
+    (p..hom.len())
+        .filter(|&k| knots[k + 1] > knots[k])
+        .map(|k| {
+            let (a, b) = (knots[k], knots[k + 1]);
+            ([a, b], (0..=p).map(|i| blossom(hom, knots, p, k, |r| if r < p - i { a } else { b })).collect())
+        })
+        .collect()
 }
 
 /// Segment `s` raised to degree `p` (≥ its own).

@@ -11,9 +11,12 @@
 mod basis;
 mod convert;
 mod knots;
+mod surface;
 
 pub use basis::{basis_derivatives, basis_derivatives_into};
+pub use convert::homogeneous_bezier_spans;
 pub use knots::Continuity;
+pub use surface::{BSplineSurface, SurfacePartials};
 
 use glam::{DVec3, DVec4};
 

@@ -26,7 +26,7 @@ pub use fairing::{At, Continuity, CriterionName, FairingSpec, WeightBoundsSettin
 pub use io::{
     read_document, read_document_built, read_document_limited, save_atomic, save_atomic_bytes, save_atomic_with,
 };
-pub use surface::{Patch, PatchDoc, Surface, SurfaceCriterionName, SurfaceDoc, SurfaceFairingSpec};
+pub use surface::{BSplineSurfaceDoc, Patch, PatchDoc, Surface, SurfaceCriterionName, SurfaceDoc, SurfaceFairingSpec};
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -182,10 +182,29 @@ impl Document {
         c.to_composite(&curve_path(i, c))
     }
 
-    /// Every `bspline` curve replaced by its exact Bézier segments (each on its knot span), for tools that
-    /// want segments only; returns how many curves were split. Nothing else changes.
+    /// Every `bspline` curve replaced by its exact Bézier segments (each on its knot span) and every
+    /// `bspline` surface by its exact grid of patches, for tools that want segments and patches only;
+    /// returns how many elements were split. Nothing else changes.
     pub fn split_bsplines(&mut self) -> Result<usize> {
         let mut split = 0;
+        for i in 0..self.surfaces.len() {
+            let path = surface_path(i, &self.surfaces[i]);
+            let Some(b) = self.surfaces[i].to_bspline(&path)? else { continue };
+            let (rows, cols, patches) = b.to_patches()?;
+            let s = &mut self.surfaces[i];
+            s.patches = patches
+                .iter()
+                .map(|t| {
+                    let (n, m) = t.degree();
+                    let points =
+                        (0..=n).map(|i| (0..=m).map(|j| t.point(i, j).to_array().to_vec()).collect()).collect();
+                    PatchDoc::Tensor { points, weights: t.weight_rows() }
+                })
+                .collect();
+            s.grid = (patches.len() > 1).then_some([rows, cols]);
+            s.bspline = None;
+            split += 1;
+        }
         for i in 0..self.curves.len() {
             let path = curve_path(i, &self.curves[i]);
             let Some(b) = self.curves[i].to_bspline(&path)? else { continue };

@@ -14,6 +14,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::point3_at;
+use crate::bspline::BSplineSurface;
 use crate::error::{CoreError, Result};
 use crate::patch::{PatchGrid, TensorPatch, TrianglePatch};
 use crate::path::ElementPath;
@@ -24,8 +25,12 @@ use crate::path::ElementPath;
 pub struct SurfaceDoc {
     /// A name for messages and the editor.
     pub name: String,
-    /// The patches.
+    /// The patches (none for a B-spline surface).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub patches: Vec<PatchDoc>,
+    /// The surface as one rational B-spline surface, instead of patches.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bspline: Option<BSplineSurfaceDoc>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     /// [rows, cols] when the tensor patches form a grid sharing boundaries (row-major).
     pub grid: Option<[usize; 2]>,
@@ -36,6 +41,49 @@ pub struct SurfaceDoc {
     /// (a CAD face whose orientation is opposite to its surface's, STEP `same_sense` false).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub reversed: bool,
+}
+
+/// A rational B-spline surface: `points[i][j]` (i along u), `knots_u` of n_u + p + 1 and `knots_v` of
+/// n_v + q + 1 numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BSplineSurfaceDoc {
+    /// The degrees [p, q] (along u, along v).
+    pub degree: [usize; 2],
+    /// The knot vector in u, multiplicities written out.
+    pub knots_u: Vec<f64>,
+    /// The knot vector in v.
+    pub knots_v: Vec<f64>,
+    /// The net, `points[i][j]`, 2 or 3 coordinates.
+    pub points: Vec<Vec<Vec<f64>>>,
+    /// `weights[i][j]`, finite and > 0.
+    pub weights: Vec<Vec<f64>>,
+}
+
+impl BSplineSurfaceDoc {
+    /// Validate into a [`BSplineSurface`]; `path` names it in errors (`surfaces[0] "s".bspline`).
+    pub fn to_surface(&self, path: &ElementPath) -> Result<BSplineSurface> {
+        let points = self
+            .points
+            .iter()
+            .enumerate()
+            .map(|(i, row)| row.iter().enumerate().map(|(j, p)| point3_at(p, || path.point(i).index(j))).collect())
+            .collect::<Result<Vec<Vec<_>>>>()?;
+        let knots = [self.knots_u.clone(), self.knots_v.clone()];
+        BSplineSurface::named(self.degree, knots, points, self.weights.clone(), path)
+    }
+
+    /// The document form of `surface` (3-D points).
+    pub fn from_surface(surface: &BSplineSurface) -> BSplineSurfaceDoc {
+        let nv = surface.counts()[1];
+        BSplineSurfaceDoc {
+            degree: surface.degree(),
+            knots_u: surface.knots()[0].clone(),
+            knots_v: surface.knots()[1].clone(),
+            points: surface.points().chunks(nv).map(|r| r.iter().map(|q| q.to_array().to_vec()).collect()).collect(),
+            weights: surface.weights().chunks(nv).map(<[f64]>::to_vec).collect(),
+        }
+    }
 }
 
 /// A patch as written in the document.
@@ -159,6 +207,9 @@ impl SurfaceFairingSpec {
 impl SurfaceDoc {
     /// Validate into patches (and the grid); `path` names the surface in errors.
     pub fn to_surface(&self, path: &ElementPath) -> Result<Surface> {
+        if let Some(b) = self.to_bspline(path)? {
+            return bspline_patches(&b, self, path);
+        }
         if self.patches.is_empty() {
             return Err(CoreError::Invalid { path: path.field("patches"), reason: "no patches".into() });
         }
@@ -186,6 +237,48 @@ impl SurfaceDoc {
         }
         Ok(Surface { patches, grid })
     }
+}
+
+impl SurfaceDoc {
+    /// The surface's B-spline, validated, or `None` for a surface of patches; `path` names the surface.
+    pub fn to_bspline(&self, path: &ElementPath) -> Result<Option<BSplineSurface>> {
+        let Some(b) = &self.bspline else { return Ok(None) };
+        if !self.patches.is_empty() || self.grid.is_some() {
+            return Err(CoreError::Invalid {
+                path: path.clone(),
+                reason: "a surface has either \"patches\" (and a \"grid\") or a \"bspline\", not both".into(),
+            });
+        }
+        b.to_surface(&path.field("bspline")).map(Some)
+    }
+}
+
+/// A B-spline surface as its exact patches (a grid of them where there are several), its fairing checked
+/// against its net.
+fn bspline_patches(b: &BSplineSurface, doc: &SurfaceDoc, path: &ElementPath) -> Result<Surface> {
+    if let Some(f) = &doc.fairing {
+        let at = path.field("fairing");
+        if f.criterion != SurfaceCriterionName::Plate {
+            return Err(CoreError::Invalid {
+                path: at.field("criterion"),
+                reason: format!(
+                    "a B-spline surface is faired by \"plate\" (at the corners of every knot span); \"{}\" applies \
+                     to patches",
+                    f.criterion.as_str()
+                ),
+            });
+        }
+        let [nu, nv] = b.counts();
+        if let Some(k) = f.fixed().iter().find(|k| k.len() != 2 || k[0] >= nu || k[1] >= nv) {
+            return Err(CoreError::Invalid {
+                path: at.field("fixed"),
+                reason: format!("weight index {k:?} does not exist in the {nu} × {nv} net"),
+            });
+        }
+    }
+    let (rows, cols, tensors) = b.to_patches()?;
+    let grid = if tensors.len() > 1 { Some(PatchGrid::new(rows, cols, tensors.clone(), path)?) } else { None };
+    Ok(Surface { patches: tensors.into_iter().map(Patch::Tensor).collect(), grid })
 }
 
 impl PatchDoc {

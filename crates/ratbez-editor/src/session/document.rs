@@ -42,8 +42,11 @@ type Change = (u64, u64, Option<Vec<(usize, usize)>>);
 const CHANGE_LOG: usize = 64;
 
 impl EditorDocument {
-    /// A document with an empty history.
-    pub fn new(doc: Document) -> Self {
+    /// A document with an empty history. The editor edits segments and patches: B-spline curves and
+    /// surfaces come in as their exact Bézier segments and patches (the session says so when it opens one).
+    pub fn new(mut doc: Document) -> Self {
+        // A B-spline that does not validate stays as it is, for the document's validation to report.
+        let _ = doc.split_bsplines();
         EditorDocument {
             doc,
             history: History::new(HISTORY),

@@ -57,7 +57,7 @@ impl Session {
                         report.skipped.iter().map(|s| format!("{} ({})", s.entity, s.reason)).collect();
                     msg += &format!("; skipped {}: {}", names.len(), names.join("; "));
                 }
-                let warn = !report.skipped.is_empty() || report.bsplines > 0;
+                let warn = !report.skipped.is_empty() || report.bsplines + report.bspline_surfaces > 0;
                 self.status = if warn { Status::warn(msg) } else { Status::info(msg) };
                 true
             }

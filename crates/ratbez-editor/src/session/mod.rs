@@ -86,28 +86,38 @@ pub struct Session {
     pub bspline_note: Option<String>,
 }
 
-/// `doc` as the editor edits it: every `bspline` curve as its exact Bézier segments (the editor edits
-/// segments; `ratbez fair` and the exchange formats keep B-splines), with the note that says so, or the
-/// document unchanged where it has none or they cannot be split (validation then reports them).
+/// `doc` as the editor edits it: every `bspline` curve as its exact Bézier segments and every `bspline`
+/// surface as its exact grid of patches (the editor edits segments and patches; `ratbez fair` and the
+/// exchange formats keep B-splines), with the note that says so, or the document unchanged where it has
+/// none or they cannot be split (validation then reports them).
 fn editable(mut doc: Document) -> (Document, Option<String>) {
-    let names: Vec<String> =
+    let curves: Vec<String> =
         doc.curves.iter().filter(|c| c.bspline.is_some()).map(|c| format!("{:?}", c.name)).collect();
-    if names.is_empty() {
+    let surfaces: Vec<String> =
+        doc.surfaces.iter().filter(|s| s.bspline.is_some()).map(|s| format!("{:?}", s.name)).collect();
+    if curves.is_empty() && surfaces.is_empty() {
         return (doc, None);
     }
-    match doc.split_bsplines() {
-        Ok(n) => (
-            doc,
-            Some(format!(
-                "{n} B-spline curve{} ({}) shown and edited as {} exact Bézier segments: saving writes segments \
-                 (the command line keeps B-splines: ratbez fair)",
-                if n == 1 { "" } else { "s" },
-                names.join(", "),
-                if n == 1 { "its" } else { "their" }
-            )),
-        ),
-        Err(_) => (doc, None),
+    if doc.split_bsplines().is_err() {
+        return (doc, None);
     }
+    let count = |names: &[String], one: &str, many: &str| match names.len() {
+        0 => None,
+        1 => Some(format!("1 B-spline {one} ({})", names[0])),
+        n => Some(format!("{n} B-spline {many} ({})", names.join(", "))),
+    };
+    let what: Vec<String> =
+        [count(&curves, "curve", "curves"), count(&surfaces, "surface", "surfaces")].into_iter().flatten().collect();
+    let as_what = match (curves.is_empty(), surfaces.is_empty()) {
+        (false, true) => "exact Bézier segments",
+        (true, false) => "exact Bézier patches",
+        _ => "exact Bézier segments and patches",
+    };
+    let note = format!(
+        "{} shown and edited as {as_what}: saving writes those (the command line keeps B-splines: ratbez fair)",
+        what.join(" and ")
+    );
+    (doc, Some(note))
 }
 
 impl Session {

@@ -14,7 +14,7 @@ use ratbez_core::document::Document;
 use super::file::{parse, Entry, IgesFile, Param};
 use crate::build::{Builder, ImportReport};
 use crate::error::{ExchangeError, Result};
-use crate::nurbs::{ccw_end, conic_arc, line, Ellipse, NurbsCurve, NurbsSurface, PatchLayout};
+use crate::nurbs::{ccw_end, conic_arc, line, Ellipse, NurbsCurve, NurbsSurface};
 use crate::pieces::{chain, cut};
 
 /// Entities that structure a file without being geometry of their own.
@@ -259,7 +259,8 @@ impl Reader<'_> {
         el.arc(t0, t1, &label(e))?.iter().map(|s| moved(s, m, t, self.scale, &label(e))).collect()
     }
 
-    fn surface(&self, e: &Entry) -> Result<PatchLayout> {
+    /// A rational B-spline surface (128) as its net, weights and knots, placed.
+    fn nurbs_surface(&self, e: &Entry) -> Result<NurbsSurface> {
         let (k1, k2, m1, m2) = (int(e, 0)?, int(e, 1)?, int(e, 2)?, int(e, 3)?);
         let (nu, nv) = (k1 + 1, k2 + 1);
         need(e, 9 + (nu + m1 + 1) + (nv + m2 + 1) + 4 * nu * nv + 4)?;
@@ -281,7 +282,7 @@ impl Reader<'_> {
                 );
             }
         }
-        NurbsSurface { degree: [m1, m2], knots_u, knots_v, poles, weights }.to_patches(&label(e))
+        Ok(NurbsSurface { degree: [m1, m2], knots_u, knots_v, poles, weights })
     }
 }
 
@@ -388,10 +389,12 @@ pub fn read_iges(bytes: &[u8]) -> Result<(Document, ImportReport)> {
                     b.skip(label(e), format!("not read: {why}"));
                 }
             }
-            128 if !part_of.contains(&e.de) => match r.surface(e) {
-                Ok(layout) => b.surface(name, layout),
-                Err(why) => b.skip(label(e), format!("not read: {why}")),
-            },
+            128 if !part_of.contains(&e.de) => {
+                match r.nurbs_surface(e).and_then(|n| b.nurbs_surface(name, &n, false, &label(e))) {
+                    Ok(()) => {}
+                    Err(why) => b.skip(label(e), format!("not read: {why}")),
+                }
+            }
             144 => {
                 if let Err(why) = trimmed_surface(&r, &mut b, e, name) {
                     b.skip(label(e), format!("not read: {why}"));
@@ -412,12 +415,12 @@ fn trimmed_surface(r: &Reader, b: &mut Builder, e: &Entry, name: String) -> Resu
         return Ok(());
     }
     let holes = int(e, 2)?;
-    let layout = r.surface(s)?;
+    let surface = r.nurbs_surface(s)?;
     if holes > 0 {
         b.skip(label(e), format!("{holes} inner boundaries (holes) not applied: ratbez patches are untrimmed"));
     }
     let name = full_name(r.file, s).or_else(|| (!s.label.is_empty()).then(|| s.label.clone())).unwrap_or(name);
-    b.surface(name, layout);
+    b.nurbs_surface(name, &surface, false, &label(s))?;
     Ok(())
 }
 

@@ -5,7 +5,7 @@
 use ratbez_core::document::Document;
 
 use crate::error::Result;
-use crate::export::{curve_nurbs, surface_nurbs};
+use crate::export::{curve_nurbs, document_surface_nurbs};
 use crate::nurbs::{NurbsCurve, NurbsSurface};
 use crate::step::real;
 
@@ -160,7 +160,7 @@ pub fn write_iges(doc: &Document, file_name: &str) -> Result<String> {
         w.curve(&c.name, &curve_nurbs(doc, i)?);
     }
     for (i, s) in doc.surfaces.iter().enumerate() {
-        for (k, (n, whole)) in surface_nurbs(&doc.surface(i)?, &s.name)?.iter().enumerate() {
+        for (k, (n, whole)) in document_surface_nurbs(doc, i)?.iter().enumerate() {
             let name = if *whole { s.name.clone() } else { format!("{} patch {k}", s.name) };
             w.surface(&name, n);
         }

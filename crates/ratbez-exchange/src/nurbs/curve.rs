@@ -132,32 +132,7 @@ pub fn elevate_to(s: &RationalBezier, p: usize) -> Result<RationalBezier> {
 /// The Bézier form of every non-empty span of the B-spline with homogeneous poles `hom`, `knots` and
 /// degree `p` (validated): (span, p + 1 homogeneous Bézier points).
 pub(crate) fn bezier_spans(hom: &[DVec4], knots: &[f64], p: usize) -> Vec<([f64; 2], Vec<DVec4>)> {
-    let mut out = Vec::new();
-    for k in p..hom.len() {
-        let (a, b) = (knots[k], knots[k + 1]);
-        if b <= a {
-            continue;
-        }
-        let (local, t) = (&hom[k - p..=k], &knots[k + 1 - p..=k + p]);
-        out.push(([a, b], (0..=p).map(|i| blossom(local, t, p, |r| if r < p - i { a } else { b })).collect()));
-    }
-    out
-}
-
-/// The blossom of the span with local homogeneous poles `d` (p + 1) and knots `t` = U_{k−p+1} … U_{k+p}
-/// (2p), at arguments x_1 … x_p given by `arg(r)` for r = 0..p (de Boor's recursion, one argument a level).
-fn blossom(d: &[DVec4], t: &[f64], p: usize, arg: impl Fn(usize) -> f64) -> DVec4 {
-    let mut d = d.to_vec();
-    for r in 1..=p {
-        let x = arg(r - 1);
-        for j in (r..=p).rev() {
-            // U_{k−p+j} is t[j − 1]; U_{k+1+j−r} is t[j + p − r].
-            let (lo, hi) = (t[j - 1], t[j + p - r]);
-            let alpha = (x - lo) / (hi - lo);
-            d[j] = d[j - 1] * (1.0 - alpha) + d[j] * alpha;
-        }
-    }
-    d[p]
+    ratbez_core::bspline::homogeneous_bezier_spans(hom, knots, p)
 }
 
 /// A segment from homogeneous points (w·P, w).
@@ -178,7 +153,14 @@ pub fn de_boor(c: &NurbsCurve, u: f64) -> DVec3 {
     let p = c.degree;
     let n = c.poles.len();
     let k = (p..n).rev().find(|&k| c.knots[k] <= u && c.knots[k + 1] > c.knots[k]).unwrap_or(p);
-    let hom: Vec<DVec4> = c.poles.iter().zip(&c.weights).map(|(q, &w)| (*q * w).extend(w)).collect();
-    let h = blossom(&hom[k - p..=k], &c.knots[k + 1 - p..=k + p], p, |_| u);
-    h.truncate() / h.w
+    let mut d: Vec<DVec4> =
+        c.poles[k - p..=k].iter().zip(&c.weights[k - p..=k]).map(|(q, &w)| (*q * w).extend(w)).collect();
+    for r in 1..=p {
+        for j in (r..=p).rev() {
+            let (lo, hi) = (c.knots[k - p + j], c.knots[k + 1 + j - r]);
+            let alpha = (u - lo) / (hi - lo);
+            d[j] = d[j - 1] * (1.0 - alpha) + d[j] * alpha;
+        }
+    }
+    d[p].truncate() / d[p].w
 }

@@ -67,9 +67,12 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     for id in surfaces {
         let e = Entity { id, inst: &ex.instances[&id] };
         let m = model(id);
-        match m.surface(&e) {
-            Ok(layout) => b.oriented_surface(name_of(&m, &e, "surface"), layout, reversed.contains(&id)),
-            Err(err) => b.skip(e.label(), reason_of(err)),
+        // A B-spline surface stays one (its knots and net kept for export).
+        let kept = m
+            .nurbs_surface(&e)
+            .and_then(|n| b.nurbs_surface(name_of(&m, &e, "surface"), &n, reversed.contains(&id), &e.label()));
+        if let Err(err) = kept {
+            b.skip(e.label(), reason_of(err));
         }
     }
     for id in planar {
@@ -197,7 +200,7 @@ fn name_of(m: &Model, e: &Entity, kind: &str) -> String {
 
 impl Model<'_> {
     /// A B-spline (or Bézier) surface entity, simple or complex.
-    fn surface(&self, e: &Entity) -> Result<PatchLayout> {
+    fn nurbs_surface(&self, e: &Entity) -> Result<NurbsSurface> {
         let base = if e.is("B_SPLINE_SURFACE") { "B_SPLINE_SURFACE" } else { e.name() };
         let simple = e.inst.parts.len() == 1;
         let off = usize::from(simple);
@@ -246,7 +249,7 @@ impl Model<'_> {
         } else {
             vec![vec![1.0; nv]; nu]
         };
-        NurbsSurface { degree, knots_u, knots_v, poles, weights }.to_patches(&e.label())
+        Ok(NurbsSurface { degree, knots_u, knots_v, poles, weights })
     }
 }
 

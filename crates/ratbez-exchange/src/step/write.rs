@@ -10,7 +10,7 @@ use ratbez_core::document::Document;
 
 use super::part21::encode_string;
 use crate::error::Result;
-use crate::export::{curve_nurbs, surface_nurbs};
+use crate::export::{curve_nurbs, document_surface_nurbs};
 use crate::nurbs::{NurbsCurve, NurbsSurface};
 
 /// A Part 21 writer: instance numbers in order.
@@ -244,9 +244,8 @@ pub fn write_step(doc: &Document, file_name: &str) -> Result<String> {
     }
     let mut shells = Vec::new();
     for (i, s) in doc.surfaces.iter().enumerate() {
-        let surface = doc.surface(i)?;
         let mut faces = Vec::new();
-        for (k, n) in surface_nurbs(&surface, &s.name)?.iter().enumerate() {
+        for (k, n) in document_surface_nurbs(doc, i)?.iter().enumerate() {
             let label = if n.1 { s.name.clone() } else { format!("{} patch {k}", s.name) };
             faces.push(w.face(&label, &n.0, s.reversed));
         }

@@ -20,8 +20,27 @@ pub mod band;
 mod criterion;
 mod newton;
 mod stiffness_kernel;
+mod surface;
 
 pub use criterion::{BSplineCriterion, Integrand, Nodes};
+pub use surface::{bspline_surface_criterion, energy_bspline_surface, fair_bspline_surface, BSplineSurfaceCriterion};
+
+/// A criterion of many weights whose Hessian is banded, as the Newton solve of this module needs it.
+pub trait Banded {
+    /// F at the weights (all of them).
+    fn value(&self, w: &[f64]) -> f64;
+    /// F, ∇F and the banded ∇²F at the weights, exact.
+    fn derivatives(&self, w: &[f64]) -> (f64, Vec<f64>, band::BandMatrix);
+}
+
+impl Banded for BSplineCriterion {
+    fn value(&self, w: &[f64]) -> f64 {
+        BSplineCriterion::value(self, w)
+    }
+    fn derivatives(&self, w: &[f64]) -> (f64, Vec<f64>, band::BandMatrix) {
+        BSplineCriterion::derivatives(self, w)
+    }
+}
 
 use ratbez_core::bspline::BSplineCurve;
 use ratbez_core::curve::collinear;

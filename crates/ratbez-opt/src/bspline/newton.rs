@@ -8,7 +8,7 @@
 use std::borrow::Cow;
 
 use super::band::BandMatrix;
-use super::criterion::BSplineCriterion;
+use super::Banded;
 use crate::bounds::{Side, WeightBounds};
 use crate::report::{ActiveBound, FairingReport, IterationEnd, Outcome};
 use crate::solve::SolveOptions;
@@ -26,7 +26,7 @@ const NOISE: f64 = 1e-13;
 
 /// The problem: the criterion, every weight (the fixed ones at their values), which are free, the bounds.
 pub(super) struct Problem<'a> {
-    pub criterion: &'a BSplineCriterion,
+    pub criterion: &'a dyn Banded,
     pub weights: Vec<f64>,
     pub free: Vec<usize>,
     pub bounds: Option<WeightBounds>,
