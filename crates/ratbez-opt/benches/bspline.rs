@@ -61,9 +61,13 @@ fn bench(c: &mut Criterion) {
     let surface = hull(50);
     let (_, r) = fair_bspline_surface(&surface, None, &SolveOptions::default(), &what).unwrap();
     eprintln!("50 × 50 bicubic: {} → {} in {} iterations ({:?})", r.before, r.after, r.iterations, r.outcome);
-    c.bench_function("bspline/fair 50x50 bicubic surface plate at the knot grid", |b| {
+    // Seconds a solve: ten samples.
+    let mut group = c.benchmark_group("bspline surface");
+    group.sample_size(10);
+    group.bench_function("fair 50x50 bicubic surface plate at the knot grid", |b| {
         b.iter(|| fair_bspline_surface(black_box(&surface), None, &SolveOptions::default(), &what).unwrap())
     });
+    group.finish();
     let crit = bspline_criterion(&curve, &bounded, &what).unwrap();
     let w = vec![1.0; curve.points().len()];
     c.bench_function("bspline/derivatives 1000-pole cubic stiffness-integral", |b| {
