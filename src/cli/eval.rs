@@ -187,18 +187,7 @@ pub(crate) fn run(
     }
     let doc = read_document(file)?;
     let segments = segment_count(&doc);
-    let patches = |tensor: bool| {
-        let listed = doc
-            .surfaces
-            .iter()
-            .flat_map(|s| &s.patches)
-            .filter(|p| matches!(p, PatchDoc::Tensor { .. }) == tensor)
-            .count();
-        // A B-spline surface is evaluated patch by patch (its exact Bézier patches).
-        listed
-            + if tensor { doc.surfaces.iter().filter_map(|s| s.bspline.as_ref()).map(net_patch_count).sum() } else { 0 }
-    };
-    let (tensors, triangles) = (patches(true), patches(false));
+    let (tensors, triangles) = patch_counts(&doc);
     let file_name = file.display();
     // A flag with nothing to evaluate is said on stderr; if no flag has anything, that is an error.
     let mut warnings = Vec::new();
@@ -270,6 +259,16 @@ pub(crate) fn run(
 /// the same local parameters.
 fn segment_count(doc: &ratbez_core::document::Document) -> usize {
     doc.curves.iter().map(|c| c.bspline.as_ref().map_or(c.segments.len(), |b| b.span_count())).sum()
+}
+
+/// The tensor and triangular patches of `doc`: a B-spline surface is evaluated patch by patch (its exact
+/// Bézier patches).
+fn patch_counts(doc: &ratbez_core::document::Document) -> (usize, usize) {
+    let listed = |tensor: bool| {
+        doc.surfaces.iter().flat_map(|s| &s.patches).filter(|p| matches!(p, PatchDoc::Tensor { .. }) == tensor).count()
+    };
+    let nets: usize = doc.surfaces.iter().filter_map(|s| s.bspline.as_ref()).map(net_patch_count).sum();
+    (listed(true) + nets, listed(false))
 }
 
 /// The Bézier patches of a B-spline surface: the non-empty span pairs, before validation.
