@@ -235,7 +235,7 @@ fn energy_and_fair_on_every_asset() {
         for (es, fs) in
             ev["surfaces"].as_array().unwrap_or(&empty).iter().zip(fv["surfaces"].as_array().unwrap_or(&empty))
         {
-            for (ep, fp) in es["patches"].as_array().unwrap().iter().zip(fs["patches"].as_array().unwrap()) {
+            for (ep, fp) in elements(es).iter().zip(&elements(fs)) {
                 let (v, before, after) =
                     (ep["value"].as_f64().unwrap(), fp["before"].as_f64().unwrap(), fp["after"].as_f64().unwrap());
                 assert!((v - before).abs() <= 1e-9 * v.abs().max(1e-12), "{a}: {v} vs {before}");
@@ -249,7 +249,7 @@ fn energy_and_fair_on_every_asset() {
         for (es, fs) in
             e2["surfaces"].as_array().unwrap_or(&empty).iter().zip(fv["surfaces"].as_array().unwrap_or(&empty))
         {
-            for (ep, fp) in es["patches"].as_array().unwrap().iter().zip(fs["patches"].as_array().unwrap()) {
+            for (ep, fp) in elements(es).iter().zip(&elements(fs)) {
                 let (v, after) = (ep["value"].as_f64().unwrap(), fp["after"].as_f64().unwrap());
                 assert!((v - after).abs() <= 1e-9 * after.abs().max(1e-9), "{a}: {v} vs {after}");
             }

@@ -150,8 +150,8 @@ fn check_document(text: &str) {
         }
         let surfaces = v.get("surfaces").and_then(|s| s.as_array()).cloned().unwrap_or_default();
         for (i, su) in surfaces.iter().enumerate() {
-            for (k, p) in su["patches"].as_array().unwrap().iter().enumerate() {
-                assert_eq!(p["weights"], written["surfaces"][i]["patches"][k]["weights"], "{text}");
+            for (k, p) in common::elements(su).iter().enumerate() {
+                assert_eq!(p["weights"], common::elements(&written["surfaces"][i])[k]["weights"], "{text}");
                 let verified = ["verified_minimum", "bounded_minimum", "closed_form", "nothing_to_fair"]
                     .contains(&p["outcome"].as_str().unwrap());
                 assert_eq!(p["local_minimum"] == true, verified, "{p}");

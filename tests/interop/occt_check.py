@@ -53,6 +53,29 @@ def occ_knots(c):
     return out
 
 
+def spans(degree, n, knots):
+    return [(knots[k], knots[k + 1]) for k in range(degree, n) if knots[k + 1] > knots[k]]
+
+
+def check_bspline_face(path, face, s, pev, si, near):
+    """A `bspline` surface is one face whose surface is the B-spline itself: at patch (r, c)'s (s, t) it is
+    at u in u-span c and v in v-span r."""
+    b = s["bspline"]
+    us = spans(b["degree"][0], len(b["points"]), b["knots_u"])
+    vs = spans(b["degree"][1], len(b["points"][0]), b["knots_v"])
+    surf = BRep_Tool.Surface_s(face)
+    size = max(abs(x) for row in b["points"] for q in row for x in q)
+    for k, patch in enumerate(pev):
+        r, c = divmod(k, len(us))
+        for smp in patch["samples"]:
+            uu, vv = smp["uv"] if "uv" in smp else (smp["u"], smp["v"])
+            u = us[c][0] + uu * (us[c][1] - us[c][0])
+            v = vs[r][0] + vv * (vs[r][1] - vs[r][0])
+            g = surf.Value(u, v)
+            near([g.X(), g.Y(), g.Z()], smp["point"], size, f"{path}: surface {si} {s['name']!r} patch {k} at ({u}, {v})")
+    return 1
+
+
 def main():
     doc_path, path, eval_path = sys.argv[1:4]
     doc = json.load(open(doc_path))
@@ -102,6 +125,9 @@ def main():
     surfaces = doc.get("surfaces", [])
     fi = 0
     for si, s in enumerate(surfaces):
+        if "bspline" in s:
+            fi = check_bspline_face(path, faces[fi], s, ev["surfaces"][si]["patches"], si, near) + fi
+            continue
         grid = s.get("grid")
         n = len(s["patches"])
         pev = ev["surfaces"][si]["patches"]
