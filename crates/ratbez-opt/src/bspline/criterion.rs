@@ -12,6 +12,7 @@ use ratbez_core::gauss;
 use ratbez_core::DVec3;
 
 use super::band::BandMatrix;
+use super::stiffness_kernel::{stiffness_node, NodeBuffers};
 use crate::jet::{Jet, Real, V3};
 use crate::with_dim;
 
@@ -132,72 +133,74 @@ impl BSplineCriterion {
         f
     }
 
-    /// F, ∇F (all weights) and ∇²F (banded, half-bandwidth p) at ω, exact.
+    /// F, ∇F (all weights) and ∇²F (banded, half-bandwidth p) at ω, exact: the sums over the nodes,
+    /// chunk by chunk on rayon's pool. Each chunk of [`CHUNK`] nodes sums into its own band over the
+    /// weights it touches, and the chunks are added in order, so the result does not depend on the number
+    /// of threads.
     pub fn derivatives(&self, w: &[f64]) -> (f64, Vec<f64>, BandMatrix) {
+        use rayon::prelude::*;
         let p = self.degree;
         let (mut f, mut g, mut h) = (0.0, vec![0.0; w.len()], BandMatrix::zeros(w.len(), p));
-        with_dim!(p + 1, N => self.accumulate::<N>(w, &mut f, &mut g, &mut h));
-        (f, g, h)
-    }
-
-    /// The sums over the nodes, chunk by chunk on rayon's pool: each chunk of [`CHUNK`] nodes sums into
-    /// its own band over the weights it touches, and the chunks are added in order, so the result does
-    /// not depend on the number of threads.
-    fn accumulate<const N: usize>(&self, w: &[f64], f: &mut f64, g: &mut [f64], h: &mut BandMatrix) {
-        use rayon::prelude::*;
         let chunks = self.first.len().div_ceil(CHUNK);
-        let parts: Vec<Part> = (0..chunks).into_par_iter().map(|k| self.chunk::<N>(w, k)).collect();
+        let parts: Vec<Part> = (0..chunks).into_par_iter().map(|k| self.chunk(w, k)).collect();
         for part in parts {
-            *f += part.f;
+            f += part.f;
             for (a, v) in part.g.iter().enumerate() {
                 g[part.lo + a] += v;
             }
             for a in 0..part.g.len() {
-                for b in a.saturating_sub(N - 1)..=a {
+                for b in a.saturating_sub(p)..=a {
                     h.add(part.lo + a, part.lo + b, part.h.get(a, b));
                 }
             }
         }
+        (f, g, h)
     }
 
     /// Chunk k's sums over the weights it touches.
-    fn chunk<const N: usize>(&self, w: &[f64], k: usize) -> Part {
+    fn chunk(&self, w: &[f64], k: usize) -> Part {
+        let n1 = self.degree + 1;
         let range = k * CHUNK..((k + 1) * CHUNK).min(self.first.len());
         let lo = self.first[range.start];
-        let hi = self.first[range.end - 1] + N;
-        let mut part = Part { lo, f: 0.0, g: vec![0.0; hi - lo], h: BandMatrix::zeros(hi - lo, N - 1) };
+        let hi = self.first[range.end - 1] + n1;
+        let mut part = Part { lo, f: 0.0, g: vec![0.0; hi - lo], h: BandMatrix::zeros(hi - lo, self.degree) };
+        let mut buf = NodeBuffers::default();
         for i in range {
             let (first, c) = (self.first[i], self.coef[i]);
-            let t = &self.table[i * 4 * N..(i + 1) * 4 * N];
-            let (v, dg, dh) = self.node_derivatives::<N>(first, t, &w[first..first + N]);
+            let t = &self.table[i * 4 * n1..(i + 1) * 4 * n1];
+            let v = self.node_derivatives(first, t, &w[first..first + n1], &mut buf);
             part.f += c * v;
             let at = first - lo;
-            for a in 0..N {
-                part.g[at + a] += c * dg[a];
-                for b in a..N {
-                    part.h.add(at + b, at + a, c * dh[a][b]);
+            for a in 0..n1 {
+                part.g[at + a] += c * buf.grad[a];
+                for b in a..n1 {
+                    part.h.add(at + b, at + a, c * buf.hess[a * n1 + b]);
                 }
             }
         }
         part
     }
 
-    /// The density at one node with its gradient and upper Hessian in the span's N weights: the written-out
-    /// derivatives for the stiffness, jets for the bending.
-    fn node_derivatives<const N: usize>(&self, first: usize, t: &[f64], w: &[f64]) -> (f64, [f64; N], [[f64; N]; N]) {
+    /// The density at one node with its gradient and upper Hessian in the span's p + 1 weights (into
+    /// `buf`): the written-out derivatives for the stiffness, jets for the bending.
+    fn node_derivatives(&self, first: usize, t: &[f64], w: &[f64], buf: &mut NodeBuffers) -> f64 {
+        let n1 = w.len();
         match self.integrand {
-            Integrand::Stiffness { alpha, beta } => super::stiffness_kernel::stiffness_node::<N>(
-                t,
-                &self.points[first..first + N],
-                w,
-                [alpha, beta],
-                self.top(),
-            ),
-            Integrand::Bending => {
+            Integrand::Stiffness { alpha, beta } => {
+                stiffness_node(t, &self.points[first..first + n1], w, [alpha, beta], self.top(), buf)
+            }
+            Integrand::Bending => with_dim!(n1, N => {
                 let local: [Jet<N>; N] = std::array::from_fn(|j| Jet::var(w[j], j));
                 let d = self.density(first, t, &local);
-                (d.v, d.g, d.h)
-            }
+                buf.grad.clear();
+                buf.grad.extend_from_slice(&d.g);
+                buf.hess.clear();
+                buf.hess.resize(N * N, 0.0);
+                for a in 0..N {
+                    buf.hess[a * N + a..(a + 1) * N].copy_from_slice(&d.h[a][a..]);
+                }
+                d.v
+            }),
         }
     }
 

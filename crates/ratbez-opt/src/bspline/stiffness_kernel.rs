@@ -15,19 +15,33 @@ use glam::DVec3;
 const BINOMIAL: [[f64; 4]; 4] =
     [[1.0, 0.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0], [1.0, 2.0, 1.0, 0.0], [1.0, 3.0, 3.0, 1.0]];
 
-/// f, ∇f and the upper triangle of ∇²f at a node with basis table `t` (4 rows of N), the span's points and
-/// weights; `top` is 3 when β ≠ 0, else 2.
-pub(super) fn stiffness_node<const N: usize>(
+/// Working memory and results of [`stiffness_node`], reused from node to node.
+#[derive(Default)]
+pub(super) struct NodeBuffers {
+    /// ∂f/∂ω_j.
+    pub grad: Vec<f64>,
+    /// ∂²f/∂ω_j∂ω_k, row-major, the upper triangle filled.
+    pub hess: Vec<f64>,
+    g: Vec<DVec3>,
+    h: Vec<DVec3>,
+}
+
+/// f with ∇f and the upper triangle of ∇²f (into `b`) at a node with basis table `t` (4 rows of m = p + 1),
+/// the span's points and weights; `top` is 3 when β ≠ 0, else 2. One function for every degree: a copy per
+/// degree would be most of the web page's share of this code.
+pub(super) fn stiffness_node(
     t: &[f64],
     pts: &[DVec3],
     w: &[f64],
     [alpha, beta]: [f64; 2],
     top: usize,
-) -> (f64, [f64; N], [[f64; N]; N]) {
-    let n = |d: usize, j: usize| t[d * N + j];
+    b: &mut NodeBuffers,
+) -> f64 {
+    let m = w.len();
+    let n = |d: usize, j: usize| t[d * m + j];
     let (mut wd, mut ad) = ([0.0; 4], [DVec3::ZERO; 4]);
     for d in 0..=top {
-        for j in 0..N {
+        for j in 0..m {
             let nw = n(d, j) * w[j];
             wd[d] += nw;
             ad[d] += nw * pts[j];
@@ -42,38 +56,46 @@ pub(super) fn stiffness_node<const N: usize>(
         }
         x[d] = v * inv;
     }
-    let mut g = [[DVec3::ZERO; N]; 4];
+    b.g.clear();
+    b.g.resize(4 * m, DVec3::ZERO);
     for d in 0..=top {
-        for j in 0..N {
+        for j in 0..m {
             let mut v = n(d, j) * pts[j] - n(0, j) * x[d];
             for i in 1..=d {
-                v -= BINOMIAL[d][i] * (n(i, j) * x[d - i] + wd[i] * g[d - i][j]);
+                v -= BINOMIAL[d][i] * (n(i, j) * x[d - i] + wd[i] * b.g[(d - i) * m + j]);
             }
-            g[d][j] = v * inv;
+            b.g[d * m + j] = v * inv;
         }
     }
-    let mut h = [[[DVec3::ZERO; N]; N]; 4];
+    b.h.clear();
+    b.h.resize(4 * m * m, DVec3::ZERO);
     for d in 0..=top {
-        for j in 0..N {
-            for k in j..N {
-                let mut v = n(0, k) * g[d][j] + n(0, j) * g[d][k];
+        for j in 0..m {
+            for k in j..m {
+                let mut v = n(0, k) * b.g[d * m + j] + n(0, j) * b.g[d * m + k];
                 for i in 1..=d {
-                    v += BINOMIAL[d][i] * (n(i, j) * g[d - i][k] + n(i, k) * g[d - i][j] + wd[i] * h[d - i][j][k]);
+                    let (gk, gj) = (b.g[(d - i) * m + k], b.g[(d - i) * m + j]);
+                    v += BINOMIAL[d][i] * (n(i, j) * gk + n(i, k) * gj + wd[i] * b.h[((d - i) * m + j) * m + k]);
                 }
-                h[d][j][k] = -v * inv;
+                b.h[(d * m + j) * m + k] = -v * inv;
             }
         }
     }
     let terms: &[(usize, f64)] = if top == 3 { &[(2, alpha), (3, beta)] } else { &[(2, alpha)] };
-    let (mut f, mut grad, mut hess) = (0.0, [0.0; N], [[0.0; N]; N]);
+    b.grad.clear();
+    b.grad.resize(m, 0.0);
+    b.hess.clear();
+    b.hess.resize(m * m, 0.0);
+    let mut f = 0.0;
     for &(d, c) in terms {
         f += c * x[d].length_squared();
-        for j in 0..N {
-            grad[j] += 2.0 * c * x[d].dot(g[d][j]);
-            for k in j..N {
-                hess[j][k] += 2.0 * c * (g[d][j].dot(g[d][k]) + x[d].dot(h[d][j][k]));
+        for j in 0..m {
+            b.grad[j] += 2.0 * c * x[d].dot(b.g[d * m + j]);
+            for k in j..m {
+                b.hess[j * m + k] +=
+                    2.0 * c * (b.g[d * m + j].dot(b.g[d * m + k]) + x[d].dot(b.h[(d * m + j) * m + k]));
             }
         }
     }
-    (f, grad, hess)
+    f
 }
