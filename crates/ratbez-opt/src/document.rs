@@ -163,7 +163,10 @@ pub fn energy_document(doc: &Document, built: &Built) -> Result<DocumentEnergy> 
         let path = curve_path(i, &doc.curves[i]);
         let bspline = doc.curves[i].to_bspline(&path)?;
         let values = match &bspline {
-            Some(b) => vec![Ok(energy_bspline(b, &spec, &path.field("bspline"))?)],
+            Some(b) => vec![match energy_bspline(b, &spec, &path.field("bspline")) {
+                Err(e) if e.not_applicable().is_some() => Err(e.not_applicable().unwrap_or_default().to_string()),
+                v => Ok(v?),
+            }],
             None => energy_curve_each(composite, &spec, &path)?,
         };
         let bspline = bspline.is_some();

@@ -387,3 +387,40 @@ mod surfaces {
         }
     }
 }
+
+/// A B-spline the criterion cannot take (degree 18 under `bending-integral`, beyond the jets) is left as it
+/// is with the reason, in a document whose other curve is faired; `bending` on a B-spline is refused when
+/// the document is read.
+#[test]
+fn a_curve_the_criterion_cannot_take_is_left_and_the_rest_faired() {
+    use ratbez_core::document::Document;
+    use ratbez_opt::document::DocumentFairing;
+    let high = BSplineCurve::clamped_uniform(
+        18,
+        (0..22).map(|i| DVec3::new(i as f64, (i as f64).sin(), 0.0)).collect(),
+        vec![1.0; 22],
+    )
+    .unwrap();
+    let (_, r) =
+        fair_bspline(&high, &FairingSpec::new(CriterionName::BendingIntegral), &SolveOptions::default(), &what())
+            .unwrap();
+    assert_eq!(r.outcome, Outcome::NothingToFair, "{}", r.termination);
+    assert!(r.termination.contains("more free weights than the solver takes"), "{}", r.termination);
+    let doc = |criterion: &str| {
+        let b = ratbez_core::document::BSplineDoc::from_curve(&high, true);
+        format!(
+            r#"{{"ratbez": 1, "curves": [{{"name": "high", "bspline": {}, "fairing": {{"criterion": "{criterion}"}}}},
+               {{"name": "wave", "bspline": {}, "fairing": {{"criterion": "stiffness-integral"}}}}]}}"#,
+            serde_json::to_string(&b).unwrap(),
+            serde_json::to_string(&ratbez_core::document::BSplineDoc::from_curve(&wavy(3, 5, false), false)).unwrap()
+        )
+    };
+    let d = Document::from_json(&doc("bending-integral")).unwrap();
+    let (_, report) = d.fair(&SolveOptions::default()).unwrap();
+    assert_eq!(report.curves[0].bspline.as_ref().unwrap().outcome, Outcome::NothingToFair);
+    assert!(report.curves[1].bspline.as_ref().unwrap().is_verified_minimum());
+    let energy = d.energy().unwrap();
+    assert!(energy.curves[0].values[0].is_err() && energy.curves[1].values[0].is_ok());
+    let e = Document::from_json(&doc("bending")).unwrap_err().to_string();
+    assert!(e.contains("bending-integral"), "{e}");
+}

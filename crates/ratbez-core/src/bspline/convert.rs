@@ -42,28 +42,8 @@ impl BSplineCurve {
     /// other keep their lengths and are placed one after the other from the first one's start. Call
     /// [`BSplineCurve::remove_knots`] on the result for the continuity the geometry has.
     pub fn from_segments(segments: &[RationalBezier]) -> Result<BSplineCurve> {
-        let what = ElementPath::element("B-spline");
-        let Some(first) = segments.first() else {
-            return Err(CoreError::DegreeTooLow { what: what.field("segments"), min: 1, got: 0 });
-        };
-        let p = segments.iter().map(RationalBezier::degree).max().unwrap_or(1);
-        let mut knots = vec![first.interval()[0]; p + 1];
-        let (mut points, mut weights) = (Vec::new(), Vec::new());
-        let mut u = first.interval()[0];
-        for (k, s) in segments.iter().enumerate() {
-            let s = elevated_to(s, p)?;
-            let w = s.weights();
-            let scale = if k > 0 { weights.last().copied().unwrap_or(1.0) / w[0] } else { 1.0 };
-            if k > 0 {
-                knots.extend(std::iter::repeat_n(u, p));
-            }
-            let skip = usize::from(k > 0);
-            points.extend(s.points()[skip..].iter().copied());
-            weights.extend(w[skip..].iter().map(|x| x * scale));
-            u += s.span();
-        }
-        knots.extend(std::iter::repeat_n(u, p + 1));
-        BSplineCurve::named(p, knots, points, weights, &what)
+        let (p, knots, points, weights) = join_segments(segments)?;
+        BSplineCurve::named(p, knots, points, weights, &ElementPath::element("B-spline"))
     }
 
     /// The same curve with degree p + 1 (clamped first): each Bézier segment elevated (MIT 13.472,
@@ -157,6 +137,39 @@ pub fn homogeneous_bezier_spans(hom: &[DVec4], knots: &[f64], p: usize) -> Vec<(
             ([a, b], (0..=p).map(|i| blossom(hom, knots, p, k, |r| if r < p - i { a } else { b })).collect())
         })
         .collect()
+}
+
+/// The degree, knots, poles and weights of one B-spline through `segments`, unvalidated (see
+/// [`BSplineCurve::from_segments`]; an exporter writes them whatever a B-spline's own limits say): segments
+/// raised to the highest degree, each one's weights scaled so a shared end point keeps the previous
+/// segment's (scaled) weight, knots of multiplicity p at the joints.
+#[allow(clippy::type_complexity)]
+pub fn join_segments(segments: &[RationalBezier]) -> Result<(usize, Vec<f64>, Vec<glam::DVec3>, Vec<f64>)> {
+    let Some(first) = segments.first() else {
+        return Err(CoreError::DegreeTooLow {
+            what: ElementPath::element("B-spline").field("segments"),
+            min: 1,
+            got: 0,
+        });
+    };
+    let p = segments.iter().map(RationalBezier::degree).max().unwrap_or(1);
+    let mut knots = vec![first.interval()[0]; p + 1];
+    let (mut points, mut weights) = (Vec::new(), Vec::new());
+    let mut u = first.interval()[0];
+    for (k, s) in segments.iter().enumerate() {
+        let s = elevated_to(s, p)?;
+        let w = s.weights();
+        let scale = if k > 0 { weights.last().copied().unwrap_or(1.0) / w[0] } else { 1.0 };
+        if k > 0 {
+            knots.extend(std::iter::repeat_n(u, p));
+        }
+        let skip = usize::from(k > 0);
+        points.extend(s.points()[skip..].iter().copied());
+        weights.extend(w[skip..].iter().map(|x| x * scale));
+        u += s.span();
+    }
+    knots.extend(std::iter::repeat_n(u, p + 1));
+    Ok((p, knots, points, weights))
 }
 
 /// Segment `s` raised to degree `p` (≥ its own).

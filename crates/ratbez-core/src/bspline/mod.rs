@@ -14,7 +14,7 @@ mod knots;
 mod surface;
 
 pub use basis::{basis_derivatives, basis_derivatives_into};
-pub use convert::homogeneous_bezier_spans;
+pub use convert::{homogeneous_bezier_spans, join_segments};
 pub use knots::Continuity;
 pub use surface::{BSplineSurface, SurfacePartials};
 

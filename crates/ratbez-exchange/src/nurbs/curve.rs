@@ -97,36 +97,10 @@ impl NurbsCurve {
     /// the module notes). Segments whose intervals do not follow each other keep their lengths and are
     /// placed one after the other from the first segment's start.
     pub fn from_segments(segments: &[RationalBezier]) -> Result<NurbsCurve> {
-        let Some(first) = segments.first() else { return Err(ExchangeError::export("a curve", "no segments")) };
-        let p = segments.iter().map(RationalBezier::degree).max().unwrap_or(1);
-        let mut knots = vec![first.interval()[0]; p + 1];
-        let (mut poles, mut weights) = (Vec::new(), Vec::new());
-        let mut u = first.interval()[0];
-        for (k, s) in segments.iter().enumerate() {
-            let s = elevate_to(s, p)?;
-            let w = s.weights();
-            // The shared end point keeps the previous segment's (scaled) weight.
-            let scale = if k > 0 { weights.last().copied().unwrap_or(1.0) / w[0] } else { 1.0 };
-            if k > 0 {
-                knots.extend(std::iter::repeat_n(u, p));
-            }
-            let skip = usize::from(k > 0);
-            poles.extend(s.points()[skip..].iter().copied());
-            weights.extend(w[skip..].iter().map(|x| x * scale));
-            u += s.span();
-        }
-        knots.extend(std::iter::repeat_n(u, p + 1));
-        Ok(NurbsCurve { degree: p, knots, poles, weights })
+        let (degree, knots, poles, weights) = ratbez_core::bspline::join_segments(segments)
+            .map_err(|e| ExchangeError::export("a curve", e.to_string()))?;
+        Ok(NurbsCurve { degree, knots, poles, weights })
     }
-}
-
-/// Segment `s` raised to degree `p` (≥ its own).
-pub fn elevate_to(s: &RationalBezier, p: usize) -> Result<RationalBezier> {
-    let mut s = s.clone();
-    while s.degree() < p {
-        s = s.elevate().map_err(|e| ExchangeError::export("a segment", e.to_string()))?;
-    }
-    Ok(s)
 }
 
 /// The Bézier form of every non-empty span of the B-spline with homogeneous poles `hom`, `knots` and

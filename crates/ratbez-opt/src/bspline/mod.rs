@@ -52,7 +52,8 @@ use crate::fair::{energy_segment_with, fair_segment_with, with_bounds};
 use crate::report::{FairingReport, Outcome};
 use crate::solve::SolveOptions;
 
-/// Largest degree faired (the exact derivatives run on jets over the p + 1 weights of a span).
+/// Largest degree faired by `bending-integral` (its exact derivatives run on jets over the p + 1 weights of
+/// a span; the stiffness criteria take any degree).
 pub const MAX_FAIRED_DEGREE: usize = crate::objective::MAX_FREE - 1;
 
 /// The weights of `curve` in the criterion's normal form: scaled so ω_0 = 1 (the only change of weights
@@ -73,13 +74,12 @@ pub fn normal_form(curve: &BSplineCurve, fixed: &[usize]) -> (Vec<f64>, Vec<usiz
 /// every span grown until it agrees with the next larger one to 1e-11 relative; [`fair_bspline`] checks
 /// the rule again at the result, where it matters, and re-solves on a finer one if it has to).
 pub fn bspline_criterion(curve: &BSplineCurve, spec: &FairingSpec, what: &ElementPath) -> Result<BSplineCriterion> {
-    if curve.degree() > MAX_FAIRED_DEGREE {
-        return Err(OptError::BadSettings {
+    if curve.degree() > MAX_FAIRED_DEGREE && spec.criterion == CriterionName::BendingIntegral {
+        // Not applicable rather than wrong: the element is left alone and the rest of the document faired.
+        return Err(OptError::TooManyFreeWeights {
             what: what.clone(),
-            reason: format!(
-                "degree {} is above {MAX_FAIRED_DEGREE}, the largest B-spline degree faired",
-                curve.degree()
-            ),
+            count: curve.degree() + 1,
+            max: crate::objective::MAX_FREE,
         });
     }
     let stiffness = Integrand::Stiffness { alpha: spec.alpha(), beta: spec.beta() };
@@ -145,10 +145,20 @@ pub fn fair_bspline(
     let opts = with_bounds(opts, spec.weight_bounds(), what)?;
     let (weights, free) = normal_form(curve, spec.fixed());
     if let Some(why) = nothing_to_fair(curve, spec, &free) {
-        let value = if why.contains("collinear") { 0.0 } else { bspline_criterion(curve, spec, what)?.value(&weights) };
+        let value = match bspline_criterion(curve, spec, what) {
+            _ if why.contains("collinear") => 0.0,
+            Err(e) if e.not_applicable().is_some() => f64::NAN,
+            c => c?.value(&weights),
+        };
         return Ok((curve.clone(), FairingReport::exact(Outcome::NothingToFair, value, value, weights, why)));
     }
-    let mut c = bspline_criterion(curve, spec, what)?;
+    let mut c = match bspline_criterion(curve, spec, what) {
+        Err(e) if e.not_applicable().is_some() => {
+            let r = crate::fair::left_alone(weights, f64::NAN, &e);
+            return Ok((curve.clone(), r));
+        }
+        c => c?,
+    };
     check_finite(&[c.value(&weights)], "the criterion at the document's weights", what)?;
     let problem = newton::Problem { criterion: &c, weights: weights.clone(), free: free.clone(), bounds: opts.bounds };
     let mut r = problem.solve(&opts);
