@@ -103,6 +103,15 @@ impl NurbsCurve {
     }
 }
 
+/// Segment `s` raised to degree `p` (≥ its own).
+pub fn elevate_to(s: &RationalBezier, p: usize) -> Result<RationalBezier> {
+    let mut s = s.clone();
+    while s.degree() < p {
+        s = s.elevate().map_err(|e| ExchangeError::export("a segment", e.to_string()))?;
+    }
+    Ok(s)
+}
+
 /// The Bézier form of every non-empty span of the B-spline with homogeneous poles `hom`, `knots` and
 /// degree `p` (validated): (span, p + 1 homogeneous Bézier points).
 pub(crate) fn bezier_spans(hom: &[DVec4], knots: &[f64], p: usize) -> Vec<([f64; 2], Vec<DVec4>)> {
