@@ -178,7 +178,8 @@ pub fn fair_bspline(
     r.normalisation = Some(normalisation(curve));
     check_finite(&[r.before, r.after], "the criterion", what)?;
     check_finite(&r.weights, "a faired weight", what)?;
-    let r = r.written_or_kept(&weights);
+    // Kept weights are the curve's own, as the document keeps them (not their normal form).
+    let r = r.written_or_kept(curve.weights());
     let faired = if r.is_verified_minimum() { curve.with_weights(r.weights.clone())? } else { curve.clone() };
     Ok((faired, r))
 }

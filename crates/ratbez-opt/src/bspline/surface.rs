@@ -376,7 +376,8 @@ pub fn fair_bspline_surface(
     r.normalisation = Some("weights scaled so the first is 1; the corner weights are fixed".into());
     check_finite(&[r.before, r.after], "the criterion", what)?;
     check_finite(&r.weights, "a faired weight", what)?;
-    let r = to_net(surface, &c, r.written_or_kept(&weights));
+    // Kept weights are the surface's own (row-major), as the document keeps them.
+    let r = to_net(surface, &c, r).written_or_kept(surface.weights());
     let faired = if r.is_verified_minimum() { surface.with_weights(&r.weights)? } else { surface.clone() };
     Ok((faired, r))
 }
