@@ -134,7 +134,7 @@ impl BSplineCriterion {
     }
 
     /// F, ∇F (all weights) and ∇²F (banded, half-bandwidth p) at ω, exact: the sums over the nodes,
-    /// chunk by chunk on rayon's pool. Each chunk of [`CHUNK`] nodes sums into its own band over the
+    /// chunk by chunk on rayon's pool. Each chunk of a fixed number of nodes sums into its own band over the
     /// weights it touches, and the chunks are added in order, so the result does not depend on the number
     /// of threads.
     pub fn derivatives(&self, w: &[f64]) -> (f64, Vec<f64>, BandMatrix) {
