@@ -5,12 +5,13 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-const CRATES: [&str; 5] = [
+const CRATES: [&str; 6] = [
     "src",
     "crates/ratbez-core/src",
     "crates/ratbez-opt/src",
     "crates/ratbez-exchange/src",
     "crates/ratbez-editor/src",
+    "python/src",
 ];
 const MAX_FUNCTION_LINES: usize = 100;
 

@@ -1,6 +1,7 @@
 //! Curves: the [`ParamCurve`] trait with its differential geometry, rational Bézier segments, operations on
 //! them, reparametrisations and composite curves with their joint report.
 
+mod analysis;
 mod composite;
 mod extrema;
 mod frame;
@@ -10,6 +11,7 @@ mod ops;
 mod reparam;
 mod segment;
 
+pub use analysis::{curve_analysis, segment_analysis};
 pub use composite::CompositeCurve;
 pub use extrema::CurvatureExtremum;
 pub use frame::{collinear, plane_normal, Frame};
