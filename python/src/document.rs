@@ -16,7 +16,7 @@ use ratbez_opt::document::DocumentReport;
 
 use crate::convert::{bad, core_err, exchange_err, type_name};
 use crate::curve::{PyBSplineCurve, PyCompositeCurve};
-use crate::element::Element;
+use crate::element::{Element, Handle};
 use crate::fair::{fair_document, report_object};
 use crate::json::to_py;
 use crate::patch::{PyBSplineSurface, PyTensorPatch, PyTrianglePatch};
@@ -33,7 +33,7 @@ fn segment_doc(s: &ratbez_core::curve::RationalBezier, dim: usize) -> SegmentDoc
     }
 }
 
-fn curve_doc(name: String, e: &Element) -> PyResult<CurveDoc> {
+fn curve_doc(name: String, e: &Element<'_>) -> PyResult<CurveDoc> {
     let mut doc = CurveDoc { name, closed: false, segments: Vec::new(), bspline: None, fairing: None };
     match e {
         Element::Segment(s, d) => doc.segments.push(segment_doc(s, *d)),
@@ -67,9 +67,9 @@ fn patch_doc(p: &Patch, dim: usize) -> PatchDoc {
 /// A surface from a patch, a B-spline surface, or a list of patches.
 fn surface_doc(name: String, obj: &Bound<'_, PyAny>) -> PyResult<SurfaceDoc> {
     let mut doc = SurfaceDoc { name, patches: Vec::new(), bspline: None, grid: None, fairing: None, reversed: false };
-    let items: Vec<Bound<'_, PyAny>> = match Element::read(obj, "surface") {
-        Ok(Element::BSplineSurface(s, _)) => {
-            doc.bspline = Some(BSplineSurfaceDoc::from_surface(&s));
+    let items: Vec<Bound<'_, PyAny>> = match Handle::read(obj, "surface") {
+        Ok(Handle::BSplineSurface(s)) => {
+            doc.bspline = Some(BSplineSurfaceDoc::from_surface(&s.get().surface));
             return Ok(doc);
         }
         Ok(_) => vec![obj.clone()],
@@ -79,7 +79,8 @@ fn surface_doc(name: String, obj: &Bound<'_, PyAny>) -> PyResult<SurfaceDoc> {
         Err(e) => return Err(e),
     };
     for (k, item) in items.iter().enumerate() {
-        let p = Element::read(item, "surface patch")?;
+        let handle = Handle::read(item, "surface patch")?;
+        let p = handle.element();
         let (patch, dim) = match &p {
             Element::Tensor(_, d) | Element::Triangle(_, d) => (p.patch().expect("a patch"), *d),
             _ => return Err(bad(format!("{}: patch {k} is a {}, not a patch", doc.name, type_name(item)))),
@@ -143,7 +144,8 @@ impl PyDocument {
     fn new(curves: Vec<Bound<'_, PyAny>>, surfaces: Vec<Bound<'_, PyAny>>) -> PyResult<Self> {
         let mut doc = Document { ratbez: VERSION, curves: Vec::new(), surfaces: Vec::new() };
         for (i, c) in curves.iter().enumerate() {
-            doc.curves.push(curve_doc(format!("curve {}", i + 1), &Element::read(c, &format!("curves[{i}]"))?)?);
+            doc.curves
+                .push(curve_doc(format!("curve {}", i + 1), &Handle::read(c, &format!("curves[{i}]"))?.element())?);
         }
         for (i, s) in surfaces.iter().enumerate() {
             doc.surfaces.push(surface_doc(format!("surface {}", i + 1), s)?);
@@ -326,7 +328,7 @@ pub fn export_cad(py: Python<'_>, doc: &PyDocument, path: PathBuf, tolerance: Op
 /// `ratbez analyse` prints them. Points are [x, y, z].
 #[pyfunction]
 pub fn analyse<'py>(py: Python<'py>, curve: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    let v = match Element::read(curve, "curve")? {
+    let v = match Handle::read(curve, "curve")?.element() {
         Element::Segment(s, _) => {
             let mut v = segment_analysis(&s);
             v["planar"] = serde_json::json!(s.is_planar_xy());

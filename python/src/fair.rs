@@ -1,7 +1,7 @@
 //! `fair`, `fair_many`, `energy` and the report they give.
 
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyModule};
 use ratbez_core::document::Patch;
 use ratbez_core::ElementPath;
 use ratbez_opt::bspline::{energy_bspline, energy_bspline_surface, fair_bspline, fair_bspline_surface};
@@ -13,18 +13,11 @@ use ratbez_opt::{Continuity, SolveOptions};
 use rayon::prelude::*;
 
 use crate::convert::{bad, core_err, numbers_out, opt_err};
-use crate::element::Element;
+use std::borrow::Cow;
+
+use crate::element::{Element, Handle};
 use crate::json::to_py;
 use crate::settings::{weight_bounds, Settings, Spec};
-
-/// The weights of a report, in the shape of the element's.
-#[derive(Clone)]
-enum Weights {
-    /// A segment's, a B-spline curve's, a triangle's.
-    Flat(Vec<f64>),
-    /// A tensor patch's or a B-spline surface's net, rows × columns.
-    Net(Vec<f64>, [usize; 2]),
-}
 
 /// What a fairing did: `before`, `after`, `iterations`, `converged`, `local_minimum`, `weights`,
 /// `termination`, `outcome`; for a composite curve the sums and conjunctions over `segments` (each a
@@ -32,18 +25,15 @@ enum Weights {
 #[pyclass(name = "FairReport", module = "ratbez", frozen)]
 pub struct PyFairReport {
     report: FairingReport,
-    weights: Weights,
+    /// Rows × columns of a net's weights (a tensor patch's, a B-spline surface's); `None`: a flat list.
+    shape: Option<[usize; 2]>,
     segments: Vec<Py<PyFairReport>>,
     joints: Vec<JointReport>,
 }
 
 impl PyFairReport {
     fn single(report: FairingReport, shape: Option<[usize; 2]>) -> Self {
-        let weights = match shape {
-            Some(s) => Weights::Net(report.weights.clone(), s),
-            None => Weights::Flat(report.weights.clone()),
-        };
-        PyFairReport { report, weights, segments: Vec::new(), joints: Vec::new() }
+        PyFairReport { report, shape, segments: Vec::new(), joints: Vec::new() }
     }
 
     /// The report of a composite curve: the sums over its segments, `outcome` the first segment's that is
@@ -66,7 +56,7 @@ impl PyFairReport {
         let all_converged = reports.iter().all(|r| r.converged());
         let segments =
             reports.into_iter().map(|r| Py::new(py, PyFairReport::single(r, None))).collect::<PyResult<Vec<_>>>()?;
-        let mut out = PyFairReport { report: total, weights: Weights::Flat(Vec::new()), segments, joints };
+        let mut out = PyFairReport { report: total, shape: None, segments, joints };
         if !all_converged && out.report.converged() {
             out.report.outcome = ratbez_opt::Outcome::Stalled;
         }
@@ -121,9 +111,9 @@ impl PyFairReport {
                 self.segments.iter().map(|s| s.get().weights(py)).collect::<PyResult<_>>()?;
             return Ok(PyList::new(py, each)?.into_any());
         }
-        Ok(match &self.weights {
-            Weights::Flat(w) => numbers_out(py, w),
-            Weights::Net(w, shape) => crate::convert::grid_out(py, w, *shape),
+        Ok(match self.shape {
+            None => numbers_out(py, &self.report.weights),
+            Some(shape) => crate::convert::grid_out(py, &self.report.weights, shape),
         })
     }
     /// max |ω ∂F/∂ω| at the result.
@@ -192,8 +182,8 @@ impl PyFairReport {
 
 /// The faired element (the weights the report gives) and the report, without the GIL.
 pub enum Faired {
-    One(Element, FairingReport, Option<[usize; 2]>),
-    Curve(Element, Vec<FairingReport>, Vec<JointReport>),
+    One(Element<'static>, FairingReport, Option<[usize; 2]>),
+    Curve(Element<'static>, Vec<FairingReport>, Vec<JointReport>),
 }
 
 impl Faired {
@@ -207,7 +197,7 @@ impl Faired {
     }
 }
 
-fn net_shape(e: &Element) -> Option<[usize; 2]> {
+fn net_shape(e: &Element<'_>) -> Option<[usize; 2]> {
     match e {
         Element::Tensor(t, _) => Some([t.degree().0 + 1, t.degree().1 + 1]),
         Element::BSplineSurface(s, _) => Some(s.counts()),
@@ -216,12 +206,12 @@ fn net_shape(e: &Element) -> Option<[usize; 2]> {
 }
 
 /// Fair one element by `spec`: pure Rust, so it runs on rayon's pool with the GIL released.
-pub fn fair_element(e: &Element, spec: &Spec, opts: &SolveOptions, what: &ElementPath) -> PyResult<Faired> {
+pub fn fair_element(e: &Element<'_>, spec: &Spec, opts: &SolveOptions, what: &ElementPath) -> PyResult<Faired> {
     let written = |r: FairingReport, own: &[f64]| r.written_or_kept(own);
     Ok(match (e, spec) {
         (Element::Segment(s, d), Spec::Curve(spec)) => {
             let r = written(fair_segment_with(s, spec, opts, what).map_err(opt_err)?, s.weights());
-            Faired::One(Element::Segment(s.with_weights(r.weights.clone()).map_err(core_err)?, *d), r, None)
+            Faired::One(Element::Segment(Cow::Owned(s.with_weights(r.weights.clone()).map_err(core_err)?), *d), r, None)
         }
         (Element::Composite(c, d), Spec::Curve(spec)) => {
             let (reports, joints) = if spec.continuity() == Continuity::G2 {
@@ -230,33 +220,31 @@ pub fn fair_element(e: &Element, spec: &Spec, opts: &SolveOptions, what: &Elemen
             } else {
                 (fair_curve_with(c, spec, opts, what).map_err(opt_err)?, Vec::new())
             };
-            let mut faired = c.clone();
+            let mut faired = c.as_ref().clone();
             let mut kept = Vec::with_capacity(reports.len());
             for (i, (r, s)) in reports.into_iter().zip(c.segments()).enumerate() {
                 let r = written(r, s.weights());
                 faired.set_weights(i, r.weights.clone()).map_err(core_err)?;
                 kept.push(r);
             }
-            Faired::Curve(Element::Composite(faired, *d), kept, joints)
+            Faired::Curve(Element::Composite(Cow::Owned(faired), *d), kept, joints)
         }
         (Element::BSpline(b, d), Spec::Curve(spec)) => {
             let (faired, r) = fair_bspline(b, spec, opts, what).map_err(opt_err)?;
-            Faired::One(Element::BSpline(faired, *d), r, None)
+            Faired::One(Element::BSpline(Cow::Owned(faired), *d), r, None)
         }
         (Element::BSplineSurface(s, d), Spec::Surface(spec)) => {
             let (faired, r) = fair_bspline_surface(s, Some(spec), opts, what).map_err(opt_err)?;
-            Faired::One(Element::BSplineSurface(faired, *d), r, Some(s.counts()))
+            Faired::One(Element::BSplineSurface(Cow::Owned(faired), *d), r, Some(s.counts()))
         }
         (e, Spec::Surface(spec)) => {
             let p = e.patch().ok_or_else(|| bad("a surface criterion on a curve"))?;
             let r = fair_patch(&p, Some(spec), [false; 4], opts, what).map_err(opt_err)?;
-            let faired = match (&p, r.is_verified_minimum()) {
-                (_, false) => e.clone(),
-                (Patch::Tensor(t), true) => {
-                    Element::Tensor(t.with_weights(r.weights.clone()).map_err(core_err)?, dim(e))
-                }
-                (Patch::Triangle(t), true) => {
-                    Element::Triangle(t.with_weights(r.weights.clone()).map_err(core_err)?, dim(e))
+            let weights = if r.is_verified_minimum() { r.weights.clone() } else { own_weights(&p) };
+            let faired = match &p {
+                Patch::Tensor(t) => Element::Tensor(Cow::Owned(t.with_weights(weights).map_err(core_err)?), e.dim()),
+                Patch::Triangle(t) => {
+                    Element::Triangle(Cow::Owned(t.with_weights(weights).map_err(core_err)?), e.dim())
                 }
             };
             Faired::One(faired, r, net_shape(e))
@@ -265,19 +253,15 @@ pub fn fair_element(e: &Element, spec: &Spec, opts: &SolveOptions, what: &Elemen
     })
 }
 
-fn dim(e: &Element) -> usize {
-    match e {
-        Element::Segment(_, d)
-        | Element::Composite(_, d)
-        | Element::BSpline(_, d)
-        | Element::Tensor(_, d)
-        | Element::Triangle(_, d)
-        | Element::BSplineSurface(_, d) => *d,
+fn own_weights(p: &Patch) -> Vec<f64> {
+    match p {
+        Patch::Tensor(t) => t.weights().to_vec(),
+        Patch::Triangle(t) => t.weights().to_vec(),
     }
 }
 
 /// The criterion on `e` with its weights: one value, or one per segment of a composite curve.
-fn energy_element(e: &Element, spec: &Spec, what: &ElementPath) -> PyResult<Vec<f64>> {
+fn energy_element(e: &Element<'_>, spec: &Spec, what: &ElementPath) -> PyResult<Vec<f64>> {
     Ok(match (e, spec) {
         (Element::Segment(s, _), Spec::Curve(spec)) => vec![energy_segment_with(s, spec, what).map_err(opt_err)?],
         (Element::Composite(c, _), Spec::Curve(spec)) => energy_curve_with(c, spec, what).map_err(opt_err)?,
@@ -350,7 +334,8 @@ pub fn fair(
     fixed: Option<Bound<'_, PyAny>>,
 ) -> PyResult<(Py<PyAny>, Py<PyFairReport>)> {
     let s = settings(criterion, alpha, beta, at, g2, weight_bounds, max_iters, fixed)?;
-    let e = Element::read(curve, "curve")?;
+    let handle = Handle::read(curve, "curve")?;
+    let e = handle.element();
     let (spec, opts, what) = (s.spec(py, &e)?, s.options()?, e.path());
     py.detach(|| fair_element(&e, &spec, &opts, &what))?.into_py(py)
 }
@@ -363,9 +348,9 @@ pub fn fair(
 #[pyfunction]
 #[pyo3(signature = (curves, criterion=None, alpha=0.8, beta=0.2, at=None, g2=false, weight_bounds=None, max_iters=None, fixed=None))]
 #[allow(clippy::too_many_arguments)]
-pub fn fair_many(
-    py: Python<'_>,
-    curves: &Bound<'_, PyAny>,
+pub fn fair_many<'py>(
+    py: Python<'py>,
+    curves: &Bound<'py, PyAny>,
     criterion: Option<String>,
     alpha: f64,
     beta: f64,
@@ -374,36 +359,71 @@ pub fn fair_many(
     weight_bounds: Option<Bound<'_, PyAny>>,
     max_iters: Option<u64>,
     fixed: Option<Bound<'_, PyAny>>,
-) -> PyResult<Vec<(Py<PyAny>, Py<PyFairReport>)>> {
+) -> PyResult<Bound<'py, PyList>> {
     let s = settings(criterion, alpha, beta, at, g2, weight_bounds, max_iters, fixed)?;
     let opts = s.options()?;
     let mut jobs = Vec::new();
     // One spec per kind of element: the settings are checked once, not once per element.
-    let mut specs: Vec<(std::mem::Discriminant<Element>, Spec)> = Vec::new();
+    let mut specs: Vec<(std::mem::Discriminant<Handle>, Spec)> = Vec::new();
     for (i, obj) in curves.try_iter()?.enumerate() {
-        let e = Element::read(&obj?, &format!("curves[{i}]"))?;
-        let kind = std::mem::discriminant(&e);
+        let handle = Handle::read(&obj?, &format!("curves[{i}]"))?;
+        let kind = std::mem::discriminant(&handle);
         let spec = match specs.iter().find(|(k, _)| *k == kind) {
             // Fixed indices are checked against each element's degree.
             Some((_, spec)) if s.fixed.is_none() => spec.clone(),
             _ => {
-                let spec = s.spec(py, &e).map_err(|err| indexed(py, i, err))?;
+                let spec = s.spec(py, &handle.element()).map_err(|err| indexed(py, i, err))?;
                 specs.push((kind, spec.clone()));
                 spec
             }
         };
-        jobs.push((e, spec));
+        jobs.push((handle, spec));
     }
     let results: Vec<PyResult<Faired>> = py.detach(|| {
         jobs.par_iter()
             .enumerate()
-            .map(|(i, (e, spec))| {
+            .map(|(i, (handle, spec))| {
                 let what = ElementPath::element("curves").index(i);
-                fair_element(e, spec, &opts, &what)
+                fair_element(&handle.element(), spec, &opts, &what)
             })
             .collect()
     });
-    results.into_iter().enumerate().map(|(i, r)| r.map_err(|err| indexed(py, i, err))?.into_py(py)).collect()
+    let _paused = GcPause::new(py)?;
+    let out = PyList::empty(py);
+    for (i, r) in results.into_iter().enumerate() {
+        let (element, report) = r.map_err(|err| indexed(py, i, err))?.into_py(py)?;
+        out.append(pyo3::types::PyTuple::new(py, [element, report.into_any()])?)?;
+    }
+    Ok(out)
+}
+
+/// Python's cyclic collector paused while a batch's results are made, and resumed (if it ran) when dropped.
+/// Every few hundred new tuples start a collection, and the older generations' passes walk every live
+/// object: for 10⁴ results that was 3–8 ms of a 40 ms call. No Python code runs meanwhile, and nothing
+/// made here is garbage, so nothing is left for the collector to find later.
+struct GcPause<'py> {
+    gc: Bound<'py, PyModule>,
+    was_enabled: bool,
+}
+
+impl<'py> GcPause<'py> {
+    fn new(py: Python<'py>) -> PyResult<Self> {
+        let gc = py.import("gc")?;
+        let was_enabled = gc.call_method0("isenabled")?.extract()?;
+        if was_enabled {
+            gc.call_method0("disable")?;
+        }
+        Ok(GcPause { gc, was_enabled })
+    }
+}
+
+impl Drop for GcPause<'_> {
+    fn drop(&mut self) {
+        if self.was_enabled {
+            // Enabling cannot fail short of the interpreter shutting down, when there is nothing to resume.
+            let _ = self.gc.call_method0("enable");
+        }
+    }
 }
 
 /// `err` with the element's index in front of its message (same exception type).
@@ -435,7 +455,8 @@ pub fn energy<'py>(
     fixed: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let s = settings(criterion, alpha, beta, at, false, None, None, fixed)?;
-    let e = Element::read(curve, "curve")?;
+    let handle = Handle::read(curve, "curve")?;
+    let e = handle.element();
     let (spec, what) = (s.spec(py, &e)?, e.path());
     let values = py.detach(|| energy_element(&e, &spec, &what))?;
     match e {
