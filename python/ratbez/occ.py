@@ -22,6 +22,7 @@ from __future__ import annotations
 from typing import Any, List, Sequence, Tuple, Union
 
 try:
+    from OCP.BRep import BRep_Tool
     from OCP.BRepAdaptor import BRepAdaptor_Curve, BRepAdaptor_Surface
     from OCP.BRepBuilderAPI import BRepBuilderAPI_NurbsConvert
     from OCP.Geom import (
@@ -30,6 +31,8 @@ try:
         Geom_BSplineCurve,
         Geom_BSplineSurface,
     )
+    from OCP.Geom import Geom_TrimmedCurve
+    from OCP.GeomConvert import GeomConvert
     from OCP.GeomAbs import (
         GeomAbs_BezierCurve,
         GeomAbs_BezierSurface,
@@ -124,6 +127,8 @@ def _trimmed(curve: BSplineCurve, first: float, last: float) -> BSplineCurve:
 
 
 def _edge(edge: Any) -> Curve:
+    if BRep_Tool.Degenerated_s(edge):
+        raise ValueError("a degenerated edge (the pole or apex of its face's surface) is a point, not a curve")
     a = BRepAdaptor_Curve(edge)
     if a.GetType() not in (GeomAbs_BSplineCurve, GeomAbs_BezierCurve):
         converted = BRepBuilderAPI_NurbsConvert(edge, True).Shape()
@@ -134,7 +139,13 @@ def _edge(edge: Any) -> Curve:
         if first <= _SAME and last >= 1.0 - _SAME:
             return seg
         return _trimmed(CompositeCurve([seg]).to_bspline(), first, last)
-    return _trimmed(_bspline_curve(a.BSpline()), first, last)
+    bs = a.BSpline()
+    lo, hi = bs.FirstParameter(), bs.LastParameter()
+    tol = _SAME * max(1.0, abs(lo), abs(hi))
+    if first < lo - tol or last > hi + tol:
+        # A periodic curve's edge across its seam: OpenCASCADE's exact conversion of the trimmed curve.
+        bs = GeomConvert.CurveToBSplineCurve_s(Geom_TrimmedCurve(bs, first, last))
+    return _trimmed(_bspline_curve(bs), first, last)
 
 
 def _face(face: Any) -> Surface:

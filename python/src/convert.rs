@@ -145,6 +145,9 @@ pub fn grid_out<'py>(py: Python<'py>, values: &[f64], [m, n]: [usize; 2]) -> Bou
     Array2::from_shape_vec((m, n), values.to_vec()).expect("m·n values").into_pyarray(py).into_any()
 }
 
+/// How far outside its domain, relative to the domain's magnitude, a parameter is taken as the end.
+pub const ENDS_TOL: f64 = 1e-12;
+
 /// Parameters given as a scalar or as an array-like of them.
 pub enum Params {
     /// One parameter: results without the leading axis.
@@ -154,7 +157,8 @@ pub enum Params {
 }
 
 impl Params {
-    /// Read `t` (a Python number, a 0-d array, or an array-like of numbers), each within `[lo, hi]`.
+    /// Read `t` (a Python number, a 0-d array, or an array-like of numbers), each within `[lo, hi]` (to
+    /// [`ENDS_TOL`], and then clamped to it).
     pub fn read(t: &Bound<'_, PyAny>, [lo, hi]: [f64; 2], name: &str) -> PyResult<Params> {
         let params = match t.extract::<f64>() {
             Ok(v) => Params::One(v),
@@ -165,12 +169,20 @@ impl Params {
                 Params::Many(a.as_array().to_vec())
             }
         };
-        for &v in params.values() {
-            if !(lo..=hi).contains(&v) {
-                return Err(bad(format!("{name} = {v} is outside the domain [{lo}, {hi}]")));
+        // A parameter a rounding off an end (as CAD files store an edge's range beside its curve's knots) is
+        // that end.
+        let tol = ENDS_TOL * lo.abs().max(hi.abs()).max(hi - lo).max(1.0);
+        let clamp = |v: f64| -> PyResult<f64> {
+            if (lo - tol..=hi + tol).contains(&v) {
+                Ok(v.clamp(lo, hi))
+            } else {
+                Err(bad(format!("{name} = {v} is outside the domain [{lo}, {hi}]")))
             }
-        }
-        Ok(params)
+        };
+        Ok(match params {
+            Params::One(v) => Params::One(clamp(v)?),
+            Params::Many(vs) => Params::Many(vs.into_iter().map(clamp).collect::<PyResult<_>>()?),
+        })
     }
 
     /// The parameters.

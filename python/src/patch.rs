@@ -8,15 +8,15 @@ use ratbez_core::patch::{SurfaceGeometry, TensorPatch, TrianglePatch};
 use ratbez_core::{DVec3, ElementPath};
 
 use crate::convert::{
-    bad, core_err, grid_out, net_in, net_out, numbers_in, numbers_out, points_in, points_out, rows_in,
+    bad, core_err, grid_out, net_in, net_out, numbers_in, numbers_out, points_in, points_out, rows_in, ENDS_TOL,
 };
 
 /// What the shared methods need of a surface.
 pub trait Surface {
     /// 2 or 3: the coordinates of the points it was given.
     fn dim(&self) -> usize;
-    /// Whether (u, v) is in the domain, else the domain in words.
-    fn check(&self, u: f64, v: f64) -> Result<(), String>;
+    /// (u, v) in the domain (a rounding off its boundary moved onto it), else the domain in words.
+    fn within(&self, u: f64, v: f64) -> Result<[f64; 2], String>;
     /// X at (u, v).
     fn point(&self, u: f64, v: f64) -> DVec3;
     /// Normal and curvatures at (u, v).
@@ -41,11 +41,10 @@ fn params(s: &impl Surface, u: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>) -> PyRes
             vs.len()
         )));
     }
-    let uv: Vec<[f64; 2]> = us.into_iter().zip(vs).map(|(u, v)| [u, v]).collect();
-    for &[u, v] in &uv {
-        s.check(u, v).map_err(|domain| bad(format!("(u, v) = ({u}, {v}) is outside the domain {domain}")))?;
-    }
-    Ok((uv, many_u))
+    let uv = us.into_iter().zip(vs).map(|(u, v)| {
+        s.within(u, v).map_err(|domain| bad(format!("(u, v) = ({u}, {v}) is outside the domain {domain}")))
+    });
+    Ok((uv.collect::<PyResult<_>>()?, many_u))
 }
 
 fn vectors<'py>(py: Python<'py>, values: Vec<DVec3>, many: bool, dim: usize) -> Bound<'py, PyAny> {
@@ -126,11 +125,14 @@ macro_rules! surface_class {
     };
 }
 
-fn unit_square(u: f64, v: f64) -> Result<(), String> {
-    if (0.0..=1.0).contains(&u) && (0.0..=1.0).contains(&v) {
-        Ok(())
+/// (u, v) within [u0, u1] × [v0, v1] to [`ENDS_TOL`] of the domain's magnitude, clamped onto it.
+fn in_box(u: f64, v: f64, [[u0, u1], [v0, v1]]: [[f64; 2]; 2]) -> Result<[f64; 2], String> {
+    let tol = |a: f64, b: f64| ENDS_TOL * a.abs().max(b.abs()).max(b - a).max(1.0);
+    let (tu, tv) = (tol(u0, u1), tol(v0, v1));
+    if (u0 - tu..=u1 + tu).contains(&u) && (v0 - tv..=v1 + tv).contains(&v) {
+        Ok([u.clamp(u0, u1), v.clamp(v0, v1)])
     } else {
-        Err("[0, 1]²".into())
+        Err(format!("[{u0}, {u1}] × [{v0}, {v1}]"))
     }
 }
 
@@ -147,8 +149,8 @@ impl Surface for PyTensorPatch {
     fn dim(&self) -> usize {
         self.dim
     }
-    fn check(&self, u: f64, v: f64) -> Result<(), String> {
-        unit_square(u, v)
+    fn within(&self, u: f64, v: f64) -> Result<[f64; 2], String> {
+        in_box(u, v, [[0.0, 1.0], [0.0, 1.0]])
     }
     fn point(&self, u: f64, v: f64) -> DVec3 {
         self.patch.eval(u, v)
@@ -213,18 +215,20 @@ impl Surface for PyTrianglePatch {
     fn dim(&self) -> usize {
         self.dim
     }
-    fn check(&self, u: f64, v: f64) -> Result<(), String> {
-        if u >= 0.0 && v >= 0.0 && u + v <= 1.0 + 1e-15 {
-            Ok(())
+    fn within(&self, u: f64, v: f64) -> Result<[f64; 2], String> {
+        if u >= -ENDS_TOL && v >= -ENDS_TOL && u + v <= 1.0 + ENDS_TOL {
+            let (u, v) = (u.max(0.0), v.max(0.0));
+            let excess = (u + v - 1.0).max(0.0);
+            Ok([u - excess / 2.0, v - excess / 2.0])
         } else {
             Err("u ≥ 0, v ≥ 0, u + v ≤ 1".into())
         }
     }
     fn point(&self, u: f64, v: f64) -> DVec3 {
-        self.patch.eval([u, v, (1.0 - u - v).max(0.0)])
+        self.patch.eval([u, v, 1.0 - u - v])
     }
     fn geometry(&self, u: f64, v: f64) -> SurfaceGeometry {
-        self.patch.geometry([u, v, (1.0 - u - v).max(0.0)])
+        self.patch.geometry([u, v, 1.0 - u - v])
     }
 }
 
@@ -279,13 +283,8 @@ impl Surface for PyBSplineSurface {
     fn dim(&self) -> usize {
         self.dim
     }
-    fn check(&self, u: f64, v: f64) -> Result<(), String> {
-        let [[u0, u1], [v0, v1]] = self.surface.domain();
-        if (u0..=u1).contains(&u) && (v0..=v1).contains(&v) {
-            Ok(())
-        } else {
-            Err(format!("[{u0}, {u1}] × [{v0}, {v1}]"))
-        }
+    fn within(&self, u: f64, v: f64) -> Result<[f64; 2], String> {
+        in_box(u, v, self.surface.domain())
     }
     fn point(&self, u: f64, v: f64) -> DVec3 {
         self.surface.partials(u, v)[0]

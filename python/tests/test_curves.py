@@ -106,3 +106,15 @@ def test_bspline_surface_is_its_patches():
     # The first patch covers [0, 1] × [0, 1] of the surface's domain.
     assert np.allclose(patches[0].eval(0.5, 0.5), s.eval(0.5, 0.5), atol=1e-13)
     assert s.weights.shape == (4, 3) and s.points.shape == (4, 3, 3)
+
+
+def test_a_rounding_off_the_domain_is_its_end(quarter_circle, wave):
+    """CAD files store an edge's range beside its curve's knots: a rounding beyond an end is that end."""
+    assert np.array_equal(quarter_circle.eval(1 + 1e-15), quarter_circle.eval(1.0))
+    assert np.array_equal(wave.eval([-1e-16, 2 + 4e-16]), wave.eval([0.0, 2.0]))
+    with pytest.raises(ValueError, match="outside the domain"):
+        quarter_circle.eval(1 + 1e-9)
+    t = ratbez.TensorPatch([[[0, 0, 0], [0, 1, 0]], [[1, 0, 0], [1, 1, 0]]])
+    assert np.array_equal(t.eval(1 + 1e-15, -1e-15), t.eval(1.0, 0.0))
+    with pytest.raises(ValueError, match="outside the domain"):
+        t.eval(0.5, 1.001)

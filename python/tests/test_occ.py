@@ -14,6 +14,8 @@ OCP = pytest.importorskip("OCP")
 
 from OCP.BRepAdaptor import BRepAdaptor_Curve, BRepAdaptor_Surface  # noqa: E402
 from OCP.BRepBuilderAPI import BRepBuilderAPI_MakeEdge  # noqa: E402
+from OCP.BRepPrimAPI import BRepPrimAPI_MakeSphere  # noqa: E402
+from OCP.GeomConvert import GeomConvert  # noqa: E402
 from OCP.Geom import Geom_BSplineCurve, Geom_BSplineSurface, Geom_Circle  # noqa: E402
 from OCP.gp import gp_Ax2, gp_Circ, gp_Dir, gp_Pnt  # noqa: E402
 from OCP.OCP.collections import Array1_double, Array1_gp_Pnt, Array1_int, Array2_double, Array2_gp_Pnt  # noqa: E402
@@ -128,6 +130,35 @@ def test_an_edge_gives_its_trimmed_part():
     assert np.allclose(c.eval(c.domain[0]), xyz(circle.Value(0.3)), atol=1e-12)
     assert np.allclose(c.eval(c.domain[1]), xyz(circle.Value(2.0)), atol=1e-12)
     assert c.arclength() == pytest.approx(2.0 * 1.7, rel=1e-10)
+
+
+def test_an_edge_across_a_periodic_seam():
+    """A periodic B-spline (OpenCASCADE's circle, period 2π) trimmed to [5, 7]: across the seam at 2π."""
+    circle = GeomConvert.CurveToBSplineCurve_s(Geom_Circle(gp_Circ(gp_Ax2(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)), 1.5)))
+    assert circle.IsPeriodic()
+    edge = BRepBuilderAPI_MakeEdge(circle, 5.0, 7.0).Edge()
+    c = from_occ(edge)
+    assert c.domain == pytest.approx((5.0, 7.0))
+    a = BRepAdaptor_Curve(edge)
+    for u in np.linspace(5.0, 7.0, 9):
+        assert np.allclose(c.eval(u), xyz(a.Value(u)), atol=1e-12)
+    assert np.allclose(c.curvature(np.linspace(5, 7, 5)), 1 / 1.5, rtol=1e-10)
+
+
+def test_a_degenerated_edge_is_refused_with_the_reason():
+    sphere = BRepPrimAPI_MakeSphere(1.0).Shape()
+    ex = TopExp_Explorer(sphere, TopAbs_EDGE)
+    refused = 0
+    while ex.More():
+        edge = TopoDS.Edge(ex.Current())
+        try:
+            c = from_occ(edge)
+            assert np.allclose(np.linalg.norm(c.eval(np.linspace(*c.domain, 5)), axis=1), 1.0, atol=1e-9)
+        except ValueError as e:
+            assert "degenerated edge" in str(e)
+            refused += 1
+        ex.Next()
+    assert refused >= 1  # the poles
 
 
 def test_every_edge_and_face_of_a_step_file():
