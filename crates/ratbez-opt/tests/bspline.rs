@@ -234,6 +234,65 @@ fn bounds_hold_and_are_reported() {
     assert!(unbounded.after <= r.after);
 }
 
+/// A clamped uniform cubic of 22 poles: an arc of radius 300 with a wave, moved by `offset`.
+fn arc_at(offset: DVec3) -> BSplineCurve {
+    let points = (0..22)
+        .map(|i| {
+            let t = 1.2 * i as f64 / 21.0;
+            DVec3::new(300.0 * t.cos(), 300.0 * t.sin() + 40.0 * (3.0 * t).sin(), 20.0 * t) + offset
+        })
+        .collect();
+    BSplineCurve::clamped_uniform(3, points, vec![1.0; 22]).unwrap()
+}
+
+/// Where a part sits in its model does not change its fair weights. Far from the origin (a CAD model's
+/// coordinates of 10⁵ to 10⁷ for curves 500 long) the criterion's rounding once grew with the coordinates,
+/// and the iteration crept on it until its budget ran out (`stiffness` at 10⁵, `stiffness-integral` at 10⁷).
+#[test]
+fn a_curve_far_from_the_origin_fairs_as_at_the_origin() {
+    let unbounded = Some(WeightBoundsSetting::Unbounded);
+    for criterion in [CriterionName::Stiffness, CriterionName::StiffnessIntegral] {
+        let spec = FairingSpec { weight_bounds: unbounded, ..FairingSpec::new(criterion) };
+        let (_, home) = fair_bspline(&arc_at(DVec3::ZERO), &spec, &SolveOptions::default(), &what()).unwrap();
+        assert_eq!(home.outcome, Outcome::VerifiedMinimum, "{}", home.termination);
+        for offset in [DVec3::new(1e5, 1e5, 1e5), DVec3::new(-4e6, 2e7, 1.3e7)] {
+            let (_, far) = fair_bspline(&arc_at(offset), &spec, &SolveOptions::default(), &what()).unwrap();
+            assert_eq!(far.outcome, Outcome::VerifiedMinimum, "{criterion:?} at {offset}: {}", far.termination);
+            for (a, b) in far.weights.iter().zip(&home.weights) {
+                assert!((a - b).abs() <= 1e-7 * b, "{criterion:?} at {offset}: weight {a} against {b}");
+            }
+            assert!((far.after - home.after).abs() <= 1e-8 * home.after);
+        }
+    }
+}
+
+/// A straight line stored as a B-spline as CAD files hold one, 20 m from the model's origin: uniform knots,
+/// the poles of a linear parametrisation written to micrometres (and the same poles unrounded). F is then
+/// the small residue of large terms (10⁻³, or 10⁻¹⁴ unrounded, where the terms are 10⁵), its rounding a
+/// billionth of it or more; the iteration ends when the decrease it predicts is below that rounding, at a
+/// verified minimum, instead of chasing the rounding until its budget runs out.
+#[test]
+fn a_nearly_straight_b_spline_ends_at_its_rounding() {
+    let (a, b) =
+        (DVec3::new(-9160.479473, 19874.29569, 22090.22455), DVec3::new(-9156.47103, 19886.52453, 21823.58339));
+    let line = BSplineCurve::clamped_uniform(3, vec![a; 22], vec![1.0; 22]).unwrap();
+    let knots = line.knots().to_vec();
+    // The Greville abscissae place the poles of a linearly parametrised line.
+    let on_line: Vec<DVec3> = (0..22).map(|i| a.lerp(b, knots[i + 1..i + 4].iter().sum::<f64>() / 3.0)).collect();
+    let round = |v: f64, digits: i32| (v * 10f64.powi(digits)).round() / 10f64.powi(digits);
+    let written = on_line.iter().map(|p| DVec3::new(round(p.x, 6), round(p.y, 5), round(p.z, 5))).collect();
+    for points in [written, on_line] {
+        let c = line.with_points(points).unwrap();
+        for criterion in [CriterionName::Stiffness, CriterionName::StiffnessIntegral] {
+            let spec =
+                FairingSpec { weight_bounds: Some(WeightBoundsSetting::Unbounded), ..FairingSpec::new(criterion) };
+            let (_, r) = fair_bspline(&c, &spec, &SolveOptions::default(), &what()).unwrap();
+            assert_eq!(r.outcome, Outcome::VerifiedMinimum, "{criterion:?}: {}", r.termination);
+            assert!(r.after <= r.before && r.iterations < 20, "{criterion:?}: {r:?}");
+        }
+    }
+}
+
 #[test]
 fn unsupported_settings_are_refused_with_a_reason() {
     let c = wavy(3, 5, false);

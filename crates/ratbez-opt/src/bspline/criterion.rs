@@ -79,7 +79,7 @@ impl BSplineCriterion {
         let p = curve.degree();
         let mut c = BSplineCriterion {
             degree: p,
-            points: curve.points().to_vec(),
+            points: super::centred(curve.points()),
             integrand,
             nodes,
             first: Vec::new(),
@@ -107,6 +107,14 @@ impl BSplineCriterion {
             Nodes::Integral { .. } => Self::new(curve, self.integrand, Nodes::Integral { points }),
             Nodes::Points { .. } => self.clone(),
         }
+    }
+
+    /// The same criterion on the points translated by `by` (the same function of the weights, rounded
+    /// otherwise).
+    pub(super) fn translated(&self, by: DVec3) -> Self {
+        let mut c = self.clone();
+        c.points.iter_mut().for_each(|p| *p += by);
+        c
     }
 
     /// The number of weights (poles).

@@ -31,11 +31,19 @@ pub trait Banded {
     fn value(&self, w: &[f64]) -> f64;
     /// F, ∇F and the banded ∇²F at the weights, exact.
     fn derivatives(&self, w: &[f64]) -> (f64, Vec<f64>, band::BandMatrix);
+    /// An estimate of the rounding error in F at the weights (0: at the level of F's last digits).
+    fn rounding(&self, _w: &[f64]) -> f64 {
+        0.0
+    }
 }
 
 impl Banded for BSplineCriterion {
     fn value(&self, w: &[f64]) -> f64 {
         BSplineCriterion::value(self, w)
+    }
+    fn rounding(&self, w: &[f64]) -> f64 {
+        let f = self.value(w);
+        translations(&self.points).iter().map(|&by| (self.translated(by).value(w) - f).abs()).fold(0.0, f64::max)
     }
     fn derivatives(&self, w: &[f64]) -> (f64, Vec<f64>, band::BandMatrix) {
         BSplineCriterion::derivatives(self, w)
@@ -45,7 +53,7 @@ impl Banded for BSplineCriterion {
 use ratbez_core::bspline::BSplineCurve;
 use ratbez_core::curve::collinear;
 use ratbez_core::document::{At, CriterionName, FairingSpec};
-use ratbez_core::ElementPath;
+use ratbez_core::{DVec3, ElementPath};
 
 use crate::error::{check_finite, OptError, Result};
 use crate::fair::{energy_segment_with, fair_segment_with, with_bounds};
@@ -226,4 +234,26 @@ fn normalisation(curve: &BSplineCurve) -> String {
     } else {
         "weights scaled so the first is 1 (fixed)".into()
     }
+}
+
+/// `points` relative to the centre of their bounding box. Every criterion here depends on differences of
+/// points only (X^(d) for d ≥ 1; the plate's second partials), so it is the same function of the weights;
+/// but X^(d) is computed from the points themselves, and with coordinates far from the curve's own size
+/// (a part placed 20 m from its model's origin, its curves 0.5 m long) the cancellation put rounding noise
+/// of 1e-11 F into F and ∇F, above what the Newton iteration's tests tolerate: it crept on noise until its
+/// budget ran out instead of stopping at the minimum it had reached.
+pub(crate) fn centred(points: &[DVec3]) -> Vec<DVec3> {
+    let (lo, hi) = points.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(l, h), p| (l.min(*p), h.max(*p)));
+    let centre = if lo.is_finite() && hi.is_finite() { (lo + hi) / 2.0 } else { DVec3::ZERO };
+    points.iter().map(|p| *p - centre).collect()
+}
+
+/// Two translations of the size of `points` (centred), in general directions. F does not depend on a
+/// translation, but its rounding does: F at translated points differs from F by about its rounding error
+/// (measured rather than bounded: a bound from the magnitudes would be many times too large). It matters
+/// where F is the small residue of large terms — a straight line stored as a B-spline with micrometre
+/// deviations, F ~ 1e-3 with noise 1e-9 F — and the Newton iteration would chase that noise.
+pub(crate) fn translations(points: &[DVec3]) -> [DVec3; 2] {
+    let size = points.iter().fold(0.0f64, |m, p| m.max(p.abs().max_element()));
+    [DVec3::new(0.37, 0.23, 0.11) * size, DVec3::new(-0.19, 0.41, -0.29) * size]
 }

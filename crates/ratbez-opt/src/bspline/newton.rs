@@ -23,6 +23,9 @@ const DEGENERATE_RATIO: f64 = 1e-5;
 const MAX_STEP: f64 = 2.0;
 /// A predicted decrease below this share of |F| is rounding: no step can realise it.
 const NOISE: f64 = 1e-13;
+/// A predicted decrease below this multiple of F's measured rounding error ([`Banded::rounding`]) is
+/// rounding too.
+const NOISE_MULTIPLE: f64 = 10.0;
 
 /// The problem: the criterion, every weight (the fixed ones at their values), which are free, the bounds.
 pub(super) struct Problem<'a> {
@@ -57,6 +60,7 @@ impl Problem<'_> {
                 self.weights[i] = b.clamp(self.weights[i]);
             }
         }
+        let mut noise = NOISE_MULTIPLE * self.criterion.rounding(&self.weights);
         let mut it = self.iterate();
         let mut end = IterationEnd::default();
         let scale = |f: f64| f.abs().max(START_SHARE * before.abs()).max(FTINY);
@@ -77,7 +81,7 @@ impl Problem<'_> {
                 break format!("the iteration budget of {} ran out", opts.max_iters).into();
             }
             iterations += 1;
-            match self.step(&it) {
+            match self.step(&it, &mut noise) {
                 Step::Taken(next) => it = next,
                 Step::Rounding => {
                     end.gradient_test = true;
@@ -157,8 +161,9 @@ impl Problem<'_> {
     }
 
     /// A Newton step on the inactive weights (shifted until the matrix is positive definite), then
-    /// backtracking until F decreases by a share of the predicted decrease.
-    fn step(&mut self, it: &Iterate) -> Step {
+    /// backtracking until F decreases by a share of the predicted decrease; a predicted decrease within
+    /// F's measured rounding (`noise`, refreshed before it ends anything) or NOISE of |F| ends the iteration.
+    fn step(&mut self, it: &Iterate, noise: &mut f64) -> Step {
         let g: Vec<f64> = it.inactive.iter().map(|&a| it.gy[a]).collect();
         let diag = (0..g.len()).map(|a| it.hy.get(a, a).abs()).fold(0.0, f64::max);
         let mut lambda = 0.0;
@@ -176,6 +181,13 @@ impl Problem<'_> {
         let slope: f64 = s.iter().zip(&g).map(|(a, b)| a * b).sum();
         if -slope <= NOISE * it.f.abs().max(FTINY) {
             return Step::Rounding;
+        }
+        if -slope <= *noise {
+            // Within the start's rounding: measured again here (F, and its rounding, may have fallen much).
+            *noise = NOISE_MULTIPLE * self.criterion.rounding(&self.weights);
+            if -slope <= *noise {
+                return Step::Rounding;
+            }
         }
         // Every free weight moves along the projected arc y(t) = P(y + t s): the others by the Newton step,
         // the held ones by a gradient step scaled by ∇²F's diagonal (Bertsekas' projected Newton method).

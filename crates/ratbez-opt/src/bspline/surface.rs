@@ -42,10 +42,11 @@ impl BSplineSurfaceCriterion {
         let [p, q] = surface.degree();
         let [nu, nv] = surface.counts();
         let v_major = q * nu + p < p * nv + q;
+        let own = super::centred(surface.points());
         let mut points = vec![DVec3::ZERO; nu * nv];
         for i in 0..nu {
             for j in 0..nv {
-                points[if v_major { j * nu + i } else { i * nv + j }] = surface.points()[i * nv + j];
+                points[if v_major { j * nu + i } else { i * nv + j }] = own[i * nv + j];
             }
         }
         let mut c = BSplineSurfaceCriterion {
@@ -280,6 +281,16 @@ fn plate_node(b: &mut NodeBuffers) -> f64 {
 impl Banded for BSplineSurfaceCriterion {
     fn value(&self, w: &[f64]) -> f64 {
         (0..self.first.len()).map(|n| self.density(n, &self.local(n, w, |v, _| v))).sum()
+    }
+
+    fn rounding(&self, w: &[f64]) -> f64 {
+        let f = self.value(w);
+        let shifted = |by: DVec3| {
+            let mut c = self.clone();
+            c.points.iter_mut().for_each(|p| *p += by);
+            c.value(w)
+        };
+        super::translations(&self.points).iter().map(|&by| (shifted(by) - f).abs()).fold(0.0, f64::max)
     }
 
     fn derivatives(&self, w: &[f64]) -> (f64, Vec<f64>, BandMatrix) {
