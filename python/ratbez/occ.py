@@ -8,8 +8,9 @@
 `from_occ` reads `Geom_BezierCurve`, `Geom_BSplineCurve`, `Geom_BezierSurface`, `Geom_BSplineSurface`,
 `TopoDS_Edge` and `TopoDS_Face` (any other edge or face geometry — lines, circles, cylinders, extrusions —
 through OpenCASCADE's exact NURBS conversion). An edge gives the part of its curve between its vertices,
-in the edge's placement; a face gives its whole underlying surface (its trimming loops are not carried).
-Periodic B-splines are read in their non-periodic form (the same curve). `to_occ` gives
+in the edge's placement (across a periodic curve's seam too); a face gives its whole underlying surface
+(its trimming loops are not carried). Periodic B-splines are read in their non-periodic form (the same
+curve). A degenerated edge (the pole of a sphere: a point) raises ValueError. `to_occ` gives
 `Geom_BezierCurve` for a RationalBezier, `Geom_BSplineCurve` for a BSplineCurve or CompositeCurve,
 `Geom_BezierSurface` for a TensorPatch and `Geom_BSplineSurface` for a BSplineSurface.
 

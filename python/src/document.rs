@@ -280,8 +280,6 @@ fn import_report<'py>(py: Python<'py>, r: &ImportReport) -> PyResult<Bound<'py, 
     Ok(d)
 }
 
-/// import_cad(path, split=False) -> (Document, report)
-///
 /// Read a STEP, IGES, DXF or SVG file (by its extension) into a document, coordinates in millimetres.
 /// B-splines stay B-splines (`split=True`: their exact Bézier segments and patches instead). The report
 /// is a dict: format, unit, scale, counts, and `skipped` — (entity, reason) for everything not read.
@@ -298,8 +296,6 @@ pub fn import_cad<'py>(py: Python<'py>, path: PathBuf, split: bool) -> PyResult<
     Ok((PyDocument { doc }, import_report(py, &report)?))
 }
 
-/// export_cad(doc, path, tolerance=None) -> list of str
-///
 /// Write the document as STEP, IGES, DXF or SVG (by the extension; `.json` writes the ratbez document).
 /// Returns what the format could not hold (DXF has no surfaces), each with the reason. `tolerance`: SVG's
 /// bound on its cubic stand-ins for rational segments, relative to the drawing's size.
@@ -321,8 +317,6 @@ pub fn export_cad(py: Python<'_>, doc: &PyDocument, path: PathBuf, tolerance: Op
     Ok(out.skipped)
 }
 
-/// analyse(curve) -> dict
-///
 /// Inflections (planar curves) and curvature extrema of every segment, at local parameters, and for a
 /// CompositeCurve or BSplineCurve each joint's continuity (g0, g1, g2, c1, c2 with the gaps), as
 /// `ratbez analyse` prints them. Points are [x, y, z].

@@ -299,9 +299,6 @@ fn settings(
     })
 }
 
-/// fair(curve, criterion=None, alpha=0.8, beta=0.2, at=None, g2=False, weight_bounds=None, max_iters=None,
-/// fixed=None) -> (faired, report)
-///
 /// Choose the weights of `curve` (a RationalBezier, CompositeCurve or BSplineCurve; or a TensorPatch,
 /// TrianglePatch or BSplineSurface) that minimise the criterion; the control points stay. Returns the
 /// element with the weights the report gives (the faired ones at a verified minimum, its own otherwise)
@@ -340,10 +337,9 @@ pub fn fair(
     py.detach(|| fair_element(&e, &spec, &opts, &what))?.into_py(py)
 }
 
-/// fair_many(curves, criterion=None, …) -> list of (faired, report)
-///
 /// `fair` on every element of `curves` (any mix of the element types; the settings apply to each), in
-/// parallel on Rust threads with the GIL released. The result is what `fair` gives one by one, in order.
+/// parallel on Rust threads with the GIL released: a list of (faired, report), what `fair` gives one by
+/// one, in order.
 /// An element the settings do not apply to raises ValueError naming its index.
 #[pyfunction]
 #[pyo3(signature = (curves, criterion=None, alpha=0.8, beta=0.2, at=None, g2=false, weight_bounds=None, max_iters=None, fixed=None))]
@@ -439,8 +435,6 @@ fn indexed(py: Python<'_>, i: usize, err: PyErr) -> PyErr {
     }
 }
 
-/// energy(curve, criterion=None, alpha=0.8, beta=0.2, at=None, fixed=None) -> float | ndarray
-///
 /// The criterion of `fair` on `curve` with its current weights (after the criterion's normalisation): a
 /// float, or for a CompositeCurve an array with each segment's value.
 #[pyfunction]
