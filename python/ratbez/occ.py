@@ -20,7 +20,7 @@ it raises ImportError with that advice.
 
 from __future__ import annotations
 
-from typing import Any, List, Sequence, Tuple, Union
+from typing import Any, Iterable, List, Sequence, Tuple, Union
 
 try:
     from OCP.BRep import BRep_Tool
@@ -198,14 +198,15 @@ def _pnt(p: Sequence[float]) -> gp_Pnt:
     return gp_Pnt(float(p[0]), float(p[1]), float(p[2]) if len(p) > 2 else 0.0)
 
 
-def _reals(values: Sequence[float]) -> TColStd_Array1OfReal:
+def _reals(values: Iterable[float]) -> TColStd_Array1OfReal:
+    values = [float(v) for v in values]
     a = TColStd_Array1OfReal(1, len(values))
     for i, v in enumerate(values):
         a.SetValue(i + 1, float(v))
     return a
 
 
-def _distinct(flat: Sequence[float]) -> Tuple[TColStd_Array1OfReal, TColStd_Array1OfInteger]:
+def _distinct(flat: Iterable[float]) -> Tuple[TColStd_Array1OfReal, TColStd_Array1OfInteger]:
     knots: List[float] = []
     mults: List[int] = []
     for k in flat:
