@@ -293,6 +293,79 @@ fn a_nearly_straight_b_spline_ends_at_its_rounding() {
     }
 }
 
+/// A closed periodic curve as STEP and IGES write one: m distinct poles on a lopsided wobbly loop, the first p
+/// repeated at the end, unclamped knots whose intervals repeat with period m (C^(p−1) at the seam).
+fn periodic(p: usize, m: usize) -> BSplineCurve {
+    let distinct: Vec<DVec3> = (0..m)
+        .map(|j| {
+            let t = std::f64::consts::TAU * j as f64 / m as f64;
+            DVec3::new(
+                t.cos() * (1.0 + 0.3 * (3.0 * t).sin()) + 0.4 * (t + 0.5).sin().powi(2),
+                t.sin(),
+                0.2 * (2.0 * t).cos(),
+            )
+        })
+        .collect();
+    let points: Vec<DVec3> = distinct.iter().chain(&distinct[..p]).copied().collect();
+    // Knot intervals that repeat with period m, not uniform.
+    let interval = |i: usize| 1.0 + 0.4 * (std::f64::consts::TAU * (i % m) as f64 / m as f64 + 1.0).sin();
+    let knots = (0..m + 2 * p + 1).scan(0.0, |u, i| std::mem::replace(u, *u + interval(i)).into()).collect();
+    BSplineCurve::polynomial(p, knots, points).unwrap()
+}
+
+/// A periodic curve's wrapped poles keep their weights tied to their distinct poles', so it stays closed
+/// and C^(p−1) at its seam (its one-sided derivatives there, evaluated, agree); fairing each weight on its
+/// own opened a closed loop by a third of its size.
+#[test]
+fn a_periodic_curve_stays_closed_and_smooth_at_its_seam() {
+    for (p, m) in [(2, 6), (3, 8), (3, 20)] {
+        let c = periodic(p, m);
+        assert_eq!(c.periodic_poles(), Some(m));
+        for criterion in [CriterionName::Stiffness, CriterionName::StiffnessIntegral, CriterionName::BendingIntegral] {
+            let (faired, r) =
+                fair_bspline(&c, &FairingSpec::new(criterion), &SolveOptions::default(), &what()).unwrap();
+            assert!(r.is_verified_minimum(), "p = {p}, m = {m}, {criterion:?}: {}", r.termination);
+            assert!(r.after < r.before, "p = {p}, m = {m}, {criterion:?}: {r:?}");
+            let w = faired.weights();
+            assert!((0..p).all(|i| w[i] == w[m + i]), "{criterion:?}: wrapped weights tied: {w:?}");
+            assert!(w.iter().any(|&x| (x - 1.0).abs() > 1e-3), "{criterion:?}: the weights moved");
+            let [lo, hi] = faired.domain();
+            let (start, end) =
+                (faired.derivatives_in_span(p, lo, p - 1), faired.derivatives_in_span(c.points().len() - 1, hi, p - 1));
+            for d in 0..p {
+                let scale = start[d].length().max(end[d].length()).max(1.0);
+                assert!(
+                    (start[d] - end[d]).length() <= 1e-9 * scale,
+                    "{criterion:?}: X^({d}) at the seam {} vs {}",
+                    start[d],
+                    end[d]
+                );
+            }
+        }
+    }
+}
+
+/// The tied fairing's optimum is the functional's, by Nelder–Mead over the distinct poles' weights.
+#[test]
+fn a_periodic_optimum_agrees_with_nelder_mead() {
+    let (p, m) = (2, 6);
+    let c = periodic(p, m);
+    let spec = FairingSpec {
+        weight_bounds: Some(WeightBoundsSetting::Unbounded),
+        ..FairingSpec::new(CriterionName::StiffnessIntegral)
+    };
+    let (_, r) = fair_bspline(&c, &spec, &SolveOptions::default(), &what()).unwrap();
+    assert_eq!(r.outcome, Outcome::VerifiedMinimum, "{}", r.termination);
+    let f = |y: &[f64]| {
+        let distinct: Vec<f64> = std::iter::once(1.0).chain(y.iter().map(|v| v.exp())).collect();
+        let w: Vec<f64> = (0..m + p).map(|i| distinct[i % m]).collect();
+        integral_of(&c.with_weights(w).unwrap(), 0.8, 0.2, false)
+    };
+    let (_, best) = nelder_mead(&f, &vec![0.0; m - 1], 0.3, 2000);
+    assert!(best >= r.after * (1.0 - 1e-7), "Nelder–Mead {best} below the solver's {}", r.after);
+    assert!((best - r.after).abs() < 1e-5 * r.after, "Nelder–Mead {best} vs {}", r.after);
+}
+
 #[test]
 fn unsupported_settings_are_refused_with_a_reason() {
     let c = wavy(3, 5, false);

@@ -164,6 +164,40 @@ impl BSplineCurve {
         k[..=p].iter().all(|&u| u == k[p]) && k[last - p..].iter().all(|&u| u == k[last])
     }
 
+    /// The number m of distinct poles of a periodic curve written out with its wrapped poles (as STEP and
+    /// IGES store one): not clamped, the last p poles and weights repeat the first p (to 1e-12 of the
+    /// curve's size), and the knot intervals repeat with period m. Such a curve closes with C^(p−1) at its
+    /// seam for every choice of the m weights of its distinct poles, and only for those: its wrapped
+    /// weights must stay equal. `None` for every other curve.
+    ///
+    /// ```
+    /// use ratbez_core::{bspline::BSplineCurve, DVec3};
+    /// let square = [DVec3::X, DVec3::Y, -DVec3::X, -DVec3::Y];
+    /// let wrapped: Vec<DVec3> = square.iter().chain(&square[..2]).copied().collect();
+    /// let knots: Vec<f64> = (0..9).map(f64::from).collect();
+    /// let closed = BSplineCurve::polynomial(2, knots, wrapped)?;
+    /// assert_eq!(closed.periodic_poles(), Some(4));
+    /// # Ok::<(), ratbez_core::CoreError>(())
+    /// ```
+    pub fn periodic_poles(&self) -> Option<usize> {
+        let (p, n1) = (self.degree, self.points.len());
+        if self.is_clamped() || n1 <= 2 * p {
+            return None;
+        }
+        let m = n1 - p;
+        let size = self.points.iter().fold(0.0f64, |s, q| s.max(q.abs().max_element())).max(f64::MIN_POSITIVE);
+        let wrapped = (0..p).all(|i| {
+            let (w, v) = (self.weights[i], self.weights[m + i]);
+            (self.points[i] - self.points[m + i]).abs().max_element() <= 1e-12 * size
+                && (w - v).abs() <= 1e-12 * w.max(v)
+        });
+        let k = &self.knots;
+        let span = (k[k.len() - 1] - k[0]).abs().max(f64::MIN_POSITIVE);
+        let repeats =
+            (0..k.len() - 1 - m).all(|i| ((k[i + 1] - k[i]) - (k[i + m + 1] - k[i + m])).abs() <= 1e-12 * span);
+        (wrapped && repeats).then_some(m)
+    }
+
     /// The non-empty knot spans as (k, [U_k, U_{k+1}]), k = p … n − 1, in order.
     pub fn spans(&self) -> impl Iterator<Item = (usize, [f64; 2])> + '_ {
         (self.degree..self.points.len()).map(|k| (k, [self.knots[k], self.knots[k + 1]])).filter(|(_, [a, b])| b > a)

@@ -18,11 +18,13 @@
 
 pub mod band;
 mod criterion;
+mod layout;
 mod newton;
 mod stiffness_kernel;
 mod surface;
 
 pub use criterion::{BSplineCriterion, Integrand, Nodes};
+use layout::{Laid, Layout};
 pub use surface::{bspline_surface_criterion, energy_bspline_surface, fair_bspline_surface, BSplineSurfaceCriterion};
 
 /// A criterion of many weights whose Hessian is banded, as the Newton solve of this module needs it.
@@ -152,6 +154,8 @@ pub fn fair_bspline(
     }
     let opts = with_bounds(opts, spec.weight_bounds(), what)?;
     let (weights, free) = normal_form(curve, spec.fixed());
+    let layout = Layout::of(curve);
+    let free = free_variables(&layout, free, spec.fixed());
     if let Some(why) = nothing_to_fair(curve, spec, &free) {
         let value = match bspline_criterion(curve, spec, what) {
             _ if why.contains("collinear") => 0.0,
@@ -168,28 +172,45 @@ pub fn fair_bspline(
         c => c?,
     };
     check_finite(&[c.value(&weights)], "the criterion at the document's weights", what)?;
-    let problem = newton::Problem { criterion: &c, weights: weights.clone(), free: free.clone(), bounds: opts.bounds };
-    let mut r = problem.solve(&opts);
+    let solve = |c: &BSplineCriterion, x: Vec<f64>| {
+        let laid = Laid { criterion: c, layout: &layout };
+        newton::Problem { criterion: &laid, weights: x, free: free.clone(), bounds: opts.bounds }.solve(&opts)
+    };
+    let mut r = solve(&c, layout.variables(&weights));
     let before = r.before;
     // The quadrature was sized at the start; re-check it at the result and re-solve on a finer rule.
     for _ in 0..3 {
-        if !refine(&mut c, curve, &r.weights) {
+        if !refine(&mut c, curve, &layout.weights(&r.weights)) {
             break;
         }
         let iterations = r.iterations;
-        let problem =
-            newton::Problem { criterion: &c, weights: r.weights.clone(), free: free.clone(), bounds: opts.bounds };
-        r = problem.solve(&opts);
+        r = solve(&c, r.weights);
         r.iterations += iterations;
     }
     r.before = before;
-    r.normalisation = Some(normalisation(curve));
+    r.weights = layout.weights(&r.weights);
+    r.active_bounds.iter_mut().for_each(|b| b.index = layout.weight_of(b.index));
+    r.normalisation = Some(normalisation(curve, &layout));
     check_finite(&[r.before, r.after], "the criterion", what)?;
     check_finite(&r.weights, "a faired weight", what)?;
     // Kept weights are the curve's own, as the document keeps them (not their normal form).
     let r = r.written_or_kept(curve.weights());
     let faired = if r.is_verified_minimum() { curve.with_weights(r.weights.clone())? } else { curve.clone() };
     Ok((faired, r))
+}
+
+/// The free variables of `layout` given the free weights: the same for one variable a weight; for a
+/// periodic curve every distinct pole's but the first's (the scale) and the fixed ones'.
+fn free_variables(layout: &Layout, free: Vec<usize>, fixed: &[usize]) -> Vec<usize> {
+    match layout {
+        Layout::Plain => free,
+        Layout::Periodic { m, .. } => {
+            let held: Vec<usize> = fixed.iter().map(|&i| layout.variable(i)).collect();
+            let mut x: Vec<usize> = (1..*m).map(|j| layout.variable(j)).filter(|k| !held.contains(k)).collect();
+            x.sort_unstable();
+            x
+        }
+    }
 }
 
 /// The criterion of `spec` on `curve` with its current weights (in normal form).
@@ -228,7 +249,12 @@ fn nothing_to_fair(curve: &BSplineCurve, spec: &FairingSpec, free: &[usize]) -> 
     None
 }
 
-fn normalisation(curve: &BSplineCurve) -> String {
+fn normalisation(curve: &BSplineCurve, layout: &Layout) -> String {
+    if let Layout::Periodic { m, .. } = layout {
+        return format!(
+            "weights scaled so the first is 1 (fixed); periodic: the {m} distinct poles' weights, the wrapped poles' tied to theirs"
+        );
+    }
     if curve.is_clamped() {
         "weights scaled so the first is 1; the end weights are fixed".into()
     } else {
