@@ -90,6 +90,48 @@ fn derivatives_are_with_respect_to_the_interval_parameter() {
     assert_eq!(s["curvature"].as_f64().unwrap(), 0.0);
 }
 
+/// `eval --at-u` on B-spline curves at OpenCASCADE's own evaluations (`Geom_BSplineCurve::D3` at the
+/// same u, written by tests/fixtures/make_occt_bspline_fixture.py): point and three derivatives, 1e-9 of
+/// their size.
+#[test]
+fn eval_at_u_matches_opencascade_on_b_splines() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/occt-bspline-reference.json"),
+    )
+    .unwrap();
+    let fixture: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let curves = fixture["curves"].as_array().unwrap();
+    for (i, c) in curves.iter().enumerate().take(12) {
+        let bspline = serde_json::json!({ "degree": c["degree"], "knots": c["knots"], "points": c["points"], "weights": c["weights"] });
+        let doc = serde_json::json!({ "ratbez": 1, "curves": [ { "name": format!("occt {i}"), "bspline": bspline } ] });
+        let p = scratch(&format!("occt-bspline-{i}.json"), &doc.to_string());
+        let evals = c["evaluations"].as_array().unwrap();
+        let us: Vec<String> = evals.iter().map(|e| format!("{:e}", e["u"].as_f64().unwrap())).collect();
+        let out = ratbez(&["eval", p.to_str().unwrap(), "--at-u", &us.join(",")]);
+        assert!(out.status.success(), "curve {i}: {}", String::from_utf8_lossy(&out.stderr));
+        let v = json(&out);
+        let samples = v["curves"][0]["at_u"].as_array().unwrap();
+        assert_eq!(samples.len(), evals.len());
+        for (s, e) in samples.iter().zip(evals) {
+            let ours = ["point", "d1", "d2", "d3"]
+                .map(|k| s[k].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect::<Vec<_>>());
+            for (d, theirs) in e["d"].as_array().unwrap().iter().enumerate() {
+                let theirs: Vec<f64> = theirs.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+                let size = theirs.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+                for (a, b) in ours[d].iter().zip(&theirs) {
+                    assert!(
+                        (a - b).abs() <= 1e-9 * size,
+                        "curve {i} at u = {}: X^({d}) {a} against OCCT's {b}",
+                        e["u"]
+                    );
+                }
+            }
+        }
+    }
+    let a = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/bspline-cubic-wave.json");
+    expect_error(&["eval", a.to_str().unwrap(), "--at-u", "99"], "outside the curve's domain [0, 9]");
+}
+
 fn expect_error(args: &[&str], needle: &str) {
     let out = ratbez(args);
     assert_eq!(out.status.code(), Some(1), "{args:?}");

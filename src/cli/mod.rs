@@ -48,14 +48,19 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Evaluate every segment of every curve at local parameters t in [0, 1]: point, derivatives d1..d3
-    /// (with respect to the segment's parameter u on its interval), curvature and torsion; and every
-    /// tensor-product patch at (u, v), every triangular patch at barycentric (u, v, w).
+    /// (with respect to the segment's parameter u on its interval), curvature and torsion; every curve at
+    /// its own parameters u; and every tensor-product patch at (u, v), every triangular patch at
+    /// barycentric (u, v, w).
     Eval {
         /// The document.
         file: PathBuf,
         /// Comma-separated local curve parameters, e.g. 0,0.25,0.5,1.
         #[arg(long = "at", value_name = "T1,T2,...", allow_hyphen_values = true)]
         at: Option<String>,
+        /// Comma-separated parameters of each whole curve: a B-spline's knot domain, a composite curve's
+        /// segment intervals, e.g. 0,0.5,1.5.
+        #[arg(long = "at-u", value_name = "U1,U2,...", allow_hyphen_values = true)]
+        at_u: Option<String>,
         /// Tensor-patch parameters U:V in [0, 1]², comma-separated, e.g. 0:0,0.5:0.25.
         #[arg(long = "at-uv", value_name = "U:V,...", allow_hyphen_values = true)]
         at_uv: Option<String>,
@@ -178,8 +183,14 @@ where
     G: FnOnce(Failure) -> Failure,
 {
     match command {
-        Command::Eval { file, at, at_uv, at_bary } => {
-            eval::run(&file, at.as_deref(), at_uv.as_deref(), at_bary.as_deref()).map_err(in_file(&file))
+        Command::Eval { file, at, at_u, at_uv, at_bary } => {
+            let flags = eval::EvalFlags {
+                at: at.as_deref(),
+                at_u: at_u.as_deref(),
+                at_uv: at_uv.as_deref(),
+                at_bary: at_bary.as_deref(),
+            };
+            eval::run(&file, flags).map_err(in_file(&file))
         }
         Command::Energy { file } => fairing::energy(&file).map(Output::from).map_err(in_file(&file)),
         Command::Import { file, output, split } => exchange::run_import(&file, &output, split),
