@@ -111,12 +111,6 @@ impl Settings {
         }
         spec.weight_bounds = self.weight_bounds;
         spec.check(what).map_err(core_err)?;
-        if matches!(element, Element::BSpline(..)) && criterion == CriterionName::Bending {
-            return Err(bad(format!(
-                "{what}: \"bending\" is the chain form of cubic segments (Prop. 2.5); a B-spline is faired by \
-                 \"bending-integral\", \"stiffness-integral\" or \"stiffness\""
-            )));
-        }
         Ok(spec)
     }
 

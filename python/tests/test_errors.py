@@ -52,7 +52,7 @@ def seg():
         (lambda: ratbez.fair(seg(), max_iters=0), "max_iters"),
         (lambda: ratbez.fair("a curve"), "must be a RationalBezier"),
         (lambda: ratbez.fair(ratbez.TensorPatch(np.zeros((3, 3, 3)) + np.arange(3)[:, None, None]), criterion="stiffness"), "triangle"),
-        (lambda: ratbez.fair(ratbez.BSplineCurve(3, [0, 0, 0, 0, 1, 2, 2, 2, 2], [[0, 0], [1, 1], [2, 0], [3, 1], [4, 0]]), criterion="bending"), "bending-integral"),
+        (lambda: ratbez.fair(ratbez.BSplineCurve(3, [0, 0, 0, 0, 1, 2, 2, 2, 2], [[0, 0], [1, 1], [2, 0], [3, 1], [4, 0]]), g2=True), "g2"),
         (lambda: ratbez.fair_many([seg(), "x"]), r"curves\[1\]"),
         (lambda: seg().eval(1.5), r"t = 1.5 is outside the domain \[0, 1\]"),
         (lambda: seg().eval(math.nan), "outside the domain"),

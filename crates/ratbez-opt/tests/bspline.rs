@@ -367,10 +367,8 @@ fn a_periodic_optimum_agrees_with_nelder_mead() {
 }
 
 #[test]
-fn unsupported_settings_are_refused_with_a_reason() {
+fn settings_that_apply_and_settings_that_do_not() {
     let c = wavy(3, 5, false);
-    let e = fair_bspline(&c, &FairingSpec::new(CriterionName::Bending), &SolveOptions::default(), &what()).unwrap_err();
-    assert!(e.to_string().contains("bending-integral"), "{e}");
     let two = FairingSpec { at: Some(At::Params(0.25, 0.75)), ..FairingSpec::new(CriterionName::Stiffness) };
     assert!(fair_bspline(&c, &two, &SolveOptions::default(), &what()).unwrap().1.is_verified_minimum());
     let line = BSplineCurve::clamped_uniform(3, (0..6).map(|i| DVec3::X * i as f64).collect(), vec![1.0; 6]).unwrap();
@@ -378,6 +376,9 @@ fn unsupported_settings_are_refused_with_a_reason() {
         fair_bspline(&line, &FairingSpec::new(CriterionName::BendingIntegral), &SolveOptions::default(), &what())
             .unwrap();
     assert_eq!(r.outcome, Outcome::NothingToFair);
+    let (_, r) =
+        fair_bspline(&line, &FairingSpec::new(CriterionName::Bending), &SolveOptions::default(), &what()).unwrap();
+    assert_eq!(r.outcome, Outcome::NothingToFair, "collinear: κ = 0 at every span end");
 }
 
 mod surfaces {
@@ -520,9 +521,60 @@ mod surfaces {
     }
 }
 
+/// Σ over the spans of κ²‖X'‖ at both ends (each side of a knot from its own span), on the core's
+/// one-sided evaluation: the `bending` functional, computed apart from the criterion's tables.
+fn bending_at_span_ends(c: &BSplineCurve) -> f64 {
+    c.spans()
+        .map(|(k, [a, b])| {
+            [a, b]
+                .iter()
+                .map(|&u| {
+                    let d = c.derivatives_in_span(k, u, 2);
+                    d[1].cross(d[2]).length_squared() / d[1].length().powi(5)
+                })
+                .sum::<f64>()
+        })
+        .sum()
+}
+
+/// `bending` on a B-spline: the segments' criterion at both ends of every span, solved numerically; its
+/// optimum is the functional's (Nelder–Mead on the evaluated curve), and the knots' continuity stays.
+#[test]
+fn bending_at_the_span_ends_is_faired_numerically() {
+    let c = wavy(3, 4, false);
+    let spec = FairingSpec::new(CriterionName::Bending);
+    let (faired, r) = fair_bspline(&c, &spec, &SolveOptions::default(), &what()).unwrap();
+    assert!(r.is_verified_minimum(), "{}", r.termination);
+    assert!(r.after < r.before);
+    assert!(
+        (r.before - bending_at_span_ends(&c)).abs() <= 1e-10 * r.before,
+        "{} vs {}",
+        r.before,
+        bending_at_span_ends(&c)
+    );
+    assert!((r.after - bending_at_span_ends(&faired)).abs() <= 1e-10 * r.after);
+    let n = c.points().len();
+    let f = |y: &[f64]| {
+        let mut w = vec![1.0; n];
+        for (k, v) in y.iter().enumerate() {
+            w[k + 1] = v.clamp(0.1f64.ln(), 10f64.ln()).exp();
+        }
+        bending_at_span_ends(&c.with_weights(w).unwrap())
+    };
+    let y: Vec<f64> = faired.weights()[1..n - 1].iter().map(|w| w.ln()).collect();
+    let (_, near) = nelder_mead(&f, &y, 0.05, 2000);
+    assert!(near >= r.after * (1.0 - 1e-7), "Nelder–Mead {near} below the solver's {}", r.after);
+    // C2 at every simple knot of the cubic, whatever the weights.
+    for (k, [_, b]) in faired.spans().take(3) {
+        let (left, right) = (faired.derivatives_in_span(k, b, 2), faired.derivatives_in_span(k + 1, b, 2));
+        for d in 0..=2 {
+            assert!((left[d] - right[d]).length() <= 1e-9 * left[d].length().max(1.0), "X^({d}) at knot {b}");
+        }
+    }
+}
+
 /// A B-spline the criterion cannot take (degree 18 under `bending-integral`, beyond the jets) is left as it
-/// is with the reason, in a document whose other curve is faired; `bending` on a B-spline is refused when
-/// the document is read.
+/// is with the reason, in a document whose other curve is faired; `bending` likewise.
 #[test]
 fn a_curve_the_criterion_cannot_take_is_left_and_the_rest_faired() {
     use ratbez_core::document::Document;
@@ -553,6 +605,8 @@ fn a_curve_the_criterion_cannot_take_is_left_and_the_rest_faired() {
     assert!(report.curves[1].bspline.as_ref().unwrap().is_verified_minimum());
     let energy = d.energy().unwrap();
     assert!(energy.curves[0].values[0].is_err() && energy.curves[1].values[0].is_ok());
-    let e = Document::from_json(&doc("bending")).unwrap_err().to_string();
-    assert!(e.contains("bending-integral"), "{e}");
+    // `bending` is left alone alike (beyond the jets), and the rest faired.
+    let d = Document::from_json(&doc("bending")).unwrap();
+    let (_, report) = d.fair(&SolveOptions::default()).unwrap();
+    assert_eq!(report.curves[0].bspline.as_ref().unwrap().outcome, Outcome::NothingToFair);
 }

@@ -240,14 +240,6 @@ impl FairingSpec {
         self.check(path)?;
         let bad = |field: &'static str, reason: String| CoreError::Invalid { path: path.field(field), reason };
         if let Some(b) = &curve.bspline {
-            if self.criterion == CriterionName::Bending {
-                return Err(bad(
-                    "criterion",
-                    "\"bending\" is the closed form of chains of cubic segments (Prop. 2.5); fair a B-spline with \
-                     \"bending-integral\""
-                        .into(),
-                ));
-            }
             if let Some(&k) = self.fixed().iter().find(|&&k| k >= b.points.len()) {
                 return Err(bad(
                     "fixed",

@@ -84,7 +84,8 @@ pub fn normal_form(curve: &BSplineCurve, fixed: &[usize]) -> (Vec<f64>, Vec<usiz
 /// every span grown until it agrees with the next larger one to 1e-11 relative; [`fair_bspline`] checks
 /// the rule again at the result, where it matters, and re-solves on a finer one if it has to).
 pub fn bspline_criterion(curve: &BSplineCurve, spec: &FairingSpec, what: &ElementPath) -> Result<BSplineCriterion> {
-    if curve.degree() > MAX_FAIRED_DEGREE && spec.criterion == CriterionName::BendingIntegral {
+    let bending = matches!(spec.criterion, CriterionName::Bending | CriterionName::BendingIntegral);
+    if curve.degree() > MAX_FAIRED_DEGREE && bending {
         // Not applicable rather than wrong: the element is left alone and the rest of the document faired.
         return Err(OptError::TooManyFreeWeights {
             what: what.clone(),
@@ -103,14 +104,10 @@ pub fn bspline_criterion(curve: &BSplineCurve, spec: &FairingSpec, what: &Elemen
             };
             (stiffness, Nodes::Points { at, coef: [spec.a0(), spec.a1()] })
         }
-        CriterionName::Bending => {
-            return Err(OptError::BadSettings {
-                what: what.field("fairing").field("criterion"),
-                reason: "\"bending\" is the closed form of chains of cubic segments (Prop. 2.5); fair a B-spline \
-                         with \"bending-integral\""
-                    .into(),
-            })
-        }
+        // The segments' `bending` (Bonneau 1993, ch. 2): κ²‖X'‖ at both ends of every span, each side of a
+        // knot from its own span; solved numerically (the chain closed form of Prop. 2.5 is the cubic
+        // segments').
+        CriterionName::Bending => (Integrand::Bending, Nodes::Points { at: [0.0, 1.0], coef: [1.0, 1.0] }),
     };
     let mut c = BSplineCriterion::new(curve, integrand, nodes);
     refine(&mut c, curve, &normal_form(curve, spec.fixed()).0);
@@ -219,7 +216,7 @@ pub fn energy_bspline(curve: &BSplineCurve, spec: &FairingSpec, what: &ElementPa
         return energy_segment_with(&seg, spec, what);
     }
     let (weights, _) = normal_form(curve, spec.fixed());
-    if spec.criterion == CriterionName::BendingIntegral && collinear(curve.points(), 1e-12) {
+    if is_bending(spec) && collinear(curve.points(), 1e-12) {
         return Ok(0.0);
     }
     let v = bspline_criterion(curve, spec, what)?.value(&weights);
@@ -235,6 +232,11 @@ fn single_segment(curve: &BSplineCurve) -> Result<Option<ratbez_core::curve::Rat
     Ok(None)
 }
 
+/// `bending` or `bending-integral`: κ-based criteria, 0 on collinear points.
+fn is_bending(spec: &FairingSpec) -> bool {
+    matches!(spec.criterion, CriterionName::Bending | CriterionName::BendingIntegral)
+}
+
 /// Why no weight can move, if none can.
 fn nothing_to_fair(curve: &BSplineCurve, spec: &FairingSpec, free: &[usize]) -> Option<&'static str> {
     if curve.degree() < 2 {
@@ -243,7 +245,7 @@ fn nothing_to_fair(curve: &BSplineCurve, spec: &FairingSpec, free: &[usize]) -> 
     if free.is_empty() {
         return Some("nothing to fair: every weight is fixed");
     }
-    if spec.criterion == CriterionName::BendingIntegral && collinear(curve.points(), 1e-12) {
+    if is_bending(spec) && collinear(curve.points(), 1e-12) {
         return Some("nothing to fair: the control points are collinear (κ = 0 for every choice of weights)");
     }
     None
