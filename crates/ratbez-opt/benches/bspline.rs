@@ -73,6 +73,10 @@ fn bench(c: &mut Criterion) {
     c.bench_function("bspline/derivatives 1000-pole cubic stiffness-integral", |b| {
         b.iter(|| crit.derivatives(black_box(&w)))
     });
+    c.bench_function("bspline/value 1000-pole cubic stiffness-integral", |b| b.iter(|| crit.value(black_box(&w))));
+    c.bench_function("bspline/criterion 1000-pole cubic stiffness-integral (sized at unit weights)", |b| {
+        b.iter(|| bspline_criterion(black_box(&curve), &bounded, &what).unwrap())
+    });
 }
 
 criterion_group!(benches, bench);
