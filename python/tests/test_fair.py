@@ -121,3 +121,29 @@ def test_documents_round_trip(tmp_path, fig14, wave):
     assert rep["format"] == "STEP" and rep["curves"] == 2 and rep["skipped"] == []
     c = again.curves[0]
     assert np.allclose(c.eval(0.5 * sum(c.domain)), faired.curves[0].eval(0.5), atol=1e-9)
+
+
+def test_a_closed_dxf_spline_stays_closed_and_smooth(tmp_path):
+    """ezdxf writes a closed periodic spline (wrapped poles, unclamped knots); ratbez reads it as ezdxf
+    evaluates it, and fairing its weights keeps it closed and C2 at the seam (the wrapped weights tied)."""
+    ezdxf = pytest.importorskip("ezdxf")
+    from ezdxf.math import closed_uniform_bspline
+
+    loop = closed_uniform_bspline([(0, 0, 0), (4, 0, 0), (6, 3, 0), (3, 6, 0), (-1, 4, 0)], order=4)
+    doc = ezdxf.new("R2000")
+    doc.header["$INSUNITS"] = 4  # millimetres
+    spline = doc.modelspace().add_spline()
+    spline.apply_construction_tool(loop)
+    spline.closed = True
+    doc.saveas(tmp_path / "loop.dxf")
+    read, report = ratbez.import_cad(tmp_path / "loop.dxf")
+    assert report["bsplines"] == 1 and report["scale"] == 1.0
+    (curve,) = read.curves
+    lo, hi = curve.domain
+    # On the knot domain [u_p, u_(n+1)] ezdxf's evaluation is the B-spline's, at the same parameters.
+    for u, p in zip(np.linspace(lo, hi, 9), loop.points(np.linspace(lo, hi, 9))):
+        assert np.allclose(curve.eval(u), [p.x, p.y, p.z], atol=1e-12)
+    faired, r = ratbez.fair(curve, criterion="stiffness-integral")
+    assert r.local_minimum and r.after < r.before and "periodic" in r.normalisation
+    for order in range(3):
+        assert np.allclose(faired.derivative(lo, order), faired.derivative(hi, order), atol=1e-9)
