@@ -31,6 +31,8 @@ def main():
     auditor = dxf.audit()
     if auditor.has_errors:
         fail(f"{path}: ezdxf's audit finds errors: {[str(e.message) for e in auditor.errors]}")
+    if auditor.has_fixes:
+        fail(f"{path}: ezdxf's audit repairs it: {[str(e.message) for e in auditor.fixes]}")
     if dxf.dxfversion < "AC1015":
         fail(f"{path}: version {dxf.dxfversion}, below R2000 (AC1015)")
     if dxf.header.get("$INSUNITS") != 4:

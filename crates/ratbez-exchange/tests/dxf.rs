@@ -108,6 +108,36 @@ fn every_assets_curves_survive_a_dxf_round_trip() {
     }
 }
 
+/// Every handle the written file holds — the table headers' (which the DXF writer leaves out and the
+/// exporter adds), the records' and the entities' — is distinct and below `$HANDSEED`, and each table
+/// header's owner is the drawing (330 = 0): what ezdxf's audit checks (the interop check runs it).
+#[test]
+fn written_tables_and_entities_have_distinct_handles_below_the_seed() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/g2-oval-four-cubics.json");
+    let doc = Document::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let text = String::from_utf8(export(&doc, Format::Dxf, "x.dxf").unwrap().bytes).unwrap();
+    let lines: Vec<&str> = text.lines().map(str::trim).collect();
+    let pairs: Vec<(&str, &str)> = lines.chunks(2).filter(|c| c.len() == 2).map(|c| (c[0], c[1])).collect();
+    let seed_at = pairs.iter().position(|&(c, v)| c == "9" && v == "$HANDSEED").unwrap();
+    let seed = u64::from_str_radix(pairs[seed_at + 1].1, 16).unwrap();
+    // Group 5 is a handle everywhere but as the value of the header's `$HANDSEED` itself.
+    let handles: Vec<u64> = (0..pairs.len())
+        .filter(|&k| pairs[k].0 == "5" && k != seed_at + 1)
+        .map(|k| u64::from_str_radix(pairs[k].1, 16).unwrap())
+        .collect();
+    let mut distinct = handles.clone();
+    distinct.sort_unstable();
+    distinct.dedup();
+    assert_eq!(distinct.len(), handles.len(), "handles repeat: {handles:?}");
+    assert!(handles.iter().all(|&h| h > 0 && h < seed), "{handles:?} against $HANDSEED {seed:X}");
+    let tables: Vec<usize> = (0..pairs.len()).filter(|&k| pairs[k] == ("0", "TABLE")).collect();
+    assert_eq!(tables.len(), 7, "the seven symbol tables");
+    for k in tables {
+        assert_eq!(pairs[k + 2].0, "5", "table {}: a handle after its name", pairs[k + 1].1);
+        assert_eq!(pairs[k + 3], ("330", "0"), "table {}: owned by the drawing", pairs[k + 1].1);
+    }
+}
+
 #[test]
 fn degenerate_entities_are_skipped_by_name_and_the_rest_is_read() {
     let pair = |c: &str, v: &str| format!("{c:>3}\n{v}\n");

@@ -64,7 +64,7 @@ pub fn write_dxf(doc: &Document) -> Result<(String, Vec<String>)> {
     let text = String::from_utf8(bytes).map_err(|e| ExchangeError::export("the DXF drawing", e.to_string()))?;
     let skipped =
         doc.surfaces.iter().map(|s| format!("surface {:?}: DXF has no B-spline surface entity", s.name)).collect();
-    Ok((exact_reals(&text, &exact)?, skipped))
+    Ok((with_table_handles(&exact_reals(&text, &exact)?)?, skipped))
 }
 
 /// The unit normal of a planar curve's control polygon (all poles in one plane), if it is planar.
@@ -137,4 +137,42 @@ fn exact_reals(text: &str, splines: &[Vec<f64>]) -> Result<String> {
         out.push_str("\r\n");
     }
     Ok(out)
+}
+
+/// `text` with a handle (group 5) and an owner (group 330, the drawing) on every symbol table's `TABLE`
+/// header, numbered from the header's `$HANDSEED`, which is moved past them. The DXF writer leaves table
+/// headers without handles, which AutoCAD's format requires from R13 on: ezdxf's audit repairs them on
+/// every file it reads.
+fn with_table_handles(text: &str) -> Result<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let bad = |reason: &str| ExchangeError::export("the DXF drawing", reason.to_string());
+    let seed_at = lines.iter().position(|l| l.trim() == "$HANDSEED").ok_or_else(|| bad("no $HANDSEED"))?;
+    let seed = lines.get(seed_at + 2).and_then(|v| u64::from_str_radix(v.trim(), 16).ok());
+    let mut next = seed.ok_or_else(|| bad("$HANDSEED is not a hexadecimal handle"))?;
+    let mut out = String::with_capacity(text.len() + 1024);
+    let mut k = 0;
+    while k < lines.len() {
+        let header = k + 2 < lines.len()
+            && lines[k].trim() == "0"
+            && lines[k + 1].trim() == "TABLE"
+            && lines[k + 2].trim() == "2";
+        if header && k + 3 < lines.len() {
+            for line in &lines[k..k + 4] {
+                out.push_str(line);
+                out.push_str("\r\n");
+            }
+            out.push_str(&format!("  5\r\n{next:X}\r\n330\r\n0\r\n"));
+            next += 1;
+            k += 4;
+            continue;
+        }
+        out.push_str(lines[k]);
+        out.push_str("\r\n");
+        k += 1;
+    }
+    let seed_line = format!("{next:X}");
+    // The seed's value line, rewritten (its position is the same in `out`: insertions come after the header).
+    let mut fixed: Vec<&str> = out.lines().collect();
+    fixed[seed_at + 2] = &seed_line;
+    Ok(fixed.join("\r\n") + "\r\n")
 }
