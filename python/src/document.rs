@@ -34,7 +34,7 @@ fn segment_doc(s: &ratbez_core::curve::RationalBezier, dim: usize) -> SegmentDoc
 }
 
 fn curve_doc(name: String, e: &Element<'_>) -> PyResult<CurveDoc> {
-    let mut doc = CurveDoc { name, closed: false, segments: Vec::new(), bspline: None, fairing: None };
+    let mut doc = CurveDoc { name, closed: false, segments: Vec::new(), bspline: None, fairing: None, layer: None };
     match e {
         Element::Segment(s, d) => doc.segments.push(segment_doc(s, *d)),
         Element::Composite(c, d) => {
@@ -66,7 +66,15 @@ fn patch_doc(p: &Patch, dim: usize) -> PatchDoc {
 
 /// A surface from a patch, a B-spline surface, or a list of patches.
 fn surface_doc(name: String, obj: &Bound<'_, PyAny>) -> PyResult<SurfaceDoc> {
-    let mut doc = SurfaceDoc { name, patches: Vec::new(), bspline: None, grid: None, fairing: None, reversed: false };
+    let mut doc = SurfaceDoc {
+        name,
+        patches: Vec::new(),
+        bspline: None,
+        grid: None,
+        fairing: None,
+        reversed: false,
+        layer: None,
+    };
     let items: Vec<Bound<'_, PyAny>> = match Handle::read(obj, "surface") {
         Ok(Handle::BSplineSurface(s)) => {
             doc.bspline = Some(BSplineSurfaceDoc::from_surface(&s.get().surface));

@@ -53,7 +53,8 @@ fn quintic_spiral(n: usize) -> Document {
         })
         .collect();
     let fairing = Some(FairingSpec { continuity: Some(Continuity::G2), ..FairingSpec::new(CriterionName::Stiffness) });
-    let curve = CurveDoc { name: format!("{n} quintics, G2"), closed: false, segments, bspline: None, fairing };
+    let curve =
+        CurveDoc { name: format!("{n} quintics, G2"), closed: false, segments, bspline: None, fairing, layer: None };
     let doc = Document { ratbez: 1, curves: vec![curve], surfaces: vec![] };
     doc.validate().expect("the benchmark spiral is a valid document");
     doc

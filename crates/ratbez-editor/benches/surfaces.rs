@@ -50,6 +50,7 @@ fn grid_of(n: usize) -> Document {
         grid: Some([n, n]),
         fairing: None,
         reversed: false,
+        layer: None,
     };
     let doc = Document { ratbez: 1, curves: vec![], surfaces: vec![s] };
     doc.validate().expect("the benchmark grid is valid");

@@ -254,7 +254,7 @@ fn new_surfaces_of_every_kind_are_valid_and_shown_and_a_surface_is_an_object() {
     h.get_by_label("Add surface").click();
     h.run_steps(3);
     for kind in [NewSurface::Grid { m: 2, n: 3, rows: 2, cols: 3 }, NewSurface::Triangle { n: 4 }] {
-        h.state_mut().push(SurfaceAction::Add(flat(kind, 1.5, "s")));
+        h.state_mut().push(SurfaceAction::Add(Box::new(flat(kind, 1.5, "s"))));
         h.run_steps(3);
     }
     let doc = h.state().session.doc.document().clone();

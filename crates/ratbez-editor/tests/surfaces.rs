@@ -333,8 +333,15 @@ fn bicubic_grid(rows: usize, cols: usize, fairing: Option<SurfaceFairingSpec>) -
             patches.push(PatchDoc::Tensor { points, weights: vec![vec![1.0; 4]; 4] });
         }
     }
-    let s =
-        SurfaceDoc { name: "grid".into(), patches, bspline: None, grid: Some([rows, cols]), fairing, reversed: false };
+    let s = SurfaceDoc {
+        name: "grid".into(),
+        patches,
+        bspline: None,
+        grid: Some([rows, cols]),
+        fairing,
+        reversed: false,
+        layer: None,
+    };
     Document { ratbez: 1, curves: vec![], surfaces: vec![s] }
 }
 

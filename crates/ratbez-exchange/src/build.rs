@@ -111,6 +111,13 @@ impl Builder {
         self.report.skipped.push(Skipped { entity: entity.into(), reason: reason.into() });
     }
 
+    /// The CAD layer of the curve added last (formats with layers: DXF).
+    pub fn on_layer(&mut self, layer: String) {
+        if let Some(c) = self.doc().curves.last_mut() {
+            c.layer = Some(layer);
+        }
+    }
+
     /// Add a curve of consecutive segments; closed when its ends meet.
     pub fn curve(&mut self, name: String, segments: Vec<RationalBezier>) {
         let closed = closes(&segments);
@@ -119,7 +126,7 @@ impl Builder {
         let segments = segments.iter().map(segment_doc).collect();
         let fairing = imported_curve_fairing();
         self.report.curve_fairing.get_or_insert_with(|| fairing.clone());
-        self.doc().curves.push(CurveDoc { name, closed, segments, bspline: None, fairing: Some(fairing) });
+        self.doc().curves.push(CurveDoc { name, closed, segments, bspline: None, fairing: Some(fairing), layer: None });
     }
 
     /// Add a B-spline curve as it is (its own knots, poles and weights: export writes it back the same), or
@@ -142,7 +149,14 @@ impl Builder {
         self.report.curve_fairing.get_or_insert_with(|| fairing.clone());
         let bspline = Some(BSplineDoc::from_curve(&b, false));
         let closed = closes(&segs);
-        self.doc().curves.push(CurveDoc { name, closed, segments: Vec::new(), bspline, fairing: Some(fairing) });
+        self.doc().curves.push(CurveDoc {
+            name,
+            closed,
+            segments: Vec::new(),
+            bspline,
+            fairing: Some(fairing),
+            layer: None,
+        });
         Ok(())
     }
 
@@ -172,7 +186,15 @@ impl Builder {
         let fairing = imported_surface_fairing();
         self.report.surface_fairing.get_or_insert_with(|| fairing.clone());
         let bspline = Some(BSplineSurfaceDoc::from_surface(&b));
-        let doc = SurfaceDoc { name, patches: Vec::new(), bspline, grid: None, fairing: Some(fairing), reversed };
+        let doc = SurfaceDoc {
+            name,
+            patches: Vec::new(),
+            bspline,
+            grid: None,
+            fairing: Some(fairing),
+            reversed,
+            layer: None,
+        };
         self.doc().surfaces.push(doc);
         Ok(())
     }
@@ -190,7 +212,15 @@ impl Builder {
         let patches = layout.patches.iter().map(tensor_doc).collect();
         let fairing = imported_surface_fairing();
         self.report.surface_fairing.get_or_insert_with(|| fairing.clone());
-        self.doc().surfaces.push(SurfaceDoc { name, patches, bspline: None, grid, fairing: Some(fairing), reversed });
+        self.doc().surfaces.push(SurfaceDoc {
+            name,
+            patches,
+            bspline: None,
+            grid,
+            fairing: Some(fairing),
+            reversed,
+            layer: None,
+        });
     }
 
     /// The document, validated as a whole (every reader's result passes the document's own checks).

@@ -138,6 +138,37 @@ fn written_tables_and_entities_have_distinct_handles_below_the_seed() {
     }
 }
 
+/// Every curve keeps its DXF layer: read from the real files, written back on it (no layer per curve), and
+/// read again the same — a file's layers come back as they were.
+#[test]
+fn curves_keep_their_layers_through_a_round_trip() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/real");
+    let mut checked = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "dxf") {
+            continue;
+        }
+        let (doc, _) = import(&std::fs::read(&path).unwrap(), Format::Dxf).unwrap();
+        let layers: Vec<Option<String>> = doc.curves.iter().map(|c| c.layer.clone()).collect();
+        assert!(layers.iter().all(Option::is_some), "{path:?}: every imported curve has its layer");
+        let out = export(&doc, Format::Dxf, "x.dxf").unwrap();
+        let (back, _) = import(&out.bytes, Format::Dxf).unwrap();
+        let again: Vec<Option<String>> = back.curves.iter().map(|c| c.layer.clone()).collect();
+        assert_eq!(again, layers, "{path:?}");
+        let mut distinct: Vec<&str> = layers.iter().flatten().map(String::as_str).collect();
+        distinct.sort_unstable();
+        distinct.dedup();
+        let text = String::from_utf8(out.bytes).unwrap();
+        let written =
+            text.lines().map(str::trim).collect::<Vec<_>>().windows(2).filter(|w| w == &["0", "LAYER"]).count();
+        // The file's layers and "0", which every drawing has.
+        assert!(written <= distinct.len() + 1, "{path:?}: {written} layers written for {} used", distinct.len());
+        checked += doc.curves.len();
+    }
+    assert!(checked > 0);
+}
+
 #[test]
 fn degenerate_entities_are_skipped_by_name_and_the_rest_is_read() {
     let pair = |c: &str, v: &str| format!("{c:>3}\n{v}\n");

@@ -126,6 +126,7 @@ fn mixed() -> Document {
             segments: segs,
             bspline: None,
             fairing: None,
+            layer: None,
         }],
         surfaces: Vec::new(),
     }

@@ -71,6 +71,9 @@ pub struct CurveDoc {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     /// The criterion the curve is faired with, if any.
     pub fairing: Option<FairingSpec>,
+    /// The CAD layer the curve is on (DXF reads and writes it), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layer: Option<String>,
 }
 
 /// One rational Bézier segment.

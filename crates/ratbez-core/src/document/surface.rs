@@ -41,6 +41,9 @@ pub struct SurfaceDoc {
     /// (a CAD face whose orientation is opposite to its surface's, STEP `same_sense` false).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub reversed: bool,
+    /// The CAD layer the surface is on, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layer: Option<String>,
 }
 
 /// A rational B-spline surface: `points[i][j]` (i along u), `knots_u` of n_u + p + 1 and `knots_v` of

@@ -40,6 +40,7 @@ pub fn quintic_chain(n: usize) -> Document {
         segments,
         bspline: None,
         fairing: Some(FairingSpec::new(CriterionName::Stiffness)),
+        layer: None,
     };
     let doc = Document { ratbez: 1, curves: vec![curve], surfaces: vec![] };
     doc.validate().expect("the benchmark chain is a valid document");

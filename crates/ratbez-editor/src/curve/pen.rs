@@ -184,6 +184,7 @@ fn commit(ws: &mut CurveWorkspace, s: &mut Session, budget: u64) -> Option<usize
                 segments: vec![segment],
                 bspline: None,
                 fairing: Some(default_spec()),
+                layer: None,
             })
         }
     };

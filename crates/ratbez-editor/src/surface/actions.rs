@@ -37,7 +37,7 @@ pub fn apply(ws: &mut SurfaceWorkspace, s: &mut Session, action: SurfaceAction) 
             }
             s.doc.end_group();
         }
-        SurfaceAction::Add(surface) => match s.doc.add(surface) {
+        SurfaceAction::Add(surface) => match s.doc.add(*surface) {
             Ok(i) => {
                 ws.view.active = i;
                 ws.view.selected_surface = Some(i);

@@ -60,7 +60,7 @@ pub fn flat(kind: NewSurface, size: f64, name: &str) -> SurfaceDoc {
         }
         NewSurface::Triangle { n } => (vec![triangle(n, size)], None),
     };
-    SurfaceDoc { name: name.to_string(), patches, bspline: None, grid, fairing: None, reversed: false }
+    SurfaceDoc { name: name.to_string(), patches, bspline: None, grid, fairing: None, reversed: false, layer: None }
 }
 
 /// b_ij = corner + (i/m·w, j/n·h, 0).

@@ -39,7 +39,7 @@ pub enum SurfaceAction {
     /// End a drag; the surface gets a full re-fair when live fairing is on.
     EndDrag,
     /// Add a surface (one undo step) and make it the active one.
-    Add(ratbez_core::document::SurfaceDoc),
+    Add(Box<ratbez_core::document::SurfaceDoc>),
     /// Delete a surface (one undo step).
     Delete(usize),
     /// Duplicate a surface, moved a little, and select the copy (one undo step).

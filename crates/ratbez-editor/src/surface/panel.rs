@@ -140,7 +140,7 @@ fn new_surface(ws: &mut SurfaceWorkspace, ui: &mut egui::Ui, out: &mut Out<Surfa
     }
     ui.add(egui::Slider::new(size, 0.1..=100.0).logarithmic(true).text("size"));
     if ui.button("Add surface").clicked() {
-        out.push(SurfaceAction::Add(flat(*kind, *size, "surface")));
+        out.push(SurfaceAction::Add(Box::new(flat(*kind, *size, "surface"))));
     }
 }
 

@@ -1,8 +1,8 @@
 //! DXF import with the `dxf` crate: SPLINE (rational or not, any degree), LINE, ARC, CIRCLE, ELLIPSE,
 //! LWPOLYLINE and 2-D POLYLINE with bulges (exact circular arcs). Arcs, circles and polylines lie in their
 //! entity's object coordinate system (the arbitrary axis algorithm of the DXF reference on the extrusion
-//! direction). A curve's name is its layer's (numbered when a layer holds several). Coordinates go to
-//! millimetres by $INSUNITS (unitless drawings are taken as millimetres).
+//! direction). A curve's name is its layer's (numbered when a layer holds several), and it keeps its layer.
+//! Coordinates go to millimetres by $INSUNITS (unitless drawings are taken as millimetres).
 
 use std::collections::HashMap;
 use std::f64::consts::TAU;
@@ -421,9 +421,10 @@ pub fn read_dxf(bytes: &[u8]) -> Result<(Document, ImportReport)> {
             c.poles.iter_mut().for_each(|p| *p = map.transform_point3(*p) * scale);
             let k = per_layer.entry(layer.clone()).or_insert(0);
             *k += 1;
-            let name = if *k == 1 { layer } else { format!("{layer} {k}") };
-            if let Err(err) = b.nurbs_curve(name, &c, &label(e)) {
-                b.skip(label(e), format!("not read: {err}"));
+            let name = if *k == 1 { layer.clone() } else { format!("{layer} {k}") };
+            match b.nurbs_curve(name, &c, &label(e)) {
+                Ok(()) => b.on_layer(layer),
+                Err(err) => b.skip(label(e), format!("not read: {err}")),
             }
             continue;
         }
@@ -452,8 +453,9 @@ pub fn read_dxf(bytes: &[u8]) -> Result<(Document, ImportReport)> {
                 };
                 let k = per_layer.entry(layer.clone()).or_insert(0);
                 *k += 1;
-                let name = if *k == 1 { layer } else { format!("{layer} {k}") };
+                let name = if *k == 1 { layer.clone() } else { format!("{layer} {k}") };
                 b.curve(name, segs);
+                b.on_layer(layer);
             }
         }
     }

@@ -36,7 +36,8 @@ pub fn write_dxf(doc: &Document) -> Result<(String, Vec<String>)> {
     let mut exact: Vec<Vec<f64>> = Vec::new();
     for (i, c) in doc.curves.iter().enumerate() {
         let n = curve_nurbs(doc, i)?;
-        let layer = layer_name(&c.name, i);
+        // The curve's own layer where it has one (read from a DXF file), else a layer named after it.
+        let layer = layer_name(c.layer.as_deref().unwrap_or(&c.name), i);
         if !d.layers().any(|l| l.name == layer) {
             d.add_layer(Layer { name: layer.clone(), ..Default::default() });
         }
