@@ -208,6 +208,19 @@ impl PyDocument {
         self.doc.surfaces.iter().map(|s| s.name.clone()).collect()
     }
 
+    /// The curves' CAD layers (a DXF import sets them, a DXF export writes each curve on its own), None where
+    /// a curve has none.
+    #[getter]
+    fn curve_layers(&self) -> Vec<Option<String>> {
+        self.doc.curves.iter().map(|c| c.layer.clone()).collect()
+    }
+
+    /// The surfaces' CAD layers, None where a surface has none.
+    #[getter]
+    fn surface_layers(&self) -> Vec<Option<String>> {
+        self.doc.surfaces.iter().map(|s| s.layer.clone()).collect()
+    }
+
     /// Fair every curve and surface by its own `fairing` settings (the defaults where it has none), as
     /// `ratbez fair` does: (faired document, report). The report is a dict with "curves" and "surfaces",
     /// each element's dict holding its name, criterion and FairReports.

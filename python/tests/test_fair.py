@@ -147,3 +147,21 @@ def test_a_closed_dxf_spline_stays_closed_and_smooth(tmp_path):
     assert r.local_minimum and r.after < r.before and "periodic" in r.normalisation
     for order in range(3):
         assert np.allclose(faired.derivative(lo, order), faired.derivative(hi, order), atol=1e-9)
+
+
+def test_dxf_layers_come_back(tmp_path):
+    """A drawing's layers, read by ezdxf after ratbez wrote it back: the same layers, not one per curve."""
+    ezdxf = pytest.importorskip("ezdxf")
+    doc = ezdxf.new("R2000")
+    doc.header["$INSUNITS"] = 4
+    for k in range(3):
+        doc.modelspace().add_line((k, 0), (k, 1), dxfattribs={"layer": "WALLS"})
+    doc.modelspace().add_circle((9, 0), 1, dxfattribs={"layer": "HOLES"})
+    doc.saveas(tmp_path / "plan.dxf")
+    read, _ = ratbez.import_cad(tmp_path / "plan.dxf")
+    assert read.curve_layers == ["WALLS"] * 3 + ["HOLES"]
+    ratbez.export_cad(read, tmp_path / "back.dxf")
+    back = ezdxf.readfile(tmp_path / "back.dxf")
+    assert sorted({e.dxf.layer for e in back.modelspace()}) == ["HOLES", "WALLS"]
+    audit = back.audit()
+    assert not audit.has_errors and not audit.has_fixes
