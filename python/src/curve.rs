@@ -22,7 +22,7 @@ pub trait Curve {
     /// X, X', …, X^(order) at t (derivatives with respect to the curve's own parameter).
     fn derivatives_at(&self, t: f64, order: usize) -> Vec<DVec3>;
     /// Its rational Bézier pieces (sampled one by one for a comb).
-    fn pieces(&self) -> Vec<RationalBezier>;
+    fn pieces(&self) -> PyResult<Vec<RationalBezier>>;
 }
 
 fn frame_at(c: &impl Curve, t: f64) -> Frame {
@@ -87,7 +87,7 @@ pub fn comb<'py>(c: &impl Curve, py: Python<'py>, samples: usize, scale: f64) ->
         return Err(bad(format!("comb needs 1 ≤ samples ≤ 10⁶ and a finite scale, got {samples} and {scale}")));
     }
     let (mut base, mut tips) = (Vec::new(), Vec::new());
-    for seg in c.pieces() {
+    for seg in c.pieces()? {
         for k in 0..=samples {
             let f = Frame::from_derivatives(&seg.eval_d3(k as f64 / samples as f64));
             let tooth = f.normal * (f.curvature * scale);
@@ -167,8 +167,8 @@ impl Curve for PyRationalBezier {
     fn derivatives_at(&self, t: f64, order: usize) -> Vec<DVec3> {
         self.seg.derivatives(t, order)
     }
-    fn pieces(&self) -> Vec<RationalBezier> {
-        vec![self.seg.clone()]
+    fn pieces(&self) -> PyResult<Vec<RationalBezier>> {
+        Ok(vec![self.seg.clone()])
     }
 }
 
@@ -270,8 +270,8 @@ impl Curve for PyCompositeCurve {
         let (i, t) = self.curve.locate(u).expect("u is within the domain (checked when read)");
         self.curve.segments()[i].derivatives_u(t, order)
     }
-    fn pieces(&self) -> Vec<RationalBezier> {
-        self.curve.segments().to_vec()
+    fn pieces(&self) -> PyResult<Vec<RationalBezier>> {
+        Ok(self.curve.segments().to_vec())
     }
 }
 
@@ -355,8 +355,8 @@ impl Curve for PyBSplineCurve {
     fn derivatives_at(&self, u: f64, order: usize) -> Vec<DVec3> {
         self.curve.derivatives_at(u, order)
     }
-    fn pieces(&self) -> Vec<RationalBezier> {
-        self.curve.to_segments().unwrap_or_default()
+    fn pieces(&self) -> PyResult<Vec<RationalBezier>> {
+        self.curve.to_segments().map_err(core_err)
     }
 }
 

@@ -45,21 +45,22 @@ impl PyFairReport {
         total.iterations = reports.iter().map(|r| r.iterations).sum();
         total.gradient_norm = reports.iter().map(|r| r.gradient_norm).fold(0.0, f64::max);
         total.hessian_positive_definite = reports.iter().all(|r| r.hessian_positive_definite);
-        if let Some(worst) =
-            reports.iter().find(|r| !r.is_verified_minimum()).or(reports.iter().find(|r| !r.converged()))
-        {
+        // The outcome of the first segment that did not converge, else of the first not at a verified minimum
+        // (a saddle), else theirs.
+        let worst =
+            reports.iter().find(|r| !r.converged()).or_else(|| reports.iter().find(|r| !r.is_verified_minimum()));
+        if let Some(worst) = worst {
             total.outcome = worst.outcome;
         }
         let verified = reports.iter().filter(|r| r.is_verified_minimum()).count();
         total.termination = format!("{verified} of {} segments at a verified minimum", reports.len()).into();
-        total.weights = reports.iter().flat_map(|r| r.weights.iter().copied()).collect();
-        let all_converged = reports.iter().all(|r| r.converged());
+        // Weights, bounds and normalisation are each segment's own (in `segments`): their indices are per segment.
+        total.weights = Vec::new();
+        total.active_bounds = Vec::new();
+        total.normalisation = None;
         let segments =
             reports.into_iter().map(|r| Py::new(py, PyFairReport::single(r, None))).collect::<PyResult<Vec<_>>>()?;
-        let mut out = PyFairReport { report: total, shape: None, segments, joints };
-        if !all_converged && out.report.converged() {
-            out.report.outcome = ratbez_opt::Outcome::Stalled;
-        }
+        let out = PyFairReport { report: total, shape: None, segments, joints };
         Ok(out)
     }
 }

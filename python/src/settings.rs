@@ -90,13 +90,15 @@ impl Settings {
         if let Some(fixed) = &self.fixed {
             let fixed: Vec<usize> =
                 fixed.bind(py).extract().map_err(|_| bad("fixed must be a list of weight indices"))?;
-            let degree = match element {
+            // The largest weight index: per segment, or over a B-spline's poles.
+            let last = match element {
                 Element::Segment(s, _) => s.degree(),
                 Element::Composite(c, _) => c.segments().iter().map(|s| s.degree()).min().unwrap_or(0),
+                Element::BSpline(b, _) => b.points().len() - 1,
                 _ => usize::MAX,
             };
-            if let Some(k) = fixed.iter().find(|&&k| k > degree) {
-                return Err(bad(format!("{what}.fixed: weight index {k} does not exist (degree {degree})")));
+            if let Some(k) = fixed.iter().find(|&&k| k > last) {
+                return Err(bad(format!("{what}.fixed: weight index {k} does not exist (the last is {last})")));
             }
             spec.fixed = Some(fixed);
         }

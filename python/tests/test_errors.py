@@ -48,6 +48,7 @@ def seg():
         (lambda: ratbez.fair(seg(), weight_bounds=(2, 1)), "weight_bounds"),
         (lambda: ratbez.fair(seg(), weight_bounds="loose"), "weight_bounds"),
         (lambda: ratbez.fair(seg(), fixed=[7]), "weight index 7"),
+        (lambda: ratbez.fair(ratbez.BSplineCurve(3, [0, 0, 0, 0, 1, 2, 2, 2, 2], [[0, 0], [1, 1], [2, 0], [3, 1], [4, 0]]), fixed=[5]), "weight index 5"),
         (lambda: ratbez.fair(seg(), g2=True), "g2"),
         (lambda: ratbez.fair(seg(), max_iters=0), "max_iters"),
         (lambda: ratbez.fair("a curve"), "must be a RationalBezier"),

@@ -54,6 +54,15 @@ def test_criteria_and_settings(fig14, wave):
     assert left.curvature(1.0) == pytest.approx(right.curvature(0.0), rel=1e-8)  # evaluated, not reported
 
 
+def test_a_composite_report_says_what_its_worst_segment_did(wave):
+    _, r = ratbez.fair(wave, criterion="bending-integral", max_iters=1)
+    assert not r.converged and not r.local_minimum and r.outcome == "iteration_budget"
+    assert all(s.outcome == "iteration_budget" for s in r.segments)
+    assert np.allclose(r.weights[0], wave.segments[0].weights)  # nothing written
+    _, bounded = ratbez.fair(wave, criterion="stiffness-integral", weight_bounds=(0.99, 1.01))
+    assert bounded.active_bounds == [] and any(s.active_bounds for s in bounded.segments)
+
+
 def test_composite_report_sums_its_segments(wave):
     _, r = ratbez.fair(wave, criterion="stiffness-integral")
     assert r.before == pytest.approx(sum(s.before for s in r.segments))

@@ -157,7 +157,9 @@ fn with_table_handles(text: &str) -> Result<String> {
             && lines[k].trim() == "0"
             && lines[k + 1].trim() == "TABLE"
             && lines[k + 2].trim() == "2";
-        if header && k + 3 < lines.len() {
+        // A header that has its handle already (a writer that sets it) is left as it is.
+        let has_handle = lines.get(k + 4).is_some_and(|l| l.trim() == "5");
+        if header && k + 3 < lines.len() && !has_handle {
             for line in &lines[k..k + 4] {
                 out.push_str(line);
                 out.push_str("\r\n");
