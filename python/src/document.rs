@@ -74,6 +74,7 @@ fn surface_doc(name: String, obj: &Bound<'_, PyAny>) -> PyResult<SurfaceDoc> {
         fairing: None,
         reversed: false,
         layer: None,
+        trim: None,
     };
     let items: Vec<Bound<'_, PyAny>> = match Handle::read(obj, "surface") {
         Ok(Handle::BSplineSurface(s)) => {

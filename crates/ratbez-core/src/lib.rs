@@ -38,6 +38,7 @@ pub mod poly;
 #[cfg(any(test, feature = "testing"))]
 #[doc(hidden)]
 pub mod testing;
+pub mod trim;
 
 pub use error::{CoreError, Result};
 pub use glam::{DVec3, DVec4};

@@ -51,6 +51,7 @@ fn grid_of(n: usize) -> Document {
         fairing: None,
         reversed: false,
         layer: None,
+        trim: None,
     };
     let doc = Document { ratbez: 1, curves: vec![], surfaces: vec![s] };
     doc.validate().expect("the benchmark grid is valid");

@@ -341,6 +341,7 @@ fn bicubic_grid(rows: usize, cols: usize, fairing: Option<SurfaceFairingSpec>) -
         fairing,
         reversed: false,
         layer: None,
+        trim: None,
     };
     Document { ratbez: 1, curves: vec![], surfaces: vec![s] }
 }

@@ -194,6 +194,7 @@ impl Builder {
             fairing: Some(fairing),
             reversed,
             layer: None,
+            trim: None,
         };
         self.doc().surfaces.push(doc);
         Ok(())
@@ -220,6 +221,7 @@ impl Builder {
             fairing: Some(fairing),
             reversed,
             layer: None,
+            trim: None,
         });
     }
 

@@ -44,6 +44,9 @@ pub struct SurfaceDoc {
     /// The CAD layer the surface is on, if any.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub layer: Option<String>,
+    /// The face's boundary loops in (u, v), if the surface is trimmed ([`super::TrimDoc`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trim: Option<super::TrimDoc>,
 }
 
 /// A rational B-spline surface: `points[i][j]` (i along u), `knots_u` of n_u + p + 1 and `knots_v` of
@@ -210,6 +213,7 @@ impl SurfaceFairingSpec {
 impl SurfaceDoc {
     /// Validate into patches (and the grid); `path` names the surface in errors.
     pub fn to_surface(&self, path: &ElementPath) -> Result<Surface> {
+        self.to_trim(path)?;
         if let Some(b) = self.to_bspline(path)? {
             return bspline_patches(&b, self, path);
         }

@@ -60,7 +60,16 @@ pub fn flat(kind: NewSurface, size: f64, name: &str) -> SurfaceDoc {
         }
         NewSurface::Triangle { n } => (vec![triangle(n, size)], None),
     };
-    SurfaceDoc { name: name.to_string(), patches, bspline: None, grid, fairing: None, reversed: false, layer: None }
+    SurfaceDoc {
+        name: name.to_string(),
+        patches,
+        bspline: None,
+        grid,
+        fairing: None,
+        reversed: false,
+        layer: None,
+        trim: None,
+    }
 }
 
 /// b_ij = corner + (i/m·w, j/n·h, 0).

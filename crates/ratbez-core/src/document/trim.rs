@@ -1,0 +1,111 @@
+//! A surface's `trim`: the face's boundary loops in the surface's (u, v) parameter space.
+//!
+//! ```json
+//! "trim": { "loops": [
+//!     [ { "bspline": { "degree": 1, "knots": [0,0,1,1], "points": [[0,0],[1,0]], "weights": [1,1] } },
+//!       { "segments": [ { "points": [[1,0],[1,1],[0,1]], "weights": [1,0.5,1] } ] },
+//!       { "segments": [ { "points": [[0,1],[0,0]], "weights": [1,1] } ] } ] ] }
+//! ```
+//! Each loop is a chain of curves, each a 2-D `bspline` or `segments`, every curve starting where the
+//! previous one ends, the last ending at the first's start. The region is inside an odd number of loops
+//! (an outer loop and its holes). (u, v) is the B-spline surface's knot domain; for patches see
+//! [`crate::trim`].
+
+use serde::{Deserialize, Serialize};
+
+use super::{BSplineDoc, SegmentDoc, SurfaceDoc};
+use crate::error::{CoreError, Result};
+use crate::path::ElementPath;
+use crate::trim::Trim;
+
+/// The loops bounding a face.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrimDoc {
+    /// The loops, each a chain of curves in (u, v).
+    pub loops: Vec<Vec<TrimCurveDoc>>,
+}
+
+/// One curve of a loop: segments or one B-spline, with 2-D points (u, v).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrimCurveDoc {
+    /// The curve's segments (none for a B-spline).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub segments: Vec<SegmentDoc>,
+    /// The curve as one rational B-spline.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bspline: Option<BSplineDoc>,
+}
+
+impl TrimDoc {
+    /// The document form of a trim (2-D segments).
+    pub fn from_trim(trim: &Trim) -> TrimDoc {
+        let loops = trim
+            .loops()
+            .iter()
+            .map(|l| {
+                l.iter()
+                    .map(|s| TrimCurveDoc {
+                        segments: vec![SegmentDoc {
+                            points: s.points().iter().map(|p| vec![p.x, p.y]).collect(),
+                            weights: s.weights().to_vec(),
+                            interval: None,
+                        }],
+                        bspline: None,
+                    })
+                    .collect()
+            })
+            .collect();
+        TrimDoc { loops }
+    }
+
+    /// Validate into a [`Trim`]; `path` names it in errors (`surfaces[0] "s".trim`).
+    pub fn to_trim(&self, path: &ElementPath) -> Result<Trim> {
+        let mut loops = Vec::with_capacity(self.loops.len());
+        for (k, l) in self.loops.iter().enumerate() {
+            let lp = path.entry("loops", k);
+            let mut chain = Vec::new();
+            for (j, c) in l.iter().enumerate() {
+                let cp = lp.index(j);
+                match (&c.bspline, c.segments.is_empty()) {
+                    (Some(b), true) => chain.extend(b.to_curve(&cp.field("bspline"))?.to_segments()?),
+                    (None, false) => {
+                        for (i, s) in c.segments.iter().enumerate() {
+                            chain.push(s.to_segment(i, &cp.segment(i))?);
+                        }
+                    }
+                    _ => {
+                        return Err(CoreError::Invalid {
+                            path: cp,
+                            reason: "a trim curve has either \"segments\" or a \"bspline\"".into(),
+                        })
+                    }
+                }
+            }
+            loops.push(chain);
+        }
+        Trim::named(loops, path)
+    }
+}
+
+impl SurfaceDoc {
+    /// The surface's trim, validated, or `None` for an untrimmed surface. A trim needs a surface with a
+    /// (u, v) parameter space: a B-spline or tensor-product patches (not triangles).
+    pub fn to_trim(&self, path: &ElementPath) -> Result<Option<Trim>> {
+        let Some(t) = &self.trim else { return Ok(None) };
+        if self.bspline.is_none() && self.patches.iter().any(|p| matches!(p, super::PatchDoc::Triangle { .. })) {
+            return Err(CoreError::Invalid {
+                path: path.field("trim"),
+                reason: "a trim bounds a region of (u, v): triangular patches have none".into(),
+            });
+        }
+        if self.bspline.is_none() && self.patches.len() > 1 && self.grid.is_none() {
+            return Err(CoreError::Invalid {
+                path: path.field("trim"),
+                reason: "a trim of several patches needs their \"grid\" (its (u, v) is the grid's)".into(),
+            });
+        }
+        t.to_trim(&path.field("trim")).map(Some)
+    }
+}
