@@ -1,5 +1,6 @@
 //! `ratbez analyse FILE`: inflection points of planar segments and the continuity at every joint, with
-//! numbers; for surfaces laid out as grids, the G1 report across every shared boundary.
+//! numbers; for surfaces, their area (over the face's trim where it has one) and, for grids, the G1 report
+//! across every shared boundary.
 
 use std::path::Path;
 
@@ -40,7 +41,13 @@ pub(crate) fn run(file: &Path) -> Result<String, Failure> {
                 })
                 .collect()
         });
-        surfaces.push(json!({ "name": doc.surfaces[i].name, "boundaries": boundaries }));
+        let mut entry = json!({ "name": doc.surfaces[i].name, "boundaries": boundaries });
+        // The face's area: over its trim where it has one.
+        if let Some(area) = doc.surfaces[i].area(&ratbez_core::document::surface_path(i, &doc.surfaces[i]))? {
+            entry["area"] = json!(area);
+            entry["trimmed"] = json!(doc.surfaces[i].trim.is_some());
+        }
+        surfaces.push(entry);
     }
     let mut out = json!({ "curves": curves });
     if !surfaces.is_empty() {

@@ -34,6 +34,10 @@ struct ImportSummary {
     /// How many surfaces are B-spline surfaces kept as such (with their own knots and net).
     bspline_surfaces: usize,
     patches: usize,
+    /// How many surfaces are faces bounded by their loops (`trim`), and how many of their edges had no
+    /// (u, v) curve in the file (computed by point inversion).
+    trimmed_faces: usize,
+    computed_pcurves: usize,
     /// The `fairing` every imported curve and surface was given (the user changes it in the document).
     fairing: FairingSet,
     skipped: Vec<SkippedEntry>,
@@ -109,6 +113,8 @@ pub fn run_import(input: &Path, output: &Path, split: bool) -> Result<Output, Fa
         surfaces: report.surfaces,
         bspline_surfaces,
         patches: report.patches,
+        trimmed_faces: report.trimmed_faces,
+        computed_pcurves: report.computed_pcurves,
         fairing: FairingSet { curves: report.curve_fairing, surfaces: report.surface_fairing },
         skipped: report.skipped.into_iter().map(|s| SkippedEntry { entity: s.entity, reason: s.reason }).collect(),
     };

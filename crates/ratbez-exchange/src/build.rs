@@ -55,6 +55,10 @@ pub struct ImportReport {
     pub surfaces: usize,
     /// Their patches.
     pub patches: usize,
+    /// How many surfaces are faces kept with their boundary loops (a `trim`).
+    pub trimmed_faces: usize,
+    /// How many of those faces' edges had no curve in (u, v) in the file: computed by point inversion.
+    pub computed_pcurves: usize,
     /// Entities not imported.
     pub skipped: Vec<Skipped>,
     /// The `fairing` given to every imported curve ([`imported_curve_fairing`]).
@@ -109,6 +113,15 @@ impl Builder {
     /// Note an entity that was not imported.
     pub fn skip(&mut self, entity: impl Into<String>, reason: impl Into<String>) {
         self.report.skipped.push(Skipped { entity: entity.into(), reason: reason.into() });
+    }
+
+    /// Bound the surface added last by `trim` (a face's loops in its (u, v)); false, changing nothing,
+    /// where that surface is not one B-spline surface (one split into patches has another (u, v)).
+    pub fn trim_last_surface(&mut self, trim: &ratbez_core::trim::Trim) -> bool {
+        let Some(s) = self.doc().surfaces.last_mut().filter(|s| s.bspline.is_some()) else { return false };
+        s.trim = Some(ratbez_core::document::TrimDoc::from_trim(trim));
+        self.report.trimmed_faces += 1;
+        true
     }
 
     /// The CAD layer of the curve added last (formats with layers: DXF).

@@ -14,6 +14,7 @@ mod error;
 mod export;
 pub mod iges;
 pub mod nurbs;
+mod pcurve;
 mod pieces;
 pub mod step;
 pub mod svg;

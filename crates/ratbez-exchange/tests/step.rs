@@ -337,3 +337,34 @@ fn iges_point_sets_are_skipped_and_polylines_read() {
     let ends: Vec<Vec<f64>> = doc.curves[0].segments.iter().map(|s| s.points[1].clone()).collect();
     assert_eq!(ends, [vec![1.0, 0.0, 0.0], vec![1.0, 1.0, 0.0]]);
 }
+
+/// Faces keep their boundaries: every face of OpenCASCADE's trimmed fixtures (a wing's four B-spline faces,
+/// a trimmed cylinder, a plane with holes, a patch with a round hole; tests/fixtures/make_occt_trim_fixture.py)
+/// comes in as its surface with its loops, and its area over them is OpenCASCADE's (BRepGProp) to 0.5 % —
+/// from the file's pcurves, and from its 3-D edges alone where the file has no pcurves.
+#[test]
+fn trimmed_faces_have_opencascades_areas_with_or_without_pcurves_in_the_file() {
+    let dir = format!("{}/../../tests/fixtures", env!("CARGO_MANIFEST_DIR"));
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{dir}/occt-trimmed-reference.json")).unwrap()).unwrap();
+    for (name, computed) in [("occt-trimmed.step", false), ("occt-trimmed-no-pcurves.step", true)] {
+        let (doc, report) = import(&std::fs::read(format!("{dir}/{name}")).unwrap(), Format::Step).unwrap();
+        let areas = reference[name].as_array().unwrap();
+        assert_eq!(doc.surfaces.len(), areas.len(), "{name}: {:?}", report.skipped);
+        assert_eq!(report.trimmed_faces, areas.len(), "{name}: {:?}", report.skipped);
+        assert_eq!(report.computed_pcurves > 0, computed, "{name}");
+        for (i, (s, expected)) in doc.surfaces.iter().zip(areas).enumerate() {
+            let path = ratbez_core::document::surface_path(i, s);
+            let area = s.area(&path).unwrap().unwrap();
+            let expected = expected.as_f64().unwrap();
+            assert!(
+                (area - expected).abs() <= 5e-3 * expected,
+                "{name} face {i}: {area} against OpenCASCADE's {expected}"
+            );
+            let mut whole = s.clone();
+            whole.trim = None;
+            let untrimmed = whole.area(&path).unwrap().unwrap();
+            assert!(untrimmed >= area * (1.0 - 1e-4), "{name} face {i}: {untrimmed} untrimmed, {area} trimmed");
+        }
+    }
+}

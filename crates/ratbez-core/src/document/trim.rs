@@ -109,3 +109,27 @@ impl SurfaceDoc {
         t.to_trim(&path.field("trim")).map(Some)
     }
 }
+
+impl SurfaceDoc {
+    /// The face's area: ∫∫ ‖Xu × Xv‖ over its trim, or over the whole surface when it has none; `None` for
+    /// a surface with triangular patches (no (u, v) rectangle to integrate over).
+    pub fn area(&self, path: &ElementPath) -> Result<Option<f64>> {
+        use crate::trim::AreaElement;
+        let trim = self.to_trim(path)?.map(|t| t.region());
+        let of = |s: &dyn Fn(&crate::trim::Region) -> f64, whole: f64| trim.as_ref().map_or(whole, s);
+        if let Some(b) = self.to_bspline(path)? {
+            return Ok(Some(of(&|r| r.area(&b), b.area())));
+        }
+        let surface = self.to_surface(path)?;
+        if let Some(g) = &surface.grid {
+            return Ok(Some(of(&|r| r.area(g), g.area())));
+        }
+        match &surface.patches[..] {
+            [super::Patch::Tensor(t)] => Ok(Some(of(&|r| r.area(t), t.area()))),
+            patches if patches.iter().all(|p| matches!(p, super::Patch::Tensor(_))) => {
+                Ok(Some(patches.iter().map(|p| if let super::Patch::Tensor(t) = p { t.area() } else { 0.0 }).sum()))
+            }
+            _ => Ok(None),
+        }
+    }
+}

@@ -42,7 +42,7 @@ use crate::path::ElementPath;
 
 /// How far a loop's curves may be from meeting, relative to the size of the trim (its control points'
 /// bounding box): files join pcurves to their own tolerances, and the region closes each loop anyway.
-pub const LOOP_GAP: f64 = 1e-5;
+pub const LOOP_GAP: f64 = 1e-3;
 
 /// The loops bounding a face, in its surface's parameter space.
 #[derive(Debug, Clone, PartialEq)]
@@ -125,7 +125,10 @@ fn flatten(chain: &[RationalBezier], tol: f64) -> Vec<glam::DVec2> {
     let mut out = Vec::new();
     for s in chain {
         out.push(s.eval(0.0).truncate());
-        flatten_piece(s, 0.0, 1.0, s.eval(0.0), s.eval(1.0), tol, 0, &mut out);
+        // A line segment is its own chord.
+        if s.degree() > 1 {
+            flatten_piece(s, 0.0, 1.0, s.eval(0.0), s.eval(1.0), tol, 0, &mut out);
+        }
     }
     out
 }
@@ -147,8 +150,8 @@ fn flatten_piece(
     let m = s.eval(tm);
     let off = |p: DVec3| distance_to_chord(p, a, b);
     let flat = [0.25, 0.75].iter().all(|f| off(s.eval(t0 + f * (t1 - t0))) <= tol) && off(m) <= tol;
-    // Depth 4 at least: a segment can cross its chord at the midpoint and the quarters (an S curve).
-    if depth >= 4 && (flat || depth >= 30) {
+    // Depth 2 at least: a segment can cross its chord at the midpoint and the quarters (an S curve).
+    if depth >= 2 && (flat || depth >= 30) {
         return;
     }
     flatten_piece(s, t0, tm, a, m, tol, depth + 1, out);

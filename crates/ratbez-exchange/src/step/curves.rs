@@ -240,7 +240,7 @@ impl Model<'_> {
     }
 
     /// LINE(name, point, VECTOR(name, direction, magnitude)) as (point, velocity).
-    fn line(&self, e: &Entity) -> Result<(DVec3, DVec3)> {
+    pub(super) fn line(&self, e: &Entity) -> Result<(DVec3, DVec3)> {
         let p = self.point(e.reference("LINE", 1)?, e)?;
         let v = self.get(e.reference("LINE", 2)?, e)?;
         if v.name() != "VECTOR" {

@@ -56,7 +56,7 @@ impl Model<'_> {
         Ok(Ok(patch))
     }
 
-    fn vertex(&self, id: u64, from: &Entity) -> Result<DVec3> {
+    pub(super) fn vertex(&self, id: u64, from: &Entity) -> Result<DVec3> {
         let v = self.get(id, from)?;
         self.point(v.reference("VERTEX_POINT", 1)?, &v)
     }

@@ -5,6 +5,7 @@ mod entities;
 mod faces;
 pub mod part21;
 mod read;
+mod trims;
 mod units;
 mod write;
 

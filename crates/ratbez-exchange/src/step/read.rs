@@ -22,6 +22,8 @@ use super::units::{push_refs, FileUnits};
 use crate::build::{Builder, ContextUnit, ImportReport};
 use crate::error::Result;
 use crate::nurbs::{NurbsSurface, PatchLayout};
+use crate::pcurve::OnSurface;
+use ratbez_core::bspline::BSplineSurface;
 use ratbez_core::document::Document;
 
 const SURFACE_ENTITIES: &[&str] = &["B_SPLINE_SURFACE_WITH_KNOTS", "B_SPLINE_SURFACE", "BEZIER_SURFACE"];
@@ -47,7 +49,7 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     let model = |id: u64| Model { ex: &ex, length: units.of(id).length, angle: units.of(id).angle };
     let m = model(0);
     let refs = referenced(&ex);
-    let Roots { curves, surfaces, planar, reversed } = roots(&ex, &m, &refs, &mut b);
+    let Roots { curves, surfaces, faces, planar } = roots(&ex, &m, &refs, &mut b);
     for id in curves {
         let e = Entity { id, inst: &ex.instances[&id] };
         if e.name() == "LINE" {
@@ -68,11 +70,22 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
         let e = Entity { id, inst: &ex.instances[&id] };
         let m = model(id);
         // A B-spline surface stays one (its knots and net kept for export).
-        let kept = m
-            .nurbs_surface(&e)
-            .and_then(|n| b.nurbs_surface(name_of(&m, &e, "surface"), &n, reversed.contains(&id), &e.label()));
+        let kept = m.nurbs_surface(&e).and_then(|n| b.nurbs_surface(name_of(&m, &e, "surface"), &n, false, &e.label()));
         if let Err(err) = kept {
             b.skip(e.label(), reason_of(err));
+        }
+    }
+    for (fid, sid) in faces {
+        let (face, e) = (Entity { id: fid, inst: &ex.instances[&fid] }, Entity { id: sid, inst: &ex.instances[&sid] });
+        let m = model(sid);
+        let name = if face.label_attr().is_empty() { name_of(&m, &e, "face") } else { face.label_attr() };
+        let same_sense = !matches!(face.boolean(face.name(), 3), Ok(false));
+        if let Err(err) = m.nurbs_surface(&e).and_then(|n| {
+            b.nurbs_surface(name, &n, !same_sense, &e.label())?;
+            bound_face(&mut b, &m, &face, sid, &n);
+            Ok(())
+        }) {
+            b.skip(face.label(), reason_of(err));
         }
     }
     for id in planar {
@@ -93,19 +106,20 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
 /// Sets of instance ids.
 type IdSet = HashSet<u64, std::hash::BuildHasherDefault<IdHasher>>;
 
-/// What a file's top-level structure holds to import: curves, B-spline surfaces (with the ones whose faces
-/// are reversed), planar faces.
+/// What a file's top-level structure holds to import: curves, loose B-spline surfaces, faces on B-spline
+/// surfaces, planar faces.
 struct Roots {
     curves: Vec<u64>,
     surfaces: Vec<u64>,
+    /// Faces on B-spline surfaces, (face, surface).
+    faces: Vec<(u64, u64)>,
     planar: Vec<u64>,
-    reversed: IdSet,
 }
 
 /// The elements to import: the members of curve sets and shape representations, the surfaces of faces, and
 /// instances referred to by nothing; what cannot be read is skipped with its reason.
 fn roots(ex: &Exchange, m: &Model, refs: &IdSet, b: &mut Builder) -> Roots {
-    let mut r = Roots { curves: Vec::new(), surfaces: Vec::new(), planar: Vec::new(), reversed: IdSet::default() };
+    let mut r = Roots { curves: Vec::new(), surfaces: Vec::new(), faces: Vec::new(), planar: Vec::new() };
     let mut seen = IdSet::default();
     for &id in &ex.order {
         let e = Entity { id, inst: &ex.instances[&id] };
@@ -120,9 +134,11 @@ fn roots(ex: &Exchange, m: &Model, refs: &IdSet, b: &mut Builder) -> Roots {
                         continue;
                     }
                     Ok((s, false)) => {
-                        // same_sense false: the face's outward side is against its surface's normal.
-                        if matches!(e.boolean(name, 3), Ok(false)) {
-                            r.reversed.insert(s);
+                        // A face on a B-spline surface is that surface bounded by the face's loops.
+                        if m.get(s, &e).is_ok_and(|g| SURFACE_ENTITIES.iter().any(|n| g.is(n))) {
+                            r.faces.push((id, s));
+                            seen.insert(s);
+                            continue;
                         }
                         vec![s]
                     }
@@ -161,6 +177,27 @@ fn roots(ex: &Exchange, m: &Model, refs: &IdSet, b: &mut Builder) -> Roots {
         }
     }
     r
+}
+
+/// Bound the surface just added (face `face` on surface `sid`) by the face's loops, or say in the report
+/// why its boundary is not kept (the whole surface stands for the face then).
+fn bound_face(b: &mut Builder, m: &Model, face: &Entity, sid: u64, n: &NurbsSurface) {
+    let whole = |why: String| format!("imported as its whole surface: the face's boundary is not kept ({why})");
+    let surface = match BSplineSurface::named(
+        n.degree,
+        [n.knots_u.clone(), n.knots_v.clone()],
+        n.poles.clone(),
+        n.weights.clone(),
+        &ratbez_core::ElementPath::element("surface"),
+    ) {
+        Ok(s) => s,
+        Err(e) => return b.skip(face.label(), whole(e.to_string())),
+    };
+    match m.face_trim(face, sid, &OnSurface::new(&surface)) {
+        Ok(t) if b.trim_last_surface(&t.trim) => b.report.computed_pcurves += t.fitted,
+        Ok(_) => b.skip(face.label(), whole("its surface was split into patches".into())),
+        Err(why) => b.skip(face.label(), whole(why)),
+    }
 }
 
 /// The file's units in the report: the first context's as the file's, and every context's.
