@@ -34,4 +34,13 @@ for file in tests/fixtures/occt-shapes.step tests/fixtures/occt-shapes.igs tests
     "$bin" export "$out/$name.faired.json" -o "$out/faired-$name" > /dev/null 2>&1
     python3 tests/interop/bspline_round_trip.py "$file" "$out/faired-$name" "$scale"
 done
+# Trimmed faces through import → fair → export: OpenCASCADE's face areas are ratbez's trimmed areas.
+for file in tests/fixtures/occt-trimmed.step tests/fixtures/occt-trimmed-no-pcurves.step; do
+    name=$(basename "$file" .step)
+    "$bin" import "$file" -o "$out/$name.json" > /dev/null 2>&1
+    "$bin" fair "$out/$name.json" -o "$out/$name.faired.json" > /dev/null
+    "$bin" export "$out/$name.faired.json" -o "$out/$name.faired.step" > /dev/null
+    "$bin" analyse "$out/$name.faired.json" > "$out/$name.analyse.json"
+    python3 tests/interop/trim_check.py "$out/$name.faired.step" "$out/$name.analyse.json"
+done
 echo "interop: done in $(( $(date +%s) - start )) s"

@@ -117,9 +117,9 @@ impl Builder {
 
     /// Bound the surface added last by `trim` (a face's loops in its (u, v)); false, changing nothing,
     /// where that surface is not one B-spline surface (one split into patches has another (u, v)).
-    pub fn trim_last_surface(&mut self, trim: &ratbez_core::trim::Trim) -> bool {
+    pub fn trim_last_surface(&mut self, trim: ratbez_core::document::TrimDoc) -> bool {
         let Some(s) = self.doc().surfaces.last_mut().filter(|s| s.bspline.is_some()) else { return false };
-        s.trim = Some(ratbez_core::document::TrimDoc::from_trim(trim));
+        s.trim = Some(trim);
         self.report.trimmed_faces += 1;
         true
     }

@@ -63,6 +63,21 @@ impl Format {
     }
 }
 
+/// The trims a format does not write, one message per trimmed surface.
+fn untrimmed(doc: &Document, format: &str) -> Vec<String> {
+    doc.surfaces
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.trim.is_some())
+        .map(|(i, s)| {
+            format!(
+                "surface {i} {:?}: its trim (written as its whole surface: {format} export of trims is not built)",
+                s.name
+            )
+        })
+        .collect()
+}
+
 /// Read a file's bytes into a validated document and the report of what was read and skipped.
 pub fn import(bytes: &[u8], format: Format) -> Result<(Document, ImportReport)> {
     match format {
@@ -111,10 +126,12 @@ pub fn export_with(doc: &Document, format: Format, file_name: &str, options: &Ex
         ));
     }
     doc.validate()?;
-    let whole = |s: String| Exported { bytes: s.into_bytes(), skipped: Vec::new() };
     match format {
-        Format::Step => step::write_step(doc, file_name).map(whole),
-        Format::Iges => iges::write_iges(doc, file_name).map(whole),
+        Format::Step => {
+            step::write_step(doc, file_name).map(|(s, skipped)| Exported { bytes: s.into_bytes(), skipped })
+        }
+        Format::Iges => iges::write_iges(doc, file_name)
+            .map(|s| Exported { bytes: s.into_bytes(), skipped: untrimmed(doc, "IGES") }),
         Format::Dxf => dxf::write_dxf(doc).map(|(s, skipped)| Exported { bytes: s.into_bytes(), skipped }),
         Format::Svg => {
             svg::write_svg(doc, options.tolerance).map(|(s, skipped)| Exported { bytes: s.into_bytes(), skipped })

@@ -243,3 +243,42 @@ fn refine(
 
 /// Bisections of a fitted pcurve's piece: 2^10 pieces between two of the first samples at most.
 const MAX_DEPTH: usize = 10;
+
+/// The 3-D curve of an edge whose (u, v) curve is `pcurve` on `surface`: cubic Hermite pieces through the
+/// surface's points and the chain rule's tangents Su·u' + Sv·v', halved until the curve is within `tol` of
+/// the surface at each piece's quarter points (C1 and as smooth as the surface at the pcurve).
+pub fn edge_on_surface(surface: &BSplineSurface, pcurve: &[RationalBezier], tol: f64) -> Vec<RationalBezier> {
+    let mut out = Vec::new();
+    for seg in pcurve {
+        let point_and_tangent = |t: f64| {
+            let d = seg.derivatives(t, 1);
+            let s = surface.partials(d[0].x, d[0].y);
+            (s[0], s[1] * d[1].x + s[2] * d[1].y)
+        };
+        hermite(&point_and_tangent, 0.0, 1.0, tol, 0, &mut out);
+    }
+    out
+}
+
+fn hermite(
+    f: &impl Fn(f64) -> (DVec3, DVec3),
+    t0: f64,
+    t1: f64,
+    tol: f64,
+    depth: usize,
+    out: &mut Vec<RationalBezier>,
+) {
+    let ((p0, d0), (p1, d1)) = (f(t0), f(t1));
+    let h = (t1 - t0) / 3.0;
+    let points = vec![p0, p0 + d0 * h, p1 - d1 * h, p1];
+    let piece = RationalBezier::polynomial(points).expect("four finite points");
+    let close = [0.25, 0.5, 0.75].iter().all(|&a| piece.eval(a).distance(f(t0 + a * (t1 - t0)).0) <= tol);
+    // Depth 1 at least: a closed pcurve's single piece would otherwise collapse its tangents' check.
+    if depth >= 1 && (close || depth >= 16) {
+        out.push(piece);
+        return;
+    }
+    let tm = 0.5 * (t0 + t1);
+    hermite(f, t0, tm, tol, depth + 1, out);
+    hermite(f, tm, t1, tol, depth + 1, out);
+}

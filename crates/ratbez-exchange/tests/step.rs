@@ -340,7 +340,7 @@ fn iges_point_sets_are_skipped_and_polylines_read() {
 
 /// Faces keep their boundaries: every face of OpenCASCADE's trimmed fixtures (a wing's four B-spline faces,
 /// a trimmed cylinder, a plane with holes, a patch with a round hole; tests/fixtures/make_occt_trim_fixture.py)
-/// comes in as its surface with its loops, and its area over them is OpenCASCADE's (BRepGProp) to 0.5 % —
+/// comes in as its surface with its loops, and its area over them is OpenCASCADE's (BRepGProp) to 0.1 % —
 /// from the file's pcurves, and from its 3-D edges alone where the file has no pcurves.
 #[test]
 fn trimmed_faces_have_opencascades_areas_with_or_without_pcurves_in_the_file() {
@@ -366,5 +366,26 @@ fn trimmed_faces_have_opencascades_areas_with_or_without_pcurves_in_the_file() {
             let untrimmed = whole.area(&path).unwrap().unwrap();
             assert!(untrimmed >= area * (1.0 - 1e-4), "{name} face {i}: {untrimmed} untrimmed, {area} trimmed");
         }
+    }
+}
+
+/// A trimmed face goes out with its loops (one edge per trim curve, its pcurve and its 3-D curve on the
+/// surface) and comes back with the same trim curves and area.
+#[test]
+fn trimmed_faces_survive_a_step_round_trip() {
+    let dir = format!("{}/../../tests/fixtures", env!("CARGO_MANIFEST_DIR"));
+    let (doc, _) = import(&std::fs::read(format!("{dir}/occt-trimmed.step")).unwrap(), Format::Step).unwrap();
+    let out = ratbez_exchange::export_with(&doc, Format::Step, "t.step", &Default::default()).unwrap();
+    assert!(out.skipped.is_empty(), "{:?}", out.skipped);
+    let (back, report) = import(&out.bytes, Format::Step).unwrap();
+    assert_eq!(report.trimmed_faces, doc.surfaces.len(), "{:?}", report.skipped);
+    assert_eq!(report.computed_pcurves, 0);
+    for (i, (a, b)) in doc.surfaces.iter().zip(&back.surfaces).enumerate() {
+        let path = ratbez_core::document::surface_path(i, a);
+        let (x, y) = (a.area(&path).unwrap().unwrap(), b.area(&path).unwrap().unwrap());
+        assert!((x - y).abs() <= 1e-6 * x, "face {i}: {x} written, {y} read back");
+        assert_eq!(a.bspline, b.bspline, "face {i}");
+        let (ta, tb) = (a.trim.as_ref().unwrap(), b.trim.as_ref().unwrap());
+        assert_eq!(ta.loops.len(), tb.loops.len(), "face {i}");
     }
 }

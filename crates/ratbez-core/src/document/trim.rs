@@ -14,6 +14,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::{BSplineDoc, SegmentDoc, SurfaceDoc};
+use crate::curve::RationalBezier;
 use crate::error::{CoreError, Result};
 use crate::path::ElementPath;
 use crate::trim::Trim;
@@ -39,53 +40,64 @@ pub struct TrimCurveDoc {
 }
 
 impl TrimDoc {
-    /// The document form of a trim (2-D segments).
+    /// The document form of a trim, one trim curve per segment.
     pub fn from_trim(trim: &Trim) -> TrimDoc {
-        let loops = trim
-            .loops()
-            .iter()
-            .map(|l| {
-                l.iter()
-                    .map(|s| TrimCurveDoc {
-                        segments: vec![SegmentDoc {
-                            points: s.points().iter().map(|p| vec![p.x, p.y]).collect(),
-                            weights: s.weights().to_vec(),
-                            interval: None,
-                        }],
-                        bspline: None,
-                    })
-                    .collect()
-            })
-            .collect();
-        TrimDoc { loops }
+        let edges: Vec<Vec<Vec<RationalBezier>>> =
+            trim.loops().iter().map(|l| l.iter().map(|s| vec![s.clone()]).collect()).collect();
+        TrimDoc::from_edges(&edges)
+    }
+
+    /// The document form of loops of edges, each edge's (u, v) curve a chain of segments (one trim curve
+    /// per edge, as a face's edges are).
+    pub fn from_edges(loops: &[Vec<Vec<RationalBezier>>]) -> TrimDoc {
+        let curve = |segs: &Vec<RationalBezier>| TrimCurveDoc {
+            segments: segs
+                .iter()
+                .map(|s| SegmentDoc {
+                    points: s.points().iter().map(|p| vec![p.x, p.y]).collect(),
+                    weights: s.weights().to_vec(),
+                    interval: None,
+                })
+                .collect(),
+            bspline: None,
+        };
+        TrimDoc { loops: loops.iter().map(|l| l.iter().map(curve).collect()).collect() }
     }
 
     /// Validate into a [`Trim`]; `path` names it in errors (`surfaces[0] "s".trim`).
     pub fn to_trim(&self, path: &ElementPath) -> Result<Trim> {
+        let loops = self.edges(path)?.into_iter().map(|l| l.into_iter().flatten().collect()).collect();
+        Trim::named(loops, path)
+    }
+
+    /// Each loop's curves as chains of segments, in the loop's order (before the loops are checked to
+    /// close: [`TrimDoc::to_trim`] does that).
+    pub fn edges(&self, path: &ElementPath) -> Result<Vec<Vec<Vec<RationalBezier>>>> {
         let mut loops = Vec::with_capacity(self.loops.len());
         for (k, l) in self.loops.iter().enumerate() {
             let lp = path.entry("loops", k);
-            let mut chain = Vec::new();
+            let mut edges = Vec::with_capacity(l.len());
             for (j, c) in l.iter().enumerate() {
                 let cp = lp.index(j);
-                match (&c.bspline, c.segments.is_empty()) {
-                    (Some(b), true) => chain.extend(b.to_curve(&cp.field("bspline"))?.to_segments()?),
-                    (None, false) => {
-                        for (i, s) in c.segments.iter().enumerate() {
-                            chain.push(s.to_segment(i, &cp.segment(i))?);
-                        }
-                    }
+                edges.push(match (&c.bspline, c.segments.is_empty()) {
+                    (Some(b), true) => b.to_curve(&cp.field("bspline"))?.to_segments()?,
+                    (None, false) => c
+                        .segments
+                        .iter()
+                        .enumerate()
+                        .map(|(i, s)| s.to_segment(i, &cp.segment(i)))
+                        .collect::<Result<Vec<_>>>()?,
                     _ => {
                         return Err(CoreError::Invalid {
                             path: cp,
                             reason: "a trim curve has either \"segments\" or a \"bspline\"".into(),
                         })
                     }
-                }
+                });
             }
-            loops.push(chain);
+            loops.push(edges);
         }
-        Trim::named(loops, path)
+        Ok(loops)
     }
 }
 

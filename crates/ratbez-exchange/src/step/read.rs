@@ -25,6 +25,7 @@ use crate::nurbs::{NurbsSurface, PatchLayout};
 use crate::pcurve::OnSurface;
 use ratbez_core::bspline::BSplineSurface;
 use ratbez_core::document::Document;
+use ratbez_core::document::TrimDoc;
 
 const SURFACE_ENTITIES: &[&str] = &["B_SPLINE_SURFACE_WITH_KNOTS", "B_SPLINE_SURFACE", "BEZIER_SURFACE"];
 const ANALYTIC_SURFACES: &[&str] = &[
@@ -194,7 +195,7 @@ fn bound_face(b: &mut Builder, m: &Model, face: &Entity, sid: u64, n: &NurbsSurf
         Err(e) => return b.skip(face.label(), whole(e.to_string())),
     };
     match m.face_trim(face, sid, &OnSurface::new(&surface)) {
-        Ok(t) if b.trim_last_surface(&t.trim) => b.report.computed_pcurves += t.fitted,
+        Ok(t) if b.trim_last_surface(TrimDoc::from_edges(&t.edges)) => b.report.computed_pcurves += t.fitted,
         Ok(_) => b.skip(face.label(), whole("its surface was split into patches".into())),
         Err(why) => b.skip(face.label(), whole(why)),
     }

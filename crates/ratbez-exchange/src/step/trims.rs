@@ -20,8 +20,9 @@ use crate::pieces::reversed;
 
 /// A face's trim and how many of its edges had no pcurve in the file (computed by inversion).
 pub struct FaceTrim {
-    /// The loops.
-    pub trim: Trim,
+    /// The loops, each a list of edges, each edge's curve in (u, v) as segments (the document keeps one
+    /// trim curve per edge, and export writes one edge per trim curve).
+    pub edges: Vec<Vec<Vec<RationalBezier>>>,
     /// Edges whose pcurve ratbez computed.
     pub fitted: usize,
 }
@@ -46,18 +47,20 @@ impl Model<'_> {
         if loops.is_empty() {
             return Err("a face without an edge loop".into());
         }
-        let trim = Trim::named(loops, &ratbez_core::ElementPath::element("face")).map_err(|e| e.to_string())?;
-        Ok(FaceTrim { trim, fitted })
+        let flat = loops.iter().map(|l| l.iter().flatten().cloned().collect()).collect();
+        // Checked here, so that a face whose loops do not close is named, not the document refused.
+        Trim::named(flat, &ratbez_core::ElementPath::element("face")).map_err(|e| e.to_string())?;
+        Ok(FaceTrim { edges: loops, fitted })
     }
 
-    /// One EDGE_LOOP as a chain of (u, v) curves in the loop's order and sense.
+    /// One EDGE_LOOP as its edges' (u, v) curves in the loop's order and sense.
     fn edge_loop(
         &self,
         lp: &Entity,
         sid: u64,
         on: &OnSurface,
         fitted: &mut usize,
-    ) -> std::result::Result<Vec<RationalBezier>, String> {
+    ) -> std::result::Result<Vec<Vec<RationalBezier>>, String> {
         let mut options = Vec::new();
         for r in lp.references("EDGE_LOOP", 1).map_err(|e| e.to_string())? {
             let oe = self.get(r, lp).map_err(|e| e.to_string())?;
@@ -156,18 +159,18 @@ impl Model<'_> {
 
 /// The chain with a straight (u, v) piece wherever one curve ends where the next starts in 3-D but not in
 /// (u, v): a side of the surface collapsed to a point (a pole), which a file need not list as an edge.
-fn bridge_poles(chain: Vec<RationalBezier>, on: &OnSurface) -> Vec<RationalBezier> {
+fn bridge_poles(chain: Vec<Vec<RationalBezier>>, on: &OnSurface) -> Vec<Vec<RationalBezier>> {
     let n = chain.len();
     let mut out = Vec::with_capacity(n + 2);
     for k in 0..n {
-        let s = &chain[k];
-        let (end, next) = (s.points()[s.degree()], chain[(k + 1) % n].points()[0]);
-        out.push(s.clone());
+        let s = &chain[k][chain[k].len() - 1];
+        let (end, next) = (s.points()[s.degree()], chain[(k + 1) % n][0].points()[0]);
+        out.push(chain[k].clone());
         let [[u0, u1], [v0, v1]] = on.surface.domain();
         let far_in_uv = end.distance(next) > 1e-9 * (u1 - u0).hypot(v1 - v0);
         if far_in_uv && on.point(end.truncate()).distance(on.point(next.truncate())) <= VERTEX_TOL * on.size {
             if let Ok(l) = line(end, next, [0.0, 1.0], "a collapsed side") {
-                out.push(l);
+                out.push(vec![l]);
             }
         }
     }
@@ -176,7 +179,7 @@ fn bridge_poles(chain: Vec<RationalBezier>, on: &OnSurface) -> Vec<RationalBezie
 
 /// One curve per edge: where an edge has two (a seam), the choice whose chain has the smallest gaps,
 /// each later edge taking the candidate that starts nearest the previous end.
-fn choose_chain(options: &[Vec<Vec<RationalBezier>>]) -> Vec<RationalBezier> {
+fn choose_chain(options: &[Vec<Vec<RationalBezier>>]) -> Vec<Vec<RationalBezier>> {
     let start = |c: &[RationalBezier]| c[0].points()[0];
     let end = |c: &[RationalBezier]| {
         let s = &c[c.len() - 1];
@@ -201,5 +204,5 @@ fn choose_chain(options: &[Vec<Vec<RationalBezier>>]) -> Vec<RationalBezier> {
         }
     }
     let picks = best.map(|b| b.1).unwrap_or_default();
-    options.iter().zip(picks).flat_map(|(o, k)| o[k].iter().cloned()).collect()
+    options.iter().zip(picks).map(|(o, k)| o[k].clone()).collect()
 }

@@ -12,11 +12,16 @@ use super::part21::encode_string;
 use crate::error::Result;
 use crate::export::{curve_nurbs, document_surface_nurbs};
 use crate::nurbs::{NurbsCurve, NurbsSurface};
+use crate::pcurve::{edge_on_surface, OnSurface, FIT_TOL};
+use ratbez_core::bspline::BSplineSurface;
+use ratbez_core::curve::RationalBezier;
 
 /// A Part 21 writer: instance numbers in order.
 struct Writer {
     out: String,
     next: u64,
+    /// The parameter-space context of pcurves, written when the first is.
+    uv_context: Option<u64>,
 }
 
 impl Writer {
@@ -28,14 +33,21 @@ impl Writer {
     }
 
     fn point(&mut self, p: DVec3) -> u64 {
+        self.point_in(p, 3)
+    }
+
+    /// A point of `dims` (2 or 3) coordinates.
+    fn point_in(&mut self, p: DVec3, dims: usize) -> u64 {
         let id = self.next;
         self.next += 1;
         let _ = write!(self.out, "#{id}=CARTESIAN_POINT('',(");
         push_real(&mut self.out, p.x);
         self.out.push(',');
         push_real(&mut self.out, p.y);
-        self.out.push(',');
-        push_real(&mut self.out, p.z);
+        if dims == 3 {
+            self.out.push(',');
+            push_real(&mut self.out, p.z);
+        }
         self.out.push_str("));\n");
         id
     }
@@ -108,7 +120,12 @@ fn knot_lists(knots: &[f64]) -> (String, String) {
 
 impl Writer {
     fn curve(&mut self, name: &str, c: &NurbsCurve) -> u64 {
-        let poles: Vec<u64> = c.poles.iter().map(|p| self.point(*p)).collect();
+        self.curve_in(name, c, 3)
+    }
+
+    /// A B-spline curve of `dims`-coordinate poles (2: a pcurve in (u, v)).
+    fn curve_in(&mut self, name: &str, c: &NurbsCurve, dims: usize) -> u64 {
+        let poles: Vec<u64> = c.poles.iter().map(|p| self.point_in(*p, dims)).collect();
         let (mults, knots) = knot_lists(&c.knots);
         let pl = list(&poles, |r| format!("#{r}"));
         if c.weights.iter().all(|&w| w == 1.0) {
@@ -198,9 +215,10 @@ impl Writer {
     }
 }
 
-/// The whole document as a STEP file.
-pub fn write_step(doc: &Document, file_name: &str) -> Result<String> {
-    let mut w = Writer { out: String::new(), next: 1 };
+/// The whole document as a STEP file, and what of it the file does not hold.
+pub fn write_step(doc: &Document, file_name: &str) -> Result<(String, Vec<String>)> {
+    let mut skipped = Vec::new();
+    let mut w = Writer { out: String::new(), next: 1, uv_context: None };
     let mut out = String::from("ISO-10303-21;\nHEADER;\n");
     out.push_str("FILE_DESCRIPTION(('ratbez export: rational B-spline curves and surfaces'),'2;1');\n");
     let _ = writeln!(
@@ -245,7 +263,17 @@ pub fn write_step(doc: &Document, file_name: &str) -> Result<String> {
     let mut shells = Vec::new();
     for (i, s) in doc.surfaces.iter().enumerate() {
         let mut faces = Vec::new();
-        for (k, n) in document_surface_nurbs(doc, i)?.iter().enumerate() {
+        let nurbs = document_surface_nurbs(doc, i)?;
+        if let (Some(trim), [(one, true)]) = (&s.trim, &nurbs[..]) {
+            let edges = trim.edges(&ratbez_core::document::surface_path(i, s).field("trim"))?;
+            faces.push(w.trimmed_face(&s.name, one, s.reversed, &edges)?);
+            shells.push(w.add(format!("OPEN_SHELL({},(#{}))", encode_string(&s.name), faces[0])));
+            continue;
+        }
+        if s.trim.is_some() {
+            skipped.push(format!("surface {i} {:?}: its trim (its patches are not one B-spline surface)", s.name));
+        }
+        for (k, n) in nurbs.iter().enumerate() {
             let label = if n.1 { s.name.clone() } else { format!("{} patch {k}", s.name) };
             faces.push(w.face(&label, &n.0, s.reversed));
         }
@@ -260,5 +288,83 @@ pub fn write_step(doc: &Document, file_name: &str) -> Result<String> {
     }
     out.push_str(&w.out);
     out.push_str("ENDSEC;\nEND-ISO-10303-21;\n");
-    Ok(out)
+    Ok((out, skipped))
+}
+
+impl Writer {
+    /// The context of pcurves: a 2-D parameter space.
+    fn uv_context(&mut self) -> u64 {
+        if let Some(c) = self.uv_context {
+            return c;
+        }
+        let c = self.add(
+            "(GEOMETRIC_REPRESENTATION_CONTEXT(2)PARAMETRIC_REPRESENTATION_CONTEXT()REPRESENTATION_CONTEXT('2D SPACE',''))",
+        );
+        self.uv_context = Some(c);
+        c
+    }
+
+    /// A face on `s` bounded by its trim's loops: one edge per trim curve, each a SURFACE_CURVE of its 3-D
+    /// curve on the surface as it is now (within [`FIT_TOL`] of the surface's size) and its pcurve (the trim
+    /// curve as it is). A trim curve whose 3-D curve is a point (a side collapsed to a pole) is left out.
+    fn trimmed_face(
+        &mut self,
+        name: &str,
+        s: &NurbsSurface,
+        reversed: bool,
+        loops: &[Vec<Vec<RationalBezier>>],
+    ) -> Result<u64> {
+        let surface = BSplineSurface::named(
+            s.degree,
+            [s.knots_u.clone(), s.knots_v.clone()],
+            s.poles.clone(),
+            s.weights.clone(),
+            &ratbez_core::ElementPath::element("trimmed surface"),
+        )?;
+        let surf = self.surface(name, s);
+        let size = OnSurface::new(&surface).size;
+        let tol = FIT_TOL * size;
+        let mut bounds = Vec::new();
+        for edges in loops {
+            // Each edge's 3-D curve; points (collapsed sides) dropped.
+            let kept: Vec<(Vec<RationalBezier>, &Vec<RationalBezier>)> = edges
+                .iter()
+                .map(|e| (edge_on_surface(&surface, e, tol), e))
+                .filter(|(c, _)| {
+                    let p0 = c[0].points()[0];
+                    c.iter().flat_map(|s| s.points()).any(|p| p.distance(p0) > tol)
+                })
+                .collect();
+            if kept.is_empty() {
+                continue;
+            }
+            let vertices: Vec<u64> = kept
+                .iter()
+                .map(|(c, _)| {
+                    let pt = self.point(c[0].points()[0]);
+                    self.add(format!("VERTEX_POINT('',#{pt})"))
+                })
+                .collect();
+            let mut oriented = Vec::new();
+            for (k, (c3, uv)) in kept.iter().enumerate() {
+                let curve = self.curve("", &NurbsCurve::from_segments(c3)?);
+                let pc = self.curve_in("", &NurbsCurve::from_segments(uv)?, 2);
+                let ctx = self.uv_context();
+                let rep = self.add(format!("DEFINITIONAL_REPRESENTATION('',(#{pc}),#{ctx})"));
+                let pcurve = self.add(format!("PCURVE('',#{surf},#{rep})"));
+                let sc = self.add(format!("SURFACE_CURVE('',#{curve},(#{pcurve}),.PCURVE_S1.)"));
+                let (a, b) = (vertices[k], vertices[(k + 1) % vertices.len()]);
+                let edge = self.add(format!("EDGE_CURVE('',#{a},#{b},#{sc},.T.)"));
+                oriented.push(self.add(format!("ORIENTED_EDGE('',*,*,#{edge},.T.)")));
+            }
+            let lp = self.add(format!("EDGE_LOOP('',{})", list(&oriented, |e| format!("#{e}"))));
+            bounds.push(self.add(format!("FACE_BOUND('',#{lp},.T.)")));
+        }
+        let sense = if reversed { ".F." } else { ".T." };
+        Ok(self.add(format!(
+            "ADVANCED_FACE({},{},#{surf},{sense})",
+            encode_string(name),
+            list(&bounds, |b| format!("#{b}"))
+        )))
+    }
 }
