@@ -62,7 +62,10 @@ fn crossings(s: &RationalBezier, axis: usize, knot: f64) -> Vec<f64> {
     for i in 1..=CROSSING_SAMPLES {
         let t = i as f64 / CROSSING_SAMPLES as f64;
         let cur = (t, g(t));
-        if prev.1 * cur.1 < 0.0 {
+        if cur.1 == 0.0 && prev.1 != 0.0 && t < 1.0 {
+            // A sample on the knot line itself (a line through a knot at a sample parameter).
+            out.push(t);
+        } else if prev.1 * cur.1 < 0.0 {
             let (mut lo, mut hi) = (prev, cur);
             for _ in 0..60 {
                 let m = 0.5 * (lo.0 + hi.0);

@@ -184,3 +184,15 @@ fn a_trim_on_triangles_is_refused() {
     let e = crate::document::Document::from_json(text).unwrap_err().to_string();
     assert!(e.contains("trim") && e.contains("triangular"), "{e}");
 }
+
+/// A loop side through an interior knot exactly at a sample parameter is split there too.
+#[test]
+fn a_side_through_a_knot_at_a_sample_is_split_there() {
+    let trim = Trim::new(vec![rect_chain([0.0, 1.0], [0.0, 2.0])]).unwrap();
+    let spans = [vec![[0.0, 1.0]], vec![[0.0, 1.5], [1.5, 2.0]]];
+    let moved = trim.to_grid_space([&spans[0], &spans[1]]).unwrap();
+    let ends: Vec<_> = moved.loops()[0].iter().map(|s| s.points()[1].truncate()).collect();
+    assert_eq!(ends.len(), 6, "{ends:?}");
+    assert!(ends.iter().all(|p| p.x >= 0.0 && p.x <= 1.0 && p.y >= 0.0 && p.y <= 2.0 + 1e-12), "{ends:?}");
+    assert!((moved.region().parameter_area() - 2.0).abs() < 1e-12);
+}
