@@ -116,9 +116,11 @@ impl Builder {
     }
 
     /// Bound the surface added last by `trim` (a face's loops in its (u, v)); false, changing nothing,
-    /// where that surface is not one B-spline surface (one split into patches has another (u, v)).
+    /// where that surface is not one B-spline surface or one patch (one split into patches has another
+    /// (u, v)).
     pub fn trim_last_surface(&mut self, trim: ratbez_core::document::TrimDoc) -> bool {
-        let Some(s) = self.doc().surfaces.last_mut().filter(|s| s.bspline.is_some()) else { return false };
+        let one = |s: &&mut SurfaceDoc| s.bspline.is_some() || (s.patches.len() == 1 && s.grid.is_none());
+        let Some(s) = self.doc().surfaces.last_mut().filter(one) else { return false };
         s.trim = Some(trim);
         self.report.trimmed_faces += 1;
         true

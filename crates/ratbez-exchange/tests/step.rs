@@ -241,11 +241,13 @@ fn iges_files_written_by_opencascade_read_as_opencascade_evaluates_them() {
 }
 
 #[test]
-fn planar_faces_with_straight_edges_are_bilinear_patches_and_the_rest_is_named() {
+fn planar_faces_with_straight_edges_are_bilinear_patches_and_the_rest_trimmed_ones() {
     // make_occt_fixtures.py: a 10 × 20 × 30 box at (1, 2, 3) and a cylinder (curved faces, round caps).
     let bytes = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures/occt-box.step")).unwrap();
     let (doc, report) = import(&bytes, Format::Step).unwrap();
-    assert_eq!(doc.surfaces.len(), 6, "the box's faces");
+    // The box's six faces, untrimmed, then the cylinder's two round caps, trimmed.
+    assert_eq!(doc.surfaces.len(), 8, "the box's faces and the caps");
+    assert!(doc.surfaces[..6].iter().all(|s| s.trim.is_none()) && doc.surfaces[6..].iter().all(|s| s.trim.is_some()));
     let (lo, hi) = (glam::DVec3::new(1.0, 2.0, 3.0), glam::DVec3::new(11.0, 22.0, 33.0));
     let mut corners = Vec::new();
     for i in 0..6 {
@@ -268,7 +270,6 @@ fn planar_faces_with_straight_edges_are_bilinear_patches_and_the_rest_is_named()
     assert_eq!(corners.len(), 8, "the faces meet at the box's eight corners");
     let skipped: Vec<&str> = report.skipped.iter().map(|s| s.reason.as_str()).collect();
     assert!(skipped.iter().any(|r| r.contains("analytic surface")), "{skipped:?}");
-    assert_eq!(skipped.iter().filter(|r| r.contains("curved edge")).count(), 2, "the cylinder's caps: {skipped:?}");
 }
 
 /// A one-entity IGES file (fixed columns) holding entity 104 (form `form`) with `params`.
@@ -387,5 +388,30 @@ fn trimmed_faces_survive_a_step_round_trip() {
         assert_eq!(a.bspline, b.bspline, "face {i}");
         let (ta, tb) = (a.trim.as_ref().unwrap(), b.trim.as_ref().unwrap());
         assert_eq!(ta.loops.len(), tb.loops.len(), "face {i}");
+    }
+}
+
+/// Planar faces with holes and curved edges (OpenCASCADE's box and cylinder; its sample screw, written by
+/// EUCLID) come in as trimmed bilinear patches whose areas are OpenCASCADE's (BRepGProp) to 1e-6.
+#[test]
+fn planar_faces_with_holes_and_curved_edges_have_opencascades_areas() {
+    let dir = format!("{}/../../tests/fixtures", env!("CARGO_MANIFEST_DIR"));
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{dir}/occt-trimmed-reference.json")).unwrap()).unwrap();
+    for name in ["occt-box.step", "real/occt-screw.step"] {
+        let (doc, report) = import(&std::fs::read(format!("{dir}/{name}")).unwrap(), Format::Step).unwrap();
+        let mut areas: Vec<f64> = doc
+            .surfaces
+            .iter()
+            .enumerate()
+            .map(|(i, s)| s.area(&ratbez_core::document::surface_path(i, s)).unwrap().unwrap())
+            .collect();
+        areas.sort_by(f64::total_cmp);
+        let expected: Vec<f64> = reference[name].as_array().unwrap().iter().map(|a| a.as_f64().unwrap()).collect();
+        assert_eq!(areas.len(), expected.len(), "{name}: {:?}", report.skipped);
+        for (a, e) in areas.iter().zip(&expected) {
+            assert!((a - e).abs() <= 1e-6 * e, "{name}: {a} against OpenCASCADE's {e}");
+        }
+        assert!(report.trimmed_faces > 0, "{name}");
     }
 }

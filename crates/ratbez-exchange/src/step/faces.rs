@@ -1,12 +1,16 @@
 //! Planar faces: a face on a PLANE bounded by three or four straight edges is exactly a bilinear patch
-//! through its corners (a triangle: one edge collapsed), in the loop's order. Other planar faces (curved
-//! edges, more edges, holes) have no tensor patch and are named in the report.
+//! through its corners (a triangle: one edge collapsed), in the loop's order. Any other planar face (curved
+//! edges, more edges, holes) is a trimmed bilinear patch: a rectangle of the plane and the face's loops.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
+use ratbez_core::curve::RationalBezier;
 use ratbez_core::patch::TensorPatch;
 
 use super::entities::{Entity, Model};
 use crate::error::Result;
+use crate::nurbs::line;
+use crate::pcurve::{between, VERTEX_TOL};
+use crate::pieces::reversed;
 
 impl Model<'_> {
     /// The patch of a planar face, or why there is none.
@@ -81,5 +85,87 @@ impl Model<'_> {
                 Ok(segs.iter().flat_map(|s| s.points()).all(|p| (*p - a).cross(d).length() <= 1e-9 * len.max(1e-300)))
             }
         }
+    }
+}
+
+/// A planar face that is not a three- or four-sided polygon (curved edges, more sides, holes) as a trimmed
+/// bilinear patch: the rectangle of the plane (in its placement's axes) around the face's edges, and each
+/// loop's edges mapped into the rectangle's (u, v) by the plane's affine chart, which keeps every edge's
+/// control points' shape exactly (rational Bézier curves are affine invariant).
+pub struct PlanarTrim {
+    /// The rectangle's patch (u along the plane's x axis, v along its y).
+    pub patch: TensorPatch,
+    /// The loops' edges in (u, v).
+    pub edges: Vec<Vec<Vec<RationalBezier>>>,
+}
+
+impl Model<'_> {
+    /// The trimmed patch of a planar face, or why there is none.
+    pub fn planar_trim(&self, face: &Entity) -> std::result::Result<PlanarTrim, String> {
+        let err = |e: crate::error::ExchangeError| e.to_string();
+        let name = face.name();
+        let plane = self.get(face.reference(name, 2).map_err(err)?, face).map_err(err)?;
+        let (origin, x, y) = self.placement(plane.reference("PLANE", 1).map_err(err)?, &plane).map_err(err)?;
+        let mut loops3 = Vec::new();
+        for b in face.references(name, 1).map_err(err)? {
+            let bound = self.get(b, face).map_err(err)?;
+            let lp = bound.reference(bound.name(), 1).and_then(|l| self.get(l, &bound)).map_err(err)?;
+            match lp.name() {
+                "VERTEX_LOOP" => continue,
+                "EDGE_LOOP" => loops3.push(self.planar_loop(&lp).map_err(|e| format!("{}: {e}", lp.label()))?),
+                other => return Err(format!("a face bounded by a {other}")),
+            }
+        }
+        let all = || loops3.iter().flatten().flatten().flat_map(|s: &RationalBezier| s.points().iter().copied());
+        let chart = |p: DVec3| DVec2::new((p - origin).dot(x), (p - origin).dot(y));
+        let (lo, hi) = all().map(chart).fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), q| (a.min(q), b.max(q)));
+        let size = hi - lo;
+        if loops3.is_empty() || !(size.x > 0.0 && size.y > 0.0) {
+            return Err("a plane face without an edge loop of any extent".into());
+        }
+        let corner = |u: f64, v: f64| origin + x * (lo.x + u * size.x) + y * (lo.y + v * size.y);
+        let patch = TensorPatch::new(
+            vec![vec![corner(0.0, 0.0), corner(0.0, 1.0)], vec![corner(1.0, 0.0), corner(1.0, 1.0)]],
+            vec![vec![1.0; 2]; 2],
+        )
+        .map_err(|e| e.to_string())?;
+        let to_uv = |s: &RationalBezier| {
+            let pts = s.points().iter().map(|&p| ((chart(p) - lo) / size).extend(0.0)).collect();
+            RationalBezier::with_interval(pts, s.weights().to_vec(), s.interval()).map_err(|e| e.to_string())
+        };
+        let edges = loops3
+            .iter()
+            .map(|l| l.iter().map(|e| e.iter().map(to_uv).collect::<std::result::Result<Vec<_>, _>>()).collect())
+            .collect::<std::result::Result<Vec<Vec<_>>, _>>()?;
+        Ok(PlanarTrim { patch, edges })
+    }
+
+    /// An EDGE_LOOP's edges in 3-D, each between its vertices in the loop's sense.
+    fn planar_loop(&self, lp: &Entity) -> Result<Vec<Vec<RationalBezier>>> {
+        let mut out = Vec::new();
+        for r in lp.references("EDGE_LOOP", 1)? {
+            let oe = self.get(r, lp)?;
+            let edge = self.get(oe.reference("ORIENTED_EDGE", 3)?, &oe)?;
+            let forward = oe.boolean("ORIENTED_EDGE", 4)?;
+            let v0 = self.vertex(edge.reference("EDGE_CURVE", 1)?, &edge)?;
+            let v1 = self.vertex(edge.reference("EDGE_CURVE", 2)?, &edge)?;
+            let geom = self.get(edge.reference("EDGE_CURVE", 3)?, &edge)?;
+            let same = edge.boolean("EDGE_CURVE", 4)?;
+            let ends = if same { [v0, v1] } else { [v1, v0] };
+            let basis = match geom.name() {
+                "SURFACE_CURVE" | "SEAM_CURVE" => self.get(geom.reference(geom.name(), 1)?, &geom)?,
+                _ => geom,
+            };
+            let piece = if basis.name() == "LINE" {
+                vec![line(ends[0], ends[1], [0.0, 1.0], &edge.label())?]
+            } else {
+                let segs = self.curve(&basis)?;
+                let size = segs.iter().flat_map(|s| s.points()).map(|p| p.distance(ends[0])).fold(0.0, f64::max);
+                between(&segs, &|p| p, ends, VERTEX_TOL * size.max(ends[0].distance(ends[1])))
+                    .map_err(|why| edge.err(why))?
+            };
+            out.push(if forward == same { piece } else { reversed(&piece) });
+        }
+        Ok(out)
     }
 }

@@ -94,7 +94,7 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
         let m = model(id);
         match m.planar_face(&e) {
             Ok(Ok(patch)) => b.surface(name_of(&m, &e, "face"), PatchLayout { rows: 1, cols: 1, patches: vec![patch] }),
-            Ok(Err(why)) => b.skip(e.label(), why),
+            Ok(Err(_)) => planar_trimmed(&mut b, &m, &e),
             Err(err) => b.skip(e.label(), reason_of(err)),
         }
     }
@@ -198,6 +198,25 @@ fn bound_face(b: &mut Builder, m: &Model, face: &Entity, sid: u64, n: &NurbsSurf
         Ok(t) if b.trim_last_surface(TrimDoc::from_edges(&t.edges)) => b.report.computed_pcurves += t.fitted,
         Ok(_) => b.skip(face.label(), whole("its surface was split into patches".into())),
         Err(why) => b.skip(face.label(), whole(why)),
+    }
+}
+
+/// A planar face that is no polygon of three or four sides as a trimmed bilinear patch, or named in the
+/// report with the reason.
+fn planar_trimmed(b: &mut Builder, m: &Model, face: &Entity) {
+    let trimmed = m.planar_trim(face).and_then(|t| {
+        let flat = t.edges.iter().map(|l| l.iter().flatten().cloned().collect()).collect();
+        ratbez_core::trim::Trim::named(flat, &ratbez_core::ElementPath::element("face")).map_err(|e| e.to_string())?;
+        Ok(t)
+    });
+    match trimmed {
+        Ok(t) => {
+            let same_sense = !matches!(face.boolean(face.name(), 3), Ok(false));
+            let layout = PatchLayout { rows: 1, cols: 1, patches: vec![t.patch] };
+            b.oriented_surface(name_of(m, face, "face"), layout, !same_sense);
+            b.trim_last_surface(TrimDoc::from_edges(&t.edges));
+        }
+        Err(why) => b.skip(face.label(), format!("a plane face not read: {why}")),
     }
 }
 
