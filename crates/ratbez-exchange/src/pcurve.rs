@@ -176,12 +176,17 @@ pub fn between(
 /// nearest the edge there. An edge farther than [`VERTEX_TOL`] from the surface is refused.
 pub fn fit(on: &OnSurface, edge: &[RationalBezier]) -> Result<Vec<RationalBezier>, String> {
     let tol = FIT_TOL * on.size;
-    let (lo, hi) = (edge[0].interval()[0], edge[edge.len() - 1].interval()[1]);
+    // Eight samples per segment, from its own interval: a corner between segments is a sample.
+    let ts = edge
+        .iter()
+        .flat_map(|s| {
+            let [a, b] = s.interval();
+            (0..8).map(move |k| a + (b - a) * k as f64 / 8.0)
+        })
+        .chain(std::iter::once(edge[edge.len() - 1].interval()[1]));
     let mut pts: Vec<(f64, DVec2)> = Vec::new();
     let mut guess = None;
-    let n = 8 * edge.len();
-    for k in 0..=n {
-        let t = lo + (hi - lo) * k as f64 / n as f64;
+    for t in ts {
         let uv = on.invert(at(edge, t), guess);
         guess = Some(uv);
         pts.push((t, uv));

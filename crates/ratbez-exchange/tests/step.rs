@@ -342,14 +342,21 @@ fn iges_point_sets_are_skipped_and_polylines_read() {
 /// Faces keep their boundaries: every face of OpenCASCADE's trimmed fixtures (a wing's four B-spline faces,
 /// a trimmed cylinder, a plane with holes, a patch with a round hole; tests/fixtures/make_occt_trim_fixture.py)
 /// comes in as its surface with its loops, and its area over them is OpenCASCADE's (BRepGProp) to 0.1 % —
-/// from the file's pcurves, and from its 3-D edges alone where the file has no pcurves.
+/// from the file's pcurves, and from its 3-D edges alone where the file has no pcurves; from STEP faces and
+/// IGES trimmed surfaces alike.
 #[test]
 fn trimmed_faces_have_opencascades_areas_with_or_without_pcurves_in_the_file() {
     let dir = format!("{}/../../tests/fixtures", env!("CARGO_MANIFEST_DIR"));
     let reference: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(format!("{dir}/occt-trimmed-reference.json")).unwrap()).unwrap();
-    for (name, computed) in [("occt-trimmed.step", false), ("occt-trimmed-no-pcurves.step", true)] {
-        let (doc, report) = import(&std::fs::read(format!("{dir}/{name}")).unwrap(), Format::Step).unwrap();
+    let files = [
+        ("occt-trimmed.step", Format::Step, false),
+        ("occt-trimmed-no-pcurves.step", Format::Step, true),
+        // IGES 144 with 142 boundaries in model space only (as OpenCASCADE writes them).
+        ("occt-trimmed.igs", Format::Iges, true),
+    ];
+    for (name, format, computed) in files {
+        let (doc, report) = import(&std::fs::read(format!("{dir}/{name}")).unwrap(), format).unwrap();
         let areas = reference[name].as_array().unwrap();
         assert_eq!(doc.surfaces.len(), areas.len(), "{name}: {:?}", report.skipped);
         assert_eq!(report.trimmed_faces, areas.len(), "{name}: {:?}", report.skipped);

@@ -1,7 +1,8 @@
 //! IGES import: 126 (rational B-spline curve), 128 (rational B-spline surface), 110 (line), 100 (circular
 //! arc), 104 (ellipse arcs), 102 (composite curve), 106 (copious data: polylines), 124 (transformation
-//! matrix, applied to control points, weights kept) and 144 (trimmed surface: its 128 is imported; holes
-//! are named in the report, the patches being untrimmed). Curves that are part of another entity (a
+//! matrix, applied to control points, weights kept) and 144 (trimmed surface: its 128 with a `trim`, each
+//! 142 boundary's curve in (u, v), computed from its model-space curve where the file has none). Curves
+//! that are part of another entity (a
 //! composite's members, a trimmed surface's boundaries) are not imported again. Coordinates go to
 //! millimetres by the global section's unit flag.
 
@@ -15,7 +16,11 @@ use super::file::{parse, Entry, IgesFile, Param};
 use crate::build::{Builder, ImportReport};
 use crate::error::{ExchangeError, Result};
 use crate::nurbs::{ccw_end, conic_arc, line, Ellipse, NurbsCurve, NurbsSurface};
+use crate::pcurve::{fit, OnSurface};
 use crate::pieces::{chain, cut};
+use ratbez_core::bspline::BSplineSurface;
+use ratbez_core::document::TrimDoc;
+use ratbez_core::trim::Trim;
 
 /// Entities that structure a file without being geometry of their own.
 const STRUCTURE: &[i64] = &[0, 124, 142, 402, 406, 314, 212, 410, 404];
@@ -407,20 +412,17 @@ pub fn read_iges(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     b.finish()
 }
 
-/// A trimmed surface (144): its 128 surface, untrimmed, with its holes named as not applied.
+/// A trimmed surface (144): its 128 surface bounded by its 142 boundaries (a `trim`, as a STEP face's).
 fn trimmed_surface(r: &Reader, b: &mut Builder, e: &Entry, name: String) -> Result<()> {
     let s = r.entry(int(e, 0)?, e)?;
     if s.kind != 128 {
         b.skip(label(e), format!("a trimmed surface on entity {} (only 128 surfaces are read)", s.kind));
         return Ok(());
     }
-    let holes = int(e, 2)?;
     let surface = r.nurbs_surface(s)?;
-    if holes > 0 {
-        b.skip(label(e), format!("{holes} inner boundaries (holes) not applied: ratbez patches are untrimmed"));
-    }
     let name = full_name(r.file, s).or_else(|| (!s.label.is_empty()).then(|| s.label.clone())).unwrap_or(name);
     b.nurbs_surface(name, &surface, false, &label(s))?;
+    bound_trimmed_surface(r, b, e, &surface);
     Ok(())
 }
 
@@ -459,4 +461,85 @@ fn kind_name(kind: i64) -> &'static str {
         126 | 110 | 100 | 104 | 102 | 106 => "curve",
         _ => "surface",
     }
+}
+
+/// Bound the surface just added (the 144's 128) by the 144's boundaries, or name why they are not kept.
+fn bound_trimmed_surface(r: &Reader, b: &mut Builder, e: &Entry, n: &NurbsSurface) {
+    let whole =
+        |why: String| format!("imported as its whole surface: the trimmed surface's boundary is not kept ({why})");
+    let surface = match BSplineSurface::named(
+        n.degree,
+        [n.knots_u.clone(), n.knots_v.clone()],
+        n.poles.clone(),
+        n.weights.clone(),
+        &ratbez_core::ElementPath::element("surface"),
+    ) {
+        Ok(s) => s,
+        Err(why) => return b.skip(label(e), whole(why.to_string())),
+    };
+    let on = OnSurface::new(&surface);
+    let loops = match boundaries(r, e, &on) {
+        Ok(l) => l,
+        Err(why) => return b.skip(label(e), whole(why)),
+    };
+    let flat = loops.iter().map(|(l, _)| l.iter().flatten().cloned().collect()).collect();
+    if let Err(why) = Trim::named(flat, &ratbez_core::ElementPath::element("trimmed surface")) {
+        return b.skip(label(e), whole(why.to_string()));
+    }
+    let fitted = loops.iter().filter(|(_, computed)| *computed).count();
+    let edges: Vec<_> = loops.into_iter().map(|(l, _)| l).collect();
+    if b.trim_last_surface(TrimDoc::from_edges(&edges)) {
+        b.report.computed_pcurves += fitted;
+    } else {
+        b.skip(label(e), whole("its surface was split into patches".into()));
+    }
+}
+
+/// A 144's loops (each one trim curve: its 142's curve in (u, v)) and whether each was computed: the outer
+/// one (N1 = 0: the surface's domain) and the N2 inner ones.
+fn boundaries(
+    r: &Reader,
+    e: &Entry,
+    on: &OnSurface,
+) -> std::result::Result<Vec<(Vec<Vec<RationalBezier>>, bool)>, String> {
+    let s = |x: Result<usize>| x.map_err(|e| e.to_string());
+    let (n1, n2) = (s(int(e, 1))?, s(int(e, 2))?);
+    let mut loops = Vec::new();
+    if n1 == 0 {
+        let [[u0, u1], [v0, v1]] = on.surface.domain();
+        let c = [DVec3::new(u0, v0, 0.0), DVec3::new(u1, v0, 0.0), DVec3::new(u1, v1, 0.0), DVec3::new(u0, v1, 0.0)];
+        let sides = (0..4).map(|k| line(c[k], c[(k + 1) % 4], [0.0, 1.0], "a domain side").map(|l| vec![l]));
+        loops.push((sides.collect::<Result<Vec<_>>>().map_err(|e| e.to_string())?, false));
+    } else {
+        loops.push(curve_on_surface(r, s(int(e, 3))?, e, on)?);
+    }
+    for k in 0..n2 {
+        loops.push(curve_on_surface(r, s(int(e, 4 + k))?, e, on)?);
+    }
+    Ok(loops)
+}
+
+/// A 142 curve on a surface as one trim curve: its parameter-space curve (BPTR) where the file has one,
+/// else its model-space curve (CPTR) inverted onto the surface; and whether it was computed.
+fn curve_on_surface(
+    r: &Reader,
+    de: usize,
+    from: &Entry,
+    on: &OnSurface,
+) -> std::result::Result<(Vec<Vec<RationalBezier>>, bool), String> {
+    let c = r.entry(de, from).map_err(|e| e.to_string())?;
+    if c.kind != 142 {
+        return Err(format!("{}: a boundary should be a 142 curve on a surface", label(c)));
+    }
+    // Parameter-space coordinates are parameters, not lengths: no unit.
+    let uv = Reader { file: r.file, scale: 1.0 };
+    if let Ok(bp) = int(c, 2) {
+        if bp > 0 {
+            let segs = uv.curve(uv.entry(bp, c).map_err(|e| e.to_string())?, 0).map_err(|e| e.to_string())?;
+            return Ok((vec![segs], false));
+        }
+    }
+    let cp = int(c, 3).map_err(|e| e.to_string())?;
+    let segs = r.curve(r.entry(cp, c).map_err(|e| e.to_string())?, 0).map_err(|e| e.to_string())?;
+    Ok((vec![fit(on, &segs)?], true))
 }
