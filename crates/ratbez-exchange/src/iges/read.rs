@@ -495,13 +495,16 @@ fn bound_trimmed_surface(r: &Reader, b: &mut Builder, e: &Entry, n: &NurbsSurfac
     }
 }
 
+/// One loop of a 144: its trim curves, and whether they were computed (no parameter-space curve).
+type Boundary = (Vec<Vec<RationalBezier>>, bool);
+
 /// A 144's loops (each one trim curve: its 142's curve in (u, v)) and whether each was computed: the outer
 /// one (N1 = 0: the surface's domain) and the N2 inner ones.
 fn boundaries(
     r: &Reader,
     e: &Entry,
     on: &OnSurface,
-) -> std::result::Result<Vec<(Vec<Vec<RationalBezier>>, bool)>, String> {
+) -> std::result::Result<Vec<Boundary>, String> {
     let s = |x: Result<usize>| x.map_err(|e| e.to_string());
     let (n1, n2) = (s(int(e, 1))?, s(int(e, 2))?);
     let mut loops = Vec::new();
@@ -526,7 +529,7 @@ fn curve_on_surface(
     de: usize,
     from: &Entry,
     on: &OnSurface,
-) -> std::result::Result<(Vec<Vec<RationalBezier>>, bool), String> {
+) -> std::result::Result<Boundary, String> {
     let c = r.entry(de, from).map_err(|e| e.to_string())?;
     if c.kind != 142 {
         return Err(format!("{}: a boundary should be a 142 curve on a surface", label(c)));
