@@ -41,5 +41,5 @@ pub mod testing;
 pub mod trim;
 
 pub use error::{CoreError, Result};
-pub use glam::{DVec3, DVec4};
+pub use glam::{DVec2, DVec3, DVec4};
 pub use path::{ElementPath, PathStep};

@@ -445,3 +445,41 @@ fn a_reversed_face_is_drawn_with_opencascades_outward_normals() {
     cache.update(&Session::of(flipped), 1, Some(10)).unwrap();
     assert_eq!(cache.retessellated, 2, "both patches of the surface are tessellated again");
 }
+
+/// A trimmed face shows only its trimmed region: the 3-D view's triangles of OpenCASCADE's patch with a
+/// round hole (and of its wing faces) cover the face's area over its trim, not the whole surface's, to the
+/// mesh's resolution, once the editor has split the B-spline surfaces into their patch grids.
+#[test]
+fn a_trimmed_face_is_drawn_inside_its_loops() {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/fixtures/occt-trimmed.step");
+    let (mut doc, _) = ratbez_exchange::import(&std::fs::read(file).unwrap(), ratbez_exchange::Format::Step).unwrap();
+    let areas: Vec<f64> = (0..doc.surfaces.len())
+        .map(|i| doc.surfaces[i].area(&surface_path(i, &doc.surfaces[i])).unwrap().unwrap())
+        .collect();
+    doc.split_bsplines().unwrap();
+    let session = Session::of(doc.clone());
+    let mut cache = MeshCache::default();
+    let last = doc.surfaces.len() - 1;
+    for i in [0, last] {
+        let meshes = cache.update(&session, i, Some(48)).unwrap().to_vec();
+        let shown: f64 = meshes
+            .iter()
+            .flat_map(|m| m.triangles.iter().map(move |t| (m, t)))
+            .map(|(m, t)| {
+                let [a, b, c] = t.map(|k| m.positions[k as usize]);
+                0.5 * (b - a).cross(c - a).length()
+            })
+            .sum();
+        let mut whole = doc.surfaces[i].clone();
+        whole.trim = None;
+        let untrimmed = whole.area(&surface_path(i, &whole)).unwrap().unwrap();
+        assert!(
+            (shown - areas[i]).abs() < 0.03 * areas[i],
+            "surface {i}: {shown} drawn, {} trimmed, {untrimmed} whole",
+            areas[i]
+        );
+    }
+    let mut whole = doc.surfaces[last].clone();
+    whole.trim = None;
+    assert!(whole.area(&surface_path(last, &whole)).unwrap().unwrap() > 1.1 * areas[last], "the hole is large");
+}

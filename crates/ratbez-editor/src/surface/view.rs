@@ -4,8 +4,9 @@
 
 use std::fmt::Write as _;
 
-use ratbez_core::document::{Patch, PatchDoc, SurfaceFairingSpec};
-use ratbez_core::DVec3;
+use ratbez_core::document::{Patch, PatchDoc, SurfaceFairingSpec, TrimDoc};
+use ratbez_core::trim::Region;
+use ratbez_core::{DVec2, DVec3};
 
 use super::camera::Camera;
 use super::commands::{SurfacePointId, SurfaceRefair};
@@ -70,7 +71,40 @@ impl Default for SurfaceView {
     }
 }
 
-type Key = (PatchDoc, Option<SurfaceFairingSpec>, usize, bool);
+/// What a patch's mesh was made from: its entry, the surface's fairing, the samples, `reversed`, and a
+/// fingerprint of the surface's trim.
+type Key = (PatchDoc, Option<SurfaceFairingSpec>, usize, bool, u64);
+
+/// A fingerprint of a trim (its points and weights), so that a changed trim re-tessellates; 0 for none.
+fn trim_key(trim: Option<&TrimDoc>) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let Some(t) = trim else { return 0 };
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    for c in t.loops.iter().flatten() {
+        for s in &c.segments {
+            s.points.iter().flatten().chain(&s.weights).for_each(|x| x.to_bits().hash(&mut h));
+        }
+        if let Some(b) = &c.bspline {
+            b.points.iter().flatten().chain(&b.weights).chain(&b.knots).for_each(|x| x.to_bits().hash(&mut h));
+        }
+    }
+    h.finish() | 1
+}
+
+/// The mesh without the triangles whose centre is outside the trim's region (patch `k` of a grid of
+/// `cols` columns sits at [c, c + 1] × [r, r + 1] of the trim's (u, v)): the face as the file bounds it,
+/// to the mesh's resolution.
+fn trimmed(mut m: PatchMesh, region: &Region, k: usize, cols: usize) -> PatchMesh {
+    let (r, c) = ((k / cols) as f64, (k % cols) as f64);
+    m.triangles.retain(|t| {
+        let [s, u] = t.iter().fold([0.0, 0.0], |a, &i| {
+            let p = m.params[i as usize];
+            [a[0] + p[0] / 3.0, a[1] + p[1] / 3.0]
+        });
+        region.contains(DVec2::new(c + s, r + u))
+    });
+    m
+}
 
 /// Meshes per surface and patch, with what they were made from.
 #[derive(Debug, Clone, Default)]
@@ -107,6 +141,11 @@ impl MeshCache {
         self.keys[i].truncate(count);
         let (keys, meshes) = (&mut self.keys[i], &mut self.meshes[i]);
         meshes.truncate(count);
+        let tk = trim_key(sd.trim.as_ref());
+        let path = ratbez_core::document::surface_path(i, sd);
+        // Flattened only when a patch is tessellated anew (a trim that does not validate shows the whole).
+        let mut region: Option<Option<Region>> = None;
+        let cols = surface.grid.as_ref().map_or(1, |g| g.cols());
         for (k, (p, pd)) in surface.patches.iter().zip(&sd.patches).enumerate() {
             let n = match p {
                 Patch::Tensor(t) => grid_n.or(samples).unwrap_or_else(|| tensor_samples(t)),
@@ -114,7 +153,7 @@ impl MeshCache {
             };
             let fresh = keys[k]
                 .as_ref()
-                .is_some_and(|(d, f, m, r)| d == pd && *f == sd.fairing && *m == n && *r == sd.reversed);
+                .is_some_and(|(d, f, m, r, t)| d == pd && *f == sd.fairing && *m == n && *r == sd.reversed && *t == tk);
             if fresh && k < meshes.len() {
                 continue;
             }
@@ -124,8 +163,13 @@ impl MeshCache {
                 Patch::Triangle(t) => triangle_mesh(t, n, &spec),
             };
             let m = if sd.reversed { m.reversed() } else { m };
+            let region = region.get_or_insert_with(|| sd.to_trim(&path).ok().flatten().map(|t| t.region()));
+            let m = match (region, p) {
+                (Some(r), Patch::Tensor(_)) => trimmed(m, r, k, cols),
+                _ => m,
+            };
             self.retessellated += 1;
-            keys[k] = Some((pd.clone(), sd.fairing.clone(), n, sd.reversed));
+            keys[k] = Some((pd.clone(), sd.fairing.clone(), n, sd.reversed, tk));
             if k < meshes.len() {
                 meshes[k] = m;
             } else {

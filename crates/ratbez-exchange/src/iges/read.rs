@@ -500,11 +500,7 @@ type Boundary = (Vec<Vec<RationalBezier>>, bool);
 
 /// A 144's loops (each one trim curve: its 142's curve in (u, v)) and whether each was computed: the outer
 /// one (N1 = 0: the surface's domain) and the N2 inner ones.
-fn boundaries(
-    r: &Reader,
-    e: &Entry,
-    on: &OnSurface,
-) -> std::result::Result<Vec<Boundary>, String> {
+fn boundaries(r: &Reader, e: &Entry, on: &OnSurface) -> std::result::Result<Vec<Boundary>, String> {
     let s = |x: Result<usize>| x.map_err(|e| e.to_string());
     let (n1, n2) = (s(int(e, 1))?, s(int(e, 2))?);
     let mut loops = Vec::new();
@@ -524,12 +520,7 @@ fn boundaries(
 
 /// A 142 curve on a surface as one trim curve: its parameter-space curve (BPTR) where the file has one,
 /// else its model-space curve (CPTR) inverted onto the surface; and whether it was computed.
-fn curve_on_surface(
-    r: &Reader,
-    de: usize,
-    from: &Entry,
-    on: &OnSurface,
-) -> std::result::Result<Boundary, String> {
+fn curve_on_surface(r: &Reader, de: usize, from: &Entry, on: &OnSurface) -> std::result::Result<Boundary, String> {
     let c = r.entry(de, from).map_err(|e| e.to_string())?;
     if c.kind != 142 {
         return Err(format!("{}: a boundary should be a 142 curve on a surface", label(c)));
