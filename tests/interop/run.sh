@@ -35,12 +35,14 @@ for file in tests/fixtures/occt-shapes.step tests/fixtures/occt-shapes.igs tests
     python3 tests/interop/bspline_round_trip.py "$file" "$out/faired-$name" "$scale"
 done
 # Trimmed faces through import → fair → export: OpenCASCADE's face areas are ratbez's trimmed areas.
-for file in tests/fixtures/occt-trimmed.step tests/fixtures/occt-trimmed-no-pcurves.step; do
-    name=$(basename "$file" .step)
+for file in tests/fixtures/occt-trimmed.step tests/fixtures/occt-trimmed-no-pcurves.step tests/fixtures/occt-trimmed.igs; do
+    name=$(basename "$file" | tr . -)
     "$bin" import "$file" -o "$out/$name.json" > /dev/null 2>&1
     "$bin" fair "$out/$name.json" -o "$out/$name.faired.json" > /dev/null
-    "$bin" export "$out/$name.faired.json" -o "$out/$name.faired.step" > /dev/null
     "$bin" analyse "$out/$name.faired.json" > "$out/$name.analyse.json"
-    python3 tests/interop/trim_check.py "$out/$name.faired.step" "$out/$name.analyse.json"
+    for ext in step igs; do
+        "$bin" export "$out/$name.faired.json" -o "$out/$name.faired.$ext" > /dev/null
+        python3 tests/interop/trim_check.py "$out/$name.faired.$ext" "$out/$name.analyse.json"
+    done
 done
 echo "interop: done in $(( $(date +%s) - start )) s"

@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
-"""Trimmed faces through ratbez: OpenCASCADE reads ratbez's export of a faired trimmed model and every face's
+"""Trimmed faces through ratbez: OpenCASCADE reads ratbez's export (STEP or IGES) of a faired trimmed model and every face's
 area (BRepGProp to 1e-8) is the one ratbez's `analyse` gives over its trim, to 0.5 %, face for face.
 
-Usage: trim_check.py EXPORTED.step ANALYSE.json"""
+Usage: trim_check.py EXPORTED.{step,igs} ANALYSE.json"""
 import json
 import sys
 
 from OCP.BRepGProp import BRepGProp
 from OCP.GProp import GProp_GProps
 from OCP.IFSelect import IFSelect_RetDone
+from OCP.IGESControl import IGESControl_Reader
 from OCP.STEPControl import STEPControl_Reader
 from OCP.TopAbs import TopAbs_FACE
 from OCP.TopExp import TopExp_Explorer
@@ -17,7 +18,7 @@ from OCP.TopoDS import TopoDS
 
 def main():
     exported, analysis = sys.argv[1], json.load(open(sys.argv[2]))
-    r = STEPControl_Reader()
+    r = IGESControl_Reader() if exported.endswith(".igs") else STEPControl_Reader()
     if r.ReadFile(exported) != IFSelect_RetDone:
         sys.exit(f"trim_check: OpenCASCADE cannot read {exported}")
     r.TransferRoots()

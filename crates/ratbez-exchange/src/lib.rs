@@ -63,21 +63,6 @@ impl Format {
     }
 }
 
-/// The trims a format does not write, one message per trimmed surface.
-fn untrimmed(doc: &Document, format: &str) -> Vec<String> {
-    doc.surfaces
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.trim.is_some())
-        .map(|(i, s)| {
-            format!(
-                "surface {i} {:?}: its trim (written as its whole surface: {format} export of trims is not built)",
-                s.name
-            )
-        })
-        .collect()
-}
-
 /// Read a file's bytes into a validated document and the report of what was read and skipped.
 pub fn import(bytes: &[u8], format: Format) -> Result<(Document, ImportReport)> {
     match format {
@@ -130,8 +115,9 @@ pub fn export_with(doc: &Document, format: Format, file_name: &str, options: &Ex
         Format::Step => {
             step::write_step(doc, file_name).map(|(s, skipped)| Exported { bytes: s.into_bytes(), skipped })
         }
-        Format::Iges => iges::write_iges(doc, file_name)
-            .map(|s| Exported { bytes: s.into_bytes(), skipped: untrimmed(doc, "IGES") }),
+        Format::Iges => {
+            iges::write_iges(doc, file_name).map(|(s, skipped)| Exported { bytes: s.into_bytes(), skipped })
+        }
         Format::Dxf => dxf::write_dxf(doc).map(|(s, skipped)| Exported { bytes: s.into_bytes(), skipped }),
         Format::Svg => {
             svg::write_svg(doc, options.tolerance).map(|(s, skipped)| Exported { bytes: s.into_bytes(), skipped })

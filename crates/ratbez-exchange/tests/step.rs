@@ -377,21 +377,28 @@ fn trimmed_faces_have_opencascades_areas_with_or_without_pcurves_in_the_file() {
     }
 }
 
-/// A trimmed face goes out with its loops (one edge per trim curve, its pcurve and its 3-D curve on the
-/// surface) and comes back with the same trim curves and area.
+/// A trimmed face goes out with its loops (STEP: one edge per trim curve, its pcurve and its 3-D curve on
+/// the surface; IGES: a 144 with a 142 per loop, parameter-space and model-space curves) and comes back with
+/// the same loops and area.
 #[test]
-fn trimmed_faces_survive_a_step_round_trip() {
+fn trimmed_faces_survive_a_step_and_an_iges_round_trip() {
     let dir = format!("{}/../../tests/fixtures", env!("CARGO_MANIFEST_DIR"));
     let (doc, _) = import(&std::fs::read(format!("{dir}/occt-trimmed.step")).unwrap(), Format::Step).unwrap();
-    let out = ratbez_exchange::export_with(&doc, Format::Step, "t.step", &Default::default()).unwrap();
+    for format in [Format::Step, Format::Iges] {
+        trimmed_round_trip(&doc, format);
+    }
+}
+
+fn trimmed_round_trip(doc: &Document, format: Format) {
+    let out = ratbez_exchange::export_with(doc, format, "t", &Default::default()).unwrap();
     assert!(out.skipped.is_empty(), "{:?}", out.skipped);
-    let (back, report) = import(&out.bytes, Format::Step).unwrap();
+    let (back, report) = import(&out.bytes, format).unwrap();
     assert_eq!(report.trimmed_faces, doc.surfaces.len(), "{:?}", report.skipped);
     assert_eq!(report.computed_pcurves, 0);
     for (i, (a, b)) in doc.surfaces.iter().zip(&back.surfaces).enumerate() {
         let path = ratbez_core::document::surface_path(i, a);
         let (x, y) = (a.area(&path).unwrap().unwrap(), b.area(&path).unwrap().unwrap());
-        assert!((x - y).abs() <= 1e-6 * x, "face {i}: {x} written, {y} read back");
+        assert!((x - y).abs() <= 1e-6 * x, "{format:?} face {i}: {x} written, {y} read back");
         assert_eq!(a.bspline, b.bspline, "face {i}");
         let (ta, tb) = (a.trim.as_ref().unwrap(), b.trim.as_ref().unwrap());
         assert_eq!(ta.loops.len(), tb.loops.len(), "face {i}");

@@ -7,7 +7,10 @@ use ratbez_core::document::Document;
 use crate::error::Result;
 use crate::export::{curve_nurbs, document_surface_nurbs};
 use crate::nurbs::{NurbsCurve, NurbsSurface};
+use crate::pcurve::{edge_on_surface, OnSurface, FIT_TOL};
 use crate::step::real;
+use ratbez_core::bspline::BSplineSurface;
+use ratbez_core::curve::RationalBezier;
 
 /// Records of one section, 72 columns of data each.
 struct Section {
@@ -102,6 +105,11 @@ impl Writer {
 
     fn curve(&mut self, name: &str, c: &NurbsCurve) -> usize {
         let prop = self.name(name);
+        self.curve_entity(c, name, "00000000", Some(prop))
+    }
+
+    /// A 126 with the directory entry status `status` and, if any, a name property.
+    fn curve_entity(&mut self, c: &NurbsCurve, label: &str, status: &str, prop: Option<usize>) -> usize {
         let n = c.poles.len();
         let polynomial = c.weights.iter().all(|&w| w == c.weights[0]);
         let mut v = vec![
@@ -120,12 +128,19 @@ impl Writer {
         let [a, b] = c.domain();
         // The unit normal of a planar curve (PROP1 = 0 here: ignored, but the fields are part of the entity).
         v.extend([num(a), num(b), "0.".into(), "0.".into(), "0.".into()]);
-        // The back pointers: no associativities, one property (the name).
-        v.extend(["0".into(), "1".into(), prop.to_string()]);
-        self.entity(126, 0, &v, name, "00000000")
+        // The back pointers: no associativities, one property (the name) or none.
+        match prop {
+            Some(p) => v.extend(["0".into(), "1".into(), p.to_string()]),
+            None => v.extend(["0".into(), "0".into()]),
+        }
+        self.entity(126, 0, &v, label, status)
     }
 
     fn surface(&mut self, name: &str, s: &NurbsSurface) -> usize {
+        self.surface_entity(name, s, "00000000")
+    }
+
+    fn surface_entity(&mut self, name: &str, s: &NurbsSurface, status: &str) -> usize {
         let prop = self.name(name);
         let (nu, nv) = (s.poles.len(), s.poles[0].len());
         let polynomial = s.weights.iter().flatten().all(|&w| w == s.weights[0][0]);
@@ -149,18 +164,88 @@ impl Writer {
         let (v0, v1) = (s.knots_v[s.degree[1]], s.knots_v[nv]);
         v.extend([num(u0), num(u1), num(v0), num(v1)]);
         v.extend(["0".into(), "1".into(), prop.to_string()]);
-        self.entity(128, 0, &v, name, "00000000")
+        self.entity(128, 0, &v, name, status)
     }
 }
 
-/// The whole document as an IGES 5.3 file.
-pub fn write_iges(doc: &Document, file_name: &str) -> Result<String> {
+/// Directory entry status of an entity that is part of another (physically dependent), and of a
+/// parameter-space curve among those (use flag 05).
+const DEPENDENT: &str = "00010000";
+const PARAMETRIC: &str = "00010500";
+
+impl Writer {
+    /// A trimmed surface (144) on `s`: the loop of the largest area in (u, v) its outer boundary, the others
+    /// its inner ones; each a 142 curve on the surface with its parameter-space curve (a 102 of one 126 per
+    /// trim curve, preferred) and its model-space curve (the same on the surface as it is now, within
+    /// [`FIT_TOL`] of its size).
+    fn trimmed_surface(&mut self, name: &str, s: &NurbsSurface, loops: &[Vec<Vec<RationalBezier>>]) -> Result<usize> {
+        let surface = BSplineSurface::named(
+            s.degree,
+            [s.knots_u.clone(), s.knots_v.clone()],
+            s.poles.clone(),
+            s.weights.clone(),
+            &ratbez_core::ElementPath::element("trimmed surface"),
+        )?;
+        let tol = FIT_TOL * OnSurface::new(&surface).size;
+        let sp = self.surface_entity(name, s, DEPENDENT);
+        let area = |l: &Vec<Vec<RationalBezier>>| {
+            let pts: Vec<glam::DVec2> = l.iter().flatten().map(|s| s.points()[0].truncate()).collect();
+            let n = pts.len();
+            (0..n).map(|i| pts[i].perp_dot(pts[(i + 1) % n])).sum::<f64>().abs()
+        };
+        let outer = (0..loops.len()).max_by(|&a, &b| area(&loops[a]).total_cmp(&area(&loops[b]))).unwrap_or(0);
+        let mut inner = Vec::new();
+        let mut outer_de = 0;
+        for (k, l) in loops.iter().enumerate() {
+            let uv: Vec<usize> = l
+                .iter()
+                .map(|c| Ok(self.curve_entity(&NurbsCurve::from_segments(c)?, "", PARAMETRIC, None)))
+                .collect::<Result<_>>()?;
+            let model: Vec<usize> = l
+                .iter()
+                .map(|c| {
+                    let c3 = NurbsCurve::from_segments(&edge_on_surface(&surface, c, tol))?;
+                    Ok(self.curve_entity(&c3, "", DEPENDENT, None))
+                })
+                .collect::<Result<_>>()?;
+            let composite = |w: &mut Writer, members: &[usize], status: &str| {
+                let mut v = vec![members.len().to_string()];
+                v.extend(members.iter().map(usize::to_string));
+                w.entity(102, 0, &v, "", status)
+            };
+            let (b, c) = (composite(self, &uv, PARAMETRIC), composite(self, &model, DEPENDENT));
+            let params = ["0".to_string(), sp.to_string(), b.to_string(), c.to_string(), "1".into()];
+            let cos = self.entity(142, 0, &params, "", DEPENDENT);
+            if k == outer {
+                outer_de = cos;
+            } else {
+                inner.push(cos);
+            }
+        }
+        let mut v = vec![sp.to_string(), "1".into(), inner.len().to_string(), outer_de.to_string()];
+        v.extend(inner.iter().map(usize::to_string));
+        Ok(self.entity(144, 0, &v, name, "00000000"))
+    }
+}
+
+/// The whole document as an IGES 5.3 file, and what of it the file does not hold.
+pub fn write_iges(doc: &Document, file_name: &str) -> Result<(String, Vec<String>)> {
+    let mut skipped = Vec::new();
     let mut w = Writer { d: Section { letter: 'D', lines: Vec::new() }, p: Section { letter: 'P', lines: Vec::new() } };
     for (i, c) in doc.curves.iter().enumerate() {
         w.curve(&c.name, &curve_nurbs(doc, i)?);
     }
     for (i, s) in doc.surfaces.iter().enumerate() {
-        for (k, (n, whole)) in document_surface_nurbs(doc, i)?.iter().enumerate() {
+        let nurbs = document_surface_nurbs(doc, i)?;
+        if let (Some(trim), [(one, true)]) = (&s.trim, &nurbs[..]) {
+            let edges = trim.edges(&ratbez_core::document::surface_path(i, s).field("trim"))?;
+            w.trimmed_surface(&s.name, one, &edges)?;
+            continue;
+        }
+        if s.trim.is_some() {
+            skipped.push(format!("surface {i} {:?}: its trim (its patches are not one B-spline surface)", s.name));
+        }
+        for (k, (n, whole)) in nurbs.iter().enumerate() {
             let name = if *whole { s.name.clone() } else { format!("{} patch {k}", s.name) };
             w.surface(&name, n);
         }
@@ -215,5 +300,5 @@ pub fn write_iges(doc: &Document, file_name: &str) -> Result<String> {
     let t =
         format!("S{:>7}G{:>7}D{:>7}P{:>7}", start.lines.len(), global.lines.len(), w.d.lines.len(), w.p.lines.len());
     out.push_str(&format!("{t:<72}T{:>7}\n", 1));
-    Ok(out)
+    Ok((out, skipped))
 }
