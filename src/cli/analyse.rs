@@ -1,6 +1,6 @@
 //! `ratbez analyse FILE`: inflection points of planar segments and the continuity at every joint, with
 //! numbers; for surfaces, their area (over the face's trim where it has one) and, for grids, the G1 report
-//! across every shared boundary.
+//! across every shared boundary; for faces that met along an edge of the CAD file, the gap between them there.
 
 use std::path::Path;
 
@@ -52,6 +52,14 @@ pub(crate) fn run(file: &Path) -> Result<String, Failure> {
     let mut out = json!({ "curves": curves });
     if !surfaces.is_empty() {
         out["surfaces"] = json!(surfaces);
+    }
+    // Faces that met along an edge of the CAD file: how far apart they are along it now.
+    let shared: Vec<_> = ratbez_core::document::shared_edges(&doc)?
+        .into_iter()
+        .map(|e| json!({ "edge": e.edge, "surfaces": e.surfaces, "gap": e.gap }))
+        .collect();
+    if !shared.is_empty() {
+        out["shared_edges"] = json!(shared);
     }
     Ok(to_json(&out))
 }

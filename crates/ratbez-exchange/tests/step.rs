@@ -429,3 +429,30 @@ fn planar_faces_with_holes_and_curved_edges_have_opencascades_areas() {
         assert!(report.trimmed_faces > 0, "{name}");
     }
 }
+
+/// Faces that share an edge in the file (a cylinder and its caps as B-spline faces, written by
+/// OpenCASCADE) name it in their trims: the gap between them along it is the file's (none) until a
+/// surface's weights move its boundary, and then `shared_edges` says how far.
+#[test]
+fn faces_sharing_an_edge_report_the_gap_a_change_of_weights_opens() {
+    use ratbez_core::document::shared_edges;
+    let dir = format!("{}/../../tests/fixtures", env!("CARGO_MANIFEST_DIR"));
+    let reference: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(format!("{dir}/occt-trimmed-reference.json")).unwrap()).unwrap();
+    let (mut doc, report) =
+        import(&std::fs::read(format!("{dir}/occt-nurbs-cylinder.step")).unwrap(), Format::Step).unwrap();
+    assert_eq!(report.trimmed_faces, 3, "{:?}", report.skipped);
+    for (i, (s, e)) in doc.surfaces.iter().zip(reference["occt-nurbs-cylinder.step"].as_array().unwrap()).enumerate() {
+        let (a, e) = (s.area(&ratbez_core::document::surface_path(i, s)).unwrap().unwrap(), e.as_f64().unwrap());
+        assert!((a - e).abs() <= 1e-6 * e, "face {i}: {a} against OpenCASCADE's {e}");
+    }
+    let edges = shared_edges(&doc).unwrap();
+    assert_eq!(edges.len(), 2, "the two round edges: {edges:?}");
+    assert!(edges.iter().all(|e| e.gap < 1e-9), "{edges:?}");
+    // A weight on the lateral face's boundary row moves its rim off the caps'.
+    let lateral = edges[0].surfaces[0];
+    let b = doc.surfaces[lateral].bspline.as_mut().unwrap();
+    b.weights[1][0] *= 1.5;
+    let moved = shared_edges(&doc).unwrap();
+    assert!(moved.iter().any(|e| e.gap > 1e-2), "{moved:?}");
+}

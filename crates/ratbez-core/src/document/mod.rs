@@ -28,7 +28,7 @@ pub use io::{
     read_document, read_document_built, read_document_limited, save_atomic, save_atomic_bytes, save_atomic_with,
 };
 pub use surface::{BSplineSurfaceDoc, Patch, PatchDoc, Surface, SurfaceCriterionName, SurfaceDoc, SurfaceFairingSpec};
-pub use trim::{TrimCurveDoc, TrimDoc};
+pub use trim::{shared_edges, SharedEdge, TrimCurveDoc, TrimDoc, UvEvaluator};
 
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
@@ -196,13 +196,8 @@ impl Document {
             let path = surface_path(i, &self.surfaces[i]);
             let Some(b) = self.surfaces[i].to_bspline(&path)? else { continue };
             let (rows, cols, patches) = b.to_patches()?;
-            let trim = match self.surfaces[i].to_trim(&path)? {
-                Some(t) => {
-                    let spans = [0, 1].map(|d| b.spans(d).into_iter().map(|(_, r)| r).collect::<Vec<_>>());
-                    Some(TrimDoc::from_trim(&t.to_grid_space([&spans[0], &spans[1]])?))
-                }
-                None => None,
-            };
+            let spans = [0, 1].map(|d| b.spans(d).into_iter().map(|(_, r)| r).collect::<Vec<_>>());
+            let trim = self.surfaces[i].trim_in_grid_space(&path, [&spans[0], &spans[1]])?;
             let s = &mut self.surfaces[i];
             s.trim = trim;
             s.patches = patches

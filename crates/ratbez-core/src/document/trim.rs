@@ -37,6 +37,10 @@ pub struct TrimCurveDoc {
     /// The curve as one rational B-spline.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bspline: Option<BSplineDoc>,
+    /// The CAD file's edge this curve bounds the face along (STEP: `#id` of its EDGE_CURVE): faces whose
+    /// curves name the same edge met there in the file (`analyse` reports how far apart they are now).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge: Option<String>,
 }
 
 impl TrimDoc {
@@ -60,6 +64,7 @@ impl TrimDoc {
                 })
                 .collect(),
             bspline: None,
+            edge: None,
         };
         TrimDoc { loops: loops.iter().map(|l| l.iter().map(curve).collect()).collect() }
     }
@@ -144,4 +149,109 @@ impl SurfaceDoc {
             _ => Ok(None),
         }
     }
+}
+
+impl SurfaceDoc {
+    /// The trim of this B-spline surface (non-empty spans `spans`) in its patch grid's (u, v), each curve
+    /// keeping its edge; `None` without a trim.
+    pub(crate) fn trim_in_grid_space(&self, path: &ElementPath, spans: [&[[f64; 2]]; 2]) -> Result<Option<TrimDoc>> {
+        let Some(t) = &self.trim else { return Ok(None) };
+        let tp = path.field("trim");
+        t.to_trim(&tp)?;
+        let moved = t
+            .edges(&tp)?
+            .iter()
+            .map(|l| l.iter().map(|c| crate::trim::curve_to_grid_space(c, spans)).collect::<Result<Vec<_>>>())
+            .collect::<Result<Vec<_>>>()?;
+        let mut doc = TrimDoc::from_edges(&moved);
+        for (l, old) in doc.loops.iter_mut().zip(&t.loops) {
+            for (c, o) in l.iter_mut().zip(old) {
+                c.edge.clone_from(&o.edge);
+            }
+        }
+        doc.to_trim(&tp)?;
+        Ok(Some(doc))
+    }
+
+    /// S(u, v) over the trim's parameter space (a B-spline's knot domain, a patch's or a grid's (u, v));
+    /// `None` for triangles.
+    pub fn uv_evaluator(&self, path: &ElementPath) -> Result<Option<UvEvaluator>> {
+        if let Some(b) = self.to_bspline(path)? {
+            return Ok(Some(Box::new(move |p| b.partials(p.x, p.y)[0])));
+        }
+        let surface = self.to_surface(path)?;
+        if let Some(g) = surface.grid {
+            let (rows, cols) = (g.rows(), g.cols());
+            return Ok(Some(Box::new(move |p: glam::DVec2| {
+                let (c, r) =
+                    ((p.x.floor().max(0.0) as usize).min(cols - 1), (p.y.floor().max(0.0) as usize).min(rows - 1));
+                g.patches()[r * cols + c].eval(p.x - c as f64, p.y - r as f64)
+            })));
+        }
+        match surface.patches.into_iter().next() {
+            Some(super::Patch::Tensor(t)) => Ok(Some(Box::new(move |p: glam::DVec2| t.eval(p.x, p.y)))),
+            _ => Ok(None),
+        }
+    }
+}
+
+/// A surface's point at (u, v) of its trim's parameter space.
+pub type UvEvaluator = Box<dyn Fn(glam::DVec2) -> glam::DVec3>;
+
+/// Two faces that met along an edge of the CAD file, and how far apart their boundaries are there now.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SharedEdge {
+    /// The file's edge (`#id`).
+    pub edge: String,
+    /// The two surfaces (document indices).
+    pub surfaces: [usize; 2],
+    /// The largest distance from a point of the first face's boundary along the edge to the second's.
+    pub gap: f64,
+}
+
+/// Every edge two trimmed surfaces of `doc` name: the gap between the two faces along it, each surface
+/// as it is now (fairing moves a face's boundary with its surface; the file's faces met to its tolerance).
+pub fn shared_edges(doc: &super::Document) -> Result<Vec<SharedEdge>> {
+    let mut by_edge: std::collections::BTreeMap<&str, Vec<(usize, Vec<RationalBezier>)>> = Default::default();
+    let mut evals = Vec::with_capacity(doc.surfaces.len());
+    for (i, s) in doc.surfaces.iter().enumerate() {
+        let path = super::surface_path(i, s);
+        evals.push(s.uv_evaluator(&path)?);
+        let Some(t) = &s.trim else { continue };
+        let edges = t.edges(&path.field("trim"))?;
+        for (l, el) in t.loops.iter().zip(edges) {
+            for (c, segs) in l.iter().zip(el) {
+                if let Some(e) = &c.edge {
+                    by_edge.entry(e).or_default().push((i, segs));
+                }
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for (edge, uses) in by_edge {
+        let [(a, ca), (b, cb)] = match &uses[..] {
+            [x, y] if x.0 != y.0 => [x, y],
+            _ => continue,
+        };
+        let (Some(fa), Some(fb)) = (&evals[*a], &evals[*b]) else { continue };
+        let sample = |f: &dyn Fn(glam::DVec2) -> glam::DVec3, segs: &[RationalBezier], n: usize| -> Vec<glam::DVec3> {
+            use crate::curve::ParamCurve;
+            segs.iter().flat_map(|s| (0..=n).map(move |k| f(s.eval(k as f64 / n as f64).truncate()))).collect()
+        };
+        let (pa, pb) = (sample(&**fa, ca, 8), sample(&**fb, cb, 64));
+        let gap = pa.iter().map(|p| distance_to_polyline(*p, &pb)).fold(0.0, f64::max);
+        out.push(SharedEdge { edge: edge.to_string(), surfaces: [*a, *b], gap });
+    }
+    Ok(out)
+}
+
+fn distance_to_polyline(p: glam::DVec3, line: &[glam::DVec3]) -> f64 {
+    line.windows(2)
+        .map(|w| {
+            let d = w[1] - w[0];
+            let t =
+                if d.length_squared() > 0.0 { ((p - w[0]).dot(d) / d.length_squared()).clamp(0.0, 1.0) } else { 0.0 };
+            p.distance(w[0] + d * t)
+        })
+        .fold(f64::INFINITY, f64::min)
 }

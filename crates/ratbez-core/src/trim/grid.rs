@@ -15,18 +15,21 @@ impl Trim {
     /// Each segment is split exactly where it crosses an interior knot line and each piece mapped by its
     /// span's affine map, so the loops keep their shape.
     pub fn to_grid_space(&self, spans: [&[[f64; 2]]; 2]) -> Result<Trim> {
-        let mut loops = Vec::with_capacity(self.loops.len());
-        for l in &self.loops {
-            let mut out = Vec::with_capacity(l.len());
-            for s in l {
-                for piece in split_at_knots(s, spans)? {
-                    out.push(to_grid(&piece, spans)?);
-                }
-            }
-            loops.push(out);
-        }
+        let loops = self.loops.iter().map(|l| curve_to_grid_space(l, spans)).collect::<Result<Vec<_>>>()?;
         Trim::new(loops)
     }
+}
+
+/// A chain of (u, v) segments of a B-spline surface's trim in its patch grid's parameter space
+/// ([`Trim::to_grid_space`] for one curve).
+pub fn curve_to_grid_space(segs: &[RationalBezier], spans: [&[[f64; 2]]; 2]) -> Result<Vec<RationalBezier>> {
+    let mut out = Vec::with_capacity(segs.len());
+    for s in segs {
+        for piece in split_at_knots(s, spans)? {
+            out.push(to_grid(&piece, spans)?);
+        }
+    }
+    Ok(out)
 }
 
 /// The pieces of `s` between the parameters where u or v crosses an interior knot.

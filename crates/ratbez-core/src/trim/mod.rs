@@ -32,6 +32,7 @@ mod grid;
 mod region;
 
 pub use area::{AreaCell, AreaElement};
+pub use grid::curve_to_grid_space;
 pub use region::Region;
 
 use glam::DVec3;

@@ -97,6 +97,8 @@ pub struct PlanarTrim {
     pub patch: TensorPatch,
     /// The loops' edges in (u, v).
     pub edges: Vec<Vec<Vec<RationalBezier>>>,
+    /// Each edge's EDGE_CURVE in the file.
+    pub ids: Vec<Vec<Option<u64>>>,
 }
 
 impl Model<'_> {
@@ -116,6 +118,9 @@ impl Model<'_> {
                 other => return Err(format!("a face bounded by a {other}")),
             }
         }
+        let ids = loops3.iter().map(|l| l.iter().map(|e| Some(e.1)).collect()).collect();
+        let loops3: Vec<Vec<Vec<RationalBezier>>> =
+            loops3.into_iter().map(|l| l.into_iter().map(|e| e.0).collect()).collect();
         let all = || loops3.iter().flatten().flatten().flat_map(|s: &RationalBezier| s.points().iter().copied());
         let chart = |p: DVec3| DVec2::new((p - origin).dot(x), (p - origin).dot(y));
         let (lo, hi) = all().map(chart).fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(a, b), q| (a.min(q), b.max(q)));
@@ -137,11 +142,11 @@ impl Model<'_> {
             .iter()
             .map(|l| l.iter().map(|e| e.iter().map(to_uv).collect::<std::result::Result<Vec<_>, _>>()).collect())
             .collect::<std::result::Result<Vec<Vec<_>>, _>>()?;
-        Ok(PlanarTrim { patch, edges })
+        Ok(PlanarTrim { patch, edges, ids })
     }
 
-    /// An EDGE_LOOP's edges in 3-D, each between its vertices in the loop's sense.
-    fn planar_loop(&self, lp: &Entity) -> Result<Vec<Vec<RationalBezier>>> {
+    /// An EDGE_LOOP's edges in 3-D, each between its vertices in the loop's sense, with its EDGE_CURVE.
+    fn planar_loop(&self, lp: &Entity) -> Result<Vec<(Vec<RationalBezier>, u64)>> {
         let mut out = Vec::new();
         for r in lp.references("EDGE_LOOP", 1)? {
             let oe = self.get(r, lp)?;
@@ -164,7 +169,7 @@ impl Model<'_> {
                 between(&segs, &|p| p, ends, VERTEX_TOL * size.max(ends[0].distance(ends[1])))
                     .map_err(|why| edge.err(why))?
             };
-            out.push(if forward == same { piece } else { reversed(&piece) });
+            out.push((if forward == same { piece } else { reversed(&piece) }, edge.id));
         }
         Ok(out)
     }

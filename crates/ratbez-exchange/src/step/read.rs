@@ -195,10 +195,23 @@ fn bound_face(b: &mut Builder, m: &Model, face: &Entity, sid: u64, n: &NurbsSurf
         Err(e) => return b.skip(face.label(), whole(e.to_string())),
     };
     match m.face_trim(face, sid, &OnSurface::new(&surface)) {
-        Ok(t) if b.trim_last_surface(TrimDoc::from_edges(&t.edges)) => b.report.computed_pcurves += t.fitted,
+        Ok(t) if b.trim_last_surface(with_edge_ids(TrimDoc::from_edges(&t.edges), &t.ids)) => {
+            b.report.computed_pcurves += t.fitted
+        }
         Ok(_) => b.skip(face.label(), whole("its surface was split into patches".into())),
         Err(why) => b.skip(face.label(), whole(why)),
     }
+}
+
+/// The trim with each curve naming the file's edge it came from (`#id`), so that faces sharing an edge can
+/// be compared after fairing.
+fn with_edge_ids(mut trim: TrimDoc, ids: &[Vec<Option<u64>>]) -> TrimDoc {
+    for (l, lids) in trim.loops.iter_mut().zip(ids) {
+        for (c, id) in l.iter_mut().zip(lids) {
+            c.edge = id.map(|id| format!("#{id}"));
+        }
+    }
+    trim
 }
 
 /// A planar face that is no polygon of three or four sides as a trimmed bilinear patch, or named in the
@@ -214,7 +227,7 @@ fn planar_trimmed(b: &mut Builder, m: &Model, face: &Entity) {
             let same_sense = !matches!(face.boolean(face.name(), 3), Ok(false));
             let layout = PatchLayout { rows: 1, cols: 1, patches: vec![t.patch] };
             b.oriented_surface(name_of(m, face, "face"), layout, !same_sense);
-            b.trim_last_surface(TrimDoc::from_edges(&t.edges));
+            b.trim_last_surface(with_edge_ids(TrimDoc::from_edges(&t.edges), &t.ids));
         }
         Err(why) => b.skip(face.label(), format!("a plane face not read: {why}")),
     }

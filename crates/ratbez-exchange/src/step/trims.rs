@@ -18,11 +18,17 @@ use crate::nurbs::line;
 use crate::pcurve::{between, fit, OnSurface, PCURVE_TOL, VERTEX_TOL};
 use crate::pieces::reversed;
 
+/// An edge of a loop: its curve in (u, v) and its EDGE_CURVE (none for a bridged pole).
+type LoopEdge = (Vec<RationalBezier>, Option<u64>);
+
 /// A face's trim and how many of its edges had no pcurve in the file (computed by inversion).
 pub struct FaceTrim {
     /// The loops, each a list of edges, each edge's curve in (u, v) as segments (the document keeps one
     /// trim curve per edge, and export writes one edge per trim curve).
     pub edges: Vec<Vec<Vec<RationalBezier>>>,
+    /// The file's EDGE_CURVE of each of them (none for a collapsed side ratbez bridged): faces sharing an
+    /// edge name the same one.
+    pub ids: Vec<Vec<Option<u64>>>,
     /// Edges whose pcurve ratbez computed.
     pub fitted: usize,
 }
@@ -32,7 +38,7 @@ impl Model<'_> {
     /// there is none.
     pub fn face_trim(&self, face: &Entity, sid: u64, on: &OnSurface) -> std::result::Result<FaceTrim, String> {
         let name = face.name();
-        let mut loops = Vec::new();
+        let mut loops: Vec<Vec<LoopEdge>> = Vec::new();
         let mut fitted = 0;
         for b in face.references(name, 1).map_err(|e| e.to_string())? {
             let bound = self.get(b, face).map_err(|e| e.to_string())?;
@@ -47,10 +53,12 @@ impl Model<'_> {
         if loops.is_empty() {
             return Err("a face without an edge loop".into());
         }
-        let flat = loops.iter().map(|l| l.iter().flatten().cloned().collect()).collect();
+        let flat = loops.iter().map(|l| l.iter().flat_map(|e| e.0.iter().cloned()).collect()).collect();
         // Checked here, so that a face whose loops do not close is named, not the document refused.
         Trim::named(flat, &ratbez_core::ElementPath::element("face")).map_err(|e| e.to_string())?;
-        Ok(FaceTrim { edges: loops, fitted })
+        let ids = loops.iter().map(|l| l.iter().map(|e| e.1).collect()).collect();
+        let edges = loops.into_iter().map(|l| l.into_iter().map(|e| e.0).collect()).collect();
+        Ok(FaceTrim { edges, ids, fitted })
     }
 
     /// One EDGE_LOOP as its edges' (u, v) curves in the loop's order and sense.
@@ -60,18 +68,19 @@ impl Model<'_> {
         sid: u64,
         on: &OnSurface,
         fitted: &mut usize,
-    ) -> std::result::Result<Vec<Vec<RationalBezier>>, String> {
-        let mut options = Vec::new();
+    ) -> std::result::Result<Vec<LoopEdge>, String> {
+        let (mut options, mut ids) = (Vec::new(), Vec::new());
         for r in lp.references("EDGE_LOOP", 1).map_err(|e| e.to_string())? {
             let oe = self.get(r, lp).map_err(|e| e.to_string())?;
             let (pieces, computed) = self.oriented_edge(&oe, sid, on).map_err(|e| format!("{}: {e}", oe.label()))?;
             *fitted += usize::from(computed);
             options.push(pieces);
+            ids.push(oe.reference("ORIENTED_EDGE", 3).ok());
         }
         if options.is_empty() {
             return Err(format!("{}: an edge loop of no edges", lp.label()));
         }
-        Ok(bridge_poles(choose_chain(&options), on))
+        Ok(bridge_poles(choose_chain(&options).into_iter().zip(ids).collect(), on))
     }
 
     /// An ORIENTED_EDGE's candidate curves in (u, v), in the loop's sense (two for a seam), and whether
@@ -159,18 +168,21 @@ impl Model<'_> {
 
 /// The chain with a straight (u, v) piece wherever one curve ends where the next starts in 3-D but not in
 /// (u, v): a side of the surface collapsed to a point (a pole), which a file need not list as an edge.
-fn bridge_poles(chain: Vec<Vec<RationalBezier>>, on: &OnSurface) -> Vec<Vec<RationalBezier>> {
+fn bridge_poles(
+    chain: Vec<(Vec<RationalBezier>, Option<u64>)>,
+    on: &OnSurface,
+) -> Vec<(Vec<RationalBezier>, Option<u64>)> {
     let n = chain.len();
     let mut out = Vec::with_capacity(n + 2);
     for k in 0..n {
-        let s = &chain[k][chain[k].len() - 1];
-        let (end, next) = (s.points()[s.degree()], chain[(k + 1) % n][0].points()[0]);
+        let s = &chain[k].0[chain[k].0.len() - 1];
+        let (end, next) = (s.points()[s.degree()], chain[(k + 1) % n].0[0].points()[0]);
         out.push(chain[k].clone());
         let [[u0, u1], [v0, v1]] = on.surface.domain();
         let far_in_uv = end.distance(next) > 1e-9 * (u1 - u0).hypot(v1 - v0);
         if far_in_uv && on.point(end.truncate()).distance(on.point(next.truncate())) <= VERTEX_TOL * on.size {
             if let Ok(l) = line(end, next, [0.0, 1.0], "a collapsed side") {
-                out.push(vec![l]);
+                out.push((vec![l], None));
             }
         }
     }
