@@ -35,7 +35,7 @@ for file in tests/fixtures/occt-shapes.step tests/fixtures/occt-shapes.igs tests
     python3 tests/interop/bspline_round_trip.py "$file" "$out/faired-$name" "$scale"
 done
 # Trimmed faces through import → fair → export: OpenCASCADE's face areas are ratbez's trimmed areas.
-for file in tests/fixtures/occt-trimmed.step tests/fixtures/occt-trimmed-no-pcurves.step tests/fixtures/occt-trimmed.igs; do
+for file in tests/fixtures/occt-trimmed.step tests/fixtures/occt-trimmed-no-pcurves.step tests/fixtures/occt-trimmed.igs tests/fixtures/occt-trimmed-brep.igs; do
     name=$(basename "$file" | tr . -)
     "$bin" import "$file" -o "$out/$name.json" > /dev/null 2>&1
     "$bin" fair "$out/$name.json" -o "$out/$name.faired.json" > /dev/null

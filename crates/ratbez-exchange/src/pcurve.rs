@@ -287,3 +287,27 @@ fn hermite(
     hermite(f, t0, tm, tol, depth + 1, out);
     hermite(f, tm, t1, tol, depth + 1, out);
 }
+
+/// A loop's edges with a straight (u, v) piece (its tag the default) wherever one edge ends where the
+/// next starts in 3-D but not in (u, v): a side of the surface collapsed to a point (a pole), which a file
+/// need not list as an edge.
+pub fn bridge_poles<T: Clone + Default>(
+    chain: Vec<(Vec<RationalBezier>, T)>,
+    on: &OnSurface,
+) -> Vec<(Vec<RationalBezier>, T)> {
+    let n = chain.len();
+    let mut out = Vec::with_capacity(n + 2);
+    let [[u0, u1], [v0, v1]] = on.surface.domain();
+    for k in 0..n {
+        let s = &chain[k].0[chain[k].0.len() - 1];
+        let (end, next) = (s.points()[s.degree()], chain[(k + 1) % n].0[0].points()[0]);
+        out.push(chain[k].clone());
+        let far_in_uv = end.distance(next) > 1e-9 * (u1 - u0).hypot(v1 - v0);
+        if far_in_uv && on.point(end.truncate()).distance(on.point(next.truncate())) <= VERTEX_TOL * on.size {
+            if let Ok(l) = crate::nurbs::line(end, next, [0.0, 1.0], "a collapsed side") {
+                out.push((vec![l], T::default()));
+            }
+        }
+    }
+    out
+}

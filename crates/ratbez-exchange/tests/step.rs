@@ -343,7 +343,7 @@ fn iges_point_sets_are_skipped_and_polylines_read() {
 /// a trimmed cylinder, a plane with holes, a patch with a round hole; tests/fixtures/make_occt_trim_fixture.py)
 /// comes in as its surface with its loops, and its area over them is OpenCASCADE's (BRepGProp) to 0.1 % —
 /// from the file's pcurves, and from its 3-D edges alone where the file has no pcurves; from STEP faces and
-/// IGES trimmed surfaces alike.
+/// IGES trimmed surfaces and B-rep faces alike.
 #[test]
 fn trimmed_faces_have_opencascades_areas_with_or_without_pcurves_in_the_file() {
     let dir = format!("{}/../../tests/fixtures", env!("CARGO_MANIFEST_DIR"));
@@ -354,6 +354,8 @@ fn trimmed_faces_have_opencascades_areas_with_or_without_pcurves_in_the_file() {
         ("occt-trimmed-no-pcurves.step", Format::Step, true),
         // IGES 144 with 142 boundaries in model space only (as OpenCASCADE writes them).
         ("occt-trimmed.igs", Format::Iges, true),
+        // An IGES B-rep: 510 faces with 508 loops over 504 edges and 502 vertices, with the cylinder.
+        ("occt-trimmed-brep.igs", Format::Iges, true),
     ];
     for (name, format, computed) in files {
         let (doc, report) = import(&std::fs::read(format!("{dir}/{name}")).unwrap(), format).unwrap();
@@ -361,6 +363,7 @@ fn trimmed_faces_have_opencascades_areas_with_or_without_pcurves_in_the_file() {
         assert_eq!(doc.surfaces.len(), areas.len(), "{name}: {:?}", report.skipped);
         assert_eq!(report.trimmed_faces, areas.len(), "{name}: {:?}", report.skipped);
         assert_eq!(report.computed_pcurves > 0, computed, "{name}");
+        assert_eq!(doc.curves.len(), 0, "{name}: edge curves are the faces' boundaries, not loose curves");
         for (i, (s, expected)) in doc.surfaces.iter().zip(areas).enumerate() {
             let path = ratbez_core::document::surface_path(i, s);
             let area = s.area(&path).unwrap().unwrap();

@@ -1,5 +1,6 @@
 //! IGES 5.3 (fixed format): read and write.
 
+mod brep;
 pub mod file;
 mod read;
 mod write;

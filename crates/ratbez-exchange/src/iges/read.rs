@@ -23,22 +23,22 @@ use ratbez_core::document::TrimDoc;
 use ratbez_core::trim::Trim;
 
 /// Entities that structure a file without being geometry of their own.
-const STRUCTURE: &[i64] = &[0, 124, 142, 402, 406, 314, 212, 410, 404];
+const STRUCTURE: &[i64] = &[0, 124, 142, 402, 406, 314, 212, 410, 404, 186, 514, 508, 504, 502];
 
-struct Reader<'a> {
-    file: &'a IgesFile,
-    scale: f64,
+pub(super) struct Reader<'a> {
+    pub(super) file: &'a IgesFile,
+    pub(super) scale: f64,
 }
 
-fn label(e: &Entry) -> String {
+pub(super) fn label(e: &Entry) -> String {
     format!("IGES entity {} (form {}) at D{}", e.kind, e.form, e.de)
 }
 
-fn err(e: &Entry, reason: impl Into<String>) -> ExchangeError {
+pub(super) fn err(e: &Entry, reason: impl Into<String>) -> ExchangeError {
     ExchangeError::entity(format!("{} (line {})", label(e), e.line), reason)
 }
 
-fn num(e: &Entry, k: usize) -> Result<f64> {
+pub(super) fn num(e: &Entry, k: usize) -> Result<f64> {
     match e.params.get(k) {
         Some(Param::Number(x)) => Ok(*x),
         Some(Param::Default) => Ok(0.0),
@@ -47,7 +47,7 @@ fn num(e: &Entry, k: usize) -> Result<f64> {
     }
 }
 
-fn int(e: &Entry, k: usize) -> Result<usize> {
+pub(super) fn int(e: &Entry, k: usize) -> Result<usize> {
     let x = num(e, k)?;
     if x.fract() != 0.0 || !(0.0..=1e8).contains(&x) {
         return Err(err(e, format!("parameter {} should be a count or pointer, found {x}", k + 1)));
@@ -64,7 +64,7 @@ fn need(e: &Entry, count: usize) -> Result<()> {
 }
 
 impl Reader<'_> {
-    fn entry(&self, de: usize, from: &Entry) -> Result<&Entry> {
+    pub(super) fn entry(&self, de: usize, from: &Entry) -> Result<&Entry> {
         self.file.at(de).ok_or_else(|| err(from, format!("points to D{de}, which is not an entity of the file")))
     }
 
@@ -90,12 +90,12 @@ impl Reader<'_> {
         Ok((outer * m, outer * DVec3::new(v[3], v[7], v[11]) + shift))
     }
 
-    fn place(&self, e: &Entry, p: DVec3) -> Result<DVec3> {
+    pub(super) fn place(&self, e: &Entry, p: DVec3) -> Result<DVec3> {
         let (m, t) = self.transform(e, 0)?;
         Ok((m * p + t) * self.scale)
     }
 
-    fn curve(&self, e: &Entry, depth: usize) -> Result<Vec<RationalBezier>> {
+    pub(super) fn curve(&self, e: &Entry, depth: usize) -> Result<Vec<RationalBezier>> {
         if depth > 32 {
             return Err(err(e, "curves nested deeper than 32 (a cycle?)"));
         }
@@ -265,7 +265,7 @@ impl Reader<'_> {
     }
 
     /// A rational B-spline surface (128) as its net, weights and knots, placed.
-    fn nurbs_surface(&self, e: &Entry) -> Result<NurbsSurface> {
+    pub(super) fn nurbs_surface(&self, e: &Entry) -> Result<NurbsSurface> {
         let (k1, k2, m1, m2) = (int(e, 0)?, int(e, 1)?, int(e, 2)?, int(e, 3)?);
         let (nu, nv) = (k1 + 1, k2 + 1);
         need(e, 9 + (nu + m1 + 1) + (nv + m2 + 1) + 4 * nu * nv + 4)?;
@@ -348,6 +348,8 @@ pub fn read_iges(bytes: &[u8]) -> Result<(Document, ImportReport)> {
         };
         part_of.extend(ptrs().unwrap_or_default());
     }
+    let (brep, face_reversed) = super::brep::parts(&file);
+    part_of.extend(brep);
     // Members of members (a 142's model-space 102 and its curves).
     let mut stack: Vec<usize> = part_of.iter().copied().collect();
     while let Some(de) = stack.pop() {
@@ -402,6 +404,12 @@ pub fn read_iges(bytes: &[u8]) -> Result<(Document, ImportReport)> {
             }
             144 => {
                 if let Err(why) = trimmed_surface(&r, &mut b, e, name) {
+                    b.skip(label(e), format!("not read: {why}"));
+                }
+            }
+            510 => {
+                let reversed = face_reversed.get(&e.de).copied().unwrap_or(false);
+                if let Err(why) = super::brep::read_face(&r, &mut b, e, name, reversed) {
                     b.skip(label(e), format!("not read: {why}"));
                 }
             }

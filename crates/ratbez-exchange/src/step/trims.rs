@@ -15,7 +15,7 @@ use ratbez_core::trim::Trim;
 use super::entities::{Entity, Model};
 use crate::error::Result;
 use crate::nurbs::line;
-use crate::pcurve::{between, fit, OnSurface, PCURVE_TOL, VERTEX_TOL};
+use crate::pcurve::{between, bridge_poles, fit, OnSurface, PCURVE_TOL, VERTEX_TOL};
 use crate::pieces::reversed;
 
 /// An edge of a loop: its curve in (u, v) and its EDGE_CURVE (none for a bridged pole).
@@ -164,29 +164,6 @@ impl Model<'_> {
         }
         Ok(vec![line(p + d * t0, p + d * t1, [t0, t1], &c.label())?])
     }
-}
-
-/// The chain with a straight (u, v) piece wherever one curve ends where the next starts in 3-D but not in
-/// (u, v): a side of the surface collapsed to a point (a pole), which a file need not list as an edge.
-fn bridge_poles(
-    chain: Vec<(Vec<RationalBezier>, Option<u64>)>,
-    on: &OnSurface,
-) -> Vec<(Vec<RationalBezier>, Option<u64>)> {
-    let n = chain.len();
-    let mut out = Vec::with_capacity(n + 2);
-    for k in 0..n {
-        let s = &chain[k].0[chain[k].0.len() - 1];
-        let (end, next) = (s.points()[s.degree()], chain[(k + 1) % n].0[0].points()[0]);
-        out.push(chain[k].clone());
-        let [[u0, u1], [v0, v1]] = on.surface.domain();
-        let far_in_uv = end.distance(next) > 1e-9 * (u1 - u0).hypot(v1 - v0);
-        if far_in_uv && on.point(end.truncate()).distance(on.point(next.truncate())) <= VERTEX_TOL * on.size {
-            if let Ok(l) = line(end, next, [0.0, 1.0], "a collapsed side") {
-                out.push((vec![l], None));
-            }
-        }
-    }
-    out
 }
 
 /// One curve per edge: where an edge has two (a seam), the choice whose chain has the smallest gaps,
