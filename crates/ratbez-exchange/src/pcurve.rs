@@ -114,18 +114,30 @@ fn nearest(segs: &[RationalBezier], dist: impl Fn(DVec3) -> f64) -> f64 {
         })
         .chain(std::iter::once(segs.last().expect("a chain has a segment").interval()[1]))
         .collect();
-    let best = (0..ts.len()).min_by(|&i, &j| dist(at(segs, ts[i])).total_cmp(&dist(at(segs, ts[j])))).unwrap_or(0);
-    let (mut lo, mut hi) = (ts[best.saturating_sub(1)], ts[(best + 1).min(ts.len() - 1)]);
+    let d: Vec<f64> = ts.iter().map(|&t| dist(at(segs, t))).collect();
+    let mut order: Vec<usize> = (0..ts.len()).collect();
+    order.sort_by(|&i, &j| d[i].total_cmp(&d[j]));
+    // The three best samples' brackets: on a closed curve its two ends are one point, and the nearest
+    // parameter may be next to either.
     let g = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..80 {
-        let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
-        if dist(at(segs, x1)) <= dist(at(segs, x2)) {
-            hi = x2;
-        } else {
-            lo = x1;
+    let refine = |best: usize| {
+        let (mut lo, mut hi) = (ts[best.saturating_sub(1)], ts[(best + 1).min(ts.len() - 1)]);
+        for _ in 0..80 {
+            let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+            if dist(at(segs, x1)) <= dist(at(segs, x2)) {
+                hi = x2;
+            } else {
+                lo = x1;
+            }
         }
-    }
-    0.5 * (lo + hi)
+        0.5 * (lo + hi)
+    };
+    order
+        .iter()
+        .take(3)
+        .map(|&b| refine(b))
+        .min_by(|&x, &y| dist(at(segs, x)).total_cmp(&dist(at(segs, y))))
+        .unwrap_or(ts[0])
 }
 
 /// The part of a chain `segs` from the parameter nearest `a` to the one nearest `b` (by `dist_to`), its

@@ -11,8 +11,8 @@ use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::TrimDoc;
 use ratbez_core::trim::Trim;
 
+use super::entries::{int, label, num, Reader};
 use super::file::{Entry, IgesFile};
-use super::read::{int, label, num, Reader};
 use crate::build::Builder;
 use crate::error::Result;
 use crate::pcurve::{between, bridge_poles, fit, OnSurface, PCURVE_TOL, VERTEX_TOL};

@@ -1,6 +1,7 @@
 //! IGES 5.3 (fixed format): read and write.
 
 mod brep;
+mod entries;
 pub mod file;
 mod read;
 mod write;
