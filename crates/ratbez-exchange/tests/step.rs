@@ -459,3 +459,60 @@ fn faces_sharing_an_edge_report_the_gap_a_change_of_weights_opens() {
     let moved = shared_edges(&doc).unwrap();
     assert!(moved.iter().any(|e| e.gap > 1e-2), "{moved:?}");
 }
+
+/// A hand-written IGES file of one entity with many parameters (several P records).
+fn iges_long(kind: u32, params: &[String]) -> Vec<u8> {
+    let line = |body: &str, letter: char, n: usize| format!("{body:<72}{letter}{n:>7}\n");
+    let mut records = vec![String::new()];
+    let tokens: Vec<String> = std::iter::once(kind.to_string()).chain(params.iter().cloned()).collect();
+    for (k, t) in tokens.iter().enumerate() {
+        let t = format!("{t}{}", if k + 1 == tokens.len() { ";" } else { "," });
+        if records.last().unwrap().len() + t.len() > 64 {
+            records.push(String::new());
+        }
+        records.last_mut().unwrap().push_str(&t);
+    }
+    let mut out = line("hand-written spline surface", 'S', 1);
+    out += &line("1H,,1H;,4Htest,8Htest.igs,4Htest,4Htest,32,308,15,308,15,", 'G', 1);
+    out += &line("4Htest,1.,2,2HMM,1,0.01,15H20261215.000000,1.E-07,0.,0H,0H,11,0;", 'G', 2);
+    let f = |v: &str| format!("{v:>8}");
+    let (k, n) = (kind.to_string(), records.len().to_string());
+    out += &line(&[k.as_str(), "1", "0", "0", "0", "0", "0", "0", "00000000"].map(f).concat(), 'D', 1);
+    out += &line(&[k.as_str(), "0", "0", n.as_str(), "0", "", "", "SURFACE", "0"].map(f).concat(), 'D', 2);
+    for (i, r) in records.iter().enumerate() {
+        out += &line(&format!("{r:<64}{:>8}", 1), 'P', i + 1);
+    }
+    out += &line(&format!("S{:>7}G{:>7}D{:>7}P{:>7}", 1, 2, 2, records.len()), 'T', 1);
+    out.into_bytes()
+}
+
+/// An IGES 114 parametric spline surface (bicubic polynomials in s = u − TU(i), t = v − TV(j)) is its exact
+/// grid of Bézier patches: X(u, v) = (u, v, uv + u³) written on TU = 0, 1, 3 and TV = 0, 2.
+#[test]
+fn an_iges_parametric_spline_surface_is_its_exact_bicubic_patches() {
+    let (tu, tv) = ([0.0, 1.0, 3.0], [0.0, 2.0]);
+    let mut params: Vec<String> = ["3", "1", "2", "1"].map(String::from).to_vec();
+    params.extend(tu.iter().chain(&tv).map(|x| format!("{x:.1}")));
+    for i in 0..3 {
+        for j in 0..2 {
+            let (a, b) = (tu[i], tv[j]);
+            let mut c = [0.0; 48];
+            (c[0], c[1]) = (a, 1.0);
+            (c[16], c[20]) = (b, 1.0);
+            let z = [a * b + a * a * a, b + 3.0 * a * a, 3.0 * a, 1.0, a, 1.0];
+            c[32..38].copy_from_slice(&z);
+            params.extend(c.iter().map(|x| format!("{x:?}")));
+        }
+    }
+    let (doc, report) = import(&iges_long(114, &params), Format::Iges).unwrap();
+    assert!(report.skipped.is_empty(), "{:?}", report.skipped);
+    let s = doc.surface(0).unwrap();
+    let g = s.grid.as_ref().expect("one grid");
+    assert_eq!((g.rows(), g.cols()), (1, 2));
+    for (c, p) in g.patches().iter().enumerate() {
+        for (x, y) in [(0.0, 0.0), (0.3, 0.7), (1.0, 0.5), (0.5, 1.0)] {
+            let (u, v) = (tu[c] + x * (tu[c + 1] - tu[c]), tv[0] + y * (tv[1] - tv[0]));
+            assert_near!(p.eval(x, y), glam::DVec3::new(u, v, u * v + u * u * u), 1e-12);
+        }
+    }
+}

@@ -4,6 +4,7 @@ mod brep;
 mod entries;
 pub mod file;
 mod read;
+mod spline;
 mod write;
 
 pub use read::read_iges;

@@ -1,4 +1,5 @@
-//! IGES import: 126 (rational B-spline curve), 128 (rational B-spline surface), 110 (line), 100 (circular
+//! IGES import: 126 (rational B-spline curve), 128 (rational B-spline surface), 114 (parametric spline
+//! surface: exact bicubic patches), 110 (line), 100 (circular
 //! arc), 104 (ellipse arcs), 102 (composite curve), 106 (copious data: polylines), 124 (transformation
 //! matrix, applied to control points, weights kept) and 144 (trimmed surface: its 128 with a `trim`, each
 //! 142 boundary's curve in (u, v), computed from its model-space curve where the file has none). Curves
@@ -27,7 +28,7 @@ use ratbez_core::trim::Trim;
 const STRUCTURE: &[i64] = &[0, 124, 142, 402, 406, 314, 212, 410, 404, 186, 514, 508, 504, 502];
 
 /// The entity has at least `count` parameters (checked before anything is allocated for them).
-fn need(e: &Entry, count: usize) -> Result<()> {
+pub(super) fn need(e: &Entry, count: usize) -> Result<()> {
     if e.params.len() < count {
         return Err(err(e, format!("{} parameters where its counts need {count}", e.params.len())));
     }
@@ -336,6 +337,10 @@ pub fn read_iges(bytes: &[u8]) -> Result<(Document, ImportReport)> {
                     b.skip(label(e), format!("not read: {why}"));
                 }
             }
+            114 if !part_of.contains(&e.de) => match super::spline::spline_surface(&r, e) {
+                Ok(layout) => b.surface(name, layout),
+                Err(why) => b.skip(label(e), format!("not read: {why}")),
+            },
             128 if !part_of.contains(&e.de) => {
                 match r.nurbs_surface(e).and_then(|n| b.nurbs_surface(name, &n, false, &label(e))) {
                     Ok(()) => {}
