@@ -493,9 +493,8 @@ fn an_iges_parametric_spline_surface_is_its_exact_bicubic_patches() {
     let (tu, tv) = ([0.0, 1.0, 3.0], [0.0, 2.0]);
     let mut params: Vec<String> = ["3", "1", "2", "1"].map(String::from).to_vec();
     params.extend(tu.iter().chain(&tv).map(|x| format!("{x:.1}")));
-    for i in 0..3 {
-        for j in 0..2 {
-            let (a, b) = (tu[i], tv[j]);
+    for &a in &tu {
+        for &b in &tv {
             let mut c = [0.0; 48];
             (c[0], c[1]) = (a, 1.0);
             (c[16], c[20]) = (b, 1.0);

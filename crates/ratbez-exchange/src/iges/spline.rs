@@ -3,6 +3,9 @@
 //! Bézier patches (the monomial coefficients scaled to [0, 1] and moved to the Bernstein basis), joined
 //! into one grid.
 
+// Patch nets are indexed by (k, l) into the file's coefficients and the global net alike.
+#![allow(clippy::needless_range_loop)]
+
 use glam::DVec3;
 use ratbez_core::patch::TensorPatch;
 
