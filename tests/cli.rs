@@ -737,3 +737,35 @@ fn import_sets_and_reports_the_fairing() {
     assert_eq!(f["curves"][0]["criterion"], "bending-integral");
     assert_eq!(f["curves"][1]["criterion"], "stiffness-integral");
 }
+
+/// A B-spline's joints are its interior knots: `analyse` gives each knot's multiplicity k and the C^(p−k)
+/// its knot vector promises, which the measured `c1`/`c2` beside it confirm (OpenCASCADE's cubic with a
+/// simple knot at 0.4 and a double one at 0.7), and each face's area over its trim.
+#[test]
+fn analyse_gives_a_bsplines_knot_continuity_and_a_faces_trimmed_area() {
+    let dir = std::env::temp_dir().join(format!("ratbez-knots-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let doc = dir.join("shapes.json");
+    let fixture = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/occt-shapes.step");
+    assert!(ratbez(&["import", fixture, "-o", doc.to_str().unwrap()]).status.success());
+    let out = ratbez(&["analyse", doc.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let joints = v["curves"][0]["joints"].as_array().unwrap();
+    let got: Vec<(f64, u64, u64)> = joints
+        .iter()
+        .map(|j| {
+            (j["knot"].as_f64().unwrap(), j["multiplicity"].as_u64().unwrap(), j["knot_continuity"].as_u64().unwrap())
+        })
+        .collect();
+    assert_eq!(got, vec![(0.4, 1, 2), (0.7, 2, 1)]);
+    for j in joints {
+        let k = j["knot_continuity"].as_u64().unwrap();
+        assert_eq!(j["c1"] == true, k >= 1, "{j}");
+        assert_eq!(j["c2"] == true, k >= 2, "{j}");
+    }
+    let face = &v["surfaces"][0];
+    assert_eq!(face["trimmed"], true);
+    assert!(face["area"].as_f64().unwrap() > 0.0);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -22,6 +22,9 @@ pub(crate) fn run(file: &Path) -> Result<String, Failure> {
         if let serde_json::Value::Object(fields) = curve_analysis(&doc.composite(i)?) {
             c.extend(fields);
         }
+        if let Some(b) = &doc.curves[i].bspline {
+            knot_continuity(&mut c, b);
+        }
         curves.push(serde_json::Value::Object(c));
     }
     let mut surfaces = Vec::new();
@@ -62,4 +65,16 @@ pub(crate) fn run(file: &Path) -> Result<String, Failure> {
         out["shared_edges"] = json!(shared);
     }
     Ok(to_json(&out))
+}
+
+/// A B-spline's joints (its interior knots) with the knot's multiplicity k and the continuity C^(p−k) the
+/// knot vector gives whatever the weights: `c1`, `c2` measured beside it should agree.
+fn knot_continuity(c: &mut serde_json::Map<String, serde_json::Value>, b: &ratbez_core::document::BSplineDoc) {
+    let Some(serde_json::Value::Array(joints)) = c.get_mut("joints") else { return };
+    for j in joints {
+        let Some(knot) = j["knot"].as_f64() else { continue };
+        let k = b.knots.iter().filter(|&&x| x == knot).count();
+        j["multiplicity"] = json!(k);
+        j["knot_continuity"] = json!(b.degree.saturating_sub(k));
+    }
 }
