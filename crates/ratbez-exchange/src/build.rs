@@ -126,6 +126,19 @@ impl Builder {
         true
     }
 
+    /// How many curves and surfaces the document has so far.
+    pub fn counts(&mut self) -> (usize, usize) {
+        let d = self.doc();
+        (d.curves.len(), d.surfaces.len())
+    }
+
+    /// Put the curves and surfaces added since `before` ([`Builder::counts`]) on `layer`.
+    pub fn layer_since(&mut self, (curves, surfaces): (usize, usize), layer: &str) {
+        let d = self.doc();
+        d.curves.iter_mut().skip(curves).for_each(|c| c.layer = Some(layer.to_string()));
+        d.surfaces.iter_mut().skip(surfaces).for_each(|s| s.layer = Some(layer.to_string()));
+    }
+
     /// The CAD layer of the curve added last (formats with layers: DXF).
     pub fn on_layer(&mut self, layer: String) {
         if let Some(c) = self.doc().curves.last_mut() {

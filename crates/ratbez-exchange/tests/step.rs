@@ -515,3 +515,30 @@ fn an_iges_parametric_spline_surface_is_its_exact_bicubic_patches() {
         }
     }
 }
+
+/// Layers go through STEP as PRESENTATION_LAYER_ASSIGNMENTs: a DXF drawing's layers come back on the same
+/// curves, and a real file's layer assignment on its shells reaches their faces.
+#[test]
+fn layers_survive_step_and_reach_the_faces_of_an_assigned_shell() {
+    let dir = format!("{}/../../tests/fixtures", env!("CARGO_MANIFEST_DIR"));
+    let (doc, _) = import(&std::fs::read(format!("{dir}/ezdxf-curves.dxf")).unwrap(), Format::Dxf).unwrap();
+    assert!(doc.curves.iter().all(|c| c.layer.is_some()));
+    let out = ratbez_exchange::export_with(&doc, Format::Step, "l.step", &Default::default()).unwrap();
+    let (back, _) = import(&out.bytes, Format::Step).unwrap();
+    let layers = |d: &Document| d.curves.iter().map(|c| (c.name.clone(), c.layer.clone())).collect::<Vec<_>>();
+    assert_eq!(layers(&back), layers(&doc));
+    // OpenCASCADE's cylinder written with a layer on its shell (below): every face is on it.
+    let text = String::from_utf8(std::fs::read(format!("{dir}/occt-nurbs-cylinder.step")).unwrap()).unwrap();
+    let shell = text.lines().find(|l| l.contains("CLOSED_SHELL")).and_then(|l| l.split('=').next()).unwrap().trim();
+    let with_layer = text.replace(
+        "ENDSEC;\nEND-ISO",
+        &format!("#999999=PRESENTATION_LAYER_ASSIGNMENT('skin','',({shell}));\nENDSEC;\nEND-ISO"),
+    );
+    let (cyl, _) = import(with_layer.as_bytes(), Format::Step).unwrap();
+    assert_eq!(cyl.surfaces.len(), 3);
+    assert!(
+        cyl.surfaces.iter().all(|s| s.layer.as_deref() == Some("skin")),
+        "{:?}",
+        cyl.surfaces.iter().map(|s| &s.layer).collect::<Vec<_>>()
+    );
+}

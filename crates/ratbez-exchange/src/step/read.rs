@@ -51,7 +51,14 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
     let m = model(0);
     let refs = referenced(&ex);
     let Roots { curves, surfaces, faces, planar } = roots(&ex, &m, &refs, &mut b);
+    let layers = layers_of(&ex);
+    let layer = |b: &mut Builder, before: (usize, usize), ids: &[u64]| {
+        if let Some(l) = ids.iter().find_map(|id| layers.get(id)) {
+            b.layer_since(before, l);
+        }
+    };
     for id in curves {
+        let before = b.counts();
         let e = Entity { id, inst: &ex.instances[&id] };
         if e.name() == "LINE" {
             b.skip(e.label(), "an unbounded line (only a trimmed line has ends)");
@@ -66,8 +73,10 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
         if let Err(err) = kept {
             b.skip(e.label(), reason_of(err));
         }
+        layer(&mut b, before, &[id]);
     }
     for id in surfaces {
+        let before = b.counts();
         let e = Entity { id, inst: &ex.instances[&id] };
         let m = model(id);
         // A B-spline surface stays one (its knots and net kept for export).
@@ -75,8 +84,10 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
         if let Err(err) = kept {
             b.skip(e.label(), reason_of(err));
         }
+        layer(&mut b, before, &[id]);
     }
     for (fid, sid) in faces {
+        let before = b.counts();
         let (face, e) = (Entity { id: fid, inst: &ex.instances[&fid] }, Entity { id: sid, inst: &ex.instances[&sid] });
         let m = model(sid);
         let name = if face.label_attr().is_empty() { name_of(&m, &e, "face") } else { face.label_attr() };
@@ -88,8 +99,10 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
         }) {
             b.skip(face.label(), reason_of(err));
         }
+        layer(&mut b, before, &[fid, sid]);
     }
     for id in planar {
+        let before = b.counts();
         let e = Entity { id, inst: &ex.instances[&id] };
         let m = model(id);
         match m.planar_face(&e) {
@@ -97,11 +110,43 @@ pub fn read_step(bytes: &[u8]) -> Result<(Document, ImportReport)> {
             Ok(Err(_)) => planar_trimmed(&mut b, &m, &e),
             Err(err) => b.skip(e.label(), reason_of(err)),
         }
+        layer(&mut b, before, &[id]);
     }
     // The parse tree is no longer needed: free it before the document is validated (peak memory).
     drop(refs);
     drop(ex);
     b.finish()
+}
+
+/// The layer of every instance a PRESENTATION_LAYER_ASSIGNMENT holds, directly or through what it refers
+/// to (a shell's faces, a model's shells, a set's curves), down to faces and curves; the first assignment
+/// of an instance wins.
+fn layers_of(ex: &Exchange) -> std::collections::HashMap<u64, String> {
+    let mut out = std::collections::HashMap::new();
+    let mut refs = Vec::new();
+    for &id in &ex.order {
+        let e = Entity { id, inst: &ex.instances[&id] };
+        if e.name() != "PRESENTATION_LAYER_ASSIGNMENT" {
+            continue;
+        }
+        let name = e.label_attr();
+        let mut stack = e.references("PRESENTATION_LAYER_ASSIGNMENT", 2).unwrap_or_default();
+        let mut seen = IdSet::default();
+        while let Some(item) = stack.pop() {
+            let Some(inst) = ex.instances.get(&item) else { continue };
+            if !seen.insert(item) || seen.len() > 1 << 20 {
+                continue;
+            }
+            out.entry(item).or_insert_with(|| name.clone());
+            let it = Entity { id: item, inst };
+            let leaf = matches!(it.name(), "ADVANCED_FACE" | "FACE_SURFACE") || CURVE_ENTITIES.iter().any(|n| it.is(n));
+            if !leaf {
+                inst.parts.iter().flat_map(|(_, p)| p).for_each(|v| push_refs(v, &mut refs));
+                stack.append(&mut refs);
+            }
+        }
+    }
+    out
 }
 
 /// Sets of instance ids.

@@ -252,10 +252,15 @@ pub fn write_step(doc: &Document, file_name: &str) -> Result<(String, Vec<String
     let main = w.add(format!("SHAPE_REPRESENTATION('',(#{axis}),#{ctx})"));
     w.add(format!("SHAPE_DEFINITION_REPRESENTATION(#{pds},#{main})"));
     let mut parts = Vec::new();
+    // Each layer's curves and faces, for a PRESENTATION_LAYER_ASSIGNMENT per layer.
+    let mut layered: std::collections::BTreeMap<&str, Vec<u64>> = std::collections::BTreeMap::new();
     if !doc.curves.is_empty() {
         let mut items = Vec::new();
         for (i, c) in doc.curves.iter().enumerate() {
             items.push(w.curve(&c.name, &curve_nurbs(doc, i)?));
+            if let Some(l) = &c.layer {
+                layered.entry(l.as_str()).or_default().push(items[items.len() - 1]);
+            }
         }
         let set = w.add(format!("GEOMETRIC_CURVE_SET('curves',{})", list(&items, |r| format!("#{r}"))));
         parts.push(w.add(format!("GEOMETRICALLY_BOUNDED_WIREFRAME_SHAPE_REPRESENTATION('curves',(#{set}),#{ctx})")));
@@ -267,17 +272,26 @@ pub fn write_step(doc: &Document, file_name: &str) -> Result<(String, Vec<String
         if let (Some(trim), [(one, true)]) = (&s.trim, &nurbs[..]) {
             let edges = trim.edges(&ratbez_core::document::surface_path(i, s).field("trim"))?;
             faces.push(w.trimmed_face(&s.name, one, s.reversed, &edges)?);
-            shells.push(w.add(format!("OPEN_SHELL({},(#{}))", encode_string(&s.name), faces[0])));
-            continue;
+        } else {
+            if s.trim.is_some() {
+                skipped.push(format!("surface {i} {:?}: its trim (its patches are not one B-spline surface)", s.name));
+            }
+            for (k, n) in nurbs.iter().enumerate() {
+                let label = if n.1 { s.name.clone() } else { format!("{} patch {k}", s.name) };
+                faces.push(w.face(&label, &n.0, s.reversed));
+            }
         }
-        if s.trim.is_some() {
-            skipped.push(format!("surface {i} {:?}: its trim (its patches are not one B-spline surface)", s.name));
-        }
-        for (k, n) in nurbs.iter().enumerate() {
-            let label = if n.1 { s.name.clone() } else { format!("{} patch {k}", s.name) };
-            faces.push(w.face(&label, &n.0, s.reversed));
+        if let Some(l) = &s.layer {
+            layered.entry(l.as_str()).or_default().extend(&faces);
         }
         shells.push(w.add(format!("OPEN_SHELL({},{})", encode_string(&s.name), list(&faces, |f| format!("#{f}")))));
+    }
+    for (name, items) in &layered {
+        w.add(format!(
+            "PRESENTATION_LAYER_ASSIGNMENT({},'',{})",
+            encode_string(name),
+            list(items, |r| format!("#{r}"))
+        ));
     }
     if !shells.is_empty() {
         let model = w.add(format!("SHELL_BASED_SURFACE_MODEL('surfaces',{})", list(&shells, |s| format!("#{s}"))));
