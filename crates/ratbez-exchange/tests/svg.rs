@@ -284,3 +284,22 @@ fn uses_symbols_fonts_and_metadata_read_as_a_browser_draws_them() {
     let skipped: Vec<String> = report.skipped.iter().map(|s| format!("{}: {}", s.entity, s.reason)).collect();
     assert!(skipped.len() == 1 && skipped[0].contains("#nowhere"), "{skipped:?}");
 }
+
+/// Layers go through SVG as groups: an Inkscape layer (`<g inkscape:groupmode="layer" inkscape:label>`) or
+/// a group's id is the layer of the curves in it, and export writes each layer's curves in one such group,
+/// so a DXF drawing's layers come back from SVG.
+#[test]
+fn layers_are_svg_groups_both_ways() {
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape">
+        <g inkscape:groupmode="layer" inkscape:label="Outline" id="layer1"><path d="M0 0 L10 0"/></g>
+        <g id="holes"><path d="M1 1 L2 2"/></g><path d="M5 5 L6 6"/></svg>"#;
+    let (doc, _) = import(svg.as_bytes(), Format::Svg).unwrap();
+    let layers: Vec<Option<&str>> = doc.curves.iter().map(|c| c.layer.as_deref()).collect();
+    assert_eq!(layers, [Some("Outline"), Some("holes"), None]);
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fixtures");
+    let (dxf, _) = import(&std::fs::read(format!("{dir}/ezdxf-curves.dxf")).unwrap(), Format::Dxf).unwrap();
+    let out = ratbez_exchange::export_with(&dxf, Format::Svg, "d.svg", &Default::default()).unwrap();
+    let (back, _) = import(&out.bytes, Format::Svg).unwrap();
+    let of = |d: &ratbez_core::document::Document| d.curves.iter().map(|c| c.layer.clone()).collect::<Vec<_>>();
+    assert_eq!(of(&back), of(&dxf));
+}

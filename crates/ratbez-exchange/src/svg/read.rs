@@ -152,6 +152,13 @@ struct Walk {
     uses: usize,
 }
 
+/// The layer of a shape: its innermost enclosing `<g>`'s Inkscape label, else that group's id.
+fn layer_of(node: roxmltree::Node) -> Option<String> {
+    const INKSCAPE: &str = "http://www.inkscape.org/namespaces/inkscape";
+    let g = node.ancestors().skip(1).find(|a| a.tag_name().name() == "g")?;
+    g.attribute((INKSCAPE, "label")).or_else(|| g.attribute("id")).map(str::to_string)
+}
+
 /// `<use>` references followed inside one another at most.
 const MAX_USE_DEPTH: usize = 16;
 
@@ -199,6 +206,7 @@ fn walk(
                 let title =
                     node.children().find(|c| c.tag_name().name() == "title").and_then(|t| t.text()).map(str::to_string);
                 let base = title.or_else(|| node.attribute("id").map(str::to_string));
+                let layer = layer_of(node);
                 for (k, segs) in curves.into_iter().enumerate() {
                     w.count += 1;
                     let name = match (&base, k) {
@@ -207,6 +215,9 @@ fn walk(
                         (None, _) => format!("{tag} {}", w.count),
                     };
                     b.curve(name, segs);
+                    if let Some(l) = &layer {
+                        b.on_layer(l.clone());
+                    }
                 }
             }
             Err(e) => b.skip(what.clone(), format!("not read: {e}")),

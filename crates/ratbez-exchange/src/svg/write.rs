@@ -169,8 +169,20 @@ pub fn write_svg(doc: &Document, relative_tolerance: f64) -> Result<(String, Vec
     let mut body = String::new();
     let mut worst = 0.0f64;
     let mut approximated = 0usize;
+    // Consecutive curves on one layer share a `<g>` (an Inkscape layer, named by its label).
+    let mut open_layer: Option<&str> = None;
     for (i, c) in curves.iter().enumerate() {
         let name = &doc.curves[i].name;
+        let layer = doc.curves[i].layer.as_deref();
+        if layer != open_layer {
+            if open_layer.is_some() {
+                body.push_str("  </g>\n");
+            }
+            if let Some(l) = layer {
+                let _ = writeln!(body, "  <g inkscape:groupmode=\"layer\" inkscape:label=\"{}\">", xml_escape(l));
+            }
+            open_layer = layer;
+        }
         if plane.is_none() {
             skipped
                 .push(format!("curve {i} {name:?}: the curves do not lie in one plane; projected onto the xy plane"));
@@ -206,6 +218,9 @@ pub fn write_svg(doc: &Document, relative_tolerance: f64) -> Result<(String, Vec
         let _ =
             writeln!(body, "  <path id=\"{}\" d=\"{d}\"><title>{}</title></path>", xml_escape(&id), xml_escape(name));
     }
+    if open_layer.is_some() {
+        body.push_str("  </g>\n");
+    }
     let margin = 0.02 * size;
     let (x, y, w, h) = if pts.is_empty() {
         (0.0, 0.0, 1.0, 1.0)
@@ -220,7 +235,7 @@ pub fn write_svg(doc: &Document, relative_tolerance: f64) -> Result<(String, Vec
         out,
         "<!-- ratbez export: polynomial segments (L, Q, C) and elliptic arcs (A) exact; {approximated} other rational segments as cubics within {tol:e} (guaranteed bound; largest bound reached {worst:e}) -->"
     );
-    let _ = writeln!(out, "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"{x:?} {y:?} {w:?} {h:?}\" fill=\"none\" stroke=\"black\" stroke-width=\"{:?}\">", size * 2e-3);
+    let _ = writeln!(out, "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" viewBox=\"{x:?} {y:?} {w:?} {h:?}\" fill=\"none\" stroke=\"black\" stroke-width=\"{:?}\">", size * 2e-3);
     out.push_str(&body);
     out.push_str("</svg>\n");
     Ok((out, skipped))
