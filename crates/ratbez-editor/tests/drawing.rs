@@ -489,3 +489,24 @@ fn density_colours_band_the_curve_by_its_curvature_with_the_legend_range() {
     let plain = scene.prims.iter().filter(|p| matches!(p, Prim::Polyline { width, .. } if *width == 2.0)).count();
     assert_eq!(plain, 0);
 }
+
+/// The panel's layer field puts the active curve on a CAD layer, one undo step.
+#[test]
+fn the_layer_field_puts_a_curve_on_a_layer() {
+    use egui_kittest::kittest::Queryable;
+    let asset = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/fig14-degree4.json");
+    let mut h = harness(EditorApp::new(Some(asset), Recent::default()));
+    h.run_steps(2);
+    let before = h.state().session.doc.document().clone();
+    assert_eq!(before.curves[0].layer, None);
+    h.get_by_label("layer").click();
+    h.run_steps(1);
+    h.get_by_label("layer").type_text("outline");
+    h.run_steps(1);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(2);
+    assert_eq!(h.state().session.doc.document().curves[0].layer.as_deref(), Some("outline"));
+    h.state_mut().push(ShellAction::Undo);
+    h.run_steps(1);
+    assert_eq!(h.state().session.doc.document(), &before, "one undo");
+}

@@ -45,6 +45,8 @@ pub enum Command {
     AddSegment { curve: usize, points: Vec<[f64; 3]> },
     /// Rename a curve.
     Rename { curve: usize, name: String },
+    /// Put a curve on a CAD layer, or on none.
+    SetLayer { curve: usize, layer: Option<String> },
 }
 
 impl Command {
@@ -61,7 +63,8 @@ impl Command {
             | Command::DeleteSegment { curve, .. }
             | Command::SetClosed { curve, .. }
             | Command::AddSegment { curve, .. }
-            | Command::Rename { curve, .. } => *curve,
+            | Command::Rename { curve, .. }
+            | Command::SetLayer { curve, .. } => *curve,
         })
     }
 
@@ -177,6 +180,10 @@ fn edit_curve(c: &mut CurveDoc, ci: usize, cmd: &Command) -> Result<(), String> 
         Command::AddSegment { points, .. } => structure::add_segment(c, points),
         Command::Rename { name, .. } => {
             c.name = name.clone();
+            Ok(())
+        }
+        Command::SetLayer { layer, .. } => {
+            c.layer.clone_from(layer);
             Ok(())
         }
     }

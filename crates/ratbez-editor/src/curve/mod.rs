@@ -137,6 +137,8 @@ pub struct CurveWorkspace {
     pub pen: pen::Pen,
     /// The active curve's name while it is being typed.
     pub name_edit: String,
+    /// The layer field's text while it is edited.
+    pub layer_edit: String,
     /// The curvature plot's data.
     pub plot: plot::CurvaturePlot,
 }
@@ -161,6 +163,7 @@ impl CurveWorkspace {
             tool: Tool::Select,
             pen: pen::Pen::default(),
             name_edit: String::new(),
+            layer_edit: String::new(),
             plot: Default::default(),
         };
         ws.auto_scale(session);

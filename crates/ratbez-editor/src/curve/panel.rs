@@ -9,7 +9,7 @@ use super::scene::OffsetKind;
 use super::{Command, CurveAction, CurveWorkspace, PointId, Tool};
 use crate::session::Session;
 use crate::widgets::{
-    criterion_choice, element_choice, error_label, object_row, stiffness_ratio, value_table, ObjectRequest,
+    criterion_choice, element_choice, error_label, layer_row, object_row, stiffness_ratio, value_table, ObjectRequest,
 };
 use crate::workspace::Out;
 
@@ -74,6 +74,9 @@ fn fairing_section(ws: &mut CurveWorkspace, s: &Session, ui: &mut egui::Ui, out:
         Some(ObjectRequest::Duplicate) => out.push(CurveAction::DuplicateCurve(active)),
         Some(ObjectRequest::Delete) => out.push(CurveAction::DeleteCurve(active)),
         None => {}
+    }
+    if let Some(layer) = layer_row(ui, "curve-layer", &mut ws.layer_edit, doc.curves[active].layer.as_deref()) {
+        out.push(CurveAction::Edit(Command::SetLayer { curve: active, layer }));
     }
     let curve = active;
     let current = doc.curves[curve].fairing.clone();

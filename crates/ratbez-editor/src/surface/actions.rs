@@ -68,6 +68,11 @@ pub fn apply(ws: &mut SurfaceWorkspace, s: &mut Session, action: SurfaceAction) 
                 Err(e) => s.status = Status::error(format!("not duplicated: {e}")),
             }
         }
+        SurfaceAction::SetLayer { surface, layer } => {
+            if let Err(e) = s.doc.apply_surface(&SurfaceCommand::SetLayer { surface, layer }) {
+                s.status = Status::error(format!("layer not set: {e}"));
+            }
+        }
         SurfaceAction::Rename { surface, name } => {
             if let Err(e) = s.doc.apply_surface(&SurfaceCommand::Rename { surface, name }) {
                 s.status = Status::error(format!("not renamed: {e}"));

@@ -41,6 +41,8 @@ pub enum SurfaceCommand {
     Translate { surface: usize, by: [f64; 3] },
     /// Rename the surface.
     Rename { surface: usize, name: String },
+    /// Put the surface on a CAD layer, or on none.
+    SetLayer { surface: usize, layer: Option<String> },
 }
 
 /// The control points of a patch, flat.
@@ -97,7 +99,8 @@ impl SurfaceCommand {
             | SurfaceCommand::SetPatchWeights { surface, .. }
             | SurfaceCommand::SetFairing { surface, .. }
             | SurfaceCommand::Translate { surface, .. }
-            | SurfaceCommand::Rename { surface, .. } => *surface,
+            | SurfaceCommand::Rename { surface, .. }
+            | SurfaceCommand::SetLayer { surface, .. } => *surface,
         }
     }
 }
@@ -154,6 +157,10 @@ fn edit(s: &mut SurfaceDoc, cmd: &SurfaceCommand, moved: &[SurfacePointId]) -> R
         }
         SurfaceCommand::Rename { name, .. } => {
             s.name = name.clone();
+            Ok(())
+        }
+        SurfaceCommand::SetLayer { layer, .. } => {
+            s.layer.clone_from(layer);
             Ok(())
         }
     }

@@ -44,6 +44,13 @@ pub enum SurfaceAction {
     Delete(usize),
     /// Duplicate a surface, moved a little, and select the copy (one undo step).
     Duplicate(usize),
+    /// Put a surface on a CAD layer, or on none.
+    SetLayer {
+        /// The surface.
+        surface: usize,
+        /// Its layer.
+        layer: Option<String>,
+    },
     /// Rename a surface.
     Rename {
         /// The surface.
@@ -90,6 +97,8 @@ pub struct SurfaceWorkspace {
     pub new_surface: (create::NewSurface, f64),
     /// The active surface's name while it is being typed.
     pub name_edit: String,
+    /// The layer field's text while it is edited.
+    pub layer_edit: String,
 }
 
 impl Default for SurfaceWorkspace {
@@ -105,6 +114,7 @@ impl Default for SurfaceWorkspace {
             painted: Painted::default(),
             new_surface: (create::NewSurface::Tensor { m: 3, n: 3 }, 2.0),
             name_edit: String::new(),
+            layer_edit: String::new(),
         }
     }
 }

@@ -11,7 +11,7 @@ use super::mesh::ColourMap;
 use super::{SurfaceAction, SurfaceWorkspace};
 use crate::session::Session;
 use crate::widgets::{
-    criterion_choice, element_choice, error_label, object_row, stiffness_ratio, value_table, warning_label,
+    criterion_choice, element_choice, error_label, layer_row, object_row, stiffness_ratio, value_table, warning_label,
     ObjectRequest,
 };
 use crate::workspace::Out;
@@ -60,6 +60,9 @@ pub fn surface_panel(ws: &mut SurfaceWorkspace, session: &Session, ui: &mut egui
             Some(ObjectRequest::Duplicate) => out.push(SurfaceAction::Duplicate(active)),
             Some(ObjectRequest::Delete) => out.push(SurfaceAction::Delete(active)),
             None => {}
+        }
+        if let Some(layer) = layer_row(ui, "surface-layer", &mut ws.layer_edit, sd.layer.as_deref()) {
+            out.push(SurfaceAction::SetLayer { surface: active, layer });
         }
         let current = sd.fairing.clone();
         let off = "default (plate / stiffness)";

@@ -82,6 +82,26 @@ pub fn object_row(ui: &mut egui::Ui, salt: &str, buffer: &mut String, current: &
     asked
 }
 
+/// A curve's or surface's CAD layer, typed into `buffer` (which follows `current` while the field is not
+/// focused): the new layer when the field lost focus changed, `None` inside for an emptied field.
+pub fn layer_row(ui: &mut egui::Ui, salt: &str, buffer: &mut String, current: Option<&str>) -> Option<Option<String>> {
+    let mut asked = None;
+    ui.horizontal(|ui| {
+        let id = egui::Id::unique(salt);
+        let now = current.unwrap_or("");
+        if !ui.memory(|m| m.has_focus(id)) {
+            *buffer = now.to_string();
+        }
+        let label = ui.label("layer");
+        let field = egui::TextEdit::singleline(buffer).desired_width(140.0).id(id).hint_text("none");
+        if ui.add(field).labelled_by(label.id).lost_focus() && buffer != now {
+            let typed = buffer.trim();
+            asked = Some((!typed.is_empty()).then(|| typed.to_string()));
+        }
+    });
+    asked
+}
+
 /// A message in the palette's error colour.
 pub fn error_label(ui: &mut egui::Ui, text: impl Into<egui::RichText>) {
     ui.colored_label(crate::render::palette::egui_colour(crate::render::palette::ERROR_TEXT), text);
