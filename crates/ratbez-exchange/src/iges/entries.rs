@@ -37,6 +37,14 @@ pub(super) fn int(e: &Entry, k: usize) -> Result<usize> {
     Ok(x as usize)
 }
 
+/// The entity has at least `count` parameters (checked before anything is allocated for them).
+pub(super) fn need(e: &Entry, count: usize) -> Result<()> {
+    if e.params.len() < count {
+        return Err(err(e, format!("{} parameters where its counts need {count}", e.params.len())));
+    }
+    Ok(())
+}
+
 impl Reader<'_> {
     pub(super) fn entry(&self, de: usize, from: &Entry) -> Result<&Entry> {
         self.file.at(de).ok_or_else(|| err(from, format!("points to D{de}, which is not an entity of the file")))

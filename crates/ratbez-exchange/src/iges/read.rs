@@ -13,7 +13,7 @@ use glam::{DMat3, DVec3};
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::Document;
 
-use super::entries::{err, int, label, num, Reader};
+use super::entries::{err, int, label, need, num, Reader};
 use super::file::{parse, Entry, IgesFile, Param};
 use crate::build::{Builder, ImportReport};
 use crate::error::{ExchangeError, Result};
@@ -26,14 +26,6 @@ use ratbez_core::trim::Trim;
 
 /// Entities that structure a file without being geometry of their own.
 const STRUCTURE: &[i64] = &[0, 124, 142, 402, 406, 314, 212, 410, 404, 186, 514, 508, 504, 502];
-
-/// The entity has at least `count` parameters (checked before anything is allocated for them).
-pub(super) fn need(e: &Entry, count: usize) -> Result<()> {
-    if e.params.len() < count {
-        return Err(err(e, format!("{} parameters where its counts need {count}", e.params.len())));
-    }
-    Ok(())
-}
 
 impl Reader<'_> {
     pub(super) fn curve(&self, e: &Entry, depth: usize) -> Result<Vec<RationalBezier>> {

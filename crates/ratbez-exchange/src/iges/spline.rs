@@ -9,7 +9,7 @@
 use glam::DVec3;
 use ratbez_core::patch::TensorPatch;
 
-use super::entries::{err, int, num, Reader};
+use super::entries::{err, int, need, num, Reader};
 use super::file::Entry;
 use crate::error::Result;
 use crate::nurbs::PatchLayout;
@@ -25,7 +25,7 @@ pub(super) fn spline_surface(r: &Reader, e: &Entry) -> Result<PatchLayout> {
     let first = 6 + m + n;
     // (M + 1)(N + 1) sets of 48 coefficients, patch (i, j) at i(N + 1) + j; the last row and column only
     // repeat boundary values.
-    super::read::need(e, first + 48 * (m + 1) * (n + 1))?;
+    need(e, first + 48 * (m + 1) * (n + 1))?;
     // One net of (3M + 1) × (3N + 1) points: a boundary point two patches share is their mean (files write
     // the coefficients to a few digits, so neighbours meet only to that precision).
     let (w, h) = (3 * m + 1, 3 * n + 1);

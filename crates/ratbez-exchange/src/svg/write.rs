@@ -173,16 +173,7 @@ pub fn write_svg(doc: &Document, relative_tolerance: f64) -> Result<(String, Vec
     let mut open_layer: Option<&str> = None;
     for (i, c) in curves.iter().enumerate() {
         let name = &doc.curves[i].name;
-        let layer = doc.curves[i].layer.as_deref();
-        if layer != open_layer {
-            if open_layer.is_some() {
-                body.push_str("  </g>\n");
-            }
-            if let Some(l) = layer {
-                let _ = writeln!(body, "  <g inkscape:groupmode=\"layer\" inkscape:label=\"{}\">", xml_escape(l));
-            }
-            open_layer = layer;
-        }
+        switch_layer(&mut body, &mut open_layer, doc.curves[i].layer.as_deref());
         if plane.is_none() {
             skipped
                 .push(format!("curve {i} {name:?}: the curves do not lie in one plane; projected onto the xy plane"));
@@ -218,9 +209,7 @@ pub fn write_svg(doc: &Document, relative_tolerance: f64) -> Result<(String, Vec
         let _ =
             writeln!(body, "  <path id=\"{}\" d=\"{d}\"><title>{}</title></path>", xml_escape(&id), xml_escape(name));
     }
-    if open_layer.is_some() {
-        body.push_str("  </g>\n");
-    }
+    switch_layer(&mut body, &mut open_layer, None);
     let margin = 0.02 * size;
     let (x, y, w, h) = if pts.is_empty() {
         (0.0, 0.0, 1.0, 1.0)
@@ -239,6 +228,20 @@ pub fn write_svg(doc: &Document, relative_tolerance: f64) -> Result<(String, Vec
     out.push_str(&body);
     out.push_str("</svg>\n");
     Ok((out, skipped))
+}
+
+/// Close the open layer group and open `layer`'s (an Inkscape layer) where the layer changes.
+fn switch_layer<'a>(body: &mut String, open: &mut Option<&'a str>, layer: Option<&'a str>) {
+    if layer == *open {
+        return;
+    }
+    if open.is_some() {
+        body.push_str("  </g>\n");
+    }
+    if let Some(l) = layer {
+        let _ = writeln!(body, "  <g inkscape:groupmode=\"layer\" inkscape:label=\"{}\">", xml_escape(l));
+    }
+    *open = layer;
 }
 
 fn xml_escape(s: &str) -> String {
