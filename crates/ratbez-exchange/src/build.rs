@@ -1,6 +1,6 @@
 //! What an import found, assembled into a ratbez document, and the summary the CLI prints.
 
-use ratbez_core::bspline::{BSplineCurve, BSplineSurface};
+use ratbez_core::bspline::BSplineCurve;
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::{
     BSplineDoc, BSplineSurfaceDoc, CriterionName, CurveDoc, Document, FairingSpec, PatchDoc, SegmentDoc,
@@ -10,6 +10,7 @@ use ratbez_core::patch::TensorPatch;
 
 use crate::error::Result;
 use crate::nurbs::{NurbsCurve, NurbsSurface, PatchLayout};
+use crate::pcurve::OnSurface;
 
 /// An entity that was not imported, and why.
 #[derive(Debug, Clone, PartialEq)]
@@ -126,6 +127,36 @@ impl Builder {
         true
     }
 
+    /// Bound the surface just added (the B-spline surface `n`) by the trim `bound` finds on it (with how
+    /// many of its curves were computed rather than read), or name `entity` in the report with why the
+    /// face's boundary is not kept: the whole surface stands for the face then.
+    pub fn bound_last_surface(
+        &mut self,
+        entity: String,
+        n: &NurbsSurface,
+        bound: impl FnOnce(&OnSurface) -> std::result::Result<(ratbez_core::document::TrimDoc, usize), String>,
+    ) {
+        let whole = |why: String| format!("imported as its whole surface: the face's boundary is not kept ({why})");
+        let path = ratbez_core::ElementPath::element("face");
+        let surface = match n.to_bspline(&path) {
+            Ok(s) => s,
+            Err(e) => return self.skip(entity, whole(e.to_string())),
+        };
+        // The trim checked here, so that a face whose loops do not close is named, not the document refused.
+        match bound(&OnSurface::new(&surface))
+            .and_then(|(t, c)| t.to_trim(&path).map(|_| (t, c)).map_err(|e| e.to_string()))
+        {
+            Ok((trim, computed)) => {
+                if self.trim_last_surface(trim) {
+                    self.report.computed_pcurves += computed;
+                } else {
+                    self.skip(entity, whole("its surface was split into patches".into()));
+                }
+            }
+            Err(why) => self.skip(entity, whole(why)),
+        }
+    }
+
     /// How many curves and surfaces the document has so far.
     pub fn counts(&mut self) -> (usize, usize) {
         let d = self.doc();
@@ -193,13 +224,7 @@ impl Builder {
     pub fn nurbs_surface(&mut self, name: String, n: &NurbsSurface, reversed: bool, what: &str) -> Result<()> {
         n.validate(what)?;
         let path = ratbez_core::ElementPath::element("B-spline surface");
-        let b = match BSplineSurface::named(
-            n.degree,
-            [n.knots_u.clone(), n.knots_v.clone()],
-            n.poles.clone(),
-            n.weights.clone(),
-            &path,
-        ) {
+        let b = match n.to_bspline(&path) {
             Ok(b) => b,
             Err(_) => {
                 let layout = n.to_patches(what)?;

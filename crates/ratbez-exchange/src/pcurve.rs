@@ -149,7 +149,8 @@ pub fn between(
     [a, b]: [DVec3; 2],
     tol: f64,
 ) -> Result<Vec<RationalBezier>, String> {
-    let (lo, hi) = (segs[0].interval()[0], segs[segs.len() - 1].interval()[1]);
+    let (Some(first), Some(last)) = (segs.first(), segs.last()) else { return Err("an edge without a curve".into()) };
+    let (lo, hi) = (first.interval()[0], last.interval()[1]);
     let closed = image(at(segs, lo)).distance(image(at(segs, hi))) <= tol;
     if a.distance(b) <= tol && closed && image(at(segs, lo)).distance(a) <= tol {
         return Ok(segs.to_vec());
@@ -187,6 +188,7 @@ pub fn between(
 /// inversion, refined until the surface at each piece's midpoint is within [`FIT_TOL`] of the surface point
 /// nearest the edge there. An edge farther than [`VERTEX_TOL`] from the surface is refused.
 pub fn fit(on: &OnSurface, edge: &[RationalBezier]) -> Result<Vec<RationalBezier>, String> {
+    let Some(last) = edge.last() else { return Err("an edge without a curve".into()) };
     let tol = FIT_TOL * on.size;
     // Eight samples per segment, from its own interval: a corner between segments is a sample.
     let ts = edge
@@ -195,7 +197,7 @@ pub fn fit(on: &OnSurface, edge: &[RationalBezier]) -> Result<Vec<RationalBezier
             let [a, b] = s.interval();
             (0..8).map(move |k| a + (b - a) * k as f64 / 8.0)
         })
-        .chain(std::iter::once(edge[edge.len() - 1].interval()[1]));
+        .chain(std::iter::once(last.interval()[1]));
     let mut pts: Vec<(f64, DVec2)> = Vec::new();
     let mut guess = None;
     for t in ts {
@@ -264,7 +266,11 @@ const MAX_DEPTH: usize = 10;
 /// The 3-D curve of an edge whose (u, v) curve is `pcurve` on `surface`: cubic Hermite pieces through the
 /// surface's points and the chain rule's tangents Su·u' + Sv·v', halved until the curve is within `tol` of
 /// the surface at each piece's quarter points (C1 and as smooth as the surface at the pcurve).
-pub fn edge_on_surface(surface: &BSplineSurface, pcurve: &[RationalBezier], tol: f64) -> Vec<RationalBezier> {
+pub fn edge_on_surface(
+    surface: &BSplineSurface,
+    pcurve: &[RationalBezier],
+    tol: f64,
+) -> ratbez_core::Result<Vec<RationalBezier>> {
     let mut out = Vec::new();
     for seg in pcurve {
         let point_and_tangent = |t: f64| {
@@ -272,9 +278,9 @@ pub fn edge_on_surface(surface: &BSplineSurface, pcurve: &[RationalBezier], tol:
             let s = surface.partials(d[0].x, d[0].y);
             (s[0], s[1] * d[1].x + s[2] * d[1].y)
         };
-        hermite(&point_and_tangent, 0.0, 1.0, tol, 0, &mut out);
+        hermite(&point_and_tangent, 0.0, 1.0, tol, 0, &mut out)?;
     }
-    out
+    Ok(out)
 }
 
 fn hermite(
@@ -284,20 +290,20 @@ fn hermite(
     tol: f64,
     depth: usize,
     out: &mut Vec<RationalBezier>,
-) {
+) -> ratbez_core::Result<()> {
     let ((p0, d0), (p1, d1)) = (f(t0), f(t1));
     let h = (t1 - t0) / 3.0;
-    let points = vec![p0, p0 + d0 * h, p1 - d1 * h, p1];
-    let piece = RationalBezier::polynomial(points).expect("four finite points");
+    // A point that is not finite (a pcurve far off its surface's domain) is refused, not drawn.
+    let piece = RationalBezier::polynomial(vec![p0, p0 + d0 * h, p1 - d1 * h, p1])?;
     let close = [0.25, 0.5, 0.75].iter().all(|&a| piece.eval(a).distance(f(t0 + a * (t1 - t0)).0) <= tol);
     // Depth 1 at least: a closed pcurve's single piece would otherwise collapse its tangents' check.
     if depth >= 1 && (close || depth >= 16) {
         out.push(piece);
-        return;
+        return Ok(());
     }
     let tm = 0.5 * (t0 + t1);
-    hermite(f, t0, tm, tol, depth + 1, out);
-    hermite(f, tm, t1, tol, depth + 1, out);
+    hermite(f, t0, tm, tol, depth + 1, out)?;
+    hermite(f, tm, t1, tol, depth + 1, out)
 }
 
 /// A loop's edges with a straight (u, v) piece (its tag the default) wherever one edge ends where the

@@ -13,8 +13,10 @@ pub struct Region {
 }
 
 impl Region {
-    /// The region of these closed polygons (each without its closing point).
-    pub fn new(loops: Vec<Vec<DVec2>>) -> Region {
+    /// The region of these closed polygons (each without its closing point); a polygon of fewer than three
+    /// points bounds nothing and is left out.
+    pub fn new(mut loops: Vec<Vec<DVec2>>) -> Region {
+        loops.retain(|l| l.len() >= 3);
         let signs = (0..loops.len())
             .map(|k| {
                 let depth = (0..loops.len()).filter(|&j| j != k && crossings(&loops[j], loops[k][0]) % 2 == 1).count();

@@ -196,3 +196,13 @@ fn a_side_through_a_knot_at_a_sample_is_split_there() {
     assert!(ends.iter().all(|p| p.x >= 0.0 && p.x <= 1.0 && p.y >= 0.0 && p.y <= 2.0 + 1e-12), "{ends:?}");
     assert!((moved.region().parameter_area() - 2.0).abs() < 1e-12);
 }
+
+/// A loop that encloses nothing (a line there and back) or a polygon of too few points is no region and
+/// no panic: the area over it is 0.
+#[test]
+fn a_loop_enclosing_nothing_has_no_area() {
+    let (a, b) = (DVec2::new(0.2, 0.2), DVec2::new(0.8, 0.6));
+    let trim = Trim::new(vec![vec![line(a, b), line(b, a)]]).unwrap();
+    assert_eq!(trim.region().area(&unit_square_patch()), 0.0);
+    assert_eq!(Region::new(vec![vec![a], vec![]]).area(&unit_square_patch()), 0.0);
+}

@@ -6,10 +6,8 @@
 use std::collections::{HashMap, HashSet};
 
 use glam::DVec3;
-use ratbez_core::bspline::BSplineSurface;
 use ratbez_core::curve::RationalBezier;
 use ratbez_core::document::TrimDoc;
-use ratbez_core::trim::Trim;
 
 use super::entries::{int, label, num, Reader};
 use super::file::{Entry, IgesFile};
@@ -93,51 +91,24 @@ pub(super) fn read_face(r: &Reader, b: &mut Builder, e: &Entry, name: String, re
     }
     let n = r.nurbs_surface(s)?;
     b.nurbs_surface(name, &n, reversed, &label(s))?;
-    let whole = |why: String| format!("imported as its whole surface: the face's boundary is not kept ({why})");
-    let surface = match BSplineSurface::named(
-        n.degree,
-        [n.knots_u.clone(), n.knots_v.clone()],
-        n.poles.clone(),
-        n.weights.clone(),
-        &ratbez_core::ElementPath::element("surface"),
-    ) {
-        Ok(s) => s,
-        Err(why) => {
-            b.skip(label(e), whole(why.to_string()));
-            return Ok(());
+    b.bound_last_surface(label(e), &n, |on| {
+        let (mut loops, mut computed) = (Vec::new(), 0);
+        for k in 0..int(e, 1).map_err(|x| x.to_string())? {
+            let lp = int(e, 3 + k).and_then(|d| r.entry(d, e)).map_err(|x| x.to_string())?;
+            let (l, c) = face_loop(r, lp, on).map_err(|why| format!("{}: {why}", label(lp)))?;
+            loops.push(l);
+            computed += c;
         }
-    };
-    let on = OnSurface::new(&surface);
-    let (mut loops, mut computed) = (Vec::new(), 0);
-    for k in 0..int(e, 1)? {
-        let lp = r.entry(int(e, 3 + k)?, e)?;
-        match face_loop(r, lp, &on) {
-            Ok((l, c)) => {
-                loops.push(l);
-                computed += c;
-            }
-            Err(why) => {
-                b.skip(label(e), whole(format!("{}: {why}", label(lp))));
-                return Ok(());
+        let segments: Vec<Vec<Vec<RationalBezier>>> =
+            loops.iter().map(|l: &Vec<TaggedEdge>| l.iter().map(|e| e.0.clone()).collect()).collect();
+        let mut trim = TrimDoc::from_edges(&segments);
+        for (l, tagged) in trim.loops.iter_mut().zip(&loops) {
+            for (c, e) in l.iter_mut().zip(tagged) {
+                c.edge.clone_from(&e.1);
             }
         }
-    }
-    let flat = loops.iter().map(|l: &Vec<TaggedEdge>| l.iter().flat_map(|e| e.0.iter().cloned()).collect()).collect();
-    let segments: Vec<Vec<Vec<RationalBezier>>> =
-        loops.iter().map(|l| l.iter().map(|e| e.0.clone()).collect()).collect();
-    let mut trim = TrimDoc::from_edges(&segments);
-    for (l, tagged) in trim.loops.iter_mut().zip(&loops) {
-        for (c, e) in l.iter_mut().zip(tagged) {
-            c.edge.clone_from(&e.1);
-        }
-    }
-    if let Err(why) = Trim::named(flat, &ratbez_core::ElementPath::element("face")) {
-        b.skip(label(e), whole(why.to_string()));
-    } else if b.trim_last_surface(trim) {
-        b.report.computed_pcurves += computed;
-    } else {
-        b.skip(label(e), whole("its surface was split into patches".into()));
-    }
+        Ok((trim, computed))
+    });
     Ok(())
 }
 

@@ -20,9 +20,7 @@ use crate::error::{ExchangeError, Result};
 use crate::nurbs::{ccw_end, conic_arc, line, Ellipse, NurbsCurve, NurbsSurface};
 use crate::pcurve::{fit, OnSurface};
 use crate::pieces::{chain, cut};
-use ratbez_core::bspline::BSplineSurface;
 use ratbez_core::document::TrimDoc;
-use ratbez_core::trim::Trim;
 
 /// Entities that structure a file without being geometry of their own.
 const STRUCTURE: &[i64] = &[0, 124, 142, 402, 406, 314, 212, 410, 404, 186, 514, 508, 504, 502];
@@ -410,34 +408,12 @@ fn kind_name(kind: i64) -> &'static str {
 
 /// Bound the surface just added (the 144's 128) by the 144's boundaries, or name why they are not kept.
 fn bound_trimmed_surface(r: &Reader, b: &mut Builder, e: &Entry, n: &NurbsSurface) {
-    let whole =
-        |why: String| format!("imported as its whole surface: the trimmed surface's boundary is not kept ({why})");
-    let surface = match BSplineSurface::named(
-        n.degree,
-        [n.knots_u.clone(), n.knots_v.clone()],
-        n.poles.clone(),
-        n.weights.clone(),
-        &ratbez_core::ElementPath::element("surface"),
-    ) {
-        Ok(s) => s,
-        Err(why) => return b.skip(label(e), whole(why.to_string())),
-    };
-    let on = OnSurface::new(&surface);
-    let loops = match boundaries(r, e, &on) {
-        Ok(l) => l,
-        Err(why) => return b.skip(label(e), whole(why)),
-    };
-    let flat = loops.iter().map(|(l, _)| l.iter().flatten().cloned().collect()).collect();
-    if let Err(why) = Trim::named(flat, &ratbez_core::ElementPath::element("trimmed surface")) {
-        return b.skip(label(e), whole(why.to_string()));
-    }
-    let fitted = loops.iter().filter(|(_, computed)| *computed).count();
-    let edges: Vec<_> = loops.into_iter().map(|(l, _)| l).collect();
-    if b.trim_last_surface(TrimDoc::from_edges(&edges)) {
-        b.report.computed_pcurves += fitted;
-    } else {
-        b.skip(label(e), whole("its surface was split into patches".into()));
-    }
+    b.bound_last_surface(label(e), n, |on| {
+        let loops = boundaries(r, e, on)?;
+        let computed = loops.iter().filter(|(_, computed)| *computed).count();
+        let edges: Vec<_> = loops.into_iter().map(|(l, _)| l).collect();
+        Ok((TrimDoc::from_edges(&edges), computed))
+    });
 }
 
 /// One loop of a 144: its trim curves, and whether they were computed (no parameter-space curve).

@@ -9,7 +9,6 @@ use crate::export::{curve_nurbs, document_surface_nurbs};
 use crate::nurbs::{NurbsCurve, NurbsSurface};
 use crate::pcurve::{edge_on_surface, OnSurface, FIT_TOL};
 use crate::step::real;
-use ratbez_core::bspline::BSplineSurface;
 use ratbez_core::curve::RationalBezier;
 
 /// Records of one section, 72 columns of data each.
@@ -179,13 +178,7 @@ impl Writer {
     /// trim curve, preferred) and its model-space curve (the same on the surface as it is now, within
     /// [`FIT_TOL`] of its size).
     fn trimmed_surface(&mut self, name: &str, s: &NurbsSurface, loops: &[Vec<Vec<RationalBezier>>]) -> Result<usize> {
-        let surface = BSplineSurface::named(
-            s.degree,
-            [s.knots_u.clone(), s.knots_v.clone()],
-            s.poles.clone(),
-            s.weights.clone(),
-            &ratbez_core::ElementPath::element("trimmed surface"),
-        )?;
+        let surface = s.to_bspline(&ratbez_core::ElementPath::element("trimmed surface"))?;
         let tol = FIT_TOL * OnSurface::new(&surface).size;
         let sp = self.surface_entity(name, s, DEPENDENT);
         let area = |l: &Vec<Vec<RationalBezier>>| {
@@ -204,7 +197,7 @@ impl Writer {
             let model: Vec<usize> = l
                 .iter()
                 .map(|c| {
-                    let c3 = NurbsCurve::from_segments(&edge_on_surface(&surface, c, tol))?;
+                    let c3 = NurbsCurve::from_segments(&edge_on_surface(&surface, c, tol)?)?;
                     Ok(self.curve_entity(&c3, "", DEPENDENT, None))
                 })
                 .collect::<Result<_>>()?;

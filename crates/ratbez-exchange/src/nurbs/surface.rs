@@ -47,6 +47,20 @@ pub struct PatchLayout {
 }
 
 impl NurbsSurface {
+    /// The surface as ratbez's B-spline surface (the same knots, net and weights); `what` names it in errors.
+    pub fn to_bspline(
+        &self,
+        what: &ratbez_core::ElementPath,
+    ) -> ratbez_core::Result<ratbez_core::bspline::BSplineSurface> {
+        ratbez_core::bspline::BSplineSurface::named(
+            self.degree,
+            [self.knots_u.clone(), self.knots_v.clone()],
+            self.poles.clone(),
+            self.weights.clone(),
+            what,
+        )
+    }
+
     /// Checks the shape and every value by the curve rules along each direction.
     pub fn validate(&self, what: &str) -> Result<()> {
         let rows = self.poles.len();

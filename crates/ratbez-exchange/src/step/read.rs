@@ -22,8 +22,6 @@ use super::units::{push_refs, FileUnits};
 use crate::build::{Builder, ContextUnit, ImportReport};
 use crate::error::Result;
 use crate::nurbs::{NurbsSurface, PatchLayout};
-use crate::pcurve::OnSurface;
-use ratbez_core::bspline::BSplineSurface;
 use ratbez_core::document::Document;
 use ratbez_core::document::TrimDoc;
 
@@ -228,24 +226,10 @@ fn roots(ex: &Exchange, m: &Model, refs: &IdSet, b: &mut Builder) -> Roots {
 /// Bound the surface just added (face `face` on surface `sid`) by the face's loops, or say in the report
 /// why its boundary is not kept (the whole surface stands for the face then).
 fn bound_face(b: &mut Builder, m: &Model, face: &Entity, sid: u64, n: &NurbsSurface) {
-    let whole = |why: String| format!("imported as its whole surface: the face's boundary is not kept ({why})");
-    let surface = match BSplineSurface::named(
-        n.degree,
-        [n.knots_u.clone(), n.knots_v.clone()],
-        n.poles.clone(),
-        n.weights.clone(),
-        &ratbez_core::ElementPath::element("surface"),
-    ) {
-        Ok(s) => s,
-        Err(e) => return b.skip(face.label(), whole(e.to_string())),
-    };
-    match m.face_trim(face, sid, &OnSurface::new(&surface)) {
-        Ok(t) if b.trim_last_surface(with_edge_ids(TrimDoc::from_edges(&t.edges), &t.ids)) => {
-            b.report.computed_pcurves += t.fitted
-        }
-        Ok(_) => b.skip(face.label(), whole("its surface was split into patches".into())),
-        Err(why) => b.skip(face.label(), whole(why)),
-    }
+    b.bound_last_surface(face.label(), n, |on| {
+        let t = m.face_trim(face, sid, on)?;
+        Ok((with_edge_ids(TrimDoc::from_edges(&t.edges), &t.ids), t.fitted))
+    });
 }
 
 /// The trim with each curve naming the file's edge it came from (`#id`), so that faces sharing an edge can

@@ -10,7 +10,6 @@
 
 use glam::DVec3;
 use ratbez_core::curve::RationalBezier;
-use ratbez_core::trim::Trim;
 
 use super::entities::{Entity, Model};
 use crate::error::Result;
@@ -53,9 +52,6 @@ impl Model<'_> {
         if loops.is_empty() {
             return Err("a face without an edge loop".into());
         }
-        let flat = loops.iter().map(|l| l.iter().flat_map(|e| e.0.iter().cloned()).collect()).collect();
-        // Checked here, so that a face whose loops do not close is named, not the document refused.
-        Trim::named(flat, &ratbez_core::ElementPath::element("face")).map_err(|e| e.to_string())?;
         let ids = loops.iter().map(|l| l.iter().map(|e| e.1).collect()).collect();
         let edges = loops.into_iter().map(|l| l.into_iter().map(|e| e.0).collect()).collect();
         Ok(FaceTrim { edges, ids, fitted })

@@ -13,7 +13,6 @@ use crate::error::Result;
 use crate::export::{curve_nurbs, document_surface_nurbs};
 use crate::nurbs::{NurbsCurve, NurbsSurface};
 use crate::pcurve::{edge_on_surface, OnSurface, FIT_TOL};
-use ratbez_core::bspline::BSplineSurface;
 use ratbez_core::curve::RationalBezier;
 
 /// A Part 21 writer: instance numbers in order.
@@ -328,27 +327,21 @@ impl Writer {
         reversed: bool,
         loops: &[Vec<Vec<RationalBezier>>],
     ) -> Result<u64> {
-        let surface = BSplineSurface::named(
-            s.degree,
-            [s.knots_u.clone(), s.knots_v.clone()],
-            s.poles.clone(),
-            s.weights.clone(),
-            &ratbez_core::ElementPath::element("trimmed surface"),
-        )?;
+        let surface = s.to_bspline(&ratbez_core::ElementPath::element("trimmed surface"))?;
         let surf = self.surface(name, s);
         let size = OnSurface::new(&surface).size;
         let tol = FIT_TOL * size;
         let mut bounds = Vec::new();
         for edges in loops {
             // Each edge's 3-D curve; points (collapsed sides) dropped.
-            let kept: Vec<(Vec<RationalBezier>, &Vec<RationalBezier>)> = edges
-                .iter()
-                .map(|e| (edge_on_surface(&surface, e, tol), e))
-                .filter(|(c, _)| {
-                    let p0 = c[0].points()[0];
-                    c.iter().flat_map(|s| s.points()).any(|p| p.distance(p0) > tol)
-                })
-                .collect();
+            let mut kept: Vec<(Vec<RationalBezier>, &Vec<RationalBezier>)> = Vec::with_capacity(edges.len());
+            for e in edges {
+                let c = edge_on_surface(&surface, e, tol)?;
+                let p0 = c.first().map_or(DVec3::ZERO, |s| s.points()[0]);
+                if c.iter().flat_map(|s| s.points()).any(|p| p.distance(p0) > tol) {
+                    kept.push((c, e));
+                }
+            }
             if kept.is_empty() {
                 continue;
             }
